@@ -40,7 +40,7 @@ build() {
 
 case "${1:-}" in
   deps) deps ;;
-  demo) deps; build; mkdir -p out; "$build/examples/smash-render-sphere" out/sphere.exr ;;
+  demo) deps; build; "$build/examples/smash-render" phong --out out/phong.exr --preview ;;
   test) deps; build; ctest --test-dir "$build" --output-on-failure -j "$jobs" ;;
   *) echo "usage: bash setup.sh deps|demo|test" >&2; exit 2 ;;
 esac

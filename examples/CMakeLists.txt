@@ -25,9 +25,14 @@ add_library(smash_brdf_factor STATIC brdf_factor.cpp)
 target_include_directories(smash_brdf_factor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(smash_brdf_factor PUBLIC cxx_std_20)
 
-# smash-render: the paper's example scenes (phong, marble) to OpenEXR frames + optional PNG previews.
+# The example scenes (one file each under scenes/) and smash-render, which renders them to
+# OpenEXR frames + optional PNG previews. The scene tests link the same library.
+file(GLOB scene_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.cpp)
+add_library(smash_scenes STATIC ${scene_sources})
+target_include_directories(smash_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smash_scenes PUBLIC smash::smash smash_brdf_factor)
 add_executable(smash-render smash_render.cpp)
-target_link_libraries(smash-render PRIVATE smash::smash)
+target_link_libraries(smash-render PRIVATE smash_scenes)
 if(SMASH_BUILD_TESTS)
   add_test(NAME Examples.SmashRender
            COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/smash-render-test' && \

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,12 +25,13 @@
 #include <smash/pipeline/pipeline.hpp>
 #include <smash/smash.hpp>
 
-#include "shaders.hpp"
-#include "sphere_scene.hpp"
+#include "scenes/scene.hpp"
 
 namespace {
 
 using namespace smash;
+using examples::SceneInfo;
+using examples::scene_list;
 namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t g_interrupted = 0;
@@ -40,153 +42,6 @@ struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-uint8_t quantise(double v) { return uint8_t(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); }
-
-// ---------------------------------------------------------------------------------------------
-// Scenes. Each binds its shaders, attributes and textures to a context and updates its
-// attributes for an animation time t.
-
-struct Scene {
-    virtual ~Scene() = default;
-    virtual void bind(pipeline::Context& ctx) = 0;
-    virtual void set_time(double t) = 0;
-    virtual void frame(pipeline::Context& ctx) = 0;
-    virtual std::string description() const = 0;
-    virtual size_t triangles() const = 0;
-};
-
-// Shared by both scenes: the PEER_SCENE.md sphere, camera at (0,0,3), light at (2,2,2) with
-// colour (10,10,10), depth test GL_LESS, culling off, clear to (0,0,0,0) and 1.
-struct SphereBase : Scene {
-    examples::PhongAttributes attrs;
-    examples::SphereMesh mesh = examples::make_sphere();
-    SmShader vertex_shader, fragment_shader;
-
-    SphereBase() {
-        attrs.light_color = glm::vec3(10, 10, 10);
-        attrs.light_position = glm::vec3(2, 2, 2);
-        set_time(0);
-    }
-    void set_time(double t) override {
-        attrs.modelview = glm::rotate(glm::translate(glm::mat4(1), glm::vec3(0, 0, -3)), float(t), glm::vec3(0, 1, 0));
-    }
-    void set_tier(ir::Tier tier) {
-        vertex_shader.set_tier(tier);
-        fragment_shader.set_tier(tier);
-    }
-    void bind_state(pipeline::Context& ctx) {
-        attrs.perspective =
-            glm::perspective(glm::radians(45.0f), float(ctx.width()) / float(ctx.height()), 0.1f, 100.0f);
-        ctx.bind(vertex_shader);
-        ctx.bind(fragment_shader);
-        ctx.depth_test(true);
-        ctx.depth_write(true);
-        ctx.depth_func(pipeline::DepthFunc::Less);
-        ctx.cull(pipeline::CullMode::None);
-        ctx.clear_color(0, 0, 0, 0);
-        ctx.clear_depth(1);
-    }
-    void frame(pipeline::Context& ctx) override {
-        ctx.clear(true, true);
-        ctx.draw_elements(pipeline::Primitive::Triangles, int(mesh.indices.size()), mesh.indices.data());
-        ctx.finish();
-    }
-    size_t triangles() const override { return mesh.indices.size() / 3; }
-};
-
-// `phong`: the paper's Phong vertex shader (5.1) and textured Phong fragment shader (5.2);
-// kd a 256x256 checker of 32-texel squares, ks 8-texel stripes, exponent 40.
-struct PhongScene : SphereBase {
-    examples::PhongMaterial material;
-
-    explicit PhongScene(ir::Tier tier) {
-        std::vector<uint8_t> kd(256 * 256 * 3), ks(256 * 256 * 3);
-        for (int y = 0; y < 256; ++y)
-            for (int x = 0; x < 256; ++x) {
-                const size_t i = 3 * (size_t(y) * 256 + x);
-                const bool light = ((x >> 5) ^ (y >> 5)) & 1;
-                kd[i + 0] = light ? 232 : 204, kd[i + 1] = light ? 216 : 64, kd[i + 2] = light ? 180 : 40;
-                const uint8_t g = ((x >> 3) & 1) ? 40 : 240;
-                ks[i + 0] = ks[i + 1] = ks[i + 2] = g;
-            }
-        material.phong_kd.load(kd.data(), 256, 256);
-        material.phong_ks.load(ks.data(), 256, 256);
-        material.phong_exp = 40.0f;
-        vertex_shader = examples::phong_vertex_shader(attrs);
-        fragment_shader = examples::phong_fragment_shader(material);
-        set_tier(tier);
-    }
-    void bind(pipeline::Context& ctx) override {
-        bind_state(ctx);
-        // phong0's inputs: ui (uv), nm (normal), pm (position), from the interleaved array.
-        const size_t stride = 8 * sizeof(float);
-        ctx.param_pointer(0, 2, stride, mesh.vertices.data() + 6);
-        ctx.param_pointer(1, 3, stride, mesh.vertices.data() + 3);
-        ctx.param_pointer(2, 3, stride, mesh.vertices.data());
-    }
-    std::string description() const override {
-        return "scene=phong sphere=201x250 r=0.75 vertex=phong0 fragment=phong1 kd=checker32 ks=stripes8 exp=40";
-    }
-};
-
-// `marble`: Hart et al.'s parameterised solid texture (7.1, 7.2): u = x^T A x + turbulence(x)
-// with A in the upper-left 3x3 of a 4x4, turbulence weights 0.5^i over 4 octaves, and the
-// PEER_SCENE.md colour tables.
-struct MarbleScene : SphereBase {
-    examples::MarbleParameters params;
-
-    explicit MarbleScene(ir::Tier tier) {
-        glm::mat4 a(0.0f);
-        a[0][0] = 1.0f, a[1][1] = 0.5f, a[2][2] = 0.25f;
-        a[0][1] = a[1][0] = 0.4f;
-        a[1][2] = a[2][1] = 0.2f;
-        params.quadric_coefficients = a;
-        for (int i = 0; i < 4; ++i) params.pnm_alpha[i] = std::ldexp(1.0f, -i);  // 0.5^i
-        std::vector<uint8_t> cd(256 * 3), cs(256 * 3);
-        const double pi = 3.14159265358979323846;
-        for (int i = 0; i < 256; ++i) {
-            const double t = (i + 0.5) / 256, v = 0.5 + 0.5 * std::sin(2 * pi * t);
-            cd[3 * i + 0] = quantise(0.25 + 0.70 * v);
-            cd[3 * i + 1] = quantise(0.22 + 0.66 * v);
-            cd[3 * i + 2] = quantise(0.30 + 0.58 * v);
-            cs[3 * i + 0] = cs[3 * i + 1] = cs[3 * i + 2] = quantise(0.10 + 0.60 * v);
-        }
-        params.pnm_cd.load(cd.data(), 256);
-        params.pnm_cs.load(cs.data(), 256);
-        params.phong_exp = 40.0f;
-        vertex_shader = examples::marble_vertex_shader(attrs, params);
-        fragment_shader = examples::marble_fragment_shader(params);
-        set_tier(tier);
-    }
-    void bind(pipeline::Context& ctx) override {
-        bind_state(ctx);
-        // pnm0's inputs: nm (normal), pm (position).
-        const size_t stride = 8 * sizeof(float);
-        ctx.param_pointer(0, 3, stride, mesh.vertices.data() + 3);
-        ctx.param_pointer(1, 3, stride, mesh.vertices.data());
-    }
-    std::string description() const override {
-        return "scene=marble sphere=201x250 r=0.75 vertex=pnm0 fragment=pnm1 A=[[1,.4,0],[.4,.5,.2],[0,.2,.25]] "
-               "octaves=4 exp=40";
-    }
-};
-
-struct SceneInfo {
-    const char* name;
-    const char* summary;
-    std::function<std::unique_ptr<Scene>(ir::Tier)> make;
-};
-
-const std::vector<SceneInfo>& scenes() {
-    static const std::vector<SceneInfo> list = {
-        {"phong", "the paper's Blinn-Phong shaders (5.1, 5.2) with checker kd and striped ks textures",
-         [](ir::Tier t) { return std::unique_ptr<Scene>(new PhongScene(t)); }},
-        {"marble", "Hart et al.'s marble solid texture (7.1, 7.2): quadric + 4-octave turbulence, colour tables",
-         [](ir::Tier t) { return std::unique_ptr<Scene>(new MarbleScene(t)); }},
-    };
-    return list;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Command line.
 
@@ -195,6 +50,8 @@ struct Options {
     int width = 1920, height = 1080, frames = 1, threads = 0;
     double t0 = 0, dt = 1.0 / 30;
     ir::Tier tier = ir::Tier::Accurate;
+    std::optional<glm::vec3> eye, target;
+    std::optional<float> fov;
     std::string out;
     bool preview = false, list = false, help = false;
 };
@@ -213,6 +70,9 @@ void print_help(FILE* f) {
                  "  --dt D              time step between frames (default 1/30)\n"
                  "  --threads K         worker threads; 0 = one per hardware thread (default 0)\n"
                  "  --tier accurate|fast  JIT math tier: accurate (default) or fast approximations\n"
+                 "  --eye X,Y,Z         camera position in world space (default: the scene's)\n"
+                 "  --target X,Y,Z      point the camera looks at (default: the scene's)\n"
+                 "  --fov DEGREES       vertical field of view, in (0, 180) (default: the scene's)\n"
                  "  --out DIR|FILE.exr  a path ending in .exr is a file (frames numbered FILE_0000.exr ... when\n"
                  "                      N > 1); anything else is a directory, created if missing, that gets\n"
                  "                      DIR/SCENE_0000.exr ... (default: out/SCENE.exr for one frame, out/ for more)\n"
@@ -226,7 +86,7 @@ void print_help(FILE* f) {
                  "130 interrupted.\n"
                  "\n"
                  "scenes:\n");
-    for (const SceneInfo& s : scenes()) std::fprintf(f, "  %-8s %s\n", s.name, s.summary);
+    for (const SceneInfo& s : scene_list()) std::fprintf(f, "  %-8s %s\n", s.name, s.summary);
 }
 
 long parse_int(const std::string& flag, const std::string& v, long lo, long hi) {
@@ -247,6 +107,19 @@ double parse_double(const std::string& flag, const std::string& v) {
     if (v.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x))
         throw UsageError(flag + ": '" + v + "' is not a finite number");
     return x;
+}
+
+glm::vec3 parse_vec3(const std::string& flag, const std::string& v) {
+    glm::vec3 r;
+    size_t begin = 0;
+    for (int k = 0; k < 3; ++k) {
+        const size_t comma = v.find(',', begin);
+        if ((k < 2) != (comma != std::string::npos))
+            throw UsageError(flag + ": '" + v + "' is not three comma-separated numbers X,Y,Z");
+        r[k] = float(parse_double(flag, v.substr(begin, k < 2 ? comma - begin : std::string::npos)));
+        begin = comma + 1;
+    }
+    return r;
 }
 
 Options parse(int argc, char** argv) {
@@ -275,7 +148,13 @@ Options parse(int argc, char** argv) {
         else if (arg == "--threads") o.threads = int(parse_int(arg, need(), 0, 1024));
         else if (arg == "--t0") o.t0 = parse_double(arg, need());
         else if (arg == "--dt") o.dt = parse_double(arg, need());
-        else if (arg == "--tier") {
+        else if (arg == "--eye") o.eye = parse_vec3(arg, need());
+        else if (arg == "--target") o.target = parse_vec3(arg, need());
+        else if (arg == "--fov") {
+            const double f = parse_double(arg, need());
+            if (!(f > 0 && f < 180)) throw UsageError("--fov: " + std::to_string(f) + " is not in (0, 180) degrees");
+            o.fov = float(f);
+        } else if (arg == "--tier") {
             const std::string t = need();
             if (t == "accurate") o.tier = ir::Tier::Accurate;
             else if (t == "fast") o.tier = ir::Tier::Fast;
@@ -290,7 +169,7 @@ Options parse(int argc, char** argv) {
     if (o.help || o.list) return o;
     if (o.scene.empty()) throw UsageError("no scene given (try --list)");
     bool known = false;
-    for (const SceneInfo& s : scenes()) known |= o.scene == s.name;
+    for (const SceneInfo& s : scene_list()) known |= o.scene == s.name;
     if (!known) throw UsageError("unknown scene '" + o.scene + "' (try --list)");
     return o;
 }
@@ -363,9 +242,15 @@ int run(const Options& o) {
     pipeline::ContextOptions co;
     co.width = o.width, co.height = o.height, co.threads = o.threads;
     pipeline::Context ctx(co);
-    std::unique_ptr<Scene> scene;
-    for (const SceneInfo& s : scenes())
-        if (o.scene == s.name) scene = s.make(o.tier);
+    std::unique_ptr<examples::Scene> scene = examples::make_scene(o.scene, o.tier);
+    examples::View view;
+    view.width = o.width, view.height = o.height;
+    view.camera = scene->default_camera();
+    if (o.eye) view.camera.eye = *o.eye;
+    if (o.target) view.camera.target = *o.target;
+    if (o.fov) view.camera.fov_y_degrees = *o.fov;
+    if (glm::length(view.camera.target - view.camera.eye) == 0)
+        throw std::runtime_error("the camera's eye and target are the same point; move one (--eye, --target)");
     scene->bind(ctx);
 
     const bool tty = isatty(STDOUT_FILENO) != 0;
@@ -379,7 +264,8 @@ int run(const Options& o) {
     for (int k = 0; k < o.frames; ++k) {
         if (g_interrupted) break;
         const double t = o.t0 + k * o.dt;
-        scene->set_time(t);
+        view.t = t;
+        scene->prepare(view);
         ctx.reset_stats();
         const auto f0 = clock_type::now();
         scene->frame(ctx);  // the first frame also JIT-compiles the kernels
@@ -443,7 +329,8 @@ int main(int argc, char** argv) {
         o = parse(argc, argv);
     } catch (const UsageError& e) {
         std::fprintf(stderr, "smash-render: %s\nusage: smash-render SCENE [--width W] [--height H] [--frames N] "
-                             "[--t0 T] [--dt D] [--threads K] [--tier accurate|fast] [--out DIR|FILE.exr] "
+                             "[--t0 T] [--dt D] [--threads K] [--tier accurate|fast] [--eye X,Y,Z] [--target X,Y,Z] "
+                             "[--fov DEG] [--out DIR|FILE.exr] "
                              "[--preview] [--list] [--help]\n",
                      e.what());
         return 2;
@@ -453,7 +340,7 @@ int main(int argc, char** argv) {
         return 0;
     }
     if (o.list) {
-        for (const SceneInfo& s : scenes()) std::printf("%-8s %s\n", s.name, s.summary);
+        for (const SceneInfo& s : scene_list()) std::printf("%-8s %s\n", s.name, s.summary);
         return 0;
     }
     std::signal(SIGINT, on_sigint);

@@ -39,3 +39,11 @@ add_test(NAME Install.FindPackage
                  "${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${prefix} >/dev/null && \
                   ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/install -B ${CMAKE_BINARY_DIR}/consumer -DCMAKE_PREFIX_PATH=${prefix} >/dev/null && \
                   ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR}/consumer >/dev/null && ${CMAKE_BINARY_DIR}/consumer/consumer")
+
+# The example scenes against their double-precision references (needs the examples).
+if(TARGET smash_scenes)
+  smash_test_binary(scenes)
+  if(TARGET smash_scenes_tests)
+    target_link_libraries(smash_scenes_tests PRIVATE smash_scenes)
+  endif()
+endif()

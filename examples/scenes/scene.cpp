@@ -1,0 +1,35 @@
+#include "scene.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "marble.hpp"
+#include "phong.hpp"
+
+namespace smash::examples {
+
+glm::mat4 Camera::view() const { return glm::lookAt(eye, target, up); }
+
+glm::mat4 Camera::projection(int width, int height) const {
+    return glm::perspective(glm::radians(fov_y_degrees), float(width) / float(height), near_plane, far_plane);
+}
+
+const std::vector<SceneInfo>& scene_list() {
+    static const std::vector<SceneInfo> list = {
+        {"phong", "the paper's Blinn-Phong shaders (5.1, 5.2) with checker kd and striped ks textures",
+         make_phong_scene},
+        {"marble", "Hart et al.'s marble solid texture (7.1, 7.2): quadric + 4-octave turbulence, colour tables",
+         make_marble_scene},
+    };
+    return list;
+}
+
+std::unique_ptr<Scene> make_scene(const std::string& name, ir::Tier tier) {
+    std::string known;
+    for (const SceneInfo& s : scene_list()) {
+        if (name == s.name) return s.make(tier);
+        known += known.empty() ? s.name : std::string(", ") + s.name;
+    }
+    throw Error("unknown scene '" + name + "': the scenes are " + known);
+}
+
+}  // namespace smash::examples
