@@ -1,7 +1,8 @@
 add_library(smash_ir SHARED
   error.cpp program.cpp printer.cpp verify.cpp interpreter.cpp texture_reference.cpp
   passes/fold_constants.cpp passes/simplify.cpp passes/eliminate_common_subexpressions.cpp
-  passes/eliminate_dead_code.cpp passes/optimize.cpp passes/noise_to_texture.cpp passes/specialize_uniforms.cpp)
+  passes/eliminate_dead_code.cpp passes/optimize.cpp passes/noise_to_texture.cpp passes/specialize_uniforms.cpp
+  passes/analytic_derivatives.cpp)
 add_library(smash::ir ALIAS smash_ir)
 target_include_directories(smash_ir PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

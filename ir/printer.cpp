@@ -22,7 +22,10 @@ std::string print_float(float f) {
 
 void print_slot(std::string& s, const char* kind, int index, const Slot& slot) {
     s += std::string(kind) + " " + std::to_string(index) + " " + slot.name + ": " + to_string(slot.semantic) +
-         std::to_string(slot.width) + (slot.packed ? "us" : "f") + " word " + std::to_string(slot.word) + "\n";
+         std::to_string(slot.width) + (slot.packed ? "us" : "f") + " word " + std::to_string(slot.word);
+    if (slot.derivative_of >= 0)
+        s += std::string(" d/d") + (slot.derivative_axis ? "y" : "x") + " of input " + std::to_string(slot.derivative_of);
+    s += "\n";
 }
 
 }  // namespace

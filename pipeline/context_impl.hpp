@@ -40,7 +40,8 @@ struct WindowTransform {
 
 // A vertex after the viewport transform, as the rasterizer reads it.
 struct Window {
-    int32_t fx, fy;  // window coordinates, 8 sub-pixel bits
+    int32_t fx, fy;  // window coordinates, 8 sub-pixel bits: coverage
+    float x, y;      // the same before snapping: interpolation
     float z, oow;    // window depth, 1/w
 };
 
@@ -54,6 +55,7 @@ inline Window to_window(const WindowTransform& t, float x, float y, float z, flo
     Window v;
     v.fx = int32_t(__builtin_lrintf(xw * float(subpixel)));  // round half to even: deterministic snapping
     v.fy = int32_t(__builtin_lrintf(yw * float(subpixel)));
+    v.x = xw, v.y = yw;
     v.z = z * oow * t.zs + t.zc;
     v.oow = oow;
     return v;
@@ -87,6 +89,12 @@ struct Link {
     int color_out = 0, color_width = 3, depth_out = -1, pos_out = -1;
     bool early_z = false;      // depth (and position) pass through unchanged
     bool quads = false;        // the fragment shader takes screen-space derivatives: keep 2x2 quads
+    // Fragment input words that hold analytic derivatives (ir::analytic_derivatives): word `word`
+    // is d/dx (axis 0) or d/dy of the interpolated attribute Link::interp[attr].
+    struct Derivative {
+        int word, attr, axis;
+    };
+    std::vector<Derivative> derivatives;
     bool pos_passthrough = true;
     int skipped_words = 0;     // vertex output words not computed and not interpolated
 };
@@ -146,7 +154,7 @@ struct ThreadScratch {
     std::vector<std::vector<float>> in, out;  // SoA words of the fragment kernel, batch_lanes each
     std::vector<float> zeros;                 // input words nobody reads
     std::vector<const float*> in_ptr;
-    std::vector<float*> out_ptr, interp_dst;
+    std::vector<float*> out_ptr, interp_dst, deriv_dst;
     std::array<uint32_t, batch_lanes / 32> mask{};
     std::array<uint16_t, batch_lanes> px{}, py{};
     int nlanes = 0;

@@ -135,16 +135,33 @@ Link& ContextImpl::link() {
     l->pos_passthrough = l->pos_out < 0 || passes_through(fs, l->pos_out, l->pos_in);
     l->early_z = depth_same && l->pos_passthrough;
 
-    for (const ir::Inst& inst : fs.insts)
-        l->quads |= inst.op == ir::Op::DerivX || inst.op == ir::Op::DerivY || inst.op == ir::Op::Lod;
-    // The words the fragment shader reads.
-    std::vector<bool> read(fs.input_words(), false);
-    for (const ir::Inst& inst : fs.insts)
+    for (const ir::Inst& inst : fs.insts) l->quads |= inst.op == ir::Op::DerivX || inst.op == ir::Op::DerivY;
+    // Derivatives of interpolated inputs from the planes: exact, and no helper lanes to shade.
+    ir::Program analytic = fs;
+    const bool use_analytic = l->quads && options.analytic_derivatives && ir::analytic_derivatives(analytic) &&
+                              std::all_of(analytic.inputs.begin(), analytic.inputs.end(), [&](const ir::Slot& s) {
+                                  return s.derivative_of < 0 || fs.inputs[size_t(s.derivative_of)].word < l->interp_words;
+                              });
+    if (use_analytic) ir::optimize(analytic);
+    const ir::Program& fp = use_analytic ? analytic : fs;
+    // The words the fragment shader reads, and those its derivatives are taken of.
+    std::vector<bool> read(fp.input_words(), false);
+    for (const ir::Inst& inst : fp.insts)
         if (inst.op == ir::Op::Input)
             for (int w = 0; w < (inst.packed ? 1 : inst.type.width); ++w)
                 if (inst.slot + w < int(read.size())) read[inst.slot + w] = true;
+    for (const ir::Slot& s : fp.inputs)
+        if (s.derivative_of >= 0)
+            for (int w = 0; w < s.width; ++w) read[fs.inputs[size_t(s.derivative_of)].word + w] = true;
     for (int w = 0; w < l->interp_words; ++w)
         if (read[w]) l->interp.push_back(w);
+    for (const ir::Slot& s : fp.inputs)
+        if (s.derivative_of >= 0)
+            for (int w = 0; w < s.width; ++w) {
+                const int src = fs.inputs[size_t(s.derivative_of)].word + w;
+                const int attr = int(std::find(l->interp.begin(), l->interp.end(), src) - l->interp.begin());
+                l->derivatives.push_back({s.word + w, attr, s.derivative_axis});
+            }
 
     // Vertex outputs no fragment shader word reads are not computed: drop them from the program.
     std::set<int> drop;
@@ -173,7 +190,12 @@ Link& ContextImpl::link() {
     if (!trimmed) l->vertex_kernels.push_back(shaders[nv - 1].compile());
     l->skipped_words = trimmed ? dropped : 0;
     for (int w : l->interp) l->interp_src.push_back(moved[w]);
-    l->fragment = std::make_shared<ShaderKernel>(shaders[nv].compile());
+    if (use_analytic) {
+        l->quads = false;
+        l->fragment = std::make_shared<ShaderKernel>(jit::compile(analytic), analytic);
+    } else {
+        l->fragment = std::make_shared<ShaderKernel>(shaders[nv].compile());
+    }
     return *links.emplace(key, std::move(l)).first->second;
 }
 

@@ -69,6 +69,7 @@ struct TileJob {
     bool test;               // depth test on
     Packing packing;
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
+    float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
 
     void triangle(const Chunk& ch, const Tri& tri);
     void flush();
@@ -159,11 +160,30 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
         lo[i] = std::min<int64_t>(0, 3 * a) + std::min<int64_t>(0, 3 * b) - bias[i];
         hi[i] = std::max<int64_t>(0, 3 * a) + std::max<int64_t>(0, 3 * b) - bias[i];
     }
-    const int64_t area = A[0] * (X[0] - X[1]) + B[0] * (Y[0] - Y[1]);
-    // Barycentrics from the exact edge values (float only for interpolation, never for coverage).
-    const double inv_area = 1.0 / double(area);
+    // Barycentrics lambda_i = a_i x + b_i y + c_i (in pixels) for interpolation, never for coverage:
+    // from the vertices before snapping, so attributes follow the projected triangle rather
+    // than one moved by up to 1/512 pixel (at silhouettes, where triangles are slivers, that
+    // moves the interpolated values far). A triangle that snapping turned over or flattened
+    // keeps the planes of its snapped vertices.
+    double pa[3], pb[3], pc[3];
+    {
+        const double x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
+        const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+        const int64_t snapped = A[0] * (X[0] - X[1]) + B[0] * (Y[0] - Y[1]);
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3, k = (i + 2) % 3;
+            if (area * double(snapped) > 0) {
+                pa[i] = (y[j] - y[k]) / area, pb[i] = (x[k] - x[j]) / area;
+                pc[i] = -(pa[i] * x[j] + pb[i] * y[j]);
+            } else {
+                const double s = double(subpixel) / double(snapped);
+                pa[i] = double(A[i]) * s, pb[i] = double(B[i]) * s;
+                pc[i] = -(pa[i] * X[j] + pb[i] * Y[j]) / subpixel;
+            }
+        }
+    }
     float dlx[3], dly[3];
-    for (int i = 0; i < 3; ++i) dlx[i] = float(double(A[i] * subpixel) * inv_area), dly[i] = float(double(B[i] * subpixel) * inv_area);
+    for (int i = 0; i < 3; ++i) dlx[i] = float(pa[i]), dly[i] = float(pb[i]);
     // Perspective: 1/w scaled so the largest is 1 (interpolation is invariant under a common
     // factor), and kept above 1e-30 so that the denominator is positive inside the triangle.
     const float wmax = std::max({v[0].oow, v[1].oow, v[2].oow});
@@ -171,6 +191,12 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     for (int k = 0; k < 3; ++k) q[k] = std::max(v[k].oow / wmax, 1e-30f);
     const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
     const float z0 = v[0].z, z1 = v[1].z, z2 = v[2].z;
+    // Derivatives of the perspective weights g_k = f_k / sum f, f_k = lambda_k q_k (affine in x
+    // and y): dg_k = (df_k - g_k sum df) / sum f.
+    const bool derivs = !l.derivatives.empty();
+    float dfx[3], dfy[3];
+    for (int k = 0; k < 3; ++k) dfx[k] = dlx[k] * q[k], dfy[k] = dly[k] * q[k];
+    const float sdx = dfx[0] + dfx[1] + dfx[2], sdy = dfy[0] + dfy[1] + dfy[2];
 
     Framebuffer& fb = c.fb;
     Stats& st = s.stats;
@@ -208,8 +234,9 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
             st.fragments_covered += std::popcount(cov);
 
             alignas(64) float lam0[block_lanes], lam1[block_lanes], lam2[block_lanes], z[block_lanes];
-            const float l0 = float(double(e[0]) * inv_area), l1 = float(double(e[1]) * inv_area),
-                        l2 = float(double(e[2]) * inv_area);
+            const double cx = bx + 0.5, cy = by + 0.5;  // the block's first pixel centre
+            const float l0 = float(pa[0] * cx + pb[0] * cy + pc[0]), l1 = float(pa[1] * cx + pb[1] * cy + pc[1]),
+                        l2 = float(pa[2] * cx + pb[2] * cy + pc[2]);
             for (int k = 0; k < block_lanes; ++k) {
                 lam0[k] = l0 + dlx[0] * lxf[k] + dly[0] * lyf[k];
                 lam1[k] = l1 + dlx[1] * lxf[k] + dly[1] * lyf[k];
@@ -255,6 +282,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
             // arrays have a block of slack, and the next block overwrites them).
             alignas(64) float g0[block_lanes] = {}, g1[block_lanes] = {}, g2[block_lanes] = {}, zp[block_lanes] = {};
             alignas(64) uint32_t pos[block_lanes] = {};
+            alignas(64) float gx[3][block_lanes], gy[3][block_lanes];  // dg_k/dx, dg_k/dy
             int n = 0;
             for (uint32_t m = take; m; m &= m - 1, ++n) {
                 const int k = std::countr_zero(m);
@@ -262,6 +290,10 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                 const float den = f0 + f1 + f2;
                 const float r = den > 0 ? 1.0f / den : 0.0f;
                 g0[n] = f0 * r, g1[n] = f1 * r, g2[n] = f2 * r;
+                if (derivs) {
+                    const float g[3] = {g0[n], g1[n], g2[n]};
+                    for (int i = 0; i < 3; ++i) gx[i][n] = (dfx[i] - g[i] * sdx) * r, gy[i][n] = (dfy[i] - g[i] * sdy) * r;
+                }
                 zp[n] = z[k];
                 const int x = bx + lx[k], y = by + ly[k];
                 pos[n] = uint32_t(x) | uint32_t(y) << 16;
@@ -277,6 +309,17 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                     for (int k = 0; k < block_lanes; ++k) dst[k] = a0 + g1[k] * d1 + g2[k] * d2;
                 } else {
                     for (int k = 0; k < block_lanes; ++k) dst[k] = g0[k] * a0 + g1[k] * a1 + g2[k] * a2;
+                }
+            }
+            for (size_t j = 0; j < l.derivatives.size(); ++j) {
+                const Link::Derivative& d = l.derivatives[j];
+                const float a0 = attr[0][d.attr], a1 = attr[1][d.attr], a2 = attr[2][d.attr], d1 = a1 - a0, d2 = a2 - a0;
+                const float(&g)[3][block_lanes] = d.axis ? gy : gx;
+                float* __restrict dst = deriv_dst[j] + base;
+                if (std::isfinite(d1) && std::isfinite(d2)) {
+                    for (int k = 0; k < n; ++k) dst[k] = g[1][k] * d1 + g[2][k] * d2;
+                } else {
+                    for (int k = 0; k < n; ++k) dst[k] = g[0][k] * a0 + g[1][k] * a1 + g[2][k] * a2;
                 }
             }
             std::memcpy(s.in[l.depth_in].data() + base, zp, sizeof zp);
@@ -309,6 +352,11 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     s.in_ptr[l.pos_in] = s.in[l.pos_in].data();
     s.interp_dst.clear();
     for (int w : l.interp) s.interp_dst.push_back(s.in[w].data());
+    s.deriv_dst.clear();
+    for (const Link::Derivative& d : l.derivatives) {
+        s.in_ptr[d.word] = s.in[d.word].data();
+        s.deriv_dst.push_back(s.in[d.word].data());
+    }
     s.out_ptr.resize(nout);
     for (int w = 0; w < nout; ++w) s.out_ptr[w] = s.out[w].data();
     s.nlanes = 0;
@@ -321,7 +369,7 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     TileJob job{c, l, s, c.unit_copies[c.options.vertex_units][thread]->constants().data(),
                 std::max(tx0, std::max(c.vp[0], 0)), std::max(ty0, std::max(c.vp[1], 0)),
                 std::min(tx1, c.vp[0] + c.vp[2] - 1), std::min(ty1, c.vp[1] + c.vp[3] - 1),
-                tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, s.interp_dst.data()};
+                tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, s.interp_dst.data(), s.deriv_dst.data()};
     for (size_t i = 0; i < nchunks; ++i) {
         const Chunk& ch = *c.chunks[i];
         for (uint32_t t : ch.bins[tile]) job.triangle(ch, ch.tris[t]);

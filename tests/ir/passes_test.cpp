@@ -265,3 +265,51 @@ TEST(EliminateDeadCode, KeepsStoresThatAreLoadedAndLoopMarkers) {
     EXPECT_EQ(count(p, Op::Loop), 1);
     EXPECT_EQ(run1(p, 4.5f), 5.0f);
 }
+
+// ddx/ddy of an expression of the inputs become the chain rule over new derivative inputs; the
+// result matches a central difference of the same expression in double.
+TEST(AnalyticDerivatives, ChainRuleOverTheInputsDerivatives) {
+    Program p = with_layout(2, 4);
+    Builder b(p);
+    const ValueId x = b.input(0), yx = b.swizzle(x, {1, 0});
+    const ValueId root = b.unary(Op::Sqrt, b.unary(Op::Abs, b.binary(Op::Mul, x, yx)));
+    const ValueId ratio = b.binary(Op::Div, b.unary(Op::Frac, x), b.binary(Op::Add, b.swizzle(x, {0, 0}), b.constant(2.0f, 2)));
+    const ValueId e = b.binary(Op::Add, root, ratio);
+    b.output(0, b.construct({b.unary(Op::DerivX, e), b.unary(Op::DerivY, e)}));
+    ASSERT_TRUE(analytic_derivatives(p));
+    optimize(p);
+    EXPECT_EQ(count(p, Op::DerivX) + count(p, Op::DerivY), 0);
+    ASSERT_EQ(p.inputs.size(), 3u);
+    EXPECT_EQ(p.inputs[1].derivative_of, 0);
+    EXPECT_EQ(p.inputs[1].derivative_axis, 0);
+    EXPECT_EQ(p.inputs[2].derivative_axis, 1);
+    EXPECT_EQ(p.input_words(), 6);
+
+    const double x0[2] = {0.7, -1.3}, dir[2][2] = {{0.25, -0.5}, {1.0, 2.0}};
+    auto f = [](const double* v, int c) {
+        const double prod = v[c] * v[1 - c];
+        return std::sqrt(std::abs(prod)) + (v[c] - std::floor(v[c])) / (v[0] + 2);
+    };
+    const float in[6] = {float(x0[0]), float(x0[1]), float(dir[0][0]), float(dir[0][1]), float(dir[1][0]), float(dir[1][1])};
+    uint32_t words[6];
+    std::memcpy(words, in, sizeof in);
+    double out[4];
+    Interpreter(p).run(words, nullptr, out);
+    const double h = 1e-6;
+    for (int axis = 0; axis < 2; ++axis)
+        for (int c = 0; c < 2; ++c) {
+            double plus[2], minus[2];
+            for (int k = 0; k < 2; ++k) plus[k] = in[k] + h * dir[axis][k], minus[k] = in[k] - h * dir[axis][k];
+            EXPECT_NEAR(out[2 * axis + c], (f(plus, c) - f(minus, c)) / (2 * h), 1e-5) << "axis " << axis << " component " << c;
+        }
+}
+
+// A derivative of something without a rule (here a noise) leaves the program as it was.
+TEST(AnalyticDerivatives, LeavesProgramsWithUndifferentiableConesAlone) {
+    Program p = with_layout(1, 1);
+    Builder b(p);
+    b.output(0, b.unary(Op::DerivX, b.unary(Op::Noise, b.input(0))));
+    const std::string before = print(p);
+    EXPECT_FALSE(analytic_derivatives(p));
+    EXPECT_EQ(print(p), before);
+}

@@ -33,11 +33,12 @@ struct PlaneScene {
     }
 };
 
-// The rasterizer's snapping, replicated: window coordinates in float, rounded to 1/256.
-void snapped(const V& p, double& x, double& y, double& oow) {
+// The rasterizer's window coordinates, replicated: in float, before they are snapped to 1/256
+// pixel for coverage (interpolation uses them unsnapped).
+void window(const V& p, double& x, double& y, double& oow) {
     const float w = 1.0f / p.w;
-    x = double(__builtin_lrintf((p.x * w * 64.0f + 64.0f) * 256.0f)) / 256;
-    y = double(__builtin_lrintf((p.y * w * 64.0f + 64.0f) * 256.0f)) / 256;
+    x = double(p.x * w * 64.0f + 64.0f);
+    y = double(p.y * w * 64.0f + 64.0f);
     oow = 1.0 / double(p.w);
 }
 
@@ -54,7 +55,8 @@ TEST(Interpolation, TexcoordCheckerIsPerspectiveCorrect) {
     draw(ctx, {a, b, c, a, c, d});
     const auto& fb = ctx.framebuffer();
 
-    // Reference: the same snapped triangles, barycentrics and 1/w weights in double.
+    // Reference: the same triangles, barycentrics and 1/w weights in double; a pixel belongs to
+    // the triangle it is deepest inside (snapping moves edges by up to 1/512 pixel).
     const V tris[2][3] = {{a, b, c}, {a, c, d}};
     double worst_exact = 0, worst_analytic = 0, worst_affine = 0;
     int pixels = 0, checker_checked = 0;
@@ -64,23 +66,25 @@ TEST(Interpolation, TexcoordCheckerIsPerspectiveCorrect) {
             if (rgba[3] == 0) continue;
             ++pixels;
             const double sx = px + 0.5, sy = py + 0.5;
-            double ref_u = -1, ref_v = -1, aff_u = -1;
+            double ref_u = -1, ref_v = -1, aff_u = -1, deepest = -1;
             for (const auto& t : tris) {
                 double x[3], y[3], q[3];
-                for (int k = 0; k < 3; ++k) snapped(t[k], x[k], y[k], q[k]);
+                for (int k = 0; k < 3; ++k) window(t[k], x[k], y[k], q[k]);
                 const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
                 double l[3];
                 for (int k = 0; k < 3; ++k) {
                     const int i = (k + 1) % 3, j = (k + 2) % 3;
                     l[k] = ((x[j] - x[i]) * (sy - y[i]) - (y[j] - y[i]) * (sx - x[i])) / area;
                 }
-                if (l[0] < -1e-9 || l[1] < -1e-9 || l[2] < -1e-9) continue;
+                const double depth = std::min({l[0], l[1], l[2]});
+                if (depth < deepest) continue;
+                deepest = depth;
                 const double den = l[0] * q[0] + l[1] * q[1] + l[2] * q[2];
                 ref_u = (l[0] * q[0] * t[0].u + l[1] * q[1] * t[1].u + l[2] * q[2] * t[2].u) / den;
                 ref_v = (l[0] * q[0] * t[0].v + l[1] * q[1] * t[1].v + l[2] * q[2] * t[2].v) / den;
                 aff_u = l[0] * t[0].u + l[1] * t[1].u + l[2] * t[2].u;
             }
-            ASSERT_GE(ref_u, -1e-6) << "pixel (" << px << ", " << py << ") covered outside both triangles";
+            ASSERT_GE(deepest, -0.01) << "pixel (" << px << ", " << py << ") covered outside both triangles";
             worst_exact = std::max({worst_exact, std::abs(rgba[0] - ref_u), std::abs(rgba[1] - ref_v)});
             worst_affine = std::max(worst_affine, std::abs(aff_u - ref_u));
             double u, v;
@@ -97,8 +101,8 @@ TEST(Interpolation, TexcoordCheckerIsPerspectiveCorrect) {
         }
     EXPECT_GT(pixels, 4000);
     EXPECT_GT(checker_checked, 3000);
-    EXPECT_LT(worst_exact, 2e-5) << "against the double-precision reference on the snapped triangles";
-    EXPECT_LT(worst_analytic, 2e-3) << "against the ray-plane intersection (snapping moves vertices by <= 1/512 px)";
+    EXPECT_LT(worst_exact, 2e-5) << "against the double-precision reference on the same triangles";
+    EXPECT_LT(worst_analytic, 2e-4) << "against the ray-plane intersection";
     EXPECT_GT(worst_affine, 0.05) << "the scene must tell perspective-correct from affine interpolation";
 }
 

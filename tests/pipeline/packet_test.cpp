@@ -299,7 +299,9 @@ TEST(Binding, TexturedFragmentShaderSamplesItsBoundTexture) {
 
 // MIP level selection needs screen-space derivatives over 2x2 quads: the fragment unit keeps
 // whole quads (helper lanes included) in the quad-major lane order the kernels expect.
-TEST(Binding, MipLevelsFollowTheQuadDerivatives) {
+// The level comes from the screen-space derivatives of t: analytic ones from the interpolation
+// planes (the default: no helper lanes) or 2x2 quad differences; on this affine triangle they agree.
+TEST(Binding, MipLevelsFollowTheScreenDerivatives) {
     // Stripes 4 texels wide: levels 0-2 keep them (level 2: one texel each), level 3 averages to 0.5.
     SmTexture2D<1> stripes("stripes", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Nearest));
     std::vector<float> texels(256 * 4);
@@ -317,8 +319,11 @@ TEST(Binding, MipLevelsFollowTheQuadDerivatives) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    for (bool analytic : {true, false})
     for (int texels_per_pixel : {4, 8}) {
-        auto ctx = make_context(64, 64, 2, 16);
+        pipeline::ContextOptions o;
+        o.width = o.height = 64, o.threads = 2, o.tile_size = 16, o.analytic_derivatives = analytic;
+        pipeline::Context ctx(o);
         ctx.bind(pass_vertex_shader());
         ctx.bind(f);
         const float u1 = 64.0f * texels_per_pixel / 256;  // u at window x = 64
@@ -335,6 +340,7 @@ TEST(Binding, MipLevelsFollowTheQuadDerivatives) {
                 else ASSERT_NEAR(px[0], float(x % 2), 1e-3) << x << ", " << y;              // level 2
             }
         EXPECT_GT(checked, 1500u);
-        EXPECT_GT(ctx.stats().lanes_shaded, ctx.stats().fragments_shaded) << "helper lanes of partial quads";
+        if (analytic) EXPECT_EQ(ctx.stats().lanes_shaded, ctx.stats().fragments_shaded) << "no helper lanes";
+        else EXPECT_GT(ctx.stats().lanes_shaded, ctx.stats().fragments_shaded) << "helper lanes of partial quads";
     }
 }

@@ -58,7 +58,9 @@ namespace smash::ir {
                                  /* also when |x|^2 under- or overflows */                  \
     /* Screen-space derivatives (fragment lanes are quad-major: lanes 4q..4q+3 are the 2x2 */ \
     /* pixel quad q, x fastest). The difference to the other pixel in the quad's row/column; */ \
-    /* 0 where a lane has no quad (the interpreter's single-lane run). Top level only. */      \
+    /* 0 where a lane has no quad (the interpreter's single-lane run). Top level only. The */  \
+    /* pipeline rewrites derivatives of interpolated inputs into exact per-pixel ones */       \
+    /* (ir::analytic_derivatives) and then shades no helper lanes. */                          \
     X(DerivX, 1, "ddx")                                                                     \
     X(DerivY, 1, "ddy")                                                                     \
     /* Textures: `slot` indexes Program::textures. */                                        \

@@ -23,6 +23,13 @@ void specialize_uniforms(Program& p, int offset, int words, const float* values)
 // wide, of Perlin's noise). Binds the texture after the program's other constant registers.
 void replace_noise_with_texture(Program& p, const TextureBinding& noise_texture, float period);
 
+// For fragment programs run by a rasterizer that knows the interpolation planes: rewrites every
+// DerivX/DerivY by forward-mode differentiation of its operand down to the inputs, whose
+// derivatives become new inputs (Slot::derivative_of) appended after the others. Returns false,
+// leaving the program unchanged, when some derivative's operand depends on an op it cannot
+// differentiate (then the derivatives stay quad differences). Run optimize() afterwards.
+bool analytic_derivatives(Program& p);
+
 // verify → fold → simplify → CSE → DCE → verify. With SMASH_DUMP_IR set, prints the program
 // after each pass to stderr.
 void optimize(Program& p);

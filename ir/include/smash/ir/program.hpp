@@ -44,6 +44,10 @@ struct Slot {
     uint8_t width = 1;     // components
     bool packed = false;   // Param2us: 2 components in 1 word
     int32_t word = 0;      // first word in the packet
+    // An input added by analytic_derivatives(): the screen-space derivative of
+    // inputs[derivative_of] along x (axis 0) or y (axis 1), per pixel, filled by the rasterizer.
+    int32_t derivative_of = -1;
+    uint8_t derivative_axis = 0;
     int words() const { return packed ? 1 : width; }
 };
 

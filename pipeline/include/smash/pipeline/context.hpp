@@ -32,6 +32,10 @@ struct ContextOptions {
     // lanes densely (whole 2x2 quads when the shader takes derivatives) before each kernel call,
     // so that masked lanes are not shaded. false: shade whole blocks, masked lanes included.
     bool pack_fragments = true;
+    // Screen-space derivatives of fragment inputs (texture coordinates for MIP levels) come from
+    // the interpolation planes, exactly at each pixel centre, and lanes are packed singly. false,
+    // or a derivative of something else (a noise, say): 2x2 quad differences with helper lanes.
+    bool analytic_derivatives = true;
 };
 
 namespace detail {

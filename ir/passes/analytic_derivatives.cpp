@@ -1,0 +1,172 @@
+#include <map>
+#include <utility>
+
+#include "rewrite.hpp"
+#include "smash/ir/passes.hpp"
+
+namespace smash::ir {
+
+namespace {
+
+// Ops whose derivative is written in terms of their operands' derivatives below.
+bool differentiable_op(const Inst& i) {
+    switch (i.op) {
+    case Op::Const: case Op::Uniform: case Op::Swizzle: case Op::Construct: case Op::Neg: case Op::Add:
+    case Op::Sub: case Op::Mul: case Op::Div: case Op::Dot: case Op::Abs: case Op::Floor: case Op::Frac:
+    case Op::Sqrt:
+        return i.type.is_float();
+    case Op::Input:
+        return i.type.is_float() && !i.packed;  // packed words are pixel positions, not planes
+    default:
+        return false;
+    }
+}
+
+// Forward-mode differentiation into a Rewrite: d(v) is emitted just before the derivative that
+// needs it, from the already emitted values and the inputs' derivatives.
+class Differentiator {
+public:
+    Differentiator(Program& p, detail::Rewrite& rw, std::vector<ValueId>& new_id)
+        : p_(p), rw_(rw), new_id_(new_id) {}
+
+    ValueId derivative(ValueId v, int axis) {
+        const auto key = std::make_pair(v, axis);
+        if (auto it = memo_.find(key); it != memo_.end()) return it->second;
+        const ValueId d = compute(v, axis);
+        memo_.emplace(key, d);
+        return d;
+    }
+
+private:
+    ValueId emit(Op op, Type type, std::initializer_list<ValueId> args) {
+        Inst i;
+        i.op = op;
+        i.type = type;
+        i.nargs = uint8_t(args.size());
+        int k = 0;
+        for (ValueId a : args) i.args[k++] = a;
+        return rw_.emit(i);
+    }
+    ValueId zero(Type t) {
+        Inst i;
+        i.op = Op::Const;
+        i.type = t;
+        return rw_.emit(i);
+    }
+    ValueId input_derivative(const Inst& in, int axis) {
+        int index = -1;
+        for (size_t k = 0; k < p_.inputs.size(); ++k)
+            if (p_.inputs[k].word == in.slot && p_.inputs[k].derivative_of < 0) index = int(k);
+        const auto key = std::make_pair(index, axis);
+        auto it = input_slots_.find(key);
+        if (it == input_slots_.end()) {
+            Slot s = p_.inputs[size_t(index)];
+            s.name = std::string(axis ? "ddy." : "ddx.") + s.name;
+            s.word = p_.input_words();
+            s.derivative_of = index;
+            s.derivative_axis = uint8_t(axis);
+            p_.inputs.push_back(s);
+            it = input_slots_.emplace(key, s.word).first;
+        }
+        // The input may be read from a later component of the slot (an Input of part of it).
+        const int first = p_.inputs[size_t(index)].word;
+        Inst i;
+        i.op = Op::Input;
+        i.type = in.type;
+        i.slot = it->second + (in.slot - first);
+        return rw_.emit(i);
+    }
+
+    ValueId compute(ValueId v, int axis) {
+        const Inst& old = p_.insts[v];
+        const Type t = old.type;
+        const ValueId self = new_id_[v];
+        const ValueId a = old.nargs > 0 ? new_id_[old.args[0]] : no_value;
+        const ValueId b = old.nargs > 1 ? new_id_[old.args[1]] : no_value;
+        auto da = [&] { return derivative(old.args[0], axis); };
+        auto db = [&] { return derivative(old.args[1], axis); };
+        switch (old.op) {
+        case Op::Const: case Op::Uniform: case Op::Floor:
+            return zero(t);
+        case Op::Input:
+            return input_derivative(old, axis);
+        case Op::Swizzle: {
+            Inst i = rw_.new_inst(self);
+            i.args[0] = da();
+            return rw_.emit(i);
+        }
+        case Op::Construct: {
+            Inst i = rw_.new_inst(self);
+            for (int k = 0; k < old.nargs; ++k) i.args[k] = derivative(old.args[k], axis);
+            return rw_.emit(i);
+        }
+        case Op::Neg:
+            return emit(Op::Neg, t, {da()});
+        case Op::Add: case Op::Sub:
+            return emit(old.op, t, {da(), db()});
+        case Op::Frac:  // x - floor(x): the jumps are where the texture wraps
+            return da();
+        case Op::Mul:
+            return emit(Op::Add, t, {emit(Op::Mul, t, {da(), b}), emit(Op::Mul, t, {a, db()})});
+        case Op::Div:  // d(a/b) = (da - (a/b) db) / b
+            return emit(Op::Div, t, {emit(Op::Sub, t, {da(), emit(Op::Mul, t, {self, db()})}), b});
+        case Op::Dot:
+            return emit(Op::Add, t, {emit(Op::Dot, t, {da(), b}), emit(Op::Dot, t, {a, db()})});
+        case Op::Abs: {
+            const ValueId d = da();
+            const ValueId negative = emit(Op::Lt, Type::boolean(t.width), {a, zero(t)});
+            return emit(Op::Select, t, {negative, emit(Op::Neg, t, {d}), d});
+        }
+        case Op::Sqrt: {  // da / (2 sqrt(a))
+            const ValueId d = da();
+            return emit(Op::Div, t, {d, emit(Op::Add, t, {self, self})});
+        }
+        default:
+            return no_value;  // unreachable: differentiable() checked the cone
+        }
+    }
+
+    Program& p_;
+    detail::Rewrite& rw_;
+    std::vector<ValueId>& new_id_;
+    std::map<std::pair<ValueId, int>, ValueId> memo_;
+    std::map<std::pair<int, int>, int> input_slots_;  // (input, axis) -> first word of its derivative
+};
+
+}  // namespace
+
+bool analytic_derivatives(Program& p) {
+    // Is every derivative's operand cone made of differentiable ops? (-1 unknown, 0 no, 1 yes)
+    std::vector<int8_t> ok(p.insts.size(), -1);
+    auto differentiable = [&](auto& self, ValueId v) -> bool {
+        if (ok[v] >= 0) return ok[v] == 1;
+        const Inst& i = p.insts[v];
+        bool r = differentiable_op(i);
+        for (int a = 0; r && a < i.nargs; ++a) r = self(self, i.args[a]);
+        ok[v] = r ? 1 : 0;
+        return r;
+    };
+    bool any = false;
+    for (const Inst& i : p.insts) {
+        if (i.op != Op::DerivX && i.op != Op::DerivY) continue;
+        if (!differentiable(differentiable, i.args[0])) return false;
+        any = true;
+    }
+    if (!any) return false;
+
+    detail::Rewrite rw(p);
+    std::vector<ValueId> new_id(p.insts.size(), no_value);
+    Differentiator diff(p, rw, new_id);  // p.insts stays the old list until finish()
+    for (ValueId v = 0; v < p.insts.size(); ++v) {
+        const Inst& i = p.insts[v];
+        const ValueId id = (i.op == Op::DerivX || i.op == Op::DerivY)
+                               ? diff.derivative(i.args[0], i.op == Op::DerivY ? 1 : 0)
+                               : rw.emit(rw.remapped(v));
+        new_id[v] = id;
+        rw.map(v, id);
+    }
+    rw.finish();
+    return true;
+}
+
+}  // namespace smash::ir
