@@ -174,7 +174,7 @@ int run(const Options& o) {
     for (int s = 0; s < 2; ++s) reference.render(shadings[s], reference_images[s]);
     const ReferenceCounts& rc = reference.counts();
     std::printf(
-        "reference (double precision, exact coverage, analytic LOD): %.1f s; covered pixels %lld (PEER_SCENE "
+        "reference (double precision, coverage of vertices snapped to 8 sub-pixel bits, analytic LOD): %.1f s; covered pixels %lld (PEER_SCENE "
         "%lld: %s), depth-test passes %lld (PEER_SCENE %lld: %s)\n",
         seconds_since(t0), (long long)rc.covered_pixels, (long long)PeerScene::expected_covered_pixels,
         check(rc.covered_pixels, PeerScene::expected_covered_pixels), (long long)rc.depth_passes,

@@ -34,20 +34,29 @@ double edge(dvec2 a, dvec2 b, double px, double py) {
     return swap ? -e : e;
 }
 
+// PRECISION.md's rasterisation rule: coverage (and so which triangle a pixel shows) from the
+// vertices snapped to 8 sub-pixel bits, as GL implementations do; smash and llvmpipe both follow
+// it. Without it, a pixel centre within 1/512 pixel of a silhouette goes to another sliver
+// triangle, whose texture LOD is far off: a few dozen such pixels made most of the phong frame's
+// squared error. Interpolation uses the exact projected vertices.
+double snap(double v) { return std::nearbyint(v * 256) / 256; }
+
 struct Triangle {
-    dvec2 p[3];
+    dvec2 s[3];        // snapped: coverage
+    dvec2 p[3];        // exact: interpolation
     double z[3];
-    double area;       // twice the signed area; > 0 counter-clockwise (y up)
+    double area;       // twice the signed exact area; > 0 counter-clockwise (y up)
+    double snapped_area;
     bool owns_tie[3];  // top-left rule for edge k (opposite vertex k)
 
     // Screen-space barycentrics at the pixel centre, and whether the centre is covered.
     bool cover(double px, double py, double l[3]) const {
         bool inside = true;
         for (int k = 0; k < 3; ++k) {
-            const double e = edge(p[(k + 1) % 3], p[(k + 2) % 3], px, py);
-            const double s = area > 0 ? e : -e;
-            inside = inside && (s > 0 || (s == 0 && owns_tie[k]));
-            l[k] = e / area;
+            const double e = edge(s[(k + 1) % 3], s[(k + 2) % 3], px, py);
+            const double sign = snapped_area > 0 ? e : -e;
+            inside = inside && (sign > 0 || (sign == 0 && owns_tie[k]));
+            l[k] = edge(p[(k + 1) % 3], p[(k + 2) % 3], px, py) / area;
         }
         return inside;
     }
@@ -55,11 +64,18 @@ struct Triangle {
 
 Triangle setup(const ReferenceRenderer::Vertex* v[3]) {
     Triangle t;
-    for (int k = 0; k < 3; ++k) t.p[k] = dvec2(v[k]->window), t.z[k] = v[k]->window.z;
-    t.area = (t.p[1].x - t.p[0].x) * (t.p[2].y - t.p[0].y) - (t.p[2].x - t.p[0].x) * (t.p[1].y - t.p[0].y);
+    for (int k = 0; k < 3; ++k) {
+        t.p[k] = dvec2(v[k]->window), t.z[k] = v[k]->window.z;
+        t.s[k] = dvec2(snap(t.p[k].x), snap(t.p[k].y));
+    }
+    auto twice_area = [](const dvec2* q) {
+        return (q[1].x - q[0].x) * (q[2].y - q[0].y) - (q[2].x - q[0].x) * (q[1].y - q[0].y);
+    };
+    t.area = twice_area(t.p);
+    t.snapped_area = twice_area(t.s);
     for (int k = 0; k < 3; ++k) {
         // Walking the edge counter-clockwise, a left edge goes down and a top edge goes left.
-        const dvec2 d = (t.p[(k + 2) % 3] - t.p[(k + 1) % 3]) * (t.area > 0 ? 1.0 : -1.0);
+        const dvec2 d = (t.s[(k + 2) % 3] - t.s[(k + 1) % 3]) * (t.snapped_area > 0 ? 1.0 : -1.0);
         t.owns_tie[k] = d.y < 0 || (d.y == 0 && d.x < 0);
     }
     return t;
@@ -162,11 +178,11 @@ void ReferenceRenderer::rasterise() {
             const Vertex* v[3];
             for (int k = 0; k < 3; ++k) v[k] = &vertices_[scene_.indices[size_t(t) * 3 + k]];
             const Triangle tri = setup(v);
-            if (tri.area == 0) continue;  // no fragments from a zero-area triangle
-            const double xmin = std::min({tri.p[0].x, tri.p[1].x, tri.p[2].x});
-            const double xmax = std::max({tri.p[0].x, tri.p[1].x, tri.p[2].x});
-            const double ymin = std::min({tri.p[0].y, tri.p[1].y, tri.p[2].y});
-            const double ymax = std::max({tri.p[0].y, tri.p[1].y, tri.p[2].y});
+            if (tri.snapped_area == 0 || tri.area == 0) continue;  // no fragments from a zero-area triangle
+            const double xmin = std::min({tri.s[0].x, tri.s[1].x, tri.s[2].x});
+            const double xmax = std::max({tri.s[0].x, tri.s[1].x, tri.s[2].x});
+            const double ymin = std::min({tri.s[0].y, tri.s[1].y, tri.s[2].y});
+            const double ymax = std::max({tri.s[0].y, tri.s[1].y, tri.s[2].y});
             const int x0 = std::max(0, int(std::ceil(xmin - 0.5))), x1 = std::min(w - 1, int(std::floor(xmax - 0.5)));
             int y0 = std::max(0, int(std::ceil(ymin - 0.5)));
             const int y1 = std::min(h - 1, int(std::floor(ymax - 0.5)));

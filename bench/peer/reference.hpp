@@ -18,7 +18,9 @@ struct ReferenceCounts {
 };
 
 // GL conventions throughout: pixel centres at (x + 0.5, y + 0.5), exact coverage from edge
-// functions evaluated in double with the top-left rule on ties, perspective-correct
+// functions of the vertices snapped to 8 sub-pixel bits (PRECISION.md's rasterisation rule, as
+// GL implementations) evaluated in double with the top-left rule on ties, barycentrics of the
+// exact projected vertices, perspective-correct
 // interpolation, depth GL_LESS in submission order, no culling. The vertex and fragment shaders
 // are evaluated in double; textures are filtered trilinearly from the scene's own texels with the
 // exact level of detail from the analytic screen-space derivatives of uv at each pixel centre
