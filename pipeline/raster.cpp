@@ -170,14 +170,14 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
         const double x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
         const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
         const int64_t snapped = A[0] * (X[0] - X[1]) + B[0] * (Y[0] - Y[1]);
+        const double inv_area = 1.0 / area, inv_snapped = double(subpixel) / double(snapped);
         for (int i = 0; i < 3; ++i) {
             const int j = (i + 1) % 3, k = (i + 2) % 3;
             if (area * double(snapped) > 0) {
-                pa[i] = (y[j] - y[k]) / area, pb[i] = (x[k] - x[j]) / area;
+                pa[i] = (y[j] - y[k]) * inv_area, pb[i] = (x[k] - x[j]) * inv_area;
                 pc[i] = -(pa[i] * x[j] + pb[i] * y[j]);
             } else {
-                const double s = double(subpixel) / double(snapped);
-                pa[i] = double(A[i]) * s, pb[i] = double(B[i]) * s;
+                pa[i] = double(A[i]) * inv_snapped, pb[i] = double(B[i]) * inv_snapped;
                 pc[i] = -(pa[i] * X[j] + pb[i] * Y[j]) / subpixel;
             }
         }
@@ -200,6 +200,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
 
     Framebuffer& fb = c.fb;
     Stats& st = s.stats;
+    const bool less = c.func == DepthFunc::Less, write = c.depth_write;
     const int bx0 = px0 & ~3, by0 = py0 & ~3;
     for (int by = by0; by <= py1; by += 4) {
         uint32_t rows = 0;
@@ -247,12 +248,14 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
             }
             if (early && test) {
                 uint32_t pass = 0;
+                float* const zrow = fb.depth(bx, by);
+                const size_t stride = size_t(fb.width());
                 for (uint32_t m = cov; m; m &= m - 1) {
                     const int k = std::countr_zero(m);
-                    float* zb = fb.depth(bx + lx[k], by + ly[k]);
-                    if (depth_pass(c.func, z[k], *zb)) {
+                    float* zb = zrow + size_t(ly[k]) * stride + lx[k];
+                    if (less ? z[k] < *zb : depth_pass(c.func, z[k], *zb)) {
                         pass |= 1u << k;
-                        if (c.depth_write) *zb = z[k];
+                        if (write) *zb = z[k];
                     }
                 }
                 st.fragments_early_z_rejected += std::popcount(cov & ~pass);
