@@ -157,6 +157,10 @@ struct ThreadScratch {
     std::vector<float*> out_ptr, interp_dst, deriv_dst;
     std::array<uint32_t, batch_lanes / 32> mask{};
     std::array<uint16_t, batch_lanes> px{}, py{};
+    // Per batch lane before interpolation: barycentrics, then the perspective weights g0..g2
+    // and 1 / sum(lambda_k q_k). A block of slack past batch_lanes, as the batch words.
+    std::array<std::array<float, batch_lanes + block_lanes>, 3> lam{};
+    std::array<std::array<float, batch_lanes + block_lanes>, 4> g{};
     int nlanes = 0;
     // Vertex stage: SoA inputs and outputs of chained units.
     std::vector<float> vin, vmid;

@@ -71,7 +71,15 @@ struct TileJob {
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
 
+    // What interpolation needs of the triangle being rasterised.
+    struct TriangleWeights {
+        const float* attr[3];  // its vertices' interpolated words (Link::interp order)
+        float q[3];            // 1/w scaled
+        float dfx[3], dfy[3];  // d(lambda_k q_k)/dx, /dy
+    };
+
     void triangle(const Chunk& ch, const Tri& tri);
+    void interpolate(const TriangleWeights& w, int a, int b);
     void flush();
 };
 
@@ -122,14 +130,13 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     const VertexStore& vs = c.verts;
     const size_t na = l.interp.size();
     Window v[3];
-    // Vertex attributes, 3 per interpolated word (a small, fixed bound: packets hold 255 words).
-    const float* attr[3];
+    TriangleWeights tri_w;
     for (int k = 0; k < 3; ++k) {
         const uint32_t r = tri.v[k];
         const bool clipped = r & clip_ref;
         const uint32_t i = r & ~clip_ref;
         v[k] = clipped ? ch.clip.win[i] : vs.win[i];
-        attr[k] = (clipped ? ch.clip.attrs.data() : vs.attrs.data()) + i * na;
+        tri_w.attr[k] = (clipped ? ch.clip.attrs.data() : vs.attrs.data()) + i * na;
     }
     int64_t X[3], Y[3];
     for (int k = 0; k < 3; ++k) X[k] = v[k].fx, Y[k] = v[k].fy;
@@ -187,20 +194,18 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     // Perspective: 1/w scaled so the largest is 1 (interpolation is invariant under a common
     // factor), and kept above 1e-30 so that the denominator is positive inside the triangle.
     const float wmax = std::max({v[0].oow, v[1].oow, v[2].oow});
-    float q[3];
-    for (int k = 0; k < 3; ++k) q[k] = std::max(v[k].oow / wmax, 1e-30f);
+    for (int k = 0; k < 3; ++k) tri_w.q[k] = std::max(v[k].oow / wmax, 1e-30f);
     const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
     const float z0 = v[0].z, z1 = v[1].z, z2 = v[2].z;
-    // Derivatives of the perspective weights g_k = f_k / sum f, f_k = lambda_k q_k (affine in x
-    // and y): dg_k = (df_k - g_k sum df) / sum f.
-    const bool derivs = !l.derivatives.empty();
-    float dfx[3], dfy[3];
-    for (int k = 0; k < 3; ++k) dfx[k] = dlx[k] * q[k], dfy[k] = dly[k] * q[k];
-    const float sdx = dfx[0] + dfx[1] + dfx[2], sdy = dfy[0] + dfy[1] + dfy[2];
+    // The perspective weights g_k = f_k / sum f with f_k = lambda_k q_k, affine in x and y.
+    for (int k = 0; k < 3; ++k) tri_w.dfx[k] = dlx[k] * tri_w.q[k], tri_w.dfy[k] = dly[k] * tri_w.q[k];
 
     Framebuffer& fb = c.fb;
     Stats& st = s.stats;
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
+    float* const zdst = s.in[l.depth_in].data();
+    float* const pdst = s.in[l.pos_in].data();  // packed u16 pairs, bit for bit
+    int seg = s.nlanes;  // this triangle's first batch lane not yet interpolated
     const int bx0 = px0 & ~3, by0 = py0 & ~3;
     for (int by = by0; by <= py1; by += 4) {
         uint32_t rows = 0;
@@ -277,59 +282,75 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                     if (cov & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
             }
             const int count = std::popcount(take);
-            if (s.nlanes + count > batch_lanes) flush();
-            const int base = s.nlanes;
-
-            // Perspective-correct weights, packed with depth and position to the lanes taken;
-            // every word is then one 16-wide pass (lanes past `count` are scratch: the batch
-            // arrays have a block of slack, and the next block overwrites them).
-            alignas(64) float g0[block_lanes] = {}, g1[block_lanes] = {}, g2[block_lanes] = {}, zp[block_lanes] = {};
-            alignas(64) uint32_t pos[block_lanes] = {};
-            alignas(64) float gx[3][block_lanes], gy[3][block_lanes];  // dg_k/dx, dg_k/dy
-            int n = 0;
+            if (s.nlanes + count > batch_lanes) {
+                interpolate(tri_w, seg, s.nlanes);
+                flush();
+                seg = 0;
+            }
+            // The lanes taken, packed: barycentrics, depth, position, pixel and coverage.
+            int n = s.nlanes;
             for (uint32_t m = take; m; m &= m - 1, ++n) {
                 const int k = std::countr_zero(m);
-                const float f0 = lam0[k] * q[0], f1 = lam1[k] * q[1], f2 = lam2[k] * q[2];
-                const float den = f0 + f1 + f2;
-                const float r = den > 0 ? 1.0f / den : 0.0f;
-                g0[n] = f0 * r, g1[n] = f1 * r, g2[n] = f2 * r;
-                if (derivs) {
-                    const float g[3] = {g0[n], g1[n], g2[n]};
-                    for (int i = 0; i < 3; ++i) gx[i][n] = (dfx[i] - g[i] * sdx) * r, gy[i][n] = (dfy[i] - g[i] * sdy) * r;
-                }
-                zp[n] = z[k];
+                s.lam[0][n] = lam0[k], s.lam[1][n] = lam1[k], s.lam[2][n] = lam2[k];
+                zdst[n] = z[k];
                 const int x = bx + lx[k], y = by + ly[k];
-                pos[n] = uint32_t(x) | uint32_t(y) << 16;
-                s.px[base + n] = uint16_t(x), s.py[base + n] = uint16_t(y);
-                if (cov >> k & 1) s.mask[(base + n) / 32] |= 1u << ((base + n) % 32);
+                pdst[n] = std::bit_cast<float>(uint32_t(x) | uint32_t(y) << 16);
+                s.px[n] = uint16_t(x), s.py[n] = uint16_t(y);
+                if (cov >> k & 1) s.mask[n / 32] |= 1u << (n % 32);
             }
-            for (size_t j = 0; j < na; ++j) {
-                // As for depth: exact where the attribute is constant over the triangle. Infinite
-                // attributes (inf - inf) keep the weighted sum, which carries the infinity.
-                const float a0 = attr[0][j], a1 = attr[1][j], a2 = attr[2][j], d1 = a1 - a0, d2 = a2 - a0;
-                float* __restrict dst = interp_dst[j] + base;
-                if (std::isfinite(d1) && std::isfinite(d2)) {
-                    for (int k = 0; k < block_lanes; ++k) dst[k] = a0 + g1[k] * d1 + g2[k] * d2;
-                } else {
-                    for (int k = 0; k < block_lanes; ++k) dst[k] = g0[k] * a0 + g1[k] * a1 + g2[k] * a2;
-                }
-            }
-            for (size_t j = 0; j < l.derivatives.size(); ++j) {
-                const Link::Derivative& d = l.derivatives[j];
-                const float a0 = attr[0][d.attr], a1 = attr[1][d.attr], a2 = attr[2][d.attr], d1 = a1 - a0, d2 = a2 - a0;
-                const float(&g)[3][block_lanes] = d.axis ? gy : gx;
-                float* __restrict dst = deriv_dst[j] + base;
-                if (std::isfinite(d1) && std::isfinite(d2)) {
-                    for (int k = 0; k < n; ++k) dst[k] = g[1][k] * d1 + g[2][k] * d2;
-                } else {
-                    for (int k = 0; k < n; ++k) dst[k] = g[0][k] * a0 + g[1][k] * a1 + g[2][k] * a2;
-                }
-            }
-            std::memcpy(s.in[l.depth_in].data() + base, zp, sizeof zp);
-            std::memcpy(s.in[l.pos_in].data() + base, pos, sizeof pos);
-            n += base;
             s.nlanes = n;
-            if (s.nlanes == batch_lanes) flush();
+        }
+    }
+    interpolate(tri_w, seg, s.nlanes);
+    if (s.nlanes == batch_lanes) flush();
+}
+
+// The perspective-correct weights and the interpolated words of batch lanes [a, b), all from one
+// triangle, in whole 16-lane passes (the batch arrays have a block of slack past b; later lanes
+// overwrite it).
+SMASH_HOT void TileJob::interpolate(const TriangleWeights& w, int a, int b) {
+    if (a >= b) return;
+    const int e = a + ((b - a + block_lanes - 1) & ~(block_lanes - 1));
+    float* __restrict g0 = s.g[0].data();
+    float* __restrict g1 = s.g[1].data();
+    float* __restrict g2 = s.g[2].data();
+    const float* __restrict l0 = s.lam[0].data();
+    const float* __restrict l1 = s.lam[1].data();
+    const float* __restrict l2 = s.lam[2].data();
+    for (int i = a; i < e; ++i) {
+        const float f0 = l0[i] * w.q[0], f1 = l1[i] * w.q[1], f2 = l2[i] * w.q[2];
+        const float den = f0 + f1 + f2;
+        const float r = den > 0 ? 1.0f / den : 0.0f;
+        g0[i] = f0 * r, g1[i] = f1 * r, g2[i] = f2 * r;
+        s.g[3][i] = r;
+    }
+    const size_t na = l.interp.size();
+    for (size_t j = 0; j < na; ++j) {
+        // As for depth: exact where the attribute is constant over the triangle. Infinite
+        // attributes (inf - inf) keep the weighted sum, which carries the infinity.
+        const float a0 = w.attr[0][j], a1 = w.attr[1][j], a2 = w.attr[2][j], d1 = a1 - a0, d2 = a2 - a0;
+        float* __restrict dst = interp_dst[j];
+        if (std::isfinite(d1) && std::isfinite(d2)) {
+            for (int i = a; i < e; ++i) dst[i] = a0 + g1[i] * d1 + g2[i] * d2;
+        } else {
+            for (int i = a; i < e; ++i) dst[i] = g0[i] * a0 + g1[i] * a1 + g2[i] * a2;
+        }
+    }
+    // Derivatives: dg_k = (df_k - g_k sum df) / sum f, so d(attr) = sum_k dg_k attr_k.
+    const float* __restrict r = s.g[3].data();
+    for (size_t j = 0; j < l.derivatives.size(); ++j) {
+        const Link::Derivative& d = l.derivatives[j];
+        const float a0 = w.attr[0][d.attr], a1 = w.attr[1][d.attr], a2 = w.attr[2][d.attr];
+        const float* df = d.axis ? w.dfy : w.dfx;
+        const float sd = df[0] + df[1] + df[2];
+        float* __restrict dst = deriv_dst[j];
+        if (std::isfinite(a1 - a0) && std::isfinite(a2 - a0)) {
+            // sum_k (df_k - g_k sd) r attr_k with attr_k - a0 (the weights' derivatives sum to 0)
+            const float c1 = df[1] * (a1 - a0) + df[2] * (a2 - a0);
+            for (int i = a; i < e; ++i) dst[i] = (c1 - sd * (g1[i] * (a1 - a0) + g2[i] * (a2 - a0))) * r[i];
+        } else {
+            const float c = df[0] * a0 + df[1] * a1 + df[2] * a2;
+            for (int i = a; i < e; ++i) dst[i] = (c - sd * (g0[i] * a0 + g1[i] * a1 + g2[i] * a2)) * r[i];
         }
     }
 }
