@@ -147,8 +147,7 @@ inline constexpr int lane_y(int k) { return ((k >> 3) & 1) * 2 + ((k >> 1) & 1);
 // Lanes per fragment kernel call (measured: 1024 beats 256 on the Phong sphere).
 inline constexpr int batch_lanes = 1024;
 
-// Per-thread fragment batch and counters.
-// Per-thread fragment batch and counters. Batch lane n is pixel (px[n], py[n]); mask bit n says
+// Per-thread fragment batch and counters. Batch lane n is the pixel its position word holds; mask bit n says
 // whether it is a real fragment (or a helper lane of a 2x2 quad, or a block's uncovered lane).
 struct ThreadScratch {
     std::vector<std::vector<float>> in, out;  // SoA words of the fragment kernel, batch_lanes each
@@ -156,7 +155,6 @@ struct ThreadScratch {
     std::vector<const float*> in_ptr;
     std::vector<float*> out_ptr, interp_dst, deriv_dst;
     std::array<uint32_t, batch_lanes / 32> mask{};
-    std::array<uint16_t, batch_lanes> px{}, py{};
     // Per batch lane before interpolation: barycentrics, then the perspective weights g0..g2
     // and 1 / sum(lambda_k q_k). A block of slack past batch_lanes, as the batch words.
     std::array<std::array<float, batch_lanes + block_lanes>, 3> lam{};

@@ -58,6 +58,13 @@ inline bool depth_pass(DepthFunc f, float z, float ref) {
 
 enum class Packing : uint8_t { Blocks, Quads, Lanes };
 
+constexpr std::array<uint32_t, block_lanes> lane_pos = [] {
+    std::array<uint32_t, block_lanes> t{};
+    for (int k = 0; k < block_lanes; ++k) t[k] = uint32_t(lane_x(k)) | uint32_t(lane_y(k)) << 16;
+    return t;
+}();
+
+
 struct TileJob {
     ContextImpl& c;
     const Link& l;
@@ -102,7 +109,8 @@ SMASH_HOT void TileJob::flush() {
         st.fragments_shaded += std::popcount(s.mask[word]);
         for (uint32_t m = s.mask[word]; m; m &= m - 1) {
             const size_t i = word * 32 + std::countr_zero(m);
-            int x = s.px[i], y = s.py[i];
+            const uint32_t lane_pos = std::bit_cast<uint32_t>(s.in[l.pos_in][i]);
+            int x = int(lane_pos & 0xffff), y = int(lane_pos >> 16);
             if (!l.pos_passthrough) {
                 const uint32_t p = std::bit_cast<uint32_t>(po[i]);
                 x = int(p & 0xffff), y = int(p >> 16);
@@ -287,15 +295,14 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                 flush();
                 seg = 0;
             }
-            // The lanes taken, packed: barycentrics, depth, position, pixel and coverage.
+            // The lanes taken, packed: barycentrics, depth, position and coverage.
+            const uint32_t block_pos = uint32_t(bx) | uint32_t(by) << 16;
             int n = s.nlanes;
             for (uint32_t m = take; m; m &= m - 1, ++n) {
                 const int k = std::countr_zero(m);
                 s.lam[0][n] = lam0[k], s.lam[1][n] = lam1[k], s.lam[2][n] = lam2[k];
                 zdst[n] = z[k];
-                const int x = bx + lx[k], y = by + ly[k];
-                pdst[n] = std::bit_cast<float>(uint32_t(x) | uint32_t(y) << 16);
-                s.px[n] = uint16_t(x), s.py[n] = uint16_t(y);
+                pdst[n] = std::bit_cast<float>(block_pos + lane_pos[k]);
                 if (cov >> k & 1) s.mask[n / 32] |= 1u << (n % 32);
             }
             s.nlanes = n;
