@@ -40,8 +40,34 @@ constexpr uint32_t lanes_where(const std::array<int32_t, block_lanes>& t, int v)
     for (int k = 0; k < block_lanes; ++k) m |= uint32_t(t[k] == v) << k;
     return m;
 }
-constexpr uint32_t column[4] = {lanes_where(lx, 0), lanes_where(lx, 1), lanes_where(lx, 2), lanes_where(lx, 3)};
-constexpr uint32_t row[4] = {lanes_where(ly, 0), lanes_where(ly, 1), lanes_where(ly, 2), lanes_where(ly, 3)};
+// Lanes whose column (row) in the block is in [lo, 3], or in [0, hi].
+constexpr auto lanes_from(const std::array<int32_t, block_lanes>& t, bool up) {
+    std::array<uint32_t, 4> m{};
+    for (int v = 0; v < 4; ++v)
+        for (int w = 0; w < 4; ++w)
+            if (up ? w >= v : w <= v) m[v] |= lanes_where(t, w);
+    return m;
+}
+constexpr auto columns_from = lanes_from(lx, true), columns_upto = lanes_from(lx, false);
+constexpr auto rows_from = lanes_from(ly, true), rows_upto = lanes_from(ly, false);
+
+// The lanes of a block inside [first, last] (block-relative; beyond 0..3 means all).
+inline uint32_t span(const std::array<uint32_t, 4>& from, const std::array<uint32_t, 4>& upto, int first, int last) {
+    return from[size_t(std::clamp(first, 0, 3))] & upto[size_t(std::clamp(last, 0, 3))];
+}
+
+// Bit k set where v[k] < 0: the sign bits as bytes (a loop the compiler vectorises), then each
+// 8 bytes of 0/1 gathered into 8 bits by one multiplication (byte i lands on bit 56 + i, with no
+// carries between the partial products).
+inline uint32_t negative_lanes(const int64_t (&v)[block_lanes]) {
+    alignas(16) uint8_t b[block_lanes];
+    for (int k = 0; k < block_lanes; ++k) b[k] = uint8_t(uint64_t(v[k]) >> 63);
+    uint64_t lo, hi;
+    std::memcpy(&lo, b, 8);
+    std::memcpy(&hi, b + 8, 8);
+    constexpr uint64_t gather = 0x0102040810204080ull;
+    return uint32_t((lo * gather) >> 56) | uint32_t((hi * gather) >> 56) << 8;
+}
 
 inline bool depth_pass(DepthFunc f, float z, float ref) {
     switch (f) {
@@ -216,9 +242,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     int seg = s.nlanes;  // this triangle's first batch lane not yet interpolated
     const int bx0 = px0 & ~3, by0 = py0 & ~3;
     for (int by = by0; by <= py1; by += 4) {
-        uint32_t rows = 0;
-        for (int r = 0; r < 4; ++r)
-            if (by + r >= py0 && by + r <= py1) rows |= row[r];
+        const uint32_t rows = span(rows_from, rows_upto, py0 - by, py1 - by);
         const int64_t sy = int64_t(by) * subpixel + half;
         for (int bx = bx0; bx <= px1; bx += 4) {
             ++st.blocks_tested;
@@ -232,17 +256,13 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                 inside &= e[i] + lo[i] >= 0;
             }
             if (outside) continue;
-            uint32_t rect = 0;
-            for (int cx = 0; cx < 4; ++cx)
-                if (bx + cx >= px0 && bx + cx <= px1) rect |= column[cx];
-            rect &= rows;
-            uint32_t cov = rect;
+            uint32_t cov = rows & span(columns_from, columns_upto, px0 - bx, px1 - bx);
             if (!inside) {
                 const int64_t e0 = e[0] - bias[0], e1 = e[1] - bias[1], e2 = e[2] - bias[2];
-                uint32_t m = 0;
+                alignas(64) int64_t any_negative[block_lanes];
                 for (int k = 0; k < block_lanes; ++k)
-                    m |= uint32_t(((e0 + off[0][k]) | (e1 + off[1][k]) | (e2 + off[2][k])) >= 0) << k;
-                cov &= m;
+                    any_negative[k] = (e0 + off[0][k]) | (e1 + off[1][k]) | (e2 + off[2][k]);
+                cov &= ~negative_lanes(any_negative);
             }
             if (!cov) continue;
             st.fragments_covered += std::popcount(cov);
