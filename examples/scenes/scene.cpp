@@ -2,8 +2,11 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "brdf.hpp"
 #include "marble.hpp"
 #include "phong.hpp"
+#include "showcase.hpp"
+#include "wood.hpp"
 
 namespace smash::examples {
 
@@ -17,8 +20,14 @@ const std::vector<SceneInfo>& scene_list() {
     static const std::vector<SceneInfo> list = {
         {"phong", "the paper's Blinn-Phong shaders (5.1, 5.2) with checker kd and striped ks textures",
          make_phong_scene},
-        {"marble", "Hart et al.'s marble solid texture (7.1, 7.2): quadric + 4-octave turbulence, colour tables",
+        {"marble", "Hart et al.'s marble solid texture (7.1, 7.2): linear quadric + 4-octave turbulence, vein tables",
          make_marble_scene},
+        {"wood", "Hart et al.'s solid texture as wood (7.1, 7.2): rings of a cylinder quadric + turbulence",
+         make_wood_scene},
+        {"brdf", "separable BRDFs with material mapping (6.1, 6.2): factorised Cook-Torrance and Ward on a torus",
+         make_brdf_scene},
+        {"showcase", "brdf torus, marble, wood and Phong objects on a tiled ground: 1.1 M triangles, five draws",
+         make_showcase_scene},
     };
     return list;
 }
