@@ -121,6 +121,16 @@ DValue eval_pure(const Inst& inst, const DValue* const* args, const Type* types)
         r.c[0] = n == 4 ? reference_noise4(x[0], x[1], x[2], x[3]) : reference_noise(x[0], x[1], x[2]);
         return r;
     }
+    case Op::NoiseGrad: {
+        double x[4] = {0, 0, 0, 0};
+        const int n = types[0].width;
+        bool finite[4];
+        for (int c = 0; c < n; ++c) finite[c] = std::isfinite(args[0]->c[c]), x[c] = finite[c] ? args[0]->c[c] : 0.0;
+        reference_noise_gradient(x, n, r.c);
+        for (int c = 0; c < n; ++c)
+            if (!finite[c]) r.c[c] = 0;  // a component read as the constant 0
+        return r;
+    }
     case Op::Dot:
         for (int c = 0; c < types[0].width; ++c) r.c[0] += args[0]->c[c] * args[1]->c[c];
         return r;

@@ -171,6 +171,54 @@ double grad4(int hash, double x, double y, double z, double w) {
     return ((h & 1) ? -a : a) + ((h & 2) ? -b : b) + ((h & 4) ? -c : c);
 }
 
+// The gradient by forward differentiation of the same interpolation: each corner's value is
+// linear in the fraction (its gradient is the corner's gradient vector), the fade weights have
+// fade'(t) = 30 t^2 (t - 1)^2.
+void reference_noise_gradient(const double* point, int n, double* out) {
+    const int dims = n == 4 ? 4 : 3;
+    double c[4] = {0, 0, 0, 0};
+    for (int a = 0; a < n; ++a) c[a] = point[a];
+    int cell[4];
+    double f[4];
+    for (int a = 0; a < dims; ++a) {
+        c[a] -= 256 * std::floor(c[a] / 256);
+        cell[a] = static_cast<int>(std::floor(c[a])) & 255;
+        f[a] = c[a] - std::floor(c[a]);
+    }
+    const int* p = perlin_permutation;
+    // Value and gradient of each corner, then interpolated axis by axis (x first).
+    double v[16], g[16][4];
+    const int corners = 1 << dims;
+    for (int k = 0; k < corners; ++k) {
+        int h;
+        double q[4];
+        for (int a = 0; a < dims; ++a) q[a] = f[a] - ((k >> a) & 1);
+        if (dims == 3) {
+            const int A = p[cell[0] + (k & 1)] + cell[1] + ((k >> 1) & 1);
+            h = p[p[A] + cell[2] + ((k >> 2) & 1)];
+            v[k] = grad(h, q[0], q[1], q[2]);
+            g[k][0] = grad(h, 1, 0, 0), g[k][1] = grad(h, 0, 1, 0), g[k][2] = grad(h, 0, 0, 1);
+        } else {
+            const int h1 = p[cell[0] + (k & 1)] + cell[1] + ((k >> 1) & 1);
+            const int h2 = p[h1] + cell[2] + ((k >> 2) & 1);
+            h = p[p[h2] + cell[3] + ((k >> 3) & 1)];
+            v[k] = grad4(h, q[0], q[1], q[2], q[3]);
+            for (int a = 0; a < 4; ++a) g[k][a] = grad4(h, a == 0, a == 1, a == 2, a == 3);
+        }
+    }
+    for (int a = 0, m = corners; a < dims; ++a, m /= 2) {
+        const double t = fade(f[a]), dt = 30 * f[a] * f[a] * (f[a] - 1) * (f[a] - 1);
+        for (int k = 0; k < m / 2; ++k) {
+            const double lo = v[2 * k], hi = v[2 * k + 1];
+            for (int i = 0; i < dims; ++i)
+                g[k][i] = g[2 * k][i] + t * (g[2 * k + 1][i] - g[2 * k][i]) + (i == a ? dt * (hi - lo) : 0);
+            v[k] = lerp(t, lo, hi);
+        }
+    }
+    const double scale = dims == 4 ? noise_4d_scale : 1.0;
+    for (int a = 0; a < n; ++a) out[a] = g[0][a] * scale;
+}
+
 // Perlin's reference, line for line, after wrapping the point to the period (256).
 double reference_noise(double x, double y, double z) {
     x -= 256 * std::floor(x / 256), y -= 256 * std::floor(y / 256), z -= 256 * std::floor(z / 256);

@@ -381,6 +381,9 @@ void Lowering::lower_value(size_t v) {
     case Op::Noise:
         r[0] = tex_.noise(arg(0).data(), arg_width(0));
         break;
+    case Op::NoiseGrad:
+        tex_.noise_gradient(arg(0).data(), arg_width(0), r.data());
+        break;
     default:
         SMASH_ASSERT(ir::op_is_elementwise(i.op), "unlowered op");
         for (int c = 0; c < i.type.width; ++c)

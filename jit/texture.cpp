@@ -276,9 +276,9 @@ Value* TextureLowering::lod(const ir::TextureBinding& t, Value* uniforms, const 
     return b_.CreateSelect(b_.CreateFCmpOGT(rho2, fsplat(0.0f)), l, fsplat(0.0f));  // zero or NaN: base level
 }
 
-// Ken Perlin's improved noise (2002) in float: the permutation is a constant table read with
-// gathers, the 12 gradients are selects.
-Value* TextureLowering::noise(const Value* const* p, int n) {
+// The lattice cell (wrapped to the period) and the fraction of each axis of a noise point; the
+// permutation table on first use.
+void TextureLowering::noise_lattice(const Value* const* p, int n, int dims, Value** cell, Value** frac) {
     if (!perm_) {
         std::vector<llvm::Constant*> v;
         for (int i = 0; i < 512; ++i) v.push_back(b_.getInt32(ir::perlin_permutation[i]));
@@ -287,9 +287,6 @@ Value* TextureLowering::noise(const Value* const* p, int n) {
                                          "perlin_permutation");
     }
     auto floor = [&](Value* x) { return b_.CreateUnaryIntrinsic(llvm::Intrinsic::floor, x); };
-    const int dims = n == 4 ? 4 : 3;
-    Value* cell[4];
-    Value* frac[4];
     for (int a = 0; a < dims; ++a) {
         Value* x = a < n ? const_cast<Value*>(p[a]) : fsplat(0.0f);
         x = b_.CreateSelect(b_.CreateFCmpOLT(b_.CreateUnaryIntrinsic(llvm::Intrinsic::fabs, x), fsplat(INFINITY)), x, fsplat(0.0f));
@@ -300,6 +297,15 @@ Value* TextureLowering::noise(const Value* const* p, int n) {
         cell[a] = b_.CreateAnd(b_.CreateFPToSI(wrapped, vi_), isplat(255));
         frac[a] = b_.CreateFSub(x, fl);
     }
+}
+
+// Ken Perlin's improved noise (2002) in float: the permutation is a constant table read with
+// gathers, the 12 gradients are selects.
+Value* TextureLowering::noise(const Value* const* p, int n) {
+    const int dims = n == 4 ? 4 : 3;
+    Value* cell[4];
+    Value* frac[4];
+    noise_lattice(p, n, dims, cell, frac);
     auto perm = [&](Value* i) { return gather_i32(perm_, i); };
     // The interpolation: in double in the accurate tier (the float version errs by up to
     // ~1.4e-6, above the 2^-20 bound; the fractions are exact, so double leaves only the final
@@ -369,6 +375,75 @@ Value* TextureLowering::noise(const Value* const* p, int n) {
                     lerp(v, lerp(u, grad(p1(AA), x, y, z1), grad(p1(BA), x1, y, z1)),
                          lerp(u, grad(p1(AB), x, y1, z1), grad(p1(BB), x1, y1, z1))));
     return wide ? b_.CreateFPTrunc(r, vf_) : r;
+}
+
+// The gradient of noise(p): the same corners and interpolation carried as dual numbers (value,
+// d/dp_0 .. d/dp_{dims-1}). A corner's value is linear in the fraction, with the corner's gradient
+// vector as its derivative; a lerp by fade(f_a) adds fade'(f_a) (hi - lo) to d/dp_a. Float in both
+// tiers: the level of detail it feeds needs no more.
+void TextureLowering::noise_gradient(const Value* const* p, int n, Value** out) {
+    const int dims = n == 4 ? 4 : 3;
+    Value* cell[4];
+    Value* frac[4];
+    noise_lattice(p, n, dims, cell, frac);
+    auto perm = [&](Value* i) { return gather_i32(perm_, i); };
+    auto sign = [&](Value* h, int bit, Value* v) {
+        return b_.CreateSelect(b_.CreateICmpEQ(b_.CreateAnd(h, isplat(bit)), isplat(0)), v, b_.CreateFNeg(v));
+    };
+    // grad(h, q) and grad4(h, q) as the reference (ir/texture_reference.cpp), for any q.
+    auto grad = [&](Value* hash, Value* const* q) -> Value* {
+        if (dims == 3) {
+            Value* h = b_.CreateAnd(hash, isplat(15));
+            Value* u = b_.CreateSelect(b_.CreateICmpSLT(h, isplat(8)), q[0], q[1]);
+            Value* xz = b_.CreateSelect(b_.CreateOr(b_.CreateICmpEQ(h, isplat(12)), b_.CreateICmpEQ(h, isplat(14))), q[0], q[2]);
+            Value* v = b_.CreateSelect(b_.CreateICmpSLT(h, isplat(4)), q[1], xz);
+            return b_.CreateFAdd(sign(h, 1, u), sign(h, 2, v));
+        }
+        Value* h = b_.CreateAnd(hash, isplat(31));
+        Value* a = b_.CreateSelect(b_.CreateICmpSLT(h, isplat(24)), q[0], q[1]);
+        Value* bb = b_.CreateSelect(b_.CreateICmpSLT(h, isplat(16)), q[1], q[2]);
+        Value* c = b_.CreateSelect(b_.CreateICmpSLT(h, isplat(8)), q[2], q[3]);
+        return b_.CreateFAdd(b_.CreateFAdd(sign(h, 1, a), sign(h, 2, bb)), sign(h, 4, c));
+    };
+    const int corners = 1 << dims;
+    Value* v[16];
+    Value* g[16][4];
+    Value* px[2] = {perm(cell[0]), perm(b_.CreateAdd(cell[0], isplat(1)))};
+    for (int k = 0; k < corners; ++k) {
+        Value* h1 = b_.CreateAdd(px[k & 1], b_.CreateAdd(cell[1], isplat((k >> 1) & 1)));
+        Value* h2 = b_.CreateAdd(perm(h1), b_.CreateAdd(cell[2], isplat((k >> 2) & 1)));
+        Value* hash = dims == 3 ? perm(h2) : perm(b_.CreateAdd(perm(h2), b_.CreateAdd(cell[3], isplat((k >> 3) & 1))));
+        Value* q[4];
+        for (int a = 0; a < dims; ++a) q[a] = (k >> a) & 1 ? b_.CreateFSub(frac[a], fsplat(1.0f)) : frac[a];
+        v[k] = grad(hash, q);
+        for (int a = 0; a < dims; ++a) {
+            Value* e[4];
+            for (int i = 0; i < dims; ++i) e[i] = fsplat(i == a ? 1.0f : 0.0f);
+            g[k][a] = grad(hash, e);
+        }
+    }
+    for (int a = 0, m = corners; a < dims; ++a, m /= 2) {
+        Value* f = frac[a];
+        Value* f1 = b_.CreateFSub(f, fsplat(1.0f));
+        // fade(f) = f^3 (f (6f - 15) + 10), fade'(f) = 30 f^2 (f - 1)^2
+        Value* t = b_.CreateFMul(b_.CreateFMul(b_.CreateFMul(f, f), f),
+                                 b_.CreateFAdd(b_.CreateFMul(f, b_.CreateFSub(b_.CreateFMul(f, fsplat(6.0f)), fsplat(15.0f))), fsplat(10.0f)));
+        Value* dt = b_.CreateFMul(fsplat(30.0f), b_.CreateFMul(b_.CreateFMul(f, f), b_.CreateFMul(f1, f1)));
+        for (int k = 0; k < m / 2; ++k) {
+            Value *lo = v[2 * k], *hi = v[2 * k + 1];
+            for (int i = 0; i < dims; ++i) {
+                Value* d = b_.CreateFAdd(g[2 * k][i], b_.CreateFMul(t, b_.CreateFSub(g[2 * k + 1][i], g[2 * k][i])));
+                g[k][i] = i == a ? b_.CreateFAdd(d, b_.CreateFMul(dt, b_.CreateFSub(hi, lo))) : d;
+            }
+            v[k] = b_.CreateFAdd(lo, b_.CreateFMul(t, b_.CreateFSub(hi, lo)));
+        }
+    }
+    // Components noise reads as 0 (non-finite ones) have no derivative.
+    for (int a = 0; a < n; ++a) {
+        Value* r = dims == 4 ? b_.CreateFMul(g[0][a], fsplat(float(ir::noise_4d_scale))) : g[0][a];
+        Value* finite = b_.CreateFCmpOLT(b_.CreateUnaryIntrinsic(llvm::Intrinsic::fabs, const_cast<Value*>(p[a])), fsplat(INFINITY));
+        out[a] = b_.CreateSelect(finite, r, fsplat(0.0f));
+    }
 }
 
 }  // namespace smash::jit

@@ -45,5 +45,7 @@ if(TARGET smash_scenes)
   smash_test_binary(scenes)
   if(TARGET smash_scenes_tests)
     target_link_libraries(smash_scenes_tests PRIVATE smash_scenes)
+    target_sources(smash_scenes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scenes/reference.cpp
+                                              ${CMAKE_CURRENT_SOURCE_DIR}/scenes/paper_shaders.cpp)
   endif()
 endif()

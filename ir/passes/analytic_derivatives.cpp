@@ -13,7 +13,7 @@ bool differentiable_op(const Inst& i) {
     switch (i.op) {
     case Op::Const: case Op::Uniform: case Op::Swizzle: case Op::Construct: case Op::Neg: case Op::Add:
     case Op::Sub: case Op::Mul: case Op::Div: case Op::Dot: case Op::Abs: case Op::Floor: case Op::Frac:
-    case Op::Sqrt:
+    case Op::Sqrt: case Op::Noise:
         return i.type.is_float();
     case Op::Input:
         return i.type.is_float() && !i.packed;  // packed words are pixel positions, not planes
@@ -116,6 +116,11 @@ private:
             const ValueId d = da();
             const ValueId negative = emit(Op::Lt, Type::boolean(t.width), {a, zero(t)});
             return emit(Op::Select, t, {negative, emit(Op::Neg, t, {d}), d});
+        }
+        case Op::Noise: {  // grad noise(a) . da
+            const Type pt = rw_.new_inst(a).type;
+            const ValueId g = emit(Op::NoiseGrad, pt, {a});
+            return emit(pt.width == 1 ? Op::Mul : Op::Dot, t, {g, da()});
         }
         case Op::Sqrt: {  // da / (2 sqrt(a))
             const ValueId d = da();

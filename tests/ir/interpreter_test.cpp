@@ -3,8 +3,10 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "smash/ir/interpreter.hpp"
+#include "smash/ir/texture.hpp"
 
 using smash::ir::eval_scalar;
 using smash::ir::Op;
@@ -42,4 +44,27 @@ TEST(Interpreter, RsqrtSpecialValues) {
     EXPECT_EQ(eval_scalar(Op::Rsqrt, -0.0), -INFINITY);
     EXPECT_EQ(eval_scalar(Op::Rsqrt, INFINITY), 0.0);
     EXPECT_TRUE(std::isnan(eval_scalar(Op::Rsqrt, -1.0)));
+}
+
+// The reference noise gradient against central differences of the reference noise, 3D and 4D.
+TEST(NoiseGradient, MatchesCentralDifferences) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> coord(-300, 300);
+    for (int n : {1, 2, 3, 4}) {
+        for (int trial = 0; trial < 2000; ++trial) {
+            double p[4] = {0, 0, 0, 0}, g[4];
+            for (int a = 0; a < n; ++a) p[a] = coord(rng);
+            smash::ir::reference_noise_gradient(p, n, g);
+            for (int a = 0; a < n; ++a) {
+                const double h = 1e-6;
+                double lo[4], hi[4];
+                for (int k = 0; k < 4; ++k) lo[k] = hi[k] = p[k];
+                lo[a] -= h, hi[a] += h;
+                auto f = [n](const double* q) {
+                    return n == 4 ? smash::ir::reference_noise4(q[0], q[1], q[2], q[3]) : smash::ir::reference_noise(q[0], q[1], q[2]);
+                };
+                EXPECT_NEAR(g[a], (f(hi) - f(lo)) / (2 * h), 1e-6) << "n " << n << " axis " << a << " at " << p[0];
+            }
+        }
+    }
 }

@@ -7,6 +7,7 @@
 
 #include "smash/error.hpp"
 #include "smash/ir/ir.hpp"
+#include "smash/ir/texture.hpp"
 
 using namespace smash::ir;
 
@@ -304,11 +305,37 @@ TEST(AnalyticDerivatives, ChainRuleOverTheInputsDerivatives) {
         }
 }
 
-// A derivative of something without a rule (here a noise) leaves the program as it was.
+// ddx of a turbulence-like sum of |noise| goes through the noise gradient.
+TEST(AnalyticDerivatives, NoiseThroughItsGradient) {
+    Program p = with_layout(3, 1);
+    Builder b(p);
+    const ValueId x = b.input(0);
+    const ValueId t = b.binary(Op::Add, b.unary(Op::Abs, b.unary(Op::Noise, x)),
+                               b.unary(Op::Abs, b.unary(Op::Noise, b.binary(Op::Mul, x, b.constant(2.0f, 3)))));
+    b.output(0, b.unary(Op::DerivX, t));
+    ASSERT_TRUE(analytic_derivatives(p));
+    optimize(p);
+    EXPECT_EQ(count(p, Op::NoiseGrad), 2);
+    const double x0[3] = {1.3, -7.25, 40.6}, dx[3] = {0.01, -0.02, 0.005};
+    float in[6];
+    for (int k = 0; k < 3; ++k) in[k] = float(x0[k]), in[3 + k] = float(dx[k]);
+    uint32_t words[6];
+    std::memcpy(words, in, sizeof in);
+    double out = 0;
+    Interpreter(p).run(words, nullptr, &out);
+    auto f = [&](double s) {
+        double q[3], q2[3];
+        for (int k = 0; k < 3; ++k) q[k] = in[k] + s * in[3 + k], q2[k] = 2 * q[k];
+        return std::abs(reference_noise(q[0], q[1], q[2])) + std::abs(reference_noise(q2[0], q2[1], q2[2]));
+    };
+    EXPECT_NEAR(out, (f(1e-4) - f(-1e-4)) / 2e-4, 1e-6);
+}
+
+// A derivative of something without a rule (here an exp) leaves the program as it was.
 TEST(AnalyticDerivatives, LeavesProgramsWithUndifferentiableConesAlone) {
     Program p = with_layout(1, 1);
     Builder b(p);
-    b.output(0, b.unary(Op::DerivX, b.unary(Op::Noise, b.input(0))));
+    b.output(0, b.unary(Op::DerivX, b.unary(Op::Floor, b.unary(Op::Exp, b.input(0)))));
     const std::string before = print(p);
     EXPECT_FALSE(analytic_derivatives(p));
     EXPECT_EQ(print(p), before);

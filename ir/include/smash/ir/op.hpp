@@ -76,6 +76,8 @@ namespace smash::ir {
                            /* components read as 0): 1-3 components are */                   \
                            /* Perlin's 3D noise (missing ones 0), 4 the 4D extension */       \
                            /* (ir::reference_noise4); period 256 in each axis */              \
+    X(NoiseGrad, 1, "noise_grad") /* d noise(p) / d p_i per component of p (0 where noise */  \
+                                  /* reads a non-finite component as 0) */                  \
     /* Comparisons: float operands, bool result of the same width; false on NaN but Ne. */  \
     X(Lt, 2, "lt")                                                                          \
     X(Le, 2, "le")                                                                          \

@@ -37,6 +37,9 @@ double reference_noise(double x, double y, double z);
 // fourth permutation level, 32 gradients, scaled into [-1, 1].
 double reference_noise4(double x, double y, double z, double w);
 inline constexpr double noise_4d_scale = 1.0 / 1.5;
+// The gradient of noise at a 1- to 4-component point p (n components; as Op::Noise, 1-3 are the
+// 3D noise with missing components 0, 4 the 4D extension): grad[i] = d noise / d p[i].
+void reference_noise_gradient(const double* p, int n, double* grad);
 // Perlin's permutation, doubled (p[i + 256] = p[i]).
 extern const int perlin_permutation[512];
 
