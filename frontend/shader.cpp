@@ -27,6 +27,7 @@ std::atomic<int> g_shader_count{0};
 struct Bound {
     std::mutex mutex;
     std::map<int, SmShader> by_depth;
+    std::map<int, uint64_t> version;
 };
 Bound& bound() {
     static Bound b;
@@ -160,11 +161,13 @@ void SmBindShader(const SmShader& shader) {
     Bound& b = bound();
     std::lock_guard lock(b.mutex);
     b.by_depth[shader.depth()] = shader;
+    ++b.version[shader.depth()];
 }
 
-SmShader bound_shader(int depth) {
+SmShader bound_shader(int depth, uint64_t* version) {
     Bound& b = bound();
     std::lock_guard lock(b.mutex);
+    if (version) *version = b.version[depth];
     auto it = b.by_depth.find(depth);
     return it == b.by_depth.end() ? SmShader() : it->second;
 }

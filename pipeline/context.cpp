@@ -73,6 +73,7 @@ ContextImpl::ContextImpl(const ContextOptions& o)
     for (int t = 0; t < T; ++t) compositors.push_back(std::make_unique<ForwardingUnit>("compositor"));
     chain.add_stage(std::move(compositors));
     sent.assign(options.vertex_units + 1, nullptr);
+    seen_binding.assign(options.vertex_units + 1, 0);
     scratch.resize(T);
     vp[0] = vp[1] = 0, vp[2] = options.width, vp[3] = options.height;
     fb.clear(true, true, clear_rgba, clear_z);
@@ -114,7 +115,9 @@ void Context::clear(bool color, bool depth) {
 }
 
 void Context::bind(const SmShader& shader) {
-    SmBindShader(shader);
+    const ShaderKernel k = shader.compile();
+    (void)k.uniforms();  // loads (and checks) every attribute the shader uses, as SmBindShader
+    impl_->sync_programs();  // earlier SmBindShader calls must not override this binding later
     impl_->send_program(shader.depth(), shader);
 }
 

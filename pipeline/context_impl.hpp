@@ -183,6 +183,7 @@ struct ContextImpl {
     std::vector<ShadingUnit*> vertex_units;    // copy 0 of each vertex stage
     std::vector<std::vector<ShadingUnit*>> unit_copies;  // [depth][thread]
     std::vector<const void*> sent;             // per depth: the shader state last sent down the chain
+    std::vector<uint64_t> seen_binding;        // per depth: the SmBindShader count last synced
 
     // Render state.
     int vp[4];

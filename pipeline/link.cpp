@@ -75,9 +75,14 @@ void ContextImpl::send_program(int depth, const SmShader& shader) {
     sent[depth] = shader.state().get();
 }
 
+// A binding made with SmBindShader since this context last looked reaches it; one made with
+// Context::bind stays until then (another context's bind does not reach this one).
 void ContextImpl::sync_programs() {
     for (int d = 0; d <= options.vertex_units; ++d) {
-        const SmShader s = bound_shader(d);
+        uint64_t version = 0;
+        const SmShader s = bound_shader(d, &version);
+        if (version == seen_binding[d]) continue;
+        seen_binding[d] = version;
         if (s.valid() && s.state().get() != sent[d]) send_program(d, s);
     }
 }

@@ -101,6 +101,9 @@ TEST_F(Checked, EnvironmentVariableAndCApiFlagTurnItOn) {
     ::unsetenv("SMASH_CHECKED");
     EXPECT_FALSE(make(false)->checked());
 
+    // The C API's contexts draw with the shaders SmBindShader bound.
+    SmBindShader(scene.vertex_shader);
+    SmBindShader(scene.fragment_shader);
     SmContext* ctx = nullptr;
     ASSERT_EQ(smCreateContext(16, 16, 1, SM_CONTEXT_CHECKED, &ctx), SM_OK);
     smMakeCurrent(ctx);

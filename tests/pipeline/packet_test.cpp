@@ -344,3 +344,37 @@ TEST(Binding, MipLevelsFollowTheScreenDerivatives) {
         else EXPECT_GT(ctx.stats().lanes_shaded, ctx.stats().fragments_shaded) << "helper lanes of partial quads";
     }
 }
+
+// Context::bind binds for that context only: two contexts with different fragment shaders draw
+// alternately with their own; a later SmBindShader reaches both (the paper's one pipeline).
+TEST(Binding, EachContextKeepsItsOwnShadersAndSmBindShaderReachesAll) {
+    auto constant = [](const char* name, float red) {
+        SmShader f = SmBeginShader(1, name); {
+            SmInputTexCoord2f t;
+            SmInputParam1f z;
+            SmInputParam2us xy;
+            SmOutputColor3f c;
+            SmOutputParam1f oz;
+            SmOutputParam2us oxy;
+            c = SmColor3f(red, 0, 0);
+            oz = z;
+            oxy = xy;
+        } SmEndShader();
+        return f;
+    };
+    const SmShader quarter = constant("red_quarter", 0.25f), half = constant("red_half", 0.5f), one = constant("red_one", 1);
+    auto a = make_context(16, 16), b = make_context(16, 16);
+    a.bind(pass_vertex_shader()), a.bind(quarter);
+    b.bind(pass_vertex_shader()), b.bind(half);
+    const std::vector<V> tri = {at_window(0, 0, 0, 0, 0, 0, 0, 16, 16), at_window(16, 0, 0, 0, 0, 0, 0, 16, 16),
+                                at_window(0, 16, 0, 0, 0, 0, 0, 16, 16)};
+    for (int round = 0; round < 2; ++round) {
+        draw(a, tri), draw(b, tri);
+        EXPECT_EQ(a.framebuffer().color(2, 2)[0], 0.25f) << "round " << round;
+        EXPECT_EQ(b.framebuffer().color(2, 2)[0], 0.5f) << "round " << round;
+    }
+    SmBindShader(one);
+    draw(a, tri), draw(b, tri);
+    EXPECT_EQ(a.framebuffer().color(2, 2)[0], 1.0f);
+    EXPECT_EQ(b.framebuffer().color(2, 2)[0], 1.0f);
+}

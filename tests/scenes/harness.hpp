@@ -80,8 +80,7 @@ inline void check(const std::string& scene, const NamedView& v, ir::Tier tier, c
 }
 
 // Renders every view in the accurate and then the fast tier and checks each frame against
-// make_reference(scene, view) (computed once per view). One scene and context at a time: a
-// Context's draws follow the process-wide SmBindShader binding, which the last Context::bind set.
+// make_reference(scene, view) (computed once per view).
 template <class SceneType, class MakeReference>
 void check_scene(const std::string& name, MakeReference make_reference) {
     std::vector<reference::Frame> refs;

@@ -63,9 +63,12 @@ SmShader SmBeginShader(int depth, const char* name = nullptr);
 // Ends the capture: parses the statements, optimises, verifies. Throws smash::Error on misuse.
 void SmEndShader();
 // Binds a shader to its depth: compiles its kernel and loads its attributes' current values.
+// Every pipeline::Context draws with it from its next draw on (the paper's one pipeline), until
+// Context::bind gives that context another.
 void SmBindShader(const SmShader& shader);
-// The shader bound at `depth`, or an invalid SmShader.
-SmShader bound_shader(int depth);
+// The shader bound at `depth`, or an invalid SmShader; `version` (if given) counts the
+// SmBindShader calls at that depth so far, so a context can tell a new binding from an old one.
+SmShader bound_shader(int depth, uint64_t* version = nullptr);
 
 // Compiles several shaders at once, in parallel (e.g. a vertex and fragment pair).
 std::vector<ShaderKernel> compile_all(const std::vector<SmShader>& shaders, const jit::Options& options = {});
