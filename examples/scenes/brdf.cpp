@@ -14,8 +14,8 @@ BrdfScene::BrdfScene(ir::Tier tier, int rings, int sides)
     for (int m = 0; m < materials; ++m) {
         factors[m] = factorise(brdfs[m], factor_options);
         errors[m] = factor_error(brdfs[m], factors[m]);
-        hf.hf_p[m].load(factors[m].p.data(), factors[m].size, factors[m].size);
-        hf.hf_q[m].load(factors[m].q.data(), factors[m].size, factors[m].size);
+        hf.hf_p[m].load(factors[m].p.data(), factors[m].size);
+        hf.hf_q[m].load(factors[m].q.data(), factors[m].size);
         hf.hf_alpha[m] = float(factors[m].alpha);
     }
 

@@ -152,7 +152,7 @@ TEST(Texture, CubeFacesAtEdgesAndCorners) {
     std::vector<float> texels(6 * n * n);
     for (int f = 0; f < 6; ++f)
         for (int i = 0; i < n * n; ++i) texels[f * n * n + i] = static_cast<float>(f);  // each face holds its index
-    cube.load(texels.data(), n, n);
+    cube.load(texels.data(), n);  // the face size: six n x n faces
     SmShader s = SmBeginShader(0, "cube");
     {
         SmInputVector3f d;

@@ -80,15 +80,19 @@ public:
     // Texels from host arrays: float, 8-bit (read as value / 255) or half (IEEE binary16 bits).
     // Sizes: width (1D), width x height (2D), width x height x depth (3D), face size (cube: six
     // faces of size x size, in +X -X +Y -Y +Z -Z order).
+    // (A cube map's height defaults to its face size.)
     void load(const float* texels, int width, int height = 1, int depth = 1) {
-        detail::texture_load(id_, width, height, Kind == ir::TextureKind::Cube ? 6 : depth, texels);
+        cube_sizes(width, height, depth);
+        detail::texture_load(id_, width, height, depth, texels);
     }
     void load(const uint8_t* texels, int width, int height = 1, int depth = 1) {
+        cube_sizes(width, height, depth);
         std::vector<float> f(count(width, height, depth));
         for (size_t i = 0; i < f.size(); ++i) f[i] = texels[i] / 255.0f;
         load(f.data(), width, height, depth);
     }
     void load_half(const uint16_t* texels, int width, int height = 1, int depth = 1) {
+        cube_sizes(width, height, depth);
         std::vector<float> f(count(width, height, depth));
         for (size_t i = 0; i < f.size(); ++i) f[i] = detail::half_to_float(texels[i]);
         load(f.data(), width, height, depth);
@@ -114,9 +118,14 @@ public:
     }
 
 private:
-    static size_t count(int w, int h, int d) {
-        return static_cast<size_t>(w) * h * (Kind == ir::TextureKind::Cube ? 6 : d) * C;
+    // A cube map: six square faces.
+    static void cube_sizes(int width, int& height, int& depth) {
+        if constexpr (Kind == ir::TextureKind::Cube) {
+            if (height == 1) height = width;
+            depth = 6;
+        }
     }
+    static size_t count(int w, int h, int d) { return static_cast<size_t>(w) * h * d * C; }
 };
 
 template <int C = 4>
