@@ -56,17 +56,20 @@ inline uint32_t span(const std::array<uint32_t, 4>& from, const std::array<uint3
     return from[size_t(std::clamp(first, 0, 3))] & upto[size_t(std::clamp(last, 0, 3))];
 }
 
-// Bit k set where v[k] < 0: the sign bits as bytes (a loop the compiler vectorises), then each
-// 8 bytes of 0/1 gathered into 8 bits by one multiplication (byte i lands on bit 56 + i, with no
-// carries between the partial products).
-inline uint32_t negative_lanes(const int64_t (&v)[block_lanes]) {
-    alignas(16) uint8_t b[block_lanes];
-    for (int k = 0; k < block_lanes; ++k) b[k] = uint8_t(uint64_t(v[k]) >> 63);
-    uint64_t lo, hi;
-    std::memcpy(&lo, b, 8);
-    std::memcpy(&hi, b + 8, 8);
-    constexpr uint64_t gather = 0x0102040810204080ull;
-    return uint32_t((lo * gather) >> 56) | uint32_t((hi * gather) >> 56) << 8;
+// Eight int64 lanes as one vector (GCC vector extensions: one AVX-512 register, two AVX2 ones):
+// written as loops, GCC unrolled the block's 16 lanes into scalar code.
+typedef int64_t i64x8 __attribute__((vector_size(64)));
+typedef uint64_t u64x8 __attribute__((vector_size(64)));
+typedef uint8_t u8x8 __attribute__((vector_size(8)));
+
+// Bit k set where lane k of v is negative: the sign bits narrowed to bytes, then the 8 bytes of
+// 0/1 gathered into 8 bits by one multiplication (byte i lands on bit 56 + i, with no carries
+// between the partial products).
+inline uint32_t negative_lanes(i64x8 v) {
+    const u8x8 b = __builtin_convertvector(reinterpret_cast<u64x8>(v) >> 63, u8x8);
+    uint64_t bytes;
+    std::memcpy(&bytes, &b, 8);
+    return uint32_t((bytes * 0x0102040810204080ull) >> 56);
 }
 
 inline bool depth_pass(DepthFunc f, float z, float ref) {
@@ -188,7 +191,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     // edge shared by two triangles gives its pixels to exactly one of them. The bias turns
     // "E > 0, or E = 0 on a top-left edge" into "E - bias >= 0".
     int64_t A[3], B[3], bias[3], lo[3], hi[3];
-    alignas(64) int64_t off[3][block_lanes];
+    i64x8 off[3][2];  // lanes 0-7, 8-15
     for (int i = 0; i < 3; ++i) {
         const int j = (i + 1) % 3, k = (i + 2) % 3;
         A[i] = Y[j] - Y[k];
@@ -196,7 +199,8 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
         const int64_t dy = Y[k] - Y[j], dx = X[k] - X[j];
         bias[i] = (dy < 0 || (dy == 0 && dx < 0)) ? 0 : 1;
         const int64_t a = A[i] * subpixel, b = B[i] * subpixel;
-        for (int q = 0; q < block_lanes; ++q) off[i][q] = a * lx[q] + b * ly[q];
+        for (int h = 0; h < 2; ++h)
+            for (int q = 0; q < 8; ++q) off[i][h][q] = a * lx[size_t(8 * h + q)] + b * ly[size_t(8 * h + q)];
         // The smallest and largest offset over the block: whole-block accept and reject.
         lo[i] = std::min<int64_t>(0, 3 * a) + std::min<int64_t>(0, 3 * b) - bias[i];
         hi[i] = std::max<int64_t>(0, 3 * a) + std::max<int64_t>(0, 3 * b) - bias[i];
@@ -259,10 +263,10 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
             uint32_t cov = rows & span(columns_from, columns_upto, px0 - bx, px1 - bx);
             if (!inside) {
                 const int64_t e0 = e[0] - bias[0], e1 = e[1] - bias[1], e2 = e[2] - bias[2];
-                alignas(64) int64_t any_negative[block_lanes];
-                for (int k = 0; k < block_lanes; ++k)
-                    any_negative[k] = (e0 + off[0][k]) | (e1 + off[1][k]) | (e2 + off[2][k]);
-                cov &= ~negative_lanes(any_negative);
+                uint32_t outside_lanes = 0;
+                for (int h = 0; h < 2; ++h)
+                    outside_lanes |= negative_lanes((e0 + off[0][h]) | (e1 + off[1][h]) | (e2 + off[2][h])) << (8 * h);
+                cov &= ~outside_lanes;
             }
             if (!cov) continue;
             st.fragments_covered += std::popcount(cov);
