@@ -299,9 +299,37 @@ void TextureLowering::noise_lattice(const Value* const* p, int n, int dims, Valu
     }
 }
 
+// Noise is a function of its own per point width (as the gradient and the texture lookups): a
+// turbulence calls it once per octave.
+Value* TextureLowering::noise(const Value* const* p, int n) {
+    const std::string name = "smash_noise" + std::to_string(n);
+    llvm::Function* f = m_.getFunction(name);
+    if (!f) {
+        auto* fty = llvm::FunctionType::get(vf_, {vf_, vf_, vf_, vf_}, false);
+        f = llvm::Function::Create(fty, llvm::Function::PrivateLinkage, name, m_);
+        llvm::Function* caller = b_.GetInsertBlock()->getParent();
+        for (const char* a : {"target-cpu", "target-features", "prefer-vector-width", "min-legal-vector-width"})
+            if (caller->hasFnAttribute(a)) f->addFnAttr(caller->getFnAttribute(a));
+        f->addFnAttr(llvm::Attribute::NoInline);
+        f->setDoesNotThrow();
+        f->setCallingConv(llvm::CallingConv::Fast);
+        llvm::IRBuilderBase::InsertPointGuard guard(b_);
+        b_.SetInsertPoint(llvm::BasicBlock::Create(m_.getContext(), "entry", f));
+        const Value* args[4] = {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3)};
+        b_.CreateRet(noise_inline(args, n));
+    }
+    Value* poison = llvm::PoisonValue::get(vf_);
+    Value* a[4];
+    for (int c = 0; c < 4; ++c) a[c] = c < n ? const_cast<Value*>(p[c]) : poison;
+    llvm::CallInst* call = b_.CreateCall(f, {a[0], a[1], a[2], a[3]});
+    call->setCallingConv(llvm::CallingConv::Fast);
+    call->setDoesNotThrow();
+    return call;
+}
+
 // Ken Perlin's improved noise (2002) in float: the permutation is a constant table read with
 // gathers, the 12 gradients are selects.
-Value* TextureLowering::noise(const Value* const* p, int n) {
+Value* TextureLowering::noise_inline(const Value* const* p, int n) {
     const int dims = n == 4 ? 4 : 3;
     Value* cell[4];
     Value* frac[4];
@@ -377,11 +405,45 @@ Value* TextureLowering::noise(const Value* const* p, int n) {
     return wide ? b_.CreateFPTrunc(r, vf_) : r;
 }
 
+// The gradient is a function of its own per point width, made once per module and called for
+// every noise it differentiates (a turbulence has one per octave): its code is large, and
+// instruction selection time grows faster than linearly with block size.
+void TextureLowering::noise_gradient(const Value* const* p, int n, Value** out) {
+    const std::string name = "smash_noise_gradient" + std::to_string(n);
+    auto* ret = llvm::ArrayType::get(vf_, 4);
+    llvm::Function* f = m_.getFunction(name);
+    if (!f) {
+        auto* fty = llvm::FunctionType::get(ret, {vf_, vf_, vf_, vf_}, false);
+        f = llvm::Function::Create(fty, llvm::Function::PrivateLinkage, name, m_);
+        llvm::Function* caller = b_.GetInsertBlock()->getParent();
+        for (const char* a : {"target-cpu", "target-features", "prefer-vector-width", "min-legal-vector-width"})
+            if (caller->hasFnAttribute(a)) f->addFnAttr(caller->getFnAttribute(a));
+        f->addFnAttr(llvm::Attribute::NoInline);
+        f->setDoesNotThrow();
+        f->setCallingConv(llvm::CallingConv::Fast);
+        llvm::IRBuilderBase::InsertPointGuard guard(b_);
+        b_.SetInsertPoint(llvm::BasicBlock::Create(m_.getContext(), "entry", f));
+        const Value* args[4] = {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3)};
+        Value* result[4] = {nullptr, nullptr, nullptr, nullptr};
+        noise_gradient_inline(args, n, result);
+        Value* agg = llvm::PoisonValue::get(ret);
+        for (int c = 0; c < n; ++c) agg = b_.CreateInsertValue(agg, result[c], c);
+        b_.CreateRet(agg);
+    }
+    Value* poison = llvm::PoisonValue::get(vf_);
+    Value* a[4];
+    for (int c = 0; c < 4; ++c) a[c] = c < n ? const_cast<Value*>(p[c]) : poison;
+    llvm::CallInst* call = b_.CreateCall(f, {a[0], a[1], a[2], a[3]});
+    call->setCallingConv(llvm::CallingConv::Fast);
+    call->setDoesNotThrow();
+    for (int c = 0; c < n; ++c) out[c] = b_.CreateExtractValue(call, c);
+}
+
 // The gradient of noise(p): the same corners and interpolation carried as dual numbers (value,
 // d/dp_0 .. d/dp_{dims-1}). A corner's value is linear in the fraction, with the corner's gradient
 // vector as its derivative; a lerp by fade(f_a) adds fade'(f_a) (hi - lo) to d/dp_a. Float in both
 // tiers: the level of detail it feeds needs no more.
-void TextureLowering::noise_gradient(const Value* const* p, int n, Value** out) {
+void TextureLowering::noise_gradient_inline(const Value* const* p, int n, Value** out) {
     const int dims = n == 4 ? 4 : 3;
     Value* cell[4];
     Value* frac[4];
