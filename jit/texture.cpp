@@ -299,6 +299,30 @@ void TextureLowering::noise_lattice(const Value* const* p, int n, int dims, Valu
     }
 }
 
+// The permutation hash of every lattice corner around the point: corner k (bit a of k: the
+// corner's offset on axis a) gets p[p[.. p[X + bx] + Y + by ..] + Z + bz] as Perlin's reference
+// (and the 4D extension one level deeper). The two corners that differ on axis a read
+// consecutive entries p[h], p[h + 1], so one 64-bit gather fetches both: half the gathered
+// elements of one 32-bit gather per entry. (Every h + 1 stays inside the doubled table.)
+void TextureLowering::noise_hashes(Value* const* cell, int dims, Value** hash) {
+    auto* pairs_type = llvm::FixedVectorType::get(b_.getInt64Ty(), width_);
+    Value* level[16] = {cell[0]};
+    for (int a = 0, n = 1; a < dims; ++a, n *= 2) {
+        Value* next[16];
+        for (int j = 0; j < n; ++j) {
+            Value* ptrs = b_.CreateInBoundsGEP(b_.getInt32Ty(), perm_, level[j]);
+            Value* pair = b_.CreateMaskedGather(pairs_type, ptrs, llvm::Align(4));
+            Value* lo = b_.CreateTrunc(pair, vi_);
+            Value* hi = b_.CreateTrunc(b_.CreateLShr(pair, llvm::ConstantInt::get(pairs_type, 32)), vi_);
+            if (a + 1 < dims) lo = b_.CreateAdd(lo, cell[a + 1]), hi = b_.CreateAdd(hi, cell[a + 1]);
+            next[j] = lo;
+            next[j | n] = hi;
+        }
+        for (int j = 0; j < 2 * n; ++j) level[j] = next[j];
+    }
+    for (int k = 0; k < (1 << dims); ++k) hash[k] = level[k];
+}
+
 // Noise is a function of its own per point width (as the gradient and the texture lookups): a
 // turbulence calls it once per octave.
 Value* TextureLowering::noise(const Value* const* p, int n) {
@@ -334,7 +358,6 @@ Value* TextureLowering::noise_inline(const Value* const* p, int n) {
     Value* cell[4];
     Value* frac[4];
     noise_lattice(p, n, dims, cell, frac);
-    auto perm = [&](Value* i) { return gather_i32(perm_, i); };
     // The interpolation: in double in the accurate tier (the float version errs by up to
     // ~1.4e-6, above the 2^-20 bound; the fractions are exact, so double leaves only the final
     // rounding), in float in the fast tier (well inside 2^-11).
@@ -372,15 +395,12 @@ Value* TextureLowering::noise_inline(const Value* const* p, int n) {
             return b_.CreateFAdd(b_.CreateFAdd(sign(a, 1), sign(bb, 2)), sign(c, 4));
         };
         Value* corner[16];
-        Value* px[2] = {perm(cell[0]), perm(b_.CreateAdd(cell[0], isplat(1)))};
+        Value* hash[16];
+        noise_hashes(cell, 4, hash);
         for (int ci = 0; ci < 16; ++ci) {
-            const int bx = ci & 1, by = (ci >> 1) & 1, bz = (ci >> 2) & 1, bw = (ci >> 3) & 1;
-            Value* h1 = b_.CreateAdd(px[bx], b_.CreateAdd(cell[1], isplat(by)));
-            Value* h2 = b_.CreateAdd(perm(h1), b_.CreateAdd(cell[2], isplat(bz)));
-            Value* h3 = b_.CreateAdd(perm(h2), b_.CreateAdd(cell[3], isplat(bw)));
             Value* q[4];
             for (int a = 0; a < 4; ++a) q[a] = (ci >> a) & 1 ? b_.CreateFSub(f[a], k(1)) : f[a];
-            corner[ci] = grad4(perm(h3), q);
+            corner[ci] = grad4(hash[ci], q);
         }
         for (int a = 0, m = 16; a < 4; ++a, m /= 2)
             for (int j = 0; j < m / 2; ++j) corner[j] = lerp(fade4[a], corner[2 * j], corner[2 * j + 1]);
@@ -390,18 +410,13 @@ Value* TextureLowering::noise_inline(const Value* const* p, int n) {
     Value *x = widen(frac[0]), *y = widen(frac[1]), *z = widen(frac[2]);
     Value *x1 = b_.CreateFSub(x, k(1)), *y1 = b_.CreateFSub(y, k(1)), *z1 = b_.CreateFSub(z, k(1));
     Value *u = fade(x), *v = fade(y), *w = fade(z);
-    Value* A = b_.CreateAdd(perm(cell[0]), cell[1]);
-    Value* AA = b_.CreateAdd(perm(A), cell[2]);
-    Value* AB = b_.CreateAdd(perm(b_.CreateAdd(A, isplat(1))), cell[2]);
-    Value* B = b_.CreateAdd(perm(b_.CreateAdd(cell[0], isplat(1))), cell[1]);
-    Value* BA = b_.CreateAdd(perm(B), cell[2]);
-    Value* BB = b_.CreateAdd(perm(b_.CreateAdd(B, isplat(1))), cell[2]);
-    auto p1 = [&](Value* i) { return perm(b_.CreateAdd(i, isplat(1))); };
+    Value* h[8];  // corner (bx, by, bz) at bx + 2 by + 4 bz
+    noise_hashes(cell, 3, h);
     Value* r = lerp(w,
-                    lerp(v, lerp(u, grad(perm(AA), x, y, z), grad(perm(BA), x1, y, z)),
-                         lerp(u, grad(perm(AB), x, y1, z), grad(perm(BB), x1, y1, z))),
-                    lerp(v, lerp(u, grad(p1(AA), x, y, z1), grad(p1(BA), x1, y, z1)),
-                         lerp(u, grad(p1(AB), x, y1, z1), grad(p1(BB), x1, y1, z1))));
+                    lerp(v, lerp(u, grad(h[0], x, y, z), grad(h[1], x1, y, z)),
+                         lerp(u, grad(h[2], x, y1, z), grad(h[3], x1, y1, z))),
+                    lerp(v, lerp(u, grad(h[4], x, y, z1), grad(h[5], x1, y, z1)),
+                         lerp(u, grad(h[6], x, y1, z1), grad(h[7], x1, y1, z1))));
     return wide ? b_.CreateFPTrunc(r, vf_) : r;
 }
 
@@ -448,7 +463,6 @@ void TextureLowering::noise_gradient_inline(const Value* const* p, int n, Value*
     Value* cell[4];
     Value* frac[4];
     noise_lattice(p, n, dims, cell, frac);
-    auto perm = [&](Value* i) { return gather_i32(perm_, i); };
     auto sign = [&](Value* h, int bit, Value* v) {
         return b_.CreateSelect(b_.CreateICmpEQ(b_.CreateAnd(h, isplat(bit)), isplat(0)), v, b_.CreateFNeg(v));
     };
@@ -470,11 +484,10 @@ void TextureLowering::noise_gradient_inline(const Value* const* p, int n, Value*
     const int corners = 1 << dims;
     Value* v[16];
     Value* g[16][4];
-    Value* px[2] = {perm(cell[0]), perm(b_.CreateAdd(cell[0], isplat(1)))};
+    Value* hashes[16];
+    noise_hashes(cell, dims, hashes);
     for (int k = 0; k < corners; ++k) {
-        Value* h1 = b_.CreateAdd(px[k & 1], b_.CreateAdd(cell[1], isplat((k >> 1) & 1)));
-        Value* h2 = b_.CreateAdd(perm(h1), b_.CreateAdd(cell[2], isplat((k >> 2) & 1)));
-        Value* hash = dims == 3 ? perm(h2) : perm(b_.CreateAdd(perm(h2), b_.CreateAdd(cell[3], isplat((k >> 3) & 1))));
+        Value* hash = hashes[k];
         Value* q[4];
         for (int a = 0; a < dims; ++a) q[a] = (k >> a) & 1 ? b_.CreateFSub(frac[a], fsplat(1.0f)) : frac[a];
         v[k] = grad(hash, q);

@@ -35,6 +35,7 @@ private:
     void sample_level_inline(const ir::TextureBinding& t, llvm::Value* desc, llvm::Value* level, bool level_zero,
                              const llvm::Value* const* u, int dims, llvm::Value* layer, const ir::Wrap* wraps,
                              llvm::Value** out);
+    void noise_hashes(llvm::Value* const* cell, int dims, llvm::Value** hash);
     llvm::Value* noise_inline(const llvm::Value* const* p, int n);
     void noise_gradient_inline(const llvm::Value* const* p, int n, llvm::Value** out);
     void noise_lattice(const llvm::Value* const* p, int n, int dims, llvm::Value** cell, llvm::Value** frac);
