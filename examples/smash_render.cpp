@@ -289,13 +289,15 @@ int run(const Options& o) {
 
         const pipeline::Stats& s = ctx.stats();
         const unsigned long long skipped_vs = s.vertex_words_skipped, skipped_interp = s.interpolations_skipped;
-        char line[640];
+        char line[1024];
         std::snprintf(line, sizeof line,
-                      "frame %d t=%.4g: %.2f ms, triangles %llu (binned %llu, off-screen %llu, culled %llu), "
+                      "frame %d t=%.4g: %.2f ms, triangles %llu (binned %llu, off-screen %llu, culled %llu, "
+                      "zero-area %llu, no samples %llu), "
                       "fragments shaded %llu of %llu covered; skipped: early-z %llu fragments, %llu empty tiles, "
                       "%llu tile clears, %llu vertex words, %llu interpolations -> %s%s%s",
                       k, t, ms, (unsigned long long)s.triangles_in, (unsigned long long)s.triangles_binned,
                       (unsigned long long)s.triangles_offscreen, (unsigned long long)s.triangles_culled,
+                      (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples,
                       (unsigned long long)s.fragments_shaded, (unsigned long long)s.fragments_covered,
                       (unsigned long long)s.fragments_early_z_rejected, (unsigned long long)s.tiles_empty,
                       (unsigned long long)s.tile_clears_skipped, skipped_vs, skipped_interp, path.c_str(),

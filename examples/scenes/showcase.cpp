@@ -76,7 +76,7 @@ void ShowcaseScene::bind(pipeline::Context& ctx) {
     ctx.depth_test(true);
     ctx.depth_write(true);
     ctx.depth_func(pipeline::DepthFunc::Less);
-    ctx.cull(pipeline::CullMode::None);
+    ctx.cull(pipeline::CullMode::Back);  // every mesh is closed (the ground is seen from above)
     ctx.clear_color(0, 0, 0, 0);
     ctx.clear_depth(1);
 }
@@ -89,6 +89,7 @@ void ShowcaseScene::frame(pipeline::Context& ctx) {
     marble.draw(ctx);
     wood.draw(ctx);
     phong.bind(ctx);
+    ctx.cull(pipeline::CullMode::Back);  // phong.bind set the peer scene's state, culling off
     ctx.draw_elements(pipeline::Primitive::Triangles, int(phong.mesh.indices.size()), phong.mesh.indices.data());
     ctx.bind(ground_vertex_shader);
     ctx.bind(ground_fragment_shader);

@@ -33,6 +33,7 @@ struct Triangle {
     uint32_t v[3];  // vertex indices, reordered to counter-clockwise
     int64_t X[3], Y[3];
     int64_t area = 0;
+    bool back = false;  // clockwise as given (snapped)
     bool owns_tie[3];
     double x[3], y[3], exact_area;
 
@@ -42,6 +43,7 @@ struct Triangle {
             X[k] = snap(d.vertices[v[k]].x), Y[k] = snap(d.vertices[v[k]].y);
         }
         area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+        back = area < 0;
         if (area < 0) {
             std::swap(v[1], v[2]), std::swap(X[1], X[2]), std::swap(Y[1], Y[2]);
             area = -area;
@@ -145,7 +147,7 @@ Frame render(int width, int height, const std::vector<Draw>& draws, int threads)
                 throw std::runtime_error("reference::render: a vertex with w <= 0 (the reference does not clip)");
         for (size_t t = 0; t < d.indices.size() / 3; ++t) {
             const Triangle tri(d, t);
-            if (tri.area == 0) continue;  // no fragments, as in smash
+            if (tri.area == 0 || (d.cull_back && tri.back)) continue;  // no fragments, as in smash
             const int x0 = std::max(0, first_centre(std::min({tri.X[0], tri.X[1], tri.X[2]})));
             const int x1 = std::min(width - 1, last_centre(std::max({tri.X[0], tri.X[1], tri.X[2]})));
             const int y0 = std::max(0, first_centre(std::min({tri.Y[0], tri.Y[1], tri.Y[2]})));

@@ -49,6 +49,7 @@ struct Draw {
     std::vector<double> attributes;  // vertex after vertex
     std::vector<uint32_t> indices;
     std::function<glm::dvec3(const Fragment&)> shade;
+    bool cull_back = false;  // drop triangles clockwise in the window (GL_BACK, CCW front faces)
 };
 
 // The reference frame: RGBA per pixel (row 0 at the bottom, cleared to 0), and which draw and
@@ -62,7 +63,7 @@ struct Frame {
 // Rasterises the draws in order with smash's (and GL implementations') conventions: coverage from
 // window x, y snapped to 1/256 pixel (round half to even), exact integer edge functions, pixel
 // centres at (x + 1/2, y + 1/2), the top-left rule on ties (y up: a left edge goes down, a top
-// edge goes left, walking counter-clockwise), no culling; interpolation (perspective-correct)
+// edge goes left, walking counter-clockwise), back faces culled where the draw asks (Draw::cull_back); interpolation (perspective-correct)
 // and depth from the exact, unsnapped projection; depth GL_LESS against a cleared 1 in
 // submission order, fragments outside depth [0, 1] dropped (near/far clipping). Then shades
 // each pixel's visible fragment once. Every vertex must have w > 0: the reference does not clip

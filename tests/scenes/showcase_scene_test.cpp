@@ -43,6 +43,7 @@ reference::Frame showcase_reference(const ShowcaseScene& s, const examples::View
     draws.push_back(phong_draw(s.ground_attrs, s.ground_material.phong_exp.value()[0],
                                phong_map(s.ground_kd_texels, ground_map), phong_map(s.ground_ks_texels, ground_map),
                                mesh_vertices(s.ground), s.ground.indices, w, h));
+    for (Draw& d : draws) d.cull_back = true;  // the scene culls back faces
     return render(w, h, draws);
 }
 
