@@ -66,7 +66,8 @@ protected:
 // A texture with C channels. 1D, 2D and 3D textures take coordinates in [0, 1) per axis (wrapped
 // by the sampler); cube maps take an unnormalised direction. Lookups return C-component Colors.
 // In fragment shaders a MIP-mapped lookup picks its level from the coordinate's screen-space
-// derivatives over the pixel quad; elsewhere it reads level 0.
+// derivatives (the pipeline makes them exact per pixel, ir::analytic_derivatives; a kernel run on
+// its own takes them over 2x2 quads of lanes); elsewhere it reads level 0.
 template <ir::TextureKind Kind, int C>
 class SmTexture : public detail::TextureBase {
     static_assert(C >= 1 && C <= 4, "smash: textures have 1 to 4 channels");
