@@ -250,7 +250,7 @@ int run(const Options& o) {
     if (o.target) view.camera.target = *o.target;
     if (o.fov) view.camera.fov_y_degrees = *o.fov;
     if (glm::length(view.camera.target - view.camera.eye) == 0)
-        throw std::runtime_error("the camera's eye and target are the same point; move one (--eye, --target)");
+        throw UsageError("the camera's eye and target are the same point; move one (--eye, --target)");
     scene->bind(ctx);
 
     const bool tty = isatty(STDOUT_FILENO) != 0;
@@ -348,6 +348,9 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_sigint);
     try {
         return run(o);
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "smash-render: %s\n", e.what());
+        return 2;
     } catch (const std::exception& e) {
         std::fflush(stdout);
         std::fprintf(stderr, "\nsmash-render: %s\n", e.what());
