@@ -129,12 +129,36 @@ Value* MathLowering::elementwise(Op op, Value* a, Value* b, Value* c) {
     case Op::Log2: return own_fast_ ? fast_log2(a) : sleef("log2", fast ? "u35" : "u10", a);
     case Op::Sin: return own_fast_ ? fast_sincos(a, false) : sleef("sin", fast ? "u35" : "u10", a);
     case Op::Cos: return own_fast_ ? fast_sincos(a, true) : sleef("cos", fast ? "u35" : "u10", a);
-    case Op::Pow: return own_fast_ ? fast_pow(a, b) : sleef("pow", "u10", a, b);
+    case Op::Pow:
+        if (Value* r = integer_pow(a, b)) return r;
+        return own_fast_ ? fast_pow(a, b) : sleef("pow", "u10", a, b);
     case Op::Not: return b_.CreateNot(a);
     case Op::And: return b_.CreateAnd(a, b);
     case Op::Or: return b_.CreateOr(a, b);
     default: SMASH_ASSERT(false, "not an elementwise op");
     }
+}
+
+// pow(x, n) for a constant integer n, |n| <= 64 (a Phong exponent): repeated squaring in double,
+// then one rounding to float: within 0.5 ULP plus ~2^-47 relative, in both tiers, and a few
+// multiplies instead of a pow. The C99 special values come out of the arithmetic itself:
+// pow(x, 0) = 1 even for NaN, signed zeros and infinities keep the parity of n, 1 / (+-0)^n is
+// the infinity C99 asks for. Returns nullptr for any other exponent.
+Value* MathLowering::integer_pow(Value* x, Value* y) {
+    auto* c = llvm::dyn_cast<llvm::Constant>(y);
+    auto* splat = c ? llvm::dyn_cast_or_null<llvm::ConstantFP>(c->getSplatValue()) : nullptr;
+    if (!splat) return nullptr;
+    const double e = splat->getValueAPF().convertToFloat();
+    if (!(std::fabs(e) <= 64) || e != std::floor(e)) return nullptr;
+    int n = int(std::fabs(e));
+    Value* base = to_double(x);
+    Value* r = llvm::ConstantFP::get(vd_, 1.0);
+    for (bool first = true; n; n >>= 1) {
+        if (n & 1) r = first ? base : b_.CreateFMul(r, base), first = false;
+        if (n >> 1) base = b_.CreateFMul(base, base);
+    }
+    if (e < 0) r = b_.CreateFDiv(llvm::ConstantFP::get(vd_, 1.0), r);
+    return to_float(r);
 }
 
 Value* MathLowering::compare(Op op, Value* a, Value* b) {

@@ -34,6 +34,7 @@ public:
     llvm::Value* pack_u16(llvm::Value* lo, llvm::Value* hi);
 
 private:
+    llvm::Value* integer_pow(llvm::Value* x, llvm::Value* y);
     // Fast-tier building blocks (math.cpp documents each one's error).
     llvm::Value* fast_exp2(llvm::Value* x);
     llvm::Value* fast_exp(llvm::Value* x);

@@ -117,6 +117,24 @@ Lanes pow_lanes(uint64_t seed) {
 
 TEST_P(JitMath, Pow) { check_program(elementwise_program(Op::Pow), config(), pow_lanes(35), pow_bound(fast())); }
 
+// pow(x, n) with a constant integer n (a Phong exponent) takes repeated squaring in double: within
+// 1 ULP in both tiers, C99's special values included.
+TEST_P(JitMath, PowConstantIntegerExponent) {
+    for (float n : {0.0f, 1.0f, 2.0f, 3.0f, 5.0f, 40.0f, 64.0f, -1.0f, -2.0f, -7.0f, -64.0f, -0.0f}) {
+        SCOPED_TRACE("exponent " + std::to_string(n));
+        ir::Program p = make_program("pow_const", {1}, {1});
+        ir::Builder b(p);
+        b.output(0, b.binary(Op::Pow, b.input(0), b.constant(n)));
+        Random rng(36);
+        Lanes lanes = grid({0.0f, -0.0f, 1.0f, -1.0f, 2.0f, -2.0f, 0.5f, -0.5f, inf_f, -inf_f, nan_f, 1e-40f, -1e-40f,
+                            1e-30f, 1e30f, -1e30f, max_f, 0x1p-149f, 1.0000001f, 0.9999999f},
+                           1);
+        for (int i = 0; i < random_lanes; ++i)
+            lanes.add({i % 2 ? static_cast<float>(rng.uniform(-1.5, 1.5)) : rng.log_uniform(-60, 60)});
+        check_program(p, config(), lanes, [](const float*, int, double) { return within_ulps(1); });
+    }
+}
+
 // sin, cos: <= 1 ULP for any |x| accurate; fast <= 2^-11 absolute on [-pi, pi], |x| * 2^-12
 // outside. Both: |result| <= 1.
 BoundFn trig_bound(bool fast) {
