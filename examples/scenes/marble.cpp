@@ -50,6 +50,7 @@ MarbleScene::MarbleScene(ir::Tier tier) {
     params.pnm_cd.load(cd_texels.data(), table_size);
     params.pnm_cs.load(cs_texels.data(), table_size);
     params.phong_exp = exponent;
+    params.phong_exp.constant(true);  // fixed: kernels take pow(x, n) by repeated squaring
     vertex_shader = marble_vertex_shader(attrs, params);
     fragment_shader = marble_fragment_shader(params);
     set_tier(tier);

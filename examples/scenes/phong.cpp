@@ -18,6 +18,7 @@ PhongScene::PhongScene(ir::Tier tier) {
     material.phong_kd.load(kd_texels.data(), n, n);
     material.phong_ks.load(ks_texels.data(), n, n);
     material.phong_exp = exponent;
+    material.phong_exp.constant(true);  // fixed: kernels take pow(x, n) by repeated squaring
     vertex_shader = phong_vertex_shader(attrs);
     fragment_shader = phong_fragment_shader(material);
     set_tier(tier);

@@ -36,6 +36,7 @@ ShowcaseScene::ShowcaseScene(ir::Tier tier)
     ground_material.phong_kd.load(ground_kd_texels.data(), n, n);
     ground_material.phong_ks.load(ground_ks_texels.data(), n, n);
     ground_material.phong_exp = ground_exponent;
+    ground_material.phong_exp.constant(true);  // fixed: pow by repeated squaring
     ground_vertex_shader = phong_vertex_shader(ground_attrs);
     ground_fragment_shader = phong_fragment_shader(ground_material);
     ground_vertex_shader.set_tier(tier);

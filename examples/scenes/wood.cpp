@@ -46,6 +46,7 @@ WoodScene::WoodScene(ir::Tier tier) {
     params.pnm_cd.load(cd_texels.data(), table_size);
     params.pnm_cs.load(cs_texels.data(), table_size);
     params.phong_exp = exponent;
+    params.phong_exp.constant(true);  // fixed: kernels take pow(x, n) by repeated squaring
 
     attrs.light_color = glm::vec3(24, 24, 24);
     attrs.light_position = glm::vec3(2, 2, 2);
