@@ -4,6 +4,7 @@
 #include <cstddef>
 
 #include <llvm/IR/Intrinsics.h>
+#include <llvm/IR/IntrinsicsX86.h>
 
 #include "smash/error.hpp"
 #include "smash/ir/texture.hpp"
@@ -39,9 +40,14 @@ Value* TextureLowering::scalar_i32(Value* desc, size_t offset) {
     return b_.CreateLoad(b_.getInt32Ty(), b_.CreateConstInBoundsGEP1_64(b_.getInt8Ty(), desc, offset));
 }
 
+// At 16 lanes (AVX-512) the descriptor's 16-entry array is one vector and each lane's entry one
+// permute (vpermd), not a gather.
 Value* TextureLowering::level_i32(Value* desc, size_t array_offset, Value* level) {
+    static_assert(ir::max_levels == 16);
     Value* base = b_.CreateConstInBoundsGEP1_64(b_.getInt8Ty(), desc, array_offset);
-    return gather_i32(base, level);
+    if (width_ != 16) return gather_i32(base, level);
+    Value* table = b_.CreateAlignedLoad(vi_, base, llvm::Align(4));
+    return b_.CreateIntrinsic(llvm::Intrinsic::x86_avx512_permvar_si_512, {}, {table, level});
 }
 
 Value* TextureLowering::gather_i32(Value* base, Value* index) {
