@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # smash's one setup script, for a fresh Debian 12 machine (run as root) or an existing one.
 #   bash setup.sh deps    install the Debian packages smash needs
-X
+#   bash setup.sh demo    deps + release build + render the phong scene to out/phong.exr and out/phong.png
 #   bash setup.sh test    deps + release build + the whole test suite (the README's second command)
 # BUILD_DIR (default: build) and JOBS (default: nproc) change where and how it builds.
 set -euo pipefail
