@@ -94,12 +94,13 @@ int main(int argc, char** argv) {
     print(2, two);
     const pipeline::Stats& s = one.stats;
     std::printf("work per frame: %llu vertices shaded, %llu triangles in, %llu binned, %llu fragments covered, %llu shaded "
-                "(%llu kernel lanes in %llu calls), %llu written; 4x4 blocks: %llu tested, %llu shaded\n",
+                "(%llu kernel lanes in %llu calls), %llu written; %llu (triangle, tile) bin entries; 4x4 blocks: %llu tested, "
+                "%llu shaded\n",
                 (unsigned long long)s.vertices_shaded, (unsigned long long)s.triangles_in,
                 (unsigned long long)s.triangles_binned, (unsigned long long)s.fragments_covered,
                 (unsigned long long)s.fragments_shaded, (unsigned long long)s.lanes_shaded,
                 (unsigned long long)s.fragment_kernel_calls, (unsigned long long)s.fragments_written,
-                (unsigned long long)s.blocks_tested, (unsigned long long)s.blocks_shaded);
+                (unsigned long long)s.bin_entries, (unsigned long long)s.blocks_tested, (unsigned long long)s.blocks_shaded);
     std::printf("skipped per frame: %llu culled triangles (culling is off in this scene), %llu off-screen, %llu zero-area, "
                 "%llu without samples; %llu of %llu tiles empty (not visited); %llu fragments rejected by early z "
                 "(not shaded); %llu vertex output words not computed, %llu interpolations skipped\n",
