@@ -45,6 +45,7 @@ struct Plan {
     std::vector<int> widths;
     std::vector<int> fast_widths;
     bool unoptimized_kernel = false;
+    bool analytic_derivatives = false;  // rewrite ddx/ddy by ir::analytic_derivatives first, as the pipeline does
 };
 
 struct Stats {
@@ -52,11 +53,12 @@ struct Stats {
     size_t lanes = 0, lanes_tainted = 0;               // per program and tier, shadow runs
     size_t components = 0, components_unknown = 0;     // of untainted lanes
     size_t limit_hits = 0;                             // lanes forced out of a loop (interpreter)
+    size_t analytic = 0;                               // programs whose ddx/ddy were rewritten
     double compile_ms = 0;
     void add(const Stats& o) {
         programs += o.programs, kernels += o.kernels, instructions += o.instructions, lanes += o.lanes;
         lanes_tainted += o.lanes_tainted, components += o.components, components_unknown += o.components_unknown;
-        limit_hits += o.limit_hits, compile_ms += o.compile_ms;
+        limit_hits += o.limit_hits, compile_ms += o.compile_ms, analytic += o.analytic;
     }
 };
 
@@ -358,6 +360,15 @@ inline Result run_program(uint64_t seed, const Plan& plan, const std::string& re
         res.stats.instructions = c.program.insts.size();
         stage = "verifying";
         ir::verify(c.program);
+        if (plan.analytic_derivatives) {
+            stage = "rewriting the derivatives";
+            ir::Program q = c.program;
+            if (ir::analytic_derivatives(q)) {
+                ir::verify(q);
+                c.program = q;  // derivative inputs are random words like the others
+                res.stats.analytic = 1;
+            }
+        }
         std::mt19937_64 rng(seed ^ 0x1a2e5u);
         const LaneData lanes = make_lanes(c.program, rng);
         const std::vector<uint32_t> mask = make_mask(rng);

@@ -505,4 +505,26 @@ inline Approx noise(const Tuple& a, int n, ir::Tier tier) {
     return bounded(r, std::min(e, 1 + std::fabs(r)));
 }
 
+// The noise gradient (Op::NoiseGrad, from analytic derivatives): the gradient of the wrapped
+// point, Lipschitz in the coordinates with the noise's second derivatives (|d2 noise| < 40, a
+// generous bound on the measured ~25), plus its float evaluation (2e-5 in both tiers); 0 for a
+// component noise reads as 0.
+inline Tuple noise_gradient(const Tuple& a, int n) {
+    double x[4] = {0, 0, 0, 0}, g[4] = {0, 0, 0, 0};
+    bool all_known = true;
+    double s = 0;
+    for (int i = 0; i < n; ++i) {
+        x[i] = std::isfinite(a[i].r) ? a[i].r : 0.0;
+        all_known = all_known && !a[i].unknown();
+        s += a[i].num() ? a[i].e : 0;
+    }
+    ir::reference_noise_gradient(x, n, g);
+    Tuple r{};
+    for (int i = 0; i < n; ++i) {
+        if (!std::isfinite(a[i].r)) g[i] = 0;
+        r[i] = all_known ? bounded(g[i], 40 * s + 2e-5) : unknown(g[i]);
+    }
+    return r;
+}
+
 }  // namespace smash::fuzz

@@ -151,6 +151,7 @@ private:
             case Op::Length: r[0] = length(arg(0), arg_width(0), tier); break;
             case Op::Normalize: r = normalize(arg(0), arg_width(0), tier); break;
             case Op::Noise: r[0] = noise(arg(0), arg_width(0), tier); break;
+            case Op::NoiseGrad: r = noise_gradient(arg(0), arg_width(0)); break;
             case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Eq: case Op::Ne:
                 for (int c = 0; c < w; ++c) r[c] = compare(i.op, arg(0)[c], arg(1)[c]);
                 break;

@@ -29,12 +29,14 @@ uint64_t env_or(const char* name, uint64_t fallback) {
 
 // Compiling dominates (10-30 ms a kernel), so each program gets the accurate tier at one width,
 // round robin, so that every width sees a share of the programs; every 4th also the fast tier at
-// the next width, every 8th also its unoptimised form.
+// the next width, every 8th also its unoptimised form; every 3rd has its derivatives made
+// analytic first (where they differentiate), as the pipeline does.
 Plan plan_for(uint64_t k, const std::vector<int>& widths) {
     Plan plan;
     plan.widths = {widths[k % widths.size()]};
     if (k % 4 == 1) plan.fast_widths = {widths[(k + 1) % widths.size()]};
     plan.unoptimized_kernel = k % 8 == 3;
+    plan.analytic_derivatives = k % 3 == 2;
     return plan;
 }
 
@@ -70,6 +72,7 @@ TEST(Fuzz, RandomProgramsMatchTheInterpreter) {
     std::printf("[ fuzz     ] %llu programs (%.1f instructions each), %zu kernels (%.1f ms compile each), %.1f s\n",
                 static_cast<unsigned long long>(programs), double(total.instructions) / programs, total.kernels,
                 total.compile_ms / std::max<size_t>(total.kernels, 1), wall);
+    std::printf("[ fuzz     ] %zu programs with ddx/ddy rewritten by ir::analytic_derivatives first\n", total.analytic);
     std::printf("[ fuzz     ] lanes judged %.1f%% (%zu tainted by an uncertain decision), components judged %.1f%%, "
                 "%zu lanes hit the loop limit\n",
                 100.0 * (total.lanes - total.lanes_tainted) / std::max<size_t>(total.lanes, 1), total.lanes_tainted,
