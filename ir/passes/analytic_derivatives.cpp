@@ -8,13 +8,21 @@ namespace smash::ir {
 
 namespace {
 
-// Ops whose derivative is written in terms of their operands' derivatives below.
-bool differentiable_op(const Inst& i) {
+// Ops whose derivative is written in terms of their operands' derivatives below (pow only with a
+// constant or uniform exponent). Select differentiates its two values, not its condition.
+bool differentiable_op(const Program& p, const Inst& i) {
     switch (i.op) {
     case Op::Const: case Op::Uniform: case Op::Swizzle: case Op::Construct: case Op::Neg: case Op::Add:
     case Op::Sub: case Op::Mul: case Op::Div: case Op::Dot: case Op::Abs: case Op::Floor: case Op::Frac:
-    case Op::Sqrt: case Op::Noise:
+    case Op::Sqrt: case Op::Noise: case Op::Exp: case Op::Exp2: case Op::Log: case Op::Log2: case Op::Sin:
+    case Op::Cos: case Op::Min: case Op::Max: case Op::Clamp: case Op::Lerp: case Op::Select: case Op::Length:
+    case Op::Normalize:
         return i.type.is_float();
+    case Op::Pow: {
+        ValueId e = i.args[1];
+        while (p.insts[e].op == Op::Swizzle) e = p.insts[e].args[0];  // a broadcast exponent
+        return i.type.is_float() && (p.insts[e].op == Op::Const || p.insts[e].op == Op::Uniform);
+    }
     case Op::Input:
         return i.type.is_float() && !i.packed;  // packed words are pixel positions, not planes
     default:
@@ -47,10 +55,23 @@ private:
         for (ValueId a : args) i.args[k++] = a;
         return rw_.emit(i);
     }
-    ValueId zero(Type t) {
+    ValueId zero(Type t) { return constant(t, 0.0f); }
+    ValueId constant(Type t, float v) {
         Inst i;
         i.op = Op::Const;
         i.type = t;
+        i.imm = {v, v, v, v};
+        return rw_.emit(i);
+    }
+    // A scalar as n components.
+    ValueId broadcast(ValueId s, int n) {
+        if (n == 1) return s;
+        Inst i;
+        i.op = Op::Swizzle;
+        i.type = Type::f32(n);
+        i.nargs = 1;
+        i.args[0] = s;
+        i.swz = {0, 0, 0, 0};
         return rw_.emit(i);
     }
     ValueId input_derivative(const Inst& in, int axis) {
@@ -126,6 +147,50 @@ private:
             const ValueId d = da();
             return emit(Op::Div, t, {d, emit(Op::Add, t, {self, self})});
         }
+        case Op::Exp:
+            return emit(Op::Mul, t, {self, da()});
+        case Op::Exp2:
+            return emit(Op::Mul, t, {emit(Op::Mul, t, {self, constant(t, 0.693147180559945309f)}), da()});
+        case Op::Log:
+            return emit(Op::Div, t, {da(), a});
+        case Op::Log2:
+            return emit(Op::Div, t, {da(), emit(Op::Mul, t, {a, constant(t, 0.693147180559945309f)})});
+        case Op::Sin:
+            return emit(Op::Mul, t, {emit(Op::Cos, t, {a}), da()});
+        case Op::Cos:
+            return emit(Op::Neg, t, {emit(Op::Mul, t, {emit(Op::Sin, t, {a}), da()})});
+        case Op::Pow: {  // a constant or uniform exponent: b a^(b-1) da
+            const ValueId lower = emit(Op::Pow, t, {a, emit(Op::Sub, t, {b, constant(t, 1.0f)})});
+            return emit(Op::Mul, t, {emit(Op::Mul, t, {b, lower}), da()});
+        }
+        case Op::Min: case Op::Max: {  // the derivative of the operand chosen (the first on ties)
+            const ValueId first = emit(old.op == Op::Min ? Op::Le : Op::Ge, Type::boolean(t.width), {a, b});
+            return emit(Op::Select, t, {first, da(), db()});
+        }
+        case Op::Select:
+            return emit(Op::Select, t, {a, derivative(old.args[1], axis), derivative(old.args[2], axis)});
+        case Op::Lerp: {  // a + t (b - a): da + t (db - da) + dt (b - a)
+            const ValueId w = new_id_[old.args[2]];
+            const ValueId d = da(), e = db(), dw = derivative(old.args[2], axis);
+            return emit(Op::Add, t, {emit(Op::Add, t, {d, emit(Op::Mul, t, {w, emit(Op::Sub, t, {e, d})})}),
+                                     emit(Op::Mul, t, {dw, emit(Op::Sub, t, {b, a})})});
+        }
+        case Op::Clamp: {  // min(max(x, lo), hi), as the op is defined
+            const ValueId lo = b, hi = new_id_[old.args[2]];
+            const ValueId m = emit(Op::Max, t, {a, lo});
+            const ValueId dm = emit(Op::Select, t, {emit(Op::Ge, Type::boolean(t.width), {a, lo}), da(), db()});
+            return emit(Op::Select, t,
+                        {emit(Op::Le, Type::boolean(t.width), {m, hi}), dm, derivative(old.args[2], axis)});
+        }
+        case Op::Length:  // (a . da) / |a|
+            return emit(Op::Div, t, {emit(Op::Dot, t, {a, da()}), self});
+        case Op::Normalize: {  // (da - n (n . da)) / |a|
+            const int n = t.width;
+            const ValueId d = da();
+            const ValueId along = broadcast(emit(Op::Dot, Type::f32(1), {self, d}), n);
+            const ValueId len = broadcast(emit(Op::Length, Type::f32(1), {a}), n);
+            return emit(Op::Div, t, {emit(Op::Sub, t, {d, emit(Op::Mul, t, {self, along})}), len});
+        }
         default:
             return no_value;  // unreachable: differentiable() checked the cone
         }
@@ -146,8 +211,8 @@ bool analytic_derivatives(Program& p) {
     auto differentiable = [&](auto& self, ValueId v) -> bool {
         if (ok[v] >= 0) return ok[v] == 1;
         const Inst& i = p.insts[v];
-        bool r = differentiable_op(i);
-        for (int a = 0; r && a < i.nargs; ++a) r = self(self, i.args[a]);
+        bool r = differentiable_op(p, i);
+        for (int a = i.op == Op::Select ? 1 : 0; r && a < i.nargs; ++a) r = self(self, i.args[a]);
         ok[v] = r ? 1 : 0;
         return r;
     };

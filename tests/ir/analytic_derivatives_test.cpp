@@ -1,10 +1,12 @@
-// ir::analytic_derivatives on random smooth expressions: the chain rule's ddx/ddy (through
-// swizzles, constructs, dot, division, sqrt and noise) against central differences of the same
+// ir::analytic_derivatives on random expressions: the chain rule's ddx/ddy (through swizzles,
+// constructs, dot, division, sqrt, exp, log, sin, cos, pow, noise, length, normalize, lerp, and
+// the kinked min, max, clamp, select, abs, floor, frac) against central differences of the same
 // expression, both evaluated by the double-precision interpreter.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <array>
 #include <random>
 #include <vector>
 
@@ -36,7 +38,20 @@ ValueId random_expression(Builder& b, std::mt19937& rng, const std::vector<int>&
         const ValueId a = pick();
         const int n = width(a);
         ValueId r;
-        switch (std::uniform_int_distribution<int>(0, 8)(rng)) {
+        switch (std::uniform_int_distribution<int>(0, 20)(rng)) {
+        case 9: r = b.unary(Op::Exp, b.binary(Op::Mul, a, b.constant(0.5f, n))); break;
+        case 10: r = b.unary(Op::Exp2, b.binary(Op::Mul, a, b.constant(0.5f, n))); break;
+        case 11: r = b.unary(rng() % 2 ? Op::Log : Op::Log2, b.binary(Op::Add, b.binary(Op::Mul, a, a), b.constant(1.0f, n))); break;
+        case 12: r = b.unary(rng() % 2 ? Op::Sin : Op::Cos, a); break;
+        case 13: r = b.binary(Op::Pow, b.binary(Op::Add, b.binary(Op::Mul, a, a), b.constant(0.5f, n)), constant(n)); break;
+        // Kinks (min, max, clamp, select, abs, floor, frac): checks that straddle one are skipped.
+        case 14: r = b.binary(rng() % 2 ? Op::Min : Op::Max, a, as_width(pick(), n)); break;
+        case 15: r = b.ternary(Op::Clamp, a, b.constant(-0.5f, n), b.constant(0.7f, n)); break;
+        case 16: r = b.ternary(Op::Select, b.binary(Op::Lt, a, as_width(pick(), n)), a, as_width(pick(), n)); break;
+        case 17: r = b.unary(std::array{Op::Abs, Op::Floor, Op::Frac}[rng() % 3], b.binary(Op::Mul, a, b.constant(3.0f, n))); break;
+        case 18: r = b.ternary(Op::Lerp, a, as_width(pick(), n), as_width(pick(), n)); break;
+        case 19: r = b.unary(Op::Length, b.binary(Op::Add, a, constant(n))); break;
+        case 20: r = b.unary(Op::Normalize, b.binary(Op::Add, a, b.constant(2.0f, n))); break;
         case 0: r = b.binary(Op::Add, a, as_width(pick(), n)); break;
         case 1: r = b.binary(Op::Sub, a, rng() % 2 ? as_width(pick(), n) : constant(n)); break;
         case 2: r = b.binary(Op::Mul, a, as_width(pick(), n)); break;
@@ -88,8 +103,8 @@ double run1(const Program& p, const std::vector<float>& in, int output = 0) {
 
 }  // namespace
 
-TEST(AnalyticDerivatives, RandomSmoothExpressionsMatchCentralDifferences) {
-    int checked = 0;
+TEST(AnalyticDerivatives, RandomExpressionsMatchCentralDifferences) {
+    int checked = 0, kinked = 0;
     for (uint32_t seed = 1; seed <= 300; ++seed) {
         std::mt19937 shape(seed);
         const std::vector<int> widths = {1 + int(shape() % 4), 1 + int(shape() % 4), 1 + int(shape() % 4)};
@@ -127,11 +142,16 @@ TEST(AnalyticDerivatives, RandomSmoothExpressionsMatchCentralDifferences) {
             const float h = 0x1p-10f;
             std::vector<float> plus = at, minus = at;
             for (size_t w = 0; w < words; ++w) plus[w] = at[w] + h * dir[axis][w], minus[w] = at[w] - h * dir[axis][w];
-            // The steps as the float inputs took them.
-            const double fd = (run1(value, plus) - run1(value, minus)) / (2.0 * h);
+            const double f0 = run1(value, at), fp = run1(value, plus), fm = run1(value, minus);
+            const double fd = (fp - fm) / (2.0 * h), right = (fp - f0) / h, left = (f0 - fm) / h;
+            // A kink (or jump) within the step: the one-sided slopes disagree; nothing to compare.
+            if (!(std::fabs(right - left) <= 0.05 * (1 + std::fabs(fd)))) {
+                ++kinked;
+                continue;
+            }
             EXPECT_NEAR(got, fd, 2e-3 * (1 + std::fabs(fd))) << "seed " << seed << " axis " << axis << "\n" << print(derivs);
             ++checked;
         }
     }
-    EXPECT_EQ(checked, 600);
+    EXPECT_GT(checked, 540) << kinked << " checks straddled a kink";
 }

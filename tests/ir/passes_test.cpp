@@ -331,11 +331,13 @@ TEST(AnalyticDerivatives, NoiseThroughItsGradient) {
     EXPECT_NEAR(out, (f(1e-4) - f(-1e-4)) / 2e-4, 1e-6);
 }
 
-// A derivative of something without a rule (here an exp) leaves the program as it was.
+// A derivative of something without a rule (here pow with a varying exponent) leaves the program
+// as it was.
 TEST(AnalyticDerivatives, LeavesProgramsWithUndifferentiableConesAlone) {
     Program p = with_layout(1, 1);
     Builder b(p);
-    b.output(0, b.unary(Op::DerivX, b.unary(Op::Floor, b.unary(Op::Exp, b.input(0)))));
+    const ValueId x = b.input(0);
+    b.output(0, b.unary(Op::DerivX, b.unary(Op::Floor, b.binary(Op::Pow, x, x))));
     const std::string before = print(p);
     EXPECT_FALSE(analytic_derivatives(p));
     EXPECT_EQ(print(p), before);
