@@ -81,6 +81,28 @@ Value* TextureLowering::wrap(Value* i, Value* n, Wrap mode) {
     return i;
 }
 
+// A private function of the module for code many call sites share (it is compiled once): not
+// inlined, the fast calling convention, and the caller's target attributes, with an empty entry
+// block for its body.
+llvm::Function* TextureLowering::declare_shared(const std::string& name, llvm::FunctionType* type) {
+    llvm::Function* f = llvm::Function::Create(type, llvm::Function::PrivateLinkage, name, m_);
+    llvm::Function* caller = b_.GetInsertBlock()->getParent();
+    for (const char* a : {"target-cpu", "target-features", "prefer-vector-width", "min-legal-vector-width"})
+        if (caller->hasFnAttribute(a)) f->addFnAttr(caller->getFnAttribute(a));
+    f->addFnAttr(llvm::Attribute::NoInline);
+    f->setDoesNotThrow();
+    f->setCallingConv(llvm::CallingConv::Fast);
+    llvm::BasicBlock::Create(m_.getContext(), "entry", f);
+    return f;
+}
+
+llvm::CallInst* TextureLowering::call_shared(llvm::Function* f, llvm::ArrayRef<Value*> args) {
+    llvm::CallInst* call = b_.CreateCall(f, args);
+    call->setCallingConv(llvm::CallingConv::Fast);
+    call->setDoesNotThrow();
+    return call;
+}
+
 // One level's filtered lookup is a function of its own, made once per sampler state in the module
 // and called for every lookup and level that shares it: instruction selection, which dominates
 // compile time and grows faster than linearly with block size, then sees one copy instead of
@@ -96,15 +118,9 @@ void TextureLowering::sample_level(const ir::TextureBinding& t, Value* desc, Val
     llvm::Function* f = m_.getFunction(name);
     if (!f) {
         auto* fty = llvm::FunctionType::get(ret, {ptr, vi_, vf_, vf_, vf_, vi_}, false);
-        f = llvm::Function::Create(fty, llvm::Function::PrivateLinkage, name, m_);
-        llvm::Function* caller = b_.GetInsertBlock()->getParent();
-        for (const char* a : {"target-cpu", "target-features", "prefer-vector-width", "min-legal-vector-width"})
-            if (caller->hasFnAttribute(a)) f->addFnAttr(caller->getFnAttribute(a));
-        f->addFnAttr(llvm::Attribute::NoInline);
-        f->setDoesNotThrow();
-        f->setCallingConv(llvm::CallingConv::Fast);
+        f = declare_shared(name, fty);
         llvm::IRBuilderBase::InsertPointGuard guard(b_);
-        b_.SetInsertPoint(llvm::BasicBlock::Create(m_.getContext(), "entry", f));
+        b_.SetInsertPoint(&f->getEntryBlock());
         const Value* args[3] = {f->getArg(2), f->getArg(3), f->getArg(4)};
         Value* result[4] = {nullptr, nullptr, nullptr, nullptr};
         sample_level_inline(t, f->getArg(0), level_zero ? nullptr : f->getArg(1), level_zero, args, dims,
@@ -115,11 +131,9 @@ void TextureLowering::sample_level(const ir::TextureBinding& t, Value* desc, Val
     }
     Value* poison_i = llvm::PoisonValue::get(vi_);
     Value* poison_f = llvm::PoisonValue::get(vf_);
-    llvm::CallInst* call = b_.CreateCall(f, {desc, level ? level : poison_i, const_cast<Value*>(u[0]),
+    llvm::CallInst* call = call_shared(f, {desc, level ? level : poison_i, const_cast<Value*>(u[0]),
                                              dims > 1 ? const_cast<Value*>(u[1]) : poison_f,
                                              dims > 2 ? const_cast<Value*>(u[2]) : poison_f, layer ? layer : poison_i});
-    call->setCallingConv(llvm::CallingConv::Fast);
-    call->setDoesNotThrow();
     for (int c = 0; c < t.channels; ++c) out[c] = b_.CreateExtractValue(call, c);
 }
 
@@ -336,24 +350,16 @@ Value* TextureLowering::noise(const Value* const* p, int n) {
     llvm::Function* f = m_.getFunction(name);
     if (!f) {
         auto* fty = llvm::FunctionType::get(vf_, {vf_, vf_, vf_, vf_}, false);
-        f = llvm::Function::Create(fty, llvm::Function::PrivateLinkage, name, m_);
-        llvm::Function* caller = b_.GetInsertBlock()->getParent();
-        for (const char* a : {"target-cpu", "target-features", "prefer-vector-width", "min-legal-vector-width"})
-            if (caller->hasFnAttribute(a)) f->addFnAttr(caller->getFnAttribute(a));
-        f->addFnAttr(llvm::Attribute::NoInline);
-        f->setDoesNotThrow();
-        f->setCallingConv(llvm::CallingConv::Fast);
+        f = declare_shared(name, fty);
         llvm::IRBuilderBase::InsertPointGuard guard(b_);
-        b_.SetInsertPoint(llvm::BasicBlock::Create(m_.getContext(), "entry", f));
+        b_.SetInsertPoint(&f->getEntryBlock());
         const Value* args[4] = {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3)};
         b_.CreateRet(noise_inline(args, n));
     }
     Value* poison = llvm::PoisonValue::get(vf_);
     Value* a[4];
     for (int c = 0; c < 4; ++c) a[c] = c < n ? const_cast<Value*>(p[c]) : poison;
-    llvm::CallInst* call = b_.CreateCall(f, {a[0], a[1], a[2], a[3]});
-    call->setCallingConv(llvm::CallingConv::Fast);
-    call->setDoesNotThrow();
+    llvm::CallInst* call = call_shared(f, {a[0], a[1], a[2], a[3]});
     return call;
 }
 
@@ -435,15 +441,9 @@ void TextureLowering::noise_gradient(const Value* const* p, int n, Value** out) 
     llvm::Function* f = m_.getFunction(name);
     if (!f) {
         auto* fty = llvm::FunctionType::get(ret, {vf_, vf_, vf_, vf_}, false);
-        f = llvm::Function::Create(fty, llvm::Function::PrivateLinkage, name, m_);
-        llvm::Function* caller = b_.GetInsertBlock()->getParent();
-        for (const char* a : {"target-cpu", "target-features", "prefer-vector-width", "min-legal-vector-width"})
-            if (caller->hasFnAttribute(a)) f->addFnAttr(caller->getFnAttribute(a));
-        f->addFnAttr(llvm::Attribute::NoInline);
-        f->setDoesNotThrow();
-        f->setCallingConv(llvm::CallingConv::Fast);
+        f = declare_shared(name, fty);
         llvm::IRBuilderBase::InsertPointGuard guard(b_);
-        b_.SetInsertPoint(llvm::BasicBlock::Create(m_.getContext(), "entry", f));
+        b_.SetInsertPoint(&f->getEntryBlock());
         const Value* args[4] = {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3)};
         Value* result[4] = {nullptr, nullptr, nullptr, nullptr};
         noise_gradient_inline(args, n, result);
@@ -454,9 +454,7 @@ void TextureLowering::noise_gradient(const Value* const* p, int n, Value** out) 
     Value* poison = llvm::PoisonValue::get(vf_);
     Value* a[4];
     for (int c = 0; c < 4; ++c) a[c] = c < n ? const_cast<Value*>(p[c]) : poison;
-    llvm::CallInst* call = b_.CreateCall(f, {a[0], a[1], a[2], a[3]});
-    call->setCallingConv(llvm::CallingConv::Fast);
-    call->setDoesNotThrow();
+    llvm::CallInst* call = call_shared(f, {a[0], a[1], a[2], a[3]});
     for (int c = 0; c < n; ++c) out[c] = b_.CreateExtractValue(call, c);
 }
 

@@ -24,6 +24,8 @@ public:
     void noise_gradient(const llvm::Value* const* p, int n, llvm::Value** out);
 
 private:
+    llvm::Function* declare_shared(const std::string& name, llvm::FunctionType* type);
+    llvm::CallInst* call_shared(llvm::Function* f, llvm::ArrayRef<llvm::Value*> args);
     llvm::Value* descriptor(const ir::TextureBinding& t, llvm::Value* uniforms);
     llvm::Value* scalar_i32(llvm::Value* desc, size_t offset);
     llvm::Value* level_i32(llvm::Value* desc, size_t array_offset, llvm::Value* level);  // per-lane gather
