@@ -2,7 +2,6 @@
 
 #include <cstdio>
 
-#include <glm/gtc/matrix_transform.hpp>
 
 namespace smash::examples {
 
@@ -54,17 +53,10 @@ void BrdfScene::place(const View& view, const glm::mat4& world) {
 }
 
 void BrdfScene::prepare(const View& view) {
-    place(view, glm::rotate(glm::mat4(1), float(view.t), glm::vec3(0, 1, 0)));
+    place(view, turn(view.t));
 }
 
-void BrdfScene::bind(pipeline::Context& ctx) {
-    ctx.depth_test(true);
-    ctx.depth_write(true);
-    ctx.depth_func(pipeline::DepthFunc::Less);
-    ctx.cull(pipeline::CullMode::None);
-    ctx.clear_color(0, 0, 0, 0);
-    ctx.clear_depth(1);
-}
+void BrdfScene::bind(pipeline::Context& ctx) { bind_scene_state(ctx); }
 
 void BrdfScene::draw(pipeline::Context& ctx) {
     ctx.bind(vertex_shader);

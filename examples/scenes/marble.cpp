@@ -64,7 +64,7 @@ void MarbleScene::place(const View& view, const glm::mat4& world) {
 }
 
 void MarbleScene::prepare(const View& view) {
-    place(view, glm::rotate(glm::mat4(1), float(view.t), glm::vec3(0, 1, 0)));
+    place(view, turn(view.t));
 }
 
 void MarbleScene::bind(pipeline::Context& ctx) {

@@ -16,6 +16,17 @@ glm::mat4 Camera::projection(int width, int height) const {
     return glm::perspective(glm::radians(fov_y_degrees), float(width) / float(height), near_plane, far_plane);
 }
 
+void bind_scene_state(pipeline::Context& ctx, pipeline::CullMode cull) {
+    ctx.depth_test(true);
+    ctx.depth_write(true);
+    ctx.depth_func(pipeline::DepthFunc::Less);
+    ctx.cull(cull);
+    ctx.clear_color(0, 0, 0, 0);
+    ctx.clear_depth(1);
+}
+
+glm::mat4 turn(double t) { return glm::rotate(glm::mat4(1), float(t), glm::vec3(0, 1, 0)); }
+
 const std::vector<SceneInfo>& scene_list() {
     static const std::vector<SceneInfo> list = {
         {"phong", "the paper's Blinn-Phong shaders (5.1, 5.2) with checker kd and striped ks textures",

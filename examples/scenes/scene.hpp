@@ -48,6 +48,12 @@ public:
     virtual size_t triangles() const = 0;
 };
 
+// The state the example scenes draw with: depth test GL_LESS with depth writes, `cull`, cleared
+// to (0, 0, 0, 0) and depth 1.
+void bind_scene_state(pipeline::Context& ctx, pipeline::CullMode cull = pipeline::CullMode::None);
+// A model's turn at animation time t: t radians about y.
+glm::mat4 turn(double t);
+
 struct SceneInfo {
     const char* name;
     const char* summary;

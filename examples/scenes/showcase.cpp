@@ -74,12 +74,7 @@ void ShowcaseScene::prepare(const View& view) {
 }
 
 void ShowcaseScene::bind(pipeline::Context& ctx) {
-    ctx.depth_test(true);
-    ctx.depth_write(true);
-    ctx.depth_func(pipeline::DepthFunc::Less);
-    ctx.cull(pipeline::CullMode::Back);  // every mesh is closed (the ground is seen from above)
-    ctx.clear_color(0, 0, 0, 0);
-    ctx.clear_depth(1);
+    bind_scene_state(ctx, pipeline::CullMode::Back);  // every mesh is closed (the ground is seen from above)
 }
 
 void ShowcaseScene::frame(pipeline::Context& ctx) {

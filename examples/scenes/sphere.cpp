@@ -1,6 +1,5 @@
 #include "sphere.hpp"
 
-#include <glm/gtc/matrix_transform.hpp>
 
 namespace smash::examples {
 
@@ -11,7 +10,7 @@ SphereSceneBase::SphereSceneBase() {
 }
 
 void SphereSceneBase::prepare(const View& view) {
-    model = glm::rotate(glm::mat4(1), float(view.t), glm::vec3(0, 1, 0));
+    model = turn(view.t);
     attrs.modelview = view.camera.view() * model;
     attrs.perspective = view.camera.projection(view.width, view.height);
 }
@@ -24,12 +23,7 @@ void SphereSceneBase::set_tier(ir::Tier tier) {
 void SphereSceneBase::bind_state(pipeline::Context& ctx) {
     ctx.bind(vertex_shader);
     ctx.bind(fragment_shader);
-    ctx.depth_test(true);
-    ctx.depth_write(true);
-    ctx.depth_func(pipeline::DepthFunc::Less);
-    ctx.cull(pipeline::CullMode::None);
-    ctx.clear_color(0, 0, 0, 0);
-    ctx.clear_depth(1);
+    bind_scene_state(ctx);
 }
 
 void SphereSceneBase::frame(pipeline::Context& ctx) {

@@ -74,17 +74,10 @@ void WoodScene::place(const View& view, const glm::mat4& world) {
 }
 
 void WoodScene::prepare(const View& view) {
-    place(view, glm::rotate(glm::mat4(1), float(view.t), glm::vec3(0, 1, 0)));
+    place(view, turn(view.t));
 }
 
-void WoodScene::bind(pipeline::Context& ctx) {
-    ctx.depth_test(true);
-    ctx.depth_write(true);
-    ctx.depth_func(pipeline::DepthFunc::Less);
-    ctx.cull(pipeline::CullMode::None);
-    ctx.clear_color(0, 0, 0, 0);
-    ctx.clear_depth(1);
-}
+void WoodScene::bind(pipeline::Context& ctx) { bind_scene_state(ctx); }
 
 void WoodScene::draw(pipeline::Context& ctx) {
     ctx.bind(vertex_shader);
