@@ -2,7 +2,6 @@
 
 #include <cstdio>
 
-
 namespace smash::examples {
 
 BrdfScene::BrdfScene(ir::Tier tier, int rings, int sides)

@@ -1,6 +1,5 @@
 #include "sphere.hpp"
 
-
 namespace smash::examples {
 
 SphereSceneBase::SphereSceneBase() {
