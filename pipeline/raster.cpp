@@ -56,21 +56,37 @@ inline uint32_t span(const std::array<uint32_t, 4>& from, const std::array<uint3
     return from[size_t(std::clamp(first, 0, 3))] & upto[size_t(std::clamp(last, 0, 3))];
 }
 
-// Eight int64 lanes as one vector (GCC vector extensions: one AVX-512 register, two AVX2 ones):
-// written as loops, GCC unrolled the block's 16 lanes into scalar code.
+// A block's lanes as one vector (GCC vector extensions: 16 int32 lanes are one AVX-512 register,
+// two AVX2 ones; 8 int64 lanes likewise): written as loops, GCC unrolled them into scalar code.
+typedef int32_t i32x16 __attribute__((vector_size(64)));
+typedef uint32_t u32x16 __attribute__((vector_size(64)));
 typedef int64_t i64x8 __attribute__((vector_size(64)));
 typedef uint64_t u64x8 __attribute__((vector_size(64)));
 typedef uint8_t u8x8 __attribute__((vector_size(8)));
+typedef uint8_t u8x16 __attribute__((vector_size(16)));
 
-// Bit k set where lane k of v is negative: the sign bits narrowed to bytes, then the 8 bytes of
-// 0/1 gathered into 8 bits by one multiplication (byte i lands on bit 56 + i, with no carries
-// between the partial products).
+// Eight bytes of 0/1 gathered into 8 bits by one multiplication (byte i lands on bit 56 + i, with
+// no carries between the partial products).
+inline uint32_t byte_bits(uint64_t bytes) { return uint32_t((bytes * 0x0102040810204080ull) >> 56); }
+
+// Bit k set where lane k of v is negative: the sign bits narrowed to bytes, then gathered.
 inline uint32_t negative_lanes(i64x8 v) {
     const u8x8 b = __builtin_convertvector(reinterpret_cast<u64x8>(v) >> 63, u8x8);
     uint64_t bytes;
     std::memcpy(&bytes, &b, 8);
-    return uint32_t((bytes * 0x0102040810204080ull) >> 56);
+    return byte_bits(bytes);
 }
+inline uint32_t negative_lanes(i32x16 v) {
+    const u8x16 b = __builtin_convertvector(reinterpret_cast<u32x16>(v) >> 31, u8x16);
+    uint64_t bytes[2];
+    std::memcpy(bytes, &b, 16);
+    return byte_bits(bytes[0]) | byte_bits(bytes[1]) << 8;
+}
+
+// Edge values within a block in int32: a block's offsets from its first lane stay below this
+// (checked per triangle), and an edge value at the block's first lane is clamped to +-this, which
+// keeps the sign of every lane (|offset| < the clamp) and cannot overflow (2 x the clamp = 2^31).
+constexpr int64_t narrow_edge = int64_t(1) << 30;
 
 inline bool depth_pass(DepthFunc f, float z, float ref) {
     switch (f) {
@@ -191,7 +207,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     // edge shared by two triangles gives its pixels to exactly one of them. The bias turns
     // "E > 0, or E = 0 on a top-left edge" into "E - bias >= 0".
     int64_t A[3], B[3], bias[3], lo[3], hi[3];
-    i64x8 off[3][2];  // lanes 0-7, 8-15
+    bool narrow = true;  // every block offset fits in int32 (see narrow_edge)
     for (int i = 0; i < 3; ++i) {
         const int j = (i + 1) % 3, k = (i + 2) % 3;
         A[i] = Y[j] - Y[k];
@@ -199,11 +215,23 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
         const int64_t dy = Y[k] - Y[j], dx = X[k] - X[j];
         bias[i] = (dy < 0 || (dy == 0 && dx < 0)) ? 0 : 1;
         const int64_t a = A[i] * subpixel, b = B[i] * subpixel;
-        for (int h = 0; h < 2; ++h)
-            for (int q = 0; q < 8; ++q) off[i][h][q] = a * lx[size_t(8 * h + q)] + b * ly[size_t(8 * h + q)];
         // The smallest and largest offset over the block: whole-block accept and reject.
         lo[i] = std::min<int64_t>(0, 3 * a) + std::min<int64_t>(0, 3 * b) - bias[i];
         hi[i] = std::max<int64_t>(0, 3 * a) + std::max<int64_t>(0, 3 * b) - bias[i];
+        narrow &= hi[i] - lo[i] < narrow_edge;
+    }
+    // Each lane's offset from the block's first lane, per edge: in int32 for all but huge
+    // triangles, whose blocks take the int64 path (lanes 0-7, 8-15).
+    i32x16 off32[3];
+    i64x8 off64[3][2];
+    for (int i = 0; i < 3; ++i) {
+        const int64_t a = A[i] * subpixel, b = B[i] * subpixel;
+        if (narrow) {
+            for (int q = 0; q < block_lanes; ++q) off32[i][q] = int32_t(a) * lx[size_t(q)] + int32_t(b) * ly[size_t(q)];
+        } else {
+            for (int h = 0; h < 2; ++h)
+                for (int q = 0; q < 8; ++q) off64[i][h][q] = a * lx[size_t(8 * h + q)] + b * ly[size_t(8 * h + q)];
+        }
     }
     // Barycentrics lambda_i = a_i x + b_i y + c_i (in pixels) for interpolation, never for coverage:
     // from the vertices before snapping, so attributes follow the projected triangle rather
@@ -264,8 +292,14 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
             if (!inside) {
                 const int64_t e0 = e[0] - bias[0], e1 = e[1] - bias[1], e2 = e[2] - bias[2];
                 uint32_t outside_lanes = 0;
-                for (int h = 0; h < 2; ++h)
-                    outside_lanes |= negative_lanes((e0 + off[0][h]) | (e1 + off[1][h]) | (e2 + off[2][h])) << (8 * h);
+                if (narrow) {
+                    const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
+                    outside_lanes = negative_lanes((clamp(e0) + off32[0]) | (clamp(e1) + off32[1]) | (clamp(e2) + off32[2]));
+                } else {
+                    for (int h = 0; h < 2; ++h)
+                        outside_lanes |=
+                            negative_lanes((e0 + off64[0][h]) | (e1 + off64[1][h]) | (e2 + off64[2][h])) << (8 * h);
+                }
                 cov &= ~outside_lanes;
             }
             if (!cov) continue;
@@ -336,25 +370,34 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     if (s.nlanes == batch_lanes) flush();
 }
 
+// Interpolation passes are 8 lanes (one AVX2 register, half an AVX-512 one): a triangle gives a
+// batch about 5 lanes here, so wider passes would mostly compute lanes later ones overwrite.
+constexpr int pass_lanes = 8;
+static_assert(block_lanes % pass_lanes == 0);
+
 // The perspective-correct weights and the interpolated words of batch lanes [a, b), all from one
-// triangle, in whole 16-lane passes (the batch arrays have a block of slack past b; later lanes
-// overwrite it).
+// triangle, in whole passes of pass_lanes (the batch arrays have a block of slack past b; later
+// lanes overwrite it).
 SMASH_HOT void TileJob::interpolate(const TriangleWeights& w, int a, int b) {
     if (a >= b) return;
-    const int e = a + ((b - a + block_lanes - 1) & ~(block_lanes - 1));
+    const int e = a + ((b - a + pass_lanes - 1) & ~(pass_lanes - 1));
     float* __restrict g0 = s.g[0].data();
     float* __restrict g1 = s.g[1].data();
     float* __restrict g2 = s.g[2].data();
+    float* __restrict g3 = s.g[3].data();
     const float* __restrict l0 = s.lam[0].data();
     const float* __restrict l1 = s.lam[1].data();
     const float* __restrict l2 = s.lam[2].data();
-    for (int i = a; i < e; ++i) {
-        const float f0 = l0[i] * w.q[0], f1 = l1[i] * w.q[1], f2 = l2[i] * w.q[2];
-        const float den = f0 + f1 + f2;
-        const float r = den > 0 ? 1.0f / den : 0.0f;
-        g0[i] = f0 * r, g1[i] = f1 * r, g2[i] = f2 * r;
-        s.g[3][i] = r;
-    }
+    const float q0 = w.q[0], q1 = w.q[1], q2 = w.q[2];
+    for (int i0 = a; i0 < e; i0 += pass_lanes)
+        for (int i = i0; i < i0 + pass_lanes; ++i) {
+            const float f0 = l0[i] * q0, f1 = l1[i] * q1, f2 = l2[i] * q2;
+            const float den = f0 + f1 + f2;
+            // Branch-free (so it vectorises): no division by a non-positive sum.
+            const bool inside = den > 0;
+            const float r = inside ? 1.0f / (inside ? den : 1.0f) : 0.0f;
+            g0[i] = f0 * r, g1[i] = f1 * r, g2[i] = f2 * r, g3[i] = r;
+        }
     const size_t na = l.interp.size();
     for (size_t j = 0; j < na; ++j) {
         // As for depth: exact where the attribute is constant over the triangle. Infinite
@@ -362,13 +405,14 @@ SMASH_HOT void TileJob::interpolate(const TriangleWeights& w, int a, int b) {
         const float a0 = w.attr[0][j], a1 = w.attr[1][j], a2 = w.attr[2][j], d1 = a1 - a0, d2 = a2 - a0;
         float* __restrict dst = interp_dst[j];
         if (std::isfinite(d1) && std::isfinite(d2)) {
-            for (int i = a; i < e; ++i) dst[i] = a0 + g1[i] * d1 + g2[i] * d2;
+            for (int i0 = a; i0 < e; i0 += pass_lanes)
+                for (int i = i0; i < i0 + pass_lanes; ++i) dst[i] = a0 + g1[i] * d1 + g2[i] * d2;
         } else {
-            for (int i = a; i < e; ++i) dst[i] = g0[i] * a0 + g1[i] * a1 + g2[i] * a2;
+            for (int i0 = a; i0 < e; i0 += pass_lanes)
+                for (int i = i0; i < i0 + pass_lanes; ++i) dst[i] = g0[i] * a0 + g1[i] * a1 + g2[i] * a2;
         }
     }
     // Derivatives: dg_k = (df_k - g_k sum df) / sum f, so d(attr) = sum_k dg_k attr_k.
-    const float* __restrict r = s.g[3].data();
     for (size_t j = 0; j < l.derivatives.size(); ++j) {
         const Link::Derivative& d = l.derivatives[j];
         const float a0 = w.attr[0][d.attr], a1 = w.attr[1][d.attr], a2 = w.attr[2][d.attr];
@@ -377,11 +421,14 @@ SMASH_HOT void TileJob::interpolate(const TriangleWeights& w, int a, int b) {
         float* __restrict dst = deriv_dst[j];
         if (std::isfinite(a1 - a0) && std::isfinite(a2 - a0)) {
             // sum_k (df_k - g_k sd) r attr_k with attr_k - a0 (the weights' derivatives sum to 0)
-            const float c1 = df[1] * (a1 - a0) + df[2] * (a2 - a0);
-            for (int i = a; i < e; ++i) dst[i] = (c1 - sd * (g1[i] * (a1 - a0) + g2[i] * (a2 - a0))) * r[i];
+            const float d1 = a1 - a0, d2 = a2 - a0, c1 = df[1] * d1 + df[2] * d2;
+            for (int i0 = a; i0 < e; i0 += pass_lanes)
+                for (int i = i0; i < i0 + pass_lanes; ++i) dst[i] = (c1 - sd * (g1[i] * d1 + g2[i] * d2)) * g3[i];
         } else {
             const float c = df[0] * a0 + df[1] * a1 + df[2] * a2;
-            for (int i = a; i < e; ++i) dst[i] = (c - sd * (g0[i] * a0 + g1[i] * a1 + g2[i] * a2)) * r[i];
+            for (int i0 = a; i0 < e; i0 += pass_lanes)
+                for (int i = i0; i < i0 + pass_lanes; ++i)
+                    dst[i] = (c - sd * (g0[i] * a0 + g1[i] * a1 + g2[i] * a2)) * g3[i];
         }
     }
 }

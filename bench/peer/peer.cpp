@@ -35,12 +35,13 @@ struct Options {
     std::vector<int> threads{1, 2};
     std::string dump;
     bool llvmpipe = true;
+    std::string only_scene, only_tier;  // empty: all
 };
 
 [[noreturn]] void usage() {
     std::fprintf(stderr,
                  "usage: peer [--frames N] [--warmup N] [--threads 1,2] [--dump DIR] [--reference-threads N]\n"
-                 "            [--no-llvmpipe]\n");
+                 "            [--no-llvmpipe] [--scene phong|marble] [--tier accurate|fast]\n");
     std::exit(2);
 }
 
@@ -62,6 +63,10 @@ Options parse(int argc, char** argv) {
             o.dump = value();
         else if (a == "--no-llvmpipe")
             o.llvmpipe = false;
+        else if (a == "--scene")
+            o.only_scene = value();
+        else if (a == "--tier")
+            o.only_tier = value();
         else if (a == "--threads") {
             o.threads = parse_int_list(value());
         } else
@@ -117,6 +122,9 @@ int main(int argc, char** argv) {
         for (bool fast : {false, true})
             for (int s = 0; s < 2; ++s)
                 for (int threads : o.threads) {
+                    if ((!o.only_scene.empty() && o.only_scene != shading_name(shadings[s])) ||
+                        (!o.only_tier.empty() && o.only_tier != (fast ? "fast" : "accurate")))
+                        continue;
                     Image img;
                     SmashRow r{shadings[s], threads, fast, {}, {}, 0, {}};
                     r.t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);

@@ -40,6 +40,28 @@ bool inside(const double (&x)[3], const double (&y)[3], int px, int py) {
     return true;
 }
 
+// Draws the triangle in both windings and checks every pixel of the 64x64 framebuffer against
+// inside(); returns the pixels it covers (both windings).
+size_t expect_coverage_exact(pipeline::Context& ctx, const double (&x)[3], const double (&y)[3], int n) {
+    size_t covered = 0;
+    for (int winding = 0; winding < 2; ++winding) {
+        ctx.clear(true, true);
+        std::vector<V> t;
+        for (int k : {0, winding ? 2 : 1, winding ? 1 : 2}) t.push_back(at_window(x[k], y[k]));
+        draw(ctx, t);
+        const std::vector<uint8_t> got = coverage(ctx);
+        for (int py = 0; py < 64; ++py)
+            for (int px = 0; px < 64; ++px) {
+                const bool want = inside(x, y, px, py);
+                EXPECT_EQ(got[py * 64 + px], want)
+                    << "triangle " << n << " winding " << winding << " pixel (" << px << ", " << py << ")";
+                if (got[py * 64 + px] != want) return covered;
+                covered += want;
+            }
+    }
+    return covered;
+}
+
 struct Raster : ::testing::Test {
     void SetUp() override {
         SmBindShader(pass_vertex_shader());
@@ -64,22 +86,32 @@ TEST_F(Raster, CoveredPixelsEqualAnIndependentInsideTest) {
         }
         if (n % 7 == 0) y[1] = y[0];  // horizontal edges: the top/bottom tie
         if (n % 5 == 0) x[2] = x[1];  // vertical edges: the left/right tie
-        for (int winding = 0; winding < 2; ++winding) {
-            ctx.clear(true, true);
-            std::vector<V> t;
-            for (int k : {0, winding ? 2 : 1, winding ? 1 : 2}) t.push_back(at_window(x[k], y[k]));
-            draw(ctx, t);
-            const std::vector<uint8_t> got = coverage(ctx);
-            for (int py = 0; py < 64; ++py)
-                for (int px = 0; px < 64; ++px) {
-                    const bool want = inside(x, y, px, py);
-                    ASSERT_EQ(got[py * 64 + px], want) << "triangle " << n << " winding " << winding << " pixel (" << px
-                                                      << ", " << py << ")";
-                    total += want;
-                }
-        }
+        total += expect_coverage_exact(ctx, x, y, n);
     }
     EXPECT_GT(total, 50000u);  // the triangles did cover something
+}
+
+// Edge values of blocks are computed in int32 unless a triangle's edges are too long for it
+// (|A| + |B| beyond ~5461 pixels), then in int64: triangles on both sides of that limit, each
+// with a vertex near the framebuffer so that its edges cross it.
+TEST_F(Raster, CoverageIsExactOnBothSidesOfTheInt32EdgeLimit) {
+    auto ctx = make_context(64, 64, 1, 16);
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<int> near(-8 * 256, 72 * 256), far(-3600 * 256, 3600 * 256);
+    size_t total = 0, narrow = 0, wide = 0;
+    for (int n = 0; n < 200; ++n) {
+        double x[3], y[3];
+        x[0] = near(rng) / 256.0, y[0] = near(rng) / 256.0;
+        for (int k = 1; k < 3; ++k) x[k] = x[0] + far(rng) / 256.0, y[k] = y[0] + far(rng) / 256.0;
+        double longest = 0;  // max over edges of |dx| + |dy|, in pixels
+        for (int i = 0; i < 3; ++i)
+            longest = std::max(longest, std::fabs(x[(i + 1) % 3] - x[i]) + std::fabs(y[(i + 1) % 3] - y[i]));
+        (longest * 3 * 256 * 256 < double(1 << 30) ? narrow : wide) += 1;
+        total += expect_coverage_exact(ctx, x, y, n);
+    }
+    EXPECT_GT(narrow, 40u);
+    EXPECT_GT(wide, 40u);
+    EXPECT_GT(total, 100000u);
 }
 
 namespace {
