@@ -56,31 +56,55 @@ inline uint32_t span(const std::array<uint32_t, 4>& from, const std::array<uint3
     return from[size_t(std::clamp(first, 0, 3))] & upto[size_t(std::clamp(last, 0, 3))];
 }
 
-// A block's lanes as one vector (GCC vector extensions: 16 int32 lanes are one AVX-512 register,
-// two AVX2 ones; 8 int64 lanes likewise): written as loops, GCC unrolled them into scalar code.
-typedef int32_t i32x16 __attribute__((vector_size(64)));
-typedef uint32_t u32x16 __attribute__((vector_size(64)));
+// Half a block's lanes as one vector (GCC vector extensions): 8 int32 or float lanes are one AVX2
+// register; 8 int64 lanes one AVX-512 register or two AVX2 ones. Written as loops, GCC unrolled
+// them into scalar code; 16-lane int32 vectors it spilled to the stack without 512-bit registers.
+// The helpers take and return these by value, always inlined into the hot functions: GCC's note
+// that such values pass differently with and without AVX-512 concerns no call that is made.
+#pragma GCC diagnostic ignored "-Wpsabi"
+#define SMASH_INLINE inline __attribute__((always_inline))
+typedef int32_t i32x8 __attribute__((vector_size(32)));
+typedef uint32_t u32x8 __attribute__((vector_size(32)));
+typedef uint32_t u32x4 __attribute__((vector_size(16)));
+typedef float f32x4 __attribute__((vector_size(16)));
+typedef float f32x8 __attribute__((vector_size(32)));
 typedef int64_t i64x8 __attribute__((vector_size(64)));
 typedef uint64_t u64x8 __attribute__((vector_size(64)));
-typedef uint8_t u8x8 __attribute__((vector_size(8)));
-typedef uint8_t u8x16 __attribute__((vector_size(16)));
 
-// Eight bytes of 0/1 gathered into 8 bits by one multiplication (byte i lands on bit 56 + i, with
-// no carries between the partial products).
-inline uint32_t byte_bits(uint64_t bytes) { return uint32_t((bytes * 0x0102040810204080ull) >> 56); }
-
-// Bit k set where lane k of v is negative: the sign bits narrowed to bytes, then gathered.
-inline uint32_t negative_lanes(i64x8 v) {
-    const u8x8 b = __builtin_convertvector(reinterpret_cast<u64x8>(v) >> 63, u8x8);
-    uint64_t bytes;
-    std::memcpy(&bytes, &b, 8);
-    return byte_bits(bytes);
+// Bit k set where lane k of v is negative: each sign bit shifted to its lane's bit, then the lanes
+// ORed together by halving (a movemask, in shuffles GCC compiles well for any target).
+SMASH_INLINE uint32_t negative_lanes(i32x8 v) {
+    constexpr u32x8 bit = {0, 1, 2, 3, 4, 5, 6, 7};
+    const u32x8 b = (reinterpret_cast<u32x8>(v) >> 31) << bit;
+    u32x4 h = __builtin_shufflevector(b, b, 0, 1, 2, 3) | __builtin_shufflevector(b, b, 4, 5, 6, 7);
+    h |= __builtin_shufflevector(h, h, 2, 3, 0, 1);
+    return h[0] | h[1];
 }
-inline uint32_t negative_lanes(i32x16 v) {
-    const u8x16 b = __builtin_convertvector(reinterpret_cast<u32x16>(v) >> 31, u8x16);
-    uint64_t bytes[2];
-    std::memcpy(bytes, &b, 16);
-    return byte_bits(bytes[0]) | byte_bits(bytes[1]) << 8;
+SMASH_INLINE uint32_t negative_lanes(i64x8 v) {
+    const u32x8 narrowed = __builtin_convertvector(reinterpret_cast<u64x8>(v) >> 32, u32x8);
+    return negative_lanes(reinterpret_cast<i32x8>(narrowed));
+}
+
+// Half a 4x4 block of a row-major buffer in lane order: rows 2h and 2h + 1 are lanes 8h .. 8h + 7
+// (lane k at row lane_y(k), column lane_x(k)), and back.
+SMASH_INLINE f32x8 load_half_block(const float* p, size_t stride) {
+    f32x4 r0, r1;
+    std::memcpy(&r0, p, sizeof r0);
+    std::memcpy(&r1, p + stride, sizeof r1);
+    return __builtin_shufflevector(r0, r1, 0, 1, 4, 5, 2, 3, 6, 7);
+}
+SMASH_INLINE void store_half_block(float* p, size_t stride, f32x8 v) {
+    const f32x4 r0 = __builtin_shufflevector(v, v, 0, 1, 4, 5), r1 = __builtin_shufflevector(v, v, 2, 3, 6, 7);
+    std::memcpy(p, &r0, sizeof r0);
+    std::memcpy(p + stride, &r1, sizeof r1);
+}
+static_assert(lane_x(2) == 0 && lane_y(2) == 1 && lane_x(4) == 2 && lane_y(4) == 0 && lane_x(8) == 0 && lane_y(8) == 2,
+              "load_half_block's order");
+
+// -1 in the lanes of a half block whose bit is set in m.
+SMASH_INLINE i32x8 lanes_of(uint32_t m) {
+    constexpr i32x8 bit = {1 << 0, 1 << 1, 1 << 2, 1 << 3, 1 << 4, 1 << 5, 1 << 6, 1 << 7};
+    return (int32_t(m) & bit) != 0;
 }
 
 // Edge values within a block in int32: a block's offsets from its first lane stay below this
@@ -222,12 +246,14 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     }
     // Each lane's offset from the block's first lane, per edge: in int32 for all but huge
     // triangles, whose blocks take the int64 path (lanes 0-7, 8-15).
-    i32x16 off32[3];
+    i32x8 off32[3][2];
     i64x8 off64[3][2];
     for (int i = 0; i < 3; ++i) {
         const int64_t a = A[i] * subpixel, b = B[i] * subpixel;
         if (narrow) {
-            for (int q = 0; q < block_lanes; ++q) off32[i][q] = int32_t(a) * lx[size_t(q)] + int32_t(b) * ly[size_t(q)];
+            for (int h = 0; h < 2; ++h)
+                for (int q = 0; q < 8; ++q)
+                    off32[i][h][q] = int32_t(a) * lx[size_t(8 * h + q)] + int32_t(b) * ly[size_t(8 * h + q)];
         } else {
             for (int h = 0; h < 2; ++h)
                 for (int q = 0; q < 8; ++q) off64[i][h][q] = a * lx[size_t(8 * h + q)] + b * ly[size_t(8 * h + q)];
@@ -294,7 +320,9 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                 uint32_t outside_lanes = 0;
                 if (narrow) {
                     const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
-                    outside_lanes = negative_lanes((clamp(e0) + off32[0]) | (clamp(e1) + off32[1]) | (clamp(e2) + off32[2]));
+                    const int32_t n0 = clamp(e0), n1 = clamp(e1), n2 = clamp(e2);
+                    for (int h = 0; h < 2; ++h)
+                        outside_lanes |= negative_lanes((n0 + off32[0][h]) | (n1 + off32[1][h]) | (n2 + off32[2][h])) << (8 * h);
                 } else {
                     for (int h = 0; h < 2; ++h)
                         outside_lanes |=
@@ -321,7 +349,20 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                 uint32_t pass = 0;
                 float* const zrow = fb.depth(bx, by);
                 const size_t stride = size_t(fb.width());
-                for (uint32_t m = cov; m; m &= m - 1) {
+                // The whole block in vectors where it lies inside the buffer (blocks never straddle
+                // tiles, so the lanes it rewrites unchanged are this thread's).
+                if ((less || c.func == DepthFunc::LEqual) && bx + 3 < fb.width() && by + 3 < fb.height()) {
+                    for (int h = 0; h < 2; ++h) {
+                        float* const zh = zrow + 2 * h * stride;
+                        f32x8 zv;
+                        std::memcpy(&zv, z + 8 * h, sizeof zv);
+                        const f32x8 zb = load_half_block(zh, stride);
+                        const i32x8 passv = (less ? zv < zb : zv <= zb) & lanes_of(cov >> (8 * h));
+                        const uint32_t p = negative_lanes(passv);
+                        if (write && p) store_half_block(zh, stride, passv ? zv : zb);
+                        pass |= p << (8 * h);
+                    }
+                } else for (uint32_t m = cov; m; m &= m - 1) {
                     const int k = std::countr_zero(m);
                     float* zb = zrow + size_t(ly[k]) * stride + lx[k];
                     if (less ? z[k] < *zb : depth_pass(c.func, z[k], *zb)) {

@@ -2,6 +2,8 @@
 // rejected fragments) and the late test when the fragment shader moves depth.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "pipeline/pipeline_helpers.hpp"
 
 using namespace smash;
@@ -106,4 +108,49 @@ TEST_F(Depth, DepthMaskOffTestsWithoutWriting) {
     frame(far_q, near_q);
     EXPECT_EQ(u_at(30, 30), 0.25f);
     EXPECT_EQ(z_at(30, 30), 1.0f);
+}
+
+// The early test runs on whole 4x4 blocks in vectors for Less and LEqual, and per fragment for the
+// other functions and for blocks that reach past the framebuffer's edge: a 61x43 framebuffer
+// (edge blocks per fragment) and a 64x48 one (all blocks in vectors) render the same overlapping
+// triangles to the same colour and depth bits wherever both have pixels, for every function.
+TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> xy(-8, 72), z(-0.9, 0.9), u(0, 1);
+    std::vector<V> tris;
+    for (int n = 0; n < 400; ++n) {
+        const double cx = xy(rng), cy = xy(rng);
+        for (int k = 0; k < 3; ++k) {
+            const double d = n % 3 == 0 ? 6 : 30;  // small and large triangles
+            tris.push_back(at_window(cx + d * (u(rng) - 0.5), cy + d * (u(rng) - 0.5), z(rng), float(u(rng))));
+        }
+        if (n % 10 == 0) tris.insert(tris.end(), tris.end() - 3, tris.end());  // equal depths
+    }
+    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual, pipeline::DepthFunc::Greater,
+                                  pipeline::DepthFunc::GEqual, pipeline::DepthFunc::NotEqual}) {
+        const float clear_z = f == pipeline::DepthFunc::Greater || f == pipeline::DepthFunc::GEqual ? 0.0f : 1.0f;
+        std::vector<float> color[2], depth[2];
+        size_t rejected[2];
+        for (int v = 0; v < 2; ++v) {
+            pipeline::Context c = v ? make_context(64, 48, 1, 16) : make_context(61, 43, 1, 16);
+            c.viewport(0, 0, 64, 64);
+            c.depth_test(true);
+            c.depth_func(f);
+            c.clear_depth(clear_z);
+            c.clear(true, true);
+            draw(c, tris);
+            for (int y = 0; y < 43; ++y)
+                for (int x = 0; x < 61; ++x) {
+                    const float* p = c.framebuffer().color(x, y);
+                    color[v].insert(color[v].end(), p, p + 4);
+                    depth[v].push_back(*c.framebuffer().depth(x, y));
+                }
+            rejected[v] = c.stats().fragments_early_z_rejected;
+        }
+        EXPECT_EQ(color[0], color[1]) << "depth function " << int(f);
+        EXPECT_EQ(depth[0], depth[1]) << "depth function " << int(f);
+        if (f != pipeline::DepthFunc::NotEqual) {
+            EXPECT_GT(rejected[0], 1000u) << "depth function " << int(f) << ": the triangles hardly overlap";
+        }
+    }
 }
