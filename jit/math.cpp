@@ -21,7 +21,8 @@ MathLowering::MathLowering(llvm::IRBuilder<>& b, llvm::Module& m, int width, ir:
     vf_ = llvm::FixedVectorType::get(b.getFloatTy(), width);
     vd_ = llvm::FixedVectorType::get(b.getDoubleTy(), width);
     vi_ = llvm::FixedVectorType::get(b.getInt32Ty(), width);
-    own_fast_ = tier == ir::Tier::Fast && Engine::get().has_feature("fma");
+    has_fma_ = Engine::get().has_feature("fma");
+    own_fast_ = tier == ir::Tier::Fast && has_fma_;
     avx512_ = width == 16;
 }
 
@@ -477,6 +478,12 @@ Value* MathLowering::fast_log2(Value* x) {
     Value *e, *p;
     log_parts(x, &e, &p);
     return log_specials(x, fma(p, splat(0x1.715476p+0f), e));
+}
+
+Value* MathLowering::lod_log2(Value* x) { return has_fma_ ? fast_log2(x) : sleef("log2", "u10", x); }
+
+Value* MathLowering::mul_add(Value* a, Value* b, Value* c) {
+    return has_fma_ ? fma(a, b, c) : b_.CreateFAdd(b_.CreateFMul(a, b), c);
 }
 
 // pow = exp2(y log2|x|) with the fast log2 and exp2, then C99's special values:

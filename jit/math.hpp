@@ -29,6 +29,12 @@ public:
     void normalize(const llvm::Value* const* a, int n, llvm::Value** out);
     void cross(const llvm::Value* const* a, const llvm::Value* const* b, llvm::Value** out);
 
+    // log2 for texture LOD: the fast tier's inline log2 where the target has FMA, whatever the
+    // tier (within 1 ULP: far finer than the 8 LOD-fraction bits PRECISION.md asks), else SLEEF's.
+    llvm::Value* lod_log2(llvm::Value* x);
+    // a * b + c: one FMA where the target has it (rounded once), else a multiply and an add.
+    llvm::Value* mul_add(llvm::Value* a, llvm::Value* b, llvm::Value* c);
+
     // Param2us: a packed word (as float bits) to two floats, and back.
     void unpack_u16(llvm::Value* word, llvm::Value** lo_hi);
     llvm::Value* pack_u16(llvm::Value* lo, llvm::Value* hi);
@@ -68,6 +74,7 @@ private:
     llvm::Module& m_;
     int width_;
     ir::Tier tier_;
+    bool has_fma_ = false;
     bool own_fast_ = false;  // fast tier with the inline polynomials (needs FMA)
     bool avx512_ = false;    // width 16: AVX-512 getexp/getmant/scalef/rsqrt14/rcp14
     std::string isa_;

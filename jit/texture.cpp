@@ -184,30 +184,35 @@ void TextureLowering::sample_level_inline(const ir::TextureBinding& t, Value* de
         idx[a][0] = wrap(i0[a], n[a], wraps[a]);
         if (linear) idx[a][1] = wrap(b_.CreateAdd(i0[a], isplat(1)), n[a], wraps[a]);
     }
+    // Per axis, the weights of the texel below and above; RGBA8 bytes are scaled by 1/255 through
+    // the first axis's weights (nearest filtering: through the one texel's weight).
+    const bool unorm8 = static_cast<ir::TexelFormat>(t.format) == ir::TexelFormat::Unorm8;
+    Value* wts[3][2] = {};
+    for (int a = 0; a < dims && linear; ++a) {
+        wts[a][0] = b_.CreateFSub(fsplat(1.0f), f[a]), wts[a][1] = f[a];
+        if (a == 0 && unorm8)
+            for (Value*& w : wts[a]) w = b_.CreateFMul(w, fsplat(1.0f / 255.0f));
+    }
     for (int c = 0; c < t.channels; ++c) out[c] = nullptr;
     for (int k = 0; k < corners; ++k) {
-        Value* w = nullptr;
-        for (int a = 0; a < dims && linear; ++a) {
-            Value* wa = (k >> a) & 1 ? f[a] : b_.CreateFSub(fsplat(1.0f), f[a]);
-            w = w ? b_.CreateFMul(w, wa) : wa;
-        }
+        Value* w = linear ? nullptr : unorm8 ? fsplat(1.0f / 255.0f) : nullptr;
+        for (int a = 0; a < dims && linear; ++a) w = w ? b_.CreateFMul(w, wts[a][(k >> a) & 1]) : wts[a][(k >> a) & 1];
         // texel = offset + ((z * height + y) * width + x), z the 3D slice or the cube face.
         Value* z = dims == 3 ? idx[2][(k >> 2) & 1] : layer ? layer : isplat(0);
         Value* y = dims >= 2 ? idx[1][(k >> 1) & 1] : isplat(0);
         Value* h = dims >= 2 ? n[1] : isplat(1);
         Value* texel = b_.CreateAdd(offset, b_.CreateAdd(b_.CreateMul(b_.CreateAdd(b_.CreateMul(z, h), y), n[0]), idx[0][k & 1]));
-        Value* packed = static_cast<ir::TexelFormat>(t.format) == ir::TexelFormat::Unorm8 ? gather_i32(texels, texel) : nullptr;
+        Value* packed = unorm8 ? gather_i32(texels, texel) : nullptr;
         Value* word = packed ? nullptr : b_.CreateShl(texel, 2);
         for (int c = 0; c < t.channels; ++c) {
             Value* g;
-            if (packed) {  // byte c of the RGBA8 word, / 255
+            if (packed) {  // byte c of the RGBA8 word
                 Value* byte = b_.CreateAnd(c ? b_.CreateLShr(packed, isplat(8 * c)) : packed, isplat(255));
-                g = b_.CreateFMul(b_.CreateUIToFP(byte, vf_), fsplat(1.0f / 255.0f));
+                g = b_.CreateUIToFP(byte, vf_);
             } else {
                 g = gather_f32(texels, c ? b_.CreateAdd(word, isplat(c)) : word);
             }
-            Value* term = w ? b_.CreateFMul(w, g) : g;
-            out[c] = out[c] ? b_.CreateFAdd(out[c], term) : term;
+            out[c] = !w ? g : out[c] ? math_.mul_add(w, g, out[c]) : b_.CreateFMul(w, g);
         }
     }
 }
@@ -269,7 +274,7 @@ void TextureLowering::sample(const ir::TextureBinding& t, Value* uniforms, const
     Value* c[4];
     sample_level(t, desc, l0, false, u, dims, layer, wraps, a);
     sample_level(t, desc, l1, false, u, dims, layer, wraps, c);
-    for (int k = 0; k < t.channels; ++k) out[k] = b_.CreateFAdd(a[k], b_.CreateFMul(frac, b_.CreateFSub(c[k], a[k])));
+    for (int k = 0; k < t.channels; ++k) out[k] = math_.mul_add(frac, b_.CreateFSub(c[k], a[k]), a[k]);
 }
 
 // log2 of the larger squared derivative length in texels, halved: the level whose texels match
@@ -289,7 +294,7 @@ Value* TextureLowering::lod(const ir::TextureBinding& t, Value* uniforms, const 
         sy = sy ? b_.CreateFAdd(sy, b_.CreateFMul(y, y)) : b_.CreateFMul(y, y);
     }
     Value* rho2 = b_.CreateSelect(b_.CreateFCmpOGT(sx, sy), sx, sy);
-    Value* l = b_.CreateFMul(fsplat(0.5f), math_.elementwise(ir::Op::Log2, rho2, nullptr, nullptr));
+    Value* l = b_.CreateFMul(fsplat(0.5f), math_.lod_log2(rho2));
     Value* top = b_.CreateVectorSplat(
         width_, b_.CreateSIToFP(b_.CreateSub(scalar_i32(desc, offsetof(ir::TextureData, levels)), b_.getInt32(1)), b_.getFloatTy()));
     l = b_.CreateMinNum(b_.CreateMaxNum(l, fsplat(0.0f)), top);
