@@ -85,8 +85,8 @@ void build_levels(Storage& s, ir::TextureKind kind, bool mipmapped, bool unorm8)
         ++d.levels;
     }
     if (unorm8) {
-        s.packed.resize(s.texels.size() / 4);
-        for (size_t i = 0; i < s.packed.size(); ++i) {
+        s.packed.assign(s.texels.size() / 4 + 1, 0);  // + the readable word TextureData promises
+        for (size_t i = 0; i + 1 < s.packed.size(); ++i) {
             uint32_t w = 0;
             for (int c = 0; c < 4; ++c) w |= static_cast<uint32_t>(std::lround(s.texels[4 * i + c] * 255.0f)) << (8 * c);
             s.packed[i] = w;

@@ -193,27 +193,73 @@ void TextureLowering::sample_level_inline(const ir::TextureBinding& t, Value* de
         if (a == 0 && unorm8)
             for (Value*& w : wts[a]) w = b_.CreateFMul(w, fsplat(1.0f / 255.0f));
     }
+    // The corners' texel indices: offset + ((z * height + y) * width + x), z the 3D slice or the
+    // cube face; row[k] without the x.
+    Value* row[8];
+    for (int k = 0; k < corners; ++k) {
+        Value* z = dims == 3 ? idx[2][(k >> 2) & 1] : layer ? layer : isplat(0);
+        Value* y = dims >= 2 ? idx[1][(k >> 1) & 1] : isplat(0);
+        Value* h = dims >= 2 ? n[1] : isplat(1);
+        row[k] = b_.CreateAdd(offset, b_.CreateMul(b_.CreateAdd(b_.CreateMul(z, h), y), n[0]));
+    }
+    Value* packed[8] = {};
+    if (unorm8 && linear) fetch_pairs(texels, row, idx[0], corners, packed);
     for (int c = 0; c < t.channels; ++c) out[c] = nullptr;
     for (int k = 0; k < corners; ++k) {
         Value* w = linear ? nullptr : unorm8 ? fsplat(1.0f / 255.0f) : nullptr;
         for (int a = 0; a < dims && linear; ++a) w = w ? b_.CreateFMul(w, wts[a][(k >> a) & 1]) : wts[a][(k >> a) & 1];
-        // texel = offset + ((z * height + y) * width + x), z the 3D slice or the cube face.
-        Value* z = dims == 3 ? idx[2][(k >> 2) & 1] : layer ? layer : isplat(0);
-        Value* y = dims >= 2 ? idx[1][(k >> 1) & 1] : isplat(0);
-        Value* h = dims >= 2 ? n[1] : isplat(1);
-        Value* texel = b_.CreateAdd(offset, b_.CreateAdd(b_.CreateMul(b_.CreateAdd(b_.CreateMul(z, h), y), n[0]), idx[0][k & 1]));
-        Value* packed = unorm8 ? gather_i32(texels, texel) : nullptr;
-        Value* word = packed ? nullptr : b_.CreateShl(texel, 2);
+        Value* texel = b_.CreateAdd(row[k], idx[0][k & 1]);
+        if (unorm8 && !packed[k]) packed[k] = gather_i32(texels, texel);
+        Value* word = unorm8 ? nullptr : b_.CreateShl(texel, 2);
         for (int c = 0; c < t.channels; ++c) {
             Value* g;
-            if (packed) {  // byte c of the RGBA8 word
-                Value* byte = b_.CreateAnd(c ? b_.CreateLShr(packed, isplat(8 * c)) : packed, isplat(255));
+            if (unorm8) {  // byte c of the RGBA8 word
+                Value* byte = b_.CreateAnd(c ? b_.CreateLShr(packed[k], isplat(8 * c)) : packed[k], isplat(255));
                 g = b_.CreateUIToFP(byte, vf_);
             } else {
                 g = gather_f32(texels, c ? b_.CreateAdd(word, isplat(c)) : word);
             }
             out[c] = !w ? g : out[c] ? math_.mul_add(w, g, out[c]) : b_.CreateFMul(w, g);
         }
+    }
+}
+
+// The RGBA8 words of bilinear corners k (x index x[k & 1] in row[k]) in pairs: the two texels of a
+// row are neighbours (x[1] = x[0] +- 1) or one texel (clamped, mirrored at an edge) in all lanes
+// but those a repeat wraps around the edge, so one 64-bit gather at the smaller index reads both.
+// (TextureData keeps a readable word after the last texel for the pair at the very end.) Lanes
+// whose texels are apart take single gathers, in a block entered only when some lane needs it.
+void TextureLowering::fetch_pairs(Value* texels, Value* const* row, Value* const* x, int corners, Value** out) {
+    auto* pairs_type = llvm::FixedVectorType::get(b_.getInt64Ty(), width_);
+    Value* lo = b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, x[0], x[1]);
+    Value* d = b_.CreateSub(x[1], x[0]);
+    Value* high[2] = {b_.CreateICmpEQ(d, isplat(-1)), b_.CreateICmpEQ(d, isplat(1))};  // x[i] = lo + 1
+    for (int k = 0; k < corners; k += 2) {
+        Value* ptrs = b_.CreateInBoundsGEP(b_.getInt32Ty(), texels, b_.CreateAdd(row[k], lo));
+        Value* pair = b_.CreateMaskedGather(pairs_type, ptrs, llvm::Align(4));
+        Value* first = b_.CreateTrunc(pair, vi_);
+        Value* second = b_.CreateTrunc(b_.CreateLShr(pair, 32), vi_);
+        for (int i = 0; i < 2; ++i) out[k + i] = b_.CreateSelect(high[i], second, first);
+    }
+    Value* apart = b_.CreateICmpUGT(b_.CreateAdd(d, isplat(1)), isplat(2));  // |d| > 1
+    llvm::BasicBlock* from = b_.GetInsertBlock();
+    llvm::Function* f = from->getParent();
+    llvm::BasicBlock* fix = llvm::BasicBlock::Create(m_.getContext(), "texels_apart", f);
+    llvm::BasicBlock* done = llvm::BasicBlock::Create(m_.getContext(), "texels_fetched", f);
+    b_.CreateCondBr(b_.CreateOrReduce(apart), fix, done);
+    b_.SetInsertPoint(fix);
+    Value* fixed[8];
+    for (int k = 0; k < corners; ++k) {
+        Value* ptrs = b_.CreateInBoundsGEP(b_.getInt32Ty(), texels, b_.CreateAdd(row[k], x[k & 1]));
+        fixed[k] = b_.CreateMaskedGather(vi_, ptrs, llvm::Align(4), apart, out[k]);
+    }
+    b_.CreateBr(done);
+    b_.SetInsertPoint(done);
+    for (int k = 0; k < corners; ++k) {
+        llvm::PHINode* phi = b_.CreatePHI(vi_, 2);
+        phi->addIncoming(out[k], from);
+        phi->addIncoming(fixed[k], fix);
+        out[k] = phi;
     }
 }
 

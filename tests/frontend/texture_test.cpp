@@ -426,15 +426,22 @@ TEST(Noise, TexturePathForUnitsWithoutNoise) {
     RecordProperty("noise_texture_max_error", std::to_string(worst));
 }
 
-TEST(Texture, Unorm8StorageReadsLikeQuantizedFloats) {
+// Every wrap mode: the kernels read a row's two RGBA8 texels with one 64-bit load where they are
+// neighbours, and separately where a repeat wraps around the edge (checked against the
+// interpreter by run()).
+class Unorm8Wraps : public ::testing::TestWithParam<Wrap> {};
+
+TEST_P(Unorm8Wraps, StorageReadsLikeQuantizedFloats) {
+    const Wrap wrap = GetParam();
     const int w = 32, h = 16;
     std::vector<float> texels = pattern(w, h, 1, 3), quantized = texels;
     for (float& v : quantized) v = std::round(v * 255.0f) / 255.0f;
-    SmTexture2D<3> bytes("bytes", SmSampler::with(Wrap::Mirror, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
-    SmTexture2D<3> floats("floats", SmSampler::with(Wrap::Mirror, Filter::Linear, MipFilter::Linear));
+    const std::string tag = std::to_string(int(wrap));
+    SmTexture2D<3> bytes(("bytes" + tag).c_str(), SmSampler::with(wrap, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
+    SmTexture2D<3> floats(("floats" + tag).c_str(), SmSampler::with(wrap, Filter::Linear, MipFilter::Linear));
     bytes.load(texels.data(), w, h);       // rounded to 8 bits on upload, every level too
     floats.load(quantized.data(), w, h);
-    SmShader s = SmBeginShader(1, "unorm8");
+    SmShader s = SmBeginShader(1, ("unorm8_" + tag).c_str());
     {
         SmInputTexCoord2f uv;
         SmOutputColor3f a, b;
@@ -460,6 +467,8 @@ TEST(Texture, Unorm8StorageReadsLikeQuantizedFloats) {
     const auto c0 = run(s, centre, 2e-6, true);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(c0[c][0], c0[3 + c][0], 1.2e-7);  // byte * (1/255) vs v / 255: 1 ulp
 }
+
+INSTANTIATE_TEST_SUITE_P(Texture, Unorm8Wraps, ::testing::Values(Wrap::Repeat, Wrap::Clamp, Wrap::Mirror));
 
 TEST(Texture, ExplicitLevelInAnyStage) {
     // Level k of a 4x4 checker's chain: level 0 alternates 0/1, level 1 and 2 are 0.5.

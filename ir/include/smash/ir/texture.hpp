@@ -21,6 +21,8 @@ inline constexpr int max_levels = 16;
 // The texels of every level in the binding's format (channels beyond the texture's are 0), level
 // after level; within a level x fastest, then y, then z (the cube face, +X -X +Y -Y +Z -Z). Level
 // k + 1 is max(1, size >> 1) per axis (cube faces stay 6). Immutable while a kernel may read it.
+// Unorm8 storage has one readable word after its last texel: kernels read the two texels of a
+// bilinear row with one 64-bit load, which at the last texel reaches one word past it.
 struct TextureData {
     const void* texels = nullptr;
     int32_t levels = 1;
