@@ -42,7 +42,7 @@ void VertexStore::prepare(size_t n, int nwords, int nattrs) {
         win.resize(capacity);
         code.resize(capacity);
     }
-    if (attrs.size() < n * size_t(nattrs)) attrs.resize(n * size_t(nattrs));
+    if (attrs.size() < n * size_t(nattrs) + attr_slack) attrs.resize(n * size_t(nattrs) + attr_slack);
     count = n;
 }
 

@@ -99,6 +99,10 @@ struct Link {
     int skipped_words = 0;     // vertex output words not computed and not interpolated
 };
 
+// Readable floats after the last vertex's words in VertexStore::attrs and ClipStore::attrs: the
+// rasterizer loads a triangle's words 8 at a time.
+inline constexpr size_t attr_slack = 8;
+
 // Vertices of one draw after the vertex units: the last unit's output words (SoA) and the
 // window-space data the rasterizer needs.
 struct VertexStore {
@@ -106,7 +110,8 @@ struct VertexStore {
     int words = 0;
     std::vector<float> data;  // word k of vertex i at data[k * capacity + i]
     std::vector<float> attrs; // the words the fragment shader reads, Link::interp order, AoS:
-                              // one triangle's gather touches 3 short runs, not 3 x n arrays
+                              // one triangle's gather touches 3 short runs, not 3 x n arrays;
+                              // attr_slack floats past the last vertex
     std::vector<Window> win;
     std::vector<uint8_t> code;
     float* word(int k) { return data.data() + size_t(k) * capacity; }
@@ -117,7 +122,7 @@ struct VertexStore {
 // Vertices that clipping made, per chunk: window data and the interpolated words (AoS).
 struct ClipStore {
     std::vector<Window> win;
-    std::vector<float> attrs;  // Link::interp.size() floats per vertex
+    std::vector<float> attrs;  // Link::interp.size() floats per vertex (attr_slack more once set up)
     void clear() { win.clear(), attrs.clear(); }
 };
 
@@ -160,6 +165,10 @@ struct ThreadScratch {
     std::array<std::array<float, batch_lanes + block_lanes>, 3> lam{};
     std::array<std::array<float, batch_lanes + block_lanes>, 4> g{};
     int nlanes = 0;
+    // The triangle being interpolated, per word: vertex 0's value, the differences to vertices 1
+    // and 2, and whether both are finite (-1) or not (0); rounded up to 8 words.
+    std::vector<float> tri_a0, tri_d1, tri_d2;
+    std::vector<int32_t> tri_finite;
     // Vertex stage: SoA inputs and outputs of chained units.
     std::vector<float> vin, vmid;
     Stats stats;

@@ -30,9 +30,6 @@ constexpr auto table(int (*f)(int)) {
 }
 constexpr std::array<int32_t, block_lanes> lx = table([](int k) { return lane_x(k); });
 constexpr std::array<int32_t, block_lanes> ly = table([](int k) { return lane_y(k); });
-alignas(64) constexpr float lxf[block_lanes] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
-alignas(64) constexpr float lyf[block_lanes] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
-static_assert(lxf[5] == float(lane_x(5)) && lyf[9] == float(lane_y(9)) && lxf[14] == float(lane_x(14)));
 
 // Lanes in column c / row r of a block.
 constexpr uint32_t lanes_where(const std::array<int32_t, block_lanes>& t, int v) {
@@ -70,6 +67,7 @@ typedef float f32x4 __attribute__((vector_size(16)));
 typedef float f32x8 __attribute__((vector_size(32)));
 typedef int64_t i64x8 __attribute__((vector_size(64)));
 typedef uint64_t u64x8 __attribute__((vector_size(64)));
+typedef uint8_t u8x8 __attribute__((vector_size(8)));
 
 // Bit k set where lane k of v is negative: each sign bit shifted to its lane's bit, then the lanes
 // ORed together by halving (a movemask, in shuffles GCC compiles well for any target).
@@ -85,6 +83,20 @@ SMASH_INLINE uint32_t negative_lanes(i64x8 v) {
     return negative_lanes(reinterpret_cast<i32x8>(narrowed));
 }
 
+SMASH_INLINE f32x8 load8(const float* p) {
+    f32x8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+SMASH_INLINE void store8(float* p, f32x8 v) { std::memcpy(p, &v, sizeof v); }
+SMASH_INLINE f32x8 splat8(float v) { return f32x8{} + v; }
+
+// Lane coordinates of a block's halves as vectors.
+constexpr f32x8 lane_xf[2] = {{0, 1, 0, 1, 2, 3, 2, 3}, {0, 1, 0, 1, 2, 3, 2, 3}};
+constexpr f32x8 lane_yf[2] = {{0, 0, 1, 1, 0, 0, 1, 1}, {2, 2, 3, 3, 2, 2, 3, 3}};
+constexpr i32x8 lane_xi[2] = {{0, 1, 0, 1, 2, 3, 2, 3}, {0, 1, 0, 1, 2, 3, 2, 3}};
+constexpr i32x8 lane_yi[2] = {{0, 0, 1, 1, 0, 0, 1, 1}, {2, 2, 3, 3, 2, 2, 3, 3}};
+
 // Half a 4x4 block of a row-major buffer in lane order: rows 2h and 2h + 1 are lanes 8h .. 8h + 7
 // (lane k at row lane_y(k), column lane_x(k)), and back.
 SMASH_INLINE f32x8 load_half_block(const float* p, size_t stride) {
@@ -98,8 +110,16 @@ SMASH_INLINE void store_half_block(float* p, size_t stride, f32x8 v) {
     std::memcpy(p, &r0, sizeof r0);
     std::memcpy(p + stride, &r1, sizeof r1);
 }
-static_assert(lane_x(2) == 0 && lane_y(2) == 1 && lane_x(4) == 2 && lane_y(4) == 0 && lane_x(8) == 0 && lane_y(8) == 2,
-              "load_half_block's order");
+constexpr bool lane_vectors_ok = [] {
+    for (int k = 0; k < block_lanes; ++k)
+        if (lane_xi[k / 8][k % 8] != lane_x(k) || lane_yi[k / 8][k % 8] != lane_y(k) ||
+            lane_xf[k / 8][k % 8] != float(lane_x(k)) || lane_yf[k / 8][k % 8] != float(lane_y(k)))
+            return false;
+    return true;
+}();
+static_assert(lane_vectors_ok && lane_x(2) == 0 && lane_y(2) == 1 && lane_x(4) == 2 && lane_y(4) == 0 &&
+                  lane_x(8) == 0 && lane_y(8) == 2,
+              "the lane vectors and load_half_block's order");
 
 // -1 in the lanes of a half block whose bit is set in m.
 SMASH_INLINE i32x8 lanes_of(uint32_t m) {
@@ -127,11 +147,31 @@ inline bool depth_pass(DepthFunc f, float z, float ref) {
 
 enum class Packing : uint8_t { Blocks, Quads, Lanes };
 
-constexpr std::array<uint32_t, block_lanes> lane_pos = [] {
-    std::array<uint32_t, block_lanes> t{};
-    for (int k = 0; k < block_lanes; ++k) t[k] = uint32_t(lane_x(k)) | uint32_t(lane_y(k)) << 16;
+// A lane's position in its block, packed as the position word (x | y << 16), per half block.
+constexpr u32x8 lane_pos8[2] = {u32x8(lane_xi[0] | lane_yi[0] << 16), u32x8(lane_xi[1] | lane_yi[1] << 16)};
+
+// Lane indices of the set bits of an 8-bit mask, in order, then zeros: a compress by permutation.
+constexpr auto compress_table = [] {
+    std::array<std::array<uint8_t, 8>, 256> t{};
+    for (int m = 0; m < 256; ++m)
+        for (int k = 0, n = 0; k < 8; ++k)
+            if (m >> k & 1) t[size_t(m)][size_t(n++)] = uint8_t(k);
     return t;
 }();
+SMASH_INLINE i32x8 compress_indices(uint32_t m8) {
+    u8x8 b;
+    std::memcpy(&b, compress_table[m8].data(), sizeof b);
+    return __builtin_convertvector(b, i32x8);
+}
+
+// Sets bits [a, b) of a bit array.
+inline void set_bits(uint32_t* words, int a, int b) {
+    while (a < b) {
+        const int bit = a % 32, n = std::min(32 - bit, b - a);
+        words[a / 32] |= (n == 32 ? ~0u : (1u << n) - 1) << bit;
+        a += n;
+    }
+}
 
 
 struct TileJob {
@@ -251,9 +291,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     for (int i = 0; i < 3; ++i) {
         const int64_t a = A[i] * subpixel, b = B[i] * subpixel;
         if (narrow) {
-            for (int h = 0; h < 2; ++h)
-                for (int q = 0; q < 8; ++q)
-                    off32[i][h][q] = int32_t(a) * lx[size_t(8 * h + q)] + int32_t(b) * ly[size_t(8 * h + q)];
+            for (int h = 0; h < 2; ++h) off32[i][h] = int32_t(a) * lane_xi[h] + int32_t(b) * lane_yi[h];
         } else {
             for (int h = 0; h < 2; ++h)
                 for (int q = 0; q < 8; ++q) off64[i][h][q] = a * lx[size_t(8 * h + q)] + b * ly[size_t(8 * h + q)];
@@ -269,14 +307,15 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
         const double x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
         const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
         const int64_t snapped = A[0] * (X[0] - X[1]) + B[0] * (Y[0] - Y[1]);
-        const double inv_area = 1.0 / area, inv_snapped = double(subpixel) / double(snapped);
+        const bool kept = area * double(snapped) > 0;
+        const double inv = kept ? 1.0 / area : double(subpixel) / double(snapped);
         for (int i = 0; i < 3; ++i) {
             const int j = (i + 1) % 3, k = (i + 2) % 3;
-            if (area * double(snapped) > 0) {
-                pa[i] = (y[j] - y[k]) * inv_area, pb[i] = (x[k] - x[j]) * inv_area;
+            if (kept) {
+                pa[i] = (y[j] - y[k]) * inv, pb[i] = (x[k] - x[j]) * inv;
                 pc[i] = -(pa[i] * x[j] + pb[i] * y[j]);
             } else {
-                pa[i] = double(A[i]) * inv_snapped, pb[i] = double(B[i]) * inv_snapped;
+                pa[i] = double(A[i]) * inv, pb[i] = double(B[i]) * inv;
                 pc[i] = -(pa[i] * X[j] + pb[i] * Y[j]) / subpixel;
             }
         }
@@ -299,17 +338,24 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     float* const pdst = s.in[l.pos_in].data();  // packed u16 pairs, bit for bit
     int seg = s.nlanes;  // this triangle's first batch lane not yet interpolated
     const int bx0 = px0 & ~3, by0 = py0 & ~3;
+    // Edge values at each block's first pixel centre: at the row's first block, then stepped by
+    // 4 pixels (exact in int64).
+    const int64_t sx0 = int64_t(bx0) * subpixel + half;
+    int64_t step[3];
+    for (int i = 0; i < 3; ++i) step[i] = A[i] * 4 * subpixel;
     for (int by = by0; by <= py1; by += 4) {
         const uint32_t rows = span(rows_from, rows_upto, py0 - by, py1 - by);
         const int64_t sy = int64_t(by) * subpixel + half;
+        int64_t e[3];
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3;
+            e[i] = A[i] * (sx0 - X[j]) + B[i] * (sy - Y[j]) - step[i];
+        }
         for (int bx = bx0; bx <= px1; bx += 4) {
             ++st.blocks_tested;
-            const int64_t sx = int64_t(bx) * subpixel + half;
-            int64_t e[3];
             bool outside = false, inside = true;
             for (int i = 0; i < 3; ++i) {
-                const int j = (i + 1) % 3;
-                e[i] = A[i] * (sx - X[j]) + B[i] * (sy - Y[j]);
+                e[i] += step[i];
                 outside |= e[i] + hi[i] < 0;
                 inside &= e[i] + lo[i] >= 0;
             }
@@ -337,13 +383,17 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
             const double cx = bx + 0.5, cy = by + 0.5;  // the block's first pixel centre
             const float l0 = float(pa[0] * cx + pb[0] * cy + pc[0]), l1 = float(pa[1] * cx + pb[1] * cy + pc[1]),
                         l2 = float(pa[2] * cx + pb[2] * cy + pc[2]);
-            for (int k = 0; k < block_lanes; ++k) {
-                lam0[k] = l0 + dlx[0] * lxf[k] + dly[0] * lyf[k];
-                lam1[k] = l1 + dlx[1] * lxf[k] + dly[1] * lyf[k];
-                lam2[k] = l2 + dlx[2] * lxf[k] + dly[2] * lyf[k];
+            for (int h = 0; h < 2; ++h) {
+                const f32x8 m0 = l0 + dlx[0] * lane_xf[h] + dly[0] * lane_yf[h];
+                const f32x8 m1 = l1 + dlx[1] * lane_xf[h] + dly[1] * lane_yf[h];
+                const f32x8 m2 = l2 + dlx[2] * lane_xf[h] + dly[2] * lane_yf[h];
                 // v0 + l1 (v1 - v0) + l2 (v2 - v0): the weights sum to 1 only up to rounding, so this
                 // form keeps a constant exact (and a plane's depth where two vertices agree).
-                z[k] = std::min(std::max(z0 + lam1[k] * (z1 - z0) + lam2[k] * (z2 - z0), zmin), zmax);
+                // Clamped as std::min(std::max(.., zmin), zmax), NaN staying NaN.
+                f32x8 zh = z0 + m1 * (z1 - z0) + m2 * (z2 - z0);
+                zh = zh < zmin ? splat8(zmin) : zh;
+                zh = zmax < zh ? splat8(zmax) : zh;
+                store8(lam0 + 8 * h, m0), store8(lam1 + 8 * h, m1), store8(lam2 + 8 * h, m2), store8(z + 8 * h, zh);
             }
             if (early && test) {
                 uint32_t pass = 0;
@@ -394,15 +444,29 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                 flush();
                 seg = 0;
             }
-            // The lanes taken, packed: barycentrics, depth, position and coverage.
+            // The lanes taken, packed by permuting each half block (8 lanes stored, the batch
+            // arrays' slack taking those past the last): barycentrics, depth, position.
             const uint32_t block_pos = uint32_t(bx) | uint32_t(by) << 16;
             int n = s.nlanes;
-            for (uint32_t m = take; m; m &= m - 1, ++n) {
-                const int k = std::countr_zero(m);
-                s.lam[0][n] = lam0[k], s.lam[1][n] = lam1[k], s.lam[2][n] = lam2[k];
-                zdst[n] = z[k];
-                pdst[n] = std::bit_cast<float>(block_pos + lane_pos[k]);
-                if (cov >> k & 1) s.mask[n / 32] |= 1u << (n % 32);
+            for (int h = 0; h < 2; ++h) {
+                const uint32_t t8 = take >> (8 * h) & 0xffu;
+                if (!t8) continue;
+                const i32x8 idx = compress_indices(t8);
+                store8(&s.lam[0][n], __builtin_shuffle(load8(lam0 + 8 * h), idx));
+                store8(&s.lam[1][n], __builtin_shuffle(load8(lam1 + 8 * h), idx));
+                store8(&s.lam[2][n], __builtin_shuffle(load8(lam2 + 8 * h), idx));
+                store8(zdst + n, __builtin_shuffle(load8(z + 8 * h), idx));
+                const u32x8 pos = __builtin_shuffle(block_pos + lane_pos8[h], reinterpret_cast<const u32x8&>(idx));
+                std::memcpy(pdst + n, &pos, sizeof pos);
+                n += std::popcount(t8);
+            }
+            // Coverage: every lane taken is covered, or (blocks, quads) the covered ones among them.
+            if (take == cov) {
+                set_bits(s.mask.data(), s.nlanes, n);
+            } else {
+                int k = s.nlanes;
+                for (uint32_t m = take; m; m &= m - 1, ++k)
+                    if (cov >> std::countr_zero(m) & 1) s.mask[k / 32] |= 1u << (k % 32);
             }
             s.nlanes = n;
         }
@@ -414,7 +478,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
 // Interpolation passes are 8 lanes (one AVX2 register, half an AVX-512 one): a triangle gives a
 // batch about 5 lanes here, so wider passes would mostly compute lanes later ones overwrite.
 constexpr int pass_lanes = 8;
-static_assert(block_lanes % pass_lanes == 0);
+static_assert(block_lanes % pass_lanes == 0 && sizeof(f32x8) == pass_lanes * sizeof(float));
 
 // The perspective-correct weights and the interpolated words of batch lanes [a, b), all from one
 // triangle, in whole passes of pass_lanes (the batch arrays have a block of slack past b; later
@@ -422,54 +486,61 @@ static_assert(block_lanes % pass_lanes == 0);
 SMASH_HOT void TileJob::interpolate(const TriangleWeights& w, int a, int b) {
     if (a >= b) return;
     const int e = a + ((b - a + pass_lanes - 1) & ~(pass_lanes - 1));
-    float* __restrict g0 = s.g[0].data();
-    float* __restrict g1 = s.g[1].data();
-    float* __restrict g2 = s.g[2].data();
-    float* __restrict g3 = s.g[3].data();
-    const float* __restrict l0 = s.lam[0].data();
-    const float* __restrict l1 = s.lam[1].data();
-    const float* __restrict l2 = s.lam[2].data();
+    float* const g0 = s.g[0].data();
+    float* const g1 = s.g[1].data();
+    float* const g2 = s.g[2].data();
+    float* const g3 = s.g[3].data();
     const float q0 = w.q[0], q1 = w.q[1], q2 = w.q[2];
-    for (int i0 = a; i0 < e; i0 += pass_lanes)
-        for (int i = i0; i < i0 + pass_lanes; ++i) {
-            const float f0 = l0[i] * q0, f1 = l1[i] * q1, f2 = l2[i] * q2;
-            const float den = f0 + f1 + f2;
-            // Branch-free (so it vectorises): no division by a non-positive sum.
-            const bool inside = den > 0;
-            const float r = inside ? 1.0f / (inside ? den : 1.0f) : 0.0f;
-            g0[i] = f0 * r, g1[i] = f1 * r, g2[i] = f2 * r, g3[i] = r;
-        }
+    for (int i = a; i < e; i += pass_lanes) {
+        const f32x8 f0 = load8(&s.lam[0][i]) * q0, f1 = load8(&s.lam[1][i]) * q1, f2 = load8(&s.lam[2][i]) * q2;
+        const f32x8 den = f0 + f1 + f2;
+        // No division by a non-positive sum: weights 0 there.
+        const i32x8 inside = den > 0;
+        const f32x8 r = inside ? 1.0f / (inside ? den : splat8(1.0f)) : f32x8{};
+        store8(g0 + i, f0 * r), store8(g1 + i, f1 * r), store8(g2 + i, f2 * r), store8(g3 + i, r);
+    }
+    // The triangle's words 8 at a time (the vertex stores keep attr_slack floats past the last).
+    // As for depth, a0 + g1 (a1 - a0) + g2 (a2 - a0) is exact where the word is constant over the
+    // triangle; infinite words (inf - inf) take the weighted sum, which carries the infinity.
     const size_t na = l.interp.size();
+    float* const ta0 = s.tri_a0.data();
+    float* const td1 = s.tri_d1.data();
+    float* const td2 = s.tri_d2.data();
+    int32_t* const tfin = s.tri_finite.data();
+    for (size_t j0 = 0; j0 < na; j0 += 8) {
+        const f32x8 v0 = load8(w.attr[0] + j0), d1 = load8(w.attr[1] + j0) - v0, d2 = load8(w.attr[2] + j0) - v0;
+        const i32x8 finite = (d1 - d1 == 0) & (d2 - d2 == 0);
+        store8(ta0 + j0, v0), store8(td1 + j0, d1), store8(td2 + j0, d2);
+        std::memcpy(tfin + j0, &finite, sizeof finite);
+    }
     for (size_t j = 0; j < na; ++j) {
-        // As for depth: exact where the attribute is constant over the triangle. Infinite
-        // attributes (inf - inf) keep the weighted sum, which carries the infinity.
-        const float a0 = w.attr[0][j], a1 = w.attr[1][j], a2 = w.attr[2][j], d1 = a1 - a0, d2 = a2 - a0;
-        float* __restrict dst = interp_dst[j];
-        if (std::isfinite(d1) && std::isfinite(d2)) {
-            for (int i0 = a; i0 < e; i0 += pass_lanes)
-                for (int i = i0; i < i0 + pass_lanes; ++i) dst[i] = a0 + g1[i] * d1 + g2[i] * d2;
+        const float a0 = ta0[j], d1 = td1[j], d2 = td2[j];
+        float* const dst = interp_dst[j];
+        if (tfin[j]) {
+            for (int i = a; i < e; i += pass_lanes) store8(dst + i, a0 + load8(g1 + i) * d1 + load8(g2 + i) * d2);
         } else {
-            for (int i0 = a; i0 < e; i0 += pass_lanes)
-                for (int i = i0; i < i0 + pass_lanes; ++i) dst[i] = g0[i] * a0 + g1[i] * a1 + g2[i] * a2;
+            const float a1 = w.attr[1][j], a2 = w.attr[2][j];
+            for (int i = a; i < e; i += pass_lanes)
+                store8(dst + i, load8(g0 + i) * a0 + load8(g1 + i) * a1 + load8(g2 + i) * a2);
         }
     }
     // Derivatives: dg_k = (df_k - g_k sum df) / sum f, so d(attr) = sum_k dg_k attr_k.
     for (size_t j = 0; j < l.derivatives.size(); ++j) {
         const Link::Derivative& d = l.derivatives[j];
-        const float a0 = w.attr[0][d.attr], a1 = w.attr[1][d.attr], a2 = w.attr[2][d.attr];
+        const float a0 = ta0[d.attr], d1 = td1[d.attr], d2 = td2[d.attr];
         const float* df = d.axis ? w.dfy : w.dfx;
         const float sd = df[0] + df[1] + df[2];
-        float* __restrict dst = deriv_dst[j];
-        if (std::isfinite(a1 - a0) && std::isfinite(a2 - a0)) {
+        float* const dst = deriv_dst[j];
+        if (tfin[d.attr]) {
             // sum_k (df_k - g_k sd) r attr_k with attr_k - a0 (the weights' derivatives sum to 0)
-            const float d1 = a1 - a0, d2 = a2 - a0, c1 = df[1] * d1 + df[2] * d2;
-            for (int i0 = a; i0 < e; i0 += pass_lanes)
-                for (int i = i0; i < i0 + pass_lanes; ++i) dst[i] = (c1 - sd * (g1[i] * d1 + g2[i] * d2)) * g3[i];
+            const float c1 = df[1] * d1 + df[2] * d2;
+            for (int i = a; i < e; i += pass_lanes)
+                store8(dst + i, (c1 - sd * (load8(g1 + i) * d1 + load8(g2 + i) * d2)) * load8(g3 + i));
         } else {
+            const float a1 = w.attr[1][d.attr], a2 = w.attr[2][d.attr];
             const float c = df[0] * a0 + df[1] * a1 + df[2] * a2;
-            for (int i0 = a; i0 < e; i0 += pass_lanes)
-                for (int i = i0; i < i0 + pass_lanes; ++i)
-                    dst[i] = (c - sd * (g0[i] * a0 + g1[i] * a1 + g2[i] * a2)) * g3[i];
+            for (int i = a; i < e; i += pass_lanes)
+                store8(dst + i, (c - sd * (load8(g0 + i) * a0 + load8(g1 + i) * a1 + load8(g2 + i) * a2)) * load8(g3 + i));
         }
     }
 }
@@ -489,6 +560,9 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     for (auto& w : s.in) w.resize(batch_lanes + block_lanes);
     for (auto& w : s.out) w.resize(batch_lanes + block_lanes);
     s.zeros.resize(batch_lanes + block_lanes, 0.0f);
+    const size_t words8 = (l.interp.size() + 7) & ~size_t(7);
+    for (auto* v : {&s.tri_a0, &s.tri_d1, &s.tri_d2}) v->resize(words8);
+    s.tri_finite.resize(words8);
     s.in_ptr.assign(nin, s.zeros.data());
     for (int w : l.interp) s.in_ptr[w] = s.in[w].data();
     s.in_ptr[l.depth_in] = s.in[l.depth_in].data();

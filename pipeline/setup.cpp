@@ -173,6 +173,7 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
         }
         bin(c, ch, sc, v[0], v[1], v[2], vs.win[v[0]], vs.win[v[1]], vs.win[v[2]]);
     }
+    if (!ch.clip.win.empty()) ch.clip.attrs.resize(ch.clip.attrs.size() + attr_slack);
 }
 
 }  // namespace smash::pipeline::detail
