@@ -422,8 +422,11 @@ Value* TextureLowering::noise_inline(const Value* const* p, int n) {
     Value* frac[4];
     noise_lattice(p, n, dims, cell, frac);
     // The interpolation: in double in the accurate tier (the float version errs by up to
-    // ~1.4e-6, above the 2^-20 bound; the fractions are exact, so double leaves only the final
-    // rounding), in float in the fast tier (well inside 2^-11).
+    // ~1.4e-6, above the 2^-20 bound), in float in the fast tier (well inside 2^-11). The corner
+    // gradients' dot products are sums of 2 (3 in 4D) signed fractions, exact but for their
+    // float rounding (< 2^-23 each): taken in float in both tiers, with their selects, then
+    // widened; the interpolation between them is convex, so the accurate tier stays below
+    // 2^-22 + the final rounding.
     const bool wide = tier_ == ir::Tier::Accurate;
     llvm::Type* ft = wide ? static_cast<llvm::Type*>(llvm::FixedVectorType::get(b_.getDoubleTy(), width_)) : vf_;
     auto k = [&](double v) { return llvm::ConstantFP::get(ft, v); };
@@ -444,9 +447,8 @@ Value* TextureLowering::noise_inline(const Value* const* p, int n) {
     auto widen = [&](Value* v) { return wide ? b_.CreateFPExt(v, ft) : v; };
     if (dims == 4) {
         // The 4D extension (ir::reference_noise4): three permutation levels, then grad4.
-        Value* f[4];
         Value* fade4[4];
-        for (int a = 0; a < 4; ++a) f[a] = widen(frac[a]), fade4[a] = fade(f[a]);
+        for (int a = 0; a < 4; ++a) fade4[a] = fade(widen(frac[a]));
         auto grad4 = [&](Value* hash, Value* const* q) {
             Value* h = b_.CreateAnd(hash, isplat(31));
             Value* a = b_.CreateSelect(b_.CreateICmpSLT(h, isplat(24)), q[0], q[1]);
@@ -462,24 +464,23 @@ Value* TextureLowering::noise_inline(const Value* const* p, int n) {
         noise_hashes(cell, 4, hash);
         for (int ci = 0; ci < 16; ++ci) {
             Value* q[4];
-            for (int a = 0; a < 4; ++a) q[a] = (ci >> a) & 1 ? b_.CreateFSub(f[a], k(1)) : f[a];
-            corner[ci] = grad4(hash[ci], q);
+            for (int a = 0; a < 4; ++a) q[a] = (ci >> a) & 1 ? b_.CreateFSub(frac[a], fsplat(1.0f)) : frac[a];
+            corner[ci] = widen(grad4(hash[ci], q));
         }
         for (int a = 0, m = 16; a < 4; ++a, m /= 2)
             for (int j = 0; j < m / 2; ++j) corner[j] = lerp(fade4[a], corner[2 * j], corner[2 * j + 1]);
         Value* r = b_.CreateFMul(corner[0], k(ir::noise_4d_scale));
         return wide ? b_.CreateFPTrunc(r, vf_) : r;
     }
-    Value *x = widen(frac[0]), *y = widen(frac[1]), *z = widen(frac[2]);
-    Value *x1 = b_.CreateFSub(x, k(1)), *y1 = b_.CreateFSub(y, k(1)), *z1 = b_.CreateFSub(z, k(1));
-    Value *u = fade(x), *v = fade(y), *w = fade(z);
+    Value *x = frac[0], *y = frac[1], *z = frac[2];  // exact fractions, and their complements
+    Value *x1 = b_.CreateFSub(x, fsplat(1.0f)), *y1 = b_.CreateFSub(y, fsplat(1.0f)), *z1 = b_.CreateFSub(z, fsplat(1.0f));
+    Value *u = fade(widen(x)), *v = fade(widen(y)), *w = fade(widen(z));
     Value* h[8];  // corner (bx, by, bz) at bx + 2 by + 4 bz
     noise_hashes(cell, 3, h);
+    auto g = [&](int c, Value* gx, Value* gy, Value* gz) { return widen(grad(h[c], gx, gy, gz)); };
     Value* r = lerp(w,
-                    lerp(v, lerp(u, grad(h[0], x, y, z), grad(h[1], x1, y, z)),
-                         lerp(u, grad(h[2], x, y1, z), grad(h[3], x1, y1, z))),
-                    lerp(v, lerp(u, grad(h[4], x, y, z1), grad(h[5], x1, y, z1)),
-                         lerp(u, grad(h[6], x, y1, z1), grad(h[7], x1, y1, z1))));
+                    lerp(v, lerp(u, g(0, x, y, z), g(1, x1, y, z)), lerp(u, g(2, x, y1, z), g(3, x1, y1, z))),
+                    lerp(v, lerp(u, g(4, x, y, z1), g(5, x1, y, z1)), lerp(u, g(6, x, y1, z1), g(7, x1, y1, z1))));
     return wide ? b_.CreateFPTrunc(r, vf_) : r;
 }
 
