@@ -129,9 +129,11 @@ void reference_sample(const TextureBinding& b, const TextureData& t, const doubl
         const int l0 = static_cast<int>(std::floor(l));
         const int l1 = std::min(l0 + 1, t.levels - 1);
         const double f = l - l0;
+        // A level of weight 0 is not read (so an integral lod reads one level, whatever the
+        // next holds).
         sample_level(b, t, l0, u, dims, layer, wraps, a);
-        sample_level(b, t, l1, u, dims, layer, wraps, bb);
-        for (int c = 0; c < 4; ++c) out[c] = a[c] + f * (bb[c] - a[c]);
+        if (f > 0) sample_level(b, t, l1, u, dims, layer, wraps, bb);
+        for (int c = 0; c < 4; ++c) out[c] = f > 0 ? a[c] + f * (bb[c] - a[c]) : a[c];
         break;
     }
     }

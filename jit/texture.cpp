@@ -316,11 +316,30 @@ void TextureLowering::sample(const ir::TextureBinding& t, Value* uniforms, const
     Value* frac = b_.CreateFSub(l, fl);
     Value* l0 = b_.CreateFPToSI(fl, vi_);
     Value* l1 = b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, b_.CreateAdd(l0, isplat(1)), b_.CreateVectorSplat(width_, top_i));
+    // The second level only where its weight is not 0 (magnified lanes, l = 0, read one), and
+    // only when some lane needs it.
     Value* a[4];
     Value* c[4];
     sample_level(t, desc, l0, false, u, dims, layer, wraps, a);
+    Value* blend = b_.CreateFCmpOGT(frac, fsplat(0.0f));
+    llvm::BasicBlock* from = b_.GetInsertBlock();
+    llvm::Function* f = from->getParent();
+    llvm::BasicBlock* second = llvm::BasicBlock::Create(m_.getContext(), "second_level", f);
+    llvm::BasicBlock* done = llvm::BasicBlock::Create(m_.getContext(), "levels_done", f);
+    b_.CreateCondBr(b_.CreateOrReduce(blend), second, done);
+    b_.SetInsertPoint(second);
     sample_level(t, desc, l1, false, u, dims, layer, wraps, c);
-    for (int k = 0; k < t.channels; ++k) out[k] = math_.mul_add(frac, b_.CreateFSub(c[k], a[k]), a[k]);
+    for (int k = 0; k < t.channels; ++k)
+        c[k] = b_.CreateSelect(blend, math_.mul_add(frac, b_.CreateFSub(c[k], a[k]), a[k]), a[k]);
+    llvm::BasicBlock* second_end = b_.GetInsertBlock();
+    b_.CreateBr(done);
+    b_.SetInsertPoint(done);
+    for (int k = 0; k < t.channels; ++k) {
+        llvm::PHINode* phi = b_.CreatePHI(vf_, 2);
+        phi->addIncoming(a[k], from);
+        phi->addIncoming(c[k], second_end);
+        out[k] = phi;
+    }
 }
 
 // log2 of the larger squared derivative length in texels, halved: the level whose texels match

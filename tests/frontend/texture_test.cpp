@@ -75,7 +75,9 @@ std::vector<std::vector<float>> run(const SmShader& s, const std::vector<std::ve
         else oracle.run(pin[0], u.data(), pout[0]);
         for (int q = 0; q < lanes; ++q)
             for (int w = 0; w < oracle.output_components(); ++w)
-                EXPECT_NEAR(out[w][l + q], pout[q][w], tol) << "lane " << l + q << " component " << w;
+                if (out[w][l + q] != pout[q][w]) {  // equal infinities agree too
+                    EXPECT_NEAR(out[w][l + q], pout[q][w], tol) << "lane " << l + q << " component " << w;
+                }
     }
     return out;
 }
@@ -490,6 +492,31 @@ TEST(Texture, ExplicitLevelInAnyStage) {
     EXPECT_EQ(out[0][1], 0.25f);  // halfway between levels 0 and 1
     EXPECT_EQ(out[0][2], 0.5f);
     EXPECT_EQ(out[0][3], 0.5f);   // clamped to the last level
+}
+
+// Trilinear filtering reads the second level only where its weight is not 0: with an infinite
+// texel at (8, 8), a lookup whose level-0 footprint misses it but whose level-1 footprint holds
+// it is finite at level 0 exactly and infinite once level 1 has weight (JIT and interpreter
+// alike, through run()).
+TEST(Texture, ALevelOfWeightZeroIsNotRead) {
+    SmTexture2D<1> tex("unread_level", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear));
+    std::vector<float> texels(16 * 16, 0.25f);
+    texels[8 * 16 + 8] = INFINITY;
+    tex.load(texels.data(), 16, 16);
+    SmShader s = SmBeginShader(0, "unread_level");
+    {
+        SmInputTexCoord2f uv;
+        SmInputParam1f level;
+        SmOutputColor1f c;
+        c = tex(uv, level);
+    }
+    SmEndShader();
+    const float u = 7.4f / 16, v = 8.5f / 16;
+    std::vector<std::vector<float>> in = {{u, u, u, u, u, u, u, u}, {v, v, v, v, v, v, v, v},
+                                          {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.5f, 0.0f, 0.0f}};
+    const auto out = run(s, in, 1e-7);
+    for (int l : {0, 1, 2, 3, 4, 6, 7}) EXPECT_EQ(out[0][l], 0.25f) << "lane " << l;  // a vector without level 1
+    EXPECT_EQ(out[0][5], INFINITY);
 }
 
 TEST(Noise, FractalSumsSignedOctaves) {
