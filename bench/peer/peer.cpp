@@ -2,7 +2,9 @@
 // precision tiers, and prints ms per frame, first-frame time, shaded fragments per second, the
 // pipeline's counts and the difference from the double-precision reference. Then, when
 // peer_llvmpipe was built beside it, runs it (a separate process: llvmpipe brings its own LLVM),
-// reads its dumped images and prints smash vs llvmpipe: image difference and speed ratio.
+// reads its dumped images and prints smash vs llvmpipe: image difference and speed ratio. With
+// --rounds N the two alternate N times (these machines' speed swings for seconds to minutes):
+// each configuration's best round median and the range of the rounds' ratios.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -17,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
 #include "child_process.hpp"
+#include "cli.hpp"
 #include "image.hpp"
 #include "peer_scene.hpp"
 #include "reference.hpp"
@@ -31,7 +33,7 @@ namespace {
 constexpr Shading shadings[] = {Shading::phong, Shading::marble};
 
 struct Options {
-    int frames = 20, warmup = 3, reference_threads = 0;
+    int frames = 20, warmup = 3, reference_threads = 0, rounds = 1;
     std::vector<int> threads{1, 2};
     std::string dump;
     bool llvmpipe = true;
@@ -41,7 +43,7 @@ struct Options {
 [[noreturn]] void usage() {
     std::fprintf(stderr,
                  "usage: peer [--frames N] [--warmup N] [--threads 1,2] [--dump DIR] [--reference-threads N]\n"
-                 "            [--no-llvmpipe] [--scene phong|marble] [--tier accurate|fast]\n");
+                 "            [--no-llvmpipe] [--scene phong|marble] [--tier accurate|fast] [--rounds N]\n");
     std::exit(2);
 }
 
@@ -57,6 +59,8 @@ Options parse(int argc, char** argv) {
             o.frames = std::max(1, std::stoi(value()));
         else if (a == "--warmup")
             o.warmup = std::max(0, std::stoi(value()));
+        else if (a == "--rounds")
+            o.rounds = std::max(1, std::stoi(value()));
         else if (a == "--reference-threads")
             o.reference_threads = std::stoi(value());
         else if (a == "--dump")
@@ -85,7 +89,36 @@ struct SmashRow {
     ImageDiff d;
     int64_t covered;
     Image img;
+    std::vector<double> round_ms;  // the median of each round
 };
+
+double smallest(const std::vector<double>& v) { return v.empty() ? 0 : *std::min_element(v.begin(), v.end()); }
+
+// Runs peer_llvmpipe once and returns its notrim rows' ms per frame by (scene, threads); false
+// where it could not run.
+bool run_llvmpipe(const std::string& lp, const std::string& dir, const Options& o, const std::string& threads_list,
+                  std::map<std::pair<std::string, int>, double>& lp_ms, int& code) {
+    std::printf("\n---- %s --dump %s --frames %d --threads %s\n", lp.c_str(), dir.c_str(), o.frames,
+                threads_list.c_str());
+    std::string out;
+    if (!run_capture({lp, "--dump", dir, "--frames", std::to_string(o.frames), "--threads", threads_list}, out, code)) {
+        std::printf("could not run %s\n", lp.c_str());
+        return false;
+    }
+    std::printf("---- peer_llvmpipe exit code %d\n", code);
+    // Its rows: scene threads malloc ms/frame ... (malloc "notrim": the default run).
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);) {
+        std::istringstream w(line);
+        std::string scene_name, malloc_mode;
+        int t = 0;
+        double ms = 0;
+        if ((w >> scene_name >> t >> malloc_mode >> ms) && (scene_name == "phong" || scene_name == "marble") &&
+            malloc_mode == "notrim")
+            lp_ms[{scene_name, t}] = ms;
+    }
+    return true;
+}
 
 }  // namespace
 
@@ -119,38 +152,67 @@ int main(int argc, char** argv) {
         std::printf("%-7s %-8s %7s %9s %8s %10s %9s %9s %-7s %10s %-7s %9s %8s %9s %9s %8s\n", "scene", "tier",
                     "threads", "ms/frame", "min ms", "first ms", "Mfrag/s", "covered", "", "early-z ok", "", "lanes",
                     "PSNR dB", "RMSE", "max abs", "cov diff");
-        for (bool fast : {false, true})
-            for (int s = 0; s < 2; ++s)
-                for (int threads : o.threads) {
-                    if ((!o.only_scene.empty() && o.only_scene != shading_name(shadings[s])) ||
-                        (!o.only_tier.empty() && o.only_tier != (fast ? "fast" : "accurate")))
-                        continue;
-                    Image img;
-                    SmashRow r{shadings[s], threads, fast, {}, {}, 0, {}};
-                    r.t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
-                    r.d = compare(img, ref[s]);
-                    r.covered = img.covered_count();
-                    const int64_t passed = r.t.fragments_covered - r.t.fragments_early_z_rejected;
-                    std::printf(
-                        "%-7s %-8s %7d %9.2f %8.2f %10.1f %9.1f %9lld %-7s %10lld %-7s %9lld %8.1f %9.2e %9.2e "
-                        "%8lld\n",
-                        shading_name(shadings[s]), fast ? "fast" : "accurate", threads, r.t.median_ms, r.t.min_ms,
-                        r.t.first_frame_ms, r.t.fragments_shaded / r.t.median_ms * 1e-3, (long long)r.covered,
-                        check(r.covered, PeerScene::expected_covered_pixels), (long long)passed,
-                        check(passed, PeerScene::expected_depth_passes), (long long)r.t.lanes_shaded, r.d.psnr_db,
-                        r.d.rmse, r.d.max_abs, (long long)(r.d.only_in_test + r.d.only_in_reference));
-                    std::fflush(stdout);
-                    all_ok = all_ok && r.covered == PeerScene::expected_covered_pixels &&
-                             passed == PeerScene::expected_depth_passes;
-                    if (r.t.fragments_shaded != passed)
-                        std::printf("        note: fragments shaded %lld != covered - early-z rejected %lld\n",
-                                    (long long)r.t.fragments_shaded, (long long)passed);
-                    if (!o.dump.empty())
-                        write_pfm(img, o.dump + "/smash_" + shading_name(shadings[s]) + "_" +
-                                           (fast ? "fast_" : "") + std::to_string(threads) + "t.pfm");
-                    r.img = std::move(img);
-                    rows.push_back(std::move(r));
-                }
+        const std::string lp = self_dir() + "/peer_llvmpipe";
+        const bool with_llvmpipe = o.llvmpipe && access(lp.c_str(), X_OK) == 0;
+        std::string dir = o.dump;
+        if (with_llvmpipe && dir.empty()) {
+            char tmpl[] = "/tmp/peer_dump_XXXXXX";
+            if (!mkdtemp(tmpl)) throw std::runtime_error("mkdtemp failed");
+            dir = tmpl;
+        }
+        std::string threads_list;
+        for (int t : o.threads) threads_list += (threads_list.empty() ? "" : ",") + std::to_string(t);
+        // Per (scene, threads): llvmpipe's median in each round.
+        std::map<std::pair<std::string, int>, std::vector<double>> lp_rounds;
+        int code = 0;
+        for (int round = 0; round < o.rounds; ++round) {
+            if (o.rounds > 1) std::printf("\n==== round %d of %d\n", round + 1, o.rounds);
+            size_t row = 0;
+            for (bool fast : {false, true})
+                for (int s = 0; s < 2; ++s)
+                    for (int threads : o.threads) {
+                        if ((!o.only_scene.empty() && o.only_scene != shading_name(shadings[s])) ||
+                            (!o.only_tier.empty() && o.only_tier != (fast ? "fast" : "accurate")))
+                            continue;
+                        Image img;
+                        SmashRow r{shadings[s], threads, fast, {}, {}, 0, {}, {}};
+                        r.t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
+                        r.d = compare(img, ref[s]);
+                        r.covered = img.covered_count();
+                        const int64_t passed = r.t.fragments_covered - r.t.fragments_early_z_rejected;
+                        std::printf(
+                            "%-7s %-8s %7d %9.2f %8.2f %10.1f %9.1f %9lld %-7s %10lld %-7s %9lld %8.1f %9.2e %9.2e "
+                            "%8lld\n",
+                            shading_name(shadings[s]), fast ? "fast" : "accurate", threads, r.t.median_ms, r.t.min_ms,
+                            r.t.first_frame_ms, r.t.fragments_shaded / r.t.median_ms * 1e-3, (long long)r.covered,
+                            check(r.covered, PeerScene::expected_covered_pixels), (long long)passed,
+                            check(passed, PeerScene::expected_depth_passes), (long long)r.t.lanes_shaded, r.d.psnr_db,
+                            r.d.rmse, r.d.max_abs, (long long)(r.d.only_in_test + r.d.only_in_reference));
+                        std::fflush(stdout);
+                        all_ok = all_ok && r.covered == PeerScene::expected_covered_pixels &&
+                                 passed == PeerScene::expected_depth_passes;
+                        if (r.t.fragments_shaded != passed)
+                            std::printf("        note: fragments shaded %lld != covered - early-z rejected %lld\n",
+                                        (long long)r.t.fragments_shaded, (long long)passed);
+                        if (!o.dump.empty())
+                            write_pfm(img, o.dump + "/smash_" + shading_name(shadings[s]) + "_" +
+                                               (fast ? "fast_" : "") + std::to_string(threads) + "t.pfm");
+                        r.img = std::move(img);
+                        if (round == 0) {
+                            r.round_ms.push_back(r.t.median_ms);
+                            rows.push_back(std::move(r));
+                        } else {  // the first round's row stays; the last round's image is compared
+                            rows[row].round_ms.push_back(r.t.median_ms);
+                            rows[row].img = std::move(r.img);
+                        }
+                        ++row;
+                    }
+            if (with_llvmpipe) {
+                std::map<std::pair<std::string, int>, double> lp_ms;
+                if (!run_llvmpipe(lp, dir, o, threads_list, lp_ms, code)) return 1;
+                for (const auto& [key, ms] : lp_ms) lp_rounds[key].push_back(ms);
+            }
+        }
         std::printf(
             "ms/frame: median of the timed frames; first ms: shader capture + context + compile + first frame; "
             "Mfrag/s: fragments shaded / median; covered: alpha > 0 pixels (PEER_SCENE 355936); early-z ok: "
@@ -159,60 +221,36 @@ int main(int argc, char** argv) {
         if (!o.dump.empty())
             for (int s = 0; s < 2; ++s) write_pfm(ref[s], o.dump + "/reference_" + shading_name(shadings[s]) + ".pfm");
 
-        // ---- llvmpipe, in its own process.
-        const std::string lp = self_dir() + "/peer_llvmpipe";
-        if (!o.llvmpipe || access(lp.c_str(), X_OK) != 0) {
+        if (!with_llvmpipe) {
             std::printf("\n%s: no llvmpipe comparison\n", o.llvmpipe ? (lp + " not found").c_str() : "--no-llvmpipe");
             return all_ok ? 0 : 1;
         }
-        std::string dir = o.dump;
-        if (dir.empty()) {
-            char tmpl[] = "/tmp/peer_dump_XXXXXX";
-            if (!mkdtemp(tmpl)) throw std::runtime_error("mkdtemp failed");
-            dir = tmpl;
-        }
-        std::string threads_list;
-        for (int t : o.threads) threads_list += (threads_list.empty() ? "" : ",") + std::to_string(t);
-        std::printf("\n---- %s --dump %s --frames %d --threads %s\n", lp.c_str(), dir.c_str(), o.frames,
-                    threads_list.c_str());
-        std::string out;
-        int code = 0;
-        if (!run_capture({lp, "--dump", dir, "--frames", std::to_string(o.frames), "--threads", threads_list}, out,
-                         code)) {
-            std::printf("could not run %s\n", lp.c_str());
-            return 1;
-        }
-        std::printf("---- peer_llvmpipe exit code %d\n", code);
-        // Its rows: scene threads malloc ms/frame ... (malloc "notrim": the default run).
-        std::map<std::pair<std::string, int>, double> lp_ms;
-        std::istringstream lines(out);
-        for (std::string line; std::getline(lines, line);) {
-            std::istringstream w(line);
-            std::string scene_name, malloc_mode;
-            int t = 0;
-            double ms = 0;
-            if ((w >> scene_name >> t >> malloc_mode >> ms) && (scene_name == "phong" || scene_name == "marble") &&
-                malloc_mode == "notrim")
-                lp_ms[{scene_name, t}] = ms;
-        }
-
-        std::printf("\nsmash vs llvmpipe (llvmpipe: its notrim rows; image diff over smash's covered pixels, peak = "
-                    "smash's max)\n");
-        std::printf("%-7s %-8s %7s %10s %12s %9s %9s %9s\n", "scene", "tier", "threads", "smash ms", "llvmpipe ms",
-                    "lp/smash", "PSNR dB", "max abs");
+        std::printf(
+            "\nsmash vs llvmpipe (llvmpipe: its notrim rows; ms: the best of %d round median%s; image diff "
+            "over smash's covered pixels, peak = smash's max)\n",
+            o.rounds, o.rounds > 1 ? "s, ratios: that of the best medians and the range of the rounds'" : "");
+        std::printf("%-7s %-8s %7s %10s %12s %9s %13s %9s %9s\n", "scene", "tier", "threads", "smash ms", "llvmpipe ms",
+                    "lp/smash", "round ratios", "PSNR dB", "max abs");
         for (const SmashRow& r : rows) {
             const std::string name = shading_name(r.shading);
-            const auto it = lp_ms.find({name, r.threads});
-            const double lms = it == lp_ms.end() ? 0 : it->second;
+            const auto it = lp_rounds.find({name, r.threads});
+            const double lms = it == lp_rounds.end() ? 0 : smallest(it->second);
+            double lo = 0, hi = 0;
+            if (it != lp_rounds.end())
+                for (size_t k = 0; k < std::min(it->second.size(), r.round_ms.size()); ++k) {
+                    const double q = it->second[k] / r.round_ms[k];
+                    lo = k ? std::min(lo, q) : q, hi = k ? std::max(hi, q) : q;
+                }
             const std::string path = dir + "/llvmpipe_" + name + "_" + std::to_string(r.threads) + "t.pfm";
             const bool have_img = access(path.c_str(), R_OK) == 0;
             ImageDiff d;
             if (have_img) d = compare(read_pfm(path), r.img);  // llvmpipe's alpha is 1 everywhere
-            std::printf("%-7s %-8s %7d %10.2f", name.c_str(), r.fast ? "fast" : "accurate", r.threads, r.t.median_ms);
+            const double sms = smallest(r.round_ms);
+            std::printf("%-7s %-8s %7d %10.2f", name.c_str(), r.fast ? "fast" : "accurate", r.threads, sms);
             if (lms > 0)
-                std::printf(" %12.2f %9.2f", lms, lms / r.t.median_ms);
+                std::printf(" %12.2f %9.2f %6.2f-%-6.2f", lms, lms / sms, lo, hi);
             else
-                std::printf(" %12s %9s", "-", "-");
+                std::printf(" %12s %9s %13s", "-", "-", "-");
             if (have_img)
                 std::printf(" %9.1f %9.2e\n", d.psnr_db, d.max_abs);
             else
