@@ -7,7 +7,10 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <map>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 extern char** environ;
@@ -58,6 +61,29 @@ inline bool run_capture(const std::vector<std::string>& args, std::string& outpu
     int status = 0;
     waitpid(pid, &status, 0);
     exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return true;
+}
+
+// Runs peer_llvmpipe (path lp) once with --dump dir, --frames, --threads, and reads its default
+// ("notrim") rows' ms per frame into ms by (scene, threads). False when it failed to run; else
+// exit_code is its exit status.
+inline bool run_llvmpipe(const std::string& lp, const std::string& dir, int frames, const std::string& threads,
+                         std::map<std::pair<std::string, int>, double>& ms, int& exit_code, bool echo = true) {
+    std::string out;
+    if (!run_capture({lp, "--dump", dir, "--frames", std::to_string(frames), "--threads", threads}, out, exit_code,
+                     echo))
+        return false;
+    // Its rows: scene threads malloc ms/frame ...
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);) {
+        std::istringstream w(line);
+        std::string scene_name, malloc_mode;
+        int t = 0;
+        double v = 0;
+        if ((w >> scene_name >> t >> malloc_mode >> v) && (scene_name == "phong" || scene_name == "marble") &&
+            malloc_mode == "notrim")
+            ms[{scene_name, t}] = v;
+    }
     return true;
 }
 

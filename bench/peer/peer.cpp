@@ -94,32 +94,6 @@ struct SmashRow {
 
 double smallest(const std::vector<double>& v) { return v.empty() ? 0 : *std::min_element(v.begin(), v.end()); }
 
-// Runs peer_llvmpipe once and returns its notrim rows' ms per frame by (scene, threads); false
-// where it could not run.
-bool run_llvmpipe(const std::string& lp, const std::string& dir, const Options& o, const std::string& threads_list,
-                  std::map<std::pair<std::string, int>, double>& lp_ms, int& code) {
-    std::printf("\n---- %s --dump %s --frames %d --threads %s\n", lp.c_str(), dir.c_str(), o.frames,
-                threads_list.c_str());
-    std::string out;
-    if (!run_capture({lp, "--dump", dir, "--frames", std::to_string(o.frames), "--threads", threads_list}, out, code)) {
-        std::printf("could not run %s\n", lp.c_str());
-        return false;
-    }
-    std::printf("---- peer_llvmpipe exit code %d\n", code);
-    // Its rows: scene threads malloc ms/frame ... (malloc "notrim": the default run).
-    std::istringstream lines(out);
-    for (std::string line; std::getline(lines, line);) {
-        std::istringstream w(line);
-        std::string scene_name, malloc_mode;
-        int t = 0;
-        double ms = 0;
-        if ((w >> scene_name >> t >> malloc_mode >> ms) && (scene_name == "phong" || scene_name == "marble") &&
-            malloc_mode == "notrim")
-            lp_ms[{scene_name, t}] = ms;
-    }
-    return true;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -209,7 +183,13 @@ int main(int argc, char** argv) {
                     }
             if (with_llvmpipe) {
                 std::map<std::pair<std::string, int>, double> lp_ms;
-                if (!run_llvmpipe(lp, dir, o, threads_list, lp_ms, code)) return 1;
+                std::printf("\n---- %s --dump %s --frames %d --threads %s\n", lp.c_str(), dir.c_str(), o.frames,
+                        threads_list.c_str());
+            if (!run_llvmpipe(lp, dir, o.frames, threads_list, lp_ms, code)) {
+                std::printf("could not run %s\n", lp.c_str());
+                return 1;
+            }
+            std::printf("---- peer_llvmpipe exit code %d\n", code);
                 for (const auto& [key, ms] : lp_ms) lp_rounds[key].push_back(ms);
             }
         }

@@ -36,7 +36,7 @@ namespace {
 constexpr Shading shadings[] = {Shading::phong, Shading::marble};
 
 struct Options {
-    int frames = 10, warmup = 2, reference_threads = 0;
+    int frames = 10, warmup = 2, reference_threads = 0, rounds = 1;
     std::vector<int> threads{1, 2};
     std::string out = "out/time_vs_error";
     bool llvmpipe = true;
@@ -45,10 +45,11 @@ struct Options {
 [[noreturn]] void usage() {
     std::fprintf(stderr,
                  "usage: time_vs_error [--out DIR] [--frames N] [--warmup N] [--threads 1,2]\n"
-                 "                     [--reference-threads N] [--no-llvmpipe]\n"
+                 "                     [--reference-threads N] [--no-llvmpipe] [--rounds N]\n"
                  "  --out     output directory for time_vs_error.csv, phong.png, marble.png\n"
                  "            (default out/time_vs_error)\n"
-                 "  --frames  timed frames per point, the median is reported (at least 10; default 10)\n");
+                 "  --frames  timed frames per point, the median is reported (at least 10; default 10)\n"
+                 "  --rounds  smash and llvmpipe alternate N times; a point's time is its best round median\n");
     std::exit(2);
 }
 
@@ -64,6 +65,8 @@ Options parse(int argc, char** argv) {
             o.frames = std::max(10, std::stoi(value()));
         else if (a == "--warmup")
             o.warmup = std::max(0, std::stoi(value()));
+        else if (a == "--rounds")
+            o.rounds = std::max(1, std::stoi(value()));
         else if (a == "--reference-threads")
             o.reference_threads = std::stoi(value());
         else if (a == "--out")
@@ -419,69 +422,66 @@ int main(int argc, char** argv) {
 
         std::vector<Point> points;
         SmashRenderer smash(scene);
-        for (int s = 0; s < 2; ++s)
-            for (bool fast : {false, true})
-                for (int threads : o.threads) {
-                    Image img;
-                    const SmashTiming t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
-                    Point p{shading_name(shadings[s]), "smash", fast ? "fast" : "accurate", threads, t.median_ms,
-                            compare(img, ref[s])};
-                    std::printf("  smash %-6s %-8s %dt: %8.2f ms  RMSE %.3e\n", p.scene.c_str(), p.tier.c_str(),
-                                threads, p.ms, p.d.rmse);
-                    std::fflush(stdout);
-                    points.push_back(p);
-                }
-
-        // ---- llvmpipe, in its own process (it renders its own copy of the reference too).
         const std::string lp = self_dir() + "/peer_llvmpipe";
-        int lp_code = 0;
+        const bool with_llvmpipe = o.llvmpipe && access(lp.c_str(), X_OK) == 0;
         if (!o.llvmpipe)
             std::printf("--no-llvmpipe: no llvmpipe points\n");
-        else if (access(lp.c_str(), X_OK) != 0)
+        else if (!with_llvmpipe)
             std::printf("%s not found (OSMesa missing at build time?): no llvmpipe points\n", lp.c_str());
-        else {
-            const std::string dir = o.out + "/llvmpipe";
-            make_dirs(dir);
-            std::string threads_list;
-            for (int t : o.threads) threads_list += (threads_list.empty() ? "" : ",") + std::to_string(t);
+        const std::string dir = o.out + "/llvmpipe";
+        if (with_llvmpipe) make_dirs(dir);
+        std::string threads_list;
+        for (int t : o.threads) threads_list += (threads_list.empty() ? "" : ",") + std::to_string(t);
+        std::map<std::pair<std::string, int>, double> lp_best;  // llvmpipe's best round median
+        int lp_code = 0;
+        for (int round = 0; round < o.rounds; ++round) {
+            if (o.rounds > 1) std::printf("round %d of %d\n", round + 1, o.rounds);
+            size_t n = 0;
+            for (int s = 0; s < 2; ++s)
+                for (bool fast : {false, true})
+                    for (int threads : o.threads) {
+                        Image img;
+                        const SmashTiming t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
+                        Point p{shading_name(shadings[s]), "smash", fast ? "fast" : "accurate", threads, t.median_ms,
+                                compare(img, ref[s])};
+                        std::printf("  smash %-6s %-8s %dt: %8.2f ms  RMSE %.3e\n", p.scene.c_str(), p.tier.c_str(),
+                                    threads, p.ms, p.d.rmse);
+                        std::fflush(stdout);
+                        if (round == 0) points.push_back(p);
+                        points[n].ms = std::min(points[n].ms, p.ms);
+                        ++n;
+                    }
+            // ---- llvmpipe, in its own process (it renders its own copy of the reference too).
+            if (!with_llvmpipe) continue;
             std::printf("running %s --dump %s --frames %d --threads %s\n", lp.c_str(), dir.c_str(), o.frames,
                         threads_list.c_str());
-            std::string out;
-            if (!run_capture({lp, "--dump", dir, "--frames", std::to_string(o.frames), "--threads", threads_list},
-                             out, lp_code, false)) {
+            std::map<std::pair<std::string, int>, double> lp_ms;
+            if (!run_llvmpipe(lp, dir, o.frames, threads_list, lp_ms, lp_code, false)) {
                 std::printf("could not run %s\n", lp.c_str());
                 lp_code = -1;
-            } else {
-                if (lp_code != 0) std::printf("peer_llvmpipe exit code %d (its points are kept)\n", lp_code);
-                // Its rows: scene threads malloc ms/frame ... ("notrim": the default run).
-                std::map<std::pair<std::string, int>, double> lp_ms;
-                std::istringstream lines(out);
-                for (std::string line; std::getline(lines, line);) {
-                    std::istringstream w(line);
-                    std::string scene_name, malloc_mode;
-                    int t = 0;
-                    double ms = 0;
-                    if ((w >> scene_name >> t >> malloc_mode >> ms) &&
-                        (scene_name == "phong" || scene_name == "marble") && malloc_mode == "notrim")
-                        lp_ms[{scene_name, t}] = ms;
-                }
-                for (int s = 0; s < 2; ++s)
-                    for (int threads : o.threads) {
-                        const std::string name = shading_name(shadings[s]);
-                        const std::string path = dir + "/llvmpipe_" + name + "_" + std::to_string(threads) + "t.pfm";
-                        const auto it = lp_ms.find({name, threads});
-                        if (it == lp_ms.end() || access(path.c_str(), R_OK) != 0) {
-                            std::printf("  llvmpipe %s %dt: no timing or no image\n", name.c_str(), threads);
-                            continue;
-                        }
-                        // llvmpipe's alpha is 1 everywhere; the diff is over the reference's covered pixels.
-                        Point p{name, "llvmpipe", "-", threads, it->second, compare(read_pfm(path), ref[s])};
-                        std::printf("  llvmpipe %-6s %dt: %8.2f ms  RMSE %.3e\n", name.c_str(), threads, p.ms,
-                                    p.d.rmse);
-                        points.push_back(p);
-                    }
+                break;
+            }
+            if (lp_code != 0) std::printf("peer_llvmpipe exit code %d (its points are kept)\n", lp_code);
+            for (const auto& [key, ms] : lp_ms) {
+                const auto it = lp_best.find(key);
+                lp_best[key] = it == lp_best.end() ? ms : std::min(it->second, ms);
             }
         }
+        if (with_llvmpipe)
+            for (int s = 0; s < 2; ++s)
+                for (int threads : o.threads) {
+                    const std::string name = shading_name(shadings[s]);
+                    const std::string path = dir + "/llvmpipe_" + name + "_" + std::to_string(threads) + "t.pfm";
+                    const auto it = lp_best.find({name, threads});
+                    if (it == lp_best.end() || access(path.c_str(), R_OK) != 0) {
+                        std::printf("  llvmpipe %s %dt: no timing or no image\n", name.c_str(), threads);
+                        continue;
+                    }
+                    // llvmpipe's alpha is 1 everywhere; the diff is over the reference's covered pixels.
+                    Point p{name, "llvmpipe", "-", threads, it->second, compare(read_pfm(path), ref[s])};
+                    std::printf("  llvmpipe %-6s %dt: %8.2f ms  RMSE %.3e\n", name.c_str(), threads, p.ms, p.d.rmse);
+                    points.push_back(p);
+                }
 
         // ---- CSV, table, charts.
         const std::string csv_path = o.out + "/time_vs_error.csv";
@@ -497,10 +497,10 @@ int main(int argc, char** argv) {
                         p.tier.c_str(), p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db);
         }
         std::fclose(csv);
-        std::printf("ms: median of %d frames (llvmpipe: peer_llvmpipe's notrim rows); rmse, max_abs over RGB of "
-                    "pixels covered by both, vs the double-precision reference; psnr = 20 log10(reference peak / "
-                    "rmse) dB\n",
-                    o.frames);
+        std::printf("ms: median of %d frames, the best of %d round%s (llvmpipe: peer_llvmpipe's notrim rows); rmse, "
+                    "max_abs over RGB of pixels covered by both, vs the double-precision reference; psnr = 20 "
+                    "log10(reference peak / rmse) dB\n",
+                    o.frames, o.rounds, o.rounds > 1 ? "s" : "");
         std::printf("wrote %s\n", csv_path.c_str());
         for (int s = 0; s < 2; ++s) {
             const std::string png = o.out + "/" + shading_name(shadings[s]) + ".png";
