@@ -14,6 +14,30 @@
 
 namespace smash::jit {
 
+// Emits body() in a block entered only when some lane of `need` is set (a vector of i1).
+// values[0..n) hold the results for when it is skipped; body() overwrites them with its own, and
+// afterwards each is the phi of the two.
+template <class Body>
+void when_any(llvm::IRBuilder<>& b, llvm::Value* need, const char* name, llvm::Value** values, int n, Body body) {
+    llvm::BasicBlock* from = b.GetInsertBlock();
+    llvm::Function* f = from->getParent();
+    llvm::BasicBlock* then = llvm::BasicBlock::Create(b.getContext(), name, f);
+    llvm::BasicBlock* done = llvm::BasicBlock::Create(b.getContext(), std::string(name) + ".done", f);
+    b.CreateCondBr(b.CreateOrReduce(need), then, done);
+    b.SetInsertPoint(then);
+    llvm::SmallVector<llvm::Value*, 8> skipped(values, values + n);
+    body();
+    llvm::BasicBlock* then_end = b.GetInsertBlock();
+    b.CreateBr(done);
+    b.SetInsertPoint(done);
+    for (int i = 0; i < n; ++i) {
+        llvm::PHINode* phi = b.CreatePHI(values[i]->getType(), 2);
+        phi->addIncoming(skipped[i], from);
+        phi->addIncoming(values[i], then_end);
+        values[i] = phi;
+    }
+}
+
 class MathLowering {
 public:
     MathLowering(llvm::IRBuilder<>& b, llvm::Module& m, int width, ir::Tier tier);

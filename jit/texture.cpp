@@ -242,25 +242,12 @@ void TextureLowering::fetch_pairs(Value* texels, Value* const* row, Value* const
         for (int i = 0; i < 2; ++i) out[k + i] = b_.CreateSelect(high[i], second, first);
     }
     Value* apart = b_.CreateICmpUGT(b_.CreateAdd(d, isplat(1)), isplat(2));  // |d| > 1
-    llvm::BasicBlock* from = b_.GetInsertBlock();
-    llvm::Function* f = from->getParent();
-    llvm::BasicBlock* fix = llvm::BasicBlock::Create(m_.getContext(), "texels_apart", f);
-    llvm::BasicBlock* done = llvm::BasicBlock::Create(m_.getContext(), "texels_fetched", f);
-    b_.CreateCondBr(b_.CreateOrReduce(apart), fix, done);
-    b_.SetInsertPoint(fix);
-    Value* fixed[8];
-    for (int k = 0; k < corners; ++k) {
-        Value* ptrs = b_.CreateInBoundsGEP(b_.getInt32Ty(), texels, b_.CreateAdd(row[k], x[k & 1]));
-        fixed[k] = b_.CreateMaskedGather(vi_, ptrs, llvm::Align(4), apart, out[k]);
-    }
-    b_.CreateBr(done);
-    b_.SetInsertPoint(done);
-    for (int k = 0; k < corners; ++k) {
-        llvm::PHINode* phi = b_.CreatePHI(vi_, 2);
-        phi->addIncoming(out[k], from);
-        phi->addIncoming(fixed[k], fix);
-        out[k] = phi;
-    }
+    when_any(b_, apart, "texels_apart", out, corners, [&] {
+        for (int k = 0; k < corners; ++k) {
+            Value* ptrs = b_.CreateInBoundsGEP(b_.getInt32Ty(), texels, b_.CreateAdd(row[k], x[k & 1]));
+            out[k] = b_.CreateMaskedGather(vi_, ptrs, llvm::Align(4), apart, out[k]);
+        }
+    });
 }
 
 void TextureLowering::sample(const ir::TextureBinding& t, Value* uniforms, const Value* const* coord, Value* lod,
@@ -318,28 +305,14 @@ void TextureLowering::sample(const ir::TextureBinding& t, Value* uniforms, const
     Value* l1 = b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, b_.CreateAdd(l0, isplat(1)), b_.CreateVectorSplat(width_, top_i));
     // The second level only where its weight is not 0 (magnified lanes, l = 0, read one), and
     // only when some lane needs it.
-    Value* a[4];
-    Value* c[4];
-    sample_level(t, desc, l0, false, u, dims, layer, wraps, a);
+    sample_level(t, desc, l0, false, u, dims, layer, wraps, out);
     Value* blend = b_.CreateFCmpOGT(frac, fsplat(0.0f));
-    llvm::BasicBlock* from = b_.GetInsertBlock();
-    llvm::Function* f = from->getParent();
-    llvm::BasicBlock* second = llvm::BasicBlock::Create(m_.getContext(), "second_level", f);
-    llvm::BasicBlock* done = llvm::BasicBlock::Create(m_.getContext(), "levels_done", f);
-    b_.CreateCondBr(b_.CreateOrReduce(blend), second, done);
-    b_.SetInsertPoint(second);
-    sample_level(t, desc, l1, false, u, dims, layer, wraps, c);
-    for (int k = 0; k < t.channels; ++k)
-        c[k] = b_.CreateSelect(blend, math_.mul_add(frac, b_.CreateFSub(c[k], a[k]), a[k]), a[k]);
-    llvm::BasicBlock* second_end = b_.GetInsertBlock();
-    b_.CreateBr(done);
-    b_.SetInsertPoint(done);
-    for (int k = 0; k < t.channels; ++k) {
-        llvm::PHINode* phi = b_.CreatePHI(vf_, 2);
-        phi->addIncoming(a[k], from);
-        phi->addIncoming(c[k], second_end);
-        out[k] = phi;
-    }
+    when_any(b_, blend, "second_level", out, t.channels, [&] {
+        Value* c[4];
+        sample_level(t, desc, l1, false, u, dims, layer, wraps, c);
+        for (int k = 0; k < t.channels; ++k)
+            out[k] = b_.CreateSelect(blend, math_.mul_add(frac, b_.CreateFSub(c[k], out[k]), out[k]), out[k]);
+    });
 }
 
 // log2 of the larger squared derivative length in texels, halved: the level whose texels match

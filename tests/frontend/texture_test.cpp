@@ -472,13 +472,11 @@ TEST_P(Unorm8Wraps, StorageReadsLikeQuantizedFloats) {
 
 INSTANTIATE_TEST_SUITE_P(Texture, Unorm8Wraps, ::testing::Values(Wrap::Repeat, Wrap::Clamp, Wrap::Mirror));
 
-TEST(Texture, ExplicitLevelInAnyStage) {
-    // Level k of a 4x4 checker's chain: level 0 alternates 0/1, level 1 and 2 are 0.5.
-    SmTexture2D<1> tex("explicit", SmSampler::with(Wrap::Repeat, Filter::Nearest, MipFilter::Linear));
-    std::vector<float> texels(16);
-    for (int i = 0; i < 16; ++i) texels[i] = static_cast<float>(((i % 4) + (i / 4)) % 2);
-    tex.load(texels.data(), 4, 4);
-    SmShader s = SmBeginShader(0, "explicit_level");
+namespace {
+
+// A shader reading `tex` at (uv, level): inputs u, v and the level, output the one channel.
+SmShader explicit_level_shader(SmTexture2D<1>& tex, const char* name) {
+    SmShader s = SmBeginShader(0, name);
     {
         SmInputTexCoord2f uv;
         SmInputParam1f level;
@@ -486,6 +484,18 @@ TEST(Texture, ExplicitLevelInAnyStage) {
         c = tex(uv, level);
     }
     SmEndShader();
+    return s;
+}
+
+}  // namespace
+
+TEST(Texture, ExplicitLevelInAnyStage) {
+    // Level k of a 4x4 checker's chain: level 0 alternates 0/1, level 1 and 2 are 0.5.
+    SmTexture2D<1> tex("explicit", SmSampler::with(Wrap::Repeat, Filter::Nearest, MipFilter::Linear));
+    std::vector<float> texels(16);
+    for (int i = 0; i < 16; ++i) texels[i] = static_cast<float>(((i % 4) + (i / 4)) % 2);
+    tex.load(texels.data(), 4, 4);
+    const SmShader s = explicit_level_shader(tex, "explicit_level");
     std::vector<std::vector<float>> in = {{0.125f, 0.125f, 0.125f, 0.125f}, {0.125f, 0.125f, 0.125f, 0.125f}, {0.0f, 0.5f, 1.0f, 7.0f}};
     const auto out = run(s, in, 1e-7);
     EXPECT_EQ(out[0][0], 0.0f);   // texel (0, 0) of level 0
@@ -503,14 +513,7 @@ TEST(Texture, ALevelOfWeightZeroIsNotRead) {
     std::vector<float> texels(16 * 16, 0.25f);
     texels[8 * 16 + 8] = INFINITY;
     tex.load(texels.data(), 16, 16);
-    SmShader s = SmBeginShader(0, "unread_level");
-    {
-        SmInputTexCoord2f uv;
-        SmInputParam1f level;
-        SmOutputColor1f c;
-        c = tex(uv, level);
-    }
-    SmEndShader();
+    const SmShader s = explicit_level_shader(tex, "unread_level");
     const float u = 7.4f / 16, v = 8.5f / 16;
     std::vector<std::vector<float>> in = {{u, u, u, u, u, u, u, u}, {v, v, v, v, v, v, v, v},
                                           {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.5f, 0.0f, 0.0f}};
