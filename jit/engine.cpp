@@ -1,11 +1,16 @@
 #include "engine.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <string>
 #include <vector>
 
+#include <llvm/ExecutionEngine/JITLink/JITLink.h>
 #include <llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h>
+#include <llvm/ExecutionEngine/Orc/ObjectLinkingLayer.h>
 #include <llvm/ExecutionEngine/Orc/ThreadSafeModule.h>
 #include <llvm/IR/LegacyPassManager.h>
 #include <llvm/IR/PassTimingInfo.h>
@@ -39,6 +44,39 @@ void check(llvm::Error err, const char* what) {
     X(expf##W##_u10##ISA) X(exp2f##W##_u10##ISA) X(exp2f##W##_u35##ISA) X(logf##W##_u10##ISA)  \
     X(logf##W##_u35##ISA) X(log2f##W##_u10##ISA) X(log2f##W##_u35##ISA) X(powf##W##_u10##ISA)
 #define SMASH_SLEEF_ALL(X) SMASH_SLEEF_ISA(X, 16, avx512f) SMASH_SLEEF_ISA(X, 8, avx2) SMASH_SLEEF_ISA(X, 4, sse4)
+
+// SMASH_PERF_MAP=1: each linked function's address, size and name appended to
+// /tmp/perf-<pid>.map, the file perf reads to name JIT code (a debug knob).
+class PerfMap : public llvm::orc::ObjectLinkingLayer::Plugin {
+public:
+    PerfMap() : file_(std::fopen(("/tmp/perf-" + std::to_string(getpid()) + ".map").c_str(), "a")) {}
+    ~PerfMap() override {
+        if (file_) std::fclose(file_);
+    }
+    void modifyPassConfig(llvm::orc::MaterializationResponsibility&, llvm::jitlink::LinkGraph&,
+                          llvm::jitlink::PassConfiguration& config) override {
+        config.PostFixupPasses.push_back([this](llvm::jitlink::LinkGraph& g) {
+            std::lock_guard lock(mutex_);
+            for (const llvm::jitlink::Symbol* sym : g.defined_symbols())
+                if (file_ && sym->hasName() && sym->getSize() > 0 &&
+                    (static_cast<unsigned>(sym->getBlock().getSection().getMemProt()) &
+                     static_cast<unsigned>(llvm::orc::MemProt::Exec)))
+                    std::fprintf(file_, "%llx %llx %s\n", static_cast<unsigned long long>(sym->getAddress().getValue()),
+                                 static_cast<unsigned long long>(sym->getSize()), sym->getName().str().c_str());
+            if (file_) std::fflush(file_);
+            return llvm::Error::success();
+        });
+    }
+    llvm::Error notifyFailed(llvm::orc::MaterializationResponsibility&) override { return llvm::Error::success(); }
+    llvm::Error notifyRemovingResources(llvm::orc::JITDylib&, llvm::orc::ResourceKey) override {
+        return llvm::Error::success();
+    }
+    void notifyTransferringResources(llvm::orc::JITDylib&, llvm::orc::ResourceKey, llvm::orc::ResourceKey) override {}
+
+private:
+    std::FILE* file_;
+    std::mutex mutex_;
+};
 
 }  // namespace
 
@@ -87,6 +125,10 @@ Engine::Engine() {
     // target machine of its own, so kernels for different shaders compile in parallel.
     jit_ = unwrap(llvm::orc::LLJITBuilder().setJITTargetMachineBuilder(jtmb).setSupportConcurrentCompilation(true).create(),
                   "creating the LLJIT");
+
+    if (std::getenv("SMASH_PERF_MAP"))
+        if (auto* layer = llvm::dyn_cast<llvm::orc::ObjectLinkingLayer>(&jit_->getObjLinkingLayer()))
+            layer->addPlugin(std::make_unique<PerfMap>());
 
     llvm::orc::SymbolMap symbols;
     auto& jd = jit_->getMainJITDylib();
