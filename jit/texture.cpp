@@ -415,10 +415,10 @@ Value* TextureLowering::noise_inline(const Value* const* p, int n) {
     noise_lattice(p, n, dims, cell, frac);
     // The interpolation: in double in the accurate tier (the float version errs by up to
     // ~1.4e-6, above the 2^-20 bound), in float in the fast tier (well inside 2^-11). The corner
-    // gradients' dot products are sums of 2 (3 in 4D) signed fractions, exact but for their
-    // float rounding (< 2^-23 each): taken in float in both tiers, with their selects, then
-    // widened; the interpolation between them is convex, so the accurate tier stays below
-    // 2^-22 + the final rounding.
+    // gradients' dot products, sums of 2 (3 in 4D) terms +-f or +-(f - 1) of the fractions, are
+    // taken in float in both tiers, with their selects, then widened: f - 1 and each sum round
+    // once (a few 2^-24 per corner, in magnitudes up to 2 or 3), and the interpolation between
+    // corners is convex, so the accurate tier stays near 2^-22 + the final rounding.
     const bool wide = tier_ == ir::Tier::Accurate;
     llvm::Type* ft = wide ? static_cast<llvm::Type*>(llvm::FixedVectorType::get(b_.getDoubleTy(), width_)) : vf_;
     auto k = [&](double v) { return llvm::ConstantFP::get(ft, v); };
@@ -464,7 +464,7 @@ Value* TextureLowering::noise_inline(const Value* const* p, int n) {
         Value* r = b_.CreateFMul(corner[0], k(ir::noise_4d_scale));
         return wide ? b_.CreateFPTrunc(r, vf_) : r;
     }
-    Value *x = frac[0], *y = frac[1], *z = frac[2];  // exact fractions, and their complements
+    Value *x = frac[0], *y = frac[1], *z = frac[2];  // the fractions (exact), and f - 1
     Value *x1 = b_.CreateFSub(x, fsplat(1.0f)), *y1 = b_.CreateFSub(y, fsplat(1.0f)), *z1 = b_.CreateFSub(z, fsplat(1.0f));
     Value *u = fade(widen(x)), *v = fade(widen(y)), *w = fade(widen(z));
     Value* h[8];  // corner (bx, by, bz) at bx + 2 by + 4 bz

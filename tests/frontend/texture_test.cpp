@@ -298,10 +298,12 @@ TEST(Noise, MatchesPerlinsReference) {
     }
     SmEndShader();
     std::mt19937 rng(9);
-    std::uniform_real_distribution<float> d(-300.0f, 300.0f);
+    std::uniform_real_distribution<float> d(-300.0f, 300.0f), near(-1e-4f, 1e-4f);
+    std::uniform_int_distribution<int> lattice(-40, 40);
     std::vector<std::vector<float>> in(3, std::vector<float>(20000));
     for (auto& a : in)
-        for (float& x : a) x = d(rng);
+        for (size_t l = 0; l < a.size(); ++l)  // every fourth point near lattice planes: tiny fractions
+            a[l] = l % 4 == 3 ? static_cast<float>(lattice(rng)) + near(rng) : d(rng);
     in[0][0] = 3.14f, in[1][0] = 42.0f, in[2][0] = 7.0f;
     const auto out = run(s, in, 0x1p-20);  // PRECISION.md: 2^-20 absolute
     double lo = 1, hi = -1;
