@@ -404,9 +404,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                 if ((less || c.func == DepthFunc::LEqual) && bx + 3 < fb.width() && by + 3 < fb.height()) {
                     for (int h = 0; h < 2; ++h) {
                         float* const zh = zrow + 2 * h * stride;
-                        f32x8 zv;
-                        std::memcpy(&zv, z + 8 * h, sizeof zv);
-                        const f32x8 zb = load_half_block(zh, stride);
+                        const f32x8 zv = load8(z + 8 * h), zb = load_half_block(zh, stride);
                         const i32x8 passv = (less ? zv < zb : zv <= zb) & lanes_of(cov >> (8 * h));
                         const uint32_t p = negative_lanes(passv);
                         if (write && p) store_half_block(zh, stride, passv ? zv : zb);
@@ -507,6 +505,7 @@ SMASH_HOT void TileJob::interpolate(const TriangleWeights& w, int a, int b) {
     float* const td1 = s.tri_d1.data();
     float* const td2 = s.tri_d2.data();
     int32_t* const tfin = s.tri_finite.data();
+    static_assert(attr_slack >= sizeof(f32x8) / sizeof(float) - 1, "a triangle's last 8 words stay readable");
     for (size_t j0 = 0; j0 < na; j0 += 8) {
         const f32x8 v0 = load8(w.attr[0] + j0), d1 = load8(w.attr[1] + j0) - v0, d2 = load8(w.attr[2] + j0) - v0;
         const i32x8 finite = (d1 - d1 == 0) & (d2 - d2 == 0);

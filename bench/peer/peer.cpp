@@ -14,7 +14,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -175,21 +174,20 @@ int main(int argc, char** argv) {
                         if (round == 0) {
                             r.round_ms.push_back(r.t.median_ms);
                             rows.push_back(std::move(r));
-                        } else {  // the first round's row stays; the last round's image is compared
+                        } else {  // the first round's row stays (frames are bit-identical round to round)
                             rows[row].round_ms.push_back(r.t.median_ms);
-                            rows[row].img = std::move(r.img);
                         }
                         ++row;
                     }
             if (with_llvmpipe) {
                 std::map<std::pair<std::string, int>, double> lp_ms;
                 std::printf("\n---- %s --dump %s --frames %d --threads %s\n", lp.c_str(), dir.c_str(), o.frames,
-                        threads_list.c_str());
-            if (!run_llvmpipe(lp, dir, o.frames, threads_list, lp_ms, code)) {
-                std::printf("could not run %s\n", lp.c_str());
-                return 1;
-            }
-            std::printf("---- peer_llvmpipe exit code %d\n", code);
+                            threads_list.c_str());
+                if (!run_llvmpipe(lp, dir, o.frames, threads_list, lp_ms, code)) {
+                    std::printf("could not run %s\n", lp.c_str());
+                    return 1;
+                }
+                std::printf("---- peer_llvmpipe exit code %d\n", code);
                 for (const auto& [key, ms] : lp_ms) lp_rounds[key].push_back(ms);
             }
         }
