@@ -151,20 +151,45 @@ inline constexpr int lane_x(int k) { return ((k >> 2) & 1) * 2 + (k & 1); }
 inline constexpr int lane_y(int k) { return ((k >> 3) & 1) * 2 + ((k >> 1) & 1); }
 // Lanes per fragment kernel call (measured: 1024 beats 256 on the Phong sphere).
 inline constexpr int batch_lanes = 1024;
+// Fragments staged before shading: a tile's fragments wait here until it is full or the tile
+// ends, so that one a later fragment of the tile covers again is not shaded at all (see
+// ThreadScratch). Whole kernel batches.
+inline constexpr int stage_lanes = 16 * batch_lanes;
 
-// Per-thread fragment batch and counters. Batch lane n is the pixel its position word holds; mask bit n says
-// whether it is a real fragment (or a helper lane of a 2x2 quad, or a block's uncovered lane).
+// What interpolation needs of one triangle.
+struct TriangleWeights {
+    const float* attr[3];  // its vertices' interpolated words (Link::interp order)
+    float q[3];            // 1/w scaled
+    float dfx[3], dfy[3];  // d(lambda_k q_k)/dx, /dy
+};
+
+// Per-thread staged fragments and counters. Stage lane n is the pixel its position word holds;
+// mask bit n says whether it is a real fragment (or a helper lane of a 2x2 quad, or a block's
+// uncovered lane). Fragments are staged with their barycentrics and depth, by runs of one
+// triangle (segments); a flush drops the lanes a later staged fragment overwrites (where
+// that is exact: early depth, lanes packed), interpolates the rest a kernel batch at a time,
+// shades and composites them.
 struct ThreadScratch {
     std::vector<std::vector<float>> in, out;  // SoA words of the fragment kernel, batch_lanes each
     std::vector<float> zeros;                 // input words nobody reads
     std::vector<const float*> in_ptr;
     std::vector<float*> out_ptr, interp_dst, deriv_dst;
-    std::array<uint32_t, batch_lanes / 32> mask{};
-    // Per batch lane before interpolation: barycentrics, then the perspective weights g0..g2
-    // and 1 / sum(lambda_k q_k). A block of slack past batch_lanes, as the batch words.
-    std::array<std::array<float, batch_lanes + block_lanes>, 3> lam{};
-    std::array<std::array<float, batch_lanes + block_lanes>, 4> g{};
+    // Staged lanes: barycentrics, depth, position (packed u16 pairs), a block of slack past
+    // stage_lanes (blocks are stored 8 lanes at a time).
+    std::array<std::vector<float>, 3> lam;
+    std::vector<float> z;
+    std::vector<uint32_t> pos;
+    std::array<uint32_t, stage_lanes / 32> mask{};
+    struct Segment {
+        TriangleWeights w;
+        int begin;  // its first stage lane; it ends where the next begins (or at nlanes)
+    };
+    std::vector<Segment> segments;
     int nlanes = 0;
+    int overdrawn = 0;                  // staged lanes a later one covered (mask bits cleared)
+    std::vector<int32_t> owner;         // per pixel of the tile: the stage lane covering it, or -1
+    // Per batch lane of one pass: the perspective weights g0..g2 and 1 / sum(lambda_k q_k).
+    std::array<std::array<float, batch_lanes + block_lanes>, 4> g{};
     // The triangle being interpolated, per word: vertex 0's value, the differences to vertices 1
     // and 2, and whether both are finite (-1) or not (0); rounded up to 8 words.
     std::vector<float> tri_a0, tri_d1, tri_d2;

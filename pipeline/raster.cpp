@@ -184,62 +184,112 @@ struct TileJob {
     bool early;              // depth test before shading
     bool test;               // depth test on
     Packing packing;
+    bool overdraw;             // a staged lane that a later one covers is dropped (early, Lanes)
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
 
-    // What interpolation needs of the triangle being rasterised.
-    struct TriangleWeights {
-        const float* attr[3];  // its vertices' interpolated words (Link::interp order)
-        float q[3];            // 1/w scaled
-        float dfx[3], dfy[3];  // d(lambda_k q_k)/dx, /dy
-    };
-
     void triangle(const Chunk& ch, const Tri& tri);
-    void interpolate(const TriangleWeights& w, int a, int b);
+    void drop_overdrawn();
+    void interpolate(const TriangleWeights& w, int a, int b, int base);
     void flush();
 };
 
-// Shades the batch and composites it in lane order (= submission order inside this tile).
+// Packs the staged lanes whose mask bit is set to the front (in order), and moves the segments'
+// first lanes with them: every staged lane is then live.
+SMASH_HOT void TileJob::drop_overdrawn() {
+    const int n = s.nlanes;
+    // Live lanes before each mask word, then each segment's first lane after packing.
+    std::array<int, stage_lanes / 32 + 1> before;
+    before[0] = 0;
+    for (int w = 0; w < (n + 31) / 32; ++w)
+        before[size_t(w) + 1] = before[size_t(w)] + std::popcount(s.mask[size_t(w)]);
+    for (ThreadScratch::Segment& seg : s.segments) {
+        const int b = seg.begin;
+        seg.begin = before[size_t(b / 32)] + std::popcount(s.mask[size_t(b / 32)] & ((1u << (b % 32)) - 1));
+    }
+    // In place, 8 lanes at a time: a store never reaches past the lanes already read.
+    float* const l0 = s.lam[0].data();
+    float* const l1 = s.lam[1].data();
+    float* const l2 = s.lam[2].data();
+    float* const zs = s.z.data();
+    float* const ps = reinterpret_cast<float*>(s.pos.data());
+    int live = 0;
+    for (int r = 0; r < n; r += 8) {
+        const uint32_t m8 = s.mask[size_t(r / 32)] >> (r % 32) & 0xffu;
+        if (!m8) continue;
+        const i32x8 idx = compress_indices(m8);
+        for (float* a : {l0, l1, l2, zs, ps}) store8(a + live, __builtin_shuffle(load8(a + r), idx));
+        live += std::popcount(m8);
+    }
+    s.nlanes = live;
+    std::fill(s.mask.begin(), s.mask.end(), 0u);
+    set_bits(s.mask.data(), 0, live);
+    s.overdrawn = 0;
+}
+
+// Shades the staged lanes a kernel batch at a time and composites them in lane order (=
+// submission order inside this tile).
 SMASH_HOT void TileJob::flush() {
     if (s.nlanes == 0) return;
-    Framebuffer& fb = c.fb;
-    const size_t n = size_t(s.nlanes);
-    l.fragment->run(s.in_ptr.data(), s.out_ptr.data(), n, constants, s.mask.data());
     Stats& st = s.stats;
-    ++st.fragment_kernel_calls;
-    st.lanes_shaded += n;
+    if (s.overdrawn) {
+        st.fragments_overdrawn += s.overdrawn;
+        drop_overdrawn();
+    }
+    Framebuffer& fb = c.fb;
+    const int T = fb.tile_size();
     const float* cr = s.out_ptr[l.color_out];
     const float* cg = s.out_ptr[l.color_out + 1];
     const float* cb = s.out_ptr[l.color_out + 2];
     const float* ca = l.color_width == 4 ? s.out_ptr[l.color_out + 3] : nullptr;
-    const float* zo = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.in[l.depth_in].data();
     const float* po = l.pos_out >= 0 ? s.out_ptr[l.pos_out] : nullptr;
-    for (size_t word = 0; word < (n + 31) / 32; ++word) {
-        st.fragments_shaded += std::popcount(s.mask[word]);
-        for (uint32_t m = s.mask[word]; m; m &= m - 1) {
-            const size_t i = word * 32 + std::countr_zero(m);
-            const uint32_t lane_pos = std::bit_cast<uint32_t>(s.in[l.pos_in][i]);
-            int x = int(lane_pos & 0xffff), y = int(lane_pos >> 16);
-            if (!l.pos_passthrough) {
-                const uint32_t p = std::bit_cast<uint32_t>(po[i]);
-                x = int(p & 0xffff), y = int(p >> 16);
-                if (x < tx0 || x > tx1 || y < ty0 || y > ty1) continue;  // fragments stay in their tile
-            }
-            if (!early && test) {
-                float* zb = fb.depth(x, y);
-                const float z = std::clamp(zo[i], 0.0f, 1.0f);
-                if (!depth_pass(c.func, z, *zb)) {
-                    ++st.fragments_depth_failed;
-                    continue;
+    size_t seg = 0;
+    for (int base = 0; base < s.nlanes; base += batch_lanes) {
+        const int end = std::min(s.nlanes, base + batch_lanes);
+        const size_t n = size_t(end - base);
+        // The segments inside [base, end): a triangle's run may straddle two batches.
+        for (; seg < s.segments.size(); ++seg) {
+            const int a = s.segments[seg].begin;
+            const int b = seg + 1 < s.segments.size() ? s.segments[seg + 1].begin : s.nlanes;
+            interpolate(s.segments[seg].w, std::max(a, base), std::min(b, end), base);
+            if (b > end) break;
+        }
+        s.in_ptr[l.depth_in] = s.z.data() + base;
+        s.in_ptr[l.pos_in] = reinterpret_cast<const float*>(s.pos.data()) + base;
+        const uint32_t* mask = s.mask.data() + base / 32;
+        l.fragment->run(s.in_ptr.data(), s.out_ptr.data(), n, constants, mask);
+        ++st.fragment_kernel_calls;
+        st.lanes_shaded += n;
+        const float* zo = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.z.data() + base;
+        const uint32_t* lane_pos = s.pos.data() + base;
+        for (size_t word = 0; word < (n + 31) / 32; ++word) {
+            st.fragments_shaded += std::popcount(mask[word]);
+            for (uint32_t m = mask[word]; m; m &= m - 1) {
+                const size_t i = word * 32 + std::countr_zero(m);
+                int x = int(lane_pos[i] & 0xffff), y = int(lane_pos[i] >> 16);
+                if (overdraw) s.owner[size_t((y - ty0) * T + (x - tx0))] = -1;
+                if (!l.pos_passthrough) {
+                    const uint32_t p = std::bit_cast<uint32_t>(po[i]);
+                    x = int(p & 0xffff), y = int(p >> 16);
+                    if (x < tx0 || x > tx1 || y < ty0 || y > ty1) continue;  // fragments stay in their tile
                 }
-                if (c.depth_write) *zb = z;
+                if (!early && test) {
+                    float* zb = fb.depth(x, y);
+                    const float z = std::clamp(zo[i], 0.0f, 1.0f);
+                    if (!depth_pass(c.func, z, *zb)) {
+                        ++st.fragments_depth_failed;
+                        continue;
+                    }
+                    if (c.depth_write) *zb = z;
+                }
+                float* px = fb.color(x, y);
+                px[0] = cr[i], px[1] = cg[i], px[2] = cb[i], px[3] = ca ? ca[i] : 1.0f;
+                ++st.fragments_written;
             }
-            float* px = fb.color(x, y);
-            px[0] = cr[i], px[1] = cg[i], px[2] = cb[i], px[3] = ca ? ca[i] : 1.0f;
-            ++st.fragments_written;
         }
     }
     s.nlanes = 0;
+    s.segments.clear();
     s.mask.fill(0);
 }
 
@@ -247,13 +297,13 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     const VertexStore& vs = c.verts;
     const size_t na = l.interp.size();
     Window v[3];
-    TriangleWeights tri_w;
+    const float* attr[3];
     for (int k = 0; k < 3; ++k) {
         const uint32_t r = tri.v[k];
         const bool clipped = r & clip_ref;
         const uint32_t i = r & ~clip_ref;
         v[k] = clipped ? ch.clip.win[i] : vs.win[i];
-        tri_w.attr[k] = (clipped ? ch.clip.attrs.data() : vs.attrs.data()) + i * na;
+        attr[k] = (clipped ? ch.clip.attrs.data() : vs.attrs.data()) + i * na;
     }
     int64_t X[3], Y[3];
     for (int k = 0; k < 3; ++k) X[k] = v[k].fx, Y[k] = v[k].fy;
@@ -322,10 +372,12 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     }
     float dlx[3], dly[3];
     for (int i = 0; i < 3; ++i) dlx[i] = float(pa[i]), dly[i] = float(pb[i]);
+    TriangleWeights tri_w;
     // Perspective: 1/w scaled so the largest is 1 (interpolation is invariant under a common
     // factor), and kept above 1e-30 so that the denominator is positive inside the triangle.
     const float wmax = std::max({v[0].oow, v[1].oow, v[2].oow});
     for (int k = 0; k < 3; ++k) tri_w.q[k] = std::max(v[k].oow / wmax, 1e-30f);
+    for (int k = 0; k < 3; ++k) tri_w.attr[k] = attr[k];
     const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
     const float z0 = v[0].z, z1 = v[1].z, z2 = v[2].z;
     // The perspective weights g_k = f_k / sum f with f_k = lambda_k q_k, affine in x and y.
@@ -334,9 +386,10 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     Framebuffer& fb = c.fb;
     Stats& st = s.stats;
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
-    float* const zdst = s.in[l.depth_in].data();
-    float* const pdst = s.in[l.pos_in].data();  // packed u16 pairs, bit for bit
-    int seg = s.nlanes;  // this triangle's first batch lane not yet interpolated
+    float* const zdst = s.z.data();
+    float* const pdst = reinterpret_cast<float*>(s.pos.data());  // packed u16 pairs, bit for bit
+    const int T = fb.tile_size();
+    bool staged = false;  // this triangle has a segment among the staged lanes
     const int bx0 = px0 & ~3, by0 = py0 & ~3;
     // Edge values at each block's first pixel centre: at the row's first block, then stepped by
     // 4 pixels (exact in int64).
@@ -437,10 +490,13 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                     if (cov & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
             }
             const int count = std::popcount(take);
-            if (s.nlanes + count > batch_lanes) {
-                interpolate(tri_w, seg, s.nlanes);
+            if (s.nlanes + count > stage_lanes) {
                 flush();
-                seg = 0;
+                staged = false;
+            }
+            if (!staged) {
+                s.segments.push_back({tri_w, s.nlanes});
+                staged = true;
             }
             // The lanes taken, packed by permuting each half block (8 lanes stored, the batch
             // arrays' slack taking those past the last): barycentrics, depth, position.
@@ -461,6 +517,16 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
             // Coverage: every lane taken is covered, or (blocks, quads) the covered ones among them.
             if (take == cov) {
                 set_bits(s.mask.data(), s.nlanes, n);
+                // A lane this one covers again is dropped (taken lanes are covered here).
+                if (overdraw) {
+                    int k = s.nlanes;
+                    for (uint32_t m = take; m; m &= m - 1, ++k) {
+                        const int b = std::countr_zero(m);
+                        int32_t& o = s.owner[size_t((by - ty0 + ly[size_t(b)]) * T + (bx - tx0 + lx[size_t(b)]))];
+                        if (o >= 0) s.mask[size_t(o / 32)] &= ~(1u << (o % 32)), ++s.overdrawn;
+                        o = k;
+                    }
+                }
             } else {
                 int k = s.nlanes;
                 for (uint32_t m = take; m; m &= m - 1, ++k)
@@ -469,8 +535,6 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
             s.nlanes = n;
         }
     }
-    interpolate(tri_w, seg, s.nlanes);
-    if (s.nlanes == batch_lanes) flush();
 }
 
 // Interpolation passes are 8 lanes (one AVX2 register, half an AVX-512 one): a triangle gives a
@@ -478,11 +542,15 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
 constexpr int pass_lanes = 8;
 static_assert(block_lanes % pass_lanes == 0 && sizeof(f32x8) == pass_lanes * sizeof(float));
 
-// The perspective-correct weights and the interpolated words of batch lanes [a, b), all from one
-// triangle, in whole passes of pass_lanes (the batch arrays have a block of slack past b; later
-// lanes overwrite it).
-SMASH_HOT void TileJob::interpolate(const TriangleWeights& w, int a, int b) {
+// The perspective-correct weights and the interpolated words of stage lanes [a, b), all from one
+// triangle, into batch lanes [a - base, b - base), in whole passes of pass_lanes (the arrays have a
+// block of slack past their ends; later lanes overwrite it).
+SMASH_HOT void TileJob::interpolate(const TriangleWeights& w, int a, int b, int base) {
     if (a >= b) return;
+    const float* const lam0 = s.lam[0].data() + base;
+    const float* const lam1 = s.lam[1].data() + base;
+    const float* const lam2 = s.lam[2].data() + base;
+    b -= base, a -= base;
     const int e = a + ((b - a + pass_lanes - 1) & ~(pass_lanes - 1));
     float* const g0 = s.g[0].data();
     float* const g1 = s.g[1].data();
@@ -490,7 +558,7 @@ SMASH_HOT void TileJob::interpolate(const TriangleWeights& w, int a, int b) {
     float* const g3 = s.g[3].data();
     const float q0 = w.q[0], q1 = w.q[1], q2 = w.q[2];
     for (int i = a; i < e; i += pass_lanes) {
-        const f32x8 f0 = load8(&s.lam[0][i]) * q0, f1 = load8(&s.lam[1][i]) * q1, f2 = load8(&s.lam[2][i]) * q2;
+        const f32x8 f0 = load8(lam0 + i) * q0, f1 = load8(lam1 + i) * q1, f2 = load8(lam2 + i) * q2;
         const f32x8 den = f0 + f1 + f2;
         // No division by a non-positive sum: weights 0 there.
         const i32x8 inside = den > 0;
@@ -564,8 +632,6 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     s.tri_finite.resize(words8);
     s.in_ptr.assign(nin, s.zeros.data());
     for (int w : l.interp) s.in_ptr[w] = s.in[w].data();
-    s.in_ptr[l.depth_in] = s.in[l.depth_in].data();
-    s.in_ptr[l.pos_in] = s.in[l.pos_in].data();
     s.interp_dst.clear();
     for (int w : l.interp) s.interp_dst.push_back(s.in[w].data());
     s.deriv_dst.clear();
@@ -575,17 +641,37 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     }
     s.out_ptr.resize(nout);
     for (int w = 0; w < nout; ++w) s.out_ptr[w] = s.out[w].data();
+    // Staged lanes, and every pixel of the tile uncovered (flush keeps it so).
+    for (auto* v : {&s.lam[0], &s.lam[1], &s.lam[2], &s.z}) v->resize(stage_lanes + block_lanes);
+    s.pos.resize(stage_lanes + block_lanes);
+    const int T = fb.tile_size();
+    if (s.owner.size() < size_t(T) * size_t(T)) s.owner.assign(size_t(T) * size_t(T), -1);
     s.nlanes = 0;
+    s.overdrawn = 0;
+    s.segments.clear();
     s.mask.fill(0);
 
-    const int T = fb.tile_size();
     const int tx0 = (tile % fb.tiles_x()) * T, ty0 = (tile / fb.tiles_x()) * T;
     const int tx1 = std::min(tx0 + T, fb.width()) - 1, ty1 = std::min(ty0 + T, fb.height()) - 1;
     const Packing packing = !c.options.pack_fragments ? Packing::Blocks : l.quads ? Packing::Quads : Packing::Lanes;
-    TileJob job{c, l, s, c.unit_copies[c.options.vertex_units][thread]->constants().data(),
-                std::max(tx0, std::max(c.vp[0], 0)), std::max(ty0, std::max(c.vp[1], 0)),
-                std::min(tx1, c.vp[0] + c.vp[2] - 1), std::min(ty1, c.vp[1] + c.vp[3] - 1),
-                tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, s.interp_dst.data(), s.deriv_dst.data()};
+    TileJob job{c,
+                l,
+                s,
+                c.unit_copies[c.options.vertex_units][thread]->constants().data(),
+                std::max(tx0, std::max(c.vp[0], 0)),
+                std::max(ty0, std::max(c.vp[1], 0)),
+                std::min(tx1, c.vp[0] + c.vp[2] - 1),
+                std::min(ty1, c.vp[1] + c.vp[3] - 1),
+                tx0,
+                ty0,
+                tx1,
+                ty1,
+                l.early_z,
+                c.depth_test,
+                packing,
+                c.options.skip_overdraw && l.early_z && packing == Packing::Lanes,
+                s.interp_dst.data(),
+                s.deriv_dst.data()};
     for (size_t i = 0; i < nchunks; ++i) {
         const Chunk& ch = *c.chunks[i];
         for (uint32_t t : ch.bins[tile]) job.triangle(ch, ch.tris[t]);

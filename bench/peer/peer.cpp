@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
         std::printf("\nsmash: %d warm-up + %d timed frames per row (clear + draw_elements(300000) + finish)\n",
                     o.warmup, o.frames);
         std::printf("%-7s %-8s %7s %9s %8s %10s %9s %9s %-7s %10s %-7s %9s %8s %9s %9s %8s\n", "scene", "tier",
-                    "threads", "ms/frame", "min ms", "first ms", "Mfrag/s", "covered", "", "early-z ok", "", "lanes",
+                    "threads", "ms/frame", "min ms", "first ms", "Mfrag/s", "covered", "", "early-z ok", "", "shaded",
                     "PSNR dB", "RMSE", "max abs", "cov diff");
         const std::string lp = self_dir() + "/peer_llvmpipe";
         const bool with_llvmpipe = o.llvmpipe && access(lp.c_str(), X_OK) == 0;
@@ -157,16 +157,20 @@ int main(int argc, char** argv) {
                             "%-7s %-8s %7d %9.2f %8.2f %10.1f %9.1f %9lld %-7s %10lld %-7s %9lld %8.1f %9.2e %9.2e "
                             "%8lld\n",
                             shading_name(shadings[s]), fast ? "fast" : "accurate", threads, r.t.median_ms, r.t.min_ms,
-                            r.t.first_frame_ms, r.t.fragments_shaded / r.t.median_ms * 1e-3, (long long)r.covered,
+                            r.t.first_frame_ms, double(passed) / r.t.median_ms * 1e-3, (long long)r.covered,
                             check(r.covered, PeerScene::expected_covered_pixels), (long long)passed,
-                            check(passed, PeerScene::expected_depth_passes), (long long)r.t.lanes_shaded, r.d.psnr_db,
-                            r.d.rmse, r.d.max_abs, (long long)(r.d.only_in_test + r.d.only_in_reference));
+                            check(passed, PeerScene::expected_depth_passes), (long long)r.t.fragments_shaded,
+                            r.d.psnr_db, r.d.rmse, r.d.max_abs, (long long)(r.d.only_in_test + r.d.only_in_reference));
                         std::fflush(stdout);
                         all_ok = all_ok && r.covered == PeerScene::expected_covered_pixels &&
                                  passed == PeerScene::expected_depth_passes;
-                        if (r.t.fragments_shaded != passed)
-                            std::printf("        note: fragments shaded %lld != covered - early-z rejected %lld\n",
-                                        (long long)r.t.fragments_shaded, (long long)passed);
+                        if (r.t.fragments_shaded + r.t.fragments_overdrawn != passed ||
+                            r.t.lanes_shaded != r.t.fragments_shaded)
+                            std::printf(
+                                "        note: fragments shaded %lld + overdrawn %lld != covered - early-z rejected "
+                                "%lld, or kernel lanes %lld != fragments shaded\n",
+                                (long long)r.t.fragments_shaded, (long long)r.t.fragments_overdrawn, (long long)passed,
+                                (long long)r.t.lanes_shaded);
                         if (!o.dump.empty())
                             write_pfm(img, o.dump + "/smash_" + shading_name(shadings[s]) + "_" +
                                                (fast ? "fast_" : "") + std::to_string(threads) + "t.pfm");
@@ -193,8 +197,11 @@ int main(int argc, char** argv) {
         }
         std::printf(
             "ms/frame: median of the timed frames; first ms: shader capture + context + compile + first frame; "
-            "Mfrag/s: fragments shaded / median; covered: alpha > 0 pixels (PEER_SCENE 355936); early-z ok: "
-            "fragments covered - early-z rejected (PEER_SCENE 533904); lanes: kernel lanes incl. masked; PSNR "
+            "Mfrag/s: early-z ok (llvmpipe's samples passed) / median; covered: alpha > 0 pixels (PEER_SCENE 355936); "
+            "early-z ok: "
+            "fragments covered - early-z rejected (PEER_SCENE 533904); shaded: fragments the kernel shaded (early-z ok "
+            "minus those a later "
+            "fragment of the tile covered again); PSNR "
             "(peak = reference max), RMSE, max abs over pixels both cover, vs the double reference\n");
         if (!o.dump.empty())
             for (int s = 0; s < 2; ++s) write_pfm(ref[s], o.dump + "/reference_" + shading_name(shadings[s]) + ".pfm");

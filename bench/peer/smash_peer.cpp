@@ -242,6 +242,7 @@ SmashTiming SmashRenderer::render(Shading which, int threads, bool fast, Image& 
     const pipeline::Stats& s = ctx.stats();
     t.fragments_covered = int64_t(s.fragments_covered);
     t.fragments_early_z_rejected = int64_t(s.fragments_early_z_rejected);
+    t.fragments_overdrawn = int64_t(s.fragments_overdrawn);
     t.fragments_shaded = int64_t(s.fragments_shaded);
     t.lanes_shaded = int64_t(s.lanes_shaded);
     t.fragments_written = int64_t(s.fragments_written);

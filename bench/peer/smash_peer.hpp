@@ -17,7 +17,8 @@ struct SmashTiming {
     double first_frame_ms = 0;  // shader capture + context + compile (bind) + the first frame
     int frames = 0;
     // Counters of one frame (the last timed one).
-    int64_t fragments_covered = 0, fragments_early_z_rejected = 0, fragments_shaded = 0, lanes_shaded = 0,
+    int64_t fragments_covered = 0, fragments_early_z_rejected = 0, fragments_overdrawn = 0, fragments_shaded = 0,
+            lanes_shaded = 0,
             fragments_written = 0, fragments_depth_failed = 0, triangles_in = 0;
 };
 

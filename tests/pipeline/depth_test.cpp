@@ -61,6 +61,35 @@ TEST_F(Depth, LessKeepsTheNearestWhateverTheOrder) {
     EXPECT_EQ(ctx.stats().fragments_shaded, 2 * quad_px - overlap_px);
 }
 
+// In one draw, a fragment that a later one of the same tile covers again is not shaded; the
+// picture is the one every passing fragment gives when shaded.
+TEST_F(Depth, OverdrawnFragmentsOfOneDrawAreNotShaded) {
+    std::vector<V> far_near = far_q, near_far = near_q;
+    far_near.insert(far_near.end(), near_q.begin(), near_q.end());
+    near_far.insert(near_far.end(), far_q.begin(), far_q.end());
+    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::Always}) {
+        for (const auto* tris : {&far_near, &near_far}) {
+            std::vector<float> color[2];
+            pipeline::Stats stats[2];
+            for (bool skip : {true, false}) {
+                auto c = make_context(64, 64, 2, 16, skip);
+                c.depth_test(true);
+                c.depth_func(f);
+                draw(c, *tris);
+                color[skip] = c.framebuffer().color();
+                stats[skip] = c.stats();
+            }
+            EXPECT_TRUE(same_bits(color[0], color[1]));
+            const pipeline::Stats& s = stats[1];
+            const bool covered_again = tris == &far_near || f == pipeline::DepthFunc::Always;
+            EXPECT_EQ(s.fragments_overdrawn, covered_again ? overlap_px : 0u);
+            EXPECT_EQ(s.fragments_shaded + s.fragments_overdrawn, stats[0].fragments_shaded);
+            EXPECT_EQ(s.fragments_shaded, 2 * quad_px - overlap_px);
+            EXPECT_EQ(stats[0].fragments_overdrawn, 0u);
+        }
+    }
+}
+
 TEST_F(Depth, AlwaysLetsTheLastWin) {
     ctx.depth_func(pipeline::DepthFunc::Always);
     frame(near_q, far_q);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <smash/pipeline/pipeline.hpp>
@@ -88,10 +89,14 @@ inline void draw(pipeline::Context& ctx, const std::vector<V>& verts,
     ctx.end();
 }
 
-inline pipeline::Context make_context(int w, int h, int threads = 1, int tile = 64) {
+inline pipeline::Context make_context(int w, int h, int threads = 1, int tile = 64, bool skip_overdraw = true) {
     pipeline::ContextOptions o;
-    o.width = w, o.height = h, o.threads = threads, o.tile_size = tile;
+    o.width = w, o.height = h, o.threads = threads, o.tile_size = tile, o.skip_overdraw = skip_overdraw;
     return pipeline::Context(o);
+}
+
+inline bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
 // Alpha > 0 per pixel, row 0 at the bottom.

@@ -1,7 +1,6 @@
 // Determinism: the same frame, bit for bit, for 1, 2 and 3 threads, and frame after frame.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <random>
 
 #include "pipeline/pipeline_helpers.hpp"
@@ -17,10 +16,6 @@ struct Frame {
     std::vector<float> color, depth;
     Stats stats;
 };
-
-bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
-}
 
 }  // namespace
 
@@ -87,7 +82,10 @@ TEST(Threads, PackedFragmentsGiveTheSamePictureAsWholeBlocks) {
     }
     EXPECT_TRUE(same_bits(frames[0].color, frames[1].color));
     EXPECT_TRUE(same_bits(frames[0].depth, frames[1].depth));
-    EXPECT_EQ(frames[0].stats.fragments_shaded, frames[1].stats.fragments_shaded);
+    // Packed lanes drop the fragments that later ones of the same tile overwrite; blocks shade them.
+    EXPECT_GT(frames[0].stats.fragments_overdrawn, 0u);
+    EXPECT_EQ(frames[1].stats.fragments_overdrawn, 0u);
+    EXPECT_EQ(frames[0].stats.fragments_shaded + frames[0].stats.fragments_overdrawn, frames[1].stats.fragments_shaded);
     // Packed: one kernel lane per fragment; blocks: 16 lanes per block, masked ones included.
     EXPECT_EQ(frames[0].stats.lanes_shaded, frames[0].stats.fragments_shaded);
     EXPECT_EQ(frames[1].stats.lanes_shaded, 16 * frames[1].stats.blocks_shaded);

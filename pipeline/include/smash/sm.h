@@ -80,6 +80,8 @@ typedef struct SmStats {
     uint64_t blocks_shaded;             /* blocks with a lane left after coverage and early z */
     uint64_t fragments_covered;
     uint64_t fragments_early_z_rejected;/* failed the depth test before shading: not shaded */
+    uint64_t fragments_overdrawn;       /* passed early z, then covered by a later fragment of the
+                                           same tile before shading: not shaded */
     uint64_t fragments_shaded;          /* active lanes the fragment kernel ran */
     uint64_t lanes_shaded;              /* kernel lanes including masked ones (16 per block) */
     uint64_t fragment_kernel_calls;

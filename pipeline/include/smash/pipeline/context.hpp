@@ -36,6 +36,11 @@ struct ContextOptions {
     // the interpolation planes, exactly at each pixel centre, and lanes are packed singly. false,
     // or a derivative of something else (a noise, say): 2x2 quad differences with helper lanes.
     bool analytic_derivatives = true;
+    // A tile's fragments are staged before shading, and one that a later fragment of the same
+    // draw covers again is dropped unshaded (the compositor would overwrite it): exact wherever
+    // depth is tested before shading and lanes are packed singly. false: shade every fragment
+    // that passes early z.
+    bool skip_overdraw = true;
 };
 
 namespace detail {
