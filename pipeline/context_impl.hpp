@@ -154,7 +154,8 @@ inline constexpr int batch_lanes = 1024;
 // Fragments staged before shading: a tile's fragments wait here until it is full or the tile
 // ends, so that one a later fragment of the tile covers again is not shaded at all (see
 // ThreadScratch). Whole kernel batches.
-inline constexpr int stage_lanes = 16 * batch_lanes;
+inline constexpr int stage_lanes = 8 * batch_lanes;
+inline constexpr int32_t no_lane = stage_lanes;  // ThreadScratch::owner of a pixel no staged lane covers
 
 // What interpolation needs of one triangle.
 struct TriangleWeights {
@@ -179,7 +180,7 @@ struct ThreadScratch {
     std::array<std::vector<float>, 3> lam;
     std::vector<float> z;
     std::vector<uint32_t> pos;
-    std::array<uint32_t, stage_lanes / 32> mask{};
+    std::array<uint32_t, stage_lanes / 32 + 1> mask{};  // a word past the stage: no_lane's bit
     struct Segment {
         TriangleWeights w;
         int begin;  // its first stage lane; it ends where the next begins (or at nlanes)
@@ -187,7 +188,7 @@ struct ThreadScratch {
     std::vector<Segment> segments;
     int nlanes = 0;
     int overdrawn = 0;                  // staged lanes a later one covered (mask bits cleared)
-    std::vector<int32_t> owner;         // per pixel of the tile: the stage lane covering it, or -1
+    std::vector<int32_t> owner;         // per pixel of the tile: the stage lane covering it, or no_lane
     // Per batch lane of one pass: the perspective weights g0..g2 and 1 / sum(lambda_k q_k).
     std::array<std::array<float, batch_lanes + block_lanes>, 4> g{};
     // The triangle being interpolated, per word: vertex 0's value, the differences to vertices 1

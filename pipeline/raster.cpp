@@ -185,6 +185,7 @@ struct TileJob {
     bool test;               // depth test on
     Packing packing;
     bool overdraw;             // a staged lane that a later one covers is dropped (early, Lanes)
+    std::array<int32_t, block_lanes> owner_offset;  // lane k's pixel in ThreadScratch::owner from its block's
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
 
@@ -267,7 +268,7 @@ SMASH_HOT void TileJob::flush() {
             for (uint32_t m = mask[word]; m; m &= m - 1) {
                 const size_t i = word * 32 + std::countr_zero(m);
                 int x = int(lane_pos[i] & 0xffff), y = int(lane_pos[i] >> 16);
-                if (overdraw) s.owner[size_t((y - ty0) * T + (x - tx0))] = -1;
+                if (overdraw) s.owner[size_t((y - ty0) * T + (x - tx0))] = no_lane;
                 if (!l.pos_passthrough) {
                     const uint32_t p = std::bit_cast<uint32_t>(po[i]);
                     x = int(p & 0xffff), y = int(p >> 16);
@@ -296,6 +297,7 @@ SMASH_HOT void TileJob::flush() {
 SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     const VertexStore& vs = c.verts;
     const size_t na = l.interp.size();
+    const int T = c.fb.tile_size();
     Window v[3];
     const float* attr[3];
     for (int k = 0; k < 3; ++k) {
@@ -308,11 +310,13 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     int64_t X[3], Y[3];
     for (int k = 0; k < 3; ++k) X[k] = v[k].fx, Y[k] = v[k].fy;
     const int32_t half = subpixel / 2;
-    int px0 = int((std::min({X[0], X[1], X[2]}) - half + subpixel - 1) >> subpixel_bits);
-    int px1 = int((std::max({X[0], X[1], X[2]}) - half) >> subpixel_bits);
-    int py0 = int((std::min({Y[0], Y[1], Y[2]}) - half + subpixel - 1) >> subpixel_bits);
-    int py1 = int((std::max({Y[0], Y[1], Y[2]}) - half) >> subpixel_bits);
-    px0 = std::max(px0, x0), px1 = std::min(px1, x1), py0 = std::max(py0, y0), py1 = std::min(py1, y1);
+    // The pixels whose centres the triangle's box holds (u), and those inside the tile and the
+    // viewport (p).
+    const int ux0 = int((std::min(X[0], std::min(X[1], X[2])) - half + subpixel - 1) >> subpixel_bits);
+    const int ux1 = int((std::max(X[0], std::max(X[1], X[2])) - half) >> subpixel_bits);
+    const int uy0 = int((std::min(Y[0], std::min(Y[1], Y[2])) - half + subpixel - 1) >> subpixel_bits);
+    const int uy1 = int((std::max(Y[0], std::max(Y[1], Y[2])) - half) >> subpixel_bits);
+    const int px0 = std::max(ux0, x0), px1 = std::min(ux1, x1), py0 = std::max(uy0, y0), py1 = std::min(uy1, y1);
     if (px0 > px1 || py0 > py1) return;
 
     // Edge i runs from vertex i+1 to vertex i+2: E_i(p) = A_i (p.x - x_j) + B_i (p.y - y_j), positive
@@ -388,22 +392,156 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
     float* const zdst = s.z.data();
     float* const pdst = reinterpret_cast<float*>(s.pos.data());  // packed u16 pairs, bit for bit
-    const int T = fb.tile_size();
     bool staged = false;  // this triangle has a segment among the staged lanes
-    const int bx0 = px0 & ~3, by0 = py0 & ~3;
-    // Edge values at each block's first pixel centre: at the row's first block, then stepped by
-    // 4 pixels (exact in int64).
-    const int64_t sx0 = int64_t(bx0) * subpixel + half;
+    // Fragments of the 4x4 block at (bx, by) whose lanes `cov` are covered (the block inside the
+    // tile): barycentrics, depth, the early depth test, then the lanes taken
+    // staged with their segment.
+    const auto emit = [&](int bx, int by, uint32_t cov) __attribute__((always_inline)) {
+        st.fragments_covered += std::popcount(cov);
+        alignas(64) float lam0[block_lanes], lam1[block_lanes], lam2[block_lanes], z[block_lanes];
+        const double cx = bx + 0.5, cy = by + 0.5;  // the block's first pixel centre
+        const float l0 = float(pa[0] * cx + pb[0] * cy + pc[0]), l1 = float(pa[1] * cx + pb[1] * cy + pc[1]),
+                    l2 = float(pa[2] * cx + pb[2] * cy + pc[2]);
+        for (int h = 0; h < 2; ++h) {
+            const f32x8 m0 = l0 + dlx[0] * lane_xf[h] + dly[0] * lane_yf[h];
+            const f32x8 m1 = l1 + dlx[1] * lane_xf[h] + dly[1] * lane_yf[h];
+            const f32x8 m2 = l2 + dlx[2] * lane_xf[h] + dly[2] * lane_yf[h];
+            // v0 + l1 (v1 - v0) + l2 (v2 - v0): the weights sum to 1 only up to rounding, so this
+            // form keeps a constant exact (and a plane's depth where two vertices agree).
+            // Clamped as std::min(std::max(.., zmin), zmax), NaN staying NaN.
+            f32x8 zh = z0 + m1 * (z1 - z0) + m2 * (z2 - z0);
+            zh = zh < zmin ? splat8(zmin) : zh;
+            zh = zmax < zh ? splat8(zmax) : zh;
+            store8(lam0 + 8 * h, m0), store8(lam1 + 8 * h, m1), store8(lam2 + 8 * h, m2), store8(z + 8 * h, zh);
+        }
+        if (early && test) {
+            uint32_t pass = 0;
+            float* const zrow = fb.depth(bx, by);
+            const size_t stride = size_t(fb.width());
+            // The whole block in vectors where it lies inside the buffer (blocks never straddle
+            // tiles, so the lanes it rewrites unchanged are this thread's).
+            if ((less || c.func == DepthFunc::LEqual) && bx + 3 < fb.width() && by + 3 < fb.height()) {
+                for (int h = 0; h < 2; ++h) {
+                    float* const zh = zrow + 2 * h * stride;
+                    const f32x8 zv = load8(z + 8 * h), zb = load_half_block(zh, stride);
+                    const i32x8 passv = (less ? zv < zb : zv <= zb) & lanes_of(cov >> (8 * h));
+                    const uint32_t p = negative_lanes(passv);
+                    if (write && p) store_half_block(zh, stride, passv ? zv : zb);
+                    pass |= p << (8 * h);
+                }
+            } else for (uint32_t m = cov; m; m &= m - 1) {
+                const int k = std::countr_zero(m);
+                float* zb = zrow + size_t(ly[k]) * stride + lx[k];
+                if (less ? z[k] < *zb : depth_pass(c.func, z[k], *zb)) {
+                    pass |= 1u << k;
+                    if (write) *zb = z[k];
+                }
+            }
+            st.fragments_early_z_rejected += std::popcount(cov & ~pass);
+            cov = pass;
+            if (!cov) return;
+        }
+        ++st.blocks_shaded;
+        const int live = std::popcount(cov);
+        st.interpolations += live * na;
+        st.interpolations_skipped += live * (l.interp_words - na);
+
+        // Which of the block's lanes go to the batch, and where.
+        uint32_t take = 0xffffu;  // Blocks: all 16, uncovered ones masked
+        if (packing == Packing::Lanes) {
+            take = cov;
+        } else if (packing == Packing::Quads) {  // whole quads: their helper lanes feed derivatives
+            take = 0;
+            for (int qd = 0; qd < 4; ++qd)
+                if (cov & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
+        }
+        const int count = std::popcount(take);
+        if (s.nlanes + count > stage_lanes) {
+            flush();
+            staged = false;
+        }
+        if (!staged) {
+            s.segments.push_back({tri_w, s.nlanes});
+            staged = true;
+        }
+        // The lanes taken, packed by permuting each half block (8 lanes stored, the batch
+        // arrays' slack taking those past the last): barycentrics, depth, position.
+        const uint32_t block_pos = uint32_t(bx) | uint32_t(by) << 16;
+        int n = s.nlanes;
+        for (int h = 0; h < 2; ++h) {
+            const uint32_t t8 = take >> (8 * h) & 0xffu;
+            if (!t8) continue;
+            const i32x8 idx = compress_indices(t8);
+            store8(&s.lam[0][n], __builtin_shuffle(load8(lam0 + 8 * h), idx));
+            store8(&s.lam[1][n], __builtin_shuffle(load8(lam1 + 8 * h), idx));
+            store8(&s.lam[2][n], __builtin_shuffle(load8(lam2 + 8 * h), idx));
+            store8(zdst + n, __builtin_shuffle(load8(z + 8 * h), idx));
+            const u32x8 pos = __builtin_shuffle(block_pos + lane_pos8[h], reinterpret_cast<const u32x8&>(idx));
+            std::memcpy(pdst + n, &pos, sizeof pos);
+            n += std::popcount(t8);
+        }
+        // Coverage: every lane taken is covered, or (blocks, quads) the covered ones among them.
+        if (take == cov) {
+            set_bits(s.mask.data(), s.nlanes, n);
+            // The lane this one covers again is dropped (taken lanes are covered here); no lane
+            // is no_lane, whose mask bit lies past the stage.
+            if (overdraw) {
+                int32_t* const own = s.owner.data() + (by - ty0) * T + (bx - tx0);
+                int k = s.nlanes;
+                for (uint32_t m = take; m; m &= m - 1, ++k) {
+                    int32_t& o = own[owner_offset[std::countr_zero(m)]];
+                    s.mask[size_t(o) / 32] &= ~(1u << (o % 32));
+                    s.overdrawn += o != no_lane;
+                    o = k;
+                }
+            }
+        } else {
+            int k = s.nlanes;
+            for (uint32_t m = take; m; m &= m - 1, ++k)
+                if (cov >> std::countr_zero(m) & 1) s.mask[k / 32] |= 1u << (k % 32);
+        }
+        s.nlanes = n;
+    };
+    // The lanes of a block outside the triangle, from the edge values at its first lane.
+    const auto outside_lanes = [&](const int64_t* e) __attribute__((always_inline)) {
+        const int64_t e0 = e[0] - bias[0], e1 = e[1] - bias[1], e2 = e[2] - bias[2];
+        uint32_t out = 0;
+        if (narrow) {
+            const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
+            const int32_t n0 = clamp(e0), n1 = clamp(e1), n2 = clamp(e2);
+            for (int h = 0; h < 2; ++h)
+                out |= negative_lanes((n0 + off32[0][h]) | (n1 + off32[1][h]) | (n2 + off32[2][h])) << (8 * h);
+        } else {
+            for (int h = 0; h < 2; ++h)
+                out |= negative_lanes((e0 + off64[0][h]) | (e1 + off64[1][h]) | (e2 + off64[2][h])) << (8 * h);
+        }
+        return out;
+    };
+    const auto edges_at = [&](int x, int y, int64_t* e) __attribute__((always_inline)) {
+        const int64_t sx = int64_t(x) * subpixel + half, sy = int64_t(y) * subpixel + half;
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3;
+            e[i] = A[i] * (sx - X[j]) + B[i] * (sy - Y[j]);
+        }
+    };
+    // The blocks over the box from its corner in the tile (the fewest), from even coordinates
+    // where the shader needs whole 2x2 quads, or from multiples of 4 where blocks from there would
+    // leave the tile (tiles start at multiples of 4). From the box clipped to the tile alone, not
+    // to the framebuffer or the viewport: a pixel's block, and so its interpolated bits, depend on
+    // the triangle and the tile grid only. The first block reaching p0.
+    const auto first_block = [&](int u0, int u1, int t0, int p0) {
+        const int q0 = std::max(u0, t0), q1 = std::min(u1, t0 + T - 1);
+        int a = packing == Packing::Quads ? q0 & ~1 : q0;
+        if (a + (q1 - a) / 4 * 4 + 3 > t0 + T - 1) a = q0 & ~3;
+        return a + (p0 - a) / 4 * 4;
+    };
+    const int bx0 = first_block(ux0, ux1, tx0, px0), by0 = first_block(uy0, uy1, ty0, py0);
     int64_t step[3];
     for (int i = 0; i < 3; ++i) step[i] = A[i] * 4 * subpixel;
     for (int by = by0; by <= py1; by += 4) {
         const uint32_t rows = span(rows_from, rows_upto, py0 - by, py1 - by);
-        const int64_t sy = int64_t(by) * subpixel + half;
         int64_t e[3];
-        for (int i = 0; i < 3; ++i) {
-            const int j = (i + 1) % 3;
-            e[i] = A[i] * (sx0 - X[j]) + B[i] * (sy - Y[j]) - step[i];
-        }
+        edges_at(bx0 - 4, by, e);
         for (int bx = bx0; bx <= px1; bx += 4) {
             ++st.blocks_tested;
             bool outside = false, inside = true;
@@ -414,125 +552,8 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
             }
             if (outside) continue;
             uint32_t cov = rows & span(columns_from, columns_upto, px0 - bx, px1 - bx);
-            if (!inside) {
-                const int64_t e0 = e[0] - bias[0], e1 = e[1] - bias[1], e2 = e[2] - bias[2];
-                uint32_t outside_lanes = 0;
-                if (narrow) {
-                    const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
-                    const int32_t n0 = clamp(e0), n1 = clamp(e1), n2 = clamp(e2);
-                    for (int h = 0; h < 2; ++h)
-                        outside_lanes |= negative_lanes((n0 + off32[0][h]) | (n1 + off32[1][h]) | (n2 + off32[2][h])) << (8 * h);
-                } else {
-                    for (int h = 0; h < 2; ++h)
-                        outside_lanes |=
-                            negative_lanes((e0 + off64[0][h]) | (e1 + off64[1][h]) | (e2 + off64[2][h])) << (8 * h);
-                }
-                cov &= ~outside_lanes;
-            }
-            if (!cov) continue;
-            st.fragments_covered += std::popcount(cov);
-
-            alignas(64) float lam0[block_lanes], lam1[block_lanes], lam2[block_lanes], z[block_lanes];
-            const double cx = bx + 0.5, cy = by + 0.5;  // the block's first pixel centre
-            const float l0 = float(pa[0] * cx + pb[0] * cy + pc[0]), l1 = float(pa[1] * cx + pb[1] * cy + pc[1]),
-                        l2 = float(pa[2] * cx + pb[2] * cy + pc[2]);
-            for (int h = 0; h < 2; ++h) {
-                const f32x8 m0 = l0 + dlx[0] * lane_xf[h] + dly[0] * lane_yf[h];
-                const f32x8 m1 = l1 + dlx[1] * lane_xf[h] + dly[1] * lane_yf[h];
-                const f32x8 m2 = l2 + dlx[2] * lane_xf[h] + dly[2] * lane_yf[h];
-                // v0 + l1 (v1 - v0) + l2 (v2 - v0): the weights sum to 1 only up to rounding, so this
-                // form keeps a constant exact (and a plane's depth where two vertices agree).
-                // Clamped as std::min(std::max(.., zmin), zmax), NaN staying NaN.
-                f32x8 zh = z0 + m1 * (z1 - z0) + m2 * (z2 - z0);
-                zh = zh < zmin ? splat8(zmin) : zh;
-                zh = zmax < zh ? splat8(zmax) : zh;
-                store8(lam0 + 8 * h, m0), store8(lam1 + 8 * h, m1), store8(lam2 + 8 * h, m2), store8(z + 8 * h, zh);
-            }
-            if (early && test) {
-                uint32_t pass = 0;
-                float* const zrow = fb.depth(bx, by);
-                const size_t stride = size_t(fb.width());
-                // The whole block in vectors where it lies inside the buffer (blocks never straddle
-                // tiles, so the lanes it rewrites unchanged are this thread's).
-                if ((less || c.func == DepthFunc::LEqual) && bx + 3 < fb.width() && by + 3 < fb.height()) {
-                    for (int h = 0; h < 2; ++h) {
-                        float* const zh = zrow + 2 * h * stride;
-                        const f32x8 zv = load8(z + 8 * h), zb = load_half_block(zh, stride);
-                        const i32x8 passv = (less ? zv < zb : zv <= zb) & lanes_of(cov >> (8 * h));
-                        const uint32_t p = negative_lanes(passv);
-                        if (write && p) store_half_block(zh, stride, passv ? zv : zb);
-                        pass |= p << (8 * h);
-                    }
-                } else for (uint32_t m = cov; m; m &= m - 1) {
-                    const int k = std::countr_zero(m);
-                    float* zb = zrow + size_t(ly[k]) * stride + lx[k];
-                    if (less ? z[k] < *zb : depth_pass(c.func, z[k], *zb)) {
-                        pass |= 1u << k;
-                        if (write) *zb = z[k];
-                    }
-                }
-                st.fragments_early_z_rejected += std::popcount(cov & ~pass);
-                cov = pass;
-                if (!cov) continue;
-            }
-            ++st.blocks_shaded;
-            const int live = std::popcount(cov);
-            st.interpolations += live * na;
-            st.interpolations_skipped += live * (l.interp_words - na);
-
-            // Which of the block's lanes go to the batch, and where.
-            uint32_t take = 0xffffu;  // Blocks: all 16, uncovered ones masked
-            if (packing == Packing::Lanes) {
-                take = cov;
-            } else if (packing == Packing::Quads) {  // whole quads: their helper lanes feed derivatives
-                take = 0;
-                for (int qd = 0; qd < 4; ++qd)
-                    if (cov & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
-            }
-            const int count = std::popcount(take);
-            if (s.nlanes + count > stage_lanes) {
-                flush();
-                staged = false;
-            }
-            if (!staged) {
-                s.segments.push_back({tri_w, s.nlanes});
-                staged = true;
-            }
-            // The lanes taken, packed by permuting each half block (8 lanes stored, the batch
-            // arrays' slack taking those past the last): barycentrics, depth, position.
-            const uint32_t block_pos = uint32_t(bx) | uint32_t(by) << 16;
-            int n = s.nlanes;
-            for (int h = 0; h < 2; ++h) {
-                const uint32_t t8 = take >> (8 * h) & 0xffu;
-                if (!t8) continue;
-                const i32x8 idx = compress_indices(t8);
-                store8(&s.lam[0][n], __builtin_shuffle(load8(lam0 + 8 * h), idx));
-                store8(&s.lam[1][n], __builtin_shuffle(load8(lam1 + 8 * h), idx));
-                store8(&s.lam[2][n], __builtin_shuffle(load8(lam2 + 8 * h), idx));
-                store8(zdst + n, __builtin_shuffle(load8(z + 8 * h), idx));
-                const u32x8 pos = __builtin_shuffle(block_pos + lane_pos8[h], reinterpret_cast<const u32x8&>(idx));
-                std::memcpy(pdst + n, &pos, sizeof pos);
-                n += std::popcount(t8);
-            }
-            // Coverage: every lane taken is covered, or (blocks, quads) the covered ones among them.
-            if (take == cov) {
-                set_bits(s.mask.data(), s.nlanes, n);
-                // A lane this one covers again is dropped (taken lanes are covered here).
-                if (overdraw) {
-                    int k = s.nlanes;
-                    for (uint32_t m = take; m; m &= m - 1, ++k) {
-                        const int b = std::countr_zero(m);
-                        int32_t& o = s.owner[size_t((by - ty0 + ly[size_t(b)]) * T + (bx - tx0 + lx[size_t(b)]))];
-                        if (o >= 0) s.mask[size_t(o / 32)] &= ~(1u << (o % 32)), ++s.overdrawn;
-                        o = k;
-                    }
-                }
-            } else {
-                int k = s.nlanes;
-                for (uint32_t m = take; m; m &= m - 1, ++k)
-                    if (cov >> std::countr_zero(m) & 1) s.mask[k / 32] |= 1u << (k % 32);
-            }
-            s.nlanes = n;
+            if (!inside) cov &= ~outside_lanes(e);
+            if (cov) emit(bx, by, cov);
         }
     }
 }
@@ -645,7 +666,7 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     for (auto* v : {&s.lam[0], &s.lam[1], &s.lam[2], &s.z}) v->resize(stage_lanes + block_lanes);
     s.pos.resize(stage_lanes + block_lanes);
     const int T = fb.tile_size();
-    if (s.owner.size() < size_t(T) * size_t(T)) s.owner.assign(size_t(T) * size_t(T), -1);
+    if (s.owner.size() < size_t(T) * size_t(T)) s.owner.assign(size_t(T) * size_t(T), no_lane);
     s.nlanes = 0;
     s.overdrawn = 0;
     s.segments.clear();
@@ -670,8 +691,10 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
                 c.depth_test,
                 packing,
                 c.options.skip_overdraw && l.early_z && packing == Packing::Lanes,
+                {},
                 s.interp_dst.data(),
                 s.deriv_dst.data()};
+    for (int k = 0; k < block_lanes; ++k) job.owner_offset[size_t(k)] = lane_y(k) * T + lane_x(k);
     for (size_t i = 0; i < nchunks; ++i) {
         const Chunk& ch = *c.chunks[i];
         for (uint32_t t : ch.bins[tile]) job.triangle(ch, ch.tris[t]);

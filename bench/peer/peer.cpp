@@ -36,13 +36,15 @@ struct Options {
     std::vector<int> threads{1, 2};
     std::string dump;
     bool llvmpipe = true;
+    bool stats = false;  // print smash's counters of each row's last frame
     std::string only_scene, only_tier;  // empty: all
 };
 
 [[noreturn]] void usage() {
     std::fprintf(stderr,
                  "usage: peer [--frames N] [--warmup N] [--threads 1,2] [--dump DIR] [--reference-threads N]\n"
-                 "            [--no-llvmpipe] [--scene phong|marble] [--tier accurate|fast] [--rounds N]\n");
+                 "            [--no-llvmpipe] [--scene phong|marble] [--tier accurate|fast] [--rounds N]\n"
+                 "            [--stats]\n");
     std::exit(2);
 }
 
@@ -66,6 +68,8 @@ Options parse(int argc, char** argv) {
             o.dump = value();
         else if (a == "--no-llvmpipe")
             o.llvmpipe = false;
+        else if (a == "--stats")
+            o.stats = true;
         else if (a == "--scene")
             o.only_scene = value();
         else if (a == "--tier")
@@ -171,6 +175,7 @@ int main(int argc, char** argv) {
                                 "%lld, or kernel lanes %lld != fragments shaded\n",
                                 (long long)r.t.fragments_shaded, (long long)r.t.fragments_overdrawn, (long long)passed,
                                 (long long)r.t.lanes_shaded);
+                        if (o.stats) std::printf("%s", r.t.stats.c_str());
                         if (!o.dump.empty())
                             write_pfm(img, o.dump + "/smash_" + shading_name(shadings[s]) + "_" +
                                                (fast ? "fast_" : "") + std::to_string(threads) + "t.pfm");

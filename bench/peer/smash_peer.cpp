@@ -248,6 +248,7 @@ SmashTiming SmashRenderer::render(Shading which, int threads, bool fast, Image& 
     t.fragments_written = int64_t(s.fragments_written);
     t.fragments_depth_failed = int64_t(s.fragments_depth_failed);
     t.triangles_in = int64_t(s.triangles_in);
+    t.stats = pipeline::to_string(s);
     out.resize(scene_.width, scene_.height);
     ctx.read_color(out.rgba.data());
     return t;
