@@ -152,16 +152,16 @@ constexpr u32x8 lane_pos8[2] = {u32x8(lane_xi[0] | lane_yi[0] << 16), u32x8(lane
 
 // Lane indices of the set bits of an 8-bit mask, in order, then zeros: a compress by permutation.
 constexpr auto compress_table = [] {
-    std::array<std::array<uint8_t, 8>, 256> t{};
+    std::array<std::array<int32_t, 8>, 256> t{};
     for (int m = 0; m < 256; ++m)
         for (int k = 0, n = 0; k < 8; ++k)
-            if (m >> k & 1) t[size_t(m)][size_t(n++)] = uint8_t(k);
+            if (m >> k & 1) t[size_t(m)][size_t(n++)] = k;
     return t;
 }();
 SMASH_INLINE i32x8 compress_indices(uint32_t m8) {
-    u8x8 b;
-    std::memcpy(&b, compress_table[m8].data(), sizeof b);
-    return __builtin_convertvector(b, i32x8);
+    i32x8 v;
+    std::memcpy(&v, compress_table[m8].data(), sizeof v);
+    return v;
 }
 
 // Sets bits [a, b) of a bit array.
@@ -171,6 +171,12 @@ inline void set_bits(uint32_t* words, int a, int b) {
         words[a / 32] |= (n == 32 ? ~0u : (1u << n) - 1) << bit;
         a += n;
     }
+}
+// The same for at most 32 bits; words[a / 32 + 1] must exist.
+SMASH_INLINE void set_few_bits(uint32_t* words, unsigned a, unsigned count) {
+    const uint64_t bits = ((uint64_t(1) << count) - 1) << (a % 32);
+    words[a / 32] |= uint32_t(bits);
+    words[a / 32 + 1] |= uint32_t(bits >> 32);
 }
 
 
@@ -482,18 +488,21 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
         }
         // Coverage: every lane taken is covered, or (blocks, quads) the covered ones among them.
         if (take == cov) {
-            set_bits(s.mask.data(), s.nlanes, n);
+            set_few_bits(s.mask.data(), unsigned(s.nlanes), unsigned(n - s.nlanes));
             // The lane this one covers again is dropped (taken lanes are covered here); no lane
             // is no_lane, whose mask bit lies past the stage.
             if (overdraw) {
                 int32_t* const own = s.owner.data() + (by - ty0) * T + (bx - tx0);
-                int k = s.nlanes;
+                uint32_t* const mask = s.mask.data();
+                int k = s.nlanes, dropped = 0;
                 for (uint32_t m = take; m; m &= m - 1, ++k) {
-                    int32_t& o = own[owner_offset[std::countr_zero(m)]];
-                    s.mask[size_t(o) / 32] &= ~(1u << (o % 32));
-                    s.overdrawn += o != no_lane;
+                    int32_t& o = own[owner_offset[size_t(std::countr_zero(m))]];
+                    const uint32_t old = uint32_t(o);
+                    mask[old / 32] &= ~(1u << (old % 32));
+                    dropped += old != uint32_t(no_lane);
                     o = k;
                 }
+                s.overdrawn += dropped;
             }
         } else {
             int k = s.nlanes;
@@ -532,8 +541,8 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     const auto first_block = [&](int u0, int u1, int t0, int p0) {
         const int q0 = std::max(u0, t0), q1 = std::min(u1, t0 + T - 1);
         int a = packing == Packing::Quads ? q0 & ~1 : q0;
-        if (a + (q1 - a) / 4 * 4 + 3 > t0 + T - 1) a = q0 & ~3;
-        return a + (p0 - a) / 4 * 4;
+        if (a + int(unsigned(q1 - a) & ~3u) + 3 > t0 + T - 1) a = q0 & ~3;
+        return a + int(unsigned(p0 - a) & ~3u);
     };
     const int bx0 = first_block(ux0, ux1, tx0, px0), by0 = first_block(uy0, uy1, ty0, py0);
     int64_t step[3];
