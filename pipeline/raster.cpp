@@ -67,7 +67,9 @@ typedef float f32x4 __attribute__((vector_size(16)));
 typedef float f32x8 __attribute__((vector_size(32)));
 typedef int64_t i64x8 __attribute__((vector_size(64)));
 typedef uint64_t u64x8 __attribute__((vector_size(64)));
-typedef uint8_t u8x8 __attribute__((vector_size(8)));
+typedef double f64x4 __attribute__((vector_size(32)));
+typedef int64_t i64x4 __attribute__((vector_size(32)));
+#define SMASH_INLINE_LAMBDA __attribute__((always_inline))
 
 // Bit k set where lane k of v is negative: each sign bit shifted to its lane's bit, then the lanes
 // ORed together by halving (a movemask, in shuffles GCC compiles well for any target).
@@ -90,6 +92,27 @@ SMASH_INLINE f32x8 load8(const float* p) {
 }
 SMASH_INLINE void store8(float* p, f32x8 v) { std::memcpy(p, &v, sizeof v); }
 SMASH_INLINE f32x8 splat8(float v) { return f32x8{} + v; }
+SMASH_INLINE i32x8 load8i(const int32_t* p) {
+    i32x8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+SMASH_INLINE void store8i(int32_t* p, i32x8 v) { std::memcpy(p, &v, sizeof v); }
+SMASH_INLINE i32x8 vmin(i32x8 a, i32x8 b) { return a < b ? a : b; }
+SMASH_INLINE i32x8 vmax(i32x8 a, i32x8 b) { return a < b ? b : a; }
+SMASH_INLINE i32x8 vabs(i32x8 a) { return a < 0 ? -a : a; }
+// Four floats or int32 from p, widened to doubles.
+SMASH_INLINE f64x4 to_f64(const float* p) {
+    f32x4 v;
+    std::memcpy(&v, p, sizeof v);
+    return __builtin_convertvector(v, f64x4);
+}
+SMASH_INLINE f64x4 to_f64(const int32_t* p) {
+    typedef int32_t i32x4 __attribute__((vector_size(16)));
+    i32x4 v;
+    std::memcpy(&v, p, sizeof v);
+    return __builtin_convertvector(v, f64x4);
+}
 
 // Lane coordinates of a block's halves as vectors.
 constexpr f32x8 lane_xf[2] = {{0, 1, 0, 1, 2, 3, 2, 3}, {0, 1, 0, 1, 2, 3, 2, 3}};
@@ -180,6 +203,20 @@ SMASH_INLINE void set_few_bits(uint32_t* words, unsigned a, unsigned count) {
 }
 
 
+// The set-up of up to 8 triangles (see TileJob::setup), lane t for triangle t.
+struct SetupGroup {
+    alignas(32) int32_t px0[8], px1[8], py0[8], py1[8];  // its pixels in the tile and the viewport
+    alignas(32) int32_t bx0[8], by0[8];                  // its first block
+    alignas(32) int32_t X[3][8], Y[3][8];                // snapped vertices (fixed point)
+    alignas(32) int32_t A[3][8], B[3][8], bias[3][8];    // edge functions
+    alignas(32) int32_t narrow[8];                       // -1: block offsets fit in int32
+    alignas(32) double pa[3][8], pb[3][8], pc[3][8];     // barycentric planes
+    alignas(32) float dlx[3][8], dly[3][8];              // their slopes in float
+    alignas(32) float q[3][8], dfx[3][8], dfy[3][8];     // TriangleWeights
+    alignas(32) float z[3][8];                           // window depth
+    const float* attr[3][8];
+};
+
 struct TileJob {
     ContextImpl& c;
     const Link& l;
@@ -195,7 +232,8 @@ struct TileJob {
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
 
-    void triangle(const Chunk& ch, const Tri& tri);
+    void setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g);
+    void triangle(const SetupGroup& g, int t);
     void drop_overdrawn();
     void interpolate(const TriangleWeights& w, int a, int b, int base);
     void flush();
@@ -300,49 +338,124 @@ SMASH_HOT void TileJob::flush() {
     s.mask.fill(0);
 }
 
-SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
+// The set-up of up to 8 triangles of a bin, computed together (lane t: the bin's triangle t of the
+// group; lanes past the group's end repeat its last triangle).
+SMASH_HOT void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g) {
     const VertexStore& vs = c.verts;
     const size_t na = l.interp.size();
     const int T = c.fb.tile_size();
-    Window v[3];
-    const float* attr[3];
-    for (int k = 0; k < 3; ++k) {
-        const uint32_t r = tri.v[k];
-        const bool clipped = r & clip_ref;
-        const uint32_t i = r & ~clip_ref;
-        v[k] = clipped ? ch.clip.win[i] : vs.win[i];
-        attr[k] = (clipped ? ch.clip.attrs.data() : vs.attrs.data()) + i * na;
+    alignas(32) int32_t fx[3][8], fy[3][8];
+    alignas(32) float wx[3][8], wy[3][8], oow[3][8];
+    for (int t = 0; t < 8; ++t) {
+        const Tri& tri = ch.tris[ids[std::min(t, n - 1)]];
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t r = tri.v[k];
+            const bool clipped = r & clip_ref;
+            const uint32_t i = r & ~clip_ref;
+            const Window& w = clipped ? ch.clip.win[i] : vs.win[i];
+            fx[k][t] = w.fx, fy[k][t] = w.fy, wx[k][t] = w.x, wy[k][t] = w.y, g.z[k][t] = w.z, oow[k][t] = w.oow;
+            g.attr[k][t] = (clipped ? ch.clip.attrs.data() : vs.attrs.data()) + i * na;
+        }
     }
-    int64_t X[3], Y[3];
-    for (int k = 0; k < 3; ++k) X[k] = v[k].fx, Y[k] = v[k].fy;
-    const int32_t half = subpixel / 2;
+    i32x8 X[3], Y[3];
+    for (int k = 0; k < 3; ++k) X[k] = load8i(fx[k]), Y[k] = load8i(fy[k]), store8i(g.X[k], X[k]), store8i(g.Y[k], Y[k]);
     // The pixels whose centres the triangle's box holds (u), and those inside the tile and the
     // viewport (p).
-    const int ux0 = int((std::min(X[0], std::min(X[1], X[2])) - half + subpixel - 1) >> subpixel_bits);
-    const int ux1 = int((std::max(X[0], std::max(X[1], X[2])) - half) >> subpixel_bits);
-    const int uy0 = int((std::min(Y[0], std::min(Y[1], Y[2])) - half + subpixel - 1) >> subpixel_bits);
-    const int uy1 = int((std::max(Y[0], std::max(Y[1], Y[2])) - half) >> subpixel_bits);
-    const int px0 = std::max(ux0, x0), px1 = std::min(ux1, x1), py0 = std::max(uy0, y0), py1 = std::min(uy1, y1);
-    if (px0 > px1 || py0 > py1) return;
-
+    constexpr int32_t half = subpixel / 2;
+    const i32x8 ux0 = (vmin(X[0], vmin(X[1], X[2])) + (subpixel - 1 - half)) >> subpixel_bits;
+    const i32x8 ux1 = (vmax(X[0], vmax(X[1], X[2])) - half) >> subpixel_bits;
+    const i32x8 uy0 = (vmin(Y[0], vmin(Y[1], Y[2])) + (subpixel - 1 - half)) >> subpixel_bits;
+    const i32x8 uy1 = (vmax(Y[0], vmax(Y[1], Y[2])) - half) >> subpixel_bits;
+    const i32x8 px0 = vmax(ux0, i32x8{} + x0), px1 = vmin(ux1, i32x8{} + x1);
+    const i32x8 py0 = vmax(uy0, i32x8{} + y0), py1 = vmin(uy1, i32x8{} + y1);
+    store8i(g.px0, px0), store8i(g.px1, px1), store8i(g.py0, py0), store8i(g.py1, py1);
+    // The blocks over the box from its corner in the tile (the fewest), from even coordinates
+    // where the shader needs whole 2x2 quads, or from multiples of 4 where blocks from there would
+    // leave the tile (tiles start at multiples of 4). From the box clipped to the tile alone, not
+    // to the framebuffer or the viewport: a pixel's block, and so its interpolated bits, depend on
+    // the triangle and the tile grid only. The first block reaching p0.
+    const auto first_block = [&](i32x8 u0, i32x8 u1, int t0, i32x8 p0) SMASH_INLINE_LAMBDA {
+        const i32x8 q0 = vmax(u0, i32x8{} + t0), q1 = vmin(u1, i32x8{} + (t0 + T - 1));
+        i32x8 a = packing == Packing::Quads ? q0 & ~1 : q0;
+        a = a + ((q1 - a) & ~3) + 3 > t0 + T - 1 ? q0 & ~3 : a;
+        return a + ((p0 - a) & ~3);
+    };
+    store8i(g.bx0, first_block(ux0, ux1, tx0, px0)), store8i(g.by0, first_block(uy0, uy1, ty0, py0));
     // Edge i runs from vertex i+1 to vertex i+2: E_i(p) = A_i (p.x - x_j) + B_i (p.y - y_j), positive
     // inside (counter-clockwise, y up). Top-left rule: a pixel centre exactly on an edge belongs to
     // the triangle only for a left edge (going down) or a top edge (horizontal, going left), so an
     // edge shared by two triangles gives its pixels to exactly one of them. The bias turns
-    // "E > 0, or E = 0 on a top-left edge" into "E - bias >= 0".
-    int64_t A[3], B[3], bias[3], lo[3], hi[3];
-    bool narrow = true;  // every block offset fits in int32 (see narrow_edge)
+    // "E > 0, or E = 0 on a top-left edge" into "E - bias >= 0". Window coordinates stay within
+    // the guard band (2^27 in fixed point): differences fit in int32.
+    i32x8 A[3], B[3], narrow = i32x8{} - 1;
     for (int i = 0; i < 3; ++i) {
         const int j = (i + 1) % 3, k = (i + 2) % 3;
-        A[i] = Y[j] - Y[k];
-        B[i] = X[k] - X[j];
-        const int64_t dy = Y[k] - Y[j], dx = X[k] - X[j];
-        bias[i] = (dy < 0 || (dy == 0 && dx < 0)) ? 0 : 1;
+        A[i] = Y[j] - Y[k], B[i] = X[k] - X[j];
+        store8i(g.A[i], A[i]), store8i(g.B[i], B[i]);
+        // bias 0 where the edge goes down (dy = -A < 0) or left along a row
+        store8i(g.bias[i], 1 + ((A[i] > 0) | ((A[i] == 0) & (B[i] < 0))));
+        // Every block offset fits in int32 (narrow_edge): 3 subpixel (|A| + |B|) < 2^30.
+        narrow &= vabs(A[i]) + vabs(B[i]) < int32_t(narrow_edge / (3 * subpixel));
+    }
+    store8i(g.narrow, narrow);
+    // Barycentrics lambda_i = a_i x + b_i y + c_i (in pixels) for interpolation, never for coverage:
+    // from the vertices before snapping, so attributes follow the projected triangle rather
+    // than one moved by up to 1/512 pixel (at silhouettes, where triangles are slivers, that
+    // moves the interpolated values far). A triangle that snapping turned over or flattened
+    // keeps the planes of its snapped vertices (binning made every snapped area positive).
+    // In doubles, four triangles at a time.
+    for (int h = 0; h < 2; ++h) {
+        f64x4 x[3], y[3], sx[3], sy[3], a[3], b[3];
+        for (int k = 0; k < 3; ++k) {
+            x[k] = to_f64(wx[k] + 4 * h), y[k] = to_f64(wy[k] + 4 * h);
+            sx[k] = to_f64(fx[k] + 4 * h), sy[k] = to_f64(fy[k] + 4 * h);
+            a[k] = to_f64(g.A[k] + 4 * h), b[k] = to_f64(g.B[k] + 4 * h);
+        }
+        const f64x4 area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+        const f64x4 snapped = a[0] * (sx[0] - sx[1]) + b[0] * (sy[0] - sy[1]);
+        const i64x4 kept = area > 0;
+        const f64x4 inv = (kept ? f64x4{} + 1 : f64x4{} + subpixel) / (kept ? area : snapped);
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3, k = (i + 2) % 3;
+            const f64x4 pa = (kept ? y[j] - y[k] : a[i]) * inv, pb = (kept ? x[k] - x[j] : b[i]) * inv;
+            const f64x4 xj = kept ? x[j] : sx[j] * (1.0 / subpixel), yj = kept ? y[j] : sy[j] * (1.0 / subpixel);
+            std::memcpy(g.pa[i] + 4 * h, &pa, sizeof pa);
+            std::memcpy(g.pb[i] + 4 * h, &pb, sizeof pb);
+            const f64x4 pc = -(pa * xj + pb * yj);
+            std::memcpy(g.pc[i] + 4 * h, &pc, sizeof pc);
+            const f32x4 fa = __builtin_convertvector(pa, f32x4), fb = __builtin_convertvector(pb, f32x4);
+            std::memcpy(g.dlx[i] + 4 * h, &fa, sizeof fa);
+            std::memcpy(g.dly[i] + 4 * h, &fb, sizeof fb);
+        }
+    }
+    // Perspective: 1/w scaled so the largest is 1 (interpolation is invariant under a common
+    // factor), and kept above 1e-30 so that the denominator is positive inside the triangle.
+    // The perspective weights g_k = f_k / sum f with f_k = lambda_k q_k, affine in x and y.
+    const f32x8 o0 = load8(oow[0]), o1 = load8(oow[1]), o2 = load8(oow[2]);
+    f32x8 wmax = o0 < o1 ? o1 : o0;
+    wmax = wmax < o2 ? o2 : wmax;
+    for (int k = 0; k < 3; ++k) {
+        f32x8 q = load8(oow[k]) / wmax;
+        q = q < 1e-30f ? splat8(1e-30f) : q;
+        store8(g.q[k], q);
+        store8(g.dfx[k], load8(g.dlx[k]) * q), store8(g.dfy[k], load8(g.dly[k]) * q);
+    }
+}
+
+SMASH_HOT void TileJob::triangle(const SetupGroup& g, int t) {
+    const int px0 = g.px0[t], px1 = g.px1[t], py0 = g.py0[t], py1 = g.py1[t];
+    if (px0 > px1 || py0 > py1) return;
+    const size_t na = l.interp.size();
+    const int T = c.fb.tile_size();
+    const int32_t half = subpixel / 2;
+    int64_t X[3], Y[3], A[3], B[3], bias[3], lo[3], hi[3];
+    const bool narrow = g.narrow[t];
+    for (int i = 0; i < 3; ++i) {
+        X[i] = g.X[i][t], Y[i] = g.Y[i][t], A[i] = g.A[i][t], B[i] = g.B[i][t], bias[i] = g.bias[i][t];
         const int64_t a = A[i] * subpixel, b = B[i] * subpixel;
         // The smallest and largest offset over the block: whole-block accept and reject.
         lo[i] = std::min<int64_t>(0, 3 * a) + std::min<int64_t>(0, 3 * b) - bias[i];
         hi[i] = std::max<int64_t>(0, 3 * a) + std::max<int64_t>(0, 3 * b) - bias[i];
-        narrow &= hi[i] - lo[i] < narrow_edge;
     }
     // Each lane's offset from the block's first lane, per edge: in int32 for all but huge
     // triangles, whose blocks take the int64 path (lanes 0-7, 8-15).
@@ -357,41 +470,15 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
                 for (int q = 0; q < 8; ++q) off64[i][h][q] = a * lx[size_t(8 * h + q)] + b * ly[size_t(8 * h + q)];
         }
     }
-    // Barycentrics lambda_i = a_i x + b_i y + c_i (in pixels) for interpolation, never for coverage:
-    // from the vertices before snapping, so attributes follow the projected triangle rather
-    // than one moved by up to 1/512 pixel (at silhouettes, where triangles are slivers, that
-    // moves the interpolated values far). A triangle that snapping turned over or flattened
-    // keeps the planes of its snapped vertices.
     double pa[3], pb[3], pc[3];
-    {
-        const double x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
-        const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-        const int64_t snapped = A[0] * (X[0] - X[1]) + B[0] * (Y[0] - Y[1]);
-        const bool kept = area * double(snapped) > 0;
-        const double inv = kept ? 1.0 / area : double(subpixel) / double(snapped);
-        for (int i = 0; i < 3; ++i) {
-            const int j = (i + 1) % 3, k = (i + 2) % 3;
-            if (kept) {
-                pa[i] = (y[j] - y[k]) * inv, pb[i] = (x[k] - x[j]) * inv;
-                pc[i] = -(pa[i] * x[j] + pb[i] * y[j]);
-            } else {
-                pa[i] = double(A[i]) * inv, pb[i] = double(B[i]) * inv;
-                pc[i] = -(pa[i] * X[j] + pb[i] * Y[j]) / subpixel;
-            }
-        }
-    }
     float dlx[3], dly[3];
-    for (int i = 0; i < 3; ++i) dlx[i] = float(pa[i]), dly[i] = float(pb[i]);
     TriangleWeights tri_w;
-    // Perspective: 1/w scaled so the largest is 1 (interpolation is invariant under a common
-    // factor), and kept above 1e-30 so that the denominator is positive inside the triangle.
-    const float wmax = std::max({v[0].oow, v[1].oow, v[2].oow});
-    for (int k = 0; k < 3; ++k) tri_w.q[k] = std::max(v[k].oow / wmax, 1e-30f);
-    for (int k = 0; k < 3; ++k) tri_w.attr[k] = attr[k];
+    for (int i = 0; i < 3; ++i) {
+        pa[i] = g.pa[i][t], pb[i] = g.pb[i][t], pc[i] = g.pc[i][t], dlx[i] = g.dlx[i][t], dly[i] = g.dly[i][t];
+        tri_w.attr[i] = g.attr[i][t], tri_w.q[i] = g.q[i][t], tri_w.dfx[i] = g.dfx[i][t], tri_w.dfy[i] = g.dfy[i][t];
+    }
     const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
-    const float z0 = v[0].z, z1 = v[1].z, z2 = v[2].z;
-    // The perspective weights g_k = f_k / sum f with f_k = lambda_k q_k, affine in x and y.
-    for (int k = 0; k < 3; ++k) tri_w.dfx[k] = dlx[k] * tri_w.q[k], tri_w.dfy[k] = dly[k] * tri_w.q[k];
+    const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
 
     Framebuffer& fb = c.fb;
     Stats& st = s.stats;
@@ -402,7 +489,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
     // Fragments of the 4x4 block at (bx, by) whose lanes `cov` are covered (the block inside the
     // tile): barycentrics, depth, the early depth test, then the lanes taken
     // staged with their segment.
-    const auto emit = [&](int bx, int by, uint32_t cov) __attribute__((always_inline)) {
+    const auto emit = [&](int bx, int by, uint32_t cov) SMASH_INLINE_LAMBDA {
         st.fragments_covered += std::popcount(cov);
         alignas(64) float lam0[block_lanes], lam1[block_lanes], lam2[block_lanes], z[block_lanes];
         const double cx = bx + 0.5, cy = by + 0.5;  // the block's first pixel centre
@@ -512,7 +599,7 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
         s.nlanes = n;
     };
     // The lanes of a block outside the triangle, from the edge values at its first lane.
-    const auto outside_lanes = [&](const int64_t* e) __attribute__((always_inline)) {
+    const auto outside_lanes = [&](const int64_t* e) SMASH_INLINE_LAMBDA {
         const int64_t e0 = e[0] - bias[0], e1 = e[1] - bias[1], e2 = e[2] - bias[2];
         uint32_t out = 0;
         if (narrow) {
@@ -526,25 +613,14 @@ SMASH_HOT void TileJob::triangle(const Chunk& ch, const Tri& tri) {
         }
         return out;
     };
-    const auto edges_at = [&](int x, int y, int64_t* e) __attribute__((always_inline)) {
+    const auto edges_at = [&](int x, int y, int64_t* e) SMASH_INLINE_LAMBDA {
         const int64_t sx = int64_t(x) * subpixel + half, sy = int64_t(y) * subpixel + half;
         for (int i = 0; i < 3; ++i) {
             const int j = (i + 1) % 3;
             e[i] = A[i] * (sx - X[j]) + B[i] * (sy - Y[j]);
         }
     };
-    // The blocks over the box from its corner in the tile (the fewest), from even coordinates
-    // where the shader needs whole 2x2 quads, or from multiples of 4 where blocks from there would
-    // leave the tile (tiles start at multiples of 4). From the box clipped to the tile alone, not
-    // to the framebuffer or the viewport: a pixel's block, and so its interpolated bits, depend on
-    // the triangle and the tile grid only. The first block reaching p0.
-    const auto first_block = [&](int u0, int u1, int t0, int p0) {
-        const int q0 = std::max(u0, t0), q1 = std::min(u1, t0 + T - 1);
-        int a = packing == Packing::Quads ? q0 & ~1 : q0;
-        if (a + int(unsigned(q1 - a) & ~3u) + 3 > t0 + T - 1) a = q0 & ~3;
-        return a + int(unsigned(p0 - a) & ~3u);
-    };
-    const int bx0 = first_block(ux0, ux1, tx0, px0), by0 = first_block(uy0, uy1, ty0, py0);
+    const int bx0 = g.bx0[t], by0 = g.by0[t];
     int64_t step[3];
     for (int i = 0; i < 3; ++i) step[i] = A[i] * 4 * subpixel;
     for (int by = by0; by <= py1; by += 4) {
@@ -704,9 +780,15 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
                 s.interp_dst.data(),
                 s.deriv_dst.data()};
     for (int k = 0; k < block_lanes; ++k) job.owner_offset[size_t(k)] = lane_y(k) * T + lane_x(k);
+    SetupGroup group;
     for (size_t i = 0; i < nchunks; ++i) {
         const Chunk& ch = *c.chunks[i];
-        for (uint32_t t : ch.bins[tile]) job.triangle(ch, ch.tris[t]);
+        const std::vector<uint32_t>& bin = ch.bins[tile];
+        for (size_t t0 = 0; t0 < bin.size(); t0 += 8) {
+            const int n = int(std::min<size_t>(8, bin.size() - t0));
+            job.setup(ch, bin.data() + t0, n, group);
+            for (int t = 0; t < n; ++t) job.triangle(group, t);
+        }
     }
     job.flush();
 }
