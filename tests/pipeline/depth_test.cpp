@@ -56,20 +56,24 @@ TEST_F(Depth, LessKeepsTheNearestWhateverTheOrder) {
     EXPECT_FLOAT_EQ(z_at(30, 30), 0.2f);
     EXPECT_FLOAT_EQ(z_at(50, 30), 0.6f);
     EXPECT_FLOAT_EQ(z_at(2, 2), 1.0f);
-    // The far quad's hidden part failed the test before shading: not shaded.
-    EXPECT_EQ(ctx.stats().fragments_early_z_rejected, overlap_px);
-    EXPECT_EQ(ctx.stats().fragments_shaded, 2 * quad_px - overlap_px);
+    // The far quad's hidden part failed the test before shading, or one of its triangles was
+    // hidden behind the near quad over its whole box: not shaded.
+    const auto& st = ctx.stats();
+    EXPECT_EQ(st.fragments_covered - st.fragments_early_z_rejected, 2 * quad_px - overlap_px);
+    EXPECT_EQ(st.fragments_shaded, 2 * quad_px - overlap_px);
+    EXPECT_GT(st.triangles_hidden, 0u) << "the far quad lies behind the near one in some tiles";
 }
 
-// In one draw, a fragment that a later one of the same tile covers again is not shaded; the
-// picture is the one every passing fragment gives when shaded.
-TEST_F(Depth, OverdrawnFragmentsOfOneDrawAreNotShaded) {
+// In one draw, a fragment that a later one of the same tile covers again is not shaded, and a
+// triangle behind the depth buffer over its box in a tile is not rasterized there; the picture
+// and the depth are those of every fragment tested and shaded.
+TEST_F(Depth, OverdrawnFragmentsAndHiddenTrianglesAreSkippedExactly) {
     std::vector<V> far_near = far_q, near_far = near_q;
     far_near.insert(far_near.end(), near_q.begin(), near_q.end());
     near_far.insert(near_far.end(), far_q.begin(), far_q.end());
-    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::Always}) {
+    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual, pipeline::DepthFunc::Always}) {
         for (const auto* tris : {&far_near, &near_far}) {
-            std::vector<float> color[2];
+            std::vector<float> color[2], depth[2];
             pipeline::Stats stats[2];
             for (bool skip : {true, false}) {
                 auto c = make_context(64, 64, 2, 16, skip);
@@ -77,15 +81,20 @@ TEST_F(Depth, OverdrawnFragmentsOfOneDrawAreNotShaded) {
                 c.depth_func(f);
                 draw(c, *tris);
                 color[skip] = c.framebuffer().color();
+                depth[skip] = c.framebuffer().depth();
                 stats[skip] = c.stats();
             }
             EXPECT_TRUE(same_bits(color[0], color[1]));
+            EXPECT_TRUE(same_bits(depth[0], depth[1]));
             const pipeline::Stats& s = stats[1];
             const bool covered_again = tris == &far_near || f == pipeline::DepthFunc::Always;
             EXPECT_EQ(s.fragments_overdrawn, covered_again ? overlap_px : 0u);
             EXPECT_EQ(s.fragments_shaded + s.fragments_overdrawn, stats[0].fragments_shaded);
             EXPECT_EQ(s.fragments_shaded, 2 * quad_px - overlap_px);
-            EXPECT_EQ(stats[0].fragments_overdrawn, 0u);
+            EXPECT_EQ(s.fragments_covered - s.fragments_early_z_rejected,
+                      stats[0].fragments_covered - stats[0].fragments_early_z_rejected);
+            EXPECT_EQ(s.triangles_hidden > 0, tris == &near_far && f != pipeline::DepthFunc::Always);
+            EXPECT_EQ(stats[0].fragments_overdrawn + stats[0].triangles_hidden, 0u);
         }
     }
 }
@@ -141,8 +150,9 @@ TEST_F(Depth, DepthMaskOffTestsWithoutWriting) {
 
 // The early test runs on whole 4x4 blocks in vectors for Less and LEqual, and per fragment for the
 // other functions and for blocks that reach past the framebuffer's edge: a 61x43 framebuffer
-// (edge blocks per fragment) and a 64x48 one (all blocks in vectors) render the same overlapping
-// triangles to the same colour and depth bits wherever both have pixels, for every function.
+// (edge blocks per fragment) and a 64x48 one (all blocks in vectors), the latter also without
+// skipping hidden triangles and overdrawn fragments, render the same overlapping triangles to the
+// same colour and depth bits wherever all have pixels, for every function.
 TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> xy(-8, 72), z(-0.9, 0.9), u(0, 1);
@@ -158,10 +168,10 @@ TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
     for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual, pipeline::DepthFunc::Greater,
                                   pipeline::DepthFunc::GEqual, pipeline::DepthFunc::NotEqual}) {
         const float clear_z = f == pipeline::DepthFunc::Greater || f == pipeline::DepthFunc::GEqual ? 0.0f : 1.0f;
-        std::vector<float> color[2], depth[2];
-        size_t rejected[2];
-        for (int v = 0; v < 2; ++v) {
-            pipeline::Context c = v ? make_context(64, 48, 1, 16) : make_context(61, 43, 1, 16);
+        std::vector<float> color[3], depth[3];
+        size_t rejected[3];
+        for (int v = 0; v < 3; ++v) {  // v = 2: no triangle skipped as hidden, no fragment as overdrawn
+            pipeline::Context c = v ? make_context(64, 48, 1, 16, v == 1) : make_context(61, 43, 1, 16);
             c.viewport(0, 0, 64, 64);
             c.depth_test(true);
             c.depth_func(f);
@@ -176,8 +186,10 @@ TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
                 }
             rejected[v] = c.stats().fragments_early_z_rejected;
         }
-        EXPECT_EQ(color[0], color[1]) << "depth function " << int(f);
-        EXPECT_EQ(depth[0], depth[1]) << "depth function " << int(f);
+        for (int v = 1; v < 3; ++v) {
+            EXPECT_EQ(color[0], color[v]) << "depth function " << int(f) << ", variant " << v;
+            EXPECT_EQ(depth[0], depth[v]) << "depth function " << int(f) << ", variant " << v;
+        }
         if (f != pipeline::DepthFunc::NotEqual) {
             EXPECT_GT(rejected[0], 1000u) << "depth function " << int(f) << ": the triangles hardly overlap";
         }

@@ -89,9 +89,10 @@ inline void draw(pipeline::Context& ctx, const std::vector<V>& verts,
     ctx.end();
 }
 
-inline pipeline::Context make_context(int w, int h, int threads = 1, int tile = 64, bool skip_overdraw = true) {
+inline pipeline::Context make_context(int w, int h, int threads = 1, int tile = 64, bool skip = true) {
     pipeline::ContextOptions o;
-    o.width = w, o.height = h, o.threads = threads, o.tile_size = tile, o.skip_overdraw = skip_overdraw;
+    o.width = w, o.height = h, o.threads = threads, o.tile_size = tile;
+    o.skip_overdraw = o.skip_hidden = skip;  // skipped work, or every fragment shaded
     return pipeline::Context(o);
 }
 

@@ -41,11 +41,12 @@ TEST(Threads, SphereFramesAreBitIdenticalForAnyThreadCount) {
         EXPECT_TRUE(same_bits(frames[0].depth, frames[f].depth)) << "depth of frame " << f;
         EXPECT_EQ(frames[0].stats.fragments_shaded, frames[f].stats.fragments_shaded);
         EXPECT_EQ(frames[0].stats.fragments_early_z_rejected, frames[f].stats.fragments_early_z_rejected);
+        EXPECT_EQ(frames[0].stats.triangles_hidden, frames[f].stats.triangles_hidden);
     }
     // Skipped work is counted: the fragment shader never reads uv, so it is not computed.
     EXPECT_EQ(frames[0].stats.vertex_words_skipped, 2 * frames[0].stats.vertices_shaded);
     EXPECT_GT(frames[0].stats.tiles_empty, 0u);
-    EXPECT_GT(frames[0].stats.fragments_early_z_rejected, 0u);
+    EXPECT_GT(frames[0].stats.triangles_hidden, 0u);  // the sphere's back behind its front
 }
 
 TEST(Threads, OverlappingTrianglesInSubmissionOrderForAnyThreadCount) {

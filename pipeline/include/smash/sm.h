@@ -76,6 +76,8 @@ typedef struct SmStats {
     uint64_t tiles_visited;
     uint64_t tiles_empty;               /* no triangle touched them: not visited */
     uint64_t tile_clears_skipped;       /* tiles that still held the clear values: not cleared again */
+    uint64_t triangles_hidden;          /* the depth buffer nearer than the triangle over its whole
+                                           box in a tile: not rasterized there (counted per tile) */
     uint64_t blocks_tested;             /* 4x4 blocks whose coverage was computed */
     uint64_t blocks_shaded;             /* blocks with a lane left after coverage and early z */
     uint64_t fragments_covered;

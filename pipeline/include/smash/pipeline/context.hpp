@@ -41,6 +41,11 @@ struct ContextOptions {
     // depth is tested before shading and lanes are packed singly. false: shade every fragment
     // that passes early z.
     bool skip_overdraw = true;
+    // Depth tested before shading with Less or LEqual: a triangle whose bounding box in a tile is
+    // nearer in the depth buffer everywhere than the triangle anywhere is skipped there unrasterized
+    // (counted as triangles_hidden, its fragments neither covered nor rejected). false: every
+    // triangle's fragments are tested one by one.
+    bool skip_hidden = true;
 };
 
 namespace detail {
