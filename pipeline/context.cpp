@@ -39,7 +39,7 @@ void VertexStore::prepare(size_t n, int nwords, int nattrs) {
         capacity = std::max(n, capacity);
         words = std::max(nwords, words);
         data.assign(capacity * size_t(words), 0.0f);
-        win.resize(capacity);
+        win.resize(capacity + 1);  // a Window of slack: the rasterizer loads 32 bytes from each
         code.resize(capacity);
     }
     if (attrs.size() < n * size_t(nattrs) + attr_slack) attrs.resize(n * size_t(nattrs) + attr_slack);

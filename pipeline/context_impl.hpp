@@ -44,6 +44,7 @@ struct Window {
     float x, y;      // the same before snapping: interpolation
     float z, oow;    // window depth, 1/w
 };
+static_assert(sizeof(Window) == 24, "the rasterizer transposes Windows as 8 words from each");
 
 // The one viewport transform every vertex takes (shared and clip-made vertices alike, so that
 // shared edges snap identically: watertightness).
@@ -112,7 +113,7 @@ struct VertexStore {
     std::vector<float> attrs; // the words the fragment shader reads, Link::interp order, AoS:
                               // one triangle's gather touches 3 short runs, not 3 x n arrays;
                               // attr_slack floats past the last vertex
-    std::vector<Window> win;
+    std::vector<Window> win;   // one Window of slack past the last
     std::vector<uint8_t> code;
     float* word(int k) { return data.data() + size_t(k) * capacity; }
     const float* word(int k) const { return data.data() + size_t(k) * capacity; }
@@ -121,7 +122,7 @@ struct VertexStore {
 
 // Vertices that clipping made, per chunk: window data and the interpolated words (AoS).
 struct ClipStore {
-    std::vector<Window> win;
+    std::vector<Window> win;   // one Window of slack past the last once set up
     std::vector<float> attrs;  // Link::interp.size() floats per vertex (attr_slack more once set up)
     void clear() { win.clear(), attrs.clear(); }
 };

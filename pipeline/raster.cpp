@@ -101,6 +101,24 @@ SMASH_INLINE void store8i(int32_t* p, i32x8 v) { std::memcpy(p, &v, sizeof v); }
 SMASH_INLINE i32x8 vmin(i32x8 a, i32x8 b) { return a < b ? a : b; }
 SMASH_INLINE i32x8 vmax(i32x8 a, i32x8 b) { return a < b ? b : a; }
 SMASH_INLINE i32x8 vabs(i32x8 a) { return a < 0 ? -a : a; }
+// Words 0-5 of 8 rows of 8: w[j] lane t = r[t][j] (an 8x8 transpose without its last two columns).
+SMASH_INLINE void transpose8(const f32x8* r, f32x8* w) {
+    f32x8 t[8], u[8];
+    for (int p = 0; p < 4; ++p) {
+        t[2 * p] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[2 * p + 1] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    for (int p = 0; p < 2; ++p) {
+        const f32x8 a = t[4 * p], b = t[4 * p + 1], c = t[4 * p + 2], d = t[4 * p + 3];
+        u[4 * p] = __builtin_shufflevector(a, c, 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * p + 1] = __builtin_shufflevector(a, c, 2, 3, 10, 11, 6, 7, 14, 15);
+        u[4 * p + 2] = __builtin_shufflevector(b, d, 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * p + 3] = __builtin_shufflevector(b, d, 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+    for (int j = 0; j < 4; ++j) w[j] = __builtin_shufflevector(u[j], u[j + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+    for (int j = 4; j < 6; ++j) w[j] = __builtin_shufflevector(u[j - 4], u[j], 4, 5, 6, 7, 12, 13, 14, 15);
+}
+
 // Four floats or int32 from p, widened to doubles.
 SMASH_INLINE f64x4 to_f64(const float* p) {
     f32x4 v;
@@ -388,18 +406,23 @@ SMASH_HOT void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, Setup
     const VertexStore& vs = c.verts;
     const size_t na = l.interp.size();
     const int T = c.fb.tile_size();
+    // Vertex k of the 8 triangles: their Windows' words as 8 rows (32 bytes from each, the stores
+    // keep one Window of slack), transposed into a vector per word.
     alignas(32) int32_t fx[3][8], fy[3][8];
     alignas(32) float wx[3][8], wy[3][8], oow[3][8];
-    for (int t = 0; t < 8; ++t) {
-        const Tri& tri = ch.tris[ids[std::min(t, n - 1)]];
-        for (int k = 0; k < 3; ++k) {
-            const uint32_t r = tri.v[k];
-            const bool clipped = r & clip_ref;
-            const uint32_t i = r & ~clip_ref;
-            const Window& w = clipped ? ch.clip.win[i] : vs.win[i];
-            fx[k][t] = w.fx, fy[k][t] = w.fy, wx[k][t] = w.x, wy[k][t] = w.y, g.z[k][t] = w.z, oow[k][t] = w.oow;
+    for (int k = 0; k < 3; ++k) {
+        f32x8 r[8];
+        for (int t = 0; t < 8; ++t) {
+            const uint32_t ref = ch.tris[ids[std::min(t, n - 1)]].v[k];
+            const bool clipped = ref & clip_ref;
+            const uint32_t i = ref & ~clip_ref;
+            r[t] = load8(reinterpret_cast<const float*>((clipped ? ch.clip.win.data() : vs.win.data()) + i));
             g.attr[k][t] = (clipped ? ch.clip.attrs.data() : vs.attrs.data()) + i * na;
         }
+        f32x8 w[6];
+        transpose8(r, w);
+        store8(reinterpret_cast<float*>(fx[k]), w[0]), store8(reinterpret_cast<float*>(fy[k]), w[1]);
+        store8(wx[k], w[2]), store8(wy[k], w[3]), store8(g.z[k], w[4]), store8(oow[k], w[5]);
     }
     i32x8 X[3], Y[3];
     for (int k = 0; k < 3; ++k) X[k] = load8i(fx[k]), Y[k] = load8i(fy[k]), store8i(g.X[k], X[k]), store8i(g.Y[k], Y[k]);

@@ -173,7 +173,10 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
         }
         bin(c, ch, sc, v[0], v[1], v[2], vs.win[v[0]], vs.win[v[1]], vs.win[v[2]]);
     }
-    if (!ch.clip.win.empty()) ch.clip.attrs.resize(ch.clip.attrs.size() + attr_slack);
+    if (!ch.clip.win.empty()) {  // slack past the last vertex for the rasterizer's wide loads
+        ch.clip.attrs.resize(ch.clip.attrs.size() + attr_slack);
+        ch.clip.win.push_back(Window{});
+    }
 }
 
 }  // namespace smash::pipeline::detail
