@@ -304,7 +304,6 @@ SMASH_HOT void TileJob::flush() {
         drop_overdrawn();
     }
     Framebuffer& fb = c.fb;
-    const int T = fb.tile_size();
     const float* cr = s.out_ptr[l.color_out];
     const float* cg = s.out_ptr[l.color_out + 1];
     const float* cb = s.out_ptr[l.color_out + 2];
@@ -329,12 +328,35 @@ SMASH_HOT void TileJob::flush() {
         st.lanes_shaded += n;
         const float* zo = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.z.data() + base;
         const uint32_t* lane_pos = s.pos.data() + base;
+        const bool plain = l.pos_passthrough && (early || !test);  // every live lane is written
         for (size_t word = 0; word < (n + 31) / 32; ++word) {
             st.fragments_shaded += std::popcount(mask[word]);
-            for (uint32_t m = mask[word]; m; m &= m - 1) {
+            uint32_t todo = mask[word];
+            // 8 live lanes at a time: their colours transposed to RGBA, one 16-byte store each.
+            for (int q = 0; plain && q < 4; ++q) {
+                if ((todo >> (8 * q) & 0xffu) != 0xffu) continue;
+                const size_t i = word * 32 + size_t(8 * q);
+                const f32x8 r = load8(cr + i), gr = load8(cg + i), b = load8(cb + i), a = ca ? load8(ca + i) : splat8(1);
+                const f32x8 rg0 = __builtin_shufflevector(r, gr, 0, 8, 1, 9, 4, 12, 5, 13);
+                const f32x8 rg1 = __builtin_shufflevector(r, gr, 2, 10, 3, 11, 6, 14, 7, 15);
+                const f32x8 ba0 = __builtin_shufflevector(b, a, 0, 8, 1, 9, 4, 12, 5, 13);
+                const f32x8 ba1 = __builtin_shufflevector(b, a, 2, 10, 3, 11, 6, 14, 7, 15);
+                const f32x8 p[4] = {__builtin_shufflevector(rg0, ba0, 0, 1, 8, 9, 4, 5, 12, 13),
+                                    __builtin_shufflevector(rg0, ba0, 2, 3, 10, 11, 6, 7, 14, 15),
+                                    __builtin_shufflevector(rg1, ba1, 0, 1, 8, 9, 4, 5, 12, 13),
+                                    __builtin_shufflevector(rg1, ba1, 2, 3, 10, 11, 6, 7, 14, 15)};
+                for (int k = 0; k < 8; ++k) {  // lane k: half k / 4 of p[k % 4]
+                    const uint32_t lp = lane_pos[i + size_t(k)];
+                    const f32x4 px = k < 4 ? __builtin_shufflevector(p[k % 4], p[k % 4], 0, 1, 2, 3)
+                                           : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
+                    std::memcpy(fb.color(int(lp & 0xffff), int(lp >> 16)), &px, sizeof px);
+                }
+                st.fragments_written += 8;
+                todo &= ~(0xffu << (8 * q));
+            }
+            for (uint32_t m = todo; m; m &= m - 1) {
                 const size_t i = word * 32 + std::countr_zero(m);
                 int x = int(lane_pos[i] & 0xffff), y = int(lane_pos[i] >> 16);
-                if (overdraw) s.owner[size_t((y - ty0) * T + (x - tx0))] = no_lane;
                 if (!l.pos_passthrough) {
                     const uint32_t p = std::bit_cast<uint32_t>(po[i]);
                     x = int(p & 0xffff), y = int(p >> 16);
@@ -358,6 +380,7 @@ SMASH_HOT void TileJob::flush() {
     s.nlanes = 0;
     s.segments.clear();
     s.mask.fill(0);
+    if (overdraw) std::fill(s.owner.begin(), s.owner.end(), no_lane);
 }
 
 // A lower bound of the depth the triangles of lanes 4h .. 4h+3 give any pixel of their boxes:
@@ -472,23 +495,24 @@ SMASH_HOT void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, Setup
     // keeps the planes of its snapped vertices (binning made every snapped area positive).
     // In doubles, four triangles at a time.
     for (int h = 0; h < 2; ++h) {
-        f64x4 x[3], y[3], sx[3], sy[3], a[3], b[3];
-        for (int k = 0; k < 3; ++k) {
-            x[k] = to_f64(wx[k] + 4 * h), y[k] = to_f64(wy[k] + 4 * h);
-            sx[k] = to_f64(fx[k] + 4 * h), sy[k] = to_f64(fy[k] + 4 * h);
-            a[k] = to_f64(g.A[k] + 4 * h), b[k] = to_f64(g.B[k] + 4 * h);
-        }
-        const f64x4 area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
-        const f64x4 snapped = a[0] * (sx[0] - sx[1]) + b[0] * (sy[0] - sy[1]);
+        f64x4 x[3], y[3];
+        for (int k = 0; k < 3; ++k) x[k] = to_f64(wx[k] + 4 * h), y[k] = to_f64(wy[k] + 4 * h);
+        const auto area_of = [&] { return (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]); };
+        f64x4 area = area_of();
         const i64x4 kept = area > 0;
-        const f64x4 inv = (kept ? f64x4{} + 1 : f64x4{} + subpixel) / (kept ? area : snapped);
+        if (!(kept[0] & kept[1] & kept[2] & kept[3])) {  // the snapped vertices, in pixels, there
+            for (int k = 0; k < 3; ++k) {
+                x[k] = kept ? x[k] : to_f64(fx[k] + 4 * h) * (1.0 / subpixel);
+                y[k] = kept ? y[k] : to_f64(fy[k] + 4 * h) * (1.0 / subpixel);
+            }
+            area = area_of();
+        }
+        const f64x4 inv = 1.0 / area;
         for (int i = 0; i < 3; ++i) {
             const int j = (i + 1) % 3, k = (i + 2) % 3;
-            const f64x4 pa = (kept ? y[j] - y[k] : a[i]) * inv, pb = (kept ? x[k] - x[j] : b[i]) * inv;
-            const f64x4 xj = kept ? x[j] : sx[j] * (1.0 / subpixel), yj = kept ? y[j] : sy[j] * (1.0 / subpixel);
+            const f64x4 pa = (y[j] - y[k]) * inv, pb = (x[k] - x[j]) * inv, pc = -(pa * x[j] + pb * y[j]);
             std::memcpy(g.pa[i] + 4 * h, &pa, sizeof pa);
             std::memcpy(g.pb[i] + 4 * h, &pb, sizeof pb);
-            const f64x4 pc = -(pa * xj + pb * yj);
             std::memcpy(g.pc[i] + 4 * h, &pc, sizeof pc);
             const f32x4 fa = __builtin_convertvector(pa, f32x4), fb = __builtin_convertvector(pb, f32x4);
             std::memcpy(g.dlx[i] + 4 * h, &fa, sizeof fa);
