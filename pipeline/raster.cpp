@@ -329,33 +329,10 @@ SMASH_HOT void TileJob::flush() {
         const float* zo = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.z.data() + base;
         const uint32_t* lane_pos = s.pos.data() + base;
         const bool plain = l.pos_passthrough && (early || !test);  // every live lane is written
-        for (size_t word = 0; word < (n + 31) / 32; ++word) {
-            st.fragments_shaded += std::popcount(mask[word]);
-            uint32_t todo = mask[word];
-            // 8 live lanes at a time: their colours transposed to RGBA, one 16-byte store each.
-            for (int q = 0; plain && q < 4; ++q) {
-                if ((todo >> (8 * q) & 0xffu) != 0xffu) continue;
-                const size_t i = word * 32 + size_t(8 * q);
-                const f32x8 r = load8(cr + i), gr = load8(cg + i), b = load8(cb + i), a = ca ? load8(ca + i) : splat8(1);
-                const f32x8 rg0 = __builtin_shufflevector(r, gr, 0, 8, 1, 9, 4, 12, 5, 13);
-                const f32x8 rg1 = __builtin_shufflevector(r, gr, 2, 10, 3, 11, 6, 14, 7, 15);
-                const f32x8 ba0 = __builtin_shufflevector(b, a, 0, 8, 1, 9, 4, 12, 5, 13);
-                const f32x8 ba1 = __builtin_shufflevector(b, a, 2, 10, 3, 11, 6, 14, 7, 15);
-                const f32x8 p[4] = {__builtin_shufflevector(rg0, ba0, 0, 1, 8, 9, 4, 5, 12, 13),
-                                    __builtin_shufflevector(rg0, ba0, 2, 3, 10, 11, 6, 7, 14, 15),
-                                    __builtin_shufflevector(rg1, ba1, 0, 1, 8, 9, 4, 5, 12, 13),
-                                    __builtin_shufflevector(rg1, ba1, 2, 3, 10, 11, 6, 7, 14, 15)};
-                for (int k = 0; k < 8; ++k) {  // lane k: half k / 4 of p[k % 4]
-                    const uint32_t lp = lane_pos[i + size_t(k)];
-                    const f32x4 px = k < 4 ? __builtin_shufflevector(p[k % 4], p[k % 4], 0, 1, 2, 3)
-                                           : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
-                    std::memcpy(fb.color(int(lp & 0xffff), int(lp >> 16)), &px, sizeof px);
-                }
-                st.fragments_written += 8;
-                todo &= ~(0xffu << (8 * q));
-            }
-            for (uint32_t m = todo; m; m &= m - 1) {
-                const size_t i = word * 32 + std::countr_zero(m);
+        // The live lanes of m8 from batch lane i0 on, one by one.
+        const auto composite = [&](uint32_t m8, size_t i0) {
+            for (uint32_t m = m8; m; m &= m - 1) {
+                const size_t i = i0 + std::countr_zero(m);
                 int x = int(lane_pos[i] & 0xffff), y = int(lane_pos[i] >> 16);
                 if (!l.pos_passthrough) {
                     const uint32_t p = std::bit_cast<uint32_t>(po[i]);
@@ -374,6 +351,35 @@ SMASH_HOT void TileJob::flush() {
                 float* px = fb.color(x, y);
                 px[0] = cr[i], px[1] = cg[i], px[2] = cb[i], px[3] = ca ? ca[i] : 1.0f;
                 ++st.fragments_written;
+            }
+        };
+        for (size_t word = 0; word < (n + 31) / 32; ++word) {
+            st.fragments_shaded += std::popcount(mask[word]);
+            // In lane order, 8 at a time: all 8 live (and written), their colours transposed to
+            // RGBA, one 16-byte store each; otherwise lane by lane.
+            for (int q = 0; q < 4; ++q) {
+                const uint32_t m8 = mask[word] >> (8 * q) & 0xffu;
+                if (m8 != 0xffu || !plain) {
+                    composite(m8, word * 32 + size_t(8 * q));
+                    continue;
+                }
+                const size_t i = word * 32 + size_t(8 * q);
+                const f32x8 r = load8(cr + i), gr = load8(cg + i), b = load8(cb + i), a = ca ? load8(ca + i) : splat8(1);
+                const f32x8 rg0 = __builtin_shufflevector(r, gr, 0, 8, 1, 9, 4, 12, 5, 13);
+                const f32x8 rg1 = __builtin_shufflevector(r, gr, 2, 10, 3, 11, 6, 14, 7, 15);
+                const f32x8 ba0 = __builtin_shufflevector(b, a, 0, 8, 1, 9, 4, 12, 5, 13);
+                const f32x8 ba1 = __builtin_shufflevector(b, a, 2, 10, 3, 11, 6, 14, 7, 15);
+                const f32x8 p[4] = {__builtin_shufflevector(rg0, ba0, 0, 1, 8, 9, 4, 5, 12, 13),
+                                    __builtin_shufflevector(rg0, ba0, 2, 3, 10, 11, 6, 7, 14, 15),
+                                    __builtin_shufflevector(rg1, ba1, 0, 1, 8, 9, 4, 5, 12, 13),
+                                    __builtin_shufflevector(rg1, ba1, 2, 3, 10, 11, 6, 7, 14, 15)};
+                for (int k = 0; k < 8; ++k) {  // lane k: half k / 4 of p[k % 4]
+                    const uint32_t lp = lane_pos[i + size_t(k)];
+                    const f32x4 px = k < 4 ? __builtin_shufflevector(p[k % 4], p[k % 4], 0, 1, 2, 3)
+                                           : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
+                    std::memcpy(fb.color(int(lp & 0xffff), int(lp >> 16)), &px, sizeof px);
+                }
+                st.fragments_written += 8;
             }
         }
     }
