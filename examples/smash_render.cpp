@@ -291,14 +291,14 @@ int run(const Options& o) {
         std::snprintf(line, sizeof line,
                       "frame %d t=%.4g: %.2f ms, triangles %llu (binned %llu, off-screen %llu, culled %llu, "
                       "zero-area %llu, no samples %llu), "
-                      "fragments shaded %llu of %llu covered; skipped: early-z %llu fragments, overdrawn %llu, "
-                      "%llu empty tiles, "
+                      "fragments shaded %llu of %llu covered; skipped: %llu hidden triangle tiles, early-z %llu "
+                      "fragments, overdrawn %llu, %llu empty tiles, "
                       "%llu tile clears, %llu vertex words, %llu interpolations -> %s%s%s",
                       k, t, ms, (unsigned long long)s.triangles_in, (unsigned long long)s.triangles_binned,
                       (unsigned long long)s.triangles_offscreen, (unsigned long long)s.triangles_culled,
                       (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples,
                       (unsigned long long)s.fragments_shaded, (unsigned long long)s.fragments_covered,
-                      (unsigned long long)s.fragments_early_z_rejected,
+                      (unsigned long long)s.triangles_hidden, (unsigned long long)s.fragments_early_z_rejected,
                       (unsigned long long)s.fragments_overdrawn, (unsigned long long)s.tiles_empty,
                       (unsigned long long)s.tile_clears_skipped, skipped_vs, skipped_interp, path.c_str(),
                       preview.empty() ? "" : " + ", preview.c_str());
