@@ -9,11 +9,17 @@ namespace {
 
 struct Scissor {
     int x0, y0, x1, y1;  // inclusive pixel range: the viewport inside the framebuffer
+    // p / tile size for a pixel coordinate p in [0, 65536): (p * tile_inv) >> 32, exact because
+    // the fraction p / T never comes within 2^-16 of 1 (T <= 1024). A division per box corner
+    // cost more than the rest of binning.
+    uint64_t tile_inv;
+    int tile(int64_t p) const { return int((uint64_t(p) * tile_inv) >> 32); }
 };
 
 Scissor scissor(const ContextImpl& c) {
+    const uint64_t T = uint64_t(c.fb.tile_size());
     return {std::max(c.vp[0], 0), std::max(c.vp[1], 0), std::min(c.vp[0] + c.vp[2], c.fb.width()) - 1,
-            std::min(c.vp[1] + c.vp[3], c.fb.height()) - 1};
+            std::min(c.vp[1] + c.vp[3], c.fb.height()) - 1, ((uint64_t(1) << 32) + T - 1) / T};
 }
 
 // Sets up one triangle in window coordinates and appends it to the bins of the tiles its
@@ -36,8 +42,8 @@ void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, uint32_t r0, uint32_t r1,
     if (!ccw) std::swap(r1, r2);
     // Pixels whose centre (x + 1/2, y + 1/2) can lie inside the box.
     const int32_t half = subpixel / 2;
-    const int64_t minx = std::min({a.fx, b.fx, d.fx}), maxx = std::max({a.fx, b.fx, d.fx});
-    const int64_t miny = std::min({a.fy, b.fy, d.fy}), maxy = std::max({a.fy, b.fy, d.fy});
+    const int64_t minx = std::min(a.fx, std::min(b.fx, d.fx)), maxx = std::max(a.fx, std::max(b.fx, d.fx));
+    const int64_t miny = std::min(a.fy, std::min(b.fy, d.fy)), maxy = std::max(a.fy, std::max(b.fy, d.fy));
     int64_t px0 = (minx - half + subpixel - 1) >> subpixel_bits, px1 = (maxx - half) >> subpixel_bits;
     int64_t py0 = (miny - half + subpixel - 1) >> subpixel_bits, py1 = (maxy - half) >> subpixel_bits;
     if (px0 > px1 || py0 > py1) {
@@ -52,9 +58,10 @@ void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, uint32_t r0, uint32_t r1,
     }
     const uint32_t index = uint32_t(ch.tris.size());
     ch.tris.push_back({{r0, r1, r2}});
-    const int T = c.fb.tile_size(), tx = c.fb.tiles_x();
-    for (int64_t ty = py0 / T; ty <= py1 / T; ++ty)
-        for (int64_t t = px0 / T; t <= px1 / T; ++t) {
+    const int tx = c.fb.tiles_x();
+    const int tx0 = sc.tile(px0), tx1 = sc.tile(px1), ty1 = sc.tile(py1);
+    for (int ty = sc.tile(py0); ty <= ty1; ++ty)
+        for (int t = tx0; t <= tx1; ++t) {
             auto& b = ch.bins[ty * tx + t];
             if (b.empty()) ch.used_tiles.push_back(uint32_t(ty * tx + t));
             b.push_back(index);
