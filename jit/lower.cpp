@@ -158,7 +158,17 @@ void Lowering::run() {
     Value* word_index = b_.CreateSelect(has_mask, b_.CreateLShr(lane0, 5), b_.getInt64(0));
     Value* mask_word = b_.CreateLoad(i32, b_.CreateInBoundsGEP(i32, mask_base, word_index));
     Value* shifted = b_.CreateLShr(mask_word, b_.CreateTrunc(b_.CreateAnd(lane0, 31), i32));
-    Value* active = b_.CreateBitCast(b_.CreateTrunc(shifted, b_.getIntNTy(width_)), vbool_);
+    // The bits to lanes: a mask-register move at 16 lanes (AVX-512); below, each lane tests its bit
+    // of the word broadcast (three vector instructions where an i8 -> <8 x i1> cast took ~30).
+    Value* active;
+    if (width_ == 16) {
+        active = b_.CreateBitCast(b_.CreateTrunc(shifted, b_.getIntNTy(width_)), vbool_);
+    } else {
+        std::vector<llvm::Constant*> bits;
+        for (int l = 0; l < width_; ++l) bits.push_back(b_.getInt32(1u << l));
+        active = b_.CreateICmpNE(b_.CreateAnd(b_.CreateVectorSplat(width_, shifted), llvm::ConstantVector::get(bits)),
+                                 llvm::ConstantAggregateZero::get(llvm::FixedVectorType::get(i32, width_)));
+    }
     Value* store_mask = b_.CreateAnd(tail, active, "store_mask");
     // Lanes in range but masked off are helper lanes when the program takes derivatives: they run
     // everything, control flow and variable stores included, so that ddx/ddy of any value see
@@ -174,18 +184,53 @@ void Lowering::run() {
         for (llvm::AllocaInst* slot : slots)
             if (slot) b_.CreateStore(llvm::Constant::getNullValue(slot->getAllocatedType()), slot);
 
+    // Inputs: plain loads for a whole chunk, masked ones (zeros past n) for the last, partial one.
     const llvm::Align align(4);
     Value* zero = llvm::ConstantAggregateZero::get(vf);
-    for (auto& [k, base] : in_ptr)
-        loaded_[k] = b_.CreateMaskedLoad(vf, b_.CreateInBoundsGEP(b_.getFloatTy(), base, lane0), align, tail, zero,
-                                         "in" + std::to_string(k));
+    {
+        auto* whole = block("in.whole");
+        auto* part = block("in.part");
+        auto* body = block("body");
+        b_.CreateCondBr(b_.CreateICmpUGE(remaining, b_.getInt64(width_)), whole, part);
+        std::map<int, Value*> plain, masked;
+        b_.SetInsertPoint(whole);
+        for (auto& [k, base] : in_ptr)
+            plain[k] = b_.CreateAlignedLoad(vf, b_.CreateInBoundsGEP(b_.getFloatTy(), base, lane0), align);
+        b_.CreateBr(body);
+        b_.SetInsertPoint(part);
+        for (auto& [k, base] : in_ptr)
+            masked[k] = b_.CreateMaskedLoad(vf, b_.CreateInBoundsGEP(b_.getFloatTy(), base, lane0), align, tail, zero);
+        b_.CreateBr(body);
+        b_.SetInsertPoint(body);
+        for (auto& [k, base] : in_ptr) {
+            llvm::PHINode* phi = b_.CreatePHI(vf, 2, "in" + std::to_string(k));
+            phi->addIncoming(plain[k], whole);
+            phi->addIncoming(masked[k], part);
+            loaded_[k] = phi;
+        }
+    }
 
     for (size_t v = 0; v < p_.insts.size(); ++v) {
         if (ir::op_is_control(p_.insts[v].op)) lower_control(p_.insts[v]);
         else lower_value(v);
     }
-    for (auto& [k, value] : stores_)
-        b_.CreateMaskedStore(value, b_.CreateInBoundsGEP(b_.getFloatTy(), out_ptr_[k], lane0), align, store_mask);
+    // Outputs: plain stores where every lane of the chunk is stored, masked ones otherwise (masked
+    // stores are microcoded on some x86 cores).
+    {
+        auto* whole = block("out.whole");
+        auto* part = block("out.part");
+        auto* done = block("out.done");
+        b_.CreateCondBr(b_.CreateAndReduce(store_mask), whole, part);
+        b_.SetInsertPoint(whole);
+        for (auto& [k, value] : stores_)
+            b_.CreateAlignedStore(value, b_.CreateInBoundsGEP(b_.getFloatTy(), out_ptr_[k], lane0), align);
+        b_.CreateBr(done);
+        b_.SetInsertPoint(part);
+        for (auto& [k, value] : stores_)
+            b_.CreateMaskedStore(value, b_.CreateInBoundsGEP(b_.getFloatTy(), out_ptr_[k], lane0), align, store_mask);
+        b_.CreateBr(done);
+        b_.SetInsertPoint(done);
+    }
 
     Value* next = b_.CreateAdd(lane0, b_.getInt64(width_));
     lane0->addIncoming(next, b_.GetInsertBlock());
