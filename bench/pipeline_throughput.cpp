@@ -102,12 +102,14 @@ int main(int argc, char** argv) {
                 (unsigned long long)s.fragment_kernel_calls, (unsigned long long)s.fragments_written,
                 (unsigned long long)s.bin_entries, (unsigned long long)s.blocks_tested, (unsigned long long)s.blocks_shaded);
     std::printf("skipped per frame: %llu culled triangles (culling is off in this scene), %llu off-screen, %llu zero-area, "
-                "%llu without samples; %llu of %llu tiles empty (not visited); %llu fragments rejected by early z "
-                "(not shaded); %llu vertex output words not computed, %llu interpolations skipped\n",
+                "%llu without samples; %llu of %llu tiles empty (not visited); %llu bin entries hidden behind the "
+                "depth buffer (not rasterized); %llu fragments rejected by early z and %llu covered again later in "
+                "their tile (not shaded); %llu vertex output words not computed, %llu interpolations skipped\n",
                 (unsigned long long)s.triangles_culled, (unsigned long long)s.triangles_offscreen,
                 (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples,
                 (unsigned long long)s.tiles_empty, (unsigned long long)(s.tiles_empty + s.tiles_visited),
-                (unsigned long long)s.fragments_early_z_rejected, (unsigned long long)s.vertex_words_skipped,
+                (unsigned long long)s.triangles_hidden, (unsigned long long)s.fragments_early_z_rejected,
+                (unsigned long long)s.fragments_overdrawn, (unsigned long long)s.vertex_words_skipped,
                 (unsigned long long)s.interpolations_skipped);
     std::printf("2 threads / 1 thread speedup: %.2fx (target >= 1.8x)\n", one.ms / two.ms);
     return 0;

@@ -299,6 +299,7 @@ SMASH_HOT void TileJob::drop_overdrawn() {
 SMASH_HOT void TileJob::flush() {
     if (s.nlanes == 0) return;
     Stats& st = s.stats;
+    const uint64_t shaded_before = st.fragments_shaded;
     if (s.overdrawn) {
         st.fragments_overdrawn += s.overdrawn;
         drop_overdrawn();
@@ -383,6 +384,10 @@ SMASH_HOT void TileJob::flush() {
             }
         }
     }
+    // Every fragment shaded had its words interpolated (those the shader reads).
+    const uint64_t shaded = st.fragments_shaded - shaded_before;
+    st.interpolations += shaded * l.interp.size();
+    st.interpolations_skipped += shaded * size_t(l.interp_words - int(l.interp.size()));
     s.nlanes = 0;
     s.segments.clear();
     s.mask.fill(0);
@@ -570,7 +575,6 @@ SMASH_HOT void TileJob::triangle(const SetupGroup& g, int t) {
         ++st.triangles_hidden;
         return;
     }
-    const size_t na = l.interp.size();
     const int T = c.fb.tile_size();
     const int32_t half = subpixel / 2;
     int64_t X[3], Y[3], A[3], B[3], bias[3], lo[3], hi[3];
@@ -659,9 +663,6 @@ SMASH_HOT void TileJob::triangle(const SetupGroup& g, int t) {
             if (!cov) return;
         }
         ++st.blocks_shaded;
-        const int live = std::popcount(cov);
-        st.interpolations += live * na;
-        st.interpolations_skipped += live * (l.interp_words - na);
 
         // Which of the block's lanes go to the batch, and where.
         uint32_t take = 0xffffu;  // Blocks: all 16, uncovered ones masked
