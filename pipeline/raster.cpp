@@ -246,9 +246,9 @@ struct TileJob {
     bool early;              // depth test before shading
     bool test;               // depth test on
     Packing packing;
-    bool overdraw;             // a staged lane that a later one covers is dropped (early, Lanes)
-    bool hide;                 // a triangle every pixel of whose box is nearer is skipped
-    std::array<int32_t, block_lanes> owner_offset;  // lane k's pixel in ThreadScratch::owner from its block's
+    bool overdraw;           // a staged lane that a later one covers is dropped
+    bool hide;               // a triangle behind the depth buffer over its box is skipped
+    std::array<int32_t, block_lanes> owner_offset;  // lane k's pixel in ThreadScratch::owner, from its block's
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
 
@@ -885,27 +885,16 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     const int tx0 = (tile % fb.tiles_x()) * T, ty0 = (tile / fb.tiles_x()) * T;
     const int tx1 = std::min(tx0 + T, fb.width()) - 1, ty1 = std::min(ty0 + T, fb.height()) - 1;
     const Packing packing = !c.options.pack_fragments ? Packing::Blocks : l.quads ? Packing::Quads : Packing::Lanes;
-    TileJob job{c,
-                l,
-                s,
-                c.unit_copies[c.options.vertex_units][thread]->constants().data(),
-                std::max(tx0, std::max(c.vp[0], 0)),
-                std::max(ty0, std::max(c.vp[1], 0)),
-                std::min(tx1, c.vp[0] + c.vp[2] - 1),
-                std::min(ty1, c.vp[1] + c.vp[3] - 1),
-                tx0,
-                ty0,
-                tx1,
-                ty1,
-                l.early_z,
-                c.depth_test,
-                packing,
-                c.options.skip_overdraw && l.early_z && packing == Packing::Lanes,
-                c.options.skip_hidden && l.early_z && c.depth_test && (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) &&
-                    std::min(tx0 + T, fb.width()) - tx0 >= 8,
-                {},
-                s.interp_dst.data(),
-                s.deriv_dst.data()};
+    // Overdrawn lanes are dropped where lanes are packed singly and depth is tested early; hidden
+    // triangles skipped for Less and LEqual (the test loads 8 pixels of a row inside the tile).
+    const bool overdraw = c.options.skip_overdraw && l.early_z && packing == Packing::Lanes;
+    const bool hide = c.options.skip_hidden && l.early_z && c.depth_test &&
+                      (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) && tx1 - tx0 + 1 >= 8;
+    TileJob job{c, l, s, c.unit_copies[c.options.vertex_units][thread]->constants().data(),
+                std::max(tx0, std::max(c.vp[0], 0)), std::max(ty0, std::max(c.vp[1], 0)),
+                std::min(tx1, c.vp[0] + c.vp[2] - 1), std::min(ty1, c.vp[1] + c.vp[3] - 1),
+                tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, overdraw, hide, {},
+                s.interp_dst.data(), s.deriv_dst.data()};
     for (int k = 0; k < block_lanes; ++k) job.owner_offset[size_t(k)] = lane_y(k) * T + lane_x(k);
     SetupGroup group;
     for (size_t i = 0; i < nchunks; ++i) {

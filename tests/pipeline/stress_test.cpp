@@ -151,7 +151,9 @@ TEST(StressNormals, ZeroLengthNormalsGiveBlackNotNaN) {
     expect_tiles_accounted(f.ctx);
     const auto& c = f.ctx.framebuffer().color();
     for (size_t i = 0; i < s.mask.size(); ++i)
-        if (s.mask[i]) ASSERT_TRUE(c[4 * i] == 0 && c[4 * i + 1] == 0 && c[4 * i + 2] == 0) << "pixel " << i;
+        if (s.mask[i]) {
+            ASSERT_TRUE(c[4 * i] == 0 && c[4 * i + 1] == 0 && c[4 * i + 2] == 0) << "pixel " << i;
+        }
 }
 
 // Light exactly at a vertex (lvv = 0): rsq = 1/0 = inf, lvv * sqrt(inf) = 0 * inf = NaN (IEEE),
@@ -255,7 +257,9 @@ TEST(StressAttributes, NaNAndInfLightColour) {
     for (size_t p = 0; p < s.mask.size(); ++p) {
         red_nan += std::isnan(c[4 * p]);
         other_bad += !std::isfinite(c[4 * p + 1]) || !std::isfinite(c[4 * p + 2]) || !std::isfinite(c[4 * p + 3]);
-        if (!s.mask[p]) ASSERT_FALSE(std::isnan(c[4 * p])) << "NaN on an uncovered pixel " << p;
+        if (!s.mask[p]) {
+            ASSERT_FALSE(std::isnan(c[4 * p])) << "NaN on an uncovered pixel " << p;
+        }
     }
     std::printf("[stress] NaN light red: covered %zu, red NaN %zu, other channels non-finite %zu\n", s.covered,
                 red_nan, other_bad);
