@@ -195,3 +195,43 @@ TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
         }
     }
 }
+
+// Slivers (down to a hundredth of a pixel thick, up to the whole frame long) and tiny triangles,
+// with depths close together, stacked many deep, some drawn twice (ties everywhere): the
+// hidden-triangle bound and the overdraw skip still change no bit of colour or depth, for Less
+// and LEqual.
+TEST_F(Depth, SkippingIsExactOnSliversAndDeepStacks) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> xy(-4, 68), unit(0, 1), z(0.2, 0.21);
+    std::vector<V> tris;
+    for (int n = 0; n < 1500; ++n) {
+        const double x = xy(rng), y = xy(rng), a = 6.2832 * unit(rng);
+        const double len = n % 2 ? 80 * unit(rng) : 3 * unit(rng), thick = n % 4 == 1 ? 0.01 : 0.5 + 3 * unit(rng);
+        const double dx = std::cos(a), dy = std::sin(a);
+        const float u = float(unit(rng));
+        tris.push_back(at_window(x, y, z(rng), u));
+        tris.push_back(at_window(x + len * dx, y + len * dy, z(rng), u));
+        tris.push_back(at_window(x + len * dx - thick * dy, y + len * dy + thick * dx, z(rng), u));
+        if (n % 5 == 0) {  // the same triangle again, another colour: a tie at every pixel
+            for (int k = 0; k < 3; ++k) tris.push_back(tris[tris.size() - 3]);
+            for (size_t k = tris.size() - 3; k < tris.size(); ++k) tris[k].u = 1 - u;
+        }
+    }
+    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
+        std::vector<float> color[2], depth[2];
+        pipeline::Stats stats[2];
+        for (bool skip : {false, true}) {
+            auto c = make_context(64, 64, 2, 16, skip);
+            c.depth_test(true);
+            c.depth_func(f);
+            draw(c, tris);
+            color[skip] = c.framebuffer().color();
+            depth[skip] = c.framebuffer().depth();
+            stats[skip] = c.stats();
+        }
+        EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f);
+        EXPECT_TRUE(same_bits(depth[0], depth[1])) << "depth function " << int(f);
+        EXPECT_GT(stats[1].triangles_hidden, 20u) << "the stack hides triangles";
+        EXPECT_GT(stats[1].fragments_overdrawn, 100u);
+    }
+}
