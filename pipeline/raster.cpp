@@ -80,6 +80,14 @@ SMASH_INLINE uint32_t negative_lanes(i32x8 v) {
     h |= __builtin_shufflevector(h, h, 2, 3, 0, 1);
     return h[0] | h[1];
 }
+// The same for two half blocks at once, lanes of hi as bits 8-15: one reduction for both.
+SMASH_INLINE uint32_t negative_lanes(i32x8 lo, i32x8 hi) {
+    constexpr u32x8 bit = {0, 1, 2, 3, 4, 5, 6, 7};
+    const u32x8 b = (reinterpret_cast<u32x8>(lo) >> 31) << bit | (reinterpret_cast<u32x8>(hi) >> 31) << (bit + 8);
+    u32x4 h = __builtin_shufflevector(b, b, 0, 1, 2, 3) | __builtin_shufflevector(b, b, 4, 5, 6, 7);
+    h |= __builtin_shufflevector(h, h, 2, 3, 0, 1);
+    return h[0] | h[1];
+}
 SMASH_INLINE uint32_t negative_lanes(i64x8 v) {
     const u32x8 narrowed = __builtin_convertvector(reinterpret_cast<u64x8>(v) >> 32, u32x8);
     return negative_lanes(reinterpret_cast<i32x8>(narrowed));
@@ -642,14 +650,15 @@ SMASH_HOT void TileJob::triangle(const SetupGroup& g, int t) {
             // The whole block in vectors where it lies inside the buffer (blocks never straddle
             // tiles, so the lanes it rewrites unchanged are this thread's).
             if ((less || c.func == DepthFunc::LEqual) && bx + 3 < fb.width() && by + 3 < fb.height()) {
+                f32x8 zv[2], zb[2];
+                i32x8 passv[2];
                 for (int h = 0; h < 2; ++h) {
-                    float* const zh = zrow + 2 * h * stride;
-                    const f32x8 zv = load8(z + 8 * h), zb = load_half_block(zh, stride);
-                    const i32x8 passv = (less ? zv < zb : zv <= zb) & lanes_of(cov >> (8 * h));
-                    const uint32_t p = negative_lanes(passv);
-                    if (write && p) store_half_block(zh, stride, passv ? zv : zb);
-                    pass |= p << (8 * h);
+                    zv[h] = load8(z + 8 * h), zb[h] = load_half_block(zrow + 2 * h * stride, stride);
+                    passv[h] = (less ? zv[h] < zb[h] : zv[h] <= zb[h]) & lanes_of(cov >> (8 * h));
                 }
+                pass = negative_lanes(passv[0], passv[1]);
+                for (int h = 0; write && h < 2; ++h)
+                    if (pass >> (8 * h) & 0xffu) store_half_block(zrow + 2 * h * stride, stride, passv[h] ? zv[h] : zb[h]);
             } else for (uint32_t m = cov; m; m &= m - 1) {
                 const int k = std::countr_zero(m);
                 float* zb = zrow + size_t(ly[k]) * stride + lx[k];
@@ -730,8 +739,8 @@ SMASH_HOT void TileJob::triangle(const SetupGroup& g, int t) {
         if (narrow) {
             const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
             const int32_t n0 = clamp(e0), n1 = clamp(e1), n2 = clamp(e2);
-            for (int h = 0; h < 2; ++h)
-                out |= negative_lanes((n0 + off32[0][h]) | (n1 + off32[1][h]) | (n2 + off32[2][h])) << (8 * h);
+            out = negative_lanes((n0 + off32[0][0]) | (n1 + off32[1][0]) | (n2 + off32[2][0]),
+                                 (n0 + off32[0][1]) | (n1 + off32[1][1]) | (n2 + off32[2][1]));
         } else {
             for (int h = 0; h < 2; ++h)
                 out |= negative_lanes((e0 + off64[0][h]) | (e1 + off64[1][h]) | (e2 + off64[2][h])) << (8 * h);
