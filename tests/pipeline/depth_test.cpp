@@ -2,6 +2,7 @@
 // rejected fragments) and the late test when the fragment shader moves depth.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "pipeline/pipeline_helpers.hpp"
@@ -41,6 +42,24 @@ const auto near_q = quad(8, 40, -0.6, 0.25f);
 const auto far_q = quad(24, 56, 0.2, 0.75f);
 constexpr size_t quad_px = 32 * 48, overlap_px = 16 * 48;
 
+// One draw of `tris` on a 64x64 frame with the depth test `f`, without ([0]) and with ([1])
+// skipping hidden triangles and overdrawn fragments.
+struct SkipRun {
+    std::vector<float> color, depth;
+    pipeline::Stats stats;
+};
+std::array<SkipRun, 2> render_skipping(const std::vector<V>& tris, pipeline::DepthFunc f) {
+    std::array<SkipRun, 2> run;
+    for (bool skip : {false, true}) {
+        auto c = make_context(64, 64, 2, 16, skip);
+        c.depth_test(true);
+        c.depth_func(f);
+        draw(c, tris);
+        run[skip] = {c.framebuffer().color(), c.framebuffer().depth(), c.stats()};
+    }
+    return run;
+}
+
 }  // namespace
 
 TEST_F(Depth, LessKeepsTheNearestWhateverTheOrder) {
@@ -73,28 +92,19 @@ TEST_F(Depth, OverdrawnFragmentsAndHiddenTrianglesAreSkippedExactly) {
     near_far.insert(near_far.end(), far_q.begin(), far_q.end());
     for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual, pipeline::DepthFunc::Always}) {
         for (const auto* tris : {&far_near, &near_far}) {
-            std::vector<float> color[2], depth[2];
-            pipeline::Stats stats[2];
-            for (bool skip : {true, false}) {
-                auto c = make_context(64, 64, 2, 16, skip);
-                c.depth_test(true);
-                c.depth_func(f);
-                draw(c, *tris);
-                color[skip] = c.framebuffer().color();
-                depth[skip] = c.framebuffer().depth();
-                stats[skip] = c.stats();
-            }
-            EXPECT_TRUE(same_bits(color[0], color[1]));
-            EXPECT_TRUE(same_bits(depth[0], depth[1]));
-            const pipeline::Stats& s = stats[1];
+            const auto run = render_skipping(*tris, f);
+            EXPECT_TRUE(same_bits(run[0].color, run[1].color));
+            EXPECT_TRUE(same_bits(run[0].depth, run[1].depth));
+            const pipeline::Stats& s = run[1].stats;
+            const pipeline::Stats& all = run[0].stats;  // every fragment tested and shaded
             const bool covered_again = tris == &far_near || f == pipeline::DepthFunc::Always;
             EXPECT_EQ(s.fragments_overdrawn, covered_again ? overlap_px : 0u);
-            EXPECT_EQ(s.fragments_shaded + s.fragments_overdrawn, stats[0].fragments_shaded);
+            EXPECT_EQ(s.fragments_shaded + s.fragments_overdrawn, all.fragments_shaded);
             EXPECT_EQ(s.fragments_shaded, 2 * quad_px - overlap_px);
             EXPECT_EQ(s.fragments_covered - s.fragments_early_z_rejected,
-                      stats[0].fragments_covered - stats[0].fragments_early_z_rejected);
+                      all.fragments_covered - all.fragments_early_z_rejected);
             EXPECT_EQ(s.triangles_hidden > 0, tris == &near_far && f != pipeline::DepthFunc::Always);
-            EXPECT_EQ(stats[0].fragments_overdrawn + stats[0].triangles_hidden, 0u);
+            EXPECT_EQ(all.fragments_overdrawn + all.triangles_hidden, 0u);
         }
     }
 }
@@ -218,20 +228,10 @@ TEST_F(Depth, SkippingIsExactOnSliversAndDeepStacks) {
         }
     }
     for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
-        std::vector<float> color[2], depth[2];
-        pipeline::Stats stats[2];
-        for (bool skip : {false, true}) {
-            auto c = make_context(64, 64, 2, 16, skip);
-            c.depth_test(true);
-            c.depth_func(f);
-            draw(c, tris);
-            color[skip] = c.framebuffer().color();
-            depth[skip] = c.framebuffer().depth();
-            stats[skip] = c.stats();
-        }
-        EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f);
-        EXPECT_TRUE(same_bits(depth[0], depth[1])) << "depth function " << int(f);
-        EXPECT_GT(stats[1].triangles_hidden, 20u) << "the stack hides triangles";
-        EXPECT_GT(stats[1].fragments_overdrawn, 100u);
+        const auto run = render_skipping(tris, f);
+        EXPECT_TRUE(same_bits(run[0].color, run[1].color)) << "depth function " << int(f);
+        EXPECT_TRUE(same_bits(run[0].depth, run[1].depth)) << "depth function " << int(f);
+        EXPECT_GT(run[1].stats.triangles_hidden, 20u) << "the stack hides triangles";
+        EXPECT_GT(run[1].stats.fragments_overdrawn, 100u);
     }
 }
