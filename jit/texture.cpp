@@ -303,9 +303,17 @@ void TextureLowering::sample(const ir::TextureBinding& t, Value* uniforms, const
     Value* frac = b_.CreateFSub(l, fl);
     Value* l0 = b_.CreateFPToSI(fl, vi_);
     Value* l1 = b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, b_.CreateAdd(l0, isplat(1)), b_.CreateVectorSplat(width_, top_i));
-    // The second level only where its weight is not 0 (magnified lanes, l = 0, read one), and
-    // only when some lane needs it.
-    sample_level(t, desc, l0, false, u, dims, layer, wraps, out);
+    // The first level: level 0's lookup (its descriptor words broadcast, not gathered per lane)
+    // when every lane reads it, as where the texture is magnified; the per-lane one otherwise.
+    // Then the second level only where its weight is not 0 (magnified lanes, l = 0, read one),
+    // and only when some lane needs it.
+    for (int k = 0; k < t.channels; ++k) out[k] = llvm::PoisonValue::get(vf_);
+    Value* above = b_.CreateICmpNE(l0, isplat(0));
+    Value* none_above = b_.CreateVectorSplat(width_, b_.CreateNot(b_.CreateOrReduce(above)));
+    when_any(b_, none_above, "level_zero", out, t.channels,
+             [&] { sample_level(t, desc, nullptr, true, u, dims, layer, wraps, out); });
+    when_any(b_, above, "level_any", out, t.channels,
+             [&] { sample_level(t, desc, l0, false, u, dims, layer, wraps, out); });
     Value* blend = b_.CreateFCmpOGT(frac, fsplat(0.0f));
     when_any(b_, blend, "second_level", out, t.channels, [&] {
         Value* c[4];
