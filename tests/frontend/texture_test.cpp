@@ -524,6 +524,32 @@ TEST(Texture, ALevelOfWeightZeroIsNotRead) {
     EXPECT_EQ(out[0][5], INFINITY);
 }
 
+// A trilinear lookup whose lanes all read level 0 takes level 0's lookup (descriptor words
+// broadcast), the others the per-lane one: in runs of 16 lanes, all at levels <= 0 (magnified)
+// or mixed, every lane agrees with the interpreter, and a run's level-0 results equal those of
+// the same coordinates looked up beside lanes at other levels.
+TEST(Texture, LevelZeroAndPerLaneLevelsAgree) {
+    SmTexture2D<1> tex("levels", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear));
+    const std::vector<float> texels = pattern(16, 16, 1, 1);
+    tex.load(texels.data(), 16, 16);
+    const SmShader s = explicit_level_shader(tex, "levels");
+    std::mt19937 rng(21);
+    std::uniform_real_distribution<float> uv(-2.5f, 3.5f), below(-3.0f, 0.0f), any(-1.0f, 5.0f);
+    const size_t n = 64 * 16;
+    std::vector<std::vector<float>> in(3, std::vector<float>(n));
+    for (size_t l = 0; l < n; ++l) {
+        in[0][l] = uv(rng), in[1][l] = uv(rng);
+        in[2][l] = l / 16 % 2 ? any(rng) : below(rng);
+    }
+    const auto out = run(s, in, 2e-6);
+    // The magnified runs again, each lane now beside one at level 3.
+    std::vector<std::vector<float>> mixed = in;
+    for (size_t l = 0; l < n; l += 2) mixed[2][l + 1] = 3.0f;
+    const auto out_mixed = run(s, mixed, 2e-6);
+    for (size_t l = 0; l < n; l += 2)
+        if (l / 16 % 2 == 0) EXPECT_EQ(out[0][l], out_mixed[0][l]) << "lane " << l;
+}
+
 TEST(Noise, FractalSumsSignedOctaves) {
     SmAttributeArrayParam1f alpha(3);
     for (int i = 0; i < 3; ++i) alpha[i] = std::pow(0.5f, i);
