@@ -71,16 +71,9 @@ typedef double f64x4 __attribute__((vector_size(32)));
 typedef int64_t i64x4 __attribute__((vector_size(32)));
 #define SMASH_INLINE_LAMBDA __attribute__((always_inline))
 
-// Bit k set where lane k of v is negative: each sign bit shifted to its lane's bit, then the lanes
-// ORed together by halving (a movemask, in shuffles GCC compiles well for any target).
-SMASH_INLINE uint32_t negative_lanes(i32x8 v) {
-    constexpr u32x8 bit = {0, 1, 2, 3, 4, 5, 6, 7};
-    const u32x8 b = (reinterpret_cast<u32x8>(v) >> 31) << bit;
-    u32x4 h = __builtin_shufflevector(b, b, 0, 1, 2, 3) | __builtin_shufflevector(b, b, 4, 5, 6, 7);
-    h |= __builtin_shufflevector(h, h, 2, 3, 0, 1);
-    return h[0] | h[1];
-}
-// The same for two half blocks at once, lanes of hi as bits 8-15: one reduction for both.
+// Bit k set where lane k of lo is negative, bit 8 + k where lane k of hi is: each sign bit
+// shifted to its bit, then the lanes ORed together by halving (a movemask, in shuffles GCC
+// compiles well for any target; two half blocks share one reduction).
 SMASH_INLINE uint32_t negative_lanes(i32x8 lo, i32x8 hi) {
     constexpr u32x8 bit = {0, 1, 2, 3, 4, 5, 6, 7};
     const u32x8 b = (reinterpret_cast<u32x8>(lo) >> 31) << bit | (reinterpret_cast<u32x8>(hi) >> 31) << (bit + 8);
@@ -88,6 +81,7 @@ SMASH_INLINE uint32_t negative_lanes(i32x8 lo, i32x8 hi) {
     h |= __builtin_shufflevector(h, h, 2, 3, 0, 1);
     return h[0] | h[1];
 }
+SMASH_INLINE uint32_t negative_lanes(i32x8 v) { return negative_lanes(v, i32x8{}); }
 SMASH_INLINE uint32_t negative_lanes(i64x8 v) {
     const u32x8 narrowed = __builtin_convertvector(reinterpret_cast<u64x8>(v) >> 32, u32x8);
     return negative_lanes(reinterpret_cast<i32x8>(narrowed));
@@ -109,6 +103,7 @@ SMASH_INLINE void store8i(int32_t* p, i32x8 v) { std::memcpy(p, &v, sizeof v); }
 SMASH_INLINE i32x8 vmin(i32x8 a, i32x8 b) { return a < b ? a : b; }
 SMASH_INLINE i32x8 vmax(i32x8 a, i32x8 b) { return a < b ? b : a; }
 SMASH_INLINE i32x8 vabs(i32x8 a) { return a < 0 ? -a : a; }
+SMASH_INLINE f64x4 vabs(f64x4 a) { return a < 0 ? -a : a; }
 // Words 0-5 of 8 rows of 8: w[j] lane t = r[t][j] (an 8x8 transpose without its last two columns).
 SMASH_INLINE void transpose8(const f32x8* r, f32x8* w) {
     f32x8 t[8], u[8];
@@ -297,7 +292,7 @@ SMASH_HOT void TileJob::drop_overdrawn() {
         live += std::popcount(m8);
     }
     s.nlanes = live;
-    std::fill(s.mask.begin(), s.mask.end(), 0u);
+    s.mask.fill(0);
     set_bits(s.mask.data(), 0, live);
     s.overdrawn = 0;
 }
@@ -415,7 +410,6 @@ SMASH_INLINE void TileJob::depth_bound(SetupGroup& g, int h) const {
         std::memcpy(&v, p + 4 * h, sizeof v);
         return v;
     };
-    const auto vabs = [](f64x4 v) SMASH_INLINE_LAMBDA { return v < 0 ? -v : v; };
     const f64x4 x0 = to_f64(g.px0 + 4 * h) + 0.5, x1 = to_f64(g.px1 + 4 * h) + 0.5;
     const f64x4 y0 = to_f64(g.py0 + 4 * h) + 0.5, y1 = to_f64(g.py1 + 4 * h) + 0.5;
     const f64x4 cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), hx = 0.5 * (x1 - x0), hy = 0.5 * (y1 - y0);
@@ -435,7 +429,6 @@ SMASH_INLINE void TileJob::depth_bound(SetupGroup& g, int h) const {
     lo = lo == lo ? lo : f64x4{} - __builtin_inf();
     f32x4 f = __builtin_convertvector(lo, f32x4);
     // One float step down where rounding went up (the bound is >= 0 or -inf here).
-    typedef uint32_t u32x4 __attribute__((vector_size(16)));
     const i64x4 up = __builtin_convertvector(f, f64x4) > lo;
     const u32x4 up32 = __builtin_convertvector(up, u32x4);
     f = reinterpret_cast<f32x4>(reinterpret_cast<u32x4>(f) + up32);
@@ -450,7 +443,6 @@ SMASH_HOT void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, Setup
     const int T = c.fb.tile_size();
     // Vertex k of the 8 triangles: their Windows' words as 8 rows (32 bytes from each, the stores
     // keep one Window of slack), transposed into a vector per word.
-    alignas(32) int32_t fx[3][8], fy[3][8];
     alignas(32) float wx[3][8], wy[3][8], oow[3][8];
     for (int k = 0; k < 3; ++k) {
         f32x8 r[8];
@@ -463,11 +455,11 @@ SMASH_HOT void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, Setup
         }
         f32x8 w[6];
         transpose8(r, w);
-        store8(reinterpret_cast<float*>(fx[k]), w[0]), store8(reinterpret_cast<float*>(fy[k]), w[1]);
+        store8(reinterpret_cast<float*>(g.X[k]), w[0]), store8(reinterpret_cast<float*>(g.Y[k]), w[1]);
         store8(wx[k], w[2]), store8(wy[k], w[3]), store8(g.z[k], w[4]), store8(oow[k], w[5]);
     }
     i32x8 X[3], Y[3];
-    for (int k = 0; k < 3; ++k) X[k] = load8i(fx[k]), Y[k] = load8i(fy[k]), store8i(g.X[k], X[k]), store8i(g.Y[k], Y[k]);
+    for (int k = 0; k < 3; ++k) X[k] = load8i(g.X[k]), Y[k] = load8i(g.Y[k]);
     // The pixels whose centres the triangle's box holds (u), and those inside the tile and the
     // viewport (p).
     constexpr int32_t half = subpixel / 2;
@@ -521,8 +513,8 @@ SMASH_HOT void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, Setup
         const i64x4 kept = area > 0;
         if (!(kept[0] & kept[1] & kept[2] & kept[3])) {  // the snapped vertices, in pixels, there
             for (int k = 0; k < 3; ++k) {
-                x[k] = kept ? x[k] : to_f64(fx[k] + 4 * h) * (1.0 / subpixel);
-                y[k] = kept ? y[k] : to_f64(fy[k] + 4 * h) * (1.0 / subpixel);
+                x[k] = kept ? x[k] : to_f64(g.X[k] + 4 * h) * (1.0 / subpixel);
+                y[k] = kept ? y[k] : to_f64(g.Y[k] + 4 * h) * (1.0 / subpixel);
             }
             area = area_of();
         }
@@ -691,7 +683,7 @@ SMASH_HOT void TileJob::triangle(const SetupGroup& g, int t) {
             s.segments.push_back({tri_w, s.nlanes});
             staged = true;
         }
-        // The lanes taken, packed by permuting each half block (8 lanes stored, the batch
+        // The lanes taken, packed by permuting each half block (8 lanes stored, the stage
         // arrays' slack taking those past the last): barycentrics, depth, position.
         const uint32_t block_pos = uint32_t(bx) | uint32_t(by) << 16;
         int n = s.nlanes;
