@@ -10,6 +10,10 @@
 #include <memory>
 #include <vector>
 
+#if defined(__SSE__)
+#include <immintrin.h>
+#endif
+
 #include "smash/pipeline/context.hpp"
 #include "thread_pool.hpp"
 
@@ -46,6 +50,16 @@ struct Window {
 };
 static_assert(sizeof(Window) == 24, "the rasterizer transposes Windows as 8 words from each");
 
+// Round half to even, |v| < 2^31 (lrintf in the default rounding mode, inlined: GCC calls libm's
+// lrintf otherwise).
+inline int32_t round_to_int(float v) {
+#if defined(__SSE__)
+    return _mm_cvtss_si32(_mm_set_ss(v));
+#else
+    return int32_t(__builtin_lrintf(v));
+#endif
+}
+
 // The one viewport transform every vertex takes (shared and clip-made vertices alike, so that
 // shared edges snap identically: watertightness).
 inline Window to_window(const WindowTransform& t, float x, float y, float z, float w) {
@@ -54,8 +68,8 @@ inline Window to_window(const WindowTransform& t, float x, float y, float z, flo
     xw = xw < -guard_pixels ? -guard_pixels : xw > guard_pixels ? guard_pixels : xw;
     yw = yw < -guard_pixels ? -guard_pixels : yw > guard_pixels ? guard_pixels : yw;
     Window v;
-    v.fx = int32_t(__builtin_lrintf(xw * float(subpixel)));  // round half to even: deterministic snapping
-    v.fy = int32_t(__builtin_lrintf(yw * float(subpixel)));
+    v.fx = round_to_int(xw * float(subpixel));  // round half to even: deterministic snapping
+    v.fy = round_to_int(yw * float(subpixel));
     v.x = xw, v.y = yw;
     v.z = z * oow * t.zs + t.zc;
     v.oow = oow;
@@ -198,6 +212,8 @@ struct ThreadScratch {
     std::vector<int32_t> tri_finite;
     // Vertex stage: SoA inputs and outputs of chained units.
     std::vector<float> vin, vmid;
+    std::vector<const float*> vsrc, vin_ptr;  // the vertex store word of each interpolated word,
+    std::vector<float*> vout_ptr;              // the units' input and output words
     Stats stats;
 };
 

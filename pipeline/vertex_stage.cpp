@@ -44,14 +44,14 @@ void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& sr
                 for (size_t i = 0; i < m; ++i, p += in.stride) dst[i] = std::bit_cast<float>(pack_u16(p[0], p[1]));
                 continue;
             }
-            for (int k = 0; k < in.size; ++k, dst += B) {
-                const float* q = p + k;
-                for (size_t i = 0; i < m; ++i, q += in.stride) dst[i] = *q;
-            }
+            // Vertex by vertex: the source is read once, in order (component by component, each
+            // pass would fetch its cache lines again).
+            for (size_t i = 0; i < m; ++i, p += in.stride)
+                for (int k = 0; k < in.size; ++k) dst[size_t(k) * B + i] = p[k];
         }
         // The units in sequence: unit d's outputs are unit d+1's inputs; the last writes the store.
-        std::vector<const float*> in_ptr;
-        std::vector<float*> out_ptr;
+        std::vector<const float*>& in_ptr = s.vin_ptr;
+        std::vector<float*>& out_ptr = s.vout_ptr;
         const float* cur = s.vin.data();
         for (int d = 0; d < nv; ++d) {
             const ShaderKernel& k = l.vertex_kernels[d];
@@ -64,11 +64,14 @@ void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& sr
             k.run(in_ptr.data(), out_ptr.data(), m, c.unit_copies[d][thread]->constants().data());
             cur = next;
         }
-        for (size_t j = 0; j < na; ++j) {
-            const float* src = vs.word(l.interp_src[j]) + i0;
-            float* dst = vs.attrs.data() + i0 * na + j;
-            for (size_t i = 0; i < m; ++i) dst[i * na] = src[i];
-        }
+        // The interpolated words to AoS, vertex by vertex: the stores run in order (word by word,
+        // each pass would write a strided cache line per vertex and evict the last pass's).
+        std::vector<const float*>& srcw = s.vsrc;
+        srcw.resize(na);
+        for (size_t j = 0; j < na; ++j) srcw[j] = vs.word(l.interp_src[j]) + i0;
+        float* dst = vs.attrs.data() + i0 * na;
+        for (size_t i = 0; i < m; ++i, dst += na)
+            for (size_t j = 0; j < na; ++j) dst[j] = srcw[j][i];
         const float *X = vs.word(P) + i0, *Y = vs.word(P + 1) + i0, *Z = vs.word(P + 2) + i0, *W = vs.word(P + 3) + i0;
         for (size_t i = 0; i < m; ++i) {
             const uint8_t code = outcode(wt, X[i], Y[i], Z[i], W[i]);
