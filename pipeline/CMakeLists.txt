@@ -11,5 +11,8 @@ target_include_directories(smash_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRE
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(smash_pipeline PUBLIC smash_frontend smash_jit PRIVATE OpenEXR::OpenEXR Threads::Threads PNG::PNG)
 set_target_properties(smash_pipeline PROPERTIES EXPORT_NAME pipeline)
-# No FMA contraction: the raster maths rounds the same in every multi-versioned clone.
+# No FMA contraction: the raster maths rounds the same in every instruction-set copy (raster.cpp).
 target_compile_options(smash_pipeline PRIVATE -ffp-contract=off)
+# GCC's note that vectors pass differently with and without AVX-512 concerns no call that is made:
+# the rasterizer's helpers taking them are always inlined.
+set_source_files_properties(raster.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)

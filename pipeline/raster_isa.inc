@@ -1,0 +1,862 @@
+// The rasterizer proper, included by raster.cpp once per instruction set inside a namespace of
+// its own (isa_v4, isa_v3, isa_base) with SMASH_ISA set to the x86-64 level it is compiled for
+// (4, 3 or 0). Not a header: it has no include guard and includes nothing.
+
+namespace {
+
+
+// Lane coordinates inside a block (see lane_x, lane_y), as tables the compiler can vectorise.
+constexpr auto table(int (*f)(int)) {
+    std::array<int32_t, block_lanes> t{};
+    for (int k = 0; k < block_lanes; ++k) t[k] = f(k);
+    return t;
+}
+constexpr std::array<int32_t, block_lanes> lx = table([](int k) { return lane_x(k); });
+constexpr std::array<int32_t, block_lanes> ly = table([](int k) { return lane_y(k); });
+
+// Lanes in column c / row r of a block.
+constexpr uint32_t lanes_where(const std::array<int32_t, block_lanes>& t, int v) {
+    uint32_t m = 0;
+    for (int k = 0; k < block_lanes; ++k) m |= uint32_t(t[k] == v) << k;
+    return m;
+}
+// Lanes whose column (row) in the block is in [lo, 3], or in [0, hi].
+constexpr auto lanes_from(const std::array<int32_t, block_lanes>& t, bool up) {
+    std::array<uint32_t, 4> m{};
+    for (int v = 0; v < 4; ++v)
+        for (int w = 0; w < 4; ++w)
+            if (up ? w >= v : w <= v) m[v] |= lanes_where(t, w);
+    return m;
+}
+constexpr auto columns_from = lanes_from(lx, true), columns_upto = lanes_from(lx, false);
+constexpr auto rows_from = lanes_from(ly, true), rows_upto = lanes_from(ly, false);
+
+// The lanes of a block inside [first, last] (block-relative; beyond 0..3 means all).
+inline uint32_t span(const std::array<uint32_t, 4>& from, const std::array<uint32_t, 4>& upto, int first, int last) {
+    return from[size_t(std::clamp(first, 0, 3))] & upto[size_t(std::clamp(last, 0, 3))];
+}
+
+// Half a block's lanes as one vector (GCC vector extensions): 8 int32 or float lanes are one AVX2
+// register; 8 int64 lanes one AVX-512 register or two AVX2 ones. Written as loops, GCC unrolled
+// them into scalar code; 16-lane int32 vectors it spilled to the stack without 512-bit registers.
+// The helpers take and return these by value, always inlined into the hot functions: GCC's note
+// that such values pass differently with and without AVX-512 concerns no call that is made.
+typedef int32_t i32x8 __attribute__((vector_size(32)));
+typedef uint32_t u32x8 __attribute__((vector_size(32)));
+typedef uint32_t u32x4 __attribute__((vector_size(16)));
+typedef float f32x4 __attribute__((vector_size(16)));
+typedef float f32x8 __attribute__((vector_size(32)));
+typedef int64_t i64x8 __attribute__((vector_size(64)));
+typedef uint64_t u64x8 __attribute__((vector_size(64)));
+typedef double f64x4 __attribute__((vector_size(32)));
+typedef int64_t i64x4 __attribute__((vector_size(32)));
+
+// Bit k set where lane k of lo is negative, bit 8 + k where lane k of hi is: two movemasks with
+// AVX; in the baseline each sign bit shifted to its bit, then the lanes ORed together by halving.
+SMASH_INLINE uint32_t negative_lanes(i32x8 lo, i32x8 hi) {
+#if SMASH_ISA >= 3
+    return uint32_t(_mm256_movemask_ps(reinterpret_cast<__m256>(lo))) |
+           uint32_t(_mm256_movemask_ps(reinterpret_cast<__m256>(hi))) << 8;
+#else
+    constexpr u32x8 bit = {0, 1, 2, 3, 4, 5, 6, 7};
+    const u32x8 b = (reinterpret_cast<u32x8>(lo) >> 31) << bit | (reinterpret_cast<u32x8>(hi) >> 31) << (bit + 8);
+    u32x4 h = __builtin_shufflevector(b, b, 0, 1, 2, 3) | __builtin_shufflevector(b, b, 4, 5, 6, 7);
+    h |= __builtin_shufflevector(h, h, 2, 3, 0, 1);
+    return h[0] | h[1];
+#endif
+}
+SMASH_INLINE uint32_t negative_lanes(i32x8 v) { return negative_lanes(v, i32x8{}); }
+SMASH_INLINE uint32_t negative_lanes(const i64x8& v) {
+    const u32x8 narrowed = __builtin_convertvector(reinterpret_cast<u64x8>(v) >> 32, u32x8);
+    return negative_lanes(reinterpret_cast<i32x8>(narrowed));
+}
+
+SMASH_INLINE f32x8 load8(const float* p) {
+    f32x8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+SMASH_INLINE void store8(float* p, f32x8 v) { std::memcpy(p, &v, sizeof v); }
+SMASH_INLINE f32x8 splat8(float v) { return f32x8{} + v; }
+SMASH_INLINE i32x8 load8i(const int32_t* p) {
+    i32x8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+SMASH_INLINE void store8i(int32_t* p, i32x8 v) { std::memcpy(p, &v, sizeof v); }
+SMASH_INLINE i32x8 vmin(i32x8 a, i32x8 b) { return a < b ? a : b; }
+SMASH_INLINE i32x8 vmax(i32x8 a, i32x8 b) { return a < b ? b : a; }
+SMASH_INLINE i32x8 vabs(i32x8 a) { return a < 0 ? -a : a; }
+SMASH_INLINE f64x4 vabs(f64x4 a) { return a < 0 ? -a : a; }
+// Words 0-5 of 8 rows of 8: w[j] lane t = r[t][j] (an 8x8 transpose without its last two columns).
+SMASH_INLINE void transpose8(const f32x8* r, f32x8* w) {
+    f32x8 t[8], u[8];
+    for (int p = 0; p < 4; ++p) {
+        t[2 * p] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[2 * p + 1] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    for (int p = 0; p < 2; ++p) {
+        const f32x8 a = t[4 * p], b = t[4 * p + 1], c = t[4 * p + 2], d = t[4 * p + 3];
+        u[4 * p] = __builtin_shufflevector(a, c, 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * p + 1] = __builtin_shufflevector(a, c, 2, 3, 10, 11, 6, 7, 14, 15);
+        u[4 * p + 2] = __builtin_shufflevector(b, d, 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * p + 3] = __builtin_shufflevector(b, d, 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+    for (int j = 0; j < 4; ++j) w[j] = __builtin_shufflevector(u[j], u[j + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+    for (int j = 4; j < 6; ++j) w[j] = __builtin_shufflevector(u[j - 4], u[j], 4, 5, 6, 7, 12, 13, 14, 15);
+}
+
+// Four floats or int32 from p, widened to doubles.
+SMASH_INLINE f64x4 to_f64(const float* p) {
+    f32x4 v;
+    std::memcpy(&v, p, sizeof v);
+    return __builtin_convertvector(v, f64x4);
+}
+SMASH_INLINE f64x4 to_f64(const int32_t* p) {
+    typedef int32_t i32x4 __attribute__((vector_size(16)));
+    i32x4 v;
+    std::memcpy(&v, p, sizeof v);
+    return __builtin_convertvector(v, f64x4);
+}
+
+// Lane coordinates of a block's halves as vectors.
+constexpr f32x8 lane_xf[2] = {{0, 1, 0, 1, 2, 3, 2, 3}, {0, 1, 0, 1, 2, 3, 2, 3}};
+constexpr f32x8 lane_yf[2] = {{0, 0, 1, 1, 0, 0, 1, 1}, {2, 2, 3, 3, 2, 2, 3, 3}};
+constexpr i32x8 lane_xi[2] = {{0, 1, 0, 1, 2, 3, 2, 3}, {0, 1, 0, 1, 2, 3, 2, 3}};
+constexpr i32x8 lane_yi[2] = {{0, 0, 1, 1, 0, 0, 1, 1}, {2, 2, 3, 3, 2, 2, 3, 3}};
+
+// Half a 4x4 block of a row-major buffer in lane order: rows 2h and 2h + 1 are lanes 8h .. 8h + 7
+// (lane k at row lane_y(k), column lane_x(k)), and back.
+SMASH_INLINE f32x8 load_half_block(const float* p, size_t stride) {
+    f32x4 r0, r1;
+    std::memcpy(&r0, p, sizeof r0);
+    std::memcpy(&r1, p + stride, sizeof r1);
+    return __builtin_shufflevector(r0, r1, 0, 1, 4, 5, 2, 3, 6, 7);
+}
+SMASH_INLINE void store_half_block(float* p, size_t stride, f32x8 v) {
+    const f32x4 r0 = __builtin_shufflevector(v, v, 0, 1, 4, 5), r1 = __builtin_shufflevector(v, v, 2, 3, 6, 7);
+    std::memcpy(p, &r0, sizeof r0);
+    std::memcpy(p + stride, &r1, sizeof r1);
+}
+constexpr bool lane_vectors_ok = [] {
+    for (int k = 0; k < block_lanes; ++k)
+        if (lane_xi[k / 8][k % 8] != lane_x(k) || lane_yi[k / 8][k % 8] != lane_y(k) ||
+            lane_xf[k / 8][k % 8] != float(lane_x(k)) || lane_yf[k / 8][k % 8] != float(lane_y(k)))
+            return false;
+    return true;
+}();
+static_assert(lane_vectors_ok && lane_x(2) == 0 && lane_y(2) == 1 && lane_x(4) == 2 && lane_y(4) == 0 &&
+                  lane_x(8) == 0 && lane_y(8) == 2,
+              "the lane vectors and load_half_block's order");
+
+// -1 in the lanes of a half block whose bit is set in m.
+SMASH_INLINE i32x8 lanes_of(uint32_t m) {
+    constexpr i32x8 bit = {1 << 0, 1 << 1, 1 << 2, 1 << 3, 1 << 4, 1 << 5, 1 << 6, 1 << 7};
+    return (int32_t(m) & bit) != 0;
+}
+
+// Edge values within a block in int32: a block's offsets from its first lane stay below this
+// (checked per triangle), and an edge value at the block's first lane is clamped to +-this, which
+// keeps the sign of every lane (|offset| < the clamp) and cannot overflow (2 x the clamp = 2^31).
+constexpr int64_t narrow_edge = int64_t(1) << 30;
+
+inline bool depth_pass(DepthFunc f, float z, float ref) {
+    switch (f) {
+    case DepthFunc::Never: return false;
+    case DepthFunc::Less: return z < ref;
+    case DepthFunc::Equal: return z == ref;
+    case DepthFunc::LEqual: return z <= ref;
+    case DepthFunc::Greater: return z > ref;
+    case DepthFunc::NotEqual: return z != ref;
+    case DepthFunc::GEqual: return z >= ref;
+    default: return true;
+    }
+}
+
+enum class Packing : uint8_t { Blocks, Quads, Lanes };
+
+// A lane's position in its block, packed as the position word (x | y << 16), per half block.
+constexpr u32x8 lane_pos8[2] = {u32x8(lane_xi[0] | lane_yi[0] << 16), u32x8(lane_xi[1] | lane_yi[1] << 16)};
+
+// Lane indices of the set bits of an 8-bit mask, in order, then zeros: a compress by permutation.
+constexpr auto compress_table = [] {
+    std::array<std::array<int32_t, 8>, 256> t{};
+    for (int m = 0; m < 256; ++m)
+        for (int k = 0, n = 0; k < 8; ++k)
+            if (m >> k & 1) t[size_t(m)][size_t(n++)] = k;
+    return t;
+}();
+SMASH_INLINE i32x8 compress_indices(uint32_t m8) {
+    i32x8 v;
+    std::memcpy(&v, compress_table[m8].data(), sizeof v);
+    return v;
+}
+
+// Sets bits [a, b) of a bit array.
+inline void set_bits(uint32_t* words, int a, int b) {
+    while (a < b) {
+        const int bit = a % 32, n = std::min(32 - bit, b - a);
+        words[a / 32] |= (n == 32 ? ~0u : (1u << n) - 1) << bit;
+        a += n;
+    }
+}
+// The same for at most 32 bits; words[a / 32 + 1] must exist.
+SMASH_INLINE void set_few_bits(uint32_t* words, unsigned a, unsigned count) {
+    const uint64_t bits = ((uint64_t(1) << count) - 1) << (a % 32);
+    words[a / 32] |= uint32_t(bits);
+    words[a / 32 + 1] |= uint32_t(bits >> 32);
+}
+
+
+// The set-up of up to 8 triangles (see TileJob::setup), lane t for triangle t.
+struct SetupGroup {
+    alignas(32) int32_t px0[8], px1[8], py0[8], py1[8];  // its pixels in the tile and the viewport
+    alignas(32) int32_t bx0[8], by0[8];                  // its first block
+    alignas(32) int32_t X[3][8], Y[3][8];                // snapped vertices (fixed point)
+    alignas(32) int32_t A[3][8], B[3][8], bias[3][8];    // edge functions
+    alignas(32) int32_t narrow[8];                       // -1: block offsets fit in int32
+    alignas(32) double pa[3][8], pb[3][8], pc[3][8];     // barycentric planes
+    alignas(32) float dlx[3][8], dly[3][8];              // their slopes in float
+    alignas(32) float q[3][8], dfx[3][8], dfy[3][8];     // TriangleWeights
+    alignas(32) float z[3][8];                           // window depth
+    alignas(32) float zlo[8];                            // at most its depth at any pixel it covers
+    const float* attr[3][8];
+};
+
+struct TileJob {
+    ContextImpl& c;
+    const Link& l;
+    ThreadScratch& s;
+    const float* constants;
+    int x0, y0, x1, y1;      // the tile inside the scissor, inclusive
+    int tx0, ty0, tx1, ty1;  // the whole tile (writes stay inside it)
+    bool early;              // depth test before shading
+    bool test;               // depth test on
+    Packing packing;
+    bool overdraw;           // a staged lane that a later one covers is dropped
+    bool hide;               // a triangle behind the depth buffer over its box is skipped
+    std::array<int32_t, block_lanes> owner_offset;  // lane k's pixel in ThreadScratch::owner, from its block's
+    float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
+    float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
+
+    void setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g);
+    void depth_bound(SetupGroup& g, int h) const;
+    bool hidden(int px0, int px1, int py0, int py1, float zlo) const;
+    void triangle(const SetupGroup& g, int t);
+    void drop_overdrawn();
+    void interpolate(const TriangleWeights& w, int a, int b, int base);
+    void flush();
+};
+
+// Packs the staged lanes whose mask bit is set to the front (in order), and moves the segments'
+// first lanes with them: every staged lane is then live.
+void TileJob::drop_overdrawn() {
+    const int n = s.nlanes;
+    // Live lanes before each mask word, then each segment's first lane after packing.
+    std::array<int, stage_lanes / 32 + 1> before;
+    before[0] = 0;
+    for (int w = 0; w < (n + 31) / 32; ++w)
+        before[size_t(w) + 1] = before[size_t(w)] + std::popcount(s.mask[size_t(w)]);
+    for (ThreadScratch::Segment& seg : s.segments) {
+        const int b = seg.begin;
+        seg.begin = before[size_t(b / 32)] + std::popcount(s.mask[size_t(b / 32)] & ((1u << (b % 32)) - 1));
+    }
+    // In place, 8 lanes at a time: a store never reaches past the lanes already read.
+    float* const l0 = s.lam[0].data();
+    float* const l1 = s.lam[1].data();
+    float* const l2 = s.lam[2].data();
+    float* const zs = s.z.data();
+    float* const ps = reinterpret_cast<float*>(s.pos.data());
+    int live = 0;
+    for (int r = 0; r < n; r += 8) {
+        const uint32_t m8 = s.mask[size_t(r / 32)] >> (r % 32) & 0xffu;
+        if (!m8) continue;
+        const i32x8 idx = compress_indices(m8);
+        for (float* a : {l0, l1, l2, zs, ps}) store8(a + live, __builtin_shuffle(load8(a + r), idx));
+        live += std::popcount(m8);
+    }
+    s.nlanes = live;
+    s.mask.fill(0);
+    set_bits(s.mask.data(), 0, live);
+    s.overdrawn = 0;
+}
+
+// Shades the staged lanes a kernel batch at a time and composites them in lane order (=
+// submission order inside this tile).
+void TileJob::flush() {
+    if (s.nlanes == 0) return;
+    Stats& st = s.stats;
+    const uint64_t shaded_before = st.fragments_shaded;
+    if (s.overdrawn) {
+        st.fragments_overdrawn += s.overdrawn;
+        drop_overdrawn();
+    }
+    Framebuffer& fb = c.fb;
+    const float* cr = s.out_ptr[l.color_out];
+    const float* cg = s.out_ptr[l.color_out + 1];
+    const float* cb = s.out_ptr[l.color_out + 2];
+    const float* ca = l.color_width == 4 ? s.out_ptr[l.color_out + 3] : nullptr;
+    const float* po = l.pos_out >= 0 ? s.out_ptr[l.pos_out] : nullptr;
+    size_t seg = 0;
+    for (int base = 0; base < s.nlanes; base += batch_lanes) {
+        const int end = std::min(s.nlanes, base + batch_lanes);
+        const size_t n = size_t(end - base);
+        // The segments inside [base, end): a triangle's run may straddle two batches.
+        for (; seg < s.segments.size(); ++seg) {
+            const int a = s.segments[seg].begin;
+            const int b = seg + 1 < s.segments.size() ? s.segments[seg + 1].begin : s.nlanes;
+            interpolate(s.segments[seg].w, std::max(a, base), std::min(b, end), base);
+            if (b > end) break;
+        }
+        s.in_ptr[l.depth_in] = s.z.data() + base;
+        s.in_ptr[l.pos_in] = reinterpret_cast<const float*>(s.pos.data()) + base;
+        const uint32_t* mask = s.mask.data() + base / 32;
+        l.fragment->run(s.in_ptr.data(), s.out_ptr.data(), n, constants, mask);
+        ++st.fragment_kernel_calls;
+        st.lanes_shaded += n;
+        const float* zo = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.z.data() + base;
+        const uint32_t* lane_pos = s.pos.data() + base;
+        const bool plain = l.pos_passthrough && (early || !test);  // every live lane is written
+        // The live lanes of m8 from batch lane i0 on, one by one.
+        const auto composite = [&](uint32_t m8, size_t i0) {
+            for (uint32_t m = m8; m; m &= m - 1) {
+                const size_t i = i0 + std::countr_zero(m);
+                int x = int(lane_pos[i] & 0xffff), y = int(lane_pos[i] >> 16);
+                if (!l.pos_passthrough) {
+                    const uint32_t p = std::bit_cast<uint32_t>(po[i]);
+                    x = int(p & 0xffff), y = int(p >> 16);
+                    if (x < tx0 || x > tx1 || y < ty0 || y > ty1) continue;  // fragments stay in their tile
+                }
+                if (!early && test) {
+                    float* zb = fb.depth(x, y);
+                    const float z = std::clamp(zo[i], 0.0f, 1.0f);
+                    if (!depth_pass(c.func, z, *zb)) {
+                        ++st.fragments_depth_failed;
+                        continue;
+                    }
+                    if (c.depth_write) *zb = z;
+                }
+                float* px = fb.color(x, y);
+                px[0] = cr[i], px[1] = cg[i], px[2] = cb[i], px[3] = ca ? ca[i] : 1.0f;
+                ++st.fragments_written;
+            }
+        };
+        for (size_t word = 0; word < (n + 31) / 32; ++word) {
+            st.fragments_shaded += std::popcount(mask[word]);
+            // In lane order, 8 at a time: all 8 live (and written), their colours transposed to
+            // RGBA, one 16-byte store each; otherwise lane by lane.
+            for (int q = 0; q < 4; ++q) {
+                const uint32_t m8 = mask[word] >> (8 * q) & 0xffu;
+                if (m8 != 0xffu || !plain) {
+                    composite(m8, word * 32 + size_t(8 * q));
+                    continue;
+                }
+                const size_t i = word * 32 + size_t(8 * q);
+                const f32x8 r = load8(cr + i), gr = load8(cg + i), b = load8(cb + i), a = ca ? load8(ca + i) : splat8(1);
+                const f32x8 rg0 = __builtin_shufflevector(r, gr, 0, 8, 1, 9, 4, 12, 5, 13);
+                const f32x8 rg1 = __builtin_shufflevector(r, gr, 2, 10, 3, 11, 6, 14, 7, 15);
+                const f32x8 ba0 = __builtin_shufflevector(b, a, 0, 8, 1, 9, 4, 12, 5, 13);
+                const f32x8 ba1 = __builtin_shufflevector(b, a, 2, 10, 3, 11, 6, 14, 7, 15);
+                const f32x8 p[4] = {__builtin_shufflevector(rg0, ba0, 0, 1, 8, 9, 4, 5, 12, 13),
+                                    __builtin_shufflevector(rg0, ba0, 2, 3, 10, 11, 6, 7, 14, 15),
+                                    __builtin_shufflevector(rg1, ba1, 0, 1, 8, 9, 4, 5, 12, 13),
+                                    __builtin_shufflevector(rg1, ba1, 2, 3, 10, 11, 6, 7, 14, 15)};
+                for (int k = 0; k < 8; ++k) {  // lane k: half k / 4 of p[k % 4]
+                    const uint32_t lp = lane_pos[i + size_t(k)];
+                    const f32x4 px = k < 4 ? __builtin_shufflevector(p[k % 4], p[k % 4], 0, 1, 2, 3)
+                                           : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
+                    std::memcpy(fb.color(int(lp & 0xffff), int(lp >> 16)), &px, sizeof px);
+                }
+                st.fragments_written += 8;
+            }
+        }
+    }
+    // Every fragment shaded had its words interpolated (those the shader reads).
+    const uint64_t shaded = st.fragments_shaded - shaded_before;
+    st.interpolations += shaded * l.interp.size();
+    st.interpolations_skipped += shaded * size_t(l.interp_words - int(l.interp.size()));
+    s.nlanes = 0;
+    s.segments.clear();
+    s.mask.fill(0);
+    if (overdraw) std::fill(s.owner.begin(), s.owner.end(), no_lane);
+}
+
+// A lower bound of the depth the triangles of lanes 4h .. 4h+3 give any pixel of their boxes:
+// the rasterizer computes z0 + m1 (z1 - z0) + m2 (z2 - z0) in floats, with m_i = the plane at a
+// block's first pixel (within 3 pixels of the box) plus lane offsets, then clamps it to the depth
+// range. That is an affine function of the pixel centre, least at a corner of the box; the bound
+// takes it in doubles at that corner, less 2^-19 of the magnitudes its float evaluation rounds
+// (16 times the few roundings it has), clamped like the depth, then rounded down to a float.
+// NaN (a degenerate plane) gives -inf: no bound.
+SMASH_INLINE void TileJob::depth_bound(SetupGroup& g, int h) const {
+    const auto load = [h](const double* p) SMASH_INLINE_LAMBDA {
+        f64x4 v;
+        std::memcpy(&v, p + 4 * h, sizeof v);
+        return v;
+    };
+    const f64x4 x0 = to_f64(g.px0 + 4 * h) + 0.5, x1 = to_f64(g.px1 + 4 * h) + 0.5;
+    const f64x4 y0 = to_f64(g.py0 + 4 * h) + 0.5, y1 = to_f64(g.py1 + 4 * h) + 0.5;
+    const f64x4 cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), hx = 0.5 * (x1 - x0), hy = 0.5 * (y1 - y0);
+    const f64x4 z0 = to_f64(g.z[0] + 4 * h), d1 = to_f64(g.z[1] + 4 * h) - z0, d2 = to_f64(g.z[2] + 4 * h) - z0;
+    f64x4 zx = f64x4{}, zy = f64x4{}, zc = z0, err = vabs(z0);
+    for (int i = 1; i < 3; ++i) {
+        const f64x4 pa = load(g.pa[i]), pb = load(g.pb[i]), pc = load(g.pc[i]), d = i == 1 ? d1 : d2;
+        zx += pa * d, zy += pb * d, zc += pc * d;
+        // |m_i| over the box grown by 3 pixels, plus its lane offsets
+        const f64x4 m = vabs(pa * cx + pb * cy + pc) + vabs(pa) * (hx + 3) + vabs(pb) * (hy + 3) + 1;
+        err += vabs(d) * m;
+    }
+    f64x4 lo = zc + (zx > 0 ? zx * x0 : zx * x1) + (zy > 0 ? zy * y0 : zy * y1) - err * 0x1p-19;
+    const double zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
+    lo = lo < zmin ? f64x4{} + zmin : lo;
+    lo = zmax < lo ? f64x4{} + zmax : lo;
+    lo = lo == lo ? lo : f64x4{} - __builtin_inf();
+    f32x4 f = __builtin_convertvector(lo, f32x4);
+    // One float step down where rounding went up (the bound is >= 0 or -inf here).
+    const i64x4 up = __builtin_convertvector(f, f64x4) > lo;
+    const u32x4 up32 = __builtin_convertvector(up, u32x4);
+    f = reinterpret_cast<f32x4>(reinterpret_cast<u32x4>(f) + up32);
+    std::memcpy(g.zlo + 4 * h, &f, sizeof f);
+}
+
+// The set-up of up to 8 triangles of a bin, computed together (lane t: the bin's triangle t of the
+// group; lanes past the group's end repeat its last triangle).
+void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g) {
+    const VertexStore& vs = c.verts;
+    const size_t na = l.interp.size();
+    const int T = c.fb.tile_size();
+    // Vertex k of the 8 triangles: their Windows' words as 8 rows (32 bytes from each, the stores
+    // keep one Window of slack), transposed into a vector per word.
+    alignas(32) float wx[3][8], wy[3][8], oow[3][8];
+    for (int k = 0; k < 3; ++k) {
+        f32x8 r[8];
+        for (int t = 0; t < 8; ++t) {
+            const uint32_t ref = ch.tris[ids[std::min(t, n - 1)]].v[k];
+            const bool clipped = ref & clip_ref;
+            const uint32_t i = ref & ~clip_ref;
+            r[t] = load8(reinterpret_cast<const float*>((clipped ? ch.clip.win.data() : vs.win.data()) + i));
+            g.attr[k][t] = (clipped ? ch.clip.attrs.data() : vs.attrs.data()) + i * na;
+        }
+        f32x8 w[6];
+        transpose8(r, w);
+        store8(reinterpret_cast<float*>(g.X[k]), w[0]), store8(reinterpret_cast<float*>(g.Y[k]), w[1]);
+        store8(wx[k], w[2]), store8(wy[k], w[3]), store8(g.z[k], w[4]), store8(oow[k], w[5]);
+    }
+    i32x8 X[3], Y[3];
+    for (int k = 0; k < 3; ++k) X[k] = load8i(g.X[k]), Y[k] = load8i(g.Y[k]);
+    // The pixels whose centres the triangle's box holds (u), and those inside the tile and the
+    // viewport (p).
+    constexpr int32_t half = subpixel / 2;
+    const i32x8 ux0 = (vmin(X[0], vmin(X[1], X[2])) + (subpixel - 1 - half)) >> subpixel_bits;
+    const i32x8 ux1 = (vmax(X[0], vmax(X[1], X[2])) - half) >> subpixel_bits;
+    const i32x8 uy0 = (vmin(Y[0], vmin(Y[1], Y[2])) + (subpixel - 1 - half)) >> subpixel_bits;
+    const i32x8 uy1 = (vmax(Y[0], vmax(Y[1], Y[2])) - half) >> subpixel_bits;
+    const i32x8 px0 = vmax(ux0, i32x8{} + x0), px1 = vmin(ux1, i32x8{} + x1);
+    const i32x8 py0 = vmax(uy0, i32x8{} + y0), py1 = vmin(uy1, i32x8{} + y1);
+    store8i(g.px0, px0), store8i(g.px1, px1), store8i(g.py0, py0), store8i(g.py1, py1);
+    // The blocks over the box from its corner in the tile (the fewest), from even coordinates
+    // where the shader needs whole 2x2 quads, or from multiples of 4 where blocks from there would
+    // leave the tile (tiles start at multiples of 4). From the box clipped to the tile alone, not
+    // to the framebuffer or the viewport: a pixel's block, and so its interpolated bits, depend on
+    // the triangle and the tile grid only. The first block reaching p0.
+    const auto first_block = [&](i32x8 u0, i32x8 u1, int t0, i32x8 p0) SMASH_INLINE_LAMBDA {
+        const i32x8 q0 = vmax(u0, i32x8{} + t0), q1 = vmin(u1, i32x8{} + (t0 + T - 1));
+        i32x8 a = packing == Packing::Quads ? q0 & ~1 : q0;
+        a = a + ((q1 - a) & ~3) + 3 > t0 + T - 1 ? q0 & ~3 : a;
+        return a + ((p0 - a) & ~3);
+    };
+    store8i(g.bx0, first_block(ux0, ux1, tx0, px0)), store8i(g.by0, first_block(uy0, uy1, ty0, py0));
+    // Edge i runs from vertex i+1 to vertex i+2: E_i(p) = A_i (p.x - x_j) + B_i (p.y - y_j), positive
+    // inside (counter-clockwise, y up). Top-left rule: a pixel centre exactly on an edge belongs to
+    // the triangle only for a left edge (going down) or a top edge (horizontal, going left), so an
+    // edge shared by two triangles gives its pixels to exactly one of them. The bias turns
+    // "E > 0, or E = 0 on a top-left edge" into "E - bias >= 0". Window coordinates stay within
+    // the guard band (2^27 in fixed point): differences fit in int32.
+    i32x8 A[3], B[3], narrow = i32x8{} - 1;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        A[i] = Y[j] - Y[k], B[i] = X[k] - X[j];
+        store8i(g.A[i], A[i]), store8i(g.B[i], B[i]);
+        // bias 0 where the edge goes down (dy = -A < 0) or left along a row
+        store8i(g.bias[i], 1 + ((A[i] > 0) | ((A[i] == 0) & (B[i] < 0))));
+        // Every block offset fits in int32 (narrow_edge): 3 subpixel (|A| + |B|) < 2^30.
+        narrow &= vabs(A[i]) + vabs(B[i]) < int32_t(narrow_edge / (3 * subpixel));
+    }
+    store8i(g.narrow, narrow);
+    // Barycentrics lambda_i = a_i x + b_i y + c_i (in pixels) for interpolation, never for coverage:
+    // from the vertices before snapping, so attributes follow the projected triangle rather
+    // than one moved by up to 1/512 pixel (at silhouettes, where triangles are slivers, that
+    // moves the interpolated values far). A triangle that snapping turned over or flattened
+    // keeps the planes of its snapped vertices (binning made every snapped area positive).
+    // In doubles, four triangles at a time.
+    for (int h = 0; h < 2; ++h) {
+        f64x4 x[3], y[3];
+        for (int k = 0; k < 3; ++k) x[k] = to_f64(wx[k] + 4 * h), y[k] = to_f64(wy[k] + 4 * h);
+        const auto area_of = [&] { return (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]); };
+        f64x4 area = area_of();
+        const i64x4 kept = area > 0;
+        if (!(kept[0] & kept[1] & kept[2] & kept[3])) {  // the snapped vertices, in pixels, there
+            for (int k = 0; k < 3; ++k) {
+                x[k] = kept ? x[k] : to_f64(g.X[k] + 4 * h) * (1.0 / subpixel);
+                y[k] = kept ? y[k] : to_f64(g.Y[k] + 4 * h) * (1.0 / subpixel);
+            }
+            area = area_of();
+        }
+        const f64x4 inv = 1.0 / area;
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3, k = (i + 2) % 3;
+            const f64x4 pa = (y[j] - y[k]) * inv, pb = (x[k] - x[j]) * inv, pc = -(pa * x[j] + pb * y[j]);
+            std::memcpy(g.pa[i] + 4 * h, &pa, sizeof pa);
+            std::memcpy(g.pb[i] + 4 * h, &pb, sizeof pb);
+            std::memcpy(g.pc[i] + 4 * h, &pc, sizeof pc);
+            const f32x4 fa = __builtin_convertvector(pa, f32x4), fb = __builtin_convertvector(pb, f32x4);
+            std::memcpy(g.dlx[i] + 4 * h, &fa, sizeof fa);
+            std::memcpy(g.dly[i] + 4 * h, &fb, sizeof fb);
+        }
+        if (hide) depth_bound(g, h);
+    }
+    // Perspective: 1/w scaled so the largest is 1 (interpolation is invariant under a common
+    // factor), and kept above 1e-30 so that the denominator is positive inside the triangle.
+    // The perspective weights g_k = f_k / sum f with f_k = lambda_k q_k, affine in x and y.
+    const f32x8 o0 = load8(oow[0]), o1 = load8(oow[1]), o2 = load8(oow[2]);
+    f32x8 wmax = o0 < o1 ? o1 : o0;
+    wmax = wmax < o2 ? o2 : wmax;
+    for (int k = 0; k < 3; ++k) {
+        f32x8 q = load8(oow[k]) / wmax;
+        q = q < 1e-30f ? splat8(1e-30f) : q;
+        store8(g.q[k], q);
+        store8(g.dfx[k], load8(g.dlx[k]) * q), store8(g.dfy[k], load8(g.dly[k]) * q);
+    }
+}
+
+// Whether the depth buffer is nearer than zlo at every pixel of the box (Less, or LEqual): then no
+// fragment there passes the early test. Rows 8 pixels at a time, the loads inside the tile (at
+// least 8 pixels wide).
+SMASH_INLINE bool TileJob::hidden(int px0, int px1, int py0, int py1, float zlo) const {
+    constexpr i32x8 iota = {0, 1, 2, 3, 4, 5, 6, 7};
+    const bool less = c.func == DepthFunc::Less;
+    const int last = tx1 - 7;
+    const size_t stride = size_t(c.fb.width());
+    for (int x = px0; x <= px1; x += 8) {
+        const int at = std::min(x, last);
+        const i32x8 col = at + iota, in = (col >= x) & (col <= px1);
+        const float* p = c.fb.depth(at, py0);
+        i32x8 open = i32x8{};
+        for (int y = py0; y <= py1; ++y, p += stride) {
+            const f32x8 d = load8(p);
+            open |= less ? d > zlo : d >= zlo;
+        }
+        if (negative_lanes(open & in)) return false;
+    }
+    return true;
+}
+
+void TileJob::triangle(const SetupGroup& g, int t) {
+    const int px0 = g.px0[t], px1 = g.px1[t], py0 = g.py0[t], py1 = g.py1[t];
+    if (px0 > px1 || py0 > py1) return;
+    Stats& st = s.stats;
+    if (hide && hidden(px0, px1, py0, py1, g.zlo[t])) {
+        ++st.triangles_hidden;
+        return;
+    }
+    const int T = c.fb.tile_size();
+    const int32_t half = subpixel / 2;
+    int64_t X[3], Y[3], A[3], B[3], bias[3], lo[3], hi[3];
+    const bool narrow = g.narrow[t];
+    for (int i = 0; i < 3; ++i) {
+        X[i] = g.X[i][t], Y[i] = g.Y[i][t], A[i] = g.A[i][t], B[i] = g.B[i][t], bias[i] = g.bias[i][t];
+        const int64_t a = A[i] * subpixel, b = B[i] * subpixel;
+        // The smallest and largest offset over the block: whole-block accept and reject.
+        lo[i] = std::min<int64_t>(0, 3 * a) + std::min<int64_t>(0, 3 * b) - bias[i];
+        hi[i] = std::max<int64_t>(0, 3 * a) + std::max<int64_t>(0, 3 * b) - bias[i];
+    }
+    // Each lane's offset from the block's first lane, per edge, in int32 (all but huge triangles,
+    // whose blocks take the offsets in int64 as they go: lanes 0-7, 8-15).
+    i32x8 off32[3][2];
+    for (int i = 0; i < 3; ++i)
+        for (int h = 0; h < 2; ++h)
+            off32[i][h] = int32_t(A[i] * subpixel) * lane_xi[h] + int32_t(B[i] * subpixel) * lane_yi[h];
+    double pa[3], pb[3], pc[3];
+    float dlx[3], dly[3];
+    TriangleWeights tri_w;
+    for (int i = 0; i < 3; ++i) {
+        pa[i] = g.pa[i][t], pb[i] = g.pb[i][t], pc[i] = g.pc[i][t], dlx[i] = g.dlx[i][t], dly[i] = g.dly[i][t];
+        tri_w.attr[i] = g.attr[i][t], tri_w.q[i] = g.q[i][t], tri_w.dfx[i] = g.dfx[i][t], tri_w.dfy[i] = g.dfy[i][t];
+    }
+    const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
+    const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
+
+    Framebuffer& fb = c.fb;
+    const bool less = c.func == DepthFunc::Less, write = c.depth_write;
+    float* const zdst = s.z.data();
+    float* const pdst = reinterpret_cast<float*>(s.pos.data());  // packed u16 pairs, bit for bit
+    bool staged = false;  // this triangle has a segment among the staged lanes
+    // Fragments of the 4x4 block at (bx, by) whose lanes `cov` are covered (the block inside the
+    // tile): barycentrics, depth, the early depth test, then the lanes taken
+    // staged with their segment.
+    const auto emit = [&](int bx, int by, uint32_t cov) SMASH_INLINE_LAMBDA {
+        st.fragments_covered += std::popcount(cov);
+        alignas(64) float lam0[block_lanes], lam1[block_lanes], lam2[block_lanes], z[block_lanes];
+        const double cx = bx + 0.5, cy = by + 0.5;  // the block's first pixel centre
+        const float l0 = float(pa[0] * cx + pb[0] * cy + pc[0]), l1 = float(pa[1] * cx + pb[1] * cy + pc[1]),
+                    l2 = float(pa[2] * cx + pb[2] * cy + pc[2]);
+        for (int h = 0; h < 2; ++h) {
+            const f32x8 m0 = l0 + dlx[0] * lane_xf[h] + dly[0] * lane_yf[h];
+            const f32x8 m1 = l1 + dlx[1] * lane_xf[h] + dly[1] * lane_yf[h];
+            const f32x8 m2 = l2 + dlx[2] * lane_xf[h] + dly[2] * lane_yf[h];
+            // v0 + l1 (v1 - v0) + l2 (v2 - v0): the weights sum to 1 only up to rounding, so this
+            // form keeps a constant exact (and a plane's depth where two vertices agree).
+            // Clamped as std::min(std::max(.., zmin), zmax), NaN staying NaN.
+            f32x8 zh = z0 + m1 * (z1 - z0) + m2 * (z2 - z0);
+            zh = zh < zmin ? splat8(zmin) : zh;
+            zh = zmax < zh ? splat8(zmax) : zh;
+            store8(lam0 + 8 * h, m0), store8(lam1 + 8 * h, m1), store8(lam2 + 8 * h, m2), store8(z + 8 * h, zh);
+        }
+        if (early && test) {
+            uint32_t pass = 0;
+            float* const zrow = fb.depth(bx, by);
+            const size_t stride = size_t(fb.width());
+            // The whole block in vectors where it lies inside the buffer (blocks never straddle
+            // tiles, so the lanes it rewrites unchanged are this thread's).
+            if ((less || c.func == DepthFunc::LEqual) && bx + 3 < fb.width() && by + 3 < fb.height()) {
+                f32x8 zv[2], zb[2];
+                i32x8 passv[2];
+                for (int h = 0; h < 2; ++h) {
+                    zv[h] = load8(z + 8 * h), zb[h] = load_half_block(zrow + 2 * h * stride, stride);
+                    passv[h] = (less ? zv[h] < zb[h] : zv[h] <= zb[h]) & lanes_of(cov >> (8 * h));
+                }
+                pass = negative_lanes(passv[0], passv[1]);
+                for (int h = 0; write && h < 2; ++h)
+                    if (pass >> (8 * h) & 0xffu) store_half_block(zrow + 2 * h * stride, stride, passv[h] ? zv[h] : zb[h]);
+            } else for (uint32_t m = cov; m; m &= m - 1) {
+                const int k = std::countr_zero(m);
+                float* zb = zrow + size_t(ly[k]) * stride + lx[k];
+                if (less ? z[k] < *zb : depth_pass(c.func, z[k], *zb)) {
+                    pass |= 1u << k;
+                    if (write) *zb = z[k];
+                }
+            }
+            st.fragments_early_z_rejected += std::popcount(cov & ~pass);
+            cov = pass;
+            if (!cov) return;
+        }
+        ++st.blocks_shaded;
+
+        // Which of the block's lanes go to the batch, and where.
+        uint32_t take = 0xffffu;  // Blocks: all 16, uncovered ones masked
+        if (packing == Packing::Lanes) {
+            take = cov;
+        } else if (packing == Packing::Quads) {  // whole quads: their helper lanes feed derivatives
+            take = 0;
+            for (int qd = 0; qd < 4; ++qd)
+                if (cov & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
+        }
+        const int count = std::popcount(take);
+        if (s.nlanes + count > stage_lanes) {
+            flush();
+            staged = false;
+        }
+        if (!staged) {
+            s.segments.push_back({tri_w, s.nlanes});
+            staged = true;
+        }
+        // The lanes taken, packed by permuting each half block (8 lanes stored, the stage
+        // arrays' slack taking those past the last): barycentrics, depth, position.
+        const uint32_t block_pos = uint32_t(bx) | uint32_t(by) << 16;
+        int n = s.nlanes;
+        for (int h = 0; h < 2; ++h) {
+            const uint32_t t8 = take >> (8 * h) & 0xffu;
+            if (!t8) continue;
+            const i32x8 idx = compress_indices(t8);
+            store8(&s.lam[0][n], __builtin_shuffle(load8(lam0 + 8 * h), idx));
+            store8(&s.lam[1][n], __builtin_shuffle(load8(lam1 + 8 * h), idx));
+            store8(&s.lam[2][n], __builtin_shuffle(load8(lam2 + 8 * h), idx));
+            store8(zdst + n, __builtin_shuffle(load8(z + 8 * h), idx));
+            const u32x8 pos = __builtin_shuffle(block_pos + lane_pos8[h], reinterpret_cast<const u32x8&>(idx));
+            std::memcpy(pdst + n, &pos, sizeof pos);
+            n += std::popcount(t8);
+        }
+        // Coverage: every lane taken is covered, or (blocks, quads) the covered ones among them.
+        if (take == cov) {
+            set_few_bits(s.mask.data(), unsigned(s.nlanes), unsigned(n - s.nlanes));
+            // The lane this one covers again is dropped (taken lanes are covered here); no lane
+            // is no_lane, whose mask bit lies past the stage.
+            if (overdraw) {
+                int32_t* const own = s.owner.data() + (by - ty0) * T + (bx - tx0);
+                uint32_t* const mask = s.mask.data();
+                int k = s.nlanes, dropped = 0;
+                for (uint32_t m = take; m; m &= m - 1, ++k) {
+                    int32_t& o = own[owner_offset[size_t(std::countr_zero(m))]];
+                    const uint32_t old = uint32_t(o);
+                    mask[old / 32] &= ~(1u << (old % 32));
+                    dropped += old != uint32_t(no_lane);
+                    o = k;
+                }
+                s.overdrawn += dropped;
+            }
+        } else {
+            int k = s.nlanes;
+            for (uint32_t m = take; m; m &= m - 1, ++k)
+                if (cov >> std::countr_zero(m) & 1) s.mask[k / 32] |= 1u << (k % 32);
+        }
+        s.nlanes = n;
+    };
+    // The lanes of a block outside the triangle, from the edge values at its first lane.
+    const auto outside_lanes = [&](const int64_t* e) SMASH_INLINE_LAMBDA {
+        const int64_t e0 = e[0] - bias[0], e1 = e[1] - bias[1], e2 = e[2] - bias[2];
+        uint32_t out = 0;
+        if (narrow) {
+            const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
+            const int32_t n0 = clamp(e0), n1 = clamp(e1), n2 = clamp(e2);
+            out = negative_lanes((n0 + off32[0][0]) | (n1 + off32[1][0]) | (n2 + off32[2][0]),
+                                 (n0 + off32[0][1]) | (n1 + off32[1][1]) | (n2 + off32[2][1]));
+        } else {
+            const int64_t ee[3] = {e0, e1, e2};
+            for (int h = 0; h < 2; ++h) {
+                i64x8 any{};
+                for (int i = 0; i < 3; ++i)
+                    for (int q = 0; q < 8; ++q)
+                        any[q] |= ee[i] + A[i] * subpixel * lx[size_t(8 * h + q)] + B[i] * subpixel * ly[size_t(8 * h + q)];
+                out |= negative_lanes(any) << (8 * h);
+            }
+        }
+        return out;
+    };
+    const auto edges_at = [&](int x, int y, int64_t* e) SMASH_INLINE_LAMBDA {
+        const int64_t sx = int64_t(x) * subpixel + half, sy = int64_t(y) * subpixel + half;
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3;
+            e[i] = A[i] * (sx - X[j]) + B[i] * (sy - Y[j]);
+        }
+    };
+    const int bx0 = g.bx0[t], by0 = g.by0[t];
+    int64_t step[3];
+    for (int i = 0; i < 3; ++i) step[i] = A[i] * 4 * subpixel;
+    for (int by = by0; by <= py1; by += 4) {
+        const uint32_t rows = span(rows_from, rows_upto, py0 - by, py1 - by);
+        int64_t e[3];
+        edges_at(bx0 - 4, by, e);
+        for (int bx = bx0; bx <= px1; bx += 4) {
+            ++st.blocks_tested;
+            bool outside = false, inside = true;
+            for (int i = 0; i < 3; ++i) {
+                e[i] += step[i];
+                outside |= e[i] + hi[i] < 0;
+                inside &= e[i] + lo[i] >= 0;
+            }
+            if (outside) continue;
+            uint32_t cov = rows & span(columns_from, columns_upto, px0 - bx, px1 - bx);
+            if (!inside) cov &= ~outside_lanes(e);
+            if (cov) emit(bx, by, cov);
+        }
+    }
+}
+
+// Interpolation passes are 8 lanes (one AVX2 register, half an AVX-512 one): a triangle gives a
+// batch about 5 lanes here, so wider passes would mostly compute lanes later ones overwrite.
+constexpr int pass_lanes = 8;
+static_assert(block_lanes % pass_lanes == 0 && sizeof(f32x8) == pass_lanes * sizeof(float));
+
+// The perspective-correct weights and the interpolated words of stage lanes [a, b), all from one
+// triangle, into batch lanes [a - base, b - base), in whole passes of pass_lanes (the arrays have a
+// block of slack past their ends; later lanes overwrite it).
+void TileJob::interpolate(const TriangleWeights& w, int a, int b, int base) {
+    if (a >= b) return;
+    const float* const lam0 = s.lam[0].data() + base;
+    const float* const lam1 = s.lam[1].data() + base;
+    const float* const lam2 = s.lam[2].data() + base;
+    b -= base, a -= base;
+    const int e = a + ((b - a + pass_lanes - 1) & ~(pass_lanes - 1));
+    float* const g0 = s.g[0].data();
+    float* const g1 = s.g[1].data();
+    float* const g2 = s.g[2].data();
+    float* const g3 = s.g[3].data();
+    const float q0 = w.q[0], q1 = w.q[1], q2 = w.q[2];
+    for (int i = a; i < e; i += pass_lanes) {
+        const f32x8 f0 = load8(lam0 + i) * q0, f1 = load8(lam1 + i) * q1, f2 = load8(lam2 + i) * q2;
+        const f32x8 den = f0 + f1 + f2;
+        // No division by a non-positive sum: weights 0 there.
+        const i32x8 inside = den > 0;
+        const f32x8 r = inside ? 1.0f / (inside ? den : splat8(1.0f)) : f32x8{};
+        store8(g0 + i, f0 * r), store8(g1 + i, f1 * r), store8(g2 + i, f2 * r), store8(g3 + i, r);
+    }
+    // The triangle's words 8 at a time (the vertex stores keep attr_slack floats past the last).
+    // As for depth, a0 + g1 (a1 - a0) + g2 (a2 - a0) is exact where the word is constant over the
+    // triangle; infinite words (inf - inf) take the weighted sum, which carries the infinity.
+    const size_t na = l.interp.size();
+    float* const ta0 = s.tri_a0.data();
+    float* const td1 = s.tri_d1.data();
+    float* const td2 = s.tri_d2.data();
+    int32_t* const tfin = s.tri_finite.data();
+    static_assert(attr_slack >= sizeof(f32x8) / sizeof(float) - 1, "a triangle's last 8 words stay readable");
+    for (size_t j0 = 0; j0 < na; j0 += 8) {
+        const f32x8 v0 = load8(w.attr[0] + j0), d1 = load8(w.attr[1] + j0) - v0, d2 = load8(w.attr[2] + j0) - v0;
+        const i32x8 finite = (d1 - d1 == 0) & (d2 - d2 == 0);
+        store8(ta0 + j0, v0), store8(td1 + j0, d1), store8(td2 + j0, d2);
+        std::memcpy(tfin + j0, &finite, sizeof finite);
+    }
+    for (size_t j = 0; j < na; ++j) {
+        const float a0 = ta0[j], d1 = td1[j], d2 = td2[j];
+        float* const dst = interp_dst[j];
+        if (tfin[j]) {
+            for (int i = a; i < e; i += pass_lanes) store8(dst + i, a0 + load8(g1 + i) * d1 + load8(g2 + i) * d2);
+        } else {
+            const float a1 = w.attr[1][j], a2 = w.attr[2][j];
+            for (int i = a; i < e; i += pass_lanes)
+                store8(dst + i, load8(g0 + i) * a0 + load8(g1 + i) * a1 + load8(g2 + i) * a2);
+        }
+    }
+    // Derivatives: dg_k = (df_k - g_k sum df) / sum f, so d(attr) = sum_k dg_k attr_k.
+    for (size_t j = 0; j < l.derivatives.size(); ++j) {
+        const Link::Derivative& d = l.derivatives[j];
+        const float a0 = ta0[d.attr], d1 = td1[d.attr], d2 = td2[d.attr];
+        const float* df = d.axis ? w.dfy : w.dfx;
+        const float sd = df[0] + df[1] + df[2];
+        float* const dst = deriv_dst[j];
+        if (tfin[d.attr]) {
+            // sum_k (df_k - g_k sd) r attr_k with attr_k - a0 (the weights' derivatives sum to 0)
+            const float c1 = df[1] * d1 + df[2] * d2;
+            for (int i = a; i < e; i += pass_lanes)
+                store8(dst + i, (c1 - sd * (load8(g1 + i) * d1 + load8(g2 + i) * d2)) * load8(g3 + i));
+        } else {
+            const float a1 = w.attr[1][d.attr], a2 = w.attr[2][d.attr];
+            const float c = df[0] * a0 + df[1] * a1 + df[2] * a2;
+            for (int i = a; i < e; i += pass_lanes)
+                store8(dst + i, (c - sd * (load8(g0 + i) * a0 + load8(g1 + i) * a1 + load8(g2 + i) * a2)) * load8(g3 + i));
+        }
+    }
+}
+
+}  // namespace
+
+// The tile's triangles in submission order, set up 8 at a time, rasterized into the stage and
+// flushed (raster_tile prepared the scratch buffers).
+void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread) {
+    Framebuffer& fb = c.fb;
+    const int T = fb.tile_size();
+    const int tx0 = (tile % fb.tiles_x()) * T, ty0 = (tile / fb.tiles_x()) * T;
+    const int tx1 = std::min(tx0 + T, fb.width()) - 1, ty1 = std::min(ty0 + T, fb.height()) - 1;
+    const Packing packing = !c.options.pack_fragments ? Packing::Blocks : l.quads ? Packing::Quads : Packing::Lanes;
+    // Overdrawn lanes are dropped where lanes are packed singly and depth is tested early; hidden
+    // triangles skipped for Less and LEqual (the test loads 8 pixels of a row inside the tile).
+    const bool overdraw = c.options.skip_overdraw && l.early_z && packing == Packing::Lanes;
+    const bool hide = c.options.skip_hidden && l.early_z && c.depth_test &&
+                      (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) && tx1 - tx0 + 1 >= 8;
+    TileJob job{c, l, s, c.unit_copies[c.options.vertex_units][thread]->constants().data(),
+                std::max(tx0, std::max(c.vp[0], 0)), std::max(ty0, std::max(c.vp[1], 0)),
+                std::min(tx1, c.vp[0] + c.vp[2] - 1), std::min(ty1, c.vp[1] + c.vp[3] - 1),
+                tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, overdraw, hide, {},
+                s.interp_dst.data(), s.deriv_dst.data()};
+    for (int k = 0; k < block_lanes; ++k) job.owner_offset[size_t(k)] = lane_y(k) * T + lane_x(k);
+    SetupGroup group;
+    for (size_t i = 0; i < nchunks; ++i) {
+        const Chunk& ch = *c.chunks[i];
+        const std::vector<uint32_t>& bin = ch.bins[tile];
+        for (size_t t0 = 0; t0 < bin.size(); t0 += 8) {
+            const int n = int(std::min<size_t>(8, bin.size() - t0));
+            job.setup(ch, bin.data() + t0, n, group);
+            for (int t = 0; t < n; ++t) job.triangle(group, t);
+        }
+    }
+    job.flush();
+}
