@@ -29,8 +29,24 @@ bool passes_through(const ir::Program& p, int out, int in) {
     return written;
 }
 
-// The last vertex program without the outputs in `drop` (first words) and what only they
-// needed; the remaining outputs close up. `moved[w]` is old word w's new word (-1 if dropped).
+// Removes the Output statements of the words in `drop`, renumbering the operands after them (no
+// instruction uses an Output's value, so every operand survives).
+void remove_stores(ir::Program& q, const std::set<int>& drop) {
+    std::vector<ir::ValueId> renumbered(q.insts.size(), ir::no_value);
+    std::vector<ir::Inst> kept;
+    kept.reserve(q.insts.size());
+    for (size_t v = 0; v < q.insts.size(); ++v) {
+        ir::Inst inst = q.insts[v];
+        if (inst.op == ir::Op::Output && drop.count(inst.slot)) continue;
+        for (int a = 0; a < inst.nargs; ++a) inst.args[a] = renumbered[inst.args[a]];
+        renumbered[v] = ir::ValueId(kept.size());
+        kept.push_back(inst);
+    }
+    q.insts = std::move(kept);
+}
+
+// A program without the outputs in `drop` (first words) and what only they needed; the
+// remaining outputs close up. `moved[w]` is old word w's new word (-1 if dropped).
 ir::Program without_outputs(const ir::Program& p, const std::set<int>& drop, std::vector<int>& moved) {
     ir::Program q = p;
     moved.assign(p.output_words(), -1);
@@ -44,17 +60,9 @@ ir::Program without_outputs(const ir::Program& p, const std::set<int>& drop, std
         word += s.words();
         q.outputs.push_back(t);
     }
-    std::vector<ir::Inst> kept;
-    kept.reserve(q.insts.size());
-    // Removing a statement renumbers nothing before it; no instruction uses an Output's value.
-    for (ir::Inst inst : q.insts) {
-        if (inst.op == ir::Op::Output) {
-            if (drop.count(inst.slot)) continue;
-            inst.slot = moved[inst.slot];
-        }
-        kept.push_back(inst);
-    }
-    q.insts = std::move(kept);
+    remove_stores(q, drop);
+    for (ir::Inst& inst : q.insts)
+        if (inst.op == ir::Op::Output) inst.slot = moved[inst.slot];
     ir::optimize(q);
     return q;
 }
@@ -195,9 +203,21 @@ Link& ContextImpl::link() {
     if (!trimmed) l->vertex_kernels.push_back(shaders[nv - 1].compile());
     l->skipped_words = trimmed ? dropped : 0;
     for (int w : l->interp) l->interp_src.push_back(moved[w]);
-    if (use_analytic) {
-        l->quads = false;
-        l->fragment = std::make_shared<ShaderKernel>(jit::compile(analytic), analytic);
+    // With depth and position passing through, the compositor takes both from the rasterizer: the
+    // kernel does not store them (nor unpack and repack the position).
+    std::set<int> unread;
+    if (l->early_z)
+        for (int w : {l->depth_out, l->pos_out})
+            if (w >= 0) unread.insert(w);
+    if (use_analytic) l->quads = false;
+    if (use_analytic || !unread.empty()) {
+        std::vector<int> out_moved;
+        const ir::Program q = unread.empty() ? analytic : without_outputs(fp, unread, out_moved);
+        if (!unread.empty()) {
+            l->color_out = out_moved[l->color_out];
+            l->depth_out = l->pos_out = -1;
+        }
+        l->fragment = std::make_shared<ShaderKernel>(jit::compile(q), q);
     } else {
         l->fragment = std::make_shared<ShaderKernel>(shaders[nv].compile());
     }
