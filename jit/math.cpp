@@ -243,41 +243,10 @@ void MathLowering::normalize(const Value* const* a, int n, Value** out) {
             s = s ? b_.CreateFAdd(s, sq) : sq;
         }
         Value* zero = llvm::ConstantFP::get(vd_, 0.0);
+        Value* inv = avx512_ ? rsqrt_double(s)
+                             : b_.CreateFDiv(llvm::ConstantFP::get(vd_, 1.0), intrinsic(llvm::Intrinsic::sqrt, s));
         Value* is_zero = b_.CreateFCmpOEQ(s, zero);
-        const auto scaled = [&](Value* inv, Value** result) {
-            for (int i = 0; i < n; ++i) result[i] = to_float(b_.CreateSelect(is_zero, zero, b_.CreateFMul(d[i], inv)));
-        };
-        if (avx512_) {
-            scaled(rsqrt_double(s), out);
-            return;
-        }
-        // Below 16 lanes: where every lane's |x|^2 is 0 or well inside float's normal range (the
-        // usual case), rsqrtps and two Newton steps in double (rsqrt_estimate); elsewhere (huge,
-        // tiny, infinite, NaN) a double sqrt and divide. One test per step.
-        Value* in_range = b_.CreateOr(is_zero, b_.CreateAnd(b_.CreateFCmpOGE(s, llvm::ConstantFP::get(vd_, 0x1p-120)),
-                                                            b_.CreateFCmpOLE(s, llvm::ConstantFP::get(vd_, 0x1p120))));
-        llvm::Function* fn = b_.GetInsertBlock()->getParent();
-        auto* direct = llvm::BasicBlock::Create(b_.getContext(), "normalize.estimate", fn);
-        auto* exact = llvm::BasicBlock::Create(b_.getContext(), "normalize.divide", fn);
-        auto* join = llvm::BasicBlock::Create(b_.getContext(), "normalize.join", fn);
-        b_.CreateCondBr(b_.CreateAndReduce(in_range), direct, exact);
-        Value* direct_out[4];
-        Value* exact_out[4];
-        b_.SetInsertPoint(direct);
-        scaled(rsqrt_estimate(b_.CreateSelect(is_zero, llvm::ConstantFP::get(vd_, 1.0), s)), direct_out);
-        llvm::BasicBlock* direct_end = b_.GetInsertBlock();
-        b_.CreateBr(join);
-        b_.SetInsertPoint(exact);
-        scaled(b_.CreateFDiv(llvm::ConstantFP::get(vd_, 1.0), intrinsic(llvm::Intrinsic::sqrt, s)), exact_out);
-        llvm::BasicBlock* exact_end = b_.GetInsertBlock();
-        b_.CreateBr(join);
-        b_.SetInsertPoint(join);
-        for (int i = 0; i < n; ++i) {
-            llvm::PHINode* phi = b_.CreatePHI(vf_, 2);
-            phi->addIncoming(direct_out[i], direct_end);
-            phi->addIncoming(exact_out[i], exact_end);
-            out[i] = phi;
-        }
+        for (int i = 0; i < n; ++i) out[i] = to_float(b_.CreateSelect(is_zero, zero, b_.CreateFMul(d[i], inv)));
         return;
     }
     // Fast: pre-scaled (see prescale), so that |x|^2 neither under- nor overflows, then multiplied
@@ -612,22 +581,6 @@ Value* MathLowering::rsqrt_double(Value* s) {
     Value* e = b_.CreateFSub(one, b_.CreateFMul(s, b_.CreateFMul(y0, y0)));
     Value* y1 = b_.CreateFAdd(y0, b_.CreateFMul(b_.CreateFMul(half, y0), e));
     return b_.CreateSelect(b_.CreateFCmpUNO(y1, y1), y0, y1);
-}
-
-// 1/sqrt(s) for doubles s in [2^-120, 2^120], at widths 4 and 8, for the accurate normalize: rsqrtps
-// of s rounded to float (relative error <= 1.5 * 2^-12, plus 2^-25 from the rounding), then two
-// Newton steps in double: e -> 1.5 e^2 + O(2^-53) gives < 2^-43 relative error, far below the
-// float result's half ULP, for 8 multiplies or adds per lane instead of a double sqrt and divide
-// (the slowest instructions of the Phong fragment shader on AVX2).
-Value* MathLowering::rsqrt_estimate(Value* s) {
-    const llvm::Intrinsic::ID id = width_ == 8 ? llvm::Intrinsic::x86_avx_rsqrt_ps_256 : llvm::Intrinsic::x86_sse_rsqrt_ps;
-    Value* y = to_double(b_.CreateCall(llvm::Intrinsic::getDeclaration(&m_, id), {to_float(s)}));
-    Value* half = llvm::ConstantFP::get(vd_, 0.5), *one = llvm::ConstantFP::get(vd_, 1.0);
-    for (int step = 0; step < 2; ++step) {
-        Value* e = b_.CreateFSub(one, b_.CreateFMul(s, b_.CreateFMul(y, y)));
-        y = b_.CreateFAdd(y, b_.CreateFMul(b_.CreateFMul(half, y), e));
-    }
-    return y;
 }
 
 }  // namespace smash::jit

@@ -75,7 +75,6 @@ private:
     llvm::Value* fast_pow(llvm::Value* x, llvm::Value* y);
     llvm::Value* fast_sincos(llvm::Value* x, bool cosine);
     llvm::Value* rsqrt_double(llvm::Value* s);
-    llvm::Value* rsqrt_estimate(llvm::Value* s);  // widths 4 and 8, s in [2^-120, 2^120]
     llvm::Value* fast_rsqrt(llvm::Value* x, bool exact_residual);
     void round_to_int(llvm::Value* t, llvm::Value** k, llvm::Value** k_bits);
     llvm::Value* scale_by_pow2(llvm::Value* p, llvm::Value* k, llvm::Value* k_bits);
