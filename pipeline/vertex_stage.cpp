@@ -44,10 +44,12 @@ void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& sr
                 for (size_t i = 0; i < m; ++i, p += in.stride) dst[i] = std::bit_cast<float>(pack_u16(p[0], p[1]));
                 continue;
             }
-            // Vertex by vertex: the source is read once, in order (component by component, each
-            // pass would fetch its cache lines again).
-            for (size_t i = 0; i < m; ++i, p += in.stride)
-                for (int k = 0; k < in.size; ++k) dst[size_t(k) * B + i] = p[k];
+            // Component by component: vertex by vertex, consecutive stores would lie B floats (a
+            // multiple of 4 KB) apart and alias in the store buffer.
+            for (int k = 0; k < in.size; ++k, dst += B) {
+                const float* q = p + k;
+                for (size_t i = 0; i < m; ++i, q += in.stride) dst[i] = *q;
+            }
         }
         // The units in sequence: unit d's outputs are unit d+1's inputs; the last writes the store.
         std::vector<const float*>& in_ptr = s.vin_ptr;
