@@ -149,6 +149,35 @@ static_assert(lane_vectors_ok && lane_x(2) == 0 && lane_y(2) == 1 && lane_x(4) =
                   lane_x(8) == 0 && lane_y(8) == 2,
               "the lane vectors and load_half_block's order");
 
+// The same for int32 (owner indices).
+SMASH_INLINE i32x8 load_half_block(const int32_t* p, size_t stride) {
+    typedef int32_t i32x4 __attribute__((vector_size(16)));
+    i32x4 r0, r1;
+    std::memcpy(&r0, p, sizeof r0);
+    std::memcpy(&r1, p + stride, sizeof r1);
+    return __builtin_shufflevector(r0, r1, 0, 1, 4, 5, 2, 3, 6, 7);
+}
+SMASH_INLINE void store_half_block(int32_t* p, size_t stride, i32x8 v) {
+    typedef int32_t i32x4 __attribute__((vector_size(16)));
+    const i32x4 r0 = __builtin_shufflevector(v, v, 0, 1, 4, 5), r1 = __builtin_shufflevector(v, v, 2, 3, 6, 7);
+    std::memcpy(p, &r0, sizeof r0);
+    std::memcpy(p + stride, &r1, sizeof r1);
+}
+
+// Lane k of the result: how many bits of the 8-bit mask m lie below bit k (where a set lane
+// lands when the set lanes are packed).
+constexpr auto rank_table = [] {
+    std::array<std::array<int32_t, 8>, 256> t{};
+    for (int m = 0; m < 256; ++m)
+        for (int k = 0; k < 8; ++k) t[size_t(m)][size_t(k)] = std::popcount(unsigned(m) & ((1u << k) - 1));
+    return t;
+}();
+SMASH_INLINE i32x8 lane_rank(uint32_t m8) {
+    i32x8 v;
+    std::memcpy(&v, rank_table[m8].data(), sizeof v);
+    return v;
+}
+
 // -1 in the lanes of a half block whose bit is set in m.
 SMASH_INLINE i32x8 lanes_of(uint32_t m) {
     constexpr i32x8 bit = {1 << 0, 1 << 1, 1 << 2, 1 << 3, 1 << 4, 1 << 5, 1 << 6, 1 << 7};
@@ -235,7 +264,6 @@ struct TileJob {
     Packing packing;
     bool overdraw;           // a staged lane that a later one covers is dropped
     bool hide;               // a triangle behind the depth buffer over its box is skipped
-    std::array<int32_t, block_lanes> owner_offset;  // lane k's pixel in ThreadScratch::owner, from its block's
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
 
@@ -681,18 +709,29 @@ void TileJob::triangle(const SetupGroup& g, int t) {
             set_few_bits(s.mask.data(), unsigned(s.nlanes), unsigned(n - s.nlanes));
             // The lane this one covers again is dropped (taken lanes are covered here); no lane
             // is no_lane, whose mask bit lies past the stage.
+            // Half a block at a time (its pixels are distinct): the owners replaced, then the
+            // replaced lanes' mask bits cleared one by one.
             if (overdraw) {
                 int32_t* const own = s.owner.data() + (by - ty0) * T + (bx - tx0);
-                uint32_t* const mask = s.mask.data();
-                int k = s.nlanes, dropped = 0;
-                for (uint32_t m = take; m; m &= m - 1, ++k) {
-                    int32_t& o = own[owner_offset[size_t(std::countr_zero(m))]];
-                    const uint32_t old = uint32_t(o);
-                    mask[old / 32] &= ~(1u << (old % 32));
-                    dropped += old != uint32_t(no_lane);
-                    o = k;
+                alignas(32) int32_t old[block_lanes];
+                uint32_t dropped = 0;
+                int k = s.nlanes;
+                for (int h = 0; h < 2; ++h) {
+                    const uint32_t t8 = take >> (8 * h) & 0xffu;
+                    int32_t* const rows = own + 2 * h * T;
+                    const i32x8 was = load_half_block(rows, size_t(T));
+                    const i32x8 taken = lanes_of(t8);
+                    store_half_block(rows, size_t(T), taken ? k + lane_rank(t8) : was);
+                    store8i(old + 8 * h, was);
+                    dropped |= negative_lanes(taken & (was != no_lane)) << (8 * h);
+                    k += std::popcount(t8);
                 }
-                s.overdrawn += dropped;
+                uint32_t* const mask = s.mask.data();
+                for (uint32_t m = dropped; m; m &= m - 1) {
+                    const uint32_t lane = uint32_t(old[std::countr_zero(m)]);
+                    mask[lane / 32] &= ~(1u << (lane % 32));
+                }
+                s.overdrawn += std::popcount(dropped);
             }
         } else {
             int k = s.nlanes;
@@ -845,9 +884,8 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     TileJob job{c, l, s, c.unit_copies[c.options.vertex_units][thread]->constants().data(),
                 std::max(tx0, std::max(c.vp[0], 0)), std::max(ty0, std::max(c.vp[1], 0)),
                 std::min(tx1, c.vp[0] + c.vp[2] - 1), std::min(ty1, c.vp[1] + c.vp[3] - 1),
-                tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, overdraw, hide, {},
+                tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, overdraw, hide,
                 s.interp_dst.data(), s.deriv_dst.data()};
-    for (int k = 0; k < block_lanes; ++k) job.owner_offset[size_t(k)] = lane_y(k) * T + lane_x(k);
     SetupGroup group;
     for (size_t i = 0; i < nchunks; ++i) {
         const Chunk& ch = *c.chunks[i];
