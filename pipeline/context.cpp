@@ -243,12 +243,15 @@ void Context::draw_elements(Primitive mode, int count, const uint32_t* indices) 
     if (c.in_begin) throw Error("smDrawElements inside smBegin/smEnd");
     if (count < 0 || (count && !indices)) throw Error("smDrawElements: count must be >= 0 and indices not null");
     if (count == 0) return;
-    const auto [lo, hi] = std::minmax_element(indices, indices + count);
+    // The referenced range, in a loop the compiler vectorises (minmax_element's is serial, and
+    // this runs on one thread before the draw's parallel phases).
+    uint32_t lo = indices[0], hi = indices[0];
+    for (int i = 1; i < count; ++i) lo = std::min(lo, indices[i]), hi = std::max(hi, indices[i]);
     // Shade the referenced range once (a post-transform cache the size of the draw).
     c.sync_programs();
     const SmShader vs = c.vertex_units[0]->program();
     if (!vs.valid()) throw Error("smDrawElements without a vertex shader: bind one with SmBindShader");
-    c.draw(mode, array_sources(c, vs, *lo), size_t(*hi) - *lo + 1, *lo, count, indices);
+    c.draw(mode, array_sources(c, vs, lo), size_t(hi) - lo + 1, lo, count, indices);
 }
 
 void Context::finish() {
