@@ -159,10 +159,12 @@ TEST_F(Depth, DepthMaskOffTestsWithoutWriting) {
 }
 
 // The early test runs on whole 4x4 blocks in vectors for Less and LEqual, and per fragment for the
-// other functions and for blocks that reach past the framebuffer's edge: a 61x43 framebuffer
-// (edge blocks per fragment) and a 64x48 one (all blocks in vectors), the latter also without
-// skipping hidden triangles and overdrawn fragments, render the same overlapping triangles to the
-// same colour and depth bits wherever all have pixels, for every function.
+// other functions and for blocks that reach past the framebuffer's edge, and with lanes packed
+// boxes 5 to 8 pixels wide go by rows of 8 pixels (Less, LEqual): a 61x43 framebuffer (edge
+// blocks per fragment) and a 64x48 one (all blocks in vectors), the latter also without skipping
+// hidden triangles and overdrawn fragments and with whole blocks shaded (no rows), render the
+// same overlapping triangles to the same colour and depth bits wherever all have pixels, for every
+// function.
 TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> xy(-8, 72), z(-0.9, 0.9), u(0, 1);
@@ -170,7 +172,7 @@ TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
     for (int n = 0; n < 400; ++n) {
         const double cx = xy(rng), cy = xy(rng);
         for (int k = 0; k < 3; ++k) {
-            const double d = n % 3 == 0 ? 6 : 30;  // small and large triangles
+            const double d = n % 3 == 0 ? 6 : n % 3 == 1 ? 9 : 30;  // small and large triangles
             tris.push_back(at_window(cx + d * (u(rng) - 0.5), cy + d * (u(rng) - 0.5), z(rng), float(u(rng))));
         }
         if (n % 10 == 0) tris.insert(tris.end(), tris.end() - 3, tris.end());  // equal depths
@@ -178,10 +180,15 @@ TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
     for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual, pipeline::DepthFunc::Greater,
                                   pipeline::DepthFunc::GEqual, pipeline::DepthFunc::NotEqual}) {
         const float clear_z = f == pipeline::DepthFunc::Greater || f == pipeline::DepthFunc::GEqual ? 0.0f : 1.0f;
-        std::vector<float> color[3], depth[3];
-        size_t rejected[3];
-        for (int v = 0; v < 3; ++v) {  // v = 2: no triangle skipped as hidden, no fragment as overdrawn
-            pipeline::Context c = v ? make_context(64, 48, 1, 16, v == 1) : make_context(61, 43, 1, 16);
+        std::vector<float> color[4], depth[4];
+        size_t rejected[4];
+        // v = 2: no triangle skipped as hidden, no fragment as overdrawn; v = 3: whole blocks.
+        for (int v = 0; v < 4; ++v) {
+            pipeline::ContextOptions o;
+            o.width = v ? 64 : 61, o.height = v ? 48 : 43, o.threads = 1, o.tile_size = 16;
+            o.skip_overdraw = o.skip_hidden = v != 2;
+            o.pack_fragments = v != 3;
+            pipeline::Context c(o);
             c.viewport(0, 0, 64, 64);
             c.depth_test(true);
             c.depth_func(f);
@@ -196,7 +203,7 @@ TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
                 }
             rejected[v] = c.stats().fragments_early_z_rejected;
         }
-        for (int v = 1; v < 3; ++v) {
+        for (int v = 1; v < 4; ++v) {
             EXPECT_EQ(color[0], color[v]) << "depth function " << int(f) << ", variant " << v;
             EXPECT_EQ(depth[0], depth[v]) << "depth function " << int(f) << ", variant " << v;
         }
