@@ -264,14 +264,15 @@ struct TileJob {
     Packing packing;
     bool overdraw;           // a staged lane that a later one covers is dropped
     bool hide;               // a triangle behind the depth buffer over its box is skipped
-    bool by_rows;            // narrow triangles may take rows(): lanes packed, early test in vectors
+    bool by_rows;            // narrow triangles may take stamps(): lanes packed, early test in vectors
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
 
     void setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g);
     void depth_bound(SetupGroup& g, int h) const;
     bool hidden(int px0, int px1, int py0, int py1, float zlo) const;
-    bool rows(const SetupGroup& g, int t);
+    template <int W>
+    bool stamps(const SetupGroup& g, int t);
     void triangle(const SetupGroup& g, int t);
     void drop_overdrawn();
     void interpolate(const TriangleWeights& w, int a, int b, int base);
@@ -581,39 +582,51 @@ SMASH_INLINE bool TileJob::hidden(int px0, int px1, int py0, int py1, float zlo)
     return true;
 }
 
-// A triangle whose box is at most 8 pixels wide, one pixel row of the box at a time: the row's
-// 8 pixels (its two 4x4 blocks of the triangle's block grid) are one vector, whose depth and
-// owner words lie side by side in memory. Lane for lane the sums of the block path (each pixel's
-// barycentrics from its block's corner, the same edge tests), so the same bits; only the order of
-// a triangle's lanes in the stage differs, which no result depends on (lanes packed singly).
-// False where it does not apply: a wider box, edges too steep for int32 offsets across 8
-// pixels, or a row reaching past the tile or the framebuffer.
-bool TileJob::rows(const SetupGroup& g, int t) {
+// A narrow triangle by stamps of 8 lanes whose depth and owner words lie side by side in memory:
+// a box 5 to 8 pixels wide by rows of 8 pixels (W = 8: the row's two 4x4 blocks of the
+// triangle's block grid), one at most 4 wide by 4x2 pixels (W = 4: two rows of one block column,
+// both in one block row). Lane for lane the sums of the block path (each pixel's barycentrics from
+// its block's corner, the same edge tests), so the same bits; only the order of a triangle's
+// lanes in the stage differs, which no result depends on (lanes packed singly). False where it
+// does not apply: another width, edges too steep for int32 offsets across a stamp, or a stamp
+// reaching past the tile or the framebuffer.
+template <int W>
+bool TileJob::stamps(const SetupGroup& g, int t) {
+    static_assert(W == 8 || W == 4);
     const int px0 = g.px0[t], px1 = g.px1[t], py0 = g.py0[t], py1 = g.py1[t];
     const int bx0 = g.bx0[t], by0 = g.by0[t];
-    if (px1 - bx0 >= 8 || px1 - bx0 < 4) return false;
-    const bool wide = px1 >= bx0 + 4;  // the row's second block has pixels of the box
-    if (bx0 + (wide ? 7 : 3) > tx1) return false;
-    constexpr int64_t steep = narrow_edge / (7 * subpixel);  // 7 pixels' offset stays below the clamp
+    if (W == 8 ? px1 - bx0 >= 8 || px1 - bx0 < 4 : px1 - bx0 >= 4) return false;
+    if (bx0 + W - 1 > tx1) return false;
+    // A stamp's offsets stay below the clamp: 7 pixels along x (W = 8), 3 along x and 1 along y.
+    constexpr int64_t steep = narrow_edge / ((W == 8 ? 7 : 4) * subpixel);
     int64_t A[3], B[3], E[3];
     for (int i = 0; i < 3; ++i) {
         A[i] = g.A[i][t], B[i] = g.B[i][t];
-        if (A[i] >= steep || -A[i] >= steep) return false;
+        if (A[i] >= steep || -A[i] >= steep || (W == 4 && (B[i] >= steep || -B[i] >= steep))) return false;
     }
-    // Edge values (less the top-left bias) at the first pixel of the box's first row, and each
-    // lane's offset from it.
-    constexpr i32x8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    // Lane k is pixel (bx0 + dx_k, y + dy_k) of the stamp at row y; its column in its block is
+    // dx_k % 4.
+    constexpr i32x8 dx = W == 8 ? i32x8{0, 1, 2, 3, 4, 5, 6, 7} : i32x8{0, 1, 2, 3, 0, 1, 2, 3};
+    constexpr i32x8 dy = W == 8 ? i32x8{} : i32x8{0, 0, 0, 0, 1, 1, 1, 1};
+    constexpr f32x8 dyf = W == 8 ? f32x8{} : f32x8{0, 0, 0, 0, 1, 1, 1, 1};
+    constexpr f32x8 lx = {0, 1, 2, 3, 0, 1, 2, 3};
+    constexpr int H = 8 / W;
+    // Stamps from the box's first row (W = 4: from the block row's even rows, so that a stamp's
+    // rows share a block row); edge values (less the top-left bias) at a stamp's first pixel, and
+    // each lane's offset from it.
+    const int y0 = W == 8 ? py0 : by0 + ((py0 - by0) & ~1);
     i32x8 off[3];
     {
-        const int64_t sx = int64_t(bx0) * subpixel + subpixel / 2, sy = int64_t(py0) * subpixel + subpixel / 2;
+        const int64_t sx = int64_t(bx0) * subpixel + subpixel / 2, sy = int64_t(y0) * subpixel + subpixel / 2;
         for (int i = 0; i < 3; ++i) {
             const int j = (i + 1) % 3;
             E[i] = A[i] * (sx - g.X[j][t]) + B[i] * (sy - g.Y[j][t]) - g.bias[i][t];
-            off[i] = int32_t(A[i] * subpixel) * lane;
-            B[i] *= subpixel;  // the step from row to row
+            off[i] = int32_t(A[i] * subpixel) * dx + int32_t(B[i] * subpixel) * dy;
+            B[i] *= H * subpixel;  // the step from stamp to stamp
         }
     }
-    const uint32_t cols = ((2u << (px1 - bx0)) - 1) & ~((1u << (px0 - bx0)) - 1);
+    uint32_t cols = ((2u << (px1 - bx0)) - 1) & ~((1u << (px0 - bx0)) - 1);
+    if (W == 4) cols |= cols << 4;
     double pa[3], pb[3], pc[3];
     float dlx[3], dly[3];
     TriangleWeights tri_w;
@@ -625,72 +638,80 @@ bool TileJob::rows(const SetupGroup& g, int t) {
     const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
     Stats& st = s.stats;
-    st.blocks_tested += uint64_t(((py1 - by0) / 4 + 1) * (wide ? 2 : 1));
+    st.blocks_tested += uint64_t(((py1 - by0) / 4 + 1) * (W / 4));
     const int T = c.fb.tile_size();
     const size_t stride = size_t(c.fb.width());
-    float* zrow = c.fb.depth(bx0, py0);
-    int32_t* orow = s.owner.data() + (py0 - ty0) * T + (bx0 - tx0);
+    float* zrow = c.fb.depth(bx0, y0);
+    int32_t* orow = s.owner.data() + (y0 - ty0) * T + (bx0 - tx0);
     float* const l0dst = s.lam[0].data();
     float* const l1dst = s.lam[1].data();
     float* const l2dst = s.lam[2].data();
     float* const zdst = s.z.data();
     uint32_t* const pdst = s.pos.data();
-    constexpr f32x8 lx = {0, 1, 2, 3, 0, 1, 2, 3};  // the column in its block
-    // 8 pixels from p (4 where the row's second block is not the box's; the others zero).
-    const auto load_row = [wide](const auto* p) SMASH_INLINE_LAMBDA {
-        typedef std::remove_const_t<std::remove_pointer_t<decltype(p)>> E;
-        typedef E e8 __attribute__((vector_size(32)));
-        e8 v{};
-        if (wide) {
+    // A stamp's 8 words from rows starting at p (W = 4: the second row only where it is inside
+    // the tile and the framebuffer, zeros otherwise), and back.
+    const auto load_stamp = [](const auto* p, size_t row, bool second) SMASH_INLINE_LAMBDA {
+        typedef std::remove_const_t<std::remove_pointer_t<decltype(p)>> Word;
+        typedef Word w8 __attribute__((vector_size(32)));
+        w8 v{};
+        if (W == 8) {
             std::memcpy(&v, p, sizeof v);
         } else {
             std::memcpy(&v, p, sizeof v / 2);
+            if (second) std::memcpy(reinterpret_cast<char*>(&v) + sizeof v / 2, p + row, sizeof v / 2);
         }
         return v;
     };
-    const auto store_row = [wide](auto* p, auto v) SMASH_INLINE_LAMBDA {
-        if (wide) {
+    const auto store_stamp = [](auto* p, size_t row, bool second, auto v) SMASH_INLINE_LAMBDA {
+        if (W == 8) {
             std::memcpy(p, &v, sizeof v);
         } else {
             std::memcpy(p, &v, sizeof v / 2);
+            if (second) std::memcpy(p + row, reinterpret_cast<const char*>(&v) + sizeof v / 2, sizeof v / 2);
         }
     };
     f32x8 base[3] = {};
     int block_row = by0 - 4;
     uint32_t shaded = 0;  // lanes of the block row left after the early test
+    const auto count_shaded = [&] {
+        st.blocks_shaded += W == 8 ? (shaded & 0xfu ? 1 : 0) + (shaded >> 4 ? 1 : 0) : (shaded ? 1 : 0);
+    };
     bool staged = false;
-    for (int y = py0; y <= py1; ++y, zrow += stride, orow += T) {
+    for (int y = y0; y <= py1; y += H, zrow += H * stride, orow += H * T) {
         const int by = by0 + ((y - by0) & ~3);
         if (by != block_row) {
             // A block row begins: each block's barycentrics at its first pixel centre, plus the
             // column offsets, as the block path sums them.
-            st.blocks_shaded += (shaded & 0xfu ? 1 : 0) + (shaded >> 4 ? 1 : 0);
+            count_shaded();
             shaded = 0;
             block_row = by;
             const double cx = bx0 + 0.5, cy = by + 0.5;
             for (int i = 0; i < 3; ++i) {
                 const float la = float(pa[i] * cx + pb[i] * cy + pc[i]);
-                const float lb = float(pa[i] * (cx + 4) + pb[i] * cy + pc[i]);
+                const float lb = W == 8 ? float(pa[i] * (cx + 4) + pb[i] * cy + pc[i]) : la;
                 base[i] = f32x8{la, la, la, la, lb, lb, lb, lb} + dlx[i] * lx;
             }
         }
         const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
         const int32_t e0 = clamp(E[0]), e1 = clamp(E[1]), e2 = clamp(E[2]);
         for (int i = 0; i < 3; ++i) E[i] += B[i];
-        const uint32_t cov = cols & ~negative_lanes((e0 + off[0]) | (e1 + off[1]) | (e2 + off[2]));
+        uint32_t in_box = cols;
+        if (W == 4) in_box &= (y >= py0 ? 0x0fu : 0u) | (y + 1 <= py1 ? 0xf0u : 0u);
+        const uint32_t cov = in_box & ~negative_lanes((e0 + off[0]) | (e1 + off[1]) | (e2 + off[2]));
         if (!cov) continue;
         st.fragments_covered += std::popcount(cov);
-        const float ly = float(y - by);
+        const bool second = W == 4 && y + 1 <= ty1;
+        const f32x8 ly = float(y - by) + dyf;
         const f32x8 m0 = base[0] + dly[0] * ly, m1 = base[1] + dly[1] * ly, m2 = base[2] + dly[2] * ly;
         f32x8 z = z0 + m1 * (z1 - z0) + m2 * (z2 - z0);
         z = z < zmin ? splat8(zmin) : z;
         z = zmax < z ? splat8(zmax) : z;
-        const f32x8 zb = load_row(zrow);
+        const f32x8 zb = load_stamp(zrow, stride, second);
         const i32x8 passv = (less ? z < zb : z <= zb) & lanes_of(cov);
         const uint32_t pass = negative_lanes(passv);
         st.fragments_early_z_rejected += std::popcount(cov & ~pass);
         if (!pass) continue;
-        if (write) store_row(zrow, passv ? z : zb);
+        if (write) store_stamp(zrow, stride, second, passv ? z : zb);
         shaded |= pass;
         const int count = std::popcount(pass);
         if (s.nlanes + count > stage_lanes) {
@@ -707,13 +728,13 @@ bool TileJob::rows(const SetupGroup& g, int t) {
         store8(l1dst + n, __builtin_shuffle(m1, idx));
         store8(l2dst + n, __builtin_shuffle(m2, idx));
         store8(zdst + n, __builtin_shuffle(z, idx));
-        const u32x8 pos = (uint32_t(bx0) | uint32_t(y) << 16) + reinterpret_cast<const u32x8&>(lane);
+        const u32x8 pos = (uint32_t(bx0) | uint32_t(y) << 16) + u32x8(dx | dy << 16);
         const u32x8 packed = __builtin_shuffle(pos, reinterpret_cast<const u32x8&>(idx));
         std::memcpy(pdst + n, &packed, sizeof packed);
         set_few_bits(s.mask.data(), unsigned(n), unsigned(count));
         if (overdraw) {  // as in the block path: the owners replaced, the replaced lanes dropped
-            const i32x8 was = load_row(orow);
-            store_row(orow, passv ? n + lane_rank(pass) : was);
+            const i32x8 was = load_stamp(orow, size_t(T), second);
+            store_stamp(orow, size_t(T), second, passv ? n + lane_rank(pass) : was);
             alignas(32) int32_t old[8];
             store8i(old, was);
             uint32_t* const mask = s.mask.data();
@@ -726,9 +747,10 @@ bool TileJob::rows(const SetupGroup& g, int t) {
         }
         s.nlanes = n + count;
     }
-    st.blocks_shaded += (shaded & 0xfu ? 1 : 0) + (shaded >> 4 ? 1 : 0);
+    count_shaded();
     return true;
 }
+
 void TileJob::triangle(const SetupGroup& g, int t) {
     const int px0 = g.px0[t], px1 = g.px1[t], py0 = g.py0[t], py1 = g.py1[t];
     if (px0 > px1 || py0 > py1) return;
@@ -737,7 +759,7 @@ void TileJob::triangle(const SetupGroup& g, int t) {
         ++st.triangles_hidden;
         return;
     }
-    if (by_rows && rows(g, t)) return;
+    if (by_rows && (stamps<8>(g, t) || stamps<4>(g, t))) return;
     const int T = c.fb.tile_size();
     const int32_t half = subpixel / 2;
     int64_t X[3], Y[3], A[3], B[3], bias[3], lo[3], hi[3];

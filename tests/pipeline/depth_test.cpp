@@ -160,9 +160,10 @@ TEST_F(Depth, DepthMaskOffTestsWithoutWriting) {
 
 // The early test runs on whole 4x4 blocks in vectors for Less and LEqual, and per fragment for the
 // other functions and for blocks that reach past the framebuffer's edge, and with lanes packed
-// boxes 5 to 8 pixels wide go by rows of 8 pixels (Less, LEqual): a 61x43 framebuffer (edge
-// blocks per fragment) and a 64x48 one (all blocks in vectors), the latter also without skipping
-// hidden triangles and overdrawn fragments and with whole blocks shaded (no rows), render the
+// boxes up to 8 pixels wide go by stamps of 8 pixels (rows of 8, or 4x2; Less, LEqual): a 61x43
+// framebuffer (edge blocks per fragment, stamps cut at the top) and a 64x48 one (all blocks in
+// vectors), the latter also without skipping hidden triangles and overdrawn fragments and with
+// whole blocks shaded (no stamps), render the
 // same overlapping triangles to the same colour and depth bits wherever all have pixels, for every
 // function.
 TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
