@@ -1,5 +1,7 @@
 #include "thread_pool.hpp"
 
+#include <chrono>
+
 namespace smash::pipeline::detail {
 
 ThreadPool::ThreadPool(int threads) {
@@ -30,9 +32,27 @@ void ThreadPool::drain(int thread) {
     }
 }
 
+namespace {
+
+// Spins up to ThreadPool::spin_us until ready() holds; whether it did.
+template <class Ready>
+bool spin_until(Ready ready, int us) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::microseconds(us);
+    for (int n = 0;; ++n) {
+        if (ready()) return true;
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+        if (n % 64 == 63 && std::chrono::steady_clock::now() > end) return false;
+    }
+}
+
+}  // namespace
+
 void ThreadPool::work(int thread) {
     uint64_t seen = 0;
     for (;;) {
+        spin_until([&] { return published_.load(std::memory_order_acquire) != seen; }, spin_us);
         {
             std::unique_lock lock(mutex_);
             wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
@@ -40,9 +60,9 @@ void ThreadPool::work(int thread) {
             seen = generation_;
         }
         drain(thread);
-        {
+        if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
             std::lock_guard lock(mutex_);
-            if (--busy_ == 0) done_.notify_all();
+            done_.notify_all();
         }
     }
 }
@@ -62,13 +82,15 @@ void ThreadPool::run(size_t n, const std::function<void(size_t, int)>& fn) {
         error_ = nullptr;
         busy_ = int(workers_.size());
         ++generation_;
+        published_.store(generation_, std::memory_order_release);
     }
     wake_.notify_all();
     drain(0);
+    spin_until([&] { return busy_.load(std::memory_order_acquire) == 0; }, spin_us);
     std::exception_ptr error;
     {
         std::unique_lock lock(mutex_);
-        done_.wait(lock, [&] { return busy_ == 0; });
+        done_.wait(lock, [&] { return busy_.load(std::memory_order_acquire) == 0; });
         job_ = nullptr;
         error = error_;
         error_ = nullptr;

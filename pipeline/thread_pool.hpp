@@ -26,6 +26,10 @@ public:
     void run(size_t n, const std::function<void(size_t item, int thread)>& fn);
 
 private:
+    // How long a thread spins for the next loop (or the last worker) before it sleeps: a draw's
+    // phases follow each other within microseconds, and waking a sleeping thread (a halted
+    // virtual CPU) takes tens of them.
+    static constexpr int spin_us = 50;
     void work(int thread);
     void drain(int thread);
 
@@ -33,7 +37,8 @@ private:
     std::mutex mutex_;
     std::condition_variable wake_, done_;
     uint64_t generation_ = 0;
-    int busy_ = 0;
+    std::atomic<uint64_t> published_{0};  // generation_, read without the lock while spinning
+    std::atomic<int> busy_{0};
     bool stop_ = false;
     const std::function<void(size_t, int)>* job_ = nullptr;
     size_t items_ = 0;
