@@ -340,11 +340,19 @@ Value* TextureLowering::lod(const ir::TextureBinding& t, Value* uniforms, const 
         sy = sy ? b_.CreateFAdd(sy, b_.CreateFMul(y, y)) : b_.CreateFMul(y, y);
     }
     Value* rho2 = b_.CreateSelect(b_.CreateFCmpOGT(sx, sy), sx, sy);
-    Value* l = b_.CreateFMul(fsplat(0.5f), math_.lod_log2(rho2));
-    Value* top = b_.CreateVectorSplat(
-        width_, b_.CreateSIToFP(b_.CreateSub(scalar_i32(desc, offsetof(ir::TextureData, levels)), b_.getInt32(1)), b_.getFloatTy()));
-    l = b_.CreateMinNum(b_.CreateMaxNum(l, fsplat(0.0f)), top);
-    return b_.CreateSelect(b_.CreateFCmpOGT(rho2, fsplat(0.0f)), l, fsplat(0.0f));  // zero or NaN: base level
+    // A footprint of at most one texel (magnified; also zero or NaN) is the base level exactly,
+    // whatever the rounding of log2 near 1: then a lane's LOD is its own, and a chunk of such
+    // lanes (where a texture is magnified) takes no log2 at all.
+    Value* minified = b_.CreateFCmpOGT(rho2, fsplat(1.0f));
+    Value* result[1] = {fsplat(0.0f)};
+    when_any(b_, minified, "minified", result, 1, [&] {
+        Value* l = b_.CreateFMul(fsplat(0.5f), math_.lod_log2(rho2));
+        Value* top = b_.CreateVectorSplat(
+            width_, b_.CreateSIToFP(b_.CreateSub(scalar_i32(desc, offsetof(ir::TextureData, levels)), b_.getInt32(1)), b_.getFloatTy()));
+        l = b_.CreateMinNum(b_.CreateMaxNum(l, fsplat(0.0f)), top);
+        result[0] = b_.CreateSelect(minified, l, fsplat(0.0f));
+    });
+    return result[0];
 }
 
 // The lattice cell (wrapped to the period) and the fraction of each axis of a noise point; the
