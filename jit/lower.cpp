@@ -398,9 +398,19 @@ void Lowering::lower_value(size_t v) {
     case Op::Select:
         for (int c = 0; c < i.type.width; ++c) r[c] = b_.CreateSelect(arg(0)[c], arg(1)[c], arg(2)[c]);
         break;
-    case Op::Dot:
+    case Op::Dot: {
+        // The cosine of two vectors (dot of two normalizes, as in N.H): one square root and one
+        // division in the accurate tier instead of two each; the normalizes, if nothing else reads
+        // them, are dead code.
+        const ir::Inst& a = p_.insts[i.args[0]];
+        const ir::Inst& b = p_.insts[i.args[1]];
+        if (a.op == Op::Normalize && b.op == Op::Normalize && p_.tier == ir::Tier::Accurate) {
+            r[0] = math_.cosine(vals_[a.args[0]].data(), vals_[b.args[0]].data(), arg_width(0));
+            break;
+        }
         r[0] = math_.dot(arg(0).data(), arg(1).data(), arg_width(0));
         break;
+    }
     case Op::Cross:
         math_.cross(arg(0).data(), arg(1).data(), r.data());
         break;

@@ -230,6 +230,29 @@ Value* MathLowering::length(const Value* const* a, int n) {
     return to_float(intrinsic(llvm::Intrinsic::sqrt, s));
 }
 
+// dot(normalize(a), normalize(b)), accurate tier: a.b / sqrt(|a|^2 |b|^2) in double, where float
+// inputs can neither overflow nor underflow (|a|^2 |b|^2 of floats lies within 2^-600 .. 2^520),
+// then one rounding (<= 0.5 ULP + 2^-50 relative: tighter than the two normalizes and the dot it
+// replaces). 0 where a or b is the zero vector (normalize maps it to itself), NaN where either
+// has a NaN or an infinite component, as the composition gives.
+Value* MathLowering::cosine(const Value* const* a, const Value* const* b, int n) {
+    Value *sa = nullptr, *sb = nullptr, *d = nullptr;
+    for (int i = 0; i < n; ++i) {
+        Value* x = to_double(a[i]);
+        Value* y = to_double(b[i]);
+        Value* xx = b_.CreateFMul(x, x);
+        Value* yy = b_.CreateFMul(y, y);
+        Value* xy = b_.CreateFMul(x, y);
+        sa = sa ? b_.CreateFAdd(sa, xx) : xx;
+        sb = sb ? b_.CreateFAdd(sb, yy) : yy;
+        d = d ? b_.CreateFAdd(d, xy) : xy;
+    }
+    Value* p = b_.CreateFMul(sa, sb);
+    Value* zero = llvm::ConstantFP::get(vd_, 0.0);
+    Value* c = b_.CreateFDiv(d, intrinsic(llvm::Intrinsic::sqrt, p));
+    return to_float(b_.CreateSelect(b_.CreateFCmpOEQ(p, zero), zero, c));
+}
+
 void MathLowering::normalize(const Value* const* a, int n, Value** out) {
     if (tier_ == ir::Tier::Accurate) {
         // Double precision: |x|^2 cannot under- or overflow and 1/|x| and the products add

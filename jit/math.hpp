@@ -51,6 +51,7 @@ public:
     llvm::Value* dot(const llvm::Value* const* a, const llvm::Value* const* b, int n);
     llvm::Value* length(const llvm::Value* const* a, int n);
     void normalize(const llvm::Value* const* a, int n, llvm::Value** out);
+    llvm::Value* cosine(const llvm::Value* const* a, const llvm::Value* const* b, int n);  // dot of normalizes
     void cross(const llvm::Value* const* a, const llvm::Value* const* b, llvm::Value** out);
 
     // log2 for texture LOD: the fast tier's inline log2 where the target has FMA, whatever the

@@ -155,5 +155,40 @@ TEST_P(JitGeometry, Normalize) {
     }
 }
 
+// dot(normalize(a), normalize(b)), the cosine of lighting (N.H): the accurate tier lowers it as
+// a.b / sqrt(|a|^2 |b|^2) in double (one square root and division, not two each): within 1 ULP of
+// the cosine plus the double sum's error under cancellation, for vectors of any magnitude (huge,
+// tiny, denormal); the fast tier within its normalizes' and dot's bounds. Zero vectors give 0,
+// NaN and infinite components NaN, as the composition does.
+TEST_P(JitGeometry, CosineOfTwoNormalizes) {
+    for (int n : {2, 3, 4}) {
+        SCOPED_TRACE("cosine of width " + std::to_string(n));
+        ir::Program p = make_program("cosine" + std::to_string(n), {n, n}, {1});
+        ir::Builder b(p);
+        b.output(0, b.binary(Op::Dot, b.unary(Op::Normalize, b.input(0)), b.unary(Op::Normalize, b.input(1))));
+        Random rng(70 + n);
+        Lanes lanes(2 * n);
+        for (int i = 0; i < random_lanes; ++i) {
+            std::vector<float> v(2 * n);
+            for (int k = 0; k < 2 * n; ++k) {
+                const int e = k < n ? (i % 3 == 0 ? 100 : i % 3 == 1 ? -120 : 0) : (i % 5 == 0 ? -140 : 0);
+                v[k] = rng.chance(0.1) ? rng.pick(norm_edges) : (rng.chance(0.5) ? -1 : 1) * rng.log_uniform(e - 8, e + 8);
+            }
+            lanes.add(v);
+        }
+        const bool fast_tier = fast();
+        check_program(p, config(), lanes, [=](const float* x, int, double) {
+            double sa = 0, sb = 0, sab = 0;
+            for (int k = 0; k < n; ++k) {
+                sa += double(x[k]) * x[k], sb += double(x[n + k]) * x[n + k];
+                sab += std::fabs(double(x[k]) * x[n + k]);
+            }
+            const double scale = sa > 0 && sb > 0 ? sab / std::sqrt(sa * sb) : 1;  // sum |a_i b_i| / (|a| |b|)
+            if (fast_tier) return within_abs(n * 8 * 0x1p-24 + 2 * gamma(n) * scale);
+            return Allowed{Allowed::Bounded, 1, 8 * 0x1p-53 * scale};
+        });
+    }
+}
+
 }  // namespace
 }  // namespace smash::test
