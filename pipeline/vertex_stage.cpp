@@ -2,6 +2,7 @@
 // classified against the view volume and taken to window coordinates once per vertex.
 #include <algorithm>
 #include <bit>
+#include <cstring>
 
 #include "context_impl.hpp"
 
@@ -14,6 +15,45 @@ constexpr size_t vertex_batch = 1024;
 uint32_t pack_u16(float a, float b) {
     auto u16 = [](float f) { return uint32_t(f >= 0 ? (f < 65535.0f ? __builtin_lrintf(f) : 65535) : 0); };
     return u16(a) | u16(b) << 16;
+}
+
+// outcode() and to_window() of vertices [0, n), 4 at a time in SSE vectors (the same operations
+// in the same order, so the same bits as the scalar functions clipping uses).
+void classify(const WindowTransform& t, const float* X, const float* Y, const float* Z, const float* W, size_t n,
+              uint8_t* code, Window* win) {
+    typedef float f32x4 __attribute__((vector_size(16)));
+    typedef int32_t i32x4 __attribute__((vector_size(16)));
+    size_t i = 0;
+#if defined(__SSE2__)
+    const auto load = [](const float* p) {
+        f32x4 v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    };
+    const auto bit = [](i32x4 m, int b) { return m & b; };
+    for (; i + 4 <= n; i += 4) {
+        const f32x4 x = load(X + i), y = load(Y + i), z = load(Z + i), w = load(W + i);
+        const i32x4 finite = (x - x == 0) & (y - y == 0) & (z - z == 0) & (w - w == 0);
+        const f32x4 ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
+        i32x4 c = bit(x < -w, oc_left) | bit(x > w, oc_right) | bit(y < -w, oc_bottom) | bit(y > w, oc_top) |
+                  bit(z < -w, oc_near) | bit(z > w, oc_far) | bit((w < min_w) | (ax > t.gx * w) | (ay > t.gy * w), oc_guard);
+        c = finite ? c : i32x4{} + int(oc_nonfinite);
+        const f32x4 oow = 1.0f / w;
+        f32x4 xw = x * oow * t.hw + t.cx, yw = y * oow * t.hh + t.cy;
+        xw = xw < -guard_pixels ? f32x4{} - guard_pixels : xw > guard_pixels ? f32x4{} + guard_pixels : xw;
+        yw = yw < -guard_pixels ? f32x4{} - guard_pixels : yw > guard_pixels ? f32x4{} + guard_pixels : yw;
+        const i32x4 fx = __builtin_ia32_cvtps2dq(xw * float(subpixel)), fy = __builtin_ia32_cvtps2dq(yw * float(subpixel));
+        const f32x4 zw = z * oow * t.zs + t.zc;
+        for (int k = 0; k < 4; ++k) {
+            code[i + k] = uint8_t(c[k]);
+            if (!(c[k] & (oc_clip | oc_nonfinite))) win[i + k] = {fx[k], fy[k], xw[k], yw[k], zw[k], oow[k]};
+        }
+    }
+#endif
+    for (; i < n; ++i) {
+        code[i] = outcode(t, X[i], Y[i], Z[i], W[i]);
+        if (!(code[i] & (oc_clip | oc_nonfinite))) win[i] = to_window(t, X[i], Y[i], Z[i], W[i]);
+    }
 }
 
 }  // namespace
@@ -75,11 +115,7 @@ void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& sr
         for (size_t i = 0; i < m; ++i, dst += na)
             for (size_t j = 0; j < na; ++j) dst[j] = srcw[j][i];
         const float *X = vs.word(P) + i0, *Y = vs.word(P + 1) + i0, *Z = vs.word(P + 2) + i0, *W = vs.word(P + 3) + i0;
-        for (size_t i = 0; i < m; ++i) {
-            const uint8_t code = outcode(wt, X[i], Y[i], Z[i], W[i]);
-            vs.code[i0 + i] = code;
-            if (!(code & (oc_clip | oc_nonfinite))) vs.win[i0 + i] = to_window(wt, X[i], Y[i], Z[i], W[i]);
-        }
+        classify(wt, X, Y, Z, W, m, vs.code.data() + i0, vs.win.data() + i0);
     });
 }
 

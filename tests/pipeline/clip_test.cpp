@@ -136,3 +136,36 @@ TEST_F(Clip, FarPlaneAndGuardBandClippingKeepSharedEdgesWatertight) {
     EXPECT_GT(covered, 500u);
     EXPECT_EQ(ctx.stats().fragments_covered, covered) << "a pixel covered twice along a clipped edge";
 }
+
+// A triangle reaching far past the guard band (a vertex some 10^5 viewports away): it is clipped
+// against the guard band in homogeneous space, so its edges keep their directions (clamping the
+// far vertex's window coordinates instead would turn them): it covers exactly the pixels whose
+// centres the exact triangle holds, but for those within 1/100 pixel of an edge (snapping's say).
+TEST_F(Clip, TrianglePastTheGuardBandKeepsItsEdges) {
+    auto ctx = make_context(W, H, 1, 16);
+    const V a{0, 0, -0.5f, -0.5f, 0.5f, 1}, b{0, 0, 0.5f, -0.5f, 0.5f, 1}, c{0, 0, 3e4f, 1e5f, 0.5f, 1};
+    draw(ctx, {a, b, c, a, a, a, b, b, b});  // vertices 4 at a time and one by one: both paths
+    EXPECT_EQ(ctx.stats().triangles_clipped, 1u);
+    const std::vector<uint8_t> got = coverage(ctx);
+    const auto window = [](const V& v) {
+        return std::array<double, 2>{(double(v.x) / v.w + 1) * W / 2, (double(v.y) / v.w + 1) * H / 2};
+    };
+    const std::array<double, 2> p[3] = {window(a), window(b), window(c)};
+    size_t inside = 0, checked = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            double nearest = 1e30;  // signed distance to the nearest edge, positive inside
+            for (int i = 0; i < 3; ++i) {
+                const auto& s = p[i];
+                const auto& e = p[(i + 1) % 3];
+                const double dx = e[0] - s[0], dy = e[1] - s[1];
+                nearest = std::min(nearest, (dx * (y + 0.5 - s[1]) - dy * (x + 0.5 - s[0])) / std::hypot(dx, dy));
+            }
+            if (std::fabs(nearest) < 0.01) continue;
+            ++checked;
+            inside += nearest > 0;
+            EXPECT_EQ(got[size_t(y) * W + x], nearest > 0 ? 1 : 0) << "pixel " << x << ", " << y;
+        }
+    EXPECT_GT(inside, 1000u);
+    EXPECT_GT(checked, size_t(W * H) - 200);
+}
