@@ -273,6 +273,44 @@ struct TileJob {
     bool hidden(int px0, int px1, int py0, int py1, float zlo) const;
     template <int W>
     bool stamps(const SetupGroup& g, int t);
+    // Staging, shared by blocks and stamps: room for `count` more lanes and the triangle's
+    // segment; 8 lanes' barycentrics, depth and position packed at stage lane n; the owners of 8
+    // pixels after the taken lanes (from stage lane k on) cover them.
+    SMASH_INLINE void make_room(const TriangleWeights& w, int count, bool& staged) {
+        if (s.nlanes + count > stage_lanes) {
+            flush();
+            staged = false;
+        }
+        if (!staged) {
+            s.segments.push_back({w, s.nlanes});
+            staged = true;
+        }
+    }
+    SMASH_INLINE void stage8(int n, uint32_t t8, f32x8 m0, f32x8 m1, f32x8 m2, f32x8 z, u32x8 pos) {
+        const i32x8 idx = compress_indices(t8);
+        store8(s.lam[0].data() + n, __builtin_shuffle(m0, idx));
+        store8(s.lam[1].data() + n, __builtin_shuffle(m1, idx));
+        store8(s.lam[2].data() + n, __builtin_shuffle(m2, idx));
+        store8(s.z.data() + n, __builtin_shuffle(z, idx));
+        const u32x8 packed = __builtin_shuffle(pos, reinterpret_cast<const u32x8&>(idx));
+        std::memcpy(s.pos.data() + n, &packed, sizeof packed);
+    }
+    // (The staged lanes the taken ones replace are dropped: their mask bits cleared, counted as
+    // overdrawn; no_lane's bit lies past the stage.)
+    SMASH_INLINE i32x8 replace_owners(i32x8 was, uint32_t t8, int k) {
+        const i32x8 taken = lanes_of(t8);
+        const uint32_t dropped = negative_lanes(taken & (was != no_lane));
+        if (dropped) {
+            alignas(32) int32_t old[8];
+            store8i(old, was);
+            for (uint32_t m = dropped; m; m &= m - 1) {
+                const uint32_t lane = uint32_t(old[std::countr_zero(m)]);
+                s.mask[lane / 32] &= ~(1u << (lane % 32));
+            }
+            s.overdrawn += std::popcount(dropped);
+        }
+        return taken ? k + lane_rank(t8) : was;
+    }
     void triangle(const SetupGroup& g, int t);
     void drop_overdrawn();
     void interpolate(const TriangleWeights& w, int a, int b, int base);
@@ -643,11 +681,6 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     const size_t stride = size_t(c.fb.width());
     float* zrow = c.fb.depth(bx0, y0);
     int32_t* orow = s.owner.data() + (y0 - ty0) * T + (bx0 - tx0);
-    float* const l0dst = s.lam[0].data();
-    float* const l1dst = s.lam[1].data();
-    float* const l2dst = s.lam[2].data();
-    float* const zdst = s.z.data();
-    uint32_t* const pdst = s.pos.data();
     // A stamp's 8 words from rows starting at p (W = 4: the second row only where it is inside
     // the tile and the framebuffer, zeros otherwise), and back.
     const auto load_stamp = [](const auto* p, size_t row, bool second) SMASH_INLINE_LAMBDA {
@@ -714,37 +747,11 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
         if (write) store_stamp(zrow, stride, second, passv ? z : zb);
         shaded |= pass;
         const int count = std::popcount(pass);
-        if (s.nlanes + count > stage_lanes) {
-            flush();
-            staged = false;
-        }
-        if (!staged) {
-            s.segments.push_back({tri_w, s.nlanes});
-            staged = true;
-        }
+        make_room(tri_w, count, staged);
         const int n = s.nlanes;
-        const i32x8 idx = compress_indices(pass);
-        store8(l0dst + n, __builtin_shuffle(m0, idx));
-        store8(l1dst + n, __builtin_shuffle(m1, idx));
-        store8(l2dst + n, __builtin_shuffle(m2, idx));
-        store8(zdst + n, __builtin_shuffle(z, idx));
-        const u32x8 pos = (uint32_t(bx0) | uint32_t(y) << 16) + u32x8(dx | dy << 16);
-        const u32x8 packed = __builtin_shuffle(pos, reinterpret_cast<const u32x8&>(idx));
-        std::memcpy(pdst + n, &packed, sizeof packed);
+        stage8(n, pass, m0, m1, m2, z, (uint32_t(bx0) | uint32_t(y) << 16) + u32x8(dx | dy << 16));
         set_few_bits(s.mask.data(), unsigned(n), unsigned(count));
-        if (overdraw) {  // as in the block path: the owners replaced, the replaced lanes dropped
-            const i32x8 was = load_stamp(orow, size_t(T), second);
-            store_stamp(orow, size_t(T), second, passv ? n + lane_rank(pass) : was);
-            alignas(32) int32_t old[8];
-            store8i(old, was);
-            uint32_t* const mask = s.mask.data();
-            const uint32_t dropped = negative_lanes(passv & (was != no_lane));
-            for (uint32_t m = dropped; m; m &= m - 1) {
-                const uint32_t k = uint32_t(old[std::countr_zero(m)]);
-                mask[k / 32] &= ~(1u << (k % 32));
-            }
-            s.overdrawn += std::popcount(dropped);
-        }
+        if (overdraw) store_stamp(orow, size_t(T), second, replace_owners(load_stamp(orow, size_t(T), second), pass, n));
         s.nlanes = n + count;
     }
     count_shaded();
@@ -789,8 +796,6 @@ void TileJob::triangle(const SetupGroup& g, int t) {
 
     Framebuffer& fb = c.fb;
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
-    float* const zdst = s.z.data();
-    float* const pdst = reinterpret_cast<float*>(s.pos.data());  // packed u16 pairs, bit for bit
     bool staged = false;  // this triangle has a segment among the staged lanes
     // Fragments of the 4x4 block at (bx, by) whose lanes `cov` are covered (the block inside the
     // tile): barycentrics, depth, the early depth test, then the lanes taken
@@ -852,59 +857,32 @@ void TileJob::triangle(const SetupGroup& g, int t) {
             for (int qd = 0; qd < 4; ++qd)
                 if (cov & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
         }
-        const int count = std::popcount(take);
-        if (s.nlanes + count > stage_lanes) {
-            flush();
-            staged = false;
-        }
-        if (!staged) {
-            s.segments.push_back({tri_w, s.nlanes});
-            staged = true;
-        }
+        make_room(tri_w, std::popcount(take), staged);
         // The lanes taken, packed by permuting each half block (8 lanes stored, the stage
-        // arrays' slack taking those past the last): barycentrics, depth, position.
+        // arrays' slack taking those past the last).
         const uint32_t block_pos = uint32_t(bx) | uint32_t(by) << 16;
         int n = s.nlanes;
         for (int h = 0; h < 2; ++h) {
             const uint32_t t8 = take >> (8 * h) & 0xffu;
             if (!t8) continue;
-            const i32x8 idx = compress_indices(t8);
-            store8(&s.lam[0][n], __builtin_shuffle(load8(lam0 + 8 * h), idx));
-            store8(&s.lam[1][n], __builtin_shuffle(load8(lam1 + 8 * h), idx));
-            store8(&s.lam[2][n], __builtin_shuffle(load8(lam2 + 8 * h), idx));
-            store8(zdst + n, __builtin_shuffle(load8(z + 8 * h), idx));
-            const u32x8 pos = __builtin_shuffle(block_pos + lane_pos8[h], reinterpret_cast<const u32x8&>(idx));
-            std::memcpy(pdst + n, &pos, sizeof pos);
+            stage8(n, t8, load8(lam0 + 8 * h), load8(lam1 + 8 * h), load8(lam2 + 8 * h), load8(z + 8 * h),
+                   block_pos + lane_pos8[h]);
             n += std::popcount(t8);
         }
         // Coverage: every lane taken is covered, or (blocks, quads) the covered ones among them.
         if (take == cov) {
             set_few_bits(s.mask.data(), unsigned(s.nlanes), unsigned(n - s.nlanes));
-            // The lane this one covers again is dropped (taken lanes are covered here); no lane
-            // is no_lane, whose mask bit lies past the stage.
-            // Half a block at a time (its pixels are distinct): the owners replaced, then the
-            // replaced lanes' mask bits cleared one by one.
+            // The lane this one covers again is dropped (taken lanes are covered here), half a
+            // block at a time (its pixels are distinct).
             if (overdraw) {
                 int32_t* const own = s.owner.data() + (by - ty0) * T + (bx - tx0);
-                alignas(32) int32_t old[block_lanes];
-                uint32_t dropped = 0;
                 int k = s.nlanes;
                 for (int h = 0; h < 2; ++h) {
                     const uint32_t t8 = take >> (8 * h) & 0xffu;
                     int32_t* const rows = own + 2 * h * T;
-                    const i32x8 was = load_half_block(rows, size_t(T));
-                    const i32x8 taken = lanes_of(t8);
-                    store_half_block(rows, size_t(T), taken ? k + lane_rank(t8) : was);
-                    store8i(old + 8 * h, was);
-                    dropped |= negative_lanes(taken & (was != no_lane)) << (8 * h);
+                    store_half_block(rows, size_t(T), replace_owners(load_half_block(rows, size_t(T)), t8, k));
                     k += std::popcount(t8);
                 }
-                uint32_t* const mask = s.mask.data();
-                for (uint32_t m = dropped; m; m &= m - 1) {
-                    const uint32_t lane = uint32_t(old[std::countr_zero(m)]);
-                    mask[lane / 32] &= ~(1u << (lane % 32));
-                }
-                s.overdrawn += std::popcount(dropped);
             }
         } else {
             int k = s.nlanes;
