@@ -250,6 +250,21 @@ struct SetupGroup {
     alignas(32) float z[3][8];                           // window depth
     alignas(32) float zlo[8];                            // at most its depth at any pixel it covers
     const float* attr[3][8];
+    // Triangle t's barycentric planes, depths and interpolation weights, as the rasterizer reads them.
+    struct Planes {
+        double pa[3], pb[3], pc[3];
+        float dlx[3], dly[3], z[3];
+        TriangleWeights w;
+    };
+    SMASH_INLINE Planes planes(int t) const {
+        Planes p;
+        for (int i = 0; i < 3; ++i) {
+            p.pa[i] = pa[i][t], p.pb[i] = pb[i][t], p.pc[i] = pc[i][t], p.dlx[i] = dlx[i][t], p.dly[i] = dly[i][t];
+            p.z[i] = z[i][t];
+            p.w.attr[i] = attr[i][t], p.w.q[i] = q[i][t], p.w.dfx[i] = dfx[i][t], p.w.dfy[i] = dfy[i][t];
+        }
+        return p;
+    }
 };
 
 struct TileJob {
@@ -665,15 +680,9 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     }
     uint32_t cols = ((2u << (px1 - bx0)) - 1) & ~((1u << (px0 - bx0)) - 1);
     if (W == 4) cols |= cols << 4;
-    double pa[3], pb[3], pc[3];
-    float dlx[3], dly[3];
-    TriangleWeights tri_w;
-    for (int i = 0; i < 3; ++i) {
-        pa[i] = g.pa[i][t], pb[i] = g.pb[i][t], pc[i] = g.pc[i][t], dlx[i] = g.dlx[i][t], dly[i] = g.dly[i][t];
-        tri_w.attr[i] = g.attr[i][t], tri_w.q[i] = g.q[i][t], tri_w.dfx[i] = g.dfx[i][t], tri_w.dfy[i] = g.dfy[i][t];
-    }
+    const auto [pa, pb, pc, dlx, dly, zv, tri_w] = g.planes(t);
+    const float z0 = zv[0], z1 = zv[1], z2 = zv[2];
     const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
-    const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
     Stats& st = s.stats;
     st.blocks_tested += uint64_t(((py1 - by0) / 4 + 1) * (W / 4));
@@ -784,15 +793,9 @@ void TileJob::triangle(const SetupGroup& g, int t) {
     for (int i = 0; i < 3; ++i)
         for (int h = 0; h < 2; ++h)
             off32[i][h] = int32_t(A[i] * subpixel) * lane_xi[h] + int32_t(B[i] * subpixel) * lane_yi[h];
-    double pa[3], pb[3], pc[3];
-    float dlx[3], dly[3];
-    TriangleWeights tri_w;
-    for (int i = 0; i < 3; ++i) {
-        pa[i] = g.pa[i][t], pb[i] = g.pb[i][t], pc[i] = g.pc[i][t], dlx[i] = g.dlx[i][t], dly[i] = g.dly[i][t];
-        tri_w.attr[i] = g.attr[i][t], tri_w.q[i] = g.q[i][t], tri_w.dfx[i] = g.dfx[i][t], tri_w.dfy[i] = g.dfy[i][t];
-    }
+    const auto [pa, pb, pc, dlx, dly, zv, tri_w] = g.planes(t);
+    const float z0 = zv[0], z1 = zv[1], z2 = zv[2];
     const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
-    const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
 
     Framebuffer& fb = c.fb;
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
