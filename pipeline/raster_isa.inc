@@ -690,17 +690,21 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     const size_t stride = size_t(c.fb.width());
     float* zrow = c.fb.depth(bx0, y0);
     int32_t* orow = s.owner.data() + (y0 - ty0) * T + (bx0 - tx0);
-    // A stamp's 8 words from rows starting at p (W = 4: the second row only where it is inside
-    // the tile and the framebuffer, zeros otherwise), and back.
+    // A stamp's 8 words from rows starting at p (W = 4: two halves joined in registers; where the
+    // second row lies outside the tile or the framebuffer, the first again: those lanes are never
+    // covered, and store_stamp leaves that row alone), and back.
     const auto load_stamp = [](const auto* p, size_t row, bool second) SMASH_INLINE_LAMBDA {
         typedef std::remove_const_t<std::remove_pointer_t<decltype(p)>> Word;
         typedef Word w8 __attribute__((vector_size(32)));
-        w8 v{};
+        typedef Word w4 __attribute__((vector_size(16)));
+        w8 v;
         if (W == 8) {
             std::memcpy(&v, p, sizeof v);
         } else {
-            std::memcpy(&v, p, sizeof v / 2);
-            if (second) std::memcpy(reinterpret_cast<char*>(&v) + sizeof v / 2, p + row, sizeof v / 2);
+            w4 a, b;
+            std::memcpy(&a, p, sizeof a);
+            std::memcpy(&b, p + (second ? row : 0), sizeof b);
+            v = __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
         }
         return v;
     };
