@@ -172,6 +172,15 @@ inline constexpr int batch_lanes = 1024;
 inline constexpr int stage_lanes = 8 * batch_lanes;
 inline constexpr int32_t no_lane = stage_lanes;  // ThreadScratch::owner of a pixel no staged lane covers
 
+// Where a tile's rasterizer reads and writes depth and colour: the tile's first pixel and the
+// floats from one row to the next (the framebuffer itself, or the thread's tile buffers).
+struct TileTarget {
+    float* depth;
+    size_t depth_stride;
+    float* color;
+    size_t color_stride;
+};
+
 // What interpolation needs of one triangle.
 struct TriangleWeights {
     const float* attr[3];  // its vertices' interpolated words (Link::interp order)
@@ -204,6 +213,10 @@ struct ThreadScratch {
     int nlanes = 0;
     int overdrawn = 0;                  // staged lanes a later one covered (mask bits cleared)
     std::vector<int32_t> owner;         // per pixel of the tile: the stage lane covering it, or no_lane
+    // A tile's depth and colour while it is rasterized after a clear of both (rows of tile_size
+    // pixels): contiguous, so the tile stays in the cache without its rows competing for sets,
+    // and the framebuffer is written once, at the end, by streaming stores.
+    std::vector<float> tile_depth, tile_color;
     // Per batch lane of one pass: the perspective weights g0..g2 and 1 / sum(lambda_k q_k).
     std::array<std::array<float, batch_lanes + block_lanes>, 4> g{};
     // The triangle being interpolated, per word: vertex 0's value, the differences to vertices 1

@@ -1,6 +1,9 @@
 #include "smash/pipeline/framebuffer.hpp"
 
 #include <sys/mman.h>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <cstdint>
@@ -82,6 +85,47 @@ void Framebuffer::resolve_tile(int tile) {
     }
     clean_[tile] |= bits;
     pending_[tile] = 0;
+}
+
+void Framebuffer::take_cleared_tile(int tile, float* rgba, float* z, int stride) {
+    const int x0 = (tile % tiles_x_) * tile_, y0 = (tile / tiles_x_) * tile_;
+    const int w = std::min(x0 + tile_, width_) - x0, h = std::min(y0 + tile_, height_) - y0;
+    for (int y = 0; y < h; ++y) {
+        float* c = rgba + 4 * size_t(y) * size_t(stride);
+        for (int i = 0; i < 4 * w; i += 4) c[i] = clear_rgba_[0], c[i + 1] = clear_rgba_[1], c[i + 2] = clear_rgba_[2], c[i + 3] = clear_rgba_[3];
+        std::fill(z + size_t(y) * size_t(stride), z + size_t(y) * size_t(stride) + w, clear_z_);
+    }
+    pending_[tile] = 0;
+    clean_[tile] = 0;
+}
+
+namespace {
+
+// n floats from src to dst, streamed past the cache where dst allows (16-byte aligned stores).
+void stream(float* dst, const float* src, size_t n) {
+#if defined(__SSE2__)
+    size_t i = 0;
+    for (; i < n && reinterpret_cast<uintptr_t>(dst + i) % 16; ++i) dst[i] = src[i];
+    if (reinterpret_cast<uintptr_t>(dst + i) % 16 == 0)
+        for (; i + 4 <= n; i += 4) _mm_stream_ps(dst + i, _mm_loadu_ps(src + i));
+    for (; i < n; ++i) dst[i] = src[i];
+#else
+    std::copy(src, src + n, dst);
+#endif
+}
+
+}  // namespace
+
+void Framebuffer::store_tile(int tile, const float* rgba, const float* z, int stride) {
+    const int x0 = (tile % tiles_x_) * tile_, y0 = (tile / tiles_x_) * tile_;
+    const int w = std::min(x0 + tile_, width_) - x0, h = std::min(y0 + tile_, height_) - y0;
+    for (int y = 0; y < h; ++y) {
+        stream(color(x0, y0 + y), rgba + 4 * size_t(y) * size_t(stride), 4 * size_t(w));
+        stream(depth(x0, y0 + y), z + size_t(y) * size_t(stride), size_t(w));
+    }
+#if defined(__SSE2__)
+    _mm_sfence();  // streaming stores are weakly ordered: done before the tile is handed back
+#endif
 }
 
 }  // namespace smash::pipeline

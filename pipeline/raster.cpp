@@ -54,8 +54,22 @@ namespace isa_base {
 
 void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread) {
     Framebuffer& fb = c.fb;
-    fb.resolve_tile(tile);
-    fb.touch_tile(tile);
+    const int T = fb.tile_size();
+    // After a clear of both buffers the tile is drawn in this thread's tile buffers (and written
+    // back at the end); otherwise in the framebuffer.
+    const bool local = fb.tile_cleared(tile);
+    TileTarget target;
+    if (local) {
+        s.tile_depth.resize(size_t(T) * size_t(T));
+        s.tile_color.resize(4 * size_t(T) * size_t(T));
+        fb.take_cleared_tile(tile, s.tile_color.data(), s.tile_depth.data(), T);
+        target = {s.tile_depth.data(), size_t(T), s.tile_color.data(), 4 * size_t(T)};
+    } else {
+        fb.resolve_tile(tile);
+        fb.touch_tile(tile);
+        const int x0 = (tile % fb.tiles_x()) * T, y0 = (tile / fb.tiles_x()) * T;
+        target = {fb.depth(x0, y0), size_t(fb.width()), fb.color(x0, y0), 4 * size_t(fb.width())};
+    }
     const ShaderKernel& fk = *l.fragment;
     // The batch's SoA words; inputs the fragment shader never reads point at zeros.
     const int nin = fk.input_words(), nout = fk.output_words();
@@ -82,14 +96,13 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     // Staged lanes, and every pixel of the tile uncovered (flush keeps it so).
     for (auto* v : {&s.lam[0], &s.lam[1], &s.lam[2], &s.z}) v->resize(stage_lanes + block_lanes);
     s.pos.resize(stage_lanes + block_lanes);
-    const int T = fb.tile_size();
     if (s.owner.size() < size_t(T) * size_t(T)) s.owner.assign(size_t(T) * size_t(T), no_lane);
     s.nlanes = 0;
     s.overdrawn = 0;
     s.segments.clear();
     s.mask.fill(0);
 
-    using Rasterize = void (*)(ContextImpl&, const Link&, int, size_t, ThreadScratch&, int);
+    using Rasterize = void (*)(ContextImpl&, const Link&, int, size_t, ThreadScratch&, int, const TileTarget&);
     static const Rasterize rasterize = [] {
 #if SMASH_MULTI_ISA
         if (__builtin_cpu_supports("x86-64-v4")) return &isa_v4::rasterize;
@@ -97,7 +110,8 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
 #endif
         return &isa_base::rasterize;
     }();
-    rasterize(c, l, tile, nchunks, s, thread);
+    rasterize(c, l, tile, nchunks, s, thread, target);
+    if (local) fb.store_tile(tile, s.tile_color.data(), s.tile_depth.data(), T);
 }
 
 }  // namespace smash::pipeline::detail

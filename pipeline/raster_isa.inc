@@ -282,6 +282,12 @@ struct TileJob {
     bool by_rows;            // narrow triangles may take stamps(): lanes packed, early test in vectors
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
+    TileTarget target;         // where the tile's depth and colour are read and written
+
+    float* depth(int x, int y) const { return target.depth + size_t(y - ty0) * target.depth_stride + size_t(x - tx0); }
+    float* color(int x, int y) const {
+        return target.color + size_t(y - ty0) * target.color_stride + 4 * size_t(x - tx0);
+    }
 
     void setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g);
     void depth_bound(SetupGroup& g, int h) const;
@@ -375,7 +381,6 @@ void TileJob::flush() {
         st.fragments_overdrawn += s.overdrawn;
         drop_overdrawn();
     }
-    Framebuffer& fb = c.fb;
     const float* cr = s.out_ptr[l.color_out];
     const float* cg = s.out_ptr[l.color_out + 1];
     const float* cb = s.out_ptr[l.color_out + 2];
@@ -412,7 +417,7 @@ void TileJob::flush() {
                     if (x < tx0 || x > tx1 || y < ty0 || y > ty1) continue;  // fragments stay in their tile
                 }
                 if (!early && test) {
-                    float* zb = fb.depth(x, y);
+                    float* zb = depth(x, y);
                     const float z = std::clamp(zo[i], 0.0f, 1.0f);
                     if (!depth_pass(c.func, z, *zb)) {
                         ++st.fragments_depth_failed;
@@ -420,7 +425,7 @@ void TileJob::flush() {
                     }
                     if (c.depth_write) *zb = z;
                 }
-                float* px = fb.color(x, y);
+                float* px = color(x, y);
                 px[0] = cr[i], px[1] = cg[i], px[2] = cb[i], px[3] = ca ? ca[i] : 1.0f;
                 ++st.fragments_written;
             }
@@ -449,7 +454,7 @@ void TileJob::flush() {
                     const uint32_t lp = lane_pos[i + size_t(k)];
                     const f32x4 px = k < 4 ? __builtin_shufflevector(p[k % 4], p[k % 4], 0, 1, 2, 3)
                                            : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
-                    std::memcpy(fb.color(int(lp & 0xffff), int(lp >> 16)), &px, sizeof px);
+                    std::memcpy(color(int(lp & 0xffff), int(lp >> 16)), &px, sizeof px);
                 }
                 st.fragments_written += 8;
             }
@@ -620,11 +625,11 @@ SMASH_INLINE bool TileJob::hidden(int px0, int px1, int py0, int py1, float zlo)
     constexpr i32x8 iota = {0, 1, 2, 3, 4, 5, 6, 7};
     const bool less = c.func == DepthFunc::Less;
     const int last = tx1 - 7;
-    const size_t stride = size_t(c.fb.width());
+    const size_t stride = target.depth_stride;
     for (int x = px0; x <= px1; x += 8) {
         const int at = std::min(x, last);
         const i32x8 col = at + iota, in = (col >= x) & (col <= px1);
-        const float* p = c.fb.depth(at, py0);
+        const float* p = depth(at, py0);
         i32x8 open = i32x8{};
         for (int y = py0; y <= py1; ++y, p += stride) {
             const f32x8 d = load8(p);
@@ -687,8 +692,8 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     Stats& st = s.stats;
     st.blocks_tested += uint64_t(((py1 - by0) / 4 + 1) * (W / 4));
     const int T = c.fb.tile_size();
-    const size_t stride = size_t(c.fb.width());
-    float* zrow = c.fb.depth(bx0, y0);
+    const size_t stride = target.depth_stride;
+    float* zrow = depth(bx0, y0);
     int32_t* orow = s.owner.data() + (y0 - ty0) * T + (bx0 - tx0);
     // A stamp's 8 words from rows starting at p (W = 4: two halves joined in registers; where the
     // second row lies outside the tile or the framebuffer, the first again: those lanes are never
@@ -827,8 +832,8 @@ void TileJob::triangle(const SetupGroup& g, int t) {
         }
         if (early && test) {
             uint32_t pass = 0;
-            float* const zrow = fb.depth(bx, by);
-            const size_t stride = size_t(fb.width());
+            float* const zrow = depth(bx, by);
+            const size_t stride = target.depth_stride;
             // The whole block in vectors where it lies inside the buffer (blocks never straddle
             // tiles, so the lanes it rewrites unchanged are this thread's).
             if ((less || c.func == DepthFunc::LEqual) && bx + 3 < fb.width() && by + 3 < fb.height()) {
@@ -1028,7 +1033,8 @@ void TileJob::interpolate(const TriangleWeights& w, int a, int b, int base) {
 
 // The tile's triangles in submission order, set up 8 at a time, rasterized into the stage and
 // flushed (raster_tile prepared the scratch buffers).
-void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread) {
+void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread,
+               const TileTarget& target) {
     Framebuffer& fb = c.fb;
     const int T = fb.tile_size();
     const int tx0 = (tile % fb.tiles_x()) * T, ty0 = (tile / fb.tiles_x()) * T;
@@ -1045,7 +1051,7 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
                 tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, overdraw, hide,
                 packing == Packing::Lanes && l.early_z && c.depth_test &&
                     (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual),
-                s.interp_dst.data(), s.deriv_dst.data()};
+                s.interp_dst.data(), s.deriv_dst.data(), target};
     SetupGroup group;
     for (size_t i = 0; i < nchunks; ++i) {
         const Chunk& ch = *c.chunks[i];

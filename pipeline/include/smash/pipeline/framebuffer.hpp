@@ -36,6 +36,13 @@ public:
     void resolve_tile(int tile);
     // The rasterizer is about to write into `tile` (after resolving it).
     void touch_tile(int tile) { clean_[tile] = 0; }
+    // A tile whose colour and depth both wait for a clear can be rasterized in a buffer of its
+    // own: take_cleared_tile() fills `rgba` and `z` (rows of `stride` pixels) with the clear
+    // values and hands the tile over (no longer pending; the framebuffer's copy is stale until
+    // store_tile() writes the buffers back, by non-temporal stores).
+    bool tile_cleared(int tile) const { return pending_[tile] == 3; }
+    void take_cleared_tile(int tile, float* rgba, float* z, int stride);
+    void store_tile(int tile, const float* rgba, const float* z, int stride);
 
 private:
     int width_, height_, tile_, tiles_x_, tiles_y_;
