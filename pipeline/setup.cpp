@@ -3,6 +3,8 @@
 
 #include "context_impl.hpp"
 
+#define SMASH_ALWAYS_INLINE __attribute__((always_inline))
+
 namespace smash::pipeline::detail {
 
 namespace {
@@ -22,58 +24,82 @@ Scissor scissor(const ContextImpl& c) {
             std::min(c.vp[1] + c.vp[3], c.fb.height()) - 1, ((uint64_t(1) << 32) + T - 1) / T};
 }
 
+// What binning drops and keeps, counted in registers while a chunk is set up (Stats in memory
+// cost a load and a store per count) and added to the chunk's Stats at its end.
+struct BinCounts {
+    uint64_t zero_area = 0, culled = 0, no_samples = 0, offscreen = 0, binned = 0, entries = 0;
+    void add_to(Stats& st) const {
+        st.triangles_zero_area += zero_area, st.triangles_culled += culled, st.triangles_no_samples += no_samples;
+        st.triangles_offscreen += offscreen, st.triangles_binned += binned, st.bin_entries += entries;
+    }
+};
+
+// Which windings face culling drops: counter-clockwise ones (ccw), clockwise ones (cw).
+struct Culling {
+    bool ccw, cw;
+};
+
+Culling culling(const ContextImpl& c) {
+    const bool front = c.cull == CullMode::Front || c.cull == CullMode::FrontAndBack;
+    const bool back = c.cull == CullMode::Back || c.cull == CullMode::FrontAndBack;
+    return {c.front_ccw ? front : back, c.front_ccw ? back : front};
+}
+
 // Sets up one triangle in window coordinates and appends it to the bins of the tiles its
 // bounding box touches. Drops zero-area, culled and sample-free triangles (counted).
-void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, uint32_t r0, uint32_t r1, uint32_t r2, const Window& a,
-         const Window& b, const Window& d) {
-    Stats& st = ch.stats;
+[[gnu::always_inline]] inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, Culling cull, BinCounts& n, uint32_t r0, uint32_t r1,
+                uint32_t r2, const Window& a, const Window& b, const Window& d) {
     const int64_t area = (int64_t(b.fx) - a.fx) * (int64_t(d.fy) - a.fy) - (int64_t(d.fx) - a.fx) * (int64_t(b.fy) - a.fy);
     if (area == 0) {
-        ++st.triangles_zero_area;
+        ++n.zero_area;
         return;
     }
     const bool ccw = area > 0;
-    const bool front = ccw == c.front_ccw;
-    if (c.cull == CullMode::FrontAndBack || (c.cull == CullMode::Back && !front) ||
-        (c.cull == CullMode::Front && front)) {
-        ++st.triangles_culled;
+    if (ccw ? cull.ccw : cull.cw) {
+        ++n.culled;
         return;
     }
     if (!ccw) std::swap(r1, r2);
-    // Pixels whose centre (x + 1/2, y + 1/2) can lie inside the box.
-    const int32_t half = subpixel / 2;
-    const int64_t minx = std::min(a.fx, std::min(b.fx, d.fx)), maxx = std::max(a.fx, std::max(b.fx, d.fx));
-    const int64_t miny = std::min(a.fy, std::min(b.fy, d.fy)), maxy = std::max(a.fy, std::max(b.fy, d.fy));
-    int64_t px0 = (minx - half + subpixel - 1) >> subpixel_bits, px1 = (maxx - half) >> subpixel_bits;
-    int64_t py0 = (miny - half + subpixel - 1) >> subpixel_bits, py1 = (maxy - half) >> subpixel_bits;
+    // Pixels whose centre (x + 1/2, y + 1/2) can lie inside the box (fixed point within the guard
+    // band, 2^27: int32).
+    constexpr int32_t half = subpixel / 2;
+    const int32_t minx = std::min(a.fx, std::min(b.fx, d.fx)), maxx = std::max(a.fx, std::max(b.fx, d.fx));
+    const int32_t miny = std::min(a.fy, std::min(b.fy, d.fy)), maxy = std::max(a.fy, std::max(b.fy, d.fy));
+    int32_t px0 = (minx - half + subpixel - 1) >> subpixel_bits, px1 = (maxx - half) >> subpixel_bits;
+    int32_t py0 = (miny - half + subpixel - 1) >> subpixel_bits, py1 = (maxy - half) >> subpixel_bits;
     if (px0 > px1 || py0 > py1) {
-        ++st.triangles_no_samples;
+        ++n.no_samples;
         return;
     }
-    px0 = std::max<int64_t>(px0, sc.x0), px1 = std::min<int64_t>(px1, sc.x1);
-    py0 = std::max<int64_t>(py0, sc.y0), py1 = std::min<int64_t>(py1, sc.y1);
+    px0 = std::max(px0, sc.x0), px1 = std::min(px1, sc.x1);
+    py0 = std::max(py0, sc.y0), py1 = std::min(py1, sc.y1);
     if (px0 > px1 || py0 > py1) {
-        ++st.triangles_offscreen;
+        ++n.offscreen;
         return;
     }
     const uint32_t index = uint32_t(ch.tris.size());
     ch.tris.push_back({{r0, r1, r2}});
     const int tx = c.fb.tiles_x();
-    const int tx0 = sc.tile(px0), tx1 = sc.tile(px1), ty1 = sc.tile(py1);
-    for (int ty = sc.tile(py0); ty <= ty1; ++ty)
-        for (int t = tx0; t <= tx1; ++t) {
-            auto& b = ch.bins[ty * tx + t];
-            if (b.empty()) ch.used_tiles.push_back(uint32_t(ty * tx + t));
-            b.push_back(index);
-            ++st.bin_entries;
-        }
-    ++st.triangles_binned;
+    const int tx0 = sc.tile(px0), tx1 = sc.tile(px1), ty0 = sc.tile(py0), ty1 = sc.tile(py1);
+    const auto add = [&](int t) {
+        std::vector<uint32_t>& bin = ch.bins[size_t(t)];
+        if (bin.empty()) ch.used_tiles.push_back(uint32_t(t));
+        bin.push_back(index);
+    };
+    if (tx0 == tx1 && ty0 == ty1) {  // most triangles
+        add(ty0 * tx + tx0);
+    } else {
+        for (int ty = ty0; ty <= ty1; ++ty)
+            for (int t = ty * tx + tx0; t <= ty * tx + tx1; ++t) add(t);
+    }
+    n.entries += uint64_t((tx1 - tx0 + 1) * (ty1 - ty0 + 1));
+    ++n.binned;
 }
 
 // Sutherland-Hodgman in homogeneous clip space against the near and far planes, w >= min_w and
 // the guard band. An edge's intersection is always computed from its inside end, so the two
 // triangles sharing an edge get the same new vertex (no cracks along clip planes).
-void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, const Scissor& sc,
+void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, const Scissor& sc, Culling cull,
           const uint32_t v[3]) {
     const VertexStore& vs = c.verts;
     const int P = l.vertex_out_words - 4;
@@ -142,9 +168,11 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
         ch.clip.attrs.insert(ch.clip.attrs.end(), &ch.poly_attr[cur][k * na], &ch.poly_attr[cur][k * na] + na);
     }
     st.triangles_from_clipping += n - 2;
+    BinCounts counts;
     for (int k = 1; k + 1 < n; ++k)
-        bin(c, ch, sc, clip_ref | first, clip_ref | (first + k), clip_ref | (first + k + 1), ch.clip.win[first],
+        bin(c, ch, sc, cull, counts, clip_ref | first, clip_ref | (first + k), clip_ref | (first + k + 1), ch.clip.win[first],
             ch.clip.win[first + k], ch.clip.win[first + k + 1]);
+    counts.add_to(st);
 }
 
 }  // namespace
@@ -153,33 +181,45 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
                      size_t first_tri, size_t ntris, size_t base, const uint32_t* indices) {
     const VertexStore& vs = c.verts;
     const Scissor sc = scissor(c);
-    Stats& st = ch.stats;
-    auto vertex = [&](size_t k) -> uint32_t { return indices ? uint32_t(indices[k] - base) : uint32_t(k); };
-    for (size_t t = first_tri; t < first_tri + ntris; ++t) {
-        uint32_t v[3] = {0, 0, 0};
-        switch (mode) {
-        case Primitive::Triangles: v[0] = vertex(3 * t), v[1] = vertex(3 * t + 1), v[2] = vertex(3 * t + 2); break;
-        case Primitive::TriangleStrip:  // odd triangles swap their first two vertices: one winding
-            v[0] = vertex(t % 2 ? t + 1 : t), v[1] = vertex(t % 2 ? t : t + 1), v[2] = vertex(t + 2);
-            break;
-        case Primitive::TriangleFan: v[0] = vertex(0), v[1] = vertex(t + 1), v[2] = vertex(t + 2); break;
-        }
-        ++st.triangles_in;
+    const Culling cull = culling(c);
+    BinCounts counts;
+    uint64_t nonfinite = 0, offscreen = 0;
+    const auto triangle = [&](const uint32_t v[3]) SMASH_ALWAYS_INLINE {
         const uint8_t c0 = vs.code[v[0]], c1 = vs.code[v[1]], c2 = vs.code[v[2]];
         if ((c0 | c1 | c2) & oc_nonfinite) {
-            ++st.triangles_nonfinite;
-            continue;
+            ++nonfinite;
+        } else if (c0 & c1 & c2 & oc_outside) {
+            ++offscreen;
+        } else if ((c0 | c1 | c2) & oc_clip) {
+            clip(c, l, wt, ch, sc, cull, v);
+        } else {
+            bin(c, ch, sc, cull, counts, v[0], v[1], v[2], vs.win[v[0]], vs.win[v[1]], vs.win[v[2]]);
         }
-        if (c0 & c1 & c2 & oc_outside) {
-            ++st.triangles_offscreen;
-            continue;
+    };
+    if (mode == Primitive::Triangles && indices) {  // the common case, without the general fetch
+        for (const uint32_t* p = indices + 3 * first_tri; p < indices + 3 * (first_tri + ntris); p += 3) {
+            const uint32_t v[3] = {uint32_t(p[0] - base), uint32_t(p[1] - base), uint32_t(p[2] - base)};
+            triangle(v);
         }
-        if ((c0 | c1 | c2) & oc_clip) {
-            clip(c, l, wt, ch, sc, v);
-            continue;
+    } else {
+        const auto vertex = [&](size_t k) -> uint32_t { return indices ? uint32_t(indices[k] - base) : uint32_t(k); };
+        for (size_t t = first_tri; t < first_tri + ntris; ++t) {
+            uint32_t v[3] = {0, 0, 0};
+            switch (mode) {
+            case Primitive::Triangles: v[0] = vertex(3 * t), v[1] = vertex(3 * t + 1), v[2] = vertex(3 * t + 2); break;
+            case Primitive::TriangleStrip:  // odd triangles swap their first two vertices: one winding
+                v[0] = vertex(t % 2 ? t + 1 : t), v[1] = vertex(t % 2 ? t : t + 1), v[2] = vertex(t + 2);
+                break;
+            case Primitive::TriangleFan: v[0] = vertex(0), v[1] = vertex(t + 1), v[2] = vertex(t + 2); break;
+            }
+            triangle(v);
         }
-        bin(c, ch, sc, v[0], v[1], v[2], vs.win[v[0]], vs.win[v[1]], vs.win[v[2]]);
     }
+    Stats& st = ch.stats;
+    st.triangles_in += ntris;
+    st.triangles_nonfinite += nonfinite;
+    st.triangles_offscreen += offscreen;
+    counts.add_to(st);
     if (!ch.clip.win.empty()) {  // slack past the last vertex for the rasterizer's wide loads
         ch.clip.attrs.resize(ch.clip.attrs.size() + attr_slack);
         ch.clip.win.push_back(Window{});
