@@ -204,14 +204,13 @@ struct ThreadScratch {
     std::array<std::vector<float>, 3> lam;
     std::vector<float> z;
     std::vector<uint32_t> pos;
-    std::array<uint32_t, stage_lanes / 32 + 1> mask{};  // a word past the stage: no_lane's bit
+    std::array<uint32_t, stage_lanes / 32 + 1> mask{};  // a word past the stage (bits are set two words at a time)
     struct Segment {
         TriangleWeights w;
         int begin;  // its first stage lane; it ends where the next begins (or at nlanes)
     };
     std::vector<Segment> segments;
     int nlanes = 0;
-    int overdrawn = 0;                  // staged lanes a later one covered (mask bits cleared)
     std::vector<int32_t> owner;         // per pixel of the tile: the stage lane covering it, or no_lane
     // A tile's depth and colour while it is rasterized after a clear of both (rows of tile_size
     // pixels): contiguous, so the tile stays in the cache without its rows competing for sets,

@@ -98,7 +98,6 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     s.pos.resize(stage_lanes + block_lanes);
     if (s.owner.size() < size_t(T) * size_t(T)) s.owner.assign(size_t(T) * size_t(T), no_lane);
     s.nlanes = 0;
-    s.overdrawn = 0;
     s.segments.clear();
     s.mask.fill(0);
 

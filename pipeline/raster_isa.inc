@@ -295,8 +295,7 @@ struct TileJob {
     template <int W>
     bool stamps(const SetupGroup& g, int t);
     // Staging, shared by blocks and stamps: room for `count` more lanes and the triangle's
-    // segment; 8 lanes' barycentrics, depth and position packed at stage lane n; the owners of 8
-    // pixels after the taken lanes (from stage lane k on) cover them.
+    // segment; 8 lanes' barycentrics, depth and position packed at stage lane n.
     SMASH_INLINE void make_room(const TriangleWeights& w, int count, bool& staged) {
         if (s.nlanes + count > stage_lanes) {
             flush();
@@ -316,24 +315,12 @@ struct TileJob {
         const u32x8 packed = __builtin_shuffle(pos, reinterpret_cast<const u32x8&>(idx));
         std::memcpy(s.pos.data() + n, &packed, sizeof packed);
     }
-    // (The staged lanes the taken ones replace are dropped: their mask bits cleared, counted as
-    // overdrawn; no_lane's bit lies past the stage.)
-    SMASH_INLINE i32x8 replace_owners(i32x8 was, uint32_t t8, int k) {
-        const i32x8 taken = lanes_of(t8);
-        const uint32_t dropped = negative_lanes(taken & (was != no_lane));
-        if (dropped) {
-            alignas(32) int32_t old[8];
-            store8i(old, was);
-            for (uint32_t m = dropped; m; m &= m - 1) {
-                const uint32_t lane = uint32_t(old[std::countr_zero(m)]);
-                s.mask[lane / 32] &= ~(1u << (lane % 32));
-            }
-            s.overdrawn += std::popcount(dropped);
-        }
-        return taken ? k + lane_rank(t8) : was;
-    }
+    // The owners of 8 pixels after the taken lanes (from stage lane k on) cover them (a pixel's
+    // owner is the last staged lane covering it: flush drops the others).
+    SMASH_INLINE i32x8 replace_owners(i32x8 was, uint32_t t8, int k) { return lanes_of(t8) ? k + lane_rank(t8) : was; }
     void triangle(const SetupGroup& g, int t);
     void drop_overdrawn();
+    int keep_owned();
     void interpolate(const TriangleWeights& w, int a, int b, int base);
     void flush();
 };
@@ -368,7 +355,32 @@ void TileJob::drop_overdrawn() {
     s.nlanes = live;
     s.mask.fill(0);
     set_bits(s.mask.data(), 0, live);
-    s.overdrawn = 0;
+}
+
+// Clears the mask bit of every staged lane that a later one covers again: the lanes that are not
+// their pixel's owner (8 lanes at a time, each looking its pixel's owner up); how many.
+int TileJob::keep_owned() {
+    constexpr i32x8 iota = {0, 1, 2, 3, 4, 5, 6, 7};
+    const int T = c.fb.tile_size();
+    const int32_t* const own = s.owner.data();
+    int dropped = 0;
+    for (int r = 0; r < s.nlanes; r += 8) {
+        i32x8 p;
+        std::memcpy(&p, s.pos.data() + r, sizeof p);
+        const i32x8 lane = r + iota, valid = lane < s.nlanes;
+        const i32x8 pix = valid ? ((p >> 16) - ty0) * T + ((p & 0xffff) - tx0) : i32x8{};
+#if SMASH_ISA >= 3
+        const i32x8 owner = reinterpret_cast<i32x8>(_mm256_i32gather_epi32(own, reinterpret_cast<__m256i>(pix), 4));
+#else
+        const i32x8 owner = {own[pix[0]], own[pix[1]], own[pix[2]], own[pix[3]], own[pix[4]], own[pix[5]], own[pix[6]], own[pix[7]]};
+#endif
+        const uint32_t live = negative_lanes((owner == lane) & valid);
+        uint32_t& word = s.mask[size_t(r / 32)];
+        const uint32_t had = word >> (r % 32) & 0xffu;
+        dropped += std::popcount(had & ~live);
+        word &= ~((had & ~live) << (r % 32));
+    }
+    return dropped;
 }
 
 // Shades the staged lanes a kernel batch at a time and composites them in lane order (=
@@ -377,10 +389,11 @@ void TileJob::flush() {
     if (s.nlanes == 0) return;
     Stats& st = s.stats;
     const uint64_t shaded_before = st.fragments_shaded;
-    if (s.overdrawn) {
-        st.fragments_overdrawn += s.overdrawn;
-        drop_overdrawn();
-    }
+    if (overdraw)
+        if (const int dropped = keep_owned()) {
+            st.fragments_overdrawn += uint64_t(dropped);
+            drop_overdrawn();
+        }
     const float* cr = s.out_ptr[l.color_out];
     const float* cg = s.out_ptr[l.color_out + 1];
     const float* cb = s.out_ptr[l.color_out + 2];
