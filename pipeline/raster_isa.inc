@@ -250,20 +250,18 @@ struct SetupGroup {
     alignas(32) float z[3][8];                           // window depth
     alignas(32) float zlo[8];                            // at most its depth at any pixel it covers
     const float* attr[3][8];
-    // Triangle t's barycentric planes, depths and interpolation weights, as the rasterizer reads them.
-    struct Planes {
-        double pa[3], pb[3], pc[3];
-        float dlx[3], dly[3], z[3];
-        TriangleWeights w;
+    // Column t of a [3][8] array (triangle t's values), read where they are used: copied out
+    // whole per triangle they took a load and a store each.
+    template <class Word>
+    struct Column {
+        const Word (*a)[8];
+        int t;
+        SMASH_INLINE Word operator[](int i) const { return a[i][t]; }
     };
-    SMASH_INLINE Planes planes(int t) const {
-        Planes p;
-        for (int i = 0; i < 3; ++i) {
-            p.pa[i] = pa[i][t], p.pb[i] = pb[i][t], p.pc[i] = pc[i][t], p.dlx[i] = dlx[i][t], p.dly[i] = dly[i][t];
-            p.z[i] = z[i][t];
-            p.w.attr[i] = attr[i][t], p.w.q[i] = q[i][t], p.w.dfx[i] = dfx[i][t], p.w.dfy[i] = dfy[i][t];
-        }
-        return p;
+    SMASH_INLINE TriangleWeights weights(int t) const {
+        TriangleWeights w;
+        for (int i = 0; i < 3; ++i) w.attr[i] = attr[i][t], w.q[i] = q[i][t], w.dfx[i] = dfx[i][t], w.dfy[i] = dfy[i][t];
+        return w;
     }
 };
 
@@ -296,13 +294,13 @@ struct TileJob {
     bool stamps(const SetupGroup& g, int t);
     // Staging, shared by blocks and stamps: room for `count` more lanes and the triangle's
     // segment; 8 lanes' barycentrics, depth and position packed at stage lane n.
-    SMASH_INLINE void make_room(const TriangleWeights& w, int count, bool& staged) {
+    SMASH_INLINE void make_room(const SetupGroup& g, int t, int count, bool& staged) {
         if (s.nlanes + count > stage_lanes) {
             flush();
             staged = false;
         }
         if (!staged) {
-            s.segments.push_back({w, s.nlanes});
+            s.segments.push_back({g.weights(t), s.nlanes});
             staged = true;
         }
     }
@@ -698,8 +696,9 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     }
     uint32_t cols = ((2u << (px1 - bx0)) - 1) & ~((1u << (px0 - bx0)) - 1);
     if (W == 4) cols |= cols << 4;
-    const auto [pa, pb, pc, dlx, dly, zv, tri_w] = g.planes(t);
-    const float z0 = zv[0], z1 = zv[1], z2 = zv[2];
+    const SetupGroup::Column<double> pa{g.pa, t}, pb{g.pb, t}, pc{g.pc, t};
+    const SetupGroup::Column<float> dlx{g.dlx, t}, dly{g.dly, t};
+    const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
     const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
     Stats& st = s.stats;
@@ -778,7 +777,7 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
         if (write) store_stamp(zrow, stride, second, passv ? z : zb);
         shaded |= pass;
         const int count = std::popcount(pass);
-        make_room(tri_w, count, staged);
+        make_room(g, t, count, staged);
         const int n = s.nlanes;
         stage8(n, pass, m0, m1, m2, z, (uint32_t(bx0) | uint32_t(y) << 16) + u32x8(dx | dy << 16));
         set_few_bits(s.mask.data(), unsigned(n), unsigned(count));
@@ -815,8 +814,9 @@ void TileJob::triangle(const SetupGroup& g, int t) {
     for (int i = 0; i < 3; ++i)
         for (int h = 0; h < 2; ++h)
             off32[i][h] = int32_t(A[i] * subpixel) * lane_xi[h] + int32_t(B[i] * subpixel) * lane_yi[h];
-    const auto [pa, pb, pc, dlx, dly, zv, tri_w] = g.planes(t);
-    const float z0 = zv[0], z1 = zv[1], z2 = zv[2];
+    const SetupGroup::Column<double> pa{g.pa, t}, pb{g.pb, t}, pc{g.pc, t};
+    const SetupGroup::Column<float> dlx{g.dlx, t}, dly{g.dly, t};
+    const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
     const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
 
     Framebuffer& fb = c.fb;
@@ -882,7 +882,7 @@ void TileJob::triangle(const SetupGroup& g, int t) {
             for (int qd = 0; qd < 4; ++qd)
                 if (cov & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
         }
-        make_room(tri_w, std::popcount(take), staged);
+        make_room(g, t, std::popcount(take), staged);
         // The lanes taken, packed by permuting each half block (8 lanes stored, the stage
         // arrays' slack taking those past the last).
         const uint32_t block_pos = uint32_t(bx) | uint32_t(by) << 16;
