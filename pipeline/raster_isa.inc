@@ -657,7 +657,7 @@ SMASH_INLINE bool TileJob::hidden(int px0, int px1, int py0, int py1, float zlo)
 // both in one block row). Lane for lane the sums of the block path (each pixel's barycentrics from
 // its block's corner, the same edge tests), so the same bits; only the order of a triangle's
 // lanes in the stage differs, which no result depends on (lanes packed singly). False where it
-// does not apply: another width, edges too steep for int32 offsets across a stamp, or a stamp
+// does not apply: another width, edge values a stamp row reaches past int32, or a stamp
 // reaching past the tile or the framebuffer.
 template <int W>
 bool TileJob::stamps(const SetupGroup& g, int t) {
@@ -666,13 +666,6 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     const int bx0 = g.bx0[t], by0 = g.by0[t];
     if (W == 8 ? px1 - bx0 >= 8 || px1 - bx0 < 4 : px1 - bx0 >= 4) return false;
     if (bx0 + W - 1 > tx1) return false;
-    // A stamp's offsets stay below the clamp: 7 pixels along x (W = 8), 3 along x and 1 along y.
-    constexpr int64_t steep = narrow_edge / ((W == 8 ? 7 : 4) * subpixel);
-    int64_t A[3], B[3], E[3];
-    for (int i = 0; i < 3; ++i) {
-        A[i] = g.A[i][t], B[i] = g.B[i][t];
-        if (A[i] >= steep || -A[i] >= steep || (W == 4 && (B[i] >= steep || -B[i] >= steep))) return false;
-    }
     // Lane k is pixel (bx0 + dx_k, y + dy_k) of the stamp at row y; its column in its block is
     // dx_k % 4.
     constexpr i32x8 dx = W == 8 ? i32x8{0, 1, 2, 3, 4, 5, 6, 7} : i32x8{0, 1, 2, 3, 0, 1, 2, 3};
@@ -681,17 +674,21 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     constexpr f32x8 lx = {0, 1, 2, 3, 0, 1, 2, 3};
     constexpr int H = 8 / W;
     // Stamps from the box's first row (W = 4: from the block row's even rows, so that a stamp's
-    // rows share a block row); edge values (less the top-left bias) at a stamp's first pixel, and
-    // each lane's offset from it.
+    // rows share a block row). Each lane's edge values (less the top-left bias), stepped from
+    // stamp to stamp, in int32 without clamping: every value the rows reach (one step past the
+    // last included) stays below 2^31, or the triangle takes the block path.
     const int y0 = W == 8 ? py0 : by0 + ((py0 - by0) & ~1);
-    i32x8 off[3];
+    i32x8 ev[3], step[3];
     {
         const int64_t sx = int64_t(bx0) * subpixel + subpixel / 2, sy = int64_t(y0) * subpixel + subpixel / 2;
+        const int64_t rows = py1 - y0 + 2 + H;
         for (int i = 0; i < 3; ++i) {
             const int j = (i + 1) % 3;
-            E[i] = A[i] * (sx - g.X[j][t]) + B[i] * (sy - g.Y[j][t]) - g.bias[i][t];
-            off[i] = int32_t(A[i] * subpixel) * dx + int32_t(B[i] * subpixel) * dy;
-            B[i] *= H * subpixel;  // the step from stamp to stamp
+            const int64_t A = g.A[i][t], B = g.B[i][t];
+            const int64_t E = A * (sx - g.X[j][t]) + B * (sy - g.Y[j][t]) - g.bias[i][t];
+            if (std::abs(E) + (std::abs(A) * 7 + std::abs(B) * rows) * subpixel >= int64_t(1) << 31) return false;
+            ev[i] = int32_t(E) + (int32_t(A * subpixel) * dx + int32_t(B * subpixel) * dy);
+            step[i] = i32x8{} + int32_t(B * H * subpixel);
         }
     }
     uint32_t cols = ((2u << (px1 - bx0)) - 1) & ~((1u << (px0 - bx0)) - 1);
@@ -755,12 +752,10 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
                 base[i] = f32x8{la, la, la, la, lb, lb, lb, lb} + dlx[i] * lx;
             }
         }
-        const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
-        const int32_t e0 = clamp(E[0]), e1 = clamp(E[1]), e2 = clamp(E[2]);
-        for (int i = 0; i < 3; ++i) E[i] += B[i];
         uint32_t in_box = cols;
         if (W == 4) in_box &= (y >= py0 ? 0x0fu : 0u) | (y + 1 <= py1 ? 0xf0u : 0u);
-        const uint32_t cov = in_box & ~negative_lanes((e0 + off[0]) | (e1 + off[1]) | (e2 + off[2]));
+        const uint32_t cov = in_box & ~negative_lanes(ev[0] | ev[1] | ev[2]);
+        for (int i = 0; i < 3; ++i) ev[i] += step[i];
         if (!cov) continue;
         st.fragments_covered += std::popcount(cov);
         const bool second = W == 4 && y + 1 <= ty1;

@@ -214,6 +214,40 @@ TEST_F(Depth, BlockAndPerFragmentTestsAgree) {
     }
 }
 
+// Stamps keep edge values in int32 only where every value their rows reach fits; nearly vertical
+// slivers whose vertices lie 150 000 pixels above and below the frame (inside the guard band,
+// so not clipped) have boxes a few pixels wide in each tile but edge values far past 2^31 there,
+// and must take the block path: the same colour and depth bits as whole blocks shaded (no stamps).
+TEST_F(Depth, NarrowBoxesOfFarReachingSliversCoverLikeBlocks) {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> x(2, 60), w(0.3, 6), z(-0.9, 0.9), u(0, 1);
+    std::vector<V> tris;
+    for (int n = 0; n < 40; ++n) {
+        const double x0 = x(rng), dx = w(rng), lean = 4 * (u(rng) - 0.5);
+        tris.push_back(at_window(x0 - lean, -150000, z(rng), float(u(rng))));
+        tris.push_back(at_window(x0 + dx + lean, 150000.3, z(rng), float(u(rng))));
+        tris.push_back(at_window(x0 + lean, 150000, z(rng), float(u(rng))));
+    }
+    std::vector<float> color[2], depth[2];
+    size_t covered = 0;
+    for (int v = 0; v < 2; ++v) {
+        pipeline::ContextOptions o;
+        o.width = 64, o.height = 48, o.threads = 1, o.tile_size = 16;
+        o.pack_fragments = v == 0;
+        pipeline::Context c(o);
+        c.viewport(0, 0, 64, 64);
+        c.depth_test(true);
+        c.clear(true, true);
+        draw(c, tris);
+        color[v] = c.framebuffer().color();
+        depth[v] = c.framebuffer().depth();
+        if (v == 0) covered = c.stats().fragments_covered;
+    }
+    EXPECT_GT(covered, 2000u);
+    EXPECT_TRUE(same_bits(color[0], color[1]));
+    EXPECT_TRUE(same_bits(depth[0], depth[1]));
+}
+
 // Slivers (down to a hundredth of a pixel thick, up to the whole frame long) and tiny triangles,
 // with depths close together, stacked many deep, some drawn twice (ties everywhere): the
 // hidden-triangle bound and the overdraw skip still change no bit of colour or depth, for Less
