@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <bit>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "context_impl.hpp"
 
@@ -102,10 +104,14 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     s.mask.fill(0);
 
     using Rasterize = void (*)(ContextImpl&, const Link&, int, size_t, ThreadScratch&, int, const TileTarget&);
+    // SMASH_RASTER_ISA=base or v3: at most that copy (a test knob: the suite runs once more on the
+    // baseline copy, which AVX2 machines never pick).
     static const Rasterize rasterize = [] {
+        const char* want = std::getenv("SMASH_RASTER_ISA");
+        const std::string cap = want ? want : "";
 #if SMASH_MULTI_ISA
-        if (__builtin_cpu_supports("x86-64-v4")) return &isa_v4::rasterize;
-        if (__builtin_cpu_supports("x86-64-v3")) return &isa_v3::rasterize;
+        if (cap.empty() && __builtin_cpu_supports("x86-64-v4")) return &isa_v4::rasterize;
+        if ((cap.empty() || cap == "v3") && __builtin_cpu_supports("x86-64-v3")) return &isa_v3::rasterize;
 #endif
         return &isa_base::rasterize;
     }();
