@@ -92,7 +92,8 @@ void Framebuffer::take_cleared_tile(int tile, float* rgba, float* z, int stride)
     const int w = std::min(x0 + tile_, width_) - x0, h = std::min(y0 + tile_, height_) - y0;
     for (int y = 0; y < h; ++y) {
         float* c = rgba + 4 * size_t(y) * size_t(stride);
-        for (int i = 0; i < 4 * w; i += 4) c[i] = clear_rgba_[0], c[i + 1] = clear_rgba_[1], c[i + 2] = clear_rgba_[2], c[i + 3] = clear_rgba_[3];
+        for (int i = 0; i < 4 * w; i += 4)
+            c[i] = clear_rgba_[0], c[i + 1] = clear_rgba_[1], c[i + 2] = clear_rgba_[2], c[i + 3] = clear_rgba_[3];
         std::fill(z + size_t(y) * size_t(stride), z + size_t(y) * size_t(stride) + w, clear_z_);
     }
     pending_[tile] = 0;
@@ -106,8 +107,7 @@ void stream(float* dst, const float* src, size_t n) {
 #if defined(__SSE2__)
     size_t i = 0;
     for (; i < n && reinterpret_cast<uintptr_t>(dst + i) % 16; ++i) dst[i] = src[i];
-    if (reinterpret_cast<uintptr_t>(dst + i) % 16 == 0)
-        for (; i + 4 <= n; i += 4) _mm_stream_ps(dst + i, _mm_loadu_ps(src + i));
+    for (; i + 4 <= n; i += 4) _mm_stream_ps(dst + i, _mm_loadu_ps(src + i));
     for (; i < n; ++i) dst[i] = src[i];
 #else
     std::copy(src, src + n, dst);

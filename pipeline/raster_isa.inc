@@ -260,7 +260,8 @@ struct SetupGroup {
     };
     SMASH_INLINE TriangleWeights weights(int t) const {
         TriangleWeights w;
-        for (int i = 0; i < 3; ++i) w.attr[i] = attr[i][t], w.q[i] = q[i][t], w.dfx[i] = dfx[i][t], w.dfy[i] = dfy[i][t];
+        for (int i = 0; i < 3; ++i)
+            w.attr[i] = attr[i][t], w.q[i] = q[i][t], w.dfx[i] = dfx[i][t], w.dfy[i] = dfy[i][t];
         return w;
     }
 };
@@ -370,7 +371,8 @@ int TileJob::keep_owned() {
 #if SMASH_ISA >= 3
         const i32x8 owner = reinterpret_cast<i32x8>(_mm256_i32gather_epi32(own, reinterpret_cast<__m256i>(pix), 4));
 #else
-        const i32x8 owner = {own[pix[0]], own[pix[1]], own[pix[2]], own[pix[3]], own[pix[4]], own[pix[5]], own[pix[6]], own[pix[7]]};
+        const i32x8 owner = {own[pix[0]], own[pix[1]], own[pix[2]], own[pix[3]],
+                             own[pix[4]], own[pix[5]], own[pix[6]], own[pix[7]]};
 #endif
         const uint32_t live = negative_lanes((owner == lane) & valid);
         uint32_t& word = s.mask[size_t(r / 32)];

@@ -47,8 +47,9 @@ Culling culling(const ContextImpl& c) {
 
 // Sets up one triangle in window coordinates and appends it to the bins of the tiles its
 // bounding box touches. Drops zero-area, culled and sample-free triangles (counted).
-[[gnu::always_inline]] inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, Culling cull, BinCounts& n, uint32_t r0, uint32_t r1,
-                uint32_t r2, const Window& a, const Window& b, const Window& d) {
+SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, Culling cull, BinCounts& n,
+                                    uint32_t r0, uint32_t r1, uint32_t r2, const Window& a, const Window& b,
+                                    const Window& d) {
     const int64_t area = (int64_t(b.fx) - a.fx) * (int64_t(d.fy) - a.fy) - (int64_t(d.fx) - a.fx) * (int64_t(b.fy) - a.fy);
     if (area == 0) {
         ++n.zero_area;
@@ -170,8 +171,8 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
     st.triangles_from_clipping += n - 2;
     BinCounts counts;
     for (int k = 1; k + 1 < n; ++k)
-        bin(c, ch, sc, cull, counts, clip_ref | first, clip_ref | (first + k), clip_ref | (first + k + 1), ch.clip.win[first],
-            ch.clip.win[first + k], ch.clip.win[first + k + 1]);
+        bin(c, ch, sc, cull, counts, clip_ref | first, clip_ref | (first + k), clip_ref | (first + k + 1),
+            ch.clip.win[first], ch.clip.win[first + k], ch.clip.win[first + k + 1]);
     counts.add_to(st);
 }
 

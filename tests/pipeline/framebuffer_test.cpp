@@ -73,7 +73,8 @@ TEST(Framebuffer, TileBuffersAndDirectDrawsAgree) {
     for (int n = 0; n < 300; ++n) {
         const double cx = xy(rng), cy = xy(rng), d = n % 2 ? 5 : 24;
         for (int k = 0; k < 3; ++k)
-            tris.push_back(at_window(cx + d * (u(rng) - 0.5), cy + d * (u(rng) - 0.5), z(rng), float(u(rng)), float(u(rng)), 0, 0, 70, 50));
+            tris.push_back(at_window(cx + d * (u(rng) - 0.5), cy + d * (u(rng) - 0.5), z(rng), float(u(rng)),
+                                     float(u(rng)), 0, 0, 70, 50));
     }
     const std::vector<V> first(tris.begin(), tris.begin() + 450), second(tris.begin() + 450, tris.end());
     std::vector<float> color[4], depth[4];
