@@ -67,35 +67,34 @@ size_t Framebuffer::clear(bool color, bool depth, const float rgba[4], float z) 
     return skipped;
 }
 
+Framebuffer::Rect Framebuffer::tile_rect(int tile) const {
+    const int x0 = (tile % tiles_x_) * tile_, y0 = (tile / tiles_x_) * tile_;
+    return {x0, y0, std::min(x0 + tile_, width_) - x0, std::min(y0 + tile_, height_) - y0};
+}
+
+void Framebuffer::fill_clear(const Rect& r, uint8_t bits, float* rgba, size_t rgba_stride, float* z,
+                             size_t z_stride) const {
+    for (int y = 0; y < r.h; ++y) {
+        if (bits & 1) {
+            float* c = rgba + size_t(y) * rgba_stride;
+            for (int i = 0; i < 4 * r.w; i += 4)
+                c[i] = clear_rgba_[0], c[i + 1] = clear_rgba_[1], c[i + 2] = clear_rgba_[2], c[i + 3] = clear_rgba_[3];
+        }
+        if (bits & 2) std::fill(z + size_t(y) * z_stride, z + size_t(y) * z_stride + r.w, clear_z_);
+    }
+}
+
 void Framebuffer::resolve_tile(int tile) {
     const uint8_t bits = pending_[tile];
     if (!bits) return;
-    const int x0 = (tile % tiles_x_) * tile_, y0 = (tile / tiles_x_) * tile_;
-    const int x1 = std::min(x0 + tile_, width_), y1 = std::min(y0 + tile_, height_);
-    const float r = clear_rgba_[0], g = clear_rgba_[1], b = clear_rgba_[2], a = clear_rgba_[3], z = clear_z_;
-    for (int y = y0; y < y1; ++y) {
-        if (bits & 1) {
-            float* c = color(x0, y);
-            for (int i = 0; i < 4 * (x1 - x0); i += 4) c[i] = r, c[i + 1] = g, c[i + 2] = b, c[i + 3] = a;
-        }
-        if (bits & 2) {
-            float* d = depth(x0, y);
-            for (int i = 0; i < x1 - x0; ++i) d[i] = z;
-        }
-    }
+    const Rect r = tile_rect(tile);
+    fill_clear(r, bits, color(r.x0, r.y0), 4 * size_t(width_), depth(r.x0, r.y0), size_t(width_));
     clean_[tile] |= bits;
     pending_[tile] = 0;
 }
 
 void Framebuffer::take_cleared_tile(int tile, float* rgba, float* z, int stride) {
-    const int x0 = (tile % tiles_x_) * tile_, y0 = (tile / tiles_x_) * tile_;
-    const int w = std::min(x0 + tile_, width_) - x0, h = std::min(y0 + tile_, height_) - y0;
-    for (int y = 0; y < h; ++y) {
-        float* c = rgba + 4 * size_t(y) * size_t(stride);
-        for (int i = 0; i < 4 * w; i += 4)
-            c[i] = clear_rgba_[0], c[i + 1] = clear_rgba_[1], c[i + 2] = clear_rgba_[2], c[i + 3] = clear_rgba_[3];
-        std::fill(z + size_t(y) * size_t(stride), z + size_t(y) * size_t(stride) + w, clear_z_);
-    }
+    fill_clear(tile_rect(tile), 3, rgba, 4 * size_t(stride), z, size_t(stride));
     pending_[tile] = 0;
     clean_[tile] = 0;
 }
@@ -117,11 +116,10 @@ void stream(float* dst, const float* src, size_t n) {
 }  // namespace
 
 void Framebuffer::store_tile(int tile, const float* rgba, const float* z, int stride) {
-    const int x0 = (tile % tiles_x_) * tile_, y0 = (tile / tiles_x_) * tile_;
-    const int w = std::min(x0 + tile_, width_) - x0, h = std::min(y0 + tile_, height_) - y0;
-    for (int y = 0; y < h; ++y) {
-        stream(color(x0, y0 + y), rgba + 4 * size_t(y) * size_t(stride), 4 * size_t(w));
-        stream(depth(x0, y0 + y), z + size_t(y) * size_t(stride), size_t(w));
+    const Rect r = tile_rect(tile);
+    for (int y = 0; y < r.h; ++y) {
+        stream(color(r.x0, r.y0 + y), rgba + 4 * size_t(y) * size_t(stride), 4 * size_t(r.w));
+        stream(depth(r.x0, r.y0 + y), z + size_t(y) * size_t(stride), size_t(r.w));
     }
 #if defined(__SSE2__)
     _mm_sfence();  // streaming stores are weakly ordered: done before the tile is handed back

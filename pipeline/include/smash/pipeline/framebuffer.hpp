@@ -45,6 +45,13 @@ public:
     void store_tile(int tile, const float* rgba, const float* z, int stride);
 
 private:
+    struct Rect {
+        int x0, y0, w, h;  // a tile's first pixel and size (cut at the framebuffer's edge)
+    };
+    Rect tile_rect(int tile) const;
+    // The clear values into a tile's rows (bit 0: colour, bit 1: depth; strides in floats).
+    void fill_clear(const Rect& r, uint8_t bits, float* rgba, size_t rgba_stride, float* z, size_t z_stride) const;
+
     int width_, height_, tile_, tiles_x_, tiles_y_;
     std::vector<float> color_, depth_;
     std::vector<uint8_t> pending_;  // bit 0: colour, bit 1: depth
