@@ -18,6 +18,7 @@ packages=(
   libopenexr-dev                    # EXR output
   libpng-dev                        # PNG previews and PNG textures
   libosmesa6-dev                    # Mesa's llvmpipe, the peer in bench/peer (optional at build time)
+  libssl-dev                        # SHA-256 (OpenSSL) for the kernel cache's keys and entry checksums
   libgtest-dev libbenchmark-dev     # tests and benchmarks
 )
 

@@ -2,13 +2,16 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include <llvm/Config/llvm-config.h>
 #include <llvm/ExecutionEngine/JITLink/JITLink.h>
+#include <llvm/ExecutionEngine/Orc/CompileUtils.h>
 #include <llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h>
 #include <llvm/ExecutionEngine/Orc/ObjectLinkingLayer.h>
 #include <llvm/ExecutionEngine/Orc/ThreadSafeModule.h>
@@ -17,6 +20,7 @@
 #include <llvm/IR/Verifier.h>
 #include <llvm/Passes/PassBuilder.h>
 #include <llvm/Support/CommandLine.h>
+#include <llvm/Support/MemoryBuffer.h>
 #include <llvm/Support/TargetSelect.h>
 #include <llvm/Support/raw_ostream.h>
 #include <llvm/Transforms/Utils/Cloning.h>
@@ -53,16 +57,18 @@ public:
     ~PerfMap() override {
         if (file_) std::fclose(file_);
     }
-    void modifyPassConfig(llvm::orc::MaterializationResponsibility&, llvm::jitlink::LinkGraph&,
+    void modifyPassConfig(llvm::orc::MaterializationResponsibility& mr, llvm::jitlink::LinkGraph&,
                           llvm::jitlink::PassConfiguration& config) override {
-        config.PostFixupPasses.push_back([this](llvm::jitlink::LinkGraph& g) {
+        // Kernels are named by their JITDylib ("phong0.w16.accurate#3"), helpers by it and their own name.
+        const std::string owner = mr.getTargetJITDylib().getName();
+        config.PostFixupPasses.push_back([this, owner](llvm::jitlink::LinkGraph& g) {
             std::lock_guard lock(mutex_);
             for (const llvm::jitlink::Symbol* sym : g.defined_symbols())
                 if (file_ && sym->hasName() && sym->getSize() > 0 &&
                     (static_cast<unsigned>(sym->getBlock().getSection().getMemProt()) &
                      static_cast<unsigned>(llvm::orc::MemProt::Exec)))
-                    std::fprintf(file_, "%llx %llx %s\n", static_cast<unsigned long long>(sym->getAddress().getValue()),
-                                 static_cast<unsigned long long>(sym->getSize()), sym->getName().str().c_str());
+                    std::fprintf(file_, "%llx %llx %s:%s\n", static_cast<unsigned long long>(sym->getAddress().getValue()),
+                                 static_cast<unsigned long long>(sym->getSize()), owner.c_str(), sym->getName().str().c_str());
             if (file_) std::fflush(file_);
             return llvm::Error::success();
         });
@@ -145,8 +151,12 @@ bool Engine::has_feature(const std::string& f) const {
            (features_.size() >= f.size() + 1 && features_.compare(features_.size() - f.size() - 1, std::string::npos, "+" + f) == 0);
 }
 
-void* Engine::add(std::unique_ptr<llvm::Module> module, std::unique_ptr<llvm::LLVMContext> context,
-                  const std::string& symbol) {
+const std::string& Engine::llvm_version() const {
+    static const std::string version = LLVM_VERSION_STRING;
+    return version;
+}
+
+std::string Engine::compile_object(llvm::Module& module, const std::string& symbol) {
     // A target machine per call: LLVM's pass pipeline and target machines are not shared across
     // threads, and creating one costs well under a millisecond.
     std::unique_ptr<llvm::TargetMachine> tm;
@@ -154,9 +164,9 @@ void* Engine::add(std::unique_ptr<llvm::Module> module, std::unique_ptr<llvm::LL
         std::lock_guard lock(mutex_);
         tm = unwrap(jtmb_->createTargetMachine(), "creating a target machine");
     }
-    module->setDataLayout(tm->createDataLayout());
-    module->setTargetTriple(tm->getTargetTriple().str());
-    if (std::getenv("SMASH_VERIFY_LLVM") && llvm::verifyModule(*module, &llvm::errs()))
+    module.setDataLayout(tm->createDataLayout());
+    module.setTargetTriple(tm->getTargetTriple().str());
+    if (std::getenv("SMASH_VERIFY_LLVM") && llvm::verifyModule(module, &llvm::errs()))
         throw Error("JIT: the generated LLVM IR for '" + symbol + "' does not verify (see stderr)");
 
     llvm::LoopAnalysisManager lam;
@@ -169,14 +179,14 @@ void* Engine::add(std::unique_ptr<llvm::Module> module, std::unique_ptr<llvm::LL
     pb.registerFunctionAnalyses(fam);
     pb.registerLoopAnalyses(lam);
     pb.crossRegisterProxies(lam, fam, cgam, mam);
-    pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O3).run(*module, mam);
+    pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O3).run(module, mam);
 
     if (std::getenv("SMASH_DUMP_LLVM")) {
         std::lock_guard lock(mutex_);
-        llvm::errs() << "; optimised LLVM IR of " << symbol << "\n" << *module << "\n";
+        llvm::errs() << "; optimised LLVM IR of " << symbol << "\n" << module << "\n";
     }
     if (std::getenv("SMASH_DUMP_ASM")) {
-        std::unique_ptr<llvm::Module> copy = llvm::CloneModule(*module);
+        std::unique_ptr<llvm::Module> copy = llvm::CloneModule(module);
         llvm::SmallString<0> text;
         llvm::raw_svector_ostream os(text);
         llvm::legacy::PassManager pm;
@@ -186,14 +196,25 @@ void* Engine::add(std::unique_ptr<llvm::Module> module, std::unique_ptr<llvm::LL
             llvm::errs() << "; assembly of " << symbol << "\n" << text << "\n";
         }
     }
-    check(jit_->addIRModule(llvm::orc::ThreadSafeModule(std::move(module), std::move(context))),
-          "adding the kernel module");
-    auto addr = unwrap(jit_->lookup(symbol), "looking up the kernel");
+    // The same code generator the LLJIT's compile layer runs (SimpleCompiler), kept as bytes.
+    std::unique_ptr<llvm::MemoryBuffer> object = unwrap(llvm::orc::SimpleCompiler(*tm)(module), "generating code");
     if (llvm::TimePassesIsEnabled) {  // SMASH_LLVM_ARGS=-time-passes: one report per kernel
         std::lock_guard lock(mutex_);
         llvm::reportAndResetTimings(&llvm::errs());
     }
-    return addr.toPtr<void*>();
+    return std::string(object->getBuffer());
+}
+
+void* Engine::link(const std::string& object, const std::string& name, const std::string& symbol) {
+    static std::atomic<uint64_t> serial{0};
+    // A JITDylib per kernel: every object defines the same symbol, and a kernel's code can later
+    // be freed with its JITDylib. SLEEF comes from the main JITDylib.
+    llvm::Expected<llvm::orc::JITDylib&> created = jit_->createJITDylib(name + "#" + std::to_string(serial.fetch_add(1)));
+    if (!created) throw Error("JIT: creating a JITDylib: " + llvm::toString(created.takeError()));
+    llvm::orc::JITDylib& jd = *created;
+    jd.addToLinkOrder(jit_->getMainJITDylib());
+    check(jit_->addObjectFile(jd, llvm::MemoryBuffer::getMemBufferCopy(object, name)), "adding the kernel object");
+    return unwrap(jit_->lookup(jd, symbol), "linking the kernel").toPtr<void*>();
 }
 
 }  // namespace smash::jit

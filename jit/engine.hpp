@@ -21,10 +21,13 @@ public:
     const std::string& cpu() const { return cpu_; }
     const std::string& features() const { return features_; }
     bool has_feature(const std::string& f) const;
-    // Optimises (new pass manager, O3), then adds the module, compiles it and returns the address
-    // of `symbol`. Thread-safe; calls from different threads compile in parallel.
-    void* add(std::unique_ptr<llvm::Module> module, std::unique_ptr<llvm::LLVMContext> context,
-              const std::string& symbol);
+    const std::string& llvm_version() const;
+    // Optimises the module (new pass manager, O3) and generates its relocatable object.
+    // Thread-safe; calls from different threads compile in parallel.
+    std::string compile_object(llvm::Module& module, const std::string& symbol);
+    // Links an object (compiled here or loaded from the disk cache) into a JITDylib of its own,
+    // named `name` for profilers, and returns the address of `symbol`. Thread-safe.
+    void* link(const std::string& object, const std::string& name, const std::string& symbol);
 
 private:
     Engine();

@@ -1,14 +1,19 @@
 #include "smash/jit/kernel.hpp"
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <future>
 #include <mutex>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
+#include "disk_cache.hpp"
 #include "engine.hpp"
 #include "lower.hpp"
+#include "smash/atomic_file.hpp"
 #include "smash/error.hpp"
 #include "smash/ir/printer.hpp"
 
@@ -16,25 +21,40 @@ namespace smash::jit {
 
 namespace {
 
-struct Cache {
+struct ProcessCache {
     std::mutex mutex;
     std::unordered_map<std::string, std::shared_ptr<const Kernel>> kernels;
-    CacheStats stats;
-    size_t next_symbol = 0;
+    size_t hits = 0, disk_hits = 0, misses = 0;
+    double compile_ms = 0, link_ms = 0;
 };
 
-Cache& cache() {
-    static Cache c;
+ProcessCache& process_cache() {
+    static ProcessCache c;
     return c;
 }
 
-// The cache key: the printed program without its name line (two shaders that differ only in
-// name share a kernel), the tier (in the printed header), the width and the CPU.
-std::string cache_key(const ir::Program& p, int width, const std::string& cpu) {
+// The printed program without its name line: two shaders that differ only in name share a kernel.
+// The header that remains carries the tier and the loop limit.
+std::string program_text(const ir::Program& p) {
     std::string text = ir::print(p);
     text.erase(0, text.find(" depth "));
-    return cpu + "/w" + std::to_string(width) + "/" + std::to_string(std::hash<std::string>{}(text)) + "/" +
-           std::to_string(text.size()) + "\n" + text;
+    return text;
+}
+
+disk::Identity identity(int width) {
+    Engine& e = Engine::get();
+    return {std::string(SMASH_VERSION) + " " + disk::smash_build_id(), e.llvm_version(), e.cpu(), e.features(), width};
+}
+
+// The debug knobs that show or check a compile: with one set, every kernel is compiled.
+bool inspecting_compiles() {
+    for (const char* knob : {"SMASH_DUMP_LLVM", "SMASH_DUMP_ASM", "SMASH_VERIFY_LLVM", "SMASH_LLVM_ARGS"})
+        if (std::getenv(knob)) return true;
+    return false;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
 }  // namespace
@@ -63,30 +83,38 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
         throw Error("JIT: shader '" + optimized.name + "': SIMD width " + std::to_string(width) +
                     " is not supported on this CPU (" + host_cpu() + "); use 0 (host), or one of 4, 8, 16 the CPU runs");
     Engine& engine = Engine::get();
-    const std::string key = cache_key(optimized, width, engine.cpu());
-    Cache& c = cache();
-    std::string symbol;
+    const disk::Key key = disk::make_key(identity(width), program_text(optimized));
+    ProcessCache& c = process_cache();
     {
         std::lock_guard lock(c.mutex);
-        if (auto it = c.kernels.find(key); it != c.kernels.end()) {
-            ++c.stats.hits;
+        if (auto it = c.kernels.find(key.hex); it != c.kernels.end()) {
+            ++c.hits;
             return it->second;
         }
-        ++c.stats.misses;
-        symbol = "smash_kernel_" + std::to_string(c.next_symbol++);
     }
+    // The kernel's name for profilers: shader, width and tier.
+    const std::string name = optimized.name + ".w" + std::to_string(width) + "." + ir::to_string(optimized.tier);
+    const char* symbol = "smash_kernel";
     const auto start = std::chrono::steady_clock::now();
-    LoweredModule lowered = lower_program(optimized, width, symbol, engine.cpu(), engine.features());
-    void* address = engine.add(std::move(lowered.module), std::move(lowered.context), symbol);
     auto kernel = std::make_shared<Kernel>();
-    kernel->fn = reinterpret_cast<KernelFn>(address);
     kernel->width = width;
     kernel->program = optimized;
-    kernel->key = key.substr(0, key.find('\n'));
-    kernel->compile_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    kernel->key = key.hex;
+    disk::Cache& store = disk::Cache::get();
+    std::optional<std::string> object = inspecting_compiles() ? std::nullopt : store.load(key);
+    kernel->from_disk = object.has_value();
+    if (!object) {
+        LoweredModule lowered = lower_program(optimized, width, symbol, engine.cpu(), engine.features());
+        object = engine.compile_object(*lowered.module, name);
+        store.store(key, *object);
+    }
+    kernel->fn = reinterpret_cast<KernelFn>(engine.link(*object, name, symbol));
+    kernel->compile_ms = ms_since(start);
     std::lock_guard lock(c.mutex);
+    if (kernel->from_disk) ++c.disk_hits, c.link_ms += kernel->compile_ms;
+    else ++c.misses, c.compile_ms += kernel->compile_ms;
     // Two threads may have compiled the same program at once; the first one in wins.
-    auto [it, fresh] = c.kernels.emplace(key, std::move(kernel));
+    auto [it, fresh] = c.kernels.emplace(key.hex, std::move(kernel));
     return it->second;
 }
 
@@ -101,9 +129,75 @@ std::vector<std::shared_ptr<const Kernel>> compile_all(const std::vector<const i
     return out;
 }
 
+CacheOptions cache_options() { return disk::Cache::get().options(); }
+void set_cache_options(const CacheOptions& options) { disk::Cache::get().configure(options); }
+
 CacheStats cache_stats() {
-    std::lock_guard lock(cache().mutex);
-    return cache().stats;
+    CacheStats s;
+    {
+        ProcessCache& c = process_cache();
+        std::lock_guard lock(c.mutex);
+        s.hits = c.hits;
+        s.disk_hits = c.disk_hits;
+        s.misses = c.misses;
+        s.compile_ms = c.compile_ms;
+        s.load_ms = c.link_ms;
+    }
+    disk::Cache::get().add_stats(s);
+    return s;
+}
+
+std::string cache_summary() {
+    const CacheStats s = cache_stats();
+    char line[512];
+    std::snprintf(line, sizeof line, "kernels: %zu compiled (%.1f ms), %zu from disk (%.2f ms), %zu reused in process",
+                  s.misses, s.compile_ms, s.disk_hits, s.load_ms, s.hits);
+    std::string out = line;
+    if (!s.disabled.empty()) return out + "; disk cache off (" + s.disabled + ")";
+    out += "; disk cache " + s.directory + ": " + std::to_string(s.stored) + " stored";
+    if (s.refused) out += ", " + std::to_string(s.refused) + " refused";
+    if (s.evicted) out += ", " + std::to_string(s.evicted) + " evicted";
+    if (s.store_failures) out += ", " + std::to_string(s.store_failures) + " not stored";
+    return out;
+}
+
+void forget_process_kernels() {
+    ProcessCache& c = process_cache();
+    std::lock_guard lock(c.mutex);
+    c.kernels.clear();
+}
+
+std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {
+    std::vector<CacheEntryInfo> entries = scan_cache(directory);
+    for (CacheEntryInfo& e : entries) {
+        std::string bytes;
+        try {
+            bytes = read_file(e.file, "kernel cache entry", 64u << 20);
+        } catch (const Error& err) {
+            e.problem = err.what();
+            continue;
+        }
+        disk::Identity found;
+        std::string problem;
+        bool foreign = false;
+        if (!disk::decode_entry(bytes, nullptr, problem, &foreign, &found)) {
+            e.problem = problem;
+            continue;
+        }
+        const size_t slash = e.file.rfind('/');
+        const std::string stem = e.file.substr(slash + 1, 64);
+        if (bytes.find("\nkey " + stem + "\n") == std::string::npos) {
+            e.problem = "its key is not its file name (renamed or swapped)";
+            continue;
+        }
+        e.valid = true;
+        const disk::Identity here = identity(found.width);
+        if (found.smash != here.smash) e.problem = "another smash build (" + found.smash + ")";
+        else if (found.llvm != here.llvm) e.problem = "another LLVM (" + found.llvm + ")";
+        else if (found.cpu != here.cpu || found.features != here.features) e.problem = "another CPU (" + found.cpu + ")";
+        e.foreign = !e.problem.empty();
+    }
+    return entries;
 }
 
 uint64_t Kernel::run_packets(const uint32_t* in, size_t in_stride, uint32_t* out, size_t out_stride,

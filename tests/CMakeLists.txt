@@ -12,7 +12,9 @@ function(smash_test_binary folder)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
   target_link_libraries(${target} PRIVATE smash::smash GTest::gtest GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE SMASH_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # The suite's kernels persist in the build tree, not in the user's cache.
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache)
 endfunction()
 
 smash_test_binary(ir)
@@ -20,10 +22,15 @@ smash_test_binary(frontend)
 # The BRDF factorisation is compiled into the frontend tests, so they build without the examples.
 target_sources(smash_frontend_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/brdf_factor.cpp)
 smash_test_binary(jit)
+# A cold process of its own for the kernel cache tests (several fill one directory at once).
+add_executable(smash_cache_child jit/cache_child.cpp)
+target_link_libraries(smash_cache_child PRIVATE smash::jit)
+target_compile_definitions(smash_jit_tests PRIVATE SMASH_CACHE_CHILD="$<TARGET_FILE:smash_cache_child>")
+add_dependencies(smash_jit_tests smash_cache_child)
 smash_test_binary(pipeline)
 # The rasterizer's baseline copy (x86-64 without AVX), which AVX2 and AVX-512 machines never pick.
 add_test(NAME Pipeline.BaselineRasterizer COMMAND smash_pipeline_tests)
-set_tests_properties(Pipeline.BaselineRasterizer PROPERTIES ENVIRONMENT SMASH_RASTER_ISA=base TIMEOUT 300)
+set_tests_properties(Pipeline.BaselineRasterizer PROPERTIES ENVIRONMENT "SMASH_RASTER_ISA=base;SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache" TIMEOUT 300)
 
 # DSL mistakes that must not compile, each with its readable message.
 file(GLOB compile_error_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/frontend/compile_errors/*.cpp)

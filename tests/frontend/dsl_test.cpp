@@ -243,7 +243,8 @@ TEST(Dsl, SameShaderTwiceCompilesOnce) {
     const auto before = jit::cache_stats();
     ShaderKernel ka = a.compile(), kb = b.compile();
     const auto after = jit::cache_stats();
-    EXPECT_EQ(after.misses - before.misses, 1u);
+    // Compiled once, or loaded once from the disk cache; the second is found in the process.
+    EXPECT_EQ(after.misses + after.disk_hits - before.misses - before.disk_hits, 1u);
     EXPECT_EQ(after.hits - before.hits, 1u);
     EXPECT_EQ(ka.jit_kernel().fn, kb.jit_kernel().fn);
 }

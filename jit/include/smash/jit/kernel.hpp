@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "smash/ir/program.hpp"
+#include "smash/jit/cache.hpp"
 
 namespace smash::jit {
 
@@ -38,8 +39,10 @@ public:
     KernelFn fn = nullptr;
     int width = 0;
     ir::Program program;   // the optimised program this kernel runs
-    double compile_ms = 0; // lowering + LLVM optimisation + code generation
-    std::string key;       // the cache key (hash of IR, target and tier)
+    double compile_ms = 0; // time to make it ready: lowering, optimisation, code generation and
+                           // linking, or (from_disk) reading, verifying and linking its cached object
+    bool from_disk = false;
+    std::string key;       // the cache key: SHA-256 of the program text, tier, width, CPU, LLVM, smash
 
     // SoA: see KernelFn. Returns the lanes forced out of a loop at the iteration limit.
     uint64_t run_soa(const float* const* in, float* const* out, const float* uniforms, size_t n,
@@ -52,18 +55,14 @@ public:
                      size_t n) const;
 };
 
-// Compiles (or finds in the cache) the kernel for an optimised program. Thread-safe: the cache and
-// the JIT are shared by the whole process. Throws smash::Error if the width is unsupported.
+// Compiles the kernel for an optimised program, or finds it: kept in this process, or as a verified
+// object in the disk cache (smash/jit/cache.hpp). Thread-safe: the caches and the JIT are shared by
+// the whole process. Throws smash::Error if the width is unsupported.
 std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Options& options = {});
 
 // Compiles several programs at once, in parallel threads (a vertex and fragment shader pair
 // costs about one compile instead of two). Results in the programs' order.
 std::vector<std::shared_ptr<const Kernel>> compile_all(const std::vector<const ir::Program*>& programs,
                                                        const Options& options = {});
-
-struct CacheStats {
-    size_t hits = 0, misses = 0;
-};
-CacheStats cache_stats();
 
 }  // namespace smash::jit

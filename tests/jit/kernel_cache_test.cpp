@@ -1,0 +1,316 @@
+// The persistent kernel cache (jit/disk_cache.cpp): hits skip LLVM, every kind of damaged or
+// foreign entry is refused and replaced, processes share a directory, the cap evicts the least
+// recently used entries, and an unsafe directory is refused.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cache_programs.hpp"
+#include "smash/atomic_file.hpp"
+#include "smash/jit/cache.hpp"
+#include "smash/jit/kernel.hpp"
+
+namespace smash::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh cache directory for one test, restored to the previous settings afterwards.
+class KernelCache : public testing::Test {
+protected:
+    void SetUp() override {
+        saved_ = jit::cache_options();
+        char pattern[] = "/tmp/smash-cache-test-XXXXXX";
+        ASSERT_NE(mkdtemp(pattern), nullptr);
+        dir_ = pattern;
+        use(dir_);
+    }
+    void TearDown() override {
+        jit::set_cache_options(saved_);
+        jit::forget_process_kernels();
+        std::error_code ec;
+        fs::permissions(dir_, fs::perms::owner_all, ec);
+        fs::remove_all(dir_, ec);
+    }
+    void use(const std::string& dir, uint64_t max_bytes = 256ull << 20) {
+        jit::CacheOptions o;
+        o.directory = dir;
+        o.max_bytes = max_bytes;
+        jit::set_cache_options(o);
+        jit::forget_process_kernels();
+    }
+    std::vector<std::string> entries() const {
+        std::vector<std::string> out;
+        for (const jit::CacheEntryInfo& e : jit::scan_cache(dir_)) out.push_back(e.file);
+        return out;
+    }
+    // Runs a kernel for cache_program(k) on a few lanes and compares with the formula in double.
+    static void expect_correct(const jit::Kernel& kernel, float k) {
+        float x[5] = {0.5f, -1.25f, 3.0f, 0.0f, 100.0f}, y[5] = {4.0f, -9.0f, 0.25f, 2.0f, 1e-30f}, o[5] = {};
+        const float* in[2] = {x, y};
+        float* out[1] = {o};
+        kernel.run_soa(in, out, nullptr, 5);
+        for (int l = 0; l < 5; ++l) {
+            const double want = std::sin(double(x[l]) * k) + std::sqrt(std::fabs(double(y[l]))) * k;
+            EXPECT_NEAR(o[l], want, 1e-5 * (1 + std::fabs(want))) << "lane " << l;
+        }
+    }
+    std::string dir_;
+    jit::CacheOptions saved_;
+};
+
+TEST_F(KernelCache, HitSkipsLLVMAndRunsTheSameCode) {
+    const ir::Program p = cache_program(1.5f);
+    const jit::CacheStats s0 = jit::cache_stats();
+    const auto compiled = jit::compile(p);
+    const jit::CacheStats s1 = jit::cache_stats();
+    EXPECT_EQ(s1.misses - s0.misses, 1u);
+    EXPECT_EQ(s1.stored - s0.stored, 1u);
+    EXPECT_FALSE(compiled->from_disk);
+    ASSERT_EQ(entries().size(), 1u);
+
+    jit::forget_process_kernels();
+    const auto loaded = jit::compile(p);
+    const jit::CacheStats s2 = jit::cache_stats();
+    EXPECT_EQ(s2.misses, s1.misses) << "a disk hit must not run LLVM";
+    EXPECT_EQ(s2.disk_hits - s1.disk_hits, 1u);
+    EXPECT_TRUE(loaded->from_disk);
+    EXPECT_NE(loaded->fn, compiled->fn);
+    expect_correct(*loaded, 1.5f);
+    // Bit for bit the same results as the kernel LLVM compiled.
+    std::vector<float> x(1000), y(1000), a(1000), b(1000);
+    for (int i = 0; i < 1000; ++i) x[i] = std::ldexp(float(i) - 500.5f, i % 40 - 20), y[i] = float(i) * 0.37f - 100;
+    const float* in[2] = {x.data(), y.data()};
+    float* oa[1] = {a.data()};
+    float* ob[1] = {b.data()};
+    compiled->run_soa(in, oa, nullptr, 1000);
+    loaded->run_soa(in, ob, nullptr, 1000);
+    for (int i = 0; i < 1000; ++i) EXPECT_EQ(std::bit_cast<uint32_t>(a[i]), std::bit_cast<uint32_t>(b[i])) << i;
+}
+
+TEST_F(KernelCache, ShadersDifferingOnlyInNameShareAnEntry) {
+    jit::compile(cache_program(2.0f, "first"));
+    jit::forget_process_kernels();
+    const auto second = jit::compile(cache_program(2.0f, "second"));
+    EXPECT_TRUE(second->from_disk);
+    EXPECT_EQ(entries().size(), 1u);
+    // Another tier or width is another kernel.
+    jit::compile(cache_program(2.0f, "first", ir::Tier::Fast));
+    EXPECT_EQ(entries().size(), 2u);
+    if (jit::width_supported(4) && jit::host_width() != 4) {
+        jit::Options o;
+        o.width = 4;
+        jit::compile(cache_program(2.0f), o);
+        EXPECT_EQ(entries().size(), 3u);
+    }
+}
+
+// Each way an entry can go wrong: refused (counted), recompiled (a correct kernel), and replaced
+// by a good entry.
+TEST_F(KernelCache, DamagedAndForeignEntriesAreRefusedAndReplaced) {
+    const std::vector<std::pair<const char*, std::function<void(std::string&, const std::string&)>>> damage = {
+        {"flip a byte of the object", [](std::string& b, const std::string&) { b[b.size() - 100] ^= 0x10; }},
+        {"flip a byte of the key", [](std::string& b, const std::string&) { b[b.find("\nkey ") + 7] ^= 1; }},
+        {"cut the file", [](std::string& b, const std::string&) { b.resize(b.size() / 2); }},
+        {"cut to nothing", [](std::string& b, const std::string&) { b.clear(); }},
+        {"append bytes", [](std::string& b, const std::string&) { b += "extra"; }},
+        {"change the CPU field", [](std::string& b, const std::string&) {
+             const size_t at = b.find("\ncpu ") + 5;
+             b.insert(at, "other-");
+         }},
+        {"change the LLVM field", [](std::string& b, const std::string&) {
+             const size_t at = b.find("\nllvm ") + 6;
+             b[at] = b[at] == '9' ? '8' : '9';
+         }},
+        {"a newer format", [](std::string& b, const std::string&) { b[b.find('\n') - 1] = '2'; }},
+        {"another entry's contents", [](std::string& b, const std::string& other) { b = other; }},
+    };
+    // A second entry to swap in.
+    jit::compile(cache_program(7.0f));
+    ASSERT_EQ(entries().size(), 1u);
+    const std::string other = read_file(entries()[0], "entry", 1u << 26);
+
+    for (const auto& [what, hurt] : damage) {
+        SCOPED_TRACE(what);
+        const float k = 3.0f;
+        use(dir_);
+        fs::remove_all(dir_);
+        fs::create_directory(dir_);
+        jit::compile(cache_program(k));
+        ASSERT_EQ(entries().size(), 1u);
+        const std::string path = entries()[0];
+        std::string bytes = read_file(path, "entry", 1u << 26);
+        const std::string good = bytes;
+        hurt(bytes, other);
+        ASSERT_NE(bytes, good);
+        write_file_atomically(path, bytes, "entry");
+
+        jit::forget_process_kernels();
+        const jit::CacheStats before = jit::cache_stats();
+        const auto kernel = jit::compile(cache_program(k));
+        const jit::CacheStats after = jit::cache_stats();
+        EXPECT_EQ(after.refused - before.refused, 1u) << after.last_problem;
+        EXPECT_EQ(after.misses - before.misses, 1u);
+        EXPECT_EQ(after.disk_hits, before.disk_hits);
+        EXPECT_FALSE(kernel->from_disk);
+        expect_correct(*kernel, k);
+        // Replaced by a good entry, which the next process loads.
+        const std::vector<jit::CacheEntryInfo> scan = jit::verify_cache(dir_);
+        ASSERT_EQ(scan.size(), 1u);
+        EXPECT_TRUE(scan[0].valid && !scan[0].foreign) << scan[0].problem;
+        jit::forget_process_kernels();
+        EXPECT_TRUE(jit::compile(cache_program(k))->from_disk);
+    }
+}
+
+TEST_F(KernelCache, VerifyNamesWhatIsWrong) {
+    jit::compile(cache_program(1.0f));
+    jit::compile(cache_program(2.0f));
+    std::vector<std::string> files = entries();
+    ASSERT_EQ(files.size(), 2u);
+    // Swap the two entries' contents: each is intact but under the other's name.
+    const std::string a = read_file(files[0], "entry", 1u << 26), b = read_file(files[1], "entry", 1u << 26);
+    write_file_atomically(files[0], b, "entry");
+    write_file_atomically(files[1], a, "entry");
+    for (const jit::CacheEntryInfo& e : jit::verify_cache(dir_)) {
+        EXPECT_FALSE(e.valid);
+        EXPECT_NE(e.problem.find("file name"), std::string::npos) << e.problem;
+    }
+    write_file_atomically(files[0], a, "entry");
+    std::string cpu = b;
+    cpu.insert(cpu.find("\ncpu ") + 5, "other-");
+    write_file_atomically(files[1], cpu, "entry");
+    const std::vector<jit::CacheEntryInfo> scan = jit::verify_cache(dir_);
+    EXPECT_TRUE(scan[0].valid && !scan[0].foreign) << scan[0].problem;
+    EXPECT_TRUE(scan[1].valid && scan[1].foreign);
+    EXPECT_NE(scan[1].problem.find("another CPU"), std::string::npos) << scan[1].problem;
+    EXPECT_EQ(jit::clear_cache(dir_), 2u);
+    EXPECT_TRUE(entries().empty());
+}
+
+TEST_F(KernelCache, CapEvictsTheLeastRecentlyUsed) {
+    jit::compile(cache_program(0.5f));
+    const uint64_t entry = jit::scan_cache(dir_).at(0).bytes;
+    // Room for about four entries; the first one is used again before the others come.
+    use(dir_, entry * 4 + entry / 2);
+    const std::string first = entries().at(0);
+    for (int i = 1; i <= 8; ++i) {
+        jit::compile(cache_program(0.5f + float(i)));
+        jit::forget_process_kernels();
+        EXPECT_TRUE(jit::compile(cache_program(0.5f))->from_disk) << "the entry in use was evicted at " << i;
+    }
+    uint64_t total = 0;
+    for (const jit::CacheEntryInfo& e : jit::scan_cache(dir_)) total += e.bytes;
+    EXPECT_LE(total, entry * 4 + entry / 2);
+    EXPECT_GE(jit::cache_stats().evicted, 4u);
+    const std::vector<std::string> left = entries();
+    EXPECT_NE(std::find(left.begin(), left.end(), first), left.end());
+    // The newest entry is kept too.
+    jit::forget_process_kernels();
+    EXPECT_TRUE(jit::compile(cache_program(8.5f))->from_disk);
+}
+
+TEST_F(KernelCache, DirectoryWritableByOthersIsRefused) {
+    ASSERT_EQ(::chmod(dir_.c_str(), 0777), 0);
+    use(dir_);
+    const auto kernel = jit::compile(cache_program(4.0f));
+    expect_correct(*kernel, 4.0f);
+    const jit::CacheStats s = jit::cache_stats();
+    EXPECT_NE(s.disabled.find("writable by other users"), std::string::npos) << s.disabled;
+    EXPECT_NE(s.disabled.find(dir_), std::string::npos);
+    EXPECT_TRUE(entries().empty()) << "nothing may be written to an unsafe directory";
+    EXPECT_NE(jit::cache_summary().find("disk cache off"), std::string::npos);
+    ASSERT_EQ(::chmod(dir_.c_str(), 0700), 0);
+    use(dir_);
+    jit::compile(cache_program(4.0f));
+    EXPECT_EQ(entries().size(), 1u);
+}
+
+TEST_F(KernelCache, OffStoresNothing) {
+    jit::CacheOptions o;
+    o.enabled = false;
+    o.directory = dir_;
+    jit::set_cache_options(o);
+    jit::compile(cache_program(5.0f));
+    EXPECT_TRUE(entries().empty());
+    EXPECT_FALSE(jit::cache_stats().disabled.empty());
+}
+
+TEST(KernelCacheOptions, FromTheEnvironment) {
+    auto with = [](std::vector<std::pair<const char*, const char*>> env) {
+        const char* names[] = {"SMASH_CACHE", "SMASH_CACHE_DIR", "XDG_CACHE_HOME", "HOME", "SMASH_CACHE_MAX_MB"};
+        std::vector<std::pair<std::string, std::optional<std::string>>> saved;
+        for (const char* n : names) {
+            const char* v = std::getenv(n);
+            saved.push_back({n, v ? std::optional<std::string>(v) : std::nullopt});
+            unsetenv(n);
+        }
+        for (auto& [n, v] : env) setenv(n, v, 1);
+        const jit::CacheOptions o = jit::cache_options_from_environment();
+        for (auto& [n, v] : saved)
+            if (v) setenv(n.c_str(), v->c_str(), 1);
+            else unsetenv(n.c_str());
+        return o;
+    };
+    EXPECT_EQ(with({{"HOME", "/home/u"}}).directory, "/home/u/.cache/smash");
+    EXPECT_EQ(with({{"HOME", "/home/u"}, {"XDG_CACHE_HOME", "/x"}}).directory, "/x/smash");
+    EXPECT_EQ(with({{"HOME", "/home/u"}, {"XDG_CACHE_HOME", "/x"}, {"SMASH_CACHE_DIR", "/d"}}).directory, "/d");
+    EXPECT_TRUE(with({{"HOME", "/h"}}).enabled);
+    for (const char* off : {"off", "0", "false", "no"}) EXPECT_FALSE(with({{"HOME", "/h"}, {"SMASH_CACHE", off}}).enabled);
+    EXPECT_TRUE(with({{"HOME", "/h"}, {"SMASH_CACHE", "on"}}).enabled);
+    EXPECT_EQ(with({{"HOME", "/h"}}).max_bytes, 256ull << 20);
+    EXPECT_EQ(with({{"HOME", "/h"}, {"SMASH_CACHE_MAX_MB", "16"}}).max_bytes, 16ull << 20);
+    EXPECT_FALSE(with({}).enabled) << "no HOME and no directory: nowhere to cache";
+}
+
+// Cold processes of their own: two fill one directory at once, then a third finds every kernel.
+TEST_F(KernelCache, ProcessesShareOneDirectory) {
+    auto run = [&](int first, int count) {
+        const std::string cmd = "SMASH_CACHE_DIR='" + dir_ + "' " SMASH_CACHE_CHILD " " + std::to_string(first) + " " +
+                                std::to_string(count);
+        FILE* pipe = ::popen(cmd.c_str(), "r");
+        return pipe;
+    };
+    auto finish = [](FILE* pipe, size_t out[5]) {
+        const int got = std::fscanf(pipe, "%zu %zu %zu %zu %zu", &out[0], &out[1], &out[2], &out[3], &out[4]);
+        const int status = ::pclose(pipe);
+        EXPECT_EQ(got, 5);
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    };
+    size_t a[5] = {}, b[5] = {}, c[5] = {};
+    FILE* pa = run(0, 12);
+    FILE* pb = run(0, 12);  // the same kernels, at the same time
+    ASSERT_TRUE(pa && pb);
+    finish(pa, a);
+    finish(pb, b);
+    EXPECT_EQ(a[2] + b[2], 0u) << "a half-written entry was seen";
+    EXPECT_EQ(a[0] + a[1], 12u);
+    EXPECT_EQ(b[0] + b[1], 12u);
+    const std::vector<jit::CacheEntryInfo> scan = jit::verify_cache(dir_);
+    EXPECT_EQ(scan.size(), 12u);
+    for (const jit::CacheEntryInfo& e : scan) EXPECT_TRUE(e.valid && !e.foreign) << e.file << ": " << e.problem;
+    for (const auto& f : fs::directory_iterator(dir_))
+        EXPECT_EQ(f.path().extension(), ".smk") << "left behind: " << f.path();
+    FILE* pc = run(0, 12);
+    ASSERT_TRUE(pc);
+    finish(pc, c);
+    EXPECT_EQ(c[0], 0u) << "a warm cache compiles nothing";
+    EXPECT_EQ(c[1], 12u);
+}
+
+}  // namespace
+}  // namespace smash::test
