@@ -40,6 +40,7 @@ add_library(smash::smash ALIAS smash)
 target_link_libraries(smash INTERFACE smash_pipeline smash_frontend smash_jit smash_ir)
 set_target_properties(smash PROPERTIES EXPORT_NAME smash)
 
+add_subdirectory(tools)
 if(SMASH_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -51,7 +51,7 @@ struct Options {
     std::optional<glm::vec3> eye, target;
     std::optional<float> fov;
     std::string out;
-    bool preview = false, list = false, help = false;
+    bool preview = false, list = false, help = false, stats = false;
 };
 
 void print_help(FILE* f) {
@@ -75,6 +75,7 @@ void print_help(FILE* f) {
                  "                      N > 1); anything else is a directory, created if missing, that gets\n"
                  "                      DIR/SCENE_0000.exr ... (default: out/SCENE.exr for one frame, out/ for more)\n"
                  "  --preview           also write a tone-mapped PNG preview beside each EXR\n"
+                 "  --stats             print the kernel caches' counters at the end (compiled, loaded, reused)\n"
                  "  --list              list the scenes and exit\n"
                  "  --help              show this help and exit\n"
                  "\n"
@@ -140,6 +141,7 @@ Options parse(int argc, char** argv) {
         if (arg == "--help" || arg == "-h") no_value(), o.help = true;
         else if (arg == "--list") no_value(), o.list = true;
         else if (arg == "--preview") no_value(), o.preview = true;
+        else if (arg == "--stats") no_value(), o.stats = true;
         else if (arg == "--width") o.width = int(parse_int(arg, need(), 1, 16384));
         else if (arg == "--height") o.height = int(parse_int(arg, need(), 1, 16384));
         else if (arg == "--frames") o.frames = int(parse_int(arg, need(), 1, 1000000));
@@ -316,6 +318,7 @@ int run(const Options& o) {
     const double total = seconds_since(start);
     std::printf("%d of %d frame(s) in %.2f s (%.2f ms/frame rendering, %.2f frames/s overall)\n", done, o.frames,
                 total, done ? render_s * 1e3 / done : 0.0, done && total > 0 ? done / total : 0.0);
+    if (o.stats) std::printf("%s\n", jit::cache_summary().c_str());
     if (g_interrupted && done < o.frames) {
         std::printf("interrupted: stopped after %d frame(s); finished frames kept\n", done);
         return 130;

@@ -25,8 +25,9 @@ smash_test_binary(jit)
 # A cold process of its own for the kernel cache tests (several fill one directory at once).
 add_executable(smash_cache_child jit/cache_child.cpp)
 target_link_libraries(smash_cache_child PRIVATE smash::jit)
-target_compile_definitions(smash_jit_tests PRIVATE SMASH_CACHE_CHILD="$<TARGET_FILE:smash_cache_child>")
-add_dependencies(smash_jit_tests smash_cache_child)
+target_compile_definitions(smash_jit_tests PRIVATE SMASH_CACHE_CHILD="$<TARGET_FILE:smash_cache_child>"
+                                                   SMASH_CACHE_TOOL="$<TARGET_FILE:smash-cache>")
+add_dependencies(smash_jit_tests smash_cache_child smash-cache)
 smash_test_binary(pipeline)
 # The rasterizer's baseline copy (x86-64 without AVX), which AVX2 and AVX-512 machines never pick.
 add_test(NAME Pipeline.BaselineRasterizer COMMAND smash_pipeline_tests)

@@ -312,5 +312,36 @@ TEST_F(KernelCache, ProcessesShareOneDirectory) {
     EXPECT_EQ(c[1], 12u);
 }
 
+// The smash-cache command on a directory with one good and one damaged entry.
+TEST_F(KernelCache, ToolVerifiesAndClears) {
+    auto tool = [&](const std::string& args, std::string& out) {
+        FILE* pipe = ::popen((std::string(SMASH_CACHE_TOOL) + " --dir '" + dir_ + "' " + args + " 2>&1").c_str(), "r");
+        out.clear();
+        char buf[512];
+        while (pipe && std::fgets(buf, sizeof buf, pipe)) out += buf;
+        const int status = pipe ? ::pclose(pipe) : -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    };
+    jit::compile(cache_program(1.0f));
+    jit::compile(cache_program(2.0f));
+    std::string out;
+    EXPECT_EQ(tool("verify", out), 0) << out;
+    EXPECT_NE(out.find("2 usable, 0 for another build or CPU, 0 damaged"), std::string::npos) << out;
+    EXPECT_EQ(tool("stats", out), 0);
+    EXPECT_NE(out.find("2 entries"), std::string::npos) << out;
+    const std::string victim = entries()[1];
+    std::string bytes = read_file(victim, "entry", 1u << 26);
+    bytes[bytes.size() / 2] ^= 0x55;
+    write_file_atomically(victim, bytes, "entry");
+    EXPECT_EQ(tool("verify", out), 1) << out;
+    EXPECT_NE(out.find(victim + ": damaged: object checksum mismatch"), std::string::npos) << out;
+    EXPECT_EQ(tool("--remove verify", out), 1) << out;
+    EXPECT_NE(out.find("(removed)"), std::string::npos) << out;
+    EXPECT_EQ(entries().size(), 1u);
+    EXPECT_EQ(tool("clear", out), 0);
+    EXPECT_TRUE(entries().empty());
+    EXPECT_EQ(tool("frobnicate", out), 2);
+}
+
 }  // namespace
 }  // namespace smash::test
