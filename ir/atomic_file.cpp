@@ -37,7 +37,9 @@ extern "C" void remove_pending_and_reraise(int sig) {
 void install_handlers() {
     static std::once_flag once;
     std::call_once(once, [] {
-        for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
+        // SIGXFSZ: a write past the file size limit ends the process by default (SIG_IGN turns
+        // it into EFBIG, which write_file_atomically reports instead).
+        for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGXFSZ}) {
             struct sigaction old {};
             if (sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL || (old.sa_flags & SA_SIGINFO)) continue;
             struct sigaction act {};

@@ -1,49 +1,55 @@
 // EXR I/O: the only file that includes OpenEXR.
 #include "smash/pipeline/exr.hpp"
 
-#include <atomic>
-#include <cstdio>
-#include <filesystem>
-#include <system_error>
-#include <unistd.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cstring>
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
+#include "smash/atomic_file.hpp"
 #include "smash/error.hpp"
+#include "smash/pipeline/image.hpp"
 
 namespace smash::pipeline {
 
-namespace fs = std::filesystem;
-
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& why, const char* fix) {
-    throw Error("cannot write EXR '" + path + "': " + why + "; " + fix);
-}
+// The file in memory. OutputFile's destructor writes the line offsets and swallows any error, so
+// the image is encoded here, where a write cannot fail but by running out of memory (remembered),
+// and only the finished bytes go to disk, through the one checked path.
+class MemoryStream : public Imf::OStream {
+public:
+    MemoryStream() : Imf::OStream("<memory>") {}
+    void write(const char c[], int n) override {
+        try {
+            if (pos_ + size_t(n) > bytes.size()) bytes.resize(pos_ + size_t(n));
+            std::memcpy(bytes.data() + pos_, c, size_t(n));
+            pos_ += size_t(n);
+        } catch (...) {
+            failed = true;
+            throw;
+        }
+    }
+    uint64_t tellp() override { return pos_; }
+    void seekp(uint64_t pos) override { pos_ = size_t(pos); }
 
-// Rejects what OpenEXR would fail on late or with an obscure message.
-void check_path(const std::string& path) {
-    if (path.empty()) fail(path, "the path is empty", "give a file name such as out/frame.exr");
-    const fs::path p(path);
-    if (!p.has_filename() || p.filename() == "." || p.filename() == "..")
-        fail(path, "the path names a directory, not a file", "add a file name such as frame.exr");
-    std::error_code ec;
-    if (fs::is_directory(p, ec)) fail(path, "it is an existing directory", "choose a file name inside it");
-    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-    if (!fs::exists(dir, ec)) fail(path, "directory '" + dir.string() + "' does not exist", "create it first");
-    if (!fs::is_directory(dir, ec)) fail(path, "'" + dir.string() + "' is not a directory", "fix the path");
-}
+    std::string bytes;
+    bool failed = false;
 
-}  // namespace
+private:
+    size_t pos_ = 0;
+};
 
-void write_exr(const std::string& path, const Framebuffer& fb, const ExrOptions& options) {
-    check_path(path);
+std::string encode(const Framebuffer& fb, const ExrOptions& options) {
     const int w = fb.width(), h = fb.height();
     const Imf::PixelType type = options.half ? Imf::HALF : Imf::FLOAT;
     Imf::Header header(w, h);
@@ -72,59 +78,136 @@ void write_exr(const std::string& path, const Framebuffer& fb, const ExrOptions&
     if (options.depth)
         frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(zbuf.data()), sizeof(float), sizeof(float) * w));
 
-    // Atomic: a temporary beside the target (same file system), renamed over it when complete.
-    static std::atomic<unsigned> serial{0};
-    const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
-    try {
-        Imf::OutputFile file(tmp.c_str(), header);
+    MemoryStream out;
+    {
+        Imf::OutputFile file(out, header);
         file.setFrameBuffer(frame);
         file.writePixels(h);
-    } catch (const std::exception& e) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        fail(path, e.what(), "check that the directory is writable and the disk has space");
     }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        fail(path, "renaming the finished temporary file failed (" + ec.message() + ")", "check permissions");
+    if (out.failed) throw std::bad_alloc();
+    return std::move(out.bytes);
+}
+
+}  // namespace
+
+void write_exr(const std::string& path, const Framebuffer& fb, const ExrOptions& options) {
+    std::string bytes;
+    try {
+        bytes = encode(fb, options);
+    } catch (const std::exception& e) {
+        throw Error("cannot write EXR '" + path + "': encoding failed (" + e.what() + "); free memory or render smaller");
+    }
+    write_file_atomically(path, bytes, "EXR");
+}
+
+namespace {
+
+[[noreturn]] void refuse(const std::string& path, const std::string& why) {
+    throw Error("cannot read EXR '" + path + "': " + why);
+}
+
+// Scan lines per chunk, and how many times at most each compression shrinks the pixel bytes
+// (0: no useful bound): zlib (deflate) at most 1032:1, PXR24 first drops a float's low byte, RLE
+// codes a run of 128 bytes in 2.
+struct Packing {
+    int lines;
+    double ratio;
+};
+Packing packing(Imf::Compression c) {
+    switch (c) {
+        case Imf::NO_COMPRESSION: return {1, 1};
+        case Imf::RLE_COMPRESSION: return {1, 64};
+        case Imf::ZIPS_COMPRESSION: return {1, 1032};
+        case Imf::ZIP_COMPRESSION: return {16, 1032};
+        case Imf::PXR24_COMPRESSION: return {16, 1032 * 4.0 / 3};
+        case Imf::DWAB_COMPRESSION: return {256, 0};
+        default: return {32, 0};  // PIZ, B44, B44A, DWAA
     }
 }
+
+// Refuses a data window that the file cannot hold or smash would not read, before anything the
+// size of the image is allocated: at most max_image_pixels, and no more than the file's bytes
+// can encode (a scan-line file stores an offset, a line number and a size per chunk, and its
+// pixels compressed at most packing().ratio times).
+void check_size(const std::string& path, const Imf::Header& header, int64_t w, int64_t h) {
+    if (w < 1 || h < 1) refuse(path, "its data window is empty (" + std::to_string(w) + " x " + std::to_string(h) + ")");
+    if (w * h > int64_t(max_image_pixels))
+        refuse(path, "it declares " + std::to_string(w) + " x " + std::to_string(h) + " pixels, more than the limit of " +
+                         std::to_string(max_image_pixels) + "; scale it down");
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0 || header.hasTileDescription()) return;
+    const Packing p = packing(header.compression());
+    int64_t pixel_bytes = 0;
+    for (auto c = header.channels().begin(); c != header.channels().end(); ++c)
+        if (c.channel().xSampling == 1 && c.channel().ySampling == 1)
+            pixel_bytes += c.channel().type == Imf::HALF ? 2 : 4;
+    const double chunks = double((h + p.lines - 1) / p.lines);
+    double need = chunks * (8 + 8 + 1);
+    if (p.ratio > 0) need = std::max(need, double(pixel_bytes) * double(w) * double(h) / p.ratio);
+    if (double(st.st_size) < need)
+        refuse(path, "it declares " + std::to_string(w) + " x " + std::to_string(h) + " pixels but holds only " +
+                         std::to_string(st.st_size) + " bytes, fewer than those pixels need (" +
+                         std::to_string(int64_t(need)) + "); the file is truncated or damaged");
+}
+
+std::string channel_list(const Imf::ChannelList& channels) {
+    std::string s;
+    for (auto c = channels.begin(); c != channels.end(); ++c) s += std::string(s.empty() ? "" : ", ") + c.name();
+    return s.empty() ? "none" : s;
+}
+
+}  // namespace
 
 ExrImage read_exr(const std::string& path) {
     ExrImage img;
     try {
         Imf::InputFile file(path.c_str());
-        const Imath::Box2i dw = file.header().dataWindow();
-        img.width = dw.max.x - dw.min.x + 1;
-        img.height = dw.max.y - dw.min.y + 1;
-        const size_t n = size_t(img.width) * img.height;
-        const Imf::Channel* r = file.header().channels().findChannel("R");
-        img.half = r && r->type == Imf::HALF;
-        const bool has_z = file.header().channels().findChannel("Z") != nullptr;
-        if (const auto* a = file.header().findTypedAttribute<Imf::StringAttribute>("smash")) img.description = a->value();
-        std::vector<float> rgba(4 * n), z(has_z ? n : 0);
+        const Imf::Header& header = file.header();
+        const Imath::Box2i dw = header.dataWindow();
+        const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+        check_size(path, header, w, h);
+        img.width = int(w);
+        img.height = int(h);
+        const size_t n = size_t(w) * size_t(h);
+        const Imf::ChannelList& channels = header.channels();
+        // Colour is R, G, B (a missing one reads 0), or else Y alone, read as grey. Chroma (RY, BY)
+        // and channels under a layer name (diffuse.R) have no single obvious meaning: refused.
+        const bool rgb = channels.findChannel("R") || channels.findChannel("G") || channels.findChannel("B");
+        const bool grey = !rgb && channels.findChannel("Y");
+        if (channels.findChannel("RY") || channels.findChannel("BY"))
+            refuse(path, "it holds luminance and chroma channels (" + channel_list(channels) +
+                             "); smash reads R, G, B (A, Z) or Y (A) images: convert it to RGB");
+        if (!rgb && !grey)
+            refuse(path, "it has no R, G, B or Y channel (channels: " + channel_list(channels) +
+                             "); smash reads R, G, B (A, Z) or Y (A) images: save the layer to read as RGB");
+        const Imf::Channel* first = channels.findChannel(grey ? "Y" : "R");
+        img.half = first && first->type == Imf::HALF;
+        const bool has_z = channels.findChannel("Z") != nullptr;
+        if (const auto* a = header.findTypedAttribute<Imf::StringAttribute>("smash")) img.description = a->value();
+        // Rows straight into place, the file's first (top) row last: slices address pixel (x, y)
+        // of the data window, so the base is shifted to make dw.min land on the top row's start.
+        img.rgba.resize(4 * n);
+        img.depth.resize(has_z ? n : 0);
+        const ptrdiff_t row = 4 * ptrdiff_t(w);
+        float* top = img.rgba.data() + (h - 1) * row;
         Imf::FrameBuffer frame;
         static const char* names[4] = {"R", "G", "B", "A"};
-        // Slices address pixel (x, y) of the data window; shift the base so that dw.min lands at 0.
-        const ptrdiff_t origin = ptrdiff_t(dw.min.y) * img.width + dw.min.x;
-        for (int c = 0; c < 4; ++c)
-            frame.insert(names[c], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgba.data() + c - 4 * origin),
-                                              4 * sizeof(float), 4 * sizeof(float) * img.width, 1, 1,
-                                              c == 3 ? 1.0 : 0.0));
-        if (has_z)
-            frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data() - origin), sizeof(float),
-                                         sizeof(float) * img.width));
+        for (int c = 0; c < 4; ++c) {
+            const char* name = grey && c == 0 ? "Y" : names[c];
+            if (grey && (c == 1 || c == 2)) continue;  // copied from Y below
+            frame.insert(name, Imf::Slice(Imf::FLOAT,
+                                          reinterpret_cast<char*>(top + c - 4 * ptrdiff_t(dw.min.x) + row * dw.min.y),
+                                          4 * sizeof(float), -row * ptrdiff_t(sizeof(float)), 1, 1, c == 3 ? 1.0 : 0.0));
+        }
+        if (has_z) {
+            float* ztop = img.depth.data() + (h - 1) * w;
+            frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(ztop - dw.min.x + w * dw.min.y),
+                                         sizeof(float), -w * ptrdiff_t(sizeof(float))));
+        }
         file.setFrameBuffer(frame);
         file.readPixels(dw.min.y, dw.max.y);
-        img.rgba.resize(4 * n);
-        img.depth.resize(z.size());
-        for (int y = 0; y < img.height; ++y) {
-            const size_t src = size_t(img.height - 1 - y) * img.width;
-            std::copy(&rgba[4 * src], &rgba[4 * src] + 4 * img.width, &img.rgba[4 * size_t(y) * img.width]);
-            if (has_z) std::copy(&z[src], &z[src] + img.width, &img.depth[size_t(y) * img.width]);
-        }
+        if (grey)
+            for (size_t i = 0; i < n; ++i) img.rgba[4 * i + 1] = img.rgba[4 * i + 2] = img.rgba[4 * i];
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {

@@ -2,17 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 
 #include <png.h>
 
+#include "smash/atomic_file.hpp"
 #include "smash/error.hpp"
 #include "smash/pipeline/exr.hpp"
 
 namespace smash::pipeline {
 
 namespace {
+
+// A PNG file read whole: 8192 x 8192 RGBA at 16 bits, stored, is 512 MiB.
+constexpr size_t max_png_file_bytes = size_t(1) << 30;
 
 bool ends_with(const std::string& s, const std::string& suffix) {
     if (s.size() < suffix.size()) return false;
@@ -21,11 +23,30 @@ bool ends_with(const std::string& s, const std::string& suffix) {
     return tail == suffix;
 }
 
+// The fewest bytes a PNG of w x h pixels can take: each row is a filter byte and at least one bit
+// per pixel (1-bit grey or palette), deflate shrinks at most 1032 times, and the signature and
+// the IHDR, IDAT and IEND chunks take 57 bytes.
+double min_png_bytes(double w, double h) { return h * (1 + std::ceil(w / 8)) / 1032 + 57; }
+
 Image read_png(const std::string& path) {
+    // Whole into memory (bounded): its size is then the size checked, not a later one.
+    const std::string file = read_file(path, "PNG image", max_png_file_bytes);
     png_image png{};
     png.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&png, path.c_str()))
+    if (!png_image_begin_read_from_memory(&png, file.data(), file.size()))
         throw Error("read_image('" + path + "'): " + png.message + "; give the path of a readable PNG file");
+    const std::string size = std::to_string(png.width) + " x " + std::to_string(png.height);
+    if (double(png.width) * png.height > double(max_image_pixels)) {
+        png_image_free(&png);
+        throw Error("read_image('" + path + "'): it declares " + size + " pixels, more than the limit of " +
+                    std::to_string(max_image_pixels) + "; scale it down");
+    }
+    if (double(file.size()) < min_png_bytes(png.width, png.height)) {
+        png_image_free(&png);
+        throw Error("read_image('" + path + "'): it declares " + size + " pixels but holds only " +
+                    std::to_string(file.size()) + " bytes, fewer than any PNG of that size; the file is truncated "
+                    "or damaged");
+    }
     // 16-bit files keep 16 bits (PNG_FORMAT_LINEAR_* reads them without gamma processing); 8-bit
     // files are read as stored bytes.
     const bool sixteen = (png.format & PNG_FORMAT_FLAG_LINEAR) != 0;
@@ -89,20 +110,13 @@ void write_png_preview(const std::string& path, const Framebuffer& fb, float exp
     png.width = static_cast<png_uint_32>(w);
     png.height = static_cast<png_uint_32>(h);
     png.format = PNG_FORMAT_RGBA;
-    const std::filesystem::path target(path), dir = target.parent_path().empty() ? "." : target.parent_path();
-    if (!std::filesystem::is_directory(dir))
-        throw Error("write_png_preview('" + path + "'): the folder '" + dir.string() + "' does not exist; create it first");
-    const std::string temp = path + ".tmp";
-    if (!png_image_write_to_file(&png, temp.c_str(), 0, bytes.data(), 0, nullptr)) {
-        std::remove(temp.c_str());
+    // Encoded in memory (PNG_IMAGE_PNG_SIZE_MAX bounds the compressed size), then written whole.
+    std::string file(PNG_IMAGE_PNG_SIZE_MAX(png), '\0');
+    png_alloc_size_t used = file.size();
+    if (!png_image_write_to_memory(&png, file.data(), &used, 0, bytes.data(), 0, nullptr))
         throw Error("write_png_preview('" + path + "'): " + png.message);
-    }
-    std::error_code ec;
-    std::filesystem::rename(temp, target, ec);
-    if (ec) {
-        std::remove(temp.c_str());
-        throw Error("write_png_preview('" + path + "'): " + ec.message());
-    }
+    file.resize(used);
+    write_file_atomically(path, file, "PNG preview");
 }
 
 }  // namespace smash::pipeline

@@ -15,9 +15,10 @@ namespace smash {
 //  - every write is checked, the file is fsync'ed, closed (checked) and its size read back;
 //  - only then is it renamed over `path`, and the directory fsync'ed;
 //  - on any failure the temporary is removed and smash::Error names `what`, the path, the cause
-//    and the fix; SIGTERM, SIGINT or SIGHUP while a write is in flight remove the temporary
-//    too (where the host has left that signal's default action), then end the process as the
-//    signal would.
+//    and the fix; SIGTERM, SIGINT, SIGHUP or SIGXFSZ (past the file size limit) while a write
+//    is in flight remove the temporary too (where the host has left that signal's default
+//    action), then end the process as the signal would. A program that ignores SIGXFSZ gets
+//    the write's EFBIG as an Error instead.
 // `mode` is the new file's permission bits (before the umask). Thread-safe.
 void write_file_atomically(const std::string& path, std::string_view bytes, const char* what,
                            unsigned mode = 0644);

@@ -14,9 +14,10 @@ struct ExrOptions {
     std::string description;   // the "smash" header attribute: scene and render settings
 };
 
-// Writes RGBA (and Z) with the framebuffer's bottom row as the image's last scan line. Atomic:
-// the image goes to a temporary file beside `path` that is renamed over it once complete, so a
-// failure never leaves a truncated file. Throws smash::Error naming the path and the cause.
+// Writes RGBA (and Z) with the framebuffer's bottom row as the image's last scan line. Encoded
+// in memory, then written with write_file_atomically: `path` holds its previous file or the whole
+// new one, never a truncated one (a full disk, a kill). Throws smash::Error naming the path and
+// the cause.
 void write_exr(const std::string& path, const Framebuffer& fb, const ExrOptions& options = {});
 
 struct ExrImage {
@@ -26,7 +27,11 @@ struct ExrImage {
     bool half = false;         // the R channel's pixel type
     std::string description;   // the "smash" attribute, empty if absent
 };
-// Reads an EXR file written by write_exr (or any RGBA EXR). Throws smash::Error.
+// Reads an EXR file written by write_exr, or any EXR with R, G, B (a missing one reads 0, A 1)
+// or with Y (read as grey into R, G and B). Throws smash::Error naming the file: for chroma (RY,
+// BY), a layer without top-level colour (diffuse.R), no colour at all (only Z, listing the
+// channels), and a data window over max_image_pixels (image.hpp) or larger than the file's bytes
+// can encode, refused before it is allocated.
 ExrImage read_exr(const std::string& path);
 
 }  // namespace smash::pipeline
