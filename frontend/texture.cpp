@@ -41,6 +41,11 @@ struct Entry {
 struct Registry {
     std::mutex mutex;
     std::unordered_map<uint32_t, Entry> entries;
+    // The uploads of destroyed textures. A uniform snapshot (ShaderKernel::uniforms) holds the
+    // address of an upload's descriptor, not a reference the registry could count, so a kernel
+    // run with a snapshot taken before the texture was destroyed must still find its texels:
+    // they stay here, as a reloaded texture's earlier uploads stay in Entry::retired.
+    std::vector<std::shared_ptr<Storage>> destroyed;
     uint32_t next_id = 1;
 };
 
@@ -112,7 +117,12 @@ uint32_t texture_create(ir::TextureKind kind, int channels, const SmSampler& sam
 void texture_destroy(uint32_t id) {
     Registry& r = registry();
     std::lock_guard lock(r.mutex);
-    r.entries.erase(id);
+    auto it = r.entries.find(id);
+    if (it == r.entries.end()) return;
+    Entry& e = it->second;
+    if (e.current) r.destroyed.push_back(std::move(e.current));
+    for (std::shared_ptr<Storage>& s : e.retired) r.destroyed.push_back(std::move(s));
+    r.entries.erase(it);
 }
 
 void texture_load(uint32_t id, int width, int height, int depth, const float* texels) {

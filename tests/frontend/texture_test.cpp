@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <random>
 
 #include <smash/smash.hpp>
@@ -568,4 +569,38 @@ TEST(Noise, FractalSumsSignedOctaves) {
         for (int i = 0; i < 3; ++i) e += std::pow(0.5, i) * ir::reference_noise(in[0][l] * (1 << i), in[1][l] * (1 << i), 0);
         EXPECT_NEAR(out[0][l], e, 4 * 0x1p-20);
     }
+}
+
+// A uniform snapshot holds the address of the texture's upload; destroying the texture must not
+// pull the texels from under it (they were 4 MB: unmapped when freed, so a read faulted).
+TEST(Texture, ASnapshotOutlivesTheTextureItSamples) {
+    const SmSampler nearest = SmSampler::with(Wrap::Clamp, Filter::Nearest, MipFilter::None);
+    auto doomed = std::make_unique<SmTexture2D<1>>("doomed", nearest);
+    const int n = 1024;
+    std::vector<float> texels(size_t(n) * n);
+    for (size_t i = 0; i < texels.size(); ++i) texels[i] = float(i % 977);
+    doomed->load(texels.data(), n, n);
+    SmShader s = SmBeginShader(0, "samples_doomed");
+    {
+        SmInputTexCoord2f uv;
+        SmOutputColor1f c;
+        c = (*doomed)[uv];
+    }
+    SmEndShader();
+    const ShaderKernel k = s.compile();
+    const std::vector<float> u = k.uniforms();
+    std::vector<float> x(64), y(64), before(64), after(64, -1.0f);
+    for (int i = 0; i < 64; ++i) x[i] = (i * 16 + 0.5f) / n, y[i] = (i * 7 + 0.5f) / n;
+    const float* in[] = {x.data(), y.data()};
+    float* out_before[] = {before.data()};
+    k.run(in, out_before, 64, u.data());
+    doomed.reset();
+    SmTexture2D<1> other("other", nearest);  // takes the freed memory if anything was freed
+    std::vector<float> zeros(size_t(n) * n, 0.0f);
+    other.load(zeros.data(), n, n);
+    float* out_after[] = {after.data()};
+    k.run(in, out_after, 64, u.data());
+    EXPECT_EQ(after, before);
+    EXPECT_EQ(before[1], texels[size_t(7) * n + 16]);
+    EXPECT_THROW(k.uniforms(), Error) << "a new snapshot names the destroyed texture";
 }
