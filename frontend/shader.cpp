@@ -155,9 +155,32 @@ std::vector<ShaderKernel> compile_all(const std::vector<SmShader>& shaders, cons
     return out;
 }
 
+namespace {
+
+// Loads every attribute and texture descriptor a program binds into `out` (its uniform words),
+// throwing smash::Error for a destroyed attribute or texture or a singular inverse.
+void load_bindings(const std::vector<ir::UniformBlock>& blocks, const std::vector<ir::TextureBinding>& textures,
+                   const std::string& shader, float* out) {
+    for (const ir::UniformBlock& b : blocks) detail::attribute_load(b.attribute, b.form, out + b.offset, b.words, shader);
+    // A texture's two registers hold its descriptor's address.
+    for (const ir::TextureBinding& t : textures) {
+        const ir::TextureData* d = detail::texture_descriptor(t.texture, shader);
+        std::memcpy(out + t.offset, &d, sizeof d);
+    }
+}
+
+}  // namespace
+
+void SmShader::check_bindings() const {
+    const ir::Program& p = program();
+    std::vector<float> scratch(p.uniform_words());
+    load_bindings(p.uniforms, p.textures, p.name, scratch.data());
+}
+
 void SmBindShader(const SmShader& shader) {
-    const ShaderKernel k = shader.compile();
-    (void)k.uniforms();  // loads (and checks) every attribute the shader uses
+    // The mistakes show where they are made; the kernels are compiled when a pipeline links the
+    // bound stages (only what they need of them).
+    shader.check_bindings();
     Bound& b = bound();
     std::lock_guard lock(b.mutex);
     b.by_depth[shader.depth()] = shader;
@@ -175,20 +198,19 @@ SmShader bound_shader(int depth, uint64_t* version) {
 ShaderKernel::ShaderKernel(std::shared_ptr<const jit::Kernel> kernel, const ir::Program& program)
     : kernel_(std::move(kernel)), blocks_(program.uniforms), textures_(program.textures) {}
 
+bool ShaderKernel::upgrade() {
+    std::shared_ptr<const jit::Kernel> next = kernel_->successor();
+    if (!next) return false;
+    kernel_ = std::move(next);
+    return true;
+}
+
 std::vector<float> ShaderKernel::uniforms() const {
     std::vector<float> u(uniform_words());
     load_uniforms(u.data());
     return u;
 }
 
-void ShaderKernel::load_uniforms(float* out) const {
-    for (const ir::UniformBlock& b : blocks_)
-        detail::attribute_load(b.attribute, b.form, out + b.offset, b.words, kernel_->program.name);
-    // A texture's two registers hold its descriptor's address.
-    for (const ir::TextureBinding& t : textures_) {
-        const ir::TextureData* d = detail::texture_descriptor(t.texture, kernel_->program.name);
-        std::memcpy(out + t.offset, &d, sizeof d);
-    }
-}
+void ShaderKernel::load_uniforms(float* out) const { load_bindings(blocks_, textures_, kernel_->program.name, out); }
 
 }  // namespace smash

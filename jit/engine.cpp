@@ -156,7 +156,7 @@ const std::string& Engine::llvm_version() const {
     return version;
 }
 
-std::string Engine::compile_object(llvm::Module& module, const std::string& symbol) {
+std::string Engine::compile_object(llvm::Module& module, const std::string& symbol, bool quick) {
     // A target machine per call: LLVM's pass pipeline and target machines are not shared across
     // threads, and creating one costs well under a millisecond.
     std::unique_ptr<llvm::TargetMachine> tm;
@@ -164,6 +164,9 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
         std::lock_guard lock(mutex_);
         tm = unwrap(jtmb_->createTargetMachine(), "creating a target machine");
     }
+    // Quick: FastISel and the fast register allocator. Neither changes a result: the IR has no
+    // fast-math flags, and instruction selection maps each IEEE operation to the same one.
+    if (quick) tm->setOptLevel(llvm::CodeGenOptLevel::None);
     module.setDataLayout(tm->createDataLayout());
     module.setTargetTriple(tm->getTargetTriple().str());
     if (std::getenv("SMASH_VERIFY_LLVM") && llvm::verifyModule(module, &llvm::errs()))
@@ -179,7 +182,7 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
     pb.registerFunctionAnalyses(fam);
     pb.registerLoopAnalyses(lam);
     pb.crossRegisterProxies(lam, fam, cgam, mam);
-    pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O3).run(module, mam);
+    pb.buildPerModuleDefaultPipeline(quick ? llvm::OptimizationLevel::O1 : llvm::OptimizationLevel::O3).run(module, mam);
 
     if (std::getenv("SMASH_DUMP_LLVM")) {
         std::lock_guard lock(mutex_);

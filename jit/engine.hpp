@@ -22,9 +22,9 @@ public:
     const std::string& features() const { return features_; }
     bool has_feature(const std::string& f) const;
     const std::string& llvm_version() const;
-    // Optimises the module (new pass manager, O3) and generates its relocatable object.
-    // Thread-safe; calls from different threads compile in parallel.
-    std::string compile_object(llvm::Module& module, const std::string& symbol);
+    // Optimises the module and generates its relocatable object. Thread-safe; calls from different
+    // threads compile in parallel. `quick`: the first tier's cheap pipeline (see kernel.hpp).
+    std::string compile_object(llvm::Module& module, const std::string& symbol, bool quick = false);
     // Links an object (compiled here or loaded from the disk cache) into a JITDylib of its own,
     // named `name` for profilers, and returns the address of `symbol`. Thread-safe.
     void* link(const std::string& object, const std::string& name, const std::string& symbol);

@@ -1,6 +1,9 @@
 #include "smash/jit/kernel.hpp"
 
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -24,8 +27,8 @@ namespace {
 struct ProcessCache {
     std::mutex mutex;
     std::unordered_map<std::string, std::shared_ptr<const Kernel>> kernels;
-    size_t hits = 0, disk_hits = 0, misses = 0;
-    double compile_ms = 0, link_ms = 0;
+    size_t hits = 0, disk_hits = 0, misses = 0, upgraded = 0;
+    double compile_ms = 0, link_ms = 0, background_ms = 0;
 };
 
 ProcessCache& process_cache() {
@@ -77,44 +80,179 @@ int host_width() {
     throw Error("JIT: this CPU has no SSE4.1; smash needs at least SSE4.1");
 }
 
+const char* to_string(Optimization o) {
+    switch (o) {
+    case Optimization::Auto: return "auto";
+    case Optimization::Quick: return "quick";
+    case Optimization::Full: return "full";
+    }
+    return "?";
+}
+
+Optimization effective_optimization(Optimization requested) {
+    static const std::optional<Optimization> forced = []() -> std::optional<Optimization> {
+        const char* v = std::getenv("SMASH_JIT_OPT");
+        if (!v || !*v) return std::nullopt;
+        const std::string s = v;
+        if (s == "quick") return Optimization::Quick;
+        if (s == "full") return Optimization::Full;
+        if (s == "auto") return Optimization::Auto;
+        std::fprintf(stderr, "smash: SMASH_JIT_OPT='%s' is not quick, full or auto; ignored\n", v);
+        return std::nullopt;
+    }();
+    return forced.value_or(requested);
+}
+
+std::shared_ptr<const Kernel> Kernel::successor() const {
+    std::lock_guard lock(successor_mutex_);
+    return successor_;
+}
+
+void Kernel::set_successor(std::shared_ptr<const Kernel> next) const {
+    std::lock_guard lock(successor_mutex_);
+    successor_ = std::move(next);
+}
+
+namespace {
+
+// A kernel's code: the disk cache's verified object when there is one (and `use_disk`), else
+// LLVM's at `level` (Quick or Full); Full objects are stored for later processes.
+std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& key, Optimization level, bool use_disk) {
+    Engine& engine = Engine::get();
+    // The kernel's name for profilers: shader, width, precision tier and optimisation.
+    const std::string name =
+        p.name + ".w" + std::to_string(width) + "." + ir::to_string(p.tier) + (level == Optimization::Quick ? ".quick" : "");
+    const char* symbol = "smash_kernel";
+    const auto start = std::chrono::steady_clock::now();
+    auto kernel = std::make_shared<Kernel>();
+    kernel->width = width;
+    kernel->program = p;
+    kernel->key = key.hex;
+    disk::Cache& store = disk::Cache::get();
+    std::optional<std::string> object = use_disk && !inspecting_compiles() ? store.load(key) : std::nullopt;
+    kernel->from_disk = object.has_value();
+    kernel->optimization = object ? Optimization::Full : level;
+    if (!object) {
+        LoweredModule lowered = lower_program(p, width, symbol, engine.cpu(), engine.features());
+        object = engine.compile_object(*lowered.module, name, level == Optimization::Quick);
+        if (level == Optimization::Full) store.store(key, *object);
+    }
+    kernel->fn = reinterpret_cast<KernelFn>(engine.link(*object, name, symbol));
+    kernel->compile_ms = ms_since(start);
+    return kernel;
+}
+
+// The Full compiles that Optimization::Auto leaves for later, one at a time in a thread of their
+// own. Constructed after the engine and the caches (on the first Auto compile) and so destroyed
+// before them: its destructor drops the jobs not started and waits for the one running.
+class Background {
+public:
+    static Background& get() {
+        static Background b;
+        return b;
+    }
+    void enqueue(std::shared_ptr<const Kernel> quick, disk::Key key) {
+        std::lock_guard lock(mutex_);
+        if (!thread_.joinable()) thread_ = std::thread([this] { work(); });
+        jobs_.push_back({std::move(quick), std::move(key)});
+        wake_.notify_all();
+    }
+    void wait_idle() {
+        std::unique_lock lock(mutex_);
+        idle_.wait(lock, [&] { return jobs_.empty() && !busy_; });
+    }
+    ~Background() {
+        {
+            std::lock_guard lock(mutex_);
+            stop_ = true;
+            jobs_.clear();
+            wake_.notify_all();
+        }
+        if (thread_.joinable()) thread_.join();
+    }
+
+private:
+    struct Job {
+        std::shared_ptr<const Kernel> quick;
+        disk::Key key;
+    };
+    void work() {
+        std::unique_lock lock(mutex_);
+        for (;;) {
+            wake_.wait(lock, [&] { return stop_ || !jobs_.empty(); });
+            if (stop_) return;
+            Job job = std::move(jobs_.front());
+            jobs_.pop_front();
+            busy_ = true;
+            lock.unlock();
+            try {
+                // Another process may have stored it meanwhile: then it is loaded, not compiled.
+                std::shared_ptr<Kernel> full = build(job.quick->program, job.quick->width, job.key, Optimization::Full, true);
+                ProcessCache& c = process_cache();
+                {
+                    std::lock_guard cache_lock(c.mutex);
+                    ++c.upgraded;
+                    c.background_ms += full->compile_ms;
+                    auto it = c.kernels.find(job.key.hex);
+                    if (it != c.kernels.end() && it->second == job.quick) it->second = full;
+                }
+                job.quick->set_successor(std::move(full));
+            } catch (const std::exception&) {
+                // The Quick kernel stays in use: it gives the same results.
+            }
+            lock.lock();
+            busy_ = false;
+            idle_.notify_all();
+        }
+    }
+    std::mutex mutex_;
+    std::condition_variable wake_, idle_;
+    std::deque<Job> jobs_;
+    bool busy_ = false, stop_ = false;
+    std::thread thread_;
+};
+
+}  // namespace
+
+void wait_for_background_compiles() { Background::get().wait_idle(); }
+
 std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Options& options) {
     const int width = options.width ? options.width : host_width();
     if (!width_supported(width))
         throw Error("JIT: shader '" + optimized.name + "': SIMD width " + std::to_string(width) +
                     " is not supported on this CPU (" + host_cpu() + "); use 0 (host), or one of 4, 8, 16 the CPU runs");
-    Engine& engine = Engine::get();
+    const Optimization requested = effective_optimization(options.optimization);
     const disk::Key key = disk::make_key(identity(width), program_text(optimized));
     ProcessCache& c = process_cache();
+    std::shared_ptr<const Kernel> quick;  // found, but Full was asked for and is not ready
     {
         std::lock_guard lock(c.mutex);
         if (auto it = c.kernels.find(key.hex); it != c.kernels.end()) {
-            ++c.hits;
-            return it->second;
+            if (requested != Optimization::Full || it->second->optimization == Optimization::Full) {
+                ++c.hits;
+                return it->second;
+            }
+            quick = it->second;
         }
     }
-    // The kernel's name for profilers: shader, width and tier.
-    const std::string name = optimized.name + ".w" + std::to_string(width) + "." + ir::to_string(optimized.tier);
-    const char* symbol = "smash_kernel";
-    const auto start = std::chrono::steady_clock::now();
-    auto kernel = std::make_shared<Kernel>();
-    kernel->width = width;
-    kernel->program = optimized;
-    kernel->key = key.hex;
-    disk::Cache& store = disk::Cache::get();
-    std::optional<std::string> object = inspecting_compiles() ? std::nullopt : store.load(key);
-    kernel->from_disk = object.has_value();
-    if (!object) {
-        LoweredModule lowered = lower_program(optimized, width, symbol, engine.cpu(), engine.features());
-        object = engine.compile_object(*lowered.module, name);
-        store.store(key, *object);
+    if (quick) {
+        if (std::shared_ptr<const Kernel> next = quick->successor()) return next;
+        std::shared_ptr<const Kernel> full = build(optimized, width, key, Optimization::Full, true);
+        quick->set_successor(full);
+        std::lock_guard lock(c.mutex);
+        ++c.misses, c.compile_ms += full->compile_ms;
+        c.kernels[key.hex] = full;
+        return full;
     }
-    kernel->fn = reinterpret_cast<KernelFn>(engine.link(*object, name, symbol));
-    kernel->compile_ms = ms_since(start);
+    const Optimization level = requested == Optimization::Full ? Optimization::Full : Optimization::Quick;
+    std::shared_ptr<const Kernel> kernel = build(optimized, width, key, level, true);
     std::lock_guard lock(c.mutex);
     if (kernel->from_disk) ++c.disk_hits, c.link_ms += kernel->compile_ms;
     else ++c.misses, c.compile_ms += kernel->compile_ms;
     // Two threads may have compiled the same program at once; the first one in wins.
-    auto [it, fresh] = c.kernels.emplace(key.hex, std::move(kernel));
+    auto [it, fresh] = c.kernels.emplace(key.hex, kernel);
+    if (fresh && requested == Optimization::Auto && kernel->optimization == Optimization::Quick)
+        Background::get().enqueue(kernel, key);
     return it->second;
 }
 
@@ -142,6 +280,8 @@ CacheStats cache_stats() {
         s.misses = c.misses;
         s.compile_ms = c.compile_ms;
         s.load_ms = c.link_ms;
+        s.upgraded = c.upgraded;
+        s.background_ms = c.background_ms;
     }
     disk::Cache::get().add_stats(s);
     return s;
@@ -150,8 +290,10 @@ CacheStats cache_stats() {
 std::string cache_summary() {
     const CacheStats s = cache_stats();
     char line[512];
-    std::snprintf(line, sizeof line, "kernels: %zu compiled (%.1f ms), %zu from disk (%.2f ms), %zu reused in process",
-                  s.misses, s.compile_ms, s.disk_hits, s.load_ms, s.hits);
+    std::snprintf(line, sizeof line,
+                  "kernels: %zu compiled (%.1f ms), %zu from disk (%.2f ms), %zu reused in process, %zu optimised in "
+                  "the background (%.1f ms)",
+                  s.misses, s.compile_ms, s.disk_hits, s.load_ms, s.hits, s.upgraded, s.background_ms);
     std::string out = line;
     if (!s.disabled.empty()) return out + "; disk cache off (" + s.disabled + ")";
     out += "; disk cache " + s.directory + ": " + std::to_string(s.stored) + " stored";

@@ -115,8 +115,7 @@ void Context::clear(bool color, bool depth) {
 }
 
 void Context::bind(const SmShader& shader) {
-    const ShaderKernel k = shader.compile();
-    (void)k.uniforms();  // loads (and checks) every attribute the shader uses, as SmBindShader
+    shader.check_bindings();  // as SmBindShader; the kernels come when the stages are linked
     impl_->sync_programs();  // earlier SmBindShader calls must not override this binding later
     impl_->send_program(shader.depth(), shader);
 }

@@ -67,6 +67,13 @@ ir::Program without_outputs(const ir::Program& p, const std::set<int>& drop, std
     return q;
 }
 
+// Kernels compiled quickly for a first draw give way to their optimised builds between draws (the
+// same results bit for bit, so a frame does not depend on when the swap happens).
+void upgrade_kernels(Link& l) {
+    for (ShaderKernel& k : l.vertex_kernels) k.upgrade();
+    if (l.fragment) l.fragment->upgrade();
+}
+
 }  // namespace
 
 void ContextImpl::send_program(int depth, const SmShader& shader) {
@@ -109,7 +116,12 @@ Link& ContextImpl::link() {
         shaders.push_back(s);
     }
     auto it = links.find(key);
-    if (it != links.end()) return *it->second;
+    if (it != links.end()) {
+        upgrade_kernels(*it->second);
+        return *it->second;
+    }
+    jit::Options jit_options;
+    jit_options.optimization = options.optimization;
 
     auto l = std::make_unique<Link>();
     l->shaders = shaders;
@@ -185,14 +197,14 @@ Link& ContextImpl::link() {
         for (int w = s.word; w < s.word + s.words(); ++w) used = used || read[w];
         if (!used) drop.insert(s.word), dropped += s.words();
     }
-    for (int d = 0; d + 1 < nv; ++d) l->vertex_kernels.push_back(shaders[d].compile());
+    for (int d = 0; d + 1 < nv; ++d) l->vertex_kernels.push_back(shaders[d].compile(jit_options));
     bool trimmed = false;
     std::vector<int> moved(l->vertex_out_words);
     for (int w = 0; w < l->vertex_out_words; ++w) moved[w] = w;
     if (!drop.empty()) {
         try {
             const ir::Program q = without_outputs(vs, drop, moved);
-            l->vertex_kernels.emplace_back(jit::compile(q), q);
+            l->vertex_kernels.emplace_back(jit::compile(q, jit_options), q);
             l->vertex_out_words = q.output_words();
             trimmed = true;
         } catch (const Error&) {
@@ -200,7 +212,7 @@ Link& ContextImpl::link() {
             for (int w = 0; w < l->vertex_out_words; ++w) moved[w] = w;
         }
     }
-    if (!trimmed) l->vertex_kernels.push_back(shaders[nv - 1].compile());
+    if (!trimmed) l->vertex_kernels.push_back(shaders[nv - 1].compile(jit_options));
     l->skipped_words = trimmed ? dropped : 0;
     for (int w : l->interp) l->interp_src.push_back(moved[w]);
     // With depth and position passing through, the compositor takes both from the rasterizer: the
@@ -217,9 +229,9 @@ Link& ContextImpl::link() {
             l->color_out = out_moved[l->color_out];
             l->depth_out = l->pos_out = -1;
         }
-        l->fragment = std::make_shared<ShaderKernel>(jit::compile(q), q);
+        l->fragment = std::make_shared<ShaderKernel>(jit::compile(q, jit_options), q);
     } else {
-        l->fragment = std::make_shared<ShaderKernel>(shaders[nv].compile());
+        l->fragment = std::make_shared<ShaderKernel>(shaders[nv].compile(jit_options));
     }
     return *links.emplace(key, std::move(l)).first->second;
 }

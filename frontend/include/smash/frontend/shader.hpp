@@ -48,6 +48,10 @@ public:
     // section 7). A noise of the same character, not the same values.
     SmShader with_noise_in_textures() const;
 
+    // Loads every attribute and texture the shader uses, as binding it does: throws smash::Error
+    // for a destroyed one or a singular matrix bound as an inverse.
+    void check_bindings() const;
+
     // The shader's kernel for the host (or options.width); compiled once per width and tier.
     ShaderKernel compile(const jit::Options& options = {}) const;
 
@@ -62,8 +66,9 @@ private:
 SmShader SmBeginShader(int depth, const char* name = nullptr);
 // Ends the capture: parses the statements, optimises, verifies. Throws smash::Error on misuse.
 void SmEndShader();
-// Binds a shader to its depth: compiles its kernel and loads its attributes' current values.
-// Every pipeline::Context draws with it from its next draw on (the paper's one pipeline), until
+// Binds a shader to its depth, checking that every attribute and texture it uses can be loaded
+// (throws smash::Error naming the shader otherwise). A pipeline compiles its kernels when it links
+// the bound stages at the next draw. Every pipeline::Context draws with it from its next draw on (the paper's one pipeline), until
 // Context::bind gives that context another.
 void SmBindShader(const SmShader& shader);
 // The shader bound at `depth`, or an invalid SmShader; `version` (if given) counts the
@@ -88,6 +93,9 @@ public:
     int uniform_words() const { return kernel_->program.uniform_words(); }
     double compile_ms() const { return kernel_->compile_ms; }
     const jit::Kernel& jit_kernel() const { return *kernel_; }
+    // A kernel compiled with jit::Optimization::Auto starts Quick; once its Full build is ready
+    // (jit::Kernel::successor), this swaps to it and returns true. Not while another thread runs it.
+    bool upgrade();
 
     // A snapshot of the attributes' current values (matrix forms computed here, on the host).
     std::vector<float> uniforms() const;

@@ -26,14 +26,16 @@ void set_cache_options(const CacheOptions& options);
 struct CacheStats {
     size_t hits = 0;         // kernels found in this process
     size_t disk_hits = 0;    // kernels loaded from the disk cache (no LLVM optimiser or code generator)
-    size_t misses = 0;       // kernels compiled by LLVM
+    size_t misses = 0;       // kernels compiled by LLVM when asked for
+    size_t upgraded = 0;     // Quick kernels whose Full kernel the background compile made
     size_t refused = 0;      // disk entries refused: truncated, corrupt, tampered, foreign or misnamed
     size_t stored = 0;       // entries written to the disk cache
     size_t evicted = 0;      // entries removed to keep the cache under its cap
     size_t store_failures = 0;  // entries that could not be written (full disk, permissions)
     uint64_t bytes_loaded = 0, bytes_stored = 0;
     double load_ms = 0;      // reading, verifying and linking disk entries
-    double compile_ms = 0;   // lowering, optimising, code generation and linking
+    double compile_ms = 0;   // lowering, optimising, code generation and linking, when asked for
+    double background_ms = 0;  // the same for the background's Full kernels
     std::string last_problem;  // the last refused entry or failed store, with its path and cause
     std::string disabled;    // why the disk cache is off ("" when it is on)
     std::string directory;   // the cache directory in use

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,22 @@ namespace smash::jit {
 using KernelFn = uint64_t (*)(const float* const* in, float* const* out, const float* uniforms, uint64_t n,
                               const uint32_t* mask);
 
+// How a kernel with no cache entry is compiled. Both give the same results bit for bit: the
+// kernels' LLVM IR carries no fast-math flags, so no pass or instruction selection may change a
+// result; only the speed of compiling and of the code differ.
+enum class Optimization : uint8_t {
+    Auto,   // Quick now, Full in a background thread; Kernel::successor() then holds it
+    Quick,  // LLVM -O1 and the fast instruction selector and register allocator (FastISel, -O0
+            // code generation): about a third of Full's compile time, slower code
+    Full,   // LLVM -O3 and the optimising code generator
+};
+const char* to_string(Optimization o);
+// SMASH_JIT_OPT=quick|full|auto forces one for every compile (benchmarks); otherwise `requested`.
+Optimization effective_optimization(Optimization requested);
+
 struct Options {
     int width = 0;  // SIMD lanes per step: 4, 8 or 16; 0 picks the widest the host runs
+    Optimization optimization = Optimization::Full;
 };
 
 // Lanes per step the host supports best: 16 with AVX-512, 8 with AVX2, 4 otherwise.
@@ -38,11 +53,18 @@ class Kernel {
 public:
     KernelFn fn = nullptr;
     int width = 0;
+    Optimization optimization = Optimization::Full;  // Quick or Full: how this code was made
     ir::Program program;   // the optimised program this kernel runs
     double compile_ms = 0; // time to make it ready: lowering, optimisation, code generation and
                            // linking, or (from_disk) reading, verifying and linking its cached object
     bool from_disk = false;
     std::string key;       // the cache key: SHA-256 of the program text, tier, width, CPU, LLVM, smash
+
+    // A Quick kernel compiled under Optimization::Auto: the Full kernel of the same program once
+    // the background compile has finished (null before, and for every other kernel). Callers
+    // swap at a point of their choosing; the pipeline does between draws.
+    std::shared_ptr<const Kernel> successor() const;
+    void set_successor(std::shared_ptr<const Kernel> next) const;
 
     // SoA: see KernelFn. Returns the lanes forced out of a loop at the iteration limit.
     uint64_t run_soa(const float* const* in, float* const* out, const float* uniforms, size_t n,
@@ -53,7 +75,14 @@ public:
     // `out_stride` words apart. Transposes blocks of packets to SoA and back.
     uint64_t run_packets(const uint32_t* in, size_t in_stride, uint32_t* out, size_t out_stride, const float* uniforms,
                      size_t n) const;
+
+private:
+    mutable std::mutex successor_mutex_;
+    mutable std::shared_ptr<const Kernel> successor_;
 };
+
+// Waits until every background compile queued so far has finished (tests, benchmarks).
+void wait_for_background_compiles();
 
 // Compiles the kernel for an optimised program, or finds it: kept in this process, or as a verified
 // object in the disk cache (smash/jit/cache.hpp). Thread-safe: the caches and the JIT are shared by

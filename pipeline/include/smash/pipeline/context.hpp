@@ -46,6 +46,10 @@ struct ContextOptions {
     // (counted as triangles_hidden, its fragments neither covered nor rejected). false: every
     // triangle's fragments are tested one by one.
     bool skip_hidden = true;
+    // How kernels with no cache entry are compiled when stages are linked: Auto draws at once with
+    // quickly compiled kernels and swaps in the optimised ones between draws as they are ready
+    // (the same results bit for bit); Quick or Full force one (benchmarks; SMASH_JIT_OPT too).
+    jit::Optimization optimization = jit::Optimization::Auto;
 };
 
 namespace detail {
