@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <thread>
 
@@ -92,7 +92,8 @@ int Context::threads() const { return impl_->options.threads; }
 bool Context::checked() const { return impl_->options.checked; }
 
 void Context::viewport(int x, int y, int w, int h) {
-    if (w <= 0 || h <= 0 || w > 32768 || h > 32768 || std::abs(x) > 65536 || std::abs(y) > 65536)
+    // |x| <= 65536 as a range: std::abs(INT_MIN) overflows.
+    if (w <= 0 || h <= 0 || w > 32768 || h > 32768 || x < -65536 || x > 65536 || y < -65536 || y > 65536)
         throw Error("viewport(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(w) + ", " +
                     std::to_string(h) + "): width and height must be 1 .. 32768 and |x|, |y| <= 65536");
     impl_->vp[0] = x, impl_->vp[1] = y, impl_->vp[2] = w, impl_->vp[3] = h;
@@ -190,24 +191,32 @@ void Context::end() {
 
 bool Context::in_begin() const { return impl_->in_begin; }
 
-void Context::param_pointer(int index, int size, size_t stride_bytes, const float* data) {
+void Context::param_pointer(int index, int size, size_t stride_bytes, const float* data, size_t vertices) {
     ContextImpl& c = *impl_;
     if (index < 0 || index >= max_packet_words || size < 1 || size > 4 || stride_bytes % sizeof(float))
         throw Error("smParamPointer(" + std::to_string(index) + ", " + std::to_string(size) + ", " +
                     std::to_string(stride_bytes) + "): index must be 0..254, size 1..4, stride a multiple of 4 bytes");
     if (int(c.arrays.size()) <= index) c.arrays.resize(index + 1);
-    c.arrays[index] = {data, stride_bytes ? stride_bytes / sizeof(float) : size_t(size), data ? size : 0, false};
+    c.arrays[index] = {data, stride_bytes ? stride_bytes / sizeof(float) : size_t(size), data ? size : 0, false,
+                       vertices};
+}
+
+void Context::param_pointer(int index, int size, size_t stride_bytes, const float* data) {
+    param_pointer(index, size, stride_bytes, data, detail::Source::unknown_length);
 }
 
 namespace {
 
 // The vertex shader's inputs as array sources from vertex `first` on; checked mode first compares
-// the arrays with the shader's declared inputs.
-std::vector<detail::Source> array_sources(detail::ContextImpl& c, const SmShader& vs, size_t first) {
+// the arrays with the shader's declared inputs. `shortest` is the input whose array holds the
+// fewest vertices (SIZE_MAX for a shader without inputs).
+std::vector<detail::Source> array_sources(detail::ContextImpl& c, const SmShader& vs, size_t first,
+                                          size_t* shortest) {
     std::vector<int> sizes;
     for (auto& a : c.arrays) sizes.push_back(a.size);
     if (c.options.checked) detail::check_arrays(vs.program(), sizes);
     std::vector<detail::Source> src;
+    *shortest = SIZE_MAX;
     for (size_t i = 0; i < vs.program().inputs.size(); ++i) {
         const ir::Slot& s = vs.program().inputs[i];
         if (i >= c.arrays.size() || !c.arrays[i].base)
@@ -216,12 +225,41 @@ std::vector<detail::Source> array_sources(detail::ContextImpl& c, const SmShader
         detail::Source a = c.arrays[i];
         if (a.size != s.width)
             throw Error("draw: shader '" + vs.name() + "' input " + std::to_string(i) + " '" + s.name + "' is " +
-                        detail::slot_type_name(s) + " but its array has " + std::to_string(a.size) + " floats per vertex");
+                        detail::slot_type_name(s) + " but its array has " + std::to_string(a.size) +
+                        " floats per vertex");
+        if (*shortest == SIZE_MAX || a.vertices < c.arrays[*shortest].vertices) *shortest = i;
         a.pack = s.packed;
         a.base += a.stride * first;
         src.push_back(a);
     }
     return src;
+}
+
+// Refuses a draw that reads vertices [lo, hi] before anything is read or allocated: past the
+// shortest array, or more than max_unchecked_vertices where the arrays' lengths are unknown.
+// `indices` (when given) is searched for the first index out of range, to name its position.
+void check_range(detail::ContextImpl& c, const SmShader& vs, size_t shortest, const char* call, size_t lo, size_t hi,
+                 int count, const uint32_t* indices) {
+    const size_t length = shortest < c.arrays.size() ? c.arrays[shortest].vertices : detail::Source::unknown_length;
+    const bool unknown = length == detail::Source::unknown_length;
+    if (unknown ? hi - lo < Context::max_unchecked_vertices : hi < length) return;
+    const std::string draw = std::string(call) + " (array draw " + std::to_string(c.array_draws) + " of this context)";
+    std::string where = "vertices " + std::to_string(lo) + " to " + std::to_string(hi);
+    if (indices) {
+        int at = 0;
+        while (at < count && (unknown ? indices[at] != hi : indices[at] < length)) ++at;
+        where = "index " + std::to_string(indices[at]) + " at position " + std::to_string(at) + " of the index list";
+    }
+    if (unknown)
+        throw detail::RangeError(draw + ": " + where + " makes it read " + std::to_string(hi - lo + 1) + " vertices (" +
+                                 std::to_string(lo) + " to " + std::to_string(hi) +
+                                 ") from arrays of unknown length, more than " +
+                                 std::to_string(Context::max_unchecked_vertices) +
+                                 "; give each array its length (smParamArray, or param_pointer's `vertices`)");
+    throw detail::RangeError(draw + ": " + where + " is past the vertex arrays: input " + std::to_string(shortest) +
+                             " '" + vs.program().inputs[shortest].name + "''s array holds " + std::to_string(length) +
+                             " vertices" + (length ? " (0 to " + std::to_string(length - 1) + ")" : std::string()) +
+                             "; fix the " + (indices ? "index" : "count") + " or the arrays' lengths");
 }
 
 }  // namespace
@@ -230,27 +268,35 @@ void Context::draw_arrays(Primitive mode, int first, int count) {
     ContextImpl& c = *impl_;
     if (c.in_begin) throw Error("smDrawArrays inside smBegin/smEnd");
     if (first < 0 || count < 0) throw Error("smDrawArrays: first and count must be >= 0");
+    ++c.array_draws;
     if (count == 0) return;
     c.sync_programs();
     const SmShader vs = c.vertex_units[0]->program();
     if (!vs.valid()) throw Error("smDrawArrays without a vertex shader: bind one with SmBindShader");
-    c.draw(mode, array_sources(c, vs, size_t(first)), size_t(count), 0, count, nullptr);
+    size_t shortest = 0;
+    std::vector<detail::Source> src = array_sources(c, vs, size_t(first), &shortest);
+    check_range(c, vs, shortest, "smDrawArrays", size_t(first), size_t(first) + size_t(count) - 1, count, nullptr);
+    c.draw(mode, src, size_t(count), 0, count, nullptr);
 }
 
 void Context::draw_elements(Primitive mode, int count, const uint32_t* indices) {
     ContextImpl& c = *impl_;
     if (c.in_begin) throw Error("smDrawElements inside smBegin/smEnd");
     if (count < 0 || (count && !indices)) throw Error("smDrawElements: count must be >= 0 and indices not null");
+    ++c.array_draws;
     if (count == 0) return;
     // The referenced range, in a loop the compiler vectorises (minmax_element's is serial, and
-    // this runs on one thread before the draw's parallel phases).
+    // this runs on one thread before the draw's parallel phases); it also bounds every index.
     uint32_t lo = indices[0], hi = indices[0];
     for (int i = 1; i < count; ++i) lo = std::min(lo, indices[i]), hi = std::max(hi, indices[i]);
     // Shade the referenced range once (a post-transform cache the size of the draw).
     c.sync_programs();
     const SmShader vs = c.vertex_units[0]->program();
     if (!vs.valid()) throw Error("smDrawElements without a vertex shader: bind one with SmBindShader");
-    c.draw(mode, array_sources(c, vs, lo), size_t(hi) - lo + 1, lo, count, indices);
+    size_t shortest = 0;
+    std::vector<detail::Source> src = array_sources(c, vs, lo, &shortest);
+    check_range(c, vs, shortest, "smDrawElements", lo, hi, count, indices);
+    c.draw(mode, src, size_t(hi) - lo + 1, lo, count, indices);
 }
 
 void Context::finish() {

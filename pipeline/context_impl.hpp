@@ -14,6 +14,7 @@
 #include <immintrin.h>
 #endif
 
+#include "smash/error.hpp"
 #include "smash/pipeline/context.hpp"
 #include "thread_pool.hpp"
 
@@ -230,12 +231,19 @@ struct ThreadScratch {
 };
 
 // Where one vertex-shader input comes from: `size` floats per vertex (`pack`: two floats packed
-// into one Param2us word on the way in).
+// into one Param2us word on the way in), `vertices` of them (unknown_length: the caller's word).
 struct Source {
+    static constexpr size_t unknown_length = SIZE_MAX;
     const float* base = nullptr;  // vertex 0, component 0
     size_t stride = 0;            // floats from one vertex to the next
     int size = 0;
     bool pack = false;
+    size_t vertices = unknown_length;
+};
+
+// A draw reaching past its vertex arrays (the C API's SM_INVALID_VALUE).
+struct RangeError : Error {
+    using Error::Error;
 };
 
 struct ContextImpl {
@@ -269,6 +277,7 @@ struct ContextImpl {
     SmShader begin_shader;          // the vertex shader bound at begin()
 
     std::vector<Source> arrays;  // per vertex-shader input
+    size_t array_draws = 0;      // draw_arrays and draw_elements calls so far, to name one in errors
 
     // Per-draw data, kept across draws.
     std::map<std::vector<const void*>, std::unique_ptr<Link>> links;

@@ -3,6 +3,7 @@
 #include <new>
 #include <string>
 
+#include "context_impl.hpp"
 #include "smash/error.hpp"
 #include "smash/pipeline/context.hpp"
 #include "smash/sm.h"
@@ -33,6 +34,9 @@ int guard(int default_code, F&& f) {
     } catch (const Coded& e) {
         t_error = e.message;
         return e.code;
+    } catch (const smash::pipeline::detail::RangeError& e) {
+        t_error = e.what();
+        return SM_INVALID_VALUE;
     } catch (const smash::Error& e) {
         t_error = e.what();
         return default_code;
@@ -158,6 +162,10 @@ int smVertex4f(float x, float y, float z, float w) {
 }
 int smVertex4fv(const float* v) { return vertex(v, 4, "smVertex4fv"); }
 
+int smParamArray(unsigned index, int size, size_t stride, size_t count, const float* pointer) {
+    return guard(SM_INVALID_VALUE,
+                 [&] { current("smParamArray").param_pointer(int(index), size, stride, pointer, count); });
+}
 int smParamPointer(unsigned index, int size, size_t stride, const float* pointer) {
     return guard(SM_INVALID_VALUE, [&] { current("smParamPointer").param_pointer(int(index), size, stride, pointer); });
 }

@@ -216,9 +216,10 @@ SmashTiming SmashRenderer::render(Shading which, int threads, bool fast, Image& 
     ctx.clear_depth(1);
     const size_t stride = PeerScene::floats_per_vertex * sizeof(float);
     const float* v = scene_.vertices.data();
-    ctx.param_pointer(0, 2, stride, v + 6);  // ui
-    ctx.param_pointer(1, 3, stride, v + 3);  // nm
-    ctx.param_pointer(2, 3, stride, v);      // pm
+    const size_t n = scene_.vertices.size() / PeerScene::floats_per_vertex;  // vertices: draws are checked against it
+    ctx.param_pointer(0, 2, stride, v + 6, n);  // ui
+    ctx.param_pointer(1, 3, stride, v + 3, n);  // nm
+    ctx.param_pointer(2, 3, stride, v, n);      // pm
     const int count = int(scene_.indices.size());
     auto frame = [&] {
         ctx.clear(true, true);

@@ -62,10 +62,11 @@ void BrdfScene::draw(pipeline::Context& ctx) {
     ctx.bind(fragment_shader);
     // hf0's inputs: ui (uv), t1, t2 (tangents), pm (position).
     const size_t stride = Mesh::stride * sizeof(float);
-    ctx.param_pointer(0, 2, stride, mesh.at(Mesh::uv));
-    ctx.param_pointer(1, 3, stride, mesh.at(Mesh::tangent));
-    ctx.param_pointer(2, 3, stride, mesh.at(Mesh::bitangent));
-    ctx.param_pointer(3, 3, stride, mesh.at(Mesh::position));
+    const size_t n = mesh.vertex_count();  // vertices: draws are checked against it
+    ctx.param_pointer(0, 2, stride, mesh.at(Mesh::uv), n);
+    ctx.param_pointer(1, 3, stride, mesh.at(Mesh::tangent), n);
+    ctx.param_pointer(2, 3, stride, mesh.at(Mesh::bitangent), n);
+    ctx.param_pointer(3, 3, stride, mesh.at(Mesh::position), n);
     ctx.draw_elements(pipeline::Primitive::Triangles, int(mesh.indices.size()), mesh.indices.data());
 }
 

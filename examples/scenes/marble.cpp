@@ -71,8 +71,9 @@ void MarbleScene::bind(pipeline::Context& ctx) {
     bind_state(ctx);
     // pnm0's inputs: nm (normal), pm (position).
     const size_t stride = 8 * sizeof(float);
-    ctx.param_pointer(0, 3, stride, mesh.vertices.data() + 3);
-    ctx.param_pointer(1, 3, stride, mesh.vertices.data());
+    const size_t n = mesh.vertices.size() / 8;  // vertices: draws are checked against it
+    ctx.param_pointer(0, 3, stride, mesh.vertices.data() + 3, n);
+    ctx.param_pointer(1, 3, stride, mesh.vertices.data(), n);
 }
 
 void MarbleScene::draw(pipeline::Context& ctx) {

@@ -28,9 +28,10 @@ void PhongScene::bind(pipeline::Context& ctx) {
     bind_state(ctx);
     // phong0's inputs: ui (uv), nm (normal), pm (position), from the interleaved array.
     const size_t stride = 8 * sizeof(float);
-    ctx.param_pointer(0, 2, stride, mesh.vertices.data() + 6);
-    ctx.param_pointer(1, 3, stride, mesh.vertices.data() + 3);
-    ctx.param_pointer(2, 3, stride, mesh.vertices.data());
+    const size_t n = mesh.vertices.size() / 8;  // vertices: draws are checked against it
+    ctx.param_pointer(0, 2, stride, mesh.vertices.data() + 6, n);
+    ctx.param_pointer(1, 3, stride, mesh.vertices.data() + 3, n);
+    ctx.param_pointer(2, 3, stride, mesh.vertices.data(), n);
 }
 
 std::string PhongScene::description() const {

@@ -91,9 +91,10 @@ void ShowcaseScene::frame(pipeline::Context& ctx) {
     ctx.bind(ground_fragment_shader);
     // phong0's inputs: ui (uv), nm (normal), pm (position).
     const size_t stride = Mesh::stride * sizeof(float);
-    ctx.param_pointer(0, 2, stride, ground.at(Mesh::uv));
-    ctx.param_pointer(1, 3, stride, ground.at(Mesh::normal));
-    ctx.param_pointer(2, 3, stride, ground.at(Mesh::position));
+    const size_t n = ground.vertex_count();  // vertices: draws are checked against it
+    ctx.param_pointer(0, 2, stride, ground.at(Mesh::uv), n);
+    ctx.param_pointer(1, 3, stride, ground.at(Mesh::normal), n);
+    ctx.param_pointer(2, 3, stride, ground.at(Mesh::position), n);
     ctx.draw_elements(pipeline::Primitive::Triangles, int(ground.indices.size()), ground.indices.data());
     ctx.finish();
 }

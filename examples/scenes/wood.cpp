@@ -84,8 +84,9 @@ void WoodScene::draw(pipeline::Context& ctx) {
     ctx.bind(fragment_shader);
     // pnm0's inputs: nm (normal), pm (position).
     const size_t stride = Mesh::stride * sizeof(float);
-    ctx.param_pointer(0, 3, stride, mesh.at(Mesh::normal));
-    ctx.param_pointer(1, 3, stride, mesh.at(Mesh::position));
+    const size_t n = mesh.vertex_count();  // vertices: draws are checked against it
+    ctx.param_pointer(0, 3, stride, mesh.at(Mesh::normal), n);
+    ctx.param_pointer(1, 3, stride, mesh.at(Mesh::position), n);
     ctx.draw_elements(pipeline::Primitive::Triangles, int(mesh.indices.size()), mesh.indices.data());
 }
 

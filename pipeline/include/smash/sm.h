@@ -120,7 +120,13 @@ int smVertex4f(float x, float y, float z, float w);
 int smVertex4fv(const float* v);
 
 /* Vertex arrays: input `index` of the bound vertex shader (declaration order, the position last)
- * reads `size` floats per vertex from `pointer`, `stride` bytes apart (0: tightly packed). */
+ * reads `size` floats per vertex from `pointer`, `stride` bytes apart (0: tightly packed), for
+ * `count` vertices. A draw that reaches past an array's last vertex (an index >= count, or
+ * first + count past it) fails with SM_INVALID_VALUE before reading any, and the error string
+ * names the draw, the index's position in the list and the array's length. */
+int smParamArray(unsigned index, int size, size_t stride, size_t count, const float* pointer);
+/* The same for an array of unknown length (the paper's call): a draw is then only refused
+ * (SM_INVALID_VALUE) when it reaches more than 2^24 vertices. Prefer smParamArray. */
 int smParamPointer(unsigned index, int size, size_t stride, const float* pointer);
 int smDrawArrays(unsigned mode, int first, int count);
 int smDrawElements(unsigned mode, int count, const uint32_t* indices);

@@ -94,9 +94,19 @@ public:
     void end();
     bool in_begin() const;  // between begin() and end()
 
-    // Vertex arrays: input `index` of the vertex shader reads `size` floats per vertex.
+    // Vertex arrays: input `index` of the vertex shader reads `size` floats per vertex from
+    // `vertices` vertices (stride_bytes apart, 0: tightly packed). A draw that reaches past an
+    // array's last vertex (an index >= vertices, first + count > vertices) throws smash::Error
+    // naming the draw, the position in the index list and the array's length, before any vertex
+    // is read.
+    void param_pointer(int index, int size, size_t stride_bytes, const float* data, size_t vertices);
+    // The same for an array of unknown length (the older form): draws cannot check it, only that
+    // they reach at most max_unchecked_vertices vertices (so that a stray index cannot make the
+    // vertex store allocate gigabytes). Give the length instead wherever it is known.
     void param_pointer(int index, int size, size_t stride_bytes, const float* data);
+    static constexpr size_t max_unchecked_vertices = size_t(1) << 24;
     void draw_arrays(Primitive mode, int first, int count);
+    // Vertices are shaded once over the range of indices the list references.
     void draw_elements(Primitive mode, int count, const uint32_t* indices);
 
     // Resolves pending clears; draws are already complete when they return.
