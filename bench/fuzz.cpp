@@ -32,6 +32,8 @@ void usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Compiles measured from scratch, never from the disk cache (bench/startup measures that).
+    smash::jit::set_cache_options({false, "", 0});
     uint64_t programs = 20000, seed = 1, one_seed = 0;
     bool single = false, dump = false, one_width = false, keep_going = false;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -482,6 +482,8 @@ void print_summary(const Setup& s, const CompileTimes& t, const std::map<std::st
 
 int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
+    // Compiles measured from scratch, never from the disk cache (bench/startup measures that).
+    smash::jit::set_cache_options({false, "", 0});
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 
     const CompileTimes times = measure_compile_times();

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <smash/jit/cache.hpp>
+
 #include "child_process.hpp"
 #include "cli.hpp"
 #include "image.hpp"
@@ -102,6 +104,8 @@ double smallest(const std::vector<double>& v) { return v.empty() ? 0 : *std::min
 int main(int argc, char** argv) {
     try {
         const Options o = parse(argc, argv);
+        // Compiles measured from scratch, never from the disk cache (bench/startup measures that).
+        smash::jit::set_cache_options({false, "", 0});
         const PeerScene scene = make_peer_scene();
         std::printf("peer scene (PEER_SCENE.md): %dx%d, %d vertices, %d triangles\n", scene.width, scene.height,
                     scene.vertex_count(), scene.triangle_count());

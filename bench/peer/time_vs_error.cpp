@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <smash/jit/cache.hpp>
+
 #include "cli.hpp"
 #include "child_process.hpp"
 #include "image.hpp"
@@ -405,6 +407,8 @@ void draw_chart(const std::string& scene, const std::vector<Point>& all, const s
 int main(int argc, char** argv) {
     try {
         const Options o = parse(argc, argv);
+        // Compiles measured from scratch, never from the disk cache (bench/startup measures that).
+        smash::jit::set_cache_options({false, "", 0});
         make_dirs(o.out);
         const PeerScene scene = make_peer_scene();
         std::printf("peer scene (PEER_SCENE.md): %dx%d, %d vertices, %d triangles; %d warm-up + %d timed frames "
