@@ -806,11 +806,14 @@ void TileJob::triangle(const SetupGroup& g, int t) {
         hi[i] = std::max<int64_t>(0, 3 * a) + std::max<int64_t>(0, 3 * b) - bias[i];
     }
     // Each lane's offset from the block's first lane, per edge, in int32 (all but huge triangles,
-    // whose blocks take the offsets in int64 as they go: lanes 0-7, 8-15).
+    // whose blocks take the offsets in int64 as they go: lanes 0-7, 8-15). In wrapping unsigned
+    // arithmetic (the same instructions and bits): a huge triangle's offsets overflow int32, which
+    // is undefined for signed vectors, and it never reads them.
+    const auto wrap = [](int64_t v) { return uint32_t(int32_t(v)); };
     i32x8 off32[3][2];
     for (int i = 0; i < 3; ++i)
         for (int h = 0; h < 2; ++h)
-            off32[i][h] = int32_t(A[i] * subpixel) * lane_xi[h] + int32_t(B[i] * subpixel) * lane_yi[h];
+            off32[i][h] = i32x8(wrap(A[i] * subpixel) * u32x8(lane_xi[h]) + wrap(B[i] * subpixel) * u32x8(lane_yi[h]));
     const SetupGroup::Column<double> pa{g.pa, t}, pb{g.pb, t}, pc{g.pc, t};
     const SetupGroup::Column<float> dlx{g.dlx, t}, dly{g.dly, t};
     const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
