@@ -4,7 +4,6 @@
 #include <sys/stat.h>
 
 #include <algorithm>
-#include <cstring>
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
@@ -28,11 +27,12 @@ namespace {
 // and only the finished bytes go to disk, through the one checked path.
 class MemoryStream : public Imf::OStream {
 public:
-    MemoryStream() : Imf::OStream("<memory>") {}
+    explicit MemoryStream(size_t expected) : Imf::OStream("<memory>") { bytes.reserve(expected); }
     void write(const char c[], int n) override {
         try {
-            if (pos_ + size_t(n) > bytes.size()) bytes.resize(pos_ + size_t(n));
-            std::memcpy(bytes.data() + pos_, c, size_t(n));
+            // Appended (the usual case: OpenEXR seeks back only to fill in the line offsets).
+            if (pos_ == bytes.size()) bytes.append(c, size_t(n));
+            else bytes.replace(pos_, std::min(size_t(n), bytes.size() - pos_), c, size_t(n));
             pos_ += size_t(n);
         } catch (...) {
             failed = true;
@@ -78,7 +78,7 @@ std::string encode(const Framebuffer& fb, const ExrOptions& options) {
     if (options.depth)
         frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(zbuf.data()), sizeof(float), sizeof(float) * w));
 
-    MemoryStream out;
+    MemoryStream out(n * (options.half ? 8 : 16) + zbuf.size() * 4 + 4096);  // the size uncompressed
     {
         Imf::OutputFile file(out, header);
         file.setFrameBuffer(frame);
