@@ -44,6 +44,19 @@ if(SMASH_BUILD_TESTS)
                       $<TARGET_FILE:smash-render> ${scene} --width 160 --height 120 --preview --out '${CMAKE_CURRENT_BINARY_DIR}/smash-render-${scene}' && \
                       test -s '${CMAKE_CURRENT_BINARY_DIR}/smash-render-${scene}/${scene}_0000.png'")
   endforeach()
+  # A disk a few hundred bytes short of the frame (a file size limit 1 to 512 bytes under the
+  # frame's size, SIGXFSZ ignored so that writes fail with EFBIG): exit 1 with the cause and
+  # nothing in the folder. The old writer left the last bytes in a buffer whose failed flush
+  # OpenEXR's destructor swallowed: exit 0 and a truncated frame.
+  add_test(NAME Examples.SmashRenderFullDisk
+           COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/smash-render-full' && r='$<TARGET_FILE:smash-render>' && \
+                    rm -rf \"$d\" && mkdir -p \"$d\" && \
+                    \"$r\" phong --width 320 --height 240 --out \"$d/probe.exr\" >/dev/null && \
+                    size=$(wc -c < \"$d/probe.exr\") && rm \"$d/probe.exr\" && \
+                    trap '' XFSZ && ulimit -f $(( (size - 1) / 512 )) && \
+                    out=$(\"$r\" phong --width 320 --height 240 --out \"$d/x.exr\" 2>&1); \
+                    rc=$? && echo \"$out\" && test $rc -eq 1 && echo \"$out\" | grep -q 'cannot write EXR' && \
+                    test -z \"$(ls -A \"$d\")\"")
   add_test(NAME Examples.SmashRenderBadTier COMMAND smash-render phong --tier bogus)
   set_tests_properties(Examples.SmashRenderBadTier PROPERTIES WILL_FAIL TRUE)
   add_test(NAME Examples.SmashRenderBadEye COMMAND smash-render phong --eye 1,2)
