@@ -106,8 +106,8 @@ inline SmShader phong_fragment_shader(const PhongMaterial& m) {
 struct BrdfMaterials {
     // The factors are read at level 0 (bilinear, clamped per face), as they were fitted.
     explicit BrdfMaterials(int m)
-        : M(m), hf_mat(m), hf_p(m, SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::None)),
-          hf_q(m, SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::None)), hf_alpha(m) {}
+        : M(m), hf_mat(m, {}, "hf_mat"), hf_p(m, SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::None), "hf_p"),
+          hf_q(m, SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::None), "hf_q"), hf_alpha(m, "hf_alpha") {}
     int M;
     SmTextureArray<SmTexture2D<1>> hf_mat;    // material map t_m(u)
     SmTextureArray<SmTextureCube<3>> hf_p;    // factor p_m(w), a cube map
@@ -209,7 +209,7 @@ inline SmShader brdf_fragment_shader(const BrdfMaterials& b) {
 // Section 7: Hart et al.'s parameterised solid texture.
 struct MarbleParameters {
     SmAttributeMatrix4x4f quadric_coefficients{"quadric_coefficients"};
-    SmAttributeArrayParam1f pnm_alpha{4};
+    SmAttributeArrayParam1f pnm_alpha{4, "pnm_alpha"};
     SmTexture1D<3> pnm_cd{"pnm_cd"};
     SmTexture1D<3> pnm_cs{"pnm_cs"};
     SmAttributeParam1f phong_exp{"phong_exp"};

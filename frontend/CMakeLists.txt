@@ -1,5 +1,5 @@
 find_package(glm REQUIRED)
-add_library(smash_frontend STATIC capture.cpp parse.cpp attribute.cpp shader.cpp texture.cpp)
+add_library(smash_frontend STATIC capture.cpp parse.cpp attribute.cpp shader.cpp shader_file.cpp texture.cpp)
 add_library(smash::frontend ALIAS smash_frontend)
 target_include_directories(smash_frontend PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

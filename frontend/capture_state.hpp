@@ -72,6 +72,9 @@ ir::TextureBinding texture_binding(uint32_t id);
 // The statements → SSA parser (parse.cpp).
 ir::Program parse_capture(const Capture& c, const std::string& name, int depth, ir::Tier tier, uint32_t loop_limit);
 
+// The program with every attribute marked constant folded in (shader.cpp).
+ir::Program specialized(const ir::Program& p);
+
 // Fills a uniform block with attribute `id`'s current value in `form` (attribute.cpp).
 void attribute_load(uint32_t id, ir::MatrixForm form, float* out, int words, const std::string& shader);
 

@@ -117,11 +117,9 @@ SmShader SmShader::with_noise_in_textures() const {
     return SmShader(copy);
 }
 
-namespace {
-
 // The program with every attribute marked constant folded in (a copy; the shader keeps the
 // generic one).
-ir::Program specialized(const ir::Program& p) {
+ir::Program detail::specialized(const ir::Program& p) {
     bool any = false;
     for (const ir::UniformBlock& b : p.uniforms) any = any || detail::attribute_is_constant(b.attribute);
     if (!any) return p;
@@ -136,17 +134,17 @@ ir::Program specialized(const ir::Program& p) {
     return q;
 }
 
-}  // namespace
+ir::Program SmShader::specialized_program() const { return detail::specialized(program()); }
 
 ShaderKernel SmShader::compile(const jit::Options& options) const {
     const detail::ShaderState& s = complete_state(state_, "compile()");
-    const ir::Program p = specialized(s.program);
+    const ir::Program p = detail::specialized(s.program);
     return ShaderKernel(jit::compile(p, options), p);
 }
 
 std::vector<ShaderKernel> compile_all(const std::vector<SmShader>& shaders, const jit::Options& options) {
     std::vector<ir::Program> specialised;
-    for (const SmShader& s : shaders) specialised.push_back(specialized(s.program()));
+    for (const SmShader& s : shaders) specialised.push_back(detail::specialized(s.program()));
     std::vector<const ir::Program*> programs;
     for (const ir::Program& p : specialised) programs.push_back(&p);
     std::vector<std::shared_ptr<const jit::Kernel>> kernels = jit::compile_all(programs, options);

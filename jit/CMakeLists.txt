@@ -4,7 +4,6 @@ if(NOT LLVM_VERSION_MAJOR EQUAL 19)
   message(FATAL_ERROR "smash needs LLVM 19 (apt-get install llvm-19-dev), found ${LLVM_PACKAGE_VERSION}")
 endif()
 find_library(SLEEF_LIBRARY sleef REQUIRED)
-find_package(OpenSSL REQUIRED)  # SHA-256 of the kernel cache's keys and entries
 
 # A shared library so that LLVM stays a private dependency: users of smash never link LLVM.
 add_library(smash_jit SHARED engine.cpp lower.cpp math.cpp texture.cpp kernel.cpp disk_cache.cpp)
@@ -13,7 +12,7 @@ target_include_directories(smash_jit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(smash_jit SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 target_compile_definitions(smash_jit PRIVATE ${LLVM_DEFINITIONS})
-target_link_libraries(smash_jit PUBLIC smash_ir PRIVATE LLVM ${SLEEF_LIBRARY} OpenSSL::Crypto ${CMAKE_DL_LIBS})
+target_link_libraries(smash_jit PUBLIC smash_ir PRIVATE LLVM ${SLEEF_LIBRARY} ${CMAKE_DL_LIBS})
 # The version in the kernel cache's identity, beside the library's build id.
 target_compile_definitions(smash_jit PRIVATE SMASH_VERSION="${PROJECT_VERSION}")
 set_target_properties(smash_jit PROPERTIES EXPORT_NAME jit)

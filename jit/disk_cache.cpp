@@ -8,8 +8,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <openssl/evp.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -19,6 +17,7 @@
 
 #include "smash/atomic_file.hpp"
 #include "smash/error.hpp"
+#include "smash/sha256.hpp"
 
 namespace smash::jit {
 
@@ -99,14 +98,6 @@ int find_build_id(dl_phdr_info* info, size_t, void* data) {
 }
 
 }  // namespace
-
-std::string sha256_hex(std::string_view bytes) {
-    unsigned char md[EVP_MAX_MD_SIZE];
-    unsigned int n = 0;
-    if (EVP_Digest(bytes.data(), bytes.size(), md, &n, EVP_sha256(), nullptr) != 1)
-        throw Error("kernel cache: SHA-256 failed (OpenSSL)");
-    return hex(md, n);
-}
 
 std::string smash_build_id() {
     static const std::string id = [] {

@@ -29,7 +29,6 @@ Key make_key(const Identity& identity, std::string_view program_text);
 
 // The build id of the shared library holding this code (see Identity).
 std::string smash_build_id();
-std::string sha256_hex(std::string_view bytes);
 
 // An entry's bytes: a text header, then the object.
 //   smash-kernel-cache 1

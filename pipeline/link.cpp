@@ -130,8 +130,10 @@ Link& ContextImpl::link() {
             throw Error("shader '" + shaders[d + 1].name() + "' on vertex unit " + std::to_string(d + 1) + " takes " +
                         std::to_string(shaders[d + 1].program().input_words()) + " words but shader '" +
                         shaders[d].name() + "' before it sends " + std::to_string(shaders[d].program().output_words()));
-    const ir::Program& vs = shaders[nv - 1].program();
-    const ir::Program& fs = shaders[nv].program();
+    // Every variant below starts from what SmShader::compile compiles: attributes marked constant
+    // folded in (a shader file holds the same program, so its frames are the same too).
+    const ir::Program vs = shaders[nv - 1].specialized_program();
+    const ir::Program fs = shaders[nv].specialized_program();
     if (vs.outputs.empty() || vs.outputs.back().width != 4 || vs.outputs.back().packed)
         throw Error("vertex shader '" + vs.name + "': the last output must be the homogeneous position (SmOutputPoint4f); "
                     "the rasterizer reads it from the end of the packet");

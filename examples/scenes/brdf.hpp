@@ -43,6 +43,7 @@ public:
     void frame(pipeline::Context& ctx) override;
     std::string description() const override;
     size_t triangles() const override { return mesh.triangles(); }
+    std::vector<SmShader*> shaders() override { return {&vertex_shader, &fragment_shader}; }
 
     // For scenes that combine several objects: sets model = world and the matrices for `view`;
     // draw() binds the shaders and arrays and draws (no clear, no finish).

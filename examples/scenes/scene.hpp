@@ -46,6 +46,9 @@ public:
     // One line for the EXR header: shaders, meshes, parameters.
     virtual std::string description() const = 0;
     virtual size_t triangles() const = 0;
+    // The shaders it draws with, each once: a tool may save them, or replace them (with loaded
+    // shader files, say) before bind().
+    virtual std::vector<SmShader*> shaders() = 0;
 };
 
 // The state the example scenes draw with: depth test GL_LESS with depth writes, `cull`, cleared

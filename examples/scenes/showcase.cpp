@@ -73,6 +73,13 @@ void ShowcaseScene::prepare(const View& view) {
     ground_attrs.perspective = view.camera.projection(view.width, view.height);
 }
 
+std::vector<SmShader*> ShowcaseScene::shaders() {
+    std::vector<SmShader*> out{&ground_vertex_shader, &ground_fragment_shader};
+    for (Scene* s : std::initializer_list<Scene*>{&brdf, &marble, &wood, &phong})
+        for (SmShader* x : s->shaders()) out.push_back(x);
+    return out;
+}
+
 void ShowcaseScene::bind(pipeline::Context& ctx) {
     bind_scene_state(ctx, pipeline::CullMode::Back);  // every mesh is closed (the ground is seen from above)
 }

@@ -51,6 +51,7 @@ public:
     void prepare(const View& view) override;
     void frame(pipeline::Context& ctx) override;
     std::string description() const override;
+    std::vector<SmShader*> shaders() override;
     size_t triangles() const override;
 };
 

@@ -20,6 +20,7 @@ public:
     void prepare(const View& view) override;
     void frame(pipeline::Context& ctx) override;
     size_t triangles() const override { return mesh.indices.size() / 3; }
+    std::vector<SmShader*> shaders() override { return {&vertex_shader, &fragment_shader}; }
 
 protected:
     void set_tier(ir::Tier tier);

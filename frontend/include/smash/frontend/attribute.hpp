@@ -25,6 +25,9 @@ void attribute_rename(uint32_t id, const std::string& name);
 void attribute_set_constant(uint32_t id, bool constant);
 bool attribute_is_constant(uint32_t id);
 std::string attribute_name(uint32_t id);
+// The live attributes named `name` (shader files bind by name), and an attribute's size in words.
+std::vector<uint32_t> attribute_find(const std::string& name);
+int attribute_words(uint32_t id);
 
 // Owns one registry entry; movable, not copyable.
 class AttributeBase {
@@ -95,7 +98,13 @@ public:
 template <class Attribute>
 class SmAttributeArray {
 public:
-    explicit SmAttributeArray(size_t n) : items_(n) {}
+    // With a name, item i is named "name[i]" (shader files bind attributes by name).
+    explicit SmAttributeArray(size_t n, const char* name = nullptr) {
+        items_.reserve(n);
+        for (size_t i = 0; i < n; ++i)
+            if (name) items_.emplace_back((std::string(name) + "[" + std::to_string(i) + "]").c_str());
+            else items_.emplace_back();
+    }
     Attribute& operator[](size_t i) { return items_.at(i); }
     const Attribute& operator[](size_t i) const { return items_.at(i); }
     size_t size() const { return items_.size(); }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "smash/ir/program.hpp"
@@ -14,9 +15,27 @@ namespace smash {
 
 namespace detail {
 struct ShaderState;
+class AttributeBase;
+class TextureBase;
 }
 
 class ShaderKernel;
+
+// Which attribute or texture object a name in a shader file binds to, for SmShader::load in a
+// program that has several objects of one name. Names not given here are looked up among all
+// live attributes and textures (there must be exactly one of the name).
+class SmBindings {
+public:
+    SmBindings& attribute(const std::string& name, const detail::AttributeBase& a);
+    SmBindings& texture(const std::string& name, const detail::TextureBase& t);
+    SmBindings& attribute_id(const std::string& name, uint32_t id) { return attributes_.push_back({name, id}), *this; }
+    SmBindings& texture_id(const std::string& name, uint32_t id) { return textures_.push_back({name, id}), *this; }
+    const std::vector<std::pair<std::string, uint32_t>>& attributes() const { return attributes_; }
+    const std::vector<std::pair<std::string, uint32_t>>& textures() const { return textures_; }
+
+private:
+    std::vector<std::pair<std::string, uint32_t>> attributes_, textures_;
+};
 
 // A captured shader. Cheap to copy (shared state).
 class SmShader {
@@ -30,6 +49,9 @@ public:
     const ir::Program& program() const;
     // The program as captured, before optimisation.
     const ir::Program& captured() const;
+    // The optimised program with every attribute marked constant folded in: what compile()
+    // compiles and save() writes.
+    ir::Program specialized_program() const;
     // The optimised program's text (ir::print).
     std::string dump() const;
 
@@ -47,6 +69,17 @@ public:
     // the first with a rotation of its own so that octaves do not tile together (the paper's
     // section 7). A noise of the same character, not the same values.
     SmShader with_noise_in_textures() const;
+
+    // Shader files (docs/shader-files.md): save() writes the optimised program (attributes marked
+    // constant folded in), its packet layout, its attribute and texture bindings by name, its tier
+    // and loop limit, atomically. Throws smash::Error for an attribute or texture without a name
+    // of its own (a loading program could not find it) or a file that cannot be written.
+    void save(const std::string& path) const;
+    // A shader read from a file save() wrote: it binds and draws as the saved one did, with its
+    // attributes and textures found by name in this program (`bindings` first). Throws
+    // smash::Error naming the file: not a shader file, a newer format, a bad checksum, a damaged
+    // field, or a name this program lacks, has twice, or has with another size, kind or sampler.
+    static SmShader load(const std::string& path, const SmBindings& bindings = {});
 
     // Loads every attribute and texture the shader uses, as binding it does: throws smash::Error
     // for a destroyed one or a singular matrix bound as an inverse.

@@ -43,6 +43,8 @@ void texture_load(uint32_t id, int width, int height, int depth, const float* te
 Handle sample_texture(uint32_t id, Handle coord, int width);
 Handle sample_texture_at(uint32_t id, Handle coord, Handle level);
 const ir::TextureData* texture_descriptor(uint32_t id, const std::string& shader);
+// The live textures named `name` (shader files bind by name).
+std::vector<uint32_t> texture_find(const std::string& name);
 float half_to_float(uint16_t h);
 
 class TextureBase {
@@ -142,9 +144,12 @@ using SmTextureCube = SmTexture<ir::TextureKind::Cube, C>;
 template <class Texture>
 class SmTextureArray {
 public:
-    explicit SmTextureArray(size_t n, const SmSampler& sampler = {}) {
+    // With a name, item i is named "name[i]" (shader files bind textures by name).
+    explicit SmTextureArray(size_t n, const SmSampler& sampler = {}, const char* name = nullptr) {
         items_.reserve(n);
-        for (size_t i = 0; i < n; ++i) items_.emplace_back(sampler);
+        for (size_t i = 0; i < n; ++i)
+            if (name) items_.emplace_back((std::string(name) + "[" + std::to_string(i) + "]").c_str(), sampler);
+            else items_.emplace_back(sampler);
     }
     Texture& operator[](size_t i) { return items_.at(i); }
     const Texture& operator[](size_t i) const { return items_.at(i); }
