@@ -51,6 +51,7 @@ struct Options {
     std::optional<glm::vec3> eye, target;
     std::optional<float> fov;
     std::string out;
+    std::string save_shaders, load_shaders;
     bool preview = false, list = false, help = false, stats = false;
 };
 
@@ -76,6 +77,8 @@ void print_help(FILE* f) {
                  "                      DIR/SCENE_0000.exr ... (default: out/SCENE.exr for one frame, out/ for more)\n"
                  "  --preview           also write a tone-mapped PNG preview beside each EXR\n"
                  "  --stats             print the kernel caches' counters at the end (compiled, loaded, reused)\n"
+                 "  --save-shaders DIR  write the scene's shaders as shader files DIR/SCENE.K.smsh\n"
+                 "  --load-shaders DIR  draw with the shaders read from those files instead of the scene's own\n"
                  "  --list              list the scenes and exit\n"
                  "  --help              show this help and exit\n"
                  "\n"
@@ -142,6 +145,8 @@ Options parse(int argc, char** argv) {
         else if (arg == "--list") no_value(), o.list = true;
         else if (arg == "--preview") no_value(), o.preview = true;
         else if (arg == "--stats") no_value(), o.stats = true;
+        else if (arg == "--save-shaders") o.save_shaders = need();
+        else if (arg == "--load-shaders") o.load_shaders = need();
         else if (arg == "--width") o.width = int(parse_int(arg, need(), 1, 16384));
         else if (arg == "--height") o.height = int(parse_int(arg, need(), 1, 16384));
         else if (arg == "--frames") o.frames = int(parse_int(arg, need(), 1, 1000000));
@@ -235,6 +240,33 @@ double seconds_since(clock_type::time_point t) {
     return std::chrono::duration<double>(clock_type::now() - t).count();
 }
 
+// --save-shaders / --load-shaders: the scene's shaders to and from shader files. A loaded shader's
+// names bind to the objects the scene's own shader of that place uses (the showcase holds several
+// objects of one name, one per model).
+void exchange_shaders(examples::Scene& scene, const Options& o) {
+    if (o.save_shaders.empty() && o.load_shaders.empty()) return;
+    int k = 0;
+    for (SmShader* s : scene.shaders()) {
+        const std::string file = o.scene + "." + std::to_string(k++) + ".smsh";
+        if (!o.save_shaders.empty()) {
+            fs::create_directories(o.save_shaders);
+            s->save((fs::path(o.save_shaders) / file).string());
+        }
+        if (!o.load_shaders.empty()) {
+            SmBindings b;
+            for (const ir::UniformBlock& u : s->program().uniforms)
+                b.attribute_id(detail::attribute_name(u.attribute), u.attribute);
+            for (const ir::TextureBinding& t : s->program().textures) b.texture_id(t.name, t.texture);
+            try {
+                *s = SmShader::load((fs::path(o.load_shaders) / file).string(), b);
+            } catch (const Error& e) {
+                throw UsageError(e.what());  // a bad input file, as a bad option is
+            }
+        }
+    }
+    if (!o.save_shaders.empty()) std::printf("smash-render: %d shader file(s) in %s\n", k, o.save_shaders.c_str());
+}
+
 int run(const Options& o) {
     const std::vector<std::string> paths = output_paths(o);
     ensure_parent(paths.front());  // every frame shares the folder
@@ -251,6 +283,7 @@ int run(const Options& o) {
     if (o.fov) view.camera.fov_y_degrees = *o.fov;
     if (glm::length(view.camera.target - view.camera.eye) == 0)
         throw UsageError("the camera's eye and target are the same point; move one (--eye, --target)");
+    exchange_shaders(*scene, o);
     scene->bind(ctx);
 
     const bool tty = isatty(STDOUT_FILENO) != 0;
