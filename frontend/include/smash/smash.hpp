@@ -5,6 +5,7 @@
 #include "smash/frontend/attribute.hpp"
 #include "smash/frontend/control.hpp"
 #include "smash/frontend/operators.hpp"
+#include "smash/frontend/pointers.hpp"
 #include "smash/frontend/shader.hpp"
 #include "smash/frontend/texture.hpp"
 #include "smash/frontend/value.hpp"

@@ -1,11 +1,23 @@
 // Shader variables: SmInput*, SmOutput*, SmReg* and the paper's type names for them.
 #pragma once
 
+#include <type_traits>
+
+#include "smash/error.hpp"
 #include "smash/frontend/value.hpp"
 
 namespace smash {
 
 namespace detail {
+
+template <class P>
+concept PointerToValue = std::is_pointer_v<P> && ShaderValue<std::remove_cv_t<std::remove_pointer_t<P>>>;
+
+template <class P>
+const auto& checked_deref(P p) {
+    if (!p) throw Error("a null pointer to an attribute or shader value used in a shader");
+    return *p;
+}
 
 template <SmKind K, int N, bool Packed>
 constexpr const char* type_name() {
@@ -54,6 +66,17 @@ public:
         assign_handle(detail::make_tuple(parts...));
     }
     SmVariable(const SmVariable& other) requires(S == detail::SlotKind::Register) : SmVariable() { assign(other); }
+    // A pointer to a value (an attribute made with new, say) stands for what it points to.
+    template <class P>
+        requires(S == detail::SlotKind::Register && detail::PointerToValue<P>)
+    SmVariable(P p) : SmVariable() {
+        assign(detail::checked_deref(p));
+    }
+    template <class P>
+        requires detail::PointerToValue<P>
+    SmVariable& operator=(P p) {
+        return *this = detail::checked_deref(p);
+    }
 
     SmVariable& operator=(const SmVariable& other) {
         assign(other);
