@@ -30,5 +30,9 @@ target_compile_options(roofline PRIVATE -O3 -march=native)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/peer/CMakeLists.txt)
   add_subdirectory(peer)
 endif()
+# Process start to first pixel, smash against llvmpipe (needs peer's targets).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/startup/CMakeLists.txt)
+  add_subdirectory(startup)
+endif()
 # The differential fuzzer's long run; shares tests/jit/fuzz.hpp with the suite.
 smash_benchmark(fuzz)

@@ -57,6 +57,7 @@ struct LlvmpipeRenderer::Impl {
     struct Program {
         GLuint id = 0;
         double compile_ms = 0, first_frame_ms = 0;
+        Clock::time_point first_pixel;
     };
     std::optional<Program> programs[2];
 
@@ -205,6 +206,7 @@ struct LlvmpipeRenderer::Impl {
         bind_textures(which);
         const auto t1 = Clock::now();
         frame();
+        p.first_pixel = Clock::now();
         p.first_frame_ms = ms_since(t1);
         return p;
     }
@@ -249,6 +251,7 @@ LlvmpipeTiming LlvmpipeRenderer::render(Shading which, Image& out, int frames, i
     LlvmpipeTiming t;
     t.compile_ms = program->compile_ms;
     t.first_frame_ms = program->first_frame_ms;
+    t.first_pixel = program->first_pixel;
     for (int i = 0; i < warmup; ++i) {
         if (i == 0) glBeginQuery(GL_SAMPLES_PASSED, g.query);
         g.frame();

@@ -2,6 +2,7 @@
 // PEER_SCENE.md), timed per frame. Built only where OSMesa is installed.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -14,6 +15,7 @@ namespace smash::peer {
 struct LlvmpipeTiming {
     double compile_ms = 0;      // glCompileShader + glLinkProgram (GLSL to NIR; no machine code yet)
     double first_frame_ms = 0;  // the first frame with the program: llvmpipe JIT-compiles its shaders here
+    std::chrono::steady_clock::time_point first_pixel;  // when that frame's glFinish returned (bench/startup)
     double median_ms = 0;       // of the timed frames, each clear + draw + glFinish
     double min_ms = 0;
     int frames = 0;

@@ -188,15 +188,31 @@ std::string SmashRenderer::check_mip_chains() const {
     return {};
 }
 
-SmashTiming SmashRenderer::render(Shading which, int threads, bool fast, Image& out, int frames, int warmup) {
+std::pair<SmShader, SmShader> SmashRenderer::capture(Shading which) {
     Impl& m = *impl_;
-    SmashTiming t;
     const std::string suffix = "_" + std::to_string(m.captures++);
-    const auto t0 = clock_type::now();
     SmShader vs = m.vertex_shader("peer_vs" + suffix);
     SmShader fs = which == Shading::phong
                       ? m.phong_shader("peer_phong" + suffix)
                       : m.marble_shader("peer_marble" + suffix, scene_.marble_scale, scene_.turbulence_octaves);
+    return {vs, fs};
+}
+
+SmashTiming SmashRenderer::render(Shading which, int threads, bool fast, Image& out, int frames, int warmup) {
+    const auto t0 = clock_type::now();
+    std::pair<SmShader, SmShader> shaders = capture(which);
+    const double capture_ms = ms_since(t0);
+    SmashTiming t = render(std::move(shaders), threads, fast, out, frames, warmup);
+    t.capture_ms = capture_ms;
+    t.first_frame_ms += capture_ms;
+    return t;
+}
+
+SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int threads, bool fast, Image& out, int frames,
+                                  int warmup) {
+    SmashTiming t;
+    const auto t0 = clock_type::now();
+    auto& [vs, fs] = shaders;
     if (fast) {
         vs.set_tier(ir::Tier::Fast);
         fs.set_tier(ir::Tier::Fast);
@@ -226,7 +242,11 @@ SmashTiming SmashRenderer::render(Shading which, int threads, bool fast, Image& 
         ctx.draw_elements(pipeline::Primitive::Triangles, count, scene_.indices.data());
         ctx.finish();
     };
+    t.context_ms = ms_since(t0);
+    const auto d0 = clock_type::now();
     frame();
+    t.first_pixel = clock_type::now();
+    t.first_draw_ms = ms_since(d0);
     t.first_frame_ms = ms_since(t0);
     for (int i = 0; i < warmup; ++i) frame();
     std::vector<double> ms;

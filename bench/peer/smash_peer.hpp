@@ -3,9 +3,13 @@
 // vertex arrays, timed per frame. Also a PFM reader for images another renderer dumped.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
+
+#include <smash/frontend/shader.hpp>
 
 #include "image.hpp"
 #include "peer_scene.hpp"
@@ -15,6 +19,10 @@ namespace smash::peer {
 struct SmashTiming {
     double median_ms = 0, min_ms = 0;
     double first_frame_ms = 0;  // shader capture + context + compile (bind) + the first frame
+    // Its parts (bench/startup): capture, context (made, shaders bound, state set), first draw
+    // (clear + draw + finish: links and compiles the kernels), and when its finish returned.
+    double capture_ms = 0, context_ms = 0, first_draw_ms = 0;
+    std::chrono::steady_clock::time_point first_pixel;
     int frames = 0;
     // Counters of one frame (the last timed one).
     int64_t fragments_covered = 0, fragments_early_z_rejected = 0, fragments_overdrawn = 0, fragments_shaded = 0,
@@ -33,6 +41,12 @@ public:
     // Captures the shaders afresh (tier: fast = smash::ir::Tier::Fast on both), makes a context
     // with `threads` threads, renders 1 + warmup + frames frames; `out` is the last frame.
     SmashTiming render(Shading which, int threads, bool fast, Image& out, int frames, int warmup);
+
+    // The vertex shader and `which` fragment shader as render() captures them, and render() with
+    // given ones (captured, or read from shader files): bench/startup.
+    std::pair<SmShader, SmShader> capture(Shading which);
+    SmashTiming render(std::pair<SmShader, SmShader> shaders, int threads, bool fast, Image& out, int frames,
+                       int warmup);
 
     // Compares smash's MIP chains (kd, ks) with the scene's, level by level; empty when equal,
     // else a description of the first difference.
