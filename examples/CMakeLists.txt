@@ -9,6 +9,18 @@ if(SMASH_BUILD_TESTS)
   add_test(NAME Examples.Demo COMMAND smash-demo)
 endif()
 
+# The low-level C shader API from a program compiled as C (C99, pedantic: the headers are C).
+add_executable(smash-c-shader c_shader.c)
+set_target_properties(smash-c-shader PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(smash-c-shader PRIVATE -pedantic-errors)
+target_link_libraries(smash-c-shader PRIVATE smash::smash m)
+if(SMASH_BUILD_TESTS)
+  add_test(NAME Examples.CShader
+           COMMAND sh -c "rm -f '${CMAKE_CURRENT_BINARY_DIR}/c_shader.exr' && \
+                    $<TARGET_FILE:smash-c-shader> '${CMAKE_CURRENT_BINARY_DIR}/c_shader.exr' && \
+                    test -s '${CMAKE_CURRENT_BINARY_DIR}/c_shader.exr'")
+endif()
+
 # The peer scene through the packet pipeline, to OpenEXR.
 add_executable(smash-render-sphere render_sphere.cpp)
 target_link_libraries(smash-render-sphere PRIVATE smash::smash)

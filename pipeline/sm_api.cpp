@@ -4,6 +4,7 @@
 #include <string>
 
 #include "context_impl.hpp"
+#include "sm_guard.hpp"
 #include "smash/error.hpp"
 #include "smash/pipeline/context.hpp"
 #include "smash/sm.h"
@@ -18,36 +19,8 @@ namespace {
 using smash::pipeline::Context;
 
 thread_local SmContext* t_current = nullptr;
-thread_local std::string t_error;
-
-// Thrown inside this file for errors with a code other than the default one for smash::Error.
-struct Coded {
-    int code;
-    std::string message;
-};
-
-template <class F>
-int guard(int default_code, F&& f) {
-    try {
-        f();
-        return SM_OK;
-    } catch (const Coded& e) {
-        t_error = e.message;
-        return e.code;
-    } catch (const smash::pipeline::detail::RangeError& e) {
-        t_error = e.what();
-        return SM_INVALID_VALUE;
-    } catch (const smash::Error& e) {
-        t_error = e.what();
-        return default_code;
-    } catch (const std::bad_alloc&) {
-        t_error = "out of memory";
-        return SM_INVALID_VALUE;
-    } catch (const std::exception& e) {
-        t_error = std::string("internal error: ") + e.what();
-        return SM_INTERNAL_ERROR;
-    }
-}
+using smash::capi::Coded;
+using smash::capi::guard;
 
 Context& current(const char* call) {
     if (!t_current)
@@ -88,6 +61,11 @@ using smash::ir::Semantic;
 
 }  // namespace
 
+std::string& smash::capi::last_error() {
+    static thread_local std::string message;
+    return message;
+}
+
 extern "C" {
 
 int smCreateContext(int width, int height, int threads, unsigned flags, SmContext** context) {
@@ -112,7 +90,7 @@ int smMakeCurrent(SmContext* context) {
 }
 
 SmContext* smGetCurrentContext(void) { return t_current; }
-const char* smGetErrorString(void) { return t_error.c_str(); }
+const char* smGetErrorString(void) { return smash::capi::last_error().c_str(); }
 
 int smBegin(unsigned mode) {
     return guard(SM_SHADER_ERROR, [&] {

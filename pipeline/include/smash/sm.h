@@ -1,6 +1,7 @@
 /* The low-level SMASH API (the paper's section 4): OpenGL-like, C-compatible, prefix `sm`.
  * Every function returns SM_OK or an error code; smGetErrorString() gives the message of this
- * thread's last error. Calls act on the calling thread's current context (smMakeCurrent). */
+ * thread's last error. Calls act on the calling thread's current context (smMakeCurrent).
+ * The shader API (shaders, attributes, textures) is in <smash/sm_shader.h>, included here. */
 #ifndef SMASH_SM_H
 #define SMASH_SM_H
 
@@ -21,6 +22,9 @@ typedef struct SmContext SmContext;
 #define SM_SHADER_ERROR 4      /* no bound shader, a unit's capability exceeded, checked-mode mismatch */
 #define SM_IO_ERROR 5          /* an EXR file could not be written or read */
 #define SM_INTERNAL_ERROR 6    /* a bug in smash */
+#define SM_INVALID_NAME 7      /* an attribute, texture or file name unknown, taken or unusable */
+#define SM_INVALID_TYPE 8      /* shader operands of the wrong width, kind or type (the C++ DSL's
+                                  compile errors, at run time in the shader API) */
 
 /* Primitive modes (GL's values). */
 #define SM_TRIANGLES 0x0004
@@ -156,5 +160,7 @@ int smResetStats(void);
 #ifdef __cplusplus
 }
 #endif
+
+#include "smash/sm_shader.h"
 
 #endif /* SMASH_SM_H */
