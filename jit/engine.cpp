@@ -98,9 +98,22 @@ SMASH_SLEEF_ALL(SMASH_X)
 
 namespace smash::jit {
 
+namespace {
+// Set once exit has begun (an atexit handler registered as the engine is made, so it runs after
+// the destructors of the caches made later and before those of objects made earlier): a kernel
+// freed then keeps its code, since LLVM's own statics may already be gone.
+std::atomic<bool> g_exiting{false};
+}  // namespace
+
 Engine& Engine::get() {
-    static Engine engine;
-    return engine;
+    // Never destroyed: kernels held by a program's static objects may outlive any order of
+    // destruction; the process's end frees everything.
+    static Engine* engine = [] {
+        auto* e = new Engine;
+        std::atexit([] { g_exiting = true; });
+        return e;
+    }();
+    return *engine;
 }
 
 Engine::Engine() {
@@ -208,7 +221,7 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
     return std::string(object->getBuffer());
 }
 
-void* Engine::link(const std::string& object, const std::string& name, const std::string& symbol) {
+Engine::Linked Engine::link(const std::string& object, const std::string& name, const std::string& symbol) {
     static std::atomic<uint64_t> serial{0};
     // A JITDylib per kernel: every object defines the same symbol, and a kernel's code can later
     // be freed with its JITDylib. SLEEF comes from the main JITDylib.
@@ -216,8 +229,16 @@ void* Engine::link(const std::string& object, const std::string& name, const std
     if (!created) throw Error("JIT: creating a JITDylib: " + llvm::toString(created.takeError()));
     llvm::orc::JITDylib& jd = *created;
     jd.addToLinkOrder(jit_->getMainJITDylib());
+    auto free_code = [this](llvm::orc::JITDylib* d) {
+        if (g_exiting) return;
+        // An error here leaves the code mapped: harmless, so it is not reported.
+        llvm::consumeError(jit_->getExecutionSession().removeJITDylib(*d));
+        --live_;
+    };
+    ++live_;
+    std::shared_ptr<void> code(&jd, [free_code](void* d) { free_code(static_cast<llvm::orc::JITDylib*>(d)); });
     check(jit_->addObjectFile(jd, llvm::MemoryBuffer::getMemBufferCopy(object, name)), "adding the kernel object");
-    return unwrap(jit_->lookup(jd, symbol), "linking the kernel").toPtr<void*>();
+    return {unwrap(jit_->lookup(jd, symbol), "linking the kernel").toPtr<void*>(), std::move(code)};
 }
 
 }  // namespace smash::jit

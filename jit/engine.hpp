@@ -1,6 +1,7 @@
 // Internal: the one process-wide LLVM ORC JIT (session, compile layer, host target machine).
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -26,8 +27,15 @@ public:
     // threads compile in parallel. `quick`: the first tier's cheap pipeline (see kernel.hpp).
     std::string compile_object(llvm::Module& module, const std::string& symbol, bool quick = false);
     // Links an object (compiled here or loaded from the disk cache) into a JITDylib of its own,
-    // named `name` for profilers, and returns the address of `symbol`. Thread-safe.
-    void* link(const std::string& object, const std::string& name, const std::string& symbol);
+    // named `name` for profilers. `address` is `symbol`'s; releasing the last copy of `code`
+    // frees the JITDylib's memory (never while the kernel can run: a Kernel owns it). Thread-safe.
+    struct Linked {
+        void* address = nullptr;
+        std::shared_ptr<void> code;
+    };
+    Linked link(const std::string& object, const std::string& name, const std::string& symbol);
+    // JITDylibs linked and not yet freed (tests of the bounded process cache).
+    size_t live_code() const { return live_.load(); }
 
 private:
     Engine();
@@ -35,6 +43,7 @@ private:
     std::unique_ptr<llvm::orc::JITTargetMachineBuilder> jtmb_;
     std::string cpu_, features_;
     std::mutex mutex_;
+    std::atomic<size_t> live_{0};
 };
 
 }  // namespace smash::jit

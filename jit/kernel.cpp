@@ -24,11 +24,69 @@ namespace smash::jit {
 
 namespace {
 
+// SMASH_KERNEL_CACHE_MB (default 64): the kernels kept in the process, by their objects' bytes.
+uint64_t process_cap_from_environment() {
+    if (const char* m = std::getenv("SMASH_KERNEL_CACHE_MB"); m && *m) {
+        char* end = nullptr;
+        const unsigned long long mb = std::strtoull(m, &end, 10);
+        if (*end == 0 && mb > 0 && mb < (1ull << 40)) return mb << 20;
+    }
+    return 64ull << 20;
+}
+
+// The kernels kept in this process by key, least recently used first out once their objects pass
+// the cap. A kernel someone still holds stays valid when it leaves; its code is freed with its
+// last holder. Callers hold `mutex`.
 struct ProcessCache {
+    struct Entry {
+        std::shared_ptr<const Kernel> kernel;
+        uint64_t last_use = 0;
+    };
     std::mutex mutex;
-    std::unordered_map<std::string, std::shared_ptr<const Kernel>> kernels;
-    size_t hits = 0, disk_hits = 0, misses = 0, upgraded = 0;
+    std::unordered_map<std::string, Entry> kernels;
+    uint64_t bytes = 0, cap = process_cap_from_environment(), clock = 0;
+    size_t hits = 0, disk_hits = 0, misses = 0, upgraded = 0, dropped = 0;
     double compile_ms = 0, link_ms = 0, background_ms = 0;
+
+    const std::shared_ptr<const Kernel>* find(const std::string& key) {
+        auto it = kernels.find(key);
+        if (it == kernels.end()) return nullptr;
+        it->second.last_use = ++clock;
+        return &it->second.kernel;
+    }
+    // Keeps `k` unless the key is taken (two threads compiled one program at once: the first one in
+    // wins); returns the kernel kept and whether it is `k`.
+    std::pair<std::shared_ptr<const Kernel>, bool> put(const std::string& key, std::shared_ptr<const Kernel> k) {
+        auto [it, fresh] = kernels.try_emplace(key);
+        if (!fresh) return {it->second.kernel, false};
+        bytes += k->code_bytes;
+        it->second = {std::move(k), ++clock};
+        std::shared_ptr<const Kernel> kept = it->second.kernel;
+        trim();
+        return {kept, true};
+    }
+    void replace(const std::string& key, const std::shared_ptr<const Kernel>& old, std::shared_ptr<const Kernel> k) {
+        auto it = kernels.find(key);
+        if (it == kernels.end() || (old && it->second.kernel != old)) return;
+        bytes += k->code_bytes;
+        bytes -= it->second.kernel->code_bytes;
+        it->second.kernel = std::move(k);
+        trim();
+    }
+    void trim() {
+        while (bytes > cap && kernels.size() > 1) {
+            auto oldest = kernels.begin();
+            for (auto it = kernels.begin(); it != kernels.end(); ++it)
+                if (it->second.last_use < oldest->second.last_use) oldest = it;
+            bytes -= oldest->second.kernel->code_bytes;
+            kernels.erase(oldest);
+            ++dropped;
+        }
+    }
+    void clear() {
+        kernels.clear();
+        bytes = 0;
+    }
 };
 
 ProcessCache& process_cache() {
@@ -137,7 +195,10 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
         object = engine.compile_object(*lowered.module, name, level == Optimization::Quick);
         if (level == Optimization::Full) store.store(key, *object);
     }
-    kernel->fn = reinterpret_cast<KernelFn>(engine.link(*object, name, symbol));
+    Engine::Linked linked = engine.link(*object, name, symbol);
+    kernel->fn = reinterpret_cast<KernelFn>(linked.address);
+    kernel->code = std::move(linked.code);
+    kernel->code_bytes = object->size();
     kernel->compile_ms = ms_since(start);
     return kernel;
 }
@@ -193,8 +254,7 @@ private:
                     std::lock_guard cache_lock(c.mutex);
                     ++c.upgraded;
                     c.background_ms += full->compile_ms;
-                    auto it = c.kernels.find(job.key.hex);
-                    if (it != c.kernels.end() && it->second == job.quick) it->second = full;
+                    c.replace(job.key.hex, job.quick, full);
                 }
                 job.quick->set_successor(std::move(full));
             } catch (const std::exception&) {
@@ -227,12 +287,12 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     std::shared_ptr<const Kernel> quick;  // found, but Full was asked for and is not ready
     {
         std::lock_guard lock(c.mutex);
-        if (auto it = c.kernels.find(key.hex); it != c.kernels.end()) {
-            if (requested != Optimization::Full || it->second->optimization == Optimization::Full) {
+        if (const std::shared_ptr<const Kernel>* found = c.find(key.hex)) {
+            if (requested != Optimization::Full || (*found)->optimization == Optimization::Full) {
                 ++c.hits;
-                return it->second;
+                return *found;
             }
-            quick = it->second;
+            quick = *found;
         }
     }
     if (quick) {
@@ -241,7 +301,7 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
         quick->set_successor(full);
         std::lock_guard lock(c.mutex);
         ++c.misses, c.compile_ms += full->compile_ms;
-        c.kernels[key.hex] = full;
+        c.replace(key.hex, nullptr, full);
         return full;
     }
     const Optimization level = requested == Optimization::Full ? Optimization::Full : Optimization::Quick;
@@ -249,11 +309,10 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     std::lock_guard lock(c.mutex);
     if (kernel->from_disk) ++c.disk_hits, c.link_ms += kernel->compile_ms;
     else ++c.misses, c.compile_ms += kernel->compile_ms;
-    // Two threads may have compiled the same program at once; the first one in wins.
-    auto [it, fresh] = c.kernels.emplace(key.hex, kernel);
+    auto [kept, fresh] = c.put(key.hex, kernel);
     if (fresh && requested == Optimization::Auto && kernel->optimization == Optimization::Quick)
         Background::get().enqueue(kernel, key);
-    return it->second;
+    return kept;
 }
 
 std::vector<std::shared_ptr<const Kernel>> compile_all(const std::vector<const ir::Program*>& programs,
@@ -281,6 +340,10 @@ CacheStats cache_stats() {
         s.compile_ms = c.compile_ms;
         s.load_ms = c.link_ms;
         s.upgraded = c.upgraded;
+        s.process_kernels = c.kernels.size();
+        s.process_bytes = c.bytes;
+        s.process_dropped = c.dropped;
+        s.live_code = Engine::get().live_code();
         s.background_ms = c.background_ms;
     }
     disk::Cache::get().add_stats(s);
@@ -303,10 +366,17 @@ std::string cache_summary() {
     return out;
 }
 
+void set_process_cache_cap(uint64_t bytes) {
+    ProcessCache& c = process_cache();
+    std::lock_guard lock(c.mutex);
+    c.cap = bytes;
+    c.trim();
+}
+
 void forget_process_kernels() {
     ProcessCache& c = process_cache();
     std::lock_guard lock(c.mutex);
-    c.kernels.clear();
+    c.clear();
 }
 
 std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {

@@ -312,6 +312,27 @@ TEST_F(KernelCache, ProcessesShareOneDirectory) {
     EXPECT_EQ(c[1], 12u);
 }
 
+// The process cache holds a bounded number of bytes; kernels that leave it and that nobody holds
+// have their code freed, and one still held keeps working.
+TEST_F(KernelCache, ProcessCacheIsBoundedAndFreesCode) {
+    jit::CacheOptions off;
+    off.enabled = false;
+    jit::set_cache_options(off);
+    const auto held = jit::compile(cache_program(100.0f));
+    const uint64_t one = held->code_bytes;
+    ASSERT_GT(one, 0u);
+    jit::set_process_cache_cap(one * 5);
+    const size_t live_before = jit::cache_stats().live_code;
+    for (int i = 0; i < 40; ++i) jit::compile(cache_program(200.0f + float(i)));
+    const jit::CacheStats s = jit::cache_stats();
+    EXPECT_LE(s.process_bytes, one * 5 + one);  // kernels of one shape differ by a few bytes
+    EXPECT_LE(s.process_kernels, 6u);
+    EXPECT_GE(s.process_dropped, 34u);
+    EXPECT_LE(s.live_code, live_before + 6) << "dropped kernels nobody holds must free their code";
+    expect_correct(*held, 100.0f);
+    jit::set_process_cache_cap(64ull << 20);
+}
+
 // The smash-cache command on a directory with one good and one damaged entry.
 TEST_F(KernelCache, ToolVerifiesAndClears) {
     auto tool = [&](const std::string& args, std::string& out) {

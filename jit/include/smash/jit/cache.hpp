@@ -36,6 +36,10 @@ struct CacheStats {
     double load_ms = 0;      // reading, verifying and linking disk entries
     double compile_ms = 0;   // lowering, optimising, code generation and linking, when asked for
     double background_ms = 0;  // the same for the background's Full kernels
+    size_t process_kernels = 0;  // kept in this process now (SMASH_KERNEL_CACHE_MB caps their bytes)
+    uint64_t process_bytes = 0;
+    size_t process_dropped = 0;  // left the process cache at the cap (freed once nobody holds them)
+    size_t live_code = 0;        // kernels whose machine code is mapped now
     std::string last_problem;  // the last refused entry or failed store, with its path and cause
     std::string disabled;    // why the disk cache is off ("" when it is on)
     std::string directory;   // the cache directory in use
@@ -43,6 +47,10 @@ struct CacheStats {
 CacheStats cache_stats();
 // One line for a summary: "kernels: 2 compiled (41.3 ms), 3 from disk (1.2 ms), 5 in process; ...".
 std::string cache_summary();
+
+// SMASH_KERNEL_CACHE_MB=N (default 64): the cap, in MiB of object code, on the kernels kept in the
+// process; least recently used leave first, and their code is freed with their last holder.
+void set_process_cache_cap(uint64_t bytes);
 
 // Forgets the kernels kept in this process (kernels still held stay valid): the next compile of
 // each program goes to the disk cache, then to LLVM. For tests and benchmarks.

@@ -58,6 +58,8 @@ public:
     double compile_ms = 0; // time to make it ready: lowering, optimisation, code generation and
                            // linking, or (from_disk) reading, verifying and linking its cached object
     bool from_disk = false;
+    std::shared_ptr<void> code;  // the linked machine code: freed with the last copy of this kernel
+    size_t code_bytes = 0;       // its relocatable object's size
     std::string key;       // the cache key: SHA-256 of the program text, tier, width, CPU, LLVM, smash
 
     // A Quick kernel compiled under Optimization::Auto: the Full kernel of the same program once
