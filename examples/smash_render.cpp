@@ -382,6 +382,8 @@ int main(int argc, char** argv) {
         return 0;
     }
     std::signal(SIGINT, on_sigint);
+    // A file size limit makes a write fail (and the frame's error say so) instead of killing us.
+    std::signal(SIGXFSZ, SIG_IGN);
     try {
         return run(o);
     } catch (const UsageError& e) {
