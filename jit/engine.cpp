@@ -19,6 +19,9 @@
 #include <llvm/IR/PassTimingInfo.h>
 #include <llvm/IR/Verifier.h>
 #include <llvm/Passes/PassBuilder.h>
+#include <llvm/Transforms/Scalar/EarlyCSE.h>
+#include <llvm/Transforms/Scalar/SROA.h>
+#include <llvm/Transforms/Scalar/SimplifyCFG.h>
 #include <llvm/Support/CommandLine.h>
 #include <llvm/Support/MemoryBuffer.h>
 #include <llvm/Support/TargetSelect.h>
@@ -195,7 +198,22 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
     pb.registerFunctionAnalyses(fam);
     pb.registerLoopAnalyses(lam);
     pb.crossRegisterProxies(lam, fam, cgam, mam);
-    pb.buildPerModuleDefaultPipeline(quick ? llvm::OptimizationLevel::O1 : llvm::OptimizationLevel::O3).run(module, mam);
+    if (quick) {
+        // The first tier's IR passes: variables into registers, repeated subexpressions once,
+        // dead blocks gone. -O1 took 10-12 ms of a phong kernel's 20 (as long as -O3's pipeline,
+        // which runs the same function passes more often); these take 1-2 ms, and the code is
+        // still register-allocated SSA for the fast instruction selector.
+        llvm::FunctionPassManager fpm;
+        fpm.addPass(llvm::SROAPass(llvm::SROAOptions::ModifyCFG));
+        fpm.addPass(llvm::EarlyCSEPass());
+        fpm.addPass(llvm::SimplifyCFGPass());
+        llvm::ModulePassManager mpm;
+        mpm.addPass(llvm::createModuleToFunctionPassAdaptor(std::move(fpm)));
+        mpm.run(module, mam);
+    } else {
+        pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O3).run(module, mam);
+    }
+
 
     if (std::getenv("SMASH_DUMP_LLVM")) {
         std::lock_guard lock(mutex_);
@@ -214,6 +232,7 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
     }
     // The same code generator the LLJIT's compile layer runs (SimpleCompiler), kept as bytes.
     std::unique_ptr<llvm::MemoryBuffer> object = unwrap(llvm::orc::SimpleCompiler(*tm)(module), "generating code");
+
     if (llvm::TimePassesIsEnabled) {  // SMASH_LLVM_ARGS=-time-passes: one report per kernel
         std::lock_guard lock(mutex_);
         llvm::reportAndResetTimings(&llvm::errs());

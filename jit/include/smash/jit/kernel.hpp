@@ -30,8 +30,8 @@ using KernelFn = uint64_t (*)(const float* const* in, float* const* out, const f
 // result; only the speed of compiling and of the code differ.
 enum class Optimization : uint8_t {
     Auto,   // Quick now, Full in a background thread; Kernel::successor() then holds it
-    Quick,  // LLVM -O1 and the fast instruction selector and register allocator (FastISel, -O0
-            // code generation): about a third of Full's compile time, slower code
+    Quick,  // SROA, EarlyCSE and SimplifyCFG, then the fast instruction selector and register
+            // allocator (FastISel, -O0 code generation): about 40% of Full's compile time
     Full,   // LLVM -O3 and the optimising code generator
 };
 const char* to_string(Optimization o);
