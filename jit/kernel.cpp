@@ -1,5 +1,8 @@
 #include "smash/jit/kernel.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -238,6 +241,11 @@ private:
         disk::Key key;
     };
     void work() {
+        // Only idle cores: on a machine whose cores all draw, the optimised kernels would take
+        // a core from the very frames they are meant to speed up (measured by bench/startup on
+        // 2 vCPUs: Auto's second frame 29.7 ms against Quick-only's 17.5).
+        sched_param idle{};
+        pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
         std::unique_lock lock(mutex_);
         for (;;) {
             wake_.wait(lock, [&] { return stop_ || !jobs_.empty(); });

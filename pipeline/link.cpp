@@ -199,22 +199,23 @@ Link& ContextImpl::link() {
         for (int w = s.word; w < s.word + s.words(); ++w) used = used || read[w];
         if (!used) drop.insert(s.word), dropped += s.words();
     }
-    for (int d = 0; d + 1 < nv; ++d) l->vertex_kernels.push_back(shaders[d].compile(jit_options));
+    // The programs the units run, then all their kernels compiled at once (in parallel threads).
+    std::vector<ir::Program> programs;
+    for (int d = 0; d + 1 < nv; ++d) programs.push_back(shaders[d].specialized_program());
     bool trimmed = false;
     std::vector<int> moved(l->vertex_out_words);
     for (int w = 0; w < l->vertex_out_words; ++w) moved[w] = w;
     if (!drop.empty()) {
         try {
-            const ir::Program q = without_outputs(vs, drop, moved);
-            l->vertex_kernels.emplace_back(jit::compile(q, jit_options), q);
-            l->vertex_out_words = q.output_words();
+            programs.push_back(without_outputs(vs, drop, moved));
+            l->vertex_out_words = programs.back().output_words();
             trimmed = true;
         } catch (const Error&) {
             // The full program still gives the right picture; only the saving is lost.
             for (int w = 0; w < l->vertex_out_words; ++w) moved[w] = w;
         }
     }
-    if (!trimmed) l->vertex_kernels.push_back(shaders[nv - 1].compile(jit_options));
+    if (!trimmed) programs.push_back(vs);
     l->skipped_words = trimmed ? dropped : 0;
     for (int w : l->interp) l->interp_src.push_back(moved[w]);
     // With depth and position passing through, the compositor takes both from the rasterizer: the
@@ -226,15 +227,19 @@ Link& ContextImpl::link() {
     if (use_analytic) l->quads = false;
     if (use_analytic || !unread.empty()) {
         std::vector<int> out_moved;
-        const ir::Program q = unread.empty() ? analytic : without_outputs(fp, unread, out_moved);
+        programs.push_back(unread.empty() ? analytic : without_outputs(fp, unread, out_moved));
         if (!unread.empty()) {
             l->color_out = out_moved[l->color_out];
             l->depth_out = l->pos_out = -1;
         }
-        l->fragment = std::make_shared<ShaderKernel>(jit::compile(q, jit_options), q);
     } else {
-        l->fragment = std::make_shared<ShaderKernel>(shaders[nv].compile(jit_options));
+        programs.push_back(fs);
     }
+    std::vector<const ir::Program*> pointers;
+    for (const ir::Program& p : programs) pointers.push_back(&p);
+    std::vector<std::shared_ptr<const jit::Kernel>> kernels = jit::compile_all(pointers, jit_options);
+    for (int d = 0; d < nv; ++d) l->vertex_kernels.emplace_back(std::move(kernels[size_t(d)]), programs[size_t(d)]);
+    l->fragment = std::make_shared<ShaderKernel>(std::move(kernels.back()), programs.back());
     return *links.emplace(key, std::move(l)).first->second;
 }
 
