@@ -212,7 +212,7 @@ struct JitVariant {
     Tier tier;
     int width;
     ShaderKernel kernel;
-    std::vector<float> uniforms;
+    smash::UniformSnapshot uniforms;
 };
 
 struct Setup {
@@ -272,7 +272,7 @@ void check_outputs(Setup& s) {
     const size_t n = d.n;
     std::vector<std::pair<std::string, std::vector<float>>> results;
     const smash::ir::Interpreter interp(s.shaders[0].program());
-    const std::vector<float>& u0 = s.variants.front().uniforms;
+    const smash::UniformSnapshot& u0 = s.variants.front().uniforms;
     for (size_t i = 0; i < n; ++i)
         interp.run_packet(d.packets_in() + i * in_words, u0.data(), d.interp_out.data() + i * out_words);
     const std::vector<float> reference = aos_floats(d.interp_out.data(), n);
@@ -500,7 +500,7 @@ int main(int argc, char** argv) {
         for (int width : {16, 8, 4}) {
             if (!smash::jit::width_supported(width)) continue;
             ShaderKernel k = s.shaders[int(tier)].compile(smash::jit::Options{width});
-            std::vector<float> u = k.uniforms();
+            smash::UniformSnapshot u = k.uniforms();
             s.variants.push_back({tier, width, std::move(k), std::move(u)});
         }
     // Host width first: the check's reference and the summary's ratios use it.

@@ -95,7 +95,7 @@ double ns_per_lane(const SmShader& s) {
     std::vector<float*> op;
     for (auto& a : in) ip.push_back(a.data());
     for (auto& a : out) op.push_back(a.data());
-    const std::vector<float> u = k.uniforms();
+    const UniformSnapshot u = k.uniforms();
     std::vector<double> times;
     for (int r = 0; r < 31; ++r) {
         const auto t0 = Clock::now();

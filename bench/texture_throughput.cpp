@@ -47,7 +47,7 @@ void lookups(benchmark::State& state, MipFilter mip, Filter filter, int depth, f
              TexelFormat format = TexelFormat::Float32) {
     Setup s(mip, filter, depth, footprint, format);
     ShaderKernel k = s.shader.compile();
-    const std::vector<float> uniforms = k.uniforms();
+    const UniformSnapshot uniforms = k.uniforms();
     const float* in[] = {s.u.data(), s.v.data()};
     float* out[] = {s.r.data(), s.g.data(), s.b.data()};
     for (auto _ : state) {

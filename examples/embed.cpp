@@ -13,7 +13,7 @@ int main() {
         c = tint * max(0, (normalize(n) | normalize(l)));
     } SmEndShader();
     ShaderKernel k = shade.compile();                // JIT once; kernels are re-entrant
-    std::vector<float> u = k.uniforms();             // snapshot of the attributes
+    UniformSnapshot u = k.uniforms();             // snapshot of the attributes
     float nx[] = {0, 1}, ny[] = {0, 0}, nz[] = {1, 1}, lx[] = {0, 0}, ly[] = {0, 0}, lz[] = {1, 1};
     float r[2], g[2], b[2];
     const float* in[] = {nx, ny, nz, lx, ly, lz};    // SoA: one array per packet word

@@ -53,7 +53,7 @@ int main() try {
     std::vector<float*> out_ptrs;
     for (auto& a : in) in_ptrs.push_back(a.data());
     for (auto& a : out) out_ptrs.push_back(a.data());
-    const std::vector<float> uniforms = kernel.uniforms();
+    const UniformSnapshot uniforms = kernel.uniforms();
 
     kernel.run(in_ptrs.data(), out_ptrs.data(), n, uniforms.data());  // warm-up
     const int reps = 50;

@@ -156,14 +156,18 @@ std::vector<ShaderKernel> compile_all(const std::vector<SmShader>& shaders, cons
 namespace {
 
 // Loads every attribute and texture descriptor a program binds into `out` (its uniform words),
-// throwing smash::Error for a destroyed attribute or texture or a singular inverse.
+// throwing smash::Error for a destroyed attribute or texture or a singular inverse. `uploads`
+// receives the uploads whose descriptors' addresses the words hold.
 void load_bindings(const std::vector<ir::UniformBlock>& blocks, const std::vector<ir::TextureBinding>& textures,
-                   const std::string& shader, float* out) {
+                   const std::string& shader, float* out,
+                   std::vector<std::shared_ptr<const ir::TextureData>>& uploads) {
     for (const ir::UniformBlock& b : blocks) detail::attribute_load(b.attribute, b.form, out + b.offset, b.words, shader);
     // A texture's two registers hold its descriptor's address.
     for (const ir::TextureBinding& t : textures) {
-        const ir::TextureData* d = detail::texture_descriptor(t.texture, shader);
-        std::memcpy(out + t.offset, &d, sizeof d);
+        std::shared_ptr<const ir::TextureData> d = detail::texture_descriptor(t.texture, shader);
+        const ir::TextureData* address = d.get();
+        std::memcpy(out + t.offset, &address, sizeof address);
+        uploads.push_back(std::move(d));
     }
 }
 
@@ -172,7 +176,8 @@ void load_bindings(const std::vector<ir::UniformBlock>& blocks, const std::vecto
 void SmShader::check_bindings() const {
     const ir::Program& p = program();
     std::vector<float> scratch(p.uniform_words());
-    load_bindings(p.uniforms, p.textures, p.name, scratch.data());
+    std::vector<std::shared_ptr<const ir::TextureData>> uploads;
+    load_bindings(p.uniforms, p.textures, p.name, scratch.data(), uploads);
 }
 
 void SmBindShader(const SmShader& shader) {
@@ -203,12 +208,25 @@ bool ShaderKernel::upgrade() {
     return true;
 }
 
-std::vector<float> ShaderKernel::uniforms() const {
-    std::vector<float> u(uniform_words());
-    load_uniforms(u.data());
+UniformSnapshot ShaderKernel::uniforms() const {
+    UniformSnapshot u;
+    load_uniforms(u);
     return u;
 }
 
-void ShaderKernel::load_uniforms(float* out) const { load_bindings(blocks_, textures_, kernel_->program.name, out); }
+void ShaderKernel::load_uniforms(UniformSnapshot& into) const {
+    into.words_.assign(size_t(uniform_words()), 0.0f);
+    // Cleared only after the new uploads are taken: an upload in both stays alive throughout.
+    std::vector<std::shared_ptr<const ir::TextureData>> uploads;
+    uploads.reserve(textures_.size());
+    try {
+        load_bindings(blocks_, textures_, kernel_->program.name, into.words_.data(), uploads);
+    } catch (...) {
+        into.words_.clear();  // no words left that point at uploads it does not hold
+        into.uploads_.clear();
+        throw;
+    }
+    into.uploads_ = std::move(uploads);
+}
 
 }  // namespace smash

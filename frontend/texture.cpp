@@ -1,6 +1,7 @@
 #include "smash/frontend/texture.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -14,12 +15,23 @@ namespace smash::detail {
 
 namespace {
 
+// The bytes of every upload still alive (held by its texture or by a uniform snapshot).
+std::atomic<size_t> g_upload_bytes{0};
+
 // One upload: every level's texels (RGBA fp32, and packed RGBA8 for Unorm8 textures) and the
-// descriptor kernels read.
+// descriptor kernels read. Owned by its texture while it is the current one and by every uniform
+// snapshot whose words hold its descriptor's address (ShaderKernel::uniforms): freed with the
+// last of them.
 struct Storage {
     std::vector<float> texels;
     std::vector<uint32_t> packed;
     ir::TextureData data;
+    size_t bytes = 0;  // counted in g_upload_bytes once the upload is complete
+
+    Storage() = default;
+    Storage(const Storage&) = delete;
+    Storage& operator=(const Storage&) = delete;
+    ~Storage() { g_upload_bytes -= bytes; }
 };
 
 // Rounds texels [first, end) to 8-bit values (v / 255), as a Unorm8 texture stores them.
@@ -32,20 +44,13 @@ struct Entry {
     int channels;
     SmSampler sampler;
     std::string name;
-    std::shared_ptr<Storage> current;
-    // Earlier uploads stay alive with the texture: a uniform snapshot taken before a reload may
-    // still be in use by a kernel.
-    std::vector<std::shared_ptr<Storage>> retired;
+    // The latest upload. Earlier ones live on only in the uniform snapshots that hold them.
+    std::shared_ptr<const Storage> current;
 };
 
 struct Registry {
     std::mutex mutex;
     std::unordered_map<uint32_t, Entry> entries;
-    // The uploads of destroyed textures. A uniform snapshot (ShaderKernel::uniforms) holds the
-    // address of an upload's descriptor, not a reference the registry could count, so a kernel
-    // run with a snapshot taken before the texture was destroyed must still find its texels:
-    // they stay here, as a reloaded texture's earlier uploads stay in Entry::retired.
-    std::vector<std::shared_ptr<Storage>> destroyed;
     uint32_t next_id = 1;
 };
 
@@ -110,18 +115,17 @@ uint32_t texture_create(ir::TextureKind kind, int channels, const SmSampler& sam
     Registry& r = registry();
     std::lock_guard lock(r.mutex);
     const uint32_t id = r.next_id++;
-    r.entries[id] = Entry{kind, channels, sampler, name ? name : "texture#" + std::to_string(id), nullptr, {}};
+    r.entries[id] = Entry{kind, channels, sampler, name ? name : "texture#" + std::to_string(id), nullptr};
     return id;
 }
 
 void texture_destroy(uint32_t id) {
     Registry& r = registry();
+    std::shared_ptr<const Storage> last;  // freed after the lock, if no snapshot holds it
     std::lock_guard lock(r.mutex);
     auto it = r.entries.find(id);
     if (it == r.entries.end()) return;
-    Entry& e = it->second;
-    if (e.current) r.destroyed.push_back(std::move(e.current));
-    for (std::shared_ptr<Storage>& s : e.retired) r.destroyed.push_back(std::move(s));
+    last = std::move(it->second.current);
     r.entries.erase(it);
 }
 
@@ -146,12 +150,17 @@ void texture_load(uint32_t id, int width, int height, int depth, const float* te
         for (int c = 0; c < e.channels; ++c) s->texels[4 * i + c] = texels[i * e.channels + c];
     s->data.width[0] = width, s->data.height[0] = height, s->data.depth[0] = depth;
     build_levels(*s, e.kind, e.sampler.mip != MipFilter::None, e.sampler.format == TexelFormat::Unorm8);
+    s->bytes = s->texels.capacity() * sizeof(float) + s->packed.capacity() * sizeof(uint32_t);
+    g_upload_bytes += s->bytes;
+    std::shared_ptr<const Storage> previous = std::move(s);  // after the swap: the replaced upload
     lock.lock();
     it = r.entries.find(id);
     if (it == r.entries.end()) return;
-    if (it->second.current) it->second.retired.push_back(std::move(it->second.current));
-    it->second.current = std::move(s);
+    std::swap(it->second.current, previous);
+    lock.unlock();  // `previous` is freed here unless a snapshot still holds it
 }
+
+size_t texture_upload_bytes() { return g_upload_bytes; }
 
 Handle sample_texture(uint32_t id, Handle coord, int width) {
     Capture& c = current_capture("a texture lookup");
@@ -208,7 +217,7 @@ std::vector<uint32_t> texture_find(const std::string& name) {
     return ids;
 }
 
-const ir::TextureData* texture_descriptor(uint32_t id, const std::string& shader) {
+std::shared_ptr<const ir::TextureData> texture_descriptor(uint32_t id, const std::string& shader) {
     Registry& r = registry();
     std::lock_guard lock(r.mutex);
     auto it = r.entries.find(id);
@@ -217,7 +226,9 @@ const ir::TextureData* texture_descriptor(uint32_t id, const std::string& shader
                     ", which was destroyed; keep textures alive while shaders that use them run");
     if (!it->second.current)
         throw Error("shader '" + shader + "' uses texture '" + it->second.name + "', which has no texels; call load() first");
-    return &it->second.current->data;
+    // Shares ownership of the whole upload: the descriptor points into its texels.
+    const std::shared_ptr<const Storage>& s = it->second.current;
+    return std::shared_ptr<const ir::TextureData>(s, &s->data);
 }
 
 namespace {

@@ -41,13 +41,12 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
                        const uint32_t* indices) {
     Link& l = link();
     // Constant registers: every attribute's current value, loaded into each copy of each unit.
+    // The units hold the textures' uploads they load until their next draw: a texture reloaded
+    // or destroyed meanwhile is freed then.
     const int nv = options.vertex_units;
     for (int d = 0; d <= nv; ++d) {
         const ShaderKernel& k = d < nv ? l.vertex_kernels[d] : *l.fragment;
-        for (ShadingUnit* u : unit_copies[d]) {
-            u->constants().resize(std::max(1, k.uniform_words()));
-            k.load_uniforms(u->constants().data());
-        }
+        for (ShadingUnit* u : unit_copies[d]) k.load_uniforms(u->constants());
     }
     ++stats.draws;
     const size_t ntris = triangle_count(mode, count);

@@ -159,7 +159,7 @@ std::string SmashRenderer::check_mip_chains() const {
     } textures[] = {{"kd_tex", impl_->kd_tex.id(), &scene_.kd_tex}, {"ks_tex", impl_->ks_tex.id(), &scene_.ks_tex}};
     char buf[256];
     for (const auto& t : textures) {
-        const ir::TextureData* d = detail::texture_descriptor(t.id, "peer mip check");
+        const std::shared_ptr<const ir::TextureData> d = detail::texture_descriptor(t.id, "peer mip check");
         if (d->levels != int(t.chain->size())) {
             std::snprintf(buf, sizeof buf, "%s: smash has %d levels, the scene %zu", t.name, d->levels, t.chain->size());
             return buf;

@@ -233,7 +233,7 @@ TEST(ControlFlow, UniformConditionsAndSelect) {
     float x[] = {-3, 4}, o[2];
     const float* in[] = {x};
     float* out[] = {o};
-    std::vector<float> u = k.uniforms();
+    UniformSnapshot u = k.uniforms();
     k.run(in, out, 2, u.data());
     EXPECT_EQ(o[0], 3.0f);
     EXPECT_EQ(o[1], 4.0f);

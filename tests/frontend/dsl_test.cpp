@@ -18,7 +18,7 @@ namespace {
 // checks they agree; returns the JIT's output.
 std::vector<float> run_shader(const SmShader& s, const std::vector<float>& input) {
     ShaderKernel k = s.compile();
-    const std::vector<float> u = k.uniforms();
+    const UniformSnapshot u = k.uniforms();
     std::vector<uint32_t> in(k.input_words()), out(k.output_words());
     std::memcpy(in.data(), input.data(), 4 * input.size());
     k.run_packets(in.data(), out.data(), 1, u.data());
@@ -283,7 +283,7 @@ TEST(Dsl, KernelsAreReentrantAcrossThreads) {
     }
     SmEndShader();
     const ShaderKernel kernel = s.compile();
-    const std::vector<float> u = kernel.uniforms();
+    const UniformSnapshot u = kernel.uniforms();
     const size_t n = 10000;
     std::vector<float> a(n), b(n);
     for (size_t i = 0; i < n; ++i) a[i] = 0.001f * i, b[i] = 1.0f - 0.002f * i;

@@ -57,7 +57,7 @@ void expect_matches(const SmShader& s, int quads, double step, double bound, std
     std::vector<float*> op;
     for (auto& a : in) ip.push_back(a.data());
     for (auto& a : out) op.push_back(a.data());
-    const std::vector<float> u = k.uniforms();
+    const UniformSnapshot u = k.uniforms();
     k.run(ip.data(), op.data(), n, u.data());
     ir::Interpreter oracle(s.program());
     const int oc = oracle.output_components();

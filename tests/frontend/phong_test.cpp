@@ -80,7 +80,7 @@ TEST(PhongVertexShader, KernelMatchesInterpreterAtEveryWidth) {
         for (ir::Tier tier : {ir::Tier::Accurate, ir::Tier::Fast}) {
             phong0.set_tier(tier);
             ShaderKernel k = phong0.compile({width});
-            const std::vector<float> uniforms = k.uniforms();
+            const UniformSnapshot uniforms = k.uniforms();
             std::vector<uint32_t> in(n * k.input_words()), out(n * k.output_words());
             for (int v = 0; v < n; ++v) {
                 glm::vec3 nrm = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));

@@ -86,7 +86,7 @@ TEST(Pointers, AttributesMadeWithNew) {
     float r[3] = {};
     const float* in[3] = {&x[0], &x[1], &x[2]};
     float* out[3] = {&r[0], &r[1], &r[2]};
-    const std::vector<float> u = k.uniforms();
+    const UniformSnapshot u = k.uniforms();
     k.run(in, out, 1, u.data());
     EXPECT_EQ(r[0], 2.0f);
     EXPECT_EQ(r[1], 6.0f);

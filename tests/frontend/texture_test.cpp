@@ -57,7 +57,7 @@ std::vector<std::vector<float>> run(const SmShader& s, const std::vector<std::ve
     std::vector<float*> op;
     for (auto& a : in) ip.push_back(a.data());
     for (auto& a : out) op.push_back(a.data());
-    const std::vector<float> u = k.uniforms();
+    const UniformSnapshot u = k.uniforms();
     k.run(ip.data(), op.data(), n, u.data());
     ir::Interpreter oracle(s.program());
     const int iw = k.input_words();
@@ -588,7 +588,7 @@ TEST(Texture, ASnapshotOutlivesTheTextureItSamples) {
     }
     SmEndShader();
     const ShaderKernel k = s.compile();
-    const std::vector<float> u = k.uniforms();
+    const UniformSnapshot u = k.uniforms();
     std::vector<float> x(64), y(64), before(64), after(64, -1.0f);
     for (int i = 0; i < 64; ++i) x[i] = (i * 16 + 0.5f) / n, y[i] = (i * 7 + 0.5f) / n;
     const float* in[] = {x.data(), y.data()};

@@ -62,7 +62,7 @@ TEST(Image, ExrAndPngFilesLoadAsTextures) {
     }
     SmEndShader();
     ShaderKernel k = s.compile();
-    const std::vector<float> u = k.uniforms();
+    const UniformSnapshot u = k.uniforms();
     // The file's first row (the framebuffer's top row, y = 1) is t = 0.
     float us[] = {0.125f, 0.875f}, vs[] = {0.25f, 0.75f}, r[2], g[2], b[2];
     const float* in[] = {us, vs};

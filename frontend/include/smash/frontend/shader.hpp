@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "smash/ir/program.hpp"
+#include "smash/ir/texture.hpp"
 #include "smash/jit/kernel.hpp"
 
 namespace smash {
@@ -114,6 +115,32 @@ std::vector<ShaderKernel> compile_all(const std::vector<SmShader>& shaders, cons
 void set_default_tier(ir::Tier tier);
 ir::Tier default_tier();
 
+// A snapshot of a kernel's uniform words (attribute values, texture descriptors' addresses) that
+// shares ownership of the texture uploads those descriptors belong to: runs with it keep
+// sampling the texels it was taken with after their textures are reloaded or destroyed, and an
+// upload is freed with the last snapshot (or texture) that holds it. Pass data() to
+// ShaderKernel::run; keep the snapshot alive while a run uses it. Copying the words elsewhere
+// drops that ownership.
+class UniformSnapshot {
+public:
+    float* data() { return words_.data(); }
+    const float* data() const { return words_.data(); }
+    size_t size() const { return words_.size(); }
+    bool empty() const { return words_.empty(); }
+    float& operator[](size_t i) { return words_[i]; }
+    float operator[](size_t i) const { return words_[i]; }
+    std::vector<float>::iterator begin() { return words_.begin(); }
+    std::vector<float>::iterator end() { return words_.end(); }
+    std::vector<float>::const_iterator begin() const { return words_.begin(); }
+    std::vector<float>::const_iterator end() const { return words_.end(); }
+    const std::vector<float>& words() const { return words_; }
+
+private:
+    friend class ShaderKernel;
+    std::vector<float> words_;
+    std::vector<std::shared_ptr<const ir::TextureData>> uploads_;
+};
+
 // A compiled shader plus the table that loads its attributes into constant registers.
 // Re-entrant: run it from any number of threads.
 class ShaderKernel {
@@ -130,9 +157,10 @@ public:
     // (jit::Kernel::successor), this swaps to it and returns true. Not while another thread runs it.
     bool upgrade();
 
-    // A snapshot of the attributes' current values (matrix forms computed here, on the host).
-    std::vector<float> uniforms() const;
-    void load_uniforms(float* out) const;
+    // A snapshot of the attributes' current values (matrix forms computed here, on the host)
+    // and the textures' current uploads; load_uniforms refills one, reusing its memory.
+    UniformSnapshot uniforms() const;
+    void load_uniforms(UniformSnapshot& into) const;
 
     // SoA: in[k] / out[k] point to the n values of packet word k; optional lane mask (see
     // jit::KernelFn). Returns how many lanes a loop forced out at the shader's iteration limit.

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,11 @@ void texture_load(uint32_t id, int width, int height, int depth, const float* te
 // fragment shader at the level its derivatives give, elsewhere at level 0; or at `level`.
 Handle sample_texture(uint32_t id, Handle coord, int width);
 Handle sample_texture_at(uint32_t id, Handle coord, Handle level);
-const ir::TextureData* texture_descriptor(uint32_t id, const std::string& shader);
+// The current upload's descriptor, sharing ownership of the upload: it stays valid (and its
+// texels alive) after the texture is reloaded or destroyed, until the last holder lets go.
+std::shared_ptr<const ir::TextureData> texture_descriptor(uint32_t id, const std::string& shader);
+// The bytes of texels of every upload still alive, current or held by a uniform snapshot.
+size_t texture_upload_bytes();
 // The live textures named `name` (shader files bind by name).
 std::vector<uint32_t> texture_find(const std::string& name);
 float half_to_float(uint16_t h);

@@ -80,8 +80,8 @@ public:
     // The loaded program (invalid until one is loaded) and how many loads happened.
     const SmShader& program() const { return program_; }
     size_t loads() const { return loads_; }
-    // Constant registers: the attribute values loaded for the next draw.
-    std::vector<float>& constants() { return constants_; }
+    // Constant registers: the attribute values (and texture uploads) loaded for the next draw.
+    UniformSnapshot& constants() { return constants_; }
 
     // Throws smash::Error naming the shader, the unit and the capability it exceeds.
     static void check(const SmShader& shader, const std::string& unit, const UnitCaps& caps);
@@ -92,7 +92,7 @@ private:
     const ProgramTable* programs_;
     SmShader program_;
     size_t loads_ = 0;
-    std::vector<float> constants_;
+    UniformSnapshot constants_;
 };
 
 // Stages in sequence, each with one or more parallel copies of a unit.
