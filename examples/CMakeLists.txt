@@ -73,4 +73,21 @@ if(SMASH_BUILD_TESTS)
   set_tests_properties(Examples.SmashRenderBadTier PROPERTIES WILL_FAIL TRUE)
   add_test(NAME Examples.SmashRenderBadEye COMMAND smash-render phong --eye 1,2)
   set_tests_properties(Examples.SmashRenderBadEye PROPERTIES WILL_FAIL TRUE)
+  # Cameras that cannot see: a bad command line (exit 2) that says what is wrong with the camera,
+  # or, where the frame is merely empty, a warning and a count (exit 0).
+  function(smash_render_expect name rc pattern)
+    string(JOIN " " args ${ARGN})
+    add_test(NAME Examples.SmashRender${name}
+             COMMAND sh -c "out=$($<TARGET_FILE:smash-render> phong --width 64 --height 48 \
+                              --out '${CMAKE_CURRENT_BINARY_DIR}/smash-render-${name}' ${args} 2>&1); rc=$?; \
+                            echo \"$out\"; test $rc -eq ${rc} && echo \"$out\" | grep -q -- '${pattern}'")
+  endfunction()
+  smash_render_expect(FovRoundsToZero 2 "rounds to 0 degrees in single precision" --fov 1e-50)
+  smash_render_expect(FovRoundsTo180 2 "rounds to 180 degrees in single precision" --fov 179.999999999)
+  smash_render_expect(EyeOnUpAxis 2 "eye 0,5,0 is directly above the target 0,0,0" --eye 0,5,0)
+  smash_render_expect(EyeBelowOnUpAxis 2 "looks straight along its up axis" --eye 0,-2,0 --target 0,1e-9,0)
+  smash_render_expect(SeesNothing 0 "warning: 2 of 2 frame(s) empty" --eye 0,0,3 --target 0,0,10 --frames 2)
+  smash_render_expect(SeesNothingSaysWhy 0 "frame 1 is empty: the camera (eye 0,0,3, target 0,0,10" --eye 0,0,3
+                      --target 0,0,10 --frames 2)
+  smash_render_expect(SummaryCountsLoopLimits 0 "0 lanes stopped at a loop limit ->")
 endif()

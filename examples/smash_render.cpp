@@ -111,6 +111,16 @@ double parse_double(const std::string& flag, const std::string& v) {
     return x;
 }
 
+std::string format_number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
+std::string format_vec3(const glm::vec3& v) {
+    return format_number(v.x) + "," + format_number(v.y) + "," + format_number(v.z);
+}
+
 glm::vec3 parse_vec3(const std::string& flag, const std::string& v) {
     glm::vec3 r;
     size_t begin = 0;
@@ -156,9 +166,17 @@ Options parse(int argc, char** argv) {
         else if (arg == "--eye") o.eye = parse_vec3(arg, need());
         else if (arg == "--target") o.target = parse_vec3(arg, need());
         else if (arg == "--fov") {
-            const double f = parse_double(arg, need());
-            if (!(f > 0 && f < 180)) throw UsageError("--fov: " + std::to_string(f) + " is not in (0, 180) degrees");
-            o.fov = float(f);
+            const std::string v = need();
+            const double f = parse_double(arg, v);
+            if (!(f > 0 && f < 180)) throw UsageError("--fov: " + v + " is not in (0, 180) degrees");
+            // The camera works in single precision: a value that rounds to an end of the range
+            // gives a projection of zeros or infinities, and a frame with nothing in it.
+            const float f32 = float(f);
+            const float focal = 1.0f / std::tan(0.5f * glm::radians(f32));
+            if (!(f32 > 0 && f32 < 180) || !std::isfinite(focal) || !(focal > 0))
+                throw UsageError("--fov: " + v + " rounds to " + format_number(f32) +
+                                 " degrees in single precision, which sees nothing; give a value in (0, 180)");
+            o.fov = f32;
         } else if (arg == "--tier") {
             const std::string t = need();
             if (t == "accurate") o.tier = ir::Tier::Accurate;
@@ -267,6 +285,23 @@ void exchange_shaders(examples::Scene& scene, const Options& o) {
     if (!o.save_shaders.empty()) std::printf("smash-render: %d shader file(s) in %s\n", k, o.save_shaders.c_str());
 }
 
+// A camera lookAt cannot orient: the view matrix would be NaN, and the shaders' inverse(modelview)
+// singular, which says nothing about the command line.
+void check_camera(const examples::Camera& c) {
+    const glm::vec3 f = c.target - c.eye;
+    if (glm::length(f) == 0)
+        throw UsageError("the camera's eye and target are the same point (" + format_vec3(c.eye) +
+                         "); move one (--eye, --target)");
+    // The sine of the angle between the view direction and the up axis, in single precision
+    // as glm::lookAt computes it: below ~1e-6 its cross product is zero or noise.
+    const float sine = glm::length(glm::cross(glm::normalize(f), glm::normalize(c.up)));
+    if (!(sine > 1e-6f))
+        throw UsageError("the camera looks straight along its up axis (" + format_vec3(c.up) + "): the eye " +
+                         format_vec3(c.eye) + " is directly " + (glm::dot(f, c.up) < 0 ? "above" : "below") +
+                         " the target " + format_vec3(c.target) +
+                         ", so no direction is up in the image; move --eye or --target sideways");
+}
+
 int run(const Options& o) {
     const std::vector<std::string> paths = output_paths(o);
     ensure_parent(paths.front());  // every frame shares the folder
@@ -281,8 +316,7 @@ int run(const Options& o) {
     if (o.eye) view.camera.eye = *o.eye;
     if (o.target) view.camera.target = *o.target;
     if (o.fov) view.camera.fov_y_degrees = *o.fov;
-    if (glm::length(view.camera.target - view.camera.eye) == 0)
-        throw UsageError("the camera's eye and target are the same point; move one (--eye, --target)");
+    check_camera(view.camera);
     exchange_shaders(*scene, o);
     scene->bind(ctx);
 
@@ -293,7 +327,8 @@ int run(const Options& o) {
 
     const auto start = clock_type::now();
     double render_s = 0;
-    int done = 0;
+    int done = 0, empty = 0;
+    uint64_t loop_limited = 0;
     for (int k = 0; k < o.frames; ++k) {
         if (g_interrupted) break;
         const double t = o.t0 + k * o.dt;
@@ -322,20 +357,44 @@ int run(const Options& o) {
 
         const pipeline::Stats& s = ctx.stats();
         const unsigned long long skipped_vs = s.vertex_words_skipped, skipped_interp = s.interpolations_skipped;
+        // A frame that covers no pixel is written (it is what the camera saw) but never silently.
+        if (s.triangles_in > 0 && s.fragments_covered == 0) {
+            ++empty;
+            std::fflush(stdout);
+            std::fprintf(stderr,
+                         "smash-render: warning: frame %d is empty: the camera (eye %s, target %s, fov %s) sees "
+                         "none of the %llu triangles (%llu off-screen, %llu culled, %llu zero-area, %llu covering no "
+                         "pixel centre); check --eye, --target and --fov\n",
+                         k, format_vec3(view.camera.eye).c_str(), format_vec3(view.camera.target).c_str(),
+                         format_number(view.camera.fov_y_degrees).c_str(), (unsigned long long)s.triangles_in,
+                         (unsigned long long)s.triangles_offscreen, (unsigned long long)s.triangles_culled,
+                         (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples);
+        }
+        // Lanes a shader loop stopped at its iteration limit hold what the loop had then.
+        if (s.lanes_loop_limited > 0 && loop_limited == 0) {
+            std::fflush(stdout);
+            std::fprintf(stderr,
+                         "smash-render: warning: frame %d: %llu vertices or fragments stopped at a shader loop's "
+                         "iteration limit; their values are what the loop held then\n",
+                         k, (unsigned long long)s.lanes_loop_limited);
+        }
+        loop_limited += s.lanes_loop_limited;
         char line[1024];
         std::snprintf(line, sizeof line,
                       "frame %d t=%.4g: %.2f ms, triangles %llu (binned %llu, off-screen %llu, culled %llu, "
                       "zero-area %llu, no samples %llu), "
                       "fragments shaded %llu of %llu covered; skipped: %llu hidden triangle tiles, early-z %llu "
                       "fragments, overdrawn %llu, %llu empty tiles, "
-                      "%llu tile clears, %llu vertex words, %llu interpolations -> %s%s%s",
+                      "%llu tile clears, %llu vertex words, %llu interpolations; "
+                      "%llu lanes stopped at a loop limit -> %s%s%s",
                       k, t, ms, (unsigned long long)s.triangles_in, (unsigned long long)s.triangles_binned,
                       (unsigned long long)s.triangles_offscreen, (unsigned long long)s.triangles_culled,
                       (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples,
                       (unsigned long long)s.fragments_shaded, (unsigned long long)s.fragments_covered,
                       (unsigned long long)s.triangles_hidden, (unsigned long long)s.fragments_early_z_rejected,
                       (unsigned long long)s.fragments_overdrawn, (unsigned long long)s.tiles_empty,
-                      (unsigned long long)s.tile_clears_skipped, skipped_vs, skipped_interp, path.c_str(),
+                      (unsigned long long)s.tile_clears_skipped, skipped_vs, skipped_interp,
+                      (unsigned long long)s.lanes_loop_limited, path.c_str(),
                       preview.empty() ? "" : " + ", preview.c_str());
         const double elapsed = seconds_since(start), fps = done / elapsed;
         const double eta = (o.frames - done) / fps;
@@ -351,6 +410,11 @@ int run(const Options& o) {
     const double total = seconds_since(start);
     std::printf("%d of %d frame(s) in %.2f s (%.2f ms/frame rendering, %.2f frames/s overall)\n", done, o.frames,
                 total, done ? render_s * 1e3 / done : 0.0, done && total > 0 ? done / total : 0.0);
+    if (empty > 0 || loop_limited > 0) {
+        std::fflush(stdout);
+        std::fprintf(stderr, "smash-render: warning: %d of %d frame(s) empty, %llu lanes stopped at a loop limit\n",
+                     empty, done, (unsigned long long)loop_limited);
+    }
     if (o.stats) std::printf("%s\n", jit::cache_summary().c_str());
     if (g_interrupted && done < o.frames) {
         std::printf("interrupted: stopped after %d frame(s); finished frames kept\n", done);

@@ -413,7 +413,7 @@ void TileJob::flush() {
         s.in_ptr[l.depth_in] = s.z.data() + base;
         s.in_ptr[l.pos_in] = reinterpret_cast<const float*>(s.pos.data()) + base;
         const uint32_t* mask = s.mask.data() + base / 32;
-        l.fragment->run(s.in_ptr.data(), s.out_ptr.data(), n, constants, mask);
+        st.lanes_loop_limited += l.fragment->run(s.in_ptr.data(), s.out_ptr.data(), n, constants, mask);
         ++st.fragment_kernel_calls;
         st.lanes_shaded += n;
         const float* zo = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.z.data() + base;

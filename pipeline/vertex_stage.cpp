@@ -103,7 +103,8 @@ void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& sr
             float* next = s.vmid.data() + (d % 2) * size_t(widest) * B;
             for (int w = 0; w < k.output_words(); ++w)
                 out_ptr[w] = d + 1 == nv ? vs.word(w) + i0 : next + size_t(w) * B;
-            k.run(in_ptr.data(), out_ptr.data(), m, c.unit_copies[d][thread]->constants().data());
+            const float* constants = c.unit_copies[d][thread]->constants().data();
+            s.stats.lanes_loop_limited += k.run(in_ptr.data(), out_ptr.data(), m, constants);
             cur = next;
         }
         // The interpolated words to AoS, vertex by vertex: the stores run in order (word by word,

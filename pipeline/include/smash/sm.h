@@ -95,6 +95,9 @@ typedef struct SmStats {
     uint64_t fragments_written;
     uint64_t interpolations;            /* (fragment, word) pairs interpolated */
     uint64_t interpolations_skipped;    /* (fragment, word) pairs the fragment shader never reads */
+    uint64_t lanes_loop_limited;        /* vertices and fragments a shader loop forced out at its
+                                           iteration limit (set_loop_limit): their outputs are
+                                           what the loop held when stopped */
 } SmStats;
 
 int smCreateContext(int width, int height, int threads, unsigned flags, SmContext** context);
