@@ -1,19 +1,22 @@
 #include "smash/sha256.hpp"
 
-#include <openssl/evp.h>
-
-#include "smash/error.hpp"
+// OpenSSL 3 marks the SHA256_* calls deprecated in favour of EVP_Digest, but EVP's first call
+// loads the default provider: 1.7-1.9 ms against 0.06 ms here (a 50 KB input, Debian 12's
+// OpenSSL 3.0), and a process that loads two cached kernels hashes before its first pixel.
+#define OPENSSL_SUPPRESS_DEPRECATED
+#include <openssl/sha.h>
 
 namespace smash {
 
 std::string sha256_hex(std::string_view bytes) {
-    unsigned char md[EVP_MAX_MD_SIZE];
-    unsigned int n = 0;
-    if (EVP_Digest(bytes.data(), bytes.size(), md, &n, EVP_sha256(), nullptr) != 1)
-        throw Error("SHA-256 failed (OpenSSL)");
+    unsigned char md[SHA256_DIGEST_LENGTH];
+    SHA256_CTX c;
+    SHA256_Init(&c);
+    SHA256_Update(&c, bytes.data(), bytes.size());
+    SHA256_Final(md, &c);
     static const char* digits = "0123456789abcdef";
-    std::string s(2 * n, '0');
-    for (unsigned i = 0; i < n; ++i) s[2 * i] = digits[md[i] >> 4], s[2 * i + 1] = digits[md[i] & 15];
+    std::string s(2 * SHA256_DIGEST_LENGTH, '0');
+    for (int i = 0; i < SHA256_DIGEST_LENGTH; ++i) s[2 * i] = digits[md[i] >> 4], s[2 * i + 1] = digits[md[i] & 15];
     return s;
 }
 

@@ -208,7 +208,7 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
 
 // The Full compiles that Optimization::Auto leaves for later, one at a time in a thread of their
 // own. Constructed after the engine and the caches (on the first Auto compile) and so destroyed
-// before them: its destructor drops the jobs not started and waits for the one running.
+// before them.
 class Background {
 public:
     static Background& get() {
@@ -225,14 +225,19 @@ public:
         std::unique_lock lock(mutex_);
         idle_.wait(lock, [&] { return jobs_.empty() && !busy_; });
     }
+    // At exit the queued compiles still run: their kernels go to the disk cache, so that the
+    // next process starts warm (a one-frame render would otherwise never fill it).
     ~Background() {
         {
             std::lock_guard lock(mutex_);
             stop_ = true;
-            jobs_.clear();
             wake_.notify_all();
         }
-        if (thread_.joinable()) thread_.join();
+        if (!thread_.joinable()) return;
+        // Exit waits for them now: at idle priority, busy cores would starve them for seconds.
+        sched_param normal{};
+        pthread_setschedparam(thread_.native_handle(), SCHED_OTHER, &normal);
+        thread_.join();
     }
 
 private:
@@ -249,7 +254,7 @@ private:
         std::unique_lock lock(mutex_);
         for (;;) {
             wake_.wait(lock, [&] { return stop_ || !jobs_.empty(); });
-            if (stop_) return;
+            if (jobs_.empty()) return;  // stopping, with nothing left to do
             Job job = std::move(jobs_.front());
             jobs_.pop_front();
             busy_ = true;
