@@ -312,6 +312,25 @@ TEST_F(KernelCache, ProcessesShareOneDirectory) {
     EXPECT_EQ(c[1], 12u);
 }
 
+// A process that compiled Quick kernels under Auto and exits before their Full builds ran still
+// leaves the Full kernels in the cache: the next process loads them.
+TEST_F(KernelCache, AutoLeavesFullKernelsForTheNextProcess) {
+    auto run = [&](const char* opt, size_t out[5]) {
+        const std::string cmd = "SMASH_JIT_OPT=" + std::string(opt) + " SMASH_CACHE_DIR='" + dir_ + "' " SMASH_CACHE_CHILD " 40 3";
+        FILE* pipe = ::popen(cmd.c_str(), "r");
+        ASSERT_NE(pipe, nullptr);
+        EXPECT_EQ(std::fscanf(pipe, "%zu %zu %zu %zu %zu", &out[0], &out[1], &out[2], &out[3], &out[4]), 5);
+        EXPECT_EQ(::pclose(pipe), 0);
+    };
+    size_t first[5] = {}, second[5] = {};
+    run("auto", first);
+    EXPECT_EQ(first[0], 3u) << "three Quick compiles";
+    EXPECT_EQ(jit::verify_cache(dir_).size(), 3u) << "the Full kernels were stored as the process ended";
+    run("auto", second);
+    EXPECT_EQ(second[0], 0u);
+    EXPECT_EQ(second[1], 3u);
+}
+
 // The process cache holds a bounded number of bytes; kernels that leave it and that nobody holds
 // have their code freed, and one still held keeps working.
 TEST_F(KernelCache, ProcessCacheIsBoundedAndFreesCode) {
