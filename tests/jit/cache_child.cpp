@@ -1,6 +1,6 @@
 // smash_cache_child FIRST COUNT: compiles cache_program(k) for k = FIRST .. FIRST+COUNT-1 with the
 // cache the environment names (SMASH_CACHE_DIR), checks each kernel against the interpreter on a
-// few lanes, and prints "misses disk_hits refused stored bad": the kernel cache tests run it as a
+// few lanes, and prints "misses disk_hits refused stored bad load_ms compile_ms": the kernel cache tests run it as a
 // separate process (a cold one), several at once on one directory.
 #include <cmath>
 #include <cstdio>
@@ -31,6 +31,6 @@ int main(int argc, char** argv) {
         }
     }
     const smash::jit::CacheStats s = smash::jit::cache_stats();
-    std::printf("%zu %zu %zu %zu %d\n", s.misses, s.disk_hits, s.refused, s.stored, bad);
+    std::printf("%zu %zu %zu %zu %d %.3f %.3f\n", s.misses, s.disk_hits, s.refused, s.stored, bad, s.load_ms, s.compile_ms);
     return bad ? 1 : 0;
 }
