@@ -61,6 +61,18 @@ Registry& registry() {
 
 // Level k+1 is the box average of level k (2 texels per axis; a size-1 axis stays 1; an odd
 // size drops its last texel), as PEER_SCENE.md's textures require.
+// The texels of a MIP chain as build_levels makes it (level 0 alone without MIP maps).
+size_t chain_texels(ir::TextureKind kind, int w, int h, int z, bool mipmapped) {
+    const bool cube = kind == ir::TextureKind::Cube;
+    size_t total = static_cast<size_t>(w) * h * z;
+    for (int levels = 1; mipmapped && levels < ir::max_levels; ++levels) {
+        if (w == 1 && h == 1 && (cube || z == 1)) break;
+        w = std::max(1, w / 2), h = std::max(1, h / 2), z = cube ? z : std::max(1, z / 2);
+        total += static_cast<size_t>(w) * h * z;
+    }
+    return total;
+}
+
 void build_levels(Storage& s, ir::TextureKind kind, bool mipmapped, bool unorm8) {
     ir::TextureData& d = s.data;
     if (unorm8) quantize(s.texels, 0);
@@ -144,8 +156,11 @@ void texture_load(uint32_t id, int width, int height, int depth, const float* te
     if (texels == nullptr) throw Error("texture '" + e.name + "': load() with no texels");
     auto s = std::make_shared<Storage>();
     const size_t n = static_cast<size_t>(width) * height * depth;
+    // The whole MIP chain's room first, exactly: reserving after the first level's assign moved it
+    // into a second, twice as large allocation (page faults cost ~2.5 ms per MiB on the machines
+    // measured; two 256^2 textures were 24 ms of the phong scene's warm first frame).
+    s->texels.reserve(4 * chain_texels(e.kind, width, height, depth, e.sampler.mip != MipFilter::None));
     s->texels.assign(4 * n, 0.0f);
-    s->texels.reserve(4 * n * 2);  // room for the MIP chain (< 1/3 more in 2D, 1/7 in 3D)
     for (size_t i = 0; i < n; ++i)
         for (int c = 0; c < e.channels; ++c) s->texels[4 * i + c] = texels[i * e.channels + c];
     s->data.width[0] = width, s->data.height[0] = height, s->data.depth[0] = depth;

@@ -604,3 +604,20 @@ TEST(Texture, ASnapshotOutlivesTheTextureItSamples) {
     EXPECT_EQ(before[1], texels[size_t(7) * n + 16]);
     EXPECT_THROW(k.uniforms(), Error) << "a new snapshot names the destroyed texture";
 }
+
+// An upload holds its MIP chain and no more: 256^2 float RGBA with 9 levels below the first is
+// exactly (65536 + 16384 + ... + 1) texels of 16 bytes (the chain's room is reserved once, before
+// the first level is written).
+TEST(TextureUpload, HoldsExactlyItsMipChain) {
+    using namespace smash;
+    const size_t before = detail::texture_upload_bytes();
+    {
+        SmTexture2D<4> t("exact_chain", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Float32));
+        std::vector<float> texels(256 * 256 * 4, 0.5f);
+        t.load(texels.data(), 256, 256);
+        size_t chain = 0;
+        for (int s = 256; s >= 1; s /= 2) chain += size_t(s) * s;
+        EXPECT_EQ(detail::texture_upload_bytes() - before, chain * 16);
+    }
+    EXPECT_EQ(detail::texture_upload_bytes(), before);
+}
