@@ -147,7 +147,7 @@ void print_targets(const std::vector<Config>& configs, const Results& r) {
     auto line = [](const char* what, double v, const char* unit, bool met) {
         std::printf("  %-58s %8.2f %-3s %s\n", what, v, unit, met ? "met" : "not met");
     };
-    std::printf("issue 15's targets, phong (medians; reported, never a failure)\n");
+    std::printf("start-up targets, phong (medians; reported, never a failure)\n");
     const double per_kernel = stat_of(r.frames.at({peer::Shading::phong, configs[warm].name}), [](const ChildResult& c) {
                                   return c.get("cache_load_ms") / std::max(1.0, c.get("kernels_loaded"));
                               }).median;
