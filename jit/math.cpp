@@ -255,9 +255,11 @@ Value* MathLowering::cosine(const Value* const* a, const Value* const* b, int n)
 
 void MathLowering::normalize(const Value* const* a, int n, Value** out) {
     if (tier_ == ir::Tier::Accurate) {
-        // Double precision: |x|^2 cannot under- or overflow and 1/|x| and the products add
-        // < 2^-28 relative error before the final rounding, so each component is within
-        // 0.5 ULP + a hair. The zero vector maps to itself.
+        // Double precision: |x|^2 cannot under- or overflow. At widths 4 and 8 the double sqrt,
+        // divide and products add < 2^-51 relative error before the final rounding: 0.5 ULP and a
+        // hair, one rounding in effect. At width 16 1/|x| is rsqrt_double's (< 1.5 * 2^-28
+        // relative), which the final rounding can see: <= 0.6 ULP (0.58 measured), not one
+        // rounding. The zero vector maps to itself.
         Value* d[4];
         Value* s = nullptr;
         for (int i = 0; i < n; ++i) {
@@ -433,8 +435,9 @@ Value* MathLowering::fast_exp2(Value* x) {
 // exp: k = round(x log2 e), r = x - k ln 2 in two FMA steps (Cody-Waite). x - k ln2_hi is exact:
 // for k != 0 both are multiples of 2^-25 (ln2_hi = float(ln 2) ends in zero bits) and |r| < 0.35 fits
 // in 24 bits at that spacing; the ln2_lo step rounds once, relative to r. e^r = 1 + r Q(r), Q of degree 5: approximation error
-// < 2^-26.5 relative, evaluation < 0.6 ULP. Measured: 0.95 ULP (0.84 ULP of the denormal spacing
-// for results below 2^-126). x is clamped to [-104, 89], where e^x is 0 and inf in float.
+// < 2^-26.5 relative, evaluation < 0.6 ULP. Measured: 0.98 ULP (0.84 ULP of the denormal spacing
+// for results below 2^-126) over 2^25 random arguments and every 7th float. x is clamped to
+// [-104, 89], where e^x is 0 and inf in float.
 Value* MathLowering::fast_exp(Value* x) {
     x = keep_in(x, -104.0f, 89.0f);
     Value *k, *k_bits;
@@ -545,9 +548,11 @@ Value* MathLowering::fast_pow(Value* x, Value* y) {
 // each of degree 2 in r^2 on [0, (pi/4)^2]: approximation errors < 2^-26.9 and 2^-30.6 absolute; the
 // quadrant (q mod 4) picks one and its sign. The polynomials stay within [-1, 1] by construction
 // (|sin r| <= 0.71; cos r = 1 minus a positive term, rounded), and cos(0) = 1 exactly. Measured:
-// 6.9e-8 = 2^-23.8 absolute on [-pi, pi] (1.4 ULP), and 1.8e-8 |x| = 2^-25.7 |x| for pi < |x| < 2^22
+// 7.0e-8 = 2^-23.8 absolute on [-pi, pi] (1.43 ULP), and 1.8e-8 |x| = 2^-25.7 |x| for pi < |x| < 2^22
 // (the bound is 2^-12 |x|). Beyond 2^22 (where |x| 2^-12 exceeds 1000) r is replaced by 0 x: a result
-// in {0, +-1}, and NaN for inf and NaN. Unlike the accurate tier, sin(-0) is +0 (-0 + r^3 S = +0).
+// in {0, +-1} with no significant bits, and NaN for inf and NaN. sin(+-0) returns x itself: the
+// polynomial gives +0 for both (-0 + r^3 S(r^2), itself +0, is +0), where IEEE and the interpreter
+// keep the sign.
 Value* MathLowering::fast_sincos(Value* x, bool cosine) {
     Value* shifted = b_.CreateFAdd(b_.CreateFMul(x, splat(0x1.45f306p-1f)), splat(0x1.8p23f));
     Value* q = b_.CreateFSub(shifted, splat(0x1.8p23f));
@@ -565,7 +570,8 @@ Value* MathLowering::fast_sincos(Value* x, bool cosine) {
     Value* odd = b_.CreateICmpNE(b_.CreateAnd(quadrant, ints(1)), ints(0));
     Value* v = b_.CreateSelect(odd, c, s);
     Value* sign = b_.CreateShl(b_.CreateAnd(quadrant, ints(2)), ints(30));
-    return as_floats(b_.CreateXor(as_ints(v), sign));
+    Value* result = as_floats(b_.CreateXor(as_ints(v), sign));
+    return cosine ? result : b_.CreateSelect(b_.CreateFCmpOEQ(x, splat(0.0f)), x, result);
 }
 
 // 1/sqrt(x) at width 16: y0 = rsqrt14(x) = (1 + d)/sqrt(x) with |d| < 2^-14, one Newton step
