@@ -185,6 +185,12 @@ public:
         const float m = static_cast<float>(std::ldexp(uniform(1, 2), integer(lo_exp, hi_exp)));
         return positive || chance(0.5) ? m : -m;
     }
+    // A float drawn uniformly among the bit patterns of [lo, hi] (0 <= lo <= hi): each binade as
+    // often as its share of floats, denormals included; random sign unless `positive`.
+    float bits_in(float lo, float hi, bool positive = true) {
+        const uint32_t b = std::uniform_int_distribution<uint32_t>(bits(lo), bits(hi))(rng_);
+        return positive || chance(0.5) ? from_bits(b) : -from_bits(b);
+    }
     template <class T>
     const T& pick(const std::vector<T>& v) {
         return v[static_cast<size_t>(integer(0, static_cast<int>(v.size()) - 1))];

@@ -157,6 +157,10 @@ TEST_P(JitArith, Rsqrt) {
         if (inputs.word(0)[i] >= 0) {
             ASSERT_FALSE(std::isnan(r.got[0][i])) << "rsqrt(" << describe(inputs.word(0)[i]) << ")";
         }
+    // The accurate tier rounds a double 1/sqrt once (math.cpp): within 0.5 ULP plus the double's error.
+    if (!fast())
+        check_program(elementwise_program(Op::Rsqrt), config(), root_lanes(24),
+                      [](const float*, int, double) { return within_ulps(0.5 + 0x1p-20); });
 }
 
 }  // namespace

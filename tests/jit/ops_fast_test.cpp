@@ -53,11 +53,12 @@ Lanes exp_lanes(double scale, uint64_t seed) {
     Lanes lanes = grid(edge_values(), 1);
     for (int i = 0; i < random_lanes; ++i) {
         double x = 0;
-        switch (i % 5) {
+        switch (i % 6) {
         case 0: x = rng.uniform(-152, 130); break;
         case 1: x = rng.uniform(-1, 1); break;
         case 2: x = rng.uniform(-152, -125); break;  // denormal results
         case 3: x = rng.uniform(126, 129.5); break;  // near overflow
+        case 4: x = rng.chance(0.5) ? rng.bits_in(0, 130) : -rng.bits_in(0, 152); break;  // random bit patterns
         default: x = rng.log_uniform(-149, -1);
         }
         lanes.add({static_cast<float>(x * scale)});
@@ -240,12 +241,14 @@ BoundFn trig_fast_bound() {
 }
 
 // [-pi, pi], [-1e4, 1e4], floats next to multiples of pi/2 up to 2^22 (where the reduction must
-// cancel exactly), arguments past 2^22 (the reduction's limit) and huge ones.
+// cancel exactly), arguments past 2^22 (the reduction's limit) and huge ones, and random bit
+// patterns below 2^22 (most of them tiny: sin x = x there).
 Lanes trig_lanes(uint64_t seed) {
     Random rng(seed);
     Lanes lanes = grid(edge_values(), 1);
     for (int i = 0; i < random_lanes; ++i) {
-        switch (i % 5) {
+        switch (i % 6) {
+        case 5: lanes.add({rng.bits_in(0, 0x1p22f, false)}); break;
         case 0: lanes.add({static_cast<float>(rng.uniform(-std::numbers::pi, std::numbers::pi))}); break;
         case 1: lanes.add({static_cast<float>(rng.uniform(-1e4, 1e4))}); break;
         case 2: {
@@ -275,14 +278,28 @@ void check_trig(Op op, const Config& c, bool documented, uint64_t seed) {
         });
 }
 
+// math.cpp (and op.hpp): from |x| = 2^22 on, where the bound |x| 2^-12 exceeds 1000, the reduction
+// gives up and the result is one of 0, +-1.
+void check_huge_trig(Op op, const Config& c, uint64_t seed) {
+    Random rng(seed);
+    Lanes lanes(1);
+    for (float x : {0x1p22f, -0x1p22f, 0x1.000002p22f, 16777216.0f, 1e30f, max_f, -max_f}) lanes.add({x});
+    for (int i = 0; i < random_lanes; ++i) lanes.add({rng.bits_in(0x1p22f, max_f, false)});
+    const std::vector<std::vector<float>> out = run_program(elementwise_program(op), c, lanes);
+    for (float f : out[0])
+        ASSERT_TRUE(f == 0 || f == 1 || f == -1) << ir::op_name(op) << " of |x| >= 2^22: " << describe(f);
+}
+
 TEST_P(JitFast, Sin) {
     check_trig(Op::Sin, config(), own_polynomials(), 76);
-    check_exact(Op::Sin, config(), {{0.0f}, {inf_f}, {-inf_f}, {nan_f}});
+    check_exact(Op::Sin, config(), {{0.0f}, {-0.0f}, {inf_f}, {-inf_f}, {nan_f}});
+    if (own_polynomials()) check_huge_trig(Op::Sin, config(), 78);
 }
 
 TEST_P(JitFast, Cos) {
     check_trig(Op::Cos, config(), own_polynomials(), 77);
     check_exact(Op::Cos, config(), {{0.0f}, {-0.0f}, {inf_f}, {-inf_f}, {nan_f}});
+    if (own_polynomials()) check_huge_trig(Op::Cos, config(), 79);
 }
 
 // ---- rsqrt, normalize (rsqrt14 and a Newton step at width 16) ----
@@ -293,9 +310,9 @@ TEST_P(JitFast, Rsqrt) {
     for (int i = 0; i < random_lanes; ++i)
         lanes.add({i % 2 ? rng.log_uniform(-149, 127, true) : std::fabs(rng.any_finite())});
     check_program(elementwise_program(Op::Rsqrt), config(), lanes, ulps(2));
-    // math.cpp: 1.04 ULP at width 16.
-    if (config().width == 16)
-        check_program(elementwise_program(Op::Rsqrt), config(), lanes, ulps(1.1));
+    // math.cpp: < 1.1 ULP at width 16 (rsqrt14 and a Newton step), < 1.5 ULP at widths 4 and 8
+    // (a float sqrt and divide, two roundings).
+    check_program(elementwise_program(Op::Rsqrt), config(), lanes, ulps(config().width == 16 ? 1.1 : 1.5));
     // The Newton step's guard: +-0, inf, denormals, negatives.
     check_exact(Op::Rsqrt, config(), {{0.0f}, {-0.0f}, {inf_f}, {-inf_f}, {nan_f}, {-1.0f}});
 }
@@ -320,9 +337,10 @@ TEST_P(JitFast, Normalize) {
         ir::Builder b(p);
         b.output(0, b.unary(Op::Normalize, b.input(0)));
         check_program(p, config(), lanes, ulps(4));
-        // math.cpp: 3.6 ULP for n = 4 at width 16 (the Newton step with an exact residual).
-        if (config().width == 16)
-            check_program(p, config(), lanes, ulps(3.6));
+        // math.cpp: n/2 ULP from the sum, the 1/sqrt's (1.5 ULP from a float sqrt and divide at widths
+        // 4 and 8, 1.09 from the Newton step with an exact residual at width 16) and 0.5 for the
+        // product: n/2 + 2 ULP, n/2 + 1.6 at width 16.
+        check_program(p, config(), lanes, ulps(n / 2.0 + (config().width == 16 ? 1.6 : 2)));
     }
 }
 

@@ -26,12 +26,13 @@ Lanes exp_lanes(double scale, uint64_t seed) {
     Lanes lanes = grid(edge_values(), 1);
     for (int i = 0; i < random_lanes; ++i) {
         double x = 0;
-        switch (i % 6) {
+        switch (i % 7) {
         case 0: x = rng.uniform(-155, 130); break;
         case 1: x = rng.uniform(-1, 1); break;
         case 2: x = rng.log_uniform(-149, -8); break;
         case 3: x = rng.uniform(120, 128.5); break;
-        case 4: x = rng.uniform(-151, -120); break;
+        case 4: x = rng.uniform(-151, -120); break;  // denormal results
+        case 5: x = rng.chance(0.5) ? rng.bits_in(0, 130) : -rng.bits_in(0, 155); break;  // random bit patterns
         default: x = rng.integer(-152, 130);
         }
         lanes.add({static_cast<float>(x * scale)});
@@ -90,6 +91,9 @@ BoundFn pow_bound(bool fast) {
     };
 }
 
+// Lanes sweep bases of random bit patterns with exponents that put t = y log2|x| anywhere from
+// total underflow through denormal results (t in [-149, -126), where SLEEF's pow measured 0.78 ULP
+// of the denormal spacing against 0.58 for normal results) to overflow.
 Lanes pow_lanes(uint64_t seed) {
     Random rng(seed);
     Lanes lanes = grid({0.0f, -0.0f, 1.0f, -1.0f, 2.0f, -2.0f, 0.5f, -0.5f, 3.0f, -3.0f, 0.1f, 10.0f, 2.5f, -2.5f,
@@ -97,11 +101,17 @@ Lanes pow_lanes(uint64_t seed) {
                        2);
     for (int i = 0; i < random_lanes;) {
         double x = 0, y = 0;
-        switch (i % 5) {
+        switch (i % 7) {
         case 0: x = rng.uniform(0, 100), y = rng.uniform(-40, 40); break;
         case 1: x = rng.log_uniform(-40, 6, true), y = rng.uniform(-40, 40); break;
         case 2: x = 1 + rng.uniform(-1e-2, 1e-2), y = rng.uniform(-5000, 5000); break;
         case 3: x = -rng.uniform(0, 100), y = rng.integer(-40, 40); break;
+        case 4: {  // denormal results
+            x = rng.bits_in(0x1p-149f, max_f);
+            y = rng.uniform(-149.5, -126) / std::log2(x);
+            break;
+        }
+        case 5: x = rng.bits_in(0x1p-149f, max_f), y = rng.uniform(-149.5, 128) / std::log2(x); break;
         default: x = rng.uniform(0, 100), y = rng.integer(-40, 40); break;
         }
         const float xf = static_cast<float>(x), yf = static_cast<float>(y);
@@ -145,13 +155,15 @@ BoundFn trig_bound(bool fast) {
     };
 }
 
-// [-pi, pi], [-1e4, 1e4], huge arguments up to FLT_MAX, and floats next to multiples of pi/2 (where
-// the result is tiny and range reduction must be exact enough to get it to 1 ULP).
+// [-pi, pi], [-1e4, 1e4], huge arguments up to FLT_MAX, floats next to multiples of pi/2 (where
+// the result is tiny and range reduction must be exact enough to get it to 1 ULP), and random bit
+// patterns of every finite float (SLEEF's sin and cos measured 0.85 ULP there).
 Lanes trig_lanes(uint64_t seed) {
     Random rng(seed);
     Lanes lanes = grid(edge_values(), 1);
     for (int i = 0; i < random_lanes; ++i) {
-        switch (i % 4) {
+        switch (i % 5) {
+        case 4: lanes.add({rng.any_finite()}); break;
         case 0: lanes.add({static_cast<float>(rng.uniform(-std::numbers::pi, std::numbers::pi))}); break;
         case 1: lanes.add({static_cast<float>(rng.uniform(-1e4, 1e4))}); break;
         case 2: lanes.add({rng.log_uniform(14, 127)}); break;

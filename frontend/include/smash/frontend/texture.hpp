@@ -176,9 +176,10 @@ const SmTexture3D<1>& noise_texture();
 // noise(p): Ken Perlin's 2002 improved noise of a 1- to 3-component point (missing components
 // are 0), or its 4D extension for a 4-component point (ir::reference_noise4, range about
 // [-0.8, 0.8]); in [-1, 1], period 256 per axis. The lattice cell and fraction are exact in float
-// and the interpolation runs in double in the accurate tier (within 2^-24 of the reference), in
-// float in the fast tier (within 2^-19). Floats at |p| >= 2^23 have no fraction left: there the
-// noise of the (integer) point is 0.
+// and the interpolation runs in double in the accurate tier (within 2^-23 of the reference: the
+// corner gradients' dot products round in float first, 1.44 * 2^-24 measured), in float in the
+// fast tier (within 2^-18; 2.1e-6 measured). Floats at |p| >= 2^23 have no fraction left: there
+// the noise of the (integer) point is 0.
 template <detail::ShaderValue V>
 SmExpr<SmKind::Param, 1> noise(const V& p) {
     static_assert(V::dim >= 1 && V::dim <= 4, "smash: noise takes a 1- to 4-component point");

@@ -35,18 +35,24 @@ namespace smash::ir {
     X(Div, 2, "div")   /* accurate: correctly rounded; fast: <= 2.5 ULP; x/0 = inf, 0/0 = NaN */ \
     X(Abs, 1, "abs")                                                                        \
     X(Floor, 1, "floor")                                                                    \
-    X(Frac, 1, "frac") /* x - floor(x), clamped below 1: in [0, 1) for finite x; NaN for inf */ \
+    X(Frac, 1, "frac") /* x - floor(x), clamped below 1: in [0, 1) for finite x; NaN for inf. */ \
+                       /* A tiny negative x, whose x - floor(x) rounds to 1, gives 1 - 2^-24 */ \
+                       /* (0x1.fffffep-1), the float nearest the exact value in [0, 1) */       \
     X(Min, 2, "min")   /* IEEE minimumNumber: a NaN operand loses; min(-0, +0) = -0 */      \
     X(Max, 2, "max")   /* IEEE maximumNumber: a NaN operand loses; max(-0, +0) = +0 */      \
     X(Clamp, 3, "clamp") /* min(max(x, lo), hi): clamp(NaN, lo, hi) = lo; lo > hi gives hi */ \
     X(Lerp, 3, "lerp")   /* lerp(a, b, t) = a + t*(b - a) */                                \
     X(Sqrt, 1, "sqrt")   /* accurate: correctly rounded; sqrt(-0) = -0, sqrt(x<0) = NaN */  \
-    X(Rsqrt, 1, "rsqrt") /* 1/sqrt(x): rsqrt(+0) = +inf, rsqrt(-0) = -inf, rsqrt(inf) = 0 */ \
+    X(Rsqrt, 1, "rsqrt") /* 1/sqrt(x): rsqrt(+0) = +inf, rsqrt(-0) = -inf, rsqrt(inf) = 0. */ \
+                         /* Accurate: a double 1/sqrt rounded once. Fast: < 1.5 ULP at 4 and 8 */ \
+                         /* lanes (float sqrt, divide), < 1.1 at 16 (rsqrt14, Newton step) */     \
     X(Exp, 1, "exp")                                                                        \
     X(Exp2, 1, "exp2")                                                                      \
     X(Log, 1, "log")   /* log(0) = -inf, log(x<0) = NaN, log(inf) = inf */                  \
     X(Log2, 1, "log2")                                                                      \
-    X(Sin, 1, "sin")   /* any |x|; |result| <= 1; sin(inf) = NaN; fast tier: sin(-0) = +0 */ \
+    X(Sin, 1, "sin")   /* any |x|; |result| <= 1; sin(inf) = NaN; sin(+-0) = +-0. Fast tier: */ \
+                       /* the reduction ends at |x| = 2^22; beyond, the result is one of 0, */  \
+                       /* +-1, with no significant bits (the bound there, |x| 2^-12, is > 1000) */ \
     X(Cos, 1, "cos")                                                                        \
     X(Pow, 2, "pow")   /* C99 powf special values: pow(x, 0) = 1, pow(0, y<0) = inf, */     \
                        /* negative base: signed for integer y, NaN otherwise */             \
@@ -55,7 +61,9 @@ namespace smash::ir {
     X(Cross, 2, "cross")         /* f32x3 operands and result */                           \
     X(Length, 1, "length")       /* f32x1, sqrt(dot(x, x)) without overflow or underflow */ \
     X(Normalize, 1, "normalize") /* x / length(x); the zero vector gives the zero vector, */ \
-                                 /* also when |x|^2 under- or overflows */                  \
+                                 /* also when |x|^2 under- or overflows. Accurate: in double, */ \
+                                 /* rounded once at 4 and 8 lanes; at 16, 1/|x| is rsqrt14 and */ \
+                                 /* a Newton step in double: <= 0.6 ULP, not one rounding */     \
     /* Screen-space derivatives (fragment lanes are quad-major: lanes 4q..4q+3 are the 2x2 */ \
     /* pixel quad q, x fastest). The difference to the other pixel in the quad's row/column; */ \
     /* 0 where a lane has no quad (the interpreter's single-lane run). Top level only. The */  \
