@@ -258,7 +258,7 @@ void MathLowering::normalize(const Value* const* a, int n, Value** out) {
         // Double precision: |x|^2 cannot under- or overflow. At widths 4 and 8 the double sqrt,
         // divide and products add < 2^-51 relative error before the final rounding: 0.5 ULP and a
         // hair, one rounding in effect. At width 16 1/|x| is rsqrt_double's (< 1.5 * 2^-28
-        // relative), which the final rounding can see: <= 0.6 ULP (0.58 measured), not one
+        // relative), which the final rounding can see: <= 0.6 ULP (0.59 measured), not one
         // rounding. The zero vector maps to itself.
         Value* d[4];
         Value* s = nullptr;
