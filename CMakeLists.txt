@@ -17,7 +17,8 @@ option(SMASH_BUILD_EXAMPLES "Build the examples" ON)
 set(SMASH_SANITIZE "" CACHE STRING "Sanitizers to build with: address, undefined, thread (comma separated)")
 
 if(SMASH_SANITIZE)
-  add_compile_options(-fsanitize=${SMASH_SANITIZE} -fno-omit-frame-pointer)
+  # -fno-sanitize-recover: every report ends the process, so that a test run fails on it.
+  add_compile_options(-fsanitize=${SMASH_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${SMASH_SANITIZE})
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)  # -Wrestrict: GCC 12 false positives in std::string
@@ -33,6 +34,15 @@ add_subdirectory(ir)
 add_subdirectory(frontend)
 add_subdirectory(jit)
 add_subdirectory(pipeline)
+
+# In a sanitizer build the libraries call into the sanitizers' runtimes, which a program loads
+# (first, as ASan requires) only when it is linked with the same -fsanitize: their consumers,
+# the installed package's too, get the option with them.
+if(SMASH_SANITIZE)
+  foreach(library smash_ir smash_frontend smash_jit smash_pipeline)
+    target_link_options(${library} INTERFACE -fsanitize=${SMASH_SANITIZE})
+  endforeach()
+endif()
 
 # The bundle a user links: smash::smash.
 add_library(smash INTERFACE)

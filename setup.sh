@@ -3,6 +3,9 @@
 #   bash setup.sh deps    install the Debian packages smash needs
 #   bash setup.sh demo    deps + release build + render the phong scene to out/phong.exr and out/phong.png
 #   bash setup.sh test    deps + release build + the whole test suite (the README's second command)
+#   bash setup.sh sanitize  deps + ASan+UBSan build of the ir, frontend, jit and pipeline suites and
+#                           TSan build of the jit and pipeline suites (build-asan/, build-tsan/), run;
+#                           any report fails (.ci/run runs it after test)
 # BUILD_DIR (default: build) and JOBS (default: nproc) change where and how it builds.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -39,9 +42,35 @@ build() {
   cmake --build "$build" -j "$jobs"
 }
 
+# One sanitizer build ($1: its folder, $2: SMASH_SANITIZE) of the suites of the given test labels
+# ($3: folders under tests/, or install for the installed package's test), run with every report
+# fatal. The examples and benchmarks are left out: they add build time, not code the suites do not
+# already run. The fuzzer runs 500 of its 2 000 programs (about 7x slower sanitized).
+sanitized_suites() {
+  local dir=$1 sanitize=$2 labels=$3
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSMASH_SANITIZE="$sanitize" \
+        -DSMASH_BUILD_EXAMPLES=OFF -DSMASH_BUILD_BENCH=OFF >/dev/null
+  local targets=()
+  for label in ${labels//|/ }; do [[ $label == install ]] || targets+=("smash_${label}_tests"); done
+  cmake --build "$dir" -j "$jobs" --target "${targets[@]}" smash_cache_child smash-cache
+  local supp=$PWD/tests/sanitizers
+  ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:allocator_may_return_null=1" \
+  LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0" \
+  UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
+  TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp" \
+  SMASH_FUZZ_PROGRAMS=${SMASH_FUZZ_PROGRAMS:-500} \
+    ctest --test-dir "$dir" --output-on-failure -j "$jobs" -L "^($labels)\$" --timeout 900
+}
+
+sanitize() {
+  sanitized_suites build-asan address,undefined 'ir|frontend|jit|pipeline|install'
+  sanitized_suites build-tsan thread 'jit|pipeline'
+}
+
 case "${1:-}" in
   deps) deps ;;
   demo) deps; build; "$build/examples/smash-render" phong --out out/phong.exr --preview ;;
   test) deps; build; ctest --test-dir "$build" --output-on-failure -j "$jobs" ;;
-  *) echo "usage: bash setup.sh deps|demo|test" >&2; exit 2 ;;
+  sanitize) deps; sanitize ;;
+  *) echo "usage: bash setup.sh deps|demo|test|sanitize" >&2; exit 2 ;;
 esac

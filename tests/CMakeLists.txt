@@ -13,8 +13,10 @@ function(smash_test_binary folder)
   target_link_libraries(${target} PRIVATE smash::smash GTest::gtest GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE SMASH_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   # The suite's kernels persist in the build tree, not in the user's cache.
+  # Labelled by folder, so that a build of some binaries (setup.sh sanitize) runs just theirs.
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300 ENVIRONMENT SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache)
+                       PROPERTIES TIMEOUT 300 LABELS ${folder}
+                                  ENVIRONMENT SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache)
 endfunction()
 
 smash_test_binary(ir)
@@ -31,7 +33,8 @@ add_dependencies(smash_jit_tests smash_cache_child smash-cache)
 smash_test_binary(pipeline)
 # The rasterizer's baseline copy (x86-64 without AVX), which AVX2 and AVX-512 machines never pick.
 add_test(NAME Pipeline.BaselineRasterizer COMMAND smash_pipeline_tests)
-set_tests_properties(Pipeline.BaselineRasterizer PROPERTIES ENVIRONMENT "SMASH_RASTER_ISA=base;SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache" TIMEOUT 300)
+set_tests_properties(Pipeline.BaselineRasterizer PROPERTIES ENVIRONMENT "SMASH_RASTER_ISA=base;SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache" TIMEOUT 300
+                     LABELS pipeline)
 
 # DSL mistakes that must not compile, each with its readable message.
 file(GLOB compile_error_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/frontend/compile_errors/*.cpp)
@@ -50,6 +53,7 @@ add_test(NAME Install.FindPackage
                  "${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${prefix} >/dev/null && \
                   ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/install -B ${CMAKE_BINARY_DIR}/consumer -DCMAKE_PREFIX_PATH=${prefix} >/dev/null && \
                   ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR}/consumer >/dev/null && ${CMAKE_BINARY_DIR}/consumer/consumer")
+set_tests_properties(Install.FindPackage PROPERTIES LABELS install)
 
 # The example scenes against their double-precision references (needs the examples).
 if(TARGET smash_scenes)

@@ -70,7 +70,8 @@ float sample(const ShaderKernel& k, const UniformSnapshot& u) {
 // are the texture's current one, the one the previous snapshot still held and the one a snapshot
 // kept from the start, never more (the old registry kept every upload: +5.4 MB per reload).
 TEST(MemorySoak, TextureReloadsFreeUploadsNoSnapshotHolds) {
-    const int n = 512, reloads = env_count("SMASH_SOAK_RELOADS", 1000);
+    // Under a sanitizer each reload's MIP chain takes ~90 ms: fewer reloads, the same bound.
+    const int n = 512, reloads = env_count("SMASH_SOAK_RELOADS", sanitized ? 150 : 1000);
     const size_t base = detail::texture_upload_bytes();
     SmTexture2D<4> tex("reloaded");
     std::vector<float> texels(size_t(n) * n * 4, 0.0f);
