@@ -2,10 +2,12 @@
 # smash's one setup script, for a fresh Debian 12 machine (run as root) or an existing one.
 #   bash setup.sh deps    install the Debian packages smash needs
 #   bash setup.sh demo    deps + release build + render the phong scene to out/phong.exr and out/phong.png
-#   bash setup.sh test    deps + release build + the whole test suite (the README's second command)
+#   bash setup.sh test    deps + release build + the whole test suite, then the sanitizer builds
+#                         below (the README's second command; .ci/run runs it);
+#                         SMASH_SANITIZERS=off skips the sanitizer builds (about 20 minutes on 2 cores)
 #   bash setup.sh sanitize  deps + ASan+UBSan build of the ir, frontend, jit and pipeline suites and
 #                           TSan build of the jit and pipeline suites (build-asan/, build-tsan/), run;
-#                           any report fails (.ci/run runs it after test)
+#                           any report fails
 # BUILD_DIR (default: build) and JOBS (default: nproc) change where and how it builds.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -70,7 +72,9 @@ sanitize() {
 case "${1:-}" in
   deps) deps ;;
   demo) deps; build; "$build/examples/smash-render" phong --out out/phong.exr --preview ;;
-  test) deps; build; ctest --test-dir "$build" --output-on-failure -j "$jobs" ;;
+  test)
+    deps; build; ctest --test-dir "$build" --output-on-failure -j "$jobs"
+    [[ ${SMASH_SANITIZERS:-on} == off ]] || sanitize ;;
   sanitize) deps; sanitize ;;
   *) echo "usage: bash setup.sh deps|demo|test|sanitize" >&2; exit 2 ;;
 esac
