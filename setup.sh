@@ -45,7 +45,8 @@ build() {
 }
 
 # One sanitizer build ($1: its folder, $2: SMASH_SANITIZE) of the suites of the given test labels
-# ($3: folders under tests/, or install for the installed package's test), run with every report
+# ($3: folders under tests/, install for the installed package's test, pipeline-base for the
+# pipeline suite on the baseline rasterizer), run with every report
 # fatal. The examples and benchmarks are left out: they add build time, not code the suites do not
 # already run. The fuzzer runs 500 of its 2 000 programs (about 7x slower sanitized).
 sanitized_suites() {
@@ -53,7 +54,9 @@ sanitized_suites() {
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSMASH_SANITIZE="$sanitize" \
         -DSMASH_BUILD_EXAMPLES=OFF -DSMASH_BUILD_BENCH=OFF >/dev/null
   local targets=()
-  for label in ${labels//|/ }; do [[ $label == install ]] || targets+=("smash_${label}_tests"); done
+  for label in ${labels//|/ }; do
+    if compgen -G "tests/$label/*_test.cpp" >/dev/null; then targets+=("smash_${label}_tests"); fi
+  done
   cmake --build "$dir" -j "$jobs" --target "${targets[@]}" smash_cache_child smash-cache
   local supp=$PWD/tests/sanitizers
   ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:allocator_may_return_null=1" \
@@ -65,7 +68,10 @@ sanitized_suites() {
 }
 
 sanitize() {
-  sanitized_suites build-asan address,undefined 'ir|frontend|jit|pipeline|install'
+  sanitized_suites build-asan address,undefined 'ir|frontend|jit|pipeline|pipeline-base|install'
+  # Not pipeline-base under TSan: in that one process the signal tests' forked children get their
+  # signals late (FileWrite.Sigterm*, TheFileSizeSignal*: 'signal handler spoils errno'); the
+  # pipeline label runs each of those tests in a process of its own, where they pass.
   sanitized_suites build-tsan thread 'jit|pipeline'
 }
 

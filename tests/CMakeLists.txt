@@ -34,7 +34,7 @@ smash_test_binary(pipeline)
 # The rasterizer's baseline copy (x86-64 without AVX), which AVX2 and AVX-512 machines never pick.
 add_test(NAME Pipeline.BaselineRasterizer COMMAND smash_pipeline_tests)
 set_tests_properties(Pipeline.BaselineRasterizer PROPERTIES ENVIRONMENT "SMASH_RASTER_ISA=base;SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache" TIMEOUT 300
-                     LABELS pipeline)
+                     LABELS pipeline-base)
 
 # DSL mistakes that must not compile, each with its readable message.
 file(GLOB compile_error_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/frontend/compile_errors/*.cpp)
