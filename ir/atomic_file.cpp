@@ -28,10 +28,12 @@ struct Pending {
 std::array<Pending, 64> g_pending;
 
 extern "C" void remove_pending_and_reraise(int sig) {
+    const int saved = errno;  // a handler must leave errno as it found it (unlink may set it)
     for (Pending& p : g_pending)
         if (p.live.load(std::memory_order_acquire)) ::unlink(p.path);
     std::signal(sig, SIG_DFL);
     std::raise(sig);
+    errno = saved;  // reached only where the default action does not end the process
 }
 
 void install_handlers() {
