@@ -271,12 +271,8 @@ void exchange_shaders(examples::Scene& scene, const Options& o) {
             s->save((fs::path(o.save_shaders) / file).string());
         }
         if (!o.load_shaders.empty()) {
-            SmBindings b;
-            for (const ir::UniformBlock& u : s->program().uniforms)
-                b.attribute_id(detail::attribute_name(u.attribute), u.attribute);
-            for (const ir::TextureBinding& t : s->program().textures) b.texture_id(t.name, t.texture);
             try {
-                *s = SmShader::load((fs::path(o.load_shaders) / file).string(), b);
+                *s = SmShader::load((fs::path(o.load_shaders) / file).string(), SmBindings::of(*s));
             } catch (const Error& e) {
                 throw UsageError(e.what());  // a bad input file, as a bad option is
             }

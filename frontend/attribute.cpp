@@ -124,14 +124,7 @@ std::string attribute_name(uint32_t id) {
     return it == r.entries.end() ? "attribute#" + std::to_string(id) + " (destroyed)" : it->second.name;
 }
 
-std::vector<uint32_t> attribute_find(const std::string& name) {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    std::vector<uint32_t> ids;
-    for (const auto& [id, e] : r.entries)
-        if (e.name == name) ids.push_back(id);
-    return ids;
-}
+std::vector<uint32_t> attribute_find(const std::string& name) { return ids_named(registry(), name); }
 
 int attribute_words(uint32_t id) {
     Registry& r = registry();

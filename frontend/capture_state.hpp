@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,17 @@ ir::TextureBinding texture_binding(uint32_t id);
 
 // The statements → SSA parser (parse.cpp).
 ir::Program parse_capture(const Capture& c, const std::string& name, int depth, ir::Tier tier, uint32_t loop_limit);
+
+// The ids of a registry's entries named `name` (attributes and textures: shader files bind by
+// name). `r` holds `mutex` and `entries`, a map from id to something with a `name`.
+template <class Registry>
+std::vector<uint32_t> ids_named(Registry& r, const std::string& name) {
+    std::lock_guard lock(r.mutex);
+    std::vector<uint32_t> ids;
+    for (const auto& [id, e] : r.entries)
+        if (e.name == name) ids.push_back(id);
+    return ids;
+}
 
 // The program with every attribute marked constant folded in (shader.cpp).
 ir::Program specialized(const ir::Program& p);

@@ -50,6 +50,13 @@ SmBindings& SmBindings::attribute(const std::string& name, const detail::Attribu
 
 SmBindings& SmBindings::texture(const std::string& name, const detail::TextureBase& t) { return texture_id(name, t.id()); }
 
+SmBindings SmBindings::of(const SmShader& shader) {
+    SmBindings b;
+    for (const ir::UniformBlock& u : shader.program().uniforms) b.attribute_id(detail::attribute_name(u.attribute), u.attribute);
+    for (const ir::TextureBinding& t : shader.program().textures) b.texture_id(detail::texture_binding(t.texture).name, t.texture);
+    return b;
+}
+
 void SmShader::save(const std::string& path) const {
     if (!valid()) throw Error("save('" + path + "') on an empty SmShader; assign it from SmBeginShader(depth)");
     ir::Program p = specialized_program();

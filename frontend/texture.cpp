@@ -223,14 +223,7 @@ ir::TextureBinding texture_binding(uint32_t id) {
     return b;
 }
 
-std::vector<uint32_t> texture_find(const std::string& name) {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    std::vector<uint32_t> ids;
-    for (const auto& [id, e] : r.entries)
-        if (e.name == name) ids.push_back(id);
-    return ids;
-}
+std::vector<uint32_t> texture_find(const std::string& name) { return ids_named(registry(), name); }
 
 std::shared_ptr<const ir::TextureData> texture_descriptor(uint32_t id, const std::string& shader) {
     Registry& r = registry();

@@ -9,7 +9,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -36,30 +35,29 @@ CacheOptions cache_options_from_environment() {
     } else {
         o.enabled = false;  // nowhere to put it; the reason shows in cache_stats().disabled
     }
-    if (const char* m = std::getenv("SMASH_CACHE_MAX_MB"); m && *m) {
-        char* end = nullptr;
-        const unsigned long long mb = std::strtoull(m, &end, 10);
-        if (*end == 0 && mb > 0 && mb < (1ull << 40)) o.max_bytes = mb << 20;
-    }
+    o.max_bytes = disk::mib_from_environment("SMASH_CACHE_MAX_MB", o.max_bytes);
     return o;
 }
 
 namespace disk {
 
+uint64_t mib_from_environment(const char* name, uint64_t fallback) {
+    const char* m = std::getenv(name);
+    if (!m || !*m) return fallback;
+    char* end = nullptr;
+    const unsigned long long mb = std::strtoull(m, &end, 10);
+    return *end == 0 && mb > 0 && mb < (1ull << 40) ? mb << 20 : fallback;
+}
+
 namespace {
 
 constexpr const char* magic = "smash-kernel-cache 1";
-constexpr size_t max_entry_bytes = 64u << 20;  // far above any kernel's object
 
 std::string hex(const unsigned char* p, size_t n) {
     static const char* digits = "0123456789abcdef";
     std::string s(2 * n, '0');
     for (size_t i = 0; i < n; ++i) s[2 * i] = digits[p[i] >> 4], s[2 * i + 1] = digits[p[i] & 15];
     return s;
-}
-
-double ms_since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
 // The GNU build id note of the loaded object that holds `address`, as hex ("" if none).
@@ -265,7 +263,6 @@ std::optional<std::string> Cache::load(const Key& key) {
         if (!disabled_.empty()) return std::nullopt;
         path = path_of(key.hex);
     }
-    const auto start = std::chrono::steady_clock::now();
     std::string bytes;
     try {
         bytes = read_file(path, "kernel cache entry", max_entry_bytes);
@@ -283,7 +280,6 @@ std::optional<std::string> Cache::load(const Key& key) {
     // Least recently used goes first: a hit renews the entry's time.
     ::utimensat(AT_FDCWD, path.c_str(), nullptr, 0);
     counts_.bytes_loaded += bytes.size();
-    counts_.load_ms += ms_since(start);
     return std::string(*object);
 }
 
@@ -343,7 +339,6 @@ void Cache::add_stats(CacheStats& s) {
     s.store_failures = counts_.store_failures;
     s.bytes_loaded = counts_.bytes_loaded;
     s.bytes_stored = counts_.bytes_stored;
-    s.load_ms += counts_.load_ms;
     s.last_problem = counts_.last_problem;
     s.disabled = disabled_;
     s.directory = dir_;

@@ -2,6 +2,8 @@
 // an entry's payload is the bytes of a relocatable object that engine.cpp links.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -10,6 +12,12 @@
 #include "smash/jit/cache.hpp"
 
 namespace smash::jit::disk {
+
+inline constexpr size_t max_entry_bytes = 64u << 20;  // far above any kernel's object
+
+// A size knob in MiB (SMASH_CACHE_MAX_MB, SMASH_KERNEL_CACHE_MB): `fallback` when unset or not a
+// positive number.
+uint64_t mib_from_environment(const char* name, uint64_t fallback);
 
 // What a kernel's machine code depends on besides its program: smash's build (the GNU build id of
 // the library that lowers programs, so a rebuilt smash never loads an older smash's kernels), the

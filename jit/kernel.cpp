@@ -28,14 +28,7 @@ namespace smash::jit {
 namespace {
 
 // SMASH_KERNEL_CACHE_MB (default 64): the kernels kept in the process, by their objects' bytes.
-uint64_t process_cap_from_environment() {
-    if (const char* m = std::getenv("SMASH_KERNEL_CACHE_MB"); m && *m) {
-        char* end = nullptr;
-        const unsigned long long mb = std::strtoull(m, &end, 10);
-        if (*end == 0 && mb > 0 && mb < (1ull << 40)) return mb << 20;
-    }
-    return 64ull << 20;
-}
+uint64_t process_cap_from_environment() { return disk::mib_from_environment("SMASH_KERNEL_CACHE_MB", 64ull << 20); }
 
 // The kernels kept in this process by key, least recently used first out once their objects pass
 // the cap. A kernel someone still holds stays valid when it leaves; its code is freed with its
@@ -397,7 +390,7 @@ std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {
     for (CacheEntryInfo& e : entries) {
         std::string bytes;
         try {
-            bytes = read_file(e.file, "kernel cache entry", 64u << 20);
+            bytes = read_file(e.file, "kernel cache entry", disk::max_entry_bytes);
         } catch (const Error& err) {
             e.problem = err.what();
             continue;

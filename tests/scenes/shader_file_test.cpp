@@ -44,15 +44,6 @@ std::vector<float> draw(examples::Scene& scene, const examples::View& view) {
     return rgba;
 }
 
-// The objects the shader is bound to now, by name: the showcase holds four objects with attributes
-// of one name ("modelview"), so its loads say which one each name means.
-SmBindings bindings_of(const SmShader& s) {
-    SmBindings b;
-    for (const ir::UniformBlock& u : s.program().uniforms) b.attribute_id(detail::attribute_name(u.attribute), u.attribute);
-    for (const ir::TextureBinding& t : s.program().textures) b.texture_id(t.name, t.texture);
-    return b;
-}
-
 TEST(ShaderFiles, EveryExampleSceneDrawsTheSameFromFiles) {
     TempDir dir;
     for (const examples::SceneInfo& info : examples::scene_list())
@@ -61,12 +52,14 @@ TEST(ShaderFiles, EveryExampleSceneDrawsTheSameFromFiles) {
             std::unique_ptr<examples::Scene> scene = examples::make_scene(info.name, tier);
             const NamedView v = views(*scene)[1];
             const std::vector<float> original = draw(*scene, v.view);
+            // The showcase holds four objects with attributes of one name ("modelview"), so its
+            // loads say which object each name means.
             const bool shared_names = std::string(info.name) == "showcase";
             int k = 0;
             for (SmShader* s : scene->shaders()) {
                 const std::string path = dir.path + "/" + info.name + std::to_string(k++) + ".smsh";
                 s->save(path);
-                const SmShader loaded = shared_names ? SmShader::load(path, bindings_of(*s)) : SmShader::load(path);
+                const SmShader loaded = shared_names ? SmShader::load(path, SmBindings::of(*s)) : SmShader::load(path);
                 // The file holds what compile() compiles: constant attributes folded in.
                 EXPECT_EQ(loaded.dump(), ir::print(s->compile().jit_kernel().program)) << path;
                 EXPECT_EQ(loaded.depth(), s->depth());

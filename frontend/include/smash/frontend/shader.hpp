@@ -21,12 +21,16 @@ class TextureBase;
 }
 
 class ShaderKernel;
+class SmShader;
 
 // Which attribute or texture object a name in a shader file binds to, for SmShader::load in a
 // program that has several objects of one name. Names not given here are looked up among all
 // live attributes and textures (there must be exactly one of the name).
 class SmBindings {
 public:
+    // The objects `shader` uses now, under the names save() writes: loading a file of `shader`
+    // with these binds it to the same objects, whatever else shares their names.
+    static SmBindings of(const SmShader& shader);
     SmBindings& attribute(const std::string& name, const detail::AttributeBase& a);
     SmBindings& texture(const std::string& name, const detail::TextureBase& t);
     SmBindings& attribute_id(const std::string& name, uint32_t id) { return attributes_.push_back({name, id}), *this; }
