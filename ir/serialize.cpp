@@ -175,15 +175,11 @@ Program read_program(std::string_view bytes, const std::string& source) {
     // The format line first, so that a newer file says so rather than failing its checksum.
     if (bytes.substr(0, magic.size() + 1) != std::string(magic) + " ")
         throw Error("'" + source + "' is not a smash shader file (it does not start with '" + std::string(magic) + "')");
-    {
-        Reader head(bytes, source);
-        const std::vector<std::string_view> w = head.line(magic, 1);
-        const long long version = head.number(w[0], 1, 1 << 30, "format version");
-        if (version > shader_file_version)
-            throw Error("shader file '" + source + "' has format version " + std::to_string(version) +
-                        ", newer than this smash reads (" + std::to_string(shader_file_version) +
-                        "); load it with a newer smash or save it again with this one");
-    }
+    const long long version = r.number(r.line(magic, 1)[0], 1, 1 << 30, "format version");
+    if (version > shader_file_version)
+        throw Error("shader file '" + source + "' has format version " + std::to_string(version) +
+                    ", newer than this smash reads (" + std::to_string(shader_file_version) +
+                    "); load it with a newer smash or save it again with this one");
     const size_t sum_at = bytes.rfind("sha256 ");
     if (sum_at == std::string_view::npos || bytes.back() != '\n' || bytes.find('\n', sum_at) != bytes.size() - 1)
         throw Error("shader file '" + source + "' has no checksum line at its end (cut short?); save it again");
@@ -192,7 +188,6 @@ Program read_program(std::string_view bytes, const std::string& source) {
         throw Error("shader file '" + source + "': checksum mismatch (the file is damaged or was edited); save it again");
 
     Program p;
-    r.line(magic, 1);
     p.name = r.name(r.line("name", 1)[0]);
     p.depth = int(r.number(r.line("depth", 1)[0], 0, 255, "depth"));
     p.tier = Tier(r.number(r.line("tier", 1)[0], 0, int(Tier::Fast), "tier"));

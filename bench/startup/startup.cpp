@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
                    files_dir = root / "shader-files";
     for (const fs::path& d : {smash_warm_dir, mesa_warm_dir, files_dir}) fs::create_directories(d);
     const std::string lp_threads = std::to_string(o.threads);
-    // llvmpipe's children get bench/peer's configuration: glibc keeps freed memory (PEER_SCENE.md).
+    // llvmpipe's children get bench/peer's configuration: glibc keeps freed memory (bench/peer/README.md).
     const Env lp_env{{"LP_NUM_THREADS", lp_threads}, {"GLIBC_TUNABLES", "glibc.malloc.trim_threshold=4294967295"}};
     auto with = [](Env e, Env more) { return e.insert(e.end(), more.begin(), more.end()), e; };
     std::vector<Config> configs = {
@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
                     env.push_back({"SMASH_CACHE_DIR", dir});
                 }
                 const ChildResult& r = results.frames[{s, c.name}].emplace_back(must(run_child(frame_args(c, s), env)));
-                // The frame must be the scene's, or its time means nothing (PEER_SCENE.md's count).
+                // The frame must be the scene's, or its time means nothing (bench/peer/README.md's count).
                 if (o.width == 1920 && o.height == 1080 && r.get("covered") != peer::PeerScene::expected_covered_pixels)
                     std::fprintf(stderr, "startup: %s, %s covered %.0f pixels, not %lld\n", c.name.c_str(),
                                  peer::shading_name(s), r.get("covered"),
