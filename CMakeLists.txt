@@ -34,6 +34,7 @@ add_subdirectory(ir)
 add_subdirectory(frontend)
 add_subdirectory(jit)
 add_subdirectory(pipeline)
+add_subdirectory(assets)  # glTF and OBJ files for smash-render (not part of smash::smash)
 
 # In a sanitizer build the libraries call into the sanitizers' runtimes, which a program loads
 # (first, as ASan requires) only when it is linked with the same -fsanitize: their consumers,

@@ -25,6 +25,8 @@ packages=(
   libosmesa6-dev                    # Mesa's llvmpipe, the peer in bench/peer (optional at build time)
   libssl-dev                        # SHA-256 (OpenSSL) for the kernel cache's keys and entry checksums
   libgtest-dev libbenchmark-dev     # tests and benchmarks
+  libtinygltf-dev                   # glTF 2.0 (.gltf, .glb) assets for smash-render (assets/)
+  libtinyobjloader-dev              # OBJ + MTL assets for smash-render (assets/)
 )
 
 deps() {

@@ -64,3 +64,13 @@ if(TARGET smash_scenes)
                                               ${CMAKE_CURRENT_SOURCE_DIR}/scenes/paper_shaders.cpp)
   endif()
 endif()
+# glTF and OBJ assets (assets/): loading and bad input, and asset frames against the
+# double-precision reference (needs the examples' scene library).
+if(TARGET smash_scenes)
+  smash_test_binary(assets)
+  if(TARGET smash_assets_tests)
+    target_link_libraries(smash_assets_tests PRIVATE smash_assets smash_scenes)
+    target_sources(smash_assets_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scenes/reference.cpp)
+    target_include_directories(smash_assets_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+  endif()
+endif()
