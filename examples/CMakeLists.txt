@@ -43,6 +43,7 @@ file(GLOB scene_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*.c
 add_library(smash_scenes STATIC ${scene_sources})
 target_include_directories(smash_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smash_scenes PUBLIC smash::smash smash_brdf_factor)
+target_link_libraries(smash_scenes PUBLIC smash_assets)  # scenes/asset.cpp: glTF and OBJ files
 add_executable(smash-render smash_render.cpp)
 target_link_libraries(smash-render PRIVATE smash_scenes)
 if(SMASH_BUILD_TESTS)

@@ -24,6 +24,7 @@
 #include <smash/smash.hpp>
 
 #include "scenes/scene.hpp"
+#include "scenes/asset.hpp"
 
 namespace {
 
@@ -52,13 +53,15 @@ struct Options {
     std::optional<float> fov;
     std::string out;
     std::string save_shaders, load_shaders;
+    std::string shader;  // asset files: --shader NAME, --camera N
+    int camera = -1;
     bool preview = false, list = false, help = false, stats = false;
 };
 
 void print_help(FILE* f) {
     std::fprintf(f,
-                 "usage: smash-render SCENE [options]\n"
-                 "Renders an example scene through smash's packet pipeline to OpenEXR (RGBA half + Z float).\n"
+                 "usage: smash-render SCENE|FILE.gltf|FILE.glb|FILE.obj [options]\n"
+                 "Renders an example scene or an asset file through smash's packet pipeline to OpenEXR (RGBA half + Z float).\n"
                  "Animation time t rotates the model about the y axis by t radians; frame k is at t0 + k*dt.\n"
                  "\n"
                  "options:\n"
@@ -79,6 +82,9 @@ void print_help(FILE* f) {
                  "  --stats             print the kernel caches' counters at the end (compiled, loaded, reused)\n"
                  "  --save-shaders DIR  write the scene's shaders as shader files DIR/SCENE.K.smsh\n"
                  "  --load-shaders DIR  draw with the shaders read from those files instead of the scene's own\n"
+                 "  --shader NAME       FILE only: draw every material with one shader (pbr, phong)\n"
+                 "  --camera N          FILE only: look through the file's camera N (default: frame the\n"
+                 "                      bounding sphere)\n"
                  "  --list              list the scenes and exit\n"
                  "  --help              show this help and exit\n"
                  "\n"
@@ -157,6 +163,8 @@ Options parse(int argc, char** argv) {
         else if (arg == "--stats") no_value(), o.stats = true;
         else if (arg == "--save-shaders") o.save_shaders = need();
         else if (arg == "--load-shaders") o.load_shaders = need();
+        else if (arg == "--shader") o.shader = need();
+        else if (arg == "--camera") o.camera = int(parse_int(arg, need(), 0, 1 << 20));
         else if (arg == "--width") o.width = int(parse_int(arg, need(), 1, 16384));
         else if (arg == "--height") o.height = int(parse_int(arg, need(), 1, 16384));
         else if (arg == "--frames") o.frames = int(parse_int(arg, need(), 1, 1000000));
@@ -193,12 +201,43 @@ Options parse(int argc, char** argv) {
     if (o.scene.empty()) throw UsageError("no scene given (try --list)");
     bool known = false;
     for (const SceneInfo& s : scene_list()) known |= o.scene == s.name;
-    if (!known) throw UsageError("unknown scene '" + o.scene + "' (try --list)");
+    if (!known && !assets::is_asset_path(o.scene))
+        throw UsageError("unknown scene '" + o.scene + "' (try --list, or give a .gltf, .glb or .obj file)");
+    if (known && (!o.shader.empty() || o.camera >= 0))
+        throw UsageError("--shader and --camera are for asset files (.gltf, .glb, .obj), not the scene '" + o.scene + "'");
     return o;
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// The name frames and shader files take: the scene's, or an asset file's stem ("duck" for
+// models/duck.glb).
+std::string output_name(const Options& o) {
+    return assets::is_asset_path(o.scene) ? fs::path(o.scene).stem().string() : o.scene;
+}
+
+// The scene to draw: an example scene, or an asset file read with its materials as shaders. A
+// file that cannot be read is a bad input (exit 2), refused before anything is written.
+std::unique_ptr<examples::Scene> make_scene(const Options& o) {
+    if (!assets::is_asset_path(o.scene)) return examples::make_scene(o.scene, o.tier);
+    assets::Asset a;
+    try {
+        a = assets::load(o.scene);
+    } catch (const Error& e) {
+        throw UsageError(e.what());
+    }
+    std::printf("smash-render: loaded %s in %.1f ms: %zu mesh(es), %zu triangles, %zu vertices, %zu material(s), "
+                "%zu texture(s), %zu camera(s), %zu light(s)\n",
+                o.scene.c_str(), a.load_ms, a.meshes.size(), a.triangles(), a.vertices(), a.materials.size(),
+                a.textures.size(), a.cameras.size(), a.lights.size());
+    for (const std::string& note : a.notes) std::printf("smash-render: note: %s\n", note.c_str());
+    try {
+        return std::make_unique<examples::AssetScene>(std::move(a), o.tier, o.shader, o.camera);
+    } catch (const Error& e) {
+        throw UsageError(e.what());  // --shader or --camera that the file cannot take
+    }
 }
 
 std::string frame_suffix(int k) {
@@ -211,13 +250,13 @@ std::string frame_suffix(int k) {
 std::vector<std::string> output_paths(const Options& o) {
     std::vector<std::string> paths;
     std::string out = o.out;
-    if (out.empty()) out = o.frames == 1 ? "out/" + o.scene + ".exr" : "out";
+    if (out.empty()) out = o.frames == 1 ? "out/" + output_name(o) + ".exr" : "out";
     if (ends_with(out, ".exr")) {
         if (o.frames == 1) return {out};
         const std::string stem = out.substr(0, out.size() - 4);
         for (int k = 0; k < o.frames; ++k) paths.push_back(stem + frame_suffix(k) + ".exr");
     } else {
-        for (int k = 0; k < o.frames; ++k) paths.push_back((fs::path(out) / (o.scene + frame_suffix(k) + ".exr")).string());
+        for (int k = 0; k < o.frames; ++k) paths.push_back((fs::path(out) / (output_name(o) + frame_suffix(k) + ".exr")).string());
     }
     return paths;
 }
@@ -265,7 +304,7 @@ void exchange_shaders(examples::Scene& scene, const Options& o) {
     if (o.save_shaders.empty() && o.load_shaders.empty()) return;
     int k = 0;
     for (SmShader* s : scene.shaders()) {
-        const std::string file = o.scene + "." + std::to_string(k++) + ".smsh";
+        const std::string file = output_name(o) + "." + std::to_string(k++) + ".smsh";
         if (!o.save_shaders.empty()) {
             fs::create_directories(o.save_shaders);
             s->save((fs::path(o.save_shaders) / file).string());
@@ -299,13 +338,13 @@ void check_camera(const examples::Camera& c) {
 }
 
 int run(const Options& o) {
+    std::unique_ptr<examples::Scene> scene = make_scene(o);  // before any output exists
     const std::vector<std::string> paths = output_paths(o);
     ensure_parent(paths.front());  // every frame shares the folder
 
     pipeline::ContextOptions co;
     co.width = o.width, co.height = o.height, co.threads = o.threads;
     pipeline::Context ctx(co);
-    std::unique_ptr<examples::Scene> scene = examples::make_scene(o.scene, o.tier);
     examples::View view;
     view.width = o.width, view.height = o.height;
     view.camera = scene->default_camera();

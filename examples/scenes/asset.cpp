@@ -1,0 +1,207 @@
+#include "asset.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace smash::examples {
+
+float srgb_to_linear(uint8_t v) {
+    const double c = v / 255.0;
+    return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+}
+
+namespace {
+
+uint8_t to_byte(double v) { return uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); }
+
+}  // namespace
+
+std::shared_ptr<SmTexture2D<4>> AssetScene::pbr_texture(int index) {
+    if (index < 0) return nullptr;
+    if (pbr_textures_[size_t(index)]) return pbr_textures_[size_t(index)];
+    const assets::Texture& t = asset.textures[size_t(index)];
+    SmSampler s;
+    s.wrap[0] = t.wrap_s, s.wrap[1] = t.wrap_t;
+    s.filter = t.filter, s.mip = t.mip;
+    std::vector<float>& f = texels[size_t(index)];
+    f.resize(t.rgba8.size());
+    for (size_t i = 0; i < t.rgba8.size(); ++i)
+        f[i] = t.srgb && i % 4 != 3 ? srgb_to_linear(t.rgba8[i]) : float(t.rgba8[i] / 255.0);
+    auto tex = std::make_shared<SmTexture2D<4>>(("asset_texture" + std::to_string(index)).c_str(), s);
+    tex->load(f.data(), t.width, t.height);
+    return pbr_textures_[size_t(index)] = tex;
+}
+
+AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader, int camera)
+    : asset(std::move(a)), camera_index(camera) {
+    if (!shader.empty() && shader != "pbr" && shader != "phong")
+        throw Error("--shader: '" + shader + "' is not a shader an asset can be drawn with (" + shader_names() + ")");
+    if (camera >= int(asset.cameras.size()))
+        throw Error("--camera " + std::to_string(camera) + ": " + asset.path + " has " + std::to_string(asset.cameras.size()) +
+                    " camera(s)" + (asset.cameras.empty() ? "; leave --camera out to frame the scene" : ", numbered from 0"));
+    asset.bounding_sphere(centre, radius);
+    if (!(radius > 0)) radius = 1;
+    texels.resize(asset.textures.size());
+    pbr_textures_.resize(asset.textures.size());
+
+    // Lights: the file's (KHR_lights_punctual) or a key and a fill light fixed to the camera.
+    const size_t n_lights = asset.lights.empty() ? 2 : std::min<size_t>(asset.lights.size(), PbrLights::max_lights);
+    if (asset.lights.size() > n_lights)
+        asset.notes.push_back("lit by the first " + std::to_string(n_lights) + " of " + std::to_string(asset.lights.size()) + " lights");
+    for (size_t i = 0; i < n_lights; ++i)
+        lights.add(asset.lights.empty() || asset.lights[i].type == assets::Light::Type::Directional);
+    lights.ambient = glm::vec3(0.03f);
+
+    const size_t n_passes = asset.materials.size() + 1;
+    passes.resize(n_passes);
+    for (size_t p = 0; p < n_passes; ++p) {
+        Pass& pass = passes[p];
+        const assets::Material mat = p < asset.materials.size() ? asset.materials[p] : assets::Material{};
+        const bool mtl = mat.model == assets::Material::Model::Phong;
+        pass.shading = shader == "pbr" ? Shading::Pbr : shader == "phong" || (shader.empty() && mtl) ? Shading::Phong : Shading::Pbr;
+        if (pass.shading == Shading::Pbr) {
+            auto m = std::make_unique<PbrMaterial>();
+            if (mtl) {  // MTL through PBR: a dielectric of roughness sqrt(2 / (Ns + 2)) (Blinn-Phong's equivalent)
+                m->base_color = mat.kd, m->metallic = 0.0f, m->roughness = std::sqrt(2.0f / (mat.ns + 2.0f));
+                m->base_color_map = pbr_texture(mat.kd_texture);
+            } else {
+                m->base_color = glm::vec3(mat.base_color), m->metallic = mat.metallic, m->roughness = mat.roughness;
+                m->base_color_map = pbr_texture(mat.base_color_texture);
+                m->metallic_roughness_map = pbr_texture(mat.metallic_roughness_texture);
+                m->occlusion_map = pbr_texture(mat.occlusion_texture);
+                m->emissive_map = pbr_texture(mat.emissive_texture);
+            }
+            m->emissive = mat.emissive, m->occlusion_strength = mat.occlusion_strength;
+            for (smash::detail::AttributeBase* attr : std::initializer_list<smash::detail::AttributeBase*>{&m->base_color, &m->metallic, &m->roughness,
+                                                                                 &m->emissive, &m->occlusion_strength})
+                attr->constant(true);  // fixed per material: folded into its kernel
+            pass.textured = m->textured();
+            pass.vertex_shader = pbr_vertex_shader(pbr_attrs, pass.textured);
+            pass.fragment_shader = pbr_fragment_shader(*m, lights);
+            pass.pbr = std::move(m);
+        } else {
+            // The paper's Phong: kd = Kd (x map_Kd), ks = Ks, exponent Ns; a glTF material through
+            // it takes its base colour (x base colour map), ks 0.25 and exponent 40.
+            const bool gltf = !mtl;
+            const glm::vec3 kd = gltf ? glm::vec3(mat.base_color) : mat.kd, ks = gltf ? glm::vec3(0.25f) : mat.ks;
+            const int map = gltf ? mat.base_color_texture : mat.kd_texture;
+            pass.exponent = gltf ? 40.0f : std::max(mat.ns, 1.0f);
+            if (map >= 0) {
+                const assets::Texture& t = asset.textures[size_t(map)];
+                pass.kd_width = t.width, pass.kd_height = t.height;
+                pass.kd_rgb8.resize(size_t(3) * t.width * t.height);
+                for (size_t i = 0; i < size_t(t.width) * t.height; ++i)
+                    for (int c = 0; c < 3; ++c) pass.kd_rgb8[3 * i + c] = to_byte(t.rgba8[4 * i + c] / 255.0 * kd[c]);
+            } else {
+                pass.kd_rgb8 = {to_byte(kd.r), to_byte(kd.g), to_byte(kd.b)};
+            }
+            pass.ks_rgb8 = {to_byte(ks.r), to_byte(ks.g), to_byte(ks.b)};
+            auto m = std::make_unique<PhongMaterial>();
+            m->phong_kd.load(pass.kd_rgb8.data(), pass.kd_width, pass.kd_height);
+            m->phong_ks.load(pass.ks_rgb8.data(), 1, 1);
+            m->phong_exp = pass.exponent;
+            m->phong_exp.constant(true);
+            pass.textured = true;  // phong0 always reads uv
+            pass.vertex_shader = phong_vertex_shader(phong_attrs);
+            pass.fragment_shader = phong_fragment_shader(*m);
+            pass.phong = std::move(m);
+        }
+        pass.vertex_shader.set_tier(tier);
+        pass.fragment_shader.set_tier(tier);
+    }
+    zero_uvs_.resize(asset.meshes.size());
+    for (size_t i = 0; i < asset.meshes.size(); ++i) {
+        const assets::Mesh& m = asset.meshes[i];
+        const int p = m.material >= 0 ? m.material : int(n_passes) - 1;
+        mesh_pass.push_back(p);
+        if (passes[size_t(p)].textured && m.uvs.empty()) zero_uvs_[i].assign(2 * m.vertex_count(), 0.0f);
+    }
+    prepare(View{.camera = default_camera()});
+}
+
+Camera AssetScene::default_camera() const {
+    Camera c;
+    if (camera_index >= 0) {
+        const assets::Camera& f = asset.cameras[size_t(camera_index)];
+        c.eye = glm::vec3(f.world * glm::vec4(0, 0, 0, 1));
+        c.target = c.eye + glm::vec3(f.world * glm::vec4(0, 0, -1, 0));
+        c.up = glm::vec3(f.world * glm::vec4(0, 1, 0, 0));
+        c.fov_y_degrees = glm::degrees(f.yfov_radians);
+        c.near_plane = f.znear;
+        c.far_plane = f.zfar > 0 ? f.zfar : std::max(1000.0f * f.znear, glm::length(c.eye - centre) + 4 * radius);
+        return c;
+    }
+    // The bounding sphere fills the view's height: at distance r / sin(fov / 2), a little back.
+    c.fov_y_degrees = 40;
+    const float d = 1.15f * radius / std::sin(glm::radians(c.fov_y_degrees) / 2);
+    c.target = centre;
+    c.eye = centre + d * glm::normalize(glm::vec3(0, 0.35f, 1));
+    c.near_plane = std::max(1e-4f * d, 0.5f * (d - radius));
+    c.far_plane = d + 2 * radius;
+    return c;
+}
+
+void AssetScene::bind(pipeline::Context& ctx) { bind_scene_state(ctx); }
+
+void AssetScene::prepare(const View& view) {
+    // Turn about the vertical axis through the bounding sphere's centre.
+    model = glm::translate(glm::mat4(1), centre) * turn(view.t) * glm::translate(glm::mat4(1), -centre);
+    const glm::mat4 v = view.camera.view();
+    pbr_attrs.modelview = v * model;
+    pbr_attrs.perspective = view.camera.projection(view.width, view.height);
+    phong_attrs.modelview = v * model;
+    phong_attrs.perspective = view.camera.projection(view.width, view.height);
+    for (size_t i = 0; i < lights.lights.size(); ++i) {
+        PbrLights::One& l = lights.lights[i];
+        if (asset.lights.empty()) {  // key light above left, fill light right, both from the camera's side
+            const glm::vec3 key = glm::normalize(glm::vec3(-0.4f, 0.6f, 0.7f)), fill = glm::normalize(glm::vec3(0.6f, 0.1f, 0.5f));
+            *l.direction = i == 0 ? key : fill;
+            *l.color = i == 0 ? glm::vec3(3.0f) : glm::vec3(0.8f);
+            continue;
+        }
+        const assets::Light& f = asset.lights[i];
+        *l.color = f.color * f.intensity;
+        if (l.directional) *l.direction = glm::normalize(glm::mat3(v) * -f.direction);
+        else *l.position = glm::vec3(v * glm::vec4(f.position, 1));
+    }
+    // The paper's Phong lights one point: above left of the camera, its irradiance about 1.5 at the model.
+    const float d = glm::length(view.camera.eye - centre);
+    phong_attrs.light_position = glm::vec3(-0.5f * d, 0.6f * d, 0.2f * d);
+    phong_attrs.light_color = glm::vec3(1.5f * d * d);
+}
+
+void AssetScene::frame(pipeline::Context& ctx) {
+    ctx.clear(true, true);
+    for (size_t i = 0; i < asset.meshes.size(); ++i) {
+        const assets::Mesh& m = asset.meshes[i];
+        const Pass& pass = passes[size_t(mesh_pass[i])];
+        ctx.bind(pass.vertex_shader);
+        ctx.bind(pass.fragment_shader);
+        const size_t n = m.vertex_count();
+        int k = 0;
+        if (pass.textured) ctx.param_pointer(k++, 2, 2 * sizeof(float), m.uvs.empty() ? zero_uvs_[i].data() : m.uvs.data(), n);
+        ctx.param_pointer(k++, 3, 3 * sizeof(float), m.normals.data(), n);
+        ctx.param_pointer(k++, 3, 3 * sizeof(float), m.positions.data(), n);
+        ctx.draw_elements(pipeline::Primitive::Triangles, int(m.indices.size()), m.indices.data());
+    }
+    ctx.finish();
+}
+
+std::vector<SmShader*> AssetScene::shaders() {
+    std::vector<SmShader*> out;
+    for (Pass& p : passes) out.push_back(&p.vertex_shader), out.push_back(&p.fragment_shader);
+    return out;
+}
+
+std::string AssetScene::description() const {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "asset=%s meshes=%zu triangles=%zu materials=%zu textures=%zu lights=%zu%s",
+                  asset.path.c_str(), asset.meshes.size(), asset.triangles(), asset.materials.size(), asset.textures.size(),
+                  asset.lights.size(), asset.lights.empty() ? " (default rig)" : "");
+    return buf;
+}
+
+}  // namespace smash::examples

@@ -1,0 +1,162 @@
+// glTF 2.0's metallic-roughness material as smash shaders, with the BRDF of the glTF
+// specification's appendix B: a Lambertian diffuse lobe and a GGX (Trowbridge-Reitz) microfacet
+// specular lobe with the separable Smith-GGX visibility term, weighted by Schlick's Fresnel term.
+//
+//   f = (1 - F) c_diff / pi + F D V
+//   F = F0 + (1 - F0) (1 - |V.H|)^5,  F0 = lerp(0.04, base, metallic),  c_diff = lerp(base, 0, metallic)
+//   D = a^2 / (pi ((N.H)^2 (a^2 - 1) + 1)^2),  a = roughness^2
+//   V = 1 / ((|N.L| + sqrt(a^2 + (1 - a^2)(N.L)^2)) (|N.V| + sqrt(a^2 + (1 - a^2)(N.V)^2)))
+//
+// Outgoing radiance: the sum over the lights of f * radiance * max(N.L, 0), plus an ambient term
+// ambient * c_diff * occlusion and the emissive colour. The material is captured once per material
+// with C++ ifs deciding what the shader reads: a material without a texture samples none, and its
+// factors are constant attributes folded into the kernel. Roughness is clamped below at 0.05
+// (a^2 >= 6.25e-6), so that a mirror-like material's D and V stay finite. The shaded normal is
+// turned towards the viewer (every face is treated as double-sided; nothing is culled).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <smash/smash.hpp>
+
+namespace smash::examples {
+
+// The vertex stage's attributes, shared by every material of a scene.
+struct PbrAttributes {
+    SmAttributeAffXform3x4f modelview{"pbr_modelview"};
+    SmAttributeProjXform4x4f perspective{"pbr_perspective"};
+};
+
+// Up to max_lights lights in eye space (VCS): a point light has a position and the intensity
+// colour * intensity (radiance falls off as 1 / d^2); a directional light a unit vector towards
+// the light and its irradiance. The fragment shader is captured for a fixed set of lights.
+struct PbrLights {
+    static constexpr int max_lights = 4;
+    struct One {
+        bool directional = true;
+        std::unique_ptr<SmAttributePoint3f> position;    // point lights: VCS position
+        std::unique_ptr<SmAttributeVector3f> direction;  // directional: unit VCS vector towards the light
+        std::unique_ptr<SmAttributeColor3f> color;       // colour times intensity
+    };
+    std::vector<One> lights;
+    SmAttributeColor3f ambient{"pbr_ambient"};
+
+    void add(bool directional) {
+        One l;
+        l.directional = directional;
+        const std::string k = std::to_string(lights.size());
+        if (directional) l.direction = std::make_unique<SmAttributeVector3f>(("pbr_light_direction" + k).c_str());
+        else l.position = std::make_unique<SmAttributePoint3f>(("pbr_light_position" + k).c_str());
+        l.color = std::make_unique<SmAttributeColor3f>(("pbr_light_color" + k).c_str());
+        lights.push_back(std::move(l));
+    }
+};
+
+// One material's factors and textures. Textures are RGBA float texels (colour textures already
+// decoded from sRGB to linear); a null texture is not read.
+struct PbrMaterial {
+    SmAttributeColor3f base_color{"pbr_base_color"};
+    SmAttributeParam1f metallic{"pbr_metallic"}, roughness{"pbr_roughness"};
+    SmAttributeColor3f emissive{"pbr_emissive"};
+    SmAttributeParam1f occlusion_strength{"pbr_occlusion_strength"};
+    std::shared_ptr<SmTexture2D<4>> base_color_map, metallic_roughness_map, occlusion_map, emissive_map;
+
+    bool textured() const { return base_color_map || metallic_roughness_map || occlusion_map || emissive_map; }
+};
+
+inline constexpr double pbr_min_roughness = 0.05;
+
+// Vertex stage: inputs (uv if textured), normal, position (world = model space here); outputs
+// (uv), the VCS normal, the VCS position, and the clip-space position.
+inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured) {
+    const auto& modelview = a.modelview;
+    const auto& perspective = a.perspective;
+    SmShader s = SmBeginShader(0, textured ? "pbr0_uv" : "pbr0"); {
+        std::unique_ptr<SmInputTexCoord2f> ui;
+        if (textured) ui = std::make_unique<SmInputTexCoord2f>();
+        SmInputNormal3f nm;
+        SmInputPoint3f pm;
+        std::unique_ptr<SmOutputTexCoord2f> uo;
+        if (textured) uo = std::make_unique<SmOutputTexCoord2f>();
+        SmOutputNormal3f nv;
+        SmOutputPoint3f pvo;
+        SmOutputPoint4f pd;
+        SmRegPoint3f pv = modelview * pm;
+        pd = perspective * pv;
+        nv = normalize(nm * inverse(modelview));
+        pvo = pv;
+        if (textured) *uo = *ui;
+    } SmEndShader();
+    return s;
+}
+
+// Fragment stage for one material under `lights`.
+inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& lights) {
+    const double pi = 3.14159265358979323846;
+    const bool textured = m.textured();
+    SmShader s = SmBeginShader(1, textured ? "pbr1_tex" : "pbr1"); {
+        std::unique_ptr<SmInputTexCoord2f> u;
+        if (textured) u = std::make_unique<SmInputTexCoord2f>();
+        SmInputNormal3f nv;
+        SmInputPoint3f pv;
+        SmInputParam1f pdz;
+        SmInputParam2us pdxy;
+        SmOutputColor3f fc;
+        SmOutputParam1f fpdz;
+        SmOutputParam2us fpdxy;
+
+        SmRegVector3f v = -normalize(pv);
+        SmRegNormal3f n0 = normalize(nv);
+        SmRegNormal3f n = cond((n0 | v) < 0, -n0, n0);  // double-sided: face the viewer
+        SmRegColor3f base = m.base_color;
+        if (m.base_color_map) base = base * (*m.base_color_map)[*u](0, 1, 2);
+        SmRegParam1f metallic = m.metallic, roughness = m.roughness;
+        if (m.metallic_roughness_map) {
+            SmRegColor4f mr = (*m.metallic_roughness_map)[*u];
+            roughness = roughness * mr.y();
+            metallic = metallic * mr.z();
+        }
+        roughness = max(roughness, pbr_min_roughness);
+        SmRegParam1f alpha = roughness * roughness;
+        SmRegParam1f a2 = alpha * alpha;
+        SmRegColor3f f0 = SmColor3f(0.04, 0.04, 0.04) * (1 - metallic) + base * metallic;
+        SmRegColor3f c_diff = base * (1 - metallic);
+        SmRegParam1f n_v = max(0, (n | v));
+        SmRegParam1f vis_v = n_v + sqrt(a2 + (1 - a2) * n_v * n_v);
+        SmRegParam1f occlusion = 1;
+        if (m.occlusion_map) occlusion = 1 + m.occlusion_strength * ((*m.occlusion_map)[*u].x() - 1);
+        fc = lights.ambient * c_diff * occlusion;
+        for (const PbrLights::One& light : lights.lights) {  // unrolled: one block per light
+            SmRegVector3f l;
+            SmRegColor3f radiance;
+            if (light.directional) {
+                l = *light.direction;
+                radiance = *light.color;
+            } else {
+                SmRegVector3f d = *light.position - pv;
+                SmRegParam1f inv_d2 = 1.0 / (d | d);
+                l = d * sqrt(inv_d2);
+                radiance = *light.color * inv_d2;
+            }
+            SmRegVector3f h = normalize(l + v);
+            SmRegParam1f n_l = max(0, (n | l));
+            SmRegParam1f n_h = max(0, (n | h));
+            SmRegParam1f v_h = max(0, (v | h));
+            SmRegColor3f fresnel = f0 + (SmColor3f(1, 1, 1) - f0) * pow(1 - v_h, 5);
+            SmRegParam1f q = n_h * n_h * (a2 - 1) + 1;
+            SmRegParam1f dist = a2 / (pi * q * q);
+            SmRegParam1f vis = 1.0 / ((n_l + sqrt(a2 + (1 - a2) * n_l * n_l)) * vis_v);
+            SmRegColor3f f = (SmColor3f(1, 1, 1) - fresnel) * c_diff * (1 / pi) + fresnel * (dist * vis);
+            fc += f * radiance * n_l;
+        }
+        SmRegColor3f emissive = m.emissive;
+        if (m.emissive_map) emissive = emissive * (*m.emissive_map)[*u](0, 1, 2);
+        fc += emissive;
+        fpdz = pdz;
+        fpdxy = pdxy;
+    } SmEndShader();
+    return s;
+}
+
+}  // namespace smash::examples
