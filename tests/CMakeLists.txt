@@ -70,7 +70,9 @@ if(TARGET smash_scenes)
   smash_test_binary(assets)
   if(TARGET smash_assets_tests)
     target_link_libraries(smash_assets_tests PRIVATE smash_assets smash_scenes)
-    target_sources(smash_assets_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scenes/reference.cpp)
+    target_sources(smash_assets_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scenes/reference.cpp
+                                              ${CMAKE_CURRENT_SOURCE_DIR}/scenes/paper_shaders.cpp
+                                              ${CMAKE_CURRENT_SOURCE_DIR}/assets/pbr_reference.cpp)
     target_include_directories(smash_assets_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
   endif()
 endif()

@@ -140,7 +140,7 @@ Camera AssetScene::default_camera() const {
     c.target = centre;
     c.eye = centre + d * glm::normalize(glm::vec3(0, 0.35f, 1));
     c.near_plane = std::max(1e-4f * d, 0.5f * (d - radius));
-    c.far_plane = d + 2 * radius;
+    c.far_plane = 3 * (d + radius);  // room for cameras moved back from this one
     return c;
 }
 

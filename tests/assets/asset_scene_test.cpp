@@ -1,0 +1,188 @@
+// Asset files drawn by AssetScene against the double-precision reference: glTF metallic-roughness
+// (factors, base colour / metallic-roughness / occlusion / emissive maps, file lights and the
+// default rig) and OBJ/MTL on the paper's Phong shaders, both tiers, two views each, and the
+// --shader overrides. The files are written by the tests.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <smash/assets/asset.hpp>
+
+#include "files.hpp"
+#include "harness.hpp"
+#include "pbr_reference.hpp"
+
+namespace smash {
+namespace {
+
+using asset_test::Gltf;
+using asset_test::scratch;
+namespace fs = std::filesystem;
+
+// A UV sphere: (stacks + 1) x (slices + 1) vertices with positions, normals and uvs.
+struct Sphere {
+    std::vector<float> p, n, uv;
+    std::vector<uint32_t> idx;
+};
+Sphere sphere(int stacks, int slices, float r, glm::vec3 c) {
+    Sphere s;
+    for (int i = 0; i <= stacks; ++i)
+        for (int j = 0; j <= slices; ++j) {
+            const double th = M_PI * i / stacks, ph = 2 * M_PI * j / slices;
+            const glm::dvec3 n(std::sin(th) * std::sin(ph), std::cos(th), std::sin(th) * std::cos(ph));
+            s.n.insert(s.n.end(), {float(n.x), float(n.y), float(n.z)});
+            s.p.insert(s.p.end(), {float(c.x + r * n.x), float(c.y + r * n.y), float(c.z + r * n.z)});
+            s.uv.insert(s.uv.end(), {float(2.0 * j / slices), float(double(i) / stacks)});
+        }
+    for (int i = 0; i < stacks; ++i)
+        for (int j = 0; j < slices; ++j) {
+            const uint32_t a = uint32_t(i * (slices + 1) + j), b = a + uint32_t(slices + 1);
+            s.idx.insert(s.idx.end(), {a, b, a + 1, a + 1, b, b + 1});
+        }
+    return s;
+}
+
+std::vector<uint8_t> checker(int size, int cell, std::initializer_list<uint8_t> a, std::initializer_list<uint8_t> b) {
+    std::vector<uint8_t> t;
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const auto& c = ((x / cell) ^ (y / cell)) & 1 ? a : b;
+            t.insert(t.end(), c.begin(), c.end());
+        }
+    return t;
+}
+
+// Two spheres: a plain metal one (normals in the file) and a textured dielectric (normals
+// computed), lit by a point and a directional light from the file unless `rig`.
+fs::path write_pbr_file(const fs::path& dir, bool file_lights) {
+    Gltf g;
+    const Sphere a = sphere(24, 32, 0.6f, {-0.55f, 0, 0}), b = sphere(24, 32, 0.5f, {0.6f, 0.1f, -0.2f});
+    const int pa = g.floats(a.p, 3, "VEC3"), na = g.floats(a.n, 3, "VEC3"), ia = g.indices<uint32_t>(a.idx);
+    const int pb = g.floats(b.p, 3, "VEC3"), ub = g.floats(b.uv, 2, "VEC2"), ib = g.indices<uint16_t>(std::vector<uint16_t>(b.idx.begin(), b.idx.end()));
+    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(pa) + R"(, "NORMAL": )" +
+                       std::to_string(na) + R"(}, "indices": )" + std::to_string(ia) + R"(, "material": 0}]})");
+    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(pb) + R"(, "TEXCOORD_0": )" +
+                       std::to_string(ub) + R"(}, "indices": )" + std::to_string(ib) + R"(, "material": 1}]})");
+    g.nodes.push_back(R"({"children": [1, 2, 3, 4]})");
+    g.nodes.push_back(R"({"mesh": 0})");
+    g.nodes.push_back(R"({"mesh": 1, "rotation": [0, 0.2588190451, 0, 0.9659258263]})");
+    g.nodes.push_back(R"({"translation": [1.5, 2.0, 2.5], "extensions": {"KHR_lights_punctual": {"light": 0}}})");
+    g.nodes.push_back(R"({"rotation": [-0.3826834324, 0, 0, 0.9238795325], "extensions": {"KHR_lights_punctual": {"light": 1}}})");
+    if (file_lights)
+        g.top_extra = R"("extensionsUsed": ["KHR_lights_punctual"], "extensions": {"KHR_lights_punctual": {"lights": [
+            {"type": "point", "color": [1, 0.9, 0.8], "intensity": 14},
+            {"type": "directional", "color": [0.6, 0.7, 1], "intensity": 1.5}]}},)";
+    else g.nodes[0] = R"({"children": [1, 2]})";
+    const std::vector<uint8_t> base = checker(64, 8, {230, 200, 120, 255}, {60, 110, 170, 255});
+    const std::vector<uint8_t> mr = checker(32, 4, {0, 90, 20, 255}, {0, 200, 230, 255});  // g: roughness, b: metallic
+    const std::vector<uint8_t> ao = checker(16, 2, {255, 255, 255, 255}, {120, 120, 120, 255});
+    const std::vector<uint8_t> em = checker(16, 8, {40, 10, 0, 255}, {0, 0, 0, 255});
+    const std::vector<std::vector<uint8_t>> maps = {base, mr, ao, em};
+    const int sizes[] = {64, 32, 16, 16};
+    for (int k = 0; k < 4; ++k) {
+        const std::vector<uint8_t> png = asset_test::png_rgba8(sizes[k], sizes[k], maps[size_t(k)]);
+        const std::string name = "map" + std::to_string(k) + ".png";
+        asset_test::write_bytes(dir / name, png.data(), png.size());
+        g.images.push_back(R"({"uri": ")" + name + "\"}");
+        g.textures.push_back(R"({"source": )" + std::to_string(k) + "}");
+    }
+    g.materials.push_back(R"({"name": "metal", "pbrMetallicRoughness": {"baseColorFactor": [0.95, 0.64, 0.54, 1],
+        "metallicFactor": 1, "roughnessFactor": 0.35}})");
+    g.materials.push_back(R"({"name": "painted", "pbrMetallicRoughness": {"baseColorFactor": [1, 0.9, 0.9, 1],
+        "baseColorTexture": {"index": 0}, "metallicFactor": 0.8, "roughnessFactor": 0.9, "metallicRoughnessTexture": {"index": 1}},
+        "occlusionTexture": {"index": 2, "strength": 0.7}, "emissiveTexture": {"index": 3}, "emissiveFactor": [1, 1, 1]})");
+    const fs::path f = dir / "spheres.glb";
+    g.write_binary(f);
+    return f;
+}
+
+// Both tiers, both views, against the reference (70 dB in the accurate tier, coverage exact).
+void check_file(const std::string& name, const fs::path& file, const std::string& shader) {
+    std::vector<reference::Frame> refs;
+    for (ir::Tier tier : {ir::Tier::Accurate, ir::Tier::Fast}) {
+        examples::AssetScene scene(assets::load(file.string()), tier, shader);
+        scene_test::SmashFrames frames(scene);
+        const std::vector<scene_test::NamedView> vs = scene_test::views(scene);
+        for (size_t i = 0; i < vs.size(); ++i) {
+            const std::vector<float> rgba = frames.frame(vs[i].view);
+            if (refs.size() <= i) refs.push_back(reference::asset_reference(scene, scene_test::width, scene_test::height));
+            scene_test::check(name, vs[i], tier, refs[i], rgba);
+        }
+    }
+}
+
+TEST(AssetScene, GltfMetallicRoughnessWithFileLightsMatchesReference) {
+    check_file("gltf_pbr", write_pbr_file(scratch("scene-pbr"), true), "");
+}
+
+TEST(AssetScene, GltfMetallicRoughnessWithDefaultLightsMatchesReference) {
+    check_file("gltf_pbr_rig", write_pbr_file(scratch("scene-pbr-rig"), false), "");
+}
+
+TEST(AssetScene, GltfThroughThePapersPhongMatchesReference) {
+    check_file("gltf_as_phong", write_pbr_file(scratch("scene-pbr-phong"), true), "phong");
+}
+
+// An OBJ with two materials, one with a map_Kd, quads and triangles, normals from the file for
+// one group and computed for the other.
+fs::path write_obj_file(const fs::path& dir) {
+    const std::vector<uint8_t> kd = checker(32, 4, {250, 240, 220, 255}, {170, 40, 30, 255});
+    const std::vector<uint8_t> png = asset_test::png_rgba8(32, 32, kd);
+    asset_test::write_bytes(dir / "bricks.png", png.data(), png.size());
+    asset_test::write_text(dir / "m.mtl",
+                           "newmtl bricks\nKd 1 0.9 0.8\nKs 0.3 0.3 0.3\nNs 24\nmap_Kd bricks.png\n"
+                           "newmtl green\nKd 0.2 0.7 0.3\nKs 0.6 0.6 0.6\nNs 60\n");
+    const Sphere s = sphere(16, 24, 0.7f, {0, 0, 0});
+    std::string obj = "mtllib m.mtl\n";
+    for (size_t v = 0; v < s.p.size() / 3; ++v) {
+        char line[160];
+        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\nvn %.9g %.9g %.9g\nvt %.9g %.9g\n", s.p[3 * v], s.p[3 * v + 1],
+                      s.p[3 * v + 2], s.n[3 * v], s.n[3 * v + 1], s.n[3 * v + 2], s.uv[2 * v], 1 - s.uv[2 * v + 1]);
+        obj += line;
+    }
+    // Quads (one f line per sphere quad); the top half bricks with normals, the bottom green without.
+    obj += "o ball\nusemtl bricks\n";
+    const int slices = 24;
+    for (int i = 0; i < 16; ++i) {
+        if (i == 8) obj += "usemtl green\n";
+        for (int j = 0; j < slices; ++j) {
+            const int a = i * (slices + 1) + j + 1, b = a + slices + 1;
+            char line[160];
+            if (i < 8) std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, b + 1, b + 1, b + 1, a + 1, a + 1, a + 1);
+            else std::snprintf(line, sizeof line, "f %d/%d %d/%d %d/%d %d/%d\n", a, a, b, b, b + 1, b + 1, a + 1, a + 1);
+            obj += line;
+        }
+    }
+    asset_test::write_text(dir / "ball.obj", obj);
+    return dir / "ball.obj";
+}
+
+TEST(AssetScene, ObjMtlOnThePapersPhongMatchesReference) {
+    const fs::path f = write_obj_file(scratch("scene-obj"));
+    const assets::Asset a = assets::load(f.string());
+    ASSERT_EQ(a.meshes.size(), 2u);
+    EXPECT_EQ(a.triangles(), 2u * 16 * 24);
+    EXPECT_FALSE(a.meshes[0].normals_computed);
+    EXPECT_TRUE(a.meshes[1].normals_computed);
+    check_file("obj_phong", f, "");
+}
+
+TEST(AssetScene, ObjThroughPbrMatchesReference) { check_file("obj_as_pbr", write_obj_file(scratch("scene-obj-pbr")), "pbr"); }
+
+TEST(AssetScene, DefaultCameraFramesTheBoundingSphere) {
+    const assets::Asset a = assets::load(write_pbr_file(scratch("scene-camera"), true).string());
+    examples::AssetScene scene(assets::load(a.path), ir::Tier::Accurate);
+    glm::vec3 c;
+    float r;
+    a.bounding_sphere(c, r);
+    const examples::Camera cam = scene.default_camera();
+    EXPECT_EQ(cam.target, c);
+    // At distance 1.15 r / sin(fov / 2): the sine of the sphere's angular radius is that of the
+    // half field of view over 1.15.
+    const double sine = r / glm::length(cam.eye - cam.target);
+    EXPECT_NEAR(sine, std::sin(glm::radians(double(cam.fov_y_degrees)) / 2) / 1.15, 1e-6);
+    EXPECT_THROW(examples::AssetScene(assets::load(a.path), ir::Tier::Accurate, "", 0), Error);  // no camera in the file
+    EXPECT_THROW(examples::AssetScene(assets::load(a.path), ir::Tier::Accurate, "marble-ish"), Error);
+}
+
+}  // namespace
+}  // namespace smash

@@ -1,0 +1,152 @@
+#include "pbr_reference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "paper_shaders.hpp"
+
+namespace smash::reference {
+
+namespace {
+
+glm::dvec3 vec3(const std::array<float, 3>& a) { return {a[0], a[1], a[2]}; }
+
+double srgb_decode(uint8_t v) {
+    const double c = v / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+// A material texture as GL samples it (trilinear, repeat: the sampler the tests' files give).
+std::shared_ptr<const Texture> texture(const assets::Texture& t) {
+    std::vector<float> f(t.rgba8.size());
+    for (size_t i = 0; i < f.size(); ++i) f[i] = float(t.srgb && i % 4 != 3 ? srgb_decode(t.rgba8[i]) : t.rgba8[i] / 255.0);
+    const Wrap wrap = t.wrap_s == ir::Wrap::Clamp ? Wrap::Clamp : Wrap::Repeat;
+    return std::make_shared<Texture>(f.data(), t.width, t.height, 4, TextureFormat{wrap, t.mip != ir::MipFilter::None, false});
+}
+
+struct Light {
+    bool directional;
+    glm::dvec3 position_or_direction, color;
+};
+
+}  // namespace
+
+Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, int height) {
+    const assets::Mesh& mesh = scene.asset.meshes[mesh_index];
+    const examples::AssetScene::Pass& pass = scene.passes[size_t(scene.mesh_pass[mesh_index])];
+    const examples::PbrMaterial& m = *pass.pbr;
+    const glm::dmat4 modelview(scene.pbr_attrs.modelview.value()), perspective(scene.pbr_attrs.perspective.value());
+    const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(modelview)));
+    const bool textured = pass.textured;
+
+    Draw d;
+    d.varyings = (textured ? 2 : 0) + 6;  // (uv), nv, pv
+    d.indices = mesh.indices;
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+        const float* p = &mesh.positions[3 * v];
+        const float* n = &mesh.normals[3 * v];
+        const glm::dvec3 pv(modelview * glm::dvec4(p[0], p[1], p[2], 1));
+        d.vertices.push_back(to_window(perspective * glm::dvec4(pv, 1), width, height));
+        const glm::dvec3 nv = glm::normalize(normal_matrix * glm::dvec3(n[0], n[1], n[2]));
+        if (textured) d.attributes.insert(d.attributes.end(), {mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v], mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v + 1]});
+        d.attributes.insert(d.attributes.end(), {nv.x, nv.y, nv.z, pv.x, pv.y, pv.z});
+    }
+
+    // The material: factors as the scene loaded them, maps from the file's texels.
+    const int mat = scene.mesh_pass[mesh_index];
+    const assets::Material material = size_t(mat) < scene.asset.materials.size() ? scene.asset.materials[size_t(mat)] : assets::Material{};
+    auto map = [&](int index) { return index >= 0 ? texture(scene.asset.textures[size_t(index)]) : nullptr; };
+    const bool mtl = material.model == assets::Material::Model::Phong;
+    const auto base_map = map(mtl ? material.kd_texture : material.base_color_texture);
+    const auto mr_map = mtl ? nullptr : map(material.metallic_roughness_texture);
+    const auto ao_map = mtl ? nullptr : map(material.occlusion_texture);
+    const auto emissive_map = mtl ? nullptr : map(material.emissive_texture);
+    const glm::dvec3 base_factor = vec3(m.base_color.value()), emissive_factor = vec3(m.emissive.value());
+    const double metallic_factor = m.metallic.value()[0], roughness_factor = m.roughness.value()[0];
+    const double ao_strength = m.occlusion_strength.value()[0];
+    std::vector<Light> lights;
+    for (const examples::PbrLights::One& l : scene.lights.lights)
+        lights.push_back({l.directional, vec3(l.directional ? l.direction->value() : l.position->value()), vec3(l.color->value())});
+    const glm::dvec3 ambient = vec3(scene.lights.ambient.value());
+
+    d.shade = [=](const Fragment& f) {
+        const int o = textured ? 2 : 0;
+        const glm::dvec2 uv = textured ? glm::dvec2(f.v[0], f.v[1]) : glm::dvec2(0);
+        const glm::dvec2 uv_dx = textured ? glm::dvec2(f.dx[0], f.dx[1]) : glm::dvec2(0);
+        const glm::dvec2 uv_dy = textured ? glm::dvec2(f.dy[0], f.dy[1]) : glm::dvec2(0);
+        auto sample = [&](const std::shared_ptr<const Texture>& t) { return t->sample(uv, t->lambda(uv_dx, uv_dy)); };
+        const glm::dvec3 pv(f.v[o + 3], f.v[o + 4], f.v[o + 5]);
+        const glm::dvec3 v = -glm::normalize(pv);
+        glm::dvec3 n = glm::normalize(glm::dvec3(f.v[o], f.v[o + 1], f.v[o + 2]));
+        if (glm::dot(n, v) < 0) n = -n;
+        glm::dvec3 base = base_factor;
+        if (base_map) base *= glm::dvec3(sample(base_map));
+        double metallic = metallic_factor, roughness = roughness_factor;
+        if (mr_map) {
+            const glm::dvec4 mr = sample(mr_map);
+            roughness *= mr.y, metallic *= mr.z;
+        }
+        roughness = std::max(roughness, examples::pbr_min_roughness);
+        const double a2 = std::pow(roughness, 4);
+        const glm::dvec3 f0 = glm::mix(glm::dvec3(0.04), base, metallic), c_diff = base * (1 - metallic);
+        const double n_v = std::max(0.0, glm::dot(n, v));
+        double occlusion = 1;
+        if (ao_map) occlusion = 1 + ao_strength * (sample(ao_map).x - 1);
+        glm::dvec3 c = ambient * c_diff * occlusion;
+        for (const Light& light : lights) {
+            glm::dvec3 l, radiance;
+            if (light.directional) {
+                l = light.position_or_direction, radiance = light.color;
+            } else {
+                const glm::dvec3 dl = light.position_or_direction - pv;
+                l = glm::normalize(dl), radiance = light.color / glm::dot(dl, dl);
+            }
+            const glm::dvec3 h = glm::normalize(l + v);
+            const double n_l = std::max(0.0, glm::dot(n, l)), n_h = std::max(0.0, glm::dot(n, h)),
+                         v_h = std::max(0.0, glm::dot(v, h));
+            // glTF 2.0 appendix B.
+            const glm::dvec3 fresnel = f0 + (1.0 - f0) * std::pow(1 - v_h, 5);
+            const double q = n_h * n_h * (a2 - 1) + 1;
+            const double D = a2 / (M_PI * q * q);
+            const double V = 1 / ((n_l + std::sqrt(a2 + (1 - a2) * n_l * n_l)) * (n_v + std::sqrt(a2 + (1 - a2) * n_v * n_v)));
+            const glm::dvec3 brdf = (1.0 - fresnel) * c_diff / M_PI + fresnel * D * V;
+            c += brdf * radiance * n_l;
+        }
+        glm::dvec3 emissive = emissive_factor;
+        if (emissive_map) emissive *= glm::dvec3(sample(emissive_map));
+        return c + emissive;
+    };
+    return d;
+}
+
+Draw asset_phong_draw(const examples::AssetScene& scene, size_t mesh_index, int width, int height) {
+    const assets::Mesh& mesh = scene.asset.meshes[mesh_index];
+    const examples::AssetScene::Pass& pass = scene.passes[size_t(scene.mesh_pass[mesh_index])];
+    // phong_draw reads interleaved vertices: position, normal, uv.
+    static thread_local std::vector<float> interleaved;
+    interleaved.clear();
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+        for (int k = 0; k < 3; ++k) interleaved.push_back(mesh.positions[3 * v + k]);
+        for (int k = 0; k < 3; ++k) interleaved.push_back(mesh.normals[3 * v + k]);
+        interleaved.push_back(mesh.uvs.empty() ? 0.0f : mesh.uvs[2 * v]);
+        interleaved.push_back(mesh.uvs.empty() ? 0.0f : mesh.uvs[2 * v + 1]);
+    }
+    const Vertices vs{interleaved.data(), mesh.vertex_count(), 8, 0, 3, 6};
+    const TextureFormat rgba8_repeat{Wrap::Repeat, true, true};
+    auto kd = std::make_shared<Texture>(pass.kd_rgb8.data(), pass.kd_width, pass.kd_height, 3, rgba8_repeat);
+    auto ks = std::make_shared<Texture>(pass.ks_rgb8.data(), 1, 1, 3, rgba8_repeat);
+    return phong_draw(scene.phong_attrs, pass.exponent, kd, ks, vs, mesh.indices, width, height);
+}
+
+Frame asset_reference(const examples::AssetScene& scene, int width, int height) {
+    std::vector<Draw> draws;
+    for (size_t i = 0; i < scene.asset.meshes.size(); ++i) {
+        const auto& pass = scene.passes[size_t(scene.mesh_pass[i])];
+        draws.push_back(pass.shading == examples::AssetScene::Shading::Pbr ? pbr_draw(scene, i, width, height)
+                                                                           : asset_phong_draw(scene, i, width, height));
+    }
+    return render(width, height, draws);
+}
+
+}  // namespace smash::reference
