@@ -24,6 +24,17 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)  # -Wrestrict: GCC 12 false positives in std::string
 
 include(GNUInstallDirs)
+# The one version (project(VERSION) above): <smash/version.hpp>'s macros, smash::version(), the
+# shared libraries' file names, smash.pc and the package config version. Shared libraries are
+# named libX.so.MAJOR.MINOR.PATCH with the SONAME libX.so.SOVERSION: while MAJOR is 0 any minor
+# release may change the ABI, so SOVERSION is 0.MINOR; from 1.0 on it is MAJOR.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(SMASH_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(SMASH_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+set(SMASH_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/generated/include)
+configure_file(cmake/version.hpp.in ${SMASH_GENERATED_INCLUDE_DIR}/smash/version.hpp @ONLY)
 # Installed shared libraries find each other beside themselves.
 set(CMAKE_INSTALL_RPATH "$ORIGIN")
 if(SMASH_BUILD_TESTS)
@@ -61,6 +72,9 @@ endif()
 if(SMASH_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(SMASH_BUILD_BENCH AND TARGET smash_scenes)
+  add_subdirectory(bench/assets)  # the 1M-triangle glTF generator and the asset load benchmark
+endif()
 
 # Install: libraries, public headers and a CMake package config (find_package(smash CONFIG)).
 install(TARGETS smash smash_ir smash_frontend smash_jit smash_pipeline EXPORT smashTargets
@@ -68,6 +82,7 @@ install(TARGETS smash smash_ir smash_frontend smash_jit smash_pipeline EXPORT sm
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ir/include/ frontend/include/ jit/include/ pipeline/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${SMASH_GENERATED_INCLUDE_DIR}/smash/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/smash)
 install(EXPORT smashTargets NAMESPACE smash:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smash)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/smashConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/smashConfig.cmake
@@ -76,3 +91,27 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/smashConfigVersion.
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/smashConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/smashConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smash)
+
+# pkg-config: `pkg-config --cflags --libs smash` (C++20 for the C++ headers; <smash/sm.h> is C).
+# smash_frontend and smash_pipeline are static, so their dependencies are listed for every link.
+# The prefix is found from the file's own place (${pcfiledir}), so that an install with
+# `cmake --install --prefix` elsewhere, or a moved tree, still gives the right paths.
+if(SMASH_SANITIZE)
+  set(SMASH_PC_SANITIZE " -fsanitize=${SMASH_SANITIZE}")
+endif()
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(SMASH_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(SMASH_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
+else()
+  file(RELATIVE_PATH up /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+  string(REGEX REPLACE "/$" "" up "${up}")
+  set(SMASH_PC_PREFIX "\${pcfiledir}/${up}")
+  set(SMASH_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+endif()
+if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(SMASH_PC_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
+else()
+  set(SMASH_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+configure_file(cmake/smash.pc.in ${CMAKE_CURRENT_BINARY_DIR}/smash.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/smash.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -24,6 +24,7 @@ packages=(
   libpng-dev                        # PNG previews and PNG textures
   libosmesa6-dev                    # Mesa's llvmpipe, the peer in bench/peer (optional at build time)
   libssl-dev                        # SHA-256 (OpenSSL) for the kernel cache's keys and entry checksums
+  pkg-config                        # the installed-package test builds a consumer from smash.pc's flags
   libgtest-dev libbenchmark-dev     # tests and benchmarks
   libtinygltf-dev                   # glTF 2.0 (.gltf, .glb) assets for smash-render (assets/)
   libtinyobjloader-dev              # OBJ + MTL assets for smash-render (assets/)

@@ -46,6 +46,9 @@ target_link_libraries(smash_scenes PUBLIC smash::smash smash_brdf_factor)
 target_link_libraries(smash_scenes PUBLIC smash_assets)  # scenes/asset.cpp: glTF and OBJ files
 add_executable(smash-render smash_render.cpp)
 target_link_libraries(smash-render PRIVATE smash_scenes)
+# What a user runs: installed to bin/, finding the shared libraries in lib/.
+install(TARGETS smash-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set_target_properties(smash-render PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 if(SMASH_BUILD_TESTS)
   add_test(NAME Examples.SmashRender
            COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/smash-render-test' && \

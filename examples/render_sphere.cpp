@@ -1,6 +1,7 @@
 // smash-render-sphere [out.exr] [width height] [threads]: the PEER_SCENE.md sphere with the paper's
 // Phong vertex shader and an untextured Phong fragment shader, rendered by the packet pipeline
 // to an OpenEXR file (default out/sphere.exr, 1920x1080, all hardware threads).
+// smash-render-sphere --version prints the version.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,6 +14,10 @@
 
 int main(int argc, char** argv) {
     using namespace smash;
+    if (argc == 2 && std::string(argv[1]) == "--version") {
+        std::printf("smash-render-sphere %s\n", version());
+        return 0;
+    }
     const std::string path = argc > 1 ? argv[1] : "out/sphere.exr";
     const int width = argc > 3 ? std::atoi(argv[2]) : 1920, height = argc > 3 ? std::atoi(argv[3]) : 1080;
     const int threads = argc > 4 ? std::atoi(argv[4]) : 0;

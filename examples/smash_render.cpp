@@ -55,7 +55,7 @@ struct Options {
     std::string save_shaders, load_shaders;
     std::string shader;  // asset files: --shader NAME, --camera N
     int camera = -1;
-    bool preview = false, list = false, help = false, stats = false;
+    bool preview = false, list = false, help = false, stats = false, version = false;
 };
 
 void print_help(FILE* f) {
@@ -87,6 +87,7 @@ void print_help(FILE* f) {
                  "                      bounding sphere)\n"
                  "  --list              list the scenes and exit\n"
                  "  --help              show this help and exit\n"
+                 "  --version           print the version (smash-render MAJOR.MINOR.PATCH) and exit\n"
                  "\n"
                  "Options also accept --name=value. On a terminal a progress bar shows frames/s and ETA;\n"
                  "otherwise one plain line per frame. Ctrl-C stops after the current frame, keeping the\n"
@@ -158,6 +159,7 @@ Options parse(int argc, char** argv) {
             if (has_value) throw UsageError(arg + " takes no value");
         };
         if (arg == "--help" || arg == "-h") no_value(), o.help = true;
+        else if (arg == "--version") no_value(), o.version = true;
         else if (arg == "--list") no_value(), o.list = true;
         else if (arg == "--preview") no_value(), o.preview = true;
         else if (arg == "--stats") no_value(), o.stats = true;
@@ -197,7 +199,7 @@ Options parse(int argc, char** argv) {
         else if (o.scene.empty()) o.scene = arg;
         else throw UsageError("more than one scene given ('" + o.scene + "' and '" + arg + "')");
     }
-    if (o.help || o.list) return o;
+    if (o.help || o.list || o.version) return o;
     if (o.scene.empty()) throw UsageError("no scene given (try --list)");
     bool known = false;
     for (const SceneInfo& s : scene_list()) known |= o.scene == s.name;
@@ -468,12 +470,16 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "smash-render: %s\nusage: smash-render SCENE [--width W] [--height H] [--frames N] "
                              "[--t0 T] [--dt D] [--threads K] [--tier accurate|fast] [--eye X,Y,Z] [--target X,Y,Z] "
                              "[--fov DEG] [--out DIR|FILE.exr] "
-                             "[--preview] [--list] [--help]\n",
+                             "[--preview] [--list] [--help] [--version]\n",
                      e.what());
         return 2;
     }
     if (o.help) {
         print_help(stdout);
+        return 0;
+    }
+    if (o.version) {
+        std::printf("smash-render %s\n", version());
         return 0;
     }
     if (o.list) {

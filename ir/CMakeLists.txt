@@ -1,12 +1,13 @@
 add_library(smash_ir SHARED
-  error.cpp atomic_file.cpp sha256.cpp serialize.cpp program.cpp printer.cpp verify.cpp interpreter.cpp texture_reference.cpp
+  version.cpp error.cpp atomic_file.cpp sha256.cpp serialize.cpp program.cpp printer.cpp verify.cpp interpreter.cpp texture_reference.cpp
   passes/fold_constants.cpp passes/simplify.cpp passes/eliminate_common_subexpressions.cpp
   passes/eliminate_dead_code.cpp passes/optimize.cpp passes/noise_to_texture.cpp passes/specialize_uniforms.cpp
   passes/analytic_derivatives.cpp)
 add_library(smash::ir ALIAS smash_ir)
 target_include_directories(smash_ir PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                           $<BUILD_INTERFACE:${SMASH_GENERATED_INCLUDE_DIR}>
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-set_target_properties(smash_ir PROPERTIES EXPORT_NAME ir)
+set_target_properties(smash_ir PROPERTIES EXPORT_NAME ir VERSION ${PROJECT_VERSION} SOVERSION ${SMASH_SOVERSION})
 # SHA-256 for the kernel cache's keys and the shader files' checksums.
 find_package(OpenSSL REQUIRED)
 target_link_libraries(smash_ir PRIVATE OpenSSL::Crypto)

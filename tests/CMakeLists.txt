@@ -20,6 +20,7 @@ function(smash_test_binary folder)
 endfunction()
 
 smash_test_binary(ir)
+target_compile_definitions(smash_ir_tests PRIVATE SMASH_PROJECT_VERSION="${PROJECT_VERSION}")
 smash_test_binary(frontend)
 # The BRDF factorisation is compiled into the frontend tests, so they build without the examples.
 target_sources(smash_frontend_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/brdf_factor.cpp)
@@ -46,14 +47,36 @@ foreach(source ${compile_error_sources})
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_error.cmake)
 endforeach()
 
-# Install into the build tree, then build and run a consumer with find_package(smash CONFIG).
+# Install into the build tree (Install.Prefix), then use it as a user would: a consumer built with
+# find_package(smash CONFIG) and one built with pkg-config's flags, and the installed tools'
+# --version, run from bin/, and the shared libraries' SONAMEs (tests/install/check.sh).
 set(prefix ${CMAKE_BINARY_DIR}/install-test)
+set(check sh ${CMAKE_CURRENT_SOURCE_DIR}/install/check.sh)
+add_test(NAME Install.Prefix COMMAND ${check} install ${prefix} ${CMAKE_BINARY_DIR})
 add_test(NAME Install.FindPackage
-         COMMAND ${CMAKE_COMMAND} -E env sh -c
-                 "${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${prefix} >/dev/null && \
-                  ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/install -B ${CMAKE_BINARY_DIR}/consumer -DCMAKE_PREFIX_PATH=${prefix} >/dev/null && \
-                  ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR}/consumer >/dev/null && ${CMAKE_BINARY_DIR}/consumer/consumer")
-set_tests_properties(Install.FindPackage PROPERTIES LABELS install)
+         COMMAND ${check} cmake ${prefix} ${PROJECT_VERSION} ${CMAKE_CURRENT_SOURCE_DIR}/install ${CMAKE_BINARY_DIR}/consumer)
+add_test(NAME Install.PkgConfig
+         COMMAND ${check} pkgconfig ${prefix} ${PROJECT_VERSION} ${CMAKE_CURRENT_SOURCE_DIR}/install
+                 ${CMAKE_BINARY_DIR}/consumer-pkg-config ${CMAKE_CXX_COMPILER} ${CMAKE_INSTALL_LIBDIR})
+set(installed_tools smash-cache)
+if(TARGET smash-render)
+  list(APPEND installed_tools smash-render)
+endif()
+add_test(NAME Install.Tools
+         COMMAND ${check} tools ${prefix} ${PROJECT_VERSION} ${SMASH_SOVERSION} ${CMAKE_INSTALL_LIBDIR} ${installed_tools})
+set_tests_properties(Install.Prefix PROPERTIES LABELS install FIXTURES_SETUP smash_installed
+                     ENVIRONMENT CMAKE=${CMAKE_COMMAND})
+set_tests_properties(Install.FindPackage Install.PkgConfig Install.Tools PROPERTIES LABELS install
+                     FIXTURES_REQUIRED smash_installed ENVIRONMENT CMAKE=${CMAKE_COMMAND})
+
+# Every tool's --version prints "TOOL MAJOR.MINOR.PATCH" (the version of project()), nothing else.
+string(REPLACE "." "\\." version_pattern "${PROJECT_VERSION}")
+foreach(tool smash-cache smash-render smash-render-sphere)
+  if(TARGET ${tool})
+    add_test(NAME Version.${tool} COMMAND ${tool} --version)
+    set_tests_properties(Version.${tool} PROPERTIES PASS_REGULAR_EXPRESSION "^${tool} ${version_pattern}\n$")
+  endif()
+endforeach()
 
 # The example scenes against their double-precision references (needs the examples).
 if(TARGET smash_scenes)
@@ -64,6 +87,7 @@ if(TARGET smash_scenes)
                                               ${CMAKE_CURRENT_SOURCE_DIR}/scenes/paper_shaders.cpp)
   endif()
 endif()
+
 # glTF and OBJ assets (assets/): loading and bad input, and asset frames against the
 # double-precision reference (needs the examples' scene library).
 if(TARGET smash_scenes)

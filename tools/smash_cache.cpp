@@ -6,12 +6,14 @@
 #include <unistd.h>
 
 #include <smash/jit/cache.hpp>
+#include <smash/version.hpp>
 
 namespace {
 
 void usage(FILE* f) {
     std::fprintf(f,
                  "usage: smash-cache [--dir DIR] [--remove] stats|verify|clear|path\n"
+                 "       smash-cache --version | --help\n"
                  "Looks after smash's kernel cache (compiled kernels kept as verified objects on disk).\n"
                  "  stats    entries, bytes and the size cap of the directory\n"
                  "  verify   reads and checks every entry (header, size, checksum, key against its name) and\n"
@@ -33,6 +35,9 @@ int main(int argc, char** argv) {
         const std::string arg = argv[i];
         if (arg == "--help" || arg == "-h") {
             usage(stdout);
+            return 0;
+        } else if (arg == "--version") {
+            std::printf("smash-cache %s\n", smash::version());
             return 0;
         } else if (arg == "--dir") {
             if (i + 1 >= argc || !*argv[i + 1]) {

@@ -13,3 +13,4 @@
 #include "smash/ir/ir.hpp"
 #include "smash/ir/texture.hpp"
 #include "smash/jit/kernel.hpp"
+#include "smash/version.hpp"

@@ -1,0 +1,56 @@
+#!/bin/sh
+# The installed package as its users meet it, one check per call (tests/CMakeLists.txt runs each):
+#   check.sh install    PREFIX BUILD_DIR                   cmake --install into an empty PREFIX
+#   check.sh cmake      PREFIX VERSION SOURCE_DIR WORK_DIR  a consumer by find_package(smash CONFIG)
+#   check.sh pkgconfig  PREFIX VERSION SOURCE_DIR WORK_DIR CXX LIBDIR   the same consumer by pkg-config
+#   check.sh tools      PREFIX VERSION SOVERSION LIBDIR TOOL...         bin/TOOL --version, SONAMEs
+set -eu
+fail() { echo "check.sh $step: $*" >&2; exit 1; }
+step=$1
+prefix=$2
+case "$step" in
+install)
+  rm -rf "$prefix"
+  "${CMAKE:-cmake}" --install "$3" --prefix "$prefix" >/dev/null ;;
+cmake)
+  version=$3 source=$4 work=$5
+  rm -rf "$work"
+  "${CMAKE:-cmake}" -S "$source" -B "$work" -DCMAKE_PREFIX_PATH="$prefix" -DEXPECTED_VERSION="$version" >/dev/null
+  "${CMAKE:-cmake}" --build "$work" >/dev/null
+  "$work/consumer" ;;
+pkgconfig)
+  version=$3 source=$4 work=$5 cxx=$6 libdir=$7
+  export PKG_CONFIG_PATH="$prefix/$libdir/pkgconfig"
+  got=$(pkg-config --modversion smash) || fail "pkg-config does not find smash.pc in $PKG_CONFIG_PATH"
+  [ "$got" = "$version" ] || fail "smash.pc says version '$got', the build '$version'"
+  # The paths are found from the .pc file's own place: they must lead into this prefix.
+  [ "$(cd "$(pkg-config --variable=libdir smash)" && pwd -P)" = "$(cd "$prefix/$libdir" && pwd -P)" ] ||
+    fail "libdir $(pkg-config --variable=libdir smash) is not $prefix/$libdir"
+  rm -rf "$work" && mkdir -p "$work"
+  # shellcheck disable=SC2046  # pkg-config's words are separate flags
+  "$cxx" -std=c++20 -DEXPECTED_VERSION="\"$version\"" "$source/consumer.cpp" -o "$work/consumer" \
+    $(pkg-config --cflags --libs smash) -Wl,-rpath,"$(pkg-config --variable=libdir smash)"
+  "$work/consumer" ;;
+tools)
+  version=$3 soversion=$4 libdir=$5
+  shift 5
+  for tool in "$@"; do
+    [ -x "$prefix/bin/$tool" ] || fail "$tool is not installed in $prefix/bin"
+    # Run from the prefix with no library path: its RPATH must find the installed libraries.
+    out=$(env -u LD_LIBRARY_PATH "$prefix/bin/$tool" --version) || fail "$tool --version failed"
+    [ "$out" = "$tool $version" ] || fail "$tool --version printed '$out', expected '$tool $version'"
+    want=$(cd "$prefix/$libdir" && pwd -P)
+    libs=$(env -u LD_LIBRARY_PATH ldd "$prefix/bin/$tool" | awk '/libsmash_/ { print $3 }')
+    [ -n "$libs" ] || fail "$tool links no smash shared library"
+    for l in $libs; do
+      [ "$(dirname "$(readlink -f "$l")")" = "$want" ] || fail "$tool loads $l, not the one in $want"
+    done
+  done
+  lib="$prefix/$libdir/libsmash_ir.so"
+  [ -f "$lib.$version" ] || fail "no $lib.$version"
+  soname=$(readelf -d "$lib.$version" | sed -n 's/.*Library soname: \[\(.*\)\]/\1/p')
+  [ "$soname" = "libsmash_ir.so.$soversion" ] || fail "libsmash_ir's SONAME is '$soname', expected libsmash_ir.so.$soversion"
+  [ "$(readlink "$lib")" = "libsmash_ir.so.$soversion" ] || fail "$lib does not link to libsmash_ir.so.$soversion"
+  [ "$(readlink "$lib.$soversion")" = "libsmash_ir.so.$version" ] || fail "$lib.$soversion does not link to libsmash_ir.so.$version" ;;
+*) fail "unknown step" ;;
+esac
