@@ -11,6 +11,12 @@
 #include "capture_state.hpp"
 #include "smash/error.hpp"
 
+namespace smash {
+
+double srgb_to_linear(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
+
+}  // namespace smash
+
 namespace smash::detail {
 
 namespace {
@@ -224,6 +230,36 @@ ir::TextureBinding texture_binding(uint32_t id) {
 }
 
 std::vector<uint32_t> texture_find(const std::string& name) { return ids_named(registry(), name); }
+
+SmSampler texture_sampler(uint32_t id) {
+    Registry& r = registry();
+    std::lock_guard lock(r.mutex);
+    auto it = r.entries.find(id);
+    if (it == r.entries.end()) throw Error("texture #" + std::to_string(id) + " was destroyed (or moved from)");
+    return it->second.sampler;
+}
+
+std::string texture_name(uint32_t id) { return texture_binding(id).name; }
+
+void texture_load_srgb8(uint32_t id, int channels, int width, int height, int depth, const uint8_t* texels) {
+    if (texture_sampler(id).format == TexelFormat::Unorm8)
+        throw Error("texture '" + texture_name(id) + "': load_srgb() into 8-bit linear storage (TexelFormat::Unorm8) "
+                    "would round the decoded colours to 8 bits in linear light (sRGB 1/255 is 0.0003, which becomes "
+                    "0); give the texture TexelFormat::Float32, or load() the bytes as they are if they hold data");
+    if (texels == nullptr) throw Error("texture '" + texture_name(id) + "': load_srgb() with no texels");
+    // A size texture_load refuses is refused (naming it) before anything that size is made.
+    if (width < 1 || height < 1 || depth < 1 || static_cast<double>(width) * height * depth > (1 << 28))
+        texture_load(id, width, height, depth, nullptr);
+    float colour[256], alpha[256];
+    for (int v = 0; v < 256; ++v) {
+        alpha[v] = static_cast<float>(v) / 255.0f;
+        colour[v] = static_cast<float>(srgb_to_linear(v / 255.0));
+    }
+    const size_t n = static_cast<size_t>(width) * height * depth * channels;
+    std::vector<float> f(n);
+    for (size_t i = 0; i < n; ++i) f[i] = (channels == 4 && i % 4 == 3 ? alpha : colour)[texels[i]];
+    texture_load(id, width, height, depth, f.data());
+}
 
 std::shared_ptr<const ir::TextureData> texture_descriptor(uint32_t id, const std::string& shader) {
     Registry& r = registry();

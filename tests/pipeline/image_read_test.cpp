@@ -13,55 +13,21 @@
 #include <smash/smash.hpp>
 
 #include "pipeline/child_process.hpp"
+#include "pipeline/png_bytes.hpp"
 
 using namespace smash;
 using namespace smash::pipeline;
 using smash::test::in_child;
+using smash::test::png_declaring;
 namespace fs = std::filesystem;
 
 namespace {
 
-void put32be(std::string& s, uint32_t v) {
-    for (int i = 3; i >= 0; --i) s += char(v >> (8 * i));
-}
 void put32(std::string& s, uint32_t v) {
     for (int i = 0; i < 4; ++i) s += char(v >> (8 * i));
 }
 void put64(std::string& s, uint64_t v) {
     for (int i = 0; i < 8; ++i) s += char(v >> (8 * i));
-}
-
-uint32_t crc32(const std::string& bytes) {
-    uint32_t c = 0xffffffffu;
-    for (unsigned char b : bytes) {
-        c ^= b;
-        for (int k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
-    }
-    return ~c;
-}
-
-void chunk(std::string& png, const char* type, const std::string& data) {
-    put32be(png, uint32_t(data.size()));
-    const std::string body = type + data;
-    png += body;
-    put32be(png, crc32(body));
-}
-
-// An 8-bit RGBA PNG header declaring w x h, with an IDAT of `raw` stored (uncompressed) bytes.
-std::string png_declaring(uint32_t w, uint32_t h, const std::string& raw) {
-    std::string png = "\x89PNG\r\n\x1a\n", ihdr;
-    put32be(ihdr, w), put32be(ihdr, h);
-    ihdr += std::string("\x08\x06\x00\x00\x00", 5);
-    chunk(png, "IHDR", ihdr);
-    std::string z = "\x78\x01\x01";  // zlib header, one final stored block
-    z += char(raw.size()), z += char(raw.size() >> 8), z += char(~raw.size()), z += char(~raw.size() >> 8);
-    z += raw;
-    uint32_t a = 1, b = 0;
-    for (unsigned char c : raw) a = (a + c) % 65521, b = (b + a) % 65521;
-    put32be(z, b << 16 | a);
-    chunk(png, "IDAT", z);
-    chunk(png, "IEND", "");
-    return png;
 }
 
 // An uncompressed scan-line EXR of float channels (names sorted, as the format stores them);
@@ -144,7 +110,8 @@ struct ImageRead : ::testing::Test {
 }  // namespace
 
 TEST_F(ImageRead, HandMadeFilesReadBack) {
-    const Image png = read_image(file("ok.png", png_declaring(1, 1, std::string("\0\x10\x20\x30\xff", 5))));
+    const Image png =
+        read_image(file("ok.png", png_declaring(1, 1, std::string("\0\x10\x20\x30\xff", 5))), ImageEncoding::Linear);
     EXPECT_EQ(png.rgba, (std::vector<float>{16 / 255.0f, 32 / 255.0f, 48 / 255.0f, 1.0f}));
     const Image e = read_image(file("ok.exr", exr(3, 2, {"R", "G", "B", "A"})));
     ASSERT_EQ(e.width, 3);

@@ -22,7 +22,7 @@ TEST(Image, PngPreviewRoundTripsThroughTheReader) {
         }
     const std::string path = (std::filesystem::temp_directory_path() / "smash_preview_test.png").string();
     write_png_preview(path, fb, 1.0f, false);
-    const Image img = read_image(path);
+    const Image img = read_image(path, ImageEncoding::Linear);  // the stored bytes
     ASSERT_EQ(img.width, 7);
     ASSERT_EQ(img.height, 5);
     // Top row first in the file: framebuffer row 4. sRGB-encoded 8 bits.

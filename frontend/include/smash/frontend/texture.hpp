@@ -32,6 +32,10 @@ struct SmSampler {
     }
 };
 
+// The sRGB curve's decoding (IEC 61966-2-1) of an encoded value v in [0, 1], in double:
+// v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055)^2.4.
+double srgb_to_linear(double v);
+
 namespace detail {
 
 uint32_t texture_create(ir::TextureKind kind, int channels, const SmSampler& sampler, const char* name);
@@ -50,6 +54,11 @@ std::shared_ptr<const ir::TextureData> texture_descriptor(uint32_t id, const std
 size_t texture_upload_bytes();
 // The live textures named `name` (shader files bind by name).
 std::vector<uint32_t> texture_find(const std::string& name);
+// A live texture's sampler and name (smash::Error for a destroyed one).
+SmSampler texture_sampler(uint32_t id);
+std::string texture_name(uint32_t id);
+// Loads 8-bit sRGB-encoded texels decoded to linear floats (channel 3 of 4, alpha, as v / 255).
+void texture_load_srgb8(uint32_t id, int channels, int width, int height, int depth, const uint8_t* texels);
 float half_to_float(uint16_t h);
 
 class TextureBase {
@@ -98,6 +107,17 @@ public:
         std::vector<float> f(count(width, height, depth));
         for (size_t i = 0; i < f.size(); ++i) f[i] = texels[i] / 255.0f;
         load(f.data(), width, height, depth);
+    }
+    // 8-bit colour encoded with the sRGB curve (photographs, painted colour maps, PNG/JPEG colour
+    // as decoded by an image library): decoded to linear light, v <= 0.04045 ? v / 12.92 :
+    // ((v + 0.055) / 1.055)^2.4 of v = byte / 255, before the MIP levels are built, so levels
+    // average and lookups filter in linear light (as GL's SRGB8_ALPHA8 textures). The fourth
+    // channel of a 4-channel texture is alpha and stays byte / 255. Data (normal, roughness,
+    // height maps, masks) is not colour: load it with load(). Needs Float32 storage (Unorm8
+    // would round the linear values to 8 bits: sRGB 1/255 is 0.0003), else smash::Error.
+    void load_srgb(const uint8_t* texels, int width, int height = 1, int depth = 1) {
+        cube_sizes(width, height, depth);
+        detail::texture_load_srgb8(id_, C, width, height, depth, texels);
     }
     void load_half(const uint16_t* texels, int width, int height = 1, int depth = 1) {
         cube_sizes(width, height, depth);
