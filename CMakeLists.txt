@@ -66,6 +66,10 @@ add_subdirectory(tools)
 if(SMASH_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
+# Before the tests: the asset tests render the generated 1M-triangle glTF.
+if(SMASH_BUILD_BENCH AND TARGET smash_scenes)
+  add_subdirectory(bench/assets)  # the 1M-triangle glTF generator and the asset load benchmark
+endif()
 if(SMASH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -137,6 +137,11 @@ TEST_F(Srgb, SixteenBitFilesAreLinearUnlessTagged) {
     EXPECT_FLOAT_EQ(tagged.rgba[0], float(srgb(32768 / 65535.0)));
     EXPECT_FLOAT_EQ(tagged.rgba[1], float(srgb(16384 / 65535.0)));
     EXPECT_EQ(tagged.rgba[2], 1.0f);
+    // 16-bit RGBA: colour as stored, not premultiplied by alpha (libpng's simplified API gives
+    // premultiplied values for its linear formats: white at alpha 0x8000 read as 0.5).
+    const std::string rgba = std::string(1, '\0') + std::string("\xff\xff\xff\xff\xff\xff\x80\x00", 8);
+    const Image straight = read_image(file("16a.png", png_bytes(1, 1, 16, 6, rgba)));
+    EXPECT_EQ(straight.rgba, (std::vector<float>{1.0f, 1.0f, 1.0f, 32768 / 65535.0f}));
 }
 
 TEST_F(Srgb, GreyIsDecodedInEveryChannel) {
