@@ -70,6 +70,10 @@ endif()
 if(SMASH_BUILD_BENCH AND TARGET smash_scenes)
   add_subdirectory(bench/assets)  # the 1M-triangle glTF generator and the asset load benchmark
 endif()
+# Before the tests: the asset tests render the generated 1M-triangle glTF.
+if(SMASH_BUILD_BENCH AND TARGET smash_scenes)
+  add_subdirectory(bench/assets)  # the 1M-triangle glTF generator and the asset load benchmark
+endif()
 if(SMASH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

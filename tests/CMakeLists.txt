@@ -98,5 +98,12 @@ if(TARGET smash_scenes)
                                               ${CMAKE_CURRENT_SOURCE_DIR}/scenes/paper_shaders.cpp
                                               ${CMAKE_CURRENT_SOURCE_DIR}/assets/pbr_reference.cpp)
     target_include_directories(smash_assets_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+    # render_cli_test.cpp runs smash-render (and the scale asset's generator, when the benchmarks are built).
+    target_compile_definitions(smash_assets_tests PRIVATE SMASH_RENDER="$<TARGET_FILE:smash-render>")
+    add_dependencies(smash_assets_tests smash-render)
+    if(TARGET asset_generate)
+      target_compile_definitions(smash_assets_tests PRIVATE SMASH_ASSET_GENERATE="$<TARGET_FILE:asset_generate>")
+      add_dependencies(smash_assets_tests asset_generate)
+    endif()
   endif()
 endif()

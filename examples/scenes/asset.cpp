@@ -75,9 +75,8 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
                 m->emissive_map = pbr_texture(mat.emissive_texture);
             }
             m->emissive = mat.emissive, m->occlusion_strength = mat.occlusion_strength;
-            for (smash::detail::AttributeBase* attr : std::initializer_list<smash::detail::AttributeBase*>{&m->base_color, &m->metallic, &m->roughness,
-                                                                                 &m->emissive, &m->occlusion_strength})
-                attr->constant(true);  // fixed per material: folded into its kernel
+            // The factors stay attributes (not constants folded into the kernel): materials that
+            // differ only in their factors then share one compiled kernel.
             pass.textured = m->textured();
             pass.vertex_shader = pbr_vertex_shader(pbr_attrs, pass.textured);
             pass.fragment_shader = pbr_fragment_shader(*m, lights);

@@ -9,8 +9,9 @@
 //
 // Outgoing radiance: the sum over the lights of f * radiance * max(N.L, 0), plus an ambient term
 // ambient * c_diff * occlusion and the emissive colour. The material is captured once per material
-// with C++ ifs deciding what the shader reads: a material without a texture samples none, and its
-// factors are constant attributes folded into the kernel. Roughness is clamped below at 0.05
+// with C++ ifs deciding what the shader reads: a material without a texture samples none. Its
+// factors are attributes, so materials with the same maps share one kernel (a caller may mark
+// them constant to fold them in, at one kernel per material). Roughness is clamped below at 0.05
 // (a^2 >= 6.25e-6), so that a mirror-like material's D and V stay finite. The shaded normal is
 // turned towards the viewer (every face is treated as double-sided; nothing is culled).
 #pragma once
