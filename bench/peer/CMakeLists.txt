@@ -34,12 +34,8 @@ if(TARGET smash::smash)
   target_link_libraries(peer PRIVATE smash_peer_smash smash_peer smash::smash)
 
   # time_vs_error: frame time against error vs the double reference per scene, renderer and tier
-  # (CSV + PNG Pareto charts); runs peer_llvmpipe, when built, as a child process like peer.
-  find_package(PNG)
-  if(PNG_FOUND)
-    add_executable(time_vs_error time_vs_error.cpp)
-    target_link_libraries(time_vs_error PRIVATE smash_peer_smash smash_peer smash::smash PNG::PNG)
-  else()
-    message(STATUS "bench/peer: libpng not found, time_vs_error is skipped")
-  endif()
+  # (a CSV; plot_time_vs_error.py draws its charts); runs peer_llvmpipe, when built, as a child
+  # process like peer.
+  add_executable(time_vs_error time_vs_error.cpp)
+  target_link_libraries(time_vs_error PRIVATE smash_peer_smash smash_peer smash::smash)
 endif()
