@@ -8,11 +8,6 @@
 
 namespace smash::examples {
 
-float srgb_to_linear(uint8_t v) {
-    const double c = v / 255.0;
-    return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-}
-
 namespace {
 
 uint8_t to_byte(double v) { return uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); }
@@ -26,12 +21,11 @@ std::shared_ptr<SmTexture2D<4>> AssetScene::pbr_texture(int index) {
     SmSampler s;
     s.wrap[0] = t.wrap_s, s.wrap[1] = t.wrap_t;
     s.filter = t.filter, s.mip = t.mip;
-    std::vector<float>& f = texels[size_t(index)];
-    f.resize(t.rgba8.size());
-    for (size_t i = 0; i < t.rgba8.size(); ++i)
-        f[i] = t.srgb && i % 4 != 3 ? srgb_to_linear(t.rgba8[i]) : float(t.rgba8[i] / 255.0);
     auto tex = std::make_shared<SmTexture2D<4>>(("asset_texture" + std::to_string(index)).c_str(), s);
-    tex->load(f.data(), t.width, t.height);
+    // Colour maps decoded from sRGB to linear light before the MIP levels are built; data maps
+    // (metallic-roughness, occlusion) as stored.
+    if (t.srgb) tex->load_srgb(t.rgba8.data(), t.width, t.height);
+    else tex->load(t.rgba8.data(), t.width, t.height);
     return pbr_textures_[size_t(index)] = tex;
 }
 
@@ -44,7 +38,6 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
                     " camera(s)" + (asset.cameras.empty() ? "; leave --camera out to frame the scene" : ", numbered from 0"));
     asset.bounding_sphere(centre, radius);
     if (!(radius > 0)) radius = 1;
-    texels.resize(asset.textures.size());
     pbr_textures_.resize(asset.textures.size());
 
     // Lights: the file's (KHR_lights_punctual) or a key and a fill light fixed to the camera.

@@ -47,12 +47,10 @@ public:
     std::vector<SmShader*> shaders() override;
 
     // Public for the tests' references: the asset, its passes (materials.size() + 1), each mesh's
-    // pass, the linear RGBA float texels loaded for each asset texture, and the last prepare()'s
-    // model matrix and eye-space lights.
+    // pass, and the last prepare()'s matrices and eye-space lights.
     assets::Asset asset;
     std::vector<Pass> passes;
     std::vector<int> mesh_pass;
-    std::vector<std::vector<float>> texels;
     PbrAttributes pbr_attrs;
     PbrLights lights;
     PhongAttributes phong_attrs;
@@ -66,8 +64,5 @@ private:
     std::vector<std::shared_ptr<SmTexture2D<4>>> pbr_textures_;
     std::shared_ptr<SmTexture2D<4>> pbr_texture(int index);
 };
-
-// The sRGB transfer function's inverse (IEC 61966-2-1), for 8-bit colour texels.
-float srgb_to_linear(uint8_t v);
 
 }  // namespace smash::examples

@@ -190,3 +190,24 @@ struct Gltf {
 };
 
 }  // namespace smash::asset_test
+
+namespace smash::asset_test {
+
+// A baseline JPEG of one 8x8 grey block of value 200: quantisation all 1, so the only
+// coefficient is DC = 8 (200 - 128) = 576 (category 10), coded with one-symbol Huffman tables
+// (DC: category 10 as "0"; AC: end-of-block as "0").
+inline std::vector<uint8_t> jpeg_grey8x8_200() {
+    std::vector<uint8_t> j = {0xff, 0xd8, 0xff, 0xdb, 0x00, 67, 0x00};
+    j.insert(j.end(), 64, 1);
+    j.insert(j.end(), {0xff, 0xc0, 0x00, 11, 8, 0x00, 8, 0x00, 8, 1, 1, 0x11, 0});
+    const uint8_t dc[] = {0xff, 0xc4, 0x00, 20, 0x00, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 10};
+    const uint8_t ac[] = {0xff, 0xc4, 0x00, 20, 0x10, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x00};
+    j.insert(j.end(), dc, dc + sizeof dc);
+    j.insert(j.end(), ac, ac + sizeof ac);
+    j.insert(j.end(), {0xff, 0xda, 0x00, 8, 1, 1, 0x00, 0, 63, 0});
+    // "0" (DC category 10), "1001000000" (576), "0" (end of block), padded with ones.
+    j.insert(j.end(), {0x48, 0x0f, 0xff, 0xd9});
+    return j;
+}
+
+}  // namespace smash::asset_test

@@ -351,3 +351,27 @@ TEST(GltfBadInput, NotAGltfFile) {
 
 }  // namespace
 }  // namespace smash
+
+namespace smash {
+namespace {
+
+TEST(GltfLoad, JpegTexture) {
+    const fs::path d = asset_test::scratch("jpeg");
+    Gltf g = triangle();
+    const std::vector<uint8_t> jpeg = asset_test::jpeg_grey8x8_200();
+    asset_test::write_bytes(d / "grey.jpg", jpeg.data(), jpeg.size());
+    g.images.push_back(R"({"uri": "grey.jpg"})");
+    g.textures.push_back(R"({"source": 0})");
+    g.materials.push_back(R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}})");
+    g.meshes[0].insert(g.meshes[0].size() - 3, R"(, "material": 0)");
+    g.write_embedded(d / "f.gltf");
+    const assets::Asset a = assets::load((d / "f.gltf").string());
+    ASSERT_EQ(a.textures.size(), 1u);
+    const assets::Texture& t = a.textures[0];
+    ASSERT_EQ(t.width, 8);
+    ASSERT_EQ(t.height, 8);
+    for (size_t i = 0; i < t.rgba8.size(); ++i) EXPECT_NEAR(int(t.rgba8[i]), i % 4 == 3 ? 255 : 200, 1) << i;
+}
+
+}  // namespace
+}  // namespace smash
