@@ -82,7 +82,7 @@ void print_help(FILE* f) {
                  "  --stats             print the kernel caches' counters at the end (compiled, loaded, reused)\n"
                  "  --save-shaders DIR  write the scene's shaders as shader files DIR/SCENE.K.smsh\n"
                  "  --load-shaders DIR  draw with the shaders read from those files instead of the scene's own\n"
-                 "  --shader NAME       FILE only: draw every material with one shader (pbr, phong)\n"
+                 "  --shader NAME       FILE only: draw every material with one shader (pbr, phong, marble, wood)\n"
                  "  --camera N          FILE only: look through the file's camera N (default: frame the\n"
                  "                      bounding sphere)\n"
                  "  --list              list the scenes and exit\n"

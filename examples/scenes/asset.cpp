@@ -31,7 +31,7 @@ std::shared_ptr<SmTexture2D<4>> AssetScene::pbr_texture(int index) {
 
 AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader, int camera)
     : asset(std::move(a)), camera_index(camera) {
-    if (!shader.empty() && shader != "pbr" && shader != "phong")
+    if (!shader.empty() && shader != "pbr" && shader != "phong" && shader != "marble" && shader != "wood")
         throw Error("--shader: '" + shader + "' is not a shader an asset can be drawn with (" + shader_names() + ")");
     if (camera >= int(asset.cameras.size()))
         throw Error("--camera " + std::to_string(camera) + ": " + asset.path + " has " + std::to_string(asset.cameras.size()) +
@@ -50,6 +50,32 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
 
     const size_t n_passes = asset.materials.size() + 1;
     passes.resize(n_passes);
+    if (shader == "marble" || shader == "wood") {
+        // The solid texture reads the model-space position unscaled (its features are about one
+        // model unit across): the model goes into the example's model space, its size there
+        // the example object's (the marble sphere's radius, the wood block's half diagonal).
+        if (shader == "marble") {
+            marble = std::make_unique<MarbleScene>(tier);
+            solid = {&marble->attrs, &marble->params, &marble->cd_texels, &marble->cs_texels, &marble->vertex_shader,
+                     &marble->fragment_shader, MarbleScene::model_radius};
+        } else {
+            wood = std::make_unique<WoodScene>(tier);
+            solid = {&wood->attrs, &wood->params, &wood->cd_texels, &wood->cs_texels, &wood->vertex_shader,
+                     &wood->fragment_shader,
+                     glm::length(glm::vec3(WoodScene::half_x, WoodScene::half_y, WoodScene::half_z))};
+        }
+        const float k = solid.radius / radius;
+        solid_to_world = glm::translate(glm::mat4(1), centre) * glm::scale(glm::mat4(1), glm::vec3(1 / k));
+        for (const assets::Mesh& m : asset.meshes) {
+            std::vector<float> p(m.positions.size());
+            for (size_t i = 0; i < p.size(); ++i) p[i] = (m.positions[i] - centre[i % 3]) * k;
+            solid_positions.push_back(std::move(p));
+        }
+        for (Pass& pass : passes) pass.shading = Shading::Solid;
+        for (const assets::Mesh& m : asset.meshes) mesh_pass.push_back(m.material >= 0 ? m.material : int(n_passes) - 1);
+        prepare(View{.camera = default_camera()});
+        return;
+    }
     for (size_t p = 0; p < n_passes; ++p) {
         Pass& pass = passes[p];
         const assets::Material mat = p < asset.materials.size() ? asset.materials[p] : assets::Material{};
@@ -163,10 +189,28 @@ void AssetScene::prepare(const View& view) {
     const float d = glm::length(view.camera.eye - centre);
     phong_attrs.light_position = glm::vec3(-0.5f * d, 0.6f * d, 0.2f * d);
     phong_attrs.light_color = glm::vec3(1.5f * d * d);
+    if (solid.attrs) {
+        solid.attrs->modelview = v * model * solid_to_world;
+        solid.attrs->perspective = view.camera.projection(view.width, view.height);
+        solid.attrs->light_position = glm::vec3(-0.5f * d, 0.6f * d, 0.2f * d);
+        solid.attrs->light_color = glm::vec3(1.5f * d * d);
+    }
 }
 
 void AssetScene::frame(pipeline::Context& ctx) {
     ctx.clear(true, true);
+    if (solid.attrs) {  // pnm0's inputs: nm (normal), pm (position, in the solid texture's model space)
+        ctx.bind(*solid.vertex_shader);
+        ctx.bind(*solid.fragment_shader);
+        for (size_t i = 0; i < asset.meshes.size(); ++i) {
+            const assets::Mesh& m = asset.meshes[i];
+            ctx.param_pointer(0, 3, 3 * sizeof(float), m.normals.data(), m.vertex_count());
+            ctx.param_pointer(1, 3, 3 * sizeof(float), solid_positions[i].data(), m.vertex_count());
+            ctx.draw_elements(pipeline::Primitive::Triangles, int(m.indices.size()), m.indices.data());
+        }
+        ctx.finish();
+        return;
+    }
     for (size_t i = 0; i < asset.meshes.size(); ++i) {
         const assets::Mesh& m = asset.meshes[i];
         const Pass& pass = passes[size_t(mesh_pass[i])];
@@ -184,6 +228,7 @@ void AssetScene::frame(pipeline::Context& ctx) {
 
 std::vector<SmShader*> AssetScene::shaders() {
     std::vector<SmShader*> out;
+    if (solid.attrs) return {solid.vertex_shader, solid.fragment_shader};
     for (Pass& p : passes) out.push_back(&p.vertex_shader), out.push_back(&p.fragment_shader);
     return out;
 }

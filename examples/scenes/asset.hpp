@@ -1,8 +1,10 @@
 // A scene from a glTF or OBJ file (smash::assets): every mesh drawn with its material as smash
 // shaders. glTF metallic-roughness materials get the PBR shaders of shaders/pbr.hpp, OBJ/MTL
 // materials the paper's Phong shaders (5.1, 5.2) with kd = Kd x map_Kd and ks = Ks as 8-bit maps
-// and exponent Ns; `shader` overrides every material ("pbr" or "phong"). The model turns by t
-// radians about the vertical axis through its bounding sphere's centre.
+// and exponent Ns; `shader` overrides every material ("pbr", "phong", or the paper's solid
+// textures "marble" and "wood" (7.1, 7.2), borrowed from their example scenes, on the model
+// scaled into their model space). The model turns by t radians about the vertical axis through
+// its bounding sphere's centre.
 #pragma once
 
 #include <memory>
@@ -13,13 +15,15 @@
 
 #include "../shaders.hpp"
 #include "../shaders/pbr.hpp"
+#include "marble.hpp"
 #include "scene.hpp"
+#include "wood.hpp"
 
 namespace smash::examples {
 
 class AssetScene : public Scene {
 public:
-    enum class Shading { Pbr, Phong };
+    enum class Shading { Pbr, Phong, Solid };
     // One shader pair and what it reads, per material (the last one: meshes without a material).
     struct Pass {
         Shading shading = Shading::Pbr;
@@ -32,11 +36,11 @@ public:
         SmShader vertex_shader, fragment_shader;
     };
 
-    // `shader`: "" (each material's own), "pbr" or "phong"; `camera`: a file camera's index, or
+    // `shader`: "" (each material's own), "pbr", "phong", "marble" or "wood"; `camera`: a file camera's index, or
     // -1 for the default framing of the bounding sphere.
     AssetScene(assets::Asset asset, ir::Tier tier, const std::string& shader = "", int camera = -1);
 
-    static const char* shader_names() { return "pbr, phong"; }
+    static const char* shader_names() { return "pbr, phong, marble, wood"; }
 
     Camera default_camera() const override;
     void bind(pipeline::Context& ctx) override;
@@ -58,6 +62,22 @@ public:
     glm::vec3 centre{0.0f};
     float radius = 1;
     int camera_index = -1;
+    // --shader marble|wood: the example scene lending its shaders, attributes and colour tables,
+    // each mesh's positions in its model space (the bounding sphere scaled to solid_radius about
+    // the origin), and that space's matrix to the world.
+    std::unique_ptr<MarbleScene> marble;
+    std::unique_ptr<WoodScene> wood;
+    struct Solid {
+        PhongAttributes* attrs = nullptr;
+        const MarbleParameters* params = nullptr;
+        const std::vector<uint8_t>* cd_texels = nullptr;
+        const std::vector<uint8_t>* cs_texels = nullptr;
+        SmShader* vertex_shader = nullptr;
+        SmShader* fragment_shader = nullptr;
+        float radius = 1;
+    } solid;
+    std::vector<std::vector<float>> solid_positions;
+    glm::mat4 solid_to_world{1.0f};
 
 private:
     std::vector<std::vector<float>> zero_uvs_;  // for meshes without uvs that a pass needs them for

@@ -168,6 +168,14 @@ TEST(AssetScene, ObjMtlOnThePapersPhongMatchesReference) {
 
 TEST(AssetScene, ObjThroughPbrMatchesReference) { check_file("obj_as_pbr", write_obj_file(scratch("scene-obj-pbr")), "pbr"); }
 
+TEST(AssetScene, GltfThroughThePapersMarbleMatchesReference) {
+    check_file("gltf_as_marble", write_pbr_file(scratch("scene-marble"), true), "marble");
+}
+
+TEST(AssetScene, ObjThroughThePapersWoodMatchesReference) {
+    check_file("obj_as_wood", write_obj_file(scratch("scene-wood")), "wood");
+}
+
 TEST(AssetScene, DefaultCameraFramesTheBoundingSphere) {
     const assets::Asset a = assets::load(write_pbr_file(scratch("scene-camera"), true).string());
     examples::AssetScene scene(assets::load(a.path), ir::Tier::Accurate);

@@ -139,9 +139,28 @@ Draw asset_phong_draw(const examples::AssetScene& scene, size_t mesh_index, int 
     return phong_draw(scene.phong_attrs, pass.exponent, kd, ks, vs, mesh.indices, width, height);
 }
 
+Draw asset_solid_draw(const examples::AssetScene& scene, size_t mesh_index, int width, int height) {
+    const assets::Mesh& mesh = scene.asset.meshes[mesh_index];
+    const examples::AssetScene::Solid& s = scene.solid;
+    // solid_texture_draw reads interleaved vertices: the model-space position, the normal.
+    std::vector<float> interleaved;
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+        for (int k = 0; k < 3; ++k) interleaved.push_back(scene.solid_positions[mesh_index][3 * v + k]);
+        for (int k = 0; k < 3; ++k) interleaved.push_back(mesh.normals[3 * v + k]);
+    }
+    const Vertices vs{interleaved.data(), mesh.vertex_count(), 6, 0, 3};
+    const int n = examples::MarbleScene::table_size;
+    return solid_texture_draw(*s.attrs, *s.params, solid_table(*s.cd_texels, n), solid_table(*s.cs_texels, n), vs,
+                              mesh.indices, width, height);
+}
+
 Frame asset_reference(const examples::AssetScene& scene, int width, int height) {
     std::vector<Draw> draws;
     for (size_t i = 0; i < scene.asset.meshes.size(); ++i) {
+        if (scene.solid.attrs) {
+            draws.push_back(asset_solid_draw(scene, i, width, height));
+            continue;
+        }
         const auto& pass = scene.passes[size_t(scene.mesh_pass[i])];
         draws.push_back(pass.shading == examples::AssetScene::Shading::Pbr ? pbr_draw(scene, i, width, height)
                                                                            : asset_phong_draw(scene, i, width, height));

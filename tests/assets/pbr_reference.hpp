@@ -20,6 +20,10 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh, int width, int hei
 // phong_draw with the pass's 8-bit maps.
 Draw asset_phong_draw(const examples::AssetScene& scene, size_t mesh, int width, int height);
 
+// The same for --shader marble|wood: paper_shaders' solid_texture_draw with the lending
+// scene's attributes and colour tables, on the mesh's positions in its model space.
+Draw asset_solid_draw(const examples::AssetScene& scene, size_t mesh, int width, int height);
+
 // Every mesh of the scene, each by its pass's shading.
 Frame asset_reference(const examples::AssetScene& scene, int width, int height);
 

@@ -72,7 +72,7 @@ TEST(SmashRenderAsset, FileCameraAndShaderOverride) {
     EXPECT_NE(r.out.find("--camera 1: " + f.string() + " has 1 camera(s), numbered from 0"), std::string::npos) << r.out;
     r = run(f.string() + " --shader velvet --out " + (d / "c.exr").string());
     EXPECT_EQ(r.rc, 2) << r.out;
-    EXPECT_NE(r.out.find("--shader: 'velvet' is not a shader an asset can be drawn with (pbr, phong)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--shader: 'velvet' is not a shader an asset can be drawn with (pbr, phong, marble, wood)"), std::string::npos) << r.out;
     r = run("phong --shader pbr --out " + (d / "d.exr").string());
     EXPECT_EQ(r.rc, 2) << r.out;
     EXPECT_NE(r.out.find("--shader and --camera are for asset files"), std::string::npos) << r.out;
