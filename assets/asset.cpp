@@ -109,6 +109,37 @@ std::vector<float> area_weighted_normals(const std::vector<float>& p, const std:
     return out;
 }
 
+std::vector<float> uv_tangents(const Mesh& mesh) {
+    const size_t n = mesh.vertex_count();
+    std::vector<glm::dvec3> du(n, glm::dvec3(0)), dv(n, glm::dvec3(0));
+    auto p = [&](uint32_t v) { return glm::dvec3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]); };
+    auto uv = [&](uint32_t v) { return glm::dvec2(mesh.uvs[2 * v], mesh.uvs[2 * v + 1]); };
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+        const glm::dvec3 e1 = p(b) - p(a), e2 = p(c) - p(a);
+        const glm::dvec2 s1 = uv(b) - uv(a), s2 = uv(c) - uv(a);
+        const double det = s1.x * s2.y - s2.x * s1.y;
+        if (!(std::abs(det) > 0)) continue;
+        // dP/du and dP/dv over the triangle, weighted by its area in uv (not normalised).
+        const glm::dvec3 su = (e1 * s2.y - e2 * s1.y) * (det > 0 ? 1.0 : -1.0),
+                         sv = (e2 * s1.x - e1 * s2.x) * (det > 0 ? 1.0 : -1.0);
+        for (uint32_t v : {a, b, c}) du[v] += su, dv[v] += sv;
+    }
+    std::vector<float> out(4 * n);
+    for (size_t v = 0; v < n; ++v) {
+        const glm::dvec3 nv(mesh.normals[3 * v], mesh.normals[3 * v + 1], mesh.normals[3 * v + 2]);
+        glm::dvec3 t = du[v] - nv * glm::dot(nv, du[v]);
+        if (!(glm::length(t) > 1e-12)) {  // no gradient: any direction orthogonal to the normal
+            t = std::abs(nv.x) < 0.9 ? glm::cross(nv, glm::dvec3(1, 0, 0)) : glm::cross(nv, glm::dvec3(0, 1, 0));
+        }
+        t = glm::normalize(t);
+        // Up the image is decreasing v: the bitangent cross(n, t) * w points along -dP/dv.
+        const double w = glm::dot(glm::cross(nv, t), dv[v]) > 0 ? -1.0 : 1.0;
+        out[4 * v] = float(t.x), out[4 * v + 1] = float(t.y), out[4 * v + 2] = float(t.z), out[4 * v + 3] = float(w);
+    }
+    return out;
+}
+
 void to_world(Mesh& mesh, const glm::dmat4& world) {
     const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(world)));
     for (size_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -121,7 +152,17 @@ void to_world(Mesh& mesh, const glm::dmat4& world) {
         m = l > 0 ? m / l : glm::dvec3(0, 0, 1);
         n[0] = float(m.x), n[1] = float(m.y), n[2] = float(m.z);
     }
-    if (glm::determinant(glm::dmat3(world)) < 0)
+    const glm::dmat3 linear(world);
+    const bool mirrors = glm::determinant(linear) < 0;
+    for (size_t v = 0; v < mesh.tangents.size() / 4; ++v) {
+        float* t = &mesh.tangents[4 * v];
+        glm::dvec3 m = linear * glm::dvec3(t[0], t[1], t[2]);
+        const double l = glm::length(m);
+        m = l > 0 ? m / l : glm::dvec3(1, 0, 0);
+        t[0] = float(m.x), t[1] = float(m.y), t[2] = float(m.z);
+        if (mirrors) t[3] = -t[3];
+    }
+    if (mirrors)
         for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
 }
 

@@ -424,7 +424,6 @@ void Reader::read_materials(Asset& asset) const {
         mat.occlusion_texture = texture(asset, occlusion, false, where + ".occlusionTexture");
         mat.occlusion_strength = float(g.occlusionTexture.strength);
         mat.emissive_texture = texture(asset, g.emissiveTexture, true, where + ".emissiveTexture");
-        if (mat.normal_texture >= 0) asset.notes.push_back(where + ".normalTexture not applied (no tangent frames yet)");
         if (g.alphaMode == "MASK") mat.alpha_mode = Material::Alpha::Mask;
         else if (g.alphaMode == "BLEND") {
             mat.alpha_mode = Material::Alpha::Blend;
@@ -529,6 +528,20 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
     } else if (prim.material >= 0 && asset.materials[size_t(prim.material)].uses_texcoords()) {
         fail(where + " has no TEXCOORD_0, but its material " + asset.materials[size_t(prim.material)].name +
              " reads a texture; add texture coordinates or remove the texture");
+    }
+    if (prim.material >= 0 && asset.materials[size_t(prim.material)].normal_texture >= 0) {
+        const auto tan = prim.attributes.find("TANGENT");
+        if (tan != prim.attributes.end()) {
+            const Elements e = accessor(tan->second, where + ".attributes.TANGENT", {TINYGLTF_TYPE_VEC4},
+                                        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT});
+            if (e.count != n)
+                fail(where + ".attributes.TANGENT has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n));
+            mesh.tangents = floats(e, where + ".attributes.TANGENT", true);
+            for (size_t v = 0; v < n; ++v) mesh.tangents[4 * v + 3] = mesh.tangents[4 * v + 3] < 0 ? -1.0f : 1.0f;
+        } else {
+            mesh.tangents = detail::uv_tangents(mesh);
+            mesh.tangents_computed = true;
+        }
     }
     detail::to_world(mesh, inst.world);
     asset.meshes.push_back(std::move(mesh));

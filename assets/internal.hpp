@@ -26,9 +26,14 @@ void decode_image(const std::string& file, const std::string& element, const uin
 // round each vertex, normalised); a vertex no triangle with area touches gets +z.
 std::vector<float> area_weighted_normals(const std::vector<float>& positions, const std::vector<uint32_t>& indices);
 
-// Moves positions and normals to world space by `world` (normals by its inverse transpose,
-// renormalised) and, where `world` mirrors (negative determinant), reverses each triangle's
-// winding so that front faces stay counter-clockwise.
+// Per-vertex tangents (4 floats each, see Mesh::tangents) from the uvs' gradients over the
+// triangles round each vertex (Lengyel 2001), made orthogonal to the normal; where the uvs give
+// no gradient, any unit vector orthogonal to the normal.
+std::vector<float> uv_tangents(const Mesh& mesh);
+
+// Moves positions, normals and tangents to world space by `world` (normals by its inverse
+// transpose, tangents by it, renormalised) and, where `world` mirrors (negative determinant), reverses each triangle's
+// winding so that front faces stay counter-clockwise (and flips the tangents' handedness).
 void to_world(Mesh& mesh, const glm::dmat4& world);
 
 // "1.5" for doubles in messages.

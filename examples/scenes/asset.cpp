@@ -92,12 +92,15 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
                 m->metallic_roughness_map = pbr_texture(mat.metallic_roughness_texture);
                 m->occlusion_map = pbr_texture(mat.occlusion_texture);
                 m->emissive_map = pbr_texture(mat.emissive_texture);
+                m->normal_map = pbr_texture(mat.normal_texture);
+                m->normal_scale = mat.normal_scale;
             }
             m->emissive = mat.emissive, m->occlusion_strength = mat.occlusion_strength;
             // The factors stay attributes (not constants folded into the kernel): materials that
             // differ only in their factors then share one compiled kernel.
             pass.textured = m->textured();
-            pass.vertex_shader = pbr_vertex_shader(pbr_attrs, pass.textured);
+            pass.tangents = m->normal_map != nullptr;
+            pass.vertex_shader = pbr_vertex_shader(pbr_attrs, pass.textured, pass.tangents);
             pass.fragment_shader = pbr_fragment_shader(*m, lights);
             pass.pbr = std::move(m);
         } else {
@@ -219,6 +222,10 @@ void AssetScene::frame(pipeline::Context& ctx) {
         const size_t n = m.vertex_count();
         int k = 0;
         if (pass.textured) ctx.param_pointer(k++, 2, 2 * sizeof(float), m.uvs.empty() ? zero_uvs_[i].data() : m.uvs.data(), n);
+        if (pass.tangents) {  // tangent xyz, then its handedness w
+            ctx.param_pointer(k++, 3, 4 * sizeof(float), m.tangents.data(), n);
+            ctx.param_pointer(k++, 1, 4 * sizeof(float), m.tangents.data() + 3, n);
+        }
         ctx.param_pointer(k++, 3, 3 * sizeof(float), m.normals.data(), n);
         ctx.param_pointer(k++, 3, 3 * sizeof(float), m.positions.data(), n);
         ctx.draw_elements(pipeline::Primitive::Triangles, int(m.indices.size()), m.indices.data());

@@ -33,6 +33,7 @@ public:
         int kd_width = 1, kd_height = 1;
         float exponent = 1;
         bool textured = false;
+        bool tangents = false;  // a normal map: the vertex stage takes Mesh::tangents
         SmShader vertex_shader, fragment_shader;
     };
 

@@ -60,26 +60,33 @@ struct PbrMaterial {
     SmAttributeColor3f base_color{"pbr_base_color"};
     SmAttributeParam1f metallic{"pbr_metallic"}, roughness{"pbr_roughness"};
     SmAttributeColor3f emissive{"pbr_emissive"};
-    SmAttributeParam1f occlusion_strength{"pbr_occlusion_strength"};
-    std::shared_ptr<SmTexture2D<4>> base_color_map, metallic_roughness_map, occlusion_map, emissive_map;
+    SmAttributeParam1f occlusion_strength{"pbr_occlusion_strength"}, normal_scale{"pbr_normal_scale"};
+    std::shared_ptr<SmTexture2D<4>> base_color_map, metallic_roughness_map, occlusion_map, emissive_map, normal_map;
 
-    bool textured() const { return base_color_map || metallic_roughness_map || occlusion_map || emissive_map; }
+    bool textured() const { return base_color_map || metallic_roughness_map || occlusion_map || emissive_map || normal_map; }
 };
 
 inline constexpr double pbr_min_roughness = 0.05;
 
-// Vertex stage: inputs (uv if textured), normal, position (world = model space here); outputs
-// (uv), the VCS normal, the VCS position, and the clip-space position.
-inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured) {
+// Vertex stage: inputs (uv if textured), (tangent and handedness if normal-mapped), normal,
+// position (world = model space here); outputs (uv), (the VCS tangent, the handedness), the VCS
+// normal, the VCS position, and the clip-space position.
+inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured, bool tangents = false) {
     const auto& modelview = a.modelview;
     const auto& perspective = a.perspective;
-    SmShader s = SmBeginShader(0, textured ? "pbr0_uv" : "pbr0"); {
+    SmShader s = SmBeginShader(0, tangents ? "pbr0_tangent" : textured ? "pbr0_uv" : "pbr0"); {
         std::unique_ptr<SmInputTexCoord2f> ui;
         if (textured) ui = std::make_unique<SmInputTexCoord2f>();
+        std::unique_ptr<SmInputVector3f> tm;
+        std::unique_ptr<SmInputParam1f> tw;
+        if (tangents) tm = std::make_unique<SmInputVector3f>(), tw = std::make_unique<SmInputParam1f>();
         SmInputNormal3f nm;
         SmInputPoint3f pm;
         std::unique_ptr<SmOutputTexCoord2f> uo;
         if (textured) uo = std::make_unique<SmOutputTexCoord2f>();
+        std::unique_ptr<SmOutputVector3f> tv;
+        std::unique_ptr<SmOutputParam1f> two;
+        if (tangents) tv = std::make_unique<SmOutputVector3f>(), two = std::make_unique<SmOutputParam1f>();
         SmOutputNormal3f nv;
         SmOutputPoint3f pvo;
         SmOutputPoint4f pd;
@@ -88,6 +95,10 @@ inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured) {
         nv = normalize(nm * inverse(modelview));
         pvo = pv;
         if (textured) *uo = *ui;
+        if (tangents) {
+            *tv = normalize(modelview * *tm);  // a Vector: the matrix's linear part
+            *two = *tw;
+        }
     } SmEndShader();
     return s;
 }
@@ -99,6 +110,9 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
     SmShader s = SmBeginShader(1, textured ? "pbr1_tex" : "pbr1"); {
         std::unique_ptr<SmInputTexCoord2f> u;
         if (textured) u = std::make_unique<SmInputTexCoord2f>();
+        std::unique_ptr<SmInputVector3f> tv;
+        std::unique_ptr<SmInputParam1f> tw;
+        if (m.normal_map) tv = std::make_unique<SmInputVector3f>(), tw = std::make_unique<SmInputParam1f>();
         SmInputNormal3f nv;
         SmInputPoint3f pv;
         SmInputParam1f pdz;
@@ -109,6 +123,15 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
 
         SmRegVector3f v = -normalize(pv);
         SmRegNormal3f n0 = normalize(nv);
+        if (m.normal_map) {
+            // Tangent space (glTF 3.9.3): the interpolated tangent made orthogonal to the normal,
+            // the bitangent cross(n, t) * w; the map's texel 2c - 1, x and y scaled.
+            SmRegVector3f t = normalize(*tv - n0 * (n0 | *tv));
+            SmRegVector3f b = (n0 & t) * *tw;
+            SmRegColor4f c = (*m.normal_map)[*u];
+            n0 = normalize(t * ((c.x() * 2 - 1) * m.normal_scale) + b * ((c.y() * 2 - 1) * m.normal_scale) +
+                           n0 * (c.z() * 2 - 1));
+        }
         SmRegNormal3f n = cond((n0 | v) < 0, -n0, n0);  // double-sided: face the viewer
         SmRegColor3f base = m.base_color;
         if (m.base_color_map) base = base * (*m.base_color_map)[*u](0, 1, 2);

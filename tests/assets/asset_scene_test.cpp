@@ -76,9 +76,18 @@ fs::path write_pbr_file(const fs::path& dir, bool file_lights) {
     const std::vector<uint8_t> mr = checker(32, 4, {0, 90, 20, 255}, {0, 200, 230, 255});  // g: roughness, b: metallic
     const std::vector<uint8_t> ao = checker(16, 2, {255, 255, 255, 255}, {120, 120, 120, 255});
     const std::vector<uint8_t> em = checker(16, 8, {40, 10, 0, 255}, {0, 0, 0, 255});
-    const std::vector<std::vector<uint8_t>> maps = {base, mr, ao, em};
-    const int sizes[] = {64, 32, 16, 16};
-    for (int k = 0; k < 4; ++k) {
+    // Normals tilted +-30 degrees along x and y in a checker (encoded 0.5 (n + 1) * 255).
+    std::vector<uint8_t> nm;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            const double sx = ((x / 4) & 1) ? 0.5 : -0.5, sy = ((y / 4) & 1) ? 0.35 : -0.35;
+            const glm::dvec3 n = glm::normalize(glm::dvec3(sx, sy, 1));
+            nm.insert(nm.end(), {uint8_t(std::lround(127.5 * (n.x + 1))), uint8_t(std::lround(127.5 * (n.y + 1))),
+                                 uint8_t(std::lround(127.5 * (n.z + 1))), 255});
+        }
+    const std::vector<std::vector<uint8_t>> maps = {base, mr, ao, em, nm};
+    const int sizes[] = {64, 32, 16, 16, 16};
+    for (int k = 0; k < 5; ++k) {
         const std::vector<uint8_t> png = asset_test::png_rgba8(sizes[k], sizes[k], maps[size_t(k)]);
         const std::string name = "map" + std::to_string(k) + ".png";
         asset_test::write_bytes(dir / name, png.data(), png.size());
@@ -89,7 +98,8 @@ fs::path write_pbr_file(const fs::path& dir, bool file_lights) {
         "metallicFactor": 1, "roughnessFactor": 0.35}})");
     g.materials.push_back(R"({"name": "painted", "pbrMetallicRoughness": {"baseColorFactor": [1, 0.9, 0.9, 1],
         "baseColorTexture": {"index": 0}, "metallicFactor": 0.8, "roughnessFactor": 0.9, "metallicRoughnessTexture": {"index": 1}},
-        "occlusionTexture": {"index": 2, "strength": 0.7}, "emissiveTexture": {"index": 3}, "emissiveFactor": [1, 1, 1]})");
+        "occlusionTexture": {"index": 2, "strength": 0.7}, "emissiveTexture": {"index": 3}, "emissiveFactor": [1, 1, 1],
+        "normalTexture": {"index": 4, "scale": 0.8}})");
     const fs::path f = dir / "spheres.glb";
     g.write_binary(f);
     return f;
@@ -111,7 +121,14 @@ void check_file(const std::string& name, const fs::path& file, const std::string
 }
 
 TEST(AssetScene, GltfMetallicRoughnessWithFileLightsMatchesReference) {
-    check_file("gltf_pbr", write_pbr_file(scratch("scene-pbr"), true), "");
+    const fs::path f = write_pbr_file(scratch("scene-pbr"), true);
+    // The painted sphere is normal-mapped, with tangents computed from its uvs.
+    const examples::AssetScene scene(assets::load(f.string()), ir::Tier::Accurate);
+    ASSERT_EQ(scene.asset.meshes.size(), 2u);
+    EXPECT_TRUE(scene.asset.meshes[1].tangents_computed);
+    EXPECT_TRUE(scene.passes[1].tangents);
+    EXPECT_FALSE(scene.passes[0].tangents);
+    check_file("gltf_pbr", f, "");
 }
 
 TEST(AssetScene, GltfMetallicRoughnessWithDefaultLightsMatchesReference) {

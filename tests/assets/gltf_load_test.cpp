@@ -375,3 +375,49 @@ TEST(GltfLoad, JpegTexture) {
 
 }  // namespace
 }  // namespace smash
+
+namespace smash {
+namespace {
+
+// A triangle with uv = (x, y) and a normal map: dP/du = +x, dP/dv = +y, normal +z. The tangent
+// is +x; up the image is decreasing v, so the bitangent cross(n, t) * w = +y * w must be -y.
+Gltf normal_mapped(bool with_tangents) {
+    Gltf g = triangle();
+    if (with_tangents) {
+        const int t = g.floats({0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1}, 4, "VEC4");
+        g.meshes[0].insert(g.meshes[0].find("\"TEXCOORD_0\""), "\"TANGENT\": " + std::to_string(t) + ", ");
+    }
+    g.images.push_back(R"({"uri": "n.png"})");
+    g.textures.push_back(R"({"source": 0})");
+    g.materials.push_back(R"({"normalTexture": {"index": 0, "scale": 0.5}})");
+    g.meshes[0].insert(g.meshes[0].size() - 3, R"(, "material": 0)");
+    return g;
+}
+
+TEST(GltfLoad, TangentsForNormalMapsComputedOrRead) {
+    const fs::path d = asset_test::scratch("tangents");
+    const std::vector<uint8_t> png = asset_test::png_rgba8(1, 1, {128, 128, 255, 255});
+    asset_test::write_bytes(d / "n.png", png.data(), png.size());
+    normal_mapped(false).write_embedded(d / "computed.gltf");
+    normal_mapped(true).write_embedded(d / "read.gltf");
+    const assets::Asset a = assets::load((d / "computed.gltf").string());
+    ASSERT_EQ(a.materials[0].normal_texture, 0);
+    EXPECT_FLOAT_EQ(a.materials[0].normal_scale, 0.5f);
+    ASSERT_EQ(a.meshes[0].tangents.size(), 12u);
+    EXPECT_TRUE(a.meshes[0].tangents_computed);
+    for (int v = 0; v < 3; ++v)
+        EXPECT_EQ(std::vector<float>(a.meshes[0].tangents.begin() + 4 * v, a.meshes[0].tangents.begin() + 4 * v + 4),
+                  (std::vector<float>{1, 0, 0, -1}))
+            << v;
+    const assets::Asset b = assets::load((d / "read.gltf").string());
+    EXPECT_FALSE(b.meshes[0].tangents_computed);
+    EXPECT_EQ(std::vector<float>(b.meshes[0].tangents.begin(), b.meshes[0].tangents.begin() + 4), (std::vector<float>{0, 1, 0, 1}));
+    // A mirroring node flips the handedness.
+    Gltf m = normal_mapped(false);
+    m.nodes[0] = R"({"mesh": 0, "scale": [1, 1, -1]})";
+    m.write_embedded(d / "mirrored.gltf");
+    EXPECT_EQ(assets::load((d / "mirrored.gltf").string()).meshes[0].tangents[3], 1.0f);
+}
+
+}  // namespace
+}  // namespace smash

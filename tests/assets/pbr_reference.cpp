@@ -38,10 +38,11 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
     const examples::PbrMaterial& m = *pass.pbr;
     const glm::dmat4 modelview(scene.pbr_attrs.modelview.value()), perspective(scene.pbr_attrs.perspective.value());
     const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(modelview)));
-    const bool textured = pass.textured;
+    const bool textured = pass.textured, tangents = pass.tangents;
+    const glm::dmat3 linear(modelview);
 
     Draw d;
-    d.varyings = (textured ? 2 : 0) + 6;  // (uv), nv, pv
+    d.varyings = (textured ? 2 : 0) + (tangents ? 4 : 0) + 6;  // (uv), (tv, w), nv, pv
     d.indices = mesh.indices;
     for (size_t v = 0; v < mesh.vertex_count(); ++v) {
         const float* p = &mesh.positions[3 * v];
@@ -50,6 +51,11 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
         d.vertices.push_back(to_window(perspective * glm::dvec4(pv, 1), width, height));
         const glm::dvec3 nv = glm::normalize(normal_matrix * glm::dvec3(n[0], n[1], n[2]));
         if (textured) d.attributes.insert(d.attributes.end(), {mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v], mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v + 1]});
+        if (tangents) {
+            const float* t = &mesh.tangents[4 * v];
+            const glm::dvec3 tv = glm::normalize(linear * glm::dvec3(t[0], t[1], t[2]));
+            d.attributes.insert(d.attributes.end(), {tv.x, tv.y, tv.z, double(t[3])});
+        }
         d.attributes.insert(d.attributes.end(), {nv.x, nv.y, nv.z, pv.x, pv.y, pv.z});
     }
 
@@ -62,6 +68,8 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
     const auto mr_map = mtl ? nullptr : map(material.metallic_roughness_texture);
     const auto ao_map = mtl ? nullptr : map(material.occlusion_texture);
     const auto emissive_map = mtl ? nullptr : map(material.emissive_texture);
+    const auto normal_map = mtl ? nullptr : map(material.normal_texture);
+    const double normal_scale = m.normal_scale.value()[0];
     const glm::dvec3 base_factor = vec3(m.base_color.value()), emissive_factor = vec3(m.emissive.value());
     const double metallic_factor = m.metallic.value()[0], roughness_factor = m.roughness.value()[0];
     const double ao_strength = m.occlusion_strength.value()[0];
@@ -71,7 +79,7 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
     const glm::dvec3 ambient = vec3(scene.lights.ambient.value());
 
     d.shade = [=](const Fragment& f) {
-        const int o = textured ? 2 : 0;
+        const int o = (textured ? 2 : 0) + (tangents ? 4 : 0);
         const glm::dvec2 uv = textured ? glm::dvec2(f.v[0], f.v[1]) : glm::dvec2(0);
         const glm::dvec2 uv_dx = textured ? glm::dvec2(f.dx[0], f.dx[1]) : glm::dvec2(0);
         const glm::dvec2 uv_dy = textured ? glm::dvec2(f.dy[0], f.dy[1]) : glm::dvec2(0);
@@ -79,6 +87,12 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
         const glm::dvec3 pv(f.v[o + 3], f.v[o + 4], f.v[o + 5]);
         const glm::dvec3 v = -glm::normalize(pv);
         glm::dvec3 n = glm::normalize(glm::dvec3(f.v[o], f.v[o + 1], f.v[o + 2]));
+        if (normal_map) {  // glTF 3.9.3: tangent space from the interpolated tangent and normal
+            const glm::dvec3 tv(f.v[2], f.v[3], f.v[4]);
+            const glm::dvec3 t = glm::normalize(tv - n * glm::dot(n, tv)), b = glm::cross(n, t) * f.v[5];
+            const glm::dvec4 c = sample(normal_map);
+            n = glm::normalize(t * ((2 * c.x - 1) * normal_scale) + b * ((2 * c.y - 1) * normal_scale) + n * (2 * c.z - 1));
+        }
         if (glm::dot(n, v) < 0) n = -n;
         glm::dvec3 base = base_factor;
         if (base_map) base *= glm::dvec3(sample(base_map));

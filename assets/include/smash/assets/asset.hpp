@@ -63,9 +63,14 @@ struct Mesh {
     std::vector<float> positions;  // 3 per vertex, world space, finite
     std::vector<float> normals;    // 3 per vertex, unit length
     std::vector<float> uvs;        // 2 per vertex, or empty when the file has none
+    // 4 per vertex where the material has a normal map, else empty: a unit tangent along +u and
+    // the handedness w = +-1, so that cross(normal, tangent) * w points up the image (the normal
+    // map's +Y, glTF 3.7.2.1: towards decreasing v).
+    std::vector<float> tangents;
     std::vector<uint32_t> indices;  // 3 per triangle, each below the vertex count
     int material = -1;              // index into Asset::materials; -1: the default material
     bool normals_computed = false;  // the file had none: area-weighted from the triangles
+    bool tangents_computed = false;  // the file had none: from the uvs' gradients (Lengyel's method)
 
     size_t vertex_count() const { return positions.size() / 3; }
     size_t triangles() const { return indices.size() / 3; }
