@@ -1,0 +1,57 @@
+// The glTF reader's internals shared by gltf.cpp (accessors, primitives, the entry point),
+// gltf_nodes.cpp (the node graph, cameras, lights) and gltf_materials.cpp (materials, textures).
+#pragma once
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <tiny_gltf.h>
+
+#include "internal.hpp"
+
+namespace smash::assets::detail {
+
+// An accessor after its bounds are checked: `count` elements of `components` values, `stride`
+// bytes apart from `data`.
+struct Elements {
+    const uint8_t* data;
+    size_t count, stride;
+    int components, component_type;
+    bool normalized;
+    int index;
+};
+
+// Reads one tinygltf model into an Asset; every failure names the file and the element.
+class Reader {
+public:
+    Reader(const std::string& file, const tinygltf::Model& model, const LoadOptions& options)
+        : file_(file), m_(model), options_(options) {}
+
+    Asset read();
+
+private:
+    struct Instance {
+        int node, mesh;
+        glm::dmat4 world;
+    };
+
+    [[noreturn]] void fail(const std::string& what) const { detail::fail(file_, what); }
+    Elements accessor(int index, const std::string& where, std::initializer_list<int> types,
+                      std::initializer_list<int> component_types) const;
+    std::vector<float> floats(const Elements& e, const std::string& where, bool check_finite) const;
+    void walk_nodes(std::vector<Instance>& instances, Asset& asset) const;
+    glm::dmat4 local_matrix(int n) const;
+    void read_materials(Asset& asset) const;
+    int texture(Asset& asset, const tinygltf::TextureInfo& info, bool srgb, const std::string& where) const;
+    void read_primitive(const Instance& inst, int p, Asset& asset) const;
+    size_t primitive_triangles(int mesh, int p, size_t& vertices) const;
+
+    std::string file_;
+    const tinygltf::Model& m_;
+    const LoadOptions& options_;
+    mutable std::map<std::pair<int, bool>, int> textures_;  // (glTF texture, sRGB) -> Asset::textures
+};
+
+}  // namespace smash::assets::detail
