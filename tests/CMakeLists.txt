@@ -39,7 +39,7 @@ set_tests_properties(Pipeline.BaselineRasterizer PROPERTIES ENVIRONMENT "SMASH_R
 
 # DSL mistakes that must not compile, each with its readable message.
 file(GLOB compile_error_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/frontend/compile_errors/*.cpp)
-set(includes "-I${PROJECT_SOURCE_DIR}/ir/include -I${PROJECT_SOURCE_DIR}/frontend/include -I${PROJECT_SOURCE_DIR}/jit/include")
+set(includes "-I${PROJECT_SOURCE_DIR}/ir/include -I${PROJECT_SOURCE_DIR}/frontend/include -I${PROJECT_SOURCE_DIR}/jit/include -I${SMASH_GENERATED_INCLUDE_DIR}")
 foreach(source ${compile_error_sources})
   get_filename_component(name ${source} NAME_WE)
   add_test(NAME CompileError.${name}
