@@ -5,14 +5,27 @@ if(NOT LLVM_VERSION_MAJOR EQUAL 19)
 endif()
 find_library(SLEEF_LIBRARY sleef REQUIRED)
 
-# A shared library so that LLVM stays a private dependency: users of smash never link LLVM.
-add_library(smash_jit SHARED engine.cpp lower.cpp math.cpp texture.cpp kernel.cpp disk_cache.cpp)
+# smash_jit: kernels, the process and disk caches, and smash's own linker for kernel objects. It does
+# not link LLVM: a process whose kernels all come from the disk cache never loads it.
+add_library(smash_jit SHARED kernel.cpp disk_cache.cpp loader.cpp host.cpp backend.cpp build_id.cpp)
 add_library(smash::jit ALIAS smash_jit)
 target_include_directories(smash_jit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(smash_jit SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
-target_compile_definitions(smash_jit PRIVATE ${LLVM_DEFINITIONS})
-target_link_libraries(smash_jit PUBLIC smash_ir PRIVATE LLVM ${SLEEF_LIBRARY} ${CMAKE_DL_LIBS})
-# The version in the kernel cache's identity, beside the library's build id.
-target_compile_definitions(smash_jit PRIVATE SMASH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(smash_jit PUBLIC smash_ir PRIVATE ${SLEEF_LIBRARY} ${CMAKE_DL_LIBS})
+# The version and LLVM version in the kernel cache's identity, beside the libraries' build ids; the
+# backend's file name, looked for beside libsmash_jit.
+target_compile_definitions(smash_jit PRIVATE SMASH_VERSION="${PROJECT_VERSION}" SMASH_LLVM_VERSION="${LLVM_PACKAGE_VERSION}"
+                                             SMASH_JIT_BACKEND_FILE="$<TARGET_FILE_NAME:smash_jit_llvm>")
 set_target_properties(smash_jit PROPERTIES EXPORT_NAME jit)
+
+# smash_jit_llvm: the LLVM backend (lowering, optimisation, code generation), a plugin smash_jit loads
+# with dlopen on the first kernel it has to compile. LLVM stays private to it.
+add_library(smash_jit_llvm MODULE engine.cpp lower.cpp math.cpp texture.cpp)
+target_include_directories(smash_jit_llvm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(smash_jit_llvm SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
+target_compile_definitions(smash_jit_llvm PRIVATE ${LLVM_DEFINITIONS})
+target_link_libraries(smash_jit_llvm PRIVATE smash_ir LLVM)
+# Beside libsmash_jit, where it is looked for; built whenever smash_jit is.
+set_target_properties(smash_jit_llvm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(smash_jit smash_jit_llvm)
+install(TARGETS smash_jit_llvm LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,10 +1,7 @@
 #include "disk_cache.hpp"
 
 #include <dirent.h>
-#include <dlfcn.h>
-#include <elf.h>
 #include <fcntl.h>
-#include <link.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -14,6 +11,8 @@
 #include <cstring>
 #include <vector>
 
+#include "backend.hpp"
+#include "build_id.hpp"
 #include "smash/atomic_file.hpp"
 #include "smash/error.hpp"
 #include "smash/sha256.hpp"
@@ -51,73 +50,21 @@ uint64_t mib_from_environment(const char* name, uint64_t fallback) {
 
 namespace {
 
-constexpr const char* magic = "smash-kernel-cache 1";
-
-std::string hex(const unsigned char* p, size_t n) {
-    static const char* digits = "0123456789abcdef";
-    std::string s(2 * n, '0');
-    for (size_t i = 0; i < n; ++i) s[2 * i] = digits[p[i] >> 4], s[2 * i + 1] = digits[p[i] & 15];
-    return s;
-}
-
-// The GNU build id note of the loaded object that holds `address`, as hex ("" if none).
-struct BuildIdSearch {
-    uintptr_t address;
-    std::string id;
-};
-
-int find_build_id(dl_phdr_info* info, size_t, void* data) {
-    auto* search = static_cast<BuildIdSearch*>(data);
-    bool inside = false;
-    for (int i = 0; i < info->dlpi_phnum && !inside; ++i) {
-        const ElfW(Phdr)& ph = info->dlpi_phdr[i];
-        const uintptr_t start = info->dlpi_addr + ph.p_vaddr;
-        inside = ph.p_type == PT_LOAD && search->address >= start && search->address < start + ph.p_memsz;
-    }
-    if (!inside) return 0;
-    for (int i = 0; i < info->dlpi_phnum; ++i) {
-        const ElfW(Phdr)& ph = info->dlpi_phdr[i];
-        if (ph.p_type != PT_NOTE) continue;
-        const char* p = reinterpret_cast<const char*>(info->dlpi_addr + ph.p_vaddr);
-        const char* end = p + ph.p_memsz;
-        while (p + sizeof(ElfW(Nhdr)) <= end) {
-            const auto* note = reinterpret_cast<const ElfW(Nhdr)*>(p);
-            const char* name = p + sizeof(ElfW(Nhdr));
-            const char* desc = name + ((note->n_namesz + 3) & ~3u);
-            if (note->n_type == NT_GNU_BUILD_ID && note->n_namesz == 4 && std::memcmp(name, "GNU", 4) == 0 &&
-                desc + note->n_descsz <= end) {
-                search->id = hex(reinterpret_cast<const unsigned char*>(desc), note->n_descsz);
-                return 1;
-            }
-            p = desc + ((note->n_descsz + 3) & ~3u);
-        }
-    }
-    return 1;
-}
+constexpr const char* magic = "smash-kernel-cache 2";
 
 }  // namespace
 
 std::string smash_build_id() {
-    static const std::string id = [] {
-        BuildIdSearch search{reinterpret_cast<uintptr_t>(&find_build_id), {}};
-        dl_iterate_phdr(find_build_id, &search);
-        if (!search.id.empty()) return "build-id " + search.id;
-        // Linked without a build id: the library file's own hash serves the same purpose.
-        Dl_info info{};
-        if (dladdr(reinterpret_cast<void*>(&find_build_id), &info) && info.dli_fname) try {
-                return "sha256 " + sha256_hex(read_file(info.dli_fname, "the smash JIT library", 1u << 30));
-            } catch (const Error&) {
-            }
-        return std::string("unknown");
-    }();
+    static const std::string id = "jit " + build_id_of_loaded(reinterpret_cast<const void*>(&smash_build_id)) +
+                                  " backend " + (backend_build_id().empty() ? "missing" : backend_build_id());
     return id;
 }
 
 Key make_key(const Identity& id, std::string_view program_text) {
     Key k;
     k.identity = id;
-    std::string material = "smash " + id.smash + "\nllvm " + id.llvm + "\ncpu " + id.cpu + "\nfeatures " + id.features +
-                           "\nwidth " + std::to_string(id.width) + "\nprogram\n";
+    std::string material = "smash " + id.smash + "\nllvm " + id.llvm + "\nhost " + id.host + "\nwidth " +
+                           std::to_string(id.width) + "\nprogram\n";
     material += program_text;
     k.hex = sha256_hex(material);
     return k;
@@ -125,8 +72,8 @@ Key make_key(const Identity& id, std::string_view program_text) {
 
 std::string encode_entry(const Key& key, std::string_view object) {
     const Identity& id = key.identity;
-    std::string out = std::string(magic) + "\nkey " + key.hex + "\nsmash " + id.smash + "\nllvm " + id.llvm + "\ncpu " +
-                      id.cpu + "\nfeatures " + id.features + "\nwidth " + std::to_string(id.width) + "\nobject " +
+    std::string out = std::string(magic) + "\nkey " + key.hex + "\nsmash " + id.smash + "\nllvm " + id.llvm + "\nhost " +
+                      id.host + "\ncpu " + id.cpu_name + "\nwidth " + std::to_string(id.width) + "\nobject " +
                       std::to_string(object.size()) + " " + sha256_hex(object) + "\n\n";
     out += object;
     return out;
@@ -146,11 +93,11 @@ std::optional<std::string_view> decode_entry(std::string_view bytes, const Key* 
         lines.push_back(bytes.substr(at, nl - at));
         at = nl + 1;
     }
-    const char* fields[] = {"key ", "smash ", "llvm ", "cpu ", "features ", "width ", "object "};
+    const char* fields[] = {"key ", "smash ", "llvm ", "host ", "cpu ", "width ", "object "};
     if (lines.size() != 8 || lines[0] != magic) {
         problem = lines.empty() || lines[0].substr(0, 19) != "smash-kernel-cache "
                       ? "not a smash kernel cache entry"
-                      : "entry format '" + std::string(lines[0]) + "', this smash reads format 1";
+                      : "entry format '" + std::string(lines[0]) + "', this smash reads format 2";
         return std::nullopt;
     }
     std::string value[7];
@@ -162,7 +109,7 @@ std::optional<std::string_view> decode_entry(std::string_view bytes, const Key* 
         }
         value[i] = std::string(line.substr(std::strlen(fields[i])));
     }
-    Identity id{value[1], value[2], value[3], value[4], std::atoi(value[5].c_str())};
+    Identity id{value[1], value[2], value[3], std::atoi(value[5].c_str()), value[4]};
     if (found) *found = id;
     const std::string_view object = bytes.substr(head_end + 2);
     const size_t space = value[6].find(' ');
@@ -184,8 +131,7 @@ std::optional<std::string_view> decode_entry(std::string_view bytes, const Key* 
             if (foreign) *foreign = true;
             return true;
         };
-        if (differs("smash", id.smash, e.smash) || differs("LLVM", id.llvm, e.llvm) || differs("CPU", id.cpu, e.cpu) ||
-            differs("CPU features", id.features, e.features) ||
+        if (differs("smash", id.smash, e.smash) || differs("LLVM", id.llvm, e.llvm) || differs("CPU", id.host, e.host) ||
             differs("SIMD width", std::to_string(id.width), std::to_string(e.width)))
             return std::nullopt;
         if (value[0] != expected->hex) {
@@ -283,7 +229,13 @@ std::optional<std::string> Cache::load(const Key& key) {
     return std::string(*object);
 }
 
-void Cache::store(const Key& key, std::string_view object) {
+void Cache::refuse(const Key& key, const std::string& why) {
+    std::lock_guard lock(mutex_);
+    ++counts_.refused;
+    counts_.last_problem = path_of(key.hex) + ": " + why;
+}
+
+void Cache::store(const Key& key, std::string_view object, const std::string& cpu_name) {
     std::string path;
     {
         std::lock_guard lock(mutex_);
@@ -291,7 +243,9 @@ void Cache::store(const Key& key, std::string_view object) {
         if (!disabled_.empty()) return;
         path = path_of(key.hex);
     }
-    const std::string bytes = encode_entry(key, object);
+    Key named = key;
+    named.identity.cpu_name = cpu_name;
+    const std::string bytes = encode_entry(named, object);
     try {
         write_file_atomically(path, bytes, "kernel cache entry", 0600);
     } catch (const Error& e) {

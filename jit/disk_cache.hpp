@@ -1,5 +1,5 @@
 // Internal: the disk cache of compiled kernels, one verified entry file per kernel. No LLVM here:
-// an entry's payload is the bytes of a relocatable object that engine.cpp links.
+// an entry's payload is the bytes of a relocatable object that loader.cpp links.
 #pragma once
 
 #include <cstddef>
@@ -19,12 +19,14 @@ inline constexpr size_t max_entry_bytes = 64u << 20;  // far above any kernel's 
 // positive number.
 uint64_t mib_from_environment(const char* name, uint64_t fallback);
 
-// What a kernel's machine code depends on besides its program: smash's build (the GNU build id of
-// the library that lowers programs, so a rebuilt smash never loads an older smash's kernels), the
-// LLVM version, the CPU and its features, the SIMD width.
+// What a kernel's machine code depends on besides its program: smash's build (the GNU build ids of
+// libsmash_jit and of the LLVM backend that lowers programs, so a rebuilt smash never loads an
+// older smash's kernels), the LLVM version, the CPU (host.hpp's CPUID signature), the SIMD width.
+// `cpu_name` (LLVM's name for the CPU) is written into entries for people and is not compared.
 struct Identity {
-    std::string smash, llvm, cpu, features;
+    std::string smash, llvm, host;
     int width = 0;
+    std::string cpu_name;
 };
 
 struct Key {
@@ -35,16 +37,16 @@ struct Key {
 // name share an entry); its header carries the precision tier and loop limit.
 Key make_key(const Identity& identity, std::string_view program_text);
 
-// The build id of the shared library holding this code (see Identity).
+// The build ids of libsmash_jit and of the backend plugin's file (see Identity).
 std::string smash_build_id();
 
 // An entry's bytes: a text header, then the object.
-//   smash-kernel-cache 1
+//   smash-kernel-cache 2
 //   key <hex>
-//   smash <build id>
+//   smash <version and build ids>
 //   llvm <version>
-//   cpu <name>
-//   features <LLVM feature string>
+//   host <CPUID signature>
+//   cpu <LLVM's name of the CPU>
 //   width <lanes>
 //   object <bytes> <SHA-256 of the object, hex>
 //   <empty line>
@@ -61,7 +63,10 @@ public:
 
     // A verified object for `key`, or nothing (absent or refused: then counted and logged in stats).
     std::optional<std::string> load(const Key& key);
-    void store(const Key& key, std::string_view object);
+    // Stores `object` under `key`; `cpu_name` goes into the entry for people reading it.
+    void store(const Key& key, std::string_view object, const std::string& cpu_name);
+    // Counts an entry that load() returned but that could not be used (`why`), as refused.
+    void refuse(const Key& key, const std::string& why);
 
     void configure(const CacheOptions& options);
     CacheOptions options();

@@ -16,9 +16,10 @@
 #include <unordered_map>
 #include <vector>
 
+#include "backend.hpp"
 #include "disk_cache.hpp"
-#include "engine.hpp"
-#include "lower.hpp"
+#include "host.hpp"
+#include "loader.hpp"
 #include "smash/atomic_file.hpp"
 #include "smash/error.hpp"
 #include "smash/ir/printer.hpp"
@@ -98,9 +99,10 @@ std::string program_text(const ir::Program& p) {
     return text;
 }
 
+// Everything but the program that the kernel's machine code depends on; no LLVM needed to make it.
 disk::Identity identity(int width) {
-    Engine& e = Engine::get();
-    return {std::string(SMASH_VERSION) + " " + disk::smash_build_id(), e.llvm_version(), e.cpu(), e.features(), width};
+    return {std::string(SMASH_VERSION) + " " + disk::smash_build_id(), SMASH_LLVM_VERSION, host_cpu_info().signature,
+            width, ""};
 }
 
 // The debug knobs that show or check a compile: with one set, every kernel is compiled.
@@ -116,14 +118,14 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 }  // namespace
 
-std::string host_cpu() { return Engine::get().cpu(); }
+std::string host_cpu() { return backend().cpu(); }
 
 bool width_supported(int width) {
-    Engine& e = Engine::get();
+    const HostCpu& h = host_cpu_info();
     switch (width) {
-    case 16: return e.has_feature("avx512f");
-    case 8: return e.has_feature("avx2") && e.has_feature("fma");
-    case 4: return e.has_feature("sse4.1");
+    case 16: return h.avx512f;
+    case 8: return h.avx2_fma;
+    case 4: return h.sse41;
     default: return false;
     }
 }
@@ -172,7 +174,6 @@ namespace {
 // A kernel's code: the disk cache's verified object when there is one (and `use_disk`), else
 // LLVM's at `level` (Quick or Full); Full objects are stored for later processes.
 std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& key, Optimization level, bool use_disk) {
-    Engine& engine = Engine::get();
     // The kernel's name for profilers: shader, width, precision tier and optimisation.
     const std::string name =
         p.name + ".w" + std::to_string(width) + "." + ir::to_string(p.tier) + (level == Optimization::Quick ? ".quick" : "");
@@ -184,23 +185,31 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
     kernel->key = key.hex;
     disk::Cache& store = disk::Cache::get();
     std::optional<std::string> object = use_disk && !inspecting_compiles() ? store.load(key) : std::nullopt;
+    std::optional<LoadedCode> linked;
+    if (object) try {
+            linked = load_object(*object, name, symbol);
+        } catch (const Error& e) {
+            // Verified, yet not linkable here: refused like any bad entry, and compiled anew.
+            store.refuse(key, e.what());
+            object.reset();
+        }
     kernel->from_disk = object.has_value();
     kernel->optimization = object ? Optimization::Full : level;
     if (!object) {
-        LoweredModule lowered = lower_program(p, width, symbol, engine.cpu(), engine.features());
-        object = engine.compile_object(*lowered.module, name, level == Optimization::Quick);
-        if (level == Optimization::Full) store.store(key, *object);
+        Backend& llvm = backend();
+        object = llvm.compile(p, width, symbol, name, level == Optimization::Quick);
+        linked = load_object(*object, name, symbol);
+        if (level == Optimization::Full) store.store(key, *object, llvm.cpu());
     }
-    Engine::Linked linked = engine.link(*object, name, symbol);
-    kernel->fn = reinterpret_cast<KernelFn>(linked.address);
-    kernel->code = std::move(linked.code);
+    kernel->fn = reinterpret_cast<KernelFn>(linked->entry);
+    kernel->code = std::move(linked->code);
     kernel->code_bytes = object->size();
     kernel->compile_ms = ms_since(start);
     return kernel;
 }
 
 // The Full compiles that Optimization::Auto leaves for later, one at a time in a thread of their
-// own. Constructed after the engine and the caches (on the first Auto compile) and so destroyed
+// own. Constructed after the caches (on the first Auto compile) and so destroyed
 // before them.
 class Background {
 public:
@@ -286,7 +295,7 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     const int width = options.width ? options.width : host_width();
     if (!width_supported(width))
         throw Error("JIT: shader '" + optimized.name + "': SIMD width " + std::to_string(width) +
-                    " is not supported on this CPU (" + host_cpu() + "); use 0 (host), or one of 4, 8, 16 the CPU runs");
+                    " is not supported on this CPU (" + host_cpu_info().brand + "); use 0 (host), or one of 4, 8, 16 the CPU runs");
     const Optimization requested = effective_optimization(options.optimization);
     const disk::Key key = disk::make_key(identity(width), program_text(optimized));
     ProcessCache& c = process_cache();
@@ -349,7 +358,7 @@ CacheStats cache_stats() {
         s.process_kernels = c.kernels.size();
         s.process_bytes = c.bytes;
         s.process_dropped = c.dropped;
-        s.live_code = Engine::get().live_code();
+        s.live_code = live_code();
         s.background_ms = c.background_ms;
     }
     disk::Cache::get().add_stats(s);
@@ -412,7 +421,7 @@ std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {
         const disk::Identity here = identity(found.width);
         if (found.smash != here.smash) e.problem = "another smash build (" + found.smash + ")";
         else if (found.llvm != here.llvm) e.problem = "another LLVM (" + found.llvm + ")";
-        else if (found.cpu != here.cpu || found.features != here.features) e.problem = "another CPU (" + found.cpu + ")";
+        else if (found.host != here.host) e.problem = "another CPU (" + found.cpu_name + ")";
         e.foreign = !e.problem.empty();
     }
     return entries;

@@ -31,6 +31,8 @@ target_link_libraries(smash_cache_child PRIVATE smash::jit)
 target_compile_definitions(smash_jit_tests PRIVATE SMASH_CACHE_CHILD="$<TARGET_FILE:smash_cache_child>"
                                                    SMASH_CACHE_TOOL="$<TARGET_FILE:smash-cache>")
 add_dependencies(smash_jit_tests smash_cache_child smash-cache)
+# The loader test links kernel objects with jit/loader.hpp directly.
+target_include_directories(smash_jit_tests PRIVATE ${PROJECT_SOURCE_DIR}/jit)
 smash_test_binary(pipeline)
 # The rasterizer's baseline copy (x86-64 without AVX), which AVX2 and AVX-512 machines never pick.
 add_test(NAME Pipeline.BaselineRasterizer COMMAND smash_pipeline_tests)

@@ -1,10 +1,13 @@
 // smash_cache_child FIRST COUNT: compiles cache_program(k) for k = FIRST .. FIRST+COUNT-1 with the
 // cache the environment names (SMASH_CACHE_DIR), checks each kernel against the interpreter on a
-// few lanes, and prints "misses disk_hits refused stored bad load_ms compile_ms": the kernel cache tests run it as a
-// separate process (a cold one), several at once on one directory.
+// few lanes, and prints "misses disk_hits refused stored bad load_ms compile_ms llvm", llvm being 1
+// when libLLVM is mapped in the process: the kernel cache tests run it as a separate process (a
+// cold one), several at once on one directory.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <string>
 
 #include "cache_programs.hpp"
 #include "smash/ir/interpreter.hpp"
@@ -31,6 +34,10 @@ int main(int argc, char** argv) {
         }
     }
     const smash::jit::CacheStats s = smash::jit::cache_stats();
-    std::printf("%zu %zu %zu %zu %d %.3f %.3f\n", s.misses, s.disk_hits, s.refused, s.stored, bad, s.load_ms, s.compile_ms);
+    std::ifstream maps("/proc/self/maps");
+    bool llvm = false;
+    for (std::string line; std::getline(maps, line);) llvm = llvm || line.find("libLLVM") != std::string::npos;
+    std::printf("%zu %zu %zu %zu %d %.3f %.3f %d\n", s.misses, s.disk_hits, s.refused, s.stored, bad, s.load_ms,
+                s.compile_ms, llvm ? 1 : 0);
     return bad ? 1 : 0;
 }

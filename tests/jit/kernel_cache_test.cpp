@@ -129,14 +129,15 @@ TEST_F(KernelCache, DamagedAndForeignEntriesAreRefusedAndReplaced) {
         {"cut to nothing", [](std::string& b, const std::string&) { b.clear(); }},
         {"append bytes", [](std::string& b, const std::string&) { b += "extra"; }},
         {"change the CPU field", [](std::string& b, const std::string&) {
-             const size_t at = b.find("\ncpu ") + 5;
-             b.insert(at, "other-");
+             const size_t at = b.find("\nhost ") + 6;
+             b.insert(at, "Other");
          }},
         {"change the LLVM field", [](std::string& b, const std::string&) {
              const size_t at = b.find("\nllvm ") + 6;
              b[at] = b[at] == '9' ? '8' : '9';
          }},
-        {"a newer format", [](std::string& b, const std::string&) { b[b.find('\n') - 1] = '2'; }},
+        {"a newer format", [](std::string& b, const std::string&) { b[b.find('\n') - 1] = '3'; }},
+        {"an older format", [](std::string& b, const std::string&) { b[b.find('\n') - 1] = '1'; }},
         {"another entry's contents", [](std::string& b, const std::string& other) { b = other; }},
     };
     // A second entry to swap in.
@@ -192,7 +193,7 @@ TEST_F(KernelCache, VerifyNamesWhatIsWrong) {
     }
     write_file_atomically(files[0], a, "entry");
     std::string cpu = b;
-    cpu.insert(cpu.find("\ncpu ") + 5, "other-");
+    cpu.insert(cpu.find("\nhost ") + 6, "Other");
     write_file_atomically(files[1], cpu, "entry");
     const std::vector<jit::CacheEntryInfo> scan = jit::verify_cache(dir_);
     EXPECT_TRUE(scan[0].valid && !scan[0].foreign) << scan[0].problem;
@@ -285,13 +286,16 @@ TEST_F(KernelCache, ProcessesShareOneDirectory) {
         FILE* pipe = ::popen(cmd.c_str(), "r");
         return pipe;
     };
-    auto finish = [](FILE* pipe, size_t out[5]) {
-        const int got = std::fscanf(pipe, "%zu %zu %zu %zu %zu", &out[0], &out[1], &out[2], &out[3], &out[4]);
+    // misses, disk hits, refused, stored, bad lanes, and (out[5]) whether libLLVM was mapped.
+    auto finish = [](FILE* pipe, size_t out[6]) {
+        double load_ms = 0, compile_ms = 0;
+        const int got = std::fscanf(pipe, "%zu %zu %zu %zu %zu %lf %lf %zu", &out[0], &out[1], &out[2], &out[3], &out[4],
+                                    &load_ms, &compile_ms, &out[5]);
         const int status = ::pclose(pipe);
-        EXPECT_EQ(got, 5);
+        EXPECT_EQ(got, 8);
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     };
-    size_t a[5] = {}, b[5] = {}, c[5] = {};
+    size_t a[6] = {}, b[6] = {}, c[6] = {};
     FILE* pa = run(0, 12);
     FILE* pb = run(0, 12);  // the same kernels, at the same time
     ASSERT_TRUE(pa && pb);
@@ -310,6 +314,10 @@ TEST_F(KernelCache, ProcessesShareOneDirectory) {
     finish(pc, c);
     EXPECT_EQ(c[0], 0u) << "a warm cache compiles nothing";
     EXPECT_EQ(c[1], 12u);
+    // LLVM is loaded by exactly the processes that compiled.
+    EXPECT_EQ(a[5], a[0] > 0 ? 1u : 0u);
+    EXPECT_EQ(b[5], b[0] > 0 ? 1u : 0u);
+    EXPECT_EQ(c[5], 0u) << "a process whose kernels all come from the disk cache must not load LLVM";
 }
 
 // A process that compiled Quick kernels under Auto and exits before their Full builds ran still

@@ -46,7 +46,7 @@ struct Options {
 // Lanes per step the host supports best: 16 with AVX-512, 8 with AVX2, 4 otherwise.
 int host_width();
 bool width_supported(int width);
-// The host CPU as LLVM names it (e.g. "znver5").
+// The host CPU as LLVM names it (e.g. "znver5"). Loads the LLVM backend if no compile has yet.
 std::string host_cpu();
 
 class Kernel {
