@@ -16,7 +16,7 @@ target_link_libraries(smash_jit PUBLIC smash_ir PRIVATE ${SLEEF_LIBRARY} ${CMAKE
 # backend's file name, looked for beside libsmash_jit.
 target_compile_definitions(smash_jit PRIVATE SMASH_VERSION="${PROJECT_VERSION}" SMASH_LLVM_VERSION="${LLVM_PACKAGE_VERSION}"
                                              SMASH_JIT_BACKEND_FILE="$<TARGET_FILE_NAME:smash_jit_llvm>")
-set_target_properties(smash_jit PROPERTIES EXPORT_NAME jit)
+set_target_properties(smash_jit PROPERTIES EXPORT_NAME jit VERSION ${PROJECT_VERSION} SOVERSION ${SMASH_SOVERSION})
 
 # smash_jit_llvm: the LLVM backend (lowering, optimisation, code generation), a plugin smash_jit loads
 # with dlopen on the first kernel it has to compile. LLVM stays private to it.
