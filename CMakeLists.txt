@@ -70,18 +70,11 @@ endif()
 if(SMASH_BUILD_BENCH AND TARGET smash_scenes)
   add_subdirectory(bench/assets)  # the 1M-triangle glTF generator and the asset load benchmark
 endif()
-# Before the tests: the asset tests render the generated 1M-triangle glTF.
-if(SMASH_BUILD_BENCH AND TARGET smash_scenes)
-  add_subdirectory(bench/assets)  # the 1M-triangle glTF generator and the asset load benchmark
-endif()
 if(SMASH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(SMASH_BUILD_BENCH)
   add_subdirectory(bench)
-endif()
-if(SMASH_BUILD_BENCH AND TARGET smash_scenes)
-  add_subdirectory(bench/assets)  # the 1M-triangle glTF generator and the asset load benchmark
 endif()
 
 # Install: libraries, public headers and a CMake package config (find_package(smash CONFIG)).
