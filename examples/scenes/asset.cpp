@@ -242,8 +242,9 @@ std::vector<SmShader*> AssetScene::shaders() {
 
 std::string AssetScene::description() const {
     char buf[512];
-    std::snprintf(buf, sizeof buf, "asset=%s load_ms=%.1f meshes=%zu triangles=%zu materials=%zu textures=%zu lights=%zu%s",
-                  asset.path.c_str(), asset.load_ms, asset.meshes.size(), asset.triangles(), asset.materials.size(),
+    // No times here: the same file and options give the same EXR, byte for byte.
+    std::snprintf(buf, sizeof buf, "asset=%s meshes=%zu triangles=%zu materials=%zu textures=%zu lights=%zu%s",
+                  asset.path.c_str(), asset.meshes.size(), asset.triangles(), asset.materials.size(),
                   asset.textures.size(), asset.lights.size(), asset.lights.empty() ? " (default rig)" : "");
     return buf;
 }

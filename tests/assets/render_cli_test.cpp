@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -77,6 +79,23 @@ TEST(SmashRenderAsset, FileCameraAndShaderOverride) {
     EXPECT_EQ(r.rc, 2) << r.out;
     EXPECT_NE(r.out.find("--shader and --camera are for asset files"), std::string::npos) << r.out;
     for (const char* name : {"b.exr", "c.exr", "d.exr"}) EXPECT_FALSE(fs::exists(d / name)) << name;
+}
+
+std::vector<char> file_bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::vector<char>((std::istreambuf_iterator<char>(in)), {});
+}
+
+TEST(SmashRenderAsset, ShaderFilesDrawTheSameFrame) {
+    const fs::path d = scratch("cli-shader-files");
+    const fs::path f = quad_file(d);
+    const std::string size = " --width 64 --height 48";
+    CliRun r = run(f.string() + size + " --save-shaders " + (d / "sh").string() + " --out " + (d / "a.exr").string());
+    ASSERT_EQ(r.rc, 0) << r.out;
+    EXPECT_TRUE(fs::exists(d / "sh" / "quad.0.smsh"));
+    r = run(f.string() + size + " --load-shaders " + (d / "sh").string() + " --out " + (d / "b.exr").string());
+    ASSERT_EQ(r.rc, 0) << r.out;
+    EXPECT_EQ(file_bytes(d / "a.exr"), file_bytes(d / "b.exr"));  // pixels and header, byte for byte
 }
 
 TEST(SmashRenderAsset, BadInputExitsTwoAndWritesNothing) {
