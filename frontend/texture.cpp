@@ -10,6 +10,7 @@
 
 #include "capture_state.hpp"
 #include "smash/error.hpp"
+#include "smash/huge_pages.hpp"
 
 namespace smash {
 
@@ -165,7 +166,7 @@ void texture_load(uint32_t id, int width, int height, int depth, const float* te
     // The whole MIP chain's room first, exactly: reserving after the first level's assign moved it
     // into a second, twice as large allocation (page faults cost ~2.5 ms per MiB on the machines
     // measured; two 256^2 textures were 24 ms of the phong scene's warm first frame).
-    s->texels.reserve(4 * chain_texels(e.kind, width, height, depth, e.sampler.mip != MipFilter::None));
+    reserve_huge(s->texels, 4 * chain_texels(e.kind, width, height, depth, e.sampler.mip != MipFilter::None));
     s->texels.assign(4 * n, 0.0f);
     for (size_t i = 0; i < n; ++i)
         for (int c = 0; c < e.channels; ++c) s->texels[4 * i + c] = texels[i * e.channels + c];

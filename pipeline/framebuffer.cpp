@@ -1,6 +1,5 @@
 #include "smash/pipeline/framebuffer.hpp"
 
-#include <sys/mman.h>
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -10,26 +9,9 @@
 #include <string>
 
 #include "smash/error.hpp"
+#include "smash/huge_pages.hpp"
 
 namespace smash::pipeline {
-
-namespace {
-
-// Reserves a large buffer on transparent huge pages where the kernel offers them (madvise mode):
-// a 1920x1080 frame is ~40 MB, 10,000 4-KB pages whose first touch is a ~10 us fault each on
-// these machines, and its rows would each take a TLB entry. The memory is advised before assign()
-// first touches it; only the 2-MB-aligned interior can be huge.
-void reserve_huge(std::vector<float>& v, size_t n) {
-    v.reserve(n);
-#ifdef MADV_HUGEPAGE
-    constexpr uintptr_t huge = uintptr_t(2) << 20;
-    const uintptr_t begin = reinterpret_cast<uintptr_t>(v.data()), end = begin + n * sizeof(float);
-    const uintptr_t first = (begin + huge - 1) & ~(huge - 1), last = end & ~(huge - 1);
-    if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // advice: may fail
-#endif
-}
-
-}  // namespace
 
 Framebuffer::Framebuffer(int width, int height, int tile_size)
     : width_(width), height_(height), tile_(tile_size) {
@@ -40,6 +22,7 @@ Framebuffer::Framebuffer(int width, int height, int tile_size)
         throw Error("tile size " + std::to_string(tile_size) + ": use a multiple of 4 from 4 to 1024");
     tiles_x_ = (width + tile_ - 1) / tile_;
     tiles_y_ = (height + tile_ - 1) / tile_;
+    // Huge pages: ~40 MB at 1920x1080, whose rows would otherwise each take a TLB entry too.
     reserve_huge(color_, size_t(width) * height * 4);
     reserve_huge(depth_, size_t(width) * height);
     color_.assign(size_t(width) * height * 4, 0.0f);
