@@ -276,6 +276,69 @@ struct SmShaderApi : ::testing::Test {
     }
 };
 
+// Section 6.1, call for call as examples/shaders.hpp's brdf_vertex_shader.
+unsigned c_brdf_vertex() {
+    unsigned s;
+    ok(smBeginShader(0, "hf0", &s));
+    const unsigned ui = declare(SM_INPUT, SM_TEXCOORD, 2), t1 = declare(SM_INPUT, SM_VECTOR, 3),
+                   t2 = declare(SM_INPUT, SM_VECTOR, 3), pm = declare(SM_INPUT, SM_POINT, 3);
+    const unsigned vvs = declare(SM_OUTPUT, SM_VECTOR, 3), hvs = declare(SM_OUTPUT, SM_VECTOR, 3),
+                   lvs = declare(SM_OUTPUT, SM_VECTOR, 3), uo = declare(SM_OUTPUT, SM_TEXCOORD, 2),
+                   ec = declare(SM_OUTPUT, SM_COLOR, 3), pd = declare(SM_OUTPUT, SM_POINT, 4);
+    const unsigned pv = reg(SM_POINT, 3, times("modelview", SM_MATRIX_PLAIN, pm));
+    ok(smAssign(pd, times("perspective", SM_MATRIX_PLAIN, pv)));
+    ok(smAssign(t1, op(SM_OP_NORMALIZE, times("modelview", SM_MATRIX_PLAIN, t1))));
+    ok(smAssign(t2, op(SM_OP_NORMALIZE, times("modelview", SM_MATRIX_PLAIN, t2))));
+    const unsigned nv = reg(SM_NORMAL, 3, op(SM_OP_NORMALIZE, op(SM_OP_CROSS, t1, t2)));
+    const unsigned lvv = reg(SM_VECTOR, 3, op(SM_OP_SUB, attribute("light_position"), pv));
+    const unsigned rsq = reg(SM_PARAM, 1, op(SM_OP_DIV, number(1), op(SM_OP_DOT, lvv, lvv)));
+    ok(smAssign(lvv, op(SM_OP_MUL, lvv, op(SM_OP_SQRT, rsq))));
+    const unsigned ct = reg(SM_PARAM, 1, op(SM_OP_MAX, number(0), op(SM_OP_DOT, nv, lvv)));
+    ok(smAssign(ec, op(SM_OP_MUL, op(SM_OP_MUL, attribute("light_color"), rsq), ct)));
+    const unsigned vv = reg(SM_VECTOR, 3, op(SM_OP_NEG, op(SM_OP_NORMALIZE, pv)));
+    const unsigned hv = reg(SM_VECTOR, 3, op(SM_OP_NORMALIZE, op(SM_OP_ADD, lvv, vv)));
+    // vvs = SmRegVector3f((vv|t1), (vv|t2), (vv|nv)) and likewise hvs, lvs.
+    auto project = [&](unsigned out, unsigned x) {
+        const unsigned parts[3] = {op(SM_OP_DOT, x, t1), op(SM_OP_DOT, x, t2), op(SM_OP_DOT, x, nv)};
+        unsigned v;
+        ok(smConstruct(SM_VECTOR, 3, parts, &v));
+        ok(smAssign(out, reg(SM_VECTOR, 3, v)));
+    };
+    project(vvs, vv);
+    project(hvs, hv);
+    project(lvs, lvv);
+    ok(smAssign(uo, ui));
+    return end(s);
+}
+
+// Section 6.2 with M = 2 materials: the C++ host loop unrolled by the C caller's loop.
+unsigned c_brdf_fragment(int materials) {
+    unsigned s;
+    ok(smBeginShader(1, "hf1", &s));
+    const unsigned vv = declare(SM_INPUT, SM_VECTOR, 3), hv = declare(SM_INPUT, SM_VECTOR, 3),
+                   lv = declare(SM_INPUT, SM_VECTOR, 3), u = declare(SM_INPUT, SM_TEXCOORD, 2),
+                   ec = declare(SM_INPUT, SM_COLOR, 3), pdz = declare(SM_INPUT, SM_PARAM, 1),
+                   pdxy = declare(SM_INPUT, SM_PARAM2US, 2);
+    const unsigned fc = declare(SM_OUTPUT, SM_COLOR, 3), fpdz = declare(SM_OUTPUT, SM_PARAM, 1),
+                   fpdxy = declare(SM_OUTPUT, SM_PARAM2US, 2);
+    const float black[3] = {0, 0, 0};
+    unsigned zero;
+    ok(smConstant(SM_COLOR, 3, black, &zero));
+    ok(smAssign(fc, zero));
+    for (int m = 0; m < materials; ++m) {
+        const std::string i = "[" + std::to_string(m) + "]";
+        unsigned term = op(SM_OP_MUL, texture(("hf_mat" + i).c_str(), u), attribute(("hf_alpha" + i).c_str()));
+        term = op(SM_OP_MUL, term, texture(("hf_p" + i).c_str(), vv));
+        term = op(SM_OP_MUL, term, texture(("hf_q" + i).c_str(), hv));
+        term = op(SM_OP_MUL, term, texture(("hf_p" + i).c_str(), lv));
+        ok(smAssign(fc, op(SM_OP_ADD, fc, term)));
+    }
+    ok(smAssign(fc, op(SM_OP_MUL, fc, ec)));
+    ok(smAssign(fpdz, pdz));
+    ok(smAssign(fpdxy, pdxy));
+    return end(s);
+}
+
 // How many pixels differ from the clear colour: a frame of nothing would equal any other.
 int covered(const std::vector<float>& rgba) {
     int n = 0;
@@ -327,6 +390,32 @@ TEST_F(SmShaderApi, MarbleGivesTheCppShadersIrAndFrame) {
     EXPECT_NE(std::memcmp(draw(true).data(), cpp_frame.data(), c_frame.size() * sizeof(float)), 0);
     ok(smDeleteShader(cv));
     ok(smDeleteShader(cf));
+}
+
+TEST_F(SmShaderApi, SeparableBrdfGivesTheCppShadersIr) {
+    // The section 6 objects in both APIs, two materials: textures and attributes by the same names.
+    constexpr int materials = 2;
+    ok(smCreateAttributeArray("hf_alpha", SM_PARAM, 1, materials));
+    const SmTextureSampler factor = {{SM_CLAMP, SM_CLAMP, SM_CLAMP}, SM_LINEAR, SM_MIP_NONE, SM_TEXELS_FLOAT32};
+    for (int m = 0; m < materials; ++m) {
+        const std::string i = "[" + std::to_string(m) + "]";
+        ok(smCreateTexture(("hf_mat" + i).c_str(), SM_TEXTURE_2D, 1, nullptr));
+        ok(smCreateTexture(("hf_p" + i).c_str(), SM_TEXTURE_CUBE, 3, &factor));
+        ok(smCreateTexture(("hf_q" + i).c_str(), SM_TEXTURE_CUBE, 3, &factor));
+    }
+    make_cpp_objects();
+    examples::BrdfMaterials cpp_brdf(materials);
+    const SmShader v = examples::brdf_vertex_shader(*cpp_attrs), f = examples::brdf_fragment_shader(cpp_brdf);
+    const unsigned cv = c_brdf_vertex(), cf = c_brdf_fragment(materials);
+    EXPECT_EQ(text(cv), v.dump());
+    EXPECT_EQ(text(cf), f.dump());
+    // Not a vacuous match: the fragment program reads every material's three textures.
+    for (const char* t : {"hf_mat[1]", "hf_p[1]", "hf_q[1]"}) EXPECT_NE(text(cf).find(t), std::string::npos) << t;
+    ok(smDeleteShader(cv));
+    ok(smDeleteShader(cf));
+    ok(smDestroyAttribute("hf_alpha"));
+    for (int m = 0; m < materials; ++m)
+        for (const char* t : {"hf_mat", "hf_p", "hf_q"}) ok(smDestroyTexture((t + ("[" + std::to_string(m) + "]")).c_str()));
 }
 
 // Control tokens: the C calls record what SmIF .. SmFOR record.
