@@ -92,8 +92,10 @@ fs::path write_pbr_file(const fs::path& dir, bool file_lights) {
         const std::string name = "map" + std::to_string(k) + ".png";
         asset_test::write_bytes(dir / name, png.data(), png.size());
         g.images.push_back(R"({"uri": ")" + name + "\"}");
-        g.textures.push_back(R"({"source": )" + std::to_string(k) + "}");
+        // The base colour map clamps to its edge (its u runs to 2: the sphere's back half shows the last column).
+        g.textures.push_back(R"({"source": )" + std::to_string(k) + (k == 0 ? R"(, "sampler": 0})" : "}"));
     }
+    g.samplers.push_back(R"({"wrapS": 33071, "wrapT": 33071, "minFilter": 9987, "magFilter": 9729})");
     g.materials.push_back(R"({"name": "metal", "pbrMetallicRoughness": {"baseColorFactor": [0.95, 0.64, 0.54, 1],
         "metallicFactor": 1, "roughnessFactor": 0.35}})");
     g.materials.push_back(R"({"name": "painted", "pbrMetallicRoughness": {"baseColorFactor": [1, 0.9, 0.9, 1],
