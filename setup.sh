@@ -16,7 +16,7 @@ jobs=${JOBS:-$(nproc)}
 
 packages=(
   g++ cmake make                    # the toolchain
-  llvm-19-dev                       # LLVM ORC LLJIT: the kernel compiler
+  llvm-19-dev                       # LLVM: the kernel compiler (jit's backend plugin)
   libzstd-dev zlib1g-dev libedit-dev libcurl4-openssl-dev  # what LLVM's CMake package asks for
   libsleef-dev                      # vectorised 1-ULP and 3.5-ULP math for the kernels
   libglm-dev                        # host-side vector and matrix types for attributes
