@@ -231,6 +231,7 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
     const std::unordered_map<std::string, void*>& runtime = runtime_symbols();
     std::vector<uint64_t> address(nsyms, 0);
     std::vector<bool> resolved(nsyms, false);
+    std::vector<std::string> missing(nsyms);
     uint64_t entry = 0;
     std::vector<std::pair<std::string, std::pair<uint64_t, uint64_t>>> functions;
     const bool perf = std::getenv("SMASH_PERF_MAP") != nullptr;
@@ -240,7 +241,10 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
             const std::string n = sym_name(s);
             if (n.empty()) continue;
             auto it = runtime.find(n);
-            if (it == runtime.end()) obj.bad("it calls '" + n + "', which smash does not provide to kernels");
+            if (it == runtime.end()) {
+                missing[k] = n;  // an error only if a relocation uses it (C objects name _GLOBAL_OFFSET_TABLE_)
+                continue;
+            }
             address[k] = reinterpret_cast<uint64_t>(it->second);
         } else if (s.st_shndx == SHN_ABS) {
             address[k] = s.st_value;
@@ -280,7 +284,9 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
         const size_t sym = ELF64_R_SYM(r.r_info);
         const uint32_t type = ELF64_R_TYPE(r.r_info);
         if (type == R_X86_64_NONE) continue;
-        if (sym != 0 && !resolved[sym]) obj.bad("a relocation against symbol " + std::to_string(sym) + ", which is not loaded");
+        if (sym != 0 && !resolved[sym])
+            obj.bad(missing[sym].empty() ? "a relocation against symbol " + std::to_string(sym) + ", which is not loaded"
+                                         : "it calls '" + missing[sym] + "', which smash does not provide to kernels");
         const size_t width = type == R_X86_64_64 || type == R_X86_64_PC64 ? 8 : 4;
         if (r.r_offset > sh[rel.section].sh_size || sh[rel.section].sh_size - r.r_offset < width)
             obj.bad("a relocation at " + std::to_string(r.r_offset) + " past its section's end");

@@ -31,8 +31,16 @@ target_link_libraries(smash_cache_child PRIVATE smash::jit)
 target_compile_definitions(smash_jit_tests PRIVATE SMASH_CACHE_CHILD="$<TARGET_FILE:smash_cache_child>"
                                                    SMASH_CACHE_TOOL="$<TARGET_FILE:smash-cache>")
 add_dependencies(smash_jit_tests smash_cache_child smash-cache)
-# The loader test links kernel objects with jit/loader.hpp directly.
+# The loader test links kernel objects with jit/loader.hpp directly, and a C object compiled
+# position-independent (the relocation kinds LLVM's kernels do not use).
 target_include_directories(smash_jit_tests PRIVATE ${PROJECT_SOURCE_DIR}/jit)
+add_library(smash_loader_object OBJECT jit/loader_object.c)
+# No sanitizer or profiling calls: the loader gives objects only what kernels may call.
+target_compile_options(smash_loader_object PRIVATE -fPIC -mcmodel=small -O2 -fno-builtin -fno-asynchronous-unwind-tables
+                                                   -fno-sanitize=all -fno-stack-protector)
+set_target_properties(smash_loader_object PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_definitions(smash_jit_tests PRIVATE SMASH_LOADER_OBJECT="$<TARGET_OBJECTS:smash_loader_object>")
+add_dependencies(smash_jit_tests smash_loader_object)
 smash_test_binary(pipeline)
 # The rasterizer's baseline copy (x86-64 without AVX), which AVX2 and AVX-512 machines never pick.
 add_test(NAME Pipeline.BaselineRasterizer COMMAND smash_pipeline_tests)

@@ -29,6 +29,14 @@ namespace fs = std::filesystem;
 
 // A kernel compiled once (through a cache directory of its own), with the object it was linked from.
 class Loader : public testing::Test {
+public:
+    template <class T>
+    static T get(const std::string& b, size_t at) {
+        T v;
+        std::memcpy(&v, b.data() + at, sizeof v);
+        return v;
+    }
+
 protected:
     static void SetUpTestSuite() {
         const jit::CacheOptions saved = jit::cache_options();
@@ -60,12 +68,6 @@ protected:
             if (why) *why = e.what();
             return true;
         }
-    }
-    template <class T>
-    static T get(const std::string& b, size_t at) {
-        T v;
-        std::memcpy(&v, b.data() + at, sizeof v);
-        return v;
     }
     template <class T>
     static void put(std::string& b, size_t at, T v) {
@@ -192,6 +194,38 @@ TEST_F(Loader, NamesWhatIsWrong) {
     std::string why;
     EXPECT_TRUE(refused(o, "another_symbol", &why));
     EXPECT_NE(why.find("no function 'another_symbol'"), std::string::npos) << why;
+}
+
+// The relocation kinds of position-independent, small-code-model objects (which LLVM's kernels,
+// built for the large code model, do not use): a C object's PC-relative table reads, its call to
+// memcpy through the PLT (a call stub: libc lies further than 2 GiB away) and its GOT read of
+// memset's address.
+TEST(LoaderRelocations, PcRelativePltAndGot) {
+    const std::string object = read_file(SMASH_LOADER_OBJECT, "the C test object", 1u << 20);
+    bool pc32 = false, plt32 = false, got = false;
+    const auto eh = Loader::get<Elf64_Ehdr>(object, 0);
+    for (size_t i = 0; i < eh.e_shnum; ++i) {
+        const auto sh = Loader::get<Elf64_Shdr>(object, eh.e_shoff + i * sizeof(Elf64_Shdr));
+        if (sh.sh_type != SHT_RELA) continue;
+        for (size_t at = 0; at < sh.sh_size; at += sizeof(Elf64_Rela)) {
+            const uint32_t type = ELF64_R_TYPE(Loader::get<Elf64_Rela>(object, sh.sh_offset + at).r_info);
+            pc32 |= type == R_X86_64_PC32, plt32 |= type == R_X86_64_PLT32;
+            got |= type == R_X86_64_GOTPCREL || type == R_X86_64_GOTPCRELX || type == R_X86_64_REX_GOTPCRELX;
+        }
+    }
+    ASSERT_TRUE(pc32 && plt32 && got) << "the C compiler made other relocations: PC32 " << pc32 << ", PLT32 " << plt32
+                                      << ", GOT " << got;
+    const jit::LoadedCode copy = jit::load_object(object, "c", "loader_test_copy");
+    const jit::LoadedCode address = jit::load_object(object, "c", "loader_test_memset_address");
+    const auto copy_fn = reinterpret_cast<float (*)(float*, size_t, int)>(copy.entry);
+    const auto address_fn = reinterpret_cast<void* (*)()>(address.entry);
+    const float table[8] = {1.5f, -2.25f, 3.0f, 1e-30f, 65504.0f, -0.0f, 7.75f, 0.125f};
+    for (int i = 0; i < 8; ++i) {
+        float dst[8] = {};
+        EXPECT_EQ(std::bit_cast<uint32_t>(copy_fn(dst, size_t(i) + 1, i)), std::bit_cast<uint32_t>(table[i]));
+        for (int k = 0; k < 8; ++k) EXPECT_EQ(dst[k], k <= i ? table[k] : 0.0f) << i << " " << k;
+    }
+    EXPECT_EQ(address_fn(), reinterpret_cast<void*>(&memset));
 }
 
 // Every byte of the headers, the symbol table and the relocations, set to four other values: each
