@@ -144,9 +144,15 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
             out.range = float(g.range);
             if (!std::isfinite(out.intensity) || !std::isfinite(out.color.x + out.color.y + out.color.z))
                 fail(out.name + ": colour and intensity must be finite");
+            if (!(out.range >= 0) || !std::isfinite(out.range)) fail(out.name + ": range " + number(g.range) + " is not a positive distance");
+            if (out.type == Light::Type::Spot) {
+                out.inner_cone = float(g.spot.innerConeAngle), out.outer_cone = float(g.spot.outerConeAngle);
+                if (!(out.inner_cone >= 0 && out.inner_cone < out.outer_cone && out.outer_cone <= M_PI / 2 + 1e-6))
+                    fail(out.name + ": the spot's cone angles " + number(g.spot.innerConeAngle) + " and " +
+                         number(g.spot.outerConeAngle) + " are not 0 <= innerConeAngle < outerConeAngle <= pi/2");
+            }
             out.position = glm::vec3(world * glm::dvec4(0, 0, 0, 1));
             out.direction = glm::vec3(glm::normalize(glm::dvec3(world * glm::dvec4(0, 0, -1, 0))));
-            if (out.type == Light::Type::Spot) asset.notes.push_back(out.name + ": spot cone not applied (lit as a point light)");
             asset.lights.push_back(out);
         }
         for (size_t i = node.children.size(); i-- > 0;) {

@@ -44,8 +44,14 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
     const size_t n_lights = asset.lights.empty() ? 2 : std::min<size_t>(asset.lights.size(), PbrLights::max_lights);
     if (asset.lights.size() > n_lights)
         asset.notes.push_back("lit by the first " + std::to_string(n_lights) + " of " + std::to_string(asset.lights.size()) + " lights");
-    for (size_t i = 0; i < n_lights; ++i)
-        lights.add(asset.lights.empty() || asset.lights[i].type == assets::Light::Type::Directional);
+    for (size_t i = 0; i < n_lights; ++i) {
+        if (asset.lights.empty()) {
+            lights.add(true);
+            continue;
+        }
+        const assets::Light& f = asset.lights[i];
+        lights.add(f.type == assets::Light::Type::Directional, f.type == assets::Light::Type::Spot, f.range > 0);
+    }
     lights.ambient = glm::vec3(0.03f);
 
     const size_t n_passes = asset.materials.size() + 1;
@@ -187,6 +193,13 @@ void AssetScene::prepare(const View& view) {
         *l.color = f.color * f.intensity;
         if (l.directional) *l.direction = glm::normalize(glm::mat3(v) * -f.direction);
         else *l.position = glm::vec3(v * glm::vec4(f.position, 1));
+        if (l.ranged) *l.inv_range2 = 1 / (f.range * f.range);
+        if (l.spot) {
+            *l.direction = glm::normalize(glm::mat3(v) * f.direction);
+            const float scale = 1 / std::max(0.001f, std::cos(f.inner_cone) - std::cos(f.outer_cone));
+            *l.spot_scale = scale;
+            *l.spot_offset = -std::cos(f.outer_cone) * scale;
+        }
     }
     // The paper's Phong lights one point: above left of the camera, its irradiance about 1.5 at the model.
     const float d = glm::length(view.camera.eye - centre);

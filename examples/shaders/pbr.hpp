@@ -30,25 +30,36 @@ struct PbrAttributes {
 };
 
 // Up to max_lights lights in eye space (VCS): a point light has a position and the intensity
-// colour * intensity (radiance falls off as 1 / d^2); a directional light a unit vector towards
-// the light and its irradiance. The fragment shader is captured for a fixed set of lights.
+// colour * intensity (radiance falls off as 1 / d^2, times KHR_lights_punctual's window
+// clamp(1 - (d / range)^4, 0, 1) where it has a range); a spot light is a point light times
+// clamp(cos(angle to its axis) * scale + offset, 0, 1)^2, scale = 1 / (cos inner - cos outer),
+// offset = -cos outer * scale; a directional light has a unit vector towards the light and its
+// irradiance. The fragment shader is captured for a fixed set of lights.
 struct PbrLights {
     static constexpr int max_lights = 4;
     struct One {
-        bool directional = true;
-        std::unique_ptr<SmAttributePoint3f> position;    // point lights: VCS position
-        std::unique_ptr<SmAttributeVector3f> direction;  // directional: unit VCS vector towards the light
+        bool directional = true, spot = false, ranged = false;
+        std::unique_ptr<SmAttributePoint3f> position;    // point and spot lights: VCS position
+        std::unique_ptr<SmAttributeVector3f> direction;  // directional: unit VCS vector towards the light;
+                                                         // spot: unit VCS vector along which it shines
         std::unique_ptr<SmAttributeColor3f> color;       // colour times intensity
+        std::unique_ptr<SmAttributeParam1f> inv_range2;  // ranged: 1 / range^2
+        std::unique_ptr<SmAttributeParam1f> spot_scale, spot_offset;
     };
     std::vector<One> lights;
     SmAttributeColor3f ambient{"pbr_ambient"};
 
-    void add(bool directional) {
+    void add(bool directional, bool spot = false, bool ranged = false) {
         One l;
-        l.directional = directional;
+        l.directional = directional, l.spot = spot && !directional, l.ranged = ranged && !directional;
         const std::string k = std::to_string(lights.size());
-        if (directional) l.direction = std::make_unique<SmAttributeVector3f>(("pbr_light_direction" + k).c_str());
-        else l.position = std::make_unique<SmAttributePoint3f>(("pbr_light_position" + k).c_str());
+        if (directional || l.spot) l.direction = std::make_unique<SmAttributeVector3f>(("pbr_light_direction" + k).c_str());
+        if (!directional) l.position = std::make_unique<SmAttributePoint3f>(("pbr_light_position" + k).c_str());
+        if (l.ranged) l.inv_range2 = std::make_unique<SmAttributeParam1f>(("pbr_light_inv_range2_" + k).c_str());
+        if (l.spot) {
+            l.spot_scale = std::make_unique<SmAttributeParam1f>(("pbr_spot_scale" + k).c_str());
+            l.spot_offset = std::make_unique<SmAttributeParam1f>(("pbr_spot_offset" + k).c_str());
+        }
         l.color = std::make_unique<SmAttributeColor3f>(("pbr_light_color" + k).c_str());
         lights.push_back(std::move(l));
     }
@@ -162,6 +173,14 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
                 SmRegParam1f inv_d2 = 1.0 / (d | d);
                 l = d * sqrt(inv_d2);
                 radiance = *light.color * inv_d2;
+                if (light.ranged) {
+                    SmRegParam1f q = (d | d) * *light.inv_range2;  // (d / range)^2
+                    radiance = radiance * clamp(1 - q * q, 0, 1);
+                }
+                if (light.spot) {
+                    SmRegParam1f a = clamp(-(*light.direction | l) * *light.spot_scale + *light.spot_offset, 0, 1);
+                    radiance = radiance * (a * a);
+                }
             }
             SmRegVector3f h = normalize(l + v);
             SmRegParam1f n_l = max(0, (n | l));

@@ -62,15 +62,19 @@ fs::path write_pbr_file(const fs::path& dir, bool file_lights) {
                        std::to_string(na) + R"(}, "indices": )" + std::to_string(ia) + R"(, "material": 0}]})");
     g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(pb) + R"(, "TEXCOORD_0": )" +
                        std::to_string(ub) + R"(}, "indices": )" + std::to_string(ib) + R"(, "material": 1}]})");
-    g.nodes.push_back(R"({"children": [1, 2, 3, 4]})");
+    g.nodes.push_back(R"({"children": [1, 2, 3, 4, 5]})");
     g.nodes.push_back(R"({"mesh": 0})");
     g.nodes.push_back(R"({"mesh": 1, "rotation": [0, 0.2588190451, 0, 0.9659258263]})");
     g.nodes.push_back(R"({"translation": [1.5, 2.0, 2.5], "extensions": {"KHR_lights_punctual": {"light": 0}}})");
     g.nodes.push_back(R"({"rotation": [-0.3826834324, 0, 0, 0.9238795325], "extensions": {"KHR_lights_punctual": {"light": 1}}})");
+    // A spot above the painted sphere looking down, its cone's edge across the sphere, its range short.
+    g.nodes.push_back(R"({"translation": [0.42, 1.2, -0.2], "rotation": [-0.7071067812, 0, 0, 0.7071067812],
+                          "extensions": {"KHR_lights_punctual": {"light": 2}}})");
     if (file_lights)
         g.top_extra = R"("extensionsUsed": ["KHR_lights_punctual"], "extensions": {"KHR_lights_punctual": {"lights": [
             {"type": "point", "color": [1, 0.9, 0.8], "intensity": 14},
-            {"type": "directional", "color": [0.6, 0.7, 1], "intensity": 1.5}]}},)";
+            {"type": "directional", "color": [0.6, 0.7, 1], "intensity": 1.5},
+            {"type": "spot", "color": [1, 0.3, 0.2], "intensity": 6, "range": 2.2, "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.45}}]}},)";
     else g.nodes[0] = R"({"children": [1, 2]})";
     const std::vector<uint8_t> base = checker(64, 8, {230, 200, 120, 255}, {60, 110, 170, 255});
     const std::vector<uint8_t> mr = checker(32, 4, {0, 90, 20, 255}, {0, 200, 230, 255});  // g: roughness, b: metallic
@@ -131,6 +135,20 @@ TEST(AssetScene, GltfMetallicRoughnessWithFileLightsMatchesReference) {
     EXPECT_TRUE(scene.passes[1].tangents);
     EXPECT_FALSE(scene.passes[0].tangents);
     check_file("gltf_pbr", f, "");
+    // The spot (lights[2]) lights the painted sphere's top: without it some pixels lose over 0.5.
+    float most = 0;
+    std::vector<float> frame[2];
+    for (int k = 0; k < 2; ++k) {
+        assets::Asset a = assets::load(f.string());
+        ASSERT_EQ(a.lights.size(), 3u);
+        if (k == 1) a.lights[2].intensity = 0;
+        examples::AssetScene sc(std::move(a), ir::Tier::Accurate);
+        ASSERT_TRUE(sc.lights.lights[2].spot && sc.lights.lights[2].ranged);
+        scene_test::SmashFrames frames(sc);
+        frame[k] = frames.frame(scene_test::views(sc)[0].view);
+    }
+    for (size_t i = 0; i < frame[0].size(); ++i) most = std::max(most, frame[0][i] - frame[1][i]);
+    EXPECT_GT(most, 0.5f);
 }
 
 TEST(AssetScene, GltfMetallicRoughnessWithDefaultLightsMatchesReference) {

@@ -26,8 +26,9 @@ std::shared_ptr<const Texture> texture(const assets::Texture& t) {
 }
 
 struct Light {
-    bool directional;
-    glm::dvec3 position_or_direction, color;
+    bool directional, spot, ranged;
+    glm::dvec3 position_or_direction, color, spot_direction;
+    double inv_range2, spot_scale, spot_offset;
 };
 
 }  // namespace
@@ -75,7 +76,10 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
     const double ao_strength = m.occlusion_strength.value()[0];
     std::vector<Light> lights;
     for (const examples::PbrLights::One& l : scene.lights.lights)
-        lights.push_back({l.directional, vec3(l.directional ? l.direction->value() : l.position->value()), vec3(l.color->value())});
+        lights.push_back({l.directional, l.spot, l.ranged, vec3(l.directional ? l.direction->value() : l.position->value()),
+                          vec3(l.color->value()), l.spot ? vec3(l.direction->value()) : glm::dvec3(0),
+                          l.ranged ? double(l.inv_range2->value()[0]) : 0.0, l.spot ? double(l.spot_scale->value()[0]) : 0.0,
+                          l.spot ? double(l.spot_offset->value()[0]) : 0.0});
     const glm::dvec3 ambient = vec3(scene.lights.ambient.value());
 
     d.shade = [=](const Fragment& f) {
@@ -115,6 +119,15 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
             } else {
                 const glm::dvec3 dl = light.position_or_direction - pv;
                 l = glm::normalize(dl), radiance = light.color / glm::dot(dl, dl);
+                // KHR_lights_punctual: the range's window and the spot's smooth cone.
+                if (light.ranged) {
+                    const double q = glm::dot(dl, dl) * light.inv_range2;
+                    radiance *= std::clamp(1 - q * q, 0.0, 1.0);
+                }
+                if (light.spot) {
+                    const double a = std::clamp(glm::dot(light.spot_direction, -l) * light.spot_scale + light.spot_offset, 0.0, 1.0);
+                    radiance *= a * a;
+                }
             }
             const glm::dvec3 h = glm::normalize(l + v);
             const double n_l = std::max(0.0, glm::dot(n, l)), n_h = std::max(0.0, glm::dot(n, h)),

@@ -84,7 +84,8 @@ struct Camera {
     float aspect = 0;                                    // 0: the viewport's
 };
 
-// KHR_lights_punctual, placed by its node: directional lights shine down their local -z.
+// KHR_lights_punctual, placed by its node: directional and spot lights shine down their local
+// -z (`direction`, world space).
 struct Light {
     enum class Type { Directional, Point, Spot };
     Type type = Type::Point;
@@ -92,7 +93,8 @@ struct Light {
     glm::vec3 color{1.0f};
     float intensity = 1;  // point, spot: candela (W/sr here); directional: lux (W/m^2)
     glm::vec3 position{0.0f}, direction{0, 0, -1};
-    float range = 0;  // 0: infinite
+    float range = 0;  // point, spot: where the radiance reaches zero (KHR's window); 0: infinite
+    float inner_cone = 0, outer_cone = 0.7853981634f;  // spot: radians from the axis, 0 <= inner < outer <= pi/2
 };
 
 // What a load found. Points and lines are skipped (counted); notes say what else was left out.
