@@ -23,7 +23,9 @@
     X(sinf##W##_u10##ISA) X(cosf##W##_u10##ISA) X(sinf##W##_u35##ISA) X(cosf##W##_u35##ISA)     \
     X(expf##W##_u10##ISA) X(exp2f##W##_u10##ISA) X(exp2f##W##_u35##ISA) X(logf##W##_u10##ISA)  \
     X(logf##W##_u35##ISA) X(log2f##W##_u10##ISA) X(log2f##W##_u35##ISA) X(powf##W##_u10##ISA)
-#define SMASH_SLEEF_ALL(X) SMASH_SLEEF_ISA(X, 16, avx512f) SMASH_SLEEF_ISA(X, 8, avx2) SMASH_SLEEF_ISA(X, 4, sse4)
+// 4 lanes call avx2128 (FMA) where the CPU has FMA, sse4 where not (math.cpp).
+#define SMASH_SLEEF_ALL(X) SMASH_SLEEF_ISA(X, 16, avx512f) SMASH_SLEEF_ISA(X, 8, avx2) SMASH_SLEEF_ISA(X, 4, avx2128) \
+    SMASH_SLEEF_ISA(X, 4, sse4)
 
 // sleef.h declares each ISA's functions only when this file is compiled for that ISA; the kernels
 // call them, this file only takes their addresses, so plain declarations serve.

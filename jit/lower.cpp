@@ -2,8 +2,10 @@
 
 #include <array>
 #include <map>
+#include <set>
 
 #include <llvm/IR/IRBuilder.h>
+#include <llvm/IR/IntrinsicInst.h>
 #include <llvm/IR/Intrinsics.h>
 
 #include "math.hpp"
@@ -74,6 +76,8 @@ private:
 
     void lower_control(const ir::Inst& i);
     void lower_value(size_t v);
+    Value* output_value(Value* v);
+    bool bits_kept(Value* v) const;
 
     const ir::Program& p_;
     int width_;
@@ -88,6 +92,7 @@ private:
     std::vector<Frame> frames_;
     std::map<int, Value*> loaded_, out_ptr_;
     std::vector<std::pair<int, Value*>> stores_;
+    std::set<Value*> passed_through_;  // input words and uniforms as loaded: their bits are kept
     Value* exec_ = nullptr;
     Value* active_ = nullptr;  // lanes in range whose mask bit is set: the ones counted and stored
     llvm::AllocaInst* hits_ = nullptr;
@@ -343,6 +348,30 @@ void Lowering::lower_control(const ir::Inst& i) {
     }
 }
 
+// Whether v's bits are those of inputs, uniforms or constants, chosen (select) or with the sign
+// set or cleared (neg, abs): the same at every width, NaN payloads included.
+bool Lowering::bits_kept(Value* v) const {
+    if (llvm::isa<llvm::Constant>(v) || passed_through_.count(v)) return true;
+    if (auto* s = llvm::dyn_cast<llvm::SelectInst>(v)) return bits_kept(s->getTrueValue()) && bits_kept(s->getFalseValue());
+    if (auto* u = llvm::dyn_cast<llvm::UnaryOperator>(v)) return u->getOpcode() == llvm::Instruction::FNeg && bits_kept(u->getOperand(0));
+    if (auto* c = llvm::dyn_cast<llvm::IntrinsicInst>(v)) return c->getIntrinsicID() == llvm::Intrinsic::fabs && bits_kept(c->getArgOperand(0));
+    return false;
+}
+
+// What an output word stores. In the accurate tier a NaN that arithmetic or a library function
+// made is stored as the default quiet NaN: x86 passes on the first operand's NaN, and instruction
+// selection orders the operands of commutative ops differently at different widths, so that the
+// sign or payload of a NaN from two NaN operands (a dot product of two NaN vectors) would depend
+// on the width; SLEEF's builds return different NaNs too. Values whose bits are kept (bits_kept:
+// data carried in a float word, a select of inputs) are stored as they are.
+Value* Lowering::output_value(Value* v) {
+    if (p_.tier != ir::Tier::Accurate || bits_kept(v)) return v;
+    auto* vi = llvm::FixedVectorType::get(b_.getInt32Ty(), width_);
+    Value* canonical = llvm::ConstantInt::get(vi, 0x7fc00000u);
+    Value* bits = b_.CreateSelect(b_.CreateFCmpUNO(v, v), canonical, b_.CreateBitCast(v, vi));
+    return b_.CreateBitCast(bits, v->getType());
+}
+
 void Lowering::lower_value(size_t v) {
     const ir::Inst& i = p_.insts[v];
     Components& r = vals_[v];
@@ -359,20 +388,21 @@ void Lowering::lower_value(size_t v) {
         for (int c = 0; c < i.type.width; ++c) {
             Value* at = b_.CreateConstInBoundsGEP1_64(b_.getFloatTy(), fn_->getArg(2), i.slot + c);
             vals_[v][c] = b_.CreateVectorSplat(width_, b_.CreateLoad(b_.getFloatTy(), at));
+            passed_through_.insert(vals_[v][c]);
         }
         break;
     case Op::Input:
         if (i.packed) {
             math_.unpack_u16(loaded_[i.slot], r.data());
         } else {
-            for (int c = 0; c < i.type.width; ++c) r[c] = loaded_[i.slot + c];
+            for (int c = 0; c < i.type.width; ++c) passed_through_.insert(r[c] = loaded_[i.slot + c]);
         }
         break;
     case Op::Output:
         if (i.packed) {
             stores_.emplace_back(i.slot, math_.pack_u16(arg(0)[0], arg(0)[1]));
         } else {
-            for (int c = 0; c < arg_width(0); ++c) stores_.emplace_back(i.slot + c, arg(0)[c]);
+            for (int c = 0; c < arg_width(0); ++c) stores_.emplace_back(i.slot + c, output_value(arg(0)[c]));
         }
         break;
     case Op::Load:

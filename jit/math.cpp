@@ -17,11 +17,19 @@ using llvm::Value;
 
 MathLowering::MathLowering(llvm::IRBuilder<>& b, llvm::Module& m, int width, ir::Tier tier)
     : b_(b), m_(m), width_(width), tier_(tier) {
-    isa_ = width == 16 ? "avx512f" : width == 8 ? "avx2" : "sse4";
     vf_ = llvm::FixedVectorType::get(b.getFloatTy(), width);
     vd_ = llvm::FixedVectorType::get(b.getDoubleTy(), width);
     vi_ = llvm::FixedVectorType::get(b.getInt32Ty(), width);
     has_fma_ = Engine::get().has_feature("fma");
+    // SLEEF builds each function once with FMA (avx512f, avx2, and avx2128: AVX2's FMA on 4 lanes)
+    // and once without (avx512fnofma, avx, sse4); within a family the results agree bit for bit
+    // (checked over every float for sin, every 31st for cos, exp, exp2, log and log2, 2^27 random
+    // pairs for pow; the kernels: tests/jit/width_agreement_test.cpp), across families not. So
+    // every width takes the FMA family where the CPU has FMA, which widths 8 and 16 require: 4 lanes
+    // call avx2128, not sse4, and agree with 8 and 16. Only a CPU without FMA (SSE4.1 alone) calls
+    // sse4, whose results differ by up to an ULP (README, "Frames across SIMD widths").
+    const bool avx2128 = has_fma_ && Engine::get().has_feature("avx2");
+    isa_ = width == 16 ? "avx512f" : width == 8 ? "avx2" : avx2128 ? "avx2128" : "sse4";
     own_fast_ = tier == ir::Tier::Fast && has_fma_;
     avx512_ = width == 16;
 }
@@ -49,6 +57,25 @@ Value* MathLowering::sleef(const char* fn, const char* ulp, Value* a, Value* b) 
     call->setDoesNotThrow();
     call->setDoesNotAccessMemory();
     return call;
+}
+
+// SLEEF's 1-ULP sin and cos reduce the argument one way when every lane of the call has |x| < 125
+// and another way (for the whole call) as soon as one lane has not; the two differ by an ULP for
+// 1-2% of arguments below 125. Which lanes share a call depends on the width, so each lane's
+// way is made its own: where a step has both, the small lanes are computed again in a call where
+// the large ones (and NaN) read 0, which goes the first way. The large lanes keep the
+// second way, which is per lane from there on. (SLEEF's NaN results differ between its builds
+// too, -NaN against +NaN for log of a negative number: kernel outputs store one NaN, see
+// lower.cpp.)
+Value* MathLowering::sleef_trig(const char* fn, Value* x) {
+    Value* small = b_.CreateFCmpOLT(intrinsic(llvm::Intrinsic::fabs, x), splat(125.0f));
+    Value* r[1] = {sleef(fn, "u10", x)};
+    // Only a step with both kinds of lanes calls again.
+    Value* mixed = b_.CreateAnd(b_.CreateOrReduce(small), b_.CreateOrReduce(b_.CreateNot(small)));
+    when_any(b_, b_.CreateVectorSplat(width_, mixed), "sleef_mixed", r, 1, [&] {
+        r[0] = b_.CreateSelect(small, sleef(fn, "u10", b_.CreateSelect(small, x, splat(0.0f))), r[0]);
+    });
+    return r[0];
 }
 
 // IEEE minimumNumber: a NaN operand loses, and min(-0, +0) = -0 in either order (OR of the bits of
@@ -128,8 +155,8 @@ Value* MathLowering::elementwise(Op op, Value* a, Value* b, Value* c) {
     case Op::Exp2: return own_fast_ ? fast_exp2(a) : sleef("exp2", fast ? "u35" : "u10", a);
     case Op::Log: return own_fast_ ? fast_log(a) : sleef("log", fast ? "u35" : "u10", a);
     case Op::Log2: return own_fast_ ? fast_log2(a) : sleef("log2", fast ? "u35" : "u10", a);
-    case Op::Sin: return own_fast_ ? fast_sincos(a, false) : sleef("sin", fast ? "u35" : "u10", a);
-    case Op::Cos: return own_fast_ ? fast_sincos(a, true) : sleef("cos", fast ? "u35" : "u10", a);
+    case Op::Sin: return own_fast_ ? fast_sincos(a, false) : fast ? sleef("sin", "u35", a) : sleef_trig("sin", a);
+    case Op::Cos: return own_fast_ ? fast_sincos(a, true) : fast ? sleef("cos", "u35", a) : sleef_trig("cos", a);
     case Op::Pow:
         if (Value* r = integer_pow(a, b)) return r;
         return own_fast_ ? fast_pow(a, b) : sleef("pow", "u10", a, b);
@@ -255,11 +282,11 @@ Value* MathLowering::cosine(const Value* const* a, const Value* const* b, int n)
 
 void MathLowering::normalize(const Value* const* a, int n, Value** out) {
     if (tier_ == ir::Tier::Accurate) {
-        // Double precision: |x|^2 cannot under- or overflow. At widths 4 and 8 the double sqrt,
-        // divide and products add < 2^-51 relative error before the final rounding: 0.5 ULP and a
-        // hair, one rounding in effect. At width 16 1/|x| is rsqrt_double's (< 1.5 * 2^-28
-        // relative), which the final rounding can see: <= 0.6 ULP (0.59 measured), not one
-        // rounding. The zero vector maps to itself.
+        // Double precision: |x|^2 cannot under- or overflow. The double sqrt, divide and products
+        // add < 2^-51 relative error before the final rounding: 0.5 ULP and a hair, one rounding in
+        // effect. The same IEEE operations at every width, so the same bits: AVX-512's rsqrt14
+        // estimate (whose bits no narrower width can reproduce) is not used here. The zero vector
+        // maps to itself.
         Value* d[4];
         Value* s = nullptr;
         for (int i = 0; i < n; ++i) {
@@ -268,8 +295,7 @@ void MathLowering::normalize(const Value* const* a, int n, Value** out) {
             s = s ? b_.CreateFAdd(s, sq) : sq;
         }
         Value* zero = llvm::ConstantFP::get(vd_, 0.0);
-        Value* inv = avx512_ ? rsqrt_double(s)
-                             : b_.CreateFDiv(llvm::ConstantFP::get(vd_, 1.0), intrinsic(llvm::Intrinsic::sqrt, s));
+        Value* inv = b_.CreateFDiv(llvm::ConstantFP::get(vd_, 1.0), intrinsic(llvm::Intrinsic::sqrt, s));
         Value* is_zero = b_.CreateFCmpOEQ(s, zero);
         for (int i = 0; i < n; ++i) out[i] = to_float(b_.CreateSelect(is_zero, zero, b_.CreateFMul(d[i], inv)));
         return;
@@ -586,29 +612,6 @@ Value* MathLowering::fast_rsqrt(Value* x, bool exact_residual) {
     Value* e = fma(b_.CreateFNeg(h), y0, splat(1.0f));
     if (exact_residual) e = fma(b_.CreateFNeg(fma(x, y0, b_.CreateFNeg(h))), y0, e);
     Value* y1 = fma(b_.CreateFMul(y0, splat(0.5f)), e, y0);
-    return b_.CreateSelect(b_.CreateFCmpUNO(y1, y1), y0, y1);
-}
-
-// 1/sqrt(s) for <16 x double> at width 16, for the accurate normalize: vrsqrt14pd (relative error
-// < 2^-14) and one Newton step in double leave < 1.5 * 2^-28 relative error, far below the float
-// result's half ULP, at the cost of multiplies instead of a double sqrt and divide (the slowest
-// instructions of the Phong vertex shader). 0 and inf (where the step gives NaN) keep the
-// estimate, which is exact there: inf for 0, 0 for inf.
-Value* MathLowering::rsqrt_double(Value* s) {
-    llvm::Function* f = llvm::Intrinsic::getDeclaration(&m_, llvm::Intrinsic::x86_avx512_rsqrt14_pd_512);
-    llvm::SmallVector<int, 8> lo, hi;
-    llvm::SmallVector<int, 16> both;
-    for (int i = 0; i < 8; ++i) lo.push_back(i), hi.push_back(i + 8);
-    for (int i = 0; i < 16; ++i) both.push_back(i);
-    Value* halves[2];
-    for (int h = 0; h < 2; ++h) {
-        Value* x = b_.CreateShuffleVector(s, h ? hi : lo);
-        halves[h] = b_.CreateCall(f, {x, x, b_.getInt8(0xff)});
-    }
-    Value* y0 = b_.CreateShuffleVector(halves[0], halves[1], both);
-    Value* half = llvm::ConstantFP::get(vd_, 0.5), *one = llvm::ConstantFP::get(vd_, 1.0);
-    Value* e = b_.CreateFSub(one, b_.CreateFMul(s, b_.CreateFMul(y0, y0)));
-    Value* y1 = b_.CreateFAdd(y0, b_.CreateFMul(b_.CreateFMul(half, y0), e));
     return b_.CreateSelect(b_.CreateFCmpUNO(y1, y1), y0, y1);
 }
 

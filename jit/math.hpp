@@ -1,6 +1,7 @@
 // Internal: lowering of the IR's math ops to LLVM IR on <W x float> vectors, per precision tier.
-// The accurate tier calls SLEEF's 1-ULP functions; the fast tier inlines the polynomials of
-// math.cpp (each with its error bound), and at width 16 uses AVX-512's rsqrt14 estimate.
+// The accurate tier calls SLEEF's 1-ULP functions and gives the same bits at every width (on a CPU
+// with FMA); the fast tier inlines the polynomials of math.cpp (each with its error bound), and at
+// width 16 uses AVX-512's rsqrt14 estimate.
 #pragma once
 
 #include <initializer_list>
@@ -75,7 +76,6 @@ private:
     llvm::Value* fast_log2(llvm::Value* x);
     llvm::Value* fast_pow(llvm::Value* x, llvm::Value* y);
     llvm::Value* fast_sincos(llvm::Value* x, bool cosine);
-    llvm::Value* rsqrt_double(llvm::Value* s);
     llvm::Value* fast_rsqrt(llvm::Value* x, bool exact_residual);
     void round_to_int(llvm::Value* t, llvm::Value** k, llvm::Value** k_bits);
     llvm::Value* scale_by_pow2(llvm::Value* p, llvm::Value* k, llvm::Value* k_bits);
@@ -91,6 +91,7 @@ private:
     llvm::Value* max_number(llvm::Value* a, llvm::Value* b);
     void prescale(const llvm::Value* const* a, int n, llvm::Value** v, llvm::Value** inverse);
     llvm::Value* sleef(const char* fn, const char* ulp, llvm::Value* a, llvm::Value* b = nullptr);
+    llvm::Value* sleef_trig(const char* fn, llvm::Value* x);  // accurate sin, cos: per-lane reduction
     llvm::Value* intrinsic(llvm::Intrinsic::ID id, llvm::Value* a);
     llvm::Value* to_double(const llvm::Value* a);
     llvm::Value* to_float(llvm::Value* a);

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 #include <thread>
 
 #include "checked.hpp"
@@ -23,8 +25,40 @@ int resolve_threads(int threads) {
     return std::min(threads, 256);
 }
 
+std::string widths_this_cpu_runs() {
+    std::string list;
+    for (int w : {4, 8, 16})
+        if (jit::width_supported(w)) list += (list.empty() ? "" : ", ") + std::to_string(w);
+    return list;
+}
+
+// The lanes per kernel step: SMASH_SIMD_WIDTH when it is set (it forces every context), else the
+// option; 0 is the widest the CPU runs. Anything but a width this CPU runs is an error.
+int resolve_simd_width(int option) {
+    int width = option;
+    std::string source = "ContextOptions::simd_width = " + std::to_string(option);
+    if (const char* env = std::getenv("SMASH_SIMD_WIDTH"); env && *env) {
+        const std::string v = env;
+        if (v != "4" && v != "8" && v != "16")
+            throw Error("SMASH_SIMD_WIDTH='" + v + "' is not a SIMD width: use 4, 8 or 16 (lanes per kernel step; " +
+                        "this CPU, " + jit::host_cpu() + ", runs " + widths_this_cpu_runs() +
+                        "), or unset it for the widest");
+        width = std::stoi(v);
+        source = "SMASH_SIMD_WIDTH=" + v;
+    } else if (option != 0 && option != 4 && option != 8 && option != 16) {
+        throw Error(source + " is not a SIMD width: use 4, 8 or 16 (lanes per kernel step), or 0 for the widest");
+    }
+    if (width == 0) return jit::host_width();
+    if (!jit::width_supported(width))
+        throw Error(source + ": this CPU (" + jit::host_cpu() + ") cannot run " + std::to_string(width) +
+                    " lanes a step (" + (width == 16 ? "AVX-512F" : width == 8 ? "AVX2 and FMA" : "SSE4.1") +
+                    "); it runs " + widths_this_cpu_runs());
+    return width;
+}
+
 ContextOptions resolved(ContextOptions o) {
     o.threads = resolve_threads(o.threads);
+    o.simd_width = resolve_simd_width(o.simd_width);
     const char* env = std::getenv("SMASH_CHECKED");
     if (env && *env && std::strcmp(env, "0") != 0) o.checked = true;
     if (o.vertex_units < 1 || o.vertex_units > 254)
@@ -90,6 +124,7 @@ int Context::width() const { return impl_->fb.width(); }
 int Context::height() const { return impl_->fb.height(); }
 int Context::threads() const { return impl_->options.threads; }
 bool Context::checked() const { return impl_->options.checked; }
+int Context::simd_width() const { return impl_->options.simd_width; }
 
 void Context::viewport(int x, int y, int w, int h) {
     // |x| <= 65536 as a range: std::abs(INT_MIN) overflows.

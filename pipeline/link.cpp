@@ -122,6 +122,7 @@ Link& ContextImpl::link() {
     }
     jit::Options jit_options;
     jit_options.optimization = options.optimization;
+    jit_options.width = options.simd_width;  // resolved by the context: never 0
 
     auto l = std::make_unique<Link>();
     l->shaders = shaders;

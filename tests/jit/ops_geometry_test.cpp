@@ -145,10 +145,9 @@ TEST_P(JitGeometry, Length) {
 }
 
 // normalize: <= 2.5 ULP per component accurate, <= 4 fast, also when |x|^2 under- or overflows;
-// the zero vector gives the zero vector. The accurate tier's figures (math.cpp, op.hpp) are
-// tighter: one rounding of a double-precision x / |x| at widths 4 and 8 (0.5 ULP plus the double's
-// error), and at width 16, where 1/|x| is rsqrt14 and one Newton step in double (relative error
-// < 1.5 * 2^-28, 0.094 ULP of the float result), <= 0.6 ULP.
+// the zero vector gives the zero vector. The accurate tier's figure (math.cpp, op.hpp) is
+// tighter: one rounding of a double-precision x / |x| at every width (0.5 ULP plus the double's
+// error).
 TEST_P(JitGeometry, Normalize) {
     for (int n : {2, 3, 4}) {
         SCOPED_TRACE("normalize of width " + std::to_string(n));
@@ -156,7 +155,7 @@ TEST_P(JitGeometry, Normalize) {
         const Lanes lanes = vector_lanes(n, 60 + n);
         check_program(geometry_program(Op::Normalize, n), config(), lanes, [=](const float*, int, double) { return bound; });
         if (!fast()) {
-            const Allowed documented = within_ulps(config().width == 16 ? 0.6 : 0.5 + 0x1p-20);
+            const Allowed documented = within_ulps(0.5 + 0x1p-20);
             check_program(geometry_program(Op::Normalize, n), config(), lanes,
                           [=](const float*, int, double) { return documented; });
         }

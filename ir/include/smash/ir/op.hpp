@@ -62,8 +62,7 @@ namespace smash::ir {
     X(Length, 1, "length")       /* f32x1, sqrt(dot(x, x)) without overflow or underflow */ \
     X(Normalize, 1, "normalize") /* x / length(x); the zero vector gives the zero vector, */ \
                                  /* also when |x|^2 under- or overflows. Accurate: in double, */ \
-                                 /* rounded once at 4 and 8 lanes; at 16, 1/|x| is rsqrt14 and */ \
-                                 /* a Newton step in double: <= 0.6 ULP, not one rounding */     \
+                                 /* rounded once, the same bits at every width */                \
     /* Screen-space derivatives (fragment lanes are quad-major: lanes 4q..4q+3 are the 2x2 */ \
     /* pixel quad q, x fastest). The difference to the other pixel in the quad's row/column; */ \
     /* 0 where a lane has no quad (the interpreter's single-lane run). Top level only. The */  \

@@ -50,6 +50,12 @@ struct ContextOptions {
     // quickly compiled kernels and swaps in the optimised ones between draws as they are ready
     // (the same results bit for bit); Quick or Full force one (benchmarks; SMASH_JIT_OPT too).
     jit::Optimization optimization = jit::Optimization::Auto;
+    // SIMD lanes per kernel step: 16 (AVX-512), 8 (AVX2 with FMA) or 4 (SSE4.1); 0 picks the widest
+    // the CPU runs. The accurate tier draws the same frame bit for bit at every width (README,
+    // "Frames across SIMD widths"), so a farm of mixed CPUs may leave this at 0. SMASH_SIMD_WIDTH=4,
+    // 8 or 16 in the environment forces a width for every context; a width the CPU lacks, or any
+    // other value, makes the constructor throw smash::Error naming it and the widths that run.
+    int simd_width = 0;
 };
 
 namespace detail {
@@ -68,6 +74,7 @@ public:
     int height() const;
     int threads() const;
     bool checked() const;
+    int simd_width() const;  // lanes per kernel step, resolved (never 0)
 
     // Render state (GL's meaning and defaults: viewport = framebuffer, depth range [0, 1], GL_LESS,
     // depth test off, culling off, front faces counter-clockwise).
