@@ -109,7 +109,8 @@ if(TARGET smash_scenes)
                                               ${CMAKE_CURRENT_SOURCE_DIR}/assets/pbr_reference.cpp)
     target_include_directories(smash_assets_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
     # render_cli_test.cpp runs smash-render (and the scale asset's generator, when the benchmarks are built).
-    target_compile_definitions(smash_assets_tests PRIVATE SMASH_RENDER="$<TARGET_FILE:smash-render>")
+    target_compile_definitions(smash_assets_tests PRIVATE SMASH_RENDER="$<TARGET_FILE:smash-render>"
+                                                          SMASH_ASSET_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/asset-test-files")
     add_dependencies(smash_assets_tests smash-render)
     if(TARGET asset_generate)
       target_compile_definitions(smash_assets_tests PRIVATE SMASH_ASSET_GENERATE="$<TARGET_FILE:asset_generate>")

@@ -12,9 +12,9 @@
 
 namespace smash::asset_test {
 
-// A fresh folder under the test's working directory, emptied first.
+// A fresh folder for one test's files in the build tree (SMASH_ASSET_TEST_DIR), emptied first.
 inline std::filesystem::path scratch(const std::string& name) {
-    const std::filesystem::path p = std::filesystem::current_path() / "asset-test-files" / name;
+    const std::filesystem::path p = std::filesystem::path(SMASH_ASSET_TEST_DIR) / name;
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
     return p;
