@@ -98,6 +98,17 @@ if(TARGET smash_scenes)
   endif()
 endif()
 
+# Frames of a farm of mixed nodes: every example scene from smash-render at 16 lanes with the
+# AVX-512 rasterizer, 8 with the AVX2 one and 4 with the baseline one, byte for byte
+# (tests/scenes/width_nodes.sh; widths the CPU lacks are left out).
+if(TARGET smash-render)
+  add_test(NAME Scenes.FramesOfMixedNodes
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scenes/width_nodes.sh $<TARGET_FILE:smash-render>
+                   ${CMAKE_BINARY_DIR}/width-nodes)
+  set_tests_properties(Scenes.FramesOfMixedNodes PROPERTIES LABELS scenes SKIP_RETURN_CODE 77 TIMEOUT 600
+                       ENVIRONMENT SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache)
+endif()
+
 # glTF and OBJ assets (assets/): loading and bad input, and asset frames against the
 # double-precision reference (needs the examples' scene library).
 if(TARGET smash_scenes)
