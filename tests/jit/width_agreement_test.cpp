@@ -2,7 +2,8 @@
 // 4, 8 and 16 lanes a step runs on the same lanes (whole ranges swept by bit pattern, denormals,
 // huge arguments, edge values, random operands), and every output of every lane is compared bit
 // for bit, signs of zero and NaN payloads included. The frames of tests/scenes/width_test.cpp are
-// identical across widths only if every op here is.
+// identical across widths only if every op here is; random programs of the differential fuzzer
+// (fuzz.hpp) are compared the same way.
 #include <smash/smash.hpp>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <functional>
 #include <random>
 
+#include "fuzz.hpp"
 #include "op_harness.hpp"
 
 namespace smash::test {
@@ -460,6 +462,56 @@ TEST_F(WidthAgreement, TexturesAtLevelsFromQuadDerivatives) {
         }
     }
     expect_shader_agrees("quad LOD, 2D and cube", s, in);
+}
+
+// ---- Random programs: the differential fuzzer's (fuzz.hpp), with control flow, derivatives,
+// uniforms and packed words, under a lane mask with helper lanes. ----
+
+TEST_F(WidthAgreement, RandomPrograms) {
+    constexpr uint64_t programs = 200, seed = 0x3d1b5eed;
+    const std::vector<int> widths = host_widths();
+    size_t differ = 0, compared = 0;
+    for (uint64_t k = 0; k < programs; ++k) {
+        const uint64_t s = fuzz::program_seed(seed, k);
+        fuzz::Generator gen(s);
+        fuzz::Case c = gen.generate("width_fuzz_" + std::to_string(k));
+        c.program.tier = ir::Tier::Accurate;
+        ir::Program p = c.program;
+        ir::optimize(p);
+        std::mt19937_64 rng(s ^ 0x1a2e5u);
+        const fuzz::detail::LaneData lanes = fuzz::detail::make_lanes(p, rng);
+        const std::vector<uint32_t> mask = fuzz::detail::make_mask(rng);
+        const float* uniforms = c.uniforms.empty() ? nullptr : c.uniforms.data();
+        std::vector<const float*> in;
+        for (const auto& w : lanes.words) in.push_back(reinterpret_cast<const float*>(w.data()));
+        std::vector<std::vector<uint32_t>> first;
+        uint64_t first_hits = 0;
+        for (int width : widths) {
+            const auto kernel = jit::compile(p, {.width = width});
+            std::vector<std::vector<uint32_t>> out(p.output_words(), std::vector<uint32_t>(fuzz::fuzz_lanes, 0x7fa5a5a5u));
+            std::vector<float*> o;
+            for (auto& w : out) o.push_back(reinterpret_cast<float*>(w.data()));
+            const uint64_t hits = kernel->run_soa(in.data(), o.data(), uniforms, fuzz::fuzz_lanes, mask.data());
+            if (width == widths[0]) {
+                first = out, first_hits = hits;
+                continue;
+            }
+            EXPECT_EQ(hits, first_hits) << "program seed " << s << ": lanes forced out of a loop at " << width << " lanes";
+            for (size_t w = 0; w < out.size(); ++w)
+                for (int l = 0; l < fuzz::fuzz_lanes; ++l, ++compared) {
+                    if (out[w][l] == first[w][l]) continue;
+                    if (++differ <= 6)
+                        ADD_FAILURE() << "program seed " << s << " (fuzz --program-seed), output word " << w << ", lane " << l
+                                      << ": " << widths[0] << " lanes " << describe(from_bits(first[w][l])) << ", " << width
+                                      << " lanes " << describe(from_bits(out[w][l])) << "\n"
+                                      << ir::print(p);
+                }
+        }
+    }
+    EXPECT_GT(compared, 0u);
+    EXPECT_EQ(differ, 0u) << differ << " of " << compared << " output words differ between widths";
+    std::printf("[   widths ] %-30s %9zu words: %zu differ (%llu programs)\n", "random programs", compared, differ,
+                static_cast<unsigned long long>(programs));
 }
 
 }  // namespace
