@@ -283,11 +283,11 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
 Asset Reader::read() {
     Asset asset;
     asset.path = file_;
-    static const std::set<std::string> supported = {"KHR_lights_punctual"};
+    static const std::set<std::string> supported = {"KHR_lights_punctual", "KHR_materials_emissive_strength"};
     for (const std::string& e : m_.extensionsRequired)
         if (!supported.count(e))
             fail("extensionsRequired: '" + e + "' is required by the file and smash does not implement it (it reads " +
-                 "KHR_lights_punctual); export the asset without " + e);
+                 "KHR_lights_punctual and KHR_materials_emissive_strength); export the asset without " + e);
     for (const std::string& e : m_.extensionsUsed)
         if (!supported.count(e)) asset.notes.push_back("extension " + e + " ignored");
     read_materials(asset);

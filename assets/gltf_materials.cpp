@@ -64,6 +64,15 @@ void Reader::read_materials(Asset& asset) const {
             mat.base_color = glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2], pbr.baseColorFactor[3]);
         mat.metallic = float(pbr.metallicFactor), mat.roughness = float(pbr.roughnessFactor);
         if (g.emissiveFactor.size() == 3) mat.emissive = glm::vec3(g.emissiveFactor[0], g.emissiveFactor[1], g.emissiveFactor[2]);
+        // KHR_materials_emissive_strength: the emissive factor's multiplier (HDR emission).
+        if (const auto e = g.extensions.find("KHR_materials_emissive_strength"); e != g.extensions.end()) {
+            const tinygltf::Value& v = e->second.Get("emissiveStrength");
+            const double strength = v.IsNumber() ? v.GetNumberAsDouble() : 1.0;
+            if (!(strength >= 0) || !std::isfinite(strength))
+                fail(where + ".extensions.KHR_materials_emissive_strength.emissiveStrength: " + number(strength) +
+                     " is not a finite value >= 0");
+            mat.emissive *= float(strength);
+        }
         const float values[] = {mat.base_color.r, mat.base_color.g, mat.base_color.b, mat.base_color.a, mat.metallic,
                                 mat.roughness, mat.emissive.r, mat.emissive.g, mat.emissive.b};
         for (float v : values)

@@ -179,7 +179,8 @@ TEST(GltfLoad, MaterialWithPngTextureAndSampler) {
     g.samplers.push_back(R"({"wrapS": 33071, "wrapT": 33648, "minFilter": 9728})");
     g.textures.push_back(R"({"source": 0, "sampler": 0})");
     g.materials.push_back(R"({"name": "m", "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.25, 1, 1],
-        "metallicFactor": 0.3, "roughnessFactor": 0.7, "baseColorTexture": {"index": 0}}, "emissiveFactor": [0.1, 0.2, 0.3]})");
+        "metallicFactor": 0.3, "roughnessFactor": 0.7, "baseColorTexture": {"index": 0}}, "emissiveFactor": [0.1, 0.2, 0.3],
+        "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 4}}})");
     g.meshes[0].insert(g.meshes[0].size() - 3, R"(, "material": 0)");
     g.write_embedded(d / "tex.gltf");
     const assets::Asset a = assets::load((d / "tex.gltf").string());
@@ -188,7 +189,7 @@ TEST(GltfLoad, MaterialWithPngTextureAndSampler) {
     EXPECT_EQ(m.base_color, glm::vec4(0.5f, 0.25f, 1, 1));
     EXPECT_FLOAT_EQ(m.metallic, 0.3f);
     EXPECT_FLOAT_EQ(m.roughness, 0.7f);
-    EXPECT_EQ(m.emissive, glm::vec3(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(m.emissive, glm::vec3(0.1f, 0.2f, 0.3f) * 4.0f);  // KHR_materials_emissive_strength
     ASSERT_EQ(m.base_color_texture, 0);
     const assets::Texture& t = a.textures[0];
     EXPECT_EQ(t.width, 3);
