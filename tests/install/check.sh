@@ -46,11 +46,13 @@ tools)
       [ "$(dirname "$(readlink -f "$l")")" = "$want" ] || fail "$tool loads $l, not the one in $want"
     done
   done
-  lib="$prefix/$libdir/libsmash_ir.so"
-  [ -f "$lib.$version" ] || fail "no $lib.$version"
-  soname=$(readelf -d "$lib.$version" | sed -n 's/.*Library soname: \[\(.*\)\]/\1/p')
-  [ "$soname" = "libsmash_ir.so.$soversion" ] || fail "libsmash_ir's SONAME is '$soname', expected libsmash_ir.so.$soversion"
-  [ "$(readlink "$lib")" = "libsmash_ir.so.$soversion" ] || fail "$lib does not link to libsmash_ir.so.$soversion"
-  [ "$(readlink "$lib.$soversion")" = "libsmash_ir.so.$version" ] || fail "$lib.$soversion does not link to libsmash_ir.so.$version" ;;
+  for name in smash_ir smash_jit; do
+    lib="$prefix/$libdir/lib$name.so"
+    [ -f "$lib.$version" ] || fail "no $lib.$version"
+    soname=$(readelf -d "$lib.$version" | sed -n 's/.*Library soname: \[\(.*\)\]/\1/p')
+    [ "$soname" = "lib$name.so.$soversion" ] || fail "lib$name's SONAME is '$soname', expected lib$name.so.$soversion"
+    [ "$(readlink "$lib")" = "lib$name.so.$soversion" ] || fail "$lib does not link to lib$name.so.$soversion"
+    [ "$(readlink "$lib.$soversion")" = "lib$name.so.$version" ] || fail "$lib.$soversion does not link to lib$name.so.$version"
+  done ;;
 *) fail "unknown step" ;;
 esac
