@@ -1,10 +1,14 @@
 #include "smash/pipeline/framebuffer.hpp"
 
+#include <sys/mman.h>
+
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdint>
 #include <string>
 
@@ -13,20 +17,48 @@
 
 namespace smash::pipeline {
 
-Framebuffer::Framebuffer(int width, int height, int tile_size)
-    : width_(width), height_(height), tile_(tile_size) {
+namespace {
+
+// Width x height, checked before anything is allocated for it.
+size_t checked_pixels(int width, int height) {
     if (width < 1 || height < 1 || width > 65535 || height > 65535)
         throw Error("framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
                     ": width and height must be 1 .. 65535 (positions travel as 16-bit Param2us)");
+    return size_t(width) * size_t(height);
+}
+
+}  // namespace
+
+FreshFloats::FreshFloats(size_t n) : size_(n) {
+    if (n == 0) return;
+    constexpr size_t huge = size_t(2) << 20;
+    const size_t bytes = (n * sizeof(float) + huge - 1) / huge * huge;
+    // Over-map by one huge page and trim, so that the buffer starts on a 2 MiB boundary.
+    void* p = ::mmap(nullptr, bytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED)
+        throw Error("framebuffer: cannot map " + std::to_string((bytes + huge) >> 20) + " MiB: " + std::strerror(errno));
+    const uintptr_t start = reinterpret_cast<uintptr_t>(p), aligned = (start + huge - 1) & ~uintptr_t(huge - 1);
+    if (aligned > start) ::munmap(p, aligned - start);
+    if (const size_t tail = start + bytes + huge - (aligned + bytes)) ::munmap(reinterpret_cast<void*>(aligned + bytes), tail);
+    data_ = reinterpret_cast<float*>(aligned);
+    mapped_ = bytes;
+    advise_huge_pages(data_, bytes);
+}
+
+FreshFloats::~FreshFloats() {
+    if (data_) ::munmap(data_, mapped_);
+}
+
+Framebuffer::Framebuffer(int width, int height, int tile_size)
+    : width_(width), height_(height), tile_(tile_size), color_(checked_pixels(width, height) * 4),
+      depth_(checked_pixels(width, height)) {
     if (tile_size < 4 || tile_size % 4 || tile_size > 1024)
         throw Error("tile size " + std::to_string(tile_size) + ": use a multiple of 4 from 4 to 1024");
     tiles_x_ = (width + tile_ - 1) / tile_;
     tiles_y_ = (height + tile_ - 1) / tile_;
-    // Huge pages: ~40 MB at 1920x1080, whose rows would otherwise each take a TLB entry too.
-    reserve_huge(color_, size_t(width) * height * 4);
-    reserve_huge(depth_, size_t(width) * height);
-    color_.assign(size_t(width) * height * 4, 0.0f);
-    depth_.assign(size_t(width) * height, 1.0f);
+    // Fresh memory reads as zeros, the initial clear colour, so the colour is never written where
+    // nothing draws (32 MB of a 1920x1080 frame); depth starts at 1.
+    std::fill(depth_.data(), depth_.data() + depth_.size(), 1.0f);
     pending_.assign(tiles(), 0);
     clean_.assign(tiles(), 3);  // zeros and depth 1 are the initial clear values
 }

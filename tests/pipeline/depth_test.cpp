@@ -55,7 +55,7 @@ std::array<SkipRun, 2> render_skipping(const std::vector<V>& tris, pipeline::Dep
         c.depth_test(true);
         c.depth_func(f);
         draw(c, tris);
-        run[skip] = {c.framebuffer().color(), c.framebuffer().depth(), c.stats()};
+        run[skip] = {copy_of(c.framebuffer().color()), copy_of(c.framebuffer().depth()), c.stats()};
     }
     return run;
 }
@@ -239,8 +239,8 @@ TEST_F(Depth, NarrowBoxesOfFarReachingSliversCoverLikeBlocks) {
         c.depth_test(true);
         c.clear(true, true);
         draw(c, tris);
-        color[v] = c.framebuffer().color();
-        depth[v] = c.framebuffer().depth();
+        color[v] = copy_of(c.framebuffer().color());
+        depth[v] = copy_of(c.framebuffer().depth());
         if (v == 0) covered = c.stats().fragments_covered;
     }
     EXPECT_GT(covered, 2000u);

@@ -90,8 +90,8 @@ TEST(Framebuffer, TileBuffersAndDirectDrawsAgree) {
             draw(ctx, first);
             draw(ctx, second);
         }
-        color[v] = ctx.framebuffer().color();
-        depth[v] = ctx.framebuffer().depth();
+        color[v] = copy_of(ctx.framebuffer().color());
+        depth[v] = copy_of(ctx.framebuffer().depth());
     }
     size_t cleared = 0, far = 0;
     for (size_t i = 0; i < depth[0].size(); ++i) {

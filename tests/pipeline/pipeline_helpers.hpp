@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <span>
 #include <vector>
 
 #include <smash/pipeline/pipeline.hpp>
@@ -96,9 +97,12 @@ inline pipeline::Context make_context(int w, int h, int threads = 1, int tile = 
     return pipeline::Context(o);
 }
 
-inline bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+inline bool same_bits(std::span<const float> a, std::span<const float> b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
+
+// A copy of a framebuffer's colour or depth (Framebuffer::color() is a view of its memory).
+inline std::vector<float> copy_of(std::span<const float> pixels) { return {pixels.begin(), pixels.end()}; }
 
 // Alpha > 0 per pixel, row 0 at the bottom.
 inline std::vector<uint8_t> coverage(pipeline::Context& ctx) {

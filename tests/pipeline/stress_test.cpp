@@ -324,7 +324,7 @@ TEST(StressDenormals, DenormalLightAndNormals) {
     SphereFixture ref;
     ref.scene.attrs.light_color = glm::vec3(1, 1, 1);
     const Scan r = ref.render();
-    const std::vector<float> rc = ref.ctx.framebuffer().color();
+    const std::vector<float> rc = copy_of(ref.ctx.framebuffer().color());
 
     SphereFixture f;
     f.scene.attrs.light_color = glm::vec3(1e-40f, 1e-40f, 1e-40f);
@@ -366,7 +366,7 @@ TEST(StressDenormals, DenormalLightAndNormals) {
 TEST(StressScale, SphereAtLargeAndSmallScale) {
     SphereFixture ref;
     const Scan r = ref.render();
-    const std::vector<float> rc = ref.ctx.framebuffer().color();
+    const std::vector<float> rc = copy_of(ref.ctx.framebuffer().color());
     for (float s : {1e6f, 1e-6f}) {
         SphereFixture f;
         for (size_t k = 0; k < f.scene.mesh.vertex_count(); ++k)

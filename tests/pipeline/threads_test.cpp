@@ -30,7 +30,7 @@ TEST(Threads, SphereFramesAreBitIdenticalForAnyThreadCount) {
         for (int repeat = 0; repeat < 2; ++repeat) {
             ctx.reset_stats();
             scene.frame(ctx);
-            frames.push_back({ctx.framebuffer().color(), ctx.framebuffer().depth(), ctx.stats()});
+            frames.push_back({copy_of(ctx.framebuffer().color()), copy_of(ctx.framebuffer().depth()), ctx.stats()});
         }
     }
     size_t lit = 0;
@@ -63,7 +63,7 @@ TEST(Threads, OverlappingTrianglesInSubmissionOrderForAnyThreadCount) {
             ctx.depth_test(true);
             ctx.depth_func(f);
             draw(ctx, verts);
-            colors.push_back(ctx.framebuffer().color());
+            colors.push_back(copy_of(ctx.framebuffer().color()));
         }
     }
     EXPECT_FALSE(same_bits(colors[0], colors[1]));  // depth function matters in this scene
@@ -79,7 +79,7 @@ TEST(Threads, PackedFragmentsGiveTheSamePictureAsWholeBlocks) {
         Context ctx(o);
         scene.bind(ctx);
         scene.frame(ctx);
-        frames.push_back({ctx.framebuffer().color(), ctx.framebuffer().depth(), ctx.stats()});
+        frames.push_back({copy_of(ctx.framebuffer().color()), copy_of(ctx.framebuffer().depth()), ctx.stats()});
     }
     EXPECT_TRUE(same_bits(frames[0].color, frames[1].color));
     EXPECT_TRUE(same_bits(frames[0].depth, frames[1].depth));

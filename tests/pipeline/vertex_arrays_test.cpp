@@ -43,7 +43,7 @@ TEST_F(VertexArrays, IndicesPastTheArraysAreRefusedNamingTheDrawPositionAndLengt
     arrays(3);
     const uint32_t good[] = {2, 0, 1}, bad[] = {0, 1, 5};
     ctx.draw_elements(Primitive::Triangles, 3, good);
-    const std::vector<float> drawn = ctx.framebuffer().color();
+    const std::vector<float> drawn = copy_of(ctx.framebuffer().color());
     const uint64_t draws = ctx.stats().draws, shaded = ctx.stats().vertices_shaded;
     ctx.clear(true, true);
     const std::string e = error([&] { ctx.draw_elements(Primitive::Triangles, 3, bad); });

@@ -4,9 +4,32 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace smash::pipeline {
+
+// Floats in fresh anonymous memory, 2 MiB-aligned and advised for huge pages: zero until written,
+// and nothing is touched when it is made (a 1920x1080 frame's 40 MB would otherwise cost its first
+// frame thousands of page faults before a pixel is drawn).
+class FreshFloats {
+public:
+    explicit FreshFloats(size_t n);
+    ~FreshFloats();
+    FreshFloats(FreshFloats&& o) noexcept : data_(o.data_), size_(o.size_), mapped_(o.mapped_) {
+        o.data_ = nullptr, o.size_ = o.mapped_ = 0;
+    }
+    FreshFloats& operator=(FreshFloats&&) = delete;
+    FreshFloats(const FreshFloats&) = delete;
+    FreshFloats& operator=(const FreshFloats&) = delete;
+    float* data() { return data_; }
+    const float* data() const { return data_; }
+    size_t size() const { return size_; }
+
+private:
+    float* data_ = nullptr;
+    size_t size_ = 0, mapped_ = 0;
+};
 
 class Framebuffer {
 public:
@@ -20,12 +43,12 @@ public:
     int tiles() const { return tiles_x_ * tiles_y_; }
 
     // Pixel (x, y): 4 floats of colour, 1 of depth. Row-major from the bottom row.
-    float* color(int x, int y) { return &color_[4 * (size_t(y) * width_ + x)]; }
-    const float* color(int x, int y) const { return &color_[4 * (size_t(y) * width_ + x)]; }
-    float* depth(int x, int y) { return &depth_[size_t(y) * width_ + x]; }
-    const float* depth(int x, int y) const { return &depth_[size_t(y) * width_ + x]; }
-    const std::vector<float>& color() const { return color_; }
-    const std::vector<float>& depth() const { return depth_; }
+    float* color(int x, int y) { return color_.data() + 4 * (size_t(y) * width_ + x); }
+    const float* color(int x, int y) const { return color_.data() + 4 * (size_t(y) * width_ + x); }
+    float* depth(int x, int y) { return depth_.data() + size_t(y) * width_ + x; }
+    const float* depth(int x, int y) const { return depth_.data() + size_t(y) * width_ + x; }
+    std::span<const float> color() const { return {color_.data(), color_.size()}; }
+    std::span<const float> depth() const { return {depth_.data(), depth_.size()}; }
 
     // Clears are deferred: clear() marks the tiles, and a tile is filled when the rasterizer
     // first visits it or when resolve_tile() runs (read-back). A tile that still holds the clear
@@ -53,7 +76,7 @@ private:
     void fill_clear(const Rect& r, uint8_t bits, float* rgba, size_t rgba_stride, float* z, size_t z_stride) const;
 
     int width_, height_, tile_, tiles_x_, tiles_y_;
-    std::vector<float> color_, depth_;
+    FreshFloats color_, depth_;
     std::vector<uint8_t> pending_;  // bit 0: colour, bit 1: depth
     std::vector<uint8_t> clean_;    // the same bits: the tile holds the current clear values
     float clear_rgba_[4] = {0, 0, 0, 0};
