@@ -26,7 +26,8 @@ smash_benchmark(texture_throughput)
 smash_benchmark(roofline)
 # The peak-FLOP loop must use the host's widest FMA, as the kernels do.
 target_compile_options(roofline PRIVATE -O3 -march=native)
-# PEER_SCENE.md: smash against Mesa's llvmpipe (the llvmpipe side only where OSMesa is installed).
+# The peer scene (docs/peer-scene.md): smash against Mesa's llvmpipe (the llvmpipe side only where
+# OSMesa is installed).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/peer/CMakeLists.txt)
   add_subdirectory(peer)
 endif()

@@ -3,7 +3,7 @@
 // SIMD width the host runs (4, 8, 16 lanes: the widths lower some ops differently), and the worst
 // absolute error, over the op's domain (2^20 samples by default, `--samples N` for more: random
 // bit patterns over the whole domain, random values spread over its binades, and its edges),
-// beside PRECISION.md's bound and the worst error as a fraction of it, and the throughput of a
+// beside docs/precision.md's bound and the worst error as a fraction of it, and the throughput of a
 // one-op kernel at the host's width in ns per element, with the accurate/fast time ratio. One table, so that error and speed read side by side;
 // timing uses a plain clock (best of several runs) rather than Google Benchmark, whose output would
 // split the table.
@@ -83,7 +83,7 @@ private:
 // ---- The rows: an op on one domain, with both tiers' bounds. ----
 
 struct Bound {
-    const char* text;                                    // as PRECISION.md states it
+    const char* text;                                    // as docs/precision.md states it
     std::function<double(const float*, double)> allowed;  // |error| allowed for (operands, reference)
 };
 
@@ -497,7 +497,7 @@ int main(int argc, char** argv) {
                 samples, timed_lanes, width);
     std::printf("max ulp: |got - ref| / ulp(float(ref)) per width (2^-149 for results near 0, so absolute-bounded "
                 "ops show large values);\nmax abs, of bound: over all widths; of bound: worst error / allowed error "
-                "(<= 1 meets PRECISION.md); speedup: accurate ns / fast ns\n\n");
+                "(<= 1 meets docs/precision.md); speedup: accurate ns / fast ns\n\n");
     std::printf("%-10s %-31s %-9s %-34s", "op", "domain", "tier", "bound");
     for (int w : widths()) std::printf(" %9s", ("ulp w" + std::to_string(w)).c_str());
     std::printf(" %10s %8s %8s  %7s\n", "max abs", "of bound", "ns/elem", "speedup");

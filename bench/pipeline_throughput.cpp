@@ -1,4 +1,4 @@
-// How fast does the packet pipeline render the peer scene (PEER_SCENE.md's sphere, 1920x1080,
+// How fast does the packet pipeline render the peer scene (docs/peer-scene.md's sphere, 1920x1080,
 // the paper's Phong vertex shader and an untextured Phong fragment shader), on 1 and 2 threads?
 // Prints vertices/s, triangles/s and shaded fragments/s, the median time per frame over at
 // least 20 frames after warm-up, the skipped work, and the 2-thread speedup (target >= 1.8x).
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
         return 0;
     }
     constexpr int frames = 25;
-    std::printf("pipeline_throughput: PEER_SCENE.md sphere (%zu vertices, %zu triangles), %dx%d, median of %d frames "
+    std::printf("pipeline_throughput: docs/peer-scene.md sphere (%zu vertices, %zu triangles), %dx%d, median of %d frames "
                 "after 3 warm-up frames\n",
                 scene.mesh.vertex_count(), scene.mesh.indices.size() / 3, width, height, frames);
     const Result one = measure(scene, 1, frames);

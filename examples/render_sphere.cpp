@@ -1,4 +1,4 @@
-// smash-render-sphere [out.exr] [width height] [threads]: the PEER_SCENE.md sphere with the paper's
+// smash-render-sphere [out.exr] [width height] [threads]: the docs/peer-scene.md sphere with the paper's
 // Phong vertex shader and an untextured Phong fragment shader, rendered by the packet pipeline
 // to an OpenEXR file (default out/sphere.exr, 1920x1080, all hardware threads).
 // smash-render-sphere --version prints the version.

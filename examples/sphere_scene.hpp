@@ -1,4 +1,4 @@
-// The peer-comparison sphere (PEER_SCENE.md) for smash's pipeline: the UV-sphere mesh, the
+// The peer-comparison sphere (docs/peer-scene.md) for smash's pipeline: the UV-sphere mesh, the
 // camera and light, the paper's Phong vertex shader and an untextured Phong fragment shader.
 // Shared by smash-render-sphere, bench/pipeline_throughput and the pipeline tests.
 #pragma once
@@ -16,7 +16,7 @@
 namespace smash::examples {
 
 // Interleaved position(3), normal(3), uv(2) floats per vertex, and uint32 triangle indices, in
-// PEER_SCENE.md's order (100,000 triangles for 201 stacks and 250 slices).
+// docs/peer-scene.md's order (100,000 triangles for 201 stacks and 250 slices).
 struct SphereMesh {
     std::vector<float> vertices;
     std::vector<uint32_t> indices;
@@ -46,7 +46,7 @@ inline SphereMesh make_sphere(int stacks = 201, int slices = 250, float r = 0.75
 }
 
 // The Phong fragment shader of section 5.2 without textures: kd and ks are constant attributes,
-// the exponent is 40 and the cosine is clamped at 0 (PEER_SCENE.md's note).
+// the exponent is 40 and the cosine is clamped at 0 (docs/peer-scene.md's note).
 inline SmShader phong_untextured_fragment_shader(const SmAttributeColor3f& kd, const SmAttributeColor3f& ks) {
     SmShader phong1 = SmBeginShader(1, "phong1_untextured"); {
         SmInputVector3f hv;      // half-vector (VCS)
@@ -71,7 +71,7 @@ inline SmShader phong_untextured_fragment_shader(const SmAttributeColor3f& kd, c
 // Attributes, shaders and mesh of the scene; bind() loads them into a context.
 struct SphereScene {
     PhongAttributes attrs;
-    // The mean colours of PEER_SCENE.md's kd checker and ks stripes.
+    // The mean colours of docs/peer-scene.md's kd checker and ks stripes.
     SmAttributeColor3f kd{"kd"}, ks{"ks"};
     SmShader vertex_shader, fragment_shader;
     SphereMesh mesh;

@@ -67,7 +67,7 @@ Registry& registry() {
 }
 
 // Level k+1 is the box average of level k (2 texels per axis; a size-1 axis stays 1; an odd
-// size drops its last texel), as PEER_SCENE.md's textures require.
+// size drops its last texel), as docs/peer-scene.md's textures require.
 // The texels of a MIP chain as build_levels makes it (level 0 alone without MIP maps).
 size_t chain_texels(ir::TextureKind kind, int w, int h, int z, bool mipmapped) {
     const bool cube = kind == ir::TextureKind::Cube;

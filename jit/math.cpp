@@ -541,7 +541,7 @@ Value* MathLowering::mul_add(Value* a, Value* b, Value* c) {
 // pow = exp2(y log2|x|) with the fast log2 and exp2, then C99's special values:
 // - t = y log2|x| carries log2's relative error (< 2^-23 with its rounding) and the product's (2^-24),
 //   which exp2 turns into a relative error of ln 2 |dt|: about 1.5 |t| ULP on top of exp2's 1 ULP
-//   (PRECISION.md: "as exp2(y log2 x)"). Measured over 50M random (x, y) with |t| < 128:
+//   (docs/precision.md: "as exp2(y log2 x)"). Measured over 50M random (x, y) with |t| < 128:
 //   <= 1.85 (1 + |t|) ULP, e.g. 6 ULP for |t| < 4, 213 ULP (1.3e-5 relative) for |t| near 128.
 // - |x| = 0 and inf give log2 = -inf and inf, so 0^y and inf^y fall out of exp2(+-inf) = inf and 0;
 //   so do |x| < 1 or > 1 with y = +-inf. |x| = 1 forces t = 0 (1^y = 1 for any y, (-1)^+-inf = 1;

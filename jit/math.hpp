@@ -56,7 +56,7 @@ public:
     void cross(const llvm::Value* const* a, const llvm::Value* const* b, llvm::Value** out);
 
     // log2 for texture LOD: the fast tier's inline log2 where the target has FMA, whatever the
-    // tier (within 1 ULP: far finer than the 8 LOD-fraction bits PRECISION.md asks), else SLEEF's.
+    // tier (within 1 ULP: far finer than the 8 LOD-fraction bits docs/precision.md asks), else SLEEF's.
     llvm::Value* lod_log2(llvm::Value* x);
     // a * b + c: one FMA where the target has it (rounded once), else a multiply and an add.
     llvm::Value* mul_add(llvm::Value* a, llvm::Value* b, llvm::Value* c);

@@ -1,6 +1,6 @@
-# The peer comparison of PEER_SCENE.md. The scene and the double-precision reference are always
-# built (smash's side of the comparison uses them); the llvmpipe renderer and peer_llvmpipe only
-# where OSMesa is installed.
+# The peer comparison (docs/peer-scene.md). The scene and the double-precision reference are
+# always built (smash's side of the comparison uses them); the llvmpipe renderer and
+# peer_llvmpipe only where OSMesa is installed.
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 

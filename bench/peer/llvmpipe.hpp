@@ -1,5 +1,5 @@
 // The peer scene rendered by Mesa's llvmpipe through OSMesa (GL 3.3 core, the GLSL of
-// PEER_SCENE.md), timed per frame. Built only where OSMesa is installed.
+// docs/peer-scene.md), timed per frame. Built only where OSMesa is installed.
 #pragma once
 
 #include <chrono>

@@ -1,4 +1,4 @@
-// peer_llvmpipe: renders PEER_SCENE.md's phong and marble frames with Mesa's llvmpipe at 1 and 2
+// peer_llvmpipe: renders docs/peer-scene.md's phong and marble frames with Mesa's llvmpipe at 1 and 2
 // threads, prints ms per frame, first-frame time, shaded fragments per second and the difference
 // from the double-precision reference, and checks the scene's fragment and pixel counts.
 //
@@ -32,7 +32,7 @@ namespace {
 
 constexpr Shading shadings[] = {Shading::phong, Shading::marble};
 // glibc's malloc returns llvmpipe's ~30 MB of per-draw memory to the kernel at the end of every
-// frame and faults it in again on the next; page faults are slow on these machines (PEER_SCENE.md),
+// frame and faults it in again on the next; page faults are slow on these machines (docs/peer-scene.md),
 // which doubles llvmpipe's frame time. With this threshold freed memory stays mapped.
 constexpr const char* no_trim = "glibc.malloc.trim_threshold=4294967295";
 
@@ -165,7 +165,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int run(const Options& o) {
     const PeerScene scene = make_peer_scene();
-    std::printf("peer scene (PEER_SCENE.md): %dx%d, %d vertices, %d triangles\n", scene.width, scene.height,
+    std::printf("peer scene (docs/peer-scene.md): %dx%d, %d vertices, %d triangles\n", scene.width, scene.height,
                 scene.vertex_count(), scene.triangle_count());
 
     auto t0 = std::chrono::steady_clock::now();
@@ -244,12 +244,12 @@ int run(const Options& o) {
         "its shaders there); Mfrag/s: samples passed / median frame time; PSNR (peak = the reference's largest "
         "value), RMSE and max abs over the RGB of pixels both cover; cov diff: pixels covered by one image only\n");
     std::printf(
-        "for scale (PEER_SCENE.md, issue 7): llvmpipe 51 / 28-37 ms (phong, 1 / 2 threads) and 109 / 58-68 ms "
+        "for scale (docs/peer-scene.md): llvmpipe 51 / 28-37 ms (phong, 1 / 2 threads) and 109 / 58-68 ms "
         "(marble); vs a double reference with exact LOD, phong 77.7 dB with RMSE 9.2e-5, marble RMSE 2.9e-4\n");
     if (!all_ok)
         std::printf(
             "FAILED: a child process failed, or llvmpipe's thread count or its counts differ from "
-            "PEER_SCENE.md's (533,904 samples passed, 355,936 covered pixels)\n");
+            "docs/peer-scene.md's (533,904 samples passed, 355,936 covered pixels)\n");
     return all_ok ? 0 : 1;
 }
 

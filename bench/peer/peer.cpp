@@ -1,4 +1,4 @@
-// peer: renders PEER_SCENE.md's phong and marble frames with smash at 1 and 2 threads, in both
+// peer: renders docs/peer-scene.md's phong and marble frames with smash at 1 and 2 threads, in both
 // precision tiers, and prints ms per frame, first-frame time, shaded fragments per second, the
 // pipeline's counts and the difference from the double-precision reference. Then, when
 // peer_llvmpipe was built beside it, runs it (a separate process: llvmpipe brings its own LLVM),
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
         // Compiles measured from scratch, never from the disk cache (bench/startup measures that).
         smash::jit::set_cache_options({false, "", 0});
         const PeerScene scene = make_peer_scene();
-        std::printf("peer scene (PEER_SCENE.md): %dx%d, %d vertices, %d triangles\n", scene.width, scene.height,
+        std::printf("peer scene (docs/peer-scene.md): %dx%d, %d vertices, %d triangles\n", scene.width, scene.height,
                     scene.vertex_count(), scene.triangle_count());
         if (!o.dump.empty()) mkdir(o.dump.c_str(), 0755);
 

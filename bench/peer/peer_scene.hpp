@@ -1,4 +1,4 @@
-// The peer-comparison scene of ../shared/PEER_SCENE.md as plain data: mesh, camera, light,
+// The peer-comparison scene of docs/peer-scene.md as plain data: mesh, camera, light,
 // textures (all mip levels), marble tables and the GLSL sources, shared by every renderer that
 // draws it (llvmpipe, the double-precision reference and smash). It draws nothing itself.
 #pragma once
@@ -29,7 +29,7 @@ struct PeerScene {
     int width = 1920, height = 1080;
 
     // Interleaved float position(3), normal(3), uv(2) per vertex (50,702 vertices) and the
-    // triangle list in PEER_SCENE.md's order (300,000 indices).
+    // triangle list in docs/peer-scene.md's order (300,000 indices).
     static constexpr int floats_per_vertex = 8;
     std::vector<float> vertices;
     std::vector<uint32_t> indices;
@@ -53,7 +53,7 @@ struct PeerScene {
     double marble_scale = 4.0;
     int turbulence_octaves = 4;
 
-    // Reference counts from PEER_SCENE.md at 1920x1080.
+    // Reference counts from docs/peer-scene.md at 1920x1080.
     static constexpr int64_t expected_covered_pixels = 355936;
     static constexpr int64_t expected_depth_passes = 533904;  // early depth test, this draw order
 };
@@ -65,7 +65,7 @@ PeerScene make_peer_scene(int width = 1920, int height = 1080);
 extern const int perlin_permutation[256];
 
 // GLSL 3.30 core sources: the common vertex shader and the two fragment shaders, word for word
-// the programs of PEER_SCENE.md (the marble one with the noise function and permutation table).
+// the programs of docs/peer-scene.md (the marble one with the noise function and permutation table).
 std::string glsl_vertex_shader();
 std::string glsl_fragment_shader(Shading s);
 

@@ -34,7 +34,7 @@ double edge(dvec2 a, dvec2 b, double px, double py) {
     return swap ? -e : e;
 }
 
-// PRECISION.md's rasterisation rule: coverage (and so which triangle a pixel shows) from the
+// docs/precision.md's rasterisation rule: coverage (and so which triangle a pixel shows) from the
 // vertices snapped to 8 sub-pixel bits, as GL implementations do; smash and llvmpipe both follow
 // it. Without it, a pixel centre within 1/512 pixel of a silhouette goes to another sliver
 // triangle, whose texture LOD is far off: a few dozen such pixels made most of the phong frame's

@@ -18,7 +18,7 @@ struct ReferenceCounts {
 };
 
 // GL conventions throughout: pixel centres at (x + 0.5, y + 0.5), exact coverage from edge
-// functions of the vertices snapped to 8 sub-pixel bits (PRECISION.md's rasterisation rule, as
+// functions of the vertices snapped to 8 sub-pixel bits (docs/precision.md's rasterisation rule, as
 // GL implementations) evaluated in double with the top-left rule on ties, barycentrics of the
 // exact projected vertices, perspective-correct
 // interpolation, depth GL_LESS in submission order, no culling. The vertex and fragment shaders

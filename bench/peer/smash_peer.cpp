@@ -47,7 +47,7 @@ struct SmashRenderer::Impl {
     SmTexture1D<3> ks_tab{"peer_ks_tab", table_sampler()};
     int captures = 0;
 
-    // PEER_SCENE.md's vertex shader. Outputs (= fragment inputs, in order): nv, hv, ec, uv, xm.
+    // docs/peer-scene.md's vertex shader. Outputs (= fragment inputs, in order): nv, hv, ec, uv, xm.
     SmShader vertex_shader(const std::string& name) {
         SmShader vs = SmBeginShader(0, name.c_str()); {
             SmInputTexCoord2f ui;  // uv_in

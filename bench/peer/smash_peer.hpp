@@ -1,4 +1,4 @@
-// smash's side of the peer comparison (PEER_SCENE.md): the scene's vertex shader and its phong and
+// smash's side of the peer comparison (docs/peer-scene.md): the scene's vertex shader and its phong and
 // marble fragment shaders written in smash's DSL, drawn through smash::pipeline::Context with
 // vertex arrays, timed per frame. Also a PFM reader for images another renderer dumped.
 #pragma once

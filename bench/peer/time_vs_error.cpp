@@ -1,4 +1,4 @@
-// time_vs_error: for PEER_SCENE.md's phong and marble frames, frame time against error vs the
+// time_vs_error: for docs/peer-scene.md's phong and marble frames, frame time against error vs the
 // double-precision reference, for smash's accurate and fast tiers (at the given thread counts)
 // and, when peer_llvmpipe was built beside it, llvmpipe (run as a child process: it brings its
 // own LLVM). Writes DIR/time_vs_error.csv and prints the table; plot_time_vs_error.py draws the
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
         smash::jit::set_cache_options({false, "", 0});
         make_dirs(o.out);
         const PeerScene scene = make_peer_scene();
-        std::printf("peer scene (PEER_SCENE.md): %dx%d, %d vertices, %d triangles; %d warm-up + %d timed frames "
+        std::printf("peer scene (docs/peer-scene.md): %dx%d, %d vertices, %d triangles; %d warm-up + %d timed frames "
                     "per point\n",
                     scene.width, scene.height, scene.vertex_count(), scene.triangle_count(), o.warmup, o.frames);
 

@@ -1,4 +1,4 @@
-// The PEER_SCENE.md sphere shared by the `phong` and `marble` scenes: 201x250 UV sphere of
+// The docs/peer-scene.md sphere shared by the `phong` and `marble` scenes: 201x250 UV sphere of
 // radius 0.75 at the origin, light at (2,2,2) in eye space with colour (10,10,10), depth test
 // GL_LESS, no culling, cleared to (0,0,0,0) and depth 1. The model turns by t radians about y.
 #pragma once

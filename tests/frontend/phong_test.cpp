@@ -92,7 +92,7 @@ TEST(PhongVertexShader, KernelMatchesInterpreterAtEveryWidth) {
             ir::Interpreter oracle(phong0.program());
             const size_t outputs = phong0.program().outputs.size();
             std::vector<double> ref(oracle.output_components());
-            // Whole-shader bound: every output is a short chain of ops meeting PRECISION.md, so
+            // Whole-shader bound: every output is a short chain of ops meeting docs/precision.md, so
             // its error stays within 2^-17 (accurate) of the output's range over the batch (the
             // largest |component| seen). Per packet, cancellation (a dot product near 0 at
             // grazing light) makes relative error meaningless, hence the range.

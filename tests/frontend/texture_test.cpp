@@ -306,7 +306,7 @@ TEST(Noise, MatchesPerlinsReference) {
         for (size_t l = 0; l < a.size(); ++l)  // every fourth point near lattice planes: tiny fractions
             a[l] = l % 4 == 3 ? static_cast<float>(lattice(rng)) + near(rng) : d(rng);
     in[0][0] = 3.14f, in[1][0] = 42.0f, in[2][0] = 7.0f;
-    const auto out = run(s, in, 0x1p-20);  // PRECISION.md: 2^-20 absolute
+    const auto out = run(s, in, 0x1p-20);  // docs/precision.md: 2^-20 absolute
     double lo = 1, hi = -1;
     for (size_t l = 0; l < in[0].size(); ++l) {
         ASSERT_LE(std::abs(out[2][l]), 1.0f);

@@ -1,5 +1,5 @@
 // The fuzzer's oracle bounds, op by op: beside each double-precision reference value (bit for bit
-// the interpreter's), how far a correct float kernel's value may lie from it, from PRECISION.md's
+// the interpreter's), how far a correct float kernel's value may lie from it, from docs/precision.md's
 // per-op bounds. fuzz_shadow.hpp propagates them through a program. Header-only, no gtest.
 //
 // Why bounds and not a fixed tolerance: the interpreter keeps every intermediate in double, the
@@ -10,7 +10,7 @@
 //   Special  r is +-inf or NaN and the kernel must give the same infinity or a NaN;
 //   Unknown  nothing is promised (an op's argument range admits NaN, overflow, a pole ...).
 // Each rule is a worst case over the operand intervals [r - e, r + e] (a mean-value or interval
-// bound, not first order), plus the op's rounding from PRECISION.md for the program's tier, plus
+// bound, not first order), plus the op's rounding from docs/precision.md for the program's tier, plus
 // 2^-50 |r| for the interpreter's own double rounding; values that could reach 2^127 go Unknown
 // because float overflows where double does not. Bools are certain (Num, e = 0) or Unknown: a
 // comparison is certain when its operands' intervals are separated or both are exact.
@@ -19,9 +19,9 @@
 // comparing integer-valued counters and inputs against constants far apart, so almost every lane
 // is judged, and a divergence on a certain decision is a real bug, never rounding.
 //
-// Assumption: kernels evaluate each op as written (no reassociation across ops). PRECISION.md
-// allows reassociation in the fast tier, but math.cpp sets no fast-math flags; if that changes, the
-// fast tier's add/mul rules must become order-independent (u * sum of |terms| per chain).
+// Assumption: kernels evaluate each op as written (no reassociation across ops): math.cpp sets no
+// fast-math flags in either tier (docs/precision.md); if that changes, the fast tier's add/mul
+// rules must become order-independent (u * sum of |terms| per chain).
 #pragma once
 
 #include <algorithm>

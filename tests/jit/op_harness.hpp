@@ -1,6 +1,6 @@
 // Test harness for the JIT op suites: small programs built with ir::Builder, run as SoA kernels at
 // one width and tier, and judged lane by lane against the double-precision interpreter under the
-// bounds of PRECISION.md. Header-only: every *_test.cpp in tests/jit includes it.
+// bounds of docs/precision.md. Header-only: every *_test.cpp in tests/jit includes it.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -201,7 +201,7 @@ private:
 };
 
 // Special and boundary values every op meets: signed zeros, infinities, NaN, denormals, the edges of
-// the normal range, huge and tiny magnitudes, and the arguments of PRECISION.md's stress cases.
+// the normal range, huge and tiny magnitudes, and the arguments of docs/precision.md's stress cases.
 inline std::vector<float> edge_values() {
     return {0.0f,    -0.0f,   inf_f,   -inf_f,  nan_f,   1e-40f,  -1e-40f, 0x1p-149f, -0x1p-149f, 0x1p-126f,
             -0x1p-126f, 1e-30f, -1e-30f, 1e30f,  -1e30f,  max_f,   -max_f,  1.0f,      -1.0f,      0.5f,

@@ -1,5 +1,5 @@
 // The fast tier's own math (jit/math.cpp: exp, exp2, log, log2, pow, sin, cos, rsqrt, normalize)
-// against the interpreter: PRECISION.md's fast bound on >= 10,000 random operands plus the edges of
+// against the interpreter: docs/precision.md's fast bound on >= 10,000 random operands plus the edges of
 // each range reduction, the tighter accuracy math.cpp documents (a regression guard), the results
 // the reductions make exact, C99's pow special values in both tiers, and bit-for-bit agreement of
 // the AVX-512 (width 16) and generic (widths 4, 8) paths.
@@ -41,7 +41,7 @@ void check_exact(Op op, const Config& c, const std::vector<std::vector<float>>& 
 
 // ---- exp, exp2 ----
 
-// PRECISION.md: <= 3 + 2|x| ULP.
+// docs/precision.md: <= 3 + 2|x| ULP.
 BoundFn exp_fast_bound() {
     return [](const float* a, int, double) { return within_ulps(3 + 2 * std::fabs(a[0])); };
 }
@@ -94,7 +94,7 @@ TEST_P(JitFast, Exp) {
 
 // ---- log, log2 ----
 
-// PRECISION.md: < 2^-21 absolute on [0.5, 2], <= 3 ULP outside.
+// docs/precision.md: < 2^-21 absolute on [0.5, 2], <= 3 ULP outside.
 BoundFn log_fast_bound() {
     return [](const float* a, int, double) {
         return a[0] >= 0.5f && a[0] <= 2.0f ? within_abs(0x1p-21) : within_ulps(3);
@@ -153,7 +153,7 @@ TEST_P(JitFast, Log2) {
 
 // ---- pow ----
 
-// PRECISION.md: "as exp2(y log2 x)" with the fast log2 and exp2 (the model of ops_math_test.cpp).
+// docs/precision.md: "as exp2(y log2 x)" with the fast log2 and exp2 (the model of ops_math_test.cpp).
 // math.cpp's measured figure is tighter: <= 1.85 (1 + |t|) ULP with t = y log2|x|.
 BoundFn pow_fast_bound(bool documented) {
     return [=](const float* a, int, double) {
@@ -200,7 +200,7 @@ TEST_P(JitFast, Pow) {
     if (own_polynomials()) check_program(elementwise_program(Op::Pow), config(), lanes, pow_fast_bound(true));
 }
 
-// C99's special values of pow (F.9.4.4) and PRECISION.md's stress case 3, in both tiers: every pair
+// C99's special values of pow (F.9.4.4) and docs/precision.md's stress case 3, in both tiers: every pair
 // of special bases and exponents against the interpreter (C's pow), bit-exact wherever the result is
 // 0, +-inf, NaN or +-1, or a power of two from a base +-2 or +-0.5 and an integer exponent; within
 // the tier's bound elsewhere. Odd integers at 2^24 - 1 and even ones at 2^24 and 1e30 check the
@@ -226,13 +226,13 @@ TEST_P(JitPowSpecial, C99Table) {
         if (std::isnan(r) || r == 0 || std::isinf(r) || std::fabs(r) == 1 || power_of_two) return exact();
         return fast ? tier_bound(a, c, ref) : within_ulps(1);
     });
-    // PRECISION.md stress case 3, spelled out.
+    // docs/precision.md stress case 3, spelled out.
     check_exact(Op::Pow, config(), {{0, 0}, {0, -1}, {-2, 3}, {-2, 0.5f}, {1, inf_f}, {nan_f, 0}});
 }
 
 // ---- sin, cos ----
 
-// PRECISION.md: <= 2^-11 absolute on [-pi, pi], <= |x| 2^-12 outside; |result| <= 1.
+// docs/precision.md: <= 2^-11 absolute on [-pi, pi], <= |x| 2^-12 outside; |result| <= 1.
 BoundFn trig_fast_bound() {
     return [](const float* a, int, double) {
         const double x = std::fabs(a[0]);

@@ -1,5 +1,5 @@
 // JIT transcendental ops (exp, exp2, log, log2, pow, sin, cos) against the interpreter, at every
-// width and tier, under PRECISION.md's bounds.
+// width and tier, under docs/precision.md's bounds.
 #include <numbers>
 
 #include "op_harness.hpp"

@@ -44,7 +44,7 @@ ir::Program noise_program(int n) {
     return p;
 }
 
-// PRECISION.md: <= 2^-20 absolute accurate, <= 2^-11 fast, against the double-precision run of
+// docs/precision.md: <= 2^-20 absolute accurate, <= 2^-11 fast, against the double-precision run of
 // the same algorithm. The documented figures (frontend/texture.hpp) are tighter: 2^-23 accurate
 // (the corner dot products are rounded in float before the double interpolation: 1.44 * 2^-24
 // measured), 2^-18 fast (2.1e-6 measured).

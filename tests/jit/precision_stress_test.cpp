@@ -1,4 +1,4 @@
-// PRECISION.md's stress cases for single ops (1-12), each with its documented expected result, at
+// docs/precision.md's stress cases for single ops (1-12), each with its documented expected result, at
 // every width and tier. Kernels run without flush-to-zero (op.hpp): denormals are results too.
 #include <numbers>
 

@@ -1,4 +1,4 @@
-// Homogeneous clipping: triangles crossing the near plane and w = 0, and PRECISION.md case 16
+// Homogeneous clipping: triangles crossing the near plane and w = 0, and docs/precision.md case 16
 // (w = 1e-30, w = 0, |x| >= 3.4e34, NaN and infinite positions): no crash, no NaN, right pixels.
 #include <gtest/gtest.h>
 
@@ -84,7 +84,7 @@ TEST_F(Clip, TrianglesBehindTheEyeOrAtWZeroDrawNothing) {
     EXPECT_EQ(check_finite(ctx, 0, 1), 0u);
 }
 
-// PRECISION.md case 16.
+// docs/precision.md case 16.
 TEST_F(Clip, DegenerateHomogeneousPositionsNeitherCrashNorMakeNaN) {
     auto ctx = make_context(W, H, 2, 16);
     const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();

@@ -1,5 +1,5 @@
 // The rasterizer's coverage: exact against an independent inside test, watertight on meshes, and
-// PRECISION.md's stress cases 13-15 (large coordinates, centres on edges, snapping).
+// docs/precision.md's stress cases 13-15 (large coordinates, centres on edges, snapping).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -209,7 +209,7 @@ TEST_F(Raster, FanAroundAPixelCentreCoversItOnce) {
     EXPECT_EQ(ctx.stats().fragments_covered, covered);
 }
 
-// PRECISION.md case 13: a shared edge near x = 16383.996 and one between vertices at +-2^15.
+// docs/precision.md case 13: a shared edge near x = 16383.996 and one between vertices at +-2^15.
 TEST_F(Raster, SharedEdgesAtLargeCoordinatesCoverEachPixelOnce) {
     {
         // A framebuffer 16400 wide; the viewport is 32768 wide so that window coordinates map
@@ -232,7 +232,7 @@ TEST_F(Raster, SharedEdgesAtLargeCoordinatesCoverEachPixelOnce) {
     }
 }
 
-// PRECISION.md case 14: pixel centres exactly on a top edge and on a left edge, both windings.
+// docs/precision.md case 14: pixel centres exactly on a top edge and on a left edge, both windings.
 TEST_F(Raster, CentresOnTopAndLeftEdgesBelongToTheTriangle) {
     auto ctx = make_context(64, 64);
     // Right triangle with its top edge on row 40's centres and its left edge on column 10's.
@@ -262,7 +262,7 @@ TEST_F(Raster, CentresOnTopAndLeftEdgesBelongToTheTriangle) {
     }
 }
 
-// PRECISION.md case 15: vertices at k + 1/512 snap deterministically (round half to even), and
+// docs/precision.md case 15: vertices at k + 1/512 snap deterministically (round half to even), and
 // triangles that are zero-area after snapping produce nothing.
 TEST_F(Raster, HalfSubpixelVerticesSnapDeterministicallyAndDegenerateOnesVanish) {
     auto ctx = make_context(64, 64);

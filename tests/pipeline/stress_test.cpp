@@ -1,5 +1,5 @@
-// Numerical-stability stress tests through the whole pipeline (PRECISION.md's stress cases,
-// issue 7): each draws a small frame and asserts the documented behaviour: no NaN unless the
+// Numerical-stability stress tests through the whole pipeline (docs/precision.md's stress
+// cases): each draws a small frame and asserts the documented behaviour: no NaN unless the
 // input (or IEEE arithmetic on the input) makes one, no crash, no lost tile, coverage sane.
 #include <gtest/gtest.h>
 
@@ -135,7 +135,7 @@ struct SphereFixture {
 
 }  // namespace
 
-// normalize(0) = 0 (README, PRECISION.md): zero normals give black, not NaN.
+// normalize(0) = 0 (README, docs/precision.md): zero normals give black, not NaN.
 TEST(StressNormals, ZeroLengthNormalsGiveBlackNotNaN) {
     SphereFixture ref;
     const Scan r = ref.render();

@@ -12,7 +12,7 @@ namespace smash::ir {
 // - Elementwise. Float ops apply per component; their operands have equal types, except where
 //   an entry says otherwise. The frontend broadcasts scalars with Swizzle before an op.
 // - Precision. The interpreter evaluates every op in double precision from float operands: it
-//   is the oracle. Kernels meet the bounds in PRECISION.md for the program's tier.
+//   is the oracle. Kernels meet the bounds in docs/precision.md for the program's tier.
 // - Special values. IEEE 754 unless an entry says otherwise. Kernels run without
 //   flush-to-zero: denormal inputs and results are kept in both tiers.
 //

@@ -15,7 +15,7 @@ namespace smash::ir {
 using ValueId = uint32_t;
 inline constexpr ValueId no_value = 0xffffffffu;
 
-// How math ops are lowered (PRECISION.md): accurate meets the tight bounds, fast the looser ones.
+// How math ops are lowered (docs/precision.md): accurate meets the tight bounds, fast the looser ones.
 enum class Tier : uint8_t { Accurate, Fast };
 const char* to_string(Tier t);
 

@@ -1,4 +1,4 @@
-// Packets: the unit of traffic between the pipeline's units (ARCHITECTURE.md, "Packets"). A
+// Packets: the unit of traffic between the pipeline's units (docs/architecture.md, "Packets"). A
 // header word (type, length, depth counter, broadcast flag) and up to 255 payload words.
 #pragma once
 

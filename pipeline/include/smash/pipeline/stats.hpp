@@ -1,4 +1,4 @@
-// Counters of the work a draw did and the work it skipped (ARCHITECTURE.md, "Skip what the
+// Counters of the work a draw did and the work it skipped (docs/architecture.md, "Skip what the
 // scene does not need"): the C API's SmStats with a sum and a printer.
 #pragma once
 
