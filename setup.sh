@@ -52,6 +52,11 @@ build() {
 # pipeline suite on the baseline rasterizer), run with every report
 # fatal. The examples and benchmarks are left out: they add build time, not code the suites do not
 # already run. The fuzzer runs 500 of its 2 000 programs (about 7x slower sanitized).
+# intercept_tls_get_addr=0: GCC 12's sanitizer runtime takes a dynamic TLS block whose start lies
+# 16 bytes past a 4 KiB boundary for a pre-2.25 glibc header and reads its "size" from the words
+# before it; LeakSanitizer's tracer then dies at exit ("Tracer caught signal 11", no leak reported).
+# The JIT's LLVM backend is dlopen'ed and has thread_locals, so its blocks are dynamic: 3 of 577
+# sanitized tests hit it in one run. Fixed upstream after GCC 13 / LLVM 16.
 sanitized_suites() {
   local dir=$1 sanitize=$2 labels=$3
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSMASH_SANITIZE="$sanitize" \
@@ -62,7 +67,7 @@ sanitized_suites() {
   done
   cmake --build "$dir" -j "$jobs" --target "${targets[@]}" smash_cache_child smash-cache
   local supp=$PWD/tests/sanitizers
-  ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:allocator_may_return_null=1" \
+  ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:allocator_may_return_null=1:intercept_tls_get_addr=0" \
   LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0" \
   UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
   TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp" \
