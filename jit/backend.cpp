@@ -19,7 +19,7 @@ std::atomic<Backend*> g_backend{nullptr};
 const std::string& plugin_path() {
     static const std::string path = [] {
         Dl_info info{};
-        if (dladdr(reinterpret_cast<void*>(&backend_loaded), &info) && info.dli_fname) {
+        if (dladdr(reinterpret_cast<void*>(&backend_build_id), &info) && info.dli_fname) {
             std::string dir = info.dli_fname;
             const size_t slash = dir.rfind('/');
             dir = slash == std::string::npos ? "." : dir.substr(0, slash);
@@ -52,8 +52,6 @@ Backend& backend() {
     g_backend.store(b, std::memory_order_release);
     return *b;
 }
-
-bool backend_loaded() { return g_backend.load() != nullptr; }
 
 const std::string& backend_build_id() {
     static const std::string id = build_id_of_file(plugin_path());

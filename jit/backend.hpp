@@ -12,9 +12,7 @@ namespace smash::jit {
 class Backend {
 public:
     virtual ~Backend() = default;
-    virtual const std::string& cpu() const = 0;       // the host CPU as LLVM names it ("znver5")
-    virtual const std::string& features() const = 0;  // LLVM's feature string for it
-    virtual const std::string& llvm_version() const = 0;
+    virtual const std::string& cpu() const = 0;  // the host CPU as LLVM names it ("znver5")
     // Lowers, optimises and generates the kernel of `p` for `width` lanes: a relocatable ELF object
     // defining the KernelFn `symbol`. `name` names it in dumps and errors. `quick`: the first tier's
     // cheap pipeline (Optimization::Quick). Thread-safe; calls from different threads compile in
@@ -31,8 +29,6 @@ using BackendEntry = Backend* (*)();
 // installation keep the two side by side), else from the dynamic loader's search path. Throws
 // smash::Error (saying where it looked) when it cannot be loaded.
 Backend& backend();
-// Whether the backend is loaded in this process yet (tests: a warm start must not load it).
-bool backend_loaded();
 // The GNU build id of the backend's file, read from the file without loading it: the code it
 // generates is part of what a cached kernel depends on ("" when the file is not found).
 const std::string& backend_build_id();

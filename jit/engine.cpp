@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <llvm/Config/llvm-config.h>
 #include <llvm/ExecutionEngine/Orc/CompileUtils.h>
 #include <llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h>
 #include <llvm/IR/LegacyPassManager.h>
@@ -74,11 +73,6 @@ Engine::Engine() {
 bool Engine::has_feature(const std::string& f) const {
     return features_.find("+" + f + ",") != std::string::npos ||
            (features_.size() >= f.size() + 1 && features_.compare(features_.size() - f.size() - 1, std::string::npos, "+" + f) == 0);
-}
-
-const std::string& Engine::llvm_version() const {
-    static const std::string version = LLVM_VERSION_STRING;
-    return version;
 }
 
 std::string Engine::compile_object(llvm::Module& module, const std::string& symbol, bool quick) {
@@ -155,8 +149,6 @@ namespace {
 class LlvmBackend final : public Backend {
 public:
     const std::string& cpu() const override { return Engine::get().cpu(); }
-    const std::string& features() const override { return Engine::get().features(); }
-    const std::string& llvm_version() const override { return Engine::get().llvm_version(); }
     std::string compile(const ir::Program& p, int width, const std::string& symbol, const std::string& name,
                         bool quick) override {
         Engine& engine = Engine::get();

@@ -21,7 +21,6 @@ public:
     const std::string& cpu() const { return cpu_; }
     const std::string& features() const { return features_; }
     bool has_feature(const std::string& f) const;
-    const std::string& llvm_version() const;
     // Optimises the module and generates its relocatable object. Thread-safe; calls from different
     // threads compile in parallel. `quick`: the first tier's cheap pipeline (see kernel.hpp).
     std::string compile_object(llvm::Module& module, const std::string& symbol, bool quick = false);

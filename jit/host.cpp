@@ -60,8 +60,8 @@ HostCpu detect() {
             std::memcpy(brand + 16 * i, &r, 16);
         }
         std::string b = brand;
-        while (!b.empty() && b.back() == ' ') b.pop_back();
-        h.brand = b.substr(b.find_first_not_of(' ') == std::string::npos ? 0 : b.find_first_not_of(' '));
+        const size_t first = b.find_first_not_of(' '), last = b.find_last_not_of(' ');
+        if (first != std::string::npos) h.brand = b.substr(first, last - first + 1);
     }
     if (h.brand.empty()) h.brand = name;
     return h;

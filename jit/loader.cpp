@@ -95,6 +95,10 @@ struct Mapping {
 // One region per protection, each starting on a page.
 enum Region { Text, Rodata, Data, Regions };
 
+Region region_of(const Elf64_Shdr& s) {
+    return (s.sh_flags & SHF_EXECINSTR) ? Text : (s.sh_flags & SHF_WRITE) ? Data : Rodata;
+}
+
 struct Layout {
     std::vector<int64_t> offset;  // each section's offset in the mapping, -1 if not loaded
     uint64_t region_start[Regions] = {}, region_size[Regions] = {};
@@ -150,7 +154,7 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
         const uint64_t align = s.sh_addralign ? s.sh_addralign : 1;
         if ((align & (align - 1)) || align > page) obj.bad("section " + std::to_string(i) + " alignment " + std::to_string(align));
         if (s.sh_size > max_mapping) obj.bad("section " + std::to_string(i) + " of " + std::to_string(s.sh_size) + " bytes");
-        const Region r = (s.sh_flags & SHF_EXECINSTR) ? Text : (s.sh_flags & SHF_WRITE) ? Data : Rodata;
+        const Region r = region_of(s);
         layout.region_size[r] = align_up(layout.region_size[r], align);
         layout.offset[i] = static_cast<int64_t>(layout.region_size[r]);
         layout.region_size[r] += s.sh_size;
@@ -221,9 +225,17 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
     std::unique_ptr<Mapping, void (*)(Mapping*)> guard(&map, [](Mapping* m) { ::munmap(m->base, m->size); });
 
     auto section_address = [&](size_t i) -> uint64_t {
-        const Elf64_Shdr& s = sh[i];
-        const Region r = (s.sh_flags & SHF_EXECINSTR) ? Text : (s.sh_flags & SHF_WRITE) ? Data : Rodata;
-        return reinterpret_cast<uint64_t>(map.base) + layout.region_start[r] + static_cast<uint64_t>(layout.offset[i]);
+        return reinterpret_cast<uint64_t>(map.base) + layout.region_start[region_of(sh[i])] +
+               static_cast<uint64_t>(layout.offset[i]);
+    };
+    // Symbol k's call stub and GOT slot, where it has them.
+    auto stub_address = [&](size_t k) {
+        return reinterpret_cast<uint64_t>(map.base) + layout.region_start[Text] + layout.stubs +
+               16 * static_cast<uint64_t>(stub_slot[k]);
+    };
+    auto got_address = [&](size_t k) {
+        return reinterpret_cast<uint64_t>(map.base) + layout.region_start[Rodata] + layout.got +
+               8 * static_cast<uint64_t>(got_slot[k]);
     };
     for (size_t i = 0; i < shnum; ++i)
         if (layout.offset[i] >= 0 && sh[i].sh_type != SHT_NOBITS)
@@ -272,12 +284,12 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
     for (size_t k = 0; k < nsyms; ++k) {
         if (got_slot[k] >= 0) {
             const uint64_t value = address[k];
-            std::memcpy(map.base + layout.region_start[Rodata] + layout.got + 8 * static_cast<uint64_t>(got_slot[k]), &value, 8);
+            std::memcpy(reinterpret_cast<void*>(got_address(k)), &value, 8);
         }
         if (stub_slot[k] >= 0) {
             unsigned char stub[16] = {0xff, 0x25, 0, 0, 0, 0};  // jmp *0(%rip)
             std::memcpy(stub + 6, &address[k], 8);
-            std::memcpy(map.base + layout.region_start[Text] + layout.stubs + 16 * static_cast<uint64_t>(stub_slot[k]), stub, 16);
+            std::memcpy(reinterpret_cast<void*>(stub_address(k)), stub, 16);
         }
     }
 
@@ -314,15 +326,12 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
         }
         case R_X86_64_PC32:
         case R_X86_64_PLT32:
-            pc32(stub_slot[sym] >= 0 ? reinterpret_cast<uint64_t>(map.base) + layout.region_start[Text] + layout.stubs +
-                                           16 * static_cast<uint64_t>(stub_slot[sym])
-                                     : s);
+            pc32(stub_slot[sym] >= 0 ? stub_address(sym) : s);
             break;
         case R_X86_64_GOTPCREL:
         case R_X86_64_GOTPCRELX:
         case R_X86_64_REX_GOTPCRELX:
-            pc32(reinterpret_cast<uint64_t>(map.base) + layout.region_start[Rodata] + layout.got +
-                 8 * static_cast<uint64_t>(got_slot[sym]));
+            pc32(got_address(sym));
             break;
         case R_X86_64_32:
         case R_X86_64_32S: {

@@ -19,11 +19,13 @@ namespace smash::pipeline {
 
 namespace {
 
-// Width x height, checked before anything is allocated for it.
-size_t checked_pixels(int width, int height) {
+// Width x height, checked (with the tile size) before anything is allocated for it.
+size_t checked_pixels(int width, int height, int tile_size) {
     if (width < 1 || height < 1 || width > 65535 || height > 65535)
         throw Error("framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
                     ": width and height must be 1 .. 65535 (positions travel as 16-bit Param2us)");
+    if (tile_size < 4 || tile_size % 4 || tile_size > 1024)
+        throw Error("tile size " + std::to_string(tile_size) + ": use a multiple of 4 from 4 to 1024");
     return size_t(width) * size_t(height);
 }
 
@@ -50,10 +52,8 @@ FreshFloats::~FreshFloats() {
 }
 
 Framebuffer::Framebuffer(int width, int height, int tile_size)
-    : width_(width), height_(height), tile_(tile_size), color_(checked_pixels(width, height) * 4),
-      depth_(checked_pixels(width, height)) {
-    if (tile_size < 4 || tile_size % 4 || tile_size > 1024)
-        throw Error("tile size " + std::to_string(tile_size) + ": use a multiple of 4 from 4 to 1024");
+    : width_(width), height_(height), tile_(tile_size), color_(checked_pixels(width, height, tile_size) * 4),
+      depth_(color_.size() / 4) {
     tiles_x_ = (width + tile_ - 1) / tile_;
     tiles_y_ = (height + tile_ - 1) / tile_;
     // Fresh memory reads as zeros, the initial clear colour, so the colour is never written where
