@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "pipeline/pipeline_helpers.hpp"
+#include "pipeline/scratch_dir.hpp"
 
 using namespace smash;
 using namespace smash::pipeline;
@@ -14,12 +15,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Exr : ::testing::Test {
-    fs::path dir = fs::temp_directory_path() / ("smash-exr-test-" + std::to_string(::getpid()));
+struct Exr : ScratchDir {
+    Exr() : ScratchDir("smash-exr-test-") {}
     Context ctx = make_context(48, 32, 2, 16);
     void SetUp() override {
-        fs::remove_all(dir);
-        fs::create_directories(dir);
+        ScratchDir::SetUp();
         SmBindShader(pass_vertex_shader());
         SmBindShader(uv_fragment_shader());
         ctx.depth_test(true);
@@ -29,7 +29,6 @@ struct Exr : ::testing::Test {
         draw(ctx, {at_window(0, 0, -0.5, 0, 0, 0, 0, 48, 32), at_window(40, 0, 0.25, 1, 0, 0, 0, 48, 32),
                    at_window(0, 24, 0.5, 0, 1, 0, 0, 48, 32)});
     }
-    void TearDown() override { fs::remove_all(dir); }
     size_t files() const { return size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator())); }
 };
 

@@ -24,10 +24,12 @@
 #include <smash/smash.hpp>
 
 #include "pipeline/child_process.hpp"
+#include "pipeline/scratch_dir.hpp"
 
 using namespace smash;
 using namespace smash::pipeline;
 using smash::test::in_child;
+using smash::test::ScratchDir;
 namespace fs = std::filesystem;
 
 namespace {
@@ -55,13 +57,8 @@ std::string contents(const fs::path& p) {
     return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-struct FileWrite : ::testing::Test {
-    fs::path dir = fs::temp_directory_path() / ("smash-file-write-test-" + std::to_string(::getpid()));
-    void SetUp() override {
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
+struct FileWrite : ScratchDir {
+    FileWrite() : ScratchDir("smash-file-write-test-") {}
     std::vector<std::string> names() const {
         std::vector<std::string> v;
         for (const auto& e : fs::directory_iterator(dir)) v.push_back(e.path().filename().string());

@@ -14,11 +14,13 @@
 
 #include "pipeline/child_process.hpp"
 #include "pipeline/png_bytes.hpp"
+#include "pipeline/scratch_dir.hpp"
 
 using namespace smash;
 using namespace smash::pipeline;
 using smash::test::in_child;
 using smash::test::png_declaring;
+using smash::test::ScratchDir;
 namespace fs = std::filesystem;
 
 namespace {
@@ -80,18 +82,8 @@ std::string exr(int w, int h, std::vector<std::string> channels, int rows = -1,
     return f;
 }
 
-struct ImageRead : ::testing::Test {
-    fs::path dir = fs::temp_directory_path() / ("smash-image-read-test-" + std::to_string(::getpid()));
-    void SetUp() override {
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-    std::string file(const std::string& name, const std::string& bytes) {
-        const std::string p = (dir / name).string();
-        std::ofstream(p, std::ios::binary) << bytes;
-        return p;
-    }
+struct ImageRead : ScratchDir {
+    ImageRead() : ScratchDir("smash-image-read-test-") {}
     // read_image in a child that may allocate at most 256 MiB more than it holds now.
     std::string read_limited(const std::string& path) {
         return in_child(RLIMIT_AS, smash::test::address_space_in_use() + (rlim_t(256) << 20),

@@ -12,11 +12,13 @@
 #include <smash/smash.hpp>
 
 #include "pipeline/png_bytes.hpp"
+#include "pipeline/scratch_dir.hpp"
 
 using namespace smash;
 using namespace smash::pipeline;
 using smash::test::gama_chunk;
 using smash::test::png_bytes;
+using smash::test::ScratchDir;
 namespace fs = std::filesystem;
 
 namespace {
@@ -24,18 +26,8 @@ namespace {
 // IEC 61966-2-1's decoding, in double.
 double srgb(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
 
-struct Srgb : ::testing::Test {
-    fs::path dir = fs::temp_directory_path() / ("smash-srgb-test-" + std::to_string(::getpid()));
-    void SetUp() override {
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-    std::string file(const std::string& name, const std::string& bytes) {
-        const std::string p = (dir / name).string();
-        std::ofstream(p, std::ios::binary) << bytes;
-        return p;
-    }
+struct Srgb : ScratchDir {
+    Srgb() : ScratchDir("smash-srgb-test-") {}
     // One 8-bit RGBA pixel with the given chunks before the data.
     std::string pixel(const std::string& name, const std::string& rgba,
                       const std::vector<std::pair<std::string, std::string>>& chunks = {}) {
