@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -44,9 +45,26 @@ struct UsageError : std::runtime_error {
 // ---------------------------------------------------------------------------------------------
 // Command line.
 
+// Frames A to B of the sequence, both included (--frame-range A:B).
+struct FrameRange {
+    int first = 0, last = 0;
+};
+
+// Task I of M (--task I/M, or a Slurm array's environment): every M-th frame of the range, from
+// its I-th (strided, not contiguous chunks; see print_help).
+struct Task {
+    int index = 0, count = 1;
+    std::string source;  // "--task" or the Slurm variables it came from
+};
+
 struct Options {
     std::string scene;
     int width = 1920, height = 1080, frames = 1, threads = 0;
+    bool frames_given = false;
+    std::optional<FrameRange> range;
+    std::optional<Task> task;
+    bool resume = false;
+    std::string cache;  // --cache DIR: the kernel cache directory for this run
     double t0 = 0, dt = 1.0 / 30;
     ir::Tier tier = ir::Tier::Accurate;
     std::optional<glm::vec3> eye, target;
@@ -67,7 +85,21 @@ void print_help(FILE* f) {
                  "options:\n"
                  "  --width W           image width in pixels (default 1920)\n"
                  "  --height H          image height in pixels (default 1080)\n"
-                 "  --frames N          number of frames to render (default 1)\n"
+                 "  --frames N          frames in the sequence, 0 .. N-1 (default 1, or B+1 with --frame-range)\n"
+                 "  --frame-range A:B   render only frames A to B of the sequence, both included\n"
+                 "  --task I/M          render task I's share of M tasks (0 <= I < M): every M-th frame of the\n"
+                 "                      range starting at its I-th, i.e. frames A+I, A+I+M, A+I+2M, ... (strided,\n"
+                 "                      not contiguous chunks: frames that cost more come in runs, a camera move\n"
+                 "                      into detail, and striding spreads each run over all tasks, so tasks\n"
+                 "                      end together and the start of the whole sequence is done first).\n"
+                 "                      Under a Slurm job array (SLURM_ARRAY_TASK_ID set) and without --task, I\n"
+                 "                      and M come from SLURM_ARRAY_TASK_ID, _MIN, _MAX, _COUNT (and _STEP):\n"
+                 "                      I = (ID - MIN) / STEP, M = COUNT; --task 0/1 renders the whole range\n"
+                 "  --resume            keep each frame whose EXR exists, reads back whole and carries this\n"
+                 "                      scene, these options and this smash version in its header; render the rest\n"
+                 "  --cache DIR         keep compiled kernels in DIR (created if missing) for this run instead of\n"
+                 "                      SMASH_CACHE_DIR or ~/.cache/smash: on a farm, one shared directory per CPU\n"
+                 "                      model lets later tasks load what the first compiled\n"
                  "  --t0 T              animation time of the first frame, in radians of rotation (default 0)\n"
                  "  --dt D              time step between frames (default 1/30)\n"
                  "  --threads K         worker threads; 0 = one per hardware thread (default 0)\n"
@@ -91,8 +123,11 @@ void print_help(FILE* f) {
                  "\n"
                  "Options also accept --name=value. On a terminal a progress bar shows frames/s and ETA;\n"
                  "otherwise one plain line per frame. Ctrl-C stops after the current frame, keeping the\n"
-                 "frames already written. Exit codes: 0 done, 1 render or I/O error, 2 bad command line,\n"
-                 "130 interrupted.\n"
+                 "frames already written; a frame appears under its name only once it is complete (written\n"
+                 "to a temporary file and renamed), also when the process is killed. The last line sums up\n"
+                 "the run: \"smash-render: task I/M, frames ...: R rendered, K kept; kernels: C compiled, L\n"
+                 "loaded from disk, P reused in process\". Exit codes: 0 done, 1 render or I/O error, 2 bad\n"
+                 "command line, 130 interrupted.\n"
                  "\n"
                  "scenes:\n");
     for (const SceneInfo& s : scene_list()) std::fprintf(f, "  %-8s %s\n", s.name, s.summary);
@@ -141,6 +176,64 @@ glm::vec3 parse_vec3(const std::string& flag, const std::string& v) {
     return r;
 }
 
+// "A:B", 0 <= A <= B.
+FrameRange parse_range(const std::string& flag, const std::string& v) {
+    const size_t colon = v.find(':');
+    if (colon == std::string::npos)
+        throw UsageError(flag + ": '" + v + "' is not a range FIRST:LAST (frames FIRST to LAST, both included)");
+    FrameRange r;
+    r.first = int(parse_int(flag + " (first frame)", v.substr(0, colon), 0, 999999));
+    r.last = int(parse_int(flag + " (last frame)", v.substr(colon + 1), 0, 999999));
+    if (r.last < r.first)
+        throw UsageError(flag + ": '" + v + "' ends before it starts (frames FIRST to LAST, both included)");
+    return r;
+}
+
+// "I/M", 0 <= I < M.
+Task parse_task(const std::string& flag, const std::string& v) {
+    const size_t slash = v.find('/');
+    if (slash == std::string::npos) throw UsageError(flag + ": '" + v + "' is not I/M (task I of M, from 0)");
+    Task t;
+    t.count = int(parse_int(flag + " (task count)", v.substr(slash + 1), 1, 1000000));
+    t.index = int(parse_int(flag + " (task index)", v.substr(0, slash), 0, 1000000));
+    if (t.index >= t.count)
+        throw UsageError(flag + ": task " + std::to_string(t.index) + " of " + std::to_string(t.count) +
+                         " does not exist (tasks are numbered 0 to " + std::to_string(t.count - 1) + ")");
+    t.source = "--task";
+    return t;
+}
+
+// A Slurm job array's task, from the variables sbatch --array sets: ids MIN, MIN+STEP, ..., MAX
+// (COUNT of them) become tasks 0 .. COUNT-1. An array of uneven ids (--array=1,3,4) cannot say
+// which share of the frames is this one's: refused, asking for --task.
+std::optional<Task> task_from_slurm() {
+    const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+    if (!id || !*id) return std::nullopt;
+    auto var = [](const char* name, const char* fallback) -> std::string {
+        const char* v = std::getenv(name);
+        if (v && *v) return v;
+        if (fallback) return fallback;
+        throw UsageError(std::string("SLURM_ARRAY_TASK_ID is set but ") + name +
+                         " is not: give --task I/M (or unset SLURM_ARRAY_TASK_ID)");
+    };
+    const long task_id = parse_int("SLURM_ARRAY_TASK_ID", id, 0, 1L << 31);
+    const long count = parse_int("SLURM_ARRAY_TASK_COUNT", var("SLURM_ARRAY_TASK_COUNT", nullptr), 1, 1L << 31);
+    const long min = parse_int("SLURM_ARRAY_TASK_MIN", var("SLURM_ARRAY_TASK_MIN", nullptr), 0, 1L << 31);
+    const long max = parse_int("SLURM_ARRAY_TASK_MAX", var("SLURM_ARRAY_TASK_MAX", nullptr), 0, 1L << 31);
+    const long step = parse_int("SLURM_ARRAY_TASK_STEP", var("SLURM_ARRAY_TASK_STEP", "1"), 1, 1L << 31);
+    const std::string vars = "SLURM_ARRAY_TASK_ID=" + std::to_string(task_id) + ", _MIN=" + std::to_string(min) +
+                             ", _MAX=" + std::to_string(max) + ", _STEP=" + std::to_string(step) +
+                             ", _COUNT=" + std::to_string(count);
+    if (max - min != (count - 1) * step || task_id < min || task_id > max || (task_id - min) % step != 0)
+        throw UsageError("the Slurm array's task ids are not evenly spaced from 0 (" + vars +
+                         "), so its task cannot tell its share of the frames: give --task I/M");
+    Task t;
+    t.index = int((task_id - min) / step);
+    t.count = int(count);
+    t.source = vars;
+    return t;
+}
+
 Options parse(int argc, char** argv) {
     Options o;
     for (int i = 1; i < argc; ++i) {
@@ -169,7 +262,14 @@ Options parse(int argc, char** argv) {
         else if (arg == "--camera") o.camera = int(parse_int(arg, need(), 0, 1 << 20));
         else if (arg == "--width") o.width = int(parse_int(arg, need(), 1, 16384));
         else if (arg == "--height") o.height = int(parse_int(arg, need(), 1, 16384));
-        else if (arg == "--frames") o.frames = int(parse_int(arg, need(), 1, 1000000));
+        else if (arg == "--frames") o.frames = int(parse_int(arg, need(), 1, 1000000)), o.frames_given = true;
+        else if (arg == "--frame-range") o.range = parse_range(arg, need());
+        else if (arg == "--task") o.task = parse_task(arg, need());
+        else if (arg == "--resume") no_value(), o.resume = true;
+        else if (arg == "--cache") {
+            o.cache = need();
+            if (o.cache.empty()) throw UsageError("--cache: empty path");
+        }
         else if (arg == "--threads") o.threads = int(parse_int(arg, need(), 0, 1024));
         else if (arg == "--t0") o.t0 = parse_double(arg, need());
         else if (arg == "--dt") o.dt = parse_double(arg, need());
@@ -207,6 +307,14 @@ Options parse(int argc, char** argv) {
         throw UsageError("unknown scene '" + o.scene + "' (try --list, or give a .gltf, .glb or .obj file)");
     if (known && (!o.shader.empty() || o.camera >= 0))
         throw UsageError("--shader and --camera are for asset files (.gltf, .glb, .obj), not the scene '" + o.scene + "'");
+    if (o.range) {
+        if (!o.frames_given) o.frames = o.range->last + 1;
+        else if (o.range->last >= o.frames)
+            throw UsageError("--frame-range " + std::to_string(o.range->first) + ":" + std::to_string(o.range->last) +
+                             " goes past the sequence's last frame, " + std::to_string(o.frames - 1) + " (--frames " +
+                             std::to_string(o.frames) + ")");
+    }
+    if (!o.task) o.task = task_from_slurm();
     return o;
 }
 
@@ -252,15 +360,95 @@ std::string frame_suffix(int k) {
 std::vector<std::string> output_paths(const Options& o) {
     std::vector<std::string> paths;
     std::string out = o.out;
-    if (out.empty()) out = o.frames == 1 ? "out/" + output_name(o) + ".exr" : "out";
+    // One frame alone is unnumbered; a part of a sequence (a range, a task) is numbered.
+    const bool single = o.frames == 1 && !o.range && !o.task;
+    if (out.empty()) out = single ? "out/" + output_name(o) + ".exr" : "out";
     if (ends_with(out, ".exr")) {
-        if (o.frames == 1) return {out};
+        if (single) return {out};
         const std::string stem = out.substr(0, out.size() - 4);
         for (int k = 0; k < o.frames; ++k) paths.push_back(stem + frame_suffix(k) + ".exr");
     } else {
         for (int k = 0; k < o.frames; ++k) paths.push_back((fs::path(out) / (output_name(o) + frame_suffix(k) + ".exr")).string());
     }
     return paths;
+}
+
+// The frames this run renders: those of the range (the whole sequence without --frame-range),
+// then the task's share of them.
+std::vector<int> selected_frames(const Options& o) {
+    const int first = o.range ? o.range->first : 0, last = o.range ? o.range->last : o.frames - 1;
+    const Task task = o.task.value_or(Task{});
+    std::vector<int> frames;
+    for (long f = long(first) + task.index; f <= last; f += task.count) frames.push_back(int(f));
+    return frames;
+}
+
+// A list of frames in Slurm's array notation: "none", "7", "0-11", "1-9:4" (1, 5, 9), "2,3,7".
+std::string format_frames(const std::vector<int>& v) {
+    if (v.empty()) return "none";
+    if (v.size() == 1) return std::to_string(v[0]);
+    const int step = v[1] - v[0];
+    bool even = true;
+    for (size_t i = 1; i < v.size(); ++i) even &= v[i] - v[i - 1] == step;
+    if (even && (v.size() > 2 || step == 1))
+        return std::to_string(v.front()) + "-" + std::to_string(v.back()) + (step == 1 ? "" : ":" + std::to_string(step));
+    std::string s;
+    for (int f : v) s += (s.empty() ? "" : ",") + std::to_string(f);
+    return s;
+}
+
+// What a frame's header says about how it was made, beside the "smash" description: everything
+// that decides its pixels (the scene, size, tier, camera, time, shader files) and the smash
+// version. --resume keeps a frame only when both match; smash-farm checks them too.
+std::map<std::string, std::string> frame_attributes(const Options& o, const examples::Camera& c, int k, double t) {
+    char time[64];
+    std::snprintf(time, sizeof time, "%.17g", t);
+    std::string key = "scene=" + o.scene + " frame=" + std::to_string(k) + " size=" + std::to_string(o.width) + "x" +
+                      std::to_string(o.height) + " tier=" + (o.tier == ir::Tier::Fast ? "fast" : "accurate") +
+                      " t=" + time + " eye=" + format_vec3(c.eye) + " target=" + format_vec3(c.target) +
+                      " up=" + format_vec3(c.up) + " fov=" + format_number(c.fov_y_degrees) + " depth=on";
+    if (!o.load_shaders.empty()) key += " shaders=" + o.load_shaders;
+    if (!o.shader.empty()) key += " shader=" + o.shader;
+    if (o.camera >= 0) key += " camera=" + std::to_string(o.camera);
+    return {{"smashRender", key}, {"smashVersion", version()}};
+}
+
+// Why the file at `path` cannot stand for frame `k` under --resume ("" when it can): missing,
+// unreadable or truncated (it must read back whole), another size, or a header from other options
+// or another smash version.
+std::string resume_problem(const Options& o, const std::string& path, const std::map<std::string, std::string>& want) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return "missing";
+    pipeline::ExrImage img;
+    try {
+        img = pipeline::read_exr(path);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    if (img.width != o.width || img.height != o.height)
+        return "it is " + std::to_string(img.width) + "x" + std::to_string(img.height) + ", not " +
+               std::to_string(o.width) + "x" + std::to_string(o.height);
+    for (const auto& [name, value] : want) {
+        const auto it = img.attributes.find(name);
+        if (it == img.attributes.end()) return "its header has no '" + name + "' (not written by this smash-render)";
+        if (it->second != value) return "its header's " + name + " is '" + it->second + "', this run's '" + value + "'";
+    }
+    if (o.preview && !fs::exists(path.substr(0, path.size() - 4) + ".png", ec)) return "its PNG preview is missing";
+    return "";
+}
+
+// --cache DIR: the kernel cache directory for this run (created if missing), before any kernel is
+// compiled.
+void use_cache_directory(const std::string& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (!fs::is_directory(dir, ec))
+        throw std::runtime_error("--cache: cannot create the kernel cache directory '" + dir + "'" +
+                                 (ec ? ": " + ec.message() : ""));
+    jit::CacheOptions c = jit::cache_options();
+    c.enabled = true;
+    c.directory = dir;
+    jit::set_cache_options(c);
 }
 
 // Creates the folder that will hold `file`, or throws a clear message.
@@ -339,10 +527,27 @@ void check_camera(const examples::Camera& c) {
                          ", so no direction is up in the image; move --eye or --target sideways");
 }
 
+// The run's last line, which smash-farm reads: which frames, what became of them, and where the
+// kernels came from.
+void print_summary(const Options& o, const std::vector<int>& frames, int rendered, int kept) {
+    const jit::CacheStats c = jit::cache_stats();
+    std::string who;
+    if (o.task) who = "task " + std::to_string(o.task->index) + "/" + std::to_string(o.task->count) + ", ";
+    const int first = o.range ? o.range->first : 0, last = o.range ? o.range->last : o.frames - 1;
+    std::string cache = c.disabled.empty() ? "cache " + c.directory : "disk cache off: " + c.disabled;
+    std::printf("smash-render: %sframes %s of %d-%d: %d rendered, %d kept; kernels: %zu compiled, %zu loaded from "
+                "disk, %zu reused in process (%s)\n",
+                who.c_str(), format_frames(frames).c_str(), first, last, rendered, kept, c.misses, c.disk_hits, c.hits,
+                cache.c_str());
+    std::fflush(stdout);
+}
+
 int run(const Options& o) {
+    if (!o.cache.empty()) use_cache_directory(o.cache);  // before the scene compiles anything
     std::unique_ptr<examples::Scene> scene = make_scene(o);  // before any output exists
     const std::vector<std::string> paths = output_paths(o);
     ensure_parent(paths.front());  // every frame shares the folder
+    const std::vector<int> frames = selected_frames(o);
 
     pipeline::ContextOptions co;
     co.width = o.width, co.height = o.height, co.threads = o.threads;
@@ -358,15 +563,39 @@ int run(const Options& o) {
     scene->bind(ctx);
 
     const bool tty = isatty(STDOUT_FILENO) != 0;
-    std::printf("smash-render: scene %s, %dx%d, %d frame(s), %d thread(s), tier %s\n", o.scene.c_str(), o.width,
-                o.height, o.frames, ctx.threads(), o.tier == ir::Tier::Fast ? "fast" : "accurate");
+    std::string share;
+    if (o.task) share = ", task " + std::to_string(o.task->index) + "/" + std::to_string(o.task->count) +
+                        (o.task->source == "--task" ? "" : " (" + o.task->source + ")");
+    std::printf("smash-render: scene %s, %dx%d, %zu of %d frame(s) (%s)%s, %d thread(s), tier %s\n", o.scene.c_str(),
+                o.width, o.height, frames.size(), o.frames, format_frames(frames).c_str(), share.c_str(), ctx.threads(),
+                o.tier == ir::Tier::Fast ? "fast" : "accurate");
     std::fflush(stdout);
+
+    // --resume: the frames already there, whole and from these options, are kept.
+    std::vector<int> todo;
+    int kept = 0;
+    for (int k : frames) {
+        const double t = o.t0 + k * o.dt;
+        const std::string& path = paths[size_t(k)];
+        const std::string problem = o.resume ? resume_problem(o, path, frame_attributes(o, view.camera, k, t)) : "missing";
+        if (problem.empty()) {
+            ++kept;
+            std::printf("frame %d: kept (resume): %s\n", k, path.c_str());
+        } else {
+            if (problem != "missing") std::printf("frame %d: rendering again (resume): %s\n", k, problem.c_str());
+            todo.push_back(k);
+        }
+    }
+    if (o.resume) {
+        std::printf("smash-render: resume: %d of %zu frame(s) kept, %zu to render\n", kept, frames.size(), todo.size());
+        std::fflush(stdout);
+    }
 
     const auto start = clock_type::now();
     double render_s = 0;
     int done = 0, empty = 0;
     uint64_t loop_limited = 0;
-    for (int k = 0; k < o.frames; ++k) {
+    for (int k : todo) {
         if (g_interrupted) break;
         const double t = o.t0 + k * o.dt;
         view.t = t;
@@ -379,10 +608,13 @@ int run(const Options& o) {
 
         pipeline::ExrOptions exr;
         exr.depth = true;
+        // No thread count: frames are the same bit for bit for any, so a farm's nodes write the
+        // same bytes.
         char extra[160];
-        std::snprintf(extra, sizeof extra, " %dx%d threads=%d tier=%s frame=%d t=%.9g depth=less cull=off", o.width,
-                      o.height, ctx.threads(), o.tier == ir::Tier::Fast ? "fast" : "accurate", k, t);
+        std::snprintf(extra, sizeof extra, " %dx%d tier=%s frame=%d t=%.9g depth=less cull=off", o.width, o.height,
+                      o.tier == ir::Tier::Fast ? "fast" : "accurate", k, t);
         exr.description = scene->description() + extra;
+        exr.attributes = frame_attributes(o, view.camera, k, t);
         const std::string& path = paths[size_t(k)];
         ctx.write_exr(path, exr);
         std::string preview;
@@ -434,10 +666,10 @@ int run(const Options& o) {
                       (unsigned long long)s.lanes_loop_limited, path.c_str(),
                       preview.empty() ? "" : " + ", preview.c_str());
         const double elapsed = seconds_since(start), fps = done / elapsed;
-        const double eta = (o.frames - done) / fps;
+        const double eta = double(todo.size() - size_t(done)) / fps;
         if (tty) {
             std::printf("\r\033[K%s\n", line);
-            draw_bar(done, o.frames, fps, eta);
+            draw_bar(done, int(todo.size()), fps, eta);
         } else {
             std::printf("%s\n", line);
             std::fflush(stdout);
@@ -445,7 +677,7 @@ int run(const Options& o) {
     }
     if (tty) std::printf("\n");
     const double total = seconds_since(start);
-    std::printf("%d of %d frame(s) in %.2f s (%.2f ms/frame rendering, %.2f frames/s overall)\n", done, o.frames,
+    std::printf("%d of %zu frame(s) in %.2f s (%.2f ms/frame rendering, %.2f frames/s overall)\n", done, todo.size(),
                 total, done ? render_s * 1e3 / done : 0.0, done && total > 0 ? done / total : 0.0);
     if (empty > 0 || loop_limited > 0) {
         std::fflush(stdout);
@@ -453,7 +685,8 @@ int run(const Options& o) {
                      empty, done, (unsigned long long)loop_limited);
     }
     if (o.stats) std::printf("%s\n", jit::cache_summary().c_str());
-    if (g_interrupted && done < o.frames) {
+    print_summary(o, frames, done, kept);
+    if (g_interrupted && size_t(done) < todo.size()) {
         std::printf("interrupted: stopped after %d frame(s); finished frames kept\n", done);
         return 130;
     }
@@ -469,7 +702,7 @@ int main(int argc, char** argv) {
     } catch (const UsageError& e) {
         std::fprintf(stderr, "smash-render: %s\nusage: smash-render SCENE [--width W] [--height H] [--frames N] "
                              "[--t0 T] [--dt D] [--threads K] [--tier accurate|fast] [--eye X,Y,Z] [--target X,Y,Z] "
-                             "[--fov DEG] [--out DIR|FILE.exr] "
+                             "[--fov DEG] [--out DIR|FILE.exr] [--frame-range A:B] [--task I/M] [--resume] [--cache DIR] "
                              "[--preview] [--list] [--help] [--version]\n",
                      e.what());
         return 2;

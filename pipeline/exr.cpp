@@ -58,6 +58,7 @@ std::string encode(const Framebuffer& fb, const ExrOptions& options) {
     for (const char* n : names) header.channels().insert(n, Imf::Channel(type));
     if (options.depth) header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
     header.insert("smash", Imf::StringAttribute(options.description));
+    for (const auto& [name, value] : options.attributes) header.insert(name, Imf::StringAttribute(value));
 
     // EXR scan lines run top to bottom; the framebuffer's row 0 is the bottom one.
     const size_t n = size_t(w) * h;
@@ -88,9 +89,27 @@ std::string encode(const Framebuffer& fb, const ExrOptions& options) {
     return std::move(out.bytes);
 }
 
+// The attribute names write_exr refuses in ExrOptions::attributes: empty, longer than OpenEXR's
+// 31 characters (the limit of files without long names, which every reader takes), or one the
+// header already holds (OpenEXR's own: channels, compression, the windows, ...; and "smash").
+void check_attribute_names(const std::string& path, const ExrOptions& options) {
+    const Imf::Header standard(1, 1);
+    for (const auto& entry : options.attributes) {
+        const std::string& name = entry.first;
+        std::string why;
+        if (name.empty()) why = "an extra header attribute has an empty name";
+        else if (name.size() > 31)
+            why = "the header attribute name '" + name + "' is longer than 31 characters";
+        else if (name == "smash" || name == "channels" || standard.find(name) != standard.end())
+            why = "the header attribute name '" + name + "' is one OpenEXR or smash sets itself";
+        if (!why.empty()) throw Error("cannot write EXR '" + path + "': " + why + "; pick another name");
+    }
+}
+
 }  // namespace
 
 void write_exr(const std::string& path, const Framebuffer& fb, const ExrOptions& options) {
+    check_attribute_names(path, options);
     std::string bytes;
     try {
         bytes = encode(fb, options);
@@ -184,6 +203,9 @@ ExrImage read_exr(const std::string& path) {
         img.half = first && first->type == Imf::HALF;
         const bool has_z = channels.findChannel("Z") != nullptr;
         if (const auto* a = header.findTypedAttribute<Imf::StringAttribute>("smash")) img.description = a->value();
+        for (auto a = header.begin(); a != header.end(); ++a)
+            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&a.attribute()); s && a.name() != std::string("smash"))
+                img.attributes[a.name()] = s->value();
         // Rows straight into place, the file's first (top) row last: slices address pixel (x, y)
         // of the data window, so the base is shifted to make dw.min land on the top row's start.
         img.rgba.resize(4 * n);

@@ -129,3 +129,35 @@ if(TARGET smash_scenes)
     endif()
   endif()
 endif()
+
+# Render farms (tests/farm/): the EXR header's extra attributes; smash-render's --frame-range,
+# --task, --resume and --cache and smash-farm --local, without Slurm; and smash-farm on a one-node
+# Slurm cluster that Farm.SlurmClusterStart starts on localhost (munged, slurmctld, slurmd, all
+# under a temporary directory; skipped, saying why, only where Slurm cannot run: not root, or
+# slurm-wlm and munge not installed) and Farm.SlurmClusterStop stops.
+if(TARGET smash-render AND TARGET smash-farm)
+  smash_test_binary(farm)
+  add_executable(smash_exr_check farm/exr_check.cpp)
+  target_link_libraries(smash_exr_check PRIVATE smash::smash)
+  set(farm_dir ${CMAKE_BINARY_DIR}/farm-tests)
+  set(farm_env SMASH_RENDER=$<TARGET_FILE:smash-render> SMASH_FARM=$<TARGET_FILE:smash-farm>
+               EXR_CHECK=$<TARGET_FILE:smash_exr_check> SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache)
+  foreach(case FrameRange TaskStrided TaskFromSlurmEnvironment TasksMakeTheSequence Resume ResumeAfterKill9 Cache
+               BadCommandLines LocalFarm FarmBadCommandLines)
+    add_test(NAME Farm.${case} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/farm/render_cases.sh ${case} ${farm_dir})
+    set_tests_properties(Farm.${case} PROPERTIES LABELS farm TIMEOUT 120 ENVIRONMENT "${farm_env}")
+  endforeach()
+  set(cluster_state ${farm_dir}/slurm-cluster.state)
+  add_test(NAME Farm.SlurmClusterStart COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/farm/cluster.sh start ${cluster_state})
+  add_test(NAME Farm.SlurmClusterStop COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/farm/cluster.sh stop ${cluster_state})
+  set_tests_properties(Farm.SlurmClusterStart PROPERTIES FIXTURES_SETUP slurm_cluster SKIP_RETURN_CODE 77 LABELS farm
+                       TIMEOUT 60 RESOURCE_LOCK slurm_cluster)
+  set_tests_properties(Farm.SlurmClusterStop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS farm TIMEOUT 60
+                       RESOURCE_LOCK slurm_cluster)
+  foreach(case MatchesOneProcess KilledTaskResubmitted BadSceneReportedOnce)
+    add_test(NAME Farm.Slurm.${case}
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_cases.sh ${case} ${farm_dir} ${cluster_state})
+    set_tests_properties(Farm.Slurm.${case} PROPERTIES FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster
+                         SKIP_RETURN_CODE 77 LABELS farm TIMEOUT 180 ENVIRONMENT "${farm_env}")
+  endforeach()
+endif()

@@ -1,6 +1,7 @@
 // OpenEXR output (and input, for tests and tools) of a framebuffer. Only exr.cpp includes OpenEXR.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,11 @@ struct ExrOptions {
     bool half = true;          // RGBA as half floats; false: 32-bit floats
     bool depth = false;        // add a 32-bit float Z channel
     std::string description;   // the "smash" header attribute: scene and render settings
+    // More string attributes for the header, by name (smash-render's "smashVersion" and
+    // "smashRender", which --resume compares). A name OpenEXR reserves for its own attributes
+    // (channels, compression, dataWindow, ...) or "smash" itself throws smash::Error, as does an
+    // empty name.
+    std::map<std::string, std::string> attributes;
 };
 
 // Writes RGBA (and Z) with the framebuffer's bottom row as the image's last scan line. Encoded
@@ -26,6 +32,7 @@ struct ExrImage {
     std::vector<float> depth;  // empty without a Z channel
     bool half = false;         // the R channel's pixel type
     std::string description;   // the "smash" attribute, empty if absent
+    std::map<std::string, std::string> attributes;  // every other string attribute of the header
 };
 // Reads an EXR file written by write_exr, or any EXR with R, G, B (a missing one reads 0, A 1)
 // or with Y (read as grey into R, G and B). Throws smash::Error naming the file: for chroma (RY,
