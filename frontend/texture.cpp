@@ -1,6 +1,7 @@
 #include "smash/frontend/texture.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -25,7 +26,7 @@ namespace {
 // The bytes of every upload still alive (held by its texture or by a uniform snapshot).
 std::atomic<size_t> g_upload_bytes{0};
 
-// One upload: every level's texels (RGBA fp32, and packed RGBA8 for Unorm8 textures) and the
+// One upload: every level's texels (RGBA fp32, or packed RGBA8 for Unorm8 textures) and the
 // descriptor kernels read. Owned by its texture while it is the current one and by every uniform
 // snapshot whose words hold its descriptor's address (ShaderKernel::uniforms): freed with the
 // last of them.
@@ -40,11 +41,6 @@ struct Storage {
     Storage& operator=(const Storage&) = delete;
     ~Storage() { g_upload_bytes -= bytes; }
 };
-
-// Rounds texels [first, end) to 8-bit values (v / 255), as a Unorm8 texture stores them.
-void quantize(std::vector<float>& t, size_t first) {
-    for (size_t i = first; i < t.size(); ++i) t[i] = std::round(std::clamp(t[i], 0.0f, 1.0f) * 255.0f) / 255.0f;
-}
 
 struct Entry {
     ir::TextureKind kind;
@@ -66,66 +62,129 @@ Registry& registry() {
     return r;
 }
 
-// Level k+1 is the box average of level k (2 texels per axis; a size-1 axis stays 1; an odd
-// size drops its last texel), as docs/peer-scene.md's textures require.
-// The texels of a MIP chain as build_levels makes it (level 0 alone without MIP maps).
-size_t chain_texels(ir::TextureKind kind, int w, int h, int z, bool mipmapped) {
+// The MIP chain's shape: level k + 1 is max(1, size / 2) per axis (a cube's faces stay 6), down to
+// 1 x 1 x 1 (level 0 alone without MIP maps). Returns the texel count of every level together.
+size_t plan_levels(ir::TextureData& d, ir::TextureKind kind, int w, int h, int z, bool mipmapped) {
     const bool cube = kind == ir::TextureKind::Cube;
+    d.levels = 1;
+    d.width[0] = w, d.height[0] = h, d.depth[0] = z, d.offset[0] = 0;
     size_t total = static_cast<size_t>(w) * h * z;
-    for (int levels = 1; mipmapped && levels < ir::max_levels; ++levels) {
-        if (w == 1 && h == 1 && (cube || z == 1)) break;
+    while (mipmapped && d.levels < ir::max_levels && !(w == 1 && h == 1 && (cube || z == 1))) {
         w = std::max(1, w / 2), h = std::max(1, h / 2), z = cube ? z : std::max(1, z / 2);
+        const int l = d.levels++;
+        d.width[l] = w, d.height[l] = h, d.depth[l] = z, d.offset[l] = static_cast<int32_t>(total);
         total += static_cast<size_t>(w) * h * z;
     }
     return total;
 }
 
-void build_levels(Storage& s, ir::TextureKind kind, bool mipmapped, bool unorm8) {
-    ir::TextureData& d = s.data;
-    if (unorm8) quantize(s.texels, 0);
+// Levels 1.. from level 0: each texel the box average (in double) of the 2 texels per axis below
+// it (1 along a size-1 axis; an odd size drops its last texel), as docs/peer-scene.md's textures
+// require. read(i, c) is channel c of texel i (an index over the whole chain), store(i, c, v)
+// sets it.
+template <class Read, class Store>
+void build_mips(const ir::TextureData& d, ir::TextureKind kind, int channels, Read read, Store store) {
     const bool cube = kind == ir::TextureKind::Cube;
-    while (mipmapped && d.levels < ir::max_levels) {
-        const int l = d.levels - 1;
-        const int w = d.width[l], h = d.height[l], z = d.depth[l];
-        if (w == 1 && h == 1 && (cube || z == 1)) break;
-        const int nw = std::max(1, w / 2), nh = std::max(1, h / 2), nz = cube ? z : std::max(1, z / 2);
+    for (int l = 1; l < d.levels; ++l) {
+        const int w = d.width[l - 1], h = d.height[l - 1], z = d.depth[l - 1];
+        const int nw = d.width[l], nh = d.height[l], nz = d.depth[l];
         const int sx = w > 1 ? 2 : 1, sy = h > 1 ? 2 : 1, sz = !cube && z > 1 ? 2 : 1;
-        const size_t base = s.texels.size() / 4;
-        s.texels.resize(s.texels.size() + static_cast<size_t>(nw) * nh * nz * 4);
-        const float* src = s.texels.data() + 4 * static_cast<size_t>(d.offset[l]);
-        float* dst = s.texels.data() + 4 * base;
+        const size_t src = static_cast<size_t>(d.offset[l - 1]), dst = static_cast<size_t>(d.offset[l]);
         const float norm = 1.0f / static_cast<float>(sx * sy * sz);
         for (int k = 0; k < nz; ++k)
             for (int y = 0; y < nh; ++y)
                 for (int x = 0; x < nw; ++x)
-                    for (int c = 0; c < 4; ++c) {
+                    for (int c = 0; c < channels; ++c) {
                         double sum = 0;
                         for (int dz = 0; dz < sz; ++dz)
                             for (int dy = 0; dy < sy; ++dy)
                                 for (int dx = 0; dx < sx; ++dx) {
                                     const int zz = cube ? k : sz * k + dz;
-                                    sum += src[4 * ((static_cast<size_t>(zz) * h + sy * y + dy) * w + sx * x + dx) + c];
+                                    sum += read(src + (static_cast<size_t>(zz) * h + sy * y + dy) * w + sx * x + dx, c);
                                 }
-                        dst[4 * ((static_cast<size_t>(k) * nh + y) * nw + x) + c] = static_cast<float>(sum * norm);
+                        store(dst + (static_cast<size_t>(k) * nh + y) * nw + x, c, static_cast<float>(sum * norm));
                     }
-        if (unorm8) quantize(s.texels, 4 * base);
-        d.width[l + 1] = nw, d.height[l + 1] = nh, d.depth[l + 1] = nz;
-        d.offset[l + 1] = static_cast<int32_t>(base);
-        ++d.levels;
     }
-    if (unorm8) {
-        s.packed.assign(s.texels.size() / 4 + 1, 0);  // + the readable word TextureData promises
-        for (size_t i = 0; i + 1 < s.packed.size(); ++i) {
-            uint32_t w = 0;
-            for (int c = 0; c < 4; ++c) w |= static_cast<uint32_t>(std::lround(s.texels[4 * i + c] * 255.0f)) << (8 * c);
-            s.packed[i] = w;
+}
+
+// What a Unorm8 texture stores for v: v rounded to the nearest k / 255 (clamped to [0, 1]), as k.
+uint8_t unorm8(float v) {
+    const float q = std::round(std::clamp(v, 0.0f, 1.0f) * 255.0f) / 255.0f;
+    return static_cast<uint8_t>(std::lround(q * 255.0f));
+}
+
+// The texels of one load, either host floats or bytes read as byte / 255.
+struct Texels {
+    const float* floats = nullptr;
+    const uint8_t* bytes = nullptr;
+    float operator[](size_t i) const { return floats ? floats[i] : static_cast<float>(bytes[i]) / 255.0f; }
+};
+
+// Float32 storage: RGBA fp32 per texel, channels beyond the texture's 0.
+void fill_float32(Storage& s, ir::TextureKind kind, int channels, size_t level0, size_t total, Texels in) {
+    reserve_huge(s.texels, 4 * total);
+    s.texels.assign(4 * total, 0.0f);
+    float* t = s.texels.data();
+    for (size_t i = 0; i < level0; ++i)
+        for (int c = 0; c < channels; ++c) t[4 * i + c] = in[i * channels + c];
+    build_mips(s.data, kind, channels, [t](size_t i, int c) { return t[4 * i + c]; },
+               [t](size_t i, int c, float v) { t[4 * i + c] = v; });
+    s.data.texels = t;
+}
+
+// Unorm8 storage: one word per texel, channel c in bits 8c..8c+7, built without a float copy.
+// Every level is what rounding the Float32 chain's levels (each built from the rounded level
+// below) would give: a level reads its source texels back as k / 255.
+void fill_unorm8(Storage& s, ir::TextureKind kind, int channels, size_t level0, size_t total, Texels in) {
+    static const auto value = [] {
+        std::array<float, 256> v;
+        for (int k = 0; k < 256; ++k) v[k] = static_cast<float>(k) / 255.0f;
+        return v;
+    }();
+    reserve_huge(s.packed, total + 1);  // + the readable word TextureData promises
+    s.packed.assign(total + 1, 0);
+    uint32_t* w = s.packed.data();
+    for (size_t i = 0; i < level0; ++i)
+        for (int c = 0; c < channels; ++c) {
+            const size_t j = i * channels + c;
+            w[i] |= static_cast<uint32_t>(in.bytes ? in.bytes[j] : unorm8(in.floats[j])) << (8 * c);
         }
-        s.texels.clear();
-        s.texels.shrink_to_fit();
-        d.texels = s.packed.data();
-    } else {
-        d.texels = s.texels.data();
-    }
+    build_mips(s.data, kind, channels, [w](size_t i, int c) { return value[(w[i] >> (8 * c)) & 255]; },
+               [w](size_t i, int c, float v) { w[i] |= static_cast<uint32_t>(unorm8(v)) << (8 * c); });
+    s.data.texels = w;
+}
+
+void load_texels(uint32_t id, int width, int height, int depth, Texels in) {
+    Registry& r = registry();
+    std::unique_lock lock(r.mutex);
+    auto it = r.entries.find(id);
+    if (it == r.entries.end()) throw Error("texture #" + std::to_string(id) + ": load() after the texture was destroyed");
+    const Entry e = it->second;
+    lock.unlock();
+    const bool cube = e.kind == ir::TextureKind::Cube;
+    if (width < 1 || height < 1 || depth < 1 || (cube && width != height) || width > (1 << 16) || height > (1 << 16) ||
+        depth > (1 << 16) || static_cast<double>(width) * height * depth > (1 << 28))
+        throw Error("texture '" + e.name + "': load(" + std::to_string(width) + " x " + std::to_string(height) + " x " +
+                    std::to_string(depth) + ") is not a valid size (1..65536 per axis, at most 2^28 texels, cube faces square)");
+    if (in.floats == nullptr && in.bytes == nullptr) throw Error("texture '" + e.name + "': load() with no texels");
+    auto s = std::make_shared<Storage>();
+    // The whole chain's room at once, huge pages advised, touched once: page faults cost 10-17 us
+    // per 4 KiB on the machines measured, and a float copy of two 256^2 textures was 24 ms of
+    // the phong scene's warm first frame.
+    const size_t total = plan_levels(s->data, e.kind, width, height, depth, e.sampler.mip != MipFilter::None);
+    const size_t level0 = static_cast<size_t>(width) * height * depth;
+    if (e.sampler.format == TexelFormat::Unorm8)
+        fill_unorm8(*s, e.kind, e.channels, level0, total, in);
+    else
+        fill_float32(*s, e.kind, e.channels, level0, total, in);
+    s->bytes = s->texels.capacity() * sizeof(float) + s->packed.capacity() * sizeof(uint32_t);
+    g_upload_bytes += s->bytes;
+    std::shared_ptr<const Storage> previous = std::move(s);  // after the swap: the replaced upload
+    lock.lock();
+    it = r.entries.find(id);
+    if (it == r.entries.end()) return;
+    std::swap(it->second.current, previous);
+    lock.unlock();  // `previous` is freed here unless a snapshot still holds it
 }
 
 }  // namespace
@@ -149,37 +208,11 @@ void texture_destroy(uint32_t id) {
 }
 
 void texture_load(uint32_t id, int width, int height, int depth, const float* texels) {
-    Registry& r = registry();
-    std::unique_lock lock(r.mutex);
-    auto it = r.entries.find(id);
-    if (it == r.entries.end()) throw Error("texture #" + std::to_string(id) + ": load() after the texture was destroyed");
-    const Entry e = it->second;
-    lock.unlock();
-    const bool cube = e.kind == ir::TextureKind::Cube;
-    if (width < 1 || height < 1 || depth < 1 || (cube && width != height) || width > (1 << 16) || height > (1 << 16) ||
-        depth > (1 << 16) || static_cast<double>(width) * height * depth > (1 << 28))
-        throw Error("texture '" + e.name + "': load(" + std::to_string(width) + " x " + std::to_string(height) + " x " +
-                    std::to_string(depth) + ") is not a valid size (1..65536 per axis, at most 2^28 texels, cube faces square)");
-    if (texels == nullptr) throw Error("texture '" + e.name + "': load() with no texels");
-    auto s = std::make_shared<Storage>();
-    const size_t n = static_cast<size_t>(width) * height * depth;
-    // The whole MIP chain's room first, exactly: reserving after the first level's assign moved it
-    // into a second, twice as large allocation (page faults cost ~2.5 ms per MiB on the machines
-    // measured; two 256^2 textures were 24 ms of the phong scene's warm first frame).
-    reserve_huge(s->texels, 4 * chain_texels(e.kind, width, height, depth, e.sampler.mip != MipFilter::None));
-    s->texels.assign(4 * n, 0.0f);
-    for (size_t i = 0; i < n; ++i)
-        for (int c = 0; c < e.channels; ++c) s->texels[4 * i + c] = texels[i * e.channels + c];
-    s->data.width[0] = width, s->data.height[0] = height, s->data.depth[0] = depth;
-    build_levels(*s, e.kind, e.sampler.mip != MipFilter::None, e.sampler.format == TexelFormat::Unorm8);
-    s->bytes = s->texels.capacity() * sizeof(float) + s->packed.capacity() * sizeof(uint32_t);
-    g_upload_bytes += s->bytes;
-    std::shared_ptr<const Storage> previous = std::move(s);  // after the swap: the replaced upload
-    lock.lock();
-    it = r.entries.find(id);
-    if (it == r.entries.end()) return;
-    std::swap(it->second.current, previous);
-    lock.unlock();  // `previous` is freed here unless a snapshot still holds it
+    load_texels(id, width, height, depth, Texels{texels, nullptr});
+}
+
+void texture_load_unorm8(uint32_t id, int width, int height, int depth, const uint8_t* texels) {
+    load_texels(id, width, height, depth, Texels{nullptr, texels});
 }
 
 size_t texture_upload_bytes() { return g_upload_bytes; }

@@ -69,14 +69,21 @@ ContextOptions resolved(ContextOptions o) {
 }  // namespace
 
 void VertexStore::prepare(size_t n, int nwords, int nattrs) {
-    if (n > capacity || nwords > words) {
+    const size_t attr_floats = n * size_t(nattrs) + attr_slack;
+    if (n > capacity || nwords > words || attr_floats > attrs.size()) {
         capacity = std::max(n, capacity);
         words = std::max(nwords, words);
-        data.assign(capacity * size_t(words), 0.0f);
-        win.resize(capacity + 1);  // a Window of slack: the rasterizer loads 32 bytes from each
-        code.resize(capacity);
+        const auto line = [](size_t bytes) { return (bytes + 63) / 64 * 64; };
+        const size_t data_bytes = line(capacity * size_t(words) * sizeof(float));
+        const size_t attr_bytes = line(std::max(attr_floats, attrs.size()) * sizeof(float));
+        const size_t win_bytes = line((capacity + 1) * sizeof(Window));  // the rasterizer loads 32 bytes from each
+        memory = FreshArray<std::byte>(data_bytes + attr_bytes + win_bytes + capacity);
+        std::byte* p = memory.data();
+        data = {reinterpret_cast<float*>(p), data_bytes / sizeof(float)};
+        attrs = {reinterpret_cast<float*>(p + data_bytes), attr_bytes / sizeof(float)};
+        win = {reinterpret_cast<Window*>(p + data_bytes + attr_bytes), capacity + 1};
+        code = {reinterpret_cast<uint8_t*>(p + data_bytes + attr_bytes + win_bytes), capacity};
     }
-    if (attrs.size() < n * size_t(nattrs) + attr_slack) attrs.resize(n * size_t(nattrs) + attr_slack);
     count = n;
 }
 

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <cstddef>
 #include <memory>
+#include <span>
 #include <vector>
 
 #if defined(__SSE__)
@@ -15,6 +17,7 @@
 #endif
 
 #include "smash/error.hpp"
+#include "smash/huge_pages.hpp"
 #include "smash/pipeline/context.hpp"
 #include "thread_pool.hpp"
 
@@ -124,12 +127,15 @@ inline constexpr size_t attr_slack = 8;
 struct VertexStore {
     size_t count = 0, capacity = 0;
     int words = 0;
-    std::vector<float> data;  // word k of vertex i at data[k * capacity + i]
-    std::vector<float> attrs; // the words the fragment shader reads, Link::interp order, AoS:
-                              // one triangle's gather touches 3 short runs, not 3 x n arrays;
-                              // attr_slack floats past the last vertex
-    std::vector<Window> win;   // one Window of slack past the last
-    std::vector<uint8_t> code;
+    // Four arrays in one fresh mapping (smash::FreshArray: huge pages, zero until written), grown
+    // only: a 100 000-triangle mesh's ~6 MB cost its first frame 20 ms of 4 KiB page faults.
+    std::span<float> data;     // word k of vertex i at data[k * capacity + i]
+    std::span<float> attrs;    // the words the fragment shader reads, Link::interp order, AoS:
+                               // one triangle's gather touches 3 short runs, not 3 x n arrays;
+                               // attr_slack floats past the last vertex
+    std::span<Window> win;     // one Window of slack past the last
+    std::span<uint8_t> code;
+    FreshArray<std::byte> memory;
     float* word(int k) { return data.data() + size_t(k) * capacity; }
     const float* word(int k) const { return data.data() + size_t(k) * capacity; }
     void prepare(size_t n, int nwords, int nattrs);  // grows only

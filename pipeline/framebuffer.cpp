@@ -1,19 +1,14 @@
 #include "smash/pipeline/framebuffer.hpp"
 
-#include <sys/mman.h>
-
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <cstdint>
 #include <string>
 
 #include "smash/error.hpp"
-#include "smash/huge_pages.hpp"
 
 namespace smash::pipeline {
 
@@ -30,26 +25,6 @@ size_t checked_pixels(int width, int height, int tile_size) {
 }
 
 }  // namespace
-
-FreshFloats::FreshFloats(size_t n) : size_(n) {
-    if (n == 0) return;
-    constexpr size_t huge = size_t(2) << 20;
-    const size_t bytes = (n * sizeof(float) + huge - 1) / huge * huge;
-    // Over-map by one huge page and trim, so that the buffer starts on a 2 MiB boundary.
-    void* p = ::mmap(nullptr, bytes + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED)
-        throw Error("framebuffer: cannot map " + std::to_string((bytes + huge) >> 20) + " MiB: " + std::strerror(errno));
-    const uintptr_t start = reinterpret_cast<uintptr_t>(p), aligned = (start + huge - 1) & ~uintptr_t(huge - 1);
-    if (aligned > start) ::munmap(p, aligned - start);
-    if (const size_t tail = start + bytes + huge - (aligned + bytes)) ::munmap(reinterpret_cast<void*>(aligned + bytes), tail);
-    data_ = reinterpret_cast<float*>(aligned);
-    mapped_ = bytes;
-    advise_huge_pages(data_, bytes);
-}
-
-FreshFloats::~FreshFloats() {
-    if (data_) ::munmap(data_, mapped_);
-}
 
 Framebuffer::Framebuffer(int width, int height, int tile_size)
     : width_(width), height_(height), tile_(tile_size), color_(checked_pixels(width, height, tile_size) * 4),

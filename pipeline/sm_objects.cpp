@@ -58,8 +58,9 @@ void check_count(const AttributeInfo& a, int count, const void* values, const ch
     if (!values) throw Coded{SM_INVALID_VALUE, std::string(call) + "('" + name + "') with a null pointer"};
 }
 
-template <class T, class Convert>
-int tex_image(const char* name, int width, int height, int depth, const T* texels, const char* call, Convert convert) {
+// load(id, width, height, depth, values, texels) loads the checked texels.
+template <class T, class Load>
+int tex_image(const char* name, int width, int height, int depth, const T* texels, const char* call, Load load) {
     return guard(SM_INVALID_VALUE, [&] {
         TextureInfo t;
         {
@@ -88,10 +89,7 @@ int tex_image(const char* name, int width, int height, int depth, const T* texel
             double(width) * height * depth > double(1 << 28))
             throw Coded{SM_INVALID_VALUE, std::string(call) + "('" + name + "', " + size + "): 1..65536 texels per axis, at most 2^28 in all"};
         if (!texels) throw Coded{SM_INVALID_VALUE, std::string(call) + "('" + name + "') with a null pointer"};
-        const size_t n = size_t(width) * height * depth * t.channels;
-        std::vector<float> f(n);
-        for (size_t i = 0; i < n; ++i) f[i] = convert(texels[i]);
-        detail::texture_load(t.id, width, height, depth, f.data());
+        load(t.id, width, height, depth, size_t(width) * height * depth * t.channels, texels);
     });
 }
 
@@ -286,13 +284,21 @@ int smCreateTexture(const char* name, unsigned kind, int channels, const SmTextu
 }
 
 int smTexImagef(const char* name, int width, int height, int depth, const float* texels) {
-    return tex_image(name, width, height, depth, texels, "smTexImagef", [](float v) { return v; });
+    return tex_image(name, width, height, depth, texels, "smTexImagef", [](uint32_t id, int w, int h, int d, size_t, const float* t) {
+        detail::texture_load(id, w, h, d, t);
+    });
 }
 int smTexImageub(const char* name, int width, int height, int depth, const uint8_t* texels) {
-    return tex_image(name, width, height, depth, texels, "smTexImageub", [](uint8_t v) { return v / 255.0f; });
+    return tex_image(name, width, height, depth, texels, "smTexImageub", [](uint32_t id, int w, int h, int d, size_t, const uint8_t* t) {
+        detail::texture_load_unorm8(id, w, h, d, t);
+    });
 }
 int smTexImageh(const char* name, int width, int height, int depth, const uint16_t* texels) {
-    return tex_image(name, width, height, depth, texels, "smTexImageh", [](uint16_t v) { return detail::half_to_float(v); });
+    return tex_image(name, width, height, depth, texels, "smTexImageh", [](uint32_t id, int w, int h, int d, size_t n, const uint16_t* t) {
+        std::vector<float> f(n);
+        for (size_t i = 0; i < n; ++i) f[i] = detail::half_to_float(t[i]);
+        detail::texture_load(id, w, h, d, f.data());
+    });
 }
 
 int smDestroyTexture(const char* name) {

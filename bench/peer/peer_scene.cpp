@@ -39,13 +39,8 @@ TextureLevel make_level(int w, int h) {
     return l;
 }
 
-void fill_floats(TextureLevel& l) {
-    l.rgba.resize(l.rgba8.size());
-    for (size_t i = 0; i < l.rgba8.size(); ++i) l.rgba[i] = float(l.rgba8[i] / 255.0);
-}
-
 // Level k+1 is the 2x2 box average of level k. The scene's colours make every average an exact
-// integer/255, so the bytes and the floats hold the same value; a remainder would be a bug here.
+// integer/255, so every level is exact in bytes; a remainder would be a bug here.
 MipChain make_mips(TextureLevel level0) {
     MipChain chain;
     chain.push_back(std::move(level0));
@@ -64,7 +59,6 @@ MipChain make_mips(TextureLevel level0) {
                 }
         chain.push_back(std::move(dst));
     }
-    for (TextureLevel& l : chain) fill_floats(l);
     return chain;
 }
 
@@ -140,8 +134,6 @@ PeerScene make_peer_scene(int width, int height) {
         const uint8_t g = quantise(0.10 + 0.60 * v);
         set_texel(s.ks_tab, i, 0, g, g, g);
     }
-    fill_floats(s.kd_tab);
-    fill_floats(s.ks_tab);
 
     // Symmetric, so GLSL's column-major upload and glm's indexing agree either way.
     s.marble_a = glm::dmat3(1.0, 0.4, 0.0, 0.4, 0.5, 0.2, 0.0, 0.2, 0.25);

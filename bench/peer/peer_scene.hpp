@@ -14,12 +14,11 @@ namespace smash::peer {
 enum class Shading { phong, marble };
 const char* shading_name(Shading s);
 
-// One texture level: RGBA texels, row y at t = (y + 0.5) / height (row 0 is t = 0), both as
-// the RGBA8 bytes that GL stores and as floats (byte / 255) for float storage.
+// One texture level: RGBA8 texels (each channel byte / 255), row y at t = (y + 0.5) / height
+// (row 0 is t = 0).
 struct TextureLevel {
     int width = 0, height = 0;
     std::vector<uint8_t> rgba8;
-    std::vector<float> rgba;
 };
 
 // Level 0 first; level k + 1 is the exact 2x2 box average of level k.

@@ -43,6 +43,9 @@ void texture_destroy(uint32_t id);
 // Texels: `channels` floats per texel, x fastest, then y, then z (for cube maps z is the face,
 // +X -X +Y -Y +Z -Z). Builds the MIP chain when the sampler uses one.
 void texture_load(uint32_t id, int width, int height, int depth, const float* texels);
+// The same from `channels` bytes per texel, each read as byte / 255 (a Unorm8 texture stores
+// them as they are, with no float copy).
+void texture_load_unorm8(uint32_t id, int width, int height, int depth, const uint8_t* texels);
 // A node sampling texture `id` at `coord` (`width` components), in the current shader: in a
 // fragment shader at the level its derivatives give, elsewhere at level 0; or at `level`.
 Handle sample_texture(uint32_t id, Handle coord, int width);
@@ -104,9 +107,7 @@ public:
     }
     void load(const uint8_t* texels, int width, int height = 1, int depth = 1) {
         cube_sizes(width, height, depth);
-        std::vector<float> f(count(width, height, depth));
-        for (size_t i = 0; i < f.size(); ++i) f[i] = texels[i] / 255.0f;
-        load(f.data(), width, height, depth);
+        detail::texture_load_unorm8(id_, width, height, depth, texels);
     }
     // 8-bit colour encoded with the sRGB curve (photographs, painted colour maps, PNG/JPEG colour
     // as decoded by an image library): decoded to linear light, v <= 0.04045 ? v / 12.92 :

@@ -7,29 +7,9 @@
 #include <span>
 #include <vector>
 
+#include "smash/huge_pages.hpp"
+
 namespace smash::pipeline {
-
-// Floats in fresh anonymous memory, 2 MiB-aligned and advised for huge pages: zero until written,
-// and nothing is touched when it is made (a 1920x1080 frame's 40 MB would otherwise cost its first
-// frame thousands of page faults before a pixel is drawn).
-class FreshFloats {
-public:
-    explicit FreshFloats(size_t n);
-    ~FreshFloats();
-    FreshFloats(FreshFloats&& o) noexcept : data_(o.data_), size_(o.size_), mapped_(o.mapped_) {
-        o.data_ = nullptr, o.size_ = o.mapped_ = 0;
-    }
-    FreshFloats& operator=(FreshFloats&&) = delete;
-    FreshFloats(const FreshFloats&) = delete;
-    FreshFloats& operator=(const FreshFloats&) = delete;
-    float* data() { return data_; }
-    const float* data() const { return data_; }
-    size_t size() const { return size_; }
-
-private:
-    float* data_ = nullptr;
-    size_t size_ = 0, mapped_ = 0;
-};
 
 class Framebuffer {
 public:
