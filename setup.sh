@@ -28,6 +28,7 @@ packages=(
   libgtest-dev libbenchmark-dev     # tests and benchmarks
   libtinygltf-dev                   # glTF 2.0 (.gltf, .glb) assets for smash-render (assets/)
   libtinyobjloader-dev              # OBJ + MTL assets for smash-render (assets/)
+  slurm-wlm munge                   # smash-farm's scheduler; the farm tests start a one-node cluster
 )
 
 deps() {

@@ -391,7 +391,8 @@ std::string format_frames(const std::vector<int>& v) {
     bool even = true;
     for (size_t i = 1; i < v.size(); ++i) even &= v[i] - v[i - 1] == step;
     if (even && (v.size() > 2 || step == 1))
-        return std::to_string(v.front()) + "-" + std::to_string(v.back()) + (step == 1 ? "" : ":" + std::to_string(step));
+        return std::to_string(v.front()) + "-" + std::to_string(v.back()) +
+               (step == 1 ? "" : ":" + std::to_string(step));
     std::string s;
     for (int f : v) s += (s.empty() ? "" : ",") + std::to_string(f);
     return s;
@@ -577,7 +578,8 @@ int run(const Options& o) {
     for (int k : frames) {
         const double t = o.t0 + k * o.dt;
         const std::string& path = paths[size_t(k)];
-        const std::string problem = o.resume ? resume_problem(o, path, frame_attributes(o, view.camera, k, t)) : "missing";
+        const std::string problem =
+            o.resume ? resume_problem(o, path, frame_attributes(o, view.camera, k, t)) : "missing";
         if (problem.empty()) {
             ++kept;
             std::printf("frame %d: kept (resume): %s\n", k, path.c_str());
@@ -702,7 +704,8 @@ int main(int argc, char** argv) {
     } catch (const UsageError& e) {
         std::fprintf(stderr, "smash-render: %s\nusage: smash-render SCENE [--width W] [--height H] [--frames N] "
                              "[--t0 T] [--dt D] [--threads K] [--tier accurate|fast] [--eye X,Y,Z] [--target X,Y,Z] "
-                             "[--fov DEG] [--out DIR|FILE.exr] [--frame-range A:B] [--task I/M] [--resume] [--cache DIR] "
+                             "[--fov DEG] [--out DIR|FILE.exr] [--frame-range A:B] [--task I/M] [--resume] "
+                             "[--cache DIR] "
                              "[--preview] [--list] [--help] [--version]\n",
                      e.what());
         return 2;

@@ -68,7 +68,7 @@ add_test(NAME Install.FindPackage
 add_test(NAME Install.PkgConfig
          COMMAND ${check} pkgconfig ${prefix} ${PROJECT_VERSION} ${CMAKE_CURRENT_SOURCE_DIR}/install
                  ${CMAKE_BINARY_DIR}/consumer-pkg-config ${CMAKE_CXX_COMPILER} ${CMAKE_INSTALL_LIBDIR})
-set(installed_tools smash-cache)
+set(installed_tools smash-cache smash-farm)
 if(TARGET smash-render)
   list(APPEND installed_tools smash-render)
 endif()
@@ -81,7 +81,7 @@ set_tests_properties(Install.FindPackage Install.PkgConfig Install.Tools PROPERT
 
 # Every tool's --version prints "TOOL MAJOR.MINOR.PATCH" (the version of project()), nothing else.
 string(REPLACE "." "\\." version_pattern "${PROJECT_VERSION}")
-foreach(tool smash-cache smash-render smash-render-sphere)
+foreach(tool smash-cache smash-farm smash-render smash-render-sphere)
   if(TARGET ${tool})
     add_test(NAME Version.${tool} COMMAND ${tool} --version)
     set_tests_properties(Version.${tool} PROPERTIES PASS_REGULAR_EXPRESSION "^${tool} ${version_pattern}\n$")

@@ -13,9 +13,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <thread>
-
 #include <smash/version.hpp>
+#include <thread>
 
 #include "farm/farm.hpp"
 
@@ -28,7 +27,7 @@ void usage(FILE* f) {
     std::fprintf(
         f,
         "usage: smash-farm submit SCENE --frames N [--tasks M] [--out DIR] [--partition P] [--time T]\n"
-        "                         [--cpus-per-task C] [--retries R] [--cache DIR] [--wait]\n"
+        "                         [--cpus-per-task C] [--retries R] [--cache DIR] [--wait] [--resume]\n"
         "                         [--local [--parallel K]] [--render PATH] [-- smash-render options]\n"
         "       smash-farm wait [--out] DIR\n"
         "       smash-farm status [--out] DIR\n"
@@ -57,6 +56,8 @@ void usage(FILE* f) {
         "  --retries R         resubmissions of each task at most (default 2)\n"
         "  --cache DIR         the kernel cache every task shares (default DIR/.smash-farm/kernels): the first\n"
         "                      task on each CPU model compiles, later ones load\n"
+        "  --resume            keep the frames already in DIR that smash-render --resume would keep (after\n"
+        "                      an interrupted or failed farm); retries always resume\n"
         "  --local             run the tasks as local processes instead of through Slurm\n"
         "  --parallel K        --local: tasks at once (default: CPUs / C)\n"
         "  --render PATH       smash-render to run (default: beside smash-farm, else on PATH)\n"
@@ -107,17 +108,18 @@ std::string find_render(const std::string& given) {
 // The smash-render options after --: the ones the farm sets itself are refused, the image size is
 // read for the final check.
 void check_render_args(Spec& spec) {
-    static const char* owned[] = {"--out", "--frames", "--frame-range", "--task", "--resume", "--cache",
-                                  "--list", "--help", "--version"};
+    static const char* owned[] = {"--out",   "--frames", "--frame-range", "--task",   "--resume",
+                                  "--cache", "--list",   "--help",        "--version"};
     const auto& a = spec.render_args;
     for (size_t i = 0; i < a.size(); ++i) {
         const std::string name = a[i].substr(0, a[i].find('='));
         for (const char* o : owned)
             if (name == o)
                 throw UsageError("'" + name + "' after -- is smash-farm's to set (" +
-                                 (name == "--cache" ? std::string("give --cache before --") :
-                                  name == "--out" ? std::string("give --out before --") :
-                                                    std::string("the farm passes it to each task")) + ")");
+                                 (name == "--cache" ? std::string("give --cache before --")
+                                  : name == "--out" ? std::string("give --out before --")
+                                                    : std::string("the farm passes it to each task")) +
+                                 ")");
         for (const char* dim : {"--width", "--height"}) {
             if (name != dim) continue;
             const bool inline_value = a[i].find('=') != std::string::npos;
@@ -146,21 +148,38 @@ Spec parse_submit(int argc, char** argv, int i, bool& wait) {
             if (i + 1 >= argc) throw UsageError(arg + " needs a value");
             return argv[++i];
         };
-        if (arg == "--frames") s.frames = parse_count(arg, need(), 1, 1000000), frames_given = true;
-        else if (arg == "--tasks") s.tasks = parse_count(arg, need(), 1, 100000);
-        else if (arg == "--out") out = need();
-        else if (arg == "--partition") s.partition = need();
-        else if (arg == "--time") s.time_limit = need();
-        else if (arg == "--cpus-per-task") s.cpus = parse_count(arg, need(), 1, 4096);
-        else if (arg == "--retries") s.retries = parse_count(arg, need(), 0, 100);
-        else if (arg == "--cache") cache = need();
-        else if (arg == "--parallel") s.parallel = parse_count(arg, need(), 1, 4096);
-        else if (arg == "--render") render = need();
-        else if (arg == "--local") s.local = true;
-        else if (arg == "--wait") wait = true;
-        else if (arg.size() > 1 && arg[0] == '-') throw UsageError("submit: unknown option '" + arg + "'");
-        else if (s.scene.empty()) s.scene = arg;
-        else throw UsageError("submit: more than one scene given ('" + s.scene + "' and '" + arg + "')");
+        if (arg == "--frames")
+            s.frames = parse_count(arg, need(), 1, 1000000), frames_given = true;
+        else if (arg == "--tasks")
+            s.tasks = parse_count(arg, need(), 1, 100000);
+        else if (arg == "--out")
+            out = need();
+        else if (arg == "--partition")
+            s.partition = need();
+        else if (arg == "--time")
+            s.time_limit = need();
+        else if (arg == "--cpus-per-task")
+            s.cpus = parse_count(arg, need(), 1, 4096);
+        else if (arg == "--retries")
+            s.retries = parse_count(arg, need(), 0, 100);
+        else if (arg == "--cache")
+            cache = need();
+        else if (arg == "--parallel")
+            s.parallel = parse_count(arg, need(), 1, 4096);
+        else if (arg == "--render")
+            render = need();
+        else if (arg == "--local")
+            s.local = true;
+        else if (arg == "--wait")
+            wait = true;
+        else if (arg == "--resume")
+            s.resume = true;
+        else if (arg.size() > 1 && arg[0] == '-')
+            throw UsageError("submit: unknown option '" + arg + "'");
+        else if (s.scene.empty())
+            s.scene = arg;
+        else
+            throw UsageError("submit: more than one scene given ('" + s.scene + "' and '" + arg + "')");
     }
     if (s.scene.empty()) throw UsageError("submit: no scene given (smash-render --list names them)");
     if (!frames_given) throw UsageError("submit: --frames N is required");
@@ -179,8 +198,7 @@ Spec parse_submit(int argc, char** argv, int i, bool& wait) {
     s.cache = absolute(cache.empty() ? state_dir(s.out) + "/kernels" : cache);
     s.render = find_render(render);
     check_render_args(s);
-    if (s.local && s.parallel == 0)
-        s.parallel = std::max(1, int(std::thread::hardware_concurrency()) / s.cpus);
+    if (s.local && s.parallel == 0) s.parallel = std::max(1, int(std::thread::hardware_concurrency()) / s.cpus);
     return s;
 }
 
@@ -191,7 +209,8 @@ int follow(const Spec& spec, Executor& exec, std::vector<Submission> subs) {
     std::map<int, Submission> latest;  // task -> its latest attempt's submission
     for (const Submission& s : subs) {
         for (int t : s.tasks) latest[t] = s;
-        outcome.first_submitted = outcome.first_submitted == 0 ? s.submitted : std::min(outcome.first_submitted, s.submitted);
+        outcome.first_submitted =
+            outcome.first_submitted == 0 ? s.submitted : std::min(outcome.first_submitted, s.submitted);
     }
     for (const auto& [t, s] : latest) outcome.attempts[t] = s.attempt + 1;
     std::map<int, bool> finished;
@@ -207,10 +226,10 @@ int follow(const Spec& spec, Executor& exec, std::vector<Submission> subs) {
             if (const auto st = read_status(spec.out, t, s.attempt)) {
                 if (st->rc == 0) {
                     finished[t] = true;
-                    std::printf("smash-farm: task %d done on %s: %d rendered, %d kept, kernels %ld compiled, %ld "
-                                "loaded (%.2f s)\n",
-                                t, st->node.c_str(), st->rendered, st->kept, st->compiled, st->loaded,
-                                st->end - st->start);
+                    std::printf(
+                        "smash-farm: task %d done on %s: %d rendered, %d kept, kernels %ld compiled, %ld "
+                        "loaded (%.2f s)\n",
+                        t, st->node.c_str(), st->rendered, st->kept, st->compiled, st->loaded, st->end - st->start);
                     continue;
                 }
                 if (st->rc == 2) {  // smash-render refused its command line: the same every time
@@ -274,10 +293,14 @@ std::string farm_dir(int argc, char** argv, int i, const char* command) {
     std::string dir;
     for (; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--out" && i + 1 < argc) dir = argv[++i];
-        else if (a.rfind("--out=", 0) == 0) dir = a.substr(6);
-        else if (a[0] != '-' && dir.empty()) dir = a;
-        else throw UsageError(std::string(command) + ": unexpected argument '" + a + "'");
+        if (a == "--out" && i + 1 < argc)
+            dir = argv[++i];
+        else if (a.rfind("--out=", 0) == 0)
+            dir = a.substr(6);
+        else if (a[0] != '-' && dir.empty())
+            dir = a;
+        else
+            throw UsageError(std::string(command) + ": unexpected argument '" + a + "'");
     }
     if (dir.empty()) throw UsageError(std::string(command) + ": give the farm's output directory");
     return absolute(dir);
@@ -320,11 +343,11 @@ int submit(Spec spec, bool wait) {
     std::unique_ptr<Executor> exec = spec.local ? make_local_executor(spec.parallel) : make_slurm_executor();
     const Submission s = exec->submit(spec, all, 0);
     append_submission(spec.out, s);
-    std::printf("smash-farm: %s, frames 0-%d in %d task(s) -> %s (%s, kernel cache %s)\n", spec.scene.c_str(),
-                spec.frames - 1, spec.tasks, spec.out.c_str(),
-                spec.local ? ("local, " + std::to_string(spec.parallel) + " at once").c_str()
-                           : ("Slurm job " + s.job).c_str(),
-                spec.cache.c_str());
+    std::printf(
+        "smash-farm: %s, frames 0-%d in %d task(s) -> %s (%s, kernel cache %s)\n", spec.scene.c_str(), spec.frames - 1,
+        spec.tasks, spec.out.c_str(),
+        spec.local ? ("local, " + std::to_string(spec.parallel) + " at once").c_str() : ("Slurm job " + s.job).c_str(),
+        spec.cache.c_str());
     std::fflush(stdout);
     if (!spec.local && !wait) {
         std::printf("smash-farm: follow it with: smash-farm wait %s\n", shell_quote(spec.out).c_str());

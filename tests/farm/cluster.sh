@@ -1,7 +1,7 @@
 #!/bin/sh
 # A one-node Slurm cluster on localhost for the farm tests, everything under a temporary directory:
 # a munge key and munged on its own socket, slurmctld and slurmd (node "farmnode", this machine's
-# CPUs) from a generated slurm.conf on free ports, no accounting.
+# CPUs, two at most) from a generated slurm.conf on free ports, no accounting.
 #   cluster.sh start STATE_FILE   starts it; writes the cluster's directory to STATE_FILE
 #                                 (SLURM_CONF is that directory's slurm.conf). Exit 77 (skipped),
 #                                 saying why, where Slurm cannot run here: not root, or slurm-wlm or
@@ -10,6 +10,7 @@
 #   cluster.sh stop STATE_FILE    stops the daemons (by the pids in their pid files, each checked to
 #                                 be ours) and removes the directory
 set -u
+PATH=$PATH:/usr/sbin:/sbin  # the daemons, where a non-login shell leaves them off PATH
 cmd=${1:-}
 state=${2:-}
 [ -n "$state" ] || { echo "usage: cluster.sh start|stop STATE_FILE"; exit 2; }
@@ -69,7 +70,10 @@ munged --force --socket="$dir/munge/socket" --key-file="$dir/munge/munge.key" --
        --log-file="$dir/munged.log" --seed-file="$dir/munge/seed" </dev/null >/dev/null 2>&1 ||
     fail "munged would not start"
 
+# Two CPUs at most, whatever the machine has: a 4-task array then runs two tasks at a time, so
+# the later ones start after the first have filled the shared kernel cache (a test checks it).
 cpus=$(nproc)
+[ "$cpus" -gt 2 ] && cpus=2
 attempt=0
 while :; do
     attempt=$((attempt + 1))

@@ -4,12 +4,11 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <string>
-#include <vector>
-
 #include <smash/error.hpp>
 #include <smash/pipeline/exr.hpp>
 #include <smash/pipeline/framebuffer.hpp>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -47,7 +46,8 @@ TEST(ExrAttributes, NoneWrittenNoneRead) {
 TEST(ExrAttributes, RefusesNamesTheHeaderOwnsAndBadNames) {
     Framebuffer fb(4, 4, 64);
     const std::string path = scratch("refused.exr");
-    for (const std::string& name : std::vector<std::string>{"compression", "dataWindow", "channels", "smash", "", std::string(32, 'a')}) {
+    for (const std::string& name :
+         std::vector<std::string>{"compression", "dataWindow", "channels", "smash", "", std::string(32, 'a')}) {
         ExrOptions o;
         o.attributes[name] = "x";
         try {

@@ -3,7 +3,6 @@
 // "no partial frame", independent of smash-farm's own check.
 #include <cstdio>
 #include <exception>
-
 #include <smash/pipeline/exr.hpp>
 
 int main(int argc, char** argv) {

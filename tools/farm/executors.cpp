@@ -17,9 +17,9 @@
 namespace smash::farm {
 
 bool is_live_state(const std::string& s) {
-    static const char* live[] = {"PENDING",  "RUNNING",   "CONFIGURING", "COMPLETING",  "SUSPENDED",
-                                 "REQUEUED", "REQUEUE_FED", "REQUEUE_HOLD", "RESIZING", "SIGNALING",
-                                 "STAGE_OUT", "STOPPED",  "RESV_DEL_HOLD"};
+    static const char* live[] = {"PENDING",   "RUNNING",     "CONFIGURING",  "COMPLETING", "SUSPENDED",
+                                 "REQUEUED",  "REQUEUE_FED", "REQUEUE_HOLD", "RESIZING",   "SIGNALING",
+                                 "STAGE_OUT", "STOPPED",     "RESV_DEL_HOLD"};
     for (const char* l : live)
         if (s == l) return true;
     return false;
@@ -49,11 +49,14 @@ public:
               << "exec " << shell_quote(self_path()) << " task " << shell_quote(spec.out) << " \"$1\"\n";
             if (!f) throw FarmError("cannot write the job script '" + script + "'");
         }
-        std::vector<std::string> argv = {"sbatch", "--parsable", "--array=" + format_list(tasks),
-                                         "--job-name=smash-farm-" + spec.name,
-                                         "--output=" + state_dir(spec.out) + "/logs/task_%a.try_" +
-                                             std::to_string(attempt) + ".log",
-                                         "--cpus-per-task=" + std::to_string(spec.cpus), "--chdir=" + spec.out};
+        std::vector<std::string> argv = {
+            "sbatch",
+            "--parsable",
+            "--array=" + format_list(tasks),
+            "--job-name=smash-farm-" + spec.name,
+            "--output=" + state_dir(spec.out) + "/logs/task_%a.try_" + std::to_string(attempt) + ".log",
+            "--cpus-per-task=" + std::to_string(spec.cpus),
+            "--chdir=" + spec.out};
         if (!spec.partition.empty()) argv.push_back("--partition=" + spec.partition);
         if (!spec.time_limit.empty()) argv.push_back("--time=" + spec.time_limit);
         argv.push_back(script);
@@ -130,7 +133,8 @@ private:
 };
 
 // Tasks as child processes of this one, at most `parallel` at a time, each with its log file as
-// stdout and stderr, in its own process group (a Ctrl-C here reaches them too: same session).
+// stdout and stderr, in this process group: a Ctrl-C reaches them too (smash-render finishes the
+// frame it draws, keeping the frames written, and a later submit --resume picks up).
 class LocalExecutor : public Executor {
 public:
     explicit LocalExecutor(int parallel) : parallel_(parallel < 1 ? 1 : parallel) {}
@@ -154,9 +158,12 @@ public:
                 continue;
             }
             std::string& state = states_[it->second];
-            if (r < 0) state = "UNKNOWN";
-            else if (WIFSIGNALED(status)) state = "CANCELLED";
-            else state = WEXITSTATUS(status) == 0 ? "COMPLETED" : "FAILED";
+            if (r < 0)
+                state = "UNKNOWN";
+            else if (WIFSIGNALED(status))
+                state = "CANCELLED";
+            else
+                state = WEXITSTATUS(status) == 0 ? "COMPLETED" : "FAILED";
             it = running_.erase(it);
         }
         start_some();
@@ -184,7 +191,6 @@ private:
             if (pid == 0) {
                 const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
                 if (fd >= 0) ::dup2(fd, 1), ::dup2(fd, 2);
-                ::setpgid(0, 0);
                 ::unsetenv("SLURM_ARRAY_TASK_ID");  // a farm started from inside a Slurm job
                 const std::string a = std::to_string(attempt), t = std::to_string(task);
                 ::execl(self.c_str(), self.c_str(), "task", out_.c_str(), a.c_str(), t.c_str(), (char*)nullptr);

@@ -26,17 +26,18 @@ struct FarmError : std::runtime_error {
 // What `submit` was asked for, kept in OUT/.smash-farm/farm.conf so that `wait`, `status` and the
 // tasks read the same thing.
 struct Spec {
-    std::string scene;        // as smash-render takes it (a scene name or an asset file's path)
-    std::string name;         // the frames' file name stem: the scene, or the asset file's stem
+    std::string scene;  // as smash-render takes it (a scene name or an asset file's path)
+    std::string name;   // the frames' file name stem: the scene, or the asset file's stem
     int frames = 0, tasks = 0;
     int width = 1920, height = 1080;  // what the frames must measure (smash-render's defaults)
-    int cpus = 1;             // CPUs per task (sbatch --cpus-per-task, smash-render --threads)
-    int retries = 2;          // resubmissions of a failed or lost task, at most
-    int parallel = 0;         // --local: tasks at once
+    int cpus = 1;                     // CPUs per task (sbatch --cpus-per-task, smash-render --threads)
+    int retries = 2;                  // resubmissions of a failed or lost task, at most
+    int parallel = 0;                 // --local: tasks at once
     bool local = false;
-    std::string out;          // absolute
-    std::string cache;        // absolute: the shared kernel cache directory
-    std::string render;       // absolute path of smash-render
+    bool resume = false;  // attempt 0 keeps the frames already there too (smash-render --resume)
+    std::string out;      // absolute
+    std::string cache;    // absolute: the shared kernel cache directory
+    std::string render;   // absolute path of smash-render
     std::string partition, time_limit;
     std::vector<std::string> render_args;  // after --, as given
 };
@@ -68,13 +69,13 @@ std::vector<Submission> read_submissions(const std::string& out);
 // What a task attempt left in its status file (written by `smash-farm task` when smash-render
 // exits; a task killed before that leaves none).
 struct TaskStatus {
-    int rc = -1;             // smash-render's exit status (128 + N: killed by signal N)
-    std::string node;        // SLURMD_NODENAME, or the host name
-    std::string job;         // SLURM_JOB_ID (or "local")
+    int rc = -1;                // smash-render's exit status (128 + N: killed by signal N)
+    std::string node;           // SLURMD_NODENAME, or the host name
+    std::string job;            // SLURM_JOB_ID (or "local")
     double start = 0, end = 0;  // Unix time
     int rendered = 0, kept = 0;
     long compiled = -1, loaded = -1, reused = -1;  // kernels, from smash-render's summary line (-1: none)
-    std::string error;       // smash-render's last error line on stderr
+    std::string error;                             // smash-render's last error line on stderr
 };
 void write_status(const std::string& out, int task, int attempt, const TaskStatus& s);
 std::optional<TaskStatus> read_status(const std::string& out, int task, int attempt);

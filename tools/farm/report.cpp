@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <set>
-
 #include <smash/pipeline/exr.hpp>
 #include <smash/version.hpp>
 
@@ -95,8 +94,8 @@ int verify_and_report(const Spec& spec, const Outcome& outcome) {
                           line.empty() ? "" : "; ", k, s->rc, s->rendered, s->kept, s->compiled, s->loaded);
             line += b;
         }
-        kernels.push_back("  task " + std::to_string(t) + " (frames " + format_list(task_frames(spec, t)) + "): " +
-                          (line.empty() ? "never ran" : line));
+        kernels.push_back("  task " + std::to_string(t) + " (frames " + format_list(task_frames(spec, t)) +
+                          "): " + (line.empty() ? "never ran" : line));
     }
 
     std::printf("smash-farm: %s: %d of %d frame(s) verified in %s (%dx%d, smash %s)\n", spec.scene.c_str(),
@@ -107,13 +106,17 @@ int verify_and_report(const Spec& spec, const Outcome& outcome) {
                 runs, node_list.empty() ? "none" : node_list.c_str());
     if (runs > 0) {
         const double wall = last - first, since_submit = last - outcome.first_submitted;
-        std::printf("smash-farm: %.2f s from the first task's start to the last one's end (%.2f s since the first "
-                    "submission), %.1f ms per frame; %.2f s of task time\n",
-                    wall, since_submit, spec.frames ? wall * 1e3 / spec.frames : 0.0, task_seconds);
+        const int verified = spec.frames - int(bad.size());
+        std::printf(
+            "smash-farm: %.2f s from the first task's start to the last one's end (%.2f s since the first "
+            "submission), %s per frame; %.2f s of task time\n",
+            wall, since_submit,
+            verified ? (std::to_string(int(wall * 1e3 / verified + 0.5)) + " ms").c_str() : "no time", task_seconds);
     }
     std::printf("smash-farm: kernels per task (cache %s):\n", spec.cache.c_str());
     for (const std::string& k : kernels) std::printf("%s\n", k.c_str());
-    if (swept) std::printf("smash-farm: removed %d temporary file(s) that killed tasks left in %s\n", swept, spec.out.c_str());
+    if (swept)
+        std::printf("smash-farm: removed %d temporary file(s) that killed tasks left in %s\n", swept, spec.out.c_str());
 
     // Tasks given up on, each cause once (a bad scene fails every task the same way).
     std::map<std::string, std::vector<int>> causes;

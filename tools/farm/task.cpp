@@ -60,7 +60,8 @@ struct Reader {
 int run_task(const std::string& out, int attempt, std::optional<int> task_arg) {
     const Spec spec = read_spec(out);
     int task = 0;
-    if (task_arg) task = *task_arg;
+    if (task_arg)
+        task = *task_arg;
     else {
         const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
         if (!id || !*id) throw UsageError("task: no task index given and SLURM_ARRAY_TASK_ID is not set");
@@ -70,11 +71,14 @@ int run_task(const std::string& out, int attempt, std::optional<int> task_arg) {
         throw UsageError("task: " + std::to_string(task) + " is not a task of this farm (0 to " +
                          std::to_string(spec.tasks - 1) + ")");
 
-    std::vector<std::string> argv = {spec.render, spec.scene, "--frames", std::to_string(spec.frames), "--task",
-                                     std::to_string(task) + "/" + std::to_string(spec.tasks), "--out", spec.out + "/",
-                                     "--cache", spec.cache};
+    std::vector<std::string> argv = {spec.render, spec.scene,
+                                     "--frames",  std::to_string(spec.frames),
+                                     "--task",    std::to_string(task) + "/" + std::to_string(spec.tasks),
+                                     "--out",     spec.out + "/",
+                                     "--cache",   spec.cache};
     if (!has_option(spec.render_args, "--threads")) argv.insert(argv.end(), {"--threads", std::to_string(spec.cpus)});
-    if (attempt > 0) argv.push_back("--resume");  // a retry renders only what the last attempt did not finish
+    // A retry renders only what the last attempt did not finish.
+    if (attempt > 0 || spec.resume) argv.push_back("--resume");
     argv.insert(argv.end(), spec.render_args.begin(), spec.render_args.end());
 
     TaskStatus status;
@@ -138,7 +142,8 @@ int run_task(const std::string& out, int attempt, std::optional<int> task_arg) {
     for (int i = 0; i < 2; ++i)
         if (!reader.pending[i].empty()) reader.line(i, reader.pending[i]);
     int wstatus = 0;
-    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {}
+    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+    }
     status.rc = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
     status.end = unix_now();
     if (status.rc != 0 && status.error.empty())
