@@ -9,6 +9,7 @@
 #include "smash/frontend/shader.hpp"
 #include "smash/frontend/texture.hpp"
 #include "smash/ir/serialize.hpp"
+#include "smash/jit/cache.hpp"
 
 namespace smash {
 
@@ -73,11 +74,14 @@ void SmShader::save(const std::string& path) const {
             throw Error("shader '" + name() + "': save('" + path + "'): its texture " + t.name +
                         " has no name, so a loading program could not bind it; name it where it is declared");
     }
-    write_file_atomically(path, ir::write_program(p), "shader file");
+    // The native kernels this process made of it travel along: a loading process on the same
+    // machine and build links them instead of compiling (jit::offer_kernel_entries).
+    write_file_atomically(path, ir::write_program(p, jit::kernel_entries(p.name)), "shader file");
 }
 
 SmShader SmShader::load(const std::string& path, const SmBindings& bindings) {
-    ir::Program p = ir::read_program(read_file(path, "shader file", max_shader_file_bytes), path);
+    std::vector<std::string> kernels;
+    ir::Program p = ir::read_program(read_file(path, "shader file", max_shader_file_bytes), path, &kernels);
     for (ir::UniformBlock& b : p.uniforms) {
         b.attribute = resolve("attribute", b.name, detail::attribute_find(b.name), bindings.attributes(), path);
         const int words = detail::attribute_words(b.attribute);
@@ -94,6 +98,7 @@ SmShader SmShader::load(const std::string& path, const SmBindings& bindings) {
             throw Error("shader file '" + path + "' samples texture '" + t.name + "' as " + sampler_text(t) +
                         ", but this program's is " + sampler_text(here) + "; give it the same sampler");
     }
+    jit::offer_kernel_entries(kernels);
     auto s = std::make_shared<detail::ShaderState>();
     s->name = p.name;
     s->depth = p.depth;

@@ -88,6 +88,17 @@ public:
             fail(std::string(what) + " '" + s + "' is not a number in " + std::to_string(lo) + ".." + std::to_string(hi));
         return v;
     }
+    // `n` bytes as they are, then the end of their line: a blob inside the text.
+    std::string_view bytes(size_t n) {
+        if (n > text_.size() - at_ || n + 1 > text_.size() - at_ || text_[at_ + n] != '\n')
+            fail("kernel size " + std::to_string(n) + " does not match its bytes (cut short or edited)");
+        const std::string_view b = text_.substr(at_, n);
+        for (char c : b) line_ += c == '\n';
+        at_ += n + 1;
+        ++line_;
+        return b;
+    }
+    size_t bytes_left() const { return text_.size() - at_; }
     // A count of lines to follow: never more than the file has, so that nothing huge is reserved.
     size_t count(std::string_view tag) {
         const std::vector<std::string_view> w = line(tag, 1);
@@ -134,7 +145,7 @@ Slot read_slot(Reader& r, std::string_view tag) {
 
 }  // namespace
 
-std::string write_program(const Program& p) {
+std::string write_program(const Program& p, const std::vector<std::string>& kernels) {
     std::string s = std::string(magic) + " " + std::to_string(shader_file_version) + "\n";
     s += "name " + encode(p.name) + "\n";
     s += "depth " + std::to_string(p.depth) + "\n";
@@ -166,11 +177,13 @@ std::string write_program(const Program& p) {
         for (uint8_t z : i.swz) s += " " + std::to_string(z);
         s += " " + std::to_string(i.slot) + "\n";
     }
+    s += "kernels " + std::to_string(kernels.size()) + "\n";
+    for (const std::string& k : kernels) s += "kernel " + std::to_string(k.size()) + "\n" + k + "\n";
     s += "sha256 " + sha256_hex(s) + "\n";
     return s;
 }
 
-Program read_program(std::string_view bytes, const std::string& source) {
+Program read_program(std::string_view bytes, const std::string& source, std::vector<std::string>* kernels) {
     Reader r(bytes, source);
     // The format line first, so that a newer file says so rather than failing its checksum.
     if (bytes.substr(0, magic.size() + 1) != std::string(magic) + " ")
@@ -245,6 +258,12 @@ Program read_program(std::string_view bytes, const std::string& source) {
         i.slot = int32_t(r.number(w[17], -1, 1 << 20, "slot"));
         p.insts.push_back(i);
     }
+    if (version >= 2)
+        for (size_t n = r.count("kernels"); n--;) {
+            const size_t size = size_t(r.number(r.line("kernel", 1)[0], 1, (long long)r.bytes_left(), "kernel size"));
+            const std::string_view k = r.bytes(size);
+            if (kernels) kernels->emplace_back(k);
+        }
     r.line("sha256", 1);
     if (!r.done()) r.fail("text after the checksum line");
     try {

@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -89,6 +90,34 @@ struct ProcessCache {
 ProcessCache& process_cache() {
     static ProcessCache c;
     return c;
+}
+
+// Entries shader files carried (offer_kernel_entries), by key, until a compile takes one.
+struct Offered {
+    std::mutex mutex;
+    std::unordered_map<std::string, std::string> entries;
+    size_t hits = 0, refused = 0;
+
+    // The verified object of the entry offered for `key`, if any (taken: a kernel is linked once).
+    std::optional<std::string> take(const disk::Key& key) {
+        std::lock_guard lock(mutex);
+        auto it = entries.find(key.hex);
+        if (it == entries.end()) return std::nullopt;
+        const std::string bytes = std::move(it->second);
+        entries.erase(it);
+        std::string problem;
+        const std::optional<std::string_view> object = disk::decode_entry(bytes, &key, problem);
+        if (!object) {
+            ++refused;
+            return std::nullopt;
+        }
+        return std::string(*object);
+    }
+};
+
+Offered& offered() {
+    static Offered o;
+    return o;
 }
 
 // The printed program without its name line: two shaders that differ only in name share a kernel.
@@ -184,15 +213,27 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
     kernel->program = p;
     kernel->key = key.hex;
     disk::Cache& store = disk::Cache::get();
-    std::optional<std::string> object = use_disk && !inspecting_compiles() ? store.load(key) : std::nullopt;
+    const bool reuse = use_disk && !inspecting_compiles();
+    std::optional<std::string> object = reuse ? offered().take(key) : std::nullopt;
+    const bool from_file = object.has_value();
+    if (!object && reuse) object = store.load(key);
     std::optional<LoadedCode> linked;
     if (object) try {
             linked = load_object(*object, name, symbol);
         } catch (const Error& e) {
             // Verified, yet not linkable here: refused like any bad entry, and compiled anew.
-            store.refuse(key, e.what());
+            if (from_file) {
+                std::lock_guard lock(offered().mutex);
+                ++offered().refused;
+            } else {
+                store.refuse(key, e.what());
+            }
             object.reset();
         }
+    if (object && from_file) {
+        std::lock_guard lock(offered().mutex);
+        ++offered().hits;
+    }
     kernel->from_disk = object.has_value();
     kernel->optimization = object ? Optimization::Full : level;
     if (!object) {
@@ -204,6 +245,7 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
     kernel->fn = reinterpret_cast<KernelFn>(linked->entry);
     kernel->code = std::move(linked->code);
     kernel->code_bytes = object->size();
+    if (kernel->optimization == Optimization::Full) kernel->object = std::move(*object);
     kernel->compile_ms = ms_since(start);
     return kernel;
 }
@@ -361,6 +403,12 @@ CacheStats cache_stats() {
         s.live_code = live_code();
         s.background_ms = c.background_ms;
     }
+    {
+        Offered& o = offered();
+        std::lock_guard lock(o.mutex);
+        s.file_hits = o.hits;
+        s.file_refused = o.refused;
+    }
     disk::Cache::get().add_stats(s);
     return s;
 }
@@ -389,9 +437,56 @@ void set_process_cache_cap(uint64_t bytes) {
 }
 
 void forget_process_kernels() {
-    ProcessCache& c = process_cache();
-    std::lock_guard lock(c.mutex);
-    c.clear();
+    {
+        ProcessCache& c = process_cache();
+        std::lock_guard lock(c.mutex);
+        c.clear();
+    }
+    Offered& o = offered();
+    std::lock_guard lock(o.mutex);
+    o.entries.clear();
+}
+
+std::vector<std::string> kernel_entries(const std::string& program_name) {
+    std::vector<std::pair<std::string, std::shared_ptr<const Kernel>>> found;
+    {
+        ProcessCache& c = process_cache();
+        std::lock_guard lock(c.mutex);
+        for (const auto& [key, entry] : c.kernels) {
+            std::shared_ptr<const Kernel> k = entry.kernel;
+            if (k->optimization != Optimization::Full) k = k->successor();
+            if (k && !k->object.empty() && k->program.name == program_name) found.emplace_back(key, k);
+        }
+    }
+    std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<std::string> out;
+    for (const auto& [key, k] : found) {
+        disk::Identity id = identity(k->width);
+        id.cpu_name = host_cpu_info().brand;
+        out.push_back(disk::encode_entry({key, id}, k->object));
+    }
+    return out;
+}
+
+size_t offer_kernel_entries(const std::vector<std::string>& entries) {
+    size_t taken = 0;
+    Offered& o = offered();
+    for (const std::string& bytes : entries) {
+        std::string problem;
+        disk::Identity found;
+        const bool intact = disk::decode_entry(bytes, nullptr, problem, nullptr, &found).has_value();
+        const size_t at = bytes.find("\nkey ");
+        const disk::Identity here = identity(found.width);
+        std::lock_guard lock(o.mutex);
+        if (!intact || at == std::string::npos || found.smash != here.smash || found.llvm != here.llvm ||
+            found.host != here.host || !width_supported(found.width)) {
+            ++o.refused;
+            continue;
+        }
+        o.entries.insert_or_assign(bytes.substr(at + 5, 64), bytes);  // the latest offer of a key counts
+        ++taken;
+    }
+    return taken;
 }
 
 std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {

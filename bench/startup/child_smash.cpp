@@ -56,13 +56,16 @@ int main(int argc, char** argv) {
     t = now_ns();
     peer::SmashRenderer renderer(scene);  // uploads the textures; smash builds their MIP chains
     report_ms("textures_ms", ms_between(t, now_ns()));
+    peer::Image image;
     if (!args.save_shaders.empty()) {
-        const auto [vs, fs] = renderer.capture(args.scene);
-        vs.save(shader_file(args.save_shaders, args.scene, "vs"));
-        fs.save(shader_file(args.save_shaders, args.scene, "fs"));
+        // Drawn once first, and the Full kernels waited for: the files carry them.
+        const std::pair<SmShader, SmShader> shaders = renderer.capture(args.scene);
+        renderer.render(shaders, args.threads, false, image, 1, 0);
+        jit::wait_for_background_compiles();
+        shaders.first.save(shader_file(args.save_shaders, args.scene, "vs"));
+        shaders.second.save(shader_file(args.save_shaders, args.scene, "fs"));
         return 0;
     }
-    peer::Image image;
     // One frame after the first: its time is the first frame's without the first-use costs.
     peer::SmashTiming timing;
     if (args.shader_files.empty()) {

@@ -90,6 +90,31 @@ TEST(ShaderFile, RoundTripKeepsEveryField) {
     EXPECT_EQ(write_program(q), text);
 }
 
+// Kernel blobs (any bytes: newlines, "sha256 ", NULs) come back as they went; a version 1 file
+// (before kernels) still reads; a blob longer than the file, or a count beyond it, is refused.
+TEST(ShaderFile, KernelBlobsRoundTrip) {
+    const std::vector<std::string> kernels = {std::string("a\nkernel 3\nsha256 x\n\0z", 22), std::string(5000, '\n'), "k"};
+    const std::string text = write_program(everything(), kernels);
+    std::vector<std::string> back;
+    const Program q = read_program(text, "file.smsh", &back);
+    EXPECT_EQ(back, kernels);
+    EXPECT_EQ(print(q), print(everything()));
+    EXPECT_NO_THROW(read_program(text, "file.smsh"));  // the kernels may be left unread
+
+    // Version 1: the same program without the kernels section.
+    std::string v1 = write_program(everything());
+    v1.replace(0, 14, "smash-shader 1");
+    v1 = v1.substr(0, v1.find("kernels 0\n"));
+    v1 += "sha256 " + smash::sha256_hex(v1) + "\n";
+    back.clear();
+    EXPECT_EQ(print(read_program(v1, "old.smsh", &back)), print(everything()));
+    EXPECT_TRUE(back.empty());
+
+    expect_refused(edited(text, "kernels 3", "kernel 22", "kernel 999999"), "kernel size");
+    expect_refused(edited(text, "kernels 3", "kernel 22", "kernel 23"), "does not match its bytes");
+    expect_refused(edited(text, "", "kernels 3", "kernels 99999999"), "count");
+}
+
 TEST(ShaderFile, DamageIsRefused) {
     const std::string text = write_program(everything());
     expect_refused("", "not a smash shader file");
@@ -100,8 +125,8 @@ TEST(ShaderFile, DamageIsRefused) {
     expect_refused(flipped, "checksum mismatch");
     expect_refused(text + "x\n", "checksum");
     std::string newer = text;
-    newer.replace(0, 14, "smash-shader 2");
-    expect_refused(newer, "format version 2, newer than this smash reads (1)");
+    newer.replace(0, 14, "smash-shader 3");
+    expect_refused(newer, "format version 3, newer than this smash reads (2)");
     // Field by field, checksum fixed: ranges, counts, ops, operands, the verifier.
     expect_refused(edited(text, "", "depth 1", "depth 999"), "depth '999'");
     expect_refused(edited(text, "", "tier 1", "tier 7"), "tier '7'");

@@ -7,12 +7,15 @@
 
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "harness.hpp"
+#include "smash/atomic_file.hpp"
 #include "smash/ir/printer.hpp"
+#include "smash/sha256.hpp"
 #include "smash/smash.hpp"
 
 namespace smash::scene_test {
@@ -130,6 +133,108 @@ TEST(ShaderFiles, BindingMistakesAreRefused) {
         EXPECT_FALSE(fs::exists(dir.path + "/anon.smsh"));
     }
     expect_error([&] { SmShader::load(dir.path + "/missing.smsh"); }, {"missing.smsh"});
+}
+
+// The disk cache off for one test, so that kernels come only from LLVM or from shader files.
+struct NoDiskCache {
+    jit::CacheOptions saved = jit::cache_options();
+    NoDiskCache() {
+        jit::CacheOptions off = saved;
+        off.enabled = false;
+        jit::set_cache_options(off);
+    }
+    ~NoDiskCache() { jit::set_cache_options(saved); }
+};
+
+size_t differing_floats(const std::vector<float>& a, const std::vector<float>& b) {
+    if (a.size() != b.size()) return std::max(a.size(), b.size());
+    size_t n = 0;
+    for (size_t i = 0; i < a.size(); ++i) n += std::memcmp(&a[i], &b[i], sizeof(float)) != 0;
+    return n;
+}
+
+std::string read_bytes(const std::string& path) { return read_file(path, "test", 64u << 20); }
+
+// A shader file whose kernel blobs are each changed by `edit`, its checksum line written again, so
+// that the file reads and only the JIT's own checks can refuse the kernels. Returns how many.
+size_t edit_kernels(const std::string& path, const std::function<void(std::string&)>& edit) {
+    const std::string text = read_bytes(path);
+    std::string body = text.substr(0, text.rfind("sha256 "));
+    size_t edited = 0;
+    for (size_t at = body.find("\nkernel "); at != std::string::npos; at = body.find("\nkernel ", at + 1)) {
+        const size_t start = body.find('\n', at + 1) + 1;
+        const size_t size = std::stoul(body.substr(at + 8, start - at - 9));
+        std::string blob = body.substr(start, size);
+        edit(blob);
+        EXPECT_EQ(blob.size(), size) << "edits keep the size";
+        body.replace(start, size, blob);
+        at = start + size - 1;  // the search goes on from the newline that ends the blob
+        ++edited;
+    }
+    write_file_atomically(path, body + "sha256 " + sha256_hex(body) + "\n", "test");
+    return edited;
+}
+
+// Shader files carry the native kernels the saving process made of them: a process that loads
+// them draws without LLVM (no kernel compiled), the same frame bit for bit; a kernel damaged or
+// made for another machine is refused by the JIT's own checks and compiled instead.
+TEST(ShaderFiles, CarryTheirKernels) {
+    TempDir dir;
+    NoDiskCache off;
+    for (const examples::SceneInfo& info : examples::scene_list()) {
+        SCOPED_TRACE(info.name);
+        std::unique_ptr<examples::Scene> scene = examples::make_scene(info.name, ir::Tier::Accurate);
+        const NamedView v = views(*scene)[1];
+        jit::forget_process_kernels();
+        const std::vector<float> original = draw(*scene, v.view);
+        jit::wait_for_background_compiles();  // the Full kernels are the ones files carry
+        const bool shared_names = std::string(info.name) == "showcase";
+        std::vector<std::string> paths;
+        std::vector<SmBindings> bindings;
+        for (SmShader* s : scene->shaders()) {
+            paths.push_back(dir.path + "/" + info.name + std::to_string(paths.size()) + ".smsh");
+            bindings.push_back(shared_names ? SmBindings::of(*s) : SmBindings());
+            s->save(paths.back());
+        }
+        auto draw_from_files = [&] {
+            jit::forget_process_kernels();
+            for (size_t k = 0; k < paths.size(); ++k) *scene->shaders()[k] = SmShader::load(paths[k], bindings[k]);
+            return draw(*scene, v.view);
+        };
+        const jit::CacheStats before = jit::cache_stats();
+        EXPECT_EQ(differing_floats(draw_from_files(), original), 0u);
+        const jit::CacheStats loaded = jit::cache_stats();
+        EXPECT_EQ(loaded.misses, before.misses) << "a kernel was compiled although the files carry them";
+        EXPECT_GE(loaded.file_hits, before.file_hits + 2);
+        EXPECT_EQ(loaded.file_refused, before.file_refused);
+
+        // Every kernel with one object byte flipped: refused (object checksum), compiled, the same frame.
+        size_t kernels = 0;
+        for (const std::string& p : paths) kernels += edit_kernels(p, [](std::string& blob) { blob[blob.size() - 100] ^= 0x20; });
+        EXPECT_GE(kernels, 2u);
+        EXPECT_EQ(differing_floats(draw_from_files(), original), 0u);
+        const jit::CacheStats damaged = jit::cache_stats();
+        EXPECT_EQ(damaged.file_refused, loaded.file_refused + kernels);
+        EXPECT_EQ(damaged.file_hits, loaded.file_hits);
+        EXPECT_GE(damaged.misses, loaded.misses + 2);
+
+        // Saved again, then every kernel made another CPU's (its host signature changed): refused,
+        // compiled, the same frame.
+        jit::wait_for_background_compiles();
+        for (size_t k = 0; k < paths.size(); ++k) scene->shaders()[k]->save(paths[k]);
+        kernels = 0;
+        for (const std::string& p : paths)
+            kernels += edit_kernels(p, [](std::string& blob) {
+                const size_t host = blob.find("\nhost ") + 7;
+                blob[host] = blob[host] == '0' ? '1' : '0';
+            });
+        EXPECT_GE(kernels, 2u);
+        EXPECT_EQ(differing_floats(draw_from_files(), original), 0u);
+        const jit::CacheStats foreign = jit::cache_stats();
+        EXPECT_EQ(foreign.file_refused, damaged.file_refused + kernels);
+        EXPECT_EQ(foreign.file_hits, damaged.file_hits);
+        EXPECT_GE(foreign.misses, damaged.misses + 2);
+    }
 }
 
 }  // namespace

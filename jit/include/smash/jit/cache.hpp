@@ -29,6 +29,8 @@ struct CacheStats {
     size_t misses = 0;       // kernels compiled by LLVM when asked for
     size_t upgraded = 0;     // Quick kernels whose Full kernel the background compile made
     size_t refused = 0;      // disk entries refused: truncated, corrupt, tampered, foreign or misnamed
+    size_t file_hits = 0;    // of disk_hits, the kernels linked from entries a shader file carried
+    size_t file_refused = 0; // such entries refused: damaged, or for another CPU, LLVM or smash build
     size_t stored = 0;       // entries written to the disk cache
     size_t evicted = 0;      // entries removed to keep the cache under its cap
     size_t store_failures = 0;  // entries that could not be written (full disk, permissions)
@@ -52,9 +54,20 @@ std::string cache_summary();
 // process; least recently used leave first, and their code is freed with their last holder.
 void set_process_cache_cap(uint64_t bytes);
 
-// Forgets the kernels kept in this process (kernels still held stay valid): the next compile of
-// each program goes to the disk cache, then to LLVM. For tests and benchmarks.
+// Forgets the kernels kept in this process (kernels still held stay valid) and the shader files'
+// entries not yet taken: the next compile of each program goes to the disk cache, then to LLVM.
+// For tests and benchmarks.
 void forget_process_kernels();
+
+// Kernels that travel in shader files (SmShader::save): the disk cache's entry bytes, key and
+// checksums included, of every Full kernel this process holds whose program is named
+// `program_name` (a shader and the variants the pipeline linked from it), by key.
+std::vector<std::string> kernel_entries(const std::string& program_name);
+// Offers such entries to this process's later compiles: a compile whose key one of them carries
+// links its object instead of asking the disk cache or LLVM, after verifying it exactly as a disk
+// entry (format, key, smash build, LLVM, CPU, width, size, checksum). An entry that is damaged or
+// for another machine or build is counted in file_refused and skipped. Returns how many were taken.
+size_t offer_kernel_entries(const std::vector<std::string>& entries);
 
 // Maintenance of a cache directory (the smash-cache command).
 struct CacheEntryInfo {

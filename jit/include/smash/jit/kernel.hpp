@@ -60,6 +60,7 @@ public:
     bool from_disk = false;
     std::shared_ptr<void> code;  // the linked machine code: freed with the last copy of this kernel
     size_t code_bytes = 0;       // its relocatable object's size
+    std::string object;          // that object, kept for Full kernels (shader files carry it)
     std::string key;       // the cache key: SHA-256 of the program text, tier, width, CPU, LLVM, smash
 
     // A Quick kernel compiled under Optimization::Auto: the Full kernel of the same program once
