@@ -3,6 +3,7 @@
 // and a summary of tasks, attempts, nodes, times and kernels. The exit status says whether every
 // frame is there.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -56,6 +57,7 @@ int sweep_temporaries(const std::string& out) {
 }  // namespace
 
 int verify_and_report(const Spec& spec, const Outcome& outcome) {
+    const auto check_start = std::chrono::steady_clock::now();
     std::vector<int> bad;
     std::map<std::string, std::vector<int>> problems;  // problem -> frames, to say each once
     for (int f = 0; f < spec.frames; ++f) {
@@ -67,6 +69,7 @@ int verify_and_report(const Spec& spec, const Outcome& outcome) {
         problems[colon == std::string::npos ? p : p.substr(colon + 3)].push_back(f);
     }
     const int swept = sweep_temporaries(spec.out);
+    const double check_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - check_start).count();
 
     // Every attempt's status: nodes, times, kernels.
     std::map<std::string, int> nodes;
@@ -98,8 +101,9 @@ int verify_and_report(const Spec& spec, const Outcome& outcome) {
                           "): " + (line.empty() ? "never ran" : line));
     }
 
-    std::printf("smash-farm: %s: %d of %d frame(s) verified in %s (%dx%d, smash %s)\n", spec.scene.c_str(),
-                spec.frames - int(bad.size()), spec.frames, spec.out.c_str(), spec.width, spec.height, version());
+    std::printf("smash-farm: %s: %d of %d frame(s) verified in %s (%dx%d, smash %s; read back in %.2f s)\n",
+                spec.scene.c_str(), spec.frames - int(bad.size()), spec.frames, spec.out.c_str(), spec.width,
+                spec.height, version(), check_s);
     std::string node_list;
     for (const auto& [n, c] : nodes) node_list += (node_list.empty() ? "" : ", ") + n + " (" + std::to_string(c) + ")";
     std::printf("smash-farm: %d task(s), %d resubmission(s), %d attempt(s) that ran; nodes: %s\n", spec.tasks, retries,
