@@ -398,9 +398,11 @@ std::string format_frames(const std::vector<int>& v) {
     return s;
 }
 
-// What a frame's header says about how it was made, beside the "smash" description: everything
-// that decides its pixels (the scene, size, tier, camera, time, shader files) and the smash
-// version. --resume keeps a frame only when both match; smash-farm checks them too.
+// What a frame's header says about how it was made, beside the "smash" description: what decides
+// its pixels (the scene, size, tier, camera, time, an asset's shader and camera choice) and the
+// smash version. --resume keeps a frame only when both match; smash-farm checks them too. Not
+// --load-shaders: a folder's name says nothing of the files in it, and shader files saved from
+// the scene draw its frames byte for byte, header included (SmashRenderAsset.ShaderFilesDraw...).
 std::map<std::string, std::string> frame_attributes(const Options& o, const examples::Camera& c, int k, double t) {
     char time[64];
     std::snprintf(time, sizeof time, "%.17g", t);
@@ -408,7 +410,6 @@ std::map<std::string, std::string> frame_attributes(const Options& o, const exam
                       std::to_string(o.height) + " tier=" + (o.tier == ir::Tier::Fast ? "fast" : "accurate") +
                       " t=" + time + " eye=" + format_vec3(c.eye) + " target=" + format_vec3(c.target) +
                       " up=" + format_vec3(c.up) + " fov=" + format_number(c.fov_y_degrees) + " depth=on";
-    if (!o.load_shaders.empty()) key += " shaders=" + o.load_shaders;
     if (!o.shader.empty()) key += " shader=" + o.shader;
     if (o.camera >= 0) key += " camera=" + std::to_string(o.camera);
     return {{"smashRender", key}, {"smashVersion", version()}};

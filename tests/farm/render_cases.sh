@@ -152,6 +152,12 @@ LocalFarm)
     run whole phong $small --frames 12 --out whole/
     for f in whole/*.exr; do cmp "$f" "farm/$(basename "$f")" || fail "$(basename "$f") differs"; done
     echo "12 frames of 4 local tasks identical to one process"
+    # A second farm in the same folder with --resume: every task keeps its frames (and the first
+    # farm's status files do not pass for the second's).
+    "$SMASH_FARM" submit phong --frames 12 --tasks 4 --local --resume --out "$work/farm" -- $small > again.log 2>&1 ||
+        { cat again.log; fail "the second smash-farm --local: exit $?"; }
+    [ "$(grep -c "done on .*: 0 rendered, 3 kept" again.log)" -eq 4 ] || { cat again.log; fail "not every task kept its 3 frames"; }
+    expect_line again.log "12 of 12 frame(s) verified"
     ;;
 FarmBadCommandLines)
     for args in "submit phong" "submit phong --frames 3 --tasks 5" "submit --frames 3" \

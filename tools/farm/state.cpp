@@ -83,7 +83,13 @@ void write_spec(const Spec& s) {
       << "\ntime=" << s.time_limit << "\n";
     for (const std::string& a : s.render_args) o << "arg=" << a << "\n";
     write_whole(state_dir(s.out) + "/farm.conf", o.str());
-    std::remove((state_dir(s.out) + "/submissions").c_str());  // a new farm in an old folder
+    // A new farm in an old folder: the last farm's submissions, status files and logs would pass
+    // for this one's (its frames stay: --resume may keep them).
+    std::remove((state_dir(s.out) + "/submissions").c_str());
+    for (const char* sub : {"/status", "/logs"}) {
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(state_dir(s.out) + sub, ec)) fs::remove(e.path(), ec);
+    }
 }
 
 Spec read_spec(const std::string& out) {
