@@ -68,6 +68,9 @@ KilledTaskResubmitted)
     [ $have -lt 3 ] || fail "task 1 had finished all its frames before the kill: nothing to check"
     ls kill/marble_*.exr > /dev/null 2>&1 && { "$EXR_CHECK" kill/marble_*.exr > check.log || { cat check.log; fail "a partial frame"; }; }
     echo "after the kill: task 1 has $have of its 3 frames, every frame reads back whole"
+    "$farm" status "$work/kill" > status.log 2>&1 || { cat status.log; fail "smash-farm status failed"; }
+    cat status.log
+    expect_line status.log "task 1 (frames 1,5,9): attempt 0, job $job: CANCELLED"
     "$farm" wait "$work/kill" > wait.log 2>&1
     rc=$?
     cat wait.log
