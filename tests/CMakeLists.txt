@@ -68,9 +68,12 @@ add_test(NAME Install.FindPackage
 add_test(NAME Install.PkgConfig
          COMMAND ${check} pkgconfig ${prefix} ${PROJECT_VERSION} ${CMAKE_CURRENT_SOURCE_DIR}/install
                  ${CMAKE_BINARY_DIR}/consumer-pkg-config ${CMAKE_CXX_COMPILER} ${CMAKE_INSTALL_LIBDIR})
-set(installed_tools smash-cache smash-farm)
+set(installed_tools smash-cache)
 if(TARGET smash-render)
   list(APPEND installed_tools smash-render)
+endif()
+if(TARGET smash-farm)
+  list(APPEND installed_tools smash-farm)
 endif()
 add_test(NAME Install.Tools
          COMMAND ${check} tools ${prefix} ${PROJECT_VERSION} ${SMASH_SOVERSION} ${CMAKE_INSTALL_LIBDIR} ${installed_tools})
