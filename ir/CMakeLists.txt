@@ -1,5 +1,5 @@
 add_library(smash_ir SHARED
-  version.cpp error.cpp atomic_file.cpp sha256.cpp serialize.cpp program.cpp printer.cpp verify.cpp interpreter.cpp texture_reference.cpp
+  version.cpp env.cpp error.cpp atomic_file.cpp sha256.cpp serialize.cpp program.cpp printer.cpp verify.cpp interpreter.cpp texture_reference.cpp
   passes/fold_constants.cpp passes/simplify.cpp passes/eliminate_common_subexpressions.cpp
   passes/eliminate_dead_code.cpp passes/optimize.cpp passes/noise_to_texture.cpp passes/specialize_uniforms.cpp
   passes/analytic_derivatives.cpp)

@@ -13,6 +13,7 @@
 
 #include "backend.hpp"
 #include "build_id.hpp"
+#include "smash/env.hpp"
 #include "smash/atomic_file.hpp"
 #include "smash/error.hpp"
 #include "smash/sha256.hpp"
@@ -21,10 +22,7 @@ namespace smash::jit {
 
 CacheOptions cache_options_from_environment() {
     CacheOptions o;
-    if (const char* v = std::getenv("SMASH_CACHE")) {
-        const std::string s = v;
-        o.enabled = !(s == "off" || s == "0" || s == "false" || s == "no" || s == "OFF");
-    }
+    o.enabled = env_switch("SMASH_CACHE", true);
     if (const char* d = std::getenv("SMASH_CACHE_DIR"); d && *d) {
         o.directory = d;
     } else if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x == '/') {

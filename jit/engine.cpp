@@ -23,6 +23,7 @@
 
 #include "backend.hpp"
 #include "lower.hpp"
+#include "smash/env.hpp"
 #include "smash/error.hpp"
 
 namespace smash::jit {
@@ -88,7 +89,7 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
     if (quick) tm->setOptLevel(llvm::CodeGenOptLevel::None);
     module.setDataLayout(tm->createDataLayout());
     module.setTargetTriple(tm->getTargetTriple().str());
-    if (std::getenv("SMASH_VERIFY_LLVM") && llvm::verifyModule(module, &llvm::errs()))
+    if (env_switch("SMASH_VERIFY_LLVM", false) && llvm::verifyModule(module, &llvm::errs()))
         throw Error("JIT: the generated LLVM IR for '" + symbol + "' does not verify (see stderr)");
 
     llvm::LoopAnalysisManager lam;
@@ -118,11 +119,11 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
     }
 
 
-    if (std::getenv("SMASH_DUMP_LLVM")) {
+    if (env_switch("SMASH_DUMP_LLVM", false)) {
         std::lock_guard lock(mutex_);
         llvm::errs() << "; optimised LLVM IR of " << symbol << "\n" << module << "\n";
     }
-    if (std::getenv("SMASH_DUMP_ASM")) {
+    if (env_switch("SMASH_DUMP_ASM", false)) {
         std::unique_ptr<llvm::Module> copy = llvm::CloneModule(module);
         llvm::SmallString<0> text;
         llvm::raw_svector_ostream os(text);

@@ -1,3 +1,4 @@
+#include "smash/env.hpp"
 #include "smash/jit/kernel.hpp"
 
 #include <pthread.h>
@@ -136,9 +137,10 @@ disk::Identity identity(int width) {
 
 // The debug knobs that show or check a compile: with one set, every kernel is compiled.
 bool inspecting_compiles() {
-    for (const char* knob : {"SMASH_DUMP_LLVM", "SMASH_DUMP_ASM", "SMASH_VERIFY_LLVM", "SMASH_LLVM_ARGS"})
-        if (std::getenv(knob)) return true;
-    return false;
+    for (const char* knob : {"SMASH_DUMP_LLVM", "SMASH_DUMP_ASM", "SMASH_VERIFY_LLVM"})
+        if (env_switch(knob, false)) return true;
+    const char* args = std::getenv("SMASH_LLVM_ARGS");
+    return args && *args;
 }
 
 double ms_since(std::chrono::steady_clock::time_point t) {

@@ -15,6 +15,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "smash/env.hpp"
 #include "smash/error.hpp"
 
 // The SLEEF entry points kernels call, resolved to this process's libsleef. Only the variants for
@@ -248,7 +249,7 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
     std::vector<std::string> missing(nsyms);
     uint64_t entry = 0;
     std::vector<std::pair<std::string, std::pair<uint64_t, uint64_t>>> functions;
-    const bool perf = std::getenv("SMASH_PERF_MAP") != nullptr;
+    const bool perf = env_switch("SMASH_PERF_MAP", false);
     for (size_t k = 1; k < nsyms; ++k) {
         const Elf64_Sym& s = syms[k];
         if (s.st_shndx == SHN_UNDEF) {

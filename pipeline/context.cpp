@@ -1,4 +1,5 @@
 // Context: render state, immediate mode and vertex arrays, forwarded into the draw phases.
+#include "smash/env.hpp"
 #include "smash/pipeline/context.hpp"
 
 #include <algorithm>
@@ -59,8 +60,7 @@ int resolve_simd_width(int option) {
 ContextOptions resolved(ContextOptions o) {
     o.threads = resolve_threads(o.threads);
     o.simd_width = resolve_simd_width(o.simd_width);
-    const char* env = std::getenv("SMASH_CHECKED");
-    if (env && *env && std::strcmp(env, "0") != 0) o.checked = true;
+    if (env_switch("SMASH_CHECKED", false)) o.checked = true;
     if (o.vertex_units < 1 || o.vertex_units > 254)
         throw Error("context with " + std::to_string(o.vertex_units) + " vertex units: use 1 to 254");
     return o;

@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "smash/env.hpp"
 #include "smash/ir/passes.hpp"
 #include "smash/ir/printer.hpp"
 #include "smash/ir/verify.hpp"
@@ -10,7 +11,7 @@ namespace smash::ir {
 // Order: folding exposes identities for simplify (x * (2 - 1)), simplify leaves duplicates for
 // CSE, and DCE last removes everything the earlier passes orphaned.
 void optimize(Program& p) {
-    const bool dump = std::getenv("SMASH_DUMP_IR") != nullptr;
+    const bool dump = env_switch("SMASH_DUMP_IR", false);
     auto step = [&](const char* name, void (*pass)(Program&)) {
         pass(p);
         if (dump) std::fprintf(stderr, "; after %s\n%s\n", name, print(p).c_str());
