@@ -5,7 +5,7 @@ find_package(PNG REQUIRED)
 # The packet pipeline. It reaches the JIT only through ShaderKernel / jit::Kernel (no LLVM here).
 add_library(smash_pipeline STATIC
   packet.cpp unit.cpp framebuffer.cpp stats.cpp thread_pool.cpp checked.cpp
-  context.cpp link.cpp draw.cpp vertex_stage.cpp setup.cpp raster.cpp sm_api.cpp sm_shader.cpp sm_shader_values.cpp
+  context.cpp link.cpp draw.cpp vertex_stage.cpp setup.cpp raster.cpp compositor.cpp sm_api.cpp sm_shader.cpp sm_shader_values.cpp
   sm_objects.cpp exr.cpp image.cpp)
 add_library(smash::pipeline ALIAS smash_pipeline)
 target_include_directories(smash_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -147,7 +147,71 @@ void Context::clear_color(float r, float g, float b, float a) {
 }
 void Context::clear_depth(float z) { impl_->clear_z = std::clamp(z, 0.0f, 1.0f); }
 void Context::clear(bool color, bool depth) {
-    impl_->stats.tile_clears_skipped += impl_->fb.clear(color, depth, impl_->clear_rgba, impl_->clear_z);
+    ContextImpl& c = *impl_;
+    const detail::CompositeState& cs = c.composite;
+    if (!cs.scissor && (!color || cs.mask == 15)) {
+        c.stats.tile_clears_skipped += c.fb.clear(color, depth, c.clear_rgba, c.clear_z);
+        return;
+    }
+    // Part of the framebuffer, or some channels: at once, pixel by pixel.
+    int64_t x0 = 0, y0 = 0, x1 = c.fb.width() - 1, y1 = c.fb.height() - 1;
+    if (cs.scissor) {
+        const int* r = cs.scissor_rect;
+        x0 = std::max<int64_t>(x0, r[0]), y0 = std::max<int64_t>(y0, r[1]);
+        x1 = std::min<int64_t>(x1, int64_t(r[0]) + r[2] - 1), y1 = std::min<int64_t>(y1, int64_t(r[1]) + r[3] - 1);
+    }
+    if (x0 > x1 || y0 > y1) return;
+    c.fb.clear_rect(int(x0), int(y0), int(x1), int(y1), color ? cs.mask : 0, depth, c.clear_rgba, c.clear_z);
+}
+
+namespace {
+
+BlendEquation valid(BlendEquation e, const char* call) {
+    if (!to_string(e))
+        throw Error(std::string(call) + ": " + std::to_string(int(e)) +
+                    " is not a BlendEquation (Add, Subtract, ReverseSubtract, Min, Max)");
+    return e;
+}
+
+BlendFactor valid(BlendFactor f, const char* call) {
+    if (!to_string(f))
+        throw Error(std::string(call) + ": " + std::to_string(int(f)) +
+                    " is not a BlendFactor (Zero .. SrcAlphaSaturate, blend.hpp)");
+    return f;
+}
+
+}  // namespace
+
+void Context::blend(bool on) { impl_->composite.blend.enabled = on; }
+void Context::blend_equation(BlendEquation e) { blend_equation(e, e); }
+void Context::blend_equation(BlendEquation color, BlendEquation alpha) {
+    BlendState& b = impl_->composite.blend;
+    const BlendEquation ec = valid(color, "blend_equation"), ea = valid(alpha, "blend_equation");
+    b.color_equation = ec, b.alpha_equation = ea;
+}
+void Context::blend_func(BlendFactor src, BlendFactor dst) { blend_func(src, dst, src, dst); }
+void Context::blend_func(BlendFactor src_color, BlendFactor dst_color, BlendFactor src_alpha, BlendFactor dst_alpha) {
+    const BlendFactor f[4] = {valid(src_color, "blend_func"), valid(dst_color, "blend_func"),
+                              valid(src_alpha, "blend_func"), valid(dst_alpha, "blend_func")};
+    BlendState& b = impl_->composite.blend;
+    b.src_color = f[0], b.dst_color = f[1], b.src_alpha = f[2], b.dst_alpha = f[3];
+}
+void Context::blend_color(float r, float g, float b, float a) {
+    float* k = impl_->composite.blend.constant;
+    k[0] = r, k[1] = g, k[2] = b, k[3] = a;
+}
+const BlendState& Context::blend_state() const { return impl_->composite.blend; }
+void Context::color_mask(bool r, bool g, bool b, bool a) {
+    impl_->composite.mask = uint8_t(r | g << 1 | b << 2 | a << 3);
+}
+void Context::scissor_test(bool on) { impl_->composite.scissor = on; }
+void Context::scissor(int x, int y, int w, int h) {
+    constexpr int limit = 1 << 30;
+    if (w < 0 || h < 0 || w > limit || h > limit || x < -limit || x > limit || y < -limit || y > limit)
+        throw Error("scissor(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(w) + ", " +
+                    std::to_string(h) + "): width and height must be 0 .. 2^30 and |x|, |y| <= 2^30");
+    int* r = impl_->composite.scissor_rect;
+    r[0] = x, r[1] = y, r[2] = w, r[3] = h;
 }
 
 void Context::bind(const SmShader& shader) {

@@ -15,6 +15,7 @@
 #endif
 
 #include "smash/error.hpp"
+#include "compositor.hpp"
 #include "smash/pipeline/context.hpp"
 #include "thread_pool.hpp"
 
@@ -266,6 +267,7 @@ struct ContextImpl {
     bool front_ccw = true;
     float clear_rgba[4] = {0, 0, 0, 0};
     float clear_z = 1;
+    CompositeState composite;  // blending, colour mask, scissor
 
     // Immediate mode: vertex packets (header word, then the words), plus checked-mode progress.
     bool in_begin = false;

@@ -81,9 +81,17 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
         for (uint32_t t : ch.used_tiles) tile_load[t] += uint32_t(ch.bins[t].size());
         stats += ch.stats;
     }
+    // A tile outside the scissor rectangle is not visited (counted with the empty ones).
+    const auto meets_scissor = [&](int t) {
+        if (!composite.scissor) return true;
+        const int T = fb.tile_size(), x0 = (t % fb.tiles_x()) * T, y0 = (t / fb.tiles_x()) * T;
+        const int* r = composite.scissor_rect;
+        return r[2] > 0 && r[3] > 0 && int64_t(x0) + T > r[0] && int64_t(r[0]) + r[2] > x0 &&
+               int64_t(y0) + T > r[1] && int64_t(r[1]) + r[3] > y0;
+    };
     tile_order.clear();
     for (int t = 0; t < tiles; ++t)
-        if (tile_load[t]) tile_order.push_back(uint32_t(t));
+        if (tile_load[t] && meets_scissor(t)) tile_order.push_back(uint32_t(t));
     std::stable_sort(tile_order.begin(), tile_order.end(),
                      [&](uint32_t a, uint32_t b) { return tile_load[a] > tile_load[b]; });
     stats.tiles_empty += size_t(tiles) - tile_order.size();

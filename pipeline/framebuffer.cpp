@@ -108,6 +108,25 @@ void Framebuffer::resolve_tile(int tile) {
     pending_[tile] = 0;
 }
 
+void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, uint8_t color_mask, bool depth, const float rgba[4],
+                             float z) {
+    const int tx0 = x0 / tile_, tx1 = x1 / tile_, ty0 = y0 / tile_, ty1 = y1 / tile_;
+    for (int ty = ty0; ty <= ty1; ++ty)
+        for (int tx = tx0; tx <= tx1; ++tx) {
+            const int t = ty * tiles_x_ + tx;
+            resolve_tile(t);
+            if (color_mask) clean_[t] &= uint8_t(~1);
+            if (depth) clean_[t] &= uint8_t(~2);
+        }
+    for (int y = y0; y <= y1; ++y) {
+        if (color_mask)
+            for (float* c = color(x0, y); c != color(x1 + 1, y); c += 4)
+                for (int ch = 0; ch < 4; ++ch)
+                    if (color_mask >> ch & 1) c[ch] = rgba[ch];
+        if (depth) std::fill(this->depth(x0, y), this->depth(x1 + 1, y), z);
+    }
+}
+
 void Framebuffer::take_cleared_tile(int tile, float* rgba, float* z, int stride) {
     fill_clear(tile_rect(tile), 3, rgba, 4 * size_t(stride), z, size_t(stride));
     pending_[tile] = 0;

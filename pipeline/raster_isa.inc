@@ -1,6 +1,7 @@
 // The rasterizer proper, included by raster.cpp once per instruction set inside a namespace of
 // its own (isa_v4, isa_v3, isa_base) with SMASH_ISA set to the x86-64 level it is compiled for
-// (4, 3 or 0). Not a header: it has no include guard and includes nothing.
+// (4, 3 or 0). Not a header: it has no include guard and includes only the compositor stage
+// (compositor_isa.inc), which shares its helpers.
 
 namespace {
 
@@ -204,6 +205,8 @@ inline bool depth_pass(DepthFunc f, float z, float ref) {
 
 enum class Packing : uint8_t { Blocks, Quads, Lanes };
 
+#include "compositor_isa.inc"
+
 // A lane's position in its block, packed as the position word (x | y << 16), per half block.
 constexpr u32x8 lane_pos8[2] = {u32x8(lane_xi[0] | lane_yi[0] << 16), u32x8(lane_xi[1] | lane_yi[1] << 16)};
 
@@ -271,7 +274,7 @@ struct TileJob {
     const Link& l;
     ThreadScratch& s;
     const float* constants;
-    int x0, y0, x1, y1;      // the tile inside the scissor, inclusive
+    int x0, y0, x1, y1;      // the tile inside the viewport and the scissor rectangle, inclusive
     int tx0, ty0, tx1, ty1;  // the whole tile (writes stay inside it)
     bool early;              // depth test before shading
     bool test;               // depth test on
@@ -282,6 +285,7 @@ struct TileJob {
     float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
     TileTarget target;         // where the tile's depth and colour are read and written
+    Compositor compositor;     // the stage after shading (compositor_isa.inc)
 
     float* depth(int x, int y) const { return target.depth + size_t(y - ty0) * target.depth_stride + size_t(x - tx0); }
     float* color(int x, int y) const {
@@ -398,7 +402,7 @@ void TileJob::flush() {
     const float* cg = s.out_ptr[l.color_out + 1];
     const float* cb = s.out_ptr[l.color_out + 2];
     const float* ca = l.color_width == 4 ? s.out_ptr[l.color_out + 3] : nullptr;
-    const float* po = l.pos_out >= 0 ? s.out_ptr[l.pos_out] : nullptr;
+    const float* moved = l.pos_passthrough ? nullptr : s.out_ptr[l.pos_out];
     size_t seg = 0;
     for (int base = 0; base < s.nlanes; base += batch_lanes) {
         const int end = std::min(s.nlanes, base + batch_lanes);
@@ -416,62 +420,9 @@ void TileJob::flush() {
         st.lanes_loop_limited += l.fragment->run(s.in_ptr.data(), s.out_ptr.data(), n, constants, mask);
         ++st.fragment_kernel_calls;
         st.lanes_shaded += n;
-        const float* zo = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.z.data() + base;
-        const uint32_t* lane_pos = s.pos.data() + base;
-        const bool plain = l.pos_passthrough && (early || !test);  // every live lane is written
-        // The live lanes of m8 from batch lane i0 on, one by one.
-        const auto composite = [&](uint32_t m8, size_t i0) {
-            for (uint32_t m = m8; m; m &= m - 1) {
-                const size_t i = i0 + std::countr_zero(m);
-                int x = int(lane_pos[i] & 0xffff), y = int(lane_pos[i] >> 16);
-                if (!l.pos_passthrough) {
-                    const uint32_t p = std::bit_cast<uint32_t>(po[i]);
-                    x = int(p & 0xffff), y = int(p >> 16);
-                    if (x < tx0 || x > tx1 || y < ty0 || y > ty1) continue;  // fragments stay in their tile
-                }
-                if (!early && test) {
-                    float* zb = depth(x, y);
-                    const float z = std::clamp(zo[i], 0.0f, 1.0f);
-                    if (!depth_pass(c.func, z, *zb)) {
-                        ++st.fragments_depth_failed;
-                        continue;
-                    }
-                    if (c.depth_write) *zb = z;
-                }
-                float* px = color(x, y);
-                px[0] = cr[i], px[1] = cg[i], px[2] = cb[i], px[3] = ca ? ca[i] : 1.0f;
-                ++st.fragments_written;
-            }
-        };
-        for (size_t word = 0; word < (n + 31) / 32; ++word) {
-            st.fragments_shaded += std::popcount(mask[word]);
-            // In lane order, 8 at a time: all 8 live (and written), their colours transposed to
-            // RGBA, one 16-byte store each; otherwise lane by lane.
-            for (int q = 0; q < 4; ++q) {
-                const uint32_t m8 = mask[word] >> (8 * q) & 0xffu;
-                if (m8 != 0xffu || !plain) {
-                    composite(m8, word * 32 + size_t(8 * q));
-                    continue;
-                }
-                const size_t i = word * 32 + size_t(8 * q);
-                const f32x8 r = load8(cr + i), gr = load8(cg + i), b = load8(cb + i), a = ca ? load8(ca + i) : splat8(1);
-                const f32x8 rg0 = __builtin_shufflevector(r, gr, 0, 8, 1, 9, 4, 12, 5, 13);
-                const f32x8 rg1 = __builtin_shufflevector(r, gr, 2, 10, 3, 11, 6, 14, 7, 15);
-                const f32x8 ba0 = __builtin_shufflevector(b, a, 0, 8, 1, 9, 4, 12, 5, 13);
-                const f32x8 ba1 = __builtin_shufflevector(b, a, 2, 10, 3, 11, 6, 14, 7, 15);
-                const f32x8 p[4] = {__builtin_shufflevector(rg0, ba0, 0, 1, 8, 9, 4, 5, 12, 13),
-                                    __builtin_shufflevector(rg0, ba0, 2, 3, 10, 11, 6, 7, 14, 15),
-                                    __builtin_shufflevector(rg1, ba1, 0, 1, 8, 9, 4, 5, 12, 13),
-                                    __builtin_shufflevector(rg1, ba1, 2, 3, 10, 11, 6, 7, 14, 15)};
-                for (int k = 0; k < 8; ++k) {  // lane k: half k / 4 of p[k % 4]
-                    const uint32_t lp = lane_pos[i + size_t(k)];
-                    const f32x4 px = k < 4 ? __builtin_shufflevector(p[k % 4], p[k % 4], 0, 1, 2, 3)
-                                           : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
-                    std::memcpy(color(int(lp & 0xffff), int(lp >> 16)), &px, sizeof px);
-                }
-                st.fragments_written += 8;
-            }
-        }
+        for (size_t word = 0; word < (n + 31) / 32; ++word) st.fragments_shaded += std::popcount(mask[word]);
+        const float* z = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.z.data() + base;
+        compositor.composite({n, mask, s.pos.data() + base, moved, z, {cr, cg, cb, ca}}, st);
     }
     // Every fragment shaded had its words interpolated (those the shader reads).
     const uint64_t shaded = st.fragments_shaded - shaded_before;
@@ -1053,18 +1004,30 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     const int tx0 = (tile % fb.tiles_x()) * T, ty0 = (tile / fb.tiles_x()) * T;
     const int tx1 = std::min(tx0 + T, fb.width()) - 1, ty1 = std::min(ty0 + T, fb.height()) - 1;
     const Packing packing = !c.options.pack_fragments ? Packing::Blocks : l.quads ? Packing::Quads : Packing::Lanes;
-    // Overdrawn lanes are dropped where lanes are packed singly and depth is tested early; hidden
-    // triangles skipped for Less and LEqual (the test loads 8 pixels of a row inside the tile).
-    const bool overdraw = c.options.skip_overdraw && l.early_z && packing == Packing::Lanes;
+    const CompositeState& cs = c.composite;
+    // Overdrawn lanes are dropped where lanes are packed singly, depth is tested early and a
+    // fragment's colour does not depend on the pixel's (no blending); hidden triangles skipped
+    // for Less and LEqual (the test loads 8 pixels of a row inside the tile).
+    const bool overdraw = c.options.skip_overdraw && l.early_z && packing == Packing::Lanes && !cs.blend.enabled;
     const bool hide = c.options.skip_hidden && l.early_z && c.depth_test &&
                       (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) && tx1 - tx0 + 1 >= 8;
-    TileJob job{c, l, s, c.unit_copies[c.options.vertex_units][thread]->constants().data(),
-                std::max(tx0, std::max(c.vp[0], 0)), std::max(ty0, std::max(c.vp[1], 0)),
-                std::min(tx1, c.vp[0] + c.vp[2] - 1), std::min(ty1, c.vp[1] + c.vp[3] - 1),
+    // The scissor rectangle inside the tile (empty rectangles give x0 > x1: nothing covered).
+    int sx0 = tx0, sy0 = ty0, sx1 = tx1, sy1 = ty1;
+    if (cs.scissor) {
+        const int* r = cs.scissor_rect;
+        sx0 = std::max(sx0, r[0]), sy0 = std::max(sy0, r[1]);
+        sx1 = std::min<int64_t>(sx1, int64_t(r[0]) + r[2] - 1), sy1 = std::min<int64_t>(sy1, int64_t(r[1]) + r[3] - 1);
+    }
+    const float* constants = c.unit_copies[c.options.vertex_units][thread]->constants().data();
+    TileJob job{c, l, s, constants,
+                std::max(sx0, std::max(c.vp[0], 0)), std::max(sy0, std::max(c.vp[1], 0)),
+                std::min(sx1, c.vp[0] + c.vp[2] - 1), std::min(sy1, c.vp[1] + c.vp[3] - 1),
                 tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, overdraw, hide,
                 packing == Packing::Lanes && l.early_z && c.depth_test &&
                     (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual),
-                s.interp_dst.data(), s.deriv_dst.data(), target};
+                s.interp_dst.data(), s.deriv_dst.data(), target,
+                Compositor{cs, target, tx0, ty0, tx1, ty1, sx0, sy0, sx1, sy1, c.func, !l.early_z && c.depth_test,
+                           c.depth_write}};
     SetupGroup group;
     for (size_t i = 0; i < nchunks; ++i) {
         const Chunk& ch = *c.chunks[i];

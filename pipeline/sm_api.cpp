@@ -191,7 +191,10 @@ int enable(unsigned cap, bool on, const char* call) {
         Context& c = current(call);
         if (cap == SM_DEPTH_TEST) c.depth_test(on);
         else if (cap == SM_CULL_FACE) c.cull(on ? smash::pipeline::CullMode::Back : smash::pipeline::CullMode::None);
-        else throw Coded{SM_INVALID_ENUM, std::string(call) + "(" + std::to_string(cap) + "): use SM_DEPTH_TEST or SM_CULL_FACE"};
+        else if (cap == SM_BLEND) c.blend(on);
+        else if (cap == SM_SCISSOR_TEST) c.scissor_test(on);
+        else throw Coded{SM_INVALID_ENUM, std::string(call) + "(" + std::to_string(cap) +
+                                              "): use SM_DEPTH_TEST, SM_CULL_FACE, SM_BLEND or SM_SCISSOR_TEST"};
     });
 }
 // smCullFace chooses the face culling removes once smEnable(SM_CULL_FACE) is on.
@@ -226,6 +229,70 @@ int smFrontFace(unsigned winding) {
 }
 int smFinish(void) {
     return guard(SM_INVALID_OPERATION, [&] { current("smFinish").finish(); });
+}
+namespace {
+using smash::pipeline::BlendEquation;
+using smash::pipeline::BlendFactor;
+BlendEquation equation(unsigned mode, const char* call) {
+    switch (mode) {
+    case SM_FUNC_ADD: return BlendEquation::Add;
+    case SM_FUNC_SUBTRACT: return BlendEquation::Subtract;
+    case SM_FUNC_REVERSE_SUBTRACT: return BlendEquation::ReverseSubtract;
+    case SM_MIN: return BlendEquation::Min;
+    case SM_MAX: return BlendEquation::Max;
+    default:
+        throw Coded{SM_INVALID_ENUM, std::string(call) + "(" + std::to_string(mode) +
+                                         "): use SM_FUNC_ADD, SM_FUNC_SUBTRACT, SM_FUNC_REVERSE_SUBTRACT, SM_MIN or SM_MAX"};
+    }
+}
+BlendFactor factor(unsigned f, const char* call) {
+    switch (f) {
+    case SM_ZERO: return BlendFactor::Zero;
+    case SM_ONE: return BlendFactor::One;
+    case SM_SRC_COLOR: return BlendFactor::SrcColor;
+    case SM_ONE_MINUS_SRC_COLOR: return BlendFactor::OneMinusSrcColor;
+    case SM_DST_COLOR: return BlendFactor::DstColor;
+    case SM_ONE_MINUS_DST_COLOR: return BlendFactor::OneMinusDstColor;
+    case SM_SRC_ALPHA: return BlendFactor::SrcAlpha;
+    case SM_ONE_MINUS_SRC_ALPHA: return BlendFactor::OneMinusSrcAlpha;
+    case SM_DST_ALPHA: return BlendFactor::DstAlpha;
+    case SM_ONE_MINUS_DST_ALPHA: return BlendFactor::OneMinusDstAlpha;
+    case SM_CONSTANT_COLOR: return BlendFactor::ConstantColor;
+    case SM_ONE_MINUS_CONSTANT_COLOR: return BlendFactor::OneMinusConstantColor;
+    case SM_CONSTANT_ALPHA: return BlendFactor::ConstantAlpha;
+    case SM_ONE_MINUS_CONSTANT_ALPHA: return BlendFactor::OneMinusConstantAlpha;
+    case SM_SRC_ALPHA_SATURATE: return BlendFactor::SrcAlphaSaturate;
+    default:
+        throw Coded{SM_INVALID_ENUM, std::string(call) + ": " + std::to_string(f) +
+                                         " is not a blend factor: use SM_ZERO, SM_ONE, SM_SRC_COLOR .. "
+                                         "SM_SRC_ALPHA_SATURATE or SM_CONSTANT_COLOR .. SM_ONE_MINUS_CONSTANT_ALPHA"};
+    }
+}
+}  // namespace
+int smBlendEquation(unsigned mode) { return smBlendEquationSeparate(mode, mode); }
+int smBlendEquationSeparate(unsigned mode_rgb, unsigned mode_alpha) {
+    return guard(SM_INVALID_ENUM, [&] {
+        const char* call = "smBlendEquation";
+        Context& c = current(call);
+        c.blend_equation(equation(mode_rgb, call), equation(mode_alpha, call));
+    });
+}
+int smBlendFunc(unsigned src, unsigned dst) { return smBlendFuncSeparate(src, dst, src, dst); }
+int smBlendFuncSeparate(unsigned src_rgb, unsigned dst_rgb, unsigned src_alpha, unsigned dst_alpha) {
+    return guard(SM_INVALID_ENUM, [&] {
+        const char* call = "smBlendFunc";
+        Context& c = current(call);
+        c.blend_func(factor(src_rgb, call), factor(dst_rgb, call), factor(src_alpha, call), factor(dst_alpha, call));
+    });
+}
+int smBlendColor(float r, float g, float b, float a) {
+    return guard(SM_INVALID_VALUE, [&] { current("smBlendColor").blend_color(r, g, b, a); });
+}
+int smColorMask(int r, int g, int b, int a) {
+    return guard(SM_INVALID_VALUE, [&] { current("smColorMask").color_mask(r != 0, g != 0, b != 0, a != 0); });
+}
+int smScissor(int x, int y, int width, int height) {
+    return guard(SM_INVALID_VALUE, [&] { current("smScissor").scissor(x, y, width, height); });
 }
 int smReadColor(float* rgba) {
     return guard(SM_INVALID_VALUE, [&] {

@@ -48,11 +48,37 @@ typedef struct SmContext SmContext;
 /* smEnable / smDisable, smCullFace, smFrontFace. */
 #define SM_CULL_FACE 0x0B44
 #define SM_DEPTH_TEST 0x0B71
+#define SM_BLEND 0x0BE2
+#define SM_SCISSOR_TEST 0x0C11
 #define SM_FRONT 0x0404
 #define SM_BACK 0x0405
 #define SM_FRONT_AND_BACK 0x0408
 #define SM_CW 0x0900
 #define SM_CCW 0x0901
+
+/* Blend equations (smBlendEquation; GL's values). */
+#define SM_FUNC_ADD 0x8006
+#define SM_MIN 0x8007
+#define SM_MAX 0x8008
+#define SM_FUNC_SUBTRACT 0x800A
+#define SM_FUNC_REVERSE_SUBTRACT 0x800B
+
+/* Blend factors (smBlendFunc; GL's values). */
+#define SM_ZERO 0
+#define SM_ONE 1
+#define SM_SRC_COLOR 0x0300
+#define SM_ONE_MINUS_SRC_COLOR 0x0301
+#define SM_SRC_ALPHA 0x0302
+#define SM_ONE_MINUS_SRC_ALPHA 0x0303
+#define SM_DST_ALPHA 0x0304
+#define SM_ONE_MINUS_DST_ALPHA 0x0305
+#define SM_DST_COLOR 0x0306
+#define SM_ONE_MINUS_DST_COLOR 0x0307
+#define SM_SRC_ALPHA_SATURATE 0x0308
+#define SM_CONSTANT_COLOR 0x8001
+#define SM_ONE_MINUS_CONSTANT_COLOR 0x8002
+#define SM_CONSTANT_ALPHA 0x8003
+#define SM_ONE_MINUS_CONSTANT_ALPHA 0x8004
 
 /* smCreateContext flags. */
 #define SM_CONTEXT_CHECKED 0x1 /* the paper's "test mode"; also SMASH_CHECKED=1 in the environment */
@@ -78,7 +104,7 @@ typedef struct SmStats {
     uint64_t triangles_binned;
     uint64_t bin_entries;               /* (triangle, tile) pairs */
     uint64_t tiles_visited;
-    uint64_t tiles_empty;               /* no triangle touched them: not visited */
+    uint64_t tiles_empty;               /* no triangle touched them (or the scissor excludes them): not visited */
     uint64_t tile_clears_skipped;       /* tiles that still held the clear values: not cleared again */
     uint64_t triangles_hidden;          /* the depth buffer nearer than the triangle over its whole
                                            box in a tile: not rasterized there (counted per tile) */
@@ -150,6 +176,20 @@ int smDisable(unsigned capability);
 int smCullFace(unsigned face);
 int smFrontFace(unsigned winding);
 int smFinish(void);
+
+/* The compositor, as GL's (smEnable(SM_BLEND), smEnable(SM_SCISSOR_TEST); defaults SM_FUNC_ADD,
+ * SM_ONE, SM_ZERO, constant 0, every channel written). Colour is premultiplied by alpha (the
+ * OpenEXR convention): "over" is smBlendFunc(SM_ONE, SM_ONE_MINUS_SRC_ALPHA). Nothing is clamped;
+ * a pixel's fragments blend in drawing order for any thread count. An unknown equation or factor
+ * is SM_INVALID_ENUM; a negative scissor size, or one or a corner beyond 2^30, SM_INVALID_VALUE.
+ * smClear clears only the scissor rectangle (while the test is on) and the masked channels. */
+int smBlendEquation(unsigned mode);
+int smBlendEquationSeparate(unsigned mode_rgb, unsigned mode_alpha);
+int smBlendFunc(unsigned src, unsigned dst);
+int smBlendFuncSeparate(unsigned src_rgb, unsigned dst_rgb, unsigned src_alpha, unsigned dst_alpha);
+int smBlendColor(float r, float g, float b, float a);
+int smColorMask(int r, int g, int b, int a);
+int smScissor(int x, int y, int width, int height);
 
 /* Read-back, width*height values, row 0 at the bottom (GL's window origin). */
 int smReadColor(float* rgba);

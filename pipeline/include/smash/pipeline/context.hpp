@@ -8,6 +8,7 @@
 #include <string>
 
 #include "smash/frontend/shader.hpp"
+#include "smash/pipeline/blend.hpp"
 #include "smash/pipeline/exr.hpp"
 #include "smash/pipeline/framebuffer.hpp"
 #include "smash/pipeline/stats.hpp"
@@ -87,7 +88,28 @@ public:
     void front_face_ccw(bool ccw);
     void clear_color(float r, float g, float b, float a);
     void clear_depth(float z);
+    // Clears the whole framebuffer, or with the scissor test on only the rectangle, and of the
+    // colour only the channels color_mask writes (GL's glClear).
     void clear(bool color, bool depth);
+
+    // The compositor (GL's meaning and defaults: blending off, equations Add, factors One and
+    // Zero, constant (0, 0, 0, 0), every channel written, scissor test off). Colour is
+    // premultiplied by alpha, OpenEXR's convention: "over" is blend_func(One, OneMinusSrcAlpha).
+    // A pixel's fragments are composited in the order they were drawn, for any thread count.
+    // Arithmetic and special values: blend.hpp. A value outside an enum throws smash::Error.
+    void blend(bool on);
+    void blend_equation(BlendEquation color_and_alpha);
+    void blend_equation(BlendEquation color, BlendEquation alpha);
+    void blend_func(BlendFactor src, BlendFactor dst);  // colour and alpha
+    void blend_func(BlendFactor src_color, BlendFactor dst_color, BlendFactor src_alpha, BlendFactor dst_alpha);
+    void blend_color(float r, float g, float b, float a);  // the constant, not clamped
+    const BlendState& blend_state() const;
+    void color_mask(bool r, bool g, bool b, bool a);
+    // Only pixels with x in [x, x + width) and y in [y, y + height) are drawn (and cleared) while
+    // the scissor test is on. The rectangle may reach past the framebuffer; width and height
+    // must be 0 .. 2^30 and |x|, |y| <= 2^30, else smash::Error.
+    void scissor_test(bool on);
+    void scissor(int x, int y, int width, int height);
 
     // Binds a shader (SmBindShader) and sends its program down the chain now, so that a unit's
     // capability error surfaces here. Shaders bound with SmBindShader directly load at the next draw.

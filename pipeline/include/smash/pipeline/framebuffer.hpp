@@ -56,6 +56,10 @@ public:
     // many tile clears it skipped that way.
     size_t clear(bool color, bool depth, const float rgba[4], float z);
     bool tile_pending(int tile) const { return pending_[tile] != 0; }
+    // A clear of the pixels [x0, x1] x [y0, y1] (inside the framebuffer) at once: the colour
+    // channels of color_mask (bit k: channel k) and the depth if `depth`, over the tiles it
+    // meets (their pending clears first). The scissor test and the colour mask make it.
+    void clear_rect(int x0, int y0, int x1, int y1, uint8_t color_mask, bool depth, const float rgba[4], float z);
     void resolve_tile(int tile);
     // The rasterizer is about to write into `tile` (after resolving it).
     void touch_tile(int tile) { clean_[tile] = 0; }

@@ -1,0 +1,103 @@
+// The compositor stage, compiled with the rasterizer once per instruction set (raster_isa.inc
+// includes it after its vector helpers, inside the same namespace). Not a header.
+
+// One tile's compositor: the live lanes of a shaded batch, in lane order (= submission order in
+// the tile, so a pixel's fragments blend in the order they were drawn, for any thread count),
+// through the scissor (for fragments whose shader moved them; the rasterizer covers only pixels
+// inside it), the late depth test, and blending or the colour mask (compositor.hpp) into the
+// tile's pixels.
+struct Compositor {
+    const CompositeState& state;
+    TileTarget target;       // the tile's depth and colour
+    int tx0, ty0, tx1, ty1;  // the whole tile (writes stay inside it)
+    int sx0, sy0, sx1, sy1;  // the scissor rectangle inside the tile, inclusive (state.scissor)
+    DepthFunc func;
+    bool late_test;          // depth tested here, after shading (not early)
+    bool depth_write;
+
+    float* depth(int x, int y) const { return target.depth + size_t(y - ty0) * target.depth_stride + size_t(x - tx0); }
+    float* color(int x, int y) const {
+        return target.color + size_t(y - ty0) * target.color_stride + 4 * size_t(x - tx0);
+    }
+
+    // A shaded batch: n lanes, live where mask bits are set, at positions pos (x | y << 16), or
+    // at moved (the shader's position output, as bits) when not null; depth z (the shader's or
+    // the rasterizer's); colour rgba (alpha null: 1).
+    struct Batch {
+        size_t n;
+        const uint32_t* mask;
+        const uint32_t* pos;
+        const float* moved;
+        const float* z;
+        const float* rgba[4];
+    };
+    void composite(const Batch& b, Stats& st) const;
+};
+
+void Compositor::composite(const Batch& b, Stats& st) const {
+    const float* cr = b.rgba[0];
+    const float* cg = b.rgba[1];
+    const float* cb = b.rgba[2];
+    const float* ca = b.rgba[3];
+    const bool replace = state.replaces();
+    // Every live lane is written where it was rasterized, its colour replacing the pixel's.
+    const bool whole = !b.moved && !late_test && replace;
+    // The live lanes of m8 from batch lane i0 on, one by one.
+    const auto some = [&](uint32_t m8, size_t i0) {
+        for (uint32_t m = m8; m; m &= m - 1) {
+            const size_t i = i0 + std::countr_zero(m);
+            int x = int(b.pos[i] & 0xffff), y = int(b.pos[i] >> 16);
+            if (b.moved) {
+                const uint32_t p = std::bit_cast<uint32_t>(b.moved[i]);
+                x = int(p & 0xffff), y = int(p >> 16);
+                if (x < tx0 || x > tx1 || y < ty0 || y > ty1) continue;  // fragments stay in their tile
+                if (state.scissor && (x < sx0 || x > sx1 || y < sy0 || y > sy1)) continue;
+            }
+            if (late_test) {
+                float* zb = depth(x, y);
+                const float z = std::clamp(b.z[i], 0.0f, 1.0f);
+                if (!depth_pass(func, z, *zb)) {
+                    ++st.fragments_depth_failed;
+                    continue;
+                }
+                if (depth_write) *zb = z;
+            }
+            float* px = color(x, y);
+            if (replace) {
+                px[0] = cr[i], px[1] = cg[i], px[2] = cb[i], px[3] = ca ? ca[i] : 1.0f;
+            } else {
+                const float s[4] = {cr[i], cg[i], cb[i], ca ? ca[i] : 1.0f};
+                composite_pixel(state, s, px);
+            }
+            ++st.fragments_written;
+        }
+    };
+    for (size_t word = 0; word < (b.n + 31) / 32; ++word) {
+        // In lane order, 8 at a time: all 8 live (and written whole), their colours transposed to
+        // RGBA, one 16-byte store each; otherwise lane by lane.
+        for (int q = 0; q < 4; ++q) {
+            const uint32_t m8 = b.mask[word] >> (8 * q) & 0xffu;
+            if (m8 != 0xffu || !whole) {
+                if (m8) some(m8, word * 32 + size_t(8 * q));
+                continue;
+            }
+            const size_t i = word * 32 + size_t(8 * q);
+            const f32x8 r = load8(cr + i), gr = load8(cg + i), bl = load8(cb + i), a = ca ? load8(ca + i) : splat8(1);
+            const f32x8 rg0 = __builtin_shufflevector(r, gr, 0, 8, 1, 9, 4, 12, 5, 13);
+            const f32x8 rg1 = __builtin_shufflevector(r, gr, 2, 10, 3, 11, 6, 14, 7, 15);
+            const f32x8 ba0 = __builtin_shufflevector(bl, a, 0, 8, 1, 9, 4, 12, 5, 13);
+            const f32x8 ba1 = __builtin_shufflevector(bl, a, 2, 10, 3, 11, 6, 14, 7, 15);
+            const f32x8 p[4] = {__builtin_shufflevector(rg0, ba0, 0, 1, 8, 9, 4, 5, 12, 13),
+                                __builtin_shufflevector(rg0, ba0, 2, 3, 10, 11, 6, 7, 14, 15),
+                                __builtin_shufflevector(rg1, ba1, 0, 1, 8, 9, 4, 5, 12, 13),
+                                __builtin_shufflevector(rg1, ba1, 2, 3, 10, 11, 6, 7, 14, 15)};
+            for (int k = 0; k < 8; ++k) {  // lane k: half k / 4 of p[k % 4]
+                const uint32_t lp = b.pos[i + size_t(k)];
+                const f32x4 px = k < 4 ? __builtin_shufflevector(p[k % 4], p[k % 4], 0, 1, 2, 3)
+                                       : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
+                std::memcpy(color(int(lp & 0xffff), int(lp >> 16)), &px, sizeof px);
+            }
+            st.fragments_written += 8;
+        }
+    }
+}
