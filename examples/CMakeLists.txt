@@ -54,7 +54,7 @@ if(SMASH_BUILD_TESTS)
            COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/smash-render-test' && \
                     $<TARGET_FILE:smash-render> phong --width 160 --height 90 --frames 2 --preview --out '${CMAKE_CURRENT_BINARY_DIR}/smash-render-test' && \
                     test -s '${CMAKE_CURRENT_BINARY_DIR}/smash-render-test/phong_0001.png'")
-  foreach(scene wood brdf showcase)
+  foreach(scene wood brdf showcase glass)
     add_test(NAME Examples.SmashRender.${scene}
              COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/smash-render-${scene}' && \
                       $<TARGET_FILE:smash-render> ${scene} --width 160 --height 120 --preview --out '${CMAKE_CURRENT_BINARY_DIR}/smash-render-${scene}' && \

@@ -2,12 +2,20 @@
 // verbatim but for the typos the issue lists.
 #pragma once
 
+#include <string>
+
 #include <smash/smash.hpp>
 
 namespace smash::examples {
 
 // The attributes the Phong shaders read.
 struct PhongAttributes {
+    PhongAttributes() = default;
+    // The same attributes named prefix + "modelview" ...: a second object's, which shader files
+    // (bound by name) can tell from the first's.
+    explicit PhongAttributes(const std::string& prefix)
+        : modelview((prefix + "modelview").c_str()), perspective((prefix + "perspective").c_str()),
+          light_color((prefix + "light_color").c_str()), light_position((prefix + "light_position").c_str()) {}
     SmAttributeAffXform3x4f modelview{"modelview"};
     SmAttributeProjXform4x4f perspective{"perspective"};
     SmAttributeColor3f light_color{"light_color"};

@@ -3,6 +3,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "brdf.hpp"
+#include "glass.hpp"
 #include "marble.hpp"
 #include "phong.hpp"
 #include "showcase.hpp"
@@ -37,6 +38,8 @@ const std::vector<SceneInfo>& scene_list() {
          make_wood_scene},
         {"brdf", "separable BRDFs with material mapping (6.1, 6.2): factorised Cook-Torrance and Ward on a torus",
          make_brdf_scene},
+        {"glass", "the marble sphere inside a glass shell blended over it (premultiplied over, back faces first)",
+         make_glass_scene},
         {"showcase", "brdf torus, marble, wood and Phong objects on a tiled ground: 1.1 M triangles, five draws",
          make_showcase_scene},
     };

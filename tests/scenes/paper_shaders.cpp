@@ -162,3 +162,36 @@ Draw brdf_draw(const examples::PhongAttributes& a, std::vector<BrdfMaterial> mat
 }
 
 }  // namespace smash::reference
+
+namespace smash::reference {
+
+Draw glass_draw(const examples::PhongAttributes& a, const examples::GlassMaterial& m, const Vertices& v,
+                const std::vector<uint32_t>& indices, int width, int height, bool back_faces) {
+    const Stage s(a, width, height);
+    Draw d;
+    d.varyings = 9;  // nv (0-2), vv (3-5), hv (6-8)
+    d.indices = indices;
+    d.cull_front = back_faces, d.cull_back = !back_faces;
+    d.vertices.reserve(v.count);
+    d.attributes.reserve(v.count * d.varyings);
+    for (size_t i = 0; i < v.count; ++i) {
+        const glm::dvec3 pv = s.eye(at3(v, i, v.position));
+        d.vertices.push_back(s.window(pv));
+        const glm::dvec3 nv = glm::normalize(s.normal_matrix * at3(v, i, v.normal)), vv = -glm::normalize(pv);
+        push(d.attributes, {nv, vv, glm::normalize(glm::normalize(s.light_position - pv) + vv)});
+    }
+    const glm::dvec3 tint = vec3(m.glass_tint.value()), highlight = vec3(m.glass_highlight.value());
+    const double f0 = m.glass_f0.value()[0];
+    d.shade_over = [tint, highlight, f0](const Fragment& f) {
+        const glm::dvec3 n = glm::normalize(glm::dvec3(f.v[0], f.v[1], f.v[2]));
+        const glm::dvec3 vv(f.v[3], f.v[4], f.v[5]), hv(f.v[6], f.v[7], f.v[8]);
+        const double facing = std::abs(glm::dot(n, glm::normalize(vv)));
+        const double fresnel = f0 + (1 - f0) * std::pow(1 - facing, 5);
+        const glm::dvec3 c = tint * fresnel + highlight * std::pow(std::max(0.0, glm::dot(n, glm::normalize(hv))),
+                                                                   double(examples::glass_exponent));
+        return glm::dvec4(c, fresnel);
+    };
+    return d;
+}
+
+}  // namespace smash::reference

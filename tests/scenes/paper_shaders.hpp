@@ -8,6 +8,7 @@
 
 #include "reference.hpp"
 #include "shaders.hpp"
+#include "shaders/glass.hpp"
 
 namespace smash::reference {
 
@@ -49,5 +50,10 @@ struct BrdfMaterial {
 // the materials; inputs ui, t1, t2, pm.
 Draw brdf_draw(const examples::PhongAttributes& a, std::vector<BrdfMaterial> materials, const Vertices& v,
                const std::vector<uint32_t>& indices, int width, int height);
+
+// The glass shell (examples/shaders/glass.hpp, not the paper's): a blended draw of its back
+// faces (back_faces) or its front faces, premultiplied over; inputs nm, pm.
+Draw glass_draw(const examples::PhongAttributes& a, const examples::GlassMaterial& m, const Vertices& v,
+                const std::vector<uint32_t>& indices, int width, int height, bool back_faces);
 
 }  // namespace smash::reference

@@ -88,7 +88,8 @@ struct Triangle {
 int first_centre(int64_t lo) { return int(std::ceil(double(lo - subpixel / 2) / double(subpixel))); }
 int last_centre(int64_t hi) { return int(std::floor(double(hi - subpixel / 2) / double(subpixel))); }
 
-void shade_pixel(const Draw& d, const Triangle& tri, int x, int y, std::vector<double>& buf, glm::dvec4& out) {
+// The fragment of `tri` at pixel (x, y): perspective-correct varyings and derivatives in buf.
+Fragment fragment_at(const Draw& d, const Triangle& tri, int x, int y, std::vector<double>& buf) {
     const int n = d.varyings;
     buf.assign(3 * size_t(n), 0.0);
     double* v = buf.data();
@@ -112,7 +113,7 @@ void shade_pixel(const Draw& d, const Triangle& tri, int x, int y, std::vector<d
         dx[i] = (dx[i] - v[i] * den_dx) / den;
         dy[i] = (dy[i] - v[i] * den_dy) / den;
     }
-    out = glm::dvec4(d.shade(Fragment{x, y, z, v, dx, dy, &d, &tri}), 1.0);
+    return Fragment{x, y, z, v, dx, dy, &d, &tri};
 }
 
 }  // namespace
@@ -140,14 +141,16 @@ Frame render(int width, int height, const std::vector<Draw>& draws, int threads)
     f.draw.assign(pixels, -1);
     f.triangle.assign(pixels, -1);
     std::vector<double> depth(pixels, 1.0);
-    for (size_t di = 0; di < draws.size(); ++di) {
-        const Draw& d = draws[di];
+    // Calls fragment(t, x, y, z) for each pixel (x, y) of each triangle t of d, in order, whose
+    // depth z passes GL_LESS against `depth` and lies in [0, 1].
+    const auto rasterize = [&](const Draw& d, auto&& fragment) {
         for (const WindowVertex& w : d.vertices)
             if (!(w.inv_w > 0) || !std::isfinite(w.x) || !std::isfinite(w.y))
                 throw std::runtime_error("reference::render: a vertex with w <= 0 (the reference does not clip)");
         for (size_t t = 0; t < d.indices.size() / 3; ++t) {
             const Triangle tri(d, t);
-            if (tri.area == 0 || (d.cull_back && tri.back)) continue;  // no fragments, as in smash
+            // No fragments, as in smash.
+            if (tri.area == 0 || (d.cull_back && tri.back) || (d.cull_front && !tri.back)) continue;
             const int x0 = std::max(0, first_centre(std::min({tri.X[0], tri.X[1], tri.X[2]})));
             const int x1 = std::min(width - 1, last_centre(std::max({tri.X[0], tri.X[1], tri.X[2]})));
             const int y0 = std::max(0, first_centre(std::min({tri.Y[0], tri.Y[1], tri.Y[2]})));
@@ -161,12 +164,20 @@ Frame render(int width, int height, const std::vector<Draw>& draws, int threads)
                                      l[2] * d.vertices[tri.v[2]].z;
                     const size_t i = size_t(y) * width + x;
                     if (z < 0 || z > 1 || !(z < depth[i])) continue;
-                    depth[i] = z;
-                    f.draw[i] = int32_t(di);
-                    f.triangle[i] = int32_t(t);
+                    fragment(tri, t, x, y, z);
                 }
         }
-    }
+    };
+    size_t opaque = 0;
+    for (; opaque < draws.size() && !draws[opaque].shade_over; ++opaque)
+        rasterize(draws[opaque], [&](const Triangle&, size_t t, int x, int y, double z) {
+            const size_t i = size_t(y) * width + x;
+            depth[i] = z;
+            f.draw[i] = int32_t(opaque);
+            f.triangle[i] = int32_t(t);
+        });
+    for (size_t di = opaque; di < draws.size(); ++di)
+        if (!draws[di].shade_over) throw std::runtime_error("reference::render: an opaque draw after a blended one");
     // Shading: once per pixel, rows interleaved over the threads.
     if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
     auto rows = [&](int first) {
@@ -176,13 +187,26 @@ Frame render(int width, int height, const std::vector<Draw>& draws, int threads)
                 const size_t i = size_t(y) * width + x;
                 if (f.draw[i] < 0) continue;
                 const Draw& d = draws[f.draw[i]];
-                shade_pixel(d, Triangle(d, size_t(f.triangle[i])), x, y, buf, f.color[i]);
+                const Triangle tri(d, size_t(f.triangle[i]));
+                f.color[i] = glm::dvec4(d.shade(fragment_at(d, tri, x, y, buf)), 1.0);
             }
     };
     std::vector<std::thread> pool;
     for (int k = 1; k < threads; ++k) pool.emplace_back(rows, k);
     rows(0);
     for (std::thread& t : pool) t.join();
+    // Blended draws: every fragment in submission order, premultiplied over.
+    std::vector<double> buf;
+    for (size_t di = opaque; di < draws.size(); ++di) {
+        const Draw& d = draws[di];
+        rasterize(d, [&](const Triangle& tri, size_t t, int x, int y, double) {
+            const size_t i = size_t(y) * width + x;
+            const glm::dvec4 s = d.shade_over(fragment_at(d, tri, x, y, buf));
+            f.color[i] = s + f.color[i] * (1 - s.a);
+            f.draw[i] = int32_t(di);
+            f.triangle[i] = int32_t(t);
+        });
+    }
     return f;
 }
 

@@ -50,10 +50,16 @@ struct Draw {
     std::vector<uint32_t> indices;
     std::function<glm::dvec3(const Fragment&)> shade;
     bool cull_back = false;  // drop triangles clockwise in the window (GL_BACK, CCW front faces)
+    bool cull_front = false;  // drop triangles counter-clockwise in the window (GL_FRONT)
+    // Set: a blended draw instead. Every fragment in front of the opaque draws' depth (GL_LESS;
+    // it writes no depth) is shaded, in submission order, and composited "over" the pixel with
+    // premultiplied alpha (GL's blend_func(ONE, ONE_MINUS_SRC_ALPHA)): its RGBA, with RGB already
+    // multiplied by alpha. Blended draws come after every opaque one.
+    std::function<glm::dvec4(const Fragment&)> shade_over;
 };
 
 // The reference frame: RGBA per pixel (row 0 at the bottom, cleared to 0), and which draw and
-// triangle each pixel shows (-1: none).
+// triangle each pixel shows (-1: none; a blended draw: the last one composited there).
 struct Frame {
     int width = 0, height = 0;
     std::vector<glm::dvec4> color;
@@ -66,7 +72,7 @@ struct Frame {
 // edge goes left, walking counter-clockwise), back faces culled where the draw asks (Draw::cull_back); interpolation (perspective-correct)
 // and depth from the exact, unsnapped projection; depth GL_LESS against a cleared 1 in
 // submission order, fragments outside depth [0, 1] dropped (near/far clipping). Then shades
-// each pixel's visible fragment once. Every vertex must have w > 0: the reference does not clip
+// each pixel's visible fragment once, and composites the blended draws' fragments over it. Every vertex must have w > 0: the reference does not clip
 // in x, y or w. `threads` shade rows in parallel (0: all cores).
 Frame render(int width, int height, const std::vector<Draw>& draws, int threads = 0);
 
