@@ -39,8 +39,8 @@ struct ContextOptions {
     bool analytic_derivatives = true;
     // A tile's fragments are staged before shading, and one that a later fragment of the same
     // draw covers again is dropped unshaded (the compositor would overwrite it): exact wherever
-    // depth is tested before shading and lanes are packed singly. false: shade every fragment
-    // that passes early z.
+    // depth is tested before shading and lanes are packed singly, and done only while blending
+    // is off. false: shade every fragment that passes early z.
     bool skip_overdraw = true;
     // Depth tested before shading with Less or LEqual: a triangle whose bounding box in a tile is
     // nearer in the depth buffer everywhere than the triangle anywhere is skipped there unrasterized
