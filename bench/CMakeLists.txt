@@ -9,7 +9,7 @@ endfunction()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernel_throughput.cpp)
   smash_benchmark(kernel_throughput phong_baselines.cpp)
-  # The hand-written SoA baseline is compiled for the host, as the issue asks (-O3 -march=native).
+  # The hand-written SoA baseline is compiled for the host (-O3 -march=native): its best case.
   target_compile_options(kernel_throughput PRIVATE -O3 -march=native)
   # sqrt without errno, so that the baselines' loops can vectorise (the kernels set no errno either).
   set_source_files_properties(phong_baselines.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

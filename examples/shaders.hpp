@@ -1,5 +1,5 @@
 // The paper's shaders (section 5), shared by the examples, tests and benchmarks. Listings are
-// verbatim but for the typos the issue lists.
+// verbatim but for the paper's typos, each fixed where it occurs and named there.
 #pragma once
 
 #include <string>

@@ -124,7 +124,7 @@ TEST(MemorySoak, DestroyedTextureIsFreedWithItsLastSnapshot) {
 
 // Distinct shaders compiled and dropped, with the disk cache off and a small process cache: the
 // kernels' code leaves with them and resident memory stays flat. The suite runs 600; set
-// SMASH_SOAK_SHADERS=10000 for the soak (by hand: about 10 ms a compile).
+// SMASH_SOAK_SHADERS=10000 for a long soak (by hand: about 10 ms a compile).
 TEST(MemorySoak, DroppedKernelsStayWithinABound) {
     const int shaders = env_count("SMASH_SOAK_SHADERS", sanitized ? 150 : 600);
     jit::CacheOptions off;
