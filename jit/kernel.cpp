@@ -504,7 +504,8 @@ std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {
         disk::Identity found;
         std::string problem;
         bool foreign = false;
-        if (!disk::decode_entry(bytes, nullptr, problem, &foreign, &found)) {
+        const std::optional<std::string_view> object = disk::decode_entry(bytes, nullptr, problem, &foreign, &found);
+        if (!object) {
             e.problem = problem;
             continue;
         }
@@ -512,6 +513,14 @@ std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {
         const std::string stem = e.file.substr(slash + 1, 64);
         if (bytes.find("\nkey " + stem + "\n") == std::string::npos) {
             e.problem = "its key is not its file name (renamed or swapped)";
+            continue;
+        }
+        // Linked as a process would link it (and unmapped again; nothing runs): every header,
+        // section, symbol and relocation of the object checked.
+        try {
+            load_object(*object, e.file, "smash_kernel");
+        } catch (const Error& err) {
+            e.problem = std::string("its object cannot be linked: ") + err.what();
             continue;
         }
         e.valid = true;

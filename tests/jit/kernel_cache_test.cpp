@@ -23,6 +23,7 @@
 #include "smash/atomic_file.hpp"
 #include "smash/jit/cache.hpp"
 #include "smash/jit/kernel.hpp"
+#include "smash/sha256.hpp"
 
 namespace smash::test {
 namespace {
@@ -199,6 +200,16 @@ TEST_F(KernelCache, VerifyNamesWhatIsWrong) {
     EXPECT_TRUE(scan[0].valid && !scan[0].foreign) << scan[0].problem;
     EXPECT_TRUE(scan[1].valid && scan[1].foreign);
     EXPECT_NE(scan[1].problem.find("another CPU"), std::string::npos) << scan[1].problem;
+    // An object that is not ELF, under a checksum that matches it: intact, but not linkable.
+    std::string bad = a;
+    const size_t object = bad.find("\n\n") + 2;
+    bad[object + 3] = 'G';  // \x7fELF -> \x7fELG
+    const size_t sum = bad.find(' ', bad.find("\nobject ") + 8) + 1;
+    bad.replace(sum, 64, sha256_hex(std::string_view(bad).substr(object)));
+    write_file_atomically(files[0], bad, "entry");
+    const std::vector<jit::CacheEntryInfo> relinked = jit::verify_cache(dir_);
+    EXPECT_FALSE(relinked[0].valid);
+    EXPECT_NE(relinked[0].problem.find("cannot be linked"), std::string::npos) << relinked[0].problem;
     EXPECT_EQ(jit::clear_cache(dir_), 2u);
     EXPECT_TRUE(entries().empty());
 }

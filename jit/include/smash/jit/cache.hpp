@@ -73,14 +73,15 @@ size_t offer_kernel_entries(const std::vector<std::string>& entries);
 struct CacheEntryInfo {
     std::string file;     // the entry's path
     uint64_t bytes = 0;
-    bool valid = false;   // verified: checksum, size, key matching its name
+    bool valid = false;   // verified: checksum, size, key matching its name, linkable
     bool foreign = false; // valid, but for another CPU, LLVM or smash build
     std::string problem;  // why it is invalid or foreign ("" when usable here)
 };
 // The entries of a directory with their sizes (not yet verified), by name.
 std::vector<CacheEntryInfo> scan_cache(const std::string& directory);
 // The same, each entry read and verified: its header, size and checksum, its key against its file
-// name, and its build, LLVM, CPU and features against this process.
+// name, its object linked as a process would link it (then unmapped; nothing runs), and its build,
+// LLVM, CPU and features against this process.
 std::vector<CacheEntryInfo> verify_cache(const std::string& directory);
 // Removes every entry (and stray temporaries) of the directory; returns how many files went.
 size_t clear_cache(const std::string& directory);
