@@ -11,14 +11,19 @@
 namespace smash::pipeline::detail {
 
 // What the compositor does besides the depth test, as the context sets it (Context::blend,
-// color_mask, scissor).
+// color_mask, scissor, alpha_test).
 struct CompositeState {
     BlendState blend;
+    // The alpha test: a fragment whose alpha is not >= alpha_ref (below it, or NaN) is discarded
+    // before the depth test, writing neither depth nor colour. On, it moves the depth test after
+    // shading (a discarded fragment must not have written depth).
+    bool alpha_test = false;
+    float alpha_ref = 0.5f;
     uint8_t mask = 15;  // bit k: channel k (R, G, B, A) is written
     bool scissor = false;
     int scissor_rect[4] = {0, 0, 0, 0};  // x, y, width, height (width, height >= 0)
     // Every channel replaced by the fragment's: the rasterizer's fast path (8 lanes stored whole).
-    bool replaces() const { return !blend.enabled && mask == 15; }
+    bool replaces() const { return !blend.enabled && mask == 15 && !alpha_test; }
 };
 
 // IEEE minimumNumber / maximumNumber, the shader ops' rule: a NaN operand loses, -0 < +0.

@@ -4,7 +4,7 @@
 // One tile's compositor: the live lanes of a shaded batch, in lane order (= submission order in
 // the tile, so a pixel's fragments blend in the order they were drawn, for any thread count),
 // through the scissor (for fragments whose shader moved them; the rasterizer covers only pixels
-// inside it), the late depth test, and blending or the colour mask (compositor.hpp) into the
+// inside it), the alpha test, the late depth test, and blending or the colour mask (compositor.hpp) into the
 // tile's pixels.
 struct Compositor {
     const CompositeState& state;
@@ -53,6 +53,8 @@ void Compositor::composite(const Batch& b, Stats& st) const {
                 if (x < tx0 || x > tx1 || y < ty0 || y > ty1) continue;  // fragments stay in their tile
                 if (state.scissor && (x < sx0 || x > sx1 || y < sy0 || y > sy1)) continue;
             }
+            // Not (alpha >= ref): NaN fails too, as GL's GL_GEQUAL.
+            if (state.alpha_test && !((ca ? ca[i] : 1.0f) >= state.alpha_ref)) continue;
             if (late_test) {
                 float* zb = depth(x, y);
                 const float z = std::clamp(b.z[i], 0.0f, 1.0f);

@@ -212,6 +212,12 @@ void Context::color_mask(bool r, bool g, bool b, bool a) {
     impl_->composite.mask = uint8_t(r | g << 1 | b << 2 | a << 3);
 }
 void Context::scissor_test(bool on) { impl_->composite.scissor = on; }
+void Context::alpha_test(bool on) { impl_->composite.alpha_test = on; }
+void Context::alpha_ref(float ref) {
+    if (ref != ref)
+        throw Error("alpha_ref(NaN): the alpha test's reference must be a number (fragments with alpha >= ref are kept)");
+    impl_->composite.alpha_ref = ref;
+}
 void Context::scissor(int x, int y, int w, int h) {
     constexpr int limit = 1 << 30;
     if (w < 0 || h < 0 || w > limit || h > limit || x < -limit || x > limit || y < -limit || y > limit)

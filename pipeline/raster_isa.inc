@@ -1005,11 +1005,14 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     const int tx1 = std::min(tx0 + T, fb.width()) - 1, ty1 = std::min(ty0 + T, fb.height()) - 1;
     const Packing packing = !c.options.pack_fragments ? Packing::Blocks : l.quads ? Packing::Quads : Packing::Lanes;
     const CompositeState& cs = c.composite;
+    // Depth is tested before shading where the shader passes depth and position through and no
+    // fragment may be discarded after shading (the alpha test): a discarded one wrote no depth.
+    const bool early = l.early_z && !cs.alpha_test;
     // Overdrawn lanes are dropped where lanes are packed singly, depth is tested early and a
     // fragment's colour does not depend on the pixel's (no blending); hidden triangles skipped
     // for Less and LEqual (the test loads 8 pixels of a row inside the tile).
-    const bool overdraw = c.options.skip_overdraw && l.early_z && packing == Packing::Lanes && !cs.blend.enabled;
-    const bool hide = c.options.skip_hidden && l.early_z && c.depth_test &&
+    const bool overdraw = c.options.skip_overdraw && early && packing == Packing::Lanes && !cs.blend.enabled;
+    const bool hide = c.options.skip_hidden && early && c.depth_test &&
                       (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) && tx1 - tx0 + 1 >= 8;
     // The scissor rectangle inside the tile (empty rectangles give x0 > x1: nothing covered).
     int sx0 = tx0, sy0 = ty0, sx1 = tx1, sy1 = ty1;
@@ -1022,11 +1025,11 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     TileJob job{c, l, s, constants,
                 std::max(sx0, std::max(c.vp[0], 0)), std::max(sy0, std::max(c.vp[1], 0)),
                 std::min(sx1, c.vp[0] + c.vp[2] - 1), std::min(sy1, c.vp[1] + c.vp[3] - 1),
-                tx0, ty0, tx1, ty1, l.early_z, c.depth_test, packing, overdraw, hide,
-                packing == Packing::Lanes && l.early_z && c.depth_test &&
+                tx0, ty0, tx1, ty1, early, c.depth_test, packing, overdraw, hide,
+                packing == Packing::Lanes && early && c.depth_test &&
                     (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual),
                 s.interp_dst.data(), s.deriv_dst.data(), target,
-                Compositor{cs, target, tx0, ty0, tx1, ty1, sx0, sy0, sx1, sy1, c.func, !l.early_z && c.depth_test,
+                Compositor{cs, target, tx0, ty0, tx1, ty1, sx0, sy0, sx1, sy1, c.func, !early && c.depth_test,
                            c.depth_write}};
     SetupGroup group;
     for (size_t i = 0; i < nchunks; ++i) {

@@ -457,6 +457,86 @@ TEST_F(Compositor, BadValuesAreErrorsAndChangeNothing) {
     }
 }
 
+// The alpha test keeps exactly the fragments with alpha >= ref: a frame drawn without it gives
+// each pixel's fragment (and its alpha); with it, a pixel shows that fragment where its alpha is
+// >= ref and otherwise what was there, in colour and depth (a discarded fragment writes no
+// depth, so a draw behind it shows through). Every thread count and tile size, the same bits.
+TEST_F(Compositor, AlphaTestDiscardsBelowRefBeforeTheDepthTest) {
+    constexpr int W = 40, H = 36;
+    // Alpha runs from -0.2 on the left to 1.3 on the right, colours vary too; in front (clip z 0).
+    const std::vector<CV> front = screen({{{0.9f, 0.1f, 0.2f, -0.2f}, {0.1f, 0.8f, 0.3f, 1.3f},
+                                           {0.2f, 0.3f, 0.9f, 1.3f}, {0.7f, 0.6f, 0.1f, -0.2f}}}, 0.0f);
+    const std::vector<CV> behind = screen({{{0.3f, 0.3f, 0.3f, 1}, {0.3f, 0.3f, 0.3f, 1}, {0.3f, 0.3f, 0.3f, 1},
+                                            {0.3f, 0.3f, 0.3f, 1}}}, 0.5f);
+    const auto render = [&](int threads, int tile, bool test, bool second, std::vector<float>* depth = nullptr) {
+        auto ctx = make_context(W, H, threads, tile);
+        ctx.depth_test(true);
+        ctx.clear_color(0.1f, 0.2f, 0.3f, 0.25f);
+        ctx.clear(true, true);
+        ctx.alpha_test(test);
+        ctx.alpha_ref(0.5f);
+        draw(ctx, front);
+        ctx.alpha_test(false);
+        if (second) draw(ctx, behind);
+        if (depth) {
+            depth->resize(size_t(W) * H);
+            ctx.read_depth(depth->data());
+        }
+        return copy_of(ctx.framebuffer().color());
+    };
+    const std::vector<float> all = render(1, 16, false, false);
+    std::vector<float> depth;
+    const std::vector<float> kept = render(1, 16, true, false, &depth);
+    size_t n_kept = 0, n_dropped = 0;
+    for (int p = 0; p < W * H; ++p) {
+        const float a = all[4 * size_t(p) + 3];
+        const bool keep = a >= 0.5f;
+        (keep ? n_kept : n_dropped) += 1;
+        const float clear[4] = {0.1f, 0.2f, 0.3f, 0.25f};
+        for (int ch = 0; ch < 4; ++ch)
+            ASSERT_EQ(kept[4 * size_t(p) + ch], keep ? all[4 * size_t(p) + ch] : clear[ch]) << "pixel " << p << " alpha " << a;
+        ASSERT_EQ(depth[size_t(p)], keep ? 0.5f : 1.0f) << "pixel " << p;
+    }
+    EXPECT_GT(n_kept, size_t(W * H / 4));
+    EXPECT_GT(n_dropped, size_t(W * H / 4));
+    // The grey quad behind shows where the front one was discarded (no depth written there).
+    const std::vector<float> both = render(1, 16, true, true);
+    for (int p = 0; p < W * H; ++p) {
+        const bool keep = all[4 * size_t(p) + 3] >= 0.5f;
+        ASSERT_EQ(both[4 * size_t(p)], keep ? all[4 * size_t(p)] : 0.3f) << "pixel " << p;
+    }
+    for (int threads : {2, 3})
+        for (int tile : {8, 16, 64}) EXPECT_TRUE(same_bits(both, render(threads, tile, true, true))) << threads << " threads, tile " << tile;
+    // Blending on: the kept fragments blend, the discarded ones leave the pixel alone.
+    {
+        auto ctx = make_context(W, H, 2, 16);
+        ctx.clear_color(0.1f, 0.2f, 0.3f, 0.25f);
+        ctx.clear(true, true);
+        ctx.blend(true);
+        ctx.blend_func(BlendFactor::One, BlendFactor::One);
+        ctx.alpha_test(true);
+        draw(ctx, front);
+        const std::vector<float> added = copy_of(ctx.framebuffer().color());
+        for (int p = 0; p < W * H; ++p) {
+            const bool keep = all[4 * size_t(p) + 3] >= 0.5f;
+            ASSERT_EQ(added[4 * size_t(p)], keep ? all[4 * size_t(p)] + 0.1f : 0.1f) << "pixel " << p;
+        }
+    }
+    // NaN alpha is discarded, infinite alpha kept, whatever the reference.
+    SmBindShader(tint_fragment_shader());
+    for (float a : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+        tint() = glm::vec4(0.5f, 0.5f, 0.5f, a);
+        auto ctx = make_context(8, 8, 1, 8);
+        ctx.alpha_test(true);
+        ctx.alpha_ref(-1.0f);
+        draw(ctx, screen({{{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}}}));
+        const std::vector<float> px = copy_of(ctx.framebuffer().color());
+        EXPECT_EQ(px[0], std::isnan(a) ? 0.0f : 0.5f) << a;
+    }
+    auto ctx = make_context(8, 8);
+    EXPECT_THROW(ctx.alpha_ref(std::numeric_limits<float>::quiet_NaN()), Error);
+}
+
 // The C API's GL values reach the same state: each equation and factor drawn through sm* calls
 // and through the Context gives the same bits; unknown values are SM_INVALID_ENUM.
 TEST_F(Compositor, CApiMapsGlValuesAndRefusesOthers) {

@@ -40,7 +40,7 @@ struct ContextOptions {
     // A tile's fragments are staged before shading, and one that a later fragment of the same
     // draw covers again is dropped unshaded (the compositor would overwrite it): exact wherever
     // depth is tested before shading and lanes are packed singly, and done only while blending
-    // is off. false: shade every fragment that passes early z.
+    // and the alpha test are off. false: shade every fragment that passes early z.
     bool skip_overdraw = true;
     // Depth tested before shading with Less or LEqual: a triangle whose bounding box in a tile is
     // nearer in the depth buffer everywhere than the triangle anywhere is skipped there unrasterized
@@ -110,6 +110,13 @@ public:
     // must be 0 .. 2^30 and |x|, |y| <= 2^30, else smash::Error.
     void scissor_test(bool on);
     void scissor(int x, int y, int width, int height);
+    // The alpha test (GL's GL_ALPHA_TEST with glAlphaFunc(GL_GEQUAL, ref); off by default, ref
+    // 0.5): a fragment is kept only where its alpha (1 for a 3-component colour) is >= ref; one
+    // below it, or NaN, is discarded before the depth test and writes neither depth nor colour.
+    // glTF's MASK materials. While it is on, depth is tested after shading. A NaN ref throws
+    // smash::Error.
+    void alpha_test(bool on);
+    void alpha_ref(float ref);
 
     // Binds a shader (SmBindShader) and sends its program down the chain now, so that a unit's
     // capability error surfaces here. Shaders bound with SmBindShader directly load at the next draw.
