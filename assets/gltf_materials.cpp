@@ -89,11 +89,12 @@ void Reader::read_materials(Asset& asset) const {
         mat.occlusion_strength = float(g.occlusionTexture.strength);
         mat.emissive_texture = texture(asset, g.emissiveTexture, true, where + ".emissiveTexture");
         if (g.alphaMode == "MASK") mat.alpha_mode = Material::Alpha::Mask;
-        else if (g.alphaMode == "BLEND") {
-            mat.alpha_mode = Material::Alpha::Blend;
-            asset.notes.push_back(where + ": alphaMode BLEND drawn opaque (the compositor does not blend yet)");
-        }
+        else if (g.alphaMode == "BLEND") mat.alpha_mode = Material::Alpha::Blend;
+        else if (!g.alphaMode.empty() && g.alphaMode != "OPAQUE")
+            fail(where + ".alphaMode: '" + g.alphaMode + "' is not one of OPAQUE, MASK and BLEND (glTF 2.0, 5.19)");
         mat.alpha_cutoff = float(g.alphaCutoff);
+        if (!(g.alphaCutoff >= 0) || !std::isfinite(g.alphaCutoff))
+            fail(where + ".alphaCutoff: " + number(g.alphaCutoff) + " is not a finite value >= 0");
         mat.double_sided = g.doubleSided;
         asset.materials.push_back(mat);
     }

@@ -54,6 +54,14 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
     }
     lights.ambient = glm::vec3(0.03f);
 
+    for (const assets::Mesh& m : asset.meshes) {
+        glm::vec3 lo(INFINITY), hi(-INFINITY);
+        for (size_t v = 0; v < m.vertex_count(); ++v) {
+            const glm::vec3 p(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+            lo = glm::min(lo, p), hi = glm::max(hi, p);
+        }
+        mesh_centre.push_back(m.vertex_count() ? 0.5f * (lo + hi) : glm::vec3(0.0f));
+    }
     const size_t n_passes = asset.materials.size() + 1;
     passes.resize(n_passes);
     if (shader == "marble" || shader == "wood") {
@@ -100,6 +108,11 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
                 m->emissive_map = pbr_texture(mat.emissive_texture);
                 m->normal_map = pbr_texture(mat.normal_texture);
                 m->normal_scale = mat.normal_scale;
+                m->alpha = mat.base_color.a, m->alpha_cutoff = mat.alpha_cutoff;
+                pass.alpha = mat.alpha_mode;
+                m->alpha_mode = mat.alpha_mode == assets::Material::Alpha::Mask    ? PbrMaterial::Alpha::Mask
+                                : mat.alpha_mode == assets::Material::Alpha::Blend ? PbrMaterial::Alpha::Blend
+                                                                                   : PbrMaterial::Alpha::Opaque;
             }
             m->emissive = mat.emissive, m->occlusion_strength = mat.occlusion_strength;
             // The factors stay attributes (not constants folded into the kernel): materials that
@@ -177,6 +190,19 @@ void AssetScene::prepare(const View& view) {
     // Turn about the vertical axis through the bounding sphere's centre.
     model = glm::translate(glm::mat4(1), centre) * turn(view.t) * glm::translate(glm::mat4(1), -centre);
     const glm::mat4 v = view.camera.view();
+    // Opaque and MASK meshes first, in file order; then BLEND ones farthest first (eye-space
+    // distance of their box centres; stable, so equal distances keep file order).
+    draw_order.clear();
+    std::vector<std::pair<float, size_t>> blended;
+    for (size_t i = 0; i < mesh_pass.size(); ++i) {
+        if (passes[size_t(mesh_pass[i])].alpha != assets::Material::Alpha::Blend) {
+            draw_order.push_back(i);
+            continue;
+        }
+        blended.emplace_back(glm::length(glm::vec3(v * model * glm::vec4(mesh_centre[i], 1))), i);
+    }
+    std::stable_sort(blended.begin(), blended.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& b : blended) draw_order.push_back(b.second);
     pbr_attrs.modelview = v * model;
     pbr_attrs.perspective = view.camera.projection(view.width, view.height);
     phong_attrs.modelview = v * model;
@@ -227,9 +253,17 @@ void AssetScene::frame(pipeline::Context& ctx) {
         ctx.finish();
         return;
     }
-    for (size_t i = 0; i < asset.meshes.size(); ++i) {
+    for (const size_t i : draw_order) {
         const assets::Mesh& m = asset.meshes[i];
         const Pass& pass = passes[size_t(mesh_pass[i])];
+        const bool mask = pass.alpha == assets::Material::Alpha::Mask;
+        const bool blend = pass.alpha == assets::Material::Alpha::Blend;
+        // MASK: the shader's alpha is 1 (kept) or 0 (discarded by the alpha test).
+        ctx.alpha_test(mask);
+        ctx.alpha_ref(0.5f);
+        ctx.blend(blend);
+        ctx.blend_func(pipeline::BlendFactor::One, pipeline::BlendFactor::OneMinusSrcAlpha);
+        ctx.depth_write(!blend);
         ctx.bind(pass.vertex_shader);
         ctx.bind(pass.fragment_shader);
         const size_t n = m.vertex_count();
@@ -243,6 +277,9 @@ void AssetScene::frame(pipeline::Context& ctx) {
         ctx.param_pointer(k++, 3, 3 * sizeof(float), m.positions.data(), n);
         ctx.draw_elements(pipeline::Primitive::Triangles, int(m.indices.size()), m.indices.data());
     }
+    ctx.alpha_test(false);
+    ctx.blend(false);
+    ctx.depth_write(true);
     ctx.finish();
 }
 

@@ -5,6 +5,13 @@
 // textures "marble" and "wood" (7.1, 7.2), borrowed from their example scenes, on the model
 // scaled into their model space). The model turns by t radians about the vertical axis through
 // its bounding sphere's centre.
+//
+// glTF alpha modes (PBR shading only; --shader phong|marble|wood draw every mesh opaque): MASK
+// meshes are drawn with the compositor's alpha test (their shader's alpha is 0 below the cutoff);
+// BLEND meshes after every other mesh, back to front by the distance from the eye to the centre of
+// each mesh's box (a stable sort: equal distances keep file order), premultiplied "over" with
+// depth test on and depth writes off. The sort is per draw, not per triangle: meshes that
+// interpenetrate, or one mesh's own overlapping triangles, blend in their submission order.
 #pragma once
 
 #include <memory>
@@ -34,6 +41,7 @@ public:
         float exponent = 1;
         bool textured = false;
         bool tangents = false;  // a normal map: the vertex stage takes Mesh::tangents
+        assets::Material::Alpha alpha = assets::Material::Alpha::Opaque;  // how the pass is composited
         SmShader vertex_shader, fragment_shader;
     };
 
@@ -56,6 +64,10 @@ public:
     assets::Asset asset;
     std::vector<Pass> passes;
     std::vector<int> mesh_pass;
+    // Each mesh's box centre (world space), and the order prepare() drew them in for its view: the
+    // opaque and MASK meshes in file order, then the BLEND ones farthest first.
+    std::vector<glm::vec3> mesh_centre;
+    std::vector<size_t> draw_order;
     PbrAttributes pbr_attrs;
     PbrLights lights;
     PhongAttributes phong_attrs;

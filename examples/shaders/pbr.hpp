@@ -14,9 +14,15 @@
 // them constant to fold them in, at one kernel per material). Roughness is clamped below at 0.05
 // (a^2 >= 6.25e-6), so that a mirror-like material's D and V stay finite. The shaded normal is
 // turned towards the viewer (every face is treated as double-sided; nothing is culled).
+//
+// Alpha (glTF 3.9.4): a = baseColorFactor.a x baseColorTexture.a. An opaque material outputs RGB
+// (alpha 1); a MASK material RGBA with alpha 1 where a >= alphaCutoff and 0 below it, for the
+// compositor's alpha test (Context::alpha_test, ref 0.5) to discard; a BLEND material RGBA
+// premultiplied, (RGB a, a), for "over" (blend_func(One, OneMinusSrcAlpha)).
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <smash/smash.hpp>
@@ -73,6 +79,10 @@ struct PbrMaterial {
     SmAttributeColor3f emissive{"pbr_emissive"};
     SmAttributeParam1f occlusion_strength{"pbr_occlusion_strength"}, normal_scale{"pbr_normal_scale"};
     std::shared_ptr<SmTexture2D<4>> base_color_map, metallic_roughness_map, occlusion_map, emissive_map, normal_map;
+    // Captured with the shader (it decides the colour output); alpha and its cutoff are attributes.
+    enum class Alpha { Opaque, Mask, Blend };
+    Alpha alpha_mode = Alpha::Opaque;
+    SmAttributeParam1f alpha{"pbr_alpha"}, alpha_cutoff{"pbr_alpha_cutoff"};
 
     bool textured() const { return base_color_map || metallic_roughness_map || occlusion_map || emissive_map || normal_map; }
 };
@@ -118,7 +128,11 @@ inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured, bool ta
 inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& lights) {
     const double pi = 3.14159265358979323846;
     const bool textured = m.textured();
-    SmShader s = SmBeginShader(1, textured ? "pbr1_tex" : "pbr1"); {
+    const char* suffix = m.alpha_mode == PbrMaterial::Alpha::Mask    ? "_mask"
+                         : m.alpha_mode == PbrMaterial::Alpha::Blend ? "_blend"
+                                                                     : "";
+    const std::string name = std::string(textured ? "pbr1_tex" : "pbr1") + suffix;
+    SmShader s = SmBeginShader(1, name.c_str()); {
         std::unique_ptr<SmInputTexCoord2f> u;
         if (textured) u = std::make_unique<SmInputTexCoord2f>();
         std::unique_ptr<SmInputVector3f> tv;
@@ -128,7 +142,11 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
         SmInputPoint3f pv;
         SmInputParam1f pdz;
         SmInputParam2us pdxy;
-        SmOutputColor3f fc;
+        // The colour output: RGB for an opaque material, RGBA for the others (its first output either way).
+        std::unique_ptr<SmOutputColor3f> fc3;
+        std::unique_ptr<SmOutputColor4f> fc4;
+        if (m.alpha_mode == PbrMaterial::Alpha::Opaque) fc3 = std::make_unique<SmOutputColor3f>();
+        else fc4 = std::make_unique<SmOutputColor4f>();
         SmOutputParam1f fpdz;
         SmOutputParam2us fpdxy;
 
@@ -161,7 +179,7 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
         SmRegParam1f vis_v = n_v + sqrt(a2 + (1 - a2) * n_v * n_v);
         SmRegParam1f occlusion = 1;
         if (m.occlusion_map) occlusion = 1 + m.occlusion_strength * ((*m.occlusion_map)[*u].x() - 1);
-        fc = lights.ambient * c_diff * occlusion;
+        SmRegColor3f fc = lights.ambient * c_diff * occlusion;
         for (const PbrLights::One& light : lights.lights) {  // unrolled: one block per light
             SmRegVector3f l;
             SmRegColor3f radiance;
@@ -196,6 +214,18 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
         SmRegColor3f emissive = m.emissive;
         if (m.emissive_map) emissive = emissive * (*m.emissive_map)[*u](0, 1, 2);
         fc += emissive;
+        if (fc3) {
+            *fc3 = fc;
+        } else {
+            SmRegParam1f a = m.alpha;
+            if (m.base_color_map) a = a * (*m.base_color_map)[*u].w();
+            if (m.alpha_mode == PbrMaterial::Alpha::Mask) {
+                SmRegParam1f kept = 1, dropped = 0;
+                *fc4 = SmRegColor4f(fc.x(), fc.y(), fc.z(), cond(a < m.alpha_cutoff, dropped, kept));
+            } else {
+                *fc4 = SmRegColor4f(fc.x() * a, fc.y() * a, fc.z() * a, a);
+            }
+        }
         fpdz = pdz;
         fpdxy = pdxy;
     } SmEndShader();

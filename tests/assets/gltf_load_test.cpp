@@ -268,6 +268,23 @@ TEST(GltfBadInput, NonFinitePosition) {
     expect_error(d / "f.glb", "meshes[0].primitives[0].attributes.POSITION[2]: (0, nan, 0) is not finite");
 }
 
+// A material whose alphaMode is none of glTF's three, or whose alphaCutoff is negative.
+TEST(GltfBadInput, AlphaModeOrCutoffOutsideTheSpec) {
+    const char* cases[][2] = {
+        {R"("alphaMode": "CUTOUT")", "materials[0].alphaMode: 'CUTOUT' is not one of OPAQUE, MASK and BLEND"},
+        {R"("alphaMode": "MASK", "alphaCutoff": -0.25)", "materials[0].alphaCutoff: -0.25 is not a finite value >= 0"}};
+    for (const auto& c : cases) {
+        const fs::path d = scratch("bad-alpha");
+        Gltf g;
+        const int p = g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, 3, "VEC3");
+        g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(}, "material": 0}]})");
+        g.nodes.push_back(R"({"mesh": 0})");
+        g.materials.push_back(std::string("{") + c[0] + "}");
+        g.write_binary(d / "f.glb");
+        expect_error(d / "f.glb", c[1]);
+    }
+}
+
 TEST(GltfBadInput, CycleInTheNodeGraph) {
     const fs::path d = scratch("bad-cycle");
     Gltf g = triangle(R"({"mesh": 0, "children": [1]})");

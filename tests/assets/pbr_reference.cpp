@@ -82,7 +82,9 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
                           l.spot ? double(l.spot_offset->value()[0]) : 0.0});
     const glm::dvec3 ambient = vec3(scene.lights.ambient.value());
 
-    d.shade = [=](const Fragment& f) {
+    const double alpha_factor = m.alpha.value()[0], cutoff = m.alpha_cutoff.value()[0];
+    // The outgoing radiance and glTF's alpha (baseColorFactor.a x baseColorTexture.a).
+    const auto rgba = [=](const Fragment& f) {
         const int o = (textured ? 2 : 0) + (tangents ? 4 : 0);
         const glm::dvec2 uv = textured ? glm::dvec2(f.v[0], f.v[1]) : glm::dvec2(0);
         const glm::dvec2 uv_dx = textured ? glm::dvec2(f.dx[0], f.dx[1]) : glm::dvec2(0);
@@ -99,7 +101,11 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
         }
         if (glm::dot(n, v) < 0) n = -n;
         glm::dvec3 base = base_factor;
-        if (base_map) base *= glm::dvec3(sample(base_map));
+        double alpha = alpha_factor;
+        if (base_map) {
+            const glm::dvec4 texel = sample(base_map);
+            base *= glm::dvec3(texel), alpha *= texel.a;
+        }
         double metallic = metallic_factor, roughness = roughness_factor;
         if (mr_map) {
             const glm::dvec4 mr = sample(mr_map);
@@ -142,8 +148,23 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
         }
         glm::dvec3 emissive = emissive_factor;
         if (emissive_map) emissive *= glm::dvec3(sample(emissive_map));
-        return c + emissive;
+        return glm::dvec4(c + emissive, alpha);
     };
+    // Opaque and MASK draws write the colour (MASK where alpha >= the cutoff); BLEND draws go
+    // "over" with premultiplied colour.
+    switch (m.alpha_mode) {
+    case examples::PbrMaterial::Alpha::Opaque: d.shade = [=](const Fragment& f) { return glm::dvec3(rgba(f)); }; break;
+    case examples::PbrMaterial::Alpha::Mask:
+        d.shade = [=](const Fragment& f) { return glm::dvec3(rgba(f)); };
+        d.keep = [=](const Fragment& f) { return !(rgba(f).a < cutoff); };
+        break;
+    case examples::PbrMaterial::Alpha::Blend:
+        d.shade_over = [=](const Fragment& f) {
+            const glm::dvec4 c = rgba(f);
+            return glm::dvec4(glm::dvec3(c) * c.a, c.a);
+        };
+        break;
+    }
     return d;
 }
 
@@ -181,9 +202,37 @@ Draw asset_solid_draw(const examples::AssetScene& scene, size_t mesh_index, int 
                               mesh.indices, width, height);
 }
 
+std::vector<size_t> asset_draw_order(const examples::AssetScene& scene) {
+    std::vector<size_t> order, blended;
+    std::vector<double> distance(scene.asset.meshes.size());
+    const glm::dmat4 modelview(scene.pbr_attrs.modelview.value());
+    for (size_t i = 0; i < scene.asset.meshes.size(); ++i) {
+        const examples::AssetScene::Pass& pass = scene.passes[size_t(scene.mesh_pass[i])];
+        if (scene.solid.attrs || pass.shading != examples::AssetScene::Shading::Pbr ||
+            pass.pbr->alpha_mode != examples::PbrMaterial::Alpha::Blend) {
+            order.push_back(i);
+            continue;
+        }
+        const assets::Mesh& mesh = scene.asset.meshes[i];
+        glm::dvec3 lo(INFINITY), hi(-INFINITY);
+        for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+            const glm::dvec3 p(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]);
+            lo = glm::min(lo, p), hi = glm::max(hi, p);
+        }
+        distance[i] = glm::length(glm::dvec3(modelview * glm::dvec4(0.5 * (lo + hi), 1)));
+        blended.push_back(i);
+    }
+    // Farthest first; equal distances in file order.
+    std::sort(blended.begin(), blended.end(), [&](size_t a, size_t b) {
+        return distance[a] != distance[b] ? distance[a] > distance[b] : a < b;
+    });
+    order.insert(order.end(), blended.begin(), blended.end());
+    return order;
+}
+
 Frame asset_reference(const examples::AssetScene& scene, int width, int height) {
     std::vector<Draw> draws;
-    for (size_t i = 0; i < scene.asset.meshes.size(); ++i) {
+    for (const size_t i : asset_draw_order(scene)) {
         if (scene.solid.attrs) {
             draws.push_back(asset_solid_draw(scene, i, width, height));
             continue;

@@ -24,7 +24,12 @@ Draw asset_phong_draw(const examples::AssetScene& scene, size_t mesh, int width,
 // scene's attributes and colour tables, on the mesh's positions in its model space.
 Draw asset_solid_draw(const examples::AssetScene& scene, size_t mesh, int width, int height);
 
-// Every mesh of the scene, each by its pass's shading.
+// The order the reference draws the meshes in, computed here in double: the opaque and MASK
+// meshes in file order, then the BLEND ones back to front by the eye-space distance of their
+// boxes' centres (after scene.prepare(view)).
+std::vector<size_t> asset_draw_order(const examples::AssetScene& scene);
+
+// Every mesh of the scene, each by its pass's shading, in asset_draw_order.
 Frame asset_reference(const examples::AssetScene& scene, int width, int height);
 
 }  // namespace smash::reference

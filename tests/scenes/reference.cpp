@@ -169,8 +169,11 @@ Frame render(int width, int height, const std::vector<Draw>& draws, int threads)
         }
     };
     size_t opaque = 0;
+    std::vector<double> keep_buf;
     for (; opaque < draws.size() && !draws[opaque].shade_over; ++opaque)
-        rasterize(draws[opaque], [&](const Triangle&, size_t t, int x, int y, double z) {
+        rasterize(draws[opaque], [&](const Triangle& tri, size_t t, int x, int y, double z) {
+            const Draw& d = draws[opaque];
+            if (d.keep && !d.keep(fragment_at(d, tri, x, y, keep_buf))) return;
             const size_t i = size_t(y) * width + x;
             depth[i] = z;
             f.draw[i] = int32_t(opaque);

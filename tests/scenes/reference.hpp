@@ -56,6 +56,9 @@ struct Draw {
     // premultiplied alpha (GL's blend_func(ONE, ONE_MINUS_SRC_ALPHA)): its RGBA, with RGB already
     // multiplied by alpha. Blended draws come after every opaque one.
     std::function<glm::dvec4(const Fragment&)> shade_over;
+    // Set (opaque draws): the alpha test. A fragment it refuses is discarded before the depth
+    // test and leaves the pixel's colour and depth as they were.
+    std::function<bool(const Fragment&)> keep;
 };
 
 // The reference frame: RGBA per pixel (row 0 at the bottom, cleared to 0), and which draw and
