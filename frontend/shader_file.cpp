@@ -29,10 +29,10 @@ uint32_t resolve(const std::string& kind, const std::string& name, const std::ve
     for (const auto& [n, id] : given)
         if (n == name) return id;
     if (found.empty())
-        throw Error("shader file '" + path + "' uses " + kind + " '" + name + "', which this program does not have; create " +
+        throw NameError("shader file '" + path + "' uses " + kind + " '" + name + "', which this program does not have; create " +
                     "one of that name before loading the shader");
     if (found.size() > 1)
-        throw Error("shader file '" + path + "' uses " + kind + " '" + name + "', and this program has " +
+        throw NameError("shader file '" + path + "' uses " + kind + " '" + name + "', and this program has " +
                     std::to_string(found.size()) + " of that name; say which with SmBindings");
     return found[0];
 }
@@ -64,14 +64,14 @@ void SmShader::save(const std::string& path) const {
     for (ir::UniformBlock& b : p.uniforms) {
         b.name = detail::attribute_name(b.attribute);
         if (generated_name(b.name, b.attribute))
-            throw Error("shader '" + name() + "': save('" + path + "'): its attribute " + b.name +
+            throw NameError("shader '" + name() + "': save('" + path + "'): its attribute " + b.name +
                         " has no name, so a loading program could not bind it; name it where it is declared "
                         "(SmAttributeColor3f tint(\"tint\")) or with name()");
     }
     for (ir::TextureBinding& t : p.textures) {
         t.name = detail::texture_binding(t.texture).name;
         if (generated_name(t.name, t.texture))
-            throw Error("shader '" + name() + "': save('" + path + "'): its texture " + t.name +
+            throw NameError("shader '" + name() + "': save('" + path + "'): its texture " + t.name +
                         " has no name, so a loading program could not bind it; name it where it is declared");
     }
     // The native kernels this process made of it travel along: a loading process on the same
@@ -86,7 +86,7 @@ SmShader SmShader::load(const std::string& path, const SmBindings& bindings) {
         b.attribute = resolve("attribute", b.name, detail::attribute_find(b.name), bindings.attributes(), path);
         const int words = detail::attribute_words(b.attribute);
         if (words != b.words)
-            throw Error("shader file '" + path + "' uses attribute '" + b.name + "' as " + std::to_string(b.words) +
+            throw NameError("shader file '" + path + "' uses attribute '" + b.name + "' as " + std::to_string(b.words) +
                         " word(s) (" + ir::to_string(b.form) + "), but this program's has " + std::to_string(words));
     }
     for (ir::TextureBinding& t : p.textures) {
@@ -95,7 +95,7 @@ SmShader SmShader::load(const std::string& path, const SmBindings& bindings) {
         ir::TextureBinding here = detail::texture_binding(t.texture);
         here.offset = t.offset;
         if (sampler_text(here) != sampler_text(t))
-            throw Error("shader file '" + path + "' samples texture '" + t.name + "' as " + sampler_text(t) +
+            throw NameError("shader file '" + path + "' samples texture '" + t.name + "' as " + sampler_text(t) +
                         ", but this program's is " + sampler_text(here) + "; give it the same sampler");
     }
     jit::offer_kernel_entries(kernels);

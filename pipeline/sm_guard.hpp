@@ -31,6 +31,9 @@ int guard(int default_code, F&& f) {
     } catch (const pipeline::detail::RangeError& e) {
         last_error() = e.what();
         return SM_INVALID_VALUE;
+    } catch (const NameError& e) {
+        last_error() = e.what();
+        return SM_INVALID_NAME;
     } catch (const Error& e) {
         last_error() = e.what();
         return default_code;

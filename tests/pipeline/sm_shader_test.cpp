@@ -488,6 +488,20 @@ TEST_F(SmShaderApi, SavedAndLoadedShadersDrawTheSameFrame) {
     EXPECT_EQ(draw(false), frame);
     EXPECT_EQ(smLoadShader((dir + "/missing.smsh").c_str(), &lv), SM_IO_ERROR);
     EXPECT_NE(std::string(smGetErrorString()).find("missing.smsh"), std::string::npos) << smGetErrorString();
+    // A file naming an attribute this program no longer has: a name error, not an I/O one.
+    {
+        SmAttributeColor3f gone("sm_gone_tint");
+        SmShader s = SmBeginShader(1, "sm_gone");
+        {
+            SmInputColor3f x;
+            SmOutputColor3f c;
+            c = gone * x;
+        }
+        SmEndShader();
+        s.save(dir + "/gone.smsh");
+    }
+    EXPECT_EQ(smLoadShader((dir + "/gone.smsh").c_str(), &lv), SM_INVALID_NAME);
+    EXPECT_NE(std::string(smGetErrorString()).find("'sm_gone_tint'"), std::string::npos) << smGetErrorString();
     for (unsigned h : {cv, cf, lv, lf}) ok(smDeleteShader(h));
     std::filesystem::remove_all(dir);
 }

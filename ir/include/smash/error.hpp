@@ -13,6 +13,14 @@ public:
     explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+// An Error about names: a shader file's attribute or texture that the loading program has none
+// (or several) of, or of another size or sampler; an object saved without a name. The C API
+// reports it as SM_INVALID_NAME.
+class NameError : public Error {
+public:
+    using Error::Error;
+};
+
 namespace detail {
 [[noreturn]] void assert_failed(const char* condition, const char* message, const char* file,
                                 int line);

@@ -114,7 +114,9 @@ int smEndShader(void);
 int smDeleteShader(unsigned shader);
 /* Binds a shader at its depth, as SmBindShader: every attribute and texture it uses must load. */
 int smBindShader(unsigned shader);
-/* Shader files (docs/shader-files.md), as SmShader::save / SmShader::load. */
+/* Shader files (docs/shader-files.md), as SmShader::save / SmShader::load. SM_IO_ERROR: the file
+ * cannot be written or read, or is not a valid shader file; SM_INVALID_NAME: an attribute or
+ * texture it binds is unnamed (save), or missing, ambiguous or of another size or sampler here. */
 int smSaveShader(unsigned shader, const char* path);
 int smLoadShader(const char* path, unsigned* shader);
 /* The optimised IR's text (SmShader::dump), NUL-terminated; *length (if given) gets its length
