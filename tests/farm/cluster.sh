@@ -4,8 +4,9 @@
 # CPUs, two at most) from a generated slurm.conf on free ports, no accounting.
 #   cluster.sh start STATE_FILE   starts it; writes the cluster's directory to STATE_FILE
 #                                 (SLURM_CONF is that directory's slurm.conf). Exit 77 (skipped),
-#                                 saying why, where Slurm cannot run here: not root, or slurm-wlm or
-#                                 munge not installed (bash setup.sh deps installs both). Anything
+#                                 saying why, where Slurm cannot run here: not root, slurm-wlm or
+#                                 munge not installed (bash setup.sh deps installs both), or no
+#                                 cgroup hierarchy mounted (a chroot or bare container). Anything
 #                                 else that keeps it from starting fails, with the daemons' logs.
 #   cluster.sh stop STATE_FILE    stops the daemons (by the pids in their pid files, each checked to
 #                                 be ours) and removes the directory
@@ -45,12 +46,18 @@ skip() {
     echo "skipped: $1" | tee "$state.skipped"
     exit 77
 }
+mkdir -p "$(dirname "$state")" || exit 1  # a fresh build tree has no farm-tests/ yet
 rm -f "$state.skipped"
 [ "$(id -u)" = 0 ] || skip "the farm tests start slurmd, which runs jobs as their user and needs root (CI runs as root)"
 for tool in munged slurmctld slurmd sbatch squeue scancel scontrol sinfo; do
     command -v "$tool" >/dev/null 2>&1 ||
         skip "$tool is not installed; the farm tests need Debian's slurm-wlm and munge (bash setup.sh deps installs them)"
 done
+
+# slurmd (22.05) starts its cgroup plugin whatever the config says, and fails where no cgroup
+# hierarchy is mounted: a chroot or a container given an empty /sys/fs/cgroup.
+[ -n "$(ls -A /sys/fs/cgroup 2>/dev/null)" ] ||
+    skip "no cgroup hierarchy at /sys/fs/cgroup (a chroot or container?): slurmd cannot start without one"
 
 [ -s "$state" ] && stop "$(cat "$state")"
 dir=$(mktemp -d /tmp/smash-farm-cluster.XXXXXX) || exit 1
