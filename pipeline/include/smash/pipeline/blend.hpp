@@ -9,7 +9,7 @@ namespace smash::pipeline {
 // How the weighted source (the fragment's colour) and destination (the framebuffer's) combine,
 // per channel: Add s*S + d*D, Subtract s*S - d*D, ReverseSubtract d*D - s*S, Min min(s, d) and
 // Max max(s, d) (these two ignore the factors, as GL's). Min and max follow smash's rule for the
-// shader ops: the non-NaN operand wins, min(-0, +0) = -0 (PRECISION.md).
+// shader ops: the non-NaN operand wins, min(-0, +0) = -0 (docs/precision.md).
 enum class BlendEquation : uint8_t { Add, Subtract, ReverseSubtract, Min, Max };
 
 // A factor S or D: s = the source RGBA, d = the destination's, c = the blend constant. For the
