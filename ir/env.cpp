@@ -3,6 +3,8 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
+#include <set>
 #include <string>
 
 namespace smash {
@@ -14,7 +16,12 @@ std::optional<bool> env_switch(const char* name) {
     for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (s == "1" || s == "on" || s == "true" || s == "yes") return true;
     if (s == "0" || s == "off" || s == "false" || s == "no") return false;
-    std::fprintf(stderr, "smash: %s='%s' is not 1, on, true, yes, 0, off, false or no; ignored\n", name, v);
+    // Switches are read at every compile or load: the line is written once per variable and value.
+    static std::mutex mutex;
+    static std::set<std::string> warned;
+    std::lock_guard lock(mutex);
+    if (warned.insert(std::string(name) + "=" + v).second)
+        std::fprintf(stderr, "smash: %s='%s' is not 1, on, true, yes, 0, off, false or no; ignored\n", name, v);
     return std::nullopt;
 }
 

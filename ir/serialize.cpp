@@ -90,7 +90,7 @@ public:
     }
     // `n` bytes as they are, then the end of their line: a blob inside the text.
     std::string_view bytes(size_t n) {
-        if (n > text_.size() - at_ || n + 1 > text_.size() - at_ || text_[at_ + n] != '\n')
+        if (n >= text_.size() - at_ || text_[at_ + n] != '\n')
             fail("kernel size " + std::to_string(n) + " does not match its bytes (cut short or edited)");
         const std::string_view b = text_.substr(at_, n);
         for (char c : b) line_ += c == '\n';

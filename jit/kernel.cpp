@@ -1,4 +1,3 @@
-#include "smash/env.hpp"
 #include "smash/jit/kernel.hpp"
 
 #include <pthread.h>
@@ -23,6 +22,7 @@
 #include "host.hpp"
 #include "loader.hpp"
 #include "smash/atomic_file.hpp"
+#include "smash/env.hpp"
 #include "smash/error.hpp"
 #include "smash/ir/printer.hpp"
 
@@ -141,6 +141,16 @@ bool inspecting_compiles() {
         if (env_switch(knob, false)) return true;
     const char* args = std::getenv("SMASH_LLVM_ARGS");
     return args && *args;
+}
+
+// Why an intact entry's kernel cannot run in this process ("" when it can): another smash build,
+// LLVM or CPU.
+std::string foreign_reason(const disk::Identity& found) {
+    const disk::Identity here = identity(found.width);
+    if (found.smash != here.smash) return "another smash build (" + found.smash + ")";
+    if (found.llvm != here.llvm) return "another LLVM (" + found.llvm + ")";
+    if (found.host != here.host) return "another CPU (" + found.cpu_name + ")";
+    return "";
 }
 
 double ms_since(std::chrono::steady_clock::time_point t) {
@@ -478,10 +488,9 @@ size_t offer_kernel_entries(const std::vector<std::string>& entries) {
         disk::Identity found;
         const bool intact = disk::decode_entry(bytes, nullptr, problem, nullptr, &found).has_value();
         const size_t at = bytes.find("\nkey ");
-        const disk::Identity here = identity(found.width);
+        const bool usable = intact && at != std::string::npos && foreign_reason(found).empty() && width_supported(found.width);
         std::lock_guard lock(o.mutex);
-        if (!intact || at == std::string::npos || found.smash != here.smash || found.llvm != here.llvm ||
-            found.host != here.host || !width_supported(found.width)) {
+        if (!usable) {
             ++o.refused;
             continue;
         }
@@ -524,10 +533,7 @@ std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {
             continue;
         }
         e.valid = true;
-        const disk::Identity here = identity(found.width);
-        if (found.smash != here.smash) e.problem = "another smash build (" + found.smash + ")";
-        else if (found.llvm != here.llvm) e.problem = "another LLVM (" + found.llvm + ")";
-        else if (found.host != here.host) e.problem = "another CPU (" + found.cpu_name + ")";
+        e.problem = foreign_reason(found);
         e.foreign = !e.problem.empty();
     }
     return entries;

@@ -1,5 +1,4 @@
 // Context: render state, immediate mode and vertex arrays, forwarded into the draw phases.
-#include "smash/env.hpp"
 #include "smash/pipeline/context.hpp"
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 
 #include "checked.hpp"
 #include "context_impl.hpp"
+#include "smash/env.hpp"
 #include "smash/error.hpp"
 
 namespace smash::pipeline {

@@ -41,6 +41,8 @@ TEST(EnvSwitch, ReadsValues) {
         const std::string err = testing::internal::GetCapturedStderr();
         EXPECT_NE(err.find("SMASH_TEST_SWITCH='maybe'"), std::string::npos) << err;
         EXPECT_NE(err.find("ignored"), std::string::npos) << err;
+        EXPECT_EQ(err.find("SMASH_TEST_SWITCH", err.find("SMASH_TEST_SWITCH") + 1), std::string::npos)
+            << "one line for two reads: " << err;
     }
 }
 

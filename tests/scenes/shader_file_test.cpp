@@ -208,32 +208,28 @@ TEST(ShaderFiles, CarryTheirKernels) {
         EXPECT_GE(loaded.file_hits, before.file_hits + 2);
         EXPECT_EQ(loaded.file_refused, before.file_refused);
 
-        // Every kernel with one object byte flipped: refused (object checksum), compiled, the same frame.
-        size_t kernels = 0;
-        for (const std::string& p : paths) kernels += edit_kernels(p, [](std::string& blob) { blob[blob.size() - 100] ^= 0x20; });
-        EXPECT_GE(kernels, 2u);
-        EXPECT_EQ(differing_floats(draw_from_files(), original), 0u);
-        const jit::CacheStats damaged = jit::cache_stats();
-        EXPECT_EQ(damaged.file_refused, loaded.file_refused + kernels);
-        EXPECT_EQ(damaged.file_hits, loaded.file_hits);
-        EXPECT_GE(damaged.misses, loaded.misses + 2);
-
-        // Saved again, then every kernel made another CPU's (its host signature changed): refused,
-        // compiled, the same frame.
+        // Every kernel of every file changed by `edit`: each refused by the JIT's own checks and
+        // compiled instead, the same frame.
+        auto expect_all_refused = [&](const std::function<void(std::string&)>& edit) {
+            const jit::CacheStats start = jit::cache_stats();
+            size_t kernels = 0;
+            for (const std::string& p : paths) kernels += edit_kernels(p, edit);
+            EXPECT_GE(kernels, 2u);
+            EXPECT_EQ(differing_floats(draw_from_files(), original), 0u);
+            const jit::CacheStats end = jit::cache_stats();
+            EXPECT_EQ(end.file_refused, start.file_refused + kernels);
+            EXPECT_EQ(end.file_hits, start.file_hits);
+            EXPECT_GE(end.misses, start.misses + 2);
+        };
+        // One object byte flipped: the object checksum refuses it.
+        expect_all_refused([](std::string& blob) { blob[blob.size() - 100] ^= 0x20; });
+        // Saved again, then made another CPU's (its host signature changed).
         jit::wait_for_background_compiles();
         for (size_t k = 0; k < paths.size(); ++k) scene->shaders()[k]->save(paths[k]);
-        kernels = 0;
-        for (const std::string& p : paths)
-            kernels += edit_kernels(p, [](std::string& blob) {
-                const size_t host = blob.find("\nhost ") + 7;
-                blob[host] = blob[host] == '0' ? '1' : '0';
-            });
-        EXPECT_GE(kernels, 2u);
-        EXPECT_EQ(differing_floats(draw_from_files(), original), 0u);
-        const jit::CacheStats foreign = jit::cache_stats();
-        EXPECT_EQ(foreign.file_refused, damaged.file_refused + kernels);
-        EXPECT_EQ(foreign.file_hits, damaged.file_hits);
-        EXPECT_GE(foreign.misses, damaged.misses + 2);
+        expect_all_refused([](std::string& blob) {
+            const size_t host = blob.find("\nhost ") + 7;
+            blob[host] = blob[host] == '0' ? '1' : '0';
+        });
     }
 }
 

@@ -1,7 +1,8 @@
 // smash's switches in the environment (SMASH_DUMP_IR, SMASH_CACHE, ...), read as values: 1, on,
 // true, yes turn one on; 0, off, false, no turn it off (any case); unset or empty leaves the
-// default. Anything else is ignored with one line on stderr naming the variable and the values
-// it takes, so that SMASH_DUMP_IR=0 is off and a typo is not silently taken as "on".
+// default. Anything else is ignored with one line on stderr (once per variable and value) naming
+// the variable and the values it takes, so that SMASH_DUMP_IR=0 is off and a typo is not
+// silently taken as "on".
 #pragma once
 
 #include <optional>
