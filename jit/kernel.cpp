@@ -3,7 +3,10 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -263,14 +266,25 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
 }
 
 // The Full compiles that Optimization::Auto leaves for later, one at a time in a thread of their
-// own. Constructed after the caches (on the first Auto compile) and so destroyed
-// before them.
+// own. Constructed after the caches (on the first Auto compile) and so destroyed before them.
+//
+// At exit the queued compiles still run: their kernels go to the disk cache, so that the next
+// process starts warm (a one-frame render would otherwise never fill it). They must finish before
+// any static object is destroyed, LLVM's included: statics that LLVM makes on first use during a
+// background compile were made after this object, so they go first, while later compiles still use
+// them (a crash in LLVM's register allocator at exit, about one run in 40 under load). A
+// thread-local object's destructor on the thread that calls exit runs before every static
+// destructor ([basic.start.term]): `ExitDrain` below, armed on the main thread, finishes the
+// compiles there; the destructor here is the fallback for an exit from another thread.
 class Background {
 public:
     static Background& get() {
         static Background b;
+        instance_.store(&b, std::memory_order_release);
         return b;
     }
+    // The background compiles finished at exit, or nullptr where none was ever queued.
+    static Background* existing() { return instance_.load(std::memory_order_acquire); }
     void enqueue(std::shared_ptr<const Kernel> quick, disk::Key key) {
         std::lock_guard lock(mutex_);
         if (!thread_.joinable()) thread_ = std::thread([this] { work(); });
@@ -281,20 +295,22 @@ public:
         std::unique_lock lock(mutex_);
         idle_.wait(lock, [&] { return jobs_.empty() && !busy_; });
     }
-    // At exit the queued compiles still run: their kernels go to the disk cache, so that the
-    // next process starts warm (a one-frame render would otherwise never fill it).
-    ~Background() {
+    // Runs the queued compiles to their end and stops the thread (at exit; idempotent).
+    void finish() {
+        std::thread thread;
         {
             std::lock_guard lock(mutex_);
             stop_ = true;
             wake_.notify_all();
+            thread = std::move(thread_);
         }
-        if (!thread_.joinable()) return;
+        if (!thread.joinable()) return;
         // Exit waits for them now: at idle priority, busy cores would starve them for seconds.
         sched_param normal{};
-        pthread_setschedparam(thread_.native_handle(), SCHED_OTHER, &normal);
-        thread_.join();
+        pthread_setschedparam(thread.native_handle(), SCHED_OTHER, &normal);
+        thread.join();
     }
+    ~Background() { finish(); }
 
 private:
     struct Job {
@@ -339,7 +355,21 @@ private:
     std::deque<Job> jobs_;
     bool busy_ = false, stop_ = false;
     std::thread thread_;
+    static inline std::atomic<Background*> instance_{nullptr};
 };
+
+// Finishes the background compiles when the main thread ends the process (returning from main or
+// calling exit), before static objects are destroyed. Other threads end without waiting.
+struct ExitDrain {
+    bool armed = false;
+    ~ExitDrain() {
+        if (Background* b = Background::existing(); b && ::gettid() == ::getpid()) b->finish();
+    }
+};
+thread_local ExitDrain exit_drain;
+// Armed as the library loads, on the thread that loads it: the main thread for a program linked
+// with smash, which is the one that usually ends the process.
+[[maybe_unused]] const bool exit_drain_armed = (exit_drain.armed = true);
 
 }  // namespace
 

@@ -2,7 +2,9 @@
 // cache the environment names (SMASH_CACHE_DIR), checks each kernel against the interpreter on a
 // few lanes, and prints "misses disk_hits refused stored bad load_ms compile_ms llvm", llvm being 1
 // when libLLVM is mapped in the process: the kernel cache tests run it as a separate process (a
-// cold one), several at once on one directory.
+// cold one), several at once on one directory. With a third argument SETTLED, the first SETTLED
+// kernels' background builds (under SMASH_JIT_OPT=auto) finish before the rest are compiled, so that
+// the process exits while builds of a warmed-up LLVM are still queued.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,13 +16,14 @@
 #include "smash/jit/kernel.hpp"
 
 int main(int argc, char** argv) {
-    if (argc != 3) {
-        std::fprintf(stderr, "usage: smash_cache_child FIRST COUNT\n");
+    if (argc != 3 && argc != 4) {
+        std::fprintf(stderr, "usage: smash_cache_child FIRST COUNT [SETTLED]\n");
         return 2;
     }
-    const int first = std::atoi(argv[1]), count = std::atoi(argv[2]);
+    const int first = std::atoi(argv[1]), count = std::atoi(argv[2]), settled = argc == 4 ? std::atoi(argv[3]) : 0;
     int bad = 0;
     for (int i = first; i < first + count; ++i) {
+        if (i == first + settled && settled > 0) smash::jit::wait_for_background_compiles();
         const float k = 1.0f + 0.125f * float(i);
         const smash::ir::Program p = smash::test::cache_program(k);
         const auto kernel = smash::jit::compile(p);

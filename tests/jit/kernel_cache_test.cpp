@@ -350,6 +350,28 @@ TEST_F(KernelCache, AutoLeavesFullKernelsForTheNextProcess) {
     EXPECT_EQ(second[1], 3u);
 }
 
+// The process ends (main returns) while background builds are queued behind one that already ran,
+// so that the static objects LLVM makes on first use exist: the queued builds finish, and are
+// stored, before any static object is destroyed. (Builds that ran into destroyed LLVM state
+// crashed BrdfScene's process at exit about once in 40 runs under load; these small programs have
+// not shown that crash, so this checks the exit path's outcome rather than reproducing it.)
+TEST_F(KernelCache, ExitWithQueuedFullBuildsIsClean) {
+    for (int round = 0; round < 3; ++round) {
+        fs::remove_all(dir_);
+        const std::string cmd = "SMASH_JIT_OPT=auto SMASH_CACHE_DIR='" + dir_ + "' " SMASH_CACHE_CHILD " " +
+                                std::to_string(60 + 8 * round) + " 8 1";
+        FILE* pipe = ::popen(cmd.c_str(), "r");
+        ASSERT_NE(pipe, nullptr);
+        size_t out[5] = {};
+        EXPECT_EQ(std::fscanf(pipe, "%zu %zu %zu %zu %zu", &out[0], &out[1], &out[2], &out[3], &out[4]), 5);
+        const int status = ::pclose(pipe);
+        ASSERT_TRUE(WIFEXITED(status)) << "round " << round << ": killed by signal " << WTERMSIG(status);
+        EXPECT_EQ(WEXITSTATUS(status), 0);
+        EXPECT_EQ(out[4], 0u) << "wrong lanes";
+        EXPECT_EQ(jit::verify_cache(dir_).size(), 8u) << "every queued Full kernel is stored as the process ends";
+    }
+}
+
 // The process cache holds a bounded number of bytes; kernels that leave it and that nobody holds
 // have their code freed, and one still held keeps working.
 TEST_F(KernelCache, ProcessCacheIsBoundedAndFreesCode) {
