@@ -21,6 +21,7 @@ packages=(
   libsleef-dev                      # vectorised 1-ULP and 3.5-ULP math for the kernels
   libglm-dev                        # host-side vector and matrix types for attributes
   libopenexr-dev                    # EXR output
+  openexr                           # exrheader: the EXR convention tests read headers with OpenEXR's own tool
   libpng-dev                        # PNG previews and PNG textures
   libosmesa6-dev                    # Mesa's llvmpipe, the peer in bench/peer (optional at build time)
   libssl-dev                        # SHA-256 (OpenSSL) for the kernel cache's keys and entry checksums

@@ -2,6 +2,7 @@
 // pipeline to OpenEXR frames (RGBA + Z), with an optional tone-mapped PNG preview per frame.
 // Animation time t rotates the model about y by t radians; frame k is at t = t0 + k * dt.
 // Uses only the public API, so a reader can copy it into their own renderer.
+#include <pwd.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +13,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <cctype>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -60,6 +63,7 @@ struct Task {
 struct Options {
     std::string scene;
     int width = 1920, height = 1080, frames = 1, threads = 0;
+    int frame_start = 0;  // the number of the sequence's first frame (--frame-start)
     bool frames_given = false;
     std::optional<FrameRange> range;
     std::optional<Task> task;
@@ -85,8 +89,10 @@ void print_help(FILE* f) {
                  "options:\n"
                  "  --width W           image width in pixels (default 1920)\n"
                  "  --height H          image height in pixels (default 1080)\n"
-                 "  --frames N          frames in the sequence, 0 .. N-1 (default 1, or B+1 with --frame-range)\n"
-                 "  --frame-range A:B   render only frames A to B of the sequence, both included\n"
+                 "  --frames N          frames in the sequence, S .. S+N-1 (default 1, or B-S+1 with --frame-range)\n"
+                 "  --frame-start S     the number of the sequence's first frame, in file names and headers\n"
+                 "                      (default 0; e.g. 1001); frame f is at time t0 + (f-S)*dt\n"
+                 "  --frame-range A:B   render only frames A to B of the sequence (S <= A <= B), both included\n"
                  "  --task I/M          render task I's share of M tasks (0 <= I < M): every M-th frame of the\n"
                  "                      range starting at its I-th, i.e. frames A+I, A+I+M, A+I+2M, ... (strided,\n"
                  "                      not contiguous chunks: frames that cost more come in runs, a camera move\n"
@@ -108,9 +114,11 @@ void print_help(FILE* f) {
                  "  --eye X,Y,Z         camera position in world space (default: the scene's)\n"
                  "  --target X,Y,Z      point the camera looks at (default: the scene's)\n"
                  "  --fov DEGREES       vertical field of view, in (0, 180) (default: the scene's)\n"
-                 "  --out DIR|FILE.exr  a path ending in .exr is a file (frames numbered FILE_0000.exr ... when\n"
-                 "                      N > 1 or with --frame-range or --task); anything else is a directory,\n"
-                 "                      created if missing, that gets\n"
+                 "  --out DIR|FILE.exr  a path ending in .exr (any case) is a file: frames numbered FILE_0000.exr\n"
+                 "                      ... when N > 1 or with --frame-range or --task, or where the name holds\n"
+                 "                      a pattern: %%04d (printf's %%d, %%0Nd) or #### (one digit per #), as in\n"
+                 "                      shot.####.exr; a path ending in another image type (.png, .tif, ...) is an\n"
+                 "                      error; anything else is a directory, created if missing, that gets\n"
                  "                      DIR/SCENE_0000.exr ... (default: out/SCENE.exr for one frame, out/ for more)\n"
                  "  --preview           also write a tone-mapped PNG preview beside each EXR\n"
                  "  --stats             print the kernel caches' counters at the end (compiled, loaded, reused)\n"
@@ -122,6 +130,11 @@ void print_help(FILE* f) {
                  "  --list              list the scenes and exit\n"
                  "  --help              show this help and exit\n"
                  "  --version           print the version (smash-render MAJOR.MINOR.PATCH) and exit\n"
+                 "\n"
+                 "Each EXR holds RGBA and Z, the distance from the camera along its view axis (+inf where nothing\n"
+                 "was drawn), with the standard attributes comments (scene, options, smash version), owner (the\n"
+                 "user), capDate (UTC: the run's start, or SOURCE_DATE_EPOCH when set, for byte-identical files\n"
+                 "from any run), framesPerSecond (1/dt), worldToCamera and worldToNDC.\n"
                  "\n"
                  "Options also accept --name=value. On a terminal a progress bar shows frames/s and ETA;\n"
                  "otherwise one plain line per frame. Ctrl-C stops after the current frame, keeping the\n"
@@ -236,6 +249,66 @@ std::optional<Task> task_from_slurm() {
     return t;
 }
 
+std::string lower(std::string s) {
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+// The extension of a path's last part, lower case, without the dot ("" for none).
+std::string extension_of(const std::string& path) {
+    const std::string e = fs::path(path).extension().string();
+    return e.empty() ? e : lower(e.substr(1));
+}
+
+// A frame-number pattern in the file name of --out: printf's %d or %0Nd, or a run of #, one digit
+// per # (shot.####.exr). `at`..`at + length` is the pattern, `digits` the zero-padded width.
+struct FramePattern {
+    size_t at = 0, length = 0;
+    int digits = 1;
+};
+std::optional<FramePattern> frame_pattern(const std::string& out) {
+    const size_t name = out.find_last_of('/') == std::string::npos ? 0 : out.find_last_of('/') + 1;
+    for (size_t i = name; i < out.size(); ++i) {
+        if (out[i] == '#') {
+            size_t j = i;
+            while (j < out.size() && out[j] == '#') ++j;
+            return FramePattern{i, j - i, int(j - i)};
+        }
+        if (out[i] != '%') continue;
+        size_t j = i + 1;
+        int digits = 1;
+        if (j < out.size() && out[j] == '0' && j + 1 < out.size() && std::isdigit(static_cast<unsigned char>(out[j + 1]))) {
+            digits = out[j + 1] - '0';
+            j += 2;
+        }
+        if (j < out.size() && out[j] == 'd') return FramePattern{i, j + 1 - i, digits};
+        throw UsageError("--out: '" + out + "' has a '%' that is not a frame number pattern (%d, %04d) at character " +
+                         std::to_string(i + 1));
+    }
+    return std::nullopt;
+}
+
+std::string expand(const std::string& out, const FramePattern& p, int frame) {
+    char number[32];
+    std::snprintf(number, sizeof number, "%0*d", p.digits, frame);
+    return out.substr(0, p.at) + number + out.substr(p.at + p.length);
+}
+
+// --out is an .exr file (any case), perhaps a pattern, or a directory: a path ending in another
+// image type would otherwise become a directory of that name.
+void check_out(const std::string& out) {
+    if (out.empty()) return;
+    const std::string ext = extension_of(out);
+    static const char* images[] = {"png", "jpg", "jpeg", "tif", "tiff", "hdr", "ppm", "pgm", "pfm", "bmp", "tga",
+                                   "dpx", "webp", "gif"};
+    for (const char* i : images)
+        if (ext == i)
+            throw UsageError("--out: '" + out + "' names a ." + ext + " file; smash-render writes OpenEXR: give FILE.exr " +
+                             "or a directory (--preview adds a PNG beside each EXR)");
+    if (ext != "exr" && frame_pattern(out))
+        throw UsageError("--out: '" + out + "' has a frame number pattern but does not end in .exr");
+}
+
 Options parse(int argc, char** argv) {
     Options o;
     for (int i = 1; i < argc; ++i) {
@@ -266,6 +339,7 @@ Options parse(int argc, char** argv) {
         else if (arg == "--height") o.height = int(parse_int(arg, need(), 1, 16384));
         else if (arg == "--frames") o.frames = int(parse_int(arg, need(), 1, 1000000)), o.frames_given = true;
         else if (arg == "--frame-range") o.range = parse_range(arg, need());
+        else if (arg == "--frame-start") o.frame_start = int(parse_int(arg, need(), 0, 999999));
         else if (arg == "--task") o.task = parse_task(arg, need());
         else if (arg == "--resume") no_value(), o.resume = true;
         else if (arg == "--cache") {
@@ -310,19 +384,21 @@ Options parse(int argc, char** argv) {
     if (known && (!o.shader.empty() || o.camera >= 0))
         throw UsageError("--shader and --camera are for asset files (.gltf, .glb, .obj), not the scene '" + o.scene + "'");
     if (o.range) {
-        if (!o.frames_given) o.frames = o.range->last + 1;
-        else if (o.range->last >= o.frames)
-            throw UsageError("--frame-range " + std::to_string(o.range->first) + ":" + std::to_string(o.range->last) +
-                             " goes past the sequence's last frame, " + std::to_string(o.frames - 1) + " (--frames " +
-                             std::to_string(o.frames) + ")");
+        const std::string range = "--frame-range " + std::to_string(o.range->first) + ":" + std::to_string(o.range->last);
+        if (o.range->first < o.frame_start)
+            throw UsageError(range + " starts before the sequence's first frame, " + std::to_string(o.frame_start) +
+                             " (--frame-start " + std::to_string(o.frame_start) + ")");
+        if (!o.frames_given) o.frames = o.range->last - o.frame_start + 1;
+        else if (o.range->last >= o.frame_start + o.frames)
+            throw UsageError(range + " goes past the sequence's last frame, " +
+                             std::to_string(o.frame_start + o.frames - 1) + " (--frame-start " +
+                             std::to_string(o.frame_start) + ", --frames " + std::to_string(o.frames) + ")");
     }
+    check_out(o.out);
     if (!o.task) o.task = task_from_slurm();
     return o;
 }
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 // The name frames and shader files take: the scene's, or an asset file's stem ("duck" for
 // models/duck.glb).
@@ -358,27 +434,30 @@ std::string frame_suffix(int k) {
     return buf;
 }
 
-// The EXR path of each frame.
+// The EXR path of each frame of the sequence, by its index from 0 (frame number frame_start + k).
 std::vector<std::string> output_paths(const Options& o) {
     std::vector<std::string> paths;
     std::string out = o.out;
     // One frame alone is unnumbered; a part of a sequence (a range, a task) is numbered.
     const bool single = o.frames == 1 && !o.range && !o.task;
     if (out.empty()) out = single ? "out/" + output_name(o) + ".exr" : "out";
-    if (ends_with(out, ".exr")) {
+    if (const std::optional<FramePattern> p = frame_pattern(out)) {
+        for (int k = 0; k < o.frames; ++k) paths.push_back(expand(out, *p, o.frame_start + k));
+    } else if (extension_of(out) == "exr") {
         if (single) return {out};
         const std::string stem = out.substr(0, out.size() - 4);
-        for (int k = 0; k < o.frames; ++k) paths.push_back(stem + frame_suffix(k) + ".exr");
+        for (int k = 0; k < o.frames; ++k) paths.push_back(stem + frame_suffix(o.frame_start + k) + out.substr(out.size() - 4));
     } else {
-        for (int k = 0; k < o.frames; ++k) paths.push_back((fs::path(out) / (output_name(o) + frame_suffix(k) + ".exr")).string());
+        for (int k = 0; k < o.frames; ++k)
+            paths.push_back((fs::path(out) / (output_name(o) + frame_suffix(o.frame_start + k) + ".exr")).string());
     }
     return paths;
 }
 
-// The frames this run renders: those of the range (the whole sequence without --frame-range),
-// then the task's share of them.
+// The frames this run renders, by number: those of the range (the whole sequence without
+// --frame-range), then the task's share of them.
 std::vector<int> selected_frames(const Options& o) {
-    const int first = o.range ? o.range->first : 0, last = o.range ? o.range->last : o.frames - 1;
+    const int first = o.range ? o.range->first : o.frame_start, last = o.range ? o.range->last : o.frame_start + o.frames - 1;
     const Task task = o.task.value_or(Task{});
     std::vector<int> frames;
     for (long f = long(first) + task.index; f <= last; f += task.count) frames.push_back(int(f));
@@ -400,6 +479,45 @@ std::string format_frames(const std::vector<int>& v) {
     return s;
 }
 
+// Frame f of the sequence is at t0 + (f - frame_start) * dt.
+double frame_time(const Options& o, int frame) { return o.t0 + (frame - o.frame_start) * o.dt; }
+
+// The camera a frame was seen through, for its Z channel and its worldToCamera/worldToNDC.
+pipeline::ExrCamera exr_camera(const examples::Camera& c, int width, int height) {
+    pipeline::ExrCamera e;
+    const glm::mat4 view = c.view(), projection = c.projection(width, height);
+    for (int i = 0; i < 16; ++i) e.world_to_camera[size_t(i)] = view[i / 4][i % 4];
+    for (int i = 0; i < 16; ++i) e.projection[size_t(i)] = projection[i / 4][i % 4];
+    return e;
+}
+
+// 1/dt as a fraction with a small denominator (30 for dt = 1/30, 30000/1001 for NTSC's 29.97), or
+// none when dt is not a positive step or not close to such a rate.
+std::optional<std::pair<int, unsigned>> frame_rate(double dt) {
+    if (!(dt > 0) || !(1 / dt < 1e6)) return std::nullopt;
+    const double fps = 1 / dt;
+    for (unsigned d : {1u, 1001u, 2u, 3u, 4u, 5u, 8u, 10u, 100u, 1000u}) {
+        const double n = std::round(fps * d);
+        if (n >= 1 && std::fabs(n / d - fps) <= 1e-9 * fps) return std::pair<int, unsigned>(int(n), d);
+    }
+    return std::nullopt;
+}
+
+// What every frame of the run carries in its header besides its own description: the owner (the
+// user), the capture date (SOURCE_DATE_EPOCH when set, so that two runs write the same bytes; else
+// now) and the frame rate.
+pipeline::ExrOptions exr_header(const Options& o) {
+    pipeline::ExrOptions e;
+    e.depth = true;
+    if (const passwd* pw = ::getpwuid(::getuid()); pw && pw->pw_name) e.owner = pw->pw_name;
+    else if (const char* user = std::getenv("USER")) e.owner = user;
+    const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+    if (epoch && *epoch) e.capture_time = parse_int("SOURCE_DATE_EPOCH", epoch, 0, 253402300799L);
+    else e.capture_time = int64_t(std::time(nullptr));
+    e.frames_per_second = frame_rate(o.dt);
+    return e;
+}
+
 // What a frame's header says about how it was made, beside the "smash" description: what decides
 // its pixels (the scene, size, tier, camera, time, an asset's shader and camera choice) and the
 // smash version. --resume keeps a frame only when both match; smash-farm checks them too. Not
@@ -411,7 +529,7 @@ std::map<std::string, std::string> frame_attributes(const Options& o, const exam
     std::string key = "scene=" + o.scene + " frame=" + std::to_string(k) + " size=" + std::to_string(o.width) + "x" +
                       std::to_string(o.height) + " tier=" + (o.tier == ir::Tier::Fast ? "fast" : "accurate") +
                       " t=" + time + " eye=" + format_vec3(c.eye) + " target=" + format_vec3(c.target) +
-                      " up=" + format_vec3(c.up) + " fov=" + format_number(c.fov_y_degrees) + " depth=on";
+                      " up=" + format_vec3(c.up) + " fov=" + format_number(c.fov_y_degrees) + " depth=camera";
     if (!o.shader.empty()) key += " shader=" + o.shader;
     if (o.camera >= 0) key += " camera=" + std::to_string(o.camera);
     return {{"smashRender", key}, {"smashVersion", version()}};
@@ -537,7 +655,7 @@ void print_summary(const Options& o, const std::vector<int>& frames, int rendere
     const jit::CacheStats c = jit::cache_stats();
     std::string who;
     if (o.task) who = "task " + std::to_string(o.task->index) + "/" + std::to_string(o.task->count) + ", ";
-    const int first = o.range ? o.range->first : 0, last = o.range ? o.range->last : o.frames - 1;
+    const int first = o.range ? o.range->first : o.frame_start, last = o.range ? o.range->last : o.frame_start + o.frames - 1;
     std::string cache = c.disabled.empty() ? "cache " + c.directory : "disk cache off: " + c.disabled;
     std::printf("smash-render: %sframes %s of %d-%d: %d rendered, %d kept; kernels: %zu compiled, %zu loaded from "
                 "disk, %zu reused in process (%s)\n",
@@ -579,8 +697,8 @@ int run(const Options& o) {
     std::vector<int> todo;
     int kept = 0;
     for (int k : frames) {
-        const double t = o.t0 + k * o.dt;
-        const std::string& path = paths[size_t(k)];
+        const double t = frame_time(o, k);
+        const std::string& path = paths[size_t(k - o.frame_start)];
         const std::string problem =
             o.resume ? resume_problem(o, path, frame_attributes(o, view.camera, k, t)) : "missing";
         if (problem.empty()) {
@@ -596,13 +714,14 @@ int run(const Options& o) {
         std::fflush(stdout);
     }
 
+    const pipeline::ExrOptions header = exr_header(o);
     const auto start = clock_type::now();
     double render_s = 0;
     int done = 0, empty = 0;
     uint64_t loop_limited = 0;
     for (int k : todo) {
         if (g_interrupted) break;
-        const double t = o.t0 + k * o.dt;
+        const double t = frame_time(o, k);
         view.t = t;
         scene->prepare(view);
         ctx.reset_stats();
@@ -611,16 +730,16 @@ int run(const Options& o) {
         const double ms = seconds_since(f0) * 1e3;
         render_s += ms / 1e3;
 
-        pipeline::ExrOptions exr;
-        exr.depth = true;
+        pipeline::ExrOptions exr = header;
         // No thread count: frames are the same bit for bit for any, so a farm's nodes write the
         // same bytes.
         char extra[160];
         std::snprintf(extra, sizeof extra, " %dx%d tier=%s frame=%d t=%.9g depth=less cull=off", o.width, o.height,
                       o.tier == ir::Tier::Fast ? "fast" : "accurate", k, t);
-        exr.description = scene->description() + extra;
+        exr.description = scene->description() + extra + "; smash-render " + version();
         exr.attributes = frame_attributes(o, view.camera, k, t);
-        const std::string& path = paths[size_t(k)];
+        exr.camera = exr_camera(view.camera, o.width, o.height);
+        const std::string& path = paths[size_t(k - o.frame_start)];
         ctx.write_exr(path, exr);
         std::string preview;
         if (o.preview) {

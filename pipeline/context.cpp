@@ -144,6 +144,7 @@ void Context::depth_range(float n, float f) {
     impl_->depth_near = std::clamp(n, 0.0f, 1.0f);
     impl_->depth_far = std::clamp(f, 0.0f, 1.0f);
 }
+std::array<float, 2> Context::depth_range() const { return {impl_->depth_near, impl_->depth_far}; }
 void Context::depth_func(DepthFunc f) { impl_->func = f; }
 void Context::depth_test(bool on) { impl_->depth_test = on; }
 void Context::depth_write(bool on) { impl_->depth_write = on; }

@@ -4,7 +4,11 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <limits>
 
+#include <Imath/ImathMatrix.h>
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -12,6 +16,7 @@
 #include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include "smash/atomic_file.hpp"
@@ -49,15 +54,125 @@ private:
     size_t pos_ = 0;
 };
 
-std::string encode(const Framebuffer& fb, const ExrOptions& options) {
+Imath::M44f to_imath(const std::array<float, 16>& m) {
+    // Imath multiplies row vectors (p * M), glm column vectors (M * p): the same 16 floats in the
+    // same order, element [i][j] of one is element [i][j] of the other.
+    Imath::M44f r;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) r[i][j] = m[size_t(4 * i + j)];
+    return r;
+}
+
+std::array<float, 16> from_imath(const Imath::M44f& m) {
+    std::array<float, 16> r{};
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) r[size_t(4 * i + j)] = m[i][j];
+    return r;
+}
+
+// Column-major products and inverse in double precision.
+using Mat4d = std::array<double, 16>;
+Mat4d widen(const std::array<float, 16>& m) {
+    Mat4d r{};
+    for (size_t i = 0; i < 16; ++i) r[i] = m[i];
+    return r;
+}
+Mat4d multiply(const Mat4d& a, const Mat4d& b) {
+    Mat4d r{};
+    for (int c = 0; c < 4; ++c)
+        for (int row = 0; row < 4; ++row)
+            for (int k = 0; k < 4; ++k) r[size_t(4 * c + row)] += a[size_t(4 * k + row)] * b[size_t(4 * c + k)];
+    return r;
+}
+// Gauss-Jordan with partial pivoting; nullopt for a singular matrix.
+std::optional<Mat4d> invert(const Mat4d& m) {
+    double a[4][8];
+    for (int row = 0; row < 4; ++row)
+        for (int c = 0; c < 8; ++c) a[row][c] = c < 4 ? m[size_t(4 * c + row)] : (c - 4 == row ? 1 : 0);
+    for (int c = 0; c < 4; ++c) {
+        int pivot = c;
+        for (int row = c + 1; row < 4; ++row)
+            if (std::fabs(a[row][c]) > std::fabs(a[pivot][c])) pivot = row;
+        if (!(std::fabs(a[pivot][c]) > 0)) return std::nullopt;
+        std::swap(a[c], a[pivot]);
+        const double d = a[c][c];
+        for (double& v : a[c]) v /= d;
+        for (int row = 0; row < 4; ++row)
+            if (row != c && a[row][c] != 0) {
+                const double f = a[row][c];
+                for (int k = 0; k < 8; ++k) a[row][k] -= f * a[c][k];
+            }
+    }
+    Mat4d r{};
+    for (int row = 0; row < 4; ++row)
+        for (int c = 0; c < 4; ++c) r[size_t(4 * c + row)] = a[row][c + 4];
+    return r;
+}
+
+// Window depth -> distance along the view axis: the pixel centre's window position back through
+// the viewport, the depth range and the inverse projection; -z / w of the eye-space point.
+class EyeDepth {
+public:
+    EyeDepth(const ExrCamera& c, int width, int height, const std::string& path)
+        : w_(width), h_(height), near_(c.depth_near), far_(c.depth_far) {
+        const std::optional<Mat4d> inv = invert(widen(c.projection));
+        if (!inv || !(c.depth_far != c.depth_near))
+            throw Error("cannot write EXR '" + path + "': the camera's " +
+                        (inv ? std::string("depth range is empty") : std::string("projection matrix is singular")) +
+                        ", so window depth cannot be turned into distance; give the matrices the frame was drawn with");
+        inv_ = *inv;
+    }
+    float operator()(int x, int y, float window) const {
+        if (window == far_) return std::numeric_limits<float>::infinity();  // nothing drawn
+        const double xn = 2 * (x + 0.5) / w_ - 1, yn = 2 * (y + 0.5) / h_ - 1;
+        const double zn = (2 * double(window) - (double(far_) + near_)) / (double(far_) - near_);
+        const double v[4] = {xn, yn, zn, 1};
+        double z = 0, w = 0;
+        for (int k = 0; k < 4; ++k) z += inv_[size_t(4 * k + 2)] * v[k], w += inv_[size_t(4 * k + 3)] * v[k];
+        return float(-z / w);
+    }
+
+private:
+    Mat4d inv_{};
+    int w_, h_;
+    float near_, far_;
+};
+
+std::string format_cap_date(int64_t unix_seconds) {
+    const std::time_t t = std::time_t(unix_seconds);
+    std::tm tm{};
+    char buf[32] = "";
+    if (gmtime_r(&t, &tm)) std::strftime(buf, sizeof buf, "%Y:%m:%d %H:%M:%S", &tm);
+    return buf;
+}
+
+std::string encode(const Framebuffer& fb, const ExrOptions& options, const std::string& path) {
     const int w = fb.width(), h = fb.height();
     const Imf::PixelType type = options.half ? Imf::HALF : Imf::FLOAT;
     Imf::Header header(w, h);
     header.compression() = Imf::ZIP_COMPRESSION;
     static const char* names[4] = {"R", "G", "B", "A"};
     for (const char* n : names) header.channels().insert(n, Imf::Channel(type));
-    if (options.depth) header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-    header.insert("smash", Imf::StringAttribute(options.description));
+    const char* depth_name = options.camera ? "Z" : "windowDepth";
+    if (options.depth) header.channels().insert(depth_name, Imf::Channel(Imf::FLOAT));
+    if (!options.description.empty()) Imf::addComments(header, options.description);
+    if (!options.owner.empty()) Imf::addOwner(header, options.owner);
+    if (options.capture_time) {
+        Imf::addCapDate(header, format_cap_date(*options.capture_time));
+        Imf::addUtcOffset(header, 0.0f);
+    }
+    if (options.frames_per_second)
+        Imf::addFramesPerSecond(header, Imf::Rational(options.frames_per_second->first, options.frames_per_second->second));
+    std::optional<EyeDepth> eye_depth;
+    if (options.camera) {
+        const ExrCamera& c = *options.camera;
+        Imf::addWorldToCamera(header, to_imath(c.world_to_camera));
+        const Mat4d to_ndc = multiply(widen(c.projection), widen(c.world_to_camera));
+        std::array<float, 16> n{};
+        for (size_t i = 0; i < 16; ++i) n[i] = float(to_ndc[i]);
+        Imf::addWorldToNDC(header, to_imath(n));
+        if (options.depth) eye_depth.emplace(c, w, h, path);
+    }
     for (const auto& [name, value] : options.attributes) header.insert(name, Imf::StringAttribute(value));
 
     // EXR scan lines run top to bottom; the framebuffer's row 0 is the bottom one.
@@ -70,14 +185,20 @@ std::string encode(const Framebuffer& fb, const ExrOptions& options) {
             if (options.half) hbuf[4 * size_t(y) * w + i] = half(src[i]);
             else fbuf[4 * size_t(y) * w + i] = src[i];
         }
-        if (options.depth) std::copy(fb.depth(0, h - 1 - y), fb.depth(0, h - 1 - y) + w, &zbuf[size_t(y) * w]);
+        if (!options.depth) continue;
+        const float* z = fb.depth(0, h - 1 - y);
+        float* to = &zbuf[size_t(y) * w];
+        if (eye_depth)
+            for (int x = 0; x < w; ++x) to[x] = (*eye_depth)(x, h - 1 - y, z[x]);
+        else
+            std::copy(z, z + w, to);
     }
     Imf::FrameBuffer frame;
     const size_t elem = options.half ? sizeof(half) : sizeof(float);
     char* base = options.half ? reinterpret_cast<char*>(hbuf.data()) : reinterpret_cast<char*>(fbuf.data());
     for (int c = 0; c < 4; ++c) frame.insert(names[c], Imf::Slice(type, base + c * elem, 4 * elem, 4 * elem * w));
     if (options.depth)
-        frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(zbuf.data()), sizeof(float), sizeof(float) * w));
+        frame.insert(depth_name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(zbuf.data()), sizeof(float), sizeof(float) * w));
 
     MemoryStream out(n * (options.half ? 8 : 16) + zbuf.size() * 4 + 4096);  // the size uncompressed
     {
@@ -91,16 +212,21 @@ std::string encode(const Framebuffer& fb, const ExrOptions& options) {
 
 // The attribute names write_exr refuses in ExrOptions::attributes: empty, longer than OpenEXR's
 // 31 characters (the limit of files without long names, which every reader takes), or one the
-// header already holds (OpenEXR's own: channels, compression, the windows, ...; and "smash").
+// header already holds (OpenEXR's own: channels, compression, the windows, ...), or one of the
+// standard attributes ExrOptions sets by its fields.
 void check_attribute_names(const std::string& path, const ExrOptions& options) {
     const Imf::Header standard(1, 1);
+    static const char* fields[] = {"comments", "owner", "capDate", "utcOffset", "framesPerSecond", "worldToCamera",
+                                   "worldToNDC", "smash"};
     for (const auto& entry : options.attributes) {
         const std::string& name = entry.first;
         std::string why;
         if (name.empty()) why = "an extra header attribute has an empty name";
         else if (name.size() > 31)
             why = "the header attribute name '" + name + "' is longer than 31 characters";
-        else if (name == "smash" || name == "channels" || standard.find(name) != standard.end())
+        else if (name == "channels" || standard.find(name) != standard.end() ||
+                 std::find_if(std::begin(fields), std::end(fields), [&](const char* f) { return name == f; }) !=
+                     std::end(fields))
             why = "the header attribute name '" + name + "' is one OpenEXR or smash sets itself";
         if (!why.empty()) throw Error("cannot write EXR '" + path + "': " + why + "; pick another name");
     }
@@ -112,7 +238,9 @@ void write_exr(const std::string& path, const Framebuffer& fb, const ExrOptions&
     check_attribute_names(path, options);
     std::string bytes;
     try {
-        bytes = encode(fb, options);
+        bytes = encode(fb, options, path);
+    } catch (const Error&) {
+        throw;
     } catch (const std::exception& e) {
         throw Error("cannot write EXR '" + path + "': encoding failed (" + e.what() + "); free memory or render smaller");
     }
@@ -202,14 +330,29 @@ ExrImage read_exr(const std::string& path) {
         const Imf::Channel* first = channels.findChannel(grey ? "Y" : "R");
         img.half = first && first->type == Imf::HALF;
         const bool has_z = channels.findChannel("Z") != nullptr;
-        if (const auto* a = header.findTypedAttribute<Imf::StringAttribute>("smash")) img.description = a->value();
-        for (auto a = header.begin(); a != header.end(); ++a)
-            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&a.attribute()); s && a.name() != std::string("smash"))
+        const bool has_window = channels.findChannel("windowDepth") != nullptr;
+        if (Imf::hasComments(header)) img.description = Imf::commentsAttribute(header).value();
+        else if (const auto* a = header.findTypedAttribute<Imf::StringAttribute>("smash")) img.description = a->value();
+        if (Imf::hasOwner(header)) img.owner = Imf::ownerAttribute(header).value();
+        if (Imf::hasCapDate(header)) img.capture_date = Imf::capDateAttribute(header).value();
+        if (Imf::hasFramesPerSecond(header)) {
+            const Imf::Rational r = Imf::framesPerSecondAttribute(header).value();
+            img.frames_per_second = std::pair<int, unsigned>(r.n, r.d);
+        }
+        if (Imf::hasWorldToCamera(header)) img.world_to_camera = from_imath(Imf::worldToCameraAttribute(header).value());
+        if (Imf::hasWorldToNDC(header)) img.world_to_ndc = from_imath(Imf::worldToNDCAttribute(header).value());
+        static const char* standard_strings[] = {"comments", "owner", "capDate", "smash"};
+        for (auto a = header.begin(); a != header.end(); ++a) {
+            const auto* s = dynamic_cast<const Imf::StringAttribute*>(&a.attribute());
+            if (s && std::none_of(std::begin(standard_strings), std::end(standard_strings),
+                                  [&](const char* n) { return a.name() == std::string(n); }))
                 img.attributes[a.name()] = s->value();
+        }
         // Rows straight into place, the file's first (top) row last: slices address pixel (x, y)
         // of the data window, so the base is shifted to make dw.min land on the top row's start.
         img.rgba.resize(4 * n);
         img.depth.resize(has_z ? n : 0);
+        img.window_depth.resize(has_window ? n : 0);
         const ptrdiff_t row = 4 * ptrdiff_t(w);
         float* top = img.rgba.data() + (h - 1) * row;
         Imf::FrameBuffer frame;
@@ -221,11 +364,14 @@ ExrImage read_exr(const std::string& path) {
                                           reinterpret_cast<char*>(top + c - 4 * ptrdiff_t(dw.min.x) + row * dw.min.y),
                                           4 * sizeof(float), -row * ptrdiff_t(sizeof(float)), 1, 1, c == 3 ? 1.0 : 0.0));
         }
-        if (has_z) {
-            float* ztop = img.depth.data() + (h - 1) * w;
-            frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(ztop - dw.min.x + w * dw.min.y),
-                                         sizeof(float), -w * ptrdiff_t(sizeof(float))));
-        }
+        auto single = [&](const char* name, std::vector<float>& to) {
+            if (to.empty()) return;
+            float* ztop = to.data() + (h - 1) * w;
+            frame.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(ztop - dw.min.x + w * dw.min.y),
+                                          sizeof(float), -w * ptrdiff_t(sizeof(float))));
+        };
+        single("Z", img.depth);
+        single("windowDepth", img.window_depth);
         file.setFrameBuffer(frame);
         file.readPixels(dw.min.y, dw.max.y);
         if (grey)

@@ -1,5 +1,6 @@
 // The C API: each sm* call forwards to the current context's C++ method and turns exceptions
 // into error codes plus a per-thread message.
+#include <algorithm>
 #include <new>
 #include <string>
 
@@ -313,6 +314,24 @@ int smWriteEXR(const char* path, unsigned flags, const char* description) {
         o.depth = (flags & SM_EXR_DEPTH) != 0;
         o.description = description ? description : "";
         current("smWriteEXR").write_exr(path ? path : "", o);
+    });
+}
+int smWriteEXRCamera(const char* path, unsigned flags, const char* description, const float world_to_camera[16],
+                     const float projection[16]) {
+    return guard(SM_IO_ERROR, [&] {
+        if (!world_to_camera || !projection) throw Coded{SM_INVALID_VALUE, "smWriteEXRCamera with a null matrix"};
+        smash::pipeline::ExrOptions o;
+        o.half = !(flags & SM_EXR_FLOAT);
+        o.depth = (flags & SM_EXR_DEPTH) != 0;
+        o.description = description ? description : "";
+        smash::pipeline::ExrCamera c;
+        std::copy(world_to_camera, world_to_camera + 16, c.world_to_camera.begin());
+        std::copy(projection, projection + 16, c.projection.begin());
+        smash::pipeline::Context& ctx = current("smWriteEXRCamera");
+        c.depth_near = ctx.depth_range()[0];
+        c.depth_far = ctx.depth_range()[1];
+        o.camera = c;
+        ctx.write_exr(path ? path : "", o);
     });
 }
 int smGetStats(SmStats* stats) {

@@ -108,8 +108,9 @@ if(TARGET smash-render)
   add_test(NAME Scenes.FramesOfMixedNodes
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scenes/width_nodes.sh $<TARGET_FILE:smash-render>
                    ${CMAKE_BINARY_DIR}/width-nodes)
+  # One capture date (capDate) for every run, so that the files may match byte for byte.
   set_tests_properties(Scenes.FramesOfMixedNodes PROPERTIES LABELS scenes SKIP_RETURN_CODE 77 TIMEOUT 600
-                       ENVIRONMENT SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache)
+                       ENVIRONMENT "SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache;SOURCE_DATE_EPOCH=1798761600")
 endif()
 
 # glTF and OBJ assets (assets/): loading and bad input, and asset frames against the
@@ -144,7 +145,9 @@ if(TARGET smash-render AND TARGET smash-farm)
   target_link_libraries(smash_exr_check PRIVATE smash::smash)
   set(farm_dir ${CMAKE_BINARY_DIR}/farm-tests)
   set(farm_env SMASH_RENDER=$<TARGET_FILE:smash-render> SMASH_FARM=$<TARGET_FILE:smash-farm>
-               EXR_CHECK=$<TARGET_FILE:smash_exr_check> SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache)
+               EXR_CHECK=$<TARGET_FILE:smash_exr_check> SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache
+               # frames compared byte for byte across runs carry one capture date
+               SOURCE_DATE_EPOCH=1798761600)
   foreach(case FrameRange TaskStrided TaskFromSlurmEnvironment TasksMakeTheSequence Resume ResumeAfterKill9 Cache
                BadCommandLines LocalFarm FarmBadCommandLines)
     add_test(NAME Farm.${case} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/farm/render_cases.sh ${case} ${farm_dir})

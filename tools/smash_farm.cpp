@@ -108,8 +108,8 @@ std::string find_render(const std::string& given) {
 // The smash-render options after --: the ones the farm sets itself are refused, the image size is
 // read for the final check.
 void check_render_args(Spec& spec) {
-    static const char* owned[] = {"--out",   "--frames", "--frame-range", "--task",   "--resume",
-                                  "--cache", "--list",   "--help",        "--version"};
+    static const char* owned[] = {"--out",  "--frames", "--frame-range", "--frame-start", "--task", "--resume",
+                                  "--cache", "--list",  "--help",        "--version"};
     const auto& a = spec.render_args;
     for (size_t i = 0; i < a.size(); ++i) {
         const std::string name = a[i].substr(0, a[i].find('='));
@@ -117,8 +117,9 @@ void check_render_args(Spec& spec) {
             if (name == o)
                 throw UsageError("'" + name + "' after -- is smash-farm's to set (" +
                                  (name == "--cache" ? std::string("give --cache before --")
-                                  : name == "--out" ? std::string("give --out before --")
-                                                    : std::string("the farm passes it to each task")) +
+                                  : name == "--out"         ? std::string("give --out before --")
+                                  : name == "--frame-start" ? std::string("a farm's frames are numbered from 0")
+                                                            : std::string("the farm passes it to each task")) +
                                  ")");
         for (const char* dim : {"--width", "--height"}) {
             if (name != dim) continue;

@@ -3,7 +3,10 @@
 // and an uncompressed PNG encoder.
 #pragma once
 
+#include <sys/wait.h>
+
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +21,23 @@ inline std::filesystem::path scratch(const std::string& name) {
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
     return p;
+}
+
+// A command's exit code (-1 if it did not exit) and its stdout and stderr together.
+struct CliRun {
+    int rc;
+    std::string out;
+};
+inline CliRun run_command(const std::string& cmd) {
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    CliRun r{-1, ""};
+    if (!p) return r;
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    const int status = pclose(p);
+    r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
 }
 
 inline void write_bytes(const std::filesystem::path& p, const void* data, size_t n) {

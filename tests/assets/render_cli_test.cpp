@@ -1,7 +1,5 @@
 // smash-render FILE: asset files drawn to EXR (and PNG), --camera and --shader, bad input as exit
 // 2 with nothing written, and the 1M-triangle generated .glb loaded and rendered.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -17,21 +15,11 @@ using asset_test::Gltf;
 using asset_test::scratch;
 namespace fs = std::filesystem;
 
-struct CliRun {
-    int rc;
-    std::string out;
-};
+using asset_test::CliRun;
 
-CliRun run(const std::string& args) {
-    const std::string cmd = std::string(SMASH_RENDER) + " " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    CliRun r{-1, ""};
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-    const int status = pclose(p);
-    r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
+// smash-render with `args`, after the environment assignments `env` ("NAME=value ...").
+CliRun run(const std::string& args, const std::string& env = "") {
+    return asset_test::run_command(env + " " + SMASH_RENDER + " " + args);
 }
 
 // A quad of two triangles facing +z with a red dielectric material and a camera at z = 3.
@@ -89,11 +77,13 @@ std::vector<char> file_bytes(const fs::path& p) {
 TEST(SmashRenderAsset, ShaderFilesDrawTheSameFrame) {
     const fs::path d = scratch("cli-shader-files");
     const fs::path f = quad_file(d);
+    // One capture date for both runs, so that their headers may match.
     const std::string size = " --width 64 --height 48";
-    CliRun r = run(f.string() + size + " --save-shaders " + (d / "sh").string() + " --out " + (d / "a.exr").string());
+    const std::string date = "SOURCE_DATE_EPOCH=1798761600";
+    CliRun r = run(f.string() + size + " --save-shaders " + (d / "sh").string() + " --out " + (d / "a.exr").string(), date);
     ASSERT_EQ(r.rc, 0) << r.out;
     EXPECT_TRUE(fs::exists(d / "sh" / "quad.0.smsh"));
-    r = run(f.string() + size + " --load-shaders " + (d / "sh").string() + " --out " + (d / "b.exr").string());
+    r = run(f.string() + size + " --load-shaders " + (d / "sh").string() + " --out " + (d / "b.exr").string(), date);
     ASSERT_EQ(r.rc, 0) << r.out;
     EXPECT_EQ(file_bytes(d / "a.exr"), file_bytes(d / "b.exr"));  // pixels and header, byte for byte
 }

@@ -1,5 +1,5 @@
 // EXR output: a round trip through OpenEXR (read back by read_exr, the one EXR file's reader),
-// orientation, the "smash" attribute, half and float, Z; bad paths give clear errors and no file.
+// orientation, the description (comments), half and float, the window depth; bad paths give clear errors and no file.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -48,7 +48,8 @@ TEST_F(Exr, FloatRoundTripIsExactWithDepthAndDescription) {
     EXPECT_FALSE(img.half);
     EXPECT_EQ(img.description, o.description);
     EXPECT_EQ(img.rgba, copy_of(ctx.framebuffer().color()));
-    EXPECT_EQ(img.depth, copy_of(ctx.framebuffer().depth()));
+    EXPECT_TRUE(img.depth.empty()) << "no camera given: no Z";
+    EXPECT_EQ(img.window_depth, copy_of(ctx.framebuffer().depth()));
     EXPECT_EQ(img.rgba[3], 1.0f);                    // pixel (0, 0): bottom left, covered
     EXPECT_EQ(img.rgba[4 * (31 * 48 + 47) + 3], 0.0f);  // top right: clear colour
     EXPECT_EQ(img.rgba[4 * (31 * 48 + 47) + 2], 0.125f);

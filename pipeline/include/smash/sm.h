@@ -86,7 +86,8 @@ typedef struct SmContext SmContext;
 /* smWriteEXR flags. */
 #define SM_EXR_HALF 0x0  /* RGBA as 16-bit half floats (default) */
 #define SM_EXR_FLOAT 0x1 /* RGBA as 32-bit floats */
-#define SM_EXR_DEPTH 0x2 /* add a 32-bit Z channel */
+#define SM_EXR_DEPTH 0x2 /* add the depth as a 32-bit channel: smWriteEXR's is the window depth in [0, 1],
+                            named windowDepth; smWriteEXRCamera's is Z, the distance along the view axis */
 
 /* Work done and work skipped, summed since the context was made or smResetStats. */
 typedef struct SmStats {
@@ -194,8 +195,14 @@ int smScissor(int x, int y, int width, int height);
 /* Read-back, width*height values, row 0 at the bottom (GL's window origin). */
 int smReadColor(float* rgba);
 int smReadDepth(float* depth);
-/* Writes the framebuffer as OpenEXR, atomically (a temporary file, then a rename). */
+/* Writes the framebuffer as OpenEXR, atomically (a temporary file, then a rename); the description
+   goes to the standard comments attribute. */
 int smWriteEXR(const char* path, unsigned flags, const char* description);
+/* The same, for a frame seen through world_to_camera (the view matrix) and projection (eye to clip),
+   both column-major as in GL: the depth is written as Z, the distance from the camera along its
+   view axis (+inf where nothing was drawn), and the matrices as worldToCamera and worldToNDC. */
+int smWriteEXRCamera(const char* path, unsigned flags, const char* description, const float world_to_camera[16],
+                     const float projection[16]);
 
 int smGetStats(SmStats* stats);
 int smResetStats(void);

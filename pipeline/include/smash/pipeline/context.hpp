@@ -2,6 +2,7 @@
 // with the immediate-mode and vertex-array draw calls the C API (smash/sm.h) forwards to.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -81,6 +82,7 @@ public:
     // depth test off, culling off, front faces counter-clockwise).
     void viewport(int x, int y, int width, int height);
     void depth_range(float near_value, float far_value);
+    std::array<float, 2> depth_range() const;  // near, far as set (clamped to [0, 1])
     void depth_func(DepthFunc f);
     void depth_test(bool on);
     void depth_write(bool on);
