@@ -22,6 +22,7 @@ packages=(
   libglm-dev                        # host-side vector and matrix types for attributes
   libopenexr-dev                    # EXR output
   openexr                           # exrheader: the EXR convention tests read headers with OpenEXR's own tool
+  gdb                               # the JIT debugger test breaks in a kernel by its name (SMASH_DEBUG_JIT)
   libpng-dev                        # PNG previews and PNG textures
   libosmesa6-dev                    # Mesa's llvmpipe, the peer in bench/peer (optional at build time)
   libssl-dev                        # SHA-256 (OpenSSL) for the kernel cache's keys and entry checksums

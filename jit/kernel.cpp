@@ -218,9 +218,11 @@ namespace {
 // A kernel's code: the disk cache's verified object when there is one (and `use_disk`), else
 // LLVM's at `level` (Quick or Full); Full objects are stored for later processes.
 std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& key, Optimization level, bool use_disk) {
-    // The kernel's name for profilers: shader, width, precision tier and optimisation.
-    const std::string name =
-        p.name + ".w" + std::to_string(width) + "." + ir::to_string(p.tier) + (level == Optimization::Quick ? ".quick" : "");
+    // The kernel's name for profilers and debuggers: shader, stage, width, precision tier and
+    // optimisation, as phong0.vs.w16.accurate or pnm1.fs.w8.fast.quick.
+    const std::string stage = p.depth == 0 ? "vs" : p.depth == 1 ? "fs" : "d" + std::to_string(p.depth);
+    const std::string name = p.name + "." + stage + ".w" + std::to_string(width) + "." + ir::to_string(p.tier) +
+                             (level == Optimization::Quick ? ".quick" : "");
     const char* symbol = "smash_kernel";
     const auto start = std::chrono::steady_clock::now();
     auto kernel = std::make_shared<Kernel>();

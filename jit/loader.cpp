@@ -15,6 +15,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "debugger.hpp"
 #include "smash/env.hpp"
 #include "smash/error.hpp"
 
@@ -109,13 +110,16 @@ struct Layout {
 
 std::mutex g_perf_mutex;
 
-void write_perf_map(const std::string& name, const std::vector<std::pair<std::string, std::pair<uint64_t, uint64_t>>>& fns) {
+// The kernel's entry point is called by the kernel's name, the functions beside it "name:function".
+void write_perf_map(const std::string& name, const std::string& entry,
+                    const std::vector<std::pair<std::string, std::pair<uint64_t, uint64_t>>>& fns) {
     std::lock_guard lock(g_perf_mutex);
     static std::FILE* file = std::fopen(("/tmp/perf-" + std::to_string(getpid()) + ".map").c_str(), "a");
     if (!file) return;
     for (const auto& [fn, range] : fns)
-        std::fprintf(file, "%llx %llx %s:%s\n", static_cast<unsigned long long>(range.first),
-                     static_cast<unsigned long long>(range.second), name.c_str(), fn.c_str());
+        std::fprintf(file, "%llx %llx %s%s%s\n", static_cast<unsigned long long>(range.first),
+                     static_cast<unsigned long long>(range.second), name.c_str(), fn == entry ? "" : ":",
+                     fn == entry ? "" : fn.c_str());
     std::fflush(file);
 }
 
@@ -354,14 +358,22 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
     if (layout.region_size[Rodata] &&
         ::mprotect(map.base + layout.region_start[Rodata], align_up(layout.region_size[Rodata], page), PROT_READ) != 0)
         obj.bad(std::string("cannot make the constants read-only: ") + std::strerror(errno));
-    if (perf) write_perf_map(name, functions);
+    if (perf) write_perf_map(name, symbol, functions);
+    std::shared_ptr<void> debugger;
+    if (env_switch("SMASH_DEBUG_JIT", false)) {
+        std::vector<uint64_t> addresses(shnum, 0);
+        for (size_t i = 0; i < shnum; ++i)
+            if (layout.offset[i] >= 0) addresses[i] = section_address(i);
+        debugger = register_with_debugger(bytes, addresses, symbol, name);
+    }
 
     guard.release();
     ++g_live;
     LoadedCode out;
     out.entry = reinterpret_cast<void*>(entry);
     out.mapped_bytes = map.size;
-    out.code = std::shared_ptr<void>(map.base, [size = map.size](void* base) {
+    out.code = std::shared_ptr<void>(map.base, [size = map.size, debugger = std::move(debugger)](void* base) mutable {
+        debugger.reset();  // the debugger forgets the code before it goes
         ::munmap(base, size);
         --g_live;
     });

@@ -21,7 +21,8 @@ struct LoadedCode {
 // points and memcpy/memset/memmove it may call), applies its relocations and returns `symbol`'s
 // address. Every header, index, offset and relocation is checked before it is used: an object this
 // loader cannot link throws smash::Error naming `name` and the cause. Thread-safe.
-// SMASH_PERF_MAP=1 appends each function to /tmp/perf-<pid>.map as "<name>:<function>" for perf.
+// SMASH_PERF_MAP=1 appends each function to /tmp/perf-<pid>.map for perf: `symbol` as `name`, the
+// others as "<name>:<function>". SMASH_DEBUG_JIT=1 registers the code with GDB (debugger.hpp).
 LoadedCode load_object(std::string_view object, const std::string& name, const std::string& symbol);
 
 // Mappings made and not yet freed (tests of the bounded process cache).
