@@ -49,6 +49,18 @@ target_link_libraries(smash-render PRIVATE smash_scenes)
 # What a user runs: installed to bin/, finding the shared libraries in lib/.
 install(TARGETS smash-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_target_properties(smash-render PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# A host that schedules with oneTBB: smash's tiles as tasks of its arena (ContextOptions::executor),
+# frames bit-identical to smash's own threads. Built where Debian's libtbb-dev is installed.
+find_package(TBB QUIET)
+if(TBB_FOUND)
+  add_executable(smash-tbb-render tbb_render.cpp)
+  target_link_libraries(smash-tbb-render PRIVATE smash_scenes TBB::tbb)
+  if(SMASH_BUILD_TESTS)
+    add_test(NAME Examples.TbbRender COMMAND smash-tbb-render marble 320 180 3)
+  endif()
+else()
+  message(STATUS "oneTBB not found (libtbb-dev): smash-tbb-render is not built")
+endif()
 if(SMASH_BUILD_TESTS)
   add_test(NAME Examples.SmashRender
            COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/smash-render-test' && \

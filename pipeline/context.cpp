@@ -26,6 +26,14 @@ int resolve_threads(int threads) {
     return std::min(threads, 256);
 }
 
+int executor_threads(const Executor& e) {
+    const int n = e.concurrency();
+    if (n < 1 || n > 1024)
+        throw Error("ContextOptions::executor: concurrency() is " + std::to_string(n) +
+                    "; an executor runs 1 to 1024 calls at once");
+    return n;
+}
+
 std::string widths_this_cpu_runs() {
     std::string list;
     for (int w : {4, 8, 16})
@@ -58,7 +66,7 @@ int resolve_simd_width(int option) {
 }
 
 ContextOptions resolved(ContextOptions o) {
-    o.threads = resolve_threads(o.threads);
+    o.threads = o.executor ? executor_threads(*o.executor) : resolve_threads(o.threads);
     o.simd_width = resolve_simd_width(o.simd_width);
     if (env_switch("SMASH_CHECKED", false)) o.checked = true;
     if (o.vertex_units < 1 || o.vertex_units > 254)
@@ -88,7 +96,8 @@ void VertexStore::prepare(size_t n, int nwords, int nattrs) {
 }
 
 ContextImpl::ContextImpl(const ContextOptions& o)
-    : options(resolved(o)), fb(options.width, options.height, options.tile_size), pool(options.threads) {
+    : options(resolved(o)), fb(options.width, options.height, options.tile_size),
+      pool(options.executor ? ThreadPool(options.executor, options.threads) : ThreadPool(options.threads)) {
     const int T = options.threads;
     for (int d = 0; d <= options.vertex_units; ++d) {
         const bool vertex = d < options.vertex_units;

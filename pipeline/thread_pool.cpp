@@ -1,11 +1,41 @@
 #include "thread_pool.hpp"
 
 #include <chrono>
+#include <string>
+
+#include "smash/error.hpp"
 
 namespace smash::pipeline::detail {
 
 ThreadPool::ThreadPool(int threads) {
     for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
+}
+
+ThreadPool::ThreadPool(std::shared_ptr<Executor> executor, int threads)
+    : executor_(std::move(executor)), executor_threads_(threads) {}
+
+// The executor runs the items; the first exception is kept (the rest of the items are skipped,
+// as on smash's own threads) and rethrown here, and a thread index outside the executor's
+// concurrency is refused before it could touch another thread's state.
+void ThreadPool::run_on_executor(size_t n, const std::function<void(size_t, int)>& fn) {
+    std::mutex mutex;
+    std::exception_ptr error;
+    std::atomic<bool> failed{false};
+    const int threads = executor_threads_;
+    executor_->parallel_for(n, [&](size_t item, int thread) {
+        if (failed.load(std::memory_order_relaxed)) return;
+        try {
+            if (thread < 0 || thread >= threads)
+                throw Error("ContextOptions::executor: parallel_for passed thread " + std::to_string(thread) +
+                            ", outside its concurrency() of " + std::to_string(threads));
+            fn(item, thread);
+        } catch (...) {
+            std::lock_guard lock(mutex);
+            if (!error) error = std::current_exception();
+            failed = true;
+        }
+    });
+    if (error) std::rethrow_exception(error);
 }
 
 ThreadPool::~ThreadPool() {
@@ -69,6 +99,7 @@ void ThreadPool::work(int thread) {
 
 void ThreadPool::run(size_t n, const std::function<void(size_t, int)>& fn) {
     if (n == 0) return;
+    if (executor_) return run_on_executor(n, fn);
     if (workers_.empty() || n == 1) {
         for (size_t i = 0; i < n; ++i) fn(i, 0);
         return;

@@ -1,4 +1,5 @@
-// A fixed pool of std::threads that runs parallel loops; the calling thread takes part.
+// A fixed pool of std::threads that runs parallel loops; the calling thread takes part. Or, given
+// the host's Executor, the loops run on it and the pool has no threads.
 #pragma once
 
 #include <atomic>
@@ -6,20 +7,24 @@
 #include <cstddef>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include "smash/pipeline/executor.hpp"
 
 namespace smash::pipeline::detail {
 
 class ThreadPool {
 public:
     explicit ThreadPool(int threads);  // threads - 1 workers
+    ThreadPool(std::shared_ptr<Executor> executor, int threads);  // threads: its concurrency(), checked
     ~ThreadPool();
     ThreadPool(const ThreadPool&) = delete;
     ThreadPool& operator=(const ThreadPool&) = delete;
 
-    int size() const { return int(workers_.size()) + 1; }
+    int size() const { return executor_ ? executor_threads_ : int(workers_.size()) + 1; }
     // Calls fn(item, thread) for every item in [0, n), items taken in increasing order by
     // whichever thread is free (thread 0 is the caller). Returns when all are done; rethrows the
     // first exception (the remaining items are skipped).
@@ -33,6 +38,10 @@ private:
     void work(int thread);
     void drain(int thread);
 
+    void run_on_executor(size_t n, const std::function<void(size_t, int)>& fn);
+
+    std::shared_ptr<Executor> executor_;
+    int executor_threads_ = 0;
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_, done_;

@@ -10,6 +10,7 @@
 
 #include "smash/frontend/shader.hpp"
 #include "smash/pipeline/blend.hpp"
+#include "smash/pipeline/executor.hpp"
 #include "smash/pipeline/exr.hpp"
 #include "smash/pipeline/framebuffer.hpp"
 #include "smash/pipeline/stats.hpp"
@@ -24,6 +25,9 @@ enum class CullMode : uint8_t { None, Back, Front, FrontAndBack };
 struct ContextOptions {
     int width = 640, height = 480;
     int threads = 1;        // 0: one per hardware thread
+    // The host's scheduler instead of smash's own threads (executor.hpp): with one, the context
+    // starts no thread, `threads` is ignored and threads() is the executor's concurrency().
+    std::shared_ptr<Executor> executor;
     bool checked = false;   // the paper's test mode; SMASH_CHECKED=1 in the environment turns it on too
     int vertex_units = 1;   // shading units before the rasterizer (depths 0 .. vertex_units-1);
                             // the fragment unit has depth vertex_units
