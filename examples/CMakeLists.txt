@@ -105,5 +105,14 @@ if(SMASH_BUILD_TESTS)
   smash_render_expect(SeesNothing 0 "warning: 2 of 2 frame(s) empty" --eye 0,0,3 --target 0,0,10 --frames 2)
   smash_render_expect(SeesNothingSaysWhy 0 "frame 1 is empty: the camera (eye 0,0,3, target 0,0,10" --eye 0,0,3
                       --target 0,0,10 --frames 2)
-  smash_render_expect(SummaryCountsLoopLimits 0 "0 lanes stopped at a loop limit ->")
+  smash_render_expect(SummaryCountsLoopLimits 0 "0 lanes stopped at a loop limit" --stats)
+  smash_render_expect(NearAfterFar 2 "near plane (5) is not before its far plane (1)" --near 5 --far 1)
+  smash_render_expect(NearClipsEverything 0 "check --eye, --target, --fov, --near and --far" --near 3.8)
+  smash_render_expect(BadTonemap 2 "is not a curve (none, reinhard or aces)" --tonemap filmic)
+  smash_render_expect(BadExposure 2 "--exposure: 0 is not a positive" --exposure 0)
+  # --quiet: the last line alone (what smash-farm reads), on a two-frame sequence.
+  add_test(NAME Examples.SmashRenderQuiet
+           COMMAND sh -c "out=$($<TARGET_FILE:smash-render> phong --width 64 --height 48 --frames 2 -q \
+                            -o '${CMAKE_CURRENT_BINARY_DIR}/smash-render-quiet/' 2>&1) && echo \"$out\" && \
+                          test \"$(echo \"$out\" | wc -l)\" -eq 1 && echo \"$out\" | grep -q '^smash-render: frames 0-1 of 0-1: 2 rendered'")
 endif()

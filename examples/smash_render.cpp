@@ -77,7 +77,10 @@ struct Options {
     std::string save_shaders, load_shaders;
     std::string shader;  // asset files: --shader NAME, --camera N
     int camera = -1;
-    bool preview = false, list = false, help = false, stats = false, version = false;
+    bool preview = false, list = false, help = false, stats = false, version = false, quiet = false;
+    float exposure = 1;
+    pipeline::Tonemap tonemap = pipeline::Tonemap::Reinhard;
+    std::optional<float> near_plane, far_plane;
 };
 
 void print_help(FILE* f) {
@@ -114,14 +117,21 @@ void print_help(FILE* f) {
                  "  --eye X,Y,Z         camera position in world space (default: the scene's)\n"
                  "  --target X,Y,Z      point the camera looks at (default: the scene's)\n"
                  "  --fov DEGREES       vertical field of view, in (0, 180) (default: the scene's)\n"
-                 "  --out DIR|FILE.exr  a path ending in .exr (any case) is a file: frames numbered FILE_0000.exr\n"
+                 "  --near N, --far F   the camera's near and far planes, 0 < N < F (default: the scene's);\n"
+                 "                      what lies outside them is not drawn\n"
+                 "  -o, --out DIR|FILE.exr  a path ending in .exr (any case) is a file: frames numbered FILE_0000.exr\n"
                  "                      ... when N > 1 or with --frame-range or --task, or where the name holds\n"
                  "                      a pattern: %%04d (printf's %%d, %%0Nd) or #### (one digit per #), as in\n"
                  "                      shot.####.exr; a path ending in another image type (.png, .tif, ...) is an\n"
                  "                      error; anything else is a directory, created if missing, that gets\n"
                  "                      DIR/SCENE_0000.exr ... (default: out/SCENE.exr for one frame, out/ for more)\n"
                  "  --preview           also write a tone-mapped PNG preview beside each EXR\n"
-                 "  --stats             print the kernel caches' counters at the end (compiled, loaded, reused)\n"
+                 "  --exposure E        the previews' exposure: colour times E (E > 0, default 1)\n"
+                 "  --tonemap none|reinhard|aces  the previews' curve after the exposure (default reinhard;\n"
+                 "                      none clamps to 1, aces is Narkowicz's fit of the ACES filmic curve)\n"
+                 "  --stats             per frame, what was drawn and skipped (triangles, fragments, tiles);\n"
+                 "                      at the end, the kernel caches' counters (compiled, loaded, reused)\n"
+                 "  -q, --quiet         print only warnings, errors and the last line\n"
                  "  --save-shaders DIR  write the scene's shaders as shader files DIR/SCENE.K.smsh\n"
                  "  --load-shaders DIR  draw with the shaders read from those files instead of the scene's own\n"
                  "  --shader NAME       FILE only: draw every material with one shader (pbr, phong, marble, wood)\n"
@@ -326,11 +336,33 @@ Options parse(int argc, char** argv) {
         auto no_value = [&] {
             if (has_value) throw UsageError(arg + " takes no value");
         };
+        if (arg == "-o") arg = "--out";
+        if (arg == "-q") arg = "--quiet";
         if (arg == "--help" || arg == "-h") no_value(), o.help = true;
         else if (arg == "--version") no_value(), o.version = true;
         else if (arg == "--list") no_value(), o.list = true;
         else if (arg == "--preview") no_value(), o.preview = true;
         else if (arg == "--stats") no_value(), o.stats = true;
+        else if (arg == "--quiet") no_value(), o.quiet = true;
+        else if (arg == "--exposure") {
+            const std::string v = need();
+            const double e = parse_double(arg, v);
+            if (!(e > 0) || !std::isfinite(float(e)) || !(float(e) > 0))
+                throw UsageError("--exposure: " + v + " is not a positive single-precision number");
+            o.exposure = float(e);
+        } else if (arg == "--tonemap") {
+            const std::string t = need();
+            if (t == "none") o.tonemap = pipeline::Tonemap::None;
+            else if (t == "reinhard") o.tonemap = pipeline::Tonemap::Reinhard;
+            else if (t == "aces") o.tonemap = pipeline::Tonemap::Aces;
+            else throw UsageError("--tonemap: '" + t + "' is not a curve (none, reinhard or aces)");
+        } else if (arg == "--near" || arg == "--far") {
+            const std::string v = need();
+            const double d = parse_double(arg, v);
+            if (!(d > 0) || !(float(d) > 0) || !std::isfinite(float(d)))
+                throw UsageError(arg + ": " + v + " is not a positive distance in single precision");
+            (arg == "--near" ? o.near_plane : o.far_plane) = float(d);
+        }
         else if (arg == "--save-shaders") o.save_shaders = need();
         else if (arg == "--load-shaders") o.load_shaders = need();
         else if (arg == "--shader") o.shader = need();
@@ -416,11 +448,13 @@ std::unique_ptr<examples::Scene> make_scene(const Options& o) {
     } catch (const Error& e) {
         throw UsageError(e.what());
     }
-    std::printf("smash-render: loaded %s in %.1f ms: %zu mesh(es), %zu triangles, %zu vertices, %zu material(s), "
+    if (!o.quiet)
+        std::printf("smash-render: loaded %s in %.1f ms: %zu mesh(es), %zu triangles, %zu vertices, %zu material(s), "
                 "%zu texture(s), %zu camera(s), %zu light(s)\n",
                 o.scene.c_str(), a.load_ms, a.meshes.size(), a.triangles(), a.vertices(), a.materials.size(),
                 a.textures.size(), a.cameras.size(), a.lights.size());
-    for (const std::string& note : a.notes) std::printf("smash-render: note: %s\n", note.c_str());
+    for (const std::string& note : a.notes)
+        if (!o.quiet) std::printf("smash-render: note: %s\n", note.c_str());
     try {
         return std::make_unique<examples::AssetScene>(std::move(a), o.tier, o.shader, o.camera);
     } catch (const Error& e) {
@@ -529,7 +563,8 @@ std::map<std::string, std::string> frame_attributes(const Options& o, const exam
     std::string key = "scene=" + o.scene + " frame=" + std::to_string(k) + " size=" + std::to_string(o.width) + "x" +
                       std::to_string(o.height) + " tier=" + (o.tier == ir::Tier::Fast ? "fast" : "accurate") +
                       " t=" + time + " eye=" + format_vec3(c.eye) + " target=" + format_vec3(c.target) +
-                      " up=" + format_vec3(c.up) + " fov=" + format_number(c.fov_y_degrees) + " depth=camera";
+                      " up=" + format_vec3(c.up) + " fov=" + format_number(c.fov_y_degrees) + " near=" + format_number(c.near_plane) +
+                      " far=" + format_number(c.far_plane) + " depth=camera";
     if (!o.shader.empty()) key += " shader=" + o.shader;
     if (o.camera >= 0) key += " camera=" + std::to_string(o.camera);
     return {{"smashRender", key}, {"smashVersion", version()}};
@@ -629,12 +664,16 @@ void exchange_shaders(examples::Scene& scene, const Options& o) {
             }
         }
     }
-    if (!o.save_shaders.empty()) std::printf("smash-render: %d shader file(s) in %s\n", k, o.save_shaders.c_str());
+    if (!o.save_shaders.empty() && !o.quiet)
+        std::printf("smash-render: %d shader file(s) in %s\n", k, o.save_shaders.c_str());
 }
 
 // A camera lookAt cannot orient: the view matrix would be NaN, and the shaders' inverse(modelview)
-// singular, which says nothing about the command line.
+// singular, which says nothing about the command line. Planes out of order clip everything.
 void check_camera(const examples::Camera& c) {
+    if (!(c.near_plane < c.far_plane))
+        throw UsageError("the camera's near plane (" + format_number(c.near_plane) + ") is not before its far plane (" +
+                         format_number(c.far_plane) + "); give --near N --far F with 0 < N < F");
     const glm::vec3 f = c.target - c.eye;
     if (glm::length(f) == 0)
         throw UsageError("the camera's eye and target are the same point (" + format_vec3(c.eye) +
@@ -680,6 +719,8 @@ int run(const Options& o) {
     if (o.eye) view.camera.eye = *o.eye;
     if (o.target) view.camera.target = *o.target;
     if (o.fov) view.camera.fov_y_degrees = *o.fov;
+    if (o.near_plane) view.camera.near_plane = *o.near_plane;
+    if (o.far_plane) view.camera.far_plane = *o.far_plane;
     check_camera(view.camera);
     exchange_shaders(*scene, o);
     scene->bind(ctx);
@@ -688,9 +729,10 @@ int run(const Options& o) {
     std::string share;
     if (o.task) share = ", task " + std::to_string(o.task->index) + "/" + std::to_string(o.task->count) +
                         (o.task->source == "--task" ? "" : " (" + o.task->source + ")");
-    std::printf("smash-render: scene %s, %dx%d, %zu of %d frame(s) (%s)%s, %d thread(s), tier %s\n", o.scene.c_str(),
-                o.width, o.height, frames.size(), o.frames, format_frames(frames).c_str(), share.c_str(), ctx.threads(),
-                o.tier == ir::Tier::Fast ? "fast" : "accurate");
+    if (!o.quiet)
+        std::printf("smash-render: scene %s, %dx%d, %zu of %d frame(s) (%s)%s, %d thread(s), tier %s\n",
+                    o.scene.c_str(), o.width, o.height, frames.size(), o.frames, format_frames(frames).c_str(),
+                    share.c_str(), ctx.threads(), o.tier == ir::Tier::Fast ? "fast" : "accurate");
     std::fflush(stdout);
 
     // --resume: the frames already there, whole and from these options, are kept.
@@ -703,20 +745,21 @@ int run(const Options& o) {
             o.resume ? resume_problem(o, path, frame_attributes(o, view.camera, k, t)) : "missing";
         if (problem.empty()) {
             ++kept;
-            std::printf("frame %d: kept (resume): %s\n", k, path.c_str());
+            if (!o.quiet) std::printf("frame %d: kept (resume): %s\n", k, path.c_str());
         } else {
-            if (problem != "missing") std::printf("frame %d: rendering again (resume): %s\n", k, problem.c_str());
+            if (problem != "missing" && !o.quiet)
+                std::printf("frame %d: rendering again (resume): %s\n", k, problem.c_str());
             todo.push_back(k);
         }
     }
-    if (o.resume) {
+    if (o.resume && !o.quiet) {
         std::printf("smash-render: resume: %d of %zu frame(s) kept, %zu to render\n", kept, frames.size(), todo.size());
         std::fflush(stdout);
     }
 
     const pipeline::ExrOptions header = exr_header(o);
     const auto start = clock_type::now();
-    double render_s = 0;
+    double render_s = 0, first_s = 0;
     int done = 0, empty = 0;
     uint64_t loop_limited = 0;
     for (int k : todo) {
@@ -744,7 +787,7 @@ int run(const Options& o) {
         std::string preview;
         if (o.preview) {
             preview = path.substr(0, path.size() - 4) + ".png";
-            pipeline::write_png_preview(preview, ctx.framebuffer());
+            pipeline::write_png_preview(preview, ctx.framebuffer(), o.exposure, o.tonemap);
         }
         ++done;
 
@@ -757,7 +800,7 @@ int run(const Options& o) {
             std::fprintf(stderr,
                          "smash-render: warning: frame %d is empty: the camera (eye %s, target %s, fov %s) sees "
                          "none of the %llu triangles (%llu off-screen, %llu culled, %llu zero-area, %llu covering no "
-                         "pixel centre); check --eye, --target and --fov\n",
+                         "pixel centre); check --eye, --target, --fov, --near and --far\n",
                          k, format_vec3(view.camera.eye).c_str(), format_vec3(view.camera.target).c_str(),
                          format_number(view.camera.fov_y_degrees).c_str(), (unsigned long long)s.triangles_in,
                          (unsigned long long)s.triangles_offscreen, (unsigned long long)s.triangles_culled,
@@ -772,37 +815,47 @@ int run(const Options& o) {
                          k, (unsigned long long)s.lanes_loop_limited);
         }
         loop_limited += s.lanes_loop_limited;
-        char line[1024];
-        std::snprintf(line, sizeof line,
-                      "frame %d t=%.4g: %.2f ms, triangles %llu (binned %llu, off-screen %llu, culled %llu, "
+        if (done == 1) first_s = seconds_since(start);
+        if (o.quiet) continue;
+        char head[96];
+        std::snprintf(head, sizeof head, "frame %d t=%.4g: %.2f ms -> ", k, t, ms);
+        std::string line = head + path + (preview.empty() ? "" : " + " + preview);
+        if (o.stats) {
+            char detail[1024];
+            std::snprintf(detail, sizeof detail,
+                      "\n  triangles %llu (binned %llu, off-screen %llu, culled %llu, "
                       "zero-area %llu, no samples %llu), "
                       "fragments shaded %llu of %llu covered; skipped: %llu hidden triangle tiles, early-z %llu "
                       "fragments, overdrawn %llu, %llu empty tiles, "
                       "%llu tile clears, %llu vertex words, %llu interpolations; "
-                      "%llu lanes stopped at a loop limit -> %s%s%s",
-                      k, t, ms, (unsigned long long)s.triangles_in, (unsigned long long)s.triangles_binned,
+                      "%llu lanes stopped at a loop limit",
+                      (unsigned long long)s.triangles_in, (unsigned long long)s.triangles_binned,
                       (unsigned long long)s.triangles_offscreen, (unsigned long long)s.triangles_culled,
                       (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples,
                       (unsigned long long)s.fragments_shaded, (unsigned long long)s.fragments_covered,
                       (unsigned long long)s.triangles_hidden, (unsigned long long)s.fragments_early_z_rejected,
                       (unsigned long long)s.fragments_overdrawn, (unsigned long long)s.tiles_empty,
                       (unsigned long long)s.tile_clears_skipped, skipped_vs, skipped_interp,
-                      (unsigned long long)s.lanes_loop_limited, path.c_str(),
-                      preview.empty() ? "" : " + ", preview.c_str());
-        const double elapsed = seconds_since(start), fps = done / elapsed;
-        const double eta = double(todo.size() - size_t(done)) / fps;
+                      (unsigned long long)s.lanes_loop_limited);
+            line += detail;
+        }
+        // The rate and ETA leave out the first frame, which also compiled the kernels.
+        const double after_first = seconds_since(start) - first_s;
+        const double fps = done > 1 && after_first > 0 ? (done - 1) / after_first : 0;
+        const double eta = fps > 0 ? double(todo.size() - size_t(done)) / fps : -1;
         if (tty) {
-            std::printf("\r\033[K%s\n", line);
+            std::printf("\r\033[K%s\n", line.c_str());
             draw_bar(done, int(todo.size()), fps, eta);
         } else {
-            std::printf("%s\n", line);
+            std::printf("%s\n", line.c_str());
             std::fflush(stdout);
         }
     }
-    if (tty) std::printf("\n");
+    if (tty && !o.quiet) std::printf("\n");
     const double total = seconds_since(start);
-    std::printf("%d of %zu frame(s) in %.2f s (%.2f ms/frame rendering, %.2f frames/s overall)\n", done, todo.size(),
-                total, done ? render_s * 1e3 / done : 0.0, done && total > 0 ? done / total : 0.0);
+    if (!o.quiet)
+        std::printf("%d of %zu frame(s) in %.2f s (%.2f ms/frame rendering, %.2f frames/s overall)\n", done,
+                    todo.size(), total, done ? render_s * 1e3 / done : 0.0, done && total > 0 ? done / total : 0.0);
     if (empty > 0 || loop_limited > 0) {
         std::fflush(stdout);
         std::fprintf(stderr, "smash-render: warning: %d of %d frame(s) empty, %llu lanes stopped at a loop limit\n",
@@ -826,9 +879,9 @@ int main(int argc, char** argv) {
     } catch (const UsageError& e) {
         std::fprintf(stderr, "smash-render: %s\nusage: smash-render SCENE [--width W] [--height H] [--frames N] "
                              "[--t0 T] [--dt D] [--threads K] [--tier accurate|fast] [--eye X,Y,Z] [--target X,Y,Z] "
-                             "[--fov DEG] [--out DIR|FILE.exr] [--frame-range A:B] [--task I/M] [--resume] "
-                             "[--cache DIR] "
-                             "[--preview] [--list] [--help] [--version]\n",
+                             "[--fov DEG] [--near N] [--far F] [-o|--out DIR|FILE.exr] [--frame-start S] "
+                             "[--frame-range A:B] [--task I/M] [--resume] [--cache DIR] [--preview] [--exposure E] "
+                             "[--tonemap none|reinhard|aces] [--stats] [-q|--quiet] [--list] [--help] [--version]\n",
                      e.what());
         return 2;
     }

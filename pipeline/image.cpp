@@ -189,12 +189,17 @@ Image read_image(const std::string& path, ImageEncoding encoding) {
     throw Error("read_image('" + path + "'): unknown image type; smash reads .png and .exr files");
 }
 
-void write_png_preview(const std::string& path, const Framebuffer& fb, float exposure, bool reinhard) {
+void write_png_preview(const std::string& path, const Framebuffer& fb, float exposure, Tonemap tonemap) {
     const int w = fb.width(), h = fb.height();
     std::vector<uint8_t> bytes(static_cast<size_t>(w) * h * 4);
     auto encode = [&](float c) {
         float x = std::isfinite(c) ? std::max(c * exposure, 0.0f) : 0.0f;
-        x = reinhard ? x / (1.0f + x) : std::min(x, 1.0f);
+        switch (tonemap) {
+        case Tonemap::None: x = std::min(x, 1.0f); break;
+        case Tonemap::Reinhard: x = x / (1.0f + x); break;
+        case Tonemap::Aces: x = std::min(x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f), 1.0f); break;
+        }
+        if (std::isnan(x)) x = 1.0f;  // c * exposure overflowed to +inf: every curve's limit is 1
         const float s = x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
         return static_cast<uint8_t>(std::lround(std::clamp(s, 0.0f, 1.0f) * 255.0f));
     };

@@ -40,7 +40,7 @@ fs::path quad_file(const fs::path& dir) {
 TEST(SmashRenderAsset, RendersAGltfFile) {
     const fs::path d = scratch("cli-render");
     const fs::path f = quad_file(d);
-    const CliRun r = run(f.string() + " --width 64 --height 48 --frames 2 --preview --out " + (d / "out").string());
+    const CliRun r = run(f.string() + " --width 64 --height 48 --frames 2 --preview --stats --out " + (d / "out").string());
     ASSERT_EQ(r.rc, 0) << r.out;
     EXPECT_NE(r.out.find("1 mesh(es), 2 triangles, 4 vertices, 1 material(s), 0 texture(s), 1 camera(s), 0 light(s)"),
               std::string::npos)
@@ -115,7 +115,7 @@ TEST(SmashRenderAsset, MillionTriangleGlbLoadsAndRenders) {
     const std::string glb = (d / "grid.glb").string();
     ASSERT_EQ(std::system((std::string(SMASH_ASSET_GENERATE) + " " + glb + " > /dev/null").c_str()), 0);
     for (const char* camera : {"", " --camera 0"}) {
-        const CliRun r = run(glb + camera + " --width 320 --height 240 --out " + (d / "grid.exr").string());
+        const CliRun r = run(glb + camera + " --width 320 --height 240 --stats --out " + (d / "grid.exr").string());
         ASSERT_EQ(r.rc, 0) << r.out;
         EXPECT_NE(r.out.find("50 mesh(es), 1003522 triangles, 501862 vertices, 50 material(s), 0 texture(s), 1 camera(s), 2 light(s)"),
                   std::string::npos)

@@ -215,7 +215,7 @@ TEST_F(Srgb, PreviewsAreEncodedToSrgb) {
     for (int x = 0; x < 3; ++x)
         for (int c = 0; c < 3; ++c) fb.color(x, 0)[c] = linear[x];
     const std::string path = (dir / "preview.png").string();
-    write_png_preview(path, fb, 1.0f, false);
+    write_png_preview(path, fb, 1.0f, Tonemap::None);
     const Image stored = read_image(path, ImageEncoding::Linear);
     const float bytes[3] = {188, 128, 10};
     for (int x = 0; x < 3; ++x) EXPECT_EQ(stored.rgba[4 * x], bytes[x] / 255.0f) << x;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -51,11 +52,19 @@ inline constexpr size_t max_image_pixels = size_t(1) << 26;
 // hold, before allocating it.
 Image read_image(const std::string& path, ImageEncoding encoding = ImageEncoding::FromFile);
 
-// A tone-mapped 8-bit sRGB PNG of the framebuffer's colour: c * exposure, then x / (1 + x) per
-// channel when `reinhard` (else clamped to [0, 1]), alpha kept. Encoded in memory, then written
+// How a preview maps linear colour x (after the exposure) to [0, 1] before the sRGB encoding.
+enum class Tonemap : uint8_t {
+    None,      // clamped to [0, 1]
+    Reinhard,  // x / (1 + x)
+    Aces,      // Narkowicz's fit of the ACES filmic curve, x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), clamped
+};
+
+// A tone-mapped 8-bit sRGB PNG of the framebuffer's colour: c * exposure, then `tonemap` per
+// channel, alpha kept; non-finite and negative values read 0. Encoded in memory, then written
 // with write_file_atomically (the previous file stays whole on any failure), top row first as
 // viewers expect. Throws smash::Error.
-void write_png_preview(const std::string& path, const Framebuffer& fb, float exposure = 1.0f, bool reinhard = true);
+void write_png_preview(const std::string& path, const Framebuffer& fb, float exposure = 1.0f,
+                       Tonemap tonemap = Tonemap::Reinhard);
 
 // Refuses (smash::Error) a decoded colour image for a texture stored as 8-bit linear texels.
 void check_texture_storage(const std::string& path, const Image& img, const smash::detail::TextureBase& texture);
