@@ -106,6 +106,14 @@ if(SMASH_BUILD_TESTS)
   smash_render_expect(SeesNothingSaysWhy 0 "frame 1 is empty: the camera (eye 0,0,3, target 0,0,10" --eye 0,0,3
                       --target 0,0,10 --frames 2)
   smash_render_expect(SummaryCountsLoopLimits 0 "0 lanes stopped at a loop limit" --stats)
+  # Checked mode (the paper's test mode) over every scene's draws: the showcase's five shaders
+  # leave each other's vertex arrays set, which GL allows.
+  add_test(NAME Examples.SmashRenderCheckedShowcase
+           COMMAND ${CMAKE_COMMAND} -E env SMASH_CHECKED=1 $<TARGET_FILE:smash-render> showcase --width 96 --height 64
+                   -q -o ${CMAKE_CURRENT_BINARY_DIR}/smash-render-checked.exr)
+  add_test(NAME Examples.RenderSphereHelp COMMAND sh -c "cd '${CMAKE_CURRENT_BINARY_DIR}' && rm -f ./--help && \
+           $<TARGET_FILE:smash-render-sphere> --help | grep -q usage && test ! -e ./--help && \
+           ! $<TARGET_FILE:smash-render-sphere> x.exr abc 10 2>/dev/null")
   smash_render_expect(NearAfterFar 2 "near plane (5) is not before its far plane (1)" --near 5 --far 1)
   smash_render_expect(NearClipsEverything 0 "check --eye, --target, --fov, --near and --far" --near 3.8)
   smash_render_expect(BadTonemap 2 "is not a curve (none, reinhard or aces)" --tonemap filmic)

@@ -1,7 +1,7 @@
 // smash-render-sphere [out.exr] [width height] [threads]: the docs/peer-scene.md sphere with the paper's
 // Phong vertex shader and an untextured Phong fragment shader, rendered by the packet pipeline
 // to an OpenEXR file (default out/sphere.exr, 1920x1080, all hardware threads).
-// smash-render-sphere --version prints the version.
+// smash-render-sphere --version prints the version, --help the usage; a bad number is exit 2.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -14,13 +14,39 @@
 
 int main(int argc, char** argv) {
     using namespace smash;
+    const char* usage = "usage: smash-render-sphere [OUT.exr [WIDTH HEIGHT [THREADS]]] | --help | --version\n";
     if (argc == 2 && std::string(argv[1]) == "--version") {
         std::printf("smash-render-sphere %s\n", version());
         return 0;
     }
+    if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+        std::printf("%sRenders the peer scene's sphere (docs/peer-scene.md) through the packet pipeline: a warm-up frame,\n"
+                    "then 5 timed ones; writes the last to OUT.exr (default out/sphere.exr, 1920x1080, all\n"
+                    "hardware threads) with a PNG preview beside it.\n", usage);
+        return 0;
+    }
+    // Whole numbers or nothing: atoi would take "abc" for 0.
+    auto number = [&](int i, int lo, int hi, int fallback) {
+        if (argc <= i) return fallback;
+        char* end = nullptr;
+        const long v = std::strtol(argv[i], &end, 10);
+        if (!*argv[i] || *end || v < lo || v > hi) {
+            std::fprintf(stderr, "smash-render-sphere: '%s' is not a whole number in [%d, %d]\n%s", argv[i], lo, hi, usage);
+            std::exit(2);
+        }
+        return int(v);
+    };
     const std::string path = argc > 1 ? argv[1] : "out/sphere.exr";
-    const int width = argc > 3 ? std::atoi(argv[2]) : 1920, height = argc > 3 ? std::atoi(argv[3]) : 1080;
-    const int threads = argc > 4 ? std::atoi(argv[4]) : 0;
+    if (argc > 1 && (path.empty() || path[0] == '-')) {
+        std::fprintf(stderr, "smash-render-sphere: '%s' is not an output file or option\n%s", path.c_str(), usage);
+        return 2;
+    }
+    if (argc > 5 || argc == 3) {
+        std::fprintf(stderr, "smash-render-sphere: give WIDTH and HEIGHT together, THREADS last\n%s", usage);
+        return 2;
+    }
+    const int width = number(2, 1, 16384, 1920), height = number(3, 1, 16384, 1080);
+    const int threads = number(4, 0, 1024, 0);
     try {
         if (argc <= 1) std::filesystem::create_directories("out");
         pipeline::ContextOptions options;

@@ -56,7 +56,7 @@ void check_arrays(const ir::Program& vs, const std::vector<int>& sizes) {
         if (sizes[i])
             throw Error("checked mode: shader '" + vs.name + "' declares " + std::to_string(vs.inputs.size()) +
                         " input(s) but smParamPointer set array " + std::to_string(i) +
-                        "; set one array per SmInput* declaration, in order");
+                        " for this draw; set one array per SmInput* declaration, in order");
 }
 
 }  // namespace smash::pipeline::detail

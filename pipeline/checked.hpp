@@ -20,7 +20,8 @@ void check_param(const ir::Program& vs, size_t vertex, int param, ir::Semantic k
                  const char* call);
 // The position call (smVertex*) after `params` parameter calls.
 void check_vertex(const ir::Program& vs, size_t vertex, int params, int width, const char* call);
-// Vertex arrays: `sizes[i]` floats per vertex for input i (0 where none is set).
+// Vertex arrays set since the last draw: `sizes[i]` floats per vertex for input i (0 where none
+// was set for this draw).
 void check_arrays(const ir::Program& vs, const std::vector<int>& sizes);
 
 }  // namespace smash::pipeline::detail

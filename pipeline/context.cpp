@@ -318,7 +318,8 @@ void Context::param_pointer(int index, int size, size_t stride_bytes, const floa
     if (index < 0 || index >= max_packet_words || size < 1 || size > 4 || stride_bytes % sizeof(float))
         throw Error("smParamPointer(" + std::to_string(index) + ", " + std::to_string(size) + ", " +
                     std::to_string(stride_bytes) + "): index must be 0..254, size 1..4, stride a multiple of 4 bytes");
-    if (int(c.arrays.size()) <= index) c.arrays.resize(index + 1);
+    if (int(c.arrays.size()) <= index) c.arrays.resize(index + 1), c.arrays_fresh.resize(index + 1);
+    c.arrays_fresh[index] = true;
     c.arrays[index] = {data, stride_bytes ? stride_bytes / sizeof(float) : size_t(size), data ? size : 0, false,
                        vertices};
 }
@@ -334,9 +335,10 @@ namespace {
 // fewest vertices (SIZE_MAX for a shader without inputs).
 std::vector<detail::Source> array_sources(detail::ContextImpl& c, const SmShader& vs, size_t first,
                                           size_t* shortest) {
-    std::vector<int> sizes;
-    for (auto& a : c.arrays) sizes.push_back(a.size);
-    if (c.options.checked) detail::check_arrays(vs.program(), sizes);
+    std::vector<int> fresh_sizes;
+    for (size_t i = 0; i < c.arrays.size(); ++i) fresh_sizes.push_back(c.arrays_fresh[i] ? c.arrays[i].size : 0);
+    c.arrays_fresh.assign(c.arrays_fresh.size(), false);
+    if (c.options.checked) detail::check_arrays(vs.program(), fresh_sizes);
     std::vector<detail::Source> src;
     *shortest = SIZE_MAX;
     for (size_t i = 0; i < vs.program().inputs.size(); ++i) {

@@ -285,6 +285,9 @@ struct ContextImpl {
     SmShader begin_shader;          // the vertex shader bound at begin()
 
     std::vector<Source> arrays;  // per vertex-shader input
+    // The arrays set since the last draw: checked mode refuses those beyond the shader's inputs,
+    // and ignores arrays an earlier draw left (GL draws with them enabled and unread).
+    std::vector<bool> arrays_fresh;
     size_t array_draws = 0;      // draw_arrays and draw_elements calls so far, to name one in errors
 
     // Per-draw data, kept across draws.

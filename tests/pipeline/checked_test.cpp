@@ -124,3 +124,24 @@ TEST_F(Checked, VertexArraysMustMatchTheInputs) {
     const std::string m2 = message([&] { u->draw_arrays(Primitive::Triangles, 0, 3); });
     EXPECT_NE(m2.find("Normal3f"), std::string::npos) << m2;
 }
+
+// An array an earlier draw set and this one's shader does not read is left alone, as GL leaves an
+// enabled array no shader reads: a scene drawing a 3-input shader, then a 2-input one, draws in
+// checked mode (the showcase did not). Set again for the 2-input draw, it is refused.
+TEST_F(Checked, ArraysAnEarlierDrawLeftAreNotThisDrawsMistake) {
+    auto c = make(true);
+    scene.frame(*c);  // phong0: arrays 0, 1 and 2
+    c->bind(test::pass_vertex_shader());  // TexCoord2f, Point4f
+    c->bind(test::uv_fragment_shader());
+    const float tri[3][6] = {{0, 0, -1, -1, 0, 1}, {1, 0, 1, -1, 0, 1}, {0, 1, -1, 1, 0, 1}};
+    auto two_arrays = [&] {
+        c->param_pointer(0, 2, sizeof tri[0], &tri[0][0], 3);
+        c->param_pointer(1, 4, sizeof tri[0], &tri[0][2], 3);
+    };
+    two_arrays();
+    EXPECT_EQ(message([&] { c->draw_arrays(Primitive::Triangles, 0, 3); }), "") << "array 2 is phong0's, left over";
+    two_arrays();
+    c->param_pointer(2, 2, sizeof tri[0], &tri[0][0], 3);
+    const std::string m = message([&] { c->draw_arrays(Primitive::Triangles, 0, 3); });
+    EXPECT_NE(m.find("set array 2 for this draw"), std::string::npos) << m;
+}
