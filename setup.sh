@@ -30,6 +30,7 @@ packages=(
   libgtest-dev libbenchmark-dev     # tests and benchmarks
   libtinygltf-dev                   # glTF 2.0 (.gltf, .glb) assets for smash-render (assets/)
   libtinyobjloader-dev              # OBJ + MTL assets for smash-render (assets/)
+  libcli11-dev                      # CLI11: the command lines of smash-render, smash-farm, smash-cache
   libtbb-dev                        # oneTBB: the example of a host scheduler running smash's tiles (ContextOptions::executor)
   slurm-wlm munge                   # smash-farm's scheduler; the farm tests start a one-node cluster
 )

@@ -44,8 +44,10 @@ add_library(smash_scenes STATIC ${scene_sources})
 target_include_directories(smash_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smash_scenes PUBLIC smash::smash smash_brdf_factor)
 target_link_libraries(smash_scenes PUBLIC smash_assets)  # scenes/asset.cpp: glTF and OBJ files
+find_package(CLI11 REQUIRED)  # Debian's libcli11-dev: the tools' command lines
 add_executable(smash-render smash_render.cpp)
-target_link_libraries(smash-render PRIVATE smash_scenes)
+target_link_libraries(smash-render PRIVATE smash_scenes CLI11::CLI11)
+target_include_directories(smash-render PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli_format.hpp
 # What a user runs: installed to bin/, finding the shared libraries in lib/.
 install(TARGETS smash-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_target_properties(smash-render PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

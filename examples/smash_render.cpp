@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <cctype>
 #include <filesystem>
@@ -23,10 +24,12 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <glm/glm.hpp>
 #include <smash/pipeline/pipeline.hpp>
 #include <smash/smash.hpp>
 
+#include "cli_format.hpp"
 #include "scenes/scene.hpp"
 #include "scenes/asset.hpp"
 
@@ -54,7 +57,7 @@ struct FrameRange {
 };
 
 // Task I of M (--task I/M, or a Slurm array's environment): every M-th frame of the range, from
-// its I-th (strided, not contiguous chunks; see print_help).
+// its I-th (strided, not contiguous chunks; see --help).
 struct Task {
     int index = 0, count = 1;
     std::string source;  // "--task" or the Slurm variables it came from
@@ -82,81 +85,6 @@ struct Options {
     pipeline::Tonemap tonemap = pipeline::Tonemap::Reinhard;
     std::optional<float> near_plane, far_plane;
 };
-
-void print_help(FILE* f) {
-    std::fprintf(f,
-                 "usage: smash-render SCENE|FILE.gltf|FILE.glb|FILE.obj [options]\n"
-                 "Renders an example scene or an asset file through smash's packet pipeline to OpenEXR (RGBA half + Z float).\n"
-                 "Animation time t rotates the model about the y axis by t radians; frame k is at t0 + k*dt.\n"
-                 "\n"
-                 "options:\n"
-                 "  --width W           image width in pixels (default 1920)\n"
-                 "  --height H          image height in pixels (default 1080)\n"
-                 "  --frames N          frames in the sequence, S .. S+N-1 (default 1, or B-S+1 with --frame-range)\n"
-                 "  --frame-start S     the number of the sequence's first frame, in file names and headers\n"
-                 "                      (default 0; e.g. 1001); frame f is at time t0 + (f-S)*dt\n"
-                 "  --frame-range A:B   render only frames A to B of the sequence (S <= A <= B), both included\n"
-                 "  --task I/M          render task I's share of M tasks (0 <= I < M): every M-th frame of the\n"
-                 "                      range starting at its I-th, i.e. frames A+I, A+I+M, A+I+2M, ... (strided,\n"
-                 "                      not contiguous chunks: frames that cost more come in runs, a camera move\n"
-                 "                      into detail, and striding spreads each run over all tasks, so tasks\n"
-                 "                      end together and the start of the whole sequence is done first).\n"
-                 "                      Under a Slurm job array (SLURM_ARRAY_TASK_ID set) and without --task, I\n"
-                 "                      and M come from SLURM_ARRAY_TASK_ID, _MIN, _MAX, _COUNT (and _STEP):\n"
-                 "                      I = (ID - MIN) / STEP, M = COUNT; --task 0/1 renders the whole range\n"
-                 "  --resume            keep each frame whose EXR exists, reads back whole and carries this\n"
-                 "                      scene, these options and this smash version in its header; render the rest\n"
-                 "  --cache DIR         keep compiled kernels in DIR (created if missing) for this run instead of\n"
-                 "                      SMASH_CACHE_DIR or ~/.cache/smash: on a farm, one directory every task\n"
-                 "                      shares (entries are per CPU model) lets later tasks load what the first\n"
-                 "                      compiled\n"
-                 "  --t0 T              animation time of the first frame, in radians of rotation (default 0)\n"
-                 "  --dt D              time step between frames (default 1/30)\n"
-                 "  --threads K         worker threads; 0 = one per hardware thread (default 0)\n"
-                 "  --tier accurate|fast  JIT math tier: accurate (default) or fast approximations\n"
-                 "  --eye X,Y,Z         camera position in world space (default: the scene's)\n"
-                 "  --target X,Y,Z      point the camera looks at (default: the scene's)\n"
-                 "  --fov DEGREES       vertical field of view, in (0, 180) (default: the scene's)\n"
-                 "  --near N, --far F   the camera's near and far planes, 0 < N < F (default: the scene's);\n"
-                 "                      what lies outside them is not drawn\n"
-                 "  -o, --out DIR|FILE.exr  a path ending in .exr (any case) is a file: frames numbered FILE_0000.exr\n"
-                 "                      ... when N > 1 or with --frame-range or --task, or where the name holds\n"
-                 "                      a pattern: %%04d (printf's %%d, %%0Nd) or #### (one digit per #), as in\n"
-                 "                      shot.####.exr; a path ending in another image type (.png, .tif, ...) is an\n"
-                 "                      error; anything else is a directory, created if missing, that gets\n"
-                 "                      DIR/SCENE_0000.exr ... (default: out/SCENE.exr for one frame, out/ for more)\n"
-                 "  --preview           also write a tone-mapped PNG preview beside each EXR\n"
-                 "  --exposure E        the previews' exposure: colour times E (E > 0, default 1)\n"
-                 "  --tonemap none|reinhard|aces  the previews' curve after the exposure (default reinhard;\n"
-                 "                      none clamps to 1, aces is Narkowicz's fit of the ACES filmic curve)\n"
-                 "  --stats             per frame, what was drawn and skipped (triangles, fragments, tiles);\n"
-                 "                      at the end, the kernel caches' counters (compiled, loaded, reused)\n"
-                 "  -q, --quiet         print only warnings, errors and the last line\n"
-                 "  --save-shaders DIR  write the scene's shaders as shader files DIR/SCENE.K.smsh\n"
-                 "  --load-shaders DIR  draw with the shaders read from those files instead of the scene's own\n"
-                 "  --shader NAME       FILE only: draw every material with one shader (pbr, phong, marble, wood)\n"
-                 "  --camera N          FILE only: look through the file's camera N (default: frame the\n"
-                 "                      bounding sphere)\n"
-                 "  --list              list the scenes and exit\n"
-                 "  --help              show this help and exit\n"
-                 "  --version           print the version (smash-render MAJOR.MINOR.PATCH) and exit\n"
-                 "\n"
-                 "Each EXR holds RGBA and Z, the distance from the camera along its view axis (+inf where nothing\n"
-                 "was drawn), with the standard attributes comments (scene, options, smash version), owner (the\n"
-                 "user), capDate (UTC: the run's start, or SOURCE_DATE_EPOCH when set, for byte-identical files\n"
-                 "from any run), framesPerSecond (1/dt), worldToCamera and worldToNDC.\n"
-                 "\n"
-                 "Options also accept --name=value. On a terminal a progress bar shows frames/s and ETA;\n"
-                 "otherwise one plain line per frame. Ctrl-C stops after the current frame, keeping the\n"
-                 "frames already written; a frame appears under its name only once it is complete (written\n"
-                 "to a temporary file and renamed), also when the process is killed. The last line sums up\n"
-                 "the run: \"smash-render: task I/M, frames ...: R rendered, K kept; kernels: C compiled, L\n"
-                 "loaded from disk, P reused in process\". Exit codes: 0 done, 1 render or I/O error, 2 bad\n"
-                 "command line, 130 interrupted.\n"
-                 "\n"
-                 "scenes:\n");
-    for (const SceneInfo& s : scene_list()) std::fprintf(f, "  %-8s %s\n", s.name, s.summary);
-}
 
 long parse_int(const std::string& flag, const std::string& v, long lo, long hi) {
     char* end = nullptr;
@@ -199,6 +127,20 @@ glm::vec3 parse_vec3(const std::string& flag, const std::string& v) {
         begin = comma + 1;
     }
     return r;
+}
+
+// --fov: degrees in (0, 180) that stay so in single precision.
+float parse_fov(const std::string& flag, const std::string& v) {
+    const double f = parse_double(flag, v);
+    if (!(f > 0 && f < 180)) throw UsageError(flag + ": " + v + " is not in (0, 180) degrees");
+    // The camera works in single precision: a value that rounds to an end of the range
+    // gives a projection of zeros or infinities, and a frame with nothing in it.
+    const float f32 = float(f);
+    const float focal = 1.0f / std::tan(0.5f * glm::radians(f32));
+    if (!(f32 > 0 && f32 < 180) || !std::isfinite(focal) || !(focal > 0))
+        throw UsageError(flag + ": " + v + " rounds to " + format_number(f32) +
+                         " degrees in single precision, which sees nothing; give a value in (0, 180)");
+    return f32;
 }
 
 // "A:B", 0 <= A <= B.
@@ -319,93 +261,144 @@ void check_out(const std::string& out) {
         throw UsageError("--out: '" + out + "' has a frame number pattern but does not end in .exr");
 }
 
-Options parse(int argc, char** argv) {
+// The command line, read by CLI11; `help` gets the --help text. Each value is converted by smash's
+// own checks (parse_int, ...), so that a bad one is refused with the option's name and range.
+Options parse(int argc, char** argv, std::string* help) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        std::string arg = argv[i], value;
-        bool has_value = false;
-        if (arg.rfind("--", 0) == 0) {
-            const size_t eq = arg.find('=');
-            if (eq != std::string::npos) value = arg.substr(eq + 1), arg = arg.substr(0, eq), has_value = true;
-        }
-        auto need = [&]() -> std::string {
-            if (has_value) return value;
-            if (i + 1 >= argc) throw UsageError(arg + " needs a value");
-            return argv[++i];
-        };
-        auto no_value = [&] {
-            if (has_value) throw UsageError(arg + " takes no value");
-        };
-        if (arg == "-o") arg = "--out";
-        if (arg == "-q") arg = "--quiet";
-        if (arg == "--help" || arg == "-h") no_value(), o.help = true;
-        else if (arg == "--version") no_value(), o.version = true;
-        else if (arg == "--list") no_value(), o.list = true;
-        else if (arg == "--preview") no_value(), o.preview = true;
-        else if (arg == "--stats") no_value(), o.stats = true;
-        else if (arg == "--quiet") no_value(), o.quiet = true;
-        else if (arg == "--exposure") {
-            const std::string v = need();
-            const double e = parse_double(arg, v);
-            if (!(e > 0) || !std::isfinite(float(e)) || !(float(e) > 0))
-                throw UsageError("--exposure: " + v + " is not a positive single-precision number");
-            o.exposure = float(e);
-        } else if (arg == "--tonemap") {
-            const std::string t = need();
-            if (t == "none") o.tonemap = pipeline::Tonemap::None;
-            else if (t == "reinhard") o.tonemap = pipeline::Tonemap::Reinhard;
-            else if (t == "aces") o.tonemap = pipeline::Tonemap::Aces;
-            else throw UsageError("--tonemap: '" + t + "' is not a curve (none, reinhard or aces)");
-        } else if (arg == "--near" || arg == "--far") {
-            const std::string v = need();
-            const double d = parse_double(arg, v);
-            if (!(d > 0) || !(float(d) > 0) || !std::isfinite(float(d)))
-                throw UsageError(arg + ": " + v + " is not a positive distance in single precision");
-            (arg == "--near" ? o.near_plane : o.far_plane) = float(d);
-        }
-        else if (arg == "--save-shaders") o.save_shaders = need();
-        else if (arg == "--load-shaders") o.load_shaders = need();
-        else if (arg == "--shader") o.shader = need();
-        else if (arg == "--camera") o.camera = int(parse_int(arg, need(), 0, 1 << 20));
-        else if (arg == "--width") o.width = int(parse_int(arg, need(), 1, 16384));
-        else if (arg == "--height") o.height = int(parse_int(arg, need(), 1, 16384));
-        else if (arg == "--frames") o.frames = int(parse_int(arg, need(), 1, 1000000)), o.frames_given = true;
-        else if (arg == "--frame-range") o.range = parse_range(arg, need());
-        else if (arg == "--frame-start") o.frame_start = int(parse_int(arg, need(), 0, 999999));
-        else if (arg == "--task") o.task = parse_task(arg, need());
-        else if (arg == "--resume") no_value(), o.resume = true;
-        else if (arg == "--cache") {
-            o.cache = need();
-            if (o.cache.empty()) throw UsageError("--cache: empty path");
-        }
-        else if (arg == "--threads") o.threads = int(parse_int(arg, need(), 0, 1024));
-        else if (arg == "--t0") o.t0 = parse_double(arg, need());
-        else if (arg == "--dt") o.dt = parse_double(arg, need());
-        else if (arg == "--eye") o.eye = parse_vec3(arg, need());
-        else if (arg == "--target") o.target = parse_vec3(arg, need());
-        else if (arg == "--fov") {
-            const std::string v = need();
-            const double f = parse_double(arg, v);
-            if (!(f > 0 && f < 180)) throw UsageError("--fov: " + v + " is not in (0, 180) degrees");
-            // The camera works in single precision: a value that rounds to an end of the range
-            // gives a projection of zeros or infinities, and a frame with nothing in it.
-            const float f32 = float(f);
-            const float focal = 1.0f / std::tan(0.5f * glm::radians(f32));
-            if (!(f32 > 0 && f32 < 180) || !std::isfinite(focal) || !(focal > 0))
-                throw UsageError("--fov: " + v + " rounds to " + format_number(f32) +
-                                 " degrees in single precision, which sees nothing; give a value in (0, 180)");
-            o.fov = f32;
-        } else if (arg == "--tier") {
-            const std::string t = need();
-            if (t == "accurate") o.tier = ir::Tier::Accurate;
-            else if (t == "fast") o.tier = ir::Tier::Fast;
-            else throw UsageError("--tier: '" + t + "' is not a tier (accurate or fast)");
-        } else if (arg == "--out") {
-            o.out = need();
-            if (o.out.empty()) throw UsageError("--out: empty path");
-        } else if (arg.size() > 1 && arg[0] == '-') throw UsageError("unknown option '" + arg + "'");
-        else if (o.scene.empty()) o.scene = arg;
-        else throw UsageError("more than one scene given ('" + o.scene + "' and '" + arg + "')");
+    CLI::App app("Renders an example scene or an asset file through smash's packet pipeline to OpenEXR (RGBA half + Z "
+                 "float). Animation time t rotates the model about the y axis by t radians; frame f is at "
+                 "t0 + (f - S) * dt.",
+                 "smash-render");
+    // A value option read by `set`, which throws UsageError naming the option.
+    auto value = [&](const std::string& names, const std::string& type, const std::string& what,
+                     std::function<void(const std::string& flag, const std::string& v)> set) {
+        const std::string flag = names.substr(names.rfind(',') + 1);
+        return app.add_option_function<std::string>(names, [flag, set](const std::string& v) { set(flag, v); }, what)
+            ->type_name(type);
+    };
+    app.add_option("scene", o.scene, "an example scene (--list names them) or a .gltf, .glb or .obj file")
+        ->type_name("SCENE|FILE");
+    value("--width", "W", "image width in pixels (default 1920)",
+          [&](auto& f, auto& v) { o.width = int(parse_int(f, v, 1, 16384)); });
+    value("--height", "H", "image height in pixels (default 1080)",
+          [&](auto& f, auto& v) { o.height = int(parse_int(f, v, 1, 16384)); });
+    value("--frames", "N", "frames in the sequence, S .. S+N-1 (default 1, or B-S+1 with --frame-range)",
+          [&](auto& f, auto& v) { o.frames = int(parse_int(f, v, 1, 1000000)), o.frames_given = true; });
+    value("--frame-start", "S",
+          "the number of the sequence's first frame, in file names and headers (default 0; e.g. 1001); frame f "
+          "is at time t0 + (f-S)*dt",
+          [&](auto& f, auto& v) { o.frame_start = int(parse_int(f, v, 0, 999999)); });
+    value("--frame-range", "A:B", "render only frames A to B of the sequence (S <= A <= B), both included",
+          [&](auto& f, auto& v) { o.range = parse_range(f, v); });
+    value("--task", "I/M",
+          "render task I's share of M tasks (0 <= I < M): every M-th frame of the range starting at its I-th, "
+          "i.e. frames A+I, A+I+M, ... (strided, not contiguous chunks: frames that cost more come in runs, a "
+          "camera move into detail, and striding spreads each run over all tasks, so tasks end together and the "
+          "start of the whole sequence is done first). Under a Slurm job array (SLURM_ARRAY_TASK_ID set) and "
+          "without --task, I and M come from SLURM_ARRAY_TASK_ID, _MIN, _MAX, _COUNT (and _STEP): "
+          "I = (ID - MIN) / STEP, M = COUNT; --task 0/1 renders the whole range",
+          [&](auto& f, auto& v) { o.task = parse_task(f, v); });
+    app.add_flag("--resume", o.resume,
+                 "keep each frame whose EXR exists, reads back whole and carries this scene, these options and this "
+                 "smash version in its header; render the rest");
+    value("--cache", "DIR",
+          "keep compiled kernels in DIR (created if missing) for this run instead of SMASH_CACHE_DIR or "
+          "~/.cache/smash: on a farm, one directory every task shares (entries are per CPU model) lets later tasks "
+          "load what the first compiled",
+          [&](auto& f, auto& v) {
+              if (v.empty()) throw UsageError(f + ": empty path");
+              o.cache = v;
+          });
+    value("--t0", "T", "animation time of the first frame, in radians of rotation (default 0)",
+          [&](auto& f, auto& v) { o.t0 = parse_double(f, v); });
+    value("--dt", "D", "time step between frames (default 1/30)", [&](auto& f, auto& v) { o.dt = parse_double(f, v); });
+    value("--threads", "K", "worker threads; 0 = one per hardware thread (default 0)",
+          [&](auto& f, auto& v) { o.threads = int(parse_int(f, v, 0, 1024)); });
+    value("--tier", "accurate|fast", "JIT math tier: accurate (default) or fast approximations", [&](auto& f, auto& t) {
+        if (t == "accurate") o.tier = ir::Tier::Accurate;
+        else if (t == "fast") o.tier = ir::Tier::Fast;
+        else throw UsageError(f + ": '" + t + "' is not a tier (accurate or fast)");
+    });
+    value("--eye", "X,Y,Z", "camera position in world space (default: the scene's)",
+          [&](auto& f, auto& v) { o.eye = parse_vec3(f, v); });
+    value("--target", "X,Y,Z", "point the camera looks at (default: the scene's)",
+          [&](auto& f, auto& v) { o.target = parse_vec3(f, v); });
+    value("--fov", "DEGREES", "vertical field of view, in (0, 180) (default: the scene's)",
+          [&](auto& f, auto& v) { o.fov = parse_fov(f, v); });
+    for (const char* plane : {"--near", "--far"})
+        value(plane, "D",
+              std::string("the camera's ") + (plane[2] == 'n' ? "near" : "far") +
+                  " plane, 0 < near < far (default: the scene's); what lies outside the planes is not drawn",
+              [&](auto& f, auto& v) {
+                  const double d = parse_double(f, v);
+                  if (!(d > 0) || !(float(d) > 0) || !std::isfinite(float(d)))
+                      throw UsageError(f + ": " + v + " is not a positive distance in single precision");
+                  (f == "--near" ? o.near_plane : o.far_plane) = float(d);
+              });
+    value("-o,--out", "DIR|FILE.exr",
+          "a path ending in .exr (any case) is a file: frames numbered FILE_0000.exr ... when N > 1 or with "
+          "--frame-range or --task, or where the name holds a pattern: %04d (printf's %d, %0Nd) or #### (one digit "
+          "per #), as in shot.####.exr; a path ending in another image type (.png, .tif, ...) is an error; anything "
+          "else is a directory, created if missing, that gets DIR/SCENE_0000.exr ... (default: out/SCENE.exr for "
+          "one frame, out/ for more)",
+          [&](auto& f, auto& v) {
+              if (v.empty()) throw UsageError(f + ": empty path");
+              o.out = v;
+          });
+    app.add_flag("--preview", o.preview, "also write a tone-mapped PNG preview beside each EXR");
+    value("--exposure", "E", "the previews' exposure: colour times E (E > 0, default 1)", [&](auto& f, auto& v) {
+        const double e = parse_double(f, v);
+        if (!(e > 0) || !std::isfinite(float(e)) || !(float(e) > 0))
+            throw UsageError(f + ": " + v + " is not a positive single-precision number");
+        o.exposure = float(e);
+    });
+    value("--tonemap", "none|reinhard|aces",
+          "the previews' curve after the exposure (default reinhard; none clamps to 1, aces is Narkowicz's fit of "
+          "the ACES filmic curve)",
+          [&](auto& f, auto& t) {
+              if (t == "none") o.tonemap = pipeline::Tonemap::None;
+              else if (t == "reinhard") o.tonemap = pipeline::Tonemap::Reinhard;
+              else if (t == "aces") o.tonemap = pipeline::Tonemap::Aces;
+              else throw UsageError(f + ": '" + t + "' is not a curve (none, reinhard or aces)");
+          });
+    app.add_flag("--stats", o.stats,
+                 "per frame, what was drawn and skipped (triangles, fragments, tiles); at the end, the kernel caches' "
+                 "counters (compiled, loaded, reused)");
+    app.add_flag("-q,--quiet", o.quiet, "print only warnings, errors and the last line");
+    app.add_option("--save-shaders", o.save_shaders, "write the scene's shaders as shader files DIR/SCENE.K.smsh")
+        ->type_name("DIR");
+    app.add_option("--load-shaders", o.load_shaders, "draw with the shaders read from those files instead of the "
+                                                      "scene's own")
+        ->type_name("DIR");
+    app.add_option("--shader", o.shader, "FILE only: draw every material with one shader (pbr, phong, marble, wood)")
+        ->type_name("NAME");
+    value("--camera", "N", "FILE only: look through the file's camera N (default: frame the bounding sphere)",
+          [&](auto& f, auto& v) { o.camera = int(parse_int(f, v, 0, 1 << 20)); });
+    app.add_flag("--list", o.list, "list the scenes and exit");
+    app.add_flag("--version", o.version, "print the version (smash-render MAJOR.MINOR.PATCH) and exit");
+    std::string scenes = "\nscenes:\n";
+    for (const SceneInfo& s : scene_list()) scenes += "  " + std::string(s.name) + std::string(9 - std::strlen(s.name), ' ') + s.summary + "\n";
+    app.footer(
+        "Each EXR holds RGBA and Z, the distance from the camera along its view axis (+inf where nothing was drawn), "
+        "with the standard attributes comments (scene, options, smash version), owner (the user), capDate (UTC: the "
+        "run's start, or SOURCE_DATE_EPOCH when set, for byte-identical files from any run), framesPerSecond (1/dt), "
+        "worldToCamera and worldToNDC.\n\n"
+        "Options also accept --name=value. On a terminal a progress bar shows frames/s and ETA (from the frames after "
+        "the first, which also compiles the kernels); otherwise one plain line per frame. Ctrl-C stops after the "
+        "current frame, keeping the frames already written; a frame appears under its name only once it is "
+        "complete (written to a temporary file and renamed), also when the process is killed. The last line sums up "
+        "the run: \"smash-render: task I/M, frames ...: R rendered, K kept; kernels: C compiled, L loaded from disk, "
+        "P reused in process\". Exit codes: 0 done, 1 render or I/O error, 2 bad command line, 130 interrupted.\n" +
+        scenes);
+    tools::format_help(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        *help = app.help();
+        o.help = true;
+        return o;
+    } catch (const CLI::ParseError& e) {
+        throw UsageError(e.what());
     }
     if (o.help || o.list || o.version) return o;
     if (o.scene.empty()) throw UsageError("no scene given (try --list)");
@@ -874,19 +867,15 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
     Options o;
+    std::string help;
     try {
-        o = parse(argc, argv);
+        o = parse(argc, argv, &help);
     } catch (const UsageError& e) {
-        std::fprintf(stderr, "smash-render: %s\nusage: smash-render SCENE [--width W] [--height H] [--frames N] "
-                             "[--t0 T] [--dt D] [--threads K] [--tier accurate|fast] [--eye X,Y,Z] [--target X,Y,Z] "
-                             "[--fov DEG] [--near N] [--far F] [-o|--out DIR|FILE.exr] [--frame-start S] "
-                             "[--frame-range A:B] [--task I/M] [--resume] [--cache DIR] [--preview] [--exposure E] "
-                             "[--tonemap none|reinhard|aces] [--stats] [-q|--quiet] [--list] [--help] [--version]\n",
-                     e.what());
+        std::fprintf(stderr, "smash-render: %s\nRun with --help for the options.\n", e.what());
         return 2;
     }
     if (o.help) {
-        print_help(stdout);
+        std::fputs(help.c_str(), stdout);
         return 0;
     }
     if (o.version) {
