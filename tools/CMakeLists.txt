@@ -1,6 +1,7 @@
-# Commands installed with smash.
+# Commands installed with smash; their command lines are read by CLI11 (Debian's libcli11-dev).
+find_package(CLI11 REQUIRED)
 add_executable(smash-cache smash_cache.cpp)
-target_link_libraries(smash-cache PRIVATE smash::jit)
+target_link_libraries(smash-cache PRIVATE smash::jit CLI11::CLI11)
 install(TARGETS smash-cache RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_target_properties(smash-cache PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 

@@ -36,6 +36,7 @@ inline std::string wrap(const std::string& text, size_t width) {
 inline void format_help(CLI::App& app, size_t column = 30, size_t width = 100) {
     app.get_formatter()->column_width(column);
     for (CLI::Option* o : app.get_options()) o->description(wrap(o->get_description(), width - column));
+    for (CLI::App* sub : app.get_subcommands({})) sub->description(wrap(sub->get_description(), width - column));
     app.description(wrap(app.get_description(), width));
     app.footer(wrap(app.get_footer(), width));
 }

@@ -1,65 +1,56 @@
-// smash-cache [--dir DIR] stats|verify|clear|path: looks after smash's kernel cache directory (the
+// smash-cache [--dir DIR] [--remove] stats|verify|clear|path: looks after smash's kernel cache directory (the
 // relocatable objects of compiled kernels that later processes load instead of compiling).
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <smash/jit/cache.hpp>
 #include <smash/version.hpp>
 
-namespace {
-
-void usage(FILE* f) {
-    std::fprintf(f,
-                 "usage: smash-cache [--dir DIR] [--remove] stats|verify|clear|path\n"
-                 "       smash-cache --version | --help\n"
-                 "Looks after smash's kernel cache (compiled kernels kept as verified objects on disk).\n"
-                 "  stats    entries, bytes and the size cap of the directory\n"
-                 "  verify   reads and checks every entry (header, size, checksum, key against its name, its\n"
-                 "           object linked as a process would, nothing run) and\n"
-                 "           lists the damaged ones and those for another CPU, LLVM or smash build;\n"
-                 "           --remove deletes the damaged ones; exit status 1 if any is damaged\n"
-                 "  clear    removes every entry\n"
-                 "  path     prints the directory\n"
-                 "The directory: --dir, else SMASH_CACHE_DIR, else $XDG_CACHE_HOME/smash, else ~/.cache/smash.\n"
-                 "SMASH_CACHE=off turns the cache off for smash programs; SMASH_CACHE_MAX_MB sets the cap (default 256).\n");
-}
-
-}  // namespace
+#include "cli_format.hpp"
 
 int main(int argc, char** argv) {
     smash::jit::CacheOptions options = smash::jit::cache_options_from_environment();
-    std::string command;
-    bool remove = false;
-    for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        if (arg == "--help" || arg == "-h") {
-            usage(stdout);
-            return 0;
-        } else if (arg == "--version") {
+    bool remove = false, version = false;
+    CLI::App app("Looks after smash's kernel cache (compiled kernels kept as verified objects on disk).", "smash-cache");
+    app.add_option_function<std::string>(
+           "--dir",
+           [&](const std::string& d) {
+               if (d.empty()) throw CLI::ValidationError("--dir", "needs a directory");
+               options.directory = d;
+           },
+           "the cache directory (default: SMASH_CACHE_DIR, else $XDG_CACHE_HOME/smash, else ~/.cache/smash)")
+        ->type_name("DIR");
+    app.add_flag("--remove", remove, "verify: delete the damaged entries");
+    app.add_flag("--version", version, "print the version and exit");
+    app.fallthrough();  // subcommands made from here on take --dir and --remove after them too
+    app.add_subcommand("stats", "entries, bytes and the size cap of the directory");
+    app.add_subcommand("verify",
+                       "reads and checks every entry (header, size, checksum, key against its name, its object linked "
+                       "as a process would, nothing run) and lists the damaged ones and those for another CPU, LLVM or "
+                       "smash build; exit status 1 if any is damaged");
+    app.add_subcommand("clear", "removes every entry");
+    app.add_subcommand("path", "prints the directory");
+    app.footer("SMASH_CACHE=off turns the cache off for smash programs; SMASH_CACHE_MAX_MB sets the cap (default 256). "
+               "Exit codes: 0 done, 1 a damaged entry (verify), 2 bad command line.");
+    smash::tools::format_help(app, 16);
+    try {
+        app.parse(argc, argv);
+        if (version) {
             std::printf("smash-cache %s\n", smash::version());
             return 0;
-        } else if (arg == "--dir") {
-            if (i + 1 >= argc || !*argv[i + 1]) {
-                std::fprintf(stderr, "smash-cache: --dir needs a directory\n");
-                return 2;
-            }
-            options.directory = argv[++i];
-        } else if (arg == "--remove") {
-            remove = true;
-        } else if (command.empty() && (arg == "stats" || arg == "verify" || arg == "clear" || arg == "path")) {
-            command = arg;
-        } else {
-            std::fprintf(stderr, "smash-cache: unknown argument '%s'\n", arg.c_str());
-            usage(stderr);
-            return 2;
         }
-    }
-    if (command.empty()) {
-        usage(stderr);
+        if (app.get_subcommands().size() != 1) throw CLI::RequiredError("a command: stats, verify, clear or path");
+    } catch (const CLI::CallForHelp&) {
+        std::fputs(app.help().c_str(), stdout);
+        return 0;
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "smash-cache: %s\nRun with --help for the commands.\n", e.what());
         return 2;
     }
+    const std::string command = app.get_subcommands().front()->get_name();
     if (options.directory.empty()) {
         std::fprintf(stderr, "smash-cache: no cache directory: set SMASH_CACHE_DIR or HOME, or give --dir\n");
         return 2;
