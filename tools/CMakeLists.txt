@@ -12,7 +12,7 @@ set_target_properties(smash-cache PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_I
 if(SMASH_BUILD_EXAMPLES)
   add_executable(smash-farm smash_farm.cpp farm/state.cpp farm/executors.cpp farm/task.cpp farm/report.cpp)
   target_include_directories(smash-farm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(smash-farm PRIVATE smash::smash)
+  target_link_libraries(smash-farm PRIVATE smash::smash CLI11::CLI11)
   install(TARGETS smash-farm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   set_target_properties(smash-farm PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 endif()

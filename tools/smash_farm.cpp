@@ -13,57 +13,19 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <smash/version.hpp>
+#include <optional>
 #include <thread>
 
+#include <CLI/CLI.hpp>
+#include <smash/version.hpp>
+
+#include "cli_format.hpp"
 #include "farm/farm.hpp"
 
 namespace {
 
 using namespace smash::farm;
 namespace fs = std::filesystem;
-
-void usage(FILE* f) {
-    std::fprintf(
-        f,
-        "usage: smash-farm submit SCENE --frames N [--tasks M] [--out DIR] [--partition P] [--time T]\n"
-        "                         [--cpus-per-task C] [--retries R] [--cache DIR] [--wait] [--resume]\n"
-        "                         [--local [--parallel K]] [--render PATH] [-- smash-render options]\n"
-        "       smash-farm wait [--out] DIR\n"
-        "       smash-farm status [--out] DIR\n"
-        "       smash-farm --version | --help\n"
-        "\n"
-        "Renders frames 0 .. N-1 of SCENE (a smash-render scene or asset file) as M tasks: an sbatch --array\n"
-        "job of M elements, task I rendering every M-th frame from frame I (smash-render --task I/M: strided,\n"
-        "so tasks share expensive stretches of a shot and finish together).\n"
-        "  submit   writes DIR/.smash-farm/ (spec, job script, logs, status) and submits the array; with --wait\n"
-        "           (always with --local) it then does what wait does\n"
-        "  wait     follows the farm through squeue (sacct once the controller forgets a job): a task that\n"
-        "           fails or is lost (cancelled, killed, node down, time limit) is resubmitted, up to R times,\n"
-        "           rendering only the frames it had not finished (smash-render --resume); a task that\n"
-        "           smash-render refuses (bad scene or options, exit 2) is not retried. Then it reads every\n"
-        "           frame back (whole EXR, the expected size, a header of this scene, frame and smash version)\n"
-        "           and prints a summary: frames, tasks, resubmissions, nodes, times, kernels per task\n"
-        "  status   one look: each task's latest attempt and state, and the frames there so far\n"
-        "options:\n"
-        "  --frames N          frames in the sequence (required)\n"
-        "  --tasks M           tasks (job array elements), at most N (default 1)\n"
-        "  --out DIR           where the frames go, SCENE_0000.exr ...; on a file system every node sees\n"
-        "                      (default: out/SCENE)\n"
-        "  --partition P       sbatch --partition\n"
-        "  --time T            sbatch --time, each task's time limit (a task past it is lost and resubmitted)\n"
-        "  --cpus-per-task C   sbatch --cpus-per-task and smash-render --threads (default 1)\n"
-        "  --retries R         resubmissions of each task at most (default 2)\n"
-        "  --cache DIR         the kernel cache every task shares (default DIR/.smash-farm/kernels): the first\n"
-        "                      task on each CPU model compiles, later ones load\n"
-        "  --resume            keep the frames already in DIR that smash-render --resume would keep (after\n"
-        "                      an interrupted or failed farm); retries always resume\n"
-        "  --local             run the tasks as local processes instead of through Slurm\n"
-        "  --parallel K        --local: tasks at once (default: CPUs / C)\n"
-        "  --render PATH       smash-render to run (default: beside smash-farm, else on PATH)\n"
-        "  -- ...              the rest goes to smash-render (--width, --height, --tier, --eye, ...)\n"
-        "Exit status: 0 every frame verified, 1 frames missing or bad (listed) or Slurm failed, 2 bad command line.\n");
-}
 
 int parse_count(const std::string& flag, const std::string& v, int lo, int hi) {
     char* end = nullptr;
@@ -131,57 +93,52 @@ void check_render_args(Spec& spec) {
     }
 }
 
-Spec parse_submit(int argc, char** argv, int i, bool& wait) {
-    Spec s;
+// The submit command's options into a spec (CLI11 reads them; each value is checked by
+// parse_count, naming the option); the spec's render_args are the smash-render options after --.
+struct SubmitOptions {
+    Spec spec;
     std::string out, render, cache;
-    bool frames_given = false;
-    for (; i < argc; ++i) {
-        std::string arg = argv[i], value;
-        bool has_value = false;
-        if (arg == "--") {
-            for (++i; i < argc; ++i) s.render_args.push_back(argv[i]);
-            break;
-        }
-        if (arg.rfind("--", 0) == 0 && arg.find('=') != std::string::npos)
-            value = arg.substr(arg.find('=') + 1), arg = arg.substr(0, arg.find('=')), has_value = true;
-        auto need = [&]() -> std::string {
-            if (has_value) return value;
-            if (i + 1 >= argc) throw UsageError(arg + " needs a value");
-            return argv[++i];
-        };
-        if (arg == "--frames")
-            s.frames = parse_count(arg, need(), 1, 1000000), frames_given = true;
-        else if (arg == "--tasks")
-            s.tasks = parse_count(arg, need(), 1, 100000);
-        else if (arg == "--out")
-            out = need();
-        else if (arg == "--partition")
-            s.partition = need();
-        else if (arg == "--time")
-            s.time_limit = need();
-        else if (arg == "--cpus-per-task")
-            s.cpus = parse_count(arg, need(), 1, 4096);
-        else if (arg == "--retries")
-            s.retries = parse_count(arg, need(), 0, 100);
-        else if (arg == "--cache")
-            cache = need();
-        else if (arg == "--parallel")
-            s.parallel = parse_count(arg, need(), 1, 4096);
-        else if (arg == "--render")
-            render = need();
-        else if (arg == "--local")
-            s.local = true;
-        else if (arg == "--wait")
-            wait = true;
-        else if (arg == "--resume")
-            s.resume = true;
-        else if (arg.size() > 1 && arg[0] == '-')
-            throw UsageError("submit: unknown option '" + arg + "'");
-        else if (s.scene.empty())
-            s.scene = arg;
-        else
-            throw UsageError("submit: more than one scene given ('" + s.scene + "' and '" + arg + "')");
-    }
+    bool frames_given = false, wait = false;
+};
+
+void add_submit_options(CLI::App& submit, SubmitOptions& o) {
+    Spec& s = o.spec;
+    auto count = [&](const std::string& flag, int lo, int hi, int& to, const std::string& what) {
+        return submit
+            .add_option_function<std::string>(
+                flag, [flag, lo, hi, &to](const std::string& v) { to = parse_count(flag, v, lo, hi); }, what)
+            ->type_name("N");
+    };
+    submit.add_option("scene", s.scene, "a smash-render scene or asset file")->type_name("SCENE");
+    count("--frames", 1, 1000000, s.frames, "frames in the sequence (required)");
+    count("--tasks", 1, 100000, s.tasks, "tasks (job array elements), at most N (default 1)")->type_name("M");
+    submit.add_option("--out", o.out, "where the frames go, SCENE_0000.exr ...; on a file system every node sees "
+                                      "(default: out/SCENE)")
+        ->type_name("DIR");
+    submit.add_option("--partition", s.partition, "sbatch --partition")->type_name("P");
+    submit.add_option("--time", s.time_limit,
+                      "sbatch --time, each task's time limit (a task past it is lost and resubmitted)")
+        ->type_name("T");
+    count("--cpus-per-task", 1, 4096, s.cpus, "sbatch --cpus-per-task and smash-render --threads (default 1)")
+        ->type_name("C");
+    count("--retries", 0, 100, s.retries, "resubmissions of each task at most (default 2)")->type_name("R");
+    submit.add_option("--cache", o.cache, "the kernel cache every task shares (default DIR/.smash-farm/kernels): the "
+                                          "first task on each CPU model compiles, later ones load")
+        ->type_name("DIR");
+    submit.add_flag("--resume", s.resume,
+                    "keep the frames already in DIR that smash-render --resume would keep (after an interrupted or "
+                    "failed farm); retries always resume");
+    submit.add_flag("--local", s.local, "run the tasks as local processes instead of through Slurm");
+    count("--parallel", 1, 4096, s.parallel, "--local: tasks at once (default: CPUs / C)")->type_name("K");
+    submit.add_option("--render", o.render, "smash-render to run (default: beside smash-farm, else on PATH)")
+        ->type_name("PATH");
+    submit.add_flag("--wait", o.wait, "then follow the farm, as wait does (always with --local)");
+}
+
+Spec finish_submit(SubmitOptions& o) {
+    Spec& s = o.spec;
+    std::string &out = o.out, &render = o.render, &cache = o.cache;
+    const bool frames_given = o.frames_given;
     if (s.scene.empty()) throw UsageError("submit: no scene given (smash-render --list names them)");
     if (!frames_given) throw UsageError("submit: --frames N is required");
     if (s.tasks == 0) s.tasks = 1;
@@ -290,23 +247,6 @@ void lock_farm(const std::string& out) {
     // Held until this process exits.
 }
 
-std::string farm_dir(int argc, char** argv, int i, const char* command) {
-    std::string dir;
-    for (; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--out" && i + 1 < argc)
-            dir = argv[++i];
-        else if (a.rfind("--out=", 0) == 0)
-            dir = a.substr(6);
-        else if (a[0] != '-' && dir.empty())
-            dir = a;
-        else
-            throw UsageError(std::string(command) + ": unexpected argument '" + a + "'");
-    }
-    if (dir.empty()) throw UsageError(std::string(command) + ": give the farm's output directory");
-    return absolute(dir);
-}
-
 int status(const std::string& out) {
     const Spec spec = read_spec(out);
     const std::vector<Submission> subs = read_submissions(out);
@@ -360,37 +300,82 @@ int submit(Spec spec, bool wait) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const std::string command = argc > 1 ? argv[1] : "";
-    try {
-        if (command == "--help" || command == "-h") {
-            usage(stdout);
-            return 0;
+    // What follows -- goes to smash-render as it is; CLI11 reads what comes before.
+    int ours = argc;
+    for (int i = 1; i < argc; ++i)
+        if (std::string(argv[i]) == "--") {
+            ours = i;
+            break;
         }
-        if (command == "--version") {
+    SubmitOptions submit_options;
+    for (int i = ours + 1; i < argc; ++i) submit_options.spec.render_args.push_back(argv[i]);
+    bool version = false;
+    std::string dir, task_out;
+    int attempt = 0;
+    std::optional<int> task;
+    CLI::App app("Renders frames 0 .. N-1 of SCENE (a smash-render scene or asset file) as M tasks: an sbatch --array "
+                 "job of M elements, task I rendering every M-th frame from frame I (smash-render --task I/M: strided, "
+                 "so tasks share expensive stretches of a shot and finish together).",
+                 "smash-farm");
+    app.add_flag("--version", version, "print the version and exit");
+    CLI::App* submit_cmd = app.add_subcommand(
+        "submit", "writes DIR/.smash-farm/ (spec, job script, logs, status) and submits the array; with --wait (always "
+                  "with --local) it then does what wait does. Options after -- go to smash-render (--width, --height, "
+                  "--tier, --eye, ...)");
+    add_submit_options(*submit_cmd, submit_options);
+    CLI::App* wait_cmd = app.add_subcommand(
+        "wait", "follows the farm through squeue (sacct once the controller forgets a job): a task that fails or is "
+                "lost (cancelled, killed, node down, time limit) is resubmitted, up to R times, rendering only the "
+                "frames it had not finished (smash-render --resume); a task that smash-render refuses (bad scene or "
+                "options, exit 2) is not retried. Then it reads every frame back (whole EXR, the expected size, a "
+                "header of this scene, frame and smash version) and prints a summary: frames, tasks, resubmissions, "
+                "nodes, times, kernels per task");
+    CLI::App* status_cmd = app.add_subcommand("status", "one look: each task's latest attempt and state, and the frames "
+                                                        "there so far");
+    for (CLI::App* c : {wait_cmd, status_cmd}) {
+        c->add_option("dir", dir, "the farm's output directory")->type_name("DIR");
+        c->add_option("--out", dir, "the same, as an option")->type_name("DIR");
+    }
+    // Inside a job: smash-farm task OUT ATTEMPT [TASK] (the job script's command; not for users).
+    CLI::App* task_cmd = app.add_subcommand("task", "")->group("");
+    task_cmd->add_option("out", task_out)->required();
+    task_cmd->add_option_function<std::string>("attempt", [&](const std::string& v) { attempt = parse_count("attempt", v, 0, 1000); })
+        ->required();
+    task_cmd->add_option_function<std::string>("task", [&](const std::string& v) { task = parse_count("task", v, 0, 1 << 30); });
+    app.footer("Exit status: 0 every frame verified, 1 frames missing or bad (listed) or Slurm failed, 2 bad command "
+               "line.");
+    smash::tools::format_help(app, 22);
+    smash::tools::format_help(*submit_cmd, 22);
+    try {
+        try {
+            app.parse(ours, argv);
+        } catch (const CLI::CallForHelp&) {
+            std::fputs(app.help("", CLI::AppFormatMode::All).c_str(), stdout);
+            return 0;
+        } catch (const CLI::ParseError& e) {
+            throw UsageError(e.what());
+        }
+        if (version) {
             std::printf("smash-farm %s\n", smash::version());
             return 0;
         }
-        if (command == "submit") {
-            bool wait = false;
-            Spec spec = parse_submit(argc, argv, 2, wait);
-            return submit(std::move(spec), wait);
+        if (app.get_subcommands().empty()) throw UsageError("no command given (submit, wait or status)");
+        if (ours < argc && !submit_cmd->parsed()) throw UsageError("only submit passes options to smash-render after --");
+        if (submit_cmd->parsed()) {
+            submit_options.frames_given = submit_cmd->count("--frames") > 0;
+            Spec spec = finish_submit(submit_options);
+            return submit(std::move(spec), submit_options.wait);
         }
-        if (command == "wait") {
-            const std::string out = farm_dir(argc, argv, 2, "wait");
-            const Spec spec = read_spec(out);
-            if (spec.local) throw FarmError("the farm in " + out + " ran locally; its smash-farm submit followed it");
-            lock_farm(out);
-            std::unique_ptr<Executor> exec = make_slurm_executor();
-            return follow(spec, *exec, read_submissions(out));
-        }
-        if (command == "status") return status(farm_dir(argc, argv, 2, "status"));
-        if (command == "task") {  // inside a job: smash-farm task OUT ATTEMPT [TASK]
-            if (argc < 4 || argc > 5) throw UsageError("task: usage: smash-farm task OUT ATTEMPT [TASK]");
-            std::optional<int> task;
-            if (argc == 5) task = parse_count("task", argv[4], 0, 1 << 30);
-            return run_task(absolute(argv[2]), parse_count("attempt", argv[3], 0, 1000), task);
-        }
-        throw UsageError(command.empty() ? "no command given" : "unknown command '" + command + "'");
+        if (task_cmd->parsed()) return run_task(absolute(task_out), attempt, task);
+        const char* command = wait_cmd->parsed() ? "wait" : "status";
+        if (dir.empty()) throw UsageError(std::string(command) + ": give the farm's output directory");
+        const std::string out = absolute(dir);
+        if (status_cmd->parsed()) return status(out);
+        const Spec spec = read_spec(out);
+        if (spec.local) throw FarmError("the farm in " + out + " ran locally; its smash-farm submit followed it");
+        lock_farm(out);
+        std::unique_ptr<Executor> exec = make_slurm_executor();
+        return follow(spec, *exec, read_submissions(out));
     } catch (const UsageError& e) {
         std::fprintf(stderr, "smash-farm: %s\n(smash-farm --help for usage)\n", e.what());
         return 2;
