@@ -22,8 +22,10 @@ if(SMASH_BUILD_TESTS)
 endif()
 
 # The peer scene through the packet pipeline, to OpenEXR.
+find_package(CLI11 REQUIRED)  # Debian's libcli11-dev: the tools' command lines
 add_executable(smash-render-sphere render_sphere.cpp)
-target_link_libraries(smash-render-sphere PRIVATE smash::smash)
+target_link_libraries(smash-render-sphere PRIVATE smash::smash CLI11::CLI11)
+target_include_directories(smash-render-sphere PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli_format.hpp
 if(SMASH_BUILD_TESTS)
   add_test(NAME Examples.RenderSphere
            COMMAND ${CMAKE_COMMAND} -E env sh -c
@@ -44,7 +46,6 @@ add_library(smash_scenes STATIC ${scene_sources})
 target_include_directories(smash_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smash_scenes PUBLIC smash::smash smash_brdf_factor)
 target_link_libraries(smash_scenes PUBLIC smash_assets)  # scenes/asset.cpp: glTF and OBJ files
-find_package(CLI11 REQUIRED)  # Debian's libcli11-dev: the tools' command lines
 add_executable(smash-render smash_render.cpp)
 target_link_libraries(smash-render PRIVATE smash_scenes CLI11::CLI11)
 target_include_directories(smash-render PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli_format.hpp
@@ -114,7 +115,7 @@ if(SMASH_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env SMASH_CHECKED=1 $<TARGET_FILE:smash-render> showcase --width 96 --height 64
                    -q -o ${CMAKE_CURRENT_BINARY_DIR}/smash-render-checked.exr)
   add_test(NAME Examples.RenderSphereHelp COMMAND sh -c "cd '${CMAKE_CURRENT_BINARY_DIR}' && rm -f ./--help && \
-           $<TARGET_FILE:smash-render-sphere> --help | grep -q usage && test ! -e ./--help && \
+           $<TARGET_FILE:smash-render-sphere> --help | grep -q Usage: && test ! -e ./--help && \
            ! $<TARGET_FILE:smash-render-sphere> x.exr abc 10 2>/dev/null")
   smash_render_expect(NearAfterFar 2 "near plane (5) is not before its far plane (1)" --near 5 --far 1)
   smash_render_expect(NearClipsEverything 0 "check --eye, --target, --fov, --near and --far" --near 3.8)

@@ -10,45 +10,41 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "cli_format.hpp"
 #include "sphere_scene.hpp"
 
 int main(int argc, char** argv) {
     using namespace smash;
-    const char* usage = "usage: smash-render-sphere [OUT.exr [WIDTH HEIGHT [THREADS]]] | --help | --version\n";
-    if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::string path = "out/sphere.exr";
+    int width = 1920, height = 1080, threads = 0;
+    bool show_version = false;
+    CLI::App app("Renders the peer scene's sphere (docs/peer-scene.md) through the packet pipeline: a warm-up frame, "
+                 "then 5 timed ones; writes the last to OUT.exr with a PNG preview beside it.",
+                 "smash-render-sphere");
+    app.add_option("out", path, "the EXR file (default out/sphere.exr)")->type_name("OUT.exr");
+    app.add_option("width", width, "image width (default 1920)")->check(CLI::Range(1, 16384))->type_name("W");
+    app.add_option("height", height, "image height (default 1080)")->check(CLI::Range(1, 16384))->type_name("H");
+    app.add_option("threads", threads, "worker threads, 0 = all (default)")->check(CLI::Range(0, 1024))->type_name("K");
+    app.add_flag("--version", show_version, "print the version and exit");
+    smash::tools::format_help(app, 16);
+    try {
+        app.parse(argc, argv);
+        if (app.count("width") != app.count("height")) throw CLI::ValidationError("height", "give WIDTH and HEIGHT together");
+    } catch (const CLI::CallForHelp&) {
+        std::fputs(app.help().c_str(), stdout);
+        return 0;
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "smash-render-sphere: %s\nRun with --help for the arguments.\n", e.what());
+        return 2;
+    }
+    if (show_version) {
         std::printf("smash-render-sphere %s\n", version());
         return 0;
     }
-    if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-        std::printf("%sRenders the peer scene's sphere (docs/peer-scene.md) through the packet pipeline: a warm-up frame,\n"
-                    "then 5 timed ones; writes the last to OUT.exr (default out/sphere.exr, 1920x1080, all\n"
-                    "hardware threads) with a PNG preview beside it.\n", usage);
-        return 0;
-    }
-    // Whole numbers or nothing: atoi would take "abc" for 0.
-    auto number = [&](int i, int lo, int hi, int fallback) {
-        if (argc <= i) return fallback;
-        char* end = nullptr;
-        const long v = std::strtol(argv[i], &end, 10);
-        if (!*argv[i] || *end || v < lo || v > hi) {
-            std::fprintf(stderr, "smash-render-sphere: '%s' is not a whole number in [%d, %d]\n%s", argv[i], lo, hi, usage);
-            std::exit(2);
-        }
-        return int(v);
-    };
-    const std::string path = argc > 1 ? argv[1] : "out/sphere.exr";
-    if (argc > 1 && (path.empty() || path[0] == '-')) {
-        std::fprintf(stderr, "smash-render-sphere: '%s' is not an output file or option\n%s", path.c_str(), usage);
-        return 2;
-    }
-    if (argc > 5 || argc == 3) {
-        std::fprintf(stderr, "smash-render-sphere: give WIDTH and HEIGHT together, THREADS last\n%s", usage);
-        return 2;
-    }
-    const int width = number(2, 1, 16384, 1920), height = number(3, 1, 16384, 1080);
-    const int threads = number(4, 0, 1024, 0);
     try {
-        if (argc <= 1) std::filesystem::create_directories("out");
+        if (app.count("out") == 0) std::filesystem::create_directories("out");
         pipeline::ContextOptions options;
         options.width = width, options.height = height, options.threads = threads;
         pipeline::Context ctx(options);
