@@ -194,8 +194,10 @@ int enable(unsigned cap, bool on, const char* call) {
         else if (cap == SM_CULL_FACE) c.cull(on ? smash::pipeline::CullMode::Back : smash::pipeline::CullMode::None);
         else if (cap == SM_BLEND) c.blend(on);
         else if (cap == SM_SCISSOR_TEST) c.scissor_test(on);
+        else if (cap == SM_ALPHA_TEST) c.alpha_test(on);
         else throw Coded{SM_INVALID_ENUM, std::string(call) + "(" + std::to_string(cap) +
-                                              "): use SM_DEPTH_TEST, SM_CULL_FACE, SM_BLEND or SM_SCISSOR_TEST"};
+                                              "): use SM_DEPTH_TEST, SM_CULL_FACE, SM_BLEND, SM_SCISSOR_TEST or "
+                                              "SM_ALPHA_TEST"};
     });
 }
 // smCullFace chooses the face culling removes once smEnable(SM_CULL_FACE) is on.
@@ -214,6 +216,15 @@ int smEnable(unsigned capability) {
     return enable(capability, true, "smEnable");
 }
 int smDisable(unsigned capability) { return enable(capability, false, "smDisable"); }
+int smAlphaFunc(unsigned func, float ref) {
+    return guard(SM_INVALID_ENUM, [&] {
+        if (func != SM_GEQUAL)
+            throw Coded{SM_INVALID_ENUM, "smAlphaFunc(" + std::to_string(func) +
+                                             "): smash's alpha test keeps alpha >= ref: use SM_GEQUAL"};
+        if (ref != ref) throw Coded{SM_INVALID_VALUE, "smAlphaFunc(SM_GEQUAL, NaN): the reference must be a number"};
+        current("smAlphaFunc").alpha_ref(ref);
+    });
+}
 int smCullFace(unsigned face) {
     return guard(SM_INVALID_ENUM, [&] {
         if (face != SM_FRONT && face != SM_BACK && face != SM_FRONT_AND_BACK)

@@ -50,6 +50,7 @@ typedef struct SmContext SmContext;
 #define SM_DEPTH_TEST 0x0B71
 #define SM_BLEND 0x0BE2
 #define SM_SCISSOR_TEST 0x0C11
+#define SM_ALPHA_TEST 0x0BC0 /* with smAlphaFunc */
 #define SM_FRONT 0x0404
 #define SM_BACK 0x0405
 #define SM_FRONT_AND_BACK 0x0408
@@ -190,6 +191,10 @@ int smBlendFunc(unsigned src, unsigned dst);
 int smBlendFuncSeparate(unsigned src_rgb, unsigned dst_rgb, unsigned src_alpha, unsigned dst_alpha);
 int smBlendColor(float r, float g, float b, float a);
 int smColorMask(int r, int g, int b, int a);
+/* The alpha test (smEnable(SM_ALPHA_TEST); GL's glAlphaFunc, default SM_GEQUAL 0.5 here, as glTF's
+ * alphaCutoff): a fragment whose alpha is below ref, or NaN, is discarded before the depth test.
+ * Only SM_GEQUAL is supported (any other function is SM_INVALID_ENUM); a NaN ref SM_INVALID_VALUE. */
+int smAlphaFunc(unsigned func, float ref);
 int smScissor(int x, int y, int width, int height);
 
 /* Read-back, width*height values, row 0 at the bottom (GL's window origin). */
