@@ -57,7 +57,8 @@ set_target_properties(smash-render PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_
 find_package(TBB QUIET)
 if(TBB_FOUND)
   add_executable(smash-tbb-render tbb_render.cpp)
-  target_link_libraries(smash-tbb-render PRIVATE smash_scenes TBB::tbb)
+  target_link_libraries(smash-tbb-render PRIVATE smash_scenes TBB::tbb CLI11::CLI11)
+  target_include_directories(smash-tbb-render PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli_format.hpp
   if(SMASH_BUILD_TESTS)
     add_test(NAME Examples.TbbRender COMMAND smash-tbb-render marble 320 180 3)
   endif()

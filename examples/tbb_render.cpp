@@ -1,4 +1,4 @@
-// smash-tbb-render [SCENE [WIDTH HEIGHT [FRAMES]]]: a host renderer that runs its own work on a
+// smash-tbb-render [SCENE [WIDTH HEIGHT [FRAMES]]] (--help, --version): a host renderer that runs its own work on a
 // oneTBB task arena draws an example scene with smash's tiles on the same arena
 // (examples/tbb_executor.hpp), frame after frame, alternating with a context on smash's own
 // threads; both get as many threads. While smash draws, the host's own tasks (a tone-mapping pass
@@ -14,7 +14,10 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <oneapi/tbb/parallel_invoke.h>
+
+#include "cli_format.hpp"
 
 #include "scenes/scene.hpp"
 #include "tbb_executor.hpp"
@@ -22,12 +25,30 @@
 using namespace smash;
 
 int main(int argc, char** argv) {
-    const std::string name = argc > 1 ? argv[1] : "phong";
-    const int width = argc > 3 ? std::atoi(argv[2]) : 640, height = argc > 3 ? std::atoi(argv[3]) : 360;
-    const int frames = argc > 4 ? std::atoi(argv[4]) : 5;
-    if (width < 1 || height < 1 || frames < 1 || width > 16384 || height > 16384) {
-        std::fprintf(stderr, "usage: smash-tbb-render [SCENE [WIDTH HEIGHT [FRAMES]]]\n");
+    std::string name = "phong";
+    int width = 640, height = 360, frames = 5;
+    bool show_version = false;
+    CLI::App app("Draws an example scene with smash's tiles as tasks of a oneTBB arena, beside the host's own tasks, "
+                 "alternating with a context on smash's own threads, and checks every frame is the same bits.",
+                 "smash-tbb-render");
+    app.add_option("scene", name, "an example scene (default phong)")->type_name("SCENE");
+    app.add_option("width", width, "image width (default 640)")->check(CLI::Range(1, 16384))->type_name("W");
+    app.add_option("height", height, "image height (default 360)")->check(CLI::Range(1, 16384))->type_name("H");
+    app.add_option("frames", frames, "frames of each kind (default 5)")->check(CLI::Range(1, 100000))->type_name("N");
+    app.add_flag("--version", show_version, "print the version and exit");
+    smash::tools::format_help(app, 16);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        std::fputs(app.help().c_str(), stdout);
+        return 0;
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "smash-tbb-render: %s\nRun with --help for the arguments.\n", e.what());
         return 2;
+    }
+    if (show_version) {
+        std::printf("smash-tbb-render %s\n", version());
+        return 0;
     }
     try {
         tbb::task_arena arena(2);
