@@ -25,7 +25,7 @@ endif()
 find_package(CLI11 REQUIRED)  # Debian's libcli11-dev: the tools' command lines
 add_executable(smash-render-sphere render_sphere.cpp)
 target_link_libraries(smash-render-sphere PRIVATE smash::smash CLI11::CLI11)
-target_include_directories(smash-render-sphere PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli_format.hpp
+target_include_directories(smash-render-sphere PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli.hpp
 if(SMASH_BUILD_TESTS)
   add_test(NAME Examples.RenderSphere
            COMMAND ${CMAKE_COMMAND} -E env sh -c
@@ -48,7 +48,7 @@ target_link_libraries(smash_scenes PUBLIC smash::smash smash_brdf_factor)
 target_link_libraries(smash_scenes PUBLIC smash_assets)  # scenes/asset.cpp: glTF and OBJ files
 add_executable(smash-render smash_render.cpp)
 target_link_libraries(smash-render PRIVATE smash_scenes CLI11::CLI11)
-target_include_directories(smash-render PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli_format.hpp
+target_include_directories(smash-render PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli.hpp
 # What a user runs: installed to bin/, finding the shared libraries in lib/.
 install(TARGETS smash-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_target_properties(smash-render PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -58,7 +58,7 @@ find_package(TBB QUIET)
 if(TBB_FOUND)
   add_executable(smash-tbb-render tbb_render.cpp)
   target_link_libraries(smash-tbb-render PRIVATE smash_scenes TBB::tbb CLI11::CLI11)
-  target_include_directories(smash-tbb-render PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli_format.hpp
+  target_include_directories(smash-tbb-render PRIVATE ${PROJECT_SOURCE_DIR}/tools)  # cli.hpp
   if(SMASH_BUILD_TESTS)
     add_test(NAME Examples.TbbRender COMMAND smash-tbb-render marble 320 180 3)
   endif()

@@ -12,37 +12,24 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli_format.hpp"
+#include "cli.hpp"
 #include "sphere_scene.hpp"
 
 int main(int argc, char** argv) {
     using namespace smash;
     std::string path = "out/sphere.exr";
     int width = 1920, height = 1080, threads = 0;
-    bool show_version = false;
     CLI::App app("Renders the peer scene's sphere (docs/peer-scene.md) through the packet pipeline: a warm-up frame, "
                  "then 5 timed ones; writes the last to OUT.exr with a PNG preview beside it.",
                  "smash-render-sphere");
     app.add_option("out", path, "the EXR file (default out/sphere.exr)")->type_name("OUT.exr");
-    app.add_option("width", width, "image width (default 1920)")->check(CLI::Range(1, 16384))->type_name("W");
-    app.add_option("height", height, "image height (default 1080)")->check(CLI::Range(1, 16384))->type_name("H");
+    CLI::Option* w = app.add_option("width", width, "image width (default 1920)")->check(CLI::Range(1, 16384))->type_name("W");
+    CLI::Option* h = app.add_option("height", height, "image height (default 1080)")->check(CLI::Range(1, 16384))->type_name("H");
+    w->needs(h), h->needs(w);
     app.add_option("threads", threads, "worker threads, 0 = all (default)")->check(CLI::Range(0, 1024))->type_name("K");
-    app.add_flag("--version", show_version, "print the version and exit");
+    app.set_version_flag("--version", version(), "print the version and exit");
     smash::tools::format_help(app, 16);
-    try {
-        app.parse(argc, argv);
-        if (app.count("width") != app.count("height")) throw CLI::ValidationError("height", "give WIDTH and HEIGHT together");
-    } catch (const CLI::CallForHelp&) {
-        std::fputs(app.help().c_str(), stdout);
-        return 0;
-    } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "smash-render-sphere: %s\nRun with --help for the arguments.\n", e.what());
-        return 2;
-    }
-    if (show_version) {
-        std::printf("smash-render-sphere %s\n", version());
-        return 0;
-    }
+    if (const std::optional<int> rc = tools::parse(app, argc, argv)) return *rc;
     try {
         if (app.count("out") == 0) std::filesystem::create_directories("out");
         pipeline::ContextOptions options;

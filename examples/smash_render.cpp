@@ -29,7 +29,7 @@
 #include <smash/pipeline/pipeline.hpp>
 #include <smash/smash.hpp>
 
-#include "cli_format.hpp"
+#include "cli.hpp"
 #include "scenes/scene.hpp"
 #include "scenes/asset.hpp"
 

@@ -17,7 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <oneapi/tbb/parallel_invoke.h>
 
-#include "cli_format.hpp"
+#include "cli.hpp"
 
 #include "scenes/scene.hpp"
 #include "tbb_executor.hpp"
@@ -27,7 +27,6 @@ using namespace smash;
 int main(int argc, char** argv) {
     std::string name = "phong";
     int width = 640, height = 360, frames = 5;
-    bool show_version = false;
     CLI::App app("Draws an example scene with smash's tiles as tasks of a oneTBB arena, beside the host's own tasks, "
                  "alternating with a context on smash's own threads, and checks every frame is the same bits.",
                  "smash-tbb-render");
@@ -35,21 +34,9 @@ int main(int argc, char** argv) {
     app.add_option("width", width, "image width (default 640)")->check(CLI::Range(1, 16384))->type_name("W");
     app.add_option("height", height, "image height (default 360)")->check(CLI::Range(1, 16384))->type_name("H");
     app.add_option("frames", frames, "frames of each kind (default 5)")->check(CLI::Range(1, 100000))->type_name("N");
-    app.add_flag("--version", show_version, "print the version and exit");
+    app.set_version_flag("--version", version(), "print the version and exit");
     smash::tools::format_help(app, 16);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-        std::fputs(app.help().c_str(), stdout);
-        return 0;
-    } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "smash-tbb-render: %s\nRun with --help for the arguments.\n", e.what());
-        return 2;
-    }
-    if (show_version) {
-        std::printf("smash-tbb-render %s\n", version());
-        return 0;
-    }
+    if (const std::optional<int> rc = tools::parse(app, argc, argv)) return *rc;
     try {
         tbb::task_arena arena(2);
         auto executor = std::make_shared<examples::TbbExecutor>(arena);

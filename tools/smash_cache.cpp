@@ -9,11 +9,11 @@
 #include <smash/jit/cache.hpp>
 #include <smash/version.hpp>
 
-#include "cli_format.hpp"
+#include "cli.hpp"
 
 int main(int argc, char** argv) {
     smash::jit::CacheOptions options = smash::jit::cache_options_from_environment();
-    bool remove = false, version = false;
+    bool remove = false;
     CLI::App app("Looks after smash's kernel cache (compiled kernels kept as verified objects on disk).", "smash-cache");
     app.add_option_function<std::string>(
            "--dir",
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
            "the cache directory (default: SMASH_CACHE_DIR, else $XDG_CACHE_HOME/smash, else ~/.cache/smash)")
         ->type_name("DIR");
     app.add_flag("--remove", remove, "verify: delete the damaged entries");
-    app.add_flag("--version", version, "print the version and exit");
+    app.set_version_flag("--version", smash::version(), "print the version and exit");
     app.fallthrough();  // subcommands made from here on take --dir and --remove after them too
     app.add_subcommand("stats", "entries, bytes and the size cap of the directory");
     app.add_subcommand("verify",
@@ -36,18 +36,9 @@ int main(int argc, char** argv) {
     app.footer("SMASH_CACHE=off turns the cache off for smash programs; SMASH_CACHE_MAX_MB sets the cap (default 256). "
                "Exit codes: 0 done, 1 a damaged entry (verify), 2 bad command line.");
     smash::tools::format_help(app, 16);
-    try {
-        app.parse(argc, argv);
-        if (version) {
-            std::printf("smash-cache %s\n", smash::version());
-            return 0;
-        }
-        if (app.get_subcommands().size() != 1) throw CLI::RequiredError("a command: stats, verify, clear or path");
-    } catch (const CLI::CallForHelp&) {
-        std::fputs(app.help().c_str(), stdout);
-        return 0;
-    } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "smash-cache: %s\nRun with --help for the commands.\n", e.what());
+    if (const std::optional<int> rc = smash::tools::parse(app, argc, argv)) return *rc;
+    if (app.get_subcommands().size() != 1) {
+        std::fprintf(stderr, "smash-cache: give a command: stats, verify, clear or path\nRun with --help for the options.\n");
         return 2;
     }
     const std::string command = app.get_subcommands().front()->get_name();

@@ -19,7 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <smash/version.hpp>
 
-#include "cli_format.hpp"
+#include "cli.hpp"
 #include "farm/farm.hpp"
 
 namespace {
