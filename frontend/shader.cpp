@@ -98,6 +98,13 @@ void SmShader::set_loop_limit(uint32_t iterations) {
     state_->loop_limit = state_->program.loop_limit = state_->captured.loop_limit = iterations;
 }
 
+void SmShader::set_band_limit(bool on) {
+    complete_state(state_, "set_band_limit()");
+    state_->program.band_limit = state_->captured.band_limit = on;
+}
+
+bool SmShader::band_limit() const { return complete_state(state_, "band_limit()").program.band_limit; }
+
 uint32_t SmShader::loop_limit() const { return complete_state(state_, "loop_limit()").loop_limit; }
 
 SmShader SmShader::with_noise_in_textures() const {

@@ -131,6 +131,42 @@ DValue eval_pure(const Inst& inst, const DValue* const* args, const Type* types)
             if (!finite[c]) r.c[c] = 0;  // a component read as the constant 0
         return r;
     }
+    case Op::Octave:
+    case Op::OctaveGrad: {
+        // The octave in double, its weight from the same formula the kernels use in float.
+        const int n = types[0].width;
+        const double f = inst.imm[0], m = inst.imm[2], alpha = args[1]->c[0];
+        const bool absolute = inst.imm[1] != 0;
+        const double w = inst.nargs == 3 ? octave_weight(f * args[2]->c[0]) : 1.0;
+        DValue q;
+        for (int c = 0; c < n; ++c) q.c[c] = f * args[0]->c[c];
+        const DValue* qa[1] = {&q};
+        DValue noise_inst_value;
+        Inst noise = inst;
+        noise.op = inst.op == Op::Octave ? Op::Noise : Op::NoiseGrad;
+        noise.nargs = 1;
+        noise.type = inst.op == Op::Octave ? Type::f32(1) : types[0];
+        if (inst.op == Op::Octave) {
+            if (w == 0) {  // not evaluated, as in the kernels
+                r.c[0] = alpha * m;
+                return r;
+            }
+            const double v = eval_pure(noise, qa, types).c[0];
+            const double g = absolute ? std::fabs(v) : v;
+            r.c[0] = inst.nargs == 3 ? alpha * (w * g + (1 - w) * m) : alpha * g;
+            return r;
+        }
+        if (w == 0) return r;
+        const DValue grad = eval_pure(noise, qa, types);
+        double coef = alpha * w * f;
+        if (absolute) {
+            noise.op = Op::Noise;
+            noise.type = Type::f32(1);
+            if (eval_pure(noise, qa, types).c[0] < 0) coef = -coef;
+        }
+        for (int c = 0; c < n; ++c) r.c[c] = coef * grad.c[c];
+        return r;
+    }
     case Op::Dot:
         for (int c = 0; c < types[0].width; ++c) r.c[0] += args[0]->c[c] * args[1]->c[c];
         return r;
@@ -311,6 +347,13 @@ void Interpreter::step(Lane& lane, const float* uniforms, bool stop_at_derivativ
             r = detail::eval_pure(i, args, types);
         }
     }
+}
+
+double octave_weight(double x) {
+    if (!(x > 0.5)) return 1;  // NaN too: an unknown footprint keeps the plain sum
+    if (x >= 1) return 0;
+    const double s = 2 * x - 1;
+    return 1 - s * s * (3 - 2 * s);
 }
 
 int Interpreter::run(const uint32_t* in, const float* uniforms, double* out) const {

@@ -76,6 +76,11 @@ std::string print(const Program& p) {
         case Op::Lod:
             line += " texture " + std::to_string(i.slot);
             break;
+        case Op::Octave:
+        case Op::OctaveGrad:
+            line += std::string(i.imm[1] != 0 ? " abs" : " signed") + " frequency " + print_float(i.imm[0]) + " mean " +
+                    print_float(i.imm[2]);
+            break;
         default:
             break;
         }

@@ -71,7 +71,7 @@ bool op_is_elementwise(Op op) {
     case Op::Dot: case Op::Cross: case Op::Length: case Op::Normalize: case Op::Output:
     case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Eq: case Op::Ne:
     case Op::DerivX: case Op::DerivY: case Op::Lod: case Op::Sample: case Op::Noise: case Op::NoiseGrad:
-    case Op::Select: case Op::Load: case Op::Store: case Op::If: case Op::Else: case Op::EndIf:
+    case Op::Octave: case Op::OctaveGrad: case Op::Select: case Op::Load: case Op::Store: case Op::If: case Op::Else: case Op::EndIf:
     case Op::Loop: case Op::Break: case Op::Continue: case Op::Latch: case Op::EndLoop:
         return false;
     default:
@@ -226,6 +226,13 @@ Type result_type(Op op, const Type* a, int n, int swizzle_width) {
         need_float(0);
         if (a[0].width > 4) throw Error(op_error(op, "noise takes a 1- to 4-component point"));
         return a[0];
+    case Op::Octave: case Op::OctaveGrad:
+        if (n < 2 || n > 3) throw Error(op_error(op, "takes (point, weight) or (point, weight, footprint)"));
+        need_float(0);
+        if (a[0].width > 4) throw Error(op_error(op, "noise takes a 1- to 4-component point"));
+        for (int k = 1; k < n; ++k)
+            if (a[k] != Type::f32(1)) throw Error(op_error(op, "the weight and the footprint must be f32"));
+        return op == Op::Octave ? Type::f32(1) : a[0];
     case Op::And: case Op::Or: case Op::Not:
         for (int i = 0; i < n; ++i)
             if (!a[i].is_bool()) throw Error(op_error(op, "operands must be bool tuples"));

@@ -151,6 +151,7 @@ std::string write_program(const Program& p, const std::vector<std::string>& kern
     s += "depth " + std::to_string(p.depth) + "\n";
     s += "tier " + std::to_string(int(p.tier)) + "\n";
     s += "loop_limit " + std::to_string(p.loop_limit) + "\n";
+    s += "band_limit " + std::to_string(int(p.band_limit)) + "\n";
     s += "inputs " + std::to_string(p.inputs.size()) + "\n";
     for (const Slot& x : p.inputs) s += slot_line("input", x);
     s += "outputs " + std::to_string(p.outputs.size()) + "\n";
@@ -205,6 +206,9 @@ Program read_program(std::string_view bytes, const std::string& source, std::vec
     p.depth = int(r.number(r.line("depth", 1)[0], 0, 255, "depth"));
     p.tier = Tier(r.number(r.line("tier", 1)[0], 0, int(Tier::Fast), "tier"));
     p.loop_limit = uint32_t(r.number(r.line("loop_limit", 1)[0], 1, UINT32_MAX, "loop limit"));
+    // Formats 1 and 2 predate band limiting: their programs hold no octave ops, so the default
+    // changes nothing in them.
+    if (version >= 3) p.band_limit = r.number(r.line("band_limit", 1)[0], 0, 1, "band limit") != 0;
     for (size_t n = r.count("inputs"); n--;) p.inputs.push_back(read_slot(r, "input"));
     for (size_t n = r.count("outputs"); n--;) p.outputs.push_back(read_slot(r, "output"));
     for (size_t n = r.count("uniforms"); n--;) {

@@ -589,7 +589,7 @@ uint64_t Kernel::run_packets(const uint32_t* in, size_t in_stride, uint32_t* out
             const uint32_t* packet = in + (first + l) * in_stride;
             for (int k = 0; k < in_words; ++k) soa_in[k * block + l] = packet[k];
         }
-        hits += fn(in_ptrs.data(), out_ptrs.data(), uniforms, count, nullptr);
+        hits += fn(in_ptrs.data(), out_ptrs.data(), uniforms, count, nullptr, nullptr);
         for (size_t l = 0; l < count; ++l) {
             uint32_t* packet = out + (first + l) * out_stride;
             for (int k = 0; k < out_words; ++k) packet[k] = soa_out[k * block + l];

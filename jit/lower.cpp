@@ -1,6 +1,7 @@
 #include "lower.hpp"
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <set>
 
@@ -76,6 +77,7 @@ private:
 
     void lower_control(const ir::Inst& i);
     void lower_value(size_t v);
+    void lower_octave(size_t v);
     Value* output_value(Value* v);
     bool bits_kept(Value* v) const;
 
@@ -96,6 +98,9 @@ private:
     Value* exec_ = nullptr;
     Value* active_ = nullptr;  // lanes in range whose mask bit is set: the ones counted and stored
     llvm::AllocaInst* hits_ = nullptr;
+    llvm::AllocaInst* skips_ = nullptr;  // KernelCounters::octaves_skipped of this call
+    std::vector<size_t> octave_grad_of_;  // Octave -> the OctaveGrad lowered with it (or none)
+    std::vector<bool> lowered_early_;     // OctaveGrads lowered with their Octave
 };
 
 void Lowering::run() {
@@ -124,6 +129,7 @@ void Lowering::run() {
         return b_.CreateLoad(ptr, b_.CreateConstInBoundsGEP1_64(ptr, table, k), "word" + std::to_string(k));
     };
     hits_ = entry_alloca(i64, "limit_hits");
+    skips_ = entry_alloca(i64, "octaves_skipped");
     for (const ir::Type& t : p_.vars) {
         std::array<llvm::AllocaInst*, 4> a{};
         for (int c = 0; c < t.width; ++c) a[c] = entry_alloca(t.is_bool() ? static_cast<llvm::Type*>(vbool_) : vf, "var");
@@ -145,6 +151,31 @@ void Lowering::run() {
         }
     }
     b_.CreateStore(b_.getInt64(0), hits_);
+    b_.CreateStore(b_.getInt64(0), skips_);
+    // An octave's gradient (analytic derivatives of a turbulence) is lowered with the octave
+    // when both are at the top level with the same operands: one noise evaluation, one branch.
+    octave_grad_of_.assign(p_.insts.size(), SIZE_MAX);
+    lowered_early_.assign(p_.insts.size(), false);
+    {
+        int depth = 0;
+        std::vector<size_t> top_octaves;
+        for (size_t v = 0; v < p_.insts.size(); ++v) {
+            const ir::Inst& i = p_.insts[v];
+            if (i.op == Op::If || i.op == Op::Loop) ++depth;
+            if (i.op == Op::EndIf || i.op == Op::EndLoop) --depth;
+            if (depth > 0) continue;
+            if (i.op == Op::Octave) top_octaves.push_back(v);
+            if (i.op != Op::OctaveGrad) continue;
+            for (size_t o : top_octaves) {
+                const ir::Inst& a = p_.insts[o];
+                if (octave_grad_of_[o] == SIZE_MAX && a.nargs == i.nargs && a.args == i.args && a.imm == i.imm) {
+                    octave_grad_of_[o] = v;
+                    lowered_early_[v] = true;
+                    break;
+                }
+            }
+        }
+    }
     Value* ones = entry_alloca(i32, "all_lanes");
     b_.CreateStore(b_.getInt32(0xffffffffu), ones);
     Value* has_mask = b_.CreateICmpNE(mask_arg, llvm::ConstantPointerNull::get(llvm::PointerType::get(ctx_, 0)));
@@ -241,6 +272,17 @@ void Lowering::run() {
     lane0->addIncoming(next, b_.GetInsertBlock());
     b_.CreateCondBr(b_.CreateICmpULT(next, n_arg), chunk, exit);
     b_.SetInsertPoint(exit);
+    {
+        Value* counters = fn_->getArg(5);
+        auto* add = block("counters");
+        auto* done = block("return");
+        b_.CreateCondBr(b_.CreateICmpNE(counters, llvm::ConstantPointerNull::get(llvm::PointerType::get(ctx_, 0))), add, done);
+        b_.SetInsertPoint(add);
+        // KernelCounters::octaves_skipped is its first field.
+        b_.CreateStore(b_.CreateAdd(b_.CreateLoad(i64, counters), b_.CreateLoad(i64, skips_)), counters);
+        b_.CreateBr(done);
+        b_.SetInsertPoint(done);
+    }
     b_.CreateRet(b_.CreateLoad(i64, hits_));
     alloca_b_.CreateBr(entry);
 }
@@ -469,11 +511,104 @@ void Lowering::lower_value(size_t v) {
     case Op::NoiseGrad:
         tex_.noise_gradient(arg(0).data(), arg_width(0), r.data());
         break;
+    case Op::Octave:
+    case Op::OctaveGrad:
+        if (!lowered_early_[v]) lower_octave(v);
+        break;
     default:
         SMASH_ASSERT(ir::op_is_elementwise(i.op), "unlowered op");
         for (int c = 0; c < i.type.width; ++c)
             r[c] = math_.elementwise(i.op, arg(0)[c], i.nargs > 1 ? arg(1)[c] : nullptr, i.nargs > 2 ? arg(2)[c] : nullptr);
     }
+}
+
+// Op::Octave (and the OctaveGrad paired with it, or an OctaveGrad alone). Plain (no footprint):
+// the ops the expanded form runs, in its order (mul, noise, abs, mul), so the bits are the same.
+// Band limited: the weight per lane, then the noise in a block of its own that a step enters only
+// when some executing lane keeps part of the octave; a step that skips it counts its lanes. A lane
+// whose weight is 0 gets alpha * m on both paths (0 * g + 1 * m is m exactly), so what a lane
+// gets does not depend on its neighbours: frames stay the same at every SIMD width.
+void Lowering::lower_octave(size_t v) {
+    const ir::Inst& i = p_.insts[v];
+    const bool is_grad = i.op == Op::OctaveGrad;
+    const size_t grad = is_grad ? v : octave_grad_of_[v];
+    const bool want_value = !is_grad, want_grad = grad != SIZE_MAX;
+    const int n = p_.insts[i.args[0]].type.width;
+    const float f = i.imm[0], m = i.imm[2];
+    const bool absolute = i.imm[1] != 0;
+    const Components& p = vals_[i.args[0]];
+    Value* alpha = vals_[i.args[1]][0];
+    Value* one = math_.splat(1.0f);
+    Value* zero = math_.splat(0.0f);
+
+    // The octave in the lanes that evaluate it; w null: weight 1 (plain).
+    auto evaluate = [&](Value* w, Value* drop, Value*& value, Value** gradient) {
+        Value* q[4] = {nullptr, nullptr, nullptr, nullptr};
+        for (int c = 0; c < n; ++c) q[c] = f == 1.0f ? p[c] : b_.CreateFMul(p[c], math_.splat(f));
+        Value* noise = (want_value || absolute) ? tex_.noise(q, n) : nullptr;
+        if (want_value) {
+            Value* g = absolute ? math_.elementwise(Op::Abs, noise, nullptr, nullptr) : noise;
+            value = w ? b_.CreateFMul(alpha, b_.CreateFAdd(b_.CreateFMul(w, g),
+                                                           b_.CreateFMul(b_.CreateFSub(one, w), math_.splat(m))))
+                      : b_.CreateFMul(alpha, g);
+        }
+        if (want_grad) {
+            Value* g[4] = {nullptr, nullptr, nullptr, nullptr};
+            tex_.noise_gradient(q, n, g);
+            Value* coef = w ? b_.CreateFMul(alpha, w) : alpha;
+            if (absolute) coef = b_.CreateSelect(b_.CreateFCmpOLT(noise, zero), b_.CreateFNeg(coef), coef);
+            coef = b_.CreateFMul(coef, math_.splat(f));
+            for (int c = 0; c < n; ++c) {
+                gradient[c] = b_.CreateFMul(coef, g[c]);
+                if (drop) gradient[c] = b_.CreateSelect(drop, zero, gradient[c]);
+            }
+        }
+    };
+
+    Value* value = nullptr;
+    Value* gradient[4] = {nullptr, nullptr, nullptr, nullptr};
+    if (i.nargs == 2) {
+        evaluate(nullptr, nullptr, value, gradient);
+    } else {
+        Value* x = b_.CreateFMul(math_.splat(f), vals_[i.args[2]][0]);
+        Value* keep = b_.CreateFCmpULE(x, math_.splat(0.5f));  // also NaN: the plain sum
+        Value* drop = b_.CreateFCmpOGE(x, one);
+        Value* s = b_.CreateFSub(b_.CreateFMul(math_.splat(2.0f), x), one);
+        Value* fade = b_.CreateFSub(one, b_.CreateFMul(b_.CreateFMul(s, s),
+                                                       b_.CreateFSub(math_.splat(3.0f), b_.CreateFMul(math_.splat(2.0f), s))));
+        Value* w = b_.CreateSelect(keep, one, b_.CreateSelect(drop, zero, fade));
+        auto* eval_bb = block("octave");
+        auto* skip_bb = block("octave.skip");
+        auto* merge = block("octave.done");
+        b_.CreateCondBr(any(b_.CreateAnd(exec_, b_.CreateNot(drop))), eval_bb, skip_bb);
+        b_.SetInsertPoint(eval_bb);
+        Value* eval_value = nullptr;
+        Value* eval_gradient[4] = {nullptr, nullptr, nullptr, nullptr};
+        evaluate(w, drop, eval_value, eval_gradient);
+        llvm::BasicBlock* eval_end = b_.GetInsertBlock();
+        b_.CreateBr(merge);
+        b_.SetInsertPoint(skip_bb);
+        Value* skip_value = want_value ? b_.CreateFMul(alpha, math_.splat(m)) : nullptr;
+        if (want_value) {  // an OctaveGrad alone is not counted: its octave was
+            Value* lanes = b_.CreateBitCast(b_.CreateAnd(exec_, active_), b_.getIntNTy(width_));
+            Value* count = b_.CreateZExt(b_.CreateUnaryIntrinsic(llvm::Intrinsic::ctpop, lanes), b_.getInt64Ty());
+            b_.CreateStore(b_.CreateAdd(b_.CreateLoad(b_.getInt64Ty(), skips_), count), skips_);
+        }
+        b_.CreateBr(merge);
+        b_.SetInsertPoint(merge);
+        auto phi = [&](Value* a, Value* b) {
+            llvm::PHINode* ph = b_.CreatePHI(a->getType(), 2);
+            ph->addIncoming(a, eval_end);
+            ph->addIncoming(b, skip_bb);
+            return ph;
+        };
+        if (want_value) value = phi(eval_value, skip_value);
+        if (want_grad)
+            for (int c = 0; c < n; ++c) gradient[c] = phi(eval_gradient[c], zero);
+    }
+    if (want_value) vals_[v][0] = value;
+    if (want_grad)
+        for (int c = 0; c < n; ++c) vals_[grad][c] = gradient[c];
 }
 
 }  // namespace
@@ -486,7 +621,7 @@ LoweredModule lower_program(const ir::Program& p, int width, const std::string& 
     out.module = std::make_unique<llvm::Module>(symbol, ctx);
     llvm::Type* ptr = llvm::PointerType::get(ctx, 0);
     auto* fty = llvm::FunctionType::get(llvm::Type::getInt64Ty(ctx),
-                                        {ptr, ptr, ptr, llvm::Type::getInt64Ty(ctx), ptr}, false);
+                                        {ptr, ptr, ptr, llvm::Type::getInt64Ty(ctx), ptr, ptr}, false);
     auto* fn = llvm::Function::Create(fty, llvm::Function::ExternalLinkage, symbol, *out.module);
     fn->addFnAttr("target-cpu", cpu);
     fn->addFnAttr("target-features", features);
@@ -495,7 +630,7 @@ LoweredModule lower_program(const ir::Program& p, int width, const std::string& 
     fn->addFnAttr("min-legal-vector-width", bits);
     fn->setDoesNotThrow();
     for (int a : {0, 2, 4}) fn->addParamAttr(a, llvm::Attribute::ReadOnly);
-    for (int a : {0, 1, 2, 4}) fn->addParamAttr(a, llvm::Attribute::NoCapture);
+    for (int a : {0, 1, 2, 4, 5}) fn->addParamAttr(a, llvm::Attribute::NoCapture);
     Lowering(p, width, *out.module, fn).run();
     return out;
 }

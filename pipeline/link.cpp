@@ -133,8 +133,16 @@ Link& ContextImpl::link() {
                         shaders[d].name() + "' before it sends " + std::to_string(shaders[d].program().output_words()));
     // Every variant below starts from what SmShader::compile compiles: attributes marked constant
     // folded in (a shader file holds the same program, so its frames are the same too).
-    const ir::Program vs = shaders[nv - 1].specialized_program();
-    const ir::Program fs = shaders[nv].specialized_program();
+    // Fractal and turbulence octaves: band-limited by the pixel's footprint in the fragment
+    // program (SmShader::set_band_limit), written out as the plain ops everywhere else.
+    auto unit_program = [&](int d) {
+        ir::Program p = shaders[size_t(d)].specialized_program();
+        const bool limited = d == nv && ir::band_limit_octaves(p);
+        if (ir::expand_octaves(p) || limited) ir::optimize(p);
+        return p;
+    };
+    const ir::Program vs = unit_program(nv - 1);
+    const ir::Program fs = unit_program(nv);
     if (vs.outputs.empty() || vs.outputs.back().width != 4 || vs.outputs.back().packed)
         throw Error("vertex shader '" + vs.name + "': the last output must be the homogeneous position (SmOutputPoint4f); "
                     "the rasterizer reads it from the end of the packet");
@@ -202,7 +210,7 @@ Link& ContextImpl::link() {
     }
     // The programs the units run, then all their kernels compiled at once (in parallel threads).
     std::vector<ir::Program> programs;
-    for (int d = 0; d + 1 < nv; ++d) programs.push_back(shaders[d].specialized_program());
+    for (int d = 0; d + 1 < nv; ++d) programs.push_back(unit_program(d));
     bool trimmed = false;
     std::vector<int> moved(l->vertex_out_words);
     for (int w = 0; w < l->vertex_out_words; ++w) moved[w] = w;

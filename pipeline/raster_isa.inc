@@ -417,7 +417,9 @@ void TileJob::flush() {
         s.in_ptr[l.depth_in] = s.z.data() + base;
         s.in_ptr[l.pos_in] = reinterpret_cast<const float*>(s.pos.data()) + base;
         const uint32_t* mask = s.mask.data() + base / 32;
-        st.lanes_loop_limited += l.fragment->run(s.in_ptr.data(), s.out_ptr.data(), n, constants, mask);
+        jit::KernelCounters skipped;
+        st.lanes_loop_limited += l.fragment->run(s.in_ptr.data(), s.out_ptr.data(), n, constants, mask, &skipped);
+        st.octaves_skipped += skipped.octaves_skipped;
         ++st.fragment_kernel_calls;
         st.lanes_shaded += n;
         for (size_t word = 0; word < (n + 31) / 32; ++word) st.fragments_shaded += std::popcount(mask[word]);

@@ -25,9 +25,27 @@ bool differentiable_op(const Program& p, const Inst& i) {
     }
     case Op::Input:
         return i.type.is_float() && !i.packed;  // packed words are pixel positions, not planes
+    case Op::Octave: {  // a constant or uniform weight (the footprint's own change is ignored)
+        ValueId a = i.args[1];
+        while (p.insts[a].op == Op::Swizzle) a = p.insts[a].args[0];
+        return p.insts[a].op == Op::Const || p.insts[a].op == Op::Uniform;
+    }
     default:
         return false;
     }
+}
+
+// The operands a derivative goes through: Select's values, not its condition; an octave's point.
+int first_differentiated(Op op) { return op == Op::Select ? 1 : 0; }
+int last_differentiated(const Inst& i) { return i.op == Op::Octave ? 1 : i.nargs; }
+
+bool differentiable_cone(const Program& p, std::vector<int8_t>& ok, ValueId v) {
+    if (ok[v] >= 0) return ok[v] == 1;
+    const Inst& i = p.insts[v];
+    bool r = differentiable_op(p, i);
+    for (int a = first_differentiated(i.op); r && a < last_differentiated(i); ++a) r = differentiable_cone(p, ok, i.args[a]);
+    ok[v] = r ? 1 : 0;
+    return r;
 }
 
 // Forward-mode differentiation into a Rewrite: d(v) is emitted just before the derivative that
@@ -143,6 +161,13 @@ private:
             const ValueId g = emit(Op::NoiseGrad, pt, {a});
             return emit(pt.width == 1 ? Op::Mul : Op::Dot, t, {g, da()});
         }
+        case Op::Octave: {  // octave_grad . da, the weight and the footprint held constant
+            const Type pt = rw_.new_inst(a).type;
+            Inst g = rw_.new_inst(self);
+            g.op = Op::OctaveGrad;
+            g.type = pt;
+            return emit(pt.width == 1 ? Op::Mul : Op::Dot, t, {rw_.emit(g), da()});
+        }
         case Op::Sqrt: {  // da / (2 sqrt(a))
             const ValueId d = da();
             return emit(Op::Div, t, {d, emit(Op::Add, t, {self, self})});
@@ -205,21 +230,18 @@ private:
 
 }  // namespace
 
+bool has_analytic_derivative(const Program& p, ValueId v) {
+    std::vector<int8_t> ok(p.insts.size(), -1);
+    return differentiable_cone(p, ok, v);
+}
+
 bool analytic_derivatives(Program& p) {
     // Is every derivative's operand cone made of differentiable ops? (-1 unknown, 0 no, 1 yes)
     std::vector<int8_t> ok(p.insts.size(), -1);
-    auto differentiable = [&](auto& self, ValueId v) -> bool {
-        if (ok[v] >= 0) return ok[v] == 1;
-        const Inst& i = p.insts[v];
-        bool r = differentiable_op(p, i);
-        for (int a = i.op == Op::Select ? 1 : 0; r && a < i.nargs; ++a) r = self(self, i.args[a]);
-        ok[v] = r ? 1 : 0;
-        return r;
-    };
     bool any = false;
     for (const Inst& i : p.insts) {
         if (i.op != Op::DerivX && i.op != Op::DerivY) continue;
-        if (!differentiable(differentiable, i.args[0])) return false;
+        if (!differentiable_cone(p, ok, i.args[0])) return false;
         any = true;
     }
     if (!any) return false;

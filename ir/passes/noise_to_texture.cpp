@@ -13,7 +13,9 @@ namespace smash::ir {
 // the built-in noise(p) where the lattice does not wrap (within the texture's linear
 // interpolation, measured by tests/frontend/texture_test.cpp), the others are rotated copies. A
 // 4D point folds its fourth component into the first three.
+// Octaves are written out first (a unit without noise has no band-limited noise either).
 void replace_noise_with_texture(Program& p, const TextureBinding& noise_texture, float period) {
+    expand_octaves(p);
     bool any = false;
     for (const Inst& i : p.insts) any = any || i.op == Op::Noise;
     if (!any) return;

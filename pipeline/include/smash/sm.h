@@ -124,6 +124,8 @@ typedef struct SmStats {
     uint64_t lanes_loop_limited;        /* vertices and fragments a shader loop forced out at its
                                            iteration limit (set_loop_limit): their outputs are
                                            what the loop held when stopped */
+    uint64_t octaves_skipped;           /* (fragment, octave) pairs of fractal/turbulence faded out
+                                           in every lane of their SIMD step: noise not evaluated */
 } SmStats;
 
 int smCreateContext(int width, int height, int threads, unsigned flags, SmContext** context);

@@ -64,6 +64,13 @@ public:
     void set_tier(ir::Tier tier);
     ir::Tier tier() const;
 
+    // Band limiting (default on): in a fragment shader, fractal() and turbulence() fade out,
+    // over one octave, the octaves above the pixel's frequency and skip evaluating those no lane
+    // of a SIMD step needs (docs/precision.md, "Band-limited noise"). false gives the plain sum,
+    // bit for bit. Takes effect at the next link (draw); shader files carry it.
+    void set_band_limit(bool on);
+    bool band_limit() const;
+
     // Iterations a loop may run per entry before its remaining lanes are forced out (and counted:
     // ShaderKernel::run returns how many). Default 65536.
     void set_loop_limit(uint32_t iterations);
@@ -167,10 +174,11 @@ public:
     void load_uniforms(UniformSnapshot& into) const;
 
     // SoA: in[k] / out[k] point to the n values of packet word k; optional lane mask (see
-    // jit::KernelFn). Returns how many lanes a loop forced out at the shader's iteration limit.
+    // jit::KernelFn). Returns how many lanes a loop forced out at the shader's iteration limit;
+    // `counters` (if given) adds what the kernel skipped.
     uint64_t run(const float* const* in, float* const* out, size_t n, const float* uniforms,
-                 const uint32_t* mask = nullptr) const {
-        return kernel_->run_soa(in, out, uniforms, n, mask);
+                 const uint32_t* mask = nullptr, jit::KernelCounters* counters = nullptr) const {
+        return kernel_->run_soa(in, out, uniforms, n, mask, counters);
     }
     // AoS: n packets in the paper's word layout.
     uint64_t run_packets(const uint32_t* in, uint32_t* out, size_t n, const float* uniforms) const {

@@ -207,20 +207,36 @@ SmExpr<SmKind::Param, 1> noise(const V& p) {
     return SmExpr<SmKind::Param, 1>(detail::make_node(ir::Op::Noise, {}, {p.handle()}));
 }
 
+namespace detail {
+// Octave i >= 1 of a fractal (absolute false) or turbulence: alpha * g(noise(2^i p)), an
+// ir::Op::Octave that a fragment program band-limits (SmShader::set_band_limit).
+template <class Alpha, ShaderValue V>
+SmExpr<SmKind::Param, 1> octave(const Alpha& alpha, const V& p, int i, bool absolute) {
+    const float imm[4] = {static_cast<float>(1u << i), absolute ? 1.0f : 0.0f,
+                          absolute ? static_cast<float>(ir::noise_abs_mean[V::dim]) : 0.0f, 0.0f};
+    return SmExpr<SmKind::Param, 1>(make_node(ir::Op::Octave, ir::Type::f32(1), {p.handle(), handle_of(alpha)}, imm));
+}
+}  // namespace detail
+
 // fractal(alpha, p) = sum_i alpha[i] * noise(2^i p): fractal (fBm) noise, unrolled over the host
-// array of weights (attributes, so they can change between draws).
+// array of weights (attributes, so they can change between draws). In a fragment shader the
+// octaves above the pixel's frequency fade out (docs/precision.md, "Band-limited noise") unless
+// the shader's set_band_limit(false).
 template <class Alphas, detail::ShaderValue V>
 SmExpr<SmKind::Param, 1> fractal(const Alphas& alpha, const V& p) {
+    static_assert(V::dim >= 1 && V::dim <= 4, "smash: noise takes a 1- to 4-component point");
     SmExpr<SmKind::Param, 1> sum = alpha[0] * noise(p);
-    for (size_t i = 1; i < alpha.size(); ++i) sum = sum + alpha[i] * noise(p * static_cast<double>(1u << i));
+    for (size_t i = 1; i < alpha.size(); ++i) sum = sum + detail::octave(alpha[i], p, int(i), false);
     return sum;
 }
 
-// turbulence(alpha, p) = sum_i alpha[i] * |noise(2^i p)| (the paper's section 7), unrolled likewise.
+// turbulence(alpha, p) = sum_i alpha[i] * |noise(2^i p)| (the paper's section 7), unrolled and
+// band-limited likewise; a faded octave tends to alpha[i] times the mean of |noise|.
 template <class Alphas, detail::ShaderValue V>
 SmExpr<SmKind::Param, 1> turbulence(const Alphas& alpha, const V& p) {
+    static_assert(V::dim >= 1 && V::dim <= 4, "smash: noise takes a 1- to 4-component point");
     SmExpr<SmKind::Param, 1> sum = alpha[0] * abs(noise(p));
-    for (size_t i = 1; i < alpha.size(); ++i) sum = sum + alpha[i] * abs(noise(p * static_cast<double>(1u << i)));
+    for (size_t i = 1; i < alpha.size(); ++i) sum = sum + detail::octave(alpha[i], p, int(i), true);
     return sum;
 }
 

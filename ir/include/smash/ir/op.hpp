@@ -85,6 +85,18 @@ namespace smash::ir {
                            /* (ir::reference_noise4); period 256 in each axis */              \
     X(NoiseGrad, 1, "noise_grad") /* d noise(p) / d p_i per component of p (0 where noise */  \
                                   /* reads a non-finite component as 0) */                  \
+    /* One octave of fractal/turbulence: operands (p, alpha) or (p, alpha, footprint); imm[0] */ \
+    /* = the frequency f, imm[1] = 1 for |noise| (turbulence), 0 for noise (fractal), imm[2] */ \
+    /* = m, the mean of g(noise) (0 for fractal). g(n) = |n| or n; p is f32x1..4, alpha and */   \
+    /* footprint f32x1. Without footprint: alpha * g(noise(f p)), each step as the plain ops */ \
+    /* (mul, noise, abs, mul) compute it. With it (band limited, docs/precision.md): x = f * */   \
+    /* footprint, w = 1 if !(x > 1/2) (also NaN), 0 if x >= 1, else 1 - s^2 (3 - 2s) with */    \
+    /* s = 2x - 1; alpha * (w g(n) + (1 - w) m). Where w = 0 in every lane of a step, the */   \
+    /* noise is not evaluated (alpha m; kernels count the lanes: KernelCounters). */           \
+    X(Octave, -1, "octave")                                                                 \
+    X(OctaveGrad, -1, "octave_grad") /* d octave / d p per component of p, w held constant: */ \
+                                     /* alpha w g'(n) f grad noise(f p), g' = -1 where n < 0 */ \
+                                     /* for |noise|, else 1; 0 where w = 0 */                  \
     /* Comparisons: float operands, bool result of the same width; false on NaN but Ne. */  \
     X(Lt, 2, "lt")                                                                          \
     X(Le, 2, "le")                                                                          \

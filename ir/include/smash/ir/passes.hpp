@@ -30,6 +30,19 @@ void replace_noise_with_texture(Program& p, const TextureBinding& noise_texture,
 // differentiate (then the derivatives stay quad differences). Run optimize() afterwards.
 bool analytic_derivatives(Program& p);
 
+// For fragment programs with Program::band_limit set: gives every top-level Octave of frequency
+// above 1 whose operands do not yet include one the pixel footprint of its point, max(|ddx p|,
+// |ddy p|), so that it fades out above the pixel's frequency (Op::Octave). Octaves under control
+// flow (derivatives are top-level only) and the first octave are left as they are. Returns
+// whether it changed anything. Run before analytic_derivatives, then optimize().
+bool band_limit_octaves(Program& p);
+// Rewrites every Octave without a footprint as the plain ops that compute it (mul, noise, abs,
+// mul): the program fractal() and turbulence() recorded before band limiting, instruction for
+// instruction once optimised. Returns whether it changed anything.
+bool expand_octaves(Program& p);
+// Whether analytic_derivatives can differentiate v (its operand cone has only ops it knows).
+bool has_analytic_derivative(const Program& p, ValueId v);
+
 // verify → fold → simplify → CSE → DCE → verify. With SMASH_DUMP_IR set, prints the program
 // after each pass to stderr.
 void optimize(Program& p);

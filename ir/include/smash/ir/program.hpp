@@ -94,6 +94,9 @@ struct Program {
     std::vector<TextureBinding> textures;
     std::vector<Type> vars;          // variables assigned under control flow (Load/Store)
     uint32_t loop_limit = 1u << 16;  // iterations per loop entry before lanes are forced out
+    // Fragment programs fade out the octaves of fractal/turbulence above the pixel's footprint
+    // (band_limit_octaves, run by the pipeline's link); false keeps the plain sum.
+    bool band_limit = true;
 
     bool has_control_flow() const;
     int input_words() const;

@@ -10,8 +10,9 @@
 
 namespace smash::ir {
 
-// 2: native kernels may follow the program. Version 1 files (no kernels) are still read.
-inline constexpr int shader_file_version = 2;
+// 2: native kernels may follow the program; 3: a band_limit line (Program::band_limit). Version 1
+// and 2 files are still read.
+inline constexpr int shader_file_version = 3;
 
 // The program's text: every field of Program, instructions by mnemonic, floats by their bits,
 // names percent-encoded; then `kernels`, opaque blobs (native kernels: the JIT's cache entries,

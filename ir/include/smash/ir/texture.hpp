@@ -42,6 +42,15 @@ inline constexpr double noise_4d_scale = 1.0 / 1.5;
 // The gradient of noise at a 1- to 4-component point p (n components; as Op::Noise, 1-3 are the
 // 3D noise with missing components 0, 4 the 4D extension): grad[i] = d noise / d p[i].
 void reference_noise_gradient(const double* p, int n, double* grad);
+// The mean of |noise| over uniformly distributed points, by the point's component count
+// (1-3: the 3D noise with the missing components 0; 4: the 4D extension), measured over 4e7
+// random points of one period in double (standard error < 3e-5): what a band-limited turbulence
+// octave fades to (Op::Octave's m), as the average a pixel much wider than the octave sees.
+inline constexpr double noise_abs_mean[5] = {0, 0.1425, 0.2074, 0.2204, 0.1571};
+// Op::Octave's band-limiting weight of an octave whose footprint (frequency times the pixel's
+// footprint in noise units) is x: 1 up to 1/2 (and for NaN), 0 from 1, 1 - s^2 (3 - 2s) with
+// s = 2x - 1 in between.
+double octave_weight(double x);
 // Perlin's permutation, doubled (p[i + 256] = p[i]).
 extern const int perlin_permutation[512];
 

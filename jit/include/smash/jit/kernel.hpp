@@ -20,10 +20,17 @@ namespace smash::jit {
 // (lane i is bit i % 32 of mask[i / 32]); inactive lanes leave their outputs untouched. When the
 // program takes derivatives (ddx/ddy), inactive lanes in [0, n) are helper lanes: they run the
 // whole program so that their quad neighbours see their values, and only their outputs are kept.
-// Returns the number of lanes a loop forced out at Program::loop_limit (0 normally).
-// Kernels are re-entrant: any number of threads may call one kernel at once.
+// Returns the number of lanes a loop forced out at Program::loop_limit (0 normally). `counters`,
+// when not null, receives the work the kernel skipped (added to what it holds).
+// Kernels are re-entrant: any number of threads may call one kernel at once (each with counters
+// of its own).
+struct KernelCounters {
+    // Lanes x octaves of fractal/turbulence (Op::Octave) not evaluated: the octave was faded out
+    // in every lane of its SIMD step. Lanes in [0, n) with their mask bit set are counted.
+    uint64_t octaves_skipped = 0;
+};
 using KernelFn = uint64_t (*)(const float* const* in, float* const* out, const float* uniforms, uint64_t n,
-                              const uint32_t* mask);
+                              const uint32_t* mask, KernelCounters* counters);
 
 // How a kernel with no cache entry is compiled. Both give the same results bit for bit: the
 // kernels' LLVM IR carries no fast-math flags, so no pass or instruction selection may change a
@@ -71,8 +78,8 @@ public:
 
     // SoA: see KernelFn. Returns the lanes forced out of a loop at the iteration limit.
     uint64_t run_soa(const float* const* in, float* const* out, const float* uniforms, size_t n,
-                     const uint32_t* mask = nullptr) const {
-        return fn(in, out, uniforms, n, mask);
+                     const uint32_t* mask = nullptr, KernelCounters* counters = nullptr) const {
+        return fn(in, out, uniforms, n, mask, counters);
     }
     // AoS: n packets of input_words() words each, `in_stride` words apart; results to `out`,
     // `out_stride` words apart. Transposes blocks of packets to SoA and back.
