@@ -31,6 +31,12 @@ target_compile_options(roofline PRIVATE -O3 -march=native)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/peer/CMakeLists.txt)
   add_subdirectory(peer)
 endif()
+# Band-limited turbulence on the peer scene's marble: frame time on and off, RMSE against a
+# supersampled double reference (needs peer's targets).
+if(TARGET smash_peer_smash)
+  add_executable(band_limit band_limit.cpp)
+  target_link_libraries(band_limit PRIVATE smash_peer_smash smash_peer smash::smash)
+endif()
 # Process start to first pixel, smash against llvmpipe (needs peer's targets).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/startup/CMakeLists.txt)
   add_subdirectory(startup)

@@ -372,6 +372,43 @@ TEST(Noise, TurbulenceSumsOctaves) {
     }
 }
 
+// turbulence() and fractal() record octaves 1.. as Op::Octave (band-limited in fragment shaders);
+// written out (ir::expand_octaves, what the pipeline does for the opt-out and for vertex units)
+// they are the program the hand-written sum gives, instruction for instruction.
+TEST(Noise, OctavesExpandToTheHandWrittenSum) {
+    SmAttributeArrayParam1f alpha(4);
+    for (int i = 0; i < 4; ++i) alpha[i] = std::pow(0.5f, i);
+    auto body = [](bool ops) {
+        return [ops](auto& alpha, const SmInputPoint4f& p, SmOutputParam1f& t, SmOutputParam1f& f) {
+            if (ops) {
+                t = turbulence(alpha, p);
+                f = fractal(alpha, p);
+            } else {
+                t = alpha[0] * abs(noise(p)) + alpha[1] * abs(noise(p * 2.0)) + alpha[2] * abs(noise(p * 4.0)) +
+                    alpha[3] * abs(noise(p * 8.0));
+                f = alpha[0] * noise(p) + alpha[1] * noise(p * 2.0) + alpha[2] * noise(p * 4.0) + alpha[3] * noise(p * 8.0);
+            }
+        };
+    };
+    ir::Program programs[2];
+    for (int ops = 0; ops < 2; ++ops) {
+        SmShader s = SmBeginShader(1, "octaves");
+        {
+            SmInputPoint4f p;
+            SmOutputParam1f t, f;
+            body(ops)(alpha, p, t, f);
+        }
+        SmEndShader();
+        programs[ops] = s.program();
+    }
+    int octaves = 0;
+    for (const ir::Inst& i : programs[1].insts) octaves += i.op == ir::Op::Octave;
+    EXPECT_EQ(octaves, 6) << "octaves 1-3 of each sum";
+    EXPECT_TRUE(ir::expand_octaves(programs[1]));
+    ir::optimize(programs[1]);
+    EXPECT_EQ(ir::print(programs[1]), ir::print(programs[0]));
+}
+
 TEST(Noise, FourDimensionalExtension) {
     SmShader s = SmBeginShader(0, "noise4");
     {

@@ -101,9 +101,10 @@ TEST(ShaderFile, KernelBlobsRoundTrip) {
     EXPECT_EQ(print(q), print(everything()));
     EXPECT_NO_THROW(read_program(text, "file.smsh"));  // the kernels may be left unread
 
-    // Version 1: the same program without the kernels section.
+    // Version 1: the same program without the kernels section (nor format 3's band_limit line).
     std::string v1 = write_program(everything());
     v1.replace(0, 14, "smash-shader 1");
+    v1.erase(v1.find("band_limit 1\n"), 13);
     v1 = v1.substr(0, v1.find("kernels 0\n"));
     v1 += "sha256 " + smash::sha256_hex(v1) + "\n";
     back.clear();
@@ -113,6 +114,28 @@ TEST(ShaderFile, KernelBlobsRoundTrip) {
     expect_refused(edited(text, "kernels 3", "kernel 22", "kernel 999999"), "kernel size");
     expect_refused(edited(text, "kernels 3", "kernel 22", "kernel 23"), "does not match its bytes");
     expect_refused(edited(text, "", "kernels 3", "kernels 99999999"), "count");
+}
+
+// Format 3 carries Program::band_limit; a format 2 file (no band_limit line) reads with the
+// default, on (its programs predate octave ops, so it changes nothing in them).
+TEST(ShaderFile, BandLimitRoundTripsAndOlderFilesDefaultToOn) {
+    Program p = everything();
+    p.band_limit = false;
+    const std::string text = write_program(p);
+    EXPECT_NE(text.find("\nband_limit 0\n"), std::string::npos);
+    EXPECT_FALSE(read_program(text, "file.smsh").band_limit);
+    p.band_limit = true;
+    EXPECT_TRUE(read_program(write_program(p), "file.smsh").band_limit);
+
+    std::string v2 = write_program(everything());
+    v2.replace(0, 14, "smash-shader 2");
+    v2.erase(v2.find("band_limit 1\n"), 13);
+    v2 = v2.substr(0, v2.rfind("sha256 "));
+    v2 += "sha256 " + smash::sha256_hex(v2) + "\n";
+    const Program q = read_program(v2, "old.smsh");
+    EXPECT_TRUE(q.band_limit);
+    EXPECT_EQ(print(q), print(everything()));
+    expect_refused(edited(text, "", "band_limit 0", "band_limit 2"), "band limit");
 }
 
 TEST(ShaderFile, DamageIsRefused) {

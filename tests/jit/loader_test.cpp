@@ -109,7 +109,7 @@ TEST_F(Loader, LinksAKernelThatRunsLikeTheCompiledOne) {
         float* oa[1] = {a.data()};
         float* ob[1] = {b.data()};
         (*kernel_)->run_soa(in, oa, nullptr, x.size());
-        fn(in, ob, nullptr, x.size(), nullptr);
+        fn(in, ob, nullptr, x.size(), nullptr, nullptr);
         for (int i = 0; i < 997; ++i) ASSERT_EQ(std::bit_cast<uint32_t>(a[i]), std::bit_cast<uint32_t>(b[i])) << i;
     }
     EXPECT_EQ(jit::live_code(), live) << "the mapping goes with its last holder";

@@ -86,7 +86,8 @@ Draw phong_draw(const examples::PhongAttributes& a, double exponent, TexturePtr 
 }
 
 Draw solid_texture_draw(const examples::PhongAttributes& a, const examples::MarbleParameters& p, TexturePtr cd,
-                        TexturePtr cs, const Vertices& v, const std::vector<uint32_t>& indices, int width, int height) {
+                        TexturePtr cs, const Vertices& v, const std::vector<uint32_t>& indices, int width, int height,
+                        bool band_limit) {
     const Stage s(a, width, height);
     const glm::dmat4 quadric(p.quadric_coefficients.value());
     const double exponent = p.phong_exp.value()[0];
@@ -107,16 +108,18 @@ Draw solid_texture_draw(const examples::PhongAttributes& a, const examples::Marb
         d.attributes.insert(d.attributes.end(), {ax.x, ax.y, ax.z, ax.w, x.x, x.y, x.z, x.w});
         push(d.attributes, {hv, nv, ec});
     }
-    d.shade = [cd, cs, exponent, alpha](const Fragment& f) {
+    d.shade = [cd, cs, exponent, alpha, band_limit](const Fragment& f) {
         auto vec4 = [](const double* q) { return glm::dvec4(q[0], q[1], q[2], q[3]); };
         const glm::dvec4 ax = vec4(f.v), x = vec4(f.v + 4);
         const glm::dvec3 hv(f.v[8], f.v[9], f.v[10]), nv(f.v[11], f.v[12], f.v[13]), ec(f.v[14], f.v[15], f.v[16]);
-        const double u = glm::dot(x, ax) + turbulence(alpha, x);
+        // The turbulence band limited by x's footprint (band_limit: SmShader::set_band_limit).
+        const double footprint = band_limit ? std::max(glm::length(vec4(f.dx + 4)), glm::length(vec4(f.dy + 4))) : 0.0;
+        const double u = glm::dot(x, ax) + turbulence(alpha, x, footprint);
         // du along screen x and y: the quadric's exactly; the turbulence's octave by octave
         // (turbulence_derivative).
         auto du = [&](const double* dv) {
             const glm::dvec4 dax = vec4(dv), dx = vec4(dv + 4);
-            return glm::dot(dx, ax) + glm::dot(x, dax) + turbulence_derivative(alpha, x, dx);
+            return glm::dot(dx, ax) + glm::dot(x, dax) + turbulence_derivative(alpha, x, dx, footprint);
         };
         const glm::dvec2 u_dx(du(f.dx), 0), u_dy(du(f.dy), 0);
         const glm::dvec3 kd(cd->sample1d(u, cd->lambda(u_dx, u_dy))), ks(cs->sample1d(u, cs->lambda(u_dx, u_dy)));

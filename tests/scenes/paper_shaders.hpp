@@ -35,9 +35,10 @@ Draw phong_draw(const examples::PhongAttributes& a, double exponent, TexturePtr 
 
 // Sections 7.1 and 7.2: u = x^T A x + turbulence(x), x = (pm, 1) (so the turbulence is smash's
 // 4D noise of the homogeneous point), the colour tables at the exact level of detail of u, then
-// Blinn-Phong; inputs nm, pm.
+// Blinn-Phong; inputs nm, pm. band_limit: the turbulence faded as smash fades it (the default).
 Draw solid_texture_draw(const examples::PhongAttributes& a, const examples::MarbleParameters& p, TexturePtr cd,
-                        TexturePtr cs, const Vertices& v, const std::vector<uint32_t>& indices, int width, int height);
+                        TexturePtr cs, const Vertices& v, const std::vector<uint32_t>& indices, int width, int height,
+                        bool band_limit = true);
 
 // One material of section 6: the material map t_m (trilinear, repeat), the factors p_m and q_m
 // (cube maps, level 0) and alpha_m.

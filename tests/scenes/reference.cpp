@@ -1,5 +1,7 @@
 #include "reference.hpp"
 
+#include "smash/ir/texture.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -414,6 +416,34 @@ double turbulence_derivative(const std::vector<double>& weights, glm::dvec4 p, g
         const double f = std::ldexp(1.0, int(i));
         const double slope = (noise(f * (p + h * dp)) - noise(f * (p - h * dp))) / (2 * h);
         sum += weights[i] * (noise(f * p) < 0 ? -slope : slope);
+    }
+    return sum;
+}
+
+double band_weight(double x) {
+    if (!(x > 0.5)) return 1;
+    if (x >= 1) return 0;
+    const double s = 2 * x - 1;
+    return 1 - s * s * (3 - 2 * s);
+}
+
+double turbulence(const std::vector<double>& weights, glm::dvec4 p, double footprint) {
+    double sum = 0;
+    for (size_t i = 0; i < weights.size(); ++i) {
+        const double f = std::ldexp(1.0, int(i)), w = i == 0 ? 1.0 : band_weight(f * footprint);
+        sum += weights[i] * (w == 0 ? ir::noise_abs_mean[4] : w * std::abs(noise(f * p)) + (1 - w) * ir::noise_abs_mean[4]);
+    }
+    return sum;
+}
+
+double turbulence_derivative(const std::vector<double>& weights, glm::dvec4 p, glm::dvec4 dp, double footprint) {
+    const double h = 1e-3;
+    double sum = 0;
+    for (size_t i = 0; i < weights.size(); ++i) {
+        const double f = std::ldexp(1.0, int(i)), w = i == 0 ? 1.0 : band_weight(f * footprint);
+        if (w == 0) continue;
+        const double slope = (noise(f * (p + h * dp)) - noise(f * (p - h * dp))) / (2 * h);
+        sum += w * weights[i] * (noise(f * p) < 0 ? -slope : slope);
     }
     return sum;
 }
