@@ -148,8 +148,8 @@ TEST(ShaderFile, DamageIsRefused) {
     expect_refused(flipped, "checksum mismatch");
     expect_refused(text + "x\n", "checksum");
     std::string newer = text;
-    newer.replace(0, 14, "smash-shader 3");
-    expect_refused(newer, "format version 3, newer than this smash reads (2)");
+    newer.replace(0, 14, "smash-shader 4");
+    expect_refused(newer, "format version 4, newer than this smash reads (3)");
     // Field by field, checksum fixed: ranges, counts, ops, operands, the verifier.
     expect_refused(edited(text, "", "depth 1", "depth 999"), "depth '999'");
     expect_refused(edited(text, "", "tier 1", "tier 7"), "tier '7'");

@@ -64,7 +64,7 @@ std::vector<float> frame(const SmShader& fragment, int threads, Stats* stats = n
 }  // namespace
 
 TEST(BandLimit, PixelsWiderThanTheOctavesSkipThemAndCountThem) {
-    const SmShader s = turbulence_shader(256, false);  // 8 noise units per pixel
+    const SmShader s = turbulence_shader(250.3, false);  // 7.8 noise units per pixel (not on the lattice)
     ASSERT_TRUE(s.band_limit());
     Stats st;
     const std::vector<float> limited = frame(s, 1, &st);
@@ -72,7 +72,7 @@ TEST(BandLimit, PixelsWiderThanTheOctavesSkipThemAndCountThem) {
     EXPECT_EQ(st.octaves_skipped, 3u * 32u * 32u) << "octaves 1-3 of every pixel";
     EXPECT_NE(to_string(st).find("octaves_skipped 3072\n"), std::string::npos) << to_string(st);
     // What is left: the first octave plus the faded ones' means.
-    const SmShader plain = turbulence_shader(256, true);
+    const SmShader plain = turbulence_shader(250.3, true);
     const std::vector<float> whole = frame(plain, 1);
     double mean_limited = 0, mean_whole = 0;
     for (size_t i = 0; i < limited.size(); i += 4) {
