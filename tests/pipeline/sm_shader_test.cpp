@@ -370,10 +370,17 @@ TEST_F(SmShaderApi, PhongGivesTheCppShadersIrAndFrame) {
 
 TEST_F(SmShaderApi, MarbleGivesTheCppShadersIrAndFrame) {
     make_cpp_objects();
-    const SmShader v = examples::marble_vertex_shader(*cpp_attrs, *cpp_marble), f = examples::marble_fragment_shader(*cpp_marble);
+    const SmShader v = examples::marble_vertex_shader(*cpp_attrs, *cpp_marble);
+    SmShader f = examples::marble_fragment_shader(*cpp_marble);
     const unsigned cv = c_marble_vertex(), cf = c_marble_fragment();
     EXPECT_EQ(text(cv), v.dump());
-    EXPECT_EQ(text(cf), f.dump());
+    // C++'s turbulence() records its octaves as ops the pipeline band-limits; the C loop writes
+    // them out, which is what they expand to (and, band limiting off, what the C++ shader draws).
+    ir::Program expanded = f.program();
+    EXPECT_TRUE(ir::expand_octaves(expanded));
+    ir::optimize(expanded);
+    EXPECT_EQ(text(cf), ir::print(expanded));
+    f.set_band_limit(false);
 
     SmBindShader(v);
     SmBindShader(f);

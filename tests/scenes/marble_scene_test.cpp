@@ -8,16 +8,33 @@ namespace {
 
 using examples::MarbleScene;
 
-reference::Frame marble_reference(const MarbleScene& s, const examples::View& view) {
+reference::Frame marble_reference(const MarbleScene& s, const examples::View& view, bool band_limit = true) {
     const int n = MarbleScene::table_size;
     const reference::Vertices v{s.mesh.vertices.data(), s.mesh.vertex_count(), 8, 0, 3};
     return reference::render(view.width, view.height,
                              {reference::solid_texture_draw(s.attrs, s.params, reference::solid_table(s.cd_texels, n),
                                                             reference::solid_table(s.cs_texels, n), v, s.mesh.indices,
-                                                            view.width, view.height)});
+                                                            view.width, view.height, band_limit)});
 }
 
-TEST(MarbleScene, MatchesDoublePrecisionReference) { scene_test::check_scene<MarbleScene>("marble", marble_reference); }
+TEST(MarbleScene, MatchesDoublePrecisionReference) {
+    scene_test::check_scene<MarbleScene>("marble", [](const MarbleScene& s, const examples::View& v) { return marble_reference(s, v); });
+}
+
+// The fade is not vacuous here: in the far view smash's frame is far closer to the band-limited
+// reference than to the plain one.
+TEST(MarbleScene, FollowsTheBandLimitedReference) {
+    MarbleScene scene(ir::Tier::Accurate);
+    scene_test::SmashFrames frames(scene);
+    const scene_test::NamedView far = scene_test::views(scene)[1];
+    const std::vector<float> rgba = frames.frame(far.view);
+    const double limited = reference::compare(marble_reference(scene, far.view, true), rgba).psnr;
+    const double plain = reference::compare(marble_reference(scene, far.view, false), rgba).psnr;
+    std::printf("marble far view: PSNR %.2f dB against the band-limited reference, %.2f against the plain one\n", limited,
+                plain);
+    EXPECT_GE(limited, 70.0);
+    EXPECT_LT(plain, limited - 20.0);
+}
 
 }  // namespace
 }  // namespace smash
