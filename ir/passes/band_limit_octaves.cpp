@@ -20,7 +20,12 @@ Inst make(Op op, Type type, std::initializer_list<ValueId> args) {
 }  // namespace
 
 // The footprint is taken of the octave's point before its frequency: one per point, shared by all
-// its octaves (each scales it by its own frequency). The first octave (frequency 1) stays whole:
+// its octaves (each scales it by its own frequency). It is the geometric mean of the lengths of
+// the point's screen derivatives, sqrt(|dp/dx| |dp/dy|), the side of a square of the pixel's
+// footprint area (at most, for derivatives at right angles) as OSL's filterwidth of a point:
+// their maximum over-blurs where a surface is seen at a grazing angle (measured on the peer
+// marble against a 16x16-sample reference: docs/precision.md). Overflow gives inf (faded),
+// underflow 0 (kept), 0 * inf NaN (kept). The first octave (frequency 1) stays whole:
 // a pixel wider than the noise's lattice still shows the turbulence's base pattern.
 bool band_limit_octaves(Program& p) {
     if (!p.band_limit) return false;
@@ -43,7 +48,8 @@ bool band_limit_octaves(Program& p) {
                 const Type t = rw.new_inst(point).type;
                 const ValueId dx = rw.emit(make(Op::Length, Type::f32(1), {rw.emit(make(Op::DerivX, t, {point}))}));
                 const ValueId dy = rw.emit(make(Op::Length, Type::f32(1), {rw.emit(make(Op::DerivY, t, {point}))}));
-                it = footprint.emplace(point, rw.emit(make(Op::Max, Type::f32(1), {dx, dy}))).first;
+                const ValueId area = rw.emit(make(Op::Mul, Type::f32(1), {dx, dy}));
+                it = footprint.emplace(point, rw.emit(make(Op::Sqrt, Type::f32(1), {area}))).first;
             }
             i.args[2] = it->second;
             i.nargs = 3;

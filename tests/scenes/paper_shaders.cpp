@@ -113,7 +113,7 @@ Draw solid_texture_draw(const examples::PhongAttributes& a, const examples::Marb
         const glm::dvec4 ax = vec4(f.v), x = vec4(f.v + 4);
         const glm::dvec3 hv(f.v[8], f.v[9], f.v[10]), nv(f.v[11], f.v[12], f.v[13]), ec(f.v[14], f.v[15], f.v[16]);
         // The turbulence band limited by x's footprint (band_limit: SmShader::set_band_limit).
-        const double footprint = band_limit ? std::max(glm::length(vec4(f.dx + 4)), glm::length(vec4(f.dy + 4))) : 0.0;
+        const double footprint = band_limit ? std::sqrt(glm::length(vec4(f.dx + 4)) * glm::length(vec4(f.dy + 4))) : 0.0;
         const double u = glm::dot(x, ax) + turbulence(alpha, x, footprint);
         // du along screen x and y: the quadric's exactly; the turbulence's octave by octave
         // (turbulence_derivative).

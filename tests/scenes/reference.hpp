@@ -146,7 +146,7 @@ double turbulence(const std::vector<double>& weights, glm::dvec3 p);
 // straddle the kinks of |noise| at ~0.1% of pixels and average the two slopes there.
 double turbulence_derivative(const std::vector<double>& weights, glm::dvec4 p, glm::dvec4 dp);
 // Band limited (docs/precision.md, "Band-limited noise"), for a pixel whose footprint in noise
-// units is `footprint` (the longer of p's screen derivatives): octave i >= 1 has the weight
+// units is `footprint` (sqrt(|dp/dx| |dp/dy|), as smash takes it): octave i >= 1 has the weight
 // w(2^i footprint), 1 up to 1/2, 0 from 1, 1 - s^2 (3 - 2s) with s = 2x - 1 between, and
 // contributes weight[i] (w |noise| + (1 - w) mean|noise|); its derivative w times the plain one.
 double band_weight(double x);

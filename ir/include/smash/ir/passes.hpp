@@ -31,7 +31,7 @@ void replace_noise_with_texture(Program& p, const TextureBinding& noise_texture,
 bool analytic_derivatives(Program& p);
 
 // For fragment programs with Program::band_limit set: gives every top-level Octave of frequency
-// above 1 whose operands do not yet include one the pixel footprint of its point, max(|ddx p|,
+// above 1 whose operands do not yet include one the pixel footprint of its point, sqrt(|ddx p|
 // |ddy p|), so that it fades out above the pixel's frequency (Op::Octave). Octaves under control
 // flow (derivatives are top-level only) and the first octave are left as they are. Returns
 // whether it changed anything. Run before analytic_derivatives, then optimize().
