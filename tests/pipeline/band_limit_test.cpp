@@ -4,6 +4,9 @@
 // the plain sum, bit for bit.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <unistd.h>
+
 #include "pipeline_helpers.hpp"
 
 using namespace smash;
@@ -117,4 +120,23 @@ TEST(BandLimit, SettingNeedsAFinishedShader) {
     }
     SmEndShader();
     EXPECT_NO_THROW(s.set_band_limit(false));
+}
+
+// Shader files carry the setting (format 3): a loaded opted-out shader draws the plain sum, a
+// loaded band-limited one the band-limited frame.
+TEST(BandLimit, ShaderFilesCarryTheSetting) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("smash-band-limit-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    for (bool on : {false, true}) {
+        SmShader s = turbulence_shader(250.3, false);
+        s.set_band_limit(on);
+        const std::string path = (dir / (on ? "on.smsh" : "off.smsh")).string();
+        s.save(path);
+        const SmShader loaded = SmShader::load(path);
+        EXPECT_EQ(loaded.band_limit(), on);
+        Stats st;
+        EXPECT_TRUE(same_bits(frame(loaded, 1, &st), frame(on ? s : turbulence_shader(250.3, true), 1)));
+        EXPECT_EQ(st.octaves_skipped, on ? 3u * 32u * 32u : 0u);
+    }
+    std::filesystem::remove_all(dir);
 }
