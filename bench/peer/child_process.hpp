@@ -1,5 +1,6 @@
-// Helpers shared by peer and time_vs_error for running peer_llvmpipe (built beside them) as a
-// child process: llvmpipe brings its own LLVM, so it never shares a process with smash.
+// Helpers shared by peer and time_vs_error for running the peer programs built beside them
+// (peer_llvmpipe, peer_vulkan) as child processes: llvmpipe and lavapipe bring their own LLVM,
+// SwiftShader its own JIT, so none shares a process with smash.
 #pragma once
 
 #include <spawn.h>
@@ -64,15 +65,35 @@ inline bool run_capture(const std::vector<std::string>& args, std::string& outpu
     return true;
 }
 
-// Runs peer_llvmpipe (path lp) once with --dump dir, --frames, --threads, and reads its default
-// ("notrim") rows' ms per frame into ms by (scene, threads). False when it failed to run; else
-// exit_code is its exit status.
-inline bool run_llvmpipe(const std::string& lp, const std::string& dir, int frames, const std::string& threads,
-                         std::map<std::pair<std::string, int>, double>& ms, int& exit_code, bool echo = true) {
+// One peer renderer and the program that runs it: `name` is also the prefix of the PFM images it
+// dumps (<name>_<scene>_<N>t.pfm).
+struct PeerProgram {
+    std::string name;
+    std::string path;               // beside the running executable
+    std::vector<std::string> args;  // before the common ones
+};
+
+// The peers in the order the tables print them: llvmpipe (OSMesa), SwiftShader and lavapipe (Vulkan).
+inline std::vector<PeerProgram> peer_programs() {
+    const std::string dir = self_dir();
+    return {{"llvmpipe", dir + "/peer_llvmpipe", {}},
+            {"swiftshader", dir + "/peer_vulkan", {"--driver", "swiftshader"}},
+            {"lavapipe", dir + "/peer_vulkan", {"--driver", "lavapipe"}}};
+}
+
+// Exit status of a peer program whose driver is not installed (no ICD, no device): skipped.
+constexpr int peer_skipped = 77;
+
+// Runs a peer program once with --dump dir, --frames, --threads, and reads its default ("notrim")
+// rows' ms per frame into ms by (scene, threads). False when it failed to run; else exit_code is
+// its exit status.
+inline bool run_peer(const PeerProgram& peer, const std::string& dir, int frames, const std::string& threads,
+                     std::map<std::pair<std::string, int>, double>& ms, int& exit_code, bool echo = true) {
+    std::vector<std::string> args = {peer.path};
+    args.insert(args.end(), peer.args.begin(), peer.args.end());
+    args.insert(args.end(), {"--dump", dir, "--frames", std::to_string(frames), "--threads", threads});
     std::string out;
-    if (!run_capture({lp, "--dump", dir, "--frames", std::to_string(frames), "--threads", threads}, out, exit_code,
-                     echo))
-        return false;
+    if (!run_capture(args, out, exit_code, echo)) return false;
     // Its rows: scene threads malloc ms/frame ...
     std::istringstream lines(out);
     for (std::string line; std::getline(lines, line);) {

@@ -1,10 +1,11 @@
 // peer: renders docs/peer-scene.md's phong and marble frames with smash at 1 and 2 threads, in both
 // precision tiers, and prints ms per frame, first-frame time, shaded fragments per second, the
-// pipeline's counts and the difference from the double-precision reference. Then, when
-// peer_llvmpipe was built beside it, runs it (a separate process: llvmpipe brings its own LLVM),
-// reads its dumped images and prints smash vs llvmpipe: image difference and speed ratio. With
-// --rounds N the two alternate N times (these machines' speed swings for seconds to minutes):
-// each configuration's best round median and the range of the rounds' ratios.
+// pipeline's counts and the difference from the double-precision reference. Then runs each peer
+// program built beside it (peer_llvmpipe; peer_vulkan for SwiftShader and lavapipe), each a separate
+// process (llvmpipe and lavapipe bring their own LLVM), reads its dumped images and prints smash vs
+// that peer: image difference and speed ratio. With --rounds N smash and the peers alternate N
+// times (these machines' speed swings for seconds to minutes): each configuration's best round
+// median and the range of the rounds' ratios.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -37,7 +38,7 @@ struct Options {
     int frames = 20, warmup = 3, reference_threads = 0, rounds = 1;
     std::vector<int> threads{1, 2};
     std::string dump;
-    bool llvmpipe = true;
+    std::vector<std::string> peers{"llvmpipe", "swiftshader", "lavapipe"};
     bool stats = false;  // print smash's counters of each row's last frame
     std::string only_scene, only_tier;  // empty: all
 };
@@ -45,8 +46,9 @@ struct Options {
 [[noreturn]] void usage() {
     std::fprintf(stderr,
                  "usage: peer [--frames N] [--warmup N] [--threads 1,2] [--dump DIR] [--reference-threads N]\n"
-                 "            [--no-llvmpipe] [--scene phong|marble] [--tier accurate|fast] [--rounds N]\n"
-                 "            [--stats]\n");
+                 "            [--no-llvmpipe] [--no-vulkan] [--scene phong|marble] [--tier accurate|fast]\n"
+                 "            [--rounds N] [--stats]\n"
+                 "  --no-llvmpipe, --no-vulkan  leave out llvmpipe, or SwiftShader and lavapipe\n");
     std::exit(2);
 }
 
@@ -69,7 +71,11 @@ Options parse(int argc, char** argv) {
         else if (a == "--dump")
             o.dump = value();
         else if (a == "--no-llvmpipe")
-            o.llvmpipe = false;
+            std::erase(o.peers, "llvmpipe");
+        else if (a == "--no-vulkan") {
+            std::erase(o.peers, "swiftshader");
+            std::erase(o.peers, "lavapipe");
+        }
         else if (a == "--stats")
             o.stats = true;
         else if (a == "--scene")
@@ -133,18 +139,26 @@ int main(int argc, char** argv) {
         std::printf("%-7s %-8s %7s %9s %8s %10s %9s %9s %-7s %10s %-7s %9s %8s %9s %9s %8s\n", "scene", "tier",
                     "threads", "ms/frame", "min ms", "first ms", "Mfrag/s", "covered", "", "early-z ok", "", "shaded",
                     "PSNR dB", "RMSE", "max abs", "cov diff");
-        const std::string lp = self_dir() + "/peer_llvmpipe";
-        const bool with_llvmpipe = o.llvmpipe && access(lp.c_str(), X_OK) == 0;
+        std::vector<PeerProgram> peers;  // those asked for and built
+        for (const PeerProgram& p : peer_programs())
+            if (std::find(o.peers.begin(), o.peers.end(), p.name) != o.peers.end()) {
+                if (access(p.path.c_str(), X_OK) == 0)
+                    peers.push_back(p);
+                else
+                    std::printf("%s: %s not built, no %s comparison\n", p.name.c_str(), p.path.c_str(),
+                                p.name.c_str());
+            }
         std::string dir = o.dump;
-        if (with_llvmpipe && dir.empty()) {
+        if (!peers.empty() && dir.empty()) {
             char tmpl[] = "/tmp/peer_dump_XXXXXX";
             if (!mkdtemp(tmpl)) throw std::runtime_error("mkdtemp failed");
             dir = tmpl;
         }
         std::string threads_list;
         for (int t : o.threads) threads_list += (threads_list.empty() ? "" : ",") + std::to_string(t);
-        // Per (scene, threads): llvmpipe's median in each round.
-        std::map<std::pair<std::string, int>, std::vector<double>> lp_rounds;
+        // Per peer, per (scene, threads): its median in each round.
+        std::map<std::string, std::map<std::pair<std::string, int>, std::vector<double>>> peer_rounds;
+        std::map<std::string, bool> skipped;  // the peer's driver is not installed
         int code = 0;
         for (int round = 0; round < o.rounds; ++round) {
             if (o.rounds > 1) std::printf("\n==== round %d of %d\n", round + 1, o.rounds);
@@ -192,16 +206,25 @@ int main(int argc, char** argv) {
                         }
                         ++row;
                     }
-            if (with_llvmpipe) {
-                std::map<std::pair<std::string, int>, double> lp_ms;
-                std::printf("\n---- %s --dump %s --frames %d --threads %s\n", lp.c_str(), dir.c_str(), o.frames,
-                            threads_list.c_str());
-                if (!run_llvmpipe(lp, dir, o.frames, threads_list, lp_ms, code)) {
-                    std::printf("could not run %s\n", lp.c_str());
+            for (const PeerProgram& p : peers) {
+                if (skipped[p.name]) continue;
+                std::map<std::pair<std::string, int>, double> peer_ms;
+                std::string args;
+                for (const std::string& a : p.args) args += " " + a;
+                std::printf("\n---- %s%s --dump %s --frames %d --threads %s\n", p.path.c_str(), args.c_str(),
+                            dir.c_str(), o.frames, threads_list.c_str());
+                int peer_code = 0;
+                if (!run_peer(p, dir, o.frames, threads_list, peer_ms, peer_code)) {
+                    std::printf("could not run %s\n", p.path.c_str());
                     return 1;
                 }
-                std::printf("---- peer_llvmpipe exit code %d\n", code);
-                for (const auto& [key, ms] : lp_ms) lp_rounds[key].push_back(ms);
+                std::printf("---- %s exit code %d%s\n", p.name.c_str(), peer_code,
+                            peer_code == peer_skipped ? " (skipped: no driver)" : "");
+                if (peer_code == peer_skipped)
+                    skipped[p.name] = true;
+                else if (peer_code != 0)
+                    code = peer_code;
+                for (const auto& [key, ms] : peer_ms) peer_rounds[p.name][key].push_back(ms);
             }
         }
         std::printf(
@@ -215,40 +238,48 @@ int main(int argc, char** argv) {
         if (!o.dump.empty())
             for (int s = 0; s < 2; ++s) write_pfm(ref[s], o.dump + "/reference_" + shading_name(shadings[s]) + ".pfm");
 
-        if (!with_llvmpipe) {
-            std::printf("\n%s: no llvmpipe comparison\n", o.llvmpipe ? (lp + " not found").c_str() : "--no-llvmpipe");
+        if (peers.empty()) {
+            std::printf("\nno peer comparison\n");
             return all_ok ? 0 : 1;
         }
-        std::printf(
-            "\nsmash vs llvmpipe (llvmpipe: its notrim rows; ms: the best of %d round median%s; image diff "
-            "over smash's covered pixels, peak = smash's max)\n",
-            o.rounds, o.rounds > 1 ? "s, ratios: that of the best medians and the range of the rounds'" : "");
-        std::printf("%-7s %-8s %7s %10s %12s %9s %13s %9s %9s\n", "scene", "tier", "threads", "smash ms", "llvmpipe ms",
-                    "lp/smash", "round ratios", "PSNR dB", "max abs");
-        for (const SmashRow& r : rows) {
-            const std::string name = shading_name(r.shading);
-            const auto it = lp_rounds.find({name, r.threads});
-            const double lms = it == lp_rounds.end() ? 0 : smallest(it->second);
-            double lo = 0, hi = 0;
-            if (it != lp_rounds.end())
-                for (size_t k = 0; k < std::min(it->second.size(), r.round_ms.size()); ++k) {
-                    const double q = it->second[k] / r.round_ms[k];
-                    lo = k ? std::min(lo, q) : q, hi = k ? std::max(hi, q) : q;
-                }
-            const std::string path = dir + "/llvmpipe_" + name + "_" + std::to_string(r.threads) + "t.pfm";
-            const bool have_img = access(path.c_str(), R_OK) == 0;
-            ImageDiff d;
-            if (have_img) d = compare(read_pfm(path), r.img);  // llvmpipe's alpha is 1 everywhere
-            const double sms = smallest(r.round_ms);
-            std::printf("%-7s %-8s %7d %10.2f", name.c_str(), r.fast ? "fast" : "accurate", r.threads, sms);
-            if (lms > 0)
-                std::printf(" %12.2f %9.2f %6.2f-%-6.2f", lms, lms / sms, lo, hi);
-            else
-                std::printf(" %12s %9s %13s", "-", "-", "-");
-            if (have_img)
-                std::printf(" %9.1f %9.2e\n", d.psnr_db, d.max_abs);
-            else
-                std::printf("  (no llvmpipe image)\n");
+        for (const PeerProgram& p : peers) {
+            if (skipped[p.name]) {
+                std::printf("\nsmash vs %s: skipped (its driver is not installed)\n", p.name.c_str());
+                continue;
+            }
+            const auto& medians = peer_rounds[p.name];
+            std::printf(
+                "\nsmash vs %s (%s: its notrim rows; ms: the best of %d round median%s; image diff "
+                "over smash's covered pixels, peak = smash's max)\n",
+                p.name.c_str(), p.name.c_str(), o.rounds,
+                o.rounds > 1 ? "s, ratios: that of the best medians and the range of the rounds'" : "");
+            std::printf("%-7s %-8s %7s %10s %14s %10s %13s %9s %9s\n", "scene", "tier", "threads", "smash ms",
+                        (p.name.substr(0, 11) + " ms").c_str(), "peer/smash", "round ratios", "PSNR dB", "max abs");
+            for (const SmashRow& r : rows) {
+                const std::string name = shading_name(r.shading);
+                const auto it = medians.find({name, r.threads});
+                const double pms = it == medians.end() ? 0 : smallest(it->second);
+                double lo = 0, hi = 0;
+                if (it != medians.end())
+                    for (size_t k = 0; k < std::min(it->second.size(), r.round_ms.size()); ++k) {
+                        const double q = it->second[k] / r.round_ms[k];
+                        lo = k ? std::min(lo, q) : q, hi = k ? std::max(hi, q) : q;
+                    }
+                const std::string path = dir + "/" + p.name + "_" + name + "_" + std::to_string(r.threads) + "t.pfm";
+                const bool have_img = access(path.c_str(), R_OK) == 0;
+                ImageDiff d;
+                if (have_img) d = compare(read_pfm(path), r.img);  // a PFM has no alpha: 1 everywhere
+                const double sms = smallest(r.round_ms);
+                std::printf("%-7s %-8s %7d %10.2f", name.c_str(), r.fast ? "fast" : "accurate", r.threads, sms);
+                if (pms > 0)
+                    std::printf(" %14.2f %10.2f %6.2f-%-6.2f", pms, pms / sms, lo, hi);
+                else
+                    std::printf(" %14s %10s %13s", "-", "-", "-");
+                if (have_img)
+                    std::printf(" %9.1f %9.2e\n", d.psnr_db, d.max_abs);
+                else
+                    std::printf("  (no %s image)\n", p.name.c_str());
+            }
         }
         return all_ok && code == 0 ? 0 : 1;
     } catch (const std::exception& e) {

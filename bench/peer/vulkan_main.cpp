@@ -34,7 +34,6 @@ using namespace smash::peer;
 namespace {
 
 constexpr Shading shadings[] = {Shading::phong, Shading::marble};
-constexpr int exit_skipped = 77;
 // As for llvmpipe (main.cpp): freed heap stays mapped instead of being faulted back in every frame.
 constexpr const char* no_trim = "glibc.malloc.trim_threshold=4294967295";
 
@@ -183,7 +182,7 @@ int run_child(const Options& o) {
         return 0;
     } catch (const VulkanUnavailable& e) {
         std::fprintf(stderr, "peer_vulkan: %s (ICD %s): %s; skipped\n", o.driver->name, o.icd.c_str(), e.what());
-        return exit_skipped;
+        return peer_skipped;
     }
 }
 
@@ -235,7 +234,7 @@ int run(const Options& o) {
     if (access(o.icd.c_str(), R_OK) != 0) {
         std::printf("peer_vulkan: %s: no ICD json at %s (Debian: %s); skipped\n", name.c_str(), o.icd.c_str(),
                     o.driver->package);
-        return exit_skipped;
+        return peer_skipped;
     }
     const PeerScene scene = make_peer_scene();
     std::printf("peer scene (docs/peer-scene.md): %dx%d, %d vertices, %d triangles\n", scene.width, scene.height,
@@ -259,8 +258,8 @@ int run(const Options& o) {
         for (int threads : o.threads) {
             std::fflush(stdout);
             const int rc = spawn_child(o, threads, trim, folder, path);
-            if (rc == exit_skipped) {
-                code = exit_skipped;
+            if (rc == peer_skipped) {
+                code = peer_skipped;
                 break;
             }
             if (rc != 0) {
@@ -305,10 +304,10 @@ int run(const Options& o) {
                                                std::to_string(threads) + "t.pfm");
             }
         }
-        if (code == exit_skipped) break;
+        if (code == peer_skipped) break;
     }
     std::filesystem::remove_all(folder);
-    if (code == exit_skipped) return code;
+    if (code == peer_skipped) return code;
     std::printf(
         "\nms/frame: median of the timed frames; first ms: the first frame with the pipeline; pipe ms: SPIR-V read + "
         "vkCreateShaderModule + vkCreateGraphicsPipelines; Mfrag/s: samples passed (a precise occlusion query; "
