@@ -8,6 +8,8 @@
 #   bash setup.sh sanitize  deps + ASan+UBSan build of the ir, frontend, jit and pipeline suites and
 #                           TSan build of the jit and pipeline suites (build-asan/, build-tsan/), run;
 #                           any report fails
+#   bash setup.sh bench   deps + the Vulkan peers' packages below + release build + a short bench/peer
+#                         run (smash against llvmpipe, SwiftShader and lavapipe on the peer scene)
 # BUILD_DIR (default: build) and JOBS (default: nproc) change where and how it builds.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -31,9 +33,19 @@ packages=(
   slurm-wlm munge                   # smash-farm's scheduler; the farm tests start a one-node cluster
 )
 
+# bench/peer's Vulkan peers, installed by `bench` only: optional at build time (without them CMake
+# skips peer_vulkan and says so), and the suite never needs them.
+bench_packages=(
+  chromium-common                   # SwiftShader: Chromium's libvk_swiftshader.so and its ICD json
+  mesa-vulkan-drivers               # lavapipe, Mesa's Vulkan llvmpipe: the cross-check of the Vulkan peer
+  libvulkan-dev                     # the Vulkan loader and headers peer_vulkan is built against
+  glslang-tools                     # glslangValidator: the peer scene's GLSL to SPIR-V at build time
+)
+
+# Installs those of the given packages that are missing.
 deps() {
   local missing=()
-  for p in "${packages[@]}"; do
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -85,11 +97,13 @@ sanitize() {
 }
 
 case "${1:-}" in
-  deps) deps ;;
-  demo) deps; build; "$build/examples/smash-render" phong --out out/phong.exr --preview ;;
+  deps) deps "${packages[@]}" ;;
+  demo) deps "${packages[@]}"; build; "$build/examples/smash-render" phong --out out/phong.exr --preview ;;
   test)
-    deps; build; ctest --test-dir "$build" --output-on-failure -j "$jobs"
+    deps "${packages[@]}"; build; ctest --test-dir "$build" --output-on-failure -j "$jobs"
     [[ ${SMASH_SANITIZERS:-on} == off ]] || sanitize ;;
-  sanitize) deps; sanitize ;;
-  *) echo "usage: bash setup.sh deps|demo|test|sanitize" >&2; exit 2 ;;
+  sanitize) deps "${packages[@]}"; sanitize ;;
+  # 5 timed frames a row (bench/peer/README.md has the full runs): a few minutes on 2 cores.
+  bench) deps "${packages[@]}" "${bench_packages[@]}"; build; "$build/bench/peer/peer" --frames 5 --warmup 1 ;;
+  *) echo "usage: bash setup.sh deps|demo|test|sanitize|bench" >&2; exit 2 ;;
 esac

@@ -6,7 +6,8 @@
 CSV is time_vs_error.csv (scene,renderer,tier,threads,ms,rmse,max_abs,psnr); OUT_DIR (default:
 the CSV's folder) gets time_vs_error_<scene>.png. x: median frame ms; y: RMSE against the
 double-precision reference, log scale. Colour: smash accurate (A) blue, smash fast (F) orange,
-llvmpipe (LP) red; marker: circle 1 thread, square 2, triangle 3, diamond 4; dashed grey: the
+llvmpipe (LP) red, SwiftShader (SS) green, lavapipe (LV) purple; marker: circle 1 thread, square
+2, triangle 3, diamond 4; dashed grey: the
 Pareto front (no other point both faster and at most as wrong); dashed blue: the accurate tier's
 1e-5 target. Needs Debian's python3-matplotlib.
 """
@@ -21,17 +22,21 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
-COLOURS = {"accurate": "#285adc", "fast": "#f09614", "llvmpipe": "#dc2828"}
+COLOURS = {"accurate": "#285adc", "fast": "#f09614", "llvmpipe": "#dc2828", "swiftshader": "#1e9646",
+           "lavapipe": "#8c3cb4"}
+# Legend names and point labels, in the legend's order.
+NAMES = {"accurate": ("smash accurate", "A"), "fast": ("smash fast", "F"), "llvmpipe": ("llvmpipe", "LP"),
+         "swiftshader": ("SwiftShader", "SS"), "lavapipe": ("lavapipe", "LV")}
 MARKERS = "osD^"
 TARGET = 1e-5
 
 
 def key(row):
-    return "llvmpipe" if row["renderer"] == "llvmpipe" else row["tier"]
+    return row["tier"] if row["renderer"] == "smash" else row["renderer"]
 
 
 def label(row):
-    return {"llvmpipe": "LP", "fast": "F"}.get(key(row), "A") + f" {row['threads']}T"
+    return NAMES[key(row)][1] + f" {row['threads']}T"
 
 
 def chart(scene, rows, path):
@@ -40,7 +45,8 @@ def chart(scene, rows, path):
     for r in rows:
         ax.scatter(r["ms"], r["rmse"], s=60, color=COLOURS[key(r)], marker=MARKERS[(r["threads"] - 1) % 4],
                    zorder=3)
-        below = key(r) == "accurate"  # A and F points of a thread count lie close: labels apart
+        # A and F points of a thread count lie close, and so do LP and LV: labels apart.
+        below = key(r) in ("accurate", "lavapipe")
         ax.annotate(label(r), (r["ms"], r["rmse"]), xytext=(7, -13 if below else 5), textcoords="offset points",
                     color=COLOURS[key(r)], fontsize=9)
     front = []
@@ -52,9 +58,9 @@ def chart(scene, rows, path):
                 linestyle="--", linewidth=1.2, label="Pareto front")
     ax.axhline(TARGET, color=COLOURS["accurate"], linestyle=":", linewidth=1, label="target 1e-5 (accurate)")
     handles, _ = ax.get_legend_handles_labels()
-    for k, name in (("accurate", "smash accurate (A)"), ("fast", "smash fast (F)"), ("llvmpipe", "llvmpipe (LP)")):
+    for k, (name, short) in NAMES.items():
         if any(key(r) == k for r in rows):
-            handles.append(Patch(color=COLOURS[k], label=name))
+            handles.append(Patch(color=COLOURS[k], label=f"{name} ({short})"))
     for t in sorted({r["threads"] for r in rows}):
         handles.append(ax.scatter([], [], color="grey", marker=MARKERS[(t - 1) % 4],
                                   label=f"{t} thread{'s' if t > 1 else ''}"))
@@ -90,6 +96,8 @@ def read_rows(path):
             r["ms"], r["rmse"], r["threads"] = float(r["ms"]), float(r["rmse"]), int(r["threads"])
         except (TypeError, ValueError):
             fail(f"{path}:{n}: not a time_vs_error row (scene,renderer,tier,threads,ms,rmse,...): {r}")
+        if key(r) not in NAMES:
+            fail(f"{path}:{n}: unknown renderer/tier {r['renderer']}/{r['tier']}")
         if r["threads"] < 1:
             fail(f"{path}:{n}: threads is {r['threads']}, not a thread count")
     if not rows:
