@@ -1,10 +1,9 @@
 #version 450
 // The peer scene's marble fragment shader (peer_scene.cpp) for Vulkan: explicit locations and
 // bindings, and Perlin's permutation in a storage buffer instead of GL's `const int perm[256]`:
-// dynamically indexed as a SPIR-V constant array it makes both Vulkan drivers unusable on these
-// machines (SwiftShader 8.3 s a frame, lavapipe 66 s). Mesa's GL path turns the constant array
-// into a uniform array itself (its images are bit-identical either way), so the GL peer reads a
-// table from memory too. The rest is word for word the GL one.
+// dynamically indexed as a SPIR-V constant array it makes both Vulkan drivers unusable (SwiftShader
+// ~100x slower, bench/peer/README.md). Mesa's GL path turns the constant array into a uniform
+// array itself, so the GL peer reads a table from memory too. The rest is word for word the GL one.
 #extension GL_GOOGLE_include_directive : require
 #include "scene.glsl"
 layout(set = 0, binding = 3, std430) readonly buffer Permutation { int perm[256]; };
