@@ -164,8 +164,10 @@ int main(int argc, char** argv) {
                 if (skipped[peer.name]) continue;
                 const std::string dir = o.out + "/" + peer.name;
                 make_dirs(dir);
-                std::printf("running %s --dump %s --frames %d --threads %s\n", peer.path.c_str(), dir.c_str(),
-                            o.frames, threads_list.c_str());
+                std::string args;
+                for (const std::string& a : peer.args) args += " " + a;
+                std::printf("running %s%s --dump %s --frames %d --threads %s\n", peer.path.c_str(), args.c_str(),
+                            dir.c_str(), o.frames, threads_list.c_str());
                 std::fflush(stdout);
                 std::map<std::pair<std::string, int>, double> peer_ms;
                 int code = 0;
