@@ -59,7 +59,7 @@ struct Task {
 
 struct Options {
     std::string scene;
-    int width = 1920, height = 1080, frames = 1, threads = 0;
+    int width = 1920, height = 1080, frames = 1, threads = 0, samples = 1;
     bool frames_given = false;
     std::optional<FrameRange> range;
     std::optional<Task> task;
@@ -104,6 +104,8 @@ void print_help(FILE* f) {
                  "  --t0 T              animation time of the first frame, in radians of rotation (default 0)\n"
                  "  --dt D              time step between frames (default 1/30)\n"
                  "  --threads K         worker threads; 0 = one per hardware thread (default 0)\n"
+                 "  --samples N         samples per pixel: 1 (default), or 4 or 8 for MSAA (box-filtered; the Z\n"
+                 "                      channel holds each pixel's nearest sample)\n"
                  "  --tier accurate|fast  JIT math tier: accurate (default) or fast approximations\n"
                  "  --eye X,Y,Z         camera position in world space (default: the scene's)\n"
                  "  --target X,Y,Z      point the camera looks at (default: the scene's)\n"
@@ -273,6 +275,12 @@ Options parse(int argc, char** argv) {
             if (o.cache.empty()) throw UsageError("--cache: empty path");
         }
         else if (arg == "--threads") o.threads = int(parse_int(arg, need(), 0, 1024));
+        else if (arg == "--samples") {
+            const std::string v = need();
+            o.samples = int(parse_int(arg, v, -(1L << 30), 1L << 30));
+            if (o.samples != 1 && o.samples != 4 && o.samples != 8)
+                throw UsageError("--samples " + v + ": use 1 (no multisampling), 4 or 8 (MSAA)");
+        }
         else if (arg == "--t0") o.t0 = parse_double(arg, need());
         else if (arg == "--dt") o.dt = parse_double(arg, need());
         else if (arg == "--eye") o.eye = parse_vec3(arg, need());
@@ -414,6 +422,7 @@ std::map<std::string, std::string> frame_attributes(const Options& o, const exam
                       " up=" + format_vec3(c.up) + " fov=" + format_number(c.fov_y_degrees) + " depth=on";
     if (!o.shader.empty()) key += " shader=" + o.shader;
     if (o.camera >= 0) key += " camera=" + std::to_string(o.camera);
+    if (o.samples != 1) key += " samples=" + std::to_string(o.samples);
     return {{"smashRender", key}, {"smashVersion", version()}};
 }
 
@@ -554,7 +563,7 @@ int run(const Options& o) {
     const std::vector<int> frames = selected_frames(o);
 
     pipeline::ContextOptions co;
-    co.width = o.width, co.height = o.height, co.threads = o.threads;
+    co.width = o.width, co.height = o.height, co.threads = o.threads, co.samples = o.samples;
     pipeline::Context ctx(co);
     examples::View view;
     view.width = o.width, view.height = o.height;
@@ -570,8 +579,9 @@ int run(const Options& o) {
     std::string share;
     if (o.task) share = ", task " + std::to_string(o.task->index) + "/" + std::to_string(o.task->count) +
                         (o.task->source == "--task" ? "" : " (" + o.task->source + ")");
-    std::printf("smash-render: scene %s, %dx%d, %zu of %d frame(s) (%s)%s, %d thread(s), tier %s\n", o.scene.c_str(),
-                o.width, o.height, frames.size(), o.frames, format_frames(frames).c_str(), share.c_str(), ctx.threads(),
+    std::printf("smash-render: scene %s, %dx%d%s, %zu of %d frame(s) (%s)%s, %d thread(s), tier %s\n", o.scene.c_str(),
+                o.width, o.height, o.samples > 1 ? (" " + std::to_string(o.samples) + "x MSAA").c_str() : "",
+                frames.size(), o.frames, format_frames(frames).c_str(), share.c_str(), ctx.threads(),
                 o.tier == ir::Tier::Fast ? "fast" : "accurate");
     std::fflush(stdout);
 

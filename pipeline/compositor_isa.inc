@@ -14,6 +14,7 @@ struct Compositor {
     DepthFunc func;
     bool late_test;          // depth tested here, after shading (not early)
     bool depth_write;
+    int samples = 1;         // multisampled: the blend, the depth test and the mask per sample
 
     float* depth(int x, int y) const { return target.depth + size_t(y - ty0) * target.depth_stride + size_t(x - tx0); }
     float* color(int x, int y) const {
@@ -30,11 +31,63 @@ struct Compositor {
         const float* moved;
         const float* z;
         const float* rgba[4];
+        // Multisampled: each lane's samples (bit k: sample k), and its depth at each sample
+        // (samples per lane) where the depth is tested here and the shader did not write it.
+        const uint32_t* smask = nullptr;
+        const float* sz = nullptr;
     };
     void composite(const Batch& b, Stats& st) const;
+    void composite_samples(const Batch& b, Stats& st) const;
 };
 
+// Multisampled: each live lane (one fragment: a pixel and a triangle, shaded once) through the
+// scissor and the alpha test once, then the depth test and the blend or the mask at each of its
+// samples, in lane order.
+void Compositor::composite_samples(const Batch& b, Stats& st) const {
+    const int S = samples;
+    const bool replace = state.replaces();
+    for (size_t word = 0; word < (b.n + 31) / 32; ++word)
+        for (uint32_t m = b.mask[word]; m; m &= m - 1) {
+            const size_t i = word * 32 + size_t(std::countr_zero(m));
+            int x = int(b.pos[i] & 0xffff), y = int(b.pos[i] >> 16);
+            if (b.moved) {
+                const uint32_t p = std::bit_cast<uint32_t>(b.moved[i]);
+                x = int(p & 0xffff), y = int(p >> 16);
+                if (x < tx0 || x > tx1 || y < ty0 || y > ty1) continue;
+                if (state.scissor && (x < sx0 || x > sx1 || y < sy0 || y > sy1)) continue;
+            }
+            const float s[4] = {b.rgba[0][i], b.rgba[1][i], b.rgba[2][i], b.rgba[3] ? b.rgba[3][i] : 1.0f};
+            if (state.alpha_test && !(s[3] >= state.alpha_ref)) continue;
+            const size_t at = size_t(y - ty0) * target.sample_stride + size_t(x - tx0) * size_t(S);
+            float* const zs = target.sample_depth + at;
+            float* const cs = target.sample_color + 4 * at;
+            uint32_t written = 0;
+            for (uint32_t k = b.smask[i]; k; k &= k - 1) {
+                const int q = std::countr_zero(k);
+                if (late_test) {
+                    const float z = std::clamp(b.sz ? b.sz[i * size_t(S) + size_t(q)] : b.z[i], 0.0f, 1.0f);
+                    if (!depth_pass(func, z, zs[q])) continue;
+                    if (depth_write) zs[q] = z;
+                }
+                float* px = cs + 4 * q;
+                if (replace) {
+                    px[0] = s[0], px[1] = s[1], px[2] = s[2], px[3] = s[3];
+                } else {
+                    composite_pixel(state, s, px);
+                }
+                written |= 1u << q;
+            }
+            if (!written) {
+                ++st.fragments_depth_failed;
+                continue;
+            }
+            ++st.fragments_written;
+            st.samples_written += uint64_t(std::popcount(written));
+        }
+}
+
 void Compositor::composite(const Batch& b, Stats& st) const {
+    if (samples > 1) return composite_samples(b, st);
     const float* cr = b.rgba[0];
     const float* cg = b.rgba[1];
     const float* cb = b.rgba[2];

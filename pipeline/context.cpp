@@ -61,6 +61,9 @@ ContextOptions resolved(ContextOptions o) {
     o.threads = resolve_threads(o.threads);
     o.simd_width = resolve_simd_width(o.simd_width);
     if (env_switch("SMASH_CHECKED", false)) o.checked = true;
+    if (o.samples != 1 && o.samples != 4 && o.samples != 8)
+        throw Error("ContextOptions::samples = " + std::to_string(o.samples) +
+                    ": use 1 (no multisampling), 4 or 8 (MSAA with the standard sample positions)");
     if (o.vertex_units < 1 || o.vertex_units > 254)
         throw Error("context with " + std::to_string(o.vertex_units) + " vertex units: use 1 to 254");
     return o;
@@ -88,7 +91,7 @@ void VertexStore::prepare(size_t n, int nwords, int nattrs) {
 }
 
 ContextImpl::ContextImpl(const ContextOptions& o)
-    : options(resolved(o)), fb(options.width, options.height, options.tile_size), pool(options.threads) {
+    : options(resolved(o)), fb(options.width, options.height, options.tile_size, options.samples), pool(options.threads) {
     const int T = options.threads;
     for (int d = 0; d <= options.vertex_units; ++d) {
         const bool vertex = d < options.vertex_units;
@@ -117,6 +120,7 @@ ContextImpl::ContextImpl(const ContextOptions& o)
     seen_binding.assign(options.vertex_units + 1, 0);
     scratch.resize(T);
     vp[0] = vp[1] = 0, vp[2] = options.width, vp[3] = options.height;
+    pattern = sample_pattern(options.samples);
     fb.clear(true, true, clear_rgba, clear_z);
 }
 
@@ -132,6 +136,7 @@ int Context::height() const { return impl_->fb.height(); }
 int Context::threads() const { return impl_->options.threads; }
 bool Context::checked() const { return impl_->options.checked; }
 int Context::simd_width() const { return impl_->options.simd_width; }
+int Context::samples() const { return impl_->options.samples; }
 
 void Context::viewport(int x, int y, int w, int h) {
     // |x| <= 65536 as a range: std::abs(INT_MIN) overflows.

@@ -3,7 +3,9 @@
 // grow, so a steady scene allocates (and page-faults) nothing per frame.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -181,13 +183,44 @@ inline constexpr int stage_lanes = 8 * batch_lanes;
 inline constexpr int32_t no_lane = stage_lanes;  // ThreadScratch::owner of a pixel no staged lane covers
 
 // Where a tile's rasterizer reads and writes depth and colour: the tile's first pixel and the
-// floats from one row to the next (the framebuffer itself, or the thread's tile buffers).
+// floats from one row to the next (the framebuffer itself, or the thread's tile buffers); when
+// multisampled, the tile's first pixel's samples and the samples from one row to the next.
 struct TileTarget {
     float* depth;
     size_t depth_stride;
     float* color;
     size_t color_stride;
+    float* sample_depth = nullptr;  // samples per pixel contiguous (Framebuffer::sample_depth)
+    float* sample_color = nullptr;  // 4 floats per sample
+    size_t sample_stride = 0;
 };
+
+// Multisampling's sample positions: the standard sample locations of Vulkan and D3D, which those
+// APIs give in sixteenths of a pixel from its upper-left corner with y down, here as sub-pixel
+// offsets from the pixel centre with y up (smash's window y), so that the displayed picture is
+// theirs. 4x: (0.375, 0.125) (0.875, 0.375) (0.125, 0.625) (0.625, 0.875); 8x: (0.5625, 0.3125)
+// (0.4375, 0.6875) (0.8125, 0.5625) (0.3125, 0.1875) (0.1875, 0.8125) (0.0625, 0.4375)
+// (0.6875, 0.9375) (0.9375, 0.0625). Every one lies on the 8-bit sub-pixel grid, so coverage
+// at a sample is as exact as at a centre.
+struct SamplePattern {
+    int count = 1;
+    int32_t dx[8] = {}, dy[8] = {};  // sub-pixel units (1/256 pixel) from the pixel centre, y up
+    int32_t reach = 0;               // the largest |dx| or |dy|: how far past a centre a sample lies
+};
+inline SamplePattern sample_pattern(int samples) {
+    static constexpr int8_t x4[4] = {6, 14, 2, 10}, y4[4] = {2, 6, 10, 14};
+    static constexpr int8_t x8[8] = {9, 7, 13, 5, 3, 1, 11, 15}, y8[8] = {5, 11, 9, 3, 13, 7, 15, 1};
+    SamplePattern p;
+    p.count = samples;
+    if (samples == 1) return p;
+    const int8_t* xs = samples == 4 ? x4 : x8;
+    const int8_t* ys = samples == 4 ? y4 : y8;
+    for (int k = 0; k < samples; ++k) {
+        p.dx[k] = (xs[k] - 8) * 16, p.dy[k] = (8 - ys[k]) * 16;
+        p.reach = std::max(p.reach, std::max(std::abs(p.dx[k]), std::abs(p.dy[k])));
+    }
+    return p;
+}
 
 // What interpolation needs of one triangle.
 struct TriangleWeights {
@@ -213,6 +246,10 @@ struct ThreadScratch {
     std::vector<float> z;
     std::vector<uint32_t> pos;
     std::array<uint32_t, stage_lanes / 32 + 1> mask{};  // a word past the stage (bits are set two words at a time)
+    // Multisampled: each staged lane's samples (bit k: sample k) it writes, and, where depth is
+    // tested after shading, its depth at each sample (samples per lane).
+    std::vector<uint32_t> smask;
+    std::vector<float> sz;
     struct Segment {
         TriangleWeights w;
         int begin;  // its first stage lane; it ends where the next begins (or at nlanes)
@@ -274,6 +311,7 @@ struct ContextImpl {
     float clear_rgba[4] = {0, 0, 0, 0};
     float clear_z = 1;
     CompositeState composite;  // blending, colour mask, scissor
+    SamplePattern pattern;     // ContextOptions::samples' sample positions
 
     // Immediate mode: vertex packets (header word, then the words), plus checked-mode progress.
     bool in_begin = false;

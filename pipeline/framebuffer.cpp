@@ -14,8 +14,10 @@ namespace smash::pipeline {
 
 namespace {
 
-// Width x height, checked (with the tile size) before anything is allocated for it.
-size_t checked_pixels(int width, int height, int tile_size) {
+// Width x height, checked (with the tile size and the samples) before anything is allocated for it.
+size_t checked_pixels(int width, int height, int tile_size, int samples) {
+    if (samples != 1 && samples != 4 && samples != 8)
+        throw Error("framebuffer with " + std::to_string(samples) + " samples per pixel: use 1, 4 or 8");
     if (width < 1 || height < 1 || width > 65535 || height > 65535)
         throw Error("framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
                     ": width and height must be 1 .. 65535 (positions travel as 16-bit Param2us)");
@@ -26,14 +28,16 @@ size_t checked_pixels(int width, int height, int tile_size) {
 
 }  // namespace
 
-Framebuffer::Framebuffer(int width, int height, int tile_size)
-    : width_(width), height_(height), tile_(tile_size), color_(checked_pixels(width, height, tile_size) * 4),
-      depth_(color_.size() / 4) {
+Framebuffer::Framebuffer(int width, int height, int tile_size, int samples)
+    : width_(width), height_(height), tile_(tile_size), samples_(samples),
+      color_(checked_pixels(width, height, tile_size, samples) * 4), depth_(color_.size() / 4),
+      scolor_(samples > 1 ? color_.size() * size_t(samples) : 0), sdepth_(samples > 1 ? depth_.size() * size_t(samples) : 0) {
     tiles_x_ = (width + tile_ - 1) / tile_;
     tiles_y_ = (height + tile_ - 1) / tile_;
     // Fresh memory reads as zeros, the initial clear colour, so the colour is never written where
     // nothing draws (32 MB of a 1920x1080 frame); depth starts at 1.
     std::fill(depth_.data(), depth_.data() + depth_.size(), 1.0f);
+    std::fill(sdepth_.data(), sdepth_.data() + sdepth_.size(), 1.0f);
     pending_.assign(tiles(), 0);
     clean_.assign(tiles(), 3);  // zeros and depth 1 are the initial clear values
 }
@@ -74,11 +78,49 @@ void Framebuffer::fill_clear(const Rect& r, uint8_t bits, float* rgba, size_t rg
     }
 }
 
+void Framebuffer::fill_clear_samples(const Rect& r, uint8_t bits) {
+    if (samples_ == 1) return;
+    const size_t n = size_t(r.w) * size_t(samples_);
+    for (int y = 0; y < r.h; ++y) {
+        if (bits & 1) {
+            float* c = sample_color(r.x0, r.y0 + y);
+            for (size_t i = 0; i < 4 * n; i += 4)
+                c[i] = clear_rgba_[0], c[i + 1] = clear_rgba_[1], c[i + 2] = clear_rgba_[2], c[i + 3] = clear_rgba_[3];
+        }
+        if (bits & 2) std::fill(sample_depth(r.x0, r.y0 + y), sample_depth(r.x0, r.y0 + y) + n, clear_z_);
+    }
+}
+
+void Framebuffer::resolve_samples(int x0, int y0, int x1, int y1) {
+    const int S = samples_;
+    const float inv = 1.0f / float(S);  // exact: S is a power of 2
+    for (int y = y0; y <= y1; ++y) {
+        const float* sc = sample_color(x0, y);
+        const float* sz = sample_depth(x0, y);
+        float* c = color(x0, y);
+        float* z = depth(x0, y);
+        for (int x = x0; x <= x1; ++x, sc += 4 * S, sz += S, c += 4, z += 1) {
+            // Pairwise sums: a pixel whose samples all hold one colour resolves to it exactly.
+            for (int ch = 0; ch < 4; ++ch) {
+                float v[8];
+                for (int k = 0; k < S; ++k) v[k] = sc[4 * k + ch];
+                for (int w = S / 2; w >= 1; w /= 2)
+                    for (int k = 0; k < w; ++k) v[k] = v[2 * k] + v[2 * k + 1];
+                c[ch] = v[0] * inv;
+            }
+            float zmin = sz[0];
+            for (int k = 1; k < S; ++k) zmin = std::min(zmin, sz[k]);
+            *z = zmin;
+        }
+    }
+}
+
 void Framebuffer::resolve_tile(int tile) {
     const uint8_t bits = pending_[tile];
     if (!bits) return;
     const Rect r = tile_rect(tile);
     fill_clear(r, bits, color(r.x0, r.y0), 4 * size_t(width_), depth(r.x0, r.y0), size_t(width_));
+    fill_clear_samples(r, bits);
     clean_[tile] |= bits;
     pending_[tile] = 0;
 }
@@ -99,6 +141,12 @@ void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, uint8_t color_mask,
                 for (int ch = 0; ch < 4; ++ch)
                     if (color_mask >> ch & 1) c[ch] = rgba[ch];
         if (depth) std::fill(this->depth(x0, y), this->depth(x1 + 1, y), z);
+        if (samples_ == 1) continue;
+        if (color_mask)
+            for (float* c = sample_color(x0, y); c != sample_color(x1 + 1, y); c += 4)
+                for (int ch = 0; ch < 4; ++ch)
+                    if (color_mask >> ch & 1) c[ch] = rgba[ch];
+        if (depth) std::fill(sample_depth(x0, y), sample_depth(x1 + 1, y), z);
     }
 }
 

@@ -59,7 +59,9 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     const int T = fb.tile_size();
     // After a clear of both buffers the tile is drawn in this thread's tile buffers (and written
     // back at the end); otherwise in the framebuffer.
-    const bool local = fb.tile_cleared(tile);
+    // (Multisampled tiles are drawn in the framebuffer's samples and resolved at the end.)
+    const int S = fb.samples();
+    const bool local = S == 1 && fb.tile_cleared(tile);
     TileTarget target;
     if (local) {
         s.tile_depth.resize(size_t(T) * size_t(T));
@@ -71,6 +73,12 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
         fb.touch_tile(tile);
         const int x0 = (tile % fb.tiles_x()) * T, y0 = (tile / fb.tiles_x()) * T;
         target = {fb.depth(x0, y0), size_t(fb.width()), fb.color(x0, y0), 4 * size_t(fb.width())};
+        if (S > 1) {
+            target.sample_depth = fb.sample_depth(x0, y0), target.sample_color = fb.sample_color(x0, y0);
+            target.sample_stride = size_t(fb.width()) * size_t(S);
+            s.smask.resize(stage_lanes + block_lanes);
+            s.sz.resize(size_t(stage_lanes + block_lanes) * size_t(S));
+        }
     }
     const ShaderKernel& fk = *l.fragment;
     // The batch's SoA words; inputs the fragment shader never reads point at zeros.
@@ -117,6 +125,10 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     }();
     rasterize(c, l, tile, nchunks, s, thread, target);
     if (local) fb.store_tile(tile, s.tile_color.data(), s.tile_depth.data(), T);
+    if (S > 1) {
+        const int x0 = (tile % fb.tiles_x()) * T, y0 = (tile / fb.tiles_x()) * T;
+        fb.resolve_samples(x0, y0, std::min(x0 + T, fb.width()) - 1, std::min(y0 + T, fb.height()) - 1);
+    }
 }
 
 }  // namespace smash::pipeline::detail

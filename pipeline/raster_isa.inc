@@ -286,6 +286,7 @@ struct TileJob {
     float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
     TileTarget target;         // where the tile's depth and colour are read and written
     Compositor compositor;     // the stage after shading (compositor_isa.inc)
+    const SamplePattern& pattern;  // samples per pixel and their positions
 
     float* depth(int x, int y) const { return target.depth + size_t(y - ty0) * target.depth_stride + size_t(x - tx0); }
     float* color(int x, int y) const {
@@ -322,6 +323,7 @@ struct TileJob {
     // owner is the last staged lane covering it: flush drops the others).
     SMASH_INLINE i32x8 replace_owners(i32x8 was, uint32_t t8, int k) { return lanes_of(t8) ? k + lane_rank(t8) : was; }
     void triangle(const SetupGroup& g, int t);
+    void triangle_samples(const SetupGroup& g, int t);
     void drop_overdrawn();
     int keep_owned();
     void interpolate(const TriangleWeights& w, int a, int b, int base);
@@ -422,7 +424,10 @@ void TileJob::flush() {
         st.lanes_shaded += n;
         for (size_t word = 0; word < (n + 31) / 32; ++word) st.fragments_shaded += std::popcount(mask[word]);
         const float* z = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.z.data() + base;
-        compositor.composite({n, mask, s.pos.data() + base, moved, z, {cr, cg, cb, ca}}, st);
+        const bool msaa = pattern.count > 1;
+        const float* sz = msaa && !early && l.depth_out < 0 ? s.sz.data() + size_t(base) * size_t(pattern.count) : nullptr;
+        compositor.composite({n, mask, s.pos.data() + base, moved, z, {cr, cg, cb, ca},
+                              msaa ? s.smask.data() + base : nullptr, sz}, st);
     }
     // Every fragment shaded had its words interpolated (those the shader reads).
     const uint64_t shaded = st.fragments_shaded - shaded_before;
@@ -499,11 +504,12 @@ void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g) 
     for (int k = 0; k < 3; ++k) X[k] = load8i(g.X[k]), Y[k] = load8i(g.Y[k]);
     // The pixels whose centres the triangle's box holds (u), and those inside the tile and the
     // viewport (p).
-    constexpr int32_t half = subpixel / 2;
+    // Multisampled: the pixels one of whose samples the box can hold (binning's box).
+    const int32_t half = subpixel / 2 + pattern.reach, back = subpixel / 2 - pattern.reach;
     const i32x8 ux0 = (vmin(X[0], vmin(X[1], X[2])) + (subpixel - 1 - half)) >> subpixel_bits;
-    const i32x8 ux1 = (vmax(X[0], vmax(X[1], X[2])) - half) >> subpixel_bits;
+    const i32x8 ux1 = (vmax(X[0], vmax(X[1], X[2])) - back) >> subpixel_bits;
     const i32x8 uy0 = (vmin(Y[0], vmin(Y[1], Y[2])) + (subpixel - 1 - half)) >> subpixel_bits;
-    const i32x8 uy1 = (vmax(Y[0], vmax(Y[1], Y[2])) - half) >> subpixel_bits;
+    const i32x8 uy1 = (vmax(Y[0], vmax(Y[1], Y[2])) - back) >> subpixel_bits;
     const i32x8 px0 = vmax(ux0, i32x8{} + x0), px1 = vmin(ux1, i32x8{} + x1);
     const i32x8 py0 = vmax(uy0, i32x8{} + y0), py1 = vmin(uy1, i32x8{} + y1);
     store8i(g.px0, px0), store8i(g.px1, px1), store8i(g.py0, py0), store8i(g.py1, py1);
@@ -744,6 +750,7 @@ void TileJob::triangle(const SetupGroup& g, int t) {
         ++st.triangles_hidden;
         return;
     }
+    if (pattern.count > 1) return triangle_samples(g, t);
     if (by_rows && (stamps<8>(g, t) || stamps<4>(g, t))) return;
     const int T = c.fb.tile_size();
     const int32_t half = subpixel / 2;
@@ -918,6 +925,183 @@ void TileJob::triangle(const SetupGroup& g, int t) {
     }
 }
 
+// Multisampled (ContextOptions::samples 4 or 8): the block path with coverage per sample. Each
+// 4x4 block's edge values at its first pixel centre, in the same fixed point, plus each sample's
+// offset (the sample positions lie on the sub-pixel grid, so a sample's test is as exact as a
+// centre's, with the same top-left rule: an edge two triangles share gives each sample to one).
+// A block every sample of which is inside skips the per-sample tests. Then per pixel: the
+// depth at each covered sample from the depth plane, tested (early) per sample; a fragment for
+// each pixel with a sample left, shaded once at the pixel centre where the centre is inside
+// the triangle, else at the centroid of its covered samples (GLSL's centroid: the mean of
+// points inside a convex triangle lies inside it, so attributes are never extrapolated past it
+// there); its sample mask goes to the compositor.
+void TileJob::triangle_samples(const SetupGroup& g, int t) {
+    const int px0 = g.px0[t], px1 = g.px1[t], py0 = g.py0[t], py1 = g.py1[t];
+    const int S = pattern.count;
+    Stats& st = s.stats;
+    const int32_t half = subpixel / 2;
+    int64_t X[3], Y[3], A[3], B[3], bias[3], lo[3], hi[3], so[3][8];
+    bool narrow = true;
+    for (int i = 0; i < 3; ++i) {
+        X[i] = g.X[i][t], Y[i] = g.Y[i][t], A[i] = g.A[i][t], B[i] = g.B[i][t], bias[i] = g.bias[i][t];
+        const int64_t a = A[i] * subpixel, b = B[i] * subpixel;
+        int64_t smin = INT64_MAX, smax = INT64_MIN;
+        for (int k = 0; k < S; ++k) {
+            so[i][k] = A[i] * pattern.dx[k] + B[i] * pattern.dy[k];
+            smin = std::min(smin, so[i][k]), smax = std::max(smax, so[i][k]);
+        }
+        // The smallest and largest offset over the block's samples: whole-block accept and reject.
+        lo[i] = std::min<int64_t>(0, 3 * a) + std::min<int64_t>(0, 3 * b) + smin - bias[i];
+        hi[i] = std::max<int64_t>(0, 3 * a) + std::max<int64_t>(0, 3 * b) + smax - bias[i];
+        // Lane plus sample offsets below 2^30 in int32: (3 + 1/2) subpixel (|A| + |B|) of them.
+        narrow &= (std::abs(A[i]) + std::abs(B[i])) * 4 * subpixel < narrow_edge;
+    }
+    i32x8 off32[3][2] = {};
+    int32_t so32[3][8] = {};
+    if (narrow)
+        for (int i = 0; i < 3; ++i) {
+            for (int h = 0; h < 2; ++h)
+                off32[i][h] = int32_t(A[i] * subpixel) * lane_xi[h] + int32_t(B[i] * subpixel) * lane_yi[h];
+            for (int k = 0; k < S; ++k) so32[i][k] = int32_t(so[i][k]);
+        }
+    const SetupGroup::Column<double> pa{g.pa, t}, pb{g.pb, t}, pc{g.pc, t};
+    const SetupGroup::Column<float> dlx{g.dlx, t}, dly{g.dly, t};
+    const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
+    const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
+    const bool less = c.func == DepthFunc::Less, write = c.depth_write;
+    float sox[8], soy[8];  // sample offsets in pixels (exact)
+    for (int k = 0; k < S; ++k) sox[k] = float(pattern.dx[k]) / subpixel, soy[k] = float(pattern.dy[k]) / subpixel;
+    // The depth at sample k of a pixel whose plane values are m1, m2 (the block path's form).
+    const auto sample_z = [&](float m1, float m2, int k) SMASH_INLINE_LAMBDA {
+        const float a1 = m1 + dlx[1] * sox[k] + dly[1] * soy[k], a2 = m2 + dlx[2] * sox[k] + dly[2] * soy[k];
+        return std::min(std::max(z0 + a1 * (z1 - z0) + a2 * (z2 - z0), zmin), zmax);
+    };
+    bool staged = false;
+    const int bx0 = g.bx0[t], by0 = g.by0[t];
+    for (int by = by0; by <= py1; by += 4) {
+        const uint32_t rows = span(rows_from, rows_upto, py0 - by, py1 - by);
+        for (int bx = bx0; bx <= px1; bx += 4) {
+            ++st.blocks_tested;
+            int64_t e[3];
+            bool outside = false, inside = true;
+            {
+                const int64_t sx = int64_t(bx) * subpixel + half, sy = int64_t(by) * subpixel + half;
+                for (int i = 0; i < 3; ++i) {
+                    const int j = (i + 1) % 3;
+                    e[i] = A[i] * (sx - X[j]) + B[i] * (sy - Y[j]);
+                    outside |= e[i] + hi[i] < 0;
+                    inside &= e[i] + lo[i] >= 0;
+                }
+            }
+            if (outside) continue;
+            const uint32_t box = rows & span(columns_from, columns_upto, px0 - bx, px1 - bx);
+            if (!box) continue;
+            // Lanes covering each sample (cs) and whose centre is inside (centre).
+            uint32_t cs[8], centre = box, any = box;
+            if (inside) {
+                ++st.blocks_all_samples;
+                for (int k = 0; k < S; ++k) cs[k] = box;
+            } else if (narrow) {
+                const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
+                const int32_t n0 = clamp(e[0] - bias[0]), n1 = clamp(e[1] - bias[1]), n2 = clamp(e[2] - bias[2]);
+                centre &= ~negative_lanes((n0 + off32[0][0]) | (n1 + off32[1][0]) | (n2 + off32[2][0]),
+                                          (n0 + off32[0][1]) | (n1 + off32[1][1]) | (n2 + off32[2][1]));
+                any = 0;
+                for (int k = 0; k < S; ++k) {
+                    const int32_t m0 = n0 + so32[0][k], m1 = n1 + so32[1][k], m2 = n2 + so32[2][k];
+                    cs[k] = box & ~negative_lanes((m0 + off32[0][0]) | (m1 + off32[1][0]) | (m2 + off32[2][0]),
+                                                  (m0 + off32[0][1]) | (m1 + off32[1][1]) | (m2 + off32[2][1]));
+                    any |= cs[k];
+                }
+            } else {  // huge triangles: int64 lane by lane
+                centre = 0, any = 0;
+                for (int k = 0; k < S; ++k) cs[k] = 0;
+                for (uint32_t m = box; m; m &= m - 1) {
+                    const int q = std::countr_zero(m);
+                    int64_t v[3];
+                    for (int i = 0; i < 3; ++i) v[i] = e[i] - bias[i] + A[i] * subpixel * lx[q] + B[i] * subpixel * ly[q];
+                    if ((v[0] | v[1] | v[2]) >= 0) centre |= 1u << q;
+                    for (int k = 0; k < S; ++k)
+                        if (((v[0] + so[0][k]) | (v[1] + so[1][k]) | (v[2] + so[2][k])) >= 0) cs[k] |= 1u << q, any |= 1u << q;
+                }
+            }
+            if (!any) continue;
+            st.fragments_covered += std::popcount(any);
+            // Each lane's covered samples, then those left after the early depth test.
+            uint32_t covered[block_lanes] = {}, live[block_lanes];
+            for (int k = 0; k < S; ++k)
+                for (uint32_t m = cs[k]; m; m &= m - 1) covered[std::countr_zero(m)] |= 1u << k;
+            // The plane values at each lane's centre, as the block path sums them.
+            const double cx = bx + 0.5, cy = by + 0.5;
+            const float l0 = float(pa[0] * cx + pb[0] * cy + pc[0]), l1 = float(pa[1] * cx + pb[1] * cy + pc[1]),
+                        l2 = float(pa[2] * cx + pb[2] * cy + pc[2]);
+            alignas(32) float m0[block_lanes], m1[block_lanes], m2[block_lanes];
+            for (int h = 0; h < 2; ++h) {
+                store8(m0 + 8 * h, l0 + dlx[0] * lane_xf[h] + dly[0] * lane_yf[h]);
+                store8(m1 + 8 * h, l1 + dlx[1] * lane_xf[h] + dly[1] * lane_yf[h]);
+                store8(m2 + 8 * h, l2 + dlx[2] * lane_xf[h] + dly[2] * lane_yf[h]);
+            }
+            uint32_t shade = 0;
+            for (uint32_t m = any; m; m &= m - 1) {
+                const int q = std::countr_zero(m);
+                live[q] = covered[q];
+                if (early && test) {
+                    float* const zb = target.sample_depth + size_t(by + ly[q] - ty0) * target.sample_stride +
+                                      size_t(bx + lx[q] - tx0) * size_t(S);
+                    uint32_t pass = 0;
+                    for (uint32_t k = covered[q]; k; k &= k - 1) {
+                        const int ks = std::countr_zero(k);
+                        const float z = sample_z(m1[q], m2[q], ks);
+                        if (less ? z < zb[ks] : depth_pass(c.func, z, zb[ks])) {
+                            pass |= 1u << ks;
+                            if (write) zb[ks] = z;
+                        }
+                    }
+                    live[q] = pass;
+                }
+                if (live[q]) shade |= 1u << q;
+            }
+            st.fragments_early_z_rejected += std::popcount(any & ~shade);
+            if (!shade) continue;
+            ++st.blocks_shaded;
+            uint32_t take = 0xffffu;  // Blocks: all 16
+            if (packing == Packing::Lanes) {
+                take = shade;
+            } else if (packing == Packing::Quads) {
+                take = 0;
+                for (int qd = 0; qd < 4; ++qd)
+                    if (shade & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
+            }
+            make_room(g, t, std::popcount(take), staged);
+            for (uint32_t m = take; m; m &= m - 1) {
+                const int q = std::countr_zero(m);
+                const int n = s.nlanes++;
+                const bool lit = shade >> q & 1;
+                float a0 = m0[q], a1 = m1[q], a2 = m2[q];
+                if (lit && !(centre >> q & 1)) {
+                    // The centroid of the covered samples (sums of sixteenths: exact in double).
+                    double ox = 0, oy = 0;
+                    for (uint32_t k = covered[q]; k; k &= k - 1) ox += sox[std::countr_zero(k)], oy += soy[std::countr_zero(k)];
+                    const double nk = std::popcount(covered[q]);
+                    const double x = bx + lx[q] + 0.5 + ox / nk, y = by + ly[q] + 0.5 + oy / nk;
+                    a0 = float(pa[0] * x + pb[0] * y + pc[0]), a1 = float(pa[1] * x + pb[1] * y + pc[1]);
+                    a2 = float(pa[2] * x + pb[2] * y + pc[2]);
+                }
+                s.lam[0][size_t(n)] = a0, s.lam[1][size_t(n)] = a1, s.lam[2][size_t(n)] = a2;
+                s.z[size_t(n)] = std::min(std::max(z0 + a1 * (z1 - z0) + a2 * (z2 - z0), zmin), zmax);
+                s.pos[size_t(n)] = uint32_t(bx + lx[q]) | uint32_t(by + ly[q]) << 16;
+                s.smask[size_t(n)] = lit ? live[q] : 0;
+                if (lit) s.mask[size_t(n) / 32] |= 1u << (n % 32);
+                if (lit && !early)
+                    for (uint32_t k = live[q]; k; k &= k - 1) {
+                        const int ks = std::countr_zero(k);
+                        s.sz[size_t(n) * size_t(S) + size_t(ks)] = sample_z(m1[q], m2[q], ks);
+                    }
+            }
+        }
+    }
+}
+
 // Interpolation passes are 8 lanes (one AVX2 register, half an AVX-512 one): a triangle gives a
 // batch about 5 lanes here, so wider passes would mostly compute lanes later ones overwrite.
 constexpr int pass_lanes = 8;
@@ -1011,8 +1195,12 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     // Overdrawn lanes are dropped where lanes are packed singly, depth is tested early and a
     // fragment's colour does not depend on the pixel's (no blending); hidden triangles skipped
     // for Less and LEqual (the test loads 8 pixels of a row inside the tile).
-    const bool overdraw = c.options.skip_overdraw && early && packing == Packing::Lanes && !cs.blend.enabled;
-    const bool hide = c.options.skip_hidden && early && c.depth_test &&
+    // Multisampled, neither: a fragment covers only some of a pixel's samples, and the depth is
+    // per sample.
+    const bool msaa = c.pattern.count > 1;
+    const bool overdraw =
+        !msaa && c.options.skip_overdraw && early && packing == Packing::Lanes && !cs.blend.enabled;
+    const bool hide = !msaa && c.options.skip_hidden && early && c.depth_test &&
                       (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) && tx1 - tx0 + 1 >= 8;
     // The scissor rectangle inside the tile (empty rectangles give x0 > x1: nothing covered).
     int sx0 = tx0, sy0 = ty0, sx1 = tx1, sy1 = ty1;
@@ -1026,11 +1214,12 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
                 std::max(sx0, std::max(c.vp[0], 0)), std::max(sy0, std::max(c.vp[1], 0)),
                 std::min(sx1, c.vp[0] + c.vp[2] - 1), std::min(sy1, c.vp[1] + c.vp[3] - 1),
                 tx0, ty0, tx1, ty1, early, c.depth_test, packing, overdraw, hide,
-                packing == Packing::Lanes && early && c.depth_test &&
+                !msaa && packing == Packing::Lanes && early && c.depth_test &&
                     (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual),
                 s.interp_dst.data(), s.deriv_dst.data(), target,
                 Compositor{cs, target, tx0, ty0, tx1, ty1, sx0, sy0, sx1, sy1, c.func, !early && c.depth_test,
-                           c.depth_write}};
+                           c.depth_write, c.pattern.count},
+                c.pattern};
     SetupGroup group;
     for (size_t i = 0; i < nchunks; ++i) {
         const Chunk& ch = *c.chunks[i];

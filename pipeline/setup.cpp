@@ -16,12 +16,13 @@ struct Scissor {
     // cost more than the rest of binning.
     uint64_t tile_inv;
     int tile(int64_t p) const { return int((uint64_t(p) * tile_inv) >> 32); }
+    int32_t reach;  // multisampled: how far (sub-pixel units) a sample lies past its pixel centre
 };
 
 Scissor scissor(const ContextImpl& c) {
     const uint64_t T = uint64_t(c.fb.tile_size());
     return {std::max(c.vp[0], 0), std::max(c.vp[1], 0), std::min(c.vp[0] + c.vp[2], c.fb.width()) - 1,
-            std::min(c.vp[1] + c.vp[3], c.fb.height()) - 1, ((uint64_t(1) << 32) + T - 1) / T};
+            std::min(c.vp[1] + c.vp[3], c.fb.height()) - 1, ((uint64_t(1) << 32) + T - 1) / T, c.pattern.reach};
 }
 
 // What binning drops and keeps, counted in registers while a chunk is set up (Stats in memory
@@ -61,13 +62,13 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
         return;
     }
     if (!ccw) std::swap(r1, r2);
-    // Pixels whose centre (x + 1/2, y + 1/2) can lie inside the box (fixed point within the guard
-    // band, 2^27: int32).
-    constexpr int32_t half = subpixel / 2;
+    // Pixels whose centre (x + 1/2, y + 1/2), or with multisampling a sample, can lie inside the
+    // box (fixed point within the guard band, 2^27: int32).
+    const int32_t half = subpixel / 2 + sc.reach, back = subpixel / 2 - sc.reach;
     const int32_t minx = std::min(a.fx, std::min(b.fx, d.fx)), maxx = std::max(a.fx, std::max(b.fx, d.fx));
     const int32_t miny = std::min(a.fy, std::min(b.fy, d.fy)), maxy = std::max(a.fy, std::max(b.fy, d.fy));
-    int32_t px0 = (minx - half + subpixel - 1) >> subpixel_bits, px1 = (maxx - half) >> subpixel_bits;
-    int32_t py0 = (miny - half + subpixel - 1) >> subpixel_bits, py1 = (maxy - half) >> subpixel_bits;
+    int32_t px0 = (minx - half + subpixel - 1) >> subpixel_bits, px1 = (maxx - back) >> subpixel_bits;
+    int32_t py0 = (miny - half + subpixel - 1) >> subpixel_bits, py1 = (maxy - back) >> subpixel_bits;
     if (px0 > px1 || py0 > py1) {
         ++n.no_samples;
         return;

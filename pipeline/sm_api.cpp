@@ -74,6 +74,10 @@ int smCreateContext(int width, int height, int threads, unsigned flags, SmContex
         smash::pipeline::ContextOptions o;
         o.width = width, o.height = height, o.threads = threads;
         o.checked = (flags & SM_CONTEXT_CHECKED) != 0;
+        const bool four = (flags & SM_CONTEXT_MSAA_4X) != 0, eight = (flags & SM_CONTEXT_MSAA_8X) != 0;
+        if (four && eight)
+            throw Coded{SM_INVALID_VALUE, "smCreateContext with both SM_CONTEXT_MSAA_4X and SM_CONTEXT_MSAA_8X: pass one"};
+        o.samples = four ? 4 : eight ? 8 : 1;
         *context = new SmContext(o);
     });
 }

@@ -11,9 +11,9 @@ namespace smash::pipeline {
     X(triangles_clipped) X(triangles_from_clipping) X(triangles_binned) X(bin_entries) X(tiles_visited)   \
     X(tiles_empty) X(tile_clears_skipped) X(triangles_hidden) X(blocks_tested) X(blocks_shaded) X(fragments_covered) X(fragments_early_z_rejected)   \
     X(fragments_overdrawn) X(fragments_shaded) X(lanes_shaded) X(fragment_kernel_calls) X(fragments_depth_failed)                \
-    X(fragments_written) X(interpolations) X(interpolations_skipped) X(lanes_loop_limited)
+    X(fragments_written) X(interpolations) X(interpolations_skipped) X(lanes_loop_limited) X(blocks_all_samples) X(samples_written)
 
-static_assert(sizeof(SmStats) == 30 * sizeof(uint64_t), "SMASH_STATS must list every SmStats field");
+static_assert(sizeof(SmStats) == 32 * sizeof(uint64_t), "SMASH_STATS must list every SmStats field");
 
 Stats& Stats::operator+=(const Stats& o) {
 #define SMASH_ADD(f) f += o.f;

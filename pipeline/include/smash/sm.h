@@ -82,6 +82,8 @@ typedef struct SmContext SmContext;
 
 /* smCreateContext flags. */
 #define SM_CONTEXT_CHECKED 0x1 /* the paper's "test mode"; also SMASH_CHECKED=1 in the environment */
+#define SM_CONTEXT_MSAA_4X 0x2 /* 4 samples per pixel (ContextOptions::samples = 4) */
+#define SM_CONTEXT_MSAA_8X 0x4 /* 8 samples per pixel; with SM_CONTEXT_MSAA_4X: SM_INVALID_VALUE */
 
 /* smWriteEXR flags. */
 #define SM_EXR_HALF 0x0  /* RGBA as 16-bit half floats (default) */
@@ -124,6 +126,9 @@ typedef struct SmStats {
     uint64_t lanes_loop_limited;        /* vertices and fragments a shader loop forced out at its
                                            iteration limit (set_loop_limit): their outputs are
                                            what the loop held when stopped */
+    uint64_t blocks_all_samples;        /* multisampled: 4x4 blocks every sample of which the
+                                           triangle covers (no coverage per sample computed) */
+    uint64_t samples_written;           /* multisampled: samples the compositor wrote */
 } SmStats;
 
 int smCreateContext(int width, int height, int threads, unsigned flags, SmContext** context);

@@ -57,6 +57,15 @@ struct ContextOptions {
     // 8 or 16 in the environment forces a width for every context; a width the CPU lacks, or any
     // other value, makes the constructor throw smash::Error naming it and the widths that run.
     int simd_width = 0;
+    // Samples per pixel: 1, or 4 or 8 for multisample antialiasing (MSAA) with the standard
+    // sample positions of Vulkan and D3D. Coverage and depth are per sample (the same fixed-point
+    // edge functions and top-left rule), the fragment shader runs once per pixel and triangle (at
+    // the pixel centre, or at the centroid of the covered samples where the centre is outside:
+    // GLSL's `centroid`), the compositor (depth test, blending, colour mask) works per covered
+    // sample, and each tile drawn is resolved into the framebuffer's pixels: colour by a box
+    // filter (the mean of the samples), depth as the least of the samples' depths (the nearest
+    // with Less). Another value throws smash::Error.
+    int samples = 1;
 };
 
 namespace detail {
@@ -76,6 +85,7 @@ public:
     int threads() const;
     bool checked() const;
     int simd_width() const;  // lanes per kernel step, resolved (never 0)
+    int samples() const;     // samples per pixel (ContextOptions::samples)
 
     // Render state (GL's meaning and defaults: viewport = framebuffer, depth range [0, 1], GL_LESS,
     // depth test off, culling off, front faces counter-clockwise).

@@ -1,5 +1,7 @@
 // The framebuffer: RGBA float colour and float depth, row 0 at the bottom (GL's window origin),
-// cut into square tiles that the rasterizer's threads own one at a time.
+// cut into square tiles that the rasterizer's threads own one at a time; with multisampling (4 or
+// 8 samples), per-sample colour and depth beside them, which the rasterizer resolves into the
+// pixels at the end of each tile it draws.
 #pragma once
 
 #include <cstddef>
@@ -13,7 +15,8 @@ namespace smash::pipeline {
 
 class Framebuffer {
 public:
-    Framebuffer(int width, int height, int tile_size);
+    // samples: 1, 4 or 8 (else smash::Error, before anything is allocated).
+    Framebuffer(int width, int height, int tile_size, int samples = 1);
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -21,6 +24,7 @@ public:
     int tiles_x() const { return tiles_x_; }
     int tiles_y() const { return tiles_y_; }
     int tiles() const { return tiles_x_ * tiles_y_; }
+    int samples() const { return samples_; }
 
     // Pixel (x, y): 4 floats of colour, 1 of depth. Row-major from the bottom row.
     float* color(int x, int y) { return color_.data() + 4 * (size_t(y) * width_ + x); }
@@ -29,6 +33,13 @@ public:
     const float* depth(int x, int y) const { return depth_.data() + size_t(y) * width_ + x; }
     std::span<const float> color() const { return {color_.data(), color_.size()}; }
     std::span<const float> depth() const { return {depth_.data(), depth_.size()}; }
+    // Multisampled (samples() > 1): pixel (x, y)'s samples() samples, each 4 floats of colour and
+    // 1 of depth, contiguous. color() and depth() hold the resolve: the box filter (the mean) of
+    // the samples' colours, and the least of their depths (the nearest with the default Less).
+    float* sample_color(int x, int y) { return scolor_.data() + 4 * size_t(samples_) * (size_t(y) * width_ + x); }
+    float* sample_depth(int x, int y) { return sdepth_.data() + size_t(samples_) * (size_t(y) * width_ + x); }
+    // Resolves the samples of pixels [x0, x1] x [y0, y1] into color() and depth().
+    void resolve_samples(int x0, int y0, int x1, int y1);
 
     // Clears are deferred: clear() marks the tiles, and a tile is filled when the rasterizer
     // first visits it or when resolve_tile() runs (read-back). A tile that still holds the clear
@@ -58,9 +69,11 @@ private:
     Rect tile_rect(int tile) const;
     // The clear values into a tile's rows (bit 0: colour, bit 1: depth; strides in floats).
     void fill_clear(const Rect& r, uint8_t bits, float* rgba, size_t rgba_stride, float* z, size_t z_stride) const;
+    void fill_clear_samples(const Rect& r, uint8_t bits);  // the same into the samples (multisampled)
 
-    int width_, height_, tile_, tiles_x_, tiles_y_;
+    int width_, height_, tile_, tiles_x_, tiles_y_, samples_;
     FreshFloats color_, depth_;
+    FreshFloats scolor_, sdepth_;  // multisampled only: 4 x samples and samples floats per pixel
     std::vector<uint8_t> pending_;  // bit 0: colour, bit 1: depth
     std::vector<uint8_t> clean_;    // the same bits: the tile holds the current clear values
     float clear_rgba_[4] = {0, 0, 0, 0};
