@@ -971,9 +971,13 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
     float sox[8], soy[8];  // sample offsets in pixels (exact)
     for (int k = 0; k < S; ++k) sox[k] = float(pattern.dx[k]) / subpixel, soy[k] = float(pattern.dy[k]) / subpixel;
-    // The depth at sample k of a pixel whose plane values are m1, m2 (the block path's form).
-    const auto sample_z = [&](float m1, float m2, int k) SMASH_INLINE_LAMBDA {
-        const float a1 = m1 + dlx[1] * sox[k] + dly[1] * soy[k], a2 = m2 + dlx[2] * sox[k] + dly[2] * soy[k];
+    // The depth at sample k of pixel (x, y): the block path's form, with the barycentrics from the
+    // planes in double at the sample. (From the centre's float values plus offsets, a sliver
+    // whose centre lies far outside it carried their rounding into its samples' depths: enough to
+    // reverse the test between the front and back faces meeting at a silhouette.)
+    const auto sample_z = [&](int x, int y, int k) SMASH_INLINE_LAMBDA {
+        const double sx = x + 0.5 + double(sox[k]), sy = y + 0.5 + double(soy[k]);
+        const float a1 = float(pa[1] * sx + pb[1] * sy + pc[1]), a2 = float(pa[2] * sx + pb[2] * sy + pc[2]);
         return std::min(std::max(z0 + a1 * (z1 - z0) + a2 * (z2 - z0), zmin), zmax);
     };
     bool staged = false;
@@ -1051,7 +1055,7 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
                     uint32_t pass = 0;
                     for (uint32_t k = covered[q]; k; k &= k - 1) {
                         const int ks = std::countr_zero(k);
-                        const float z = sample_z(m1[q], m2[q], ks);
+                        const float z = sample_z(bx + lx[q], by + ly[q], ks);
                         if (less ? z < zb[ks] : depth_pass(c.func, z, zb[ks])) {
                             pass |= 1u << ks;
                             if (write) zb[ks] = z;
@@ -1095,7 +1099,7 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
                 if (lit && !early)
                     for (uint32_t k = live[q]; k; k &= k - 1) {
                         const int ks = std::countr_zero(k);
-                        s.sz[size_t(n) * size_t(S) + size_t(ks)] = sample_z(m1[q], m2[q], ks);
+                        s.sz[size_t(n) * size_t(S) + size_t(ks)] = sample_z(bx + lx[q], by + ly[q], ks);
                     }
             }
         }

@@ -23,14 +23,19 @@ std::vector<reference::BrdfMaterial> brdf_materials(const BrdfScene& s) {
     return out;
 }
 
-reference::Frame brdf_reference(const BrdfScene& s, const examples::View& view) {
+reference::Frame brdf_reference(const BrdfScene& s, const examples::View& view, int samples) {
     const reference::Vertices v{s.mesh.vertices.data(), s.mesh.vertex_count(), Mesh::stride, Mesh::position,
                                 Mesh::normal, Mesh::uv, Mesh::tangent, Mesh::bitangent};
     return reference::render(view.width, view.height,
-                             {reference::brdf_draw(s.attrs, brdf_materials(s), v, s.mesh.indices, view.width, view.height)});
+                             {reference::brdf_draw(s.attrs, brdf_materials(s), v, s.mesh.indices, view.width, view.height)}, 0, samples);
 }
 
 TEST(BrdfScene, MatchesDoublePrecisionReference) { scene_test::check_scene<BrdfScene>("brdf", brdf_reference); }
+
+// 4x MSAA (tests/scenes/reference.cpp multisamples with the same rule).
+TEST(BrdfScene, Msaa4xMatchesDoublePrecisionReference) {
+    scene_test::check_scene<BrdfScene>("brdf", brdf_reference, 4);
+}
 
 }  // namespace
 }  // namespace smash

@@ -1,6 +1,7 @@
 #include "reference.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -65,8 +66,9 @@ struct Triangle {
         return (X[l] - X[j]) * (py - Y[j]) - (Y[l] - Y[j]) * (px - X[j]);
     }
     // Whether pixel (x, y)'s centre is covered.
-    bool cover(int px, int py) const {
-        const int64_t sx = px * subpixel + subpixel / 2, sy = py * subpixel + subpixel / 2;
+    bool cover(int px, int py) const { return covers(px * subpixel + subpixel / 2, py * subpixel + subpixel / 2); }
+    // Whether the point (sx, sy) of the sub-pixel grid is covered.
+    bool covers(int64_t sx, int64_t sy) const {
         for (int k = 0; k < 3; ++k) {
             const int64_t e = edge(k, sx, sy);
             if (!(e > 0 || (e == 0 && owns_tie[k]))) return false;
@@ -88,15 +90,16 @@ struct Triangle {
 int first_centre(int64_t lo) { return int(std::ceil(double(lo - subpixel / 2) / double(subpixel))); }
 int last_centre(int64_t hi) { return int(std::floor(double(hi - subpixel / 2) / double(subpixel))); }
 
-// The fragment of `tri` at pixel (x, y): perspective-correct varyings and derivatives in buf.
-Fragment fragment_at(const Draw& d, const Triangle& tri, int x, int y, std::vector<double>& buf) {
+// The fragment of `tri` at pixel (x, y), shaded at window point (px, py) (its centre unless
+// multisampling moved it to a centroid): perspective-correct varyings and derivatives in buf.
+Fragment fragment_at(const Draw& d, const Triangle& tri, int x, int y, double px, double py, std::vector<double>& buf) {
     const int n = d.varyings;
     buf.assign(3 * size_t(n), 0.0);
     double* v = buf.data();
     double* dx = v + n;
     double* dy = dx + n;
     double lambda[3];
-    tri.barycentrics(x + 0.5, y + 0.5, lambda);
+    tri.barycentrics(px, py, lambda);
     // Perspective-correct: v = N / D with N = sum lambda_k a_k / w_k and D = sum lambda_k / w_k;
     // lambda_k is affine in x and y, so dv/dx = (dN/dx - v dD/dx) / D exactly.
     double den = 0, den_dx = 0, den_dy = 0, z = 0;
@@ -114,6 +117,169 @@ Fragment fragment_at(const Draw& d, const Triangle& tri, int x, int y, std::vect
         dy[i] = (dy[i] - v[i] * den_dy) / den;
     }
     return Fragment{x, y, z, v, dx, dy, &d, &tri};
+}
+Fragment fragment_at(const Draw& d, const Triangle& tri, int x, int y, std::vector<double>& buf) {
+    return fragment_at(d, tri, x, y, x + 0.5, y + 0.5, buf);
+}
+
+// The standard sample positions of Vulkan and D3D, given there in sixteenths of a pixel from its
+// upper-left corner with y down; here from the lower-left corner with y up (the window's y), so
+// that the picture is the one those APIs display.
+struct Pattern {
+    int n = 0;
+    int64_t x[8], y[8];  // sub-pixel units from the pixel's lower-left corner
+};
+Pattern pattern(int samples) {
+    static const int x4[4] = {6, 14, 2, 10}, y4[4] = {2, 6, 10, 14};
+    static const int x8[8] = {9, 7, 13, 5, 3, 1, 11, 15}, y8[8] = {5, 11, 9, 3, 13, 7, 15, 1};
+    if (samples != 4 && samples != 8) throw std::runtime_error("reference::render: samples must be 1, 4 or 8");
+    Pattern p;
+    p.n = samples;
+    for (int k = 0; k < samples; ++k) {
+        p.x[k] = (samples == 4 ? x4[k] : x8[k]) * subpixel / 16;
+        p.y[k] = subpixel - (samples == 4 ? y4[k] : y8[k]) * subpixel / 16;
+    }
+    return p;
+}
+
+// Which samples of pixel (x, y) the triangle covers (bit k: sample k), and where its fragment
+// there is shaded: the centre when the triangle covers it, else the centroid of those samples.
+uint32_t sample_coverage(const Triangle& tri, const Pattern& p, int x, int y, double& px, double& py) {
+    uint32_t cov = 0;
+    double sx = 0, sy = 0;
+    for (int k = 0; k < p.n; ++k)
+        if (tri.covers(x * subpixel + p.x[k], y * subpixel + p.y[k])) {
+            cov |= 1u << k;
+            sx += double(p.x[k]) / subpixel, sy += double(p.y[k]) / subpixel;
+        }
+    if (tri.cover(x, y)) {
+        px = x + 0.5, py = y + 0.5;
+    } else if (cov) {
+        const int n = std::popcount(cov);
+        px = x + sx / n, py = y + sy / n;
+    }
+    return cov;
+}
+
+// render() with `samples` 4 or 8 (multisampling): coverage and the depth test per sample, each
+// (pixel, triangle) with a covered sample shaded once (at the centre or the centroid, as
+// sample_coverage says), blended draws composited per sample, and the samples' colours averaged.
+Frame render_samples(int width, int height, const std::vector<Draw>& draws, int threads, int samples) {
+    const Pattern pat = pattern(samples);
+    const int S = samples;
+    Frame f;
+    f.width = width, f.height = height;
+    const size_t pixels = size_t(width) * height;
+    f.color.assign(pixels, glm::dvec4(0));
+    f.draw.assign(pixels, -1);
+    f.triangle.assign(pixels, -1);
+    std::vector<double> depth(pixels * S, 1.0);
+    std::vector<int32_t> sdraw(pixels * S, -1), stri(pixels * S, -1);
+    std::vector<glm::dvec4> scolor(pixels * S, glm::dvec4(0));
+    f.tie.assign(pixels, 0);
+    constexpr double depth_tie = 0x1p-22;  // a few float ULPs of depths near 1
+    // Calls fragment(tri, t, x, y, cov, px, py, z) for each pixel (x, y) where triangle t of d
+    // covers samples cov; z[k] is the exact depth at sample k.
+    const auto rasterize = [&](const Draw& d, auto&& fragment) {
+        for (const WindowVertex& w : d.vertices)
+            if (!(w.inv_w > 0) || !std::isfinite(w.x) || !std::isfinite(w.y))
+                throw std::runtime_error("reference::render: a vertex with w <= 0 (the reference does not clip)");
+        for (size_t t = 0; t < d.indices.size() / 3; ++t) {
+            const Triangle tri(d, t);
+            if (tri.area == 0 || (d.cull_back && tri.back) || (d.cull_front && !tri.back)) continue;
+            // Every pixel a sample of which can lie in the box (one past the centres' range).
+            const int x0 = std::max(0, first_centre(std::min({tri.X[0], tri.X[1], tri.X[2]})) - 1);
+            const int x1 = std::min(width - 1, last_centre(std::max({tri.X[0], tri.X[1], tri.X[2]})) + 1);
+            const int y0 = std::max(0, first_centre(std::min({tri.Y[0], tri.Y[1], tri.Y[2]})) - 1);
+            const int y1 = std::min(height - 1, last_centre(std::max({tri.Y[0], tri.Y[1], tri.Y[2]})) + 1);
+            for (int y = y0; y <= y1; ++y)
+                for (int x = x0; x <= x1; ++x) {
+                    double px = 0, py = 0;
+                    const uint32_t cov = sample_coverage(tri, pat, x, y, px, py);
+                    if (!cov) continue;
+                    double z[8] = {};
+                    for (int k = 0; k < S; ++k) {
+                        double l[3];
+                        tri.barycentrics(x + double(pat.x[k]) / subpixel, y + double(pat.y[k]) / subpixel, l);
+                        z[k] = l[0] * d.vertices[tri.v[0]].z + l[1] * d.vertices[tri.v[1]].z + l[2] * d.vertices[tri.v[2]].z;
+                    }
+                    fragment(tri, t, x, y, cov, px, py, z);
+                }
+        }
+    };
+    // A sample z passes: inside [0, 1] and GL_LESS against the sample's depth.
+    const auto passes = [&](size_t i, int k, double z) { return z >= 0 && z <= 1 && z < depth[i * S + size_t(k)]; };
+    size_t opaque = 0;
+    std::vector<double> keep_buf;
+    for (; opaque < draws.size() && !draws[opaque].shade_over; ++opaque)
+        rasterize(draws[opaque], [&](const Triangle& tri, size_t t, int x, int y, uint32_t cov, double px, double py,
+                                     const double* z) {
+            const Draw& d = draws[opaque];
+            if (d.keep && !d.keep(fragment_at(d, tri, x, y, px, py, keep_buf))) return;
+            const size_t i = size_t(y) * width + x;
+            for (int k = 0; k < S; ++k) {
+                if (!(cov >> k & 1)) continue;
+                // Another triangle within float rounding of this depth: float depths (smash's)
+                // may decide either way.
+                if (sdraw[i * S + k] >= 0 && std::abs(z[k] - depth[i * S + k]) < depth_tie) f.tie[i] = 1;
+                if (passes(i, k, z[k])) {
+                    depth[i * S + k] = z[k];
+                    sdraw[i * S + k] = int32_t(opaque), stri[i * S + k] = int32_t(t);
+                }
+            }
+        });
+    for (size_t di = opaque; di < draws.size(); ++di)
+        if (!draws[di].shade_over) throw std::runtime_error("reference::render: an opaque draw after a blended one");
+    // Shading: once per pixel and visible triangle, rows interleaved over the threads.
+    if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    auto rows = [&](int first) {
+        std::vector<double> buf;
+        for (int y = first; y < height; y += threads)
+            for (int x = 0; x < width; ++x) {
+                const size_t i = size_t(y) * width + x;
+                uint32_t done = 0;
+                for (int k = 0; k < S; ++k) {
+                    if (done >> k & 1 || sdraw[i * S + k] < 0) continue;
+                    const Draw& d = draws[sdraw[i * S + k]];
+                    const Triangle tri(d, size_t(stri[i * S + k]));
+                    double px = 0, py = 0;
+                    sample_coverage(tri, pat, x, y, px, py);
+                    const glm::dvec4 c(d.shade(fragment_at(d, tri, x, y, px, py, buf)), 1.0);
+                    for (int j = k; j < S; ++j)
+                        if (sdraw[i * S + j] == sdraw[i * S + k] && stri[i * S + j] == stri[i * S + k])
+                            scolor[i * S + j] = c, done |= 1u << j;
+                    if (f.draw[i] < 0) f.draw[i] = sdraw[i * S + k], f.triangle[i] = stri[i * S + k];
+                }
+            }
+    };
+    std::vector<std::thread> pool;
+    for (int k = 1; k < threads; ++k) pool.emplace_back(rows, k);
+    rows(0);
+    for (std::thread& t : pool) t.join();
+    std::vector<double> buf;
+    for (size_t di = opaque; di < draws.size(); ++di) {
+        const Draw& d = draws[di];
+        rasterize(d, [&](const Triangle& tri, size_t t, int x, int y, uint32_t cov, double px, double py,
+                         const double* z) {
+            const size_t i = size_t(y) * width + x;
+            uint32_t pass = 0;
+            for (int k = 0; k < S; ++k)
+                if (cov >> k & 1 && passes(i, k, z[k])) pass |= 1u << k;
+            if (!pass) return;
+            const glm::dvec4 s = d.shade_over(fragment_at(d, tri, x, y, px, py, buf));
+            for (int k = 0; k < S; ++k)
+                if (pass >> k & 1) scolor[i * S + k] = s + scolor[i * S + k] * (1 - s.a);
+            f.draw[i] = int32_t(di);
+            f.triangle[i] = int32_t(t);
+        });
+    }
+    // The box filter.
+    for (size_t i = 0; i < pixels; ++i) {
+        glm::dvec4 sum(0);
+        for (int k = 0; k < S; ++k) sum += scolor[i * S + k];
+        f.color[i] = sum / double(S);
+    }
+    return f;
 }
 
 }  // namespace
@@ -133,7 +299,8 @@ void Fragment::varyings_at(double px, double py, double* out) const {
     for (int i = 0; i < n; ++i) out[i] /= den;
 }
 
-Frame render(int width, int height, const std::vector<Draw>& draws, int threads) {
+Frame render(int width, int height, const std::vector<Draw>& draws, int threads, int samples) {
+    if (samples != 1) return render_samples(width, height, draws, threads, samples);
     Frame f;
     f.width = width, f.height = height;
     const size_t pixels = size_t(width) * height;
@@ -433,6 +600,10 @@ Comparison compare(const Frame& ref, const std::vector<float>& rgba, int draw) {
     int64_t both = 0;
     for (size_t i = 0; i < ref.color.size(); ++i) {
         if (draw >= 0 && ref.draw[i] != draw) continue;
+        if (!ref.tie.empty() && ref.tie[i]) {
+            ++c.depth_ties;
+            continue;
+        }
         const float* p = &rgba[4 * i];
         for (int k = 0; k < 4; ++k) c.non_finite += !std::isfinite(p[k]);
         const bool in_ref = ref.draw[i] >= 0, in_smash = p[3] != 0;

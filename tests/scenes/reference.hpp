@@ -67,6 +67,10 @@ struct Frame {
     int width = 0, height = 0;
     std::vector<glm::dvec4> color;
     std::vector<int32_t> draw, triangle;
+    // Multisampled: pixels where a sample's depth test met another triangle within a few float
+    // ULPs (2^-22) of its depth, where a float depth buffer may decide either way (front and back
+    // faces at a silhouette); compare() leaves them out and counts them. Empty with 1 sample.
+    std::vector<uint8_t> tie;
 };
 
 // Rasterises the draws in order with smash's (and GL implementations') conventions: coverage from
@@ -77,7 +81,14 @@ struct Frame {
 // submission order, fragments outside depth [0, 1] dropped (near/far clipping). Then shades
 // each pixel's visible fragment once, and composites the blended draws' fragments over it. Every vertex must have w > 0: the reference does not clip
 // in x, y or w. `threads` shade rows in parallel (0: all cores).
-Frame render(int width, int height, const std::vector<Draw>& draws, int threads = 0);
+//
+// samples 4 or 8: multisampling with the standard sample positions of Vulkan and D3D (their
+// y-down positions taken with y up, as smash does): coverage by the same rule at each sample,
+// depth (exact, at the sample) tested per sample, one shading per pixel and visible triangle at
+// the pixel centre, or at the centroid of the samples the triangle covers there when the centre
+// is outside it; blended fragments composited per sample; the colour the mean of the samples'
+// (alpha: the covered fraction). draw and triangle then name the first sample's visible one.
+Frame render(int width, int height, const std::vector<Draw>& draws, int threads = 0, int samples = 1);
 
 // ---- Textures --------------------------------------------------------------------------------
 
@@ -155,6 +166,7 @@ struct Comparison {
     int64_t covered = 0;            // pixels covered in the reference
     int64_t coverage_mismatch = 0;  // covered by one and not the other (alpha)
     int64_t non_finite = 0;         // non-finite values in smash's frame
+    int64_t depth_ties = 0;         // pixels left out: Frame::tie
     int worst_x = -1, worst_y = -1;  // where max_abs is
 };
 

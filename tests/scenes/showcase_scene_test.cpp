@@ -16,7 +16,7 @@ reference::Vertices mesh_vertices(const Mesh& m) {
     return {m.vertices.data(), m.vertex_count(), Mesh::stride, Mesh::position, Mesh::normal, Mesh::uv, Mesh::tangent, Mesh::bitangent};
 }
 
-reference::Frame showcase_reference(const ShowcaseScene& s, const examples::View& view) {
+reference::Frame showcase_reference(const ShowcaseScene& s, const examples::View& view, int samples) {
     using namespace reference;
     const int w = view.width, h = view.height;
     std::vector<BrdfMaterial> materials;
@@ -44,11 +44,16 @@ reference::Frame showcase_reference(const ShowcaseScene& s, const examples::View
                                phong_map(s.ground_kd_texels, ground_map), phong_map(s.ground_ks_texels, ground_map),
                                mesh_vertices(s.ground), s.ground.indices, w, h));
     for (Draw& d : draws) d.cull_back = true;  // the scene culls back faces
-    return render(w, h, draws);
+    return render(w, h, draws, 0, samples);
 }
 
 TEST(ShowcaseScene, MatchesDoublePrecisionReference) {
     scene_test::check_scene<ShowcaseScene>("showcase", showcase_reference);
+}
+
+// 4x MSAA (tests/scenes/reference.cpp multisamples with the same rule).
+TEST(ShowcaseScene, Msaa4xMatchesDoublePrecisionReference) {
+    scene_test::check_scene<ShowcaseScene>("showcase", showcase_reference, 4);
 }
 
 }  // namespace
