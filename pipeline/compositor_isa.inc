@@ -58,18 +58,17 @@ void Compositor::composite_samples(const Batch& b, Stats& st) const {
             }
             const float s[4] = {b.rgba[0][i], b.rgba[1][i], b.rgba[2][i], b.rgba[3] ? b.rgba[3][i] : 1.0f};
             if (state.alpha_test && !(s[3] >= state.alpha_ref)) continue;
-            const size_t at = size_t(y - ty0) * target.sample_stride + size_t(x - tx0) * size_t(S);
-            float* const zs = target.sample_depth + at;
-            float* const cs = target.sample_color + 4 * at;
+            const size_t at = target.sample_at(x - tx0, y - ty0, 0, S), next = target.sample_stride;
             uint32_t written = 0;
             for (uint32_t k = b.smask[i]; k; k &= k - 1) {
                 const int q = std::countr_zero(k);
                 if (late_test) {
+                    float* const zs = target.sample_depth + at + size_t(q) * next;
                     const float z = std::clamp(b.sz ? b.sz[i * size_t(S) + size_t(q)] : b.z[i], 0.0f, 1.0f);
-                    if (!depth_pass(func, z, zs[q])) continue;
-                    if (depth_write) zs[q] = z;
+                    if (!depth_pass(func, z, *zs)) continue;
+                    if (depth_write) *zs = z;
                 }
-                float* px = cs + 4 * q;
+                float* px = target.sample_color + 4 * (at + size_t(q) * next);
                 if (replace) {
                     px[0] = s[0], px[1] = s[1], px[2] = s[2], px[3] = s[3];
                 } else {

@@ -184,15 +184,20 @@ inline constexpr int32_t no_lane = stage_lanes;  // ThreadScratch::owner of a pi
 
 // Where a tile's rasterizer reads and writes depth and colour: the tile's first pixel and the
 // floats from one row to the next (the framebuffer itself, or the thread's tile buffers); when
-// multisampled, the tile's first pixel's samples and the samples from one row to the next.
+// multisampled, sample 0 of the tile's first pixel and the pixels from one sample's row to the
+// next sample's (Framebuffer::sample_depth: a pixel row is one row per sample).
 struct TileTarget {
     float* depth;
     size_t depth_stride;
     float* color;
     size_t color_stride;
-    float* sample_depth = nullptr;  // samples per pixel contiguous (Framebuffer::sample_depth)
+    float* sample_depth = nullptr;
     float* sample_color = nullptr;  // 4 floats per sample
-    size_t sample_stride = 0;
+    size_t sample_stride = 0;       // the framebuffer's width
+    // Sample k of pixel (x, y) of the tile, from its first pixel (dx, dy).
+    size_t sample_at(int dx, int dy, int k, int samples) const {
+        return (size_t(dy) * size_t(samples) + size_t(k)) * sample_stride + size_t(dx);
+    }
 };
 
 // Multisampling's sample positions: the standard sample locations of Vulkan and D3D, which those

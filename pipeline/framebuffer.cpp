@@ -5,6 +5,7 @@
 #endif
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <string>
 
@@ -80,38 +81,53 @@ void Framebuffer::fill_clear(const Rect& r, uint8_t bits, float* rgba, size_t rg
 
 void Framebuffer::fill_clear_samples(const Rect& r, uint8_t bits) {
     if (samples_ == 1) return;
-    const size_t n = size_t(r.w) * size_t(samples_);
-    for (int y = 0; y < r.h; ++y) {
-        if (bits & 1) {
-            float* c = sample_color(r.x0, r.y0 + y);
-            for (size_t i = 0; i < 4 * n; i += 4)
-                c[i] = clear_rgba_[0], c[i + 1] = clear_rgba_[1], c[i + 2] = clear_rgba_[2], c[i + 3] = clear_rgba_[3];
+    for (int y = 0; y < r.h; ++y)
+        for (int k = 0; k < samples_; ++k) {
+            if (bits & 1) {
+                float* c = sample_color(r.x0, r.y0 + y, k);
+                const float* v = clear_rgba_;
+                const uint32_t b0 = std::bit_cast<uint32_t>(v[0]);
+                if (b0 == std::bit_cast<uint32_t>(v[1]) && b0 == std::bit_cast<uint32_t>(v[2]) &&
+                    b0 == std::bit_cast<uint32_t>(v[3]))
+                    std::fill(c, c + 4 * r.w, v[0]);  // one value (often 0): a plain fill
+                else
+                    for (int i = 0; i < 4 * r.w; i += 4) c[i] = v[0], c[i + 1] = v[1], c[i + 2] = v[2], c[i + 3] = v[3];
+            }
+            if (bits & 2) std::fill(sample_depth(r.x0, r.y0 + y, k), sample_depth(r.x0, r.y0 + y, k) + r.w, clear_z_);
         }
-        if (bits & 2) std::fill(sample_depth(r.x0, r.y0 + y), sample_depth(r.x0, r.y0 + y) + n, clear_z_);
+}
+
+namespace {
+
+// n floats of the mean of S rows (pairwise sums: equal samples resolve to their value exactly),
+// and of n depths the least; S fixed, so that the loops vectorise.
+template <int S>
+void resolve_row(const float* const* c, const float* const* z, float* out, float* zo, int n) {
+    constexpr float inv = 1.0f / float(S);  // exact: S is a power of 2
+    for (int i = 0; i < 4 * n; ++i) {
+        if constexpr (S == 4) {
+            out[i] = ((c[0][i] + c[1][i]) + (c[2][i] + c[3][i])) * inv;
+        } else {
+            out[i] = (((c[0][i] + c[1][i]) + (c[2][i] + c[3][i])) + ((c[4][i] + c[5][i]) + (c[6][i] + c[7][i]))) * inv;
+        }
+    }
+    for (int i = 0; i < n; ++i) {
+        float m = z[0][i];
+        for (int k = 1; k < S; ++k) m = std::min(m, z[k][i]);
+        zo[i] = m;
     }
 }
 
+}  // namespace
+
 void Framebuffer::resolve_samples(int x0, int y0, int x1, int y1) {
-    const int S = samples_;
-    const float inv = 1.0f / float(S);  // exact: S is a power of 2
+    const int S = samples_, n = x1 - x0 + 1;
     for (int y = y0; y <= y1; ++y) {
-        const float* sc = sample_color(x0, y);
-        const float* sz = sample_depth(x0, y);
-        float* c = color(x0, y);
-        float* z = depth(x0, y);
-        for (int x = x0; x <= x1; ++x, sc += 4 * S, sz += S, c += 4, z += 1) {
-            // Pairwise sums: a pixel whose samples all hold one colour resolves to it exactly.
-            for (int ch = 0; ch < 4; ++ch) {
-                float v[8];
-                for (int k = 0; k < S; ++k) v[k] = sc[4 * k + ch];
-                for (int w = S / 2; w >= 1; w /= 2)
-                    for (int k = 0; k < w; ++k) v[k] = v[2 * k] + v[2 * k + 1];
-                c[ch] = v[0] * inv;
-            }
-            float zmin = sz[0];
-            for (int k = 1; k < S; ++k) zmin = std::min(zmin, sz[k]);
-            *z = zmin;
-        }
+        const float* c[8];
+        const float* z[8];
+        for (int k = 0; k < S; ++k) c[k] = sample_color(x0, y, k), z[k] = sample_depth(x0, y, k);
+        if (S == 4) resolve_row<4>(c, z, color(x0, y), depth(x0, y), n);
+        else resolve_row<8>(c, z, color(x0, y), depth(x0, y), n);
     }
 }
 
@@ -141,12 +157,13 @@ void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, uint8_t color_mask,
                 for (int ch = 0; ch < 4; ++ch)
                     if (color_mask >> ch & 1) c[ch] = rgba[ch];
         if (depth) std::fill(this->depth(x0, y), this->depth(x1 + 1, y), z);
-        if (samples_ == 1) continue;
-        if (color_mask)
-            for (float* c = sample_color(x0, y); c != sample_color(x1 + 1, y); c += 4)
-                for (int ch = 0; ch < 4; ++ch)
-                    if (color_mask >> ch & 1) c[ch] = rgba[ch];
-        if (depth) std::fill(sample_depth(x0, y), sample_depth(x1 + 1, y), z);
+        for (int k = 0; k < samples_ && samples_ > 1; ++k) {
+            if (color_mask)
+                for (float* c = sample_color(x0, y, k); c != sample_color(x1 + 1, y, k); c += 4)
+                    for (int ch = 0; ch < 4; ++ch)
+                        if (color_mask >> ch & 1) c[ch] = rgba[ch];
+            if (depth) std::fill(sample_depth(x0, y, k), sample_depth(x1 + 1, y, k), z);
+        }
     }
 }
 

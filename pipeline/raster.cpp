@@ -74,8 +74,8 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
         const int x0 = (tile % fb.tiles_x()) * T, y0 = (tile / fb.tiles_x()) * T;
         target = {fb.depth(x0, y0), size_t(fb.width()), fb.color(x0, y0), 4 * size_t(fb.width())};
         if (S > 1) {
-            target.sample_depth = fb.sample_depth(x0, y0), target.sample_color = fb.sample_color(x0, y0);
-            target.sample_stride = size_t(fb.width()) * size_t(S);
+            target.sample_depth = fb.sample_depth(x0, y0, 0), target.sample_color = fb.sample_color(x0, y0, 0);
+            target.sample_stride = size_t(fb.width());
             s.smask.resize(stage_lanes + block_lanes);
             s.sz.resize(size_t(stage_lanes + block_lanes) * size_t(S));
         }
@@ -106,7 +106,8 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     // Staged lanes, and every pixel of the tile uncovered (flush keeps it so).
     for (auto* v : {&s.lam[0], &s.lam[1], &s.lam[2], &s.z}) v->resize(stage_lanes + block_lanes);
     s.pos.resize(stage_lanes + block_lanes);
-    if (s.owner.size() < size_t(T) * size_t(T)) s.owner.assign(size_t(T) * size_t(T), no_lane);
+    // (Multisampled: an owner per sample, rows of T per sample.)
+    if (s.owner.size() < size_t(T) * size_t(T) * size_t(S)) s.owner.assign(size_t(T) * size_t(T) * size_t(S), no_lane);
     s.nlanes = 0;
     s.segments.clear();
     s.mask.fill(0);

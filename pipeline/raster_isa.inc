@@ -355,6 +355,10 @@ void TileJob::drop_overdrawn() {
         if (!m8) continue;
         const i32x8 idx = compress_indices(m8);
         for (float* a : {l0, l1, l2, zs, ps}) store8(a + live, __builtin_shuffle(load8(a + r), idx));
+        if (pattern.count > 1) {  // multisampled: the lanes' samples move with them
+            float* const sm = reinterpret_cast<float*>(s.smask.data());
+            store8(sm + live, __builtin_shuffle(load8(sm + r), idx));
+        }
         live += std::popcount(m8);
     }
     s.nlanes = live;
@@ -368,6 +372,21 @@ int TileJob::keep_owned() {
     constexpr i32x8 iota = {0, 1, 2, 3, 4, 5, 6, 7};
     const int T = c.fb.tile_size();
     const int32_t* const own = s.owner.data();
+    if (const int S = pattern.count; S > 1) {
+        // Multisampled: owners per sample (rows of T per sample, as the sample buffers); a lane
+        // is kept while it owns one of its samples.
+        int dropped = 0;
+        for (int r = 0; r < s.nlanes; ++r) {
+            uint32_t& word = s.mask[size_t(r / 32)];
+            if (!(word >> (r % 32) & 1)) continue;
+            const uint32_t p = s.pos[size_t(r)];
+            const int32_t* const o = own + size_t(int(p >> 16) - ty0) * size_t(S * T) + size_t(int(p & 0xffff) - tx0);
+            bool owns = false;
+            for (uint32_t k = s.smask[size_t(r)]; k && !owns; k &= k - 1) owns = o[size_t(std::countr_zero(k)) * size_t(T)] == r;
+            if (!owns) word &= ~(1u << (r % 32)), ++dropped;
+        }
+        return dropped;
+    }
     int dropped = 0;
     for (int r = 0; r < s.nlanes; r += 8) {
         i32x8 p;
@@ -971,16 +990,144 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
     const bool less = c.func == DepthFunc::Less, write = c.depth_write;
     float sox[8], soy[8];  // sample offsets in pixels (exact)
     for (int k = 0; k < S; ++k) sox[k] = float(pattern.dx[k]) / subpixel, soy[k] = float(pattern.dy[k]) / subpixel;
-    // The depth at sample k of pixel (x, y): the block path's form, with the barycentrics from the
-    // planes in double at the sample. (From the centre's float values plus offsets, a sliver
-    // whose centre lies far outside it carried their rounding into its samples' depths: enough to
-    // reverse the test between the front and back faces meeting at a silhouette.)
-    const auto sample_z = [&](int x, int y, int k) SMASH_INLINE_LAMBDA {
-        const double sx = x + 0.5 + double(sox[k]), sy = y + 0.5 + double(soy[k]);
-        const float a1 = float(pa[1] * sx + pb[1] * sy + pc[1]), a2 = float(pa[2] * sx + pb[2] * sy + pc[2]);
-        return std::min(std::max(z0 + a1 * (z1 - z0) + a2 * (z2 - z0), zmin), zmax);
+    // Sample k's depth over half h of the block at (bx, by): the block path's form (its
+    // barycentrics at the block's first pixel, in double, plus the lanes' offsets in float), at
+    // the sample's position instead of the centre.
+    const auto sample_plane = [&](int bx, int by, int k, float& b1, float& b2) SMASH_INLINE_LAMBDA {
+        const double cx = bx + 0.5 + double(sox[k]), cy = by + 0.5 + double(soy[k]);
+        b1 = float(pa[1] * cx + pb[1] * cy + pc[1]), b2 = float(pa[2] * cx + pb[2] * cy + pc[2]);
     };
-    bool staged = false;
+    const auto sample_z8 = [&](float b1, float b2, int h) SMASH_INLINE_LAMBDA {
+        const f32x8 m1 = b1 + dlx[1] * lane_xf[h] + dly[1] * lane_yf[h];
+        const f32x8 m2 = b2 + dlx[2] * lane_xf[h] + dly[2] * lane_yf[h];
+        f32x8 z = z0 + m1 * (z1 - z0) + m2 * (z2 - z0);
+        z = z < zmin ? splat8(zmin) : z;
+        return zmax < z ? splat8(zmax) : z;
+    };
+    const int fw = c.fb.width(), fh = c.fb.height(), T = c.fb.tile_size();
+    const size_t plane = target.sample_stride, row = plane * size_t(S);
+    bool staged = false;  // this triangle has a segment among the staged lanes
+    // The fragments of the block at (bx, by) whose lanes cover samples cs[k] (lanes `any`), the
+    // lanes `centre` covering their centre: the early depth test per sample, then the lanes
+    // staged with their samples (half a block at a time, as the block path).
+    const auto emit_samples = [&](int bx, int by, const uint32_t* cs, uint32_t centre, uint32_t any)
+                                  SMASH_INLINE_LAMBDA {
+        // Per half block: each lane's covered samples (bit k), then those left after early z.
+        i32x8 covered[2] = {}, live[2];
+        for (int k = 0; k < S; ++k)
+            for (int h = 0; h < 2; ++h) covered[h] |= lanes_of(cs[k] >> (8 * h)) & (1 << k);
+        live[0] = covered[0], live[1] = covered[1];
+        if (early && test) {
+            float* const zb0 = target.sample_depth + target.sample_at(bx - tx0, by - ty0, 0, S);
+            const bool vec = (less || c.func == DepthFunc::LEqual) && bx + 3 < fw && by + 3 < fh;
+            for (int k = 0; k < S; ++k) {
+                if (!cs[k]) continue;
+                float b1, b2;
+                sample_plane(bx, by, k, b1, b2);
+                float* const zk = zb0 + size_t(k) * plane;
+                for (int h = 0; h < 2; ++h) {
+                    const uint32_t c8 = cs[k] >> (8 * h) & 0xffu;
+                    if (!c8) continue;
+                    const f32x8 z = sample_z8(b1, b2, h);
+                    float* const zr = zk + size_t(2 * h) * row;
+                    i32x8 pass;
+                    if (vec) {
+                        const f32x8 zb = load_half_block(zr, row);
+                        pass = (less ? z < zb : z <= zb) & lanes_of(c8);
+                        if (write && negative_lanes(pass)) store_half_block(zr, row, pass ? z : zb);
+                    } else {
+                        pass = i32x8{};
+                        for (uint32_t m = c8; m; m &= m - 1) {
+                            const int q = std::countr_zero(m);
+                            float* const d = zr + size_t(lane_yi[h][q] - 2 * h) * row + size_t(lane_xi[h][q]);
+                            if (less ? z[q] < *d : depth_pass(c.func, z[q], *d)) {
+                                pass[q] = -1;
+                                if (write) *d = z[q];
+                            }
+                        }
+                    }
+                    live[h] = pass ? live[h] : live[h] & ~(1 << k);
+                }
+            }
+        }
+        const uint32_t shade = negative_lanes(live[0] != 0, live[1] != 0);
+        st.fragments_early_z_rejected += std::popcount(any & ~shade);
+        if (!shade) return;
+        ++st.blocks_shaded;
+        uint32_t take = 0xffffu;  // Blocks: all 16
+        if (packing == Packing::Lanes) {
+            take = shade;
+        } else if (packing == Packing::Quads) {
+            take = 0;
+            for (int qd = 0; qd < 4; ++qd)
+                if (shade & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
+        }
+        make_room(g, t, std::popcount(take), staged);
+        // The shading point: the centre, or the centroid of the covered samples (their mean
+        // offset: sums of sixteenths, exact) where the centre is outside.
+        const double cx = bx + 0.5, cy = by + 0.5;
+        float l[3];
+        for (int i = 0; i < 3; ++i) l[i] = float(pa[i] * cx + pb[i] * cy + pc[i]);
+        const uint32_t block_pos = uint32_t(bx) | uint32_t(by) << 16;
+        int n = s.nlanes;
+        for (int h = 0; h < 2; ++h) {
+            const uint32_t t8 = take >> (8 * h) & 0xffu;
+            if (!t8) continue;
+            f32x8 m[3];
+            for (int i = 0; i < 3; ++i) m[i] = l[i] + dlx[i] * lane_xf[h] + dly[i] * lane_yf[h];
+            if (const uint32_t off = (shade & ~centre) >> (8 * h) & 0xffu) {
+                f32x8 sx{}, sy{}, count{};
+                for (int k = 0; k < S; ++k) {
+                    const i32x8 in = (covered[h] & (1 << k)) != 0;
+                    sx += in ? splat8(sox[k]) : f32x8{}, sy += in ? splat8(soy[k]) : f32x8{};
+                    count += in ? splat8(1.0f) : f32x8{};
+                }
+                const i32x8 moved = lanes_of(off);
+                const f32x8 ox = sx / (moved ? count : splat8(1.0f)), oy = sy / (moved ? count : splat8(1.0f));
+                for (int i = 0; i < 3; ++i) m[i] = moved ? m[i] + dlx[i] * ox + dly[i] * oy : m[i];
+            }
+            f32x8 z = z0 + m[1] * (z1 - z0) + m[2] * (z2 - z0);
+            z = z < zmin ? splat8(zmin) : z;
+            z = zmax < z ? splat8(zmax) : z;
+            stage8(n, t8, m[0], m[1], m[2], z, block_pos + lane_pos8[h]);
+            const i32x8 idx = compress_indices(t8);
+            const i32x8 packed = __builtin_shuffle(live[h], idx);
+            std::memcpy(s.smask.data() + n, &packed, sizeof packed);
+            // Each sample's owner: the last staged lane writing it (taken lanes shade here).
+            if (overdraw) {
+                const i32x8 lane = n + lane_rank(t8);
+                int32_t* const own = s.owner.data() + size_t(by + 2 * h - ty0) * size_t(S * T) + size_t(bx - tx0);
+                for (int k = 0; k < S; ++k) {
+                    int32_t* const rows = own + size_t(k) * size_t(T);
+                    const i32x8 mine = lanes_of(t8) & ((live[h] & (1 << k)) != 0);
+                    if (negative_lanes(mine))
+                        store_half_block(rows, size_t(S * T), mine ? lane : load_half_block(rows, size_t(S * T)));
+                }
+            }
+            n += std::popcount(t8);
+        }
+        // Mask bits: the taken lanes that shade (helper lanes of quads and blocks have none).
+        if (take == shade) {
+            set_few_bits(s.mask.data(), unsigned(s.nlanes), unsigned(n - s.nlanes));
+        } else {
+            int k = s.nlanes;
+            for (uint32_t mm = take; mm; mm &= mm - 1, ++k)
+                if (shade >> std::countr_zero(mm) & 1) s.mask[size_t(k) / 32] |= 1u << (k % 32);
+        }
+        // Depth tested after shading: each staged lane's depth at its samples.
+        if (!early) {
+            int k = s.nlanes;
+            for (uint32_t mm = take; mm; mm &= mm - 1, ++k) {
+                const int q = std::countr_zero(mm);
+                for (int ks = 0; ks < S; ++ks) {
+                    float b1, b2;
+                    sample_plane(bx, by, ks, b1, b2);
+                    s.sz[size_t(k) * size_t(S) + size_t(ks)] = sample_z8(b1, b2, q / 8)[q % 8];
+                }
+            }
+        }
+        s.nlanes = n;
+    };
     const int bx0 = g.bx0[t], by0 = g.by0[t];
     for (int by = by0; by <= py1; by += 4) {
         const uint32_t rows = span(rows_from, rows_upto, py0 - by, py1 - by);
@@ -1031,77 +1178,7 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
             }
             if (!any) continue;
             st.fragments_covered += std::popcount(any);
-            // Each lane's covered samples, then those left after the early depth test.
-            uint32_t covered[block_lanes] = {}, live[block_lanes];
-            for (int k = 0; k < S; ++k)
-                for (uint32_t m = cs[k]; m; m &= m - 1) covered[std::countr_zero(m)] |= 1u << k;
-            // The plane values at each lane's centre, as the block path sums them.
-            const double cx = bx + 0.5, cy = by + 0.5;
-            const float l0 = float(pa[0] * cx + pb[0] * cy + pc[0]), l1 = float(pa[1] * cx + pb[1] * cy + pc[1]),
-                        l2 = float(pa[2] * cx + pb[2] * cy + pc[2]);
-            alignas(32) float m0[block_lanes], m1[block_lanes], m2[block_lanes];
-            for (int h = 0; h < 2; ++h) {
-                store8(m0 + 8 * h, l0 + dlx[0] * lane_xf[h] + dly[0] * lane_yf[h]);
-                store8(m1 + 8 * h, l1 + dlx[1] * lane_xf[h] + dly[1] * lane_yf[h]);
-                store8(m2 + 8 * h, l2 + dlx[2] * lane_xf[h] + dly[2] * lane_yf[h]);
-            }
-            uint32_t shade = 0;
-            for (uint32_t m = any; m; m &= m - 1) {
-                const int q = std::countr_zero(m);
-                live[q] = covered[q];
-                if (early && test) {
-                    float* const zb = target.sample_depth + size_t(by + ly[q] - ty0) * target.sample_stride +
-                                      size_t(bx + lx[q] - tx0) * size_t(S);
-                    uint32_t pass = 0;
-                    for (uint32_t k = covered[q]; k; k &= k - 1) {
-                        const int ks = std::countr_zero(k);
-                        const float z = sample_z(bx + lx[q], by + ly[q], ks);
-                        if (less ? z < zb[ks] : depth_pass(c.func, z, zb[ks])) {
-                            pass |= 1u << ks;
-                            if (write) zb[ks] = z;
-                        }
-                    }
-                    live[q] = pass;
-                }
-                if (live[q]) shade |= 1u << q;
-            }
-            st.fragments_early_z_rejected += std::popcount(any & ~shade);
-            if (!shade) continue;
-            ++st.blocks_shaded;
-            uint32_t take = 0xffffu;  // Blocks: all 16
-            if (packing == Packing::Lanes) {
-                take = shade;
-            } else if (packing == Packing::Quads) {
-                take = 0;
-                for (int qd = 0; qd < 4; ++qd)
-                    if (shade & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
-            }
-            make_room(g, t, std::popcount(take), staged);
-            for (uint32_t m = take; m; m &= m - 1) {
-                const int q = std::countr_zero(m);
-                const int n = s.nlanes++;
-                const bool lit = shade >> q & 1;
-                float a0 = m0[q], a1 = m1[q], a2 = m2[q];
-                if (lit && !(centre >> q & 1)) {
-                    // The centroid of the covered samples (sums of sixteenths: exact in double).
-                    double ox = 0, oy = 0;
-                    for (uint32_t k = covered[q]; k; k &= k - 1) ox += sox[std::countr_zero(k)], oy += soy[std::countr_zero(k)];
-                    const double nk = std::popcount(covered[q]);
-                    const double x = bx + lx[q] + 0.5 + ox / nk, y = by + ly[q] + 0.5 + oy / nk;
-                    a0 = float(pa[0] * x + pb[0] * y + pc[0]), a1 = float(pa[1] * x + pb[1] * y + pc[1]);
-                    a2 = float(pa[2] * x + pb[2] * y + pc[2]);
-                }
-                s.lam[0][size_t(n)] = a0, s.lam[1][size_t(n)] = a1, s.lam[2][size_t(n)] = a2;
-                s.z[size_t(n)] = std::min(std::max(z0 + a1 * (z1 - z0) + a2 * (z2 - z0), zmin), zmax);
-                s.pos[size_t(n)] = uint32_t(bx + lx[q]) | uint32_t(by + ly[q]) << 16;
-                s.smask[size_t(n)] = lit ? live[q] : 0;
-                if (lit) s.mask[size_t(n) / 32] |= 1u << (n % 32);
-                if (lit && !early)
-                    for (uint32_t k = live[q]; k; k &= k - 1) {
-                        const int ks = std::countr_zero(k);
-                        s.sz[size_t(n) * size_t(S) + size_t(ks)] = sample_z(bx + lx[q], by + ly[q], ks);
-                    }
-            }
+            emit_samples(bx, by, cs, centre, any);
         }
     }
 }
@@ -1199,11 +1276,10 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     // Overdrawn lanes are dropped where lanes are packed singly, depth is tested early and a
     // fragment's colour does not depend on the pixel's (no blending); hidden triangles skipped
     // for Less and LEqual (the test loads 8 pixels of a row inside the tile).
-    // Multisampled, neither: a fragment covers only some of a pixel's samples, and the depth is
-    // per sample.
+    // Multisampled: the overdraw skip per sample (a lane is dropped once later lanes own all its
+    // samples); no hidden-triangle skip (the depth buffer is per sample).
     const bool msaa = c.pattern.count > 1;
-    const bool overdraw =
-        !msaa && c.options.skip_overdraw && early && packing == Packing::Lanes && !cs.blend.enabled;
+    const bool overdraw = c.options.skip_overdraw && early && packing == Packing::Lanes && !cs.blend.enabled;
     const bool hide = !msaa && c.options.skip_hidden && early && c.depth_test &&
                       (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) && tx1 - tx0 + 1 >= 8;
     // The scissor rectangle inside the tile (empty rectangles give x0 > x1: nothing covered).

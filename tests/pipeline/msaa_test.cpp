@@ -257,14 +257,18 @@ TEST(Msaa, CoveredPixelsKeepTheSingleSampleBitsAndDepthIsTheNearestSample) {
 }
 
 // Same scene, same bits, for 1 and 2 threads (and tiles of 16 pixels, so that many triangles
-// straddle tiles), with depth test, overlapping triangles, and with blending.
+// straddle tiles), with depth test, overlapping triangles, and with blending; and without the
+// overdraw skip (per sample: a fragment whose samples later ones all take is not shaded).
 TEST(Msaa, FramesAreBitIdenticalForOneAndTwoThreads) {
     for (int samples : {4, 8})
         for (bool blend : {false, true}) {
             std::vector<std::vector<float>> color, depth;
-            for (int threads : {1, 2}) {
+            uint64_t overdrawn = 0;
+            for (int run : {0, 1, 2}) {
+                const int threads = run == 0 ? 1 : 2;
                 ContextOptions o;
                 o.width = 80, o.height = 72, o.threads = threads, o.samples = samples, o.tile_size = 16;
+                o.skip_overdraw = run != 2;
                 Context ctx(o);
                 ctx.bind(test::pass_vertex_shader());
                 ctx.bind(test::uv_fragment_shader());
@@ -280,11 +284,17 @@ TEST(Msaa, FramesAreBitIdenticalForOneAndTwoThreads) {
                         tris.push_back(at_window(next() % 8000 / 100.0, next() % 7200 / 100.0, next() % 1000 / 1000.0 - 0.5,
                                                  float(next() % 100) / 100, float(next() % 100) / 100, 0, 0, 80, 72));
                 test::draw(ctx, tris);
+                if (run == 1) overdrawn = ctx.stats().fragments_overdrawn;
                 color.push_back(test::copy_of(ctx.framebuffer().color()));
                 depth.push_back(test::copy_of(ctx.framebuffer().depth()));
             }
-            EXPECT_TRUE(test::same_bits(color[0], color[1])) << samples << "x blend " << blend;
-            EXPECT_TRUE(test::same_bits(depth[0], depth[1])) << samples << "x blend " << blend;
+            for (int run : {1, 2}) {
+                EXPECT_TRUE(test::same_bits(color[0], color[size_t(run)])) << samples << "x blend " << blend << " run " << run;
+                EXPECT_TRUE(test::same_bits(depth[0], depth[size_t(run)])) << samples << "x blend " << blend << " run " << run;
+            }
+            if (!blend) {
+                EXPECT_GT(overdrawn, 0u) << samples << "x: the overdraw skip took part";
+            }
         }
 }
 

@@ -33,11 +33,15 @@ public:
     const float* depth(int x, int y) const { return depth_.data() + size_t(y) * width_ + x; }
     std::span<const float> color() const { return {color_.data(), color_.size()}; }
     std::span<const float> depth() const { return {depth_.data(), depth_.size()}; }
-    // Multisampled (samples() > 1): pixel (x, y)'s samples() samples, each 4 floats of colour and
-    // 1 of depth, contiguous. color() and depth() hold the resolve: the box filter (the mean) of
-    // the samples' colours, and the least of their depths (the nearest with the default Less).
-    float* sample_color(int x, int y) { return scolor_.data() + 4 * size_t(samples_) * (size_t(y) * width_ + x); }
-    float* sample_depth(int x, int y) { return sdepth_.data() + size_t(samples_) * (size_t(y) * width_ + x); }
+    // Multisampled (samples() > 1): sample k of pixel (x, y), 4 floats of colour and 1 of depth.
+    // Each pixel row is samples() rows of width() pixels, one per sample, so that a sample's
+    // values over a block of pixels are rows as in color() and depth() (the rasterizer's vector
+    // loads). color() and depth() hold the resolve: the box filter (the mean) of the samples'
+    // colours, and the least of their depths (the nearest with the default Less).
+    float* sample_color(int x, int y, int k) {
+        return scolor_.data() + 4 * ((size_t(y) * samples_ + size_t(k)) * width_ + x);
+    }
+    float* sample_depth(int x, int y, int k) { return sdepth_.data() + (size_t(y) * samples_ + size_t(k)) * width_ + x; }
     // Resolves the samples of pixels [x0, x1] x [y0, y1] into color() and depth().
     void resolve_samples(int x0, int y0, int x1, int y1);
 
