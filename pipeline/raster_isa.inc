@@ -950,10 +950,14 @@ void TileJob::triangle(const SetupGroup& g, int t) {
 // centre's, with the same top-left rule: an edge two triangles share gives each sample to one).
 // A block every sample of which is inside skips the per-sample tests. Then per pixel: the
 // depth at each covered sample from the depth plane, tested (early) per sample; a fragment for
-// each pixel with a sample left, shaded once at the pixel centre where the centre is inside
-// the triangle, else at the centroid of its covered samples (GLSL's centroid: the mean of
-// points inside a convex triangle lies inside it, so attributes are never extrapolated past it
-// there); its sample mask goes to the compositor.
+// each pixel with a sample left, shaded once at the centroid of the samples the triangle covers
+// there: the pixel centre where it covers them all, else their mean (GLSL's centroid: the mean
+// of points inside a convex triangle lies inside it, so attributes are never extrapolated past
+// it). Not the centre wherever the centre is covered: the fragments sharing a pixel then weigh
+// shading points whose mean is the pixel centre, exact for shading linear over the pixel, and
+// the peer sphere's interior (pixels split by its own triangles' edges) came out at RMSE 2.4e-4
+// against the 8x8-supersampled ideal instead of 4.7e-4 (1 sample: 3.3e-4). Its sample mask goes
+// to the compositor.
 void TileJob::triangle_samples(const SetupGroup& g, int t) {
     const int px0 = g.px0[t], px1 = g.px1[t], py0 = g.py0[t], py1 = g.py1[t];
     const int S = pattern.count;
@@ -1007,11 +1011,11 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
     const int fw = c.fb.width(), fh = c.fb.height(), T = c.fb.tile_size();
     const size_t plane = target.sample_stride, row = plane * size_t(S);
     bool staged = false;  // this triangle has a segment among the staged lanes
-    // The fragments of the block at (bx, by) whose lanes cover samples cs[k] (lanes `any`), the
-    // lanes `centre` covering their centre: the early depth test per sample, then the lanes
-    // staged with their samples (half a block at a time, as the block path).
-    const auto emit_samples = [&](int bx, int by, const uint32_t* cs, uint32_t centre, uint32_t any)
-                                  SMASH_INLINE_LAMBDA {
+    // The fragments of the block at (bx, by) whose lanes cover samples cs[k] (lanes `any`): the
+    // early depth test per sample, then the lanes staged with their samples (half a block at a
+    // time, as the block path).
+    const int32_t all = (1 << S) - 1;
+    const auto emit_samples = [&](int bx, int by, const uint32_t* cs, uint32_t any) SMASH_INLINE_LAMBDA {
         // Per half block: each lane's covered samples (bit k), then those left after early z.
         i32x8 covered[2] = {}, live[2];
         for (int k = 0; k < S; ++k)
@@ -1063,8 +1067,10 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
                 if (shade & (0xfu << (4 * qd))) take |= 0xfu << (4 * qd);
         }
         make_room(g, t, std::popcount(take), staged);
-        // The shading point: the centre, or the centroid of the covered samples (their mean
-        // offset: sums of sixteenths, exact) where the centre is outside.
+        // The shading point: the centroid of the covered samples (their mean offset: sums of
+        // sixteenths, exact), which is the pixel centre where all are covered (the patterns'
+        // mean), so those lanes take the centre's values as they are.
+        const uint32_t whole = negative_lanes(covered[0] == all, covered[1] == all);
         const double cx = bx + 0.5, cy = by + 0.5;
         float l[3];
         for (int i = 0; i < 3; ++i) l[i] = float(pa[i] * cx + pb[i] * cy + pc[i]);
@@ -1075,7 +1081,7 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
             if (!t8) continue;
             f32x8 m[3];
             for (int i = 0; i < 3; ++i) m[i] = l[i] + dlx[i] * lane_xf[h] + dly[i] * lane_yf[h];
-            if (const uint32_t off = (shade & ~centre) >> (8 * h) & 0xffu) {
+            if (const uint32_t off = (shade & ~whole) >> (8 * h) & 0xffu) {
                 f32x8 sx{}, sy{}, count{};
                 for (int k = 0; k < S; ++k) {
                     const i32x8 in = (covered[h] & (1 << k)) != 0;
@@ -1147,16 +1153,14 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
             if (outside) continue;
             const uint32_t box = rows & span(columns_from, columns_upto, px0 - bx, px1 - bx);
             if (!box) continue;
-            // Lanes covering each sample (cs) and whose centre is inside (centre).
-            uint32_t cs[8], centre = box, any = box;
+            // Lanes covering each sample.
+            uint32_t cs[8], any = box;
             if (inside) {
                 ++st.blocks_all_samples;
                 for (int k = 0; k < S; ++k) cs[k] = box;
             } else if (narrow) {
                 const auto clamp = [](int64_t v) { return int32_t(std::clamp(v, -narrow_edge, narrow_edge)); };
                 const int32_t n0 = clamp(e[0] - bias[0]), n1 = clamp(e[1] - bias[1]), n2 = clamp(e[2] - bias[2]);
-                centre &= ~negative_lanes((n0 + off32[0][0]) | (n1 + off32[1][0]) | (n2 + off32[2][0]),
-                                          (n0 + off32[0][1]) | (n1 + off32[1][1]) | (n2 + off32[2][1]));
                 any = 0;
                 for (int k = 0; k < S; ++k) {
                     const int32_t m0 = n0 + so32[0][k], m1 = n1 + so32[1][k], m2 = n2 + so32[2][k];
@@ -1165,20 +1169,19 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
                     any |= cs[k];
                 }
             } else {  // huge triangles: int64 lane by lane
-                centre = 0, any = 0;
+                any = 0;
                 for (int k = 0; k < S; ++k) cs[k] = 0;
                 for (uint32_t m = box; m; m &= m - 1) {
                     const int q = std::countr_zero(m);
                     int64_t v[3];
                     for (int i = 0; i < 3; ++i) v[i] = e[i] - bias[i] + A[i] * subpixel * lx[q] + B[i] * subpixel * ly[q];
-                    if ((v[0] | v[1] | v[2]) >= 0) centre |= 1u << q;
                     for (int k = 0; k < S; ++k)
                         if (((v[0] + so[0][k]) | (v[1] + so[1][k]) | (v[2] + so[2][k])) >= 0) cs[k] |= 1u << q, any |= 1u << q;
                 }
             }
             if (!any) continue;
             st.fragments_covered += std::popcount(any);
-            emit_samples(bx, by, cs, centre, any);
+            emit_samples(bx, by, cs, any);
         }
     }
 }

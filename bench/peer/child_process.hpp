@@ -68,10 +68,12 @@ inline bool run_capture(const std::vector<std::string>& args, std::string& outpu
 // ("notrim") rows' ms per frame into ms by (scene, threads). False when it failed to run; else
 // exit_code is its exit status.
 inline bool run_llvmpipe(const std::string& lp, const std::string& dir, int frames, const std::string& threads,
-                         std::map<std::pair<std::string, int>, double>& ms, int& exit_code, bool echo = true) {
+                         std::map<std::pair<std::string, int>, double>& ms, int& exit_code, bool echo = true,
+                         int samples = 1) {
     std::string out;
-    if (!run_capture({lp, "--dump", dir, "--frames", std::to_string(frames), "--threads", threads}, out, exit_code,
-                     echo))
+    if (!run_capture({lp, "--dump", dir, "--frames", std::to_string(frames), "--threads", threads, "--samples",
+                      std::to_string(samples)},
+                     out, exit_code, echo))
         return false;
     // Its rows: scene threads malloc ms/frame ...
     std::istringstream lines(out);

@@ -53,6 +53,8 @@ struct LlvmpipeRenderer::Impl {
     // OSMesa needs a window-system buffer to make the context current; the frame goes to the FBO.
     std::vector<uint8_t> window{std::vector<uint8_t>(16 * 16 * 4)};
     GLuint vao = 0, vbo = 0, ebo = 0, fbo = 0, colour_rb = 0, depth_rb = 0, query = 0;
+    int samples = 1;
+    GLuint resolve_fbo = 0, resolve_rb = 0;  // samples > 1: the single-sample frame the blit resolves into
     GLuint kd_tex = 0, ks_tex = 0, kd_tab = 0, ks_tab = 0;
     struct Program {
         GLuint id = 0;
@@ -61,7 +63,7 @@ struct LlvmpipeRenderer::Impl {
     };
     std::optional<Program> programs[2];
 
-    explicit Impl(const PeerScene& s) : scene(s) {
+    Impl(const PeerScene& s, int n) : scene(s), samples(n) {
         // clang-format off
         const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                                OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
@@ -113,18 +115,42 @@ struct LlvmpipeRenderer::Impl {
         kd_tab = make_1d(s.kd_tab);
         ks_tab = make_1d(s.ks_tab);
 
+        const auto storage = [&](GLenum format) {
+            if (samples > 1)
+                glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, s.width, s.height);
+            else
+                glRenderbufferStorage(GL_RENDERBUFFER, format, s.width, s.height);
+        };
         glGenRenderbuffers(1, &colour_rb);
         glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
-        glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, s.width, s.height);
+        storage(GL_RGBA32F);
         glGenRenderbuffers(1, &depth_rb);
         glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
-        glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, s.width, s.height);
+        storage(GL_DEPTH_COMPONENT32F);
+        if (samples > 1) {
+            glGenRenderbuffers(1, &resolve_rb);
+            glBindRenderbuffer(GL_RENDERBUFFER, resolve_rb);
+            glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, s.width, s.height);
+            glGenFramebuffers(1, &resolve_fbo);
+            glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+            glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_rb);
+            if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+                throw std::runtime_error("llvmpipe: the RGBA32F resolve framebuffer is incomplete");
+        }
         glGenFramebuffers(1, &fbo);
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
         glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
         if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-            throw std::runtime_error("llvmpipe: the RGBA32F / DEPTH_COMPONENT32F framebuffer is incomplete");
+            throw std::runtime_error("llvmpipe: the RGBA32F / DEPTH_COMPONENT32F framebuffer (" + std::to_string(samples) +
+                                     " samples) is incomplete");
+        if (samples > 1) {
+            GLint got = 0;
+            glGetIntegerv(GL_SAMPLES, &got);
+            if (got != samples)
+                throw std::runtime_error("llvmpipe: asked for " + std::to_string(samples) + " samples, got " +
+                                         std::to_string(got));
+        }
         glViewport(0, 0, s.width, s.height);
         glDepthRange(0.0, 1.0);
         glDisable(GL_CULL_FACE);
@@ -152,6 +178,8 @@ struct LlvmpipeRenderer::Impl {
         glDeleteTextures(4, textures);
         glDeleteQueries(1, &query);
         glDeleteFramebuffers(1, &fbo);
+        if (resolve_fbo) glDeleteFramebuffers(1, &resolve_fbo);
+        if (resolve_rb) glDeleteRenderbuffers(1, &resolve_rb);
         glDeleteRenderbuffers(1, &colour_rb);
         glDeleteRenderbuffers(1, &depth_rb);
         glDeleteBuffers(1, &vbo);
@@ -163,6 +191,12 @@ struct LlvmpipeRenderer::Impl {
     void frame() {
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         glDrawElements(GL_TRIANGLES, GLsizei(scene.indices.size()), GL_UNSIGNED_INT, nullptr);
+        if (samples > 1) {  // the resolve (a box filter in llvmpipe) is part of the frame
+            glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo);
+            glBlitFramebuffer(0, 0, scene.width, scene.height, 0, 0, scene.width, scene.height, GL_COLOR_BUFFER_BIT,
+                              GL_NEAREST);
+            glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        }
         glFinish();
     }
 
@@ -220,7 +254,7 @@ struct LlvmpipeRenderer::Impl {
     }
 };
 
-LlvmpipeRenderer::LlvmpipeRenderer(const PeerScene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+LlvmpipeRenderer::LlvmpipeRenderer(const PeerScene& scene, int samples) : impl_(std::make_unique<Impl>(scene, samples)) {}
 LlvmpipeRenderer::~LlvmpipeRenderer() = default;
 
 std::string LlvmpipeRenderer::renderer() const {
@@ -286,8 +320,10 @@ LlvmpipeTiming LlvmpipeRenderer::render(Shading which, Image& out, int frames, i
 
     out.resize(g.scene.width, g.scene.height);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    if (g.samples > 1) glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolve_fbo);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glReadPixels(0, 0, g.scene.width, g.scene.height, GL_RGBA, GL_FLOAT, out.rgba.data());
+    if (g.samples > 1) glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
     if (glGetError() != GL_NO_ERROR) throw std::runtime_error("llvmpipe: GL error while rendering");
     return t;
 }

@@ -31,7 +31,9 @@ class LlvmpipeRenderer {
 public:
     // Throws std::runtime_error when no core-profile context or complete FBO can be made. The
     // scene must outlive the renderer; only one renderer may be current per thread.
-    explicit LlvmpipeRenderer(const PeerScene& scene);
+    // samples > 1: the FBO is multisampled (glRenderbufferStorageMultisample) and each frame is
+    // resolved into a single-sample one by glBlitFramebuffer, inside the timed frame.
+    explicit LlvmpipeRenderer(const PeerScene& scene, int samples = 1);
     ~LlvmpipeRenderer();
     LlvmpipeRenderer(const LlvmpipeRenderer&) = delete;
     LlvmpipeRenderer& operator=(const LlvmpipeRenderer&) = delete;

@@ -41,6 +41,7 @@ struct Options {
     std::vector<int> threads{1, 2};
     bool stock = false;  // also run llvmpipe with glibc's default malloc trimming
     std::string dump;    // directory for PFM images, empty: none
+    int samples = 1;     // > 1: a multisampled FBO, resolved each frame
     // --child: one llvmpipe configuration, results to `out`.
     bool child = false;
     std::string out;
@@ -49,7 +50,8 @@ struct Options {
 [[noreturn]] void usage() {
     std::fprintf(stderr,
                  "usage: peer_llvmpipe [--frames N] [--warmup N] [--threads 1,2] [--stock] [--dump DIR]\n"
-                 "                     [--reference-threads N]\n"
+                 "                     [--reference-threads N] [--samples 1|4]\n"
+                 "  --samples 4: multisampled (MSAA) frames, resolved by glBlitFramebuffer in each frame\n"
                  "  --stock  also time llvmpipe with glibc's default heap trimming\n"
                  "  --dump   write reference and llvmpipe images as PFM files into DIR\n");
     std::exit(2);
@@ -73,6 +75,10 @@ Options parse(int argc, char** argv) {
             o.stock = true;
         else if (a == "--dump")
             o.dump = value();
+        else if (a == "--samples") {
+            o.samples = std::stoi(value());
+            if (o.samples != 1 && o.samples != 4 && o.samples != 8) usage();
+        }
         else if (a == "--child")
             o.child = true;
         else if (a == "--out")
@@ -122,7 +128,7 @@ void read_results(const std::string& path, std::string& renderer, int32_t& lp_th
 
 int run_child(const Options& o) {
     const PeerScene scene = make_peer_scene();
-    LlvmpipeRenderer gl(scene);
+    LlvmpipeRenderer gl(scene, o.samples);
     LlvmpipeTiming timing[2];
     Image images[2];
     for (int s = 0; s < 2; ++s) timing[s] = gl.render(shadings[s], images[s], o.frames, o.warmup);
@@ -144,7 +150,7 @@ bool spawn_child(const Options& o, int threads, bool trim, const std::string& ou
     if (!trim) env.push_back(std::string("GLIBC_TUNABLES=") + no_trim);
     std::vector<std::string> args = {
         "peer_llvmpipe",         "--child", "--out", out, "--frames", std::to_string(o.frames), "--warmup",
-        std::to_string(o.warmup)};
+        std::to_string(o.warmup), "--samples", std::to_string(o.samples)};
     std::vector<char*> argv, envp;
     for (std::string& a : args) argv.push_back(a.data());
     for (std::string& e : env) envp.push_back(e.data());
@@ -228,14 +234,17 @@ int run(const Options& o) {
                 std::printf("%-7s %7d %-7s %9.2f %8.2f %10.1f %9.1f %9.1f %8lld %-6s %9lld %8.1f %9.2e %9.2e %8lld\n",
                             shading_name(shadings[s]), threads, trim ? "stock" : "notrim", t.median_ms, t.min_ms,
                             t.first_frame_ms, t.compile_ms, t.samples_passed / t.median_ms * 1e-3,
-                            (long long)t.samples_passed, check(t.samples_passed, PeerScene::expected_depth_passes),
+                            (long long)t.samples_passed,
+                            o.samples > 1 ? "(MSAA)" : check(t.samples_passed, PeerScene::expected_depth_passes),
                             (long long)covered, d.psnr_db, d.rmse, d.max_abs,
                             (long long)(d.only_in_test + d.only_in_reference));
-                all_ok = all_ok && t.samples_passed == PeerScene::expected_depth_passes &&
-                         covered == PeerScene::expected_covered_pixels;
+                // (Multisampled: samples passed counts samples, and edge pixels' alpha is partial.)
+                all_ok = all_ok && (o.samples > 1 || (t.samples_passed == PeerScene::expected_depth_passes &&
+                                                      covered == PeerScene::expected_covered_pixels));
                 if (!o.dump.empty())
                     write_pfm(images[s], o.dump + "/llvmpipe_" + shading_name(shadings[s]) + "_" +
-                                             std::to_string(threads) + "t.pfm");
+                                             std::to_string(threads) + "t" +
+                                             (o.samples > 1 ? "_" + std::to_string(o.samples) + "x" : "") + ".pfm");
             }
         }
     std::remove(path.c_str());

@@ -228,56 +228,145 @@ void ReferenceRenderer::shade_rows(Shading which, Image& out, int first_row, int
                 std::fill(px, px + 4, 0.0f);
                 continue;
             }
-            const Vertex* v[3];
-            for (int k = 0; k < 3; ++k) v[k] = &vertices_[s.indices[size_t(t) * 3 + k]];
-            const Triangle tri = setup(v);
-            double l[3];
-            tri.cover(x + 0.5, y + 0.5, l);
-
-            // Perspective-correct weights b_k = (l_k / w_k) / sum_j (l_j / w_j), and the exact
-            // screen-space derivatives of uv = N / D with N = sum l_k uv_k / w_k, D = sum l_k / w_k
-            // (l_k is affine in x and y: dE_k/dx = a.y - b.y, dE_k/dy = b.x - a.x).
-            double d = 0, d_dx = 0, d_dy = 0;
-            dvec2 n(0), n_dx(0), n_dy(0);
-            double q[3];
-            for (int k = 0; k < 3; ++k) {
-                const dvec2 a = tri.p[(k + 1) % 3], b = tri.p[(k + 2) % 3];
-                const double l_dx = (a.y - b.y) / tri.area, l_dy = (b.x - a.x) / tri.area;
-                q[k] = l[k] * v[k]->inv_w;
-                d += q[k];
-                d_dx += l_dx * v[k]->inv_w;
-                d_dy += l_dy * v[k]->inv_w;
-                n += q[k] * v[k]->uv;
-                n_dx += l_dx * v[k]->inv_w * v[k]->uv;
-                n_dy += l_dy * v[k]->inv_w * v[k]->uv;
-            }
-            auto lerp3 = [&](auto member) {
-                return (q[0] * (v[0]->*member) + q[1] * (v[1]->*member) + q[2] * (v[2]->*member)) / d;
-            };
-            const dvec3 nv = lerp3(&Vertex::nv), hv = lerp3(&Vertex::hv), ec = lerp3(&Vertex::ec);
-            const double c = std::max(glm::dot(glm::normalize(hv), glm::normalize(nv)), 0.0);
-
-            dvec3 kd, ks;
-            if (which == Shading::phong) {
-                const dvec2 uv = n / d;
-                const dvec2 uv_dx = (n_dx - uv * d_dx) / d, uv_dy = (n_dy - uv * d_dy) / d;
-                const dvec2 size(s.kd_tex[0].width, s.kd_tex[0].height);
-                const double rho = std::max(glm::length(uv_dx * size), glm::length(uv_dy * size));
-                const double lambda = std::log2(rho);
-                kd = trilinear(s.kd_tex, uv, lambda);
-                ks = trilinear(s.ks_tex, uv, lambda);
-            } else {
-                const dvec3 xs = s.marble_scale * lerp3(&Vertex::xm);
-                double turbulence = 0, amplitude = 1, frequency = 1;
-                for (int i = 0; i < s.turbulence_octaves; ++i, amplitude *= 0.5, frequency *= 2)
-                    turbulence += amplitude * std::abs(noise(frequency * xs));
-                const double u = glm::dot(xs, s.marble_a * xs) + turbulence;
-                kd = bilinear(s.kd_tab, u, 0.5);
-                ks = bilinear(s.ks_tab, u, 0.5);
-            }
-            const dvec3 fc = (kd + ks * std::pow(c, 40.0)) * ec;
+            const dvec3 fc = shade_at(which, t, x + 0.5, y + 0.5);
             px[0] = float(fc.r), px[1] = float(fc.g), px[2] = float(fc.b), px[3] = 1.0f;
         }
+}
+
+Image ReferenceRenderer::render_ideal(Shading which, int n) const {
+    const PeerScene& s = scene_;
+    const int w = s.width, h = s.height, tris = s.triangle_count();
+    // Each triangle's rows of pixels (snapped box), to find a row's triangles quickly.
+    std::vector<int> row0(tris), row1(tris);
+    for (int t = 0; t < tris; ++t) {
+        double lo = 1e30, hi = -1e30;
+        for (int k = 0; k < 3; ++k) {
+            const double y = snap(vertices_[s.indices[size_t(t) * 3 + k]].window.y);
+            lo = std::min(lo, y), hi = std::max(hi, y);
+        }
+        row0[t] = int(std::floor(lo)), row1[t] = int(std::floor(hi));
+    }
+    Image out;
+    out.resize(w, h);
+    const size_t per_row = size_t(w) * n * n;
+    parallel_rows(threads_, [&](int first_row, int step) {
+        std::vector<double> depth(per_row);
+        std::vector<int32_t> visible(per_row);
+        for (int y = first_row; y < h; y += step) {
+            std::fill(depth.begin(), depth.end(), 1.0);
+            std::fill(visible.begin(), visible.end(), -1);
+            // Sample (i, j) of pixel x: index (x * n + j) * n + i.
+            for (int t = 0; t < tris; ++t) {
+                if (row1[t] < y || row0[t] > y) continue;
+                const Vertex* v[3];
+                for (int k = 0; k < 3; ++k) v[k] = &vertices_[s.indices[size_t(t) * 3 + k]];
+                const Triangle tri = setup(v);
+                if (tri.snapped_area == 0 || tri.area == 0) continue;
+                const double xmin = std::min({tri.s[0].x, tri.s[1].x, tri.s[2].x});
+                const double xmax = std::max({tri.s[0].x, tri.s[1].x, tri.s[2].x});
+                const int x0 = std::max(0, int(std::floor(xmin))), x1 = std::min(w - 1, int(std::floor(xmax)));
+                for (int x = x0; x <= x1; ++x)
+                    for (int j = 0; j < n; ++j)
+                        for (int i = 0; i < n; ++i) {
+                            double l[3];
+                            if (!tri.cover(x + (i + 0.5) / n, y + (j + 0.5) / n, l)) continue;
+                            const double z = l[0] * tri.z[0] + l[1] * tri.z[1] + l[2] * tri.z[2];
+                            const size_t k = (size_t(x) * n + j) * n + i;
+                            if (z < depth[k]) depth[k] = z, visible[k] = t;
+                        }
+            }
+            for (int x = 0; x < w; ++x) {
+                dvec3 sum(0);
+                int covered = 0;
+                for (int j = 0; j < n; ++j)
+                    for (int i = 0; i < n; ++i) {
+                        const int32_t t = visible[(size_t(x) * n + j) * n + i];
+                        if (t < 0) continue;
+                        sum += shade_at(which, t, x + (i + 0.5) / n, y + (j + 0.5) / n);
+                        ++covered;
+                    }
+                float* px = out.pixel(x, y);
+                const double nn = double(n) * n;
+                px[0] = float(sum.r / nn), px[1] = float(sum.g / nn), px[2] = float(sum.b / nn), px[3] = float(covered / nn);
+            }
+        }
+    });
+    return out;
+}
+
+IdealErrors compare_to_ideal(const Image& test, const Image& ideal) {
+    if (test.width != ideal.width || test.height != ideal.height)
+        throw std::invalid_argument("compare_to_ideal: images of different sizes");
+    double all = 0, edge = 0, inner = 0;
+    IdealErrors e;
+    const size_t pixels = size_t(ideal.width) * ideal.height;
+    for (size_t p = 0; p < pixels; ++p) {
+        double sq = 0;
+        for (int c = 0; c < 3; ++c) {
+            const double d = double(test.rgba[4 * p + c]) - double(ideal.rgba[4 * p + c]);
+            sq += d * d;
+        }
+        all += sq;
+        const float a = ideal.rgba[4 * p + 3];
+        if (a > 0 && a < 1) edge += sq, ++e.silhouette_pixels;
+        if (a == 1) inner += sq, ++e.interior_pixels;
+    }
+    e.frame = std::sqrt(all / (3.0 * double(pixels)));
+    e.silhouette = e.silhouette_pixels ? std::sqrt(edge / (3.0 * double(e.silhouette_pixels))) : 0;
+    e.interior = e.interior_pixels ? std::sqrt(inner / (3.0 * double(e.interior_pixels))) : 0;
+    return e;
+}
+
+dvec3 ReferenceRenderer::shade_at(Shading which, int t, double px, double py) const {
+    const PeerScene& s = scene_;
+    const Vertex* v[3];
+    for (int k = 0; k < 3; ++k) v[k] = &vertices_[s.indices[size_t(t) * 3 + k]];
+    const Triangle tri = setup(v);
+    double l[3];
+    tri.cover(px, py, l);
+
+    // Perspective-correct weights b_k = (l_k / w_k) / sum_j (l_j / w_j), and the exact
+    // screen-space derivatives of uv = N / D with N = sum l_k uv_k / w_k, D = sum l_k / w_k
+    // (l_k is affine in x and y: dE_k/dx = a.y - b.y, dE_k/dy = b.x - a.x).
+    double d = 0, d_dx = 0, d_dy = 0;
+    dvec2 n(0), n_dx(0), n_dy(0);
+    double q[3];
+    for (int k = 0; k < 3; ++k) {
+        const dvec2 a = tri.p[(k + 1) % 3], b = tri.p[(k + 2) % 3];
+        const double l_dx = (a.y - b.y) / tri.area, l_dy = (b.x - a.x) / tri.area;
+        q[k] = l[k] * v[k]->inv_w;
+        d += q[k];
+        d_dx += l_dx * v[k]->inv_w;
+        d_dy += l_dy * v[k]->inv_w;
+        n += q[k] * v[k]->uv;
+        n_dx += l_dx * v[k]->inv_w * v[k]->uv;
+        n_dy += l_dy * v[k]->inv_w * v[k]->uv;
+    }
+    auto lerp3 = [&](auto member) {
+        return (q[0] * (v[0]->*member) + q[1] * (v[1]->*member) + q[2] * (v[2]->*member)) / d;
+    };
+    const dvec3 nv = lerp3(&Vertex::nv), hv = lerp3(&Vertex::hv), ec = lerp3(&Vertex::ec);
+    const double c = std::max(glm::dot(glm::normalize(hv), glm::normalize(nv)), 0.0);
+
+    dvec3 kd, ks;
+    if (which == Shading::phong) {
+        const dvec2 uv = n / d;
+        const dvec2 uv_dx = (n_dx - uv * d_dx) / d, uv_dy = (n_dy - uv * d_dy) / d;
+        const dvec2 size(s.kd_tex[0].width, s.kd_tex[0].height);
+        const double rho = std::max(glm::length(uv_dx * size), glm::length(uv_dy * size));
+        const double lambda = std::log2(rho);
+        kd = trilinear(s.kd_tex, uv, lambda);
+        ks = trilinear(s.ks_tex, uv, lambda);
+    } else {
+        const dvec3 xs = s.marble_scale * lerp3(&Vertex::xm);
+        double turbulence = 0, amplitude = 1, frequency = 1;
+        for (int i = 0; i < s.turbulence_octaves; ++i, amplitude *= 0.5, frequency *= 2)
+            turbulence += amplitude * std::abs(noise(frequency * xs));
+        const double u = glm::dot(xs, s.marble_a * xs) + turbulence;
+        kd = bilinear(s.kd_tab, u, 0.5);
+        ks = bilinear(s.ks_tab, u, 0.5);
+    }
+    return (kd + ks * std::pow(c, 40.0)) * ec;
 }
 
 }  // namespace smash::peer

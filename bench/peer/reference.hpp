@@ -37,6 +37,12 @@ public:
 
     const ReferenceCounts& counts() const { return counts_; }
 
+    // The ideal image: n x n samples per pixel on a regular grid (offsets (i + 1/2) / n), each
+    // with its own coverage (the same rule), depth test (GL_LESS in submission order) and shading
+    // at the sample (the LOD from the analytic derivatives there); the pixel is the mean of its
+    // samples (a box filter), alpha the covered fraction.
+    Image render_ideal(Shading which, int n) const;
+
     // One vertex after the vertex shader, in double.
     struct Vertex {
         glm::dvec3 window;  // x, y in pixels, z in [0, 1]
@@ -49,6 +55,7 @@ private:
     void shade_vertices();
     void rasterise();
     void shade_rows(Shading which, Image& out, int first_row, int step) const;
+    glm::dvec3 shade_at(Shading which, int triangle, double px, double py) const;
 
     const PeerScene& scene_;
     int threads_;
@@ -56,5 +63,14 @@ private:
     std::vector<int32_t> visible_;  // per pixel: the triangle that won the depth test, or -1
     ReferenceCounts counts_;
 };
+
+// RMSE over RGB against the ideal image (ReferenceRenderer::render_ideal): over the frame
+// (every pixel, background included), the silhouette (pixels the ideal covers in part: 0 <
+// alpha < 1) and the interior (alpha = 1).
+struct IdealErrors {
+    double frame = 0, silhouette = 0, interior = 0;
+    int64_t silhouette_pixels = 0, interior_pixels = 0;
+};
+IdealErrors compare_to_ideal(const Image& test, const Image& ideal);
 
 }  // namespace smash::peer

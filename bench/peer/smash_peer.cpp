@@ -221,6 +221,7 @@ SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int thr
     o.width = scene_.width;
     o.height = scene_.height;
     o.threads = threads;
+    o.samples = samples_;
     pipeline::Context ctx(o);
     ctx.bind(vs);
     ctx.bind(fs);

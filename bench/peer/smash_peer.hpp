@@ -48,6 +48,9 @@ public:
     SmashTiming render(std::pair<SmShader, SmShader> shaders, int threads, bool fast, Image& out, int frames,
                        int warmup);
 
+    // Samples per pixel of the contexts render() makes (ContextOptions::samples: 1, 4 or 8).
+    void set_samples(int samples) { samples_ = samples; }
+
     // Compares smash's MIP chains (kd, ks) with the scene's, level by level; empty when equal,
     // else a description of the first difference.
     std::string check_mip_chains() const;
@@ -56,6 +59,7 @@ private:
     struct Impl;
     const PeerScene& scene_;
     std::unique_ptr<Impl> impl_;
+    int samples_ = 1;
 };
 
 // Reads a little-endian or big-endian colour ("PF") or grey ("Pf") PFM; alpha is set to 1 for

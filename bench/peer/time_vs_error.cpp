@@ -36,18 +36,28 @@ constexpr Shading shadings[] = {Shading::phong, Shading::marble};
 struct Options {
     int frames = 10, warmup = 2, reference_threads = 0, rounds = 1;
     std::vector<int> threads{1, 2};
+    std::vector<int> samples{1};  // smash's samples per pixel (MSAA)
+    int ideal = 0;                // > 0: RMSE also against the n x n supersampled ideal image
     std::string out = "out/time_vs_error";
     bool llvmpipe = true;
+    bool fast = true;             // smash's fast tier too
+    bool stats = false;           // print smash's counters of each point's last frame
 };
 
 [[noreturn]] void usage() {
     std::fprintf(stderr,
                  "usage: time_vs_error [--out DIR] [--frames N] [--warmup N] [--threads 1,2]\n"
                  "                     [--reference-threads N] [--no-llvmpipe] [--rounds N]\n"
+                 "                     [--samples 1,4,8] [--ideal N] [--no-fast]\n"
                  "  --out     output directory for time_vs_error.csv (plot_time_vs_error.py draws its charts)\n"
                  "            (default out/time_vs_error)\n"
                  "  --frames  timed frames per point, the median is reported (at least 10; default 10)\n"
-                 "  --rounds  smash and llvmpipe alternate N times; a point's time is its best round median\n");
+                 "  --rounds  smash and llvmpipe alternate N times; a point's time is its best round median\n"
+                 "  --samples smash's samples per pixel, each a point (1, 4, 8: MSAA; default 1)\n"
+                 "  --ideal   also the RMSE against the ideal image, the reference at N x N samples per pixel\n"
+                 "            (N >= 8), over the frame, the silhouette and the interior\n"
+                 "  --no-fast smash's accurate tier only\n"
+                 "  --stats   print smash's counters of each point's last frame\n");
     std::exit(2);
 }
 
@@ -71,6 +81,19 @@ Options parse(int argc, char** argv) {
             o.out = value();
         else if (a == "--no-llvmpipe")
             o.llvmpipe = false;
+        else if (a == "--no-fast")
+            o.fast = false;
+        else if (a == "--stats")
+            o.stats = true;
+        else if (a == "--ideal") {
+            o.ideal = std::stoi(value());
+            if (o.ideal < 8) usage();
+        } else if (a == "--samples") {
+            o.samples = parse_int_list(value());
+            for (int n : o.samples)
+                if (n != 1 && n != 4 && n != 8) usage();
+            if (o.samples.empty()) usage();
+        }
         else if (a == "--threads") {
             o.threads = parse_int_list(value());
             for (int& t : o.threads) t = std::max(1, t);
@@ -96,6 +119,8 @@ struct Point {
     int threads = 1;
     double ms = 0;
     ImageDiff d;
+    int samples = 1;
+    IdealErrors ideal;  // zeros without --ideal
 };
 
 }  // namespace
@@ -118,6 +143,19 @@ int main(int argc, char** argv) {
         std::printf("reference (double precision): %.1f s\n",
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         std::fflush(stdout);
+        Image ideal[2];
+        if (o.ideal) {
+            t0 = std::chrono::steady_clock::now();
+            for (int s = 0; s < 2; ++s) ideal[s] = reference.render_ideal(shadings[s], o.ideal);
+            const IdealErrors self = compare_to_ideal(ref[0], ideal[0]);
+            std::printf("ideal reference (%dx%d samples per pixel): %.1f s; phong: %lld silhouette, %lld interior pixels; "
+                        "the 1-sample reference against it: RMSE frame %.3e, silhouette %.3e, interior %.3e\n",
+                        o.ideal, o.ideal, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                        (long long)self.silhouette_pixels, (long long)self.interior_pixels, self.frame, self.silhouette,
+                        self.interior);
+            std::fflush(stdout);
+        }
+        const auto to_ideal = [&](const Image& img, int s) { return o.ideal ? compare_to_ideal(img, ideal[s]) : IdealErrors{}; };
 
         std::vector<Point> points;
         SmashRenderer smash(scene);
@@ -131,69 +169,90 @@ int main(int argc, char** argv) {
         if (with_llvmpipe) make_dirs(dir);
         std::string threads_list;
         for (int t : o.threads) threads_list += (threads_list.empty() ? "" : ",") + std::to_string(t);
-        std::map<std::pair<std::string, int>, double> lp_best;  // llvmpipe's best round median
+        std::map<std::pair<std::string, int>, double> lp_best[2];  // llvmpipe's best round median, 1 and 4 samples
+        // llvmpipe multisamples at 4x only where smash does (it offers no 8x here).
+        const bool lp4 = std::find(o.samples.begin(), o.samples.end(), 4) != o.samples.end();
         int lp_code = 0;
         for (int round = 0; round < o.rounds; ++round) {
             if (o.rounds > 1) std::printf("round %d of %d\n", round + 1, o.rounds);
             size_t n = 0;
             for (int s = 0; s < 2; ++s)
                 for (bool fast : {false, true})
-                    for (int threads : o.threads) {
-                        Image img;
-                        const SmashTiming t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
-                        Point p{shading_name(shadings[s]), "smash", fast ? "fast" : "accurate", threads, t.median_ms,
-                                compare(img, ref[s])};
-                        std::printf("  smash %-6s %-8s %dt: %8.2f ms  RMSE %.3e\n", p.scene.c_str(), p.tier.c_str(),
-                                    threads, p.ms, p.d.rmse);
-                        std::fflush(stdout);
-                        if (round == 0) points.push_back(p);
-                        points[n].ms = std::min(points[n].ms, p.ms);
-                        ++n;
-                    }
+                    for (int samples : o.samples)
+                        for (int threads : o.threads) {
+                            if (fast && !o.fast) continue;
+                            Image img;
+                            smash.set_samples(samples);
+                            const SmashTiming t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
+                            Point p{shading_name(shadings[s]), "smash", fast ? "fast" : "accurate", threads, t.median_ms,
+                                    compare(img, ref[s]), samples, to_ideal(img, s)};
+                            std::printf("  smash %-6s %-8s %dx %dt: %8.2f ms  RMSE %.3e  vs ideal: frame %.3e silhouette %.3e "
+                                        "interior %.3e\n",
+                                        p.scene.c_str(), p.tier.c_str(), samples, threads, p.ms, p.d.rmse, p.ideal.frame,
+                                        p.ideal.silhouette, p.ideal.interior);
+                            if (o.stats) std::printf("%s", t.stats.c_str());
+                            std::fflush(stdout);
+                            if (round == 0) points.push_back(p);
+                            points[n].ms = std::min(points[n].ms, p.ms);
+                            ++n;
+                        }
             // ---- llvmpipe, in its own process (it renders its own copy of the reference too).
             if (!with_llvmpipe) continue;
-            std::printf("running %s --dump %s --frames %d --threads %s\n", lp.c_str(), dir.c_str(), o.frames,
-                        threads_list.c_str());
-            std::map<std::pair<std::string, int>, double> lp_ms;
-            if (!run_llvmpipe(lp, dir, o.frames, threads_list, lp_ms, lp_code, false)) {
-                std::printf("could not run %s\n", lp.c_str());
-                lp_code = -1;
-                break;
-            }
-            if (lp_code != 0) std::printf("peer_llvmpipe exit code %d (its points are kept)\n", lp_code);
-            for (const auto& [key, ms] : lp_ms) {
-                const auto it = lp_best.find(key);
-                lp_best[key] = it == lp_best.end() ? ms : std::min(it->second, ms);
+            for (int m = 0; m < (lp4 ? 2 : 1); ++m) {
+                const int lp_samples = m ? 4 : 1;
+                std::printf("running %s --dump %s --frames %d --threads %s --samples %d\n", lp.c_str(), dir.c_str(),
+                            o.frames, threads_list.c_str(), lp_samples);
+                std::map<std::pair<std::string, int>, double> lp_ms;
+                if (!run_llvmpipe(lp, dir, o.frames, threads_list, lp_ms, lp_code, false, lp_samples)) {
+                    std::printf("could not run %s\n", lp.c_str());
+                    lp_code = -1;
+                    break;
+                }
+                if (lp_code != 0) std::printf("peer_llvmpipe exit code %d (its points are kept)\n", lp_code);
+                for (const auto& [key, ms] : lp_ms) {
+                    const auto it = lp_best[m].find(key);
+                    lp_best[m][key] = it == lp_best[m].end() ? ms : std::min(it->second, ms);
+                }
             }
         }
         if (with_llvmpipe)
             for (int s = 0; s < 2; ++s)
-                for (int threads : o.threads) {
-                    const std::string name = shading_name(shadings[s]);
-                    const std::string path = dir + "/llvmpipe_" + name + "_" + std::to_string(threads) + "t.pfm";
-                    const auto it = lp_best.find({name, threads});
-                    if (it == lp_best.end() || access(path.c_str(), R_OK) != 0) {
-                        std::printf("  llvmpipe %s %dt: no timing or no image\n", name.c_str(), threads);
-                        continue;
+                for (int m = 0; m < (lp4 ? 2 : 1); ++m)
+                    for (int threads : o.threads) {
+                        const std::string name = shading_name(shadings[s]);
+                        const std::string path =
+                            dir + "/llvmpipe_" + name + "_" + std::to_string(threads) + "t" + (m ? "_4x" : "") + ".pfm";
+                        const auto it = lp_best[m].find({name, threads});
+                        if (it == lp_best[m].end() || access(path.c_str(), R_OK) != 0) {
+                            std::printf("  llvmpipe %s %dx %dt: no timing or no image\n", name.c_str(), m ? 4 : 1, threads);
+                            continue;
+                        }
+                        // llvmpipe's alpha is 1 everywhere; the diff is over the reference's covered pixels.
+                        // (PFM has no alpha: the ideal comparison takes its background as drawn, 0.)
+                        const Image img = read_pfm(path);
+                        Point p{name, "llvmpipe", "-", threads, it->second, compare(img, ref[s]), m ? 4 : 1, to_ideal(img, s)};
+                        std::printf("  llvmpipe %-6s %dx %dt: %8.2f ms  RMSE %.3e  vs ideal: frame %.3e silhouette %.3e "
+                                    "interior %.3e\n",
+                                    name.c_str(), p.samples, threads, p.ms, p.d.rmse, p.ideal.frame, p.ideal.silhouette,
+                                    p.ideal.interior);
+                        points.push_back(p);
                     }
-                    // llvmpipe's alpha is 1 everywhere; the diff is over the reference's covered pixels.
-                    Point p{name, "llvmpipe", "-", threads, it->second, compare(read_pfm(path), ref[s])};
-                    std::printf("  llvmpipe %-6s %dt: %8.2f ms  RMSE %.3e\n", name.c_str(), threads, p.ms, p.d.rmse);
-                    points.push_back(p);
-                }
 
         // ---- CSV, table, charts.
         const std::string csv_path = o.out + "/time_vs_error.csv";
         FILE* csv = std::fopen(csv_path.c_str(), "w");
         if (!csv) throw std::runtime_error("cannot write " + csv_path);
-        std::fprintf(csv, "scene,renderer,tier,threads,ms,rmse,max_abs,psnr\n");
-        std::printf("\n%-7s %-9s %-9s %7s %9s %10s %10s %8s\n", "scene", "renderer", "tier", "threads", "ms", "rmse",
-                    "max_abs", "psnr");
+        std::fprintf(csv, "scene,renderer,tier,threads,ms,rmse,max_abs,psnr,samples,ideal_rmse_frame,"
+                          "ideal_rmse_silhouette,ideal_rmse_interior\n");
+        std::printf("\n%-7s %-9s %-9s %7s %7s %9s %10s %10s %8s %11s %11s %11s\n", "scene", "renderer", "tier", "samples",
+                    "threads", "ms", "rmse", "max_abs", "psnr", "ideal_frame", "ideal_sil", "ideal_int");
         for (const Point& p : points) {
-            std::fprintf(csv, "%s,%s,%s,%d,%.3f,%.4e,%.4e,%.2f\n", p.scene.c_str(), p.renderer.c_str(),
-                         p.tier.c_str(), p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db);
-            std::printf("%-7s %-9s %-9s %7d %9.2f %10.3e %10.3e %8.2f\n", p.scene.c_str(), p.renderer.c_str(),
-                        p.tier.c_str(), p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db);
+            std::fprintf(csv, "%s,%s,%s,%d,%.3f,%.4e,%.4e,%.2f,%d,%.4e,%.4e,%.4e\n", p.scene.c_str(), p.renderer.c_str(),
+                         p.tier.c_str(), p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db, p.samples, p.ideal.frame,
+                         p.ideal.silhouette, p.ideal.interior);
+            std::printf("%-7s %-9s %-9s %7d %7d %9.2f %10.3e %10.3e %8.2f %11.3e %11.3e %11.3e\n", p.scene.c_str(),
+                        p.renderer.c_str(), p.tier.c_str(), p.samples, p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db,
+                        p.ideal.frame, p.ideal.silhouette, p.ideal.interior);
         }
         std::fclose(csv);
         std::printf("ms: median of %d frames, the best of %d round%s (llvmpipe: peer_llvmpipe's notrim rows); rmse, "

@@ -215,6 +215,34 @@ TEST(Msaa, CentroidKeepsAttributesInsideTheTriangle) {
     }
 }
 
+// Each fragment sharing a pixel is shaded at the centroid of its samples, so the fragments' shading
+// points average to the pixel centre: for an attribute linear over the screen and continuous
+// across the triangles' shared edge, every pixel of the quad resolves to its value at the centre
+// (shading one of them at the centre and the other at its centroid would not).
+TEST(Msaa, FragmentsSharingAPixelAverageToItsCentre) {
+    const int W = 64;
+    for (int samples : {4, 8}) {
+        Context ctx = make(W, W, samples);
+        ctx.bind(test::pass_vertex_shader());
+        ctx.bind(test::uv_fragment_shader());
+        ctx.clear(true, true);
+        const double q[4][2] = {{8.3, 8.1}, {55.7, 8.9}, {55.2, 56.3}, {8.6, 55.4}};
+        const auto v = [&](int k) { return at_window(q[k][0], q[k][1], 0, float(q[k][0] / W), 0, 0, 0, W, W); };
+        test::draw(ctx, {v(0), v(1), v(2), v(0), v(2), v(3)});
+        std::vector<float> rgba(4 * W * W);
+        ctx.read_color(rgba.data());
+        int whole = 0;
+        for (int y = 0; y < W; ++y)
+            for (int x = 0; x < W; ++x) {
+                const float* c = &rgba[4 * (size_t(y) * W + x)];
+                if (c[3] != 1) continue;
+                ++whole;
+                EXPECT_NEAR(c[0], (x + 0.5) / W, 2e-6) << samples << "x pixel (" << x << ", " << y << ")";
+            }
+        EXPECT_GT(whole, 2000);
+    }
+}
+
 // A pixel whose samples are all covered is shaded at its centre as without multisampling, and
 // the resolve of equal samples is exact: a big triangle's inner pixels are the 1-sample bits.
 // The Z channel is the nearest sample: a partly covered pixel over the cleared 1 reads the

@@ -143,7 +143,7 @@ Pattern pattern(int samples) {
 }
 
 // Which samples of pixel (x, y) the triangle covers (bit k: sample k), and where its fragment
-// there is shaded: the centre when the triangle covers it, else the centroid of those samples.
+// there is shaded: the centroid of those samples (the centre when it covers them all).
 uint32_t sample_coverage(const Triangle& tri, const Pattern& p, int x, int y, double& px, double& py) {
     uint32_t cov = 0;
     double sx = 0, sy = 0;
@@ -152,7 +152,7 @@ uint32_t sample_coverage(const Triangle& tri, const Pattern& p, int x, int y, do
             cov |= 1u << k;
             sx += double(p.x[k]) / subpixel, sy += double(p.y[k]) / subpixel;
         }
-    if (tri.cover(x, y)) {
+    if (cov == (1u << p.n) - 1) {
         px = x + 0.5, py = y + 0.5;
     } else if (cov) {
         const int n = std::popcount(cov);
@@ -162,8 +162,9 @@ uint32_t sample_coverage(const Triangle& tri, const Pattern& p, int x, int y, do
 }
 
 // render() with `samples` 4 or 8 (multisampling): coverage and the depth test per sample, each
-// (pixel, triangle) with a covered sample shaded once (at the centre or the centroid, as
-// sample_coverage says), blended draws composited per sample, and the samples' colours averaged.
+// (pixel, triangle) with a covered sample shaded once (at the centroid of its covered samples,
+// as sample_coverage says), blended draws composited per sample, and the samples' colours
+// averaged.
 Frame render_samples(int width, int height, const std::vector<Draw>& draws, int threads, int samples) {
     const Pattern pat = pattern(samples);
     const int S = samples;

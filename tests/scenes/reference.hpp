@@ -85,8 +85,8 @@ struct Frame {
 // samples 4 or 8: multisampling with the standard sample positions of Vulkan and D3D (their
 // y-down positions taken with y up, as smash does): coverage by the same rule at each sample,
 // depth (exact, at the sample) tested per sample, one shading per pixel and visible triangle at
-// the pixel centre, or at the centroid of the samples the triangle covers there when the centre
-// is outside it; blended fragments composited per sample; the colour the mean of the samples'
+// the centroid of the samples the triangle covers there (the pixel centre where it covers them
+// all); blended fragments composited per sample; the colour the mean of the samples'
 // (alpha: the covered fraction). draw and triangle then name the first sample's visible one.
 Frame render(int width, int height, const std::vector<Draw>& draws, int threads = 0, int samples = 1);
 

@@ -59,9 +59,9 @@ struct ContextOptions {
     int simd_width = 0;
     // Samples per pixel: 1, or 4 or 8 for multisample antialiasing (MSAA) with the standard
     // sample positions of Vulkan and D3D. Coverage and depth are per sample (the same fixed-point
-    // edge functions and top-left rule), the fragment shader runs once per pixel and triangle (at
-    // the pixel centre, or at the centroid of the covered samples where the centre is outside:
-    // GLSL's `centroid`), the compositor (depth test, blending, colour mask) works per covered
+    // edge functions and top-left rule), the fragment shader runs once per pixel and triangle, at
+    // the centroid of the samples it covers there (GLSL's `centroid`; the pixel centre where it
+    // covers them all), the compositor (depth test, blending, colour mask) works per covered
     // sample, and each tile drawn is resolved into the framebuffer's pixels: colour by a box
     // filter (the mean of the samples), depth as the least of the samples' depths (the nearest
     // with Less). Another value throws smash::Error.
