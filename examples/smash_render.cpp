@@ -716,7 +716,7 @@ int main(int argc, char** argv) {
         o = parse(argc, argv);
     } catch (const UsageError& e) {
         std::fprintf(stderr, "smash-render: %s\nusage: smash-render SCENE [--width W] [--height H] [--frames N] "
-                             "[--t0 T] [--dt D] [--threads K] [--tier accurate|fast] [--eye X,Y,Z] [--target X,Y,Z] "
+                             "[--t0 T] [--dt D] [--threads K] [--samples 1|4|8] [--tier accurate|fast] [--eye X,Y,Z] [--target X,Y,Z] "
                              "[--fov DEG] [--out DIR|FILE.exr] [--frame-range A:B] [--task I/M] [--resume] "
                              "[--cache DIR] "
                              "[--preview] [--list] [--help] [--version]\n",
