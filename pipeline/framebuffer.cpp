@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <string>
 
+#include <unistd.h>
+
 #include "smash/error.hpp"
 
 namespace smash::pipeline {
@@ -24,7 +26,17 @@ size_t checked_pixels(int width, int height, int tile_size, int samples) {
                     ": width and height must be 1 .. 65535 (positions travel as 16-bit Param2us)");
     if (tile_size < 4 || tile_size % 4 || tile_size > 1024)
         throw Error("tile size " + std::to_string(tile_size) + ": use a multiple of 4 from 4 to 1024");
-    return size_t(width) * size_t(height);
+    const size_t pixels = size_t(width) * size_t(height);
+    // Multisampled: 20 bytes a sample (RGBA float and depth) besides the pixels, refused where
+    // they exceed the machine's memory (at most 65535^2 x 8 x 20 bytes: no overflow).
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    const size_t bytes = pixels * size_t(samples) * 20, memory = pages > 0 && page > 0 ? size_t(pages) * size_t(page) : 0;
+    if (samples > 1 && memory && bytes > memory)
+        throw Error("framebuffer " + std::to_string(width) + "x" + std::to_string(height) + " with " +
+                    std::to_string(samples) + " samples per pixel needs " + std::to_string(bytes >> 20) +
+                    " MiB of samples, more than this machine's " + std::to_string(memory >> 20) +
+                    " MiB: use fewer samples or a smaller framebuffer");
+    return pixels;
 }
 
 }  // namespace
