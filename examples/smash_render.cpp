@@ -65,7 +65,7 @@ struct Task {
 
 struct Options {
     std::string scene;
-    int width = 1920, height = 1080, frames = 1, threads = 0;
+    int width = 1920, height = 1080, frames = 1, threads = 0, samples = 1;
     int frame_start = 0;  // the number of the sequence's first frame (--frame-start)
     bool frames_given = false;
     std::optional<FrameRange> range;
@@ -314,6 +314,14 @@ Options parse(int argc, char** argv, std::string* help) {
     value("--dt", "D", "time step between frames (default 1/30)", [&](auto& f, auto& v) { o.dt = parse_double(f, v); });
     value("--threads", "K", "worker threads; 0 = one per hardware thread (default 0)",
           [&](auto& f, auto& v) { o.threads = int(parse_int(f, v, 0, 1024)); });
+    value("--samples", "N",
+          "samples per pixel: 1 (default), or 4 or 8 for MSAA (box-filtered; the Z channel holds each pixel's "
+          "nearest sample)",
+          [&](auto& f, auto& v) {
+              o.samples = int(parse_int(f, v, -(1L << 30), 1L << 30));
+              if (o.samples != 1 && o.samples != 4 && o.samples != 8)
+                  throw UsageError(f + " " + v + ": use 1 (no multisampling), 4 or 8 (MSAA)");
+          });
     value("--tier", "accurate|fast", "JIT math tier: accurate (default) or fast approximations", [&](auto& f, auto& t) {
         if (t == "accurate") o.tier = ir::Tier::Accurate;
         else if (t == "fast") o.tier = ir::Tier::Fast;
@@ -560,6 +568,7 @@ std::map<std::string, std::string> frame_attributes(const Options& o, const exam
                       " far=" + format_number(c.far_plane) + " depth=camera";
     if (!o.shader.empty()) key += " shader=" + o.shader;
     if (o.camera >= 0) key += " camera=" + std::to_string(o.camera);
+    if (o.samples != 1) key += " samples=" + std::to_string(o.samples);
     return {{"smashRender", key}, {"smashVersion", version()}};
 }
 
@@ -704,7 +713,7 @@ int run(const Options& o) {
     const std::vector<int> frames = selected_frames(o);
 
     pipeline::ContextOptions co;
-    co.width = o.width, co.height = o.height, co.threads = o.threads;
+    co.width = o.width, co.height = o.height, co.threads = o.threads, co.samples = o.samples;
     pipeline::Context ctx(co);
     examples::View view;
     view.width = o.width, view.height = o.height;
@@ -723,9 +732,11 @@ int run(const Options& o) {
     if (o.task) share = ", task " + std::to_string(o.task->index) + "/" + std::to_string(o.task->count) +
                         (o.task->source == "--task" ? "" : " (" + o.task->source + ")");
     if (!o.quiet)
-        std::printf("smash-render: scene %s, %dx%d, %zu of %d frame(s) (%s)%s, %d thread(s), tier %s\n",
-                    o.scene.c_str(), o.width, o.height, frames.size(), o.frames, format_frames(frames).c_str(),
-                    share.c_str(), ctx.threads(), o.tier == ir::Tier::Fast ? "fast" : "accurate");
+        std::printf("smash-render: scene %s, %dx%d%s, %zu of %d frame(s) (%s)%s, %d thread(s), tier %s\n",
+                    o.scene.c_str(), o.width, o.height,
+                    o.samples > 1 ? (" " + std::to_string(o.samples) + "x MSAA").c_str() : "", frames.size(), o.frames,
+                    format_frames(frames).c_str(), share.c_str(), ctx.threads(),
+                    o.tier == ir::Tier::Fast ? "fast" : "accurate");
     std::fflush(stdout);
 
     // --resume: the frames already there, whole and from these options, are kept.

@@ -5,8 +5,11 @@
 #endif
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <string>
+
+#include <unistd.h>
 
 #include "smash/error.hpp"
 
@@ -14,26 +17,40 @@ namespace smash::pipeline {
 
 namespace {
 
-// Width x height, checked (with the tile size) before anything is allocated for it.
-size_t checked_pixels(int width, int height, int tile_size) {
+// Width x height, checked (with the tile size and the samples) before anything is allocated for it.
+size_t checked_pixels(int width, int height, int tile_size, int samples) {
+    if (samples != 1 && samples != 4 && samples != 8)
+        throw Error("framebuffer with " + std::to_string(samples) + " samples per pixel: use 1, 4 or 8");
     if (width < 1 || height < 1 || width > 65535 || height > 65535)
         throw Error("framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
                     ": width and height must be 1 .. 65535 (positions travel as 16-bit Param2us)");
     if (tile_size < 4 || tile_size % 4 || tile_size > 1024)
         throw Error("tile size " + std::to_string(tile_size) + ": use a multiple of 4 from 4 to 1024");
-    return size_t(width) * size_t(height);
+    const size_t pixels = size_t(width) * size_t(height);
+    // Multisampled: 20 bytes a sample (RGBA float and depth) besides the pixels, refused where
+    // they exceed the machine's memory (at most 65535^2 x 8 x 20 bytes: no overflow).
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    const size_t bytes = pixels * size_t(samples) * 20, memory = pages > 0 && page > 0 ? size_t(pages) * size_t(page) : 0;
+    if (samples > 1 && memory && bytes > memory)
+        throw Error("framebuffer " + std::to_string(width) + "x" + std::to_string(height) + " with " +
+                    std::to_string(samples) + " samples per pixel needs " + std::to_string(bytes >> 20) +
+                    " MiB of samples, more than this machine's " + std::to_string(memory >> 20) +
+                    " MiB: use fewer samples or a smaller framebuffer");
+    return pixels;
 }
 
 }  // namespace
 
-Framebuffer::Framebuffer(int width, int height, int tile_size)
-    : width_(width), height_(height), tile_(tile_size), color_(checked_pixels(width, height, tile_size) * 4),
-      depth_(color_.size() / 4) {
+Framebuffer::Framebuffer(int width, int height, int tile_size, int samples)
+    : width_(width), height_(height), tile_(tile_size), samples_(samples),
+      color_(checked_pixels(width, height, tile_size, samples) * 4), depth_(color_.size() / 4),
+      scolor_(samples > 1 ? color_.size() * size_t(samples) : 0), sdepth_(samples > 1 ? depth_.size() * size_t(samples) : 0) {
     tiles_x_ = (width + tile_ - 1) / tile_;
     tiles_y_ = (height + tile_ - 1) / tile_;
     // Fresh memory reads as zeros, the initial clear colour, so the colour is never written where
     // nothing draws (32 MB of a 1920x1080 frame); depth starts at 1.
     std::fill(depth_.data(), depth_.data() + depth_.size(), 1.0f);
+    std::fill(sdepth_.data(), sdepth_.data() + sdepth_.size(), 1.0f);
     pending_.assign(tiles(), 0);
     clean_.assign(tiles(), 3);  // zeros and depth 1 are the initial clear values
 }
@@ -74,11 +91,64 @@ void Framebuffer::fill_clear(const Rect& r, uint8_t bits, float* rgba, size_t rg
     }
 }
 
+void Framebuffer::fill_clear_samples(const Rect& r, uint8_t bits) {
+    if (samples_ == 1) return;
+    for (int y = 0; y < r.h; ++y)
+        for (int k = 0; k < samples_; ++k) {
+            if (bits & 1) {
+                float* c = sample_color(r.x0, r.y0 + y, k);
+                const float* v = clear_rgba_;
+                const uint32_t b0 = std::bit_cast<uint32_t>(v[0]);
+                if (b0 == std::bit_cast<uint32_t>(v[1]) && b0 == std::bit_cast<uint32_t>(v[2]) &&
+                    b0 == std::bit_cast<uint32_t>(v[3]))
+                    std::fill(c, c + 4 * r.w, v[0]);  // one value (often 0): a plain fill
+                else
+                    for (int i = 0; i < 4 * r.w; i += 4) c[i] = v[0], c[i + 1] = v[1], c[i + 2] = v[2], c[i + 3] = v[3];
+            }
+            if (bits & 2) std::fill(sample_depth(r.x0, r.y0 + y, k), sample_depth(r.x0, r.y0 + y, k) + r.w, clear_z_);
+        }
+}
+
+namespace {
+
+// n floats of the mean of S rows (pairwise sums: equal samples resolve to their value exactly),
+// and of n depths the least; S fixed, so that the loops vectorise.
+template <int S>
+void resolve_row(const float* const* c, const float* const* z, float* out, float* zo, int n) {
+    constexpr float inv = 1.0f / float(S);  // exact: S is a power of 2
+    for (int i = 0; i < 4 * n; ++i) {
+        if constexpr (S == 4) {
+            out[i] = ((c[0][i] + c[1][i]) + (c[2][i] + c[3][i])) * inv;
+        } else {
+            out[i] = (((c[0][i] + c[1][i]) + (c[2][i] + c[3][i])) + ((c[4][i] + c[5][i]) + (c[6][i] + c[7][i]))) * inv;
+        }
+    }
+    for (int i = 0; i < n; ++i) {
+        float m = z[0][i];
+        for (int k = 1; k < S; ++k) m = std::min(m, z[k][i]);
+        zo[i] = m;
+    }
+}
+
+}  // namespace
+
+void Framebuffer::resolve_samples(int x0, int y0, int x1, int y1) {
+    const int S = samples_, n = x1 - x0 + 1;
+    for (int y = y0; y <= y1; ++y) {
+        const float* c[8];
+        const float* z[8];
+        for (int k = 0; k < S; ++k) c[k] = sample_color(x0, y, k), z[k] = sample_depth(x0, y, k);
+        if (S == 4) resolve_row<4>(c, z, color(x0, y), depth(x0, y), n);
+        else resolve_row<8>(c, z, color(x0, y), depth(x0, y), n);
+    }
+}
+
 void Framebuffer::resolve_tile(int tile) {
     const uint8_t bits = pending_[tile];
     if (!bits) return;
     const Rect r = tile_rect(tile);
     fill_clear(r, bits, color(r.x0, r.y0), 4 * size_t(width_), depth(r.x0, r.y0), size_t(width_));
+    fill_clear_samples(r, bits);
     clean_[tile] |= bits;
     pending_[tile] = 0;
 }
@@ -99,6 +169,13 @@ void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, uint8_t color_mask,
                 for (int ch = 0; ch < 4; ++ch)
                     if (color_mask >> ch & 1) c[ch] = rgba[ch];
         if (depth) std::fill(this->depth(x0, y), this->depth(x1 + 1, y), z);
+        for (int k = 0; k < samples_ && samples_ > 1; ++k) {
+            if (color_mask)
+                for (float* c = sample_color(x0, y, k); c != sample_color(x1 + 1, y, k); c += 4)
+                    for (int ch = 0; ch < 4; ++ch)
+                        if (color_mask >> ch & 1) c[ch] = rgba[ch];
+            if (depth) std::fill(sample_depth(x0, y, k), sample_depth(x1 + 1, y, k), z);
+        }
     }
 }
 

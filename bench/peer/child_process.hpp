@@ -84,14 +84,16 @@ inline std::vector<PeerProgram> peer_programs() {
 // Exit status of a peer program whose driver is not installed (no ICD, no device): skipped.
 constexpr int peer_skipped = 77;
 
-// Runs a peer program once with --dump dir, --frames, --threads, and reads its default ("notrim")
-// rows' ms per frame into ms by (scene, threads). False when it failed to run; else exit_code is
-// its exit status.
+// Runs a peer program once with --dump dir, --frames, --threads (and --samples where not 1: llvmpipe
+// multisamples, the Vulkan peers do not), and reads its default ("notrim") rows' ms per frame into
+// ms by (scene, threads). False when it failed to run; else exit_code is its exit status.
 inline bool run_peer(const PeerProgram& peer, const std::string& dir, int frames, const std::string& threads,
-                     std::map<std::pair<std::string, int>, double>& ms, int& exit_code, bool echo = true) {
+                     std::map<std::pair<std::string, int>, double>& ms, int& exit_code, bool echo = true,
+                     int samples = 1) {
     std::vector<std::string> args = {peer.path};
     args.insert(args.end(), peer.args.begin(), peer.args.end());
     args.insert(args.end(), {"--dump", dir, "--frames", std::to_string(frames), "--threads", threads});
+    if (samples != 1) args.insert(args.end(), {"--samples", std::to_string(samples)});
     std::string out;
     if (!run_capture(args, out, exit_code, echo)) return false;
     // Its rows: scene threads malloc ms/frame ...

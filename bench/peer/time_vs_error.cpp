@@ -38,17 +38,28 @@ struct Options {
     std::vector<int> threads{1, 2};
     std::string out = "out/time_vs_error";
     std::vector<std::string> peers{"llvmpipe", "swiftshader", "lavapipe"};
+    std::vector<int> samples{1};  // smash's samples per pixel (MSAA)
+    int ideal = 0;                // > 0: RMSE also against the n x n supersampled ideal image
+    bool fast = true;             // smash's fast tier too
+    bool stats = false;           // print smash's counters of each point's last frame
 };
 
 [[noreturn]] void usage() {
     std::fprintf(stderr,
                  "usage: time_vs_error [--out DIR] [--frames N] [--warmup N] [--threads 1,2]\n"
                  "                     [--reference-threads N] [--no-llvmpipe] [--no-vulkan] [--rounds N]\n"
+                 "                     [--samples 1,4,8] [--ideal N] [--no-fast] [--stats]\n"
                  "  --out     output directory for time_vs_error.csv (plot_time_vs_error.py draws its charts)\n"
                  "            (default out/time_vs_error)\n"
                  "  --frames  timed frames per point, the median is reported (at least 10; default 10)\n"
                  "  --rounds  smash and the peers alternate N times; a point's time is its best round median\n"
-                 "  --no-llvmpipe, --no-vulkan  leave out llvmpipe, or SwiftShader and lavapipe\n");
+                 "  --no-llvmpipe, --no-vulkan  leave out llvmpipe, or SwiftShader and lavapipe\n"
+                 "  --samples smash's samples per pixel, each a point (1, 4, 8: MSAA; default 1); with 4,\n"
+                 "            llvmpipe at 4x too (a multisampled FBO; the only count it offers here)\n"
+                 "  --ideal   also the RMSE against the ideal image, the reference at N x N samples per pixel\n"
+                 "            (N >= 8), over the frame, the silhouette and the interior\n"
+                 "  --no-fast smash's accurate tier only\n"
+                 "  --stats   print smash's counters of each point's last frame\n");
     std::exit(2);
 }
 
@@ -72,7 +83,19 @@ Options parse(int argc, char** argv) {
             o.out = value();
         else if (a == "--no-llvmpipe")
             std::erase(o.peers, "llvmpipe");
-        else if (a == "--no-vulkan") {
+        else if (a == "--no-fast")
+            o.fast = false;
+        else if (a == "--stats")
+            o.stats = true;
+        else if (a == "--ideal") {
+            o.ideal = std::stoi(value());
+            if (o.ideal < 8) usage();
+        } else if (a == "--samples") {
+            o.samples = parse_int_list(value());
+            for (int n : o.samples)
+                if (n != 1 && n != 4 && n != 8) usage();
+            if (o.samples.empty()) usage();
+        } else if (a == "--no-vulkan") {
             std::erase(o.peers, "swiftshader");
             std::erase(o.peers, "lavapipe");
         }
@@ -101,6 +124,8 @@ struct Point {
     int threads = 1;
     double ms = 0;
     ImageDiff d;
+    int samples = 1;
+    IdealErrors ideal;  // zeros without --ideal
 };
 
 }  // namespace
@@ -123,6 +148,19 @@ int main(int argc, char** argv) {
         std::printf("reference (double precision): %.1f s\n",
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         std::fflush(stdout);
+        Image ideal[2];
+        if (o.ideal) {
+            t0 = std::chrono::steady_clock::now();
+            for (int s = 0; s < 2; ++s) ideal[s] = reference.render_ideal(shadings[s], o.ideal);
+            const IdealErrors self = compare_to_ideal(ref[0], ideal[0]);
+            std::printf("ideal reference (%dx%d samples per pixel): %.1f s; phong: %lld silhouette, %lld interior pixels; "
+                        "the 1-sample reference against it: RMSE frame %.3e, silhouette %.3e, interior %.3e\n",
+                        o.ideal, o.ideal, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                        (long long)self.silhouette_pixels, (long long)self.interior_pixels, self.frame, self.silhouette,
+                        self.interior);
+            std::fflush(stdout);
+        }
+        const auto to_ideal = [&](const Image& img, int s) { return o.ideal ? compare_to_ideal(img, ideal[s]) : IdealErrors{}; };
 
         std::vector<Point> points;
         SmashRenderer smash(scene);
@@ -138,8 +176,13 @@ int main(int argc, char** argv) {
         }
         std::string threads_list;
         for (int t : o.threads) threads_list += (threads_list.empty() ? "" : ",") + std::to_string(t);
-        // Per peer, per (scene, threads): its best round median.
-        std::map<std::string, std::map<std::pair<std::string, int>, double>> peer_best;
+        // Per (peer, samples), per (scene, threads): its best round median. llvmpipe multisamples at
+        // 4x where smash does (it offers no 8x here); the Vulkan peers draw 1 sample.
+        std::map<std::pair<std::string, int>, std::map<std::pair<std::string, int>, double>> peer_best;
+        const bool lp4 = std::find(o.samples.begin(), o.samples.end(), 4) != o.samples.end();
+        auto peer_samples = [&](const PeerProgram& p) {
+            return p.name == "llvmpipe" && lp4 ? std::vector<int>{1, 4} : std::vector<int>{1};
+        };
         std::map<std::string, bool> skipped;  // the peer's driver is not installed
         int peer_code = 0;
         for (int round = 0; round < o.rounds; ++round) {
@@ -147,31 +190,39 @@ int main(int argc, char** argv) {
             size_t n = 0;
             for (int s = 0; s < 2; ++s)
                 for (bool fast : {false, true})
-                    for (int threads : o.threads) {
-                        Image img;
-                        const SmashTiming t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
-                        Point p{shading_name(shadings[s]), "smash", fast ? "fast" : "accurate", threads, t.median_ms,
-                                compare(img, ref[s])};
-                        std::printf("  smash %-6s %-8s %dt: %8.2f ms  RMSE %.3e\n", p.scene.c_str(), p.tier.c_str(),
-                                    threads, p.ms, p.d.rmse);
-                        std::fflush(stdout);
-                        if (round == 0) points.push_back(p);
-                        points[n].ms = std::min(points[n].ms, p.ms);
-                        ++n;
-                    }
+                    for (int samples : o.samples)
+                        for (int threads : o.threads) {
+                            if (fast && !o.fast) continue;
+                            Image img;
+                            smash.set_samples(samples);
+                            const SmashTiming t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
+                            Point p{shading_name(shadings[s]), "smash", fast ? "fast" : "accurate", threads, t.median_ms,
+                                    compare(img, ref[s]), samples, to_ideal(img, s)};
+                            std::printf("  smash %-6s %-8s %dx %dt: %8.2f ms  RMSE %.3e  vs ideal: frame %.3e silhouette %.3e "
+                                        "interior %.3e\n",
+                                        p.scene.c_str(), p.tier.c_str(), samples, threads, p.ms, p.d.rmse, p.ideal.frame,
+                                        p.ideal.silhouette, p.ideal.interior);
+                            if (o.stats) std::printf("%s", t.stats.c_str());
+                            std::fflush(stdout);
+                            if (round == 0) points.push_back(p);
+                            points[n].ms = std::min(points[n].ms, p.ms);
+                            ++n;
+                        }
             // ---- the peers, each in its own process (each renders its own copy of the reference too).
-            for (const PeerProgram& peer : peers) {
+            for (const PeerProgram& peer : peers)
+              for (int samples : peer_samples(peer)) {
                 if (skipped[peer.name]) continue;
                 const std::string dir = o.out + "/" + peer.name;
                 make_dirs(dir);
                 std::string args;
                 for (const std::string& a : peer.args) args += " " + a;
+                if (samples != 1) args += " --samples " + std::to_string(samples);
                 std::printf("running %s%s --dump %s --frames %d --threads %s\n", peer.path.c_str(), args.c_str(),
                             dir.c_str(), o.frames, threads_list.c_str());
                 std::fflush(stdout);
                 std::map<std::pair<std::string, int>, double> peer_ms;
                 int code = 0;
-                if (!run_peer(peer, dir, o.frames, threads_list, peer_ms, code, false)) {
+                if (!run_peer(peer, dir, o.frames, threads_list, peer_ms, code, false, samples)) {
                     std::printf("could not run %s\n", peer.path.c_str());
                     peer_code = -1;
                     continue;
@@ -186,45 +237,53 @@ int main(int argc, char** argv) {
                     peer_code = code;
                 }
                 for (const auto& [key, ms] : peer_ms) {
-                    auto& best = peer_best[peer.name];
+                    auto& best = peer_best[{peer.name, samples}];
                     const auto it = best.find(key);
                     best[key] = it == best.end() ? ms : std::min(it->second, ms);
                 }
             }
         }
         for (const PeerProgram& peer : peers)
-            for (int s = 0; s < 2; ++s)
-                for (int threads : o.threads) {
-                    if (skipped[peer.name]) continue;
-                    const std::string name = shading_name(shadings[s]), who = peer.name;
-                    const std::string path =
-                        o.out + "/" + who + "/" + who + "_" + name + "_" + std::to_string(threads) + "t.pfm";
-                    const auto& best = peer_best[who];
-                    const auto it = best.find({name, threads});
-                    if (it == best.end() || access(path.c_str(), R_OK) != 0) {
-                        std::printf("  %s %s %dt: no timing or no image\n", who.c_str(), name.c_str(), threads);
-                        continue;
+            for (int samples : peer_samples(peer))
+                for (int s = 0; s < 2; ++s)
+                    for (int threads : o.threads) {
+                        if (skipped[peer.name]) continue;
+                        const std::string name = shading_name(shadings[s]), who = peer.name;
+                        const std::string path = o.out + "/" + who + "/" + who + "_" + name + "_" + std::to_string(threads) +
+                                                 "t" + (samples > 1 ? "_" + std::to_string(samples) + "x" : "") + ".pfm";
+                        const auto& best = peer_best[{who, samples}];
+                        const auto it = best.find({name, threads});
+                        if (it == best.end() || access(path.c_str(), R_OK) != 0) {
+                            std::printf("  %s %s %dx %dt: no timing or no image\n", who.c_str(), name.c_str(), samples,
+                                        threads);
+                            continue;
+                        }
+                        // A PFM has no alpha (read back as 1 everywhere): the diff is over the reference's
+                        // covered pixels (the ideal comparison takes the background as drawn, 0).
+                        const Image img = read_pfm(path);
+                        Point p{name, who, "-", threads, it->second, compare(img, ref[s]), samples, to_ideal(img, s)};
+                        std::printf("  %s %-6s %dx %dt: %8.2f ms  RMSE %.3e  vs ideal: frame %.3e silhouette %.3e "
+                                    "interior %.3e\n",
+                                    who.c_str(), name.c_str(), samples, threads, p.ms, p.d.rmse, p.ideal.frame,
+                                    p.ideal.silhouette, p.ideal.interior);
+                        points.push_back(p);
                     }
-                    // A PFM has no alpha (read back as 1 everywhere): the diff is over the reference's
-                    // covered pixels.
-                    Point p{name, who, "-", threads, it->second, compare(read_pfm(path), ref[s])};
-                    std::printf("  %s %-6s %dt: %8.2f ms  RMSE %.3e\n", who.c_str(), name.c_str(), threads, p.ms,
-                                p.d.rmse);
-                    points.push_back(p);
-                }
 
         // ---- CSV, table, charts.
         const std::string csv_path = o.out + "/time_vs_error.csv";
         FILE* csv = std::fopen(csv_path.c_str(), "w");
         if (!csv) throw std::runtime_error("cannot write " + csv_path);
-        std::fprintf(csv, "scene,renderer,tier,threads,ms,rmse,max_abs,psnr\n");
-        std::printf("\n%-7s %-11s %-9s %7s %9s %10s %10s %8s\n", "scene", "renderer", "tier", "threads", "ms", "rmse",
-                    "max_abs", "psnr");
+        std::fprintf(csv, "scene,renderer,tier,threads,ms,rmse,max_abs,psnr,samples,ideal_rmse_frame,"
+                          "ideal_rmse_silhouette,ideal_rmse_interior\n");
+        std::printf("\n%-7s %-11s %-9s %7s %7s %9s %10s %10s %8s %11s %11s %11s\n", "scene", "renderer", "tier", "samples",
+                    "threads", "ms", "rmse", "max_abs", "psnr", "ideal_frame", "ideal_sil", "ideal_int");
         for (const Point& p : points) {
-            std::fprintf(csv, "%s,%s,%s,%d,%.3f,%.4e,%.4e,%.2f\n", p.scene.c_str(), p.renderer.c_str(),
-                         p.tier.c_str(), p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db);
-            std::printf("%-7s %-11s %-9s %7d %9.2f %10.3e %10.3e %8.2f\n", p.scene.c_str(), p.renderer.c_str(),
-                        p.tier.c_str(), p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db);
+            std::fprintf(csv, "%s,%s,%s,%d,%.3f,%.4e,%.4e,%.2f,%d,%.4e,%.4e,%.4e\n", p.scene.c_str(), p.renderer.c_str(),
+                         p.tier.c_str(), p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db, p.samples, p.ideal.frame,
+                         p.ideal.silhouette, p.ideal.interior);
+            std::printf("%-7s %-11s %-9s %7d %7d %9.2f %10.3e %10.3e %8.2f %11.3e %11.3e %11.3e\n", p.scene.c_str(),
+                        p.renderer.c_str(), p.tier.c_str(), p.samples, p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db,
+                        p.ideal.frame, p.ideal.silhouette, p.ideal.interior);
         }
         std::fclose(csv);
         std::printf("ms: median of %d frames, the best of %d round%s (a peer: its program's notrim rows); rmse, "
