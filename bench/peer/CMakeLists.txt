@@ -5,9 +5,12 @@
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 
+find_package(CLI11 REQUIRED)  # the programs' command lines (peer_cli.hpp)
+
 add_library(smash_peer STATIC peer_scene.cpp reference.cpp image.cpp)
-target_include_directories(smash_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(smash_peer PUBLIC glm::glm Threads::Threads)
+# tools/ for cli.hpp, which peer_cli.hpp builds on.
+target_include_directories(smash_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(smash_peer PUBLIC glm::glm Threads::Threads CLI11::CLI11)
 
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
 find_library(OSMESA_LIBRARY OSMesa)

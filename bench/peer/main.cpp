@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
+#include "peer_cli.hpp"
 #include "image.hpp"
 #include "llvmpipe.hpp"
 #include "peer_scene.hpp"
@@ -47,47 +47,22 @@ struct Options {
     std::string out;
 };
 
-[[noreturn]] void usage() {
-    std::fprintf(stderr,
-                 "usage: peer_llvmpipe [--frames N] [--warmup N] [--threads 1,2] [--stock] [--dump DIR]\n"
-                 "                     [--reference-threads N] [--samples 1|4]\n"
-                 "  --samples 4: multisampled (MSAA) frames, resolved by glBlitFramebuffer in each frame\n"
-                 "  --stock  also time llvmpipe with glibc's default heap trimming\n"
-                 "  --dump   write reference and llvmpipe images as PFM files into DIR\n");
-    std::exit(2);
-}
-
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) usage();
-            return argv[++i];
-        };
-        if (a == "--frames")
-            o.frames = std::max(1, std::stoi(value()));
-        else if (a == "--warmup")
-            o.warmup = std::max(1, std::stoi(value()));
-        else if (a == "--reference-threads")
-            o.reference_threads = std::stoi(value());
-        else if (a == "--stock")
-            o.stock = true;
-        else if (a == "--dump")
-            o.dump = value();
-        else if (a == "--samples") {
-            o.samples = std::stoi(value());
-            if (o.samples != 1 && o.samples != 4 && o.samples != 8) usage();
-        }
-        else if (a == "--child")
-            o.child = true;
-        else if (a == "--out")
-            o.out = value();
-        else if (a == "--threads") {
-            o.threads = parse_int_list(value());
-        } else
-            usage();
-    }
+    CLI::App app("llvmpipe (Mesa, through OSMesa) on the peer scene: frame times and images, each configuration in a "
+                 "child process.",
+                 "peer_llvmpipe");
+    add_frames(app, o.frames, 1, o.warmup, 1);
+    add_threads(app, o.threads);
+    add_reference_threads(app, o.reference_threads);
+    app.add_flag("--stock", o.stock, "also time llvmpipe with glibc's default heap trimming");
+    app.add_option("--dump", o.dump, "write reference and llvmpipe images as PFM files into DIR")->type_name("DIR");
+    app.add_option("--samples", o.samples, "4: multisampled (MSAA) frames, resolved by glBlitFramebuffer in each frame")
+        ->check(CLI::IsMember({1, 4, 8}));
+    // One configuration in a child process, its results to --out (what the parent runs).
+    app.add_flag("--child", o.child)->group("");
+    app.add_option("--out", o.out)->group("");
+    parse_or_exit(app, argc, argv);
     return o;
 }
 

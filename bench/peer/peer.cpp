@@ -22,7 +22,7 @@
 #include <smash/jit/cache.hpp>
 
 #include "child_process.hpp"
-#include "cli.hpp"
+#include "peer_cli.hpp"
 #include "image.hpp"
 #include "peer_scene.hpp"
 #include "reference.hpp"
@@ -43,50 +43,21 @@ struct Options {
     std::string only_scene, only_tier;  // empty: all
 };
 
-[[noreturn]] void usage() {
-    std::fprintf(stderr,
-                 "usage: peer [--frames N] [--warmup N] [--threads 1,2] [--dump DIR] [--reference-threads N]\n"
-                 "            [--no-llvmpipe] [--no-vulkan] [--scene phong|marble] [--tier accurate|fast]\n"
-                 "            [--rounds N] [--stats]\n"
-                 "  --no-llvmpipe, --no-vulkan  leave out llvmpipe, or SwiftShader and lavapipe\n");
-    std::exit(2);
-}
-
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) usage();
-            return argv[++i];
-        };
-        if (a == "--frames")
-            o.frames = std::max(1, std::stoi(value()));
-        else if (a == "--warmup")
-            o.warmup = std::max(0, std::stoi(value()));
-        else if (a == "--rounds")
-            o.rounds = std::max(1, std::stoi(value()));
-        else if (a == "--reference-threads")
-            o.reference_threads = std::stoi(value());
-        else if (a == "--dump")
-            o.dump = value();
-        else if (a == "--no-llvmpipe")
-            std::erase(o.peers, "llvmpipe");
-        else if (a == "--no-vulkan") {
-            std::erase(o.peers, "swiftshader");
-            std::erase(o.peers, "lavapipe");
-        }
-        else if (a == "--stats")
-            o.stats = true;
-        else if (a == "--scene")
-            o.only_scene = value();
-        else if (a == "--tier")
-            o.only_tier = value();
-        else if (a == "--threads") {
-            o.threads = parse_int_list(value());
-        } else
-            usage();
-    }
+    CLI::App app("smash against the peers (llvmpipe; SwiftShader and lavapipe through Vulkan) on the peer scene "
+                 "(docs/peer-scene.md): frame times, images against the double-precision reference, work counts.",
+                 "peer");
+    add_frames(app, o.frames, 1, o.warmup, 0);
+    add_threads(app, o.threads);
+    add_reference_threads(app, o.reference_threads);
+    add_peer_choice(app, o.peers);
+    app.add_option("--dump", o.dump, "write every image as a PFM file into DIR")->type_name("DIR");
+    app.add_option("--rounds", o.rounds, "smash and the peers alternate N times (default 1)")->check(CLI::Range(1, 1000));
+    app.add_flag("--stats", o.stats, "print smash's counters of each row's last frame");
+    app.add_option("--scene", o.only_scene, "one scene only")->check(CLI::IsMember({"phong", "marble"}));
+    app.add_option("--tier", o.only_tier, "one smash tier only")->check(CLI::IsMember({"accurate", "fast"}));
+    parse_or_exit(app, argc, argv);
     return o;
 }
 

@@ -20,7 +20,7 @@
 
 #include <smash/jit/cache.hpp>
 
-#include "cli.hpp"
+#include "peer_cli.hpp"
 #include "child_process.hpp"
 #include "image.hpp"
 #include "peer_scene.hpp"
@@ -44,68 +44,31 @@ struct Options {
     bool stats = false;           // print smash's counters of each point's last frame
 };
 
-[[noreturn]] void usage() {
-    std::fprintf(stderr,
-                 "usage: time_vs_error [--out DIR] [--frames N] [--warmup N] [--threads 1,2]\n"
-                 "                     [--reference-threads N] [--no-llvmpipe] [--no-vulkan] [--rounds N]\n"
-                 "                     [--samples 1,4,8] [--ideal N] [--no-fast] [--stats]\n"
-                 "  --out     output directory for time_vs_error.csv (plot_time_vs_error.py draws its charts)\n"
-                 "            (default out/time_vs_error)\n"
-                 "  --frames  timed frames per point, the median is reported (at least 10; default 10)\n"
-                 "  --rounds  smash and the peers alternate N times; a point's time is its best round median\n"
-                 "  --no-llvmpipe, --no-vulkan  leave out llvmpipe, or SwiftShader and lavapipe\n"
-                 "  --samples smash's samples per pixel, each a point (1, 4, 8: MSAA; default 1); with 4,\n"
-                 "            llvmpipe at 4x too (a multisampled FBO; the only count it offers here)\n"
-                 "  --ideal   also the RMSE against the ideal image, the reference at N x N samples per pixel\n"
-                 "            (N >= 8), over the frame, the silhouette and the interior\n"
-                 "  --no-fast smash's accurate tier only\n"
-                 "  --stats   print smash's counters of each point's last frame\n");
-    std::exit(2);
-}
-
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) usage();
-            return argv[++i];
-        };
-        if (a == "--frames")
-            o.frames = std::max(10, std::stoi(value()));
-        else if (a == "--warmup")
-            o.warmup = std::max(0, std::stoi(value()));
-        else if (a == "--rounds")
-            o.rounds = std::max(1, std::stoi(value()));
-        else if (a == "--reference-threads")
-            o.reference_threads = std::stoi(value());
-        else if (a == "--out")
-            o.out = value();
-        else if (a == "--no-llvmpipe")
-            std::erase(o.peers, "llvmpipe");
-        else if (a == "--no-fast")
-            o.fast = false;
-        else if (a == "--stats")
-            o.stats = true;
-        else if (a == "--ideal") {
-            o.ideal = std::stoi(value());
-            if (o.ideal < 8) usage();
-        } else if (a == "--samples") {
-            o.samples = parse_int_list(value());
-            for (int n : o.samples)
-                if (n != 1 && n != 4 && n != 8) usage();
-            if (o.samples.empty()) usage();
-        } else if (a == "--no-vulkan") {
-            std::erase(o.peers, "swiftshader");
-            std::erase(o.peers, "lavapipe");
-        }
-        else if (a == "--threads") {
-            o.threads = parse_int_list(value());
-            for (int& t : o.threads) t = std::max(1, t);
-            if (o.threads.empty()) usage();
-        } else
-            usage();
-    }
+    CLI::App app("Time against error: smash (each tier, thread count and sample count) and the peers on the peer "
+                 "scene, as a CSV that plot_time_vs_error.py draws.",
+                 "time_vs_error");
+    add_frames(app, o.frames, 10, o.warmup, 0);
+    add_threads(app, o.threads);
+    add_reference_threads(app, o.reference_threads);
+    add_peer_choice(app, o.peers);
+    app.add_option("--out", o.out, "output directory for time_vs_error.csv (default out/time_vs_error)")
+        ->type_name("DIR");
+    app.add_option("--rounds", o.rounds, "smash and the peers alternate N times; a point's time is its best round "
+                                         "median (default 1)")
+        ->check(CLI::Range(1, 1000));
+    app.add_option("--samples", o.samples, "smash's samples per pixel, each a point (1, 4, 8: MSAA; default 1); with "
+                                           "4, llvmpipe at 4x too (a multisampled FBO; the only count it offers here)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({1, 4, 8}))
+        ->type_name("1,4,8");
+    app.add_option("--ideal", o.ideal, "also the RMSE against the ideal image, the reference at N x N samples per "
+                                       "pixel (N >= 8), over the frame, the silhouette and the interior")
+        ->check(CLI::Range(8, 64));
+    app.add_flag("!--no-fast", o.fast, "smash's accurate tier only");
+    app.add_flag("--stats", o.stats, "print smash's counters of each point's last frame");
+    parse_or_exit(app, argc, argv);
     return o;
 }
 

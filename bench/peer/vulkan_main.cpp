@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "child_process.hpp"
-#include "cli.hpp"
+#include "peer_cli.hpp"
 #include "image.hpp"
 #include "peer_scene.hpp"
 #include "reference.hpp"
@@ -61,56 +61,32 @@ struct Options {
     std::string out;
 };
 
-[[noreturn]] void usage() {
-    std::fprintf(stderr,
-                 "usage: peer_vulkan --driver swiftshader|lavapipe [--icd JSON] [--frames N] [--warmup N]\n"
-                 "                   [--threads 1,2] [--stock] [--dump DIR] [--spirv DIR] [--reference-threads N]\n"
-                 "  --icd    the ICD json (default: SwiftShader's from chromium-common, lavapipe's from\n"
-                 "           mesa-vulkan-drivers)\n"
-                 "  --stock  also time with glibc's default heap trimming\n"
-                 "  --dump   write the images as PFM files into DIR (<driver>_<scene>_<N>t.pfm)\n"
-                 "  --spirv  where peer.vert.spv, phong.frag.spv, marble.frag.spv are (default: spirv/ beside\n"
-                 "           this program)\n");
-    std::exit(2);
-}
-
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) usage();
-            return argv[++i];
-        };
-        if (a == "--driver") {
-            const std::string d = value();
-            for (const Driver& k : drivers)
-                if (d == k.name) o.driver = &k;
-            if (!o.driver) usage();
-        } else if (a == "--icd")
-            o.icd = value();
-        else if (a == "--spirv")
-            o.spirv = value();
-        else if (a == "--frames")
-            o.frames = std::max(1, std::stoi(value()));
-        else if (a == "--warmup")
-            o.warmup = std::max(1, std::stoi(value()));
-        else if (a == "--reference-threads")
-            o.reference_threads = std::stoi(value());
-        else if (a == "--stock")
-            o.stock = true;
-        else if (a == "--dump")
-            o.dump = value();
-        else if (a == "--child")
-            o.child = true;
-        else if (a == "--out")
-            o.out = value();
-        else if (a == "--threads")
-            o.threads = parse_int_list(value());
-        else
-            usage();
-    }
-    if (!o.driver) usage();
+    CLI::App app("The peer scene through Vulkan on SwiftShader or lavapipe (headless, RGBA32F + D32): frame times and "
+                 "images, each configuration in a child process.",
+                 "peer_vulkan");
+    std::string driver;
+    std::vector<std::string> names;
+    for (const Driver& k : drivers) names.push_back(k.name);
+    app.add_option("--driver", driver, "the Vulkan driver")->required()->check(CLI::IsMember(names));
+    app.add_option("--icd", o.icd, "the ICD json (default: SwiftShader's from chromium-common, lavapipe's from "
+                                   "mesa-vulkan-drivers)")
+        ->type_name("JSON");
+    app.add_option("--spirv", o.spirv, "where peer.vert.spv, phong.frag.spv, marble.frag.spv are (default: spirv/ "
+                                       "beside this program)")
+        ->type_name("DIR");
+    add_frames(app, o.frames, 1, o.warmup, 1);
+    add_threads(app, o.threads);
+    add_reference_threads(app, o.reference_threads);
+    app.add_flag("--stock", o.stock, "also time with glibc's default heap trimming");
+    app.add_option("--dump", o.dump, "write the images as PFM files into DIR (<driver>_<scene>_<N>t.pfm)")
+        ->type_name("DIR");
+    app.add_flag("--child", o.child)->group("");
+    app.add_option("--out", o.out)->group("");
+    parse_or_exit(app, argc, argv);
+    for (const Driver& k : drivers)
+        if (driver == k.name) o.driver = &k;
     if (o.icd.empty()) o.icd = o.driver->icd;
     if (o.spirv.empty()) o.spirv = self_dir() + "/spirv";
     return o;
