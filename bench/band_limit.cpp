@@ -19,7 +19,7 @@
 
 #include <smash/jit/cache.hpp>
 
-#include "cli.hpp"
+#include "peer_cli.hpp"
 #include "image.hpp"
 #include "peer_scene.hpp"
 #include "reference.hpp"
@@ -35,47 +35,35 @@ struct Options {
     std::string csv = "out/band_limit.csv";
 };
 
-[[noreturn]] void usage() {
-    std::fprintf(stderr,
-                 "usage: band_limit [--size WxH] [--samples S] [--frames N] [--warmup N] [--rounds N] [--threads 1,2]\n"
-                 "                  [--csv PATH]\n"
-                 "  --size     the frame (default 480x270; the reference renders S*W x S*H)\n"
-                 "  --samples  reference samples per pixel and axis (default 16: 16x16)\n"
-                 "  --rounds   on and off alternate N times per thread count; a time is its best round median\n");
-    std::exit(2);
-}
-
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) usage();
-            return argv[++i];
-        };
-        if (a == "--size") {
-            const std::string v = value();
-            const size_t x = v.find('x');
-            if (x == std::string::npos) usage();
-            o.width = std::stoi(v.substr(0, x)), o.height = std::stoi(v.substr(x + 1));
-        } else if (a == "--samples") {
-            o.samples = std::max(1, std::stoi(value()));
-        } else if (a == "--frames") {
-            o.frames = std::max(1, std::stoi(value()));
-        } else if (a == "--warmup") {
-            o.warmup = std::max(0, std::stoi(value()));
-        } else if (a == "--rounds") {
-            o.rounds = std::max(1, std::stoi(value()));
-        } else if (a == "--threads") {
-            o.threads = parse_int_list(value());
-            if (o.threads.empty()) usage();
-        } else if (a == "--csv") {
-            o.csv = value();
-        } else {
-            usage();
-        }
-    }
-    if (o.width < 1 || o.height < 1) usage();
+    CLI::App app("Band-limited turbulence on and off: the peer scene's marble against an S x S supersampled "
+                 "double-precision reference of its shading, and the frame times, alternated.",
+                 "band_limit");
+    app.add_option_function<std::string>(
+           "--size",
+           [&](const std::string& v) {
+               const size_t x = v.find('x');
+               char* end = nullptr;
+               const long w = x == std::string::npos ? 0 : std::strtol(v.c_str(), &end, 10);
+               const long h = x == std::string::npos || end != v.c_str() + x ? 0 : std::strtol(v.c_str() + x + 1, &end, 10);
+               if (w < 1 || h < 1 || w > 16384 || h > 16384 || *end)
+                   throw CLI::ValidationError("--size", "'" + v + "' is not WxH, each 1 to 16384");
+               o.width = int(w), o.height = int(h);
+           },
+           "the frame (default 480x270; the reference renders S*W x S*H)")
+        ->type_name("WxH");
+    app.add_option("--samples", o.samples, "reference samples per pixel and axis (default 16: 16x16)")
+        ->check(CLI::Range(1, 64).description(""))
+        ->type_name("S");
+    smash::peer::add_frames(app, o.frames, 1, o.warmup, 0);
+    app.add_option("--rounds", o.rounds, "on and off alternate N times per thread count; a time is its best round "
+                                         "median (default 1)")
+        ->check(CLI::Range(1, 1000).description(""))
+        ->type_name("N");
+    smash::peer::add_threads(app, o.threads);
+    app.add_option("--csv", o.csv, "where the CSV goes")->type_name("PATH");
+    smash::peer::parse_or_exit(app, argc, argv);
     return o;
 }
 
