@@ -58,7 +58,7 @@ Options parse(int argc, char** argv) {
         ->type_name("S");
     smash::peer::add_frames(app, o.frames, 1, o.warmup, 0);
     app.add_option("--rounds", o.rounds, "on and off alternate N times per thread count; a time is its best round "
-                                         "median (default 1)")
+                                         "median (default 3)")
         ->check(CLI::Range(1, 1000).description(""))
         ->type_name("N");
     smash::peer::add_threads(app, o.threads);
