@@ -97,7 +97,8 @@ TEST_F(DebugJit, GdbBreaksInAKernelByItsName) {
     for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
     ::pclose(p);
     EXPECT_NE(out.find("Breakpoint 1, 0x"), std::string::npos) << out;
-    EXPECT_NE(out.find(" in main ()"), std::string::npos) << "unwound from the kernel into main\n" << out;
+    // "#1 0x... in main ()", or "#2  main (argc=...)" where main's caller frame is inlined code.
+    EXPECT_NE(out.find(" main ("), std::string::npos) << "unwound from the kernel into main\n" << out;
     EXPECT_NE(out.find(" in section .ltext of <in-memory@"), std::string::npos) << out;
 }
 
