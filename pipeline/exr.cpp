@@ -7,6 +7,7 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <stdexcept>
 
 #include <Imath/ImathMatrix.h>
 #include <Imath/half.h>
@@ -54,12 +55,13 @@ private:
     size_t pos_ = 0;
 };
 
-Imath::M44f to_imath(const std::array<float, 16>& m) {
-    // Imath multiplies row vectors (p * M), glm column vectors (M * p): the same 16 floats in the
-    // same order, element [i][j] of one is element [i][j] of the other.
-    Imath::M44f r;
+// Imath multiplies row vectors (p * M), glm column vectors (M * p): the same 16 floats in the
+// same order, element [i][j] of one is element [i][j] of the other (each the other's transpose).
+template <class T>
+Imath::Matrix44<T> to_imath(const std::array<float, 16>& m) {
+    Imath::Matrix44<T> r;
     for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) r[i][j] = m[size_t(4 * i + j)];
+        for (int j = 0; j < 4; ++j) r[i][j] = T(m[size_t(4 * i + j)]);
     return r;
 }
 
@@ -70,57 +72,23 @@ std::array<float, 16> from_imath(const Imath::M44f& m) {
     return r;
 }
 
-// Column-major products and inverse in double precision.
-using Mat4d = std::array<double, 16>;
-Mat4d widen(const std::array<float, 16>& m) {
-    Mat4d r{};
-    for (size_t i = 0; i < 16; ++i) r[i] = m[i];
-    return r;
-}
-Mat4d multiply(const Mat4d& a, const Mat4d& b) {
-    Mat4d r{};
-    for (int c = 0; c < 4; ++c)
-        for (int row = 0; row < 4; ++row)
-            for (int k = 0; k < 4; ++k) r[size_t(4 * c + row)] += a[size_t(4 * k + row)] * b[size_t(4 * c + k)];
-    return r;
-}
-// Gauss-Jordan with partial pivoting; nullopt for a singular matrix.
-std::optional<Mat4d> invert(const Mat4d& m) {
-    double a[4][8];
-    for (int row = 0; row < 4; ++row)
-        for (int c = 0; c < 8; ++c) a[row][c] = c < 4 ? m[size_t(4 * c + row)] : (c - 4 == row ? 1 : 0);
-    for (int c = 0; c < 4; ++c) {
-        int pivot = c;
-        for (int row = c + 1; row < 4; ++row)
-            if (std::fabs(a[row][c]) > std::fabs(a[pivot][c])) pivot = row;
-        if (!(std::fabs(a[pivot][c]) > 0)) return std::nullopt;
-        std::swap(a[c], a[pivot]);
-        const double d = a[c][c];
-        for (double& v : a[c]) v /= d;
-        for (int row = 0; row < 4; ++row)
-            if (row != c && a[row][c] != 0) {
-                const double f = a[row][c];
-                for (int k = 0; k < 8; ++k) a[row][k] -= f * a[c][k];
-            }
-    }
-    Mat4d r{};
-    for (int row = 0; row < 4; ++row)
-        for (int c = 0; c < 4; ++c) r[size_t(4 * c + row)] = a[row][c + 4];
-    return r;
-}
-
 // Window depth -> distance along the view axis: the pixel centre's window position back through
-// the viewport, the depth range and the inverse projection; -z / w of the eye-space point.
+// the viewport, the depth range and the inverse projection (in double); -z / w of the eye-space
+// point. Imath's matrices are the transposes of the column-vector ones: p_eye = p_ndc * inverse.
 class EyeDepth {
 public:
     EyeDepth(const ExrCamera& c, int width, int height, const std::string& path)
         : w_(width), h_(height), near_(c.depth_near), far_(c.depth_far) {
-        const std::optional<Mat4d> inv = invert(widen(c.projection));
-        if (!inv || !(c.depth_far != c.depth_near))
+        bool singular = false;
+        try {
+            inv_ = to_imath<double>(c.projection).gjInverse(true);  // throws where a pivot is 0
+        } catch (const std::invalid_argument&) {
+            singular = true;
+        }
+        if (singular || !(c.depth_far != c.depth_near))
             throw Error("cannot write EXR '" + path + "': the camera's " +
-                        (inv ? std::string("depth range is empty") : std::string("projection matrix is singular")) +
+                        (singular ? std::string("projection matrix is singular") : std::string("depth range is empty")) +
                         ", so window depth cannot be turned into distance; give the matrices the frame was drawn with");
-        inv_ = *inv;
     }
     float operator()(int x, int y, float window) const {
         if (window == far_) return std::numeric_limits<float>::infinity();  // nothing drawn
@@ -128,12 +96,12 @@ public:
         const double zn = (2 * double(window) - (double(far_) + near_)) / (double(far_) - near_);
         const double v[4] = {xn, yn, zn, 1};
         double z = 0, w = 0;
-        for (int k = 0; k < 4; ++k) z += inv_[size_t(4 * k + 2)] * v[k], w += inv_[size_t(4 * k + 3)] * v[k];
+        for (int k = 0; k < 4; ++k) z += inv_[k][2] * v[k], w += inv_[k][3] * v[k];
         return float(-z / w);
     }
 
 private:
-    Mat4d inv_{};
+    Imath::M44d inv_;
     int w_, h_;
     float near_, far_;
 };
@@ -166,11 +134,10 @@ std::string encode(const Framebuffer& fb, const ExrOptions& options, const std::
     std::optional<EyeDepth> eye_depth;
     if (options.camera) {
         const ExrCamera& c = *options.camera;
-        Imf::addWorldToCamera(header, to_imath(c.world_to_camera));
-        const Mat4d to_ndc = multiply(widen(c.projection), widen(c.world_to_camera));
-        std::array<float, 16> n{};
-        for (size_t i = 0; i < 16; ++i) n[i] = float(to_ndc[i]);
-        Imf::addWorldToNDC(header, to_imath(n));
+        Imf::addWorldToCamera(header, to_imath<float>(c.world_to_camera));
+        // projection * view for column vectors is view * projection for Imath's row vectors.
+        const Imath::M44d to_ndc = to_imath<double>(c.world_to_camera) * to_imath<double>(c.projection);
+        Imf::addWorldToNDC(header, Imath::M44f(to_ndc));
         if (options.depth) eye_depth.emplace(c, w, h, path);
     }
     for (const auto& [name, value] : options.attributes) header.insert(name, Imf::StringAttribute(value));
