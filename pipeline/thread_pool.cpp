@@ -14,27 +14,31 @@ ThreadPool::ThreadPool(int threads) {
 ThreadPool::ThreadPool(std::shared_ptr<Executor> executor, int threads)
     : executor_(std::move(executor)), executor_threads_(threads) {}
 
-// The executor runs the items; the first exception is kept (the rest of the items are skipped,
-// as on smash's own threads) and rethrown here, and a thread index outside the executor's
-// concurrency is refused before it could touch another thread's state.
+// The executor runs the items through run_item, as smash's own threads do: the first exception is
+// kept (the rest of the items are skipped) and rethrown here, and a thread index outside the
+// executor's concurrency is refused before it could touch another thread's state.
 void ThreadPool::run_on_executor(size_t n, const std::function<void(size_t, int)>& fn) {
-    std::mutex mutex;
-    std::exception_ptr error;
-    std::atomic<bool> failed{false};
+    {
+        std::lock_guard lock(mutex_);
+        failed_ = false;
+        error_ = nullptr;
+    }
     const int threads = executor_threads_;
+    const std::function<void(size_t, int)> checked = [&](size_t item, int thread) {
+        if (thread < 0 || thread >= threads)
+            throw Error("ContextOptions::executor: parallel_for passed thread " + std::to_string(thread) +
+                        ", outside its concurrency() of " + std::to_string(threads));
+        fn(item, thread);
+    };
     executor_->parallel_for(n, [&](size_t item, int thread) {
-        if (failed.load(std::memory_order_relaxed)) return;
-        try {
-            if (thread < 0 || thread >= threads)
-                throw Error("ContextOptions::executor: parallel_for passed thread " + std::to_string(thread) +
-                            ", outside its concurrency() of " + std::to_string(threads));
-            fn(item, thread);
-        } catch (...) {
-            std::lock_guard lock(mutex);
-            if (!error) error = std::current_exception();
-            failed = true;
-        }
+        if (!failed_.load(std::memory_order_relaxed)) run_item(checked, item, thread);
     });
+    std::exception_ptr error;
+    {
+        std::lock_guard lock(mutex_);
+        error = error_;
+        error_ = nullptr;
+    }
     if (error) std::rethrow_exception(error);
 }
 
@@ -52,13 +56,17 @@ void ThreadPool::drain(int thread) {
         if (failed_.load(std::memory_order_relaxed)) return;
         const size_t i = next_.fetch_add(1, std::memory_order_relaxed);
         if (i >= items_) return;
-        try {
-            (*job_)(i, thread);
-        } catch (...) {
-            std::lock_guard lock(mutex_);
-            if (!error_) error_ = std::current_exception();
-            failed_ = true;
-        }
+        run_item(*job_, i, thread);
+    }
+}
+
+void ThreadPool::run_item(const std::function<void(size_t, int)>& fn, size_t i, int thread) {
+    try {
+        fn(i, thread);
+    } catch (...) {
+        std::lock_guard lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+        failed_ = true;
     }
 }
 

@@ -37,6 +37,8 @@ private:
     static constexpr int spin_us = 50;
     void work(int thread);
     void drain(int thread);
+    // fn(i, thread); its exception, the loop's first, kept in error_, and failed_ set.
+    void run_item(const std::function<void(size_t, int)>& fn, size_t i, int thread);
 
     void run_on_executor(size_t n, const std::function<void(size_t, int)>& fn);
 
