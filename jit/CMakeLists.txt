@@ -24,7 +24,19 @@ add_library(smash_jit_llvm MODULE engine.cpp lower.cpp math.cpp texture.cpp)
 target_include_directories(smash_jit_llvm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(smash_jit_llvm SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 target_compile_definitions(smash_jit_llvm PRIVATE ${LLVM_DEFINITIONS})
-target_link_libraries(smash_jit_llvm PRIVATE smash_ir LLVM)
+# LLVM's static component libraries, linked into the plugin with their symbols hidden and unused
+# sections dropped: loading the shared libLLVM (about 100 MB of it relocated, and every component's
+# static options registered) took 40-60 ms of a process's first compile; this plugin loads in a
+# fraction of that. SMASH_LLVM_SHARED=ON links libLLVM.so instead (a faster link while developing).
+option(SMASH_LLVM_SHARED "link the JIT backend plugin to the shared libLLVM instead of its static components" OFF)
+if(SMASH_LLVM_SHARED)
+  target_link_libraries(smash_jit_llvm PRIVATE smash_ir LLVM)
+else()
+  llvm_map_components_to_libnames(SMASH_LLVM_LIBS core passes x86codegen x86desc x86info)
+  target_link_libraries(smash_jit_llvm PRIVATE smash_ir ${SMASH_LLVM_LIBS})
+  target_link_options(smash_jit_llvm PRIVATE LINKER:--exclude-libs,ALL LINKER:--gc-sections LINKER:-Bsymbolic
+                                           LINKER:-z,pack-relative-relocs)
+endif()
 # Beside libsmash_jit, where it is looked for; built whenever smash_jit is.
 set_target_properties(smash_jit_llvm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(smash_jit smash_jit_llvm)

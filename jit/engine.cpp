@@ -6,8 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <llvm/ExecutionEngine/Orc/CompileUtils.h>
-#include <llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h>
 #include <llvm/IR/LegacyPassManager.h>
 #include <llvm/IR/PassTimingInfo.h>
 #include <llvm/IR/Verifier.h>
@@ -17,7 +15,10 @@
 #include <llvm/Transforms/Scalar/SimplifyCFG.h>
 #include <llvm/Support/CommandLine.h>
 #include <llvm/Support/MemoryBuffer.h>
+#include <llvm/MC/TargetRegistry.h>
 #include <llvm/Support/TargetSelect.h>
+#include <llvm/TargetParser/Host.h>
+#include <llvm/TargetParser/SubtargetFeature.h>
 #include <llvm/Support/raw_ostream.h>
 #include <llvm/Transforms/Utils/Cloning.h>
 
@@ -27,16 +28,6 @@
 #include "smash/error.hpp"
 
 namespace smash::jit {
-
-namespace {
-
-template <class T>
-T unwrap(llvm::Expected<T> value, const char* what) {
-    if (!value) throw Error(std::string("JIT: ") + what + ": " + llvm::toString(value.takeError()));
-    return std::move(*value);
-}
-
-}  // namespace
 
 Engine& Engine::get() {
     // Never destroyed: kernels held by a program's static objects may outlive any order of
@@ -64,11 +55,25 @@ Engine::Engine() {
         for (const std::string& x : words) argv.push_back(x.c_str());
         llvm::cl::ParseCommandLineOptions(static_cast<int>(argv.size()), argv.data(), "smash");
     }
-    auto jtmb = unwrap(llvm::orc::JITTargetMachineBuilder::detectHost(), "detecting the host CPU");
-    jtmb.setCodeGenOptLevel(llvm::CodeGenOptLevel::Aggressive);
-    cpu_ = jtmb.getCPU();
-    features_ = jtmb.getFeatures().getString();
-    jtmb_ = std::make_unique<llvm::orc::JITTargetMachineBuilder>(jtmb);
+    // The host: its triple, CPU name and every feature it reports (what ORC's detectHost does).
+    triple_ = llvm::sys::getProcessTriple();
+    std::string error;
+    target_ = llvm::TargetRegistry::lookupTarget(triple_, error);
+    if (!target_) throw Error("JIT: no LLVM target for the host '" + triple_ + "': " + error);
+    cpu_ = llvm::sys::getHostCPUName().str();
+    llvm::SubtargetFeatures features;
+    for (const auto& feature : llvm::sys::getHostCPUFeatures()) features.AddFeature(feature.getKey(), feature.getValue());
+    features_ = features.getString();
+}
+
+// As ORC's JITTargetMachineBuilder makes it: JIT=true picks the large code model on x86-64, which
+// the kernels' relocations and smash's loader assume.
+std::unique_ptr<llvm::TargetMachine> Engine::create_target_machine() const {
+    std::unique_ptr<llvm::TargetMachine> tm(target_->createTargetMachine(triple_, cpu_, features_, llvm::TargetOptions(),
+                                                                         std::nullopt, std::nullopt,
+                                                                         llvm::CodeGenOptLevel::Aggressive, /*JIT=*/true));
+    if (!tm) throw Error("JIT: LLVM could not create a target machine for " + triple_ + " (" + cpu_ + ")");
+    return tm;
 }
 
 bool Engine::has_feature(const std::string& f) const {
@@ -82,7 +87,7 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
     std::unique_ptr<llvm::TargetMachine> tm;
     {
         std::lock_guard lock(mutex_);
-        tm = unwrap(jtmb_->createTargetMachine(), "creating a target machine");
+        tm = create_target_machine();
     }
     // Quick: FastISel and the fast register allocator. Neither changes a result: the IR has no
     // fast-math flags, and instruction selection maps each IEEE operation to the same one.
@@ -134,14 +139,22 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
             llvm::errs() << "; assembly of " << symbol << "\n" << text << "\n";
         }
     }
-    // ORC's code generator for one module (SimpleCompiler): the object as bytes.
-    std::unique_ptr<llvm::MemoryBuffer> object = unwrap(llvm::orc::SimpleCompiler(*tm)(module), "generating code");
+    // The code generator for one module: the object as bytes.
+    llvm::SmallString<0> object;
+    {
+        llvm::raw_svector_ostream os(object);
+        llvm::legacy::PassManager pm;
+        llvm::MCContext* mc = nullptr;
+        if (tm->addPassesToEmitMC(pm, mc, os))
+            throw Error("JIT: the target machine for " + triple_ + " cannot emit objects");
+        pm.run(module);
+    }
 
     if (llvm::TimePassesIsEnabled) {  // SMASH_LLVM_ARGS=-time-passes: one report per kernel
         std::lock_guard lock(mutex_);
         llvm::reportAndResetTimings(&llvm::errs());
     }
-    return std::string(object->getBuffer());
+    return std::string(object.str());
 }
 
 namespace {

@@ -6,10 +6,10 @@
 #include <mutex>
 #include <string>
 
-#include <llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h>
 #include <llvm/IR/LLVMContext.h>
 #include <llvm/IR/Module.h>
 #include <llvm/Target/TargetMachine.h>
+#include <llvm/Target/TargetOptions.h>
 
 namespace smash::jit {
 
@@ -27,8 +27,10 @@ public:
 
 private:
     Engine();
-    std::unique_ptr<llvm::orc::JITTargetMachineBuilder> jtmb_;
-    std::string cpu_, features_;
+    std::unique_ptr<llvm::TargetMachine> create_target_machine() const;
+
+    const llvm::Target* target_ = nullptr;
+    std::string triple_, cpu_, features_;
     std::mutex mutex_;
 };
 

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include <smash/pipeline/pipeline.hpp>
 #include <smash/smash.hpp>
 
@@ -18,6 +20,12 @@ namespace smash::peer {
 namespace {
 
 using clock_type = std::chrono::steady_clock;
+
+long minor_faults() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_minflt;
+}
 double ms_since(clock_type::time_point t0) {
     return std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
 }
@@ -244,18 +252,22 @@ SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int thr
         ctx.finish();
     };
     t.context_ms = ms_since(t0);
+    const long faults0 = minor_faults();
     const auto d0 = clock_type::now();
     frame();
     t.first_pixel = clock_type::now();
     t.first_draw_ms = ms_since(d0);
+    t.first_draw_faults = minor_faults() - faults0;
     t.first_frame_ms = ms_since(t0);
     for (int i = 0; i < warmup; ++i) frame();
     std::vector<double> ms;
     for (int i = 0; i < frames; ++i) {
         ctx.reset_stats();
+        const long f = minor_faults();
         const auto f0 = clock_type::now();
         frame();
         ms.push_back(ms_since(f0));
+        if (i == 0) t.second_frame_faults = minor_faults() - f;
     }
     std::sort(ms.begin(), ms.end());
     t.frames = frames;

@@ -22,6 +22,7 @@ struct SmashTiming {
     // Its parts (bench/startup): capture, context (made, shaders bound, state set), first draw
     // (clear + draw + finish: links and compiles the kernels), and when its finish returned.
     double capture_ms = 0, context_ms = 0, first_draw_ms = 0;
+    long first_draw_faults = 0, second_frame_faults = 0;  // minor page faults (getrusage) in each
     std::chrono::steady_clock::time_point first_pixel;
     int frames = 0;
     // Counters of one frame (the last timed one).

@@ -1,7 +1,7 @@
 // smash_cache_child FIRST COUNT: compiles cache_program(k) for k = FIRST .. FIRST+COUNT-1 with the
 // cache the environment names (SMASH_CACHE_DIR), checks each kernel against the interpreter on a
 // few lanes, and prints "misses disk_hits refused stored bad load_ms compile_ms llvm", llvm being 1
-// when libLLVM is mapped in the process: the kernel cache tests run it as a separate process (a
+// when LLVM (the backend plugin) is mapped in the process: the kernel cache tests run it as a separate process (a
 // cold one), several at once on one directory. With a third argument SETTLED, the first SETTLED
 // kernels' background builds (under SMASH_JIT_OPT=auto) finish before the rest are compiled, so that
 // the process exits while builds of a warmed-up LLVM are still queued.
@@ -39,7 +39,9 @@ int main(int argc, char** argv) {
     const smash::jit::CacheStats s = smash::jit::cache_stats();
     std::ifstream maps("/proc/self/maps");
     bool llvm = false;
-    for (std::string line; std::getline(maps, line);) llvm = llvm || line.find("libLLVM") != std::string::npos;
+    // LLVM is in the backend plugin (static components) or, built with SMASH_LLVM_SHARED, libLLVM.
+    for (std::string line; std::getline(maps, line);)
+        llvm = llvm || line.find("libsmash_jit_llvm") != std::string::npos || line.find("libLLVM") != std::string::npos;
     std::printf("%zu %zu %zu %zu %d %.3f %.3f %d\n", s.misses, s.disk_hits, s.refused, s.stored, bad, s.load_ms,
                 s.compile_ms, llvm ? 1 : 0);
     return bad ? 1 : 0;
