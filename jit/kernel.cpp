@@ -49,6 +49,10 @@ struct ProcessCache {
     uint64_t bytes = 0, cap = process_cap_from_environment(), clock = 0;
     size_t hits = 0, disk_hits = 0, misses = 0, upgraded = 0, dropped = 0;
     double compile_ms = 0, link_ms = 0, background_ms = 0;
+    // Foreground builds in flight, since when, and the wall time with at least one (wait_ms).
+    int building = 0;
+    std::chrono::steady_clock::time_point building_since;
+    double wait_ms = 0;
 
     const std::shared_ptr<const Kernel>* find(const std::string& key) {
         auto it = kernels.find(key);
@@ -377,6 +381,25 @@ thread_local ExitDrain exit_drain;
 
 void wait_for_background_compiles() { Background::get().wait_idle(); }
 
+// A build the caller waits for, counted in CacheStats::wait_ms: overlapping ones count once, so a
+// pair built in two threads counts the time until both are ready.
+class Waiting {
+public:
+    explicit Waiting(ProcessCache& c) : c_(c) {
+        std::lock_guard lock(c_.mutex);
+        if (c_.building++ == 0) c_.building_since = std::chrono::steady_clock::now();
+    }
+    ~Waiting() {
+        std::lock_guard lock(c_.mutex);
+        if (--c_.building == 0) c_.wait_ms += ms_since(c_.building_since);
+    }
+    Waiting(const Waiting&) = delete;
+    Waiting& operator=(const Waiting&) = delete;
+
+private:
+    ProcessCache& c_;
+};
+
 std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Options& options) {
     const int width = options.width ? options.width : host_width();
     if (!width_supported(width))
@@ -398,7 +421,11 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     }
     if (quick) {
         if (std::shared_ptr<const Kernel> next = quick->successor()) return next;
-        std::shared_ptr<const Kernel> full = build(optimized, width, key, Optimization::Full, true);
+        std::shared_ptr<const Kernel> full;
+        {
+            const Waiting waiting(c);
+            full = build(optimized, width, key, Optimization::Full, true);
+        }
         quick->set_successor(full);
         std::lock_guard lock(c.mutex);
         ++c.misses, c.compile_ms += full->compile_ms;
@@ -406,7 +433,11 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
         return full;
     }
     const Optimization level = requested == Optimization::Full ? Optimization::Full : Optimization::Quick;
-    std::shared_ptr<const Kernel> kernel = build(optimized, width, key, level, true);
+    std::shared_ptr<const Kernel> kernel;
+    {
+        const Waiting waiting(c);
+        kernel = build(optimized, width, key, level, true);
+    }
     std::lock_guard lock(c.mutex);
     if (kernel->from_disk) ++c.disk_hits, c.link_ms += kernel->compile_ms;
     else ++c.misses, c.compile_ms += kernel->compile_ms;
@@ -439,6 +470,7 @@ CacheStats cache_stats() {
         s.disk_hits = c.disk_hits;
         s.misses = c.misses;
         s.compile_ms = c.compile_ms;
+        s.wait_ms = c.wait_ms;
         s.load_ms = c.link_ms;
         s.upgraded = c.upgraded;
         s.process_kernels = c.kernels.size();

@@ -11,6 +11,7 @@
 #include <map>
 #include <cstddef>
 #include <memory>
+#include <memory_resource>
 #include <span>
 #include <vector>
 
@@ -157,11 +158,18 @@ struct Tri {
     uint32_t v[3];  // counter-clockwise in window coordinates
 };
 
-// A run of triangles in submission order, set up and binned by one thread.
+// A run of triangles in submission order, set up and binned by one thread. Its triangles and bins
+// live in `room`, a slice of the context's chunk memory (huge pages; see ContextImpl::new_chunk): a
+// first frame's ~50 chunks of small growing vectors took ~500 4 KiB page faults from the heap, 5-6
+// ms on the VMs smash is measured on. The containers keep their capacity across frames, so the
+// monotonic resource stops allocating once a scene's draws have been seen; what outgrows the
+// slice comes from the heap.
 struct Chunk {
-    std::vector<Tri> tris;
-    std::vector<std::vector<uint32_t>> bins;  // per tile: indices into tris, in order
-    std::vector<uint32_t> used_tiles;
+    Chunk(std::span<std::byte> room, int tiles) : memory(room.data(), room.size()), bins(size_t(tiles), &memory) {}
+    std::pmr::monotonic_buffer_resource memory;  // first: the containers below allocate from it
+    std::pmr::vector<Tri> tris{&memory};
+    std::pmr::vector<std::pmr::vector<uint32_t>> bins;  // per tile: indices into tris, in order
+    std::pmr::vector<uint32_t> used_tiles{&memory};
     ClipStore clip;
     Stats stats;
     // Clipping scratch: polygon vertices (x, y, z, w in double) and their attributes.
@@ -336,7 +344,9 @@ struct ContextImpl {
     // Per-draw data, kept across draws.
     std::map<std::vector<const void*>, std::unique_ptr<Link>> links;
     VertexStore verts;
-    std::vector<std::unique_ptr<Chunk>> chunks;
+    std::vector<FreshArray<std::byte>> chunk_memory;  // blocks of slices, one per chunk: before chunks,
+    std::vector<std::unique_ptr<Chunk>> chunks;        // which live in it, so that it outlives them
+    Chunk& new_chunk(int tiles);                       // appended to chunks
     std::vector<ThreadScratch> scratch;
     std::vector<uint32_t> tile_order, tile_load;
     Stats stats;

@@ -13,6 +13,10 @@ namespace smash::pipeline::detail {
 namespace {
 
 constexpr size_t chunk_triangles = 2048;
+// A chunk's room: its bins' headers (32 bytes a tile: 16 KiB at 1080p), its triangles (24 KiB) and
+// their indices in the bins as they grow (~30 KiB for a mesh of small triangles) fit with room to
+// spare; 32 chunks share one 4 MiB block, of which only the pages a frame writes are ever faulted.
+constexpr size_t chunk_room = size_t(128) << 10, chunks_per_block = 32;
 
 WindowTransform window_transform(const ContextImpl& c) {
     WindowTransform t;
@@ -37,6 +41,14 @@ size_t triangle_count(Primitive mode, int count) {
 
 }  // namespace
 
+Chunk& ContextImpl::new_chunk(int tiles) {
+    const size_t slot = chunks.size() % chunks_per_block;
+    if (slot == 0) chunk_memory.emplace_back(chunks_per_block * chunk_room);
+    std::byte* room = chunk_memory.back().data() + slot * chunk_room;
+    chunks.push_back(std::make_unique<Chunk>(std::span(room, chunk_room), tiles));
+    return *chunks.back();
+}
+
 void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nverts, size_t base, int count,
                        const uint32_t* indices) {
     Link& l = link();
@@ -59,10 +71,7 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
 
     const int tiles = fb.tiles();
     const size_t nchunks = (ntris + chunk_triangles - 1) / chunk_triangles;
-    while (chunks.size() < nchunks) {
-        chunks.push_back(std::make_unique<Chunk>());
-        chunks.back()->bins.resize(tiles);
-    }
+    while (chunks.size() < nchunks) new_chunk(tiles);
     pool.run(nchunks, [&](size_t i, int) {
         Chunk& ch = *chunks[i];
         for (uint32_t t : ch.used_tiles) ch.bins[t].clear();

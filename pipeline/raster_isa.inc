@@ -1308,7 +1308,7 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     SetupGroup group;
     for (size_t i = 0; i < nchunks; ++i) {
         const Chunk& ch = *c.chunks[i];
-        const std::vector<uint32_t>& bin = ch.bins[tile];
+        const auto& bin = ch.bins[tile];
         for (size_t t0 = 0; t0 < bin.size(); t0 += 8) {
             const int n = int(std::min<size_t>(8, bin.size() - t0));
             job.setup(ch, bin.data() + t0, n, group);

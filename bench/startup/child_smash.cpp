@@ -83,7 +83,8 @@ int main(int argc, char** argv) {
     report_ms("capture_ms", timing.capture_ms);
     report_ms("context_ms", timing.context_ms);
     report_ms("first_draw_ms", timing.first_draw_ms);
-    report_ms("compile_ms", cache.compile_ms);  // the compiles the first draw waited for
+    report_ms("compile_ms", cache.compile_ms);  // the compiles the first draw waited for, summed
+    report_ms("wait_ms", cache.wait_ms);        // the wall time it waited for them and the loads
     report_ms("cache_load_ms", cache.load_ms);
     report_ms("second_frame_ms", timing.median_ms);
     std::printf("first_draw_faults %ld\nsecond_frame_faults %ld\n", timing.first_draw_faults, timing.second_frame_faults);

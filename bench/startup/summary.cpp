@@ -32,10 +32,9 @@ Field figure(const char* name) {
 }
 
 const Field first_pixel = [](const ChildResult& c) { return c.first_pixel_ms; };
-// The first draw's own work: what it took besides waiting for compiles and cache loads.
-const Field draw_rest = [](const ChildResult& c) {
-    return c.get("first_draw_ms") - c.get("compile_ms") - c.get("cache_load_ms");
-};
+// The first draw's own work: what it took besides waiting for compiles and cache loads (wall time,
+// jit::CacheStats::wait_ms: a pair built in parallel counts once).
+const Field draw_rest = [](const ChildResult& c) { return c.get("first_draw_ms") - c.get("wait_ms"); };
 
 // The parts each renderer's breakdown lists, in order; "other" is what they leave of the total.
 struct Part {
@@ -49,7 +48,7 @@ const std::vector<Part> smash_parts = {
     {"textures", figure("textures_ms")},
     {"capture", figure("capture_ms")},
     {"context", figure("context_ms")},
-    {"compile", [](const ChildResult& c) { return c.get("compile_ms") + c.get("cache_load_ms"); }},
+    {"compile", figure("wait_ms")},
     {"draw", draw_rest},
 };
 const std::vector<Part> llvmpipe_parts = {
@@ -126,11 +125,12 @@ void print_compiles(const std::vector<Config>& configs, const Results& r) {
 // compile: GLSL link plus what its first draw takes over its second (its LLVM compile).
 void print_pair(const std::vector<Config>& configs, const std::vector<peer::Shading>& scenes, const Results& r) {
     std::printf("the first frame's compiles, ms (median): smash's pair as the pipeline compiles it at the first draw,\n"
-                "empty cache (jit::cache_stats compile_ms); llvmpipe cold: GLSL link + first draw - second frame\n");
+                "empty cache, until both are ready (jit::cache_stats wait_ms: wall time, the two compile in parallel);\n"
+                "llvmpipe cold: GLSL link + first draw - second frame\n");
     std::printf("  %-8s %10s %10s %10s %14s %8s %8s %8s\n", "scene", "Auto", "Quick", "Full", "llvmpipe cold",
                 "Auto/lp", "Quick/lp", "Full/lp");
     for (peer::Shading s : scenes) {
-        const auto compile = [&](int id) { return stat_of(r.frames.at({s, configs[id].name}), figure("compile_ms")).median; };
+        const auto compile = [&](int id) { return stat_of(r.frames.at({s, configs[id].name}), figure("wait_ms")).median; };
         const double lp = stat_of(r.frames.at({s, configs[lp_cold].name}), [](const ChildResult& c) {
                               return c.get("compile_ms") + c.get("first_draw_ms") - c.get("second_frame_ms");
                           }).median;
@@ -143,7 +143,7 @@ void print_pair(const std::vector<Config>& configs, const std::vector<peer::Shad
 
 void print_targets(const std::vector<Config>& configs, const Results& r) {
     const auto fp = [&](int i) { return stat_of(r.frames.at({peer::Shading::phong, configs[i].name}), first_pixel).median; };
-    const double pair = stat_of(r.frames.at({peer::Shading::phong, configs[empty_auto].name}), figure("compile_ms")).median;
+    const double pair = stat_of(r.frames.at({peer::Shading::phong, configs[empty_auto].name}), figure("wait_ms")).median;
     auto line = [](const char* what, double v, const char* unit, bool met) {
         std::printf("  %-58s %8.2f %-3s %s\n", what, v, unit, met ? "met" : "not met");
     };
@@ -156,7 +156,7 @@ void print_targets(const std::vector<Config>& configs, const Results& r) {
     line("warm cache: <= 0.5x llvmpipe with its warm disk cache", fp(warm) / fp(lp_warm), "x", fp(warm) / fp(lp_warm) <= 0.5);
     line("empty cache (Auto): first pixel <= 0.5x llvmpipe cold", fp(empty_auto) / fp(lp_cold), "x",
          fp(empty_auto) / fp(lp_cold) <= 0.5);
-    line("empty cache (Auto): the pair's compiles <= 15 ms", pair, "ms", pair <= 15);
+    line("empty cache (Auto): the pair usable (wall) <= 15 ms", pair, "ms", pair <= 15);
 }
 
 }  // namespace

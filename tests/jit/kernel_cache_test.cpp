@@ -103,6 +103,25 @@ TEST_F(KernelCache, HitSkipsLLVMAndRunsTheSameCode) {
     for (int i = 0; i < 1000; ++i) EXPECT_EQ(std::bit_cast<uint32_t>(a[i]), std::bit_cast<uint32_t>(b[i])) << i;
 }
 
+// wait_ms is the wall time with a build in flight: it covers every build it waited for, the
+// sequential ones one after the other, the parallel ones at least as long as the longest, and a
+// kernel found in the process adds nothing.
+TEST_F(KernelCache, WaitTimeCountsOverlappingBuildsOnce) {
+    const double w0 = jit::cache_stats().wait_ms;
+    const auto a = jit::compile(cache_program(31.0f)), b = jit::compile(cache_program(32.0f));
+    const double w1 = jit::cache_stats().wait_ms;
+    EXPECT_GE(w1 - w0, a->compile_ms + b->compile_ms);
+    jit::compile(cache_program(31.0f));  // found in the process
+    EXPECT_EQ(jit::cache_stats().wait_ms, w1);
+
+    const ir::Program p = cache_program(33.0f), q = cache_program(34.0f);
+    const auto pair = jit::compile_all({&p, &q});
+    const double w2 = jit::cache_stats().wait_ms;
+    EXPECT_GE(w2 - w1, std::max(pair[0]->compile_ms, pair[1]->compile_ms));
+    EXPECT_FALSE(pair[0]->from_disk);
+    EXPECT_FALSE(pair[1]->from_disk);
+}
+
 TEST_F(KernelCache, ShadersDifferingOnlyInNameShareAnEntry) {
     jit::compile(cache_program(2.0f, "first"));
     jit::forget_process_kernels();

@@ -38,6 +38,9 @@ struct CacheStats {
     double load_ms = 0;      // reading, verifying and linking disk entries
     double compile_ms = 0;   // lowering, optimising, code generation and linking, when asked for
     double background_ms = 0;  // the same for the background's Full kernels
+    double wait_ms = 0;      // wall-clock time with at least one of the above (compile or disk load,
+                             // not background) in flight: a pair built in two threads at once
+                             // counts the time until both are ready, once
     size_t process_kernels = 0;  // kept in this process now (SMASH_KERNEL_CACHE_MB caps their bytes)
     uint64_t process_bytes = 0;
     size_t process_dropped = 0;  // left the process cache at the cap (freed once nobody holds them)
