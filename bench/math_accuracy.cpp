@@ -317,7 +317,7 @@ std::vector<Row> rows() {
         const Bound outside = {"<= |x| 2^-12 absolute", [](const float* a, double) { return std::fabs(a[0]) * 0x1p-12; }};
         add(name, "pi < |x| < 2^22", program(op), 1, mix({log_uniform(pi, 0x1p22), bit_patterns(3.14159274f, 0x1p22f, false)}),
             ulps("<= 1 ulp", 1), outside, log_uniform(pi, 0x1p20));
-        // The fast tier's reduction ends at 2^22 (math.cpp): beyond, results are 0 or +-1.
+        // The fast tier's reduction ends at 2^22 (jit/fast_math.cpp): beyond, results are 0 or +-1.
         add(name, "|x| in [2^22, FLT_MAX]", program(op), 1, bit_patterns(0x1p22f, max_f, false), ulps("<= 1 ulp", 1),
             outside);
     }

@@ -1,9 +1,10 @@
 // Roofline: per kernel, the floating-point work per packet counted from its IR, the achieved
 // GFLOP/s on one thread, and the fraction of the machine's peak, measured here with an FMA loop
-// in the same run. Counted: IEEE basic ops per component (add, sub, mul, div, sqrt, min/max,
-// comparisons; dot n + n - 1, cross 9, normalize and length as their arithmetic). SLEEF calls
-// (sin, exp, pow, ...), texture lookups and noise are listed apart, not counted as FLOPs, so
-// kernels heavy in them read below the roof by construction.
+// in the same run. Counted: IEEE basic ops per component, as the op table's flops column gives them
+// (add, sub, mul, div, sqrt, min/max, comparisons, ddx/ddy; dot n + n - 1, cross 9, normalize and
+// length as their arithmetic). Library functions (the transcendental flag: sin, exp, pow, ...),
+// texture lookups and noise evaluations (value or gradient, octaves included) are listed apart, not
+// counted as FLOPs, so kernels heavy in them read below the roof by construction.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -26,32 +27,17 @@ struct Work {
     double flops = 0, calls = 0, lookups = 0, noises = 0;
 };
 
+// Everything from the op table (ir/op.hpp): its flops column, and its flags for what is listed
+// apart, so that a new op is counted as it is declared.
 Work count(const ir::Program& p) {
     Work w;
     for (const ir::Inst& i : p.insts) {
         const int n = i.type.width;
         const int a = i.nargs ? p.insts[i.args[0]].type.width : 0;
-        switch (i.op) {
-        case ir::Op::Add: case ir::Op::Sub: case ir::Op::Mul: case ir::Op::Div: case ir::Op::Sqrt:
-        case ir::Op::Min: case ir::Op::Max: case ir::Op::Abs: case ir::Op::Floor: case ir::Op::Rsqrt:
-        case ir::Op::Lt: case ir::Op::Le: case ir::Op::Gt: case ir::Op::Ge: case ir::Op::Eq: case ir::Op::Ne:
-            w.flops += n * (i.op == ir::Op::Rsqrt ? 2 : 1);
-            break;
-        case ir::Op::Frac: w.flops += 2 * n; break;
-        case ir::Op::Clamp: w.flops += 2 * n; break;
-        case ir::Op::Lerp: w.flops += 3 * n; break;
-        case ir::Op::Dot: w.flops += 2 * a - 1; break;
-        case ir::Op::Cross: w.flops += 9; break;
-        case ir::Op::Length: w.flops += 2 * a; break;         // dot + sqrt
-        case ir::Op::Normalize: w.flops += 2 * a + 1 + a; break;  // dot, sqrt, divide, n products
-        case ir::Op::Exp: case ir::Op::Exp2: case ir::Op::Log: case ir::Op::Log2: case ir::Op::Sin:
-        case ir::Op::Cos: case ir::Op::Pow:
-            w.calls += n;
-            break;
-        case ir::Op::Sample: w.lookups += 1; break;
-        case ir::Op::Noise: w.noises += 1; break;
-        default: break;
-        }
+        w.flops += ir::op_flops(i.op, n, a);
+        if (ir::op_is_transcendental(i.op)) w.calls += n;
+        if (i.op == ir::Op::Sample) w.lookups += 1;
+        if (ir::op_has(i.op, ir::OpFlag::noise)) w.noises += 1;
     }
     return w;
 }

@@ -112,7 +112,7 @@ DValue eval_pure(const Inst& inst, const DValue* const* args, const Type* types)
     case Op::DerivY:
         return r;  // one lane has no quad: 0 (Interpreter::run_quad computes real ones)
     case Op::Noise: {
-        // Non-finite coordinates read as 0, as kernels do (jit/texture.cpp): passed on, the
+        // Non-finite coordinates read as 0, as kernels do (jit/noise.cpp): passed on, the
         // reference would convert NaN to int (undefined behaviour) and return NaN, where noise
         // promises a value in [-1, 1].
         double x[4] = {0, 0, 0, 0};

@@ -8,75 +8,25 @@ namespace smash::ir {
 
 namespace {
 
-struct OpInfo {
-    int arity;
-    std::string_view name;
-};
-
-constexpr OpInfo op_info[] = {
-#define SMASH_X(name, arity, mnemonic) {arity, mnemonic},
-    SMASH_IR_OPS(SMASH_X)
-#undef SMASH_X
-};
-
 std::string op_error(Op op, const std::string& what) {
     return "IR: " + std::string(op_name(op)) + ": " + what;
 }
 
 }  // namespace
 
-int op_arity(Op op) { return op_info[static_cast<int>(op)].arity; }
-std::string_view op_name(Op op) { return op_info[static_cast<int>(op)].name; }
-
 bool op_from_name(std::string_view name, Op& out) {
     for (int i = 0; i < op_count; ++i)
-        if (op_info[i].name == name) {
+        if (op_name(static_cast<Op>(i)) == name) {
             out = static_cast<Op>(i);
             return true;
         }
     return false;
 }
 
-bool op_is_pure(Op op) {
-    switch (op) {
-    case Op::Input: case Op::Uniform: case Op::Output: case Op::Load: case Op::Store: case Op::If:
-    case Op::Sample: case Op::Lod:
-    case Op::Else: case Op::EndIf: case Op::Loop: case Op::Break: case Op::Continue: case Op::Latch:
-    case Op::EndLoop:
-        return false;
-    default:
-        return true;
-    }
-}
-
-bool op_is_control(Op op) {
-    switch (op) {
-    case Op::If: case Op::Else: case Op::EndIf: case Op::Loop: case Op::Break: case Op::Continue:
-    case Op::Latch: case Op::EndLoop:
-        return true;
-    default:
-        return false;
-    }
-}
-
 bool Program::has_control_flow() const {
     for (const Inst& i : insts)
         if (op_is_control(i.op)) return true;
     return false;
-}
-
-bool op_is_elementwise(Op op) {
-    switch (op) {
-    case Op::Const: case Op::Input: case Op::Uniform: case Op::Construct: case Op::Swizzle:
-    case Op::Dot: case Op::Cross: case Op::Length: case Op::Normalize: case Op::Output:
-    case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Eq: case Op::Ne:
-    case Op::DerivX: case Op::DerivY: case Op::Lod: case Op::Sample: case Op::Noise: case Op::NoiseGrad:
-    case Op::Octave: case Op::OctaveGrad: case Op::Select: case Op::Load: case Op::Store: case Op::If: case Op::Else: case Op::EndIf:
-    case Op::Loop: case Op::Break: case Op::Continue: case Op::Latch: case Op::EndLoop:
-        return false;
-    default:
-        return true;
-    }
 }
 
 std::string to_string(Type t) {

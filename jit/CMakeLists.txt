@@ -20,7 +20,9 @@ set_target_properties(smash_jit PROPERTIES EXPORT_NAME jit VERSION ${PROJECT_VER
 
 # smash_jit_llvm: the LLVM backend (lowering, optimisation, code generation), a plugin smash_jit loads
 # with dlopen on the first kernel it has to compile. LLVM stays private to it.
-add_library(smash_jit_llvm MODULE engine.cpp lower.cpp math.cpp texture.cpp)
+add_library(smash_jit_llvm MODULE engine.cpp lower.cpp lower_control.cpp lower_value.cpp lower_octave.cpp math.cpp
+                                  geometry.cpp packing.cpp fast_math.cpp texture.cpp quad_derivatives.cpp sampling.cpp
+                                  noise.cpp)
 target_include_directories(smash_jit_llvm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(smash_jit_llvm SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 target_compile_definitions(smash_jit_llvm PRIVATE ${LLVM_DEFINITIONS})

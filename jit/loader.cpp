@@ -18,23 +18,23 @@
 #include "debugger.hpp"
 #include "smash/env.hpp"
 #include "smash/error.hpp"
+#include "smash/ir/op.hpp"
 
-// The SLEEF entry points kernels call, resolved to this process's libsleef. Only the variants for
-// ISAs the host has are ever called; all are listed so that one table serves every width.
-#define SMASH_SLEEF_ISA(X, W, ISA)                                                              \
-    X(sinf##W##_u10##ISA) X(cosf##W##_u10##ISA) X(sinf##W##_u35##ISA) X(cosf##W##_u35##ISA)     \
-    X(expf##W##_u10##ISA) X(exp2f##W##_u10##ISA) X(exp2f##W##_u35##ISA) X(logf##W##_u10##ISA)  \
-    X(logf##W##_u35##ISA) X(log2f##W##_u10##ISA) X(log2f##W##_u35##ISA) X(powf##W##_u10##ISA)
-// 4 lanes call avx2128 (FMA) where the CPU has FMA, sse4 where not (math.cpp).
-#define SMASH_SLEEF_ALL(X) SMASH_SLEEF_ISA(X, 16, avx512f) SMASH_SLEEF_ISA(X, 8, avx2) SMASH_SLEEF_ISA(X, 4, avx2128) \
-    SMASH_SLEEF_ISA(X, 4, sse4)
+// The SLEEF entry points kernels call (the lib column of ir/op.hpp's op table), resolved to this
+// process's libsleef: Sleef_<fn>f<W>_<ulp><isa> for each ISA build. Only the variants for ISAs
+// the host has are ever called; all are listed so that one table serves every width. 4 lanes call
+// avx2128 (FMA) where the CPU has FMA, sse4 where not (math.cpp).
+#define SMASH_SLEEF_BUILDS(X, fn, ulp) \
+    X(fn##f16_##ulp##avx512f) X(fn##f8_##ulp##avx2) X(fn##f4_##ulp##avx2128) X(fn##f4_##ulp##sse4)
 
 // sleef.h declares each ISA's functions only when this file is compiled for that ISA; the kernels
 // call them, this file only takes their addresses, so plain declarations serve.
 extern "C" {
-#define SMASH_X(name) void Sleef_##name();
-SMASH_SLEEF_ALL(SMASH_X)
-#undef SMASH_X
+#define SMASH_DECLARE(name) void Sleef_##name();
+#define SMASH_SLEEF_ENTRY(fn, ulp) SMASH_SLEEF_BUILDS(SMASH_DECLARE, fn, ulp)
+SMASH_IR_SLEEF_ENTRIES
+#undef SMASH_SLEEF_ENTRY
+#undef SMASH_DECLARE
 }
 
 namespace smash::jit {
@@ -50,9 +50,11 @@ std::atomic<size_t> g_live{0};
 const std::unordered_map<std::string, void*>& runtime_symbols() {
     static const std::unordered_map<std::string, void*> table = [] {
         std::unordered_map<std::string, void*> t;
-#define SMASH_X(name) t["Sleef_" #name] = reinterpret_cast<void*>(&Sleef_##name);
-        SMASH_SLEEF_ALL(SMASH_X)
-#undef SMASH_X
+#define SMASH_MAP(name) t["Sleef_" #name] = reinterpret_cast<void*>(&Sleef_##name);
+#define SMASH_SLEEF_ENTRY(fn, ulp) SMASH_SLEEF_BUILDS(SMASH_MAP, fn, ulp)
+        SMASH_IR_SLEEF_ENTRIES
+#undef SMASH_SLEEF_ENTRY
+#undef SMASH_MAP
         t["memcpy"] = reinterpret_cast<void*>(&std::memcpy);
         t["memset"] = reinterpret_cast<void*>(&std::memset);
         t["memmove"] = reinterpret_cast<void*>(&std::memmove);

@@ -1,7 +1,8 @@
 // Internal: lowering of the IR's math ops to LLVM IR on <W x float> vectors, per precision tier.
 // The accurate tier calls SLEEF's 1-ULP functions and gives the same bits at every width (on a CPU
-// with FMA); the fast tier inlines the polynomials of math.cpp (each with its error bound), and at
-// width 16 uses AVX-512's rsqrt14 estimate.
+// with FMA); the fast tier inlines the polynomials of fast_math.cpp (each with its error bound), and
+// at width 16 uses AVX-512's rsqrt14 estimate. One class, its parts in math.cpp (dispatch, SLEEF),
+// geometry.cpp, packing.cpp and fast_math.cpp.
 #pragma once
 
 #include <initializer_list>
@@ -67,7 +68,7 @@ public:
 
 private:
     llvm::Value* integer_pow(llvm::Value* x, llvm::Value* y);
-    // Fast-tier building blocks (math.cpp documents each one's error).
+    // Fast-tier building blocks (fast_math.cpp documents each one's error).
     llvm::Value* fast_exp2(llvm::Value* x);
     llvm::Value* fast_exp(llvm::Value* x);
     void log_parts(llvm::Value* x, llvm::Value** e, llvm::Value** p);
@@ -75,6 +76,8 @@ private:
     llvm::Value* fast_log(llvm::Value* x);
     llvm::Value* fast_log2(llvm::Value* x);
     llvm::Value* fast_pow(llvm::Value* x, llvm::Value* y);
+    void reduce_quadrant(llvm::Value* x, llvm::Value** r, llvm::Value** quadrant);
+    void sincos_polynomials(llvm::Value* r, llvm::Value** s, llvm::Value** c);
     llvm::Value* fast_sincos(llvm::Value* x, bool cosine);
     llvm::Value* fast_rsqrt(llvm::Value* x, bool exact_residual);
     void round_to_int(llvm::Value* t, llvm::Value** k, llvm::Value** k_bits);
@@ -90,8 +93,8 @@ private:
     llvm::Value* min_number(llvm::Value* a, llvm::Value* b);
     llvm::Value* max_number(llvm::Value* a, llvm::Value* b);
     void prescale(const llvm::Value* const* a, int n, llvm::Value** v, llvm::Value** inverse);
-    llvm::Value* sleef(const char* fn, const char* ulp, llvm::Value* a, llvm::Value* b = nullptr);
-    llvm::Value* sleef_trig(const char* fn, llvm::Value* x);  // accurate sin, cos: per-lane reduction
+    llvm::Value* sleef(ir::Op op, const char* ulp, llvm::Value* a, llvm::Value* b = nullptr);
+    llvm::Value* sleef_trig(ir::Op op, llvm::Value* x);  // accurate trigonometric functions: per-lane reduction
     llvm::Value* intrinsic(llvm::Intrinsic::ID id, llvm::Value* a);
     llvm::Value* to_double(const llvm::Value* a);
     llvm::Value* to_float(llvm::Value* a);

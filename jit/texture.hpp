@@ -1,4 +1,5 @@
-// Internal: lowering of derivatives, texture lookups and noise to LLVM IR on <W x float> lanes.
+// Internal: lowering of derivatives, texture lookups and noise to LLVM IR on <W x float> lanes (one
+// class, its parts in texture.cpp, quad_derivatives.cpp, sampling.cpp and noise.cpp).
 #pragma once
 
 #include <llvm/IR/IRBuilder.h>

@@ -2,22 +2,19 @@
 #include <utility>
 
 #include "rewrite.hpp"
+#include "smash/error.hpp"
 #include "smash/ir/passes.hpp"
 
 namespace smash::ir {
 
 namespace {
 
-// Ops whose derivative is written in terms of their operands' derivatives below (pow only with a
-// constant or uniform exponent). Select differentiates its two values, not its condition.
+// Ops whose derivative is written in terms of their operands' derivatives below: those the op
+// table flags differentiable (ir/op.hpp), pow only with a constant or uniform exponent. Select
+// differentiates its two values, not its condition.
 bool differentiable_op(const Program& p, const Inst& i) {
+    if (!op_is_differentiable(i.op)) return false;
     switch (i.op) {
-    case Op::Const: case Op::Uniform: case Op::Swizzle: case Op::Construct: case Op::Neg: case Op::Add:
-    case Op::Sub: case Op::Mul: case Op::Div: case Op::Dot: case Op::Abs: case Op::Floor: case Op::Frac:
-    case Op::Sqrt: case Op::Noise: case Op::Exp: case Op::Exp2: case Op::Log: case Op::Log2: case Op::Sin:
-    case Op::Cos: case Op::Min: case Op::Max: case Op::Clamp: case Op::Lerp: case Op::Select: case Op::Length:
-    case Op::Normalize:
-        return i.type.is_float();
     case Op::Pow: {
         ValueId e = i.args[1];
         while (p.insts[e].op == Op::Swizzle) e = p.insts[e].args[0];  // a broadcast exponent
@@ -31,7 +28,7 @@ bool differentiable_op(const Program& p, const Inst& i) {
         return p.insts[a].op == Op::Const || p.insts[a].op == Op::Uniform;
     }
     default:
-        return false;
+        return i.type.is_float();
     }
 }
 
@@ -216,8 +213,8 @@ private:
             const ValueId len = broadcast(emit(Op::Length, Type::f32(1), {a}), n);
             return emit(Op::Div, t, {emit(Op::Sub, t, {d, emit(Op::Mul, t, {self, along})}), len});
         }
-        default:
-            return no_value;  // unreachable: differentiable() checked the cone
+        default:  // differentiable_op let it through: the op table and the rules above disagree
+            SMASH_ASSERT(false, "ir/op.hpp flags an op differentiable that analytic_derivatives has no rule for");
         }
     }
 

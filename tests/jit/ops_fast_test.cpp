@@ -1,6 +1,6 @@
-// The fast tier's own math (jit/math.cpp: exp, exp2, log, log2, pow, sin, cos, rsqrt, normalize)
+// The fast tier's own math (jit/fast_math.cpp: exp, exp2, log, log2, pow, sin, cos, rsqrt, normalize)
 // against the interpreter: docs/precision.md's fast bound on >= 10,000 random operands plus the edges of
-// each range reduction, the tighter accuracy math.cpp documents (a regression guard), the results
+// each range reduction, the tighter accuracy fast_math.cpp documents (a regression guard), the results
 // the reductions make exact, C99's pow special values in both tiers, and bit-for-bit agreement of
 // the AVX-512 (width 16) and generic (widths 4, 8) paths.
 #include <numbers>
@@ -74,7 +74,7 @@ Lanes exp_lanes(double scale, uint64_t seed) {
 TEST_P(JitFast, Exp2) {
     const Lanes lanes = exp_lanes(1, 71);
     check_program(elementwise_program(Op::Exp2), config(), lanes, exp_fast_bound());
-    // math.cpp: < 1 ULP (of the denormal spacing for results below 2^-126).
+    // fast_math.cpp: < 1 ULP (of the denormal spacing for results below 2^-126).
     if (own_polynomials())
         check_program(elementwise_program(Op::Exp2), config(), lanes, ulps(1));
     // 2^k is exact, from the smallest denormal to overflow.
@@ -129,7 +129,7 @@ Lanes log_lanes(uint64_t seed) {
 void check_log(Op op, const Config& c, bool documented, uint64_t seed) {
     const Lanes lanes = log_lanes(seed);
     check_program(elementwise_program(op), c, lanes, log_fast_bound());
-    // math.cpp: log 1.06 ULP outside [0.5, 2] and 2^-24.4 absolute inside; log2 0.95 ULP and 2^-23.5.
+    // fast_math.cpp: log 1.06 ULP outside [0.5, 2] and 2^-24.4 absolute inside; log2 0.95 ULP and 2^-23.5.
     if (documented)
         check_program(elementwise_program(op), c, lanes, [](const float* a, int, double) {
             return a[0] >= 0.5f && a[0] <= 2.0f ? within_abs(0x1p-23) : within_ulps(1.1);
@@ -154,7 +154,7 @@ TEST_P(JitFast, Log2) {
 // ---- pow ----
 
 // docs/precision.md: "as exp2(y log2 x)" with the fast log2 and exp2 (the model of ops_math_test.cpp).
-// math.cpp's measured figure is tighter: <= 1.85 (1 + |t|) ULP with t = y log2|x|.
+// fast_math.cpp's measured figure is tighter: <= 1.85 (1 + |t|) ULP with t = y log2|x|.
 BoundFn pow_fast_bound(bool documented) {
     return [=](const float* a, int, double) {
         const double x = std::fabs(a[0]), y = a[1];
@@ -270,7 +270,7 @@ void check_trig(Op op, const Config& c, bool documented, uint64_t seed) {
     const Checked r = check_program(elementwise_program(op), c, lanes, trig_fast_bound());
     for (float f : r.got[0])
         if (!std::isnan(f)) { ASSERT_LE(std::fabs(f), 1.0f) << ir::op_name(op) << " out of [-1, 1]"; }
-    // math.cpp: 2^-23.8 absolute on [-pi, pi], 2^-25.7 |x| up to 2^22.
+    // fast_math.cpp: 2^-23.8 absolute on [-pi, pi], 2^-25.7 |x| up to 2^22.
     if (documented)
         check_program(elementwise_program(op), c, lanes, [](const float* a, int, double) {
             const double x = std::fabs(a[0]);
@@ -278,7 +278,7 @@ void check_trig(Op op, const Config& c, bool documented, uint64_t seed) {
         });
 }
 
-// math.cpp (and op.hpp): from |x| = 2^22 on, where the bound |x| 2^-12 exceeds 1000, the reduction
+// fast_math.cpp (and op.hpp): from |x| = 2^22 on, where the bound |x| 2^-12 exceeds 1000, the reduction
 // gives up and the result is one of 0, +-1.
 void check_huge_trig(Op op, const Config& c, uint64_t seed) {
     Random rng(seed);
@@ -310,7 +310,7 @@ TEST_P(JitFast, Rsqrt) {
     for (int i = 0; i < random_lanes; ++i)
         lanes.add({i % 2 ? rng.log_uniform(-149, 127, true) : std::fabs(rng.any_finite())});
     check_program(elementwise_program(Op::Rsqrt), config(), lanes, ulps(2));
-    // math.cpp: < 1.1 ULP at width 16 (rsqrt14 and a Newton step), < 1.5 ULP at widths 4 and 8
+    // fast_math.cpp: < 1.1 ULP at width 16 (rsqrt14 and a Newton step), < 1.5 ULP at widths 4 and 8
     // (a float sqrt and divide, two roundings).
     check_program(elementwise_program(Op::Rsqrt), config(), lanes, ulps(config().width == 16 ? 1.1 : 1.5));
     // The Newton step's guard: +-0, inf, denormals, negatives.
@@ -337,7 +337,7 @@ TEST_P(JitFast, Normalize) {
         ir::Builder b(p);
         b.output(0, b.unary(Op::Normalize, b.input(0)));
         check_program(p, config(), lanes, ulps(4));
-        // math.cpp: n/2 ULP from the sum, the 1/sqrt's (1.5 ULP from a float sqrt and divide at widths
+        // fast_math.cpp: n/2 ULP from the sum, the 1/sqrt's (1.5 ULP from a float sqrt and divide at widths
         // 4 and 8, 1.09 from the Newton step with an exact residual at width 16) and 0.5 for the
         // product: n/2 + 2 ULP, n/2 + 1.6 at width 16.
         check_program(p, config(), lanes, ulps(n / 2.0 + (config().width == 16 ? 1.6 : 2)));
@@ -346,7 +346,7 @@ TEST_P(JitFast, Normalize) {
 
 // ---- Both lowerings of the fast tier ----
 
-// Width 16 uses getexp/getmant/scalef, widths 4 and 8 integer arithmetic on the bits; math.cpp says
+// Width 16 uses getexp/getmant/scalef, widths 4 and 8 integer arithmetic on the bits; fast_math.cpp says
 // they agree bit for bit (NaN payloads aside) on exp, exp2, log, log2 and pow.
 TEST(JitFastPaths, Avx512AgreesWithGeneric) {
     if (!jit::width_supported(16)) GTEST_SKIP() << "no AVX-512 on " << jit::host_cpu();

@@ -145,7 +145,7 @@ TEST_P(JitGeometry, Length) {
 }
 
 // normalize: <= 2.5 ULP per component accurate, <= 4 fast, also when |x|^2 under- or overflows;
-// the zero vector gives the zero vector. The accurate tier's figure (math.cpp, op.hpp) is
+// the zero vector gives the zero vector. The accurate tier's figure (geometry.cpp, op.hpp) is
 // tighter: one rounding of a double-precision x / |x| at every width (0.5 ULP plus the double's
 // error).
 TEST_P(JitGeometry, Normalize) {
