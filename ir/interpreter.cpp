@@ -73,6 +73,7 @@ double eval_scalar(Op op, double a, double b, double c) {
     case Op::Log2: return std::log2(a);
     case Op::Sin: return std::sin(a);
     case Op::Cos: return std::cos(a);
+    case Op::Tan: return std::tan(a);
     case Op::Pow: return std::pow(a, b);
     case Op::Lt: return a < b;
     case Op::Le: return a <= b;

@@ -208,15 +208,29 @@ Value* MathLowering::fast_pow(Value* x, Value* y) {
     return b_.CreateSelect(b_.CreateFCmpOEQ(y, splat(0.0f)), splat(1.0f), r);
 }
 
-// sin, cos: q = round(x 2/pi), r = x - q pi/2 in two FMA steps (|r| <= pi/4 + 2^-22 |x|; the step
-// leaves 1.7e-15 |q| of pi/2 out). Beyond |x| = 2^22 (where the shifter no longer rounds q) r is
+// sin, cos, tan: q = round(x 2/pi), r = x - q pi/2 in two FMA steps, t = x - q pio2_hi and
+// r = t - q (pi/2 - pio2_hi). The first step is exact (x and q pio2_hi are multiples of 2^-24
+// within 2 of each other, for |q| < 2^22), the second rounds once (2^-24 relative to r); the two
+// constants leave 2^-49 |q| of q pi/2 out. q itself comes from the rounded product x 2/pi, so
+// for large |x| it can be one off, and |r| reaches pi/4 + 2^-22 |x|: sin and cos take that into
+// their bound (|x| 2^-12). With `exact_quadrant` (tan, whose error a large r would magnify) a lane
+// whose |t| exceeds pi/4 moves to the next quadrant (t - pio2_hi is exact too) before the second
+// step, so |r| <= pi/4 + 2^-49 |q|. Beyond |x| = 2^22 (where the shifter no longer rounds q) r is
 // replaced by 0 x: no significant bits, and NaN for inf and NaN. `quadrant` holds q in its low
 // bits.
-void MathLowering::reduce_quadrant(Value* x, Value** r, Value** quadrant) {
+void MathLowering::reduce_quadrant(Value* x, bool exact_quadrant, Value** r, Value** quadrant) {
     Value* shifted = b_.CreateFAdd(b_.CreateFMul(x, splat(0x1.45f306p-1f)), splat(0x1.8p23f));
     Value* q = b_.CreateFSub(shifted, splat(0x1.8p23f));
     *quadrant = as_ints(shifted);  // q in the low bits
     Value* t = fma(q, splat(-0x1.921fb6p+0f), x);
+    if (exact_quadrant) {
+        Value* up = b_.CreateFCmpOGT(t, splat(0x1.921fb6p-1f));
+        Value* down = b_.CreateFCmpOLT(t, splat(-0x1.921fb6p-1f));
+        Value* j = b_.CreateSelect(up, splat(1.0f), b_.CreateSelect(down, splat(-1.0f), splat(0.0f)));
+        t = fma(j, splat(-0x1.921fb6p+0f), t);
+        q = b_.CreateFAdd(q, j);
+        *quadrant = b_.CreateAdd(*quadrant, b_.CreateSelect(up, ints(1), b_.CreateSelect(down, ints(0xffffffffu), ints(0))));
+    }
     t = fma(q, splat(0x1.777a5cp-25f), t);  // -(pi/2 - pio2_hi)
     Value* in_range = b_.CreateFCmpOLT(intrinsic(llvm::Intrinsic::fabs, x), splat(0x1p22f));
     *r = b_.CreateSelect(in_range, t, b_.CreateFMul(x, splat(0.0f)));
@@ -240,7 +254,7 @@ void MathLowering::sincos_polynomials(Value* r, Value** s, Value** c) {
 // itself +0, is +0), where IEEE and the interpreter keep the sign.
 Value* MathLowering::fast_sincos(Value* x, bool cosine) {
     Value *r, *quadrant, *s, *c;
-    reduce_quadrant(x, &r, &quadrant);
+    reduce_quadrant(x, false, &r, &quadrant);
     sincos_polynomials(r, &s, &c);
     // sin(x) = (s, c, -s, -c)[q mod 4], cos(x) = (c, -s, -c, s)[q mod 4].
     if (cosine) quadrant = b_.CreateAdd(quadrant, ints(1));
@@ -249,6 +263,21 @@ Value* MathLowering::fast_sincos(Value* x, bool cosine) {
     Value* sign = b_.CreateShl(b_.CreateAnd(quadrant, ints(2)), ints(30));
     Value* result = as_floats(b_.CreateXor(as_ints(v), sign));
     return cosine ? result : b_.CreateSelect(b_.CreateFCmpOEQ(x, splat(0.0f)), x, result);
+}
+
+// tan = s/c in even quadrants, -c/s in odd ones, from the same reduction (with the exact quadrant)
+// and polynomials: both have period pi. The polynomials' errors (s within 2^-23 relative, c within
+// 2^-24) and the division's rounding give a few ULP (measured: 3.47); the reduction's error in the
+// argument, e <= 2^-24 |r| + 2^-49 |q|, moves the result by e (1 + tan^2 x): the bound is max(4 ULP,
+// 2^-48 |x| (1 + tan^2 x)), which next to a pole (where tan ~ -1/r) is a relative error of
+// 2^-48 |x| / |r|. Past 2^22 (r = 0 x) the result is +-0 or +-inf. tan(+-0) returns x itself, as sin.
+Value* MathLowering::fast_tan(Value* x) {
+    Value *r, *quadrant, *s, *c;
+    reduce_quadrant(x, true, &r, &quadrant);
+    sincos_polynomials(r, &s, &c);
+    Value* odd = b_.CreateICmpNE(b_.CreateAnd(quadrant, ints(1)), ints(0));
+    Value* result = b_.CreateSelect(odd, b_.CreateFNeg(b_.CreateFDiv(c, s)), b_.CreateFDiv(s, c));
+    return b_.CreateSelect(b_.CreateFCmpOEQ(x, splat(0.0f)), x, result);
 }
 
 // 1/sqrt(x) at width 16: y0 = rsqrt14(x) = (1 + d)/sqrt(x) with |d| < 2^-14, one Newton step

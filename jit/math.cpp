@@ -165,6 +165,7 @@ Value* MathLowering::elementwise(Op op, Value* a, Value* b, Value* c) {
     case Op::Log2: return own_fast_ ? fast_log2(a) : sleef(Op::Log2, fast ? "u35" : "u10", a);
     case Op::Sin: return own_fast_ ? fast_sincos(a, false) : fast ? sleef(op, "u35", a) : sleef_trig(op, a);
     case Op::Cos: return own_fast_ ? fast_sincos(a, true) : fast ? sleef(op, "u35", a) : sleef_trig(op, a);
+    case Op::Tan: return own_fast_ ? fast_tan(a) : fast ? sleef(op, "u35", a) : sleef_trig(op, a);
     case Op::Pow:
         if (Value* r = integer_pow(a, b)) return r;
         return own_fast_ ? fast_pow(a, b) : sleef(Op::Pow, "u10", a, b);

@@ -76,9 +76,10 @@ private:
     llvm::Value* fast_log(llvm::Value* x);
     llvm::Value* fast_log2(llvm::Value* x);
     llvm::Value* fast_pow(llvm::Value* x, llvm::Value* y);
-    void reduce_quadrant(llvm::Value* x, llvm::Value** r, llvm::Value** quadrant);
+    void reduce_quadrant(llvm::Value* x, bool exact_quadrant, llvm::Value** r, llvm::Value** quadrant);
     void sincos_polynomials(llvm::Value* r, llvm::Value** s, llvm::Value** c);
     llvm::Value* fast_sincos(llvm::Value* x, bool cosine);
+    llvm::Value* fast_tan(llvm::Value* x);
     llvm::Value* fast_rsqrt(llvm::Value* x, bool exact_residual);
     void round_to_int(llvm::Value* t, llvm::Value** k, llvm::Value** k_bits);
     llvm::Value* scale_by_pow2(llvm::Value* p, llvm::Value* k, llvm::Value* k_bits);

@@ -46,9 +46,9 @@ constexpr OpInfo ops[] = {
     {"SM_OP_EQ", ir::Op::Eq, 2, Rule::Compare},          {"SM_OP_NE", ir::Op::Ne, 2, Rule::Compare},
     {"SM_OP_AND", ir::Op::And, 2, Rule::Logic},          {"SM_OP_OR", ir::Op::Or, 2, Rule::Logic},
     {"SM_OP_NOT", ir::Op::Not, 1, Rule::Not},            {"SM_OP_SELECT", ir::Op::Select, 3, Rule::Select},
-    {"SM_OP_PROJNORM", ir::Op::Construct, 1, Rule::Projnorm},
+    {"SM_OP_PROJNORM", ir::Op::Construct, 1, Rule::Projnorm}, {"SM_OP_TAN", ir::Op::Tan, 1, Rule::Unary},
 };
-static_assert(sizeof ops / sizeof ops[0] == SM_OP_PROJNORM - SM_OP_NEG + 1, "one entry per opcode");
+static_assert(sizeof ops / sizeof ops[0] == SM_OP_TAN - SM_OP_NEG + 1, "one entry per opcode");
 
 [[noreturn]] void type_error(const CShader& s, const std::string& call, const std::string& what) {
     throw Coded{SM_INVALID_TYPE, where(s, call) + ": " + what};
@@ -87,8 +87,8 @@ int common_width(const CShader& s, const std::string& call, const Value* v, int 
 detail::Handle widened(const Value& v, int width) { return detail::make_broadcast(materialize(v).node, width); }
 
 unsigned apply(CShader& s, unsigned opcode, int count, const unsigned* operands, const std::string& call_name) {
-    if (opcode < SM_OP_NEG || opcode > SM_OP_PROJNORM)
-        throw Coded{SM_INVALID_ENUM, where(s, call_name) + ": " + std::to_string(opcode) + " is not an opcode (SM_OP_NEG .. SM_OP_PROJNORM)"};
+    if (opcode < SM_OP_NEG || opcode > SM_OP_TAN)
+        throw Coded{SM_INVALID_ENUM, where(s, call_name) + ": " + std::to_string(opcode) + " is not an opcode (SM_OP_NEG .. SM_OP_TAN)"};
     const OpInfo& op = ops[opcode - SM_OP_NEG];
     const std::string call = call_name + "(" + op.name + ")";
     if (count != op.arity)

@@ -181,6 +181,10 @@ private:
             return emit(Op::Mul, t, {emit(Op::Cos, t, {a}), da()});
         case Op::Cos:
             return emit(Op::Neg, t, {emit(Op::Mul, t, {emit(Op::Sin, t, {a}), da()})});
+        case Op::Tan: {  // da / cos^2(a)
+            const ValueId c = emit(Op::Cos, t, {a});
+            return emit(Op::Div, t, {da(), emit(Op::Mul, t, {c, c})});
+        }
         case Op::Pow: {  // a constant or uniform exponent: b a^(b-1) da
             const ValueId lower = emit(Op::Pow, t, {a, emit(Op::Sub, t, {b, constant(t, 1.0f)})});
             return emit(Op::Mul, t, {emit(Op::Mul, t, {b, lower}), da()});

@@ -302,6 +302,34 @@ TEST_P(JitFast, Cos) {
     if (own_polynomials()) check_huge_trig(Op::Cos, config(), 79);
 }
 
+// ---- tan ----
+
+// fast_math.cpp: s/c or -c/s from sin's and cos's reduction and polynomials. The documented bound
+// (ops_math_test.cpp) is max(4 ULP, 2^-48 |x| (1 + tan^2 x)); measured here, the polynomials and
+// the division give at most 3.47 ULP and the reduction 2^-49 |x| (1 + tan^2 x).
+TEST_P(JitFast, Tan) {
+    check_exact(Op::Tan, config(), {{0.0f}, {-0.0f}, {inf_f}, {-inf_f}, {nan_f}});
+    if (!own_polynomials()) return;  // SLEEF's 3.5-ULP tan
+    Lanes lanes = trig_lanes(90);
+    Random rng(91);
+    for (int i = 0; i < random_lanes; ++i) {  // next to the poles (k + 1/2) pi below 2^22
+        float x = static_cast<float>((std::floor(std::ldexp(rng.uniform(0, 1), rng.integer(0, 21))) + 0.5) * std::numbers::pi);
+        for (int step = rng.integer(0, 3); step > 0; --step) x = std::nextafter(x, rng.chance(0.5) ? inf_f : 0.0f);
+        lanes.add({x});
+    }
+    check_program(elementwise_program(Op::Tan), config(), lanes, [](const float* a, int, double ref) {
+        const double x = std::fabs(a[0]);
+        if (!(x < 0x1p22)) return unchecked();
+        return Allowed{Allowed::Bounded, 3.6, 0x1p-49 * x * (1 + ref * ref)};
+    });
+    // Past 2^22 the reduction ends, as for sin and cos: +-0 or +-inf, no significant bits.
+    Lanes huge(1);
+    for (float x : {0x1p22f, -0x1p22f, 0x1.000002p22f, 16777216.0f, 1e30f, max_f, -max_f}) huge.add({x});
+    for (int i = 0; i < random_lanes; ++i) huge.add({rng.bits_in(0x1p22f, max_f, false)});
+    const std::vector<std::vector<float>> out = run_program(elementwise_program(Op::Tan), config(), huge);
+    for (float f : out[0]) ASSERT_TRUE(f == 0 || std::isinf(f)) << "tan of |x| >= 2^22: " << describe(f);
+}
+
 // ---- rsqrt, normalize (rsqrt14 and a Newton step at width 16) ----
 
 TEST_P(JitFast, Rsqrt) {

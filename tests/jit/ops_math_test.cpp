@@ -1,4 +1,4 @@
-// JIT transcendental ops (exp, exp2, log, log2, pow, sin, cos) against the interpreter, at every
+// JIT transcendental ops (exp, exp2, log, log2, pow, sin, cos, tan) against the interpreter, at every
 // width and tier, under docs/precision.md's bounds.
 #include <numbers>
 
@@ -184,6 +184,46 @@ void check_trig(Op op, const Config& c, bool fast, uint64_t seed) {
 
 TEST_P(JitMath, Sin) { check_trig(Op::Sin, config(), fast(), 36); }
 TEST_P(JitMath, Cos) { check_trig(Op::Cos, config(), fast(), 37); }
+
+// tan: <= 1 ULP for any |x| accurate; fast max(4 ULP, 2^-48 |x| (1 + tan^2 x) absolute) for
+// |x| < 2^22 (beyond, the fast reduction ends: ops_fast_test.cpp checks what it gives there).
+BoundFn tan_bound(bool fast) {
+    return [=](const float* a, int, double ref) {
+        if (!fast) return within_ulps(1);
+        if (!std::isfinite(a[0])) return exact();
+        const double x = std::fabs(a[0]);
+        if (x >= 0x1p22) return unchecked();
+        return Allowed{Allowed::Bounded, 4, 0x1p-48 * x * (1 + ref * ref)};
+    };
+}
+
+// sin's and cos's lanes (whole ranges, huge arguments, floats next to multiples of pi/2), and the
+// floats nearest the poles (k + 1/2) pi for k up to 2^21 and up to 3 floats either side, where
+// the result is largest (|tan| up to 2.3e7 next to pi/2) and the reduction must be exact to keep
+// it within 1 ULP.
+Lanes tan_lanes(uint64_t seed) {
+    Lanes lanes = trig_lanes(seed);
+    Random rng(seed + 1);
+    for (int i = 0; i < random_lanes; ++i) {
+        const double k = std::floor(std::ldexp(rng.uniform(0, 1), rng.integer(0, 21)));
+        float x = static_cast<float>((k + 0.5) * std::numbers::pi);
+        for (int step = rng.integer(0, 3); step > 0; --step) x = std::nextafter(x, rng.chance(0.5) ? inf_f : 0.0f);
+        lanes.add({rng.chance(0.5) ? x : -x});
+    }
+    return lanes;
+}
+
+TEST_P(JitMath, Tan) {
+    const Checked r = check_program(elementwise_program(Op::Tan), config(), tan_lanes(38), tan_bound(fast()));
+    // A float is never a pole: every finite argument's tangent is finite (the fast tier's below 2^22).
+    const Lanes lanes = tan_lanes(38);
+    for (size_t i = 0; i < lanes.size(); ++i) {
+        const float x = lanes.word(0)[i];
+        if (std::isfinite(x) && (!fast() || std::fabs(x) < 0x1p22f)) {
+            ASSERT_TRUE(std::isfinite(r.got[0][i])) << "tan(" << describe(x) << ") = " << describe(r.got[0][i]);
+        }
+    }
+}
 
 }  // namespace
 }  // namespace smash::test

@@ -103,9 +103,10 @@ TEST_P(JitStress, SignedZero) {
     expect_exact(Op::Abs, {{-0.0f}}, {0.0f});
     expect_exact(Op::Floor, {{-0.0f}, {-0.5f}}, {-0.0f, -1});
     expect_exact(Op::Sqrt, {{-0.0f}, {0.0f}, {inf_f}, {-1}}, {-0.0f, 0.0f, inf_f, nan_f});
-    // sin keeps the sign of zero in both tiers (the fast polynomial alone would give +0 for -0).
+    // sin and tan keep the sign of zero in both tiers (the fast polynomial alone would give +0 for -0).
     expect_exact(Op::Sin, {{-0.0f}, {0.0f}}, {-0.0f, 0.0f});
     expect_exact(Op::Cos, {{-0.0f}, {0.0f}}, {1.0f, 1.0f});
+    expect_exact(Op::Tan, {{-0.0f}, {0.0f}}, {-0.0f, 0.0f});
     // neg flips the sign of NaN too.
     const std::vector<float> neg = run_op(Op::Neg, {{nan_f}, {-nan_f}});
     EXPECT_EQ(bits(neg[0]), bits(nan_f) ^ 0x80000000u);

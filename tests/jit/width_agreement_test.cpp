@@ -142,7 +142,7 @@ Lanes pow_lanes(size_t count, uint64_t seed) {
 // ---- Elementwise ops. ----
 
 // The same lanes in a random order: each lane beside neighbours of any magnitude, so that a
-// library routine choosing its method for a whole vector at once (SLEEF's sin and cos reduce
+// library routine choosing its method for a whole vector at once (SLEEF's sin, cos and tan reduce
 // differently when one lane is large) shows as a difference between widths.
 Lanes shuffled(const Lanes& in, uint64_t seed) {
     std::vector<size_t> order(in.size());
@@ -157,15 +157,15 @@ TEST_F(WidthAgreement, UnaryOpsOverEvery1024thFloat) {
     const Lanes lanes = sweep_one(10, 41);
     const Lanes mixed = shuffled(lanes, 42);
     for (Op op : {Op::Neg, Op::Abs, Op::Floor, Op::Frac, Op::Sqrt, Op::Rsqrt, Op::Exp, Op::Exp2, Op::Log, Op::Log2,
-                  Op::Sin, Op::Cos}) {
+                  Op::Sin, Op::Cos, Op::Tan}) {
         expect_program_agrees(elementwise_program(op), lanes);
         expect_program_agrees(elementwise_program(op), mixed, std::string(ir::op_name(op)) + ", shuffled");
     }
 }
 
-// sin, cos, exp, exp2, log, log2 call SLEEF: its 4-, 8- and 16-lane builds must agree on every
+// sin, cos, tan, exp, exp2, log, log2 call SLEEF: its 4-, 8- and 16-lane builds must agree on every
 // argument, so every float is tried in parts of 2^28 (a denser sweep than the one above, over
-// the arguments whose results are neither constant nor special: |x| < 2^28 for sin and cos,
+// the arguments whose results are neither constant nor special: |x| < 2^28 for sin, cos and tan,
 // [-151, 129] for the exponentials, all positive floats for the logarithms).
 TEST_F(WidthAgreement, SleefFunctionsOverDenseRanges) {
     Random rng(47);
@@ -176,7 +176,8 @@ TEST_F(WidthAgreement, SleefFunctionsOverDenseRanges) {
     };
     constexpr size_t n = size_t(1) << 22;
     const Lanes trig = range(0.0f, 0x1p28f, n), exps = range(0.0f, 151.0f, n), logs = range(0.0f, max_f, n);
-    for (Op op : {Op::Sin, Op::Cos}) expect_program_agrees(elementwise_program(op), trig, std::string(ir::op_name(op)) + " |x| < 2^28");
+    for (Op op : {Op::Sin, Op::Cos, Op::Tan})
+        expect_program_agrees(elementwise_program(op), trig, std::string(ir::op_name(op)) + " |x| < 2^28");
     for (Op op : {Op::Exp, Op::Exp2}) expect_program_agrees(elementwise_program(op), exps, std::string(ir::op_name(op)) + " |x| < 151");
     Lanes positive(1);
     for (size_t i = 0; i < logs.size(); ++i) positive.add({std::fabs(logs.word(0)[i])});

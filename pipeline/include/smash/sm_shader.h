@@ -69,6 +69,7 @@ extern "C" {
 #define SM_OP_NOT 0x5223       /* [1] a condition */
 #define SM_OP_SELECT 0x5224    /* [3] select(c, a, b): a where c holds, else b (C++ cond()) */
 #define SM_OP_PROJNORM 0x5225  /* [1] (x/w, y/w, z/w, 1) of a Point4; (x, y, z, 1) of a Point3 */
+#define SM_OP_TAN 0x5226       /* [1] */
 
 /* Matrix attribute shapes (smCreateMatrixAttribute) and the forms a shader reads them in. */
 #define SM_AFFINE_3X4 0x5301     /* last row 0 0 0 1: keeps a 3-component value 3-component */

@@ -106,6 +106,12 @@ namespace smash::ir {
     X(Sin, 1, "sin", pure | elementwise | differentiable | transcendental, (0, 0, 0), sleef(sin, u10_u35))         \
     /* As sin; cos(+-0) = 1, cos(+-inf) = NaN. */                                                                   \
     X(Cos, 1, "cos", pure | elementwise | differentiable | transcendental, (0, 0, 0), sleef(cos, u10_u35))         \
+    /* sin(x)/cos(x), any |x|; tan(+-0) = +-0, tan(+-inf) = NaN; a float is never a pole, so the */                 \
+    /* result is finite for finite x. Accurate: <= 1 ULP, the same bits at every width. Fast: */                    \
+    /* <= max(4 ULP, 2^-48 |x| (1 + tan^2 x) absolute: the reduction's error in the argument */                     \
+    /* through tan's slope) for |x| < 2^22; beyond, like sin and cos, the reduction ends and the */                 \
+    /* result is +-0 or +-inf, with no significant bits. */                                                         \
+    X(Tan, 1, "tan", pure | elementwise | differentiable | transcendental, (0, 0, 0), sleef(tan, u10_u35))         \
     /* C99 powf special values: pow(x, 0) = 1 (even for NaN), pow(1, y) = 1, pow(0, y<0) = inf, */                  \
     /* negative base: signed for integer y, NaN otherwise. Accurate: <= 1 ULP. Fast: as */                          \
     /* exp2(y log2 x) with the fast log2 and exp2 (about 1.85 (1 + |y log2 x|) ULP). A constant */                  \
