@@ -109,11 +109,11 @@ std::vector<float> area_weighted_normals(const std::vector<float>& p, const std:
     return out;
 }
 
-std::vector<float> uv_tangents(const Mesh& mesh) {
+std::vector<float> uv_tangents(const Mesh& mesh, const std::vector<float>& uvs) {
     const size_t n = mesh.vertex_count();
     std::vector<glm::dvec3> du(n, glm::dvec3(0)), dv(n, glm::dvec3(0));
     auto p = [&](uint32_t v) { return glm::dvec3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]); };
-    auto uv = [&](uint32_t v) { return glm::dvec2(mesh.uvs[2 * v], mesh.uvs[2 * v + 1]); };
+    auto uv = [&](uint32_t v) { return glm::dvec2(uvs[2 * v], uvs[2 * v + 1]); };
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
         const glm::dvec3 e1 = p(b) - p(a), e2 = p(c) - p(a);

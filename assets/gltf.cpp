@@ -238,7 +238,35 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
                 mesh.indices.insert(mesh.indices.end(), {sequence[i + 1], sequence[i], sequence[i + 2]});
         }
     }
+    const Material* material = prim.material >= 0 ? &asset.materials[size_t(prim.material)] : nullptr;
     mesh.positions = floats(pos, where + ".attributes.POSITION", true);
+    // Morph targets (glTF 3.7.2.2) with the node's weights, else the mesh's: each target's
+    // displacements are checked whatever its weight, and added where the weight is not 0.
+    const std::vector<float> weights = morph_weights(inst, prim, where);
+    auto morph = [&](const char* attribute, std::vector<float>& values, int stride) {
+        for (size_t t = 0; t < prim.targets.size(); ++t) {
+            const auto a = prim.targets[t].find(attribute);
+            if (a == prim.targets[t].end()) continue;
+            const std::string twhere = where + ".targets[" + std::to_string(t) + "]." + attribute;
+            const Elements e = accessor(a->second, twhere, {TINYGLTF_TYPE_VEC3},
+                                        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT});
+            if (e.count != n)
+                fail(twhere + " has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n) +
+                     "; a target displaces every vertex");
+            if (e.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !e.normalized)
+                fail("accessors[" + std::to_string(e.index) + "] (" + twhere + ") holds integers that are not normalized; " +
+                     "a morph target's byte or short displacements must be normalized (glTF 3.7.2.2)");
+            if (weights[t] == 0 || values.empty()) continue;
+            const std::vector<float> d = floats(e, twhere, true);
+            for (size_t v = 0; v < n; ++v)
+                for (int k = 0; k < 3; ++k) values[size_t(stride) * v + size_t(k)] += weights[t] * d[3 * v + size_t(k)];
+            mesh.morphed = true;
+        }
+        for (float f : values)
+            if (!std::isfinite(f)) fail(where + ": the morph targets' weighted sum of " + attribute + " is not finite");
+    };
+    std::vector<float> no_values;
+    morph("POSITION", mesh.positions, 3);
     const auto nrm = prim.attributes.find("NORMAL");
     if (nrm != prim.attributes.end()) {
         const Elements e = accessor(nrm->second, where + ".attributes.NORMAL", {TINYGLTF_TYPE_VEC3},
@@ -246,23 +274,45 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
         if (e.count != n)
             fail(where + ".attributes.NORMAL has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n));
         mesh.normals = floats(e, where + ".attributes.NORMAL", true);
+        morph("NORMAL", mesh.normals, 3);
     } else {
+        morph("NORMAL", no_values, 3);  // checked, not applied: the normals come from the morphed positions
         mesh.normals = detail::area_weighted_normals(mesh.positions, mesh.indices);
         mesh.normals_computed = true;
     }
-    const auto uv = prim.attributes.find("TEXCOORD_0");
-    if (uv != prim.attributes.end()) {
-        const Elements e = accessor(uv->second, where + ".attributes.TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
+    // Texture coordinates: set 0 whenever the file has it (or a map needs it), set 1 where a map reads it.
+    for (int set = 0; set < 2; ++set) {
+        const std::string name = "TEXCOORD_" + std::to_string(set);
+        const bool needed = material && material->uses_texcoord_set(set);
+        const auto uv = prim.attributes.find(name);
+        if (uv != prim.attributes.end() && (set == 0 || needed)) {
+            const Elements e = accessor(uv->second, where + ".attributes." + name, {TINYGLTF_TYPE_VEC2},
+                                        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                         TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+            if (e.count != n)
+                fail(where + ".attributes." + name + " has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n));
+            (set == 0 ? mesh.uvs : mesh.uvs1) = floats(e, where + ".attributes." + name, true);
+        } else if (needed) {
+            fail(where + " has no " + name + ", but its material " + material->name + " reads a texture with " +
+                 (set == 0 ? std::string("it") : "texCoord 1") + "; add texture coordinates or remove the texture");
+        }
+    }
+    // COLOR_0 (glTF 3.7.2.1): float, or normalized unsigned byte or short; RGB gets alpha 1.
+    if (const auto col = prim.attributes.find("COLOR_0"); col != prim.attributes.end()) {
+        const std::string cwhere = where + ".attributes.COLOR_0";
+        const Elements e = accessor(col->second, cwhere, {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
                                     {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                                      TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
-        if (e.count != n)
-            fail(where + ".attributes.TEXCOORD_0 has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n));
-        mesh.uvs = floats(e, where + ".attributes.TEXCOORD_0", true);
-    } else if (prim.material >= 0 && asset.materials[size_t(prim.material)].uses_texcoords()) {
-        fail(where + " has no TEXCOORD_0, but its material " + asset.materials[size_t(prim.material)].name +
-             " reads a texture; add texture coordinates or remove the texture");
+        if (e.count != n) fail(cwhere + " has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n));
+        if (e.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !e.normalized)
+            fail("accessors[" + std::to_string(e.index) + "] (" + cwhere + ") holds unsigned integers that are not " +
+                 "normalized; a vertex colour's bytes or shorts must be normalized (0 to 1), glTF 3.7.2.1");
+        const std::vector<float> c = floats(e, cwhere, true);
+        mesh.colors.resize(4 * n);
+        for (size_t v = 0; v < n; ++v)
+            for (int k = 0; k < 4; ++k) mesh.colors[4 * v + size_t(k)] = k < e.components ? c[v * size_t(e.components) + size_t(k)] : 1.0f;
     }
-    if (prim.material >= 0 && asset.materials[size_t(prim.material)].normal_texture >= 0) {
+    if (material && material->normal_texture >= 0) {
         const auto tan = prim.attributes.find("TANGENT");
         if (tan != prim.attributes.end()) {
             const Elements e = accessor(tan->second, where + ".attributes.TANGENT", {TINYGLTF_TYPE_VEC4},
@@ -271,12 +321,24 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
                 fail(where + ".attributes.TANGENT has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n));
             mesh.tangents = floats(e, where + ".attributes.TANGENT", true);
             for (size_t v = 0; v < n; ++v) mesh.tangents[4 * v + 3] = mesh.tangents[4 * v + 3] < 0 ? -1.0f : 1.0f;
+            morph("TANGENT", mesh.tangents, 4);
         } else {
-            mesh.tangents = detail::uv_tangents(mesh);
+            morph("TANGENT", no_values, 4);
+            mesh.tangents = detail::uv_tangents(mesh, material->normal_uv == 1 ? mesh.uvs1 : mesh.uvs);
             mesh.tangents_computed = true;
         }
+    } else {
+        morph("TANGENT", no_values, 4);
     }
-    detail::to_world(mesh, inst.world);
+    if (mesh.morphed) {  // morphed normals and tangents are unit again before they are transformed
+        for (size_t v = 0; v < n; ++v) {
+            float* nv = &mesh.normals[3 * v];
+            const double l = std::sqrt(double(nv[0]) * nv[0] + double(nv[1]) * nv[1] + double(nv[2]) * nv[2]);
+            for (int k = 0; k < 3; ++k) nv[k] = l > 0 ? float(nv[k] / l) : (k == 2 ? 1.0f : 0.0f);
+        }
+    }
+    if (m_.nodes[size_t(inst.node)].skin >= 0) skin(inst, prim, where, mesh);
+    else detail::to_world(mesh, inst.world);
     asset.meshes.push_back(std::move(mesh));
 }
 

@@ -11,7 +11,10 @@ int Reader::texture(Asset& asset, const tinygltf::TextureInfo& info, bool srgb, 
     if (size_t(info.index) >= m_.textures.size())
         fail(where + ".index: " + std::to_string(info.index) + " is not below the " + std::to_string(m_.textures.size()) +
              " textures");
-    if (info.texCoord != 0) asset.notes.push_back(where + " uses TEXCOORD_" + std::to_string(info.texCoord) + "; read with TEXCOORD_0");
+    // The set is checked here; read_materials keeps it in the material's *_uv.
+    if (info.texCoord != 0 && info.texCoord != 1)
+        fail(where + ".texCoord: " + std::to_string(info.texCoord) +
+             " names TEXCOORD_" + std::to_string(info.texCoord) + "; smash reads TEXCOORD_0 and TEXCOORD_1 (texCoord 0 or 1)");
     const auto key = std::make_pair(info.index, srgb);
     if (const auto it = textures_.find(key); it != textures_.end()) return it->second;
     const tinygltf::Texture& t = m_.textures[size_t(info.index)];
@@ -78,16 +81,27 @@ void Reader::read_materials(Asset& asset) const {
         for (float v : values)
             if (!std::isfinite(v)) fail(where + ": a factor is " + number(v) + "; factors must be finite");
         mat.base_color_texture = texture(asset, pbr.baseColorTexture, true, where + ".pbrMetallicRoughness.baseColorTexture");
+        mat.base_color_uv = pbr.baseColorTexture.texCoord;
         mat.metallic_roughness_texture =
             texture(asset, pbr.metallicRoughnessTexture, false, where + ".pbrMetallicRoughness.metallicRoughnessTexture");
+        mat.metallic_roughness_uv = pbr.metallicRoughnessTexture.texCoord;
         tinygltf::TextureInfo normal, occlusion;
         normal.index = g.normalTexture.index, normal.texCoord = g.normalTexture.texCoord;
         occlusion.index = g.occlusionTexture.index, occlusion.texCoord = g.occlusionTexture.texCoord;
         mat.normal_texture = texture(asset, normal, false, where + ".normalTexture");
+        mat.normal_uv = normal.texCoord;
         mat.normal_scale = float(g.normalTexture.scale);
         mat.occlusion_texture = texture(asset, occlusion, false, where + ".occlusionTexture");
+        mat.occlusion_uv = occlusion.texCoord;
         mat.occlusion_strength = float(g.occlusionTexture.strength);
         mat.emissive_texture = texture(asset, g.emissiveTexture, true, where + ".emissiveTexture");
+        mat.emissive_uv = g.emissiveTexture.texCoord;
+        // A map's set only matters where the map is there.
+        if (mat.base_color_texture < 0) mat.base_color_uv = 0;
+        if (mat.metallic_roughness_texture < 0) mat.metallic_roughness_uv = 0;
+        if (mat.normal_texture < 0) mat.normal_uv = 0;
+        if (mat.occlusion_texture < 0) mat.occlusion_uv = 0;
+        if (mat.emissive_texture < 0) mat.emissive_uv = 0;
         if (g.alphaMode == "MASK") mat.alpha_mode = Material::Alpha::Mask;
         else if (g.alphaMode == "BLEND") mat.alpha_mode = Material::Alpha::Blend;
         else if (!g.alphaMode.empty() && g.alphaMode != "OPAQUE")

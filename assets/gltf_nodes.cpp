@@ -64,6 +64,8 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
             if (!child[n]) roots.push_back(int(n));
     }
     std::vector<int> parent(m_.nodes.size(), -2);  // -2 unvisited, -1 a root
+    node_world_.assign(m_.nodes.size(), glm::dmat4(1.0));
+    node_drawn_.assign(m_.nodes.size(), 0);
     struct Item {
         int node, parent;
         glm::dmat4 parent_world;
@@ -99,12 +101,12 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
         parent[size_t(it.node)] = it.parent;
         const tinygltf::Node& node = m_.nodes[size_t(it.node)];
         const glm::dmat4 world = it.parent_world * local_matrix(it.node);
+        node_world_[size_t(it.node)] = world, node_drawn_[size_t(it.node)] = 1;
         if (node.mesh >= 0) {
             if (size_t(node.mesh) >= m_.meshes.size())
                 fail(name + ".mesh: " + std::to_string(node.mesh) + " is not below the " + std::to_string(m_.meshes.size()) + " meshes");
             instances.push_back({it.node, node.mesh, world});
         }
-        if (node.skin >= 0) asset.notes.push_back(name + ": skin ignored (drawn in its bind pose)");
         if (node.camera >= 0) {
             if (size_t(node.camera) >= m_.cameras.size())
                 fail(name + ".camera: " + std::to_string(node.camera) + " is not below the " +

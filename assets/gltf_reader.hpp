@@ -1,5 +1,6 @@
 // The glTF reader's internals shared by gltf.cpp (accessors, primitives, the entry point),
-// gltf_nodes.cpp (the node graph, cameras, lights) and gltf_materials.cpp (materials, textures).
+// gltf_nodes.cpp (the node graph, cameras, lights), gltf_materials.cpp (materials, textures) and
+// gltf_skins.cpp (morph target weights, skinning).
 #pragma once
 
 #include <map>
@@ -46,11 +47,15 @@ private:
     void read_materials(Asset& asset) const;
     int texture(Asset& asset, const tinygltf::TextureInfo& info, bool srgb, const std::string& where) const;
     void read_primitive(const Instance& inst, int p, Asset& asset) const;
+    std::vector<float> morph_weights(const Instance& inst, const tinygltf::Primitive& prim, const std::string& where) const;
+    void skin(const Instance& inst, const tinygltf::Primitive& prim, const std::string& where, Mesh& mesh) const;
     size_t primitive_triangles(int mesh, int p, size_t& vertices) const;
 
     std::string file_;
     const tinygltf::Model& m_;
     const LoadOptions& options_;
+    mutable std::vector<glm::dmat4> node_world_;  // each node's world transform, where walk_nodes reached it
+    mutable std::vector<char> node_drawn_;
     mutable std::map<std::pair<int, bool>, int> textures_;  // (glTF texture, sRGB) -> Asset::textures
 };
 

@@ -26,10 +26,11 @@ void decode_image(const std::string& file, const std::string& element, const uin
 // round each vertex, normalised); a vertex no triangle with area touches gets +z.
 std::vector<float> area_weighted_normals(const std::vector<float>& positions, const std::vector<uint32_t>& indices);
 
-// Per-vertex tangents (4 floats each, see Mesh::tangents) from the uvs' gradients over the
+// Per-vertex tangents (4 floats each, see Mesh::tangents) from the gradients of `uvs` (2 per
+// vertex: the normal map's texture coordinate set) over the
 // triangles round each vertex (Lengyel 2001), made orthogonal to the normal; where the uvs give
 // no gradient, any unit vector orthogonal to the normal.
-std::vector<float> uv_tangents(const Mesh& mesh);
+std::vector<float> uv_tangents(const Mesh& mesh, const std::vector<float>& uvs);
 
 // Moves positions, normals and tangents to world space by `world` (normals by its inverse
 // transpose, tangents by it, renormalised) and, where `world` mirrors (negative determinant), reverses each triangle's

@@ -70,7 +70,7 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
     for (size_t v = 0; v < attrib.texcoords.size(); ++v)
         if (!std::isfinite(attrib.texcoords[v])) fail(path, "vt " + std::to_string(v / 2 + 1) + " is not finite");
 
-    // Materials: MTL Phong; map_Kd decoded from beside the .mtl (the .obj's folder).
+    // Materials: MTL Phong; its maps decoded from beside the .mtl (the .obj's folder).
     for (size_t i = 0; i < materials.size(); ++i) {
         const tinyobj::material_t& t = materials[i];
         Material m;
@@ -81,18 +81,54 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
         m.ns = float(t.shininess);
         for (float v : {m.kd.x, m.kd.y, m.kd.z, m.ks.x, m.ks.y, m.ks.z, m.ns})
             if (!std::isfinite(v)) fail(path, m.name + ": Kd, Ks and Ns must be finite");
-        if (!t.diffuse_texname.empty()) {
-            const std::string element = m.name + " map_Kd '" + t.diffuse_texname + "'";
-            const std::vector<uint8_t> bytes =
-                read_file(path, element, fs::path(config.mtl_search_path) / t.diffuse_texname);
-            Texture tex;
-            tex.name = "map_Kd '" + t.diffuse_texname + "'";
-            tex.srgb = true;
+        // A map read from beside the .mtl (the .obj's folder); `keyword` names it in messages.
+        auto map = [&](const std::string& texname, const char* keyword, bool srgb, Texture& tex) {
+            const std::string element = m.name + " " + keyword + " '" + texname + "'";
+            const std::vector<uint8_t> bytes = read_file(path, element, fs::path(config.mtl_search_path) / texname);
+            tex.name = std::string(keyword) + " '" + texname + "'";
+            tex.srgb = srgb;
             detail::decode_image(path, element, bytes.data(), bytes.size(), options.max_texture_pixels, tex);
-            // OBJ's vt has v = 0 at the bottom; the texture rows start at the top (see asset.hpp).
+        };
+        // OBJ's vt has v = 0 at the bottom; the texture rows start at the top (see asset.hpp).
+        if (!t.diffuse_texname.empty()) {
+            Texture tex;
+            map(t.diffuse_texname, "map_Kd", true, tex);
             asset.textures.push_back(std::move(tex));
             m.kd_texture = int(asset.textures.size()) - 1;
         }
+        if (!t.specular_texname.empty()) {  // a colour map, like map_Kd
+            Texture tex;
+            map(t.specular_texname, "map_Ks", true, tex);
+            asset.textures.push_back(std::move(tex));
+            m.ks_texture = int(asset.textures.size()) - 1;
+        }
+        // Normal maps: `norm` is one by definition (the PBR extension of MTL); `map_Bump` / `bump`
+        // is, in the MTL specification, a height map, but the exporters that write it today
+        // (Blender's among them, with -bm its strength) put a tangent-space normal map there, and
+        // importers read it back as one. So a map_Bump is taken as a normal map (its -bm the
+        // scale of x and y) unless its image is grey (R = G = B everywhere): a height map, which
+        // smash does not read (noted, left out).
+        const bool from_norm = !t.normal_texname.empty();
+        const std::string& normal_name = from_norm ? t.normal_texname : t.bump_texname;
+        if (!normal_name.empty()) {
+            Texture tex;
+            map(normal_name, from_norm ? "norm" : "map_Bump", false, tex);
+            bool grey = true;
+            for (size_t i = 0; grey && i + 3 < tex.rgba8.size(); i += 4)
+                grey = tex.rgba8[i] == tex.rgba8[i + 1] && tex.rgba8[i] == tex.rgba8[i + 2];
+            const float scale = float(from_norm ? t.normal_texopt.bump_multiplier : t.bump_texopt.bump_multiplier);
+            if (!std::isfinite(scale))
+                fail(path, m.name + " " + (from_norm ? "norm" : "map_Bump") + ": -bm " + number(scale) + " is not finite");
+            if (!from_norm && grey) {
+                asset.notes.push_back(m.name + ": map_Bump '" + normal_name +
+                                      "' is grey, a height map (smash reads normal maps only): left out");
+            } else {
+                asset.textures.push_back(std::move(tex));
+                m.normal_texture = int(asset.textures.size()) - 1;
+                m.normal_scale = scale;
+            }
+        }
+        if (!t.alpha_texname.empty()) asset.notes.push_back(m.name + ": map_d '" + t.alpha_texname + "' left out (MTL materials draw opaque)");
         asset.materials.push_back(m);
     }
 
@@ -160,7 +196,7 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
                         mesh.uvs.insert(mesh.uvs.end(), {0, 0});
                         if (mat >= 0 && asset.materials[size_t(mat)].uses_texcoords())
                             fail(path, where + " has no texture coordinate, but " + asset.materials[size_t(mat)].name +
-                                           " has a map_Kd; give every face vt indices or remove the map");
+                                           " has a map (map_Kd, map_Ks, norm or map_Bump); give every face vt indices or remove the map");
                     }
                 }
                 face[c] = it->second;
@@ -178,6 +214,11 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
                     if (mesh.normals[3 * v] == 0 && mesh.normals[3 * v + 1] == 0 && mesh.normals[3 * v + 2] == 0)
                         for (int c = 0; c < 3; ++c) mesh.normals[3 * v + c] = computed[3 * v + c];
                 mesh.normals_computed = true;
+            }
+            if (mat >= 0 && asset.materials[size_t(mat)].normal_texture >= 0) {  // tangents from the uvs (OBJ has none)
+                detail::to_world(mesh, glm::dmat4(1.0));  // the tangents want unit normals
+                mesh.tangents = detail::uv_tangents(mesh, mesh.uvs);
+                mesh.tangents_computed = true;
             }
             detail::to_world(mesh, glm::dmat4(1.0));  // normalises the file's normals
             asset.meshes.push_back(std::move(mesh));

@@ -64,6 +64,9 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
     }
     const size_t n_passes = asset.materials.size() + 1;
     passes.resize(n_passes);
+    // A pass reads colours where any of its meshes has them (the others get white).
+    for (const assets::Mesh& m : asset.meshes)
+        if (!m.colors.empty()) passes[m.material >= 0 ? size_t(m.material) : n_passes - 1].colored = true;
     if (shader == "marble" || shader == "wood") {
         // The solid texture reads the model-space position unscaled (its features are about one
         // model unit across): the model goes into the example's model space, its size there
@@ -94,12 +97,16 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
         Pass& pass = passes[p];
         const assets::Material mat = p < asset.materials.size() ? asset.materials[p] : assets::Material{};
         const bool mtl = mat.model == assets::Material::Model::Phong;
-        pass.shading = shader == "pbr" ? Shading::Pbr : shader == "phong" || (shader.empty() && mtl) ? Shading::Phong : Shading::Pbr;
+        pass.shading = shader == "pbr"                                                   ? Shading::Pbr
+                       : shader == "phong" || (shader.empty() && mtl && mat.normal_texture < 0) ? Shading::Phong
+                                                                                                : Shading::Pbr;
         if (pass.shading == Shading::Pbr) {
             auto m = std::make_unique<PbrMaterial>();
             if (mtl) {  // MTL through PBR: a dielectric of roughness sqrt(2 / (Ns + 2)) (Blinn-Phong's equivalent)
                 m->base_color = mat.kd, m->metallic = 0.0f, m->roughness = std::sqrt(2.0f / (mat.ns + 2.0f));
                 m->base_color_map = pbr_texture(mat.kd_texture);
+                m->normal_map = pbr_texture(mat.normal_texture);
+                m->normal_scale = mat.normal_scale;
             } else {
                 m->base_color = glm::vec3(mat.base_color), m->metallic = mat.metallic, m->roughness = mat.roughness;
                 m->base_color_map = pbr_texture(mat.base_color_texture);
@@ -108,6 +115,8 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
                 m->emissive_map = pbr_texture(mat.emissive_texture);
                 m->normal_map = pbr_texture(mat.normal_texture);
                 m->normal_scale = mat.normal_scale;
+                m->base_color_uv = mat.base_color_uv, m->metallic_roughness_uv = mat.metallic_roughness_uv;
+                m->occlusion_uv = mat.occlusion_uv, m->emissive_uv = mat.emissive_uv, m->normal_uv = mat.normal_uv;
                 m->alpha = mat.base_color.a, m->alpha_cutoff = mat.alpha_cutoff;
                 pass.alpha = mat.alpha_mode;
                 m->alpha_mode = mat.alpha_mode == assets::Material::Alpha::Mask    ? PbrMaterial::Alpha::Mask
@@ -117,9 +126,11 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
             m->emissive = mat.emissive, m->occlusion_strength = mat.occlusion_strength;
             // The factors stay attributes (not constants folded into the kernel): materials that
             // differ only in their factors then share one compiled kernel.
+            m->vertex_color = pass.colored;
             pass.textured = m->textured();
             pass.tangents = m->normal_map != nullptr;
-            pass.vertex_shader = pbr_vertex_shader(pbr_attrs, pass.textured, pass.tangents);
+            pass.uv1 = m->uses_uv1();
+            pass.vertex_shader = pbr_vertex_shader(pbr_attrs, pass.textured, pass.tangents, pass.uv1, pass.colored);
             pass.fragment_shader = pbr_fragment_shader(*m, lights);
             pass.pbr = std::move(m);
         } else {
@@ -138,10 +149,19 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
             } else {
                 pass.kd_rgb8 = {to_byte(kd.r), to_byte(kd.g), to_byte(kd.b)};
             }
-            pass.ks_rgb8 = {to_byte(ks.r), to_byte(ks.g), to_byte(ks.b)};
+            if (!gltf && mat.ks_texture >= 0) {  // map_Ks x Ks
+                const assets::Texture& t = asset.textures[size_t(mat.ks_texture)];
+                pass.ks_width = t.width, pass.ks_height = t.height;
+                pass.ks_rgb8.resize(size_t(3) * t.width * t.height);
+                for (size_t i = 0; i < size_t(t.width) * t.height; ++i)
+                    for (int c = 0; c < 3; ++c) pass.ks_rgb8[3 * i + c] = to_byte(t.rgba8[4 * i + c] / 255.0 * ks[c]);
+            } else {
+                pass.ks_rgb8 = {to_byte(ks.r), to_byte(ks.g), to_byte(ks.b)};
+            }
+            pass.colored = false;  // the paper's Phong takes no vertex colour
             auto m = std::make_unique<PhongMaterial>();
             m->phong_kd.load(pass.kd_rgb8.data(), pass.kd_width, pass.kd_height);
-            m->phong_ks.load(pass.ks_rgb8.data(), 1, 1);
+            m->phong_ks.load(pass.ks_rgb8.data(), pass.ks_width, pass.ks_height);
             m->phong_exp = pass.exponent;
             m->phong_exp.constant(true);
             pass.textured = true;  // phong0 always reads uv
@@ -152,12 +172,15 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
         pass.vertex_shader.set_tier(tier);
         pass.fragment_shader.set_tier(tier);
     }
-    zero_uvs_.resize(asset.meshes.size());
+    zero_uvs_.resize(2 * asset.meshes.size());
+    white_.resize(asset.meshes.size());
     for (size_t i = 0; i < asset.meshes.size(); ++i) {
         const assets::Mesh& m = asset.meshes[i];
         const int p = m.material >= 0 ? m.material : int(n_passes) - 1;
         mesh_pass.push_back(p);
-        if (passes[size_t(p)].textured && m.uvs.empty()) zero_uvs_[i].assign(2 * m.vertex_count(), 0.0f);
+        if (passes[size_t(p)].textured && m.uvs.empty()) zero_uvs_[2 * i].assign(2 * m.vertex_count(), 0.0f);
+        if (passes[size_t(p)].uv1 && m.uvs1.empty()) zero_uvs_[2 * i + 1].assign(2 * m.vertex_count(), 0.0f);
+        if (passes[size_t(p)].colored && m.colors.empty()) white_[i].assign(4 * m.vertex_count(), 1.0f);
     }
     prepare(View{.camera = default_camera()});
 }
@@ -268,11 +291,13 @@ void AssetScene::frame(pipeline::Context& ctx) {
         ctx.bind(pass.fragment_shader);
         const size_t n = m.vertex_count();
         int k = 0;
-        if (pass.textured) ctx.param_pointer(k++, 2, 2 * sizeof(float), m.uvs.empty() ? zero_uvs_[i].data() : m.uvs.data(), n);
+        if (pass.textured) ctx.param_pointer(k++, 2, 2 * sizeof(float), m.uvs.empty() ? zero_uvs_[2 * i].data() : m.uvs.data(), n);
+        if (pass.uv1) ctx.param_pointer(k++, 2, 2 * sizeof(float), m.uvs1.empty() ? zero_uvs_[2 * i + 1].data() : m.uvs1.data(), n);
         if (pass.tangents) {  // tangent xyz, then its handedness w
             ctx.param_pointer(k++, 3, 4 * sizeof(float), m.tangents.data(), n);
             ctx.param_pointer(k++, 1, 4 * sizeof(float), m.tangents.data() + 3, n);
         }
+        if (pass.colored) ctx.param_pointer(k++, 4, 4 * sizeof(float), m.colors.empty() ? white_[i].data() : m.colors.data(), n);
         ctx.param_pointer(k++, 3, 3 * sizeof(float), m.normals.data(), n);
         ctx.param_pointer(k++, 3, 3 * sizeof(float), m.positions.data(), n);
         ctx.draw_elements(pipeline::Primitive::Triangles, int(m.indices.size()), m.indices.data());

@@ -6,6 +6,11 @@
 // scaled into their model space). The model turns by t radians about the vertical axis through
 // its bounding sphere's centre.
 //
+// Vertex colours (COLOR_0) and texture coordinate set 1 are read by the PBR shaders only; an MTL
+// material with a normal map (`norm`, or `map_Bump` taken as one) is drawn by the PBR shaders
+// (a dielectric of roughness sqrt(2 / (Ns + 2))), since the paper's Phong shaders have no
+// tangent space.
+//
 // glTF alpha modes (PBR shading only; --shader phong|marble|wood draw every mesh opaque): MASK
 // meshes are drawn with the compositor's alpha test (their shader's alpha is 0 below the cutoff);
 // BLEND meshes after every other mesh, back to front by the distance from the eye to the centre of
@@ -37,10 +42,12 @@ public:
         std::unique_ptr<PbrMaterial> pbr;
         std::unique_ptr<PhongMaterial> phong;
         std::vector<uint8_t> kd_rgb8, ks_rgb8;  // Phong: the maps loaded (RGB8)
-        int kd_width = 1, kd_height = 1;
+        int kd_width = 1, kd_height = 1, ks_width = 1, ks_height = 1;
         float exponent = 1;
         bool textured = false;
         bool tangents = false;  // a normal map: the vertex stage takes Mesh::tangents
+        bool uv1 = false;       // a map reads texture coordinate set 1: the vertex stage takes Mesh::uvs1
+        bool colored = false;   // a mesh of the material has COLOR_0: the vertex stage takes Mesh::colors
         assets::Material::Alpha alpha = assets::Material::Alpha::Opaque;  // how the pass is composited
         SmShader vertex_shader, fragment_shader;
     };
@@ -94,6 +101,7 @@ public:
 
 private:
     std::vector<std::vector<float>> zero_uvs_;  // for meshes without uvs that a pass needs them for
+    std::vector<std::vector<float>> white_;     // for meshes without colours in a pass that reads them
     std::vector<std::shared_ptr<SmTexture2D<4>>> pbr_textures_;
     std::shared_ptr<SmTexture2D<4>> pbr_texture(int index);
 };

@@ -15,7 +15,12 @@
 // (a^2 >= 6.25e-6), so that a mirror-like material's D and V stay finite. The shaded normal is
 // turned towards the viewer (every face is treated as double-sided; nothing is culled).
 //
-// Alpha (glTF 3.9.4): a = baseColorFactor.a x baseColorTexture.a. An opaque material outputs RGB
+// Vertex colours (COLOR_0, glTF 3.9.2) multiply the base colour and its alpha; each map reads
+// texture coordinate set 0 or 1 (its textureInfo's texCoord). Both are captured: the kernel of a
+// material depends on which maps it has, which set each reads and whether its meshes have
+// colours, never on its factors.
+//
+// Alpha (glTF 3.9.4): a = baseColorFactor.a x baseColorTexture.a x COLOR_0.a. An opaque material outputs RGB
 // (alpha 1); a MASK material RGBA with alpha 1 where a >= alphaCutoff and 0 below it, for the
 // compositor's alpha test (Context::alpha_test, ref 0.5) to discard; a BLEND material RGBA
 // premultiplied, (RGB a, a), for "over" (blend_func(One, OneMinusSrcAlpha)).
@@ -84,30 +89,49 @@ struct PbrMaterial {
     Alpha alpha_mode = Alpha::Opaque;
     SmAttributeParam1f alpha{"pbr_alpha"}, alpha_cutoff{"pbr_alpha_cutoff"};
 
+    // The texture coordinate set (0 or 1) each map reads, and whether COLOR_0 is an input: captured.
+    int base_color_uv = 0, metallic_roughness_uv = 0, occlusion_uv = 0, emissive_uv = 0, normal_uv = 0;
+    bool vertex_color = false;
+
     bool textured() const { return base_color_map || metallic_roughness_map || occlusion_map || emissive_map || normal_map; }
+    // Whether some map reads set 1 (the stages then pass a second uv).
+    bool uses_uv1() const {
+        return (base_color_map && base_color_uv == 1) || (metallic_roughness_map && metallic_roughness_uv == 1) ||
+               (occlusion_map && occlusion_uv == 1) || (emissive_map && emissive_uv == 1) || (normal_map && normal_uv == 1);
+    }
 };
 
 inline constexpr double pbr_min_roughness = 0.05;
 
-// Vertex stage: inputs (uv if textured), (tangent and handedness if normal-mapped), normal,
-// position (world = model space here); outputs (uv), (the VCS tangent, the handedness), the VCS
-// normal, the VCS position, and the clip-space position.
-inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured, bool tangents = false) {
+// Vertex stage: inputs (uv if textured), (the second uv if uv1), (tangent and handedness if
+// normal-mapped), (RGBA colour if colored), normal, position (world = model space here);
+// outputs (uv), (uv1), (the VCS tangent, the handedness), (the colour), the VCS normal, the VCS
+// position, and the clip-space position.
+inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured, bool tangents = false, bool uv1 = false,
+                                  bool colored = false) {
     const auto& modelview = a.modelview;
     const auto& perspective = a.perspective;
-    SmShader s = SmBeginShader(0, tangents ? "pbr0_tangent" : textured ? "pbr0_uv" : "pbr0"); {
-        std::unique_ptr<SmInputTexCoord2f> ui;
+    const std::string name = std::string(tangents ? "pbr0_tangent" : textured ? "pbr0_uv" : "pbr0") + (uv1 ? "_uv1" : "") +
+                             (colored ? "_color" : "");
+    SmShader s = SmBeginShader(0, name.c_str()); {
+        std::unique_ptr<SmInputTexCoord2f> ui, ui1;
         if (textured) ui = std::make_unique<SmInputTexCoord2f>();
+        if (uv1) ui1 = std::make_unique<SmInputTexCoord2f>();
         std::unique_ptr<SmInputVector3f> tm;
         std::unique_ptr<SmInputParam1f> tw;
         if (tangents) tm = std::make_unique<SmInputVector3f>(), tw = std::make_unique<SmInputParam1f>();
+        std::unique_ptr<SmInputColor4f> ci;
+        if (colored) ci = std::make_unique<SmInputColor4f>();
         SmInputNormal3f nm;
         SmInputPoint3f pm;
-        std::unique_ptr<SmOutputTexCoord2f> uo;
+        std::unique_ptr<SmOutputTexCoord2f> uo, uo1;
         if (textured) uo = std::make_unique<SmOutputTexCoord2f>();
+        if (uv1) uo1 = std::make_unique<SmOutputTexCoord2f>();
         std::unique_ptr<SmOutputVector3f> tv;
         std::unique_ptr<SmOutputParam1f> two;
         if (tangents) tv = std::make_unique<SmOutputVector3f>(), two = std::make_unique<SmOutputParam1f>();
+        std::unique_ptr<SmOutputColor4f> co;
+        if (colored) co = std::make_unique<SmOutputColor4f>();
         SmOutputNormal3f nv;
         SmOutputPoint3f pvo;
         SmOutputPoint4f pd;
@@ -116,10 +140,12 @@ inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured, bool ta
         nv = normalize(nm * inverse(modelview));
         pvo = pv;
         if (textured) *uo = *ui;
+        if (uv1) *uo1 = *ui1;
         if (tangents) {
             *tv = normalize(modelview * *tm);  // a Vector: the matrix's linear part
             *two = *tw;
         }
+        if (colored) *co = *ci;
     } SmEndShader();
     return s;
 }
@@ -131,13 +157,22 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
     const char* suffix = m.alpha_mode == PbrMaterial::Alpha::Mask    ? "_mask"
                          : m.alpha_mode == PbrMaterial::Alpha::Blend ? "_blend"
                                                                      : "";
-    const std::string name = std::string(textured ? "pbr1_tex" : "pbr1") + suffix;
+    const bool uv1 = m.uses_uv1();
+    // The maps' sets in the name too: "pbr1_tex_uv01000" reads the metallic-roughness map with set 1.
+    std::string sets;
+    if (uv1)
+        for (int set : {m.base_color_uv, m.metallic_roughness_uv, m.occlusion_uv, m.emissive_uv, m.normal_uv}) sets += char('0' + set);
+    const std::string name = std::string(textured ? "pbr1_tex" : "pbr1") + (uv1 ? "_uv" + sets : "") +
+                             (m.vertex_color ? "_color" : "") + suffix;
     SmShader s = SmBeginShader(1, name.c_str()); {
-        std::unique_ptr<SmInputTexCoord2f> u;
+        std::unique_ptr<SmInputTexCoord2f> u, u1;
         if (textured) u = std::make_unique<SmInputTexCoord2f>();
+        if (uv1) u1 = std::make_unique<SmInputTexCoord2f>();
         std::unique_ptr<SmInputVector3f> tv;
         std::unique_ptr<SmInputParam1f> tw;
         if (m.normal_map) tv = std::make_unique<SmInputVector3f>(), tw = std::make_unique<SmInputParam1f>();
+        std::unique_ptr<SmInputColor4f> col;
+        if (m.vertex_color) col = std::make_unique<SmInputColor4f>();
         SmInputNormal3f nv;
         SmInputPoint3f pv;
         SmInputParam1f pdz;
@@ -150,6 +185,8 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
         SmOutputParam1f fpdz;
         SmOutputParam2us fpdxy;
 
+        // A map's texture coordinates: set 0 or set 1.
+        auto uv = [&](int set) -> const SmInputTexCoord2f& { return set == 1 ? *u1 : *u; };
         SmRegVector3f v = -normalize(pv);
         SmRegNormal3f n0 = normalize(nv);
         if (m.normal_map) {
@@ -157,16 +194,17 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
             // the bitangent cross(n, t) * w; the map's texel 2c - 1, x and y scaled.
             SmRegVector3f t = normalize(*tv - n0 * (n0 | *tv));
             SmRegVector3f b = (n0 & t) * *tw;
-            SmRegColor4f c = (*m.normal_map)[*u];
+            SmRegColor4f c = (*m.normal_map)[uv(m.normal_uv)];
             n0 = normalize(t * ((c.x() * 2 - 1) * m.normal_scale) + b * ((c.y() * 2 - 1) * m.normal_scale) +
                            n0 * (c.z() * 2 - 1));
         }
         SmRegNormal3f n = cond((n0 | v) < 0, -n0, n0);  // double-sided: face the viewer
         SmRegColor3f base = m.base_color;
-        if (m.base_color_map) base = base * (*m.base_color_map)[*u](0, 1, 2);
+        if (m.base_color_map) base = base * (*m.base_color_map)[uv(m.base_color_uv)](0, 1, 2);
+        if (m.vertex_color) base = base * (*col)(0, 1, 2);
         SmRegParam1f metallic = m.metallic, roughness = m.roughness;
         if (m.metallic_roughness_map) {
-            SmRegColor4f mr = (*m.metallic_roughness_map)[*u];
+            SmRegColor4f mr = (*m.metallic_roughness_map)[uv(m.metallic_roughness_uv)];
             roughness = roughness * mr.y();
             metallic = metallic * mr.z();
         }
@@ -178,7 +216,7 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
         SmRegParam1f n_v = max(0, (n | v));
         SmRegParam1f vis_v = n_v + sqrt(a2 + (1 - a2) * n_v * n_v);
         SmRegParam1f occlusion = 1;
-        if (m.occlusion_map) occlusion = 1 + m.occlusion_strength * ((*m.occlusion_map)[*u].x() - 1);
+        if (m.occlusion_map) occlusion = 1 + m.occlusion_strength * ((*m.occlusion_map)[uv(m.occlusion_uv)].x() - 1);
         SmRegColor3f fc = lights.ambient * c_diff * occlusion;
         for (const PbrLights::One& light : lights.lights) {  // unrolled: one block per light
             SmRegVector3f l;
@@ -212,13 +250,14 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
             fc += f * radiance * n_l;
         }
         SmRegColor3f emissive = m.emissive;
-        if (m.emissive_map) emissive = emissive * (*m.emissive_map)[*u](0, 1, 2);
+        if (m.emissive_map) emissive = emissive * (*m.emissive_map)[uv(m.emissive_uv)](0, 1, 2);
         fc += emissive;
         if (fc3) {
             *fc3 = fc;
         } else {
             SmRegParam1f a = m.alpha;
-            if (m.base_color_map) a = a * (*m.base_color_map)[*u].w();
+            if (m.base_color_map) a = a * (*m.base_color_map)[uv(m.base_color_uv)].w();
+            if (m.vertex_color) a = a * (*col).w();
             if (m.alpha_mode == PbrMaterial::Alpha::Mask) {
                 SmRegParam1f kept = 1, dropped = 0;
                 *fc4 = SmRegColor4f(fc.x(), fc.y(), fc.z(), cond(a < m.alpha_cutoff, dropped, kept));

@@ -179,6 +179,20 @@ struct Gltf {
         const int ct = sizeof(T) == 1 ? 5121 : sizeof(T) == 2 ? 5123 : 5125;
         return accessor(view(at, v.size() * sizeof(T)), ct, v.size(), "SCALAR");
     }
+    // An accessor over integers of type T appended to the buffer (5121 unsigned byte, 5123
+    // unsigned short), `normalized` as asked: vertex colours, joints and weights.
+    template <class T>
+    int integers(const std::vector<T>& v, int per_element, const char* type, bool normalized) {
+        bin.align();
+        const size_t at = bin.data.size();
+        for (T x : v) bin.put<T>({x});
+        bin.align();
+        const int ct = sizeof(T) == 1 ? 5121 : 5123;
+        accessors.push_back(R"({"bufferView": )" + std::to_string(view(at, v.size() * sizeof(T))) + R"(, "componentType": )" +
+                            std::to_string(ct) + R"(, "count": )" + std::to_string(v.size() / size_t(per_element)) +
+                            R"(, "type": ")" + type + "\"" + (normalized ? R"(, "normalized": true)" : "") + "}");
+        return int(accessors.size()) - 1;
+    }
     static std::string join(const std::vector<std::string>& v) {
         std::string s = "[";
         for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];

@@ -49,6 +49,54 @@ TEST(ObjLoad, PolygonsBecomeFansAndCornersAreShared) {
     EXPECT_EQ(a.lines_skipped, 2u);
 }
 
+TEST(ObjLoad, NormalMapsFromNormOrMapBumpAndMapKs) {
+    const fs::path d = scratch("obj-normal-maps");
+    const std::vector<uint8_t> normal = asset_test::png_rgba8(2, 1, {128, 128, 255, 255, 160, 128, 240, 255});
+    const std::vector<uint8_t> grey = asset_test::png_rgba8(2, 1, {10, 10, 10, 255, 200, 200, 200, 255});
+    asset_test::write_bytes(d / "n.png", normal.data(), normal.size());
+    asset_test::write_bytes(d / "h.png", grey.data(), grey.size());
+    write_text(d / "m.mtl",
+               "newmtl norm\nKd 1 1 1\nnorm n.png\nmap_Bump h.png\n"         // norm wins over map_Bump
+               "newmtl bump\nKd 1 1 1\nmap_Bump -bm 0.25 n.png\nmap_Ks n.png\n"  // a colour map_Bump: a normal map
+               "newmtl height\nKd 1 1 1\nbump h.png\nmap_d h.png\n");          // a grey one: a height map, left out
+    write_text(d / "f.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                            "usemtl norm\nf 1/1 2/2 3/3\nusemtl bump\nf 1/1 2/2 3/3\nusemtl height\nf 1/1 2/2 3/3\n");
+    const assets::Asset a = assets::load((d / "f.obj").string());
+    ASSERT_EQ(a.materials.size(), 3u);
+    ASSERT_GE(a.materials[0].normal_texture, 0);
+    EXPECT_EQ(a.textures[size_t(a.materials[0].normal_texture)].name, "norm 'n.png'");
+    EXPECT_FALSE(a.textures[size_t(a.materials[0].normal_texture)].srgb);
+    EXPECT_FLOAT_EQ(a.materials[0].normal_scale, 1.0f);
+    ASSERT_GE(a.materials[1].normal_texture, 0);
+    EXPECT_EQ(a.textures[size_t(a.materials[1].normal_texture)].name, "map_Bump 'n.png'");
+    EXPECT_FLOAT_EQ(a.materials[1].normal_scale, 0.25f);
+    ASSERT_GE(a.materials[1].ks_texture, 0);
+    EXPECT_TRUE(a.textures[size_t(a.materials[1].ks_texture)].srgb);
+    EXPECT_EQ(a.materials[2].normal_texture, -1);
+    bool height_noted = false, map_d_noted = false;
+    for (const std::string& n : a.notes) {
+        height_noted |= n.find("map_Bump 'h.png' is grey, a height map") != std::string::npos;
+        map_d_noted |= n.find("map_d 'h.png' left out") != std::string::npos;
+    }
+    EXPECT_TRUE(height_noted);
+    EXPECT_TRUE(map_d_noted);
+    // Tangents for the normal-mapped meshes, from the uvs: +x along u, w = -1 (v runs down the image).
+    ASSERT_EQ(a.meshes.size(), 3u);
+    for (int k = 0; k < 2; ++k) {
+        ASSERT_EQ(a.meshes[size_t(k)].tangents.size(), 12u) << k;
+        EXPECT_TRUE(a.meshes[size_t(k)].tangents_computed);
+        EXPECT_NEAR(a.meshes[size_t(k)].tangents[0], 1.0f, 1e-6);
+    }
+    EXPECT_TRUE(a.meshes[2].tangents.empty());
+}
+
+TEST(ObjBadInput, MissingNormalMapFile) {
+    const fs::path d = scratch("obj-bad-norm");
+    write_text(d / "m.mtl", "newmtl a\nKd 1 1 1\nnorm gone.png\n");
+    write_text(d / "f.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n");
+    expect_error(d / "f.obj", "material 'a' norm 'gone.png': cannot open");
+}
+
 TEST(ObjLoad, MtlMaterialsAndMapKd) {
     const fs::path d = scratch("obj-mtl");
     const std::vector<uint8_t> texels = {255, 0, 0, 255, 0, 255, 0, 255};

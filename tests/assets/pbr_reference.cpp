@@ -39,11 +39,13 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
     const examples::PbrMaterial& m = *pass.pbr;
     const glm::dmat4 modelview(scene.pbr_attrs.modelview.value()), perspective(scene.pbr_attrs.perspective.value());
     const glm::dmat3 normal_matrix = glm::transpose(glm::inverse(glm::dmat3(modelview)));
-    const bool textured = pass.textured, tangents = pass.tangents;
+    const bool textured = pass.textured, tangents = pass.tangents, uv1 = pass.uv1, colored = pass.colored;
     const glm::dmat3 linear(modelview);
 
+    // Varyings: (uv), (uv1), (tv, w), (rgba), nv, pv.
+    const int o_uv1 = textured ? 2 : 0, o_t = o_uv1 + (uv1 ? 2 : 0), o_c = o_t + (tangents ? 4 : 0), o = o_c + (colored ? 4 : 0);
     Draw d;
-    d.varyings = (textured ? 2 : 0) + (tangents ? 4 : 0) + 6;  // (uv), (tv, w), nv, pv
+    d.varyings = o + 6;
     d.indices = mesh.indices;
     for (size_t v = 0; v < mesh.vertex_count(); ++v) {
         const float* p = &mesh.positions[3 * v];
@@ -52,11 +54,14 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
         d.vertices.push_back(to_window(perspective * glm::dvec4(pv, 1), width, height));
         const glm::dvec3 nv = glm::normalize(normal_matrix * glm::dvec3(n[0], n[1], n[2]));
         if (textured) d.attributes.insert(d.attributes.end(), {mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v], mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v + 1]});
+        if (uv1) d.attributes.insert(d.attributes.end(), {mesh.uvs1.empty() ? 0.0 : mesh.uvs1[2 * v], mesh.uvs1.empty() ? 0.0 : mesh.uvs1[2 * v + 1]});
         if (tangents) {
             const float* t = &mesh.tangents[4 * v];
             const glm::dvec3 tv = glm::normalize(linear * glm::dvec3(t[0], t[1], t[2]));
             d.attributes.insert(d.attributes.end(), {tv.x, tv.y, tv.z, double(t[3])});
         }
+        if (colored)
+            for (int k = 0; k < 4; ++k) d.attributes.push_back(mesh.colors.empty() ? 1.0 : double(mesh.colors[4 * v + size_t(k)]));
         d.attributes.insert(d.attributes.end(), {nv.x, nv.y, nv.z, pv.x, pv.y, pv.z});
     }
 
@@ -69,7 +74,9 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
     const auto mr_map = mtl ? nullptr : map(material.metallic_roughness_texture);
     const auto ao_map = mtl ? nullptr : map(material.occlusion_texture);
     const auto emissive_map = mtl ? nullptr : map(material.emissive_texture);
-    const auto normal_map = mtl ? nullptr : map(material.normal_texture);
+    const auto normal_map = map(material.normal_texture);  // MTL: norm or map_Bump
+    const int base_uv = mtl ? 0 : material.base_color_uv, mr_uv = material.metallic_roughness_uv, ao_uv = material.occlusion_uv,
+              emissive_uv = material.emissive_uv, normal_uv = mtl ? 0 : material.normal_uv;
     const double normal_scale = m.normal_scale.value()[0];
     const glm::dvec3 base_factor = vec3(m.base_color.value()), emissive_factor = vec3(m.emissive.value());
     const double metallic_factor = m.metallic.value()[0], roughness_factor = m.roughness.value()[0];
@@ -85,30 +92,35 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
     const double alpha_factor = m.alpha.value()[0], cutoff = m.alpha_cutoff.value()[0];
     // The outgoing radiance and glTF's alpha (baseColorFactor.a x baseColorTexture.a).
     const auto rgba = [=](const Fragment& f) {
-        const int o = (textured ? 2 : 0) + (tangents ? 4 : 0);
-        const glm::dvec2 uv = textured ? glm::dvec2(f.v[0], f.v[1]) : glm::dvec2(0);
-        const glm::dvec2 uv_dx = textured ? glm::dvec2(f.dx[0], f.dx[1]) : glm::dvec2(0);
-        const glm::dvec2 uv_dy = textured ? glm::dvec2(f.dy[0], f.dy[1]) : glm::dvec2(0);
-        auto sample = [&](const std::shared_ptr<const Texture>& t) { return t->sample(uv, t->lambda(uv_dx, uv_dy)); };
+        // A map's texture coordinates (set 0 or 1) and their screen derivatives.
+        auto sample = [&](const std::shared_ptr<const Texture>& t, int set) {
+            const int k = set == 1 ? o_uv1 : 0;
+            const glm::dvec2 uv(f.v[k], f.v[k + 1]), uv_dx(f.dx[k], f.dx[k + 1]), uv_dy(f.dy[k], f.dy[k + 1]);
+            return t->sample(uv, t->lambda(uv_dx, uv_dy));
+        };
         const glm::dvec3 pv(f.v[o + 3], f.v[o + 4], f.v[o + 5]);
         const glm::dvec3 v = -glm::normalize(pv);
         glm::dvec3 n = glm::normalize(glm::dvec3(f.v[o], f.v[o + 1], f.v[o + 2]));
         if (normal_map) {  // glTF 3.9.3: tangent space from the interpolated tangent and normal
-            const glm::dvec3 tv(f.v[2], f.v[3], f.v[4]);
-            const glm::dvec3 t = glm::normalize(tv - n * glm::dot(n, tv)), b = glm::cross(n, t) * f.v[5];
-            const glm::dvec4 c = sample(normal_map);
+            const glm::dvec3 tv(f.v[o_t], f.v[o_t + 1], f.v[o_t + 2]);
+            const glm::dvec3 t = glm::normalize(tv - n * glm::dot(n, tv)), b = glm::cross(n, t) * f.v[o_t + 3];
+            const glm::dvec4 c = sample(normal_map, normal_uv);
             n = glm::normalize(t * ((2 * c.x - 1) * normal_scale) + b * ((2 * c.y - 1) * normal_scale) + n * (2 * c.z - 1));
         }
         if (glm::dot(n, v) < 0) n = -n;
         glm::dvec3 base = base_factor;
         double alpha = alpha_factor;
         if (base_map) {
-            const glm::dvec4 texel = sample(base_map);
+            const glm::dvec4 texel = sample(base_map, base_uv);
             base *= glm::dvec3(texel), alpha *= texel.a;
+        }
+        if (colored) {  // COLOR_0 (glTF 3.9.2)
+            base *= glm::dvec3(f.v[o_c], f.v[o_c + 1], f.v[o_c + 2]);
+            alpha *= f.v[o_c + 3];
         }
         double metallic = metallic_factor, roughness = roughness_factor;
         if (mr_map) {
-            const glm::dvec4 mr = sample(mr_map);
+            const glm::dvec4 mr = sample(mr_map, mr_uv);
             roughness *= mr.y, metallic *= mr.z;
         }
         roughness = std::max(roughness, examples::pbr_min_roughness);
@@ -116,7 +128,7 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
         const glm::dvec3 f0 = glm::mix(glm::dvec3(0.04), base, metallic), c_diff = base * (1 - metallic);
         const double n_v = std::max(0.0, glm::dot(n, v));
         double occlusion = 1;
-        if (ao_map) occlusion = 1 + ao_strength * (sample(ao_map).x - 1);
+        if (ao_map) occlusion = 1 + ao_strength * (sample(ao_map, ao_uv).x - 1);
         glm::dvec3 c = ambient * c_diff * occlusion;
         for (const Light& light : lights) {
             glm::dvec3 l, radiance;
@@ -147,7 +159,7 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
             c += brdf * radiance * n_l;
         }
         glm::dvec3 emissive = emissive_factor;
-        if (emissive_map) emissive *= glm::dvec3(sample(emissive_map));
+        if (emissive_map) emissive *= glm::dvec3(sample(emissive_map, emissive_uv));
         return glm::dvec4(c + emissive, alpha);
     };
     // Opaque and MASK draws write the colour (MASK where alpha >= the cutoff); BLEND draws go
@@ -183,7 +195,7 @@ Draw asset_phong_draw(const examples::AssetScene& scene, size_t mesh_index, int 
     const Vertices vs{interleaved.data(), mesh.vertex_count(), 8, 0, 3, 6};
     const TextureFormat rgba8_repeat{Wrap::Repeat, true, true};
     auto kd = std::make_shared<Texture>(pass.kd_rgb8.data(), pass.kd_width, pass.kd_height, 3, rgba8_repeat);
-    auto ks = std::make_shared<Texture>(pass.ks_rgb8.data(), 1, 1, 3, rgba8_repeat);
+    auto ks = std::make_shared<Texture>(pass.ks_rgb8.data(), pass.ks_width, pass.ks_height, 3, rgba8_repeat);
     return phong_draw(scene.phong_attrs, pass.exponent, kd, ks, vs, mesh.indices, width, height);
 }
 

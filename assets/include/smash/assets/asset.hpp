@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -28,7 +29,9 @@ struct Texture {
 };
 
 // glTF's metallic-roughness material (spec 3.9.2), or an MTL Phong material (Kd, Ks, Ns,
-// map_Kd). Texture fields index Asset::textures, -1 for none.
+// map_Kd, map_Ks, and a tangent-space normal map from `norm` or `map_Bump`). Texture fields
+// index Asset::textures, -1 for none; each glTF map's `*_uv` is the texture coordinate set it
+// reads (its textureInfo's texCoord: 0 reads Mesh::uvs, 1 Mesh::uvs1).
 struct Material {
     enum class Model { MetallicRoughness, Phong };
     enum class Alpha { Opaque, Mask, Blend };
@@ -41,17 +44,27 @@ struct Material {
     float occlusion_strength = 1, normal_scale = 1;
     int base_color_texture = -1, metallic_roughness_texture = -1, normal_texture = -1, occlusion_texture = -1,
         emissive_texture = -1;
+    int base_color_uv = 0, metallic_roughness_uv = 0, normal_uv = 0, occlusion_uv = 0, emissive_uv = 0;
     Alpha alpha_mode = Alpha::Opaque;
     float alpha_cutoff = 0.5f;
     bool double_sided = false;
     // Phong (MTL).
     glm::vec3 kd{0.8f}, ks{0.0f};
     float ns = 1;
-    int kd_texture = -1;
+    int kd_texture = -1, ks_texture = -1;  // normal_texture and normal_scale also serve MTL (set 0)
 
     bool uses_texcoords() const {
         return base_color_texture >= 0 || metallic_roughness_texture >= 0 || normal_texture >= 0 ||
-               occlusion_texture >= 0 || emissive_texture >= 0 || kd_texture >= 0;
+               occlusion_texture >= 0 || emissive_texture >= 0 || kd_texture >= 0 || ks_texture >= 0;
+    }
+    // Whether a map reads texture coordinate set `set` (0 or 1).
+    bool uses_texcoord_set(int set) const {
+        const std::pair<int, int> maps[] = {{base_color_texture, base_color_uv}, {metallic_roughness_texture, metallic_roughness_uv},
+                                            {normal_texture, normal_uv}, {occlusion_texture, occlusion_uv},
+                                            {emissive_texture, emissive_uv}, {kd_texture, 0}, {ks_texture, 0}};
+        for (const auto& [texture, uv] : maps)
+            if (texture >= 0 && uv == set) return true;
+        return false;
     }
 };
 
@@ -63,7 +76,12 @@ struct Mesh {
     std::vector<float> positions;  // 3 per vertex, world space, finite
     std::vector<float> normals;    // 3 per vertex, unit length
     std::vector<float> uvs;        // 2 per vertex, or empty when the file has none
-    // 4 per vertex where the material has a normal map, else empty: a unit tangent along +u and
+    std::vector<float> uvs1;       // TEXCOORD_1: 2 per vertex, or empty (read where a map uses set 1)
+    // COLOR_0: 4 per vertex, linear RGBA (alpha 1 from a VEC3), or empty; multiplies the base
+    // colour and its alpha (glTF 3.7.2.1, 3.9.2).
+    std::vector<float> colors;
+    // 4 per vertex where the material has a normal map, else empty: a unit tangent along +u (of
+    // the normal map's texture coordinate set) and
     // the handedness w = +-1, so that cross(normal, tangent) * w points up the image (the normal
     // map's +Y, glTF 3.7.2.1: towards decreasing v).
     std::vector<float> tangents;
@@ -71,6 +89,8 @@ struct Mesh {
     int material = -1;              // index into Asset::materials; -1: the default material
     bool normals_computed = false;  // the file had none: area-weighted from the triangles
     bool tangents_computed = false;  // the file had none: from the uvs' gradients (Lengyel's method)
+    bool morphed = false;            // morph targets applied with the node's (or mesh's) weights
+    bool skinned = false;            // posed by its skin's joints (the node's own transform ignored)
 
     size_t vertex_count() const { return positions.size() / 3; }
     size_t triangles() const { return indices.size() / 3; }
