@@ -342,7 +342,7 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
     asset.meshes.push_back(std::move(mesh));
 }
 
-Asset Reader::read() {
+Asset Reader::read(std::vector<std::vector<Channel>>& animations) {
     Asset asset;
     asset.path = file_;
     static const std::set<std::string> supported = {"KHR_lights_punctual", "KHR_materials_emissive_strength"};
@@ -353,6 +353,13 @@ Asset Reader::read() {
     for (const std::string& e : m_.extensionsUsed)
         if (!supported.count(e)) asset.notes.push_back("extension " + e + " ignored");
     read_materials(asset);
+    read_animations(asset, animations);
+    read_geometry(asset, nullptr);
+    return asset;
+}
+
+void Reader::read_geometry(Asset& asset, const std::vector<NodePose>* poses) const {
+    poses_ = poses;
     std::vector<Instance> instances;
     walk_nodes(instances, asset);
     // Every size is known from the accessors: check the totals before any mesh is allocated.
@@ -372,7 +379,7 @@ Asset Reader::read() {
     if (asset.points_skipped || asset.lines_skipped)
         asset.notes.push_back(std::to_string(asset.points_skipped) + " points and " + std::to_string(asset.lines_skipped) +
                               " lines skipped (smash draws triangles)");
-    return asset;
+    poses_ = nullptr;
 }
 
 }  // namespace detail
@@ -381,7 +388,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
     tinygltf::TinyGLTF loader;
     detail::ImageContext images{path, options.max_texture_pixels, {}};
     loader.SetImageLoader(detail::load_image, &images);
-    tinygltf::Model model;
+    auto source = std::make_shared<detail::Source>();
+    tinygltf::Model& model = source->model;
     std::string err, warn;
     const bool binary = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 || path.compare(path.size() - 4, 4, ".GLB") == 0);
     const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
@@ -394,7 +402,13 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
     }
     // tinygltf leaves an external image it cannot find as a warning with no pixels; a texture
     // that uses it is refused in Reader::texture.
-    return detail::Reader(path, model, options).read();
+    Asset asset = detail::Reader(path, model, options).read(source->animations);
+    if (!asset.animations.empty()) {  // kept for pose(), less the images' pixels (the textures hold them)
+        for (tinygltf::Image& image : model.images) std::vector<unsigned char>().swap(image.image);
+        source->options = options;
+        asset.source = std::move(source);
+    }
+    return asset;
 }
 
 }  // namespace smash::assets

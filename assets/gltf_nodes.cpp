@@ -11,6 +11,18 @@ namespace smash::assets::detail {
 
 glm::dmat4 Reader::local_matrix(int n) const {
     const tinygltf::Node& node = m_.nodes[size_t(n)];
+    const NodePose* pose = poses_ ? &(*poses_)[size_t(n)] : nullptr;
+    if (pose && (pose->translation || pose->rotation || pose->scale)) {  // animated parts replace the node's own
+        glm::dmat4 t(1.0), s(1.0);
+        glm::dquat q(1, 0, 0, 0);
+        if (pose->translation) t[3] = glm::dvec4(pose->t, 1);
+        else if (node.translation.size() == 3) t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1);
+        if (pose->rotation) q = pose->r;
+        else if (node.rotation.size() == 4) q = glm::normalize(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
+        const glm::dvec3 sv = pose->scale ? pose->s : node.scale.size() == 3 ? glm::dvec3(node.scale[0], node.scale[1], node.scale[2]) : glm::dvec3(1);
+        s[0][0] = sv.x, s[1][1] = sv.y, s[2][2] = sv.z;
+        return t * glm::mat4_cast(q) * s;
+    }
     const std::string name = "nodes[" + std::to_string(n) + "]";
     auto finite = [&](const std::vector<double>& v, const char* what) {
         for (double x : v)

@@ -2,6 +2,7 @@
 // drawn with the node's (else the mesh's) default weights, a skinned mesh posed by its joints'
 // node transforms in the drawn scene (glTF 3.7.3: joint matrix = the joint's world transform x
 // its inverse bind matrix; the skinned mesh's own node transform is ignored).
+#include <algorithm>
 #include <cmath>
 
 #include "gltf_reader.hpp"
@@ -12,6 +13,12 @@ std::vector<float> Reader::morph_weights(const Instance& inst, const tinygltf::P
     const tinygltf::Node& node = m_.nodes[size_t(inst.node)];
     const tinygltf::Mesh& mesh = m_.meshes[size_t(inst.mesh)];
     const size_t targets = prim.targets.size();
+    if (poses_ && !(*poses_)[size_t(inst.node)].weights.empty()) {  // animated (counted against the targets at load)
+        const std::vector<double>& w = (*poses_)[size_t(inst.node)].weights;
+        std::vector<float> out(targets, 0.0f);
+        for (size_t t = 0; t < std::min(targets, w.size()); ++t) out[t] = float(w[t]);
+        return out;
+    }
     const bool from_node = !node.weights.empty();
     const std::vector<double>& w = from_node ? node.weights : mesh.weights;
     const std::string wname = from_node ? "nodes[" + std::to_string(inst.node) + "].weights"

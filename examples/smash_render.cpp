@@ -78,8 +78,8 @@ struct Options {
     std::optional<float> fov;
     std::string out;
     std::string save_shaders, load_shaders;
-    std::string shader;  // asset files: --shader NAME, --camera N
-    int camera = -1;
+    std::string shader;  // asset files: --shader NAME, --camera N, --animation N
+    int camera = -1, animation = -1;
     bool preview = false, list = false, help = false, stats = false, version = false, quiet = false;
     float exposure = 1;
     pipeline::Tonemap tonemap = pipeline::Tonemap::Reinhard;
@@ -309,7 +309,7 @@ Options parse(int argc, char** argv, std::string* help) {
               if (v.empty()) throw UsageError(f + ": empty path");
               o.cache = v;
           });
-    value("--t0", "T", "animation time of the first frame, in radians of rotation (default 0)",
+    value("--t0", "T", "animation time of the first frame, in radians of rotation, or seconds with --animation (default 0)",
           [&](auto& f, auto& v) { o.t0 = parse_double(f, v); });
     value("--dt", "D", "time step between frames (default 1/30)", [&](auto& f, auto& v) { o.dt = parse_double(f, v); });
     value("--threads", "K", "worker threads; 0 = one per hardware thread (default 0)",
@@ -382,6 +382,8 @@ Options parse(int argc, char** argv, std::string* help) {
         ->type_name("NAME");
     value("--camera", "N", "FILE only: look through the file's camera N (default: frame the bounding sphere)",
           [&](auto& f, auto& v) { o.camera = int(parse_int(f, v, 0, 1 << 20)); });
+    value("--animation", "N", "glTF FILE only: play the file's animation N at t = --t0 + frame x --dt seconds (the model "
+          "then does not turn)", [&](auto& f, auto& v) { o.animation = int(parse_int(f, v, 0, 1 << 20)); });
     app.add_flag("--list", o.list, "list the scenes and exit");
     app.add_flag("--version", o.version, "print the version (smash-render MAJOR.MINOR.PATCH) and exit");
     std::string scenes = "\nscenes:\n";
@@ -414,8 +416,8 @@ Options parse(int argc, char** argv, std::string* help) {
     for (const SceneInfo& s : scene_list()) known |= o.scene == s.name;
     if (!known && !assets::is_asset_path(o.scene))
         throw UsageError("unknown scene '" + o.scene + "' (try --list, or give a .gltf, .glb or .obj file)");
-    if (known && (!o.shader.empty() || o.camera >= 0))
-        throw UsageError("--shader and --camera are for asset files (.gltf, .glb, .obj), not the scene '" + o.scene + "'");
+    if (known && (!o.shader.empty() || o.camera >= 0 || o.animation >= 0))
+        throw UsageError("--shader, --camera and --animation are for asset files (.gltf, .glb, .obj), not the scene '" + o.scene + "'");
     if (o.range) {
         const std::string range = "--frame-range " + std::to_string(o.range->first) + ":" + std::to_string(o.range->last);
         if (o.range->first < o.frame_start)
@@ -456,10 +458,12 @@ std::unique_ptr<examples::Scene> make_scene(const Options& o) {
                 a.textures.size(), a.cameras.size(), a.lights.size());
     for (const std::string& note : a.notes)
         if (!o.quiet) std::printf("smash-render: note: %s\n", note.c_str());
+    if (!o.quiet && !a.animations.empty() && o.animation < 0)
+        std::printf("smash-render: note: %zu animation(s) in the file; --animation N plays one\n", a.animations.size());
     try {
-        return std::make_unique<examples::AssetScene>(std::move(a), o.tier, o.shader, o.camera);
+        return std::make_unique<examples::AssetScene>(std::move(a), o.tier, o.shader, o.camera, o.animation);
     } catch (const Error& e) {
-        throw UsageError(e.what());  // --shader or --camera that the file cannot take
+        throw UsageError(e.what());  // --shader, --camera or --animation that the file cannot take
     }
 }
 
@@ -568,6 +572,7 @@ std::map<std::string, std::string> frame_attributes(const Options& o, const exam
                       " far=" + format_number(c.far_plane) + " depth=camera";
     if (!o.shader.empty()) key += " shader=" + o.shader;
     if (o.camera >= 0) key += " camera=" + std::to_string(o.camera);
+    if (o.animation >= 0) key += " animation=" + std::to_string(o.animation);
     if (o.samples != 1) key += " samples=" + std::to_string(o.samples);
     return {{"smashRender", key}, {"smashVersion", version()}};
 }

@@ -29,8 +29,11 @@ std::shared_ptr<SmTexture2D<4>> AssetScene::pbr_texture(int index) {
     return pbr_textures_[size_t(index)] = tex;
 }
 
-AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader, int camera)
-    : asset(std::move(a)), camera_index(camera) {
+AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader, int camera, int anim)
+    : asset(std::move(a)), camera_index(camera), animation(anim) {
+    if (anim >= int(asset.animations.size()))
+        throw Error("--animation " + std::to_string(anim) + ": " + asset.path + " has " + std::to_string(asset.animations.size()) +
+                    " animation(s)" + (asset.animations.empty() ? "" : ", numbered from 0"));
     if (!shader.empty() && shader != "pbr" && shader != "phong" && shader != "marble" && shader != "wood")
         throw Error("--shader: '" + shader + "' is not a shader an asset can be drawn with (" + shader_names() + ")");
     if (camera >= int(asset.cameras.size()))
@@ -210,8 +213,24 @@ Camera AssetScene::default_camera() const {
 void AssetScene::bind(pipeline::Context& ctx) { bind_scene_state(ctx); }
 
 void AssetScene::prepare(const View& view) {
-    // Turn about the vertical axis through the bounding sphere's centre.
-    model = glm::translate(glm::mat4(1), centre) * turn(view.t) * glm::translate(glm::mat4(1), -centre);
+    if (animation >= 0) {  // the pose at t seconds; same meshes, same vertex counts
+        assets::pose(asset, animation, view.t);
+        for (size_t i = 0; i < asset.meshes.size(); ++i) {
+            const assets::Mesh& m = asset.meshes[i];
+            glm::vec3 lo(INFINITY), hi(-INFINITY);
+            for (size_t v = 0; v < m.vertex_count(); ++v) {
+                const glm::vec3 p(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]);
+                lo = glm::min(lo, p), hi = glm::max(hi, p);
+            }
+            mesh_centre[i] = m.vertex_count() ? 0.5f * (lo + hi) : glm::vec3(0.0f);
+            if (solid.attrs) {
+                const float k = solid.radius / radius;
+                for (size_t j = 0; j < m.positions.size(); ++j) solid_positions[i][j] = (m.positions[j] - centre[j % 3]) * k;
+            }
+        }
+    }
+    // Turn about the vertical axis through the bounding sphere's centre (not while an animation plays).
+    model = animation >= 0 ? glm::mat4(1.0f) : glm::translate(glm::mat4(1), centre) * turn(view.t) * glm::translate(glm::mat4(1), -centre);
     const glm::mat4 v = view.camera.view();
     // Opaque and MASK meshes first, in file order; then BLEND ones farthest first (eye-space
     // distance of their box centres; stable, so equal distances keep file order).

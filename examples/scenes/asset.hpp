@@ -4,7 +4,8 @@
 // and exponent Ns; `shader` overrides every material ("pbr", "phong", or the paper's solid
 // textures "marble" and "wood" (7.1, 7.2), borrowed from their example scenes, on the model
 // scaled into their model space). The model turns by t radians about the vertical axis through
-// its bounding sphere's centre.
+// its bounding sphere's centre, or, with an animation, the animation plays: each prepare() poses
+// the asset at the view's t seconds (assets::pose), the camera framing the pose as loaded.
 //
 // Vertex colours (COLOR_0) and texture coordinate set 1 are read by the PBR shaders only; an MTL
 // material with a normal map (`norm`, or `map_Bump` taken as one) is drawn by the PBR shaders
@@ -53,8 +54,9 @@ public:
     };
 
     // `shader`: "" (each material's own), "pbr", "phong", "marble" or "wood"; `camera`: a file camera's index, or
-    // -1 for the default framing of the bounding sphere.
-    AssetScene(assets::Asset asset, ir::Tier tier, const std::string& shader = "", int camera = -1);
+    // -1 for the default framing of the bounding sphere; `animation`: a glTF animation's index, played
+    // at time t seconds (the model then does not turn), or -1.
+    AssetScene(assets::Asset asset, ir::Tier tier, const std::string& shader = "", int camera = -1, int animation = -1);
 
     static const char* shader_names() { return "pbr, phong, marble, wood"; }
 
@@ -82,6 +84,7 @@ public:
     glm::vec3 centre{0.0f};
     float radius = 1;
     int camera_index = -1;
+    int animation = -1;
     // --shader marble|wood: the example scene lending its shaders, attributes and colour tables,
     // each mesh's positions in its model space (the bounding sphere scaled to solid_radius about
     // the origin), and that space's matrix to the world.

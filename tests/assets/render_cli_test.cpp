@@ -65,7 +65,7 @@ TEST(SmashRenderAsset, FileCameraAndShaderOverride) {
     EXPECT_NE(r.out.find("--shader: 'velvet' is not a shader an asset can be drawn with (pbr, phong, marble, wood)"), std::string::npos) << r.out;
     r = run("phong --shader pbr --out " + (d / "d.exr").string());
     EXPECT_EQ(r.rc, 2) << r.out;
-    EXPECT_NE(r.out.find("--shader and --camera are for asset files"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--shader, --camera and --animation are for asset files"), std::string::npos) << r.out;
     for (const char* name : {"b.exr", "c.exr", "d.exr"}) EXPECT_FALSE(fs::exists(d / name)) << name;
 }
 

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -117,6 +118,17 @@ struct Light {
     float inner_cone = 0, outer_cone = 0.7853981634f;  // spot: radians from the axis, 0 <= inner < outer <= pi/2
 };
 
+// A glTF animation: its keyframes span start to end seconds.
+struct Animation {
+    std::string name;  // "animations[0] 'walk'"
+    double start = 0, end = 0;
+    size_t channels = 0;
+};
+
+namespace detail {
+struct Source;
+}
+
 // What a load found. Points and lines are skipped (counted); notes say what else was left out.
 struct Asset {
     std::string path;
@@ -125,6 +137,8 @@ struct Asset {
     std::vector<Texture> textures;
     std::vector<Camera> cameras;
     std::vector<Light> lights;
+    std::vector<Animation> animations;  // glTF: the file's, checked at load; pose() applies one
+    std::shared_ptr<const detail::Source> source;  // what pose() reads again (files with animations)
     size_t points_skipped = 0, lines_skipped = 0;
     std::vector<std::string> notes;
     double load_ms = 0;
@@ -152,6 +166,13 @@ struct LoadOptions {
 Asset load(const std::string& path, const LoadOptions& options = {});
 Asset load_gltf(const std::string& path, const LoadOptions& options = {});
 Asset load_obj(const std::string& path, const LoadOptions& options = {});
+// Poses `asset` (loaded from glTF) at time t seconds of animations[animation] (glTF 3.11 and
+// appendix C: translation, rotation, scale and morph weight channels; LINEAR, STEP and
+// CUBICSPLINE, rotations by shortest-arc slerp or normalised cubic; t clamped to each channel's
+// keyframes): the meshes, cameras and lights are read again from the file's buffers with the
+// animated node transforms and weights (skins follow their joints). Meshes keep their number and
+// order. An index not below animations.size() is an Error.
+void pose(Asset& asset, int animation, double t);
 // Whether load() takes this path (by extension, any case).
 bool is_asset_path(const std::string& path);
 
