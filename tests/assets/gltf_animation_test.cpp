@@ -131,6 +131,32 @@ TEST(GltfAnimation, PosesTranslationRotationScaleCubicAndWeights) {
     EXPECT_THROW(assets::pose(b, 0, 0), Error);
 }
 
+TEST(GltfAnimation, SkinsFollowTheirAnimatedJoints) {
+    // A triangle skinned to one joint (nodes[1]) whose translation goes (0, 0, 0) -> (0, 2, 0)
+    // over [0, 1]; the mesh's node is moved by (5, 5, 5), which the skin ignores.
+    const fs::path d = scratch("animation-skin");
+    Gltf g;
+    const int p = g.floats({1, 0, 0, 0, 1, 0, -1, -1, 0}, 3, "VEC3");
+    const int j = g.integers<uint8_t>({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, 4, "VEC4", false);
+    const int w = g.floats({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, 4, "VEC4");
+    const int times = g.floats({0, 1}, 1, "SCALAR"), moves = g.floats({0, 0, 0, 0, 2, 0}, 3, "VEC3");
+    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(, "JOINTS_0": )" + std::to_string(j) +
+                       R"(, "WEIGHTS_0": )" + std::to_string(w) + "}}]}");
+    g.nodes.push_back(R"({"mesh": 0, "skin": 0, "translation": [5, 5, 5]})");
+    g.nodes.push_back(R"({})");
+    g.scene_nodes = "[0, 1]";
+    g.top_extra = R"("skins": [{"joints": [1]}], "animations": [{"samplers": [{"input": )" + std::to_string(times) +
+                  R"(, "output": )" + std::to_string(moves) + R"(}], "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}]}],)";
+    g.write_binary(d / "f.glb");
+    assets::Asset a = assets::load((d / "f.glb").string());
+    ASSERT_EQ(a.meshes.size(), 1u);
+    EXPECT_TRUE(a.meshes[0].skinned);
+    expect_near(vertex(a.meshes[0], 0), {1, 0, 0});
+    assets::pose(a, 0, 0.5);
+    expect_near(vertex(a.meshes[0], 0), {1, 1, 0});
+    expect_near(vertex(a.meshes[0], 2), {-1, 0, 0});
+}
+
 TEST(GltfAnimation, AnimatedFramesMatchReference) {
     const fs::path d = scratch("animation-scene");
     AnimatedFile f = animated();
