@@ -4,7 +4,13 @@
 // and exponent Ns; `shader` overrides every material ("pbr", "phong", or the paper's solid
 // textures "marble" and "wood" (7.1, 7.2), borrowed from their example scenes, on the model
 // scaled into their model space). The model turns by t radians about the vertical axis through
-// its bounding sphere's centre.
+// its bounding sphere's centre, or, with an animation, the animation plays: each prepare() poses
+// the asset at the view's t seconds (assets::pose), the camera framing the pose as loaded.
+//
+// Vertex colours (COLOR_0) and texture coordinate set 1 are read by the PBR shaders only; an MTL
+// material with a normal map (`norm`, or `map_Bump` taken as one) is drawn by the PBR shaders
+// (a dielectric of roughness sqrt(2 / (Ns + 2))), since the paper's Phong shaders have no
+// tangent space.
 //
 // glTF alpha modes (PBR shading only; --shader phong|marble|wood draw every mesh opaque): MASK
 // meshes are drawn with the compositor's alpha test (their shader's alpha is 0 below the cutoff);
@@ -37,17 +43,20 @@ public:
         std::unique_ptr<PbrMaterial> pbr;
         std::unique_ptr<PhongMaterial> phong;
         std::vector<uint8_t> kd_rgb8, ks_rgb8;  // Phong: the maps loaded (RGB8)
-        int kd_width = 1, kd_height = 1;
+        int kd_width = 1, kd_height = 1, ks_width = 1, ks_height = 1;
         float exponent = 1;
         bool textured = false;
         bool tangents = false;  // a normal map: the vertex stage takes Mesh::tangents
+        bool uv1 = false;       // a map reads texture coordinate set 1: the vertex stage takes Mesh::uvs1
+        bool colored = false;   // a mesh of the material has COLOR_0: the vertex stage takes Mesh::colors
         assets::Material::Alpha alpha = assets::Material::Alpha::Opaque;  // how the pass is composited
         SmShader vertex_shader, fragment_shader;
     };
 
     // `shader`: "" (each material's own), "pbr", "phong", "marble" or "wood"; `camera`: a file camera's index, or
-    // -1 for the default framing of the bounding sphere.
-    AssetScene(assets::Asset asset, ir::Tier tier, const std::string& shader = "", int camera = -1);
+    // -1 for the default framing of the bounding sphere; `animation`: a glTF animation's index, played
+    // at time t seconds (the model then does not turn), or -1.
+    AssetScene(assets::Asset asset, ir::Tier tier, const std::string& shader = "", int camera = -1, int animation = -1);
 
     static const char* shader_names() { return "pbr, phong, marble, wood"; }
 
@@ -75,6 +84,7 @@ public:
     glm::vec3 centre{0.0f};
     float radius = 1;
     int camera_index = -1;
+    int animation = -1;
     // --shader marble|wood: the example scene lending its shaders, attributes and colour tables,
     // each mesh's positions in its model space (the bounding sphere scaled to solid_radius about
     // the origin), and that space's matrix to the world.
@@ -94,6 +104,7 @@ public:
 
 private:
     std::vector<std::vector<float>> zero_uvs_;  // for meshes without uvs that a pass needs them for
+    std::vector<std::vector<float>> white_;     // for meshes without colours in a pass that reads them
     std::vector<std::shared_ptr<SmTexture2D<4>>> pbr_textures_;
     std::shared_ptr<SmTexture2D<4>> pbr_texture(int index);
 };
