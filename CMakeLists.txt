@@ -44,6 +44,7 @@ endif()
 add_subdirectory(ir)
 add_subdirectory(frontend)
 add_subdirectory(jit)
+add_subdirectory(kernel)  # ShaderKernel and SmShader::compile: the layer above frontend and jit
 add_subdirectory(pipeline)
 add_subdirectory(assets)  # glTF and OBJ files for smash-render (not part of smash::smash)
 
@@ -51,15 +52,17 @@ add_subdirectory(assets)  # glTF and OBJ files for smash-render (not part of sma
 # (first, as ASan requires) only when it is linked with the same -fsanitize: their consumers,
 # the installed package's too, get the option with them.
 if(SMASH_SANITIZE)
-  foreach(library smash_ir smash_frontend smash_jit smash_pipeline)
+  foreach(library smash_ir smash_frontend smash_jit smash_kernel smash_pipeline)
     target_link_options(${library} INTERFACE -fsanitize=${SMASH_SANITIZE})
   endforeach()
 endif()
 
-# The bundle a user links: smash::smash.
+# The bundle a user links: smash::smash, with the umbrella header <smash/smash.hpp> (include/).
 add_library(smash INTERFACE)
 add_library(smash::smash ALIAS smash)
-target_link_libraries(smash INTERFACE smash_pipeline smash_frontend smash_jit smash_ir)
+target_include_directories(smash INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(smash INTERFACE smash_pipeline smash_kernel smash_frontend smash_jit smash_ir)
 set_target_properties(smash PROPERTIES EXPORT_NAME smash)
 
 add_subdirectory(tools)
@@ -78,11 +81,11 @@ if(SMASH_BUILD_BENCH)
 endif()
 
 # Install: libraries, public headers and a CMake package config (find_package(smash CONFIG)).
-install(TARGETS smash smash_ir smash_frontend smash_jit smash_pipeline EXPORT smashTargets
+install(TARGETS smash smash_ir smash_frontend smash_jit smash_kernel smash_pipeline EXPORT smashTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ir/include/ frontend/include/ jit/include/ pipeline/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/ ir/include/ frontend/include/ jit/include/ kernel/include/ pipeline/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${SMASH_GENERATED_INCLUDE_DIR}/smash/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/smash)
 install(EXPORT smashTargets NAMESPACE smash:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smash)
 include(CMakePackageConfigHelpers)
@@ -94,7 +97,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/smashConfig.cmake ${CMAKE_CURRENT_BINA
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smash)
 
 # pkg-config: `pkg-config --cflags --libs smash` (C++20 for the C++ headers; <smash/sm.h> is C).
-# smash_frontend and smash_pipeline are static, so their dependencies are listed for every link.
+# smash_frontend, smash_kernel and smash_pipeline are static, so their dependencies are listed for every link.
 # The prefix is found from the file's own place (${pcfiledir}), so that an install with
 # `cmake --install --prefix` elsewhere, or a moved tree, still gives the right paths.
 if(SMASH_SANITIZE)

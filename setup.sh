@@ -93,7 +93,7 @@ sanitized_suites() {
 }
 
 sanitize() {
-  sanitized_suites build-asan address,undefined 'ir|frontend|jit|pipeline|pipeline-base|install'
+  sanitized_suites build-asan address,undefined 'ir|frontend|kernel|jit|pipeline|pipeline-base|install'
   # Not pipeline-base under TSan: in that one process the signal tests' forked children get their
   # signals late (FileWrite.Sigterm*, TheFileSizeSignal*: 'signal handler spoils errno'); the
   # pipeline label runs each of those tests in a process of its own, where they pass.

@@ -20,6 +20,8 @@
 #include <benchmark/benchmark.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <smash/ir/ir.hpp>
+
 #include "phong_baselines.hpp"
 #include "shaders.hpp"
 

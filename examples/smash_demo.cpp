@@ -1,10 +1,9 @@
 // smash-demo: captures the paper's Phong vertex shader, prints its IR, JIT-compiles it and
-// measures its throughput against the reference interpreter. (The pipeline's EXR renders come
-// with smash-render.)
+// measures its throughput, through the public API alone. (The pipeline's EXR renders come with
+// smash-render; bench/kernel_throughput compares the kernel with the interpreter and GLM loops.)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -34,7 +33,7 @@ int main() try {
                 phong0.program().insts.size());
 
     ShaderKernel kernel = phong0.compile();
-    std::printf("JIT: %d lanes per step on %s, compiled in %.1f ms\n", kernel.width(), jit::host_cpu().c_str(),
+    std::printf("JIT: %d lanes per step on %s, compiled in %.1f ms\n", kernel.width(), host_cpu().c_str(),
                 kernel.compile_ms());
 
     // A UV sphere's worth of vertices, in SoA arrays: uv (2), normal (3), position (3).
@@ -60,18 +59,7 @@ int main() try {
     auto t = std::chrono::steady_clock::now();
     for (int r = 0; r < reps; ++r) kernel.run(in_ptrs.data(), out_ptrs.data(), n, uniforms.data());
     const double jit_rate = reps * n / seconds_since(t);
-
-    ir::Interpreter oracle(phong0.program());
-    std::vector<uint32_t> packet(kernel.input_words()), result(kernel.output_words());
-    const size_t m = 5000;
-    t = std::chrono::steady_clock::now();
-    for (size_t v = 0; v < m; ++v) {
-        for (int k = 0; k < kernel.input_words(); ++k) std::memcpy(&packet[k], &in[k][v], 4);
-        oracle.run_packet(packet.data(), uniforms.data(), result.data());
-    }
-    const double interp_rate = m / seconds_since(t);
-    std::printf("throughput: JIT %.1f M vertices/s, interpreter %.2f M vertices/s (%.0fx), one thread\n",
-                jit_rate / 1e6, interp_rate / 1e6, jit_rate / interp_rate);
+    std::printf("throughput: JIT %.1f M vertices/s, one thread\n", jit_rate / 1e6);
     return 0;
 } catch (const Error& e) {
     std::fprintf(stderr, "smash-demo: %s\n", e.what());

@@ -26,7 +26,6 @@
 
 #include <CLI/CLI.hpp>
 #include <glm/glm.hpp>
-#include <smash/pipeline/pipeline.hpp>
 #include <smash/smash.hpp>
 
 #include "cli.hpp"

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
-#include <smash/pipeline/pipeline.hpp>
 #include <smash/smash.hpp>
 
 #include "shaders.hpp"

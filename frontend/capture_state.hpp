@@ -84,9 +84,6 @@ std::vector<uint32_t> ids_named(Registry& r, const std::string& name) {
     return ids;
 }
 
-// The program with every attribute marked constant folded in (shader.cpp).
-ir::Program specialized(const ir::Program& p);
-
 // Fills a uniform block with attribute `id`'s current value in `form` (attribute.cpp).
 void attribute_load(uint32_t id, ir::MatrixForm form, float* out, int words, const std::string& shader);
 

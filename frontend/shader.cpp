@@ -9,6 +9,7 @@
 #include "smash/error.hpp"
 #include "smash/frontend/attribute.hpp"
 #include "smash/frontend/texture.hpp"
+#include "smash/ir/link.hpp"
 #include "smash/ir/passes.hpp"
 #include "smash/ir/printer.hpp"
 
@@ -124,50 +125,27 @@ SmShader SmShader::with_noise_in_textures() const {
     return SmShader(copy);
 }
 
-// The program with every attribute marked constant folded in (a copy; the shader keeps the
-// generic one).
-ir::Program detail::specialized(const ir::Program& p) {
-    bool any = false;
-    for (const ir::UniformBlock& b : p.uniforms) any = any || detail::attribute_is_constant(b.attribute);
-    if (!any) return p;
-    ir::Program q = p;
+void detail::check_complete(const SmShader& shader, const char* what) { complete_state(shader.state(), what); }
+
+std::vector<ir::ConstantBlock> detail::constant_blocks(const ir::Program& p) {
+    std::vector<ir::ConstantBlock> blocks;
     for (const ir::UniformBlock& b : p.uniforms) {
         if (!detail::attribute_is_constant(b.attribute)) continue;
-        std::vector<float> values(b.words);
-        detail::attribute_load(b.attribute, b.form, values.data(), b.words, p.name);
-        ir::specialize_uniforms(q, b.offset, b.words, values.data());
+        ir::ConstantBlock c;
+        c.offset = b.offset;
+        c.values.resize(size_t(b.words));
+        detail::attribute_load(b.attribute, b.form, c.values.data(), b.words, p.name);
+        blocks.push_back(std::move(c));
     }
-    ir::optimize(q);
-    return q;
+    return blocks;
 }
 
-ir::Program SmShader::specialized_program() const { return detail::specialized(program()); }
+// A copy: the shader keeps the generic program.
+ir::Program SmShader::specialized_program() const { return ir::specialize(program(), detail::constant_blocks(program())); }
 
-ShaderKernel SmShader::compile(const jit::Options& options) const {
-    const detail::ShaderState& s = complete_state(state_, "compile()");
-    const ir::Program p = detail::specialized(s.program);
-    return ShaderKernel(jit::compile(p, options), p);
-}
-
-std::vector<ShaderKernel> compile_all(const std::vector<SmShader>& shaders, const jit::Options& options) {
-    std::vector<ir::Program> specialised;
-    for (const SmShader& s : shaders) specialised.push_back(detail::specialized(s.program()));
-    std::vector<const ir::Program*> programs;
-    for (const ir::Program& p : specialised) programs.push_back(&p);
-    std::vector<std::shared_ptr<const jit::Kernel>> kernels = jit::compile_all(programs, options);
-    std::vector<ShaderKernel> out;
-    for (size_t i = 0; i < shaders.size(); ++i) out.emplace_back(std::move(kernels[i]), *programs[i]);
-    return out;
-}
-
-namespace {
-
-// Loads every attribute and texture descriptor a program binds into `out` (its uniform words),
-// throwing smash::Error for a destroyed attribute or texture or a singular inverse. `uploads`
-// receives the uploads whose descriptors' addresses the words hold.
-void load_bindings(const std::vector<ir::UniformBlock>& blocks, const std::vector<ir::TextureBinding>& textures,
-                   const std::string& shader, float* out,
-                   std::vector<std::shared_ptr<const ir::TextureData>>& uploads) {
+void detail::load_bindings(const std::vector<ir::UniformBlock>& blocks, const std::vector<ir::TextureBinding>& textures,
+                           const std::string& shader, float* out,
+                           std::vector<std::shared_ptr<const ir::TextureData>>& uploads) {
     for (const ir::UniformBlock& b : blocks) detail::attribute_load(b.attribute, b.form, out + b.offset, b.words, shader);
     // A texture's two registers hold its descriptor's address.
     for (const ir::TextureBinding& t : textures) {
@@ -178,13 +156,11 @@ void load_bindings(const std::vector<ir::UniformBlock>& blocks, const std::vecto
     }
 }
 
-}  // namespace
-
 void SmShader::check_bindings() const {
     const ir::Program& p = program();
     std::vector<float> scratch(p.uniform_words());
     std::vector<std::shared_ptr<const ir::TextureData>> uploads;
-    load_bindings(p.uniforms, p.textures, p.name, scratch.data(), uploads);
+    detail::load_bindings(p.uniforms, p.textures, p.name, scratch.data(), uploads);
 }
 
 void SmBindShader(const SmShader& shader) {
@@ -203,37 +179,6 @@ SmShader bound_shader(int depth, uint64_t* version) {
     if (version) *version = b.version[depth];
     auto it = b.by_depth.find(depth);
     return it == b.by_depth.end() ? SmShader() : it->second;
-}
-
-ShaderKernel::ShaderKernel(std::shared_ptr<const jit::Kernel> kernel, const ir::Program& program)
-    : kernel_(std::move(kernel)), blocks_(program.uniforms), textures_(program.textures) {}
-
-bool ShaderKernel::upgrade() {
-    std::shared_ptr<const jit::Kernel> next = kernel_->successor();
-    if (!next) return false;
-    kernel_ = std::move(next);
-    return true;
-}
-
-UniformSnapshot ShaderKernel::uniforms() const {
-    UniformSnapshot u;
-    load_uniforms(u);
-    return u;
-}
-
-void ShaderKernel::load_uniforms(UniformSnapshot& into) const {
-    into.words_.assign(size_t(uniform_words()), 0.0f);
-    // Cleared only after the new uploads are taken: an upload in both stays alive throughout.
-    std::vector<std::shared_ptr<const ir::TextureData>> uploads;
-    uploads.reserve(textures_.size());
-    try {
-        load_bindings(blocks_, textures_, kernel_->program.name, into.words_.data(), uploads);
-    } catch (...) {
-        into.words_.clear();  // no words left that point at uploads it does not hold
-        into.uploads_.clear();
-        throw;
-    }
-    into.uploads_ = std::move(uploads);
 }
 
 }  // namespace smash

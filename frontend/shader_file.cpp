@@ -1,21 +1,17 @@
-// SmShader::save / load: shader files, the paper's "precompiled shader programs". The program's
-// bytes are ir::write_program's; this file binds its attribute and texture names.
+// Shader files' bindings: the names save() writes of a shader's attributes and textures, and the
+// objects of this program a loaded file binds to by name (SmShader::save / load themselves, which
+// carry native kernels, are with ShaderKernel: kernel/shader_file.cpp).
 #include <algorithm>
 
 #include "capture_state.hpp"
-#include "smash/atomic_file.hpp"
 #include "smash/error.hpp"
 #include "smash/frontend/attribute.hpp"
 #include "smash/frontend/shader.hpp"
 #include "smash/frontend/texture.hpp"
-#include "smash/ir/serialize.hpp"
-#include "smash/jit/cache.hpp"
 
 namespace smash {
 
 namespace {
-
-constexpr size_t max_shader_file_bytes = 64u << 20;
 
 // The names smash makes up for unnamed objects ("attribute#12", "texture#3"): they mean nothing
 // to another program.
@@ -58,30 +54,26 @@ SmBindings SmBindings::of(const SmShader& shader) {
     return b;
 }
 
-void SmShader::save(const std::string& path) const {
-    if (!valid()) throw Error("save('" + path + "') on an empty SmShader; assign it from SmBeginShader(depth)");
-    ir::Program p = specialized_program();
+ir::Program detail::shader_file_program(const SmShader& shader, const std::string& path) {
+    if (!shader.valid()) throw Error("save('" + path + "') on an empty SmShader; assign it from SmBeginShader(depth)");
+    ir::Program p = shader.specialized_program();
     for (ir::UniformBlock& b : p.uniforms) {
         b.name = detail::attribute_name(b.attribute);
         if (generated_name(b.name, b.attribute))
-            throw NameError("shader '" + name() + "': save('" + path + "'): its attribute " + b.name +
+            throw NameError("shader '" + shader.name() + "': save('" + path + "'): its attribute " + b.name +
                         " has no name, so a loading program could not bind it; name it where it is declared "
                         "(SmAttributeColor3f tint(\"tint\")) or with name()");
     }
     for (ir::TextureBinding& t : p.textures) {
         t.name = detail::texture_binding(t.texture).name;
         if (generated_name(t.name, t.texture))
-            throw NameError("shader '" + name() + "': save('" + path + "'): its texture " + t.name +
+            throw NameError("shader '" + shader.name() + "': save('" + path + "'): its texture " + t.name +
                         " has no name, so a loading program could not bind it; name it where it is declared");
     }
-    // The native kernels this process made of it travel along: a loading process on the same
-    // machine and build links them instead of compiling (jit::offer_kernel_entries).
-    write_file_atomically(path, ir::write_program(p, jit::kernel_entries(p.name)), "shader file");
+    return p;
 }
 
-SmShader SmShader::load(const std::string& path, const SmBindings& bindings) {
-    std::vector<std::string> kernels;
-    ir::Program p = ir::read_program(read_file(path, "shader file", max_shader_file_bytes), path, &kernels);
+SmShader detail::shader_from_file(ir::Program p, const SmBindings& bindings, const std::string& path) {
     for (ir::UniformBlock& b : p.uniforms) {
         b.attribute = resolve("attribute", b.name, detail::attribute_find(b.name), bindings.attributes(), path);
         const int words = detail::attribute_words(b.attribute);
@@ -98,7 +90,6 @@ SmShader SmShader::load(const std::string& path, const SmBindings& bindings) {
             throw NameError("shader file '" + path + "' samples texture '" + t.name + "' as " + sampler_text(t) +
                         ", but this program's is " + sampler_text(here) + "; give it the same sampler");
     }
-    jit::offer_kernel_entries(kernels);
     auto s = std::make_shared<detail::ShaderState>();
     s->name = p.name;
     s->depth = p.depth;

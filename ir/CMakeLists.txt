@@ -1,8 +1,9 @@
 add_library(smash_ir SHARED
   version.cpp env.cpp error.cpp atomic_file.cpp sha256.cpp serialize.cpp program.cpp printer.cpp verify.cpp interpreter.cpp texture_reference.cpp
+  link.cpp
   passes/fold_constants.cpp passes/simplify.cpp passes/eliminate_common_subexpressions.cpp
   passes/eliminate_dead_code.cpp passes/optimize.cpp passes/noise_to_texture.cpp passes/specialize_uniforms.cpp
-  passes/analytic_derivatives.cpp passes/band_limit_octaves.cpp)
+  passes/analytic_derivatives.cpp passes/band_limit_octaves.cpp passes/specialize_constants.cpp passes/drop_outputs.cpp)
 add_library(smash::ir ALIAS smash_ir)
 target_include_directories(smash_ir PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                            $<BUILD_INTERFACE:${SMASH_GENERATED_INCLUDE_DIR}>

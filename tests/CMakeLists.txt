@@ -1,8 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary per folder under test; every *_test.cpp in the folder belongs to it.
+# One test binary per folder under test; every *_test.cpp in the folder belongs to it. It links
+# the libraries after the folder (smash::smash if none are named).
 function(smash_test_binary folder)
+  set(libraries ${ARGN})
+  if(NOT libraries)
+    set(libraries smash::smash)
+  endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   if(NOT sources)
     return()
@@ -10,7 +15,7 @@ function(smash_test_binary folder)
   set(target smash_${folder}_tests)
   add_executable(${target} ${sources})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
-  target_link_libraries(${target} PRIVATE smash::smash GTest::gtest GTest::gtest_main)
+  target_link_libraries(${target} PRIVATE ${libraries} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE SMASH_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
   # The suite's kernels persist in the build tree, not in the user's cache.
   # Labelled by folder, so that a build of some binaries (setup.sh sanitize) runs just theirs.
@@ -19,11 +24,16 @@ function(smash_test_binary folder)
                                   ENVIRONMENT SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache)
 endfunction()
 
-smash_test_binary(ir)
+smash_test_binary(ir smash::ir)
 target_compile_definitions(smash_ir_tests PRIVATE SMASH_PROJECT_VERSION="${PROJECT_VERSION}")
-smash_test_binary(frontend)
+# The passes' own headers (ir/passes/*.hpp), each tested on its own.
+target_include_directories(smash_ir_tests PRIVATE ${PROJECT_SOURCE_DIR}/ir)
+# Capture alone: the frontend tests link the frontend and the IR, no JIT (and so no LLVM).
+smash_test_binary(frontend smash::frontend)
 # The BRDF factorisation is compiled into the frontend tests, so they build without the examples.
 target_sources(smash_frontend_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/brdf_factor.cpp)
+# Captured shaders compiled (kernel/) and run against the interpreter.
+smash_test_binary(kernel)
 smash_test_binary(jit)
 # A cold process of its own for the kernel cache tests (several fill one directory at once).
 add_executable(smash_cache_child jit/cache_child.cpp)
@@ -49,7 +59,7 @@ set_tests_properties(Pipeline.BaselineRasterizer PROPERTIES ENVIRONMENT "SMASH_R
 
 # DSL mistakes that must not compile, each with its readable message.
 file(GLOB compile_error_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/frontend/compile_errors/*.cpp)
-set(includes "-I${PROJECT_SOURCE_DIR}/ir/include -I${PROJECT_SOURCE_DIR}/frontend/include -I${PROJECT_SOURCE_DIR}/jit/include -I${SMASH_GENERATED_INCLUDE_DIR}")
+set(includes "-I${PROJECT_SOURCE_DIR}/ir/include -I${PROJECT_SOURCE_DIR}/frontend/include -I${SMASH_GENERATED_INCLUDE_DIR}")
 foreach(source ${compile_error_sources})
   get_filename_component(name ${source} NAME_WE)
   add_test(NAME CompileError.${name}

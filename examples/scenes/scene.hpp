@@ -10,7 +10,6 @@
 #include <vector>
 
 #include <glm/glm.hpp>
-#include <smash/pipeline/pipeline.hpp>
 #include <smash/smash.hpp>
 
 namespace smash::examples {

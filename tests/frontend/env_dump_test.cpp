@@ -4,7 +4,9 @@
 #include <cstdlib>
 #include <string>
 
-#include <smash/smash.hpp>
+#include <smash/frontend/operators.hpp>
+#include <smash/frontend/shader.hpp>
+#include <smash/frontend/variable.hpp>
 
 using namespace smash;
 

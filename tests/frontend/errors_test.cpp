@@ -3,7 +3,13 @@
 
 #include <glm/glm.hpp>
 
-#include <smash/smash.hpp>
+#include <smash/frontend/attribute.hpp>
+#include <smash/frontend/control.hpp>
+#include <smash/frontend/operators.hpp>
+#include <smash/frontend/shader.hpp>
+#include <smash/frontend/value.hpp>
+#include <smash/frontend/variable.hpp>
+#include <smash/error.hpp>
 
 using namespace smash;
 
@@ -101,44 +107,6 @@ TEST(DslErrors, BadSwizzleComponent) {
     SmOutputParam1f o;
     expect_error([&] { o = x(2); }, {"swz", "component 2", "does not exist"});
     end_if_open();
-}
-
-TEST(DslErrors, DestroyedAttribute) {
-    auto attr = std::make_unique<SmAttributeParam1f>("gone");
-    SmShader s = SmBeginShader(0, "uses_gone");
-    {
-        SmInputParam1f x;
-        SmOutputParam1f o;
-        o = x * *attr;
-    }
-    SmEndShader();
-    ShaderKernel k = s.compile();
-    attr.reset();
-    expect_error([&] { k.uniforms(); }, {"uses_gone", "destroyed"});
-}
-
-TEST(DslErrors, SingularInverse) {
-    SmAttributeMatrix4x4f m("flat");
-    m = glm::mat4(0.0f);
-    SmShader s = SmBeginShader(0, "inv");
-    {
-        SmInputParam4f v;
-        SmOutputParam4f o;
-        o = inverse(m) * v;
-    }
-    SmEndShader();
-    expect_error([&] { s.compile().uniforms(); }, {"inv", "flat", "singular"});
-}
-
-TEST(DslErrors, UnsupportedWidth) {
-    SmShader s = SmBeginShader(0, "w");
-    {
-        SmInputParam1f x;
-        SmOutputParam1f o;
-        o = x;
-    }
-    SmEndShader();
-    expect_error([&] { s.compile({5}); }, {"width 5", "not supported"});
 }
 
 TEST(DslErrors, UsingAnUnfinishedShader) {

@@ -4,6 +4,7 @@
 // for bit, signs of zero and NaN payloads included. The frames of tests/scenes/width_test.cpp are
 // identical across widths only if every op here is; random programs of the differential fuzzer
 // (fuzz.hpp) are compared the same way.
+#include <smash/ir/ir.hpp>
 #include <smash/smash.hpp>
 
 #include <algorithm>

@@ -1,5 +1,6 @@
-// SmShader and SmBeginShader/SmEndShader/SmBindShader; ShaderKernel, a compiled shader that a
-// renderer runs on its own arrays (the embedding API).
+// SmShader and SmBeginShader/SmEndShader/SmBindShader: capture and binding, which need the IR
+// alone. What compiles a shader (SmShader::compile, save and load, which carry native kernels)
+// is defined a layer above, with ShaderKernel (<smash/kernel/shader_kernel.hpp>).
 #pragma once
 
 #include <cstdint>
@@ -8,9 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include "smash/ir/link.hpp"
 #include "smash/ir/program.hpp"
 #include "smash/ir/texture.hpp"
-#include "smash/jit/kernel.hpp"
 
 namespace smash {
 
@@ -18,6 +19,10 @@ namespace detail {
 struct ShaderState;
 class AttributeBase;
 class TextureBase;
+}
+
+namespace jit {
+struct Options;
 }
 
 class ShaderKernel;
@@ -98,7 +103,9 @@ public:
     void check_bindings() const;
 
     // The shader's kernel for the host (or options.width); compiled once per width and tier.
-    ShaderKernel compile(const jit::Options& options = {}) const;
+    // Defined with ShaderKernel (<smash/kernel/shader_kernel.hpp>, in <smash/smash.hpp>).
+    ShaderKernel compile() const;
+    ShaderKernel compile(const jit::Options& options) const;
 
     explicit SmShader(std::shared_ptr<detail::ShaderState> s) : state_(std::move(s)) {}
     const std::shared_ptr<detail::ShaderState>& state() const { return state_; }
@@ -120,75 +127,31 @@ void SmBindShader(const SmShader& shader);
 // SmBindShader calls at that depth so far, so a context can tell a new binding from an old one.
 SmShader bound_shader(int depth, uint64_t* version = nullptr);
 
-// Compiles several shaders at once, in parallel (e.g. a vertex and fragment pair).
-std::vector<ShaderKernel> compile_all(const std::vector<SmShader>& shaders, const jit::Options& options = {});
-
 void set_default_tier(ir::Tier tier);
 ir::Tier default_tier();
 
-// A snapshot of a kernel's uniform words (attribute values, texture descriptors' addresses) that
-// shares ownership of the texture uploads those descriptors belong to: runs with it keep
-// sampling the texels it was taken with after their textures are reloaded or destroyed, and an
-// upload is freed with the last snapshot (or texture) that holds it. Pass data() to
-// ShaderKernel::run; keep the snapshot alive while a run uses it. Copying the words elsewhere
-// drops that ownership.
-class UniformSnapshot {
-public:
-    float* data() { return words_.data(); }
-    const float* data() const { return words_.data(); }
-    size_t size() const { return words_.size(); }
-    bool empty() const { return words_.empty(); }
-    float& operator[](size_t i) { return words_[i]; }
-    float operator[](size_t i) const { return words_[i]; }
-    std::vector<float>::iterator begin() { return words_.begin(); }
-    std::vector<float>::iterator end() { return words_.end(); }
-    std::vector<float>::const_iterator begin() const { return words_.begin(); }
-    std::vector<float>::const_iterator end() const { return words_.end(); }
-    const std::vector<float>& words() const { return words_; }
-
-private:
-    friend class ShaderKernel;
-    std::vector<float> words_;
-    std::vector<std::shared_ptr<const ir::TextureData>> uploads_;
-};
-
-// A compiled shader plus the table that loads its attributes into constant registers.
-// Re-entrant: run it from any number of threads.
-class ShaderKernel {
-public:
-    ShaderKernel(std::shared_ptr<const jit::Kernel> kernel, const ir::Program& program);
-
-    int width() const { return kernel_->width; }
-    int input_words() const { return kernel_->program.input_words(); }
-    int output_words() const { return kernel_->program.output_words(); }
-    int uniform_words() const { return kernel_->program.uniform_words(); }
-    double compile_ms() const { return kernel_->compile_ms; }
-    const jit::Kernel& jit_kernel() const { return *kernel_; }
-    // A kernel compiled with jit::Optimization::Auto starts Quick; once its Full build is ready
-    // (jit::Kernel::successor), this swaps to it and returns true. Not while another thread runs it.
-    bool upgrade();
-
-    // A snapshot of the attributes' current values (matrix forms computed here, on the host)
-    // and the textures' current uploads; load_uniforms refills one, reusing its memory.
-    UniformSnapshot uniforms() const;
-    void load_uniforms(UniformSnapshot& into) const;
-
-    // SoA: in[k] / out[k] point to the n values of packet word k; optional lane mask (see
-    // jit::KernelFn). Returns how many lanes a loop forced out at the shader's iteration limit;
-    // `counters` (if given) adds what the kernel skipped.
-    uint64_t run(const float* const* in, float* const* out, size_t n, const float* uniforms,
-                 const uint32_t* mask = nullptr, jit::KernelCounters* counters = nullptr) const {
-        return kernel_->run_soa(in, out, uniforms, n, mask, counters);
-    }
-    // AoS: n packets in the paper's word layout.
-    uint64_t run_packets(const uint32_t* in, uint32_t* out, size_t n, const float* uniforms) const {
-        return kernel_->run_packets(in, input_words(), out, output_words(), uniforms, n);
-    }
-
-private:
-    std::shared_ptr<const jit::Kernel> kernel_;
-    std::vector<ir::UniformBlock> blocks_;
-    std::vector<ir::TextureBinding> textures_;
-};
+// For the layers above the frontend (ShaderKernel, shader files, the pipeline's link): what they
+// need of attributes and textures, which the frontend owns.
+namespace detail {
+// Throws smash::Error unless `shader` is a finished capture (SmEndShader), naming `what` (the
+// call made on it).
+void check_complete(const SmShader& shader, const char* what);
+// The uniform blocks of `p` whose attributes are marked constant, with their current values
+// (throws smash::Error naming `p` for a destroyed attribute or a singular inverse).
+std::vector<ir::ConstantBlock> constant_blocks(const ir::Program& p);
+// Loads every attribute and texture descriptor a program binds into `out` (its uniform words),
+// throwing smash::Error for a destroyed attribute or texture or a singular inverse. `uploads`
+// receives the uploads whose descriptors' addresses the words hold.
+void load_bindings(const std::vector<ir::UniformBlock>& blocks, const std::vector<ir::TextureBinding>& textures,
+                   const std::string& shader, float* out,
+                   std::vector<std::shared_ptr<const ir::TextureData>>& uploads);
+// What SmShader::save writes of `shader` (its specialised program with every attribute's and
+// texture's name); throws smash::Error for one without a name of its own.
+ir::Program shader_file_program(const SmShader& shader, const std::string& path);
+// The shader of a program read from file `path`, its attributes and textures found by name in
+// this program (`bindings` first); throws smash::Error for a name it lacks, has twice, or has
+// with another size or sampler.
+SmShader shader_from_file(ir::Program p, const SmBindings& bindings, const std::string& path);
+}  // namespace detail
 
 }  // namespace smash

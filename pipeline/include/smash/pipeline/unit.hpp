@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "smash/frontend/shader.hpp"
+#include "smash/kernel/shader_kernel.hpp"
 #include "smash/pipeline/packet.hpp"
 
 namespace smash::pipeline {

@@ -11,6 +11,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <smash/ir/ir.hpp>
+
 #include "shaders.hpp"
 
 using namespace smash;

@@ -8,6 +8,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <smash/ir/ir.hpp>
 #include <smash/smash.hpp>
 
 using namespace smash;

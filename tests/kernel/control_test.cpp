@@ -7,6 +7,7 @@
 #include <functional>
 #include <random>
 
+#include <smash/ir/ir.hpp>
 #include <smash/smash.hpp>
 
 using namespace smash;
