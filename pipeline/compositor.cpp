@@ -1,4 +1,4 @@
-// The compositor's names (blend.hpp); its arithmetic is compositor.hpp, the stage compositor_isa.inc.
+// The compositor's names (blend.hpp); its arithmetic is compositor.hpp, the stage compositor_stage.hpp.
 #include "compositor.hpp"
 
 namespace smash::pipeline {

@@ -1,9 +1,11 @@
-// Internal: the compositor's state and its per-pixel arithmetic (blending, the colour mask). The
-// stage itself, which takes a shaded batch in lane order through the late depth test and into
-// the tile, is compositor_isa.inc, compiled with the rasterizer once per instruction set.
+// Internal: the compositor's state, the shaded batch it takes from the fragment kernel, and its
+// per-pixel arithmetic (blending, the colour mask). The stage itself, which takes a shaded batch
+// in lane order through the late depth test and into the tile, is compositor_stage.hpp, compiled
+// with the rasterizer once per instruction set.
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "smash/pipeline/blend.hpp"
@@ -24,6 +26,23 @@ struct CompositeState {
     int scissor_rect[4] = {0, 0, 0, 0};  // x, y, width, height (width, height >= 0)
     // Every channel replaced by the fragment's: the rasterizer's fast path (8 lanes stored whole).
     bool replaces() const { return !blend.enabled && mask == 15 && !alpha_test; }
+};
+
+// The boundary between shading and compositing: a batch the fragment kernel shaded, n lanes, live
+// where mask bits are set, at positions pos (x | y << 16), or at moved (the shader's position
+// output, as bits) when not null; depth z (the shader's or the rasterizer's); colour rgba (alpha
+// null: 1).
+struct ShadedBatch {
+    size_t n;
+    const uint32_t* mask;
+    const uint32_t* pos;
+    const float* moved;
+    const float* z;
+    const float* rgba[4];
+    // Multisampled: each lane's samples (bit k: sample k), and its depth at each sample (samples
+    // per lane) where the depth is tested here and the shader did not write it.
+    const uint32_t* smask = nullptr;
+    const float* sz = nullptr;
 };
 
 // IEEE minimumNumber / maximumNumber, the shader ops' rule: a NaN operand loses, -0 < +0.

@@ -1,58 +1,16 @@
-// Tile rasterization: exact integer edge functions on 4x4 blocks, the top-left rule, early depth
-// test, perspective-correct interpolation, fragment batches packed for the fragment kernel, and
-// the compositor.
+// A tile's rasterization: its scratch buffers and target prepared, the rasterizer's copy the CPU
+// runs best (raster/copies.hpp) called, the tile written back or resolved. The rasterizer itself
+// is raster/: exact integer edge functions on 4x4 blocks, the top-left rule, early depth test,
+// perspective-correct interpolation, fragment batches packed for the fragment kernel, and the
+// compositor (compositor_stage.hpp).
 #include <algorithm>
-#include <cmath>
-#include <bit>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 
 #include "context_impl.hpp"
-
-// The rasterizer (raster_isa.inc) is compiled for AVX-512 and AVX2 (x86-64-v4, -v3) in GCC target
-// regions as well as for the baseline, without -march flags for the library, and raster_tile
-// takes the best the CPU runs. Only the code written in a region takes its instructions: the
-// standard library's templates are instantiated from their definitions, outside, so no inline
-// function the library shares with other files is built for a CPU it may not run on. Each
-// copy can use its instruction set's intrinsics (#if SMASH_ISA >= 3).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SMASH_MULTI_ISA 1
-#include <immintrin.h>
-#else
-#define SMASH_MULTI_ISA 0
-#endif
-
-#define SMASH_INLINE inline __attribute__((always_inline))
-#define SMASH_INLINE_LAMBDA __attribute__((always_inline))
+#include "raster/copies.hpp"
 
 namespace smash::pipeline::detail {
-
-#if SMASH_MULTI_ISA
-#pragma GCC push_options
-#pragma GCC target("arch=x86-64-v4")
-#define SMASH_ISA 4
-namespace isa_v4 {
-#include "raster_isa.inc"
-}  // namespace isa_v4
-#undef SMASH_ISA
-#pragma GCC pop_options
-
-#pragma GCC push_options
-#pragma GCC target("arch=x86-64-v3")
-#define SMASH_ISA 3
-namespace isa_v3 {
-#include "raster_isa.inc"
-}  // namespace isa_v3
-#undef SMASH_ISA
-#pragma GCC pop_options
-#endif
-
-#define SMASH_ISA 0
-namespace isa_base {
-#include "raster_isa.inc"
-}  // namespace isa_base
-#undef SMASH_ISA
 
 void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread) {
     Framebuffer& fb = c.fb;
@@ -112,10 +70,9 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     s.segments.clear();
     s.mask.fill(0);
 
-    using Rasterize = void (*)(ContextImpl&, const Link&, int, size_t, ThreadScratch&, int, const TileTarget&);
     // SMASH_RASTER_ISA=base or v3: at most that copy (a test knob: the suite runs once more on the
     // baseline copy, which AVX2 machines never pick).
-    static const Rasterize rasterize = [] {
+    static Rasterize* const rasterize = [] {
         const char* want = std::getenv("SMASH_RASTER_ISA");
         const std::string cap = want ? want : "";
 #if SMASH_MULTI_ISA

@@ -1,11 +1,29 @@
-// The compositor stage, compiled with the rasterizer once per instruction set (raster_isa.inc
-// includes it after its vector helpers, inside the same namespace). Not a header.
+// The compositor stage: a shaded batch (ShadedBatch, compositor.hpp) through the scissor, the
+// alpha test, the late depth test and blending or the colour mask into the tile, compiled with
+// the rasterizer once per instruction set (raster/isa.hpp).
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "compositor.hpp"
+#include "context_impl.hpp"
+#include "raster/depth_test.hpp"
+#include "raster/simd.hpp"
+
+SMASH_ISA_BEGIN
+namespace smash::pipeline::detail::SMASH_ISA_NAMESPACE {
+namespace {
 
 // One tile's compositor: the live lanes of a shaded batch, in lane order (= submission order in
 // the tile, so a pixel's fragments blend in the order they were drawn, for any thread count),
 // through the scissor (for fragments whose shader moved them; the rasterizer covers only pixels
-// inside it), the alpha test, the late depth test, and blending or the colour mask (compositor.hpp) into the
-// tile's pixels.
+// inside it), the alpha test, the late depth test, and blending or the colour mask
+// (compositor.hpp) into the tile's pixels. Built once per tile inside its TileJob
+// (raster/rasterize.hpp); the flush (raster/shade.hpp) hands it each shaded batch.
 struct Compositor {
     const CompositeState& state;
     TileTarget target;       // the tile's depth and colour
@@ -21,29 +39,14 @@ struct Compositor {
         return target.color + size_t(y - ty0) * target.color_stride + 4 * size_t(x - tx0);
     }
 
-    // A shaded batch: n lanes, live where mask bits are set, at positions pos (x | y << 16), or
-    // at moved (the shader's position output, as bits) when not null; depth z (the shader's or
-    // the rasterizer's); colour rgba (alpha null: 1).
-    struct Batch {
-        size_t n;
-        const uint32_t* mask;
-        const uint32_t* pos;
-        const float* moved;
-        const float* z;
-        const float* rgba[4];
-        // Multisampled: each lane's samples (bit k: sample k), and its depth at each sample
-        // (samples per lane) where the depth is tested here and the shader did not write it.
-        const uint32_t* smask = nullptr;
-        const float* sz = nullptr;
-    };
-    void composite(const Batch& b, Stats& st) const;
-    void composite_samples(const Batch& b, Stats& st) const;
+    void composite(const ShadedBatch& b, Stats& st) const;
+    void composite_samples(const ShadedBatch& b, Stats& st) const;
 };
 
 // Multisampled: each live lane (one fragment: a pixel and a triangle, shaded once) through the
 // scissor and the alpha test once, then the depth test and the blend or the mask at each of its
 // samples, in lane order.
-void Compositor::composite_samples(const Batch& b, Stats& st) const {
+void Compositor::composite_samples(const ShadedBatch& b, Stats& st) const {
     const int S = samples;
     const bool replace = state.replaces();
     for (size_t word = 0; word < (b.n + 31) / 32; ++word)
@@ -85,7 +88,7 @@ void Compositor::composite_samples(const Batch& b, Stats& st) const {
         }
 }
 
-void Compositor::composite(const Batch& b, Stats& st) const {
+void Compositor::composite(const ShadedBatch& b, Stats& st) const {
     if (samples > 1) return composite_samples(b, st);
     const float* cr = b.rgba[0];
     const float* cg = b.rgba[1];
@@ -155,3 +158,7 @@ void Compositor::composite(const Batch& b, Stats& st) const {
         }
     }
 }
+
+}  // namespace
+}  // namespace smash::pipeline::detail::SMASH_ISA_NAMESPACE
+SMASH_ISA_END

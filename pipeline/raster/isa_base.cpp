@@ -1,0 +1,3 @@
+// The rasterizer's baseline copy (x86-64 without AVX, or any other CPU; raster/isa.hpp).
+#define SMASH_ISA 0
+#include "rasterize.hpp"

@@ -1,0 +1,3 @@
+// The rasterizer's AVX-512 copy (x86-64-v4; raster/isa.hpp).
+#define SMASH_ISA 4
+#include "rasterize.hpp"

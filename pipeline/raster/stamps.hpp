@@ -1,0 +1,154 @@
+// Narrow triangles by stamps of 8 lanes (rows of 8 pixels, or 4x2), the same bits as the block
+// path with the depth test in vectors.
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <type_traits>
+
+#include "context_impl.hpp"
+#include "simd.hpp"
+#include "tile_job.hpp"
+
+SMASH_ISA_BEGIN
+namespace smash::pipeline::detail::SMASH_ISA_NAMESPACE {
+namespace {
+
+// A narrow triangle by stamps of 8 lanes whose depth and owner words lie side by side in memory:
+// a box 5 to 8 pixels wide by rows of 8 pixels (W = 8: the row's two 4x4 blocks of the
+// triangle's block grid), one at most 4 wide by 4x2 pixels (W = 4: two rows of one block column,
+// both in one block row). Lane for lane the sums of the block path (each pixel's barycentrics from
+// its block's corner, the same edge tests), so the same bits; only the order of a triangle's
+// lanes in the stage differs, which no result depends on (lanes packed singly). False where it
+// does not apply: another width, edge values a stamp row reaches past int32, or a stamp
+// reaching past the tile or the framebuffer.
+template <int W>
+bool TileJob::stamps(const SetupGroup& g, int t) {
+    static_assert(W == 8 || W == 4);
+    const int px0 = g.px0[t], px1 = g.px1[t], py0 = g.py0[t], py1 = g.py1[t];
+    const int bx0 = g.bx0[t], by0 = g.by0[t];
+    if (W == 8 ? px1 - bx0 >= 8 || px1 - bx0 < 4 : px1 - bx0 >= 4) return false;
+    if (bx0 + W - 1 > tx1) return false;
+    // Lane k is pixel (bx0 + dx_k, y + dy_k) of the stamp at row y; its column in its block is
+    // dx_k % 4.
+    constexpr i32x8 dx = W == 8 ? i32x8{0, 1, 2, 3, 4, 5, 6, 7} : i32x8{0, 1, 2, 3, 0, 1, 2, 3};
+    constexpr i32x8 dy = W == 8 ? i32x8{} : i32x8{0, 0, 0, 0, 1, 1, 1, 1};
+    constexpr f32x8 dyf = W == 8 ? f32x8{} : f32x8{0, 0, 0, 0, 1, 1, 1, 1};
+    constexpr f32x8 lx = {0, 1, 2, 3, 0, 1, 2, 3};
+    constexpr int H = 8 / W;
+    // Stamps from the box's first row (W = 4: from the block row's even rows, so that a stamp's
+    // rows share a block row). Each lane's edge values (less the top-left bias), stepped from
+    // stamp to stamp, in int32 without clamping: every value the rows reach (one step past the
+    // last included) stays below 2^31, or the triangle takes the block path.
+    const int y0 = W == 8 ? py0 : by0 + ((py0 - by0) & ~1);
+    i32x8 ev[3], step[3];
+    {
+        const int64_t sx = int64_t(bx0) * subpixel + subpixel / 2, sy = int64_t(y0) * subpixel + subpixel / 2;
+        const int64_t rows = py1 - y0 + 2 + H;
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3;
+            const int64_t A = g.A[i][t], B = g.B[i][t];
+            const int64_t E = A * (sx - g.X[j][t]) + B * (sy - g.Y[j][t]) - g.bias[i][t];
+            if (std::abs(E) + (std::abs(A) * 7 + std::abs(B) * rows) * subpixel >= int64_t(1) << 31) return false;
+            ev[i] = int32_t(E) + (int32_t(A * subpixel) * dx + int32_t(B * subpixel) * dy);
+            step[i] = i32x8{} + int32_t(B * H * subpixel);
+        }
+    }
+    uint32_t cols = ((2u << (px1 - bx0)) - 1) & ~((1u << (px0 - bx0)) - 1);
+    if (W == 4) cols |= cols << 4;
+    const SetupGroup::Column<double> pa{g.pa, t}, pb{g.pb, t}, pc{g.pc, t};
+    const SetupGroup::Column<float> dlx{g.dlx, t}, dly{g.dly, t};
+    const float z0 = g.z[0][t], z1 = g.z[1][t], z2 = g.z[2][t];
+    const float zmin = std::min(c.depth_near, c.depth_far), zmax = std::max(c.depth_near, c.depth_far);
+    const bool less = c.func == DepthFunc::Less, write = c.depth_write;
+    Stats& st = s.stats;
+    st.blocks_tested += uint64_t(((py1 - by0) / 4 + 1) * (W / 4));
+    const int T = c.fb.tile_size();
+    const size_t stride = target.depth_stride;
+    float* zrow = depth(bx0, y0);
+    int32_t* orow = s.owner.data() + (y0 - ty0) * T + (bx0 - tx0);
+    // A stamp's 8 words from rows starting at p (W = 4: two halves joined in registers; where the
+    // second row lies outside the tile or the framebuffer, the first again: those lanes are never
+    // covered, and store_stamp leaves that row alone), and back.
+    const auto load_stamp = [](const auto* p, size_t row, bool second) SMASH_INLINE_LAMBDA {
+        typedef std::remove_const_t<std::remove_pointer_t<decltype(p)>> Word;
+        typedef Word w8 __attribute__((vector_size(32)));
+        typedef Word w4 __attribute__((vector_size(16)));
+        w8 v;
+        if (W == 8) {
+            std::memcpy(&v, p, sizeof v);
+        } else {
+            w4 a, b;
+            std::memcpy(&a, p, sizeof a);
+            std::memcpy(&b, p + (second ? row : 0), sizeof b);
+            v = __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
+        }
+        return v;
+    };
+    const auto store_stamp = [](auto* p, size_t row, bool second, auto v) SMASH_INLINE_LAMBDA {
+        if (W == 8) {
+            std::memcpy(p, &v, sizeof v);
+        } else {
+            std::memcpy(p, &v, sizeof v / 2);
+            if (second) std::memcpy(p + row, reinterpret_cast<const char*>(&v) + sizeof v / 2, sizeof v / 2);
+        }
+    };
+    f32x8 base[3] = {};
+    int block_row = by0 - 4;
+    uint32_t shaded = 0;  // lanes of the block row left after the early test
+    const auto count_shaded = [&] {
+        st.blocks_shaded += W == 8 ? (shaded & 0xfu ? 1 : 0) + (shaded >> 4 ? 1 : 0) : (shaded ? 1 : 0);
+    };
+    bool staged = false;
+    for (int y = y0; y <= py1; y += H, zrow += H * stride, orow += H * T) {
+        const int by = by0 + ((y - by0) & ~3);
+        if (by != block_row) {
+            // A block row begins: each block's barycentrics at its first pixel centre, plus the
+            // column offsets, as the block path sums them.
+            count_shaded();
+            shaded = 0;
+            block_row = by;
+            const double cx = bx0 + 0.5, cy = by + 0.5;
+            for (int i = 0; i < 3; ++i) {
+                const float la = float(pa[i] * cx + pb[i] * cy + pc[i]);
+                const float lb = W == 8 ? float(pa[i] * (cx + 4) + pb[i] * cy + pc[i]) : la;
+                base[i] = f32x8{la, la, la, la, lb, lb, lb, lb} + dlx[i] * lx;
+            }
+        }
+        uint32_t in_box = cols;
+        if (W == 4) in_box &= (y >= py0 ? 0x0fu : 0u) | (y + 1 <= py1 ? 0xf0u : 0u);
+        const uint32_t cov = in_box & ~negative_lanes(ev[0] | ev[1] | ev[2]);
+        for (int i = 0; i < 3; ++i) ev[i] += step[i];
+        if (!cov) continue;
+        st.fragments_covered += std::popcount(cov);
+        const bool second = W == 4 && y + 1 <= ty1;
+        const f32x8 ly = float(y - by) + dyf;
+        const f32x8 m0 = base[0] + dly[0] * ly, m1 = base[1] + dly[1] * ly, m2 = base[2] + dly[2] * ly;
+        f32x8 z = z0 + m1 * (z1 - z0) + m2 * (z2 - z0);
+        z = z < zmin ? splat8(zmin) : z;
+        z = zmax < z ? splat8(zmax) : z;
+        const f32x8 zb = load_stamp(zrow, stride, second);
+        const i32x8 passv = (less ? z < zb : z <= zb) & lanes_of(cov);
+        const uint32_t pass = negative_lanes(passv);
+        st.fragments_early_z_rejected += std::popcount(cov & ~pass);
+        if (!pass) continue;
+        if (write) store_stamp(zrow, stride, second, passv ? z : zb);
+        shaded |= pass;
+        const int count = std::popcount(pass);
+        make_room(g, t, count, staged);
+        const int n = s.nlanes;
+        stage8(n, pass, m0, m1, m2, z, (uint32_t(bx0) | uint32_t(y) << 16) + u32x8(dx | dy << 16));
+        set_few_bits(s.mask.data(), unsigned(n), unsigned(count));
+        if (overdraw) store_stamp(orow, size_t(T), second, replace_owners(load_stamp(orow, size_t(T), second), pass, n));
+        s.nlanes = n + count;
+    }
+    count_shaded();
+    return true;
+}
+
+}  // namespace
+}  // namespace smash::pipeline::detail::SMASH_ISA_NAMESPACE
+SMASH_ISA_END
