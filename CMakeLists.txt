@@ -22,6 +22,12 @@ if(SMASH_SANITIZE)
   add_link_options(-fsanitize=${SMASH_SANITIZE})
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)  # -Wrestrict: GCC 12 false positives in std::string
+# Warnings as errors: on in CI's release build (setup.sh test); off by default, so that a newer
+# compiler's new warnings do not stop a user's build.
+option(SMASH_WERROR "treat compiler warnings as errors" OFF)
+if(SMASH_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 include(GNUInstallDirs)
 # The one version (project(VERSION) above): <smash/version.hpp>'s macros, smash::version(), the

@@ -59,8 +59,9 @@ deps() {
   fi
 }
 
+# $1: extra configure options (the test build adds -DSMASH_WERROR=ON: warnings fail CI).
 build() {
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release ${1:-} >/dev/null
   cmake --build "$build" -j "$jobs"
 }
 
@@ -104,7 +105,7 @@ case "${1:-}" in
   deps) deps "${packages[@]}" ;;
   demo) deps "${packages[@]}"; build; "$build/examples/smash-render" phong --out out/phong.exr --preview ;;
   test)
-    deps "${packages[@]}"; build; ctest --test-dir "$build" --output-on-failure -j "$jobs"
+    deps "${packages[@]}"; build -DSMASH_WERROR=ON; ctest --test-dir "$build" --output-on-failure -j "$jobs"
     [[ ${SMASH_SANITIZERS:-on} == off ]] || sanitize ;;
   sanitize) deps "${packages[@]}"; sanitize ;;
   # 5 timed frames a row (bench/peer/README.md has the full runs): a few minutes on 2 cores.

@@ -151,7 +151,11 @@ int main(int argc, char** argv) {
         };
         std::vector<Point> points;
         for (int threads : o.threads)
-            for (bool on : {true, false}) points.push_back({threads, on});
+            for (bool on : {true, false}) {
+                Point p{};
+                p.threads = threads, p.band_limit = on;
+                points.push_back(p);
+            }
         for (int round = 0; round < o.rounds; ++round)
             for (Point& p : points) {
                 auto shaders = smash.capture(Shading::marble);

@@ -20,11 +20,7 @@ struct Entry {
     bool constant = false;
 };
 
-struct Registry {
-    std::mutex mutex;
-    std::unordered_map<uint32_t, Entry> entries;
-    uint32_t next_id = 1;
-};
+using Registry = IdRegistry<Entry>;
 
 Registry& registry() {
     static Registry r;

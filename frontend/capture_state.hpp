@@ -5,6 +5,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "smash/frontend/capture.hpp"
@@ -73,10 +74,19 @@ ir::TextureBinding texture_binding(uint32_t id);
 // The statements → SSA parser (parse.cpp).
 ir::Program parse_capture(const Capture& c, const std::string& name, int depth, ir::Tier tier, uint32_t loop_limit);
 
-// The ids of a registry's entries named `name` (attributes and textures: shader files bind by
-// name). `r` holds `mutex` and `entries`, a map from id to something with a `name`.
-template <class Registry>
-std::vector<uint32_t> ids_named(Registry& r, const std::string& name) {
+// The process's attributes or textures by id (attribute.cpp, texture.cpp): ids count from 1 and
+// are never reused, so a destroyed object's id finds nothing. Callers hold `mutex` for `entries`
+// and `next_id`.
+template <class Entry>
+struct IdRegistry {
+    std::mutex mutex;
+    std::unordered_map<uint32_t, Entry> entries;
+    uint32_t next_id = 1;
+};
+
+// The ids of a registry's entries named `name` (shader files bind by name).
+template <class Entry>
+std::vector<uint32_t> ids_named(IdRegistry<Entry>& r, const std::string& name) {
     std::lock_guard lock(r.mutex);
     std::vector<uint32_t> ids;
     for (const auto& [id, e] : r.entries)

@@ -51,11 +51,7 @@ struct Entry {
     std::shared_ptr<const Storage> current;
 };
 
-struct Registry {
-    std::mutex mutex;
-    std::unordered_map<uint32_t, Entry> entries;
-    uint32_t next_id = 1;
-};
+using Registry = IdRegistry<Entry>;
 
 Registry& registry() {
     static Registry r;

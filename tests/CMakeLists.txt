@@ -129,6 +129,10 @@ if(TARGET smash_scenes)
   smash_test_binary(assets)
   if(TARGET smash_assets_tests)
     target_link_libraries(smash_assets_tests PRIVATE smash_assets smash_scenes)
+    # GCC 12 misreads std::vector::insert of short initializer lists, inlined into the test-file
+    # writers (tests/assets/files.hpp), as accesses out of bounds (-Warray-bounds, -Wstringop-overread,
+    # -Wstringop-overflow, known GCC 12 false positives); the files they write are read back by the tests.
+    target_compile_options(smash_assets_tests PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread)
     target_sources(smash_assets_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/scenes/reference.cpp
                                               ${CMAKE_CURRENT_SOURCE_DIR}/scenes/paper_shaders.cpp
                                               ${CMAKE_CURRENT_SOURCE_DIR}/assets/pbr_reference.cpp)

@@ -60,7 +60,9 @@ struct PeerScene {
 // Builds the scene at the given framebuffer size (the reference counts hold for 1920x1080).
 PeerScene make_peer_scene(int width = 1920, int height = 1080);
 
-// Perlin's 2002 permutation (256 entries; index with i & 255).
+// Perlin's 2002 permutation (256 entries; index with i & 255). A copy of smash's own table
+// (ir/texture_reference.cpp), kept here on purpose: the peer scene links no smash library, so that
+// the llvmpipe and Vulkan programs and their start-up children load nothing of smash.
 extern const int perlin_permutation[256];
 
 // GLSL 3.30 core sources: the common vertex shader and the two fragment shaders, word for word

@@ -89,7 +89,7 @@ TEST(DslErrors, VariableReadAfterItsShaderEnded) {
     SmOutputParam3f o;
     o = v;
     SmEndShader();
-    expect_error([&] { SmExpr<SmKind::Param, 3> e = v; }, {"outside a shader"});
+    expect_error([&] { [[maybe_unused]] SmExpr<SmKind::Param, 3> e = v; }, {"outside a shader"});
 }
 
 TEST(DslErrors, MoreThan255Words) {

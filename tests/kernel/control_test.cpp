@@ -58,7 +58,9 @@ void expect_matches_interpreter(const SmShader& s, const std::function<float(int
                     << s.name() << " width " << width << " lane " << l << " word " << w;
             }
         }
-        if (ref_hits == 0) EXPECT_EQ(hits, 0u);
+        if (ref_hits == 0) {
+            EXPECT_EQ(hits, 0u);
+        }
     }
 }
 

@@ -221,7 +221,7 @@ TEST(Dsl, UnusedAttributesAreNotBound) {
     {
         SmInputParam1f x;
         SmOutputColor3f o;
-        SmRegColor3f dead = unused * x;  // computed but never reaches an output
+        [[maybe_unused]] SmRegColor3f dead = unused * x;  // computed but never reaches an output
         o = used * x;
     }
     SmEndShader();

@@ -260,7 +260,7 @@ TEST(Texture, UnusedTexturesAreNotBound) {
     {
         SmInputTexCoord2f uv;
         SmOutputColor3f c;
-        SmRegColor3f dead = unused[uv];
+        [[maybe_unused]] SmRegColor3f dead = unused[uv];
         c = used[uv];
     }
     SmEndShader();
@@ -585,8 +585,11 @@ TEST(Texture, LevelZeroAndPerLaneLevelsAgree) {
     std::vector<std::vector<float>> mixed = in;
     for (size_t l = 0; l < n; l += 2) mixed[2][l + 1] = 3.0f;
     const auto out_mixed = run(s, mixed, 2e-6);
-    for (size_t l = 0; l < n; l += 2)
-        if (l / 16 % 2 == 0) EXPECT_EQ(out[0][l], out_mixed[0][l]) << "lane " << l;
+    for (size_t l = 0; l < n; l += 2) {
+        if (l / 16 % 2 == 0) {
+            EXPECT_EQ(out[0][l], out_mixed[0][l]) << "lane " << l;
+        }
+    }
 }
 
 TEST(Noise, FractalSumsSignedOctaves) {
