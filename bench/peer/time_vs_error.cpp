@@ -42,6 +42,7 @@ struct Options {
     int ideal = 0;                // > 0: RMSE also against the n x n supersampled ideal image
     bool fast = true;             // smash's fast tier too
     bool stats = false;           // print smash's counters of each point's last frame
+    std::string dump;             // non-empty: smash's image of each point (round 1) as a PFM there
 };
 
 Options parse(int argc, char** argv) {
@@ -68,6 +69,9 @@ Options parse(int argc, char** argv) {
         ->check(CLI::Range(8, 64));
     app.add_flag("!--no-fast", o.fast, "smash's accurate tier only");
     app.add_flag("--stats", o.stats, "print smash's counters of each point's last frame");
+    app.add_option("--dump-smash", o.dump, "write smash's image of each point (round 1) as "
+                                           "DIR/smash_SCENE_TIER_Sx_Tt.pfm (to compare frames across builds)")
+        ->type_name("DIR");
     parse_or_exit(app, argc, argv);
     return o;
 }
@@ -166,6 +170,11 @@ int main(int argc, char** argv) {
                                         p.scene.c_str(), p.tier.c_str(), samples, threads, p.ms, p.d.rmse, p.ideal.frame,
                                         p.ideal.silhouette, p.ideal.interior);
                             if (o.stats) std::printf("%s", t.stats.c_str());
+                            if (!o.dump.empty() && round == 0) {
+                                make_dirs(o.dump);
+                                write_pfm(img, o.dump + "/smash_" + p.scene + "_" + p.tier + "_" + std::to_string(samples) +
+                                                   "x_" + std::to_string(threads) + "t.pfm");
+                            }
                             std::fflush(stdout);
                             if (round == 0) points.push_back(p);
                             points[n].ms = std::min(points[n].ms, p.ms);

@@ -18,15 +18,19 @@ namespace {
 // range. That is an affine function of the pixel centre, least at a corner of the box; the bound
 // takes it in doubles at that corner, less 2^-19 of the magnitudes its float evaluation rounds
 // (16 times the few roundings it has), clamped like the depth, then rounded down to a float.
-// NaN (a degenerate plane) gives -inf: no bound.
+// NaN (a degenerate plane) gives -inf: no bound. Multisampled, the depth at a sample is the same
+// evaluation at the sample's position, so the box is grown by the pattern's reach (every
+// sample position of its pixels).
 SMASH_INLINE void TileJob::depth_bound(SetupGroup& g, int h) const {
     const auto load = [h](const double* p) SMASH_INLINE_LAMBDA {
         f64x4 v;
         std::memcpy(&v, p + 4 * h, sizeof v);
         return v;
     };
-    const f64x4 x0 = to_f64(g.px0 + 4 * h) + 0.5, x1 = to_f64(g.px1 + 4 * h) + 0.5;
-    const f64x4 y0 = to_f64(g.py0 + 4 * h) + 0.5, y1 = to_f64(g.py1 + 4 * h) + 0.5;
+    // Multisampled: the box of its samples, up to `reach` past the pixel centres (exact in double).
+    const double r = double(pattern.reach) / subpixel;
+    const f64x4 x0 = to_f64(g.px0 + 4 * h) + (0.5 - r), x1 = to_f64(g.px1 + 4 * h) + (0.5 + r);
+    const f64x4 y0 = to_f64(g.py0 + 4 * h) + (0.5 - r), y1 = to_f64(g.py1 + 4 * h) + (0.5 + r);
     const f64x4 cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), hx = 0.5 * (x1 - x0), hy = 0.5 * (y1 - y0);
     const f64x4 z0 = to_f64(g.z[0] + 4 * h), d1 = to_f64(g.z[1] + 4 * h) - z0, d2 = to_f64(g.z[2] + 4 * h) - z0;
     f64x4 zx = f64x4{}, zy = f64x4{}, zc = z0, err = vabs(z0);
@@ -52,20 +56,30 @@ SMASH_INLINE void TileJob::depth_bound(SetupGroup& g, int h) const {
 
 // Whether the depth buffer is nearer than zlo at every pixel of the box (Less, or LEqual): then no
 // fragment there passes the early test. Rows 8 pixels at a time, the loads inside the tile (at
-// least 8 pixels wide).
+// least 8 pixels wide). Multisampled: at every sample of every pixel of the box (the early test
+// is per sample).
 SMASH_INLINE bool TileJob::hidden(int px0, int px1, int py0, int py1, float zlo) const {
     constexpr i32x8 iota = {0, 1, 2, 3, 4, 5, 6, 7};
     const bool less = c.func == DepthFunc::Less;
     const int last = tx1 - 7;
     const size_t stride = target.depth_stride;
+    const int S = pattern.count;
     for (int x = px0; x <= px1; x += 8) {
         const int at = std::min(x, last);
         const i32x8 col = at + iota, in = (col >= x) & (col <= px1);
-        const float* p = depth(at, py0);
         i32x8 open = i32x8{};
-        for (int y = py0; y <= py1; ++y, p += stride) {
-            const f32x8 d = load8(p);
-            open |= less ? d > zlo : d >= zlo;
+        if (S == 1) {
+            const float* p = depth(at, py0);
+            for (int y = py0; y <= py1; ++y, p += stride) {
+                const f32x8 d = load8(p);
+                open |= less ? d > zlo : d >= zlo;
+            }
+        } else {  // a pixel row is S sample rows, one after another
+            const float* p = target.sample_depth + target.sample_at(at - tx0, py0 - ty0, 0, S);
+            for (int y = (py1 - py0 + 1) * S; y > 0; --y, p += target.sample_stride) {
+                const f32x8 d = load8(p);
+                open |= less ? d > zlo : d >= zlo;
+            }
         }
         if (negative_lanes(open & in)) return false;
     }

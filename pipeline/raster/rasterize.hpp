@@ -32,10 +32,10 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     // fragment's colour does not depend on the pixel's (no blending); hidden triangles skipped
     // for Less and LEqual (the test loads 8 pixels of a row inside the tile).
     // Multisampled: the overdraw skip per sample (a lane is dropped once later lanes own all its
-    // samples); no hidden-triangle skip (the depth buffer is per sample).
+    // samples), and the hidden-triangle test against the depth of every sample of the box.
     const bool msaa = c.pattern.count > 1;
     const bool overdraw = c.options.skip_overdraw && early && packing == Packing::Lanes && !cs.blend.enabled;
-    const bool hide = !msaa && c.options.skip_hidden && early && c.depth_test &&
+    const bool hide = c.options.skip_hidden && early && c.depth_test &&
                       (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) && tx1 - tx0 + 1 >= 8;
     // The scissor rectangle inside the tile (empty rectangles give x0 > x1: nothing covered).
     int sx0 = tx0, sy0 = ty0, sx1 = tx1, sy1 = ty1;

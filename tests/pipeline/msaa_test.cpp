@@ -326,5 +326,49 @@ TEST(Msaa, FramesAreBitIdenticalForOneAndTwoThreads) {
         }
 }
 
+// The hidden-triangle skip (ContextOptions::skip_hidden) under MSAA tests the depth of every
+// sample of a triangle's box against a bound of its depth at every sample position: a triangle
+// behind a near quad at every pixel centre of its box but in front of it at the samples left of
+// its first column's centres is drawn there (a bound over the centres alone would skip it), one
+// behind the quad at every sample is skipped, and the frames equal those without the skip.
+TEST(Msaa, HiddenTriangleSkipTestsEverySample) {
+    for (int samples : {4, 8}) {
+        std::vector<std::vector<float>> color, depth;
+        uint64_t hidden = 0;
+        for (bool skip : {true, false}) {
+            ContextOptions o;
+            o.width = 64, o.height = 64, o.threads = 1, o.samples = samples;
+            o.skip_hidden = skip;
+            Context ctx(o);
+            ctx.bind(test::pass_vertex_shader());
+            ctx.bind(test::uv_fragment_shader());
+            ctx.depth_test(true);
+            ctx.clear(true, true);
+            // Window depth 0.5 everywhere, then a slope in x through depth 0.5 at x = 10.45 (its
+            // left edge at 10.1: column 10's samples at x < 10.45 are nearer than the quad), then
+            // a triangle behind the quad everywhere.
+            const auto z = [](double x) { return 0.01 * (x - 10.45); };
+            const std::vector<V> tris = {
+                at_window(0, 0, 0, 0.2f, 0.2f), at_window(64, 0, 0, 0.2f, 0.2f), at_window(64, 64, 0, 0.2f, 0.2f),
+                at_window(0, 0, 0, 0.2f, 0.2f), at_window(64, 64, 0, 0.2f, 0.2f), at_window(0, 64, 0, 0.2f, 0.2f),
+                at_window(10.1, 10, z(10.1), 0.9f, 0.1f), at_window(30, 10, z(30), 0.9f, 0.1f),
+                at_window(10.1, 30, z(10.1), 0.9f, 0.1f),
+                at_window(40, 40, 0.5, 0.1f, 0.9f), at_window(60, 40, 0.5, 0.1f, 0.9f), at_window(50, 60, 0.5, 0.1f, 0.9f)};
+            test::draw(ctx, tris);
+            if (skip) hidden = ctx.stats().triangles_hidden;
+            color.push_back(test::copy_of(ctx.framebuffer().color()));
+            depth.push_back(test::copy_of(ctx.framebuffer().depth()));
+        }
+        EXPECT_TRUE(test::same_bits(color[0], color[1])) << samples << "x";
+        EXPECT_TRUE(test::same_bits(depth[0], depth[1])) << samples << "x";
+        EXPECT_EQ(hidden, 1u) << samples << "x: only the triangle behind the quad at every sample is skipped";
+        // The sloped triangle shows in column 10 (its colour mixed into the resolve) and not in
+        // column 12, where the quad is nearer at every sample.
+        const float* c = color[0].data();
+        EXPECT_NE(c[4 * (20 * 64 + 10)], 0.2f) << samples << "x";
+        EXPECT_EQ(c[4 * (20 * 64 + 12)], 0.2f) << samples << "x";
+    }
+}
+
 }  // namespace
 }  // namespace smash
