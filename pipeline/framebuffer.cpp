@@ -132,14 +132,23 @@ void resolve_row(const float* const* c, const float* const* z, float* out, float
 
 }  // namespace
 
+namespace {
+
+// resolve_row for S = 4 or 8.
+void resolve_rows(int S, const float* const* c, const float* const* z, float* out, float* zo, int n) {
+    if (S == 4) resolve_row<4>(c, z, out, zo, n);
+    else resolve_row<8>(c, z, out, zo, n);
+}
+
+}  // namespace
+
 void Framebuffer::resolve_samples(int x0, int y0, int x1, int y1) {
     const int S = samples_, n = x1 - x0 + 1;
     for (int y = y0; y <= y1; ++y) {
         const float* c[8];
         const float* z[8];
         for (int k = 0; k < S; ++k) c[k] = sample_color(x0, y, k), z[k] = sample_depth(x0, y, k);
-        if (S == 4) resolve_row<4>(c, z, color(x0, y), depth(x0, y), n);
-        else resolve_row<8>(c, z, color(x0, y), depth(x0, y), n);
+        resolve_rows(S, c, z, color(x0, y), depth(x0, y), n);
     }
 }
 
@@ -209,6 +218,33 @@ void Framebuffer::store_tile(int tile, const float* rgba, const float* z, int st
     }
 #if defined(__SSE2__)
     _mm_sfence();  // streaming stores are weakly ordered: done before the tile is handed back
+#endif
+}
+
+void Framebuffer::take_cleared_samples(int tile, float* rgba, float* z, int stride) {
+    const Rect r = tile_rect(tile);
+    // Every sample row of the tile: rows of `stride` pixels, S of them per pixel row.
+    fill_clear({r.x0, r.y0, r.w, r.h * samples_}, 3, rgba, 4 * size_t(stride), z, size_t(stride));
+    pending_[tile] = 0;
+    clean_[tile] = 0;
+}
+
+void Framebuffer::store_samples(int tile, const float* rgba, const float* z, int stride) {
+    const Rect r = tile_rect(tile);
+    const int S = samples_;
+    for (int y = 0; y < r.h; ++y) {
+        const float* c[8];
+        const float* d[8];
+        for (int k = 0; k < S; ++k) {
+            const size_t row = size_t(y) * size_t(S) + size_t(k);
+            c[k] = rgba + 4 * row * size_t(stride), d[k] = z + row * size_t(stride);
+            stream(sample_color(r.x0, r.y0 + y, k), c[k], 4 * size_t(r.w));
+            stream(sample_depth(r.x0, r.y0 + y, k), d[k], size_t(r.w));
+        }
+        resolve_rows(S, c, d, color(r.x0, r.y0 + y), depth(r.x0, r.y0 + y), r.w);
+    }
+#if defined(__SSE2__)
+    _mm_sfence();
 #endif
 }
 

@@ -17,15 +17,29 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     const int T = fb.tile_size();
     // After a clear of both buffers the tile is drawn in this thread's tile buffers (and written
     // back at the end); otherwise in the framebuffer.
-    // (Multisampled tiles are drawn in the framebuffer's samples and resolved at the end.)
+    // Multisampled, the same for the tile's samples (in the thread's buffers, rows of T pixels, a
+    // row per sample), written back and resolved at the end; or drawn in the framebuffer's
+    // samples and resolved at the end.
     const int S = fb.samples();
-    const bool local = S == 1 && fb.tile_cleared(tile);
+    const bool local = fb.tile_cleared(tile);
     TileTarget target;
-    if (local) {
+    if (local && S == 1) {
         s.tile_depth.resize(size_t(T) * size_t(T));
         s.tile_color.resize(4 * size_t(T) * size_t(T));
         fb.take_cleared_tile(tile, s.tile_color.data(), s.tile_depth.data(), T);
         target = {s.tile_depth.data(), size_t(T), s.tile_color.data(), 4 * size_t(T)};
+    } else if (local) {
+        s.tile_depth.resize(size_t(T) * size_t(T) * size_t(S));
+        s.tile_color.resize(4 * size_t(T) * size_t(T) * size_t(S));
+        fb.take_cleared_samples(tile, s.tile_color.data(), s.tile_depth.data(), T);
+        const int x0 = (tile % fb.tiles_x()) * T, y0 = (tile / fb.tiles_x()) * T;
+        // The resolved pixels are the framebuffer's (store_samples writes them); the rasterizer
+        // reads and writes only the samples.
+        target = {fb.depth(x0, y0), size_t(fb.width()), fb.color(x0, y0), 4 * size_t(fb.width())};
+        target.sample_depth = s.tile_depth.data(), target.sample_color = s.tile_color.data();
+        target.sample_stride = size_t(T);
+        s.smask.resize(stage_lanes + block_lanes);
+        s.sz.resize(size_t(stage_lanes + block_lanes) * size_t(S));
     } else {
         fb.resolve_tile(tile);
         fb.touch_tile(tile);
@@ -82,8 +96,11 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
         return &isa_base::rasterize;
     }();
     rasterize(c, l, tile, nchunks, s, thread, target);
-    if (local) fb.store_tile(tile, s.tile_color.data(), s.tile_depth.data(), T);
-    if (S > 1) {
+    if (local && S == 1) {
+        fb.store_tile(tile, s.tile_color.data(), s.tile_depth.data(), T);
+    } else if (local) {
+        fb.store_samples(tile, s.tile_color.data(), s.tile_depth.data(), T);
+    } else if (S > 1) {
         const int x0 = (tile % fb.tiles_x()) * T, y0 = (tile / fb.tiles_x()) * T;
         fb.resolve_samples(x0, y0, std::min(x0 + T, fb.width()) - 1, std::min(y0 + T, fb.height()) - 1);
     }

@@ -65,6 +65,13 @@ public:
     bool tile_cleared(int tile) const { return pending_[tile] == 3; }
     void take_cleared_tile(int tile, float* rgba, float* z, int stride);
     void store_tile(int tile, const float* rgba, const float* z, int stride);
+    // Multisampled, the same for the samples: take_cleared_samples() fills a tile's samples laid
+    // out as sample_color() and sample_depth() with rows of `stride` pixels (pixel row y, sample
+    // k: row y * samples() + k) with the clear values and hands the tile over; store_samples()
+    // writes them back (non-temporal stores) and resolves them into color() and depth() (the
+    // same mean and least as resolve_samples()).
+    void take_cleared_samples(int tile, float* rgba, float* z, int stride);
+    void store_samples(int tile, const float* rgba, const float* z, int stride);
 
 private:
     struct Rect {
