@@ -8,6 +8,7 @@
 #include <smash/error.hpp>
 
 #include "files.hpp"
+#include "load_error.hpp"
 #include "harness.hpp"
 #include "pbr_reference.hpp"
 
@@ -17,21 +18,8 @@ namespace {
 using asset_test::Gltf;
 using asset_test::scratch;
 namespace fs = std::filesystem;
-
-std::string error_of(const fs::path& p) {
-    try {
-        assets::load(p.string());
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
-void expect_error(const fs::path& f, const std::string& needle) {
-    const std::string e = error_of(f);
-    EXPECT_NE(e.find(f.string()), std::string::npos) << e;
-    EXPECT_NE(e.find(needle), std::string::npos) << e;
-}
+using asset_test::error_of;
+using asset_test::expect_error;
 
 // nodes[0]: a triangle (1, 0, 0) (0, 1, 0) (-1, -1, 0.5); nodes[1]: a triangle with two morph
 // targets (vertex 2 up by 1 in z; vertex 1 by 1 in x). Animations (accessor indices as built):

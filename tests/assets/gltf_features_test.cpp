@@ -8,6 +8,7 @@
 #include <smash/error.hpp>
 
 #include "files.hpp"
+#include "load_error.hpp"
 
 namespace smash {
 namespace {
@@ -15,21 +16,8 @@ namespace {
 using asset_test::Gltf;
 using asset_test::scratch;
 namespace fs = std::filesystem;
-
-std::string error_of(const fs::path& p) {
-    try {
-        assets::load(p.string());
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
-void expect_error(const fs::path& f, const std::string& needle) {
-    const std::string e = error_of(f);
-    EXPECT_NE(e.find(f.string()), std::string::npos) << e;
-    EXPECT_NE(e.find(needle), std::string::npos) << e;
-}
+using asset_test::error_of;
+using asset_test::expect_error;
 
 // One triangle's primitive with POSITION and the extra attributes `more` (", \"NAME\": index").
 std::string primitive(int position, const std::string& more, const std::string& rest = "") {

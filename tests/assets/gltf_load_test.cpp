@@ -8,6 +8,7 @@
 #include <smash/error.hpp>
 
 #include "files.hpp"
+#include "load_error.hpp"
 
 namespace smash {
 namespace {
@@ -15,6 +16,8 @@ namespace {
 using asset_test::Gltf;
 using asset_test::scratch;
 namespace fs = std::filesystem;
+using asset_test::error_of;
+using asset_test::expect_error;
 
 // One triangle (z = 0, counter-clockwise seen from +z) with uvs, in a node at `node`.
 Gltf triangle(const std::string& node = R"({"mesh": 0})") {
@@ -26,15 +29,6 @@ Gltf triangle(const std::string& node = R"({"mesh": 0})") {
                        std::to_string(uv) + R"(}, "indices": )" + std::to_string(i) + "}]}");
     g.nodes.push_back(node);
     return g;
-}
-
-std::string error_of(const fs::path& p) {
-    try {
-        assets::load(p.string());
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
 }
 
 TEST(GltfLoad, ReadsATriangleFromEveryKindOfFile) {
@@ -204,12 +198,6 @@ TEST(GltfLoad, MaterialWithPngTextureAndSampler) {
 }
 
 // ---- Bad input: one file per case, each an Error naming the file and the element. -----------
-
-void expect_error(const fs::path& f, const std::string& needle) {
-    const std::string e = error_of(f);
-    EXPECT_NE(e.find(f.string()), std::string::npos) << e;
-    EXPECT_NE(e.find(needle), std::string::npos) << e;
-}
 
 TEST(GltfBadInput, IndexOutOfRange) {
     const fs::path d = scratch("bad-index");

@@ -5,6 +5,7 @@
 #include <smash/error.hpp>
 
 #include "files.hpp"
+#include "load_error.hpp"
 
 namespace smash {
 namespace {
@@ -12,21 +13,8 @@ namespace {
 using asset_test::scratch;
 using asset_test::write_text;
 namespace fs = std::filesystem;
-
-std::string error_of(const fs::path& p) {
-    try {
-        assets::load(p.string());
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
-
-void expect_error(const fs::path& f, const std::string& needle) {
-    const std::string e = error_of(f);
-    EXPECT_NE(e.find(f.string()), std::string::npos) << e;
-    EXPECT_NE(e.find(needle), std::string::npos) << e;
-}
+using asset_test::error_of;
+using asset_test::expect_error;
 
 TEST(ObjLoad, PolygonsBecomeFansAndCornersAreShared) {
     const fs::path d = scratch("obj-fan");
