@@ -400,6 +400,13 @@ private:
     ProcessCache& c_;
 };
 
+// build(), counted in wait_ms.
+std::shared_ptr<Kernel> build_waited(ProcessCache& c, const ir::Program& p, int width, const disk::Key& key,
+                                     Optimization level) {
+    const Waiting waiting(c);
+    return build(p, width, key, level, true);
+}
+
 std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Options& options) {
     const int width = options.width ? options.width : host_width();
     if (!width_supported(width))
@@ -421,11 +428,7 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     }
     if (quick) {
         if (std::shared_ptr<const Kernel> next = quick->successor()) return next;
-        std::shared_ptr<const Kernel> full;
-        {
-            const Waiting waiting(c);
-            full = build(optimized, width, key, Optimization::Full, true);
-        }
+        std::shared_ptr<const Kernel> full = build_waited(c, optimized, width, key, Optimization::Full);
         quick->set_successor(full);
         std::lock_guard lock(c.mutex);
         ++c.misses, c.compile_ms += full->compile_ms;
@@ -433,11 +436,7 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
         return full;
     }
     const Optimization level = requested == Optimization::Full ? Optimization::Full : Optimization::Quick;
-    std::shared_ptr<const Kernel> kernel;
-    {
-        const Waiting waiting(c);
-        kernel = build(optimized, width, key, level, true);
-    }
+    std::shared_ptr<const Kernel> kernel = build_waited(c, optimized, width, key, level);
     std::lock_guard lock(c.mutex);
     if (kernel->from_disk) ++c.disk_hits, c.link_ms += kernel->compile_ms;
     else ++c.misses, c.compile_ms += kernel->compile_ms;

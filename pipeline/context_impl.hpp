@@ -159,7 +159,7 @@ struct Tri {
 };
 
 // A run of triangles in submission order, set up and binned by one thread. Its triangles and bins
-// live in `room`, a slice of the context's chunk memory (huge pages; see ContextImpl::new_chunk): a
+// live in the slice of the context's chunk memory it is made with (huge pages; see ContextImpl::new_chunk): a
 // first frame's ~50 chunks of small growing vectors took ~500 4 KiB page faults from the heap, 5-6
 // ms on the VMs smash is measured on. The containers keep their capacity across frames, so the
 // monotonic resource stops allocating once a scene's draws have been seen; what outgrows the
