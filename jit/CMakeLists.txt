@@ -7,7 +7,15 @@ find_library(SLEEF_LIBRARY sleef REQUIRED)
 
 # smash_jit: kernels, the process and disk caches, and smash's own linker for kernel objects. It does
 # not link LLVM: a process whose kernels all come from the disk cache never loads it.
-add_library(smash_jit SHARED kernel.cpp disk_cache.cpp loader.cpp debugger.cpp host.cpp backend.cpp build_id.cpp)
+# The interpreter's copies (interpret_eval.hpp): the AVX-512 and AVX2 ones where GCC builds for x86-64
+# (GCC target regions, as the rasterizer's copies), all with the IEEE operations exactly as written.
+set(smash_interpret_copies interpret_base.cpp)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  list(APPEND smash_interpret_copies interpret_v4.cpp interpret_v3.cpp)
+endif()
+set_source_files_properties(${smash_interpret_copies} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-Wno-psabi")
+add_library(smash_jit SHARED kernel.cpp disk_cache.cpp loader.cpp debugger.cpp host.cpp backend.cpp build_id.cpp
+                             interpret.cpp ${smash_interpret_copies})
 add_library(smash::jit ALIAS smash_jit)
 target_include_directories(smash_jit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

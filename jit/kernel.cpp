@@ -23,6 +23,7 @@
 #include "backend.hpp"
 #include "disk_cache.hpp"
 #include "host.hpp"
+#include "interpret.hpp"
 #include "loader.hpp"
 #include "smash/atomic_file.hpp"
 #include "smash/env.hpp"
@@ -47,7 +48,7 @@ struct ProcessCache {
     std::mutex mutex;
     std::unordered_map<std::string, Entry> kernels;
     uint64_t bytes = 0, cap = process_cap_from_environment(), clock = 0;
-    size_t hits = 0, disk_hits = 0, misses = 0, upgraded = 0, dropped = 0;
+    size_t hits = 0, disk_hits = 0, misses = 0, interpreted = 0, upgraded = 0, dropped = 0;
     double compile_ms = 0, link_ms = 0, background_ms = 0;
     // Foreground builds in flight, since when, and the wall time with at least one (wait_ms).
     int building = 0;
@@ -189,6 +190,7 @@ const char* to_string(Optimization o) {
     case Optimization::Auto: return "auto";
     case Optimization::Quick: return "quick";
     case Optimization::Full: return "full";
+    case Optimization::Interpret: return "interpret";
     }
     return "?";
 }
@@ -201,7 +203,8 @@ Optimization effective_optimization(Optimization requested) {
         if (s == "quick") return Optimization::Quick;
         if (s == "full") return Optimization::Full;
         if (s == "auto") return Optimization::Auto;
-        std::fprintf(stderr, "smash: SMASH_JIT_OPT='%s' is not quick, full or auto; ignored\n", v);
+        if (s == "interpret") return Optimization::Interpret;
+        std::fprintf(stderr, "smash: SMASH_JIT_OPT='%s' is not quick, full, auto or interpret; ignored\n", v);
         return std::nullopt;
     }();
     return forced.value_or(requested);
@@ -219,15 +222,18 @@ void Kernel::set_successor(std::shared_ptr<const Kernel> next) const {
 
 namespace {
 
-// A kernel's code: the disk cache's verified object when there is one (and `use_disk`), else
-// LLVM's at `level` (Quick or Full); Full objects are stored for later processes.
+// A kernel: the disk cache's verified object when there is one (and `use_disk`), else the
+// interpreter's (level Interpret, where it runs the program), else LLVM's at `level` (Quick where
+// the interpreter was asked for, or Full); Full objects are stored for later processes.
 std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& key, Optimization level, bool use_disk) {
+    const char* symbol = "smash_kernel";
     // The kernel's name for profilers and debuggers: shader, stage, width, precision tier and
     // optimisation, as phong0.vs.w16.accurate or pnm1.fs.w8.fast.quick.
     const std::string stage = p.depth == 0 ? "vs" : p.depth == 1 ? "fs" : "d" + std::to_string(p.depth);
-    const std::string name = p.name + "." + stage + ".w" + std::to_string(width) + "." + ir::to_string(p.tier) +
-                             (level == Optimization::Quick ? ".quick" : "");
-    const char* symbol = "smash_kernel";
+    auto name_at = [&](Optimization o) {
+        return p.name + "." + stage + ".w" + std::to_string(width) + "." + ir::to_string(p.tier) +
+               (o == Optimization::Quick ? ".quick" : "");
+    };
     const auto start = std::chrono::steady_clock::now();
     auto kernel = std::make_shared<Kernel>();
     kernel->width = width;
@@ -240,7 +246,7 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
     if (!object && reuse) object = store.load(key);
     std::optional<LoadedCode> linked;
     if (object) try {
-            linked = load_object(*object, name, symbol);
+            linked = load_object(*object, name_at(Optimization::Full), symbol);
         } catch (const Error& e) {
             // Verified, yet not linkable here: refused like any bad entry, and compiled anew.
             if (from_file) {
@@ -256,9 +262,20 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
         ++offered().hits;
     }
     kernel->from_disk = object.has_value();
+    if (!object && level == Optimization::Interpret) {
+        std::string why;
+        kernel->interpreted = prepare_interpreted(p, width, &why);
+        if (kernel->interpreted) {
+            kernel->optimization = Optimization::Interpret;
+            kernel->compile_ms = ms_since(start);
+            return kernel;
+        }
+        level = Optimization::Quick;
+    }
     kernel->optimization = object ? Optimization::Full : level;
     if (!object) {
         Backend& llvm = backend();
+        const std::string name = name_at(level);
         object = llvm.compile(p, width, symbol, name, level == Optimization::Quick);
         linked = load_object(*object, name, symbol);
         if (level == Optimization::Full) store.store(key, *object, llvm.cpu());
@@ -402,9 +419,32 @@ private:
 
 // build(), counted in wait_ms.
 std::shared_ptr<Kernel> build_waited(ProcessCache& c, const ir::Program& p, int width, const disk::Key& key,
-                                     Optimization level) {
+                                     Optimization level, bool use_disk = true) {
     const Waiting waiting(c);
-    return build(p, width, key, level, true);
+    return build(p, width, key, level, use_disk);
+}
+
+// A kernel made when asked for, in the counters (misses: LLVM's compiles and the interpreter's).
+void count_made(ProcessCache& c, const Kernel& k) {
+    ++c.misses, c.compile_ms += k.compile_ms;
+    if (k.optimization == Optimization::Interpret) ++c.interpreted;
+}
+
+// Optimization::Interpret asked for: an interpreted kernel, kept in the process under a key of
+// its own (a Full kernel of the program does not stand in for it), Quick where there is none.
+std::shared_ptr<const Kernel> interpret(ProcessCache& c, const ir::Program& p, int width, const disk::Key& key) {
+    const std::string id = key.hex + ".interpret";
+    {
+        std::lock_guard lock(c.mutex);
+        if (const std::shared_ptr<const Kernel>* found = c.find(id)) {
+            ++c.hits;
+            return *found;
+        }
+    }
+    std::shared_ptr<const Kernel> kernel = build_waited(c, p, width, key, Optimization::Interpret, false);
+    std::lock_guard lock(c.mutex);
+    count_made(c, *kernel);
+    return c.put(id, kernel).first;
 }
 
 std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Options& options) {
@@ -415,6 +455,7 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     const Optimization requested = effective_optimization(options.optimization);
     const disk::Key key = disk::make_key(identity(width), program_text(optimized));
     ProcessCache& c = process_cache();
+    if (requested == Optimization::Interpret) return interpret(c, optimized, width, key);
     std::shared_ptr<const Kernel> quick;  // found, but Full was asked for and is not ready
     {
         std::lock_guard lock(c.mutex);
@@ -431,17 +472,17 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
         std::shared_ptr<const Kernel> full = build_waited(c, optimized, width, key, Optimization::Full);
         quick->set_successor(full);
         std::lock_guard lock(c.mutex);
-        ++c.misses, c.compile_ms += full->compile_ms;
+        count_made(c, *full);
         c.replace(key.hex, nullptr, full);
         return full;
     }
-    const Optimization level = requested == Optimization::Full ? Optimization::Full : Optimization::Quick;
+    const Optimization level = requested == Optimization::Auto ? Optimization::Interpret : requested;
     std::shared_ptr<const Kernel> kernel = build_waited(c, optimized, width, key, level);
     std::lock_guard lock(c.mutex);
     if (kernel->from_disk) ++c.disk_hits, c.link_ms += kernel->compile_ms;
-    else ++c.misses, c.compile_ms += kernel->compile_ms;
+    else count_made(c, *kernel);
     auto [kept, fresh] = c.put(key.hex, kernel);
-    if (fresh && requested == Optimization::Auto && kernel->optimization == Optimization::Quick)
+    if (fresh && requested == Optimization::Auto && kernel->optimization != Optimization::Full)
         Background::get().enqueue(kernel, key);
     return kept;
 }
@@ -468,6 +509,7 @@ CacheStats cache_stats() {
         s.hits = c.hits;
         s.disk_hits = c.disk_hits;
         s.misses = c.misses;
+        s.interpreted = c.interpreted;
         s.compile_ms = c.compile_ms;
         s.wait_ms = c.wait_ms;
         s.load_ms = c.link_ms;
@@ -492,9 +534,9 @@ std::string cache_summary() {
     const CacheStats s = cache_stats();
     char line[512];
     std::snprintf(line, sizeof line,
-                  "kernels: %zu compiled (%.1f ms), %zu from disk (%.2f ms), %zu reused in process, %zu optimised in "
-                  "the background (%.1f ms)",
-                  s.misses, s.compile_ms, s.disk_hits, s.load_ms, s.hits, s.upgraded, s.background_ms);
+                  "kernels: %zu compiled (%.1f ms; %zu of them interpreted), %zu from disk (%.2f ms), %zu reused in "
+                  "process, %zu optimised in the background (%.1f ms)",
+                  s.misses, s.compile_ms, s.interpreted, s.disk_hits, s.load_ms, s.hits, s.upgraded, s.background_ms);
     std::string out = line;
     if (!s.disabled.empty()) return out + "; disk cache off (" + s.disabled + ")";
     out += "; disk cache " + s.directory + ": " + std::to_string(s.stored) + " stored";

@@ -32,7 +32,7 @@ void time_compiles() {
         const char* name;
         const SmShader& shader;
     } shaders[] = {{"vertex", vs}, {"phong", phong}, {"marble", marble}};
-    for (jit::Optimization o : {jit::Optimization::Quick, jit::Optimization::Full})
+    for (jit::Optimization o : {jit::Optimization::Interpret, jit::Optimization::Quick, jit::Optimization::Full})
         for (const auto& s : shaders) {
             jit::forget_process_kernels();  // else the kernel kept in the process is returned
             const auto k = jit::compile(s.shader.specialized_program(), {0, o});  // what compile() compiles

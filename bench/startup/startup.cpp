@@ -103,6 +103,8 @@ int main(int argc, char** argv) {
         {"smash, empty cache, Full (old)", "startup_child_smash", {{"SMASH_JIT_OPT", "full"}}, {}, true, true},
         // Quick without Auto's background compile: what that thread costs the first frame.
         {"smash, empty cache, Quick only", "startup_child_smash", {{"SMASH_JIT_OPT", "quick"}}, {}, true, true},
+        // The interpreter alone: Auto's first tier without the background compile.
+        {"smash, empty cache, Interpret only", "startup_child_smash", {{"SMASH_JIT_OPT", "interpret"}}, {}, true, true},
         {"smash, warm cache", "startup_child_smash", {{"SMASH_CACHE_DIR", smash_warm_dir}}, {}, false, true},
         // Shaders read from files (SmShader::load) instead of captured, the cache as above: the
         // warm one is the directory the captured shaders filled.

@@ -97,7 +97,8 @@ void print_scene(const std::vector<Config>& configs, peer::Shading s, const Resu
                 "constructors; scene: the bench's mesh and textures; capture: SmShader::load for shader files;\n"
                 "other: the total's rest)\n",
                 peer::shading_name(s));
-    print_breakdown("smash", smash_parts, {&configs[empty_auto], &configs[empty_full], &configs[empty_quick], &configs[warm],
+    print_breakdown("smash", smash_parts, {&configs[empty_auto], &configs[empty_full], &configs[empty_quick],
+                                          &configs[empty_interpret], &configs[warm],
                                           &configs[files_empty], &configs[files_warm]},
                     s, r);
     print_breakdown("llvmpipe", llvmpipe_parts, {&configs[lp_cold], &configs[lp_warm]}, s, r);
@@ -108,13 +109,16 @@ void print_compiles(const std::vector<Config>& configs, const Results& r) {
     const auto& c = r.compiles;
     std::printf("compile ms per shader: jit::compile, cache off, Kernel::compile_ms (median, min-max of %zu processes)\n",
                 c.size());
-    std::printf("  %-18s %26s %26s %10s\n", "shader", "Quick", "Full", "Quick/Full");
+    std::printf("  %-18s %26s %26s %26s %10s\n", "shader", "Interpret", "Quick", "Full", "Quick/Full");
     for (const char* name : {"vertex", "phong", "marble"}) {
+        const Stat i = stat_of(c, figure(("compile_interpret_" + std::string(name) + "_ms").c_str()));
         const Stat q = stat_of(c, figure(("compile_quick_" + std::string(name) + "_ms").c_str()));
         const Stat f = stat_of(c, figure(("compile_full_" + std::string(name) + "_ms").c_str()));
-        std::printf("  %-18s %9.1f (%6.1f-%6.1f) %9.1f (%6.1f-%6.1f) %10.2f\n", name, q.median, q.min, q.max, f.median,
-                    f.min, f.max, q.median / f.median);
+        std::printf("  %-18s %9.3f (%6.3f-%6.3f) %9.1f (%6.1f-%6.1f) %9.1f (%6.1f-%6.1f) %10.2f\n", name, i.median, i.min,
+                    i.max, q.median, q.min, q.max, f.median, f.min, f.max, q.median / f.median);
     }
+    std::printf("  (Interpret: preparing the program for smash's interpreter, which does not run noise: marble's\n"
+                "  fragment shader gets Quick there, and its Interpret column is that compile)\n");
     const Stat w = stat_of(c, figure("first_compile_wall_ms")), k = stat_of(c, figure("first_compile_ms"));
     std::printf("  a process's first compile (vertex, Quick): %.1f ms wall, %.1f ms of it in Kernel::compile_ms\n"
                 "  (the rest starts the JIT)\n\n", w.median, k.median);
@@ -127,16 +131,17 @@ void print_pair(const std::vector<Config>& configs, const std::vector<peer::Shad
     std::printf("the first frame's compiles, ms (median): smash's pair as the pipeline compiles it at the first draw,\n"
                 "empty cache, until both are ready (jit::cache_stats wait_ms: wall time, the two compile in parallel);\n"
                 "llvmpipe cold: GLSL link + first draw - second frame\n");
-    std::printf("  %-8s %10s %10s %10s %14s %8s %8s %8s\n", "scene", "Auto", "Quick", "Full", "llvmpipe cold",
-                "Auto/lp", "Quick/lp", "Full/lp");
+    std::printf("  %-8s %10s %10s %10s %10s %14s %8s %8s %8s\n", "scene", "Auto", "Interpret", "Quick", "Full",
+                "llvmpipe cold", "Auto/lp", "Quick/lp", "Full/lp");
     for (peer::Shading s : scenes) {
         const auto compile = [&](int id) { return stat_of(r.frames.at({s, configs[id].name}), figure("wait_ms")).median; };
         const double lp = stat_of(r.frames.at({s, configs[lp_cold].name}), [](const ChildResult& c) {
                               return c.get("compile_ms") + c.get("first_draw_ms") - c.get("second_frame_ms");
                           }).median;
-        const double a = compile(empty_auto), q = compile(empty_quick), f = compile(empty_full);
-        std::printf("  %-8s %10.1f %10.1f %10.1f %14.1f %8.2f %8.2f %8.2f\n", peer::shading_name(s), a, q, f, lp, a / lp,
-                    q / lp, f / lp);
+        const double a = compile(empty_auto), i = compile(empty_interpret), q = compile(empty_quick),
+                     f = compile(empty_full);
+        std::printf("  %-8s %10.2f %10.2f %10.1f %10.1f %14.1f %8.3f %8.2f %8.2f\n", peer::shading_name(s), a, i, q, f, lp,
+                    a / lp, q / lp, f / lp);
     }
     std::printf("\n");
 }

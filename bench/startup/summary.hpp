@@ -15,7 +15,7 @@ namespace smash::startup {
 using Env = std::vector<std::pair<std::string, std::string>>;
 
 // The configurations, in the order startup.cpp lists them (rows and ratios refer to them by these).
-enum ConfigId { empty_auto, empty_full, empty_quick, warm, files_empty, files_warm, lp_cold, lp_warm, config_count };
+enum ConfigId { empty_auto, empty_full, empty_quick, empty_interpret, warm, files_empty, files_warm, lp_cold, lp_warm, config_count };
 
 struct Config {
     std::string name;   // the row's label

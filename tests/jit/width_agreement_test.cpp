@@ -1,9 +1,11 @@
-// Accurate-tier kernels give the same bits at every SIMD width the host runs: each op compiled for
-// 4, 8 and 16 lanes a step runs on the same lanes (whole ranges swept by bit pattern, denormals,
-// huge arguments, edge values, random operands), and every output of every lane is compared bit
-// for bit, signs of zero and NaN payloads included. The frames of tests/scenes/width_test.cpp are
-// identical across widths only if every op here is; random programs of the differential fuzzer
-// (fuzz.hpp) are compared the same way.
+// Accurate-tier kernels give the same bits at every SIMD width the host runs, and interpreted
+// (jit::Optimization::Interpret) as compiled: each op compiled for 4, 8 and 16 lanes a step, and
+// interpreted at each width the interpreter runs, runs on the same lanes (whole ranges swept by
+// bit pattern, denormals, huge arguments, edge values, random operands), and every output of every
+// lane is compared bit for bit, signs of zero and NaN payloads included. The frames of
+// tests/scenes/width_test.cpp and optimization_test.cpp are identical across widths and tiers only
+// if every op here is; random programs of the differential fuzzer (fuzz.hpp) are compared the same
+// way. (Noise is not interpreted: there the interpreted variant is a Quick kernel.)
 #include <smash/ir/ir.hpp>
 #include <smash/smash.hpp>
 
@@ -21,26 +23,36 @@ namespace {
 using ir::Op;
 using Outputs = std::vector<std::vector<float>>;
 
-std::vector<int> host_widths() {
-    std::vector<int> w;
+// The kernels compared: Full at every width the host runs, then interpreted at each width the
+// interpreter runs here.
+std::vector<jit::Options> variants() {
+    std::vector<jit::Options> v;
     for (int width : {4, 8, 16})
-        if (jit::width_supported(width)) w.push_back(width);
-    return w;
+        if (jit::width_supported(width)) v.push_back({.width = width, .optimization = jit::Optimization::Full});
+    for (int width : {4, 8, 16})
+        if (jit::width_supported(width) && jit::interpreted_width(width))
+            v.push_back({.width = width, .optimization = jit::Optimization::Interpret});
+    return v;
+}
+
+std::string name(const jit::Options& o) {
+    return std::to_string(o.width) + (o.optimization == jit::Optimization::Interpret ? " lanes interpreted" : " lanes");
 }
 
 class WidthAgreement : public testing::Test {
 protected:
     void SetUp() override {
-        if (host_widths().size() < 2)
-            GTEST_SKIP() << jit::host_cpu() << " runs one SIMD width only: nothing to compare";
+        if (variants().size() < 2)
+            GTEST_SKIP() << jit::host_cpu() << " runs one SIMD width only, and no interpreter: nothing to compare";
     }
 };
 
-// Runs `run(width)` at every width and compares each output word, lane by lane, with the first
-// (narrowest) width's. `operands(lane)` describes a lane's inputs for a failure message.
-void expect_same_bits(const std::string& label, const std::function<Outputs(int)>& run,
+// Runs `run(variant)` for every variant and compares each output word, lane by lane, with the
+// first's (the narrowest width, compiled). `operands(lane)` describes a lane's inputs for a failure
+// message.
+void expect_same_bits(const std::string& label, const std::function<Outputs(const jit::Options&)>& run,
                       const std::function<std::string(size_t)>& operands) {
-    const std::vector<int> widths = host_widths();
+    const std::vector<jit::Options> widths = variants();
     const Outputs first = run(widths[0]);
     ASSERT_FALSE(first.empty()) << label;
     const size_t lanes = first[0].size();
@@ -55,14 +67,14 @@ void expect_same_bits(const std::string& label, const std::function<Outputs(int)
                 if (bits(first[w][i]) == bits(other[w][i])) continue;
                 if (++differ <= 6)
                     ADD_FAILURE() << label << ", output word " << w << ", lane " << i << operands(i) << "\n    "
-                                  << widths[0] << " lanes: " << describe(first[w][i]) << "\n    " << widths[k]
-                                  << " lanes: " << describe(other[w][i]);
+                                  << name(widths[0]) << ": " << describe(first[w][i]) << "\n    " << name(widths[k])
+                                  << ": " << describe(other[w][i]);
             }
         }
-        EXPECT_EQ(differ, 0u) << label << ": " << differ << " of " << lanes * first.size()
-                              << " results differ between " << widths[0] << " and " << widths[k] << " lanes";
-        std::printf("[   widths ] %-30s %9zu lanes: %zu results differ between %d and %d lanes\n", label.c_str(), lanes,
-                    differ, widths[0], widths[k]);
+        EXPECT_EQ(differ, 0u) << label << ": " << differ << " of " << lanes * first.size() << " results differ between "
+                              << name(widths[0]) << " and " << name(widths[k]);
+        std::printf("[   widths ] %-30s %9zu lanes: %zu results differ between %s and %s\n", label.c_str(), lanes, differ,
+                    name(widths[0]).c_str(), name(widths[k]).c_str());
     }
 }
 
@@ -72,7 +84,7 @@ void expect_program_agrees(ir::Program p, const Lanes& lanes, const std::string&
     ir::optimize(p);
     expect_same_bits(
         label.empty() ? p.name : label,
-        [&](int width) { return run_kernel(*jit::compile(p, {.width = width}), lanes); },
+        [&](const jit::Options& o) { return run_kernel(*jit::compile(p, o), lanes); },
         [&](size_t i) {
             std::string s;
             for (float a : lanes.lane(i)) s += "\n    operand " + describe(a);
@@ -325,8 +337,8 @@ TEST_F(WidthAgreement, LoopsAndTheIterationLimit) {
     const Lanes lanes = mixed_lanes(1, size_t(1) << 18, 91, true);
     expect_same_bits(
         "loop with a limit of 40",
-        [&](int width) {
-            ShaderKernel k = s.compile({.width = width});
+        [&](const jit::Options& variant) {
+            ShaderKernel k = s.compile(variant);
             Outputs out(2, std::vector<float>(lanes.size()));
             const float* in[] = {lanes.word(0).data()};
             float* o[] = {out[0].data(), out[1].data()};
@@ -342,8 +354,8 @@ TEST_F(WidthAgreement, LoopsAndTheIterationLimit) {
 // ---- Textures: filtering, wrapping, MIP levels chosen explicitly and from quad derivatives. ----
 
 // Runs a shader's kernel on SoA words at `width`.
-Outputs run_shader(const SmShader& s, int width, const std::vector<std::vector<float>>& in) {
-    ShaderKernel k = s.compile({.width = width});
+Outputs run_shader(const SmShader& s, const jit::Options& o, const std::vector<std::vector<float>>& in) {
+    ShaderKernel k = s.compile(o);
     const size_t n = in[0].size();
     Outputs out(k.output_words(), std::vector<float>(n));
     std::vector<const float*> ip;
@@ -357,7 +369,7 @@ Outputs run_shader(const SmShader& s, int width, const std::vector<std::vector<f
 
 void expect_shader_agrees(const std::string& label, const SmShader& s, const std::vector<std::vector<float>>& in) {
     expect_same_bits(
-        label, [&](int width) { return run_shader(s, width, in); },
+        label, [&](const jit::Options& o) { return run_shader(s, o, in); },
         [&](size_t i) {
             std::string d;
             for (const auto& w : in) d += "\n    operand " + describe(w[i]);
@@ -471,7 +483,7 @@ TEST_F(WidthAgreement, TexturesAtLevelsFromQuadDerivatives) {
 
 TEST_F(WidthAgreement, RandomPrograms) {
     constexpr uint64_t programs = 200, seed = 0x3d1b5eed;
-    const std::vector<int> widths = host_widths();
+    const std::vector<jit::Options> widths = variants();
     size_t differ = 0, compared = 0;
     for (uint64_t k = 0; k < programs; ++k) {
         const uint64_t s = fuzz::program_seed(seed, k);
@@ -488,24 +500,24 @@ TEST_F(WidthAgreement, RandomPrograms) {
         for (const auto& w : lanes.words) in.push_back(reinterpret_cast<const float*>(w.data()));
         std::vector<std::vector<uint32_t>> first;
         uint64_t first_hits = 0;
-        for (int width : widths) {
-            const auto kernel = jit::compile(p, {.width = width});
+        for (const jit::Options& width : widths) {
+            const auto kernel = jit::compile(p, width);
             std::vector<std::vector<uint32_t>> out(p.output_words(), std::vector<uint32_t>(fuzz::fuzz_lanes, 0x7fa5a5a5u));
             std::vector<float*> o;
             for (auto& w : out) o.push_back(reinterpret_cast<float*>(w.data()));
             const uint64_t hits = kernel->run_soa(in.data(), o.data(), uniforms, fuzz::fuzz_lanes, mask.data());
-            if (width == widths[0]) {
+            if (&width == &widths[0]) {
                 first = out, first_hits = hits;
                 continue;
             }
-            EXPECT_EQ(hits, first_hits) << "program seed " << s << ": lanes forced out of a loop at " << width << " lanes";
+            EXPECT_EQ(hits, first_hits) << "program seed " << s << ": lanes forced out of a loop at " << name(width);
             for (size_t w = 0; w < out.size(); ++w)
                 for (int l = 0; l < fuzz::fuzz_lanes; ++l, ++compared) {
                     if (out[w][l] == first[w][l]) continue;
                     if (++differ <= 6)
                         ADD_FAILURE() << "program seed " << s << " (fuzz --program-seed), output word " << w << ", lane " << l
-                                      << ": " << widths[0] << " lanes " << describe(from_bits(first[w][l])) << ", " << width
-                                      << " lanes " << describe(from_bits(out[w][l])) << "\n"
+                                      << ": " << name(widths[0]) << " " << describe(from_bits(first[w][l])) << ", "
+                                      << name(width) << " " << describe(from_bits(out[w][l])) << "\n"
                                       << ir::print(p);
                 }
         }

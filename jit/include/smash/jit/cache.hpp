@@ -26,7 +26,8 @@ void set_cache_options(const CacheOptions& options);
 struct CacheStats {
     size_t hits = 0;         // kernels found in this process
     size_t disk_hits = 0;    // kernels loaded from the disk cache (no LLVM optimiser or code generator)
-    size_t misses = 0;       // kernels compiled by LLVM when asked for
+    size_t misses = 0;       // kernels made when asked for: compiled by LLVM or prepared for the interpreter
+    size_t interpreted = 0;  // of misses, the interpreted ones (Optimization::Interpret, Auto's first tier)
     size_t upgraded = 0;     // Quick kernels whose Full kernel the background compile made
     size_t refused = 0;      // disk entries refused: truncated, corrupt, tampered, foreign or misnamed
     size_t file_hits = 0;    // of disk_hits, the kernels linked from entries a shader file carried
@@ -36,7 +37,8 @@ struct CacheStats {
     size_t store_failures = 0;  // entries that could not be written (full disk, permissions)
     uint64_t bytes_loaded = 0, bytes_stored = 0;
     double load_ms = 0;      // reading, verifying and linking disk entries
-    double compile_ms = 0;   // lowering, optimising, code generation and linking, when asked for
+    double compile_ms = 0;   // lowering, optimising, code generation and linking (or preparing an
+                             // interpreted kernel), when asked for
     double background_ms = 0;  // the same for the background's Full kernels
     double wait_ms = 0;      // wall-clock time with at least one of the above (compile or disk load,
                              // not background) in flight: a pair built in two threads at once

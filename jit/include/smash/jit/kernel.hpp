@@ -32,17 +32,23 @@ struct KernelCounters {
 using KernelFn = uint64_t (*)(const float* const* in, float* const* out, const float* uniforms, uint64_t n,
                               const uint32_t* mask, KernelCounters* counters);
 
-// How a kernel with no cache entry is compiled. Both give the same results bit for bit: the
-// kernels' LLVM IR carries no fast-math flags, so no pass or instruction selection may change a
-// result; only the speed of compiling and of the code differ.
+// How a kernel with no cache entry is made. All give the same results bit for bit: the kernels'
+// LLVM IR carries no fast-math flags, so no pass or instruction selection may change a result, and
+// the interpreter runs the lowering's own operations; only the time to make it and its speed differ.
 enum class Optimization : uint8_t {
-    Auto,   // Quick now, Full in a background thread; Kernel::successor() then holds it
-    Quick,  // SROA, EarlyCSE and SimplifyCFG, then the fast instruction selector and register
-            // allocator (FastISel, -O0 code generation): about 40% of Full's compile time
-    Full,   // LLVM -O3 and the optimising code generator
+    Auto,       // Interpret now (Quick where the interpreter cannot run the program), Full in a
+                // background thread; Kernel::successor() then holds it
+    Quick,      // SROA, EarlyCSE and SimplifyCFG, then the fast instruction selector and register
+                // allocator (FastISel, -O0 code generation): about 40% of Full's compile time
+    Full,       // LLVM -O3 and the optimising code generator
+    Interpret,  // smash's SIMD interpreter of the optimised program, no LLVM: ready in well under
+                // a millisecond. Accurate tier at the widths interpreted_width() accepts, without
+                // noise ops; other programs get Quick. Asked for alone, it skips the disk cache
+                // and starts no background compile (benchmarks: the interpreter's own speed)
 };
 const char* to_string(Optimization o);
-// SMASH_JIT_OPT=quick|full|auto forces one for every compile (benchmarks); otherwise `requested`.
+// SMASH_JIT_OPT=quick|full|auto|interpret forces one for every compile (benchmarks); otherwise
+// `requested`.
 Optimization effective_optimization(Optimization requested);
 
 struct Options {
@@ -55,12 +61,19 @@ int host_width();
 bool width_supported(int width);
 // The host CPU as LLVM names it (e.g. "znver5"). Loads the LLVM backend if no compile has yet.
 std::string host_cpu();
+// Whether the interpreter runs kernels of `width` lanes on this CPU (the widths whose SLEEF build
+// it calls: 16 with AVX-512, 8 with AVX2 and FMA, 4 on CPUs without FMA).
+bool interpreted_width(int width);
+
+class Interpreted;  // a program prepared for the interpreter (jit/interpret.hpp)
+uint64_t run_interpreted(const Interpreted& k, const float* const* in, float* const* out, const float* uniforms,
+                         uint64_t n, const uint32_t* mask, KernelCounters* counters);
 
 class Kernel {
 public:
-    KernelFn fn = nullptr;
+    KernelFn fn = nullptr;  // null for an interpreted kernel
     int width = 0;
-    Optimization optimization = Optimization::Full;  // Quick or Full: how this code was made
+    Optimization optimization = Optimization::Full;  // Quick, Full or Interpret: how it was made
     ir::Program program;   // the optimised program this kernel runs
     double compile_ms = 0; // time to make it ready: lowering, optimisation, code generation and
                            // linking, or (from_disk) reading, verifying and linking its cached object
@@ -69,8 +82,9 @@ public:
     size_t code_bytes = 0;       // its relocatable object's size
     std::string object;          // that object, kept for Full kernels (shader files carry it)
     std::string key;       // the cache key: SHA-256 of the program text, tier, width, CPU, LLVM, smash
+    std::shared_ptr<const Interpreted> interpreted;  // what the interpreter runs (Interpret), else null
 
-    // A Quick kernel compiled under Optimization::Auto: the Full kernel of the same program once
+    // A Quick or interpreted kernel made under Optimization::Auto: the Full kernel of the same program once
     // the background compile has finished (null before, and for every other kernel). Callers
     // swap at a point of their choosing; the pipeline does between draws.
     std::shared_ptr<const Kernel> successor() const;
@@ -79,7 +93,8 @@ public:
     // SoA: see KernelFn. Returns the lanes forced out of a loop at the iteration limit.
     uint64_t run_soa(const float* const* in, float* const* out, const float* uniforms, size_t n,
                      const uint32_t* mask = nullptr, KernelCounters* counters = nullptr) const {
-        return fn(in, out, uniforms, n, mask, counters);
+        return fn ? fn(in, out, uniforms, n, mask, counters)
+                  : run_interpreted(*interpreted, in, out, uniforms, n, mask, counters);
     }
     // AoS: n packets of input_words() words each, `in_stride` words apart; results to `out`,
     // `out_stride` words apart. Transposes blocks of packets to SoA and back.

@@ -1,0 +1,761 @@
+// The interpreted tier's passes: a prepared program (interpret.hpp) run on 64 lanes at a time,
+// each op the same IEEE operations, in the same order, as the JIT's lowering makes of it (the
+// comments name the lowering each mirrors), so that the results agree with the compiled kernels'
+// bit for bit. Compiled once per instruction set: interpret_v4.cpp (16 lanes' SLEEF build),
+// interpret_v3.cpp (8 lanes'), interpret_base.cpp (4 lanes', CPUs without FMA), each of which sets
+// SMASH_INTERP_ISA and includes this file once. The file must be compiled with
+// -ffp-contract=off (no multiply-add is fused unless written as one) and -fno-math-errno.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <vector>
+
+#include "interpret.hpp"
+#include "smash/error.hpp"
+#include "smash/ir/texture.hpp"
+
+// Only the code below takes the copy's instructions; the headers above keep the library's.
+#pragma GCC push_options
+#if SMASH_INTERP_ISA == 4
+#define SMASH_INTERP_NS v4
+#pragma GCC target("arch=x86-64-v4")
+#elif SMASH_INTERP_ISA == 3
+#define SMASH_INTERP_NS v3
+#pragma GCC target("arch=x86-64-v3")
+#elif SMASH_INTERP_ISA == 0
+#define SMASH_INTERP_NS base
+#pragma GCC target("sse4.1")
+#else
+#error "SMASH_INTERP_ISA is 4, 3 or 0"
+#endif
+
+namespace smash::jit::interp::SMASH_INTERP_NS {
+
+using V = float __attribute__((vector_size(64)));
+using VI = int32_t __attribute__((vector_size(64)));
+using VU = uint32_t __attribute__((vector_size(64)));
+using VD = double __attribute__((vector_size(128)));
+constexpr int lanes = 16;               // of a V
+constexpr int per_reg = block / lanes;  // V per register
+
+struct alignas(64) Reg {
+    V v[per_reg];
+};
+
+// ---- SLEEF: the build the JIT's kernels call at this width (math.cpp), W lanes a call.
+#if SMASH_INTERP_ISA == 4
+constexpr int W = 16;
+using S = float __attribute__((vector_size(64)));
+#define SMASH_SLEEF(fn) Sleef_##fn##f16_u10avx512f
+#elif SMASH_INTERP_ISA == 3
+constexpr int W = 8;
+using S = float __attribute__((vector_size(32)));
+#define SMASH_SLEEF(fn) Sleef_##fn##f8_u10avx2
+#else
+constexpr int W = 4;
+using S = float __attribute__((vector_size(16)));
+#define SMASH_SLEEF(fn) Sleef_##fn##f4_u10sse4
+#endif
+extern "C" {
+S SMASH_SLEEF(exp)(S);
+S SMASH_SLEEF(exp2)(S);
+S SMASH_SLEEF(log)(S);
+S SMASH_SLEEF(log2)(S);
+S SMASH_SLEEF(sin)(S);
+S SMASH_SLEEF(cos)(S);
+S SMASH_SLEEF(tan)(S);
+S SMASH_SLEEF(pow)(S, S);
+}
+
+using Unary = S (*)(S);
+
+inline V sleef(Unary f, V x) {
+    V r{};
+    for (int g = 0; g < lanes; g += W) {
+        S a;
+        std::memcpy(&a, reinterpret_cast<const float*>(&x) + g, sizeof a);
+        const S y = f(a);
+        std::memcpy(reinterpret_cast<float*>(&r) + g, &y, sizeof y);
+    }
+    return r;
+}
+
+inline V sleef_pow(V x, V e) {
+    V r{};
+    for (int g = 0; g < lanes; g += W) {
+        S a, b;
+        std::memcpy(&a, reinterpret_cast<const float*>(&x) + g, sizeof a);
+        std::memcpy(&b, reinterpret_cast<const float*>(&e) + g, sizeof b);
+        const S y = SMASH_SLEEF(pow)(a, b);
+        std::memcpy(reinterpret_cast<float*>(&r) + g, &y, sizeof y);
+    }
+    return r;
+}
+
+// ---- Lane arithmetic as LLVM's instructions do it.
+inline V splat(float v) { return V{} + v; }
+inline VI isplat(int32_t v) { return VI{} + v; }
+inline VI bits(V x) { return __builtin_bit_cast(VI, x); }
+inline V floats(VI x) { return __builtin_bit_cast(V, x); }
+inline V sel(VI c, V a, V b) { return floats((c & bits(a)) | (~c & bits(b))); }
+inline VI sel(VI c, VI a, VI b) { return (c & a) | (~c & b); }
+inline V fabs(V x) { return floats(bits(x) & 0x7fffffff); }
+inline VI isnan(V x) { return x != x; }
+inline V floor(V x) {
+    V r{};
+    for (int i = 0; i < lanes; ++i) r[i] = __builtin_floorf(x[i]);
+    return r;
+}
+inline V sqrt(V x) {
+    V r{};
+    for (int i = 0; i < lanes; ++i) r[i] = __builtin_sqrtf(x[i]);
+    return r;
+}
+inline V fma(V a, V b, V c) {
+    V r{};
+    for (int i = 0; i < lanes; ++i) r[i] = __builtin_fmaf(a[i], b[i], c[i]);
+    return r;
+}
+inline VD to_double(V x) { return __builtin_convertvector(x, VD); }
+inline V to_float(VD x) { return __builtin_convertvector(x, V); }
+inline VD dsqrt(VD x) {
+    VD r{};
+    for (int i = 0; i < lanes; ++i) r[i] = __builtin_sqrt(x[i]);
+    return r;
+}
+// llvm.maxnum / minnum where neither operand is NaN here (sampling's clamps).
+inline V maxnum(V a, V b) { return sel(a > b, a, b); }
+inline V minnum(V a, V b) { return sel(a < b, a, b); }
+inline VI imin(VI a, VI b) { return sel(a < b, a, b); }
+inline VI imax(VI a, VI b) { return sel(a > b, a, b); }
+inline bool any(VI m) {
+    int32_t r = 0;
+    for (int i = 0; i < lanes; ++i) r |= m[i];
+    return r != 0;
+}
+
+// Op::Min / Op::Max (MathLowering::min_number / max_number): IEEE minimumNumber / maximumNumber,
+// the bits of equal operands combined so that min(-0, +0) = -0 and max(-0, +0) = +0.
+inline V min_number(V a, V b) {
+    V r = sel(a < b, a, b);
+    r = sel(isnan(b), a, r);
+    return sel(a == b, floats(bits(a) | bits(b)), r);
+}
+inline V max_number(V a, V b) {
+    V r = sel(a > b, a, b);
+    r = sel(isnan(b), a, r);
+    return sel(a == b, floats(bits(a) & bits(b)), r);
+}
+
+// SLEEF's 1-ULP sin, cos and tan per lane whatever the other lanes hold (MathLowering::sleef_trig):
+// where a call mixes |x| < 125 with larger ones, the small lanes are computed again alone.
+inline V sleef_trig(Unary f, V x) {
+    V r = sleef(f, x);
+    const VI small = fabs(x) < splat(125.0f);
+    for (int g = 0; g < lanes; g += W) {
+        bool some = false, all = true;
+        for (int i = g; i < g + W; ++i) some = some || small[i], all = all && small[i];
+        if (!some || all) continue;
+        V only = sel(small, x, splat(0.0f));
+        const V again = sleef(f, only);
+        for (int i = g; i < g + W; ++i)
+            if (small[i]) r[i] = again[i];
+    }
+    return r;
+}
+
+// pow(x, n), constant integer |n| <= 64 (MathLowering::integer_pow): squaring in double.
+inline V integer_pow(V x, int e) {
+    int n = e < 0 ? -e : e;
+    VD base = to_double(x), r = VD{} + 1.0;
+    for (bool first = true; n; n >>= 1) {
+        if (n & 1) r = first ? base : r * base, first = false;
+        if (n >> 1) base = base * base;
+    }
+    if (e < 0) r = (VD{} + 1.0) / r;
+    return to_float(r);
+}
+
+// The fast tier's log2, which the accurate tier's level of detail takes where the CPU has FMA
+// (MathLowering::lod_log2, fast_log2 with log_parts' integer path: the AVX-512 path gives the
+// same results).
+inline V fast_log2(V x) {
+    const VI tiny = x < splat(0x1p-126f);
+    const V scaled = sel(tiny, x * splat(0x1p23f), x);
+    const VI t = bits(scaled) - 0x3f3504f3;
+    V e = __builtin_convertvector(t >> 23, V);
+    e = sel(tiny, e - splat(23.0f), e);
+    const V m = floats((t & 0x7fffff) + 0x3f3504f3);
+    const V f = m - splat(1.0f);
+    static constexpr float c[] = {-0x1.fffffep-2f, 0x1.555638p-2f, -0x1.000302p-2f, 0x1.990710p-3f,
+                                  -0x1.53bb74p-3f, 0x1.2fd102p-3f, -0x1.21fd54p-3f, 0x1.67ed28p-4f};
+    V poly = splat(c[7]);
+    for (int k = 6; k >= 0; --k) poly = fma(poly, f, splat(c[k]));
+    const V p = fma(f, f * poly, f);
+    V r = fma(p, splat(0x1.715476p+0f), e);
+    const float inf = __builtin_inff();
+    r = sel(x == splat(0.0f), splat(-inf), r);
+    r = sel(x == splat(inf), splat(inf), r);
+    return sel(~(x >= splat(0.0f)), splat(__builtin_nanf("")), r);  // ult: below 0 or NaN
+}
+
+// ---- Textures (TextureLowering::sample, sample_level_inline, lod).
+struct Sampler {
+    const ir::TextureBinding& t;
+    const ir::TextureData& d;
+    bool fused;  // the JIT's mul_add is an FMA on this host
+    V mul_add(V a, V b, V c) const { return fused ? fma(a, b, c) : a * b + c; }
+};
+
+inline VI wrap(VI i, VI n, ir::Wrap mode) {
+    switch (mode) {
+    case ir::Wrap::Repeat: {
+        const VI r = sel(i < 0, i + n, i);
+        return sel(r >= n, r - n, r);
+    }
+    case ir::Wrap::Clamp: return imax(imin(i, n - 1), isplat(0));
+    case ir::Wrap::Mirror: {
+        const VI n2 = n << 1;
+        VI r = sel(i < 0, i + n2, i);
+        r = sel(r >= n2, r - n2, r);
+        return sel(r < n, r, (n2 - 1) - r);
+    }
+    }
+    return i;
+}
+
+// One level's filtered lookup; `level` null for level 0 (its descriptor words broadcast).
+inline void sample_level(const Sampler& s, const VI* level, const V* u, int dims, const VI* layer,
+                         const ir::Wrap* wraps, V* out) {
+    const ir::TextureBinding& t = s.t;
+    const ir::TextureData& d = s.d;
+    const int32_t* size0[3] = {d.width, d.height, d.depth};
+    auto per_level = [&](const int32_t* field) {
+        if (!level) return isplat(field[0]);
+        VI r{};
+        for (int i = 0; i < lanes; ++i) r[i] = field[(*level)[i]];
+        return r;
+    };
+    auto level_size = [&](int axis) {
+        const VI n0 = isplat(size0[axis][0]);
+        if (!level || (t.kind == ir::TextureKind::Cube && axis == 2)) return n0;
+        return imax(VI(VU(n0) >> VU(*level)), isplat(1));
+    };
+    const bool linear = ir::Filter(t.filter) == ir::Filter::Linear;
+    VI n[3], i0[3];
+    V f[3];
+    for (int a = 0; a < dims; ++a) {
+        n[a] = level_size(a);
+        const V fn = __builtin_convertvector(n[a], V);
+        V ua = u[a];
+        if (wraps[a] == ir::Wrap::Repeat) ua = ua - floor(ua);
+        if (wraps[a] == ir::Wrap::Mirror) {
+            const V half = ua * splat(0.5f);
+            ua = (half - floor(half)) * splat(2.0f);
+        }
+        V x = ua * fn;
+        if (linear) x = x - splat(0.5f);
+        x = sel(fabs(x) < splat(__builtin_inff()), x, splat(0.0f));
+        x = minnum(maxnum(x, splat(-16777216.0f)), splat(16777216.0f));
+        const V fl = floor(x);
+        i0[a] = __builtin_convertvector(fl, VI);
+        f[a] = x - fl;
+    }
+    const VI offset = per_level(d.offset);
+    const int corners = linear ? 1 << dims : 1;
+    VI idx[3][2];
+    for (int a = 0; a < dims; ++a) {
+        idx[a][0] = wrap(i0[a], n[a], wraps[a]);
+        if (linear) idx[a][1] = wrap(i0[a] + 1, n[a], wraps[a]);
+    }
+    const bool unorm8 = ir::TexelFormat(t.format) == ir::TexelFormat::Unorm8;
+    V wts[3][2];
+    for (int a = 0; a < dims && linear; ++a) {
+        wts[a][0] = splat(1.0f) - f[a], wts[a][1] = f[a];
+        if (a == 0 && unorm8)
+            for (V& w : wts[a]) w = w * splat(1.0f / 255.0f);
+    }
+    bool have[4] = {false, false, false, false};
+    for (int k = 0; k < corners; ++k) {
+        const VI z = dims == 3 ? idx[2][(k >> 2) & 1] : layer ? *layer : isplat(0);
+        const VI y = dims >= 2 ? idx[1][(k >> 1) & 1] : isplat(0);
+        const VI h = dims >= 2 ? n[1] : isplat(1);
+        const VI texel = offset + (z * h + y) * n[0] + idx[0][k & 1];
+        bool weighted = linear || unorm8;
+        V w = unorm8 && !linear ? splat(1.0f / 255.0f) : splat(0.0f);
+        for (int a = 0; a < dims && linear; ++a) w = a ? w * wts[a][(k >> a) & 1] : wts[a][(k >> a) & 1];
+        for (int c = 0; c < t.channels; ++c) {
+            V g;
+            if (unorm8) {
+                const auto* words = static_cast<const uint32_t*>(d.texels);
+                VU word;
+                for (int i = 0; i < lanes; ++i) word[i] = words[texel[i]];
+                g = __builtin_convertvector((c ? word >> (VU{} + uint32_t(8 * c)) : word) & 255u, V);
+            } else {
+                const auto* texels = static_cast<const float*>(d.texels);
+                for (int i = 0; i < lanes; ++i) g[i] = texels[int64_t(texel[i] << 2) + c];
+            }
+            if (!weighted) out[c] = g;
+            else if (have[c]) out[c] = s.mul_add(w, g, out[c]);
+            else out[c] = w * g, have[c] = true;
+        }
+    }
+}
+
+inline void sample(const Sampler& s, const V* coord, V lod, V* out) {
+    const ir::TextureBinding& t = s.t;
+    ir::Wrap wraps[3] = {ir::Wrap(t.wrap[0]), ir::Wrap(t.wrap[1]), ir::Wrap(t.wrap[2])};
+    V u[3] = {coord[0], splat(0.0f), splat(0.0f)};
+    int dims = ir::coordinate_width(t.kind);
+    VI face;
+    const VI* layer = nullptr;
+    if (t.kind == ir::TextureKind::Cube) {
+        const V d[3] = {coord[0], coord[1], coord[2]};
+        V a[3];
+        for (int k = 0; k < 3; ++k) a[k] = fabs(d[k]);
+        const VI xmaj = (a[0] >= a[1]) & (a[0] >= a[2]);
+        const VI ymaj = ~xmaj & (a[1] >= a[2]);
+        VI pos[3];
+        for (int k = 0; k < 3; ++k) pos[k] = d[k] >= splat(0.0f);
+        const V nx = -d[0], ny = -d[1], nz = -d[2];
+        const V sc = sel(xmaj, sel(pos[0], nz, d[2]), sel(ymaj, d[0], sel(pos[2], d[0], nx)));
+        const V tc = sel(xmaj, ny, sel(ymaj, sel(pos[1], d[2], nz), ny));
+        V ma = sel(xmaj, a[0], sel(ymaj, a[1], a[2]));
+        ma = sel(ma > splat(0.0f), ma, splat(1.0f));
+        face = sel(xmaj, sel(pos[0], isplat(0), isplat(1)),
+                   sel(ymaj, sel(pos[1], isplat(2), isplat(3)), sel(pos[2], isplat(4), isplat(5))));
+        u[0] = splat(0.5f) * (sc / ma + splat(1.0f));
+        u[1] = splat(0.5f) * (tc / ma + splat(1.0f));
+        dims = 2;
+        layer = &face;
+        wraps[0] = wraps[1] = ir::Wrap::Clamp;
+    } else {
+        for (int a = 1; a < dims; ++a) u[a] = coord[a];
+    }
+    const auto mip = ir::MipFilter(t.mip);
+    if (mip == ir::MipFilter::None) return sample_level(s, nullptr, u, dims, layer, wraps, out);
+    const int32_t top_i = s.d.levels - 1;
+    const V top = splat(float(top_i));
+    V l = sel(lod == lod, lod, splat(0.0f));
+    l = minnum(maxnum(l, splat(0.0f)), top);
+    if (mip == ir::MipFilter::Nearest) {
+        const VI level = __builtin_convertvector(minnum(floor(l + splat(0.5f)), top), VI);
+        return sample_level(s, &level, u, dims, layer, wraps, out);
+    }
+    const V fl = floor(l);
+    const V frac = l - fl;
+    const VI l0 = __builtin_convertvector(fl, VI);
+    const VI l1 = imin(l0 + 1, isplat(top_i));
+    if (any(l0 != 0)) sample_level(s, &l0, u, dims, layer, wraps, out);
+    else sample_level(s, nullptr, u, dims, layer, wraps, out);
+    const VI blend = frac > splat(0.0f);
+    if (!any(blend)) return;
+    V c[4];
+    sample_level(s, &l1, u, dims, layer, wraps, c);
+    for (int k = 0; k < t.channels; ++k) out[k] = sel(blend, s.mul_add(frac, c[k] - out[k], out[k]), out[k]);
+}
+
+inline V lod(const Sampler& s, const V* dx, const V* dy, int n) {
+    const ir::TextureBinding& t = s.t;
+    const int32_t* sizes[3] = {s.d.width, s.d.height, s.d.depth};
+    V sx{}, sy{};
+    for (int a = 0; a < n; ++a) {
+        float size = float((t.kind == ir::TextureKind::Cube ? sizes[0] : sizes[a])[0]);
+        if (t.kind == ir::TextureKind::Cube) size = size * 0.5f;
+        const V x = dx[a] * splat(size), y = dy[a] * splat(size);
+        sx = a ? sx + x * x : x * x;
+        sy = a ? sy + y * y : y * y;
+    }
+    const V rho2 = sel(sx > sy, sx, sy);
+    const VI minified = rho2 > splat(1.0f);
+    if (!any(minified)) return splat(0.0f);
+    V l = splat(0.5f) * (s.fused ? fast_log2(rho2) : sleef(SMASH_SLEEF(log2), rho2));
+    l = minnum(maxnum(l, splat(0.0f)), splat(float(s.d.levels - 1)));
+    return sel(minified, l, splat(0.0f));
+}
+
+// ---- The pass.
+
+// Memory of at least the bytes asked for, 64-byte aligned, grown as needed and freed with it.
+class Scratch {
+public:
+    Scratch() = default;
+    Scratch(const Scratch&) = delete;
+    Scratch& operator=(const Scratch&) = delete;
+    ~Scratch() { std::free(p_); }
+    void* get(size_t bytes) {
+        if (bytes > size_) {
+            std::free(p_);
+            size_ = (bytes + 63) / 64 * 64;
+            p_ = std::aligned_alloc(64, size_);
+            if (!p_) throw std::bad_alloc();
+        }
+        return p_;
+    }
+
+private:
+    void* p_ = nullptr;
+    size_t size_ = 0;
+};
+
+struct Frame {
+    bool loop = false;
+    uint32_t trips = 0;
+    VI entry[per_reg], cond[per_reg], alive[per_reg], cont[per_reg];
+};
+
+class Pass {
+public:
+    Pass(const Interpreted& k, Reg* regs, const float* uniforms, Frame* frames)
+        : k_(k), R_(regs), uniforms_(uniforms), frames_(frames) {}
+
+    // One block of lanes: exec and active as masks per V. Returns the lanes forced out of loops.
+    uint64_t run(const VI* exec, const VI* active) {
+        for (int j = 0; j < per_reg; ++j) exec_[j] = exec[j], active_[j] = active[j];
+        hits_ = 0;
+        top_ = 0;
+        const std::vector<Instr>& code = k_.code;
+        for (size_t pc = 0; pc < code.size();) pc = step(code[pc], pc);
+        return hits_;
+    }
+
+private:
+    V& r(int32_t reg, int j) { return R_[reg].v[j]; }
+    VI m(int32_t reg, int j) const { return bits(R_[reg].v[j]); }
+
+    // The innermost loop's lanes that may still run this iteration, or all.
+    VI loop_active(int j) const {
+        for (int f = top_ - 1; f >= 0; --f)
+            if (frames_[f].loop) return frames_[f].alive[j] & ~frames_[f].cont[j];
+        return isplat(-1);
+    }
+    Frame& innermost_loop() {
+        for (int f = top_ - 1;; --f)
+            if (frames_[f].loop) return frames_[f];
+    }
+    bool any_of(const VI* mask) const {
+        VI a{};
+        for (int j = 0; j < per_reg; ++j) a |= mask[j];
+        return any(a);
+    }
+
+    // A loop's header: a new iteration if any lane is alive, else the loop's end.
+    size_t header(const Instr& loop, size_t at) {
+        Frame& f = frames_[top_ - 1];
+        for (int j = 0; j < per_reg; ++j) f.cont[j] = isplat(0);
+        if (any_of(f.alive)) {
+            for (int j = 0; j < per_reg; ++j) exec_[j] = f.alive[j];
+            return at + 1;
+        }
+        --top_;
+        for (int j = 0; j < per_reg; ++j) exec_[j] = f.entry[j] & loop_active(j);
+        return size_t(loop.jump) + 1;
+    }
+
+    size_t step(const Instr& s, size_t pc);
+    void value(const Instr& s);
+
+    const Interpreted& k_;
+    Reg* R_;
+    const float* uniforms_;
+    Frame* frames_;
+    int top_ = 0;
+    VI exec_[per_reg], active_[per_reg];
+    uint64_t hits_ = 0;
+};
+
+inline size_t Pass::step(const Instr& s, size_t pc) {
+    using ir::Op;
+    switch (s.op) {
+    case Op::If: {
+        Frame& f = frames_[top_++];
+        f.loop = false;
+        VI then[per_reg];
+        for (int j = 0; j < per_reg; ++j) f.entry[j] = exec_[j], f.cond[j] = m(s.src[0][0], j), then[j] = exec_[j] & f.cond[j];
+        if (!any_of(then)) return step(k_.code[size_t(s.jump)], size_t(s.jump));  // its Else or EndIf
+        for (int j = 0; j < per_reg; ++j) exec_[j] = then[j];
+        return pc + 1;
+    }
+    case Op::Else: {
+        const Frame& f = frames_[top_ - 1];
+        VI other[per_reg];
+        for (int j = 0; j < per_reg; ++j) other[j] = f.entry[j] & ~f.cond[j] & loop_active(j);
+        if (!any_of(other)) return step(k_.code[size_t(s.jump)], size_t(s.jump));
+        for (int j = 0; j < per_reg; ++j) exec_[j] = other[j];
+        return pc + 1;
+    }
+    case Op::EndIf: {
+        const Frame& f = frames_[--top_];
+        for (int j = 0; j < per_reg; ++j) exec_[j] = f.entry[j] & loop_active(j);
+        return pc + 1;
+    }
+    case Op::Loop: {
+        Frame& f = frames_[top_++];
+        f.loop = true;
+        f.trips = 0;
+        for (int j = 0; j < per_reg; ++j) f.entry[j] = exec_[j], f.alive[j] = exec_[j];
+        return header(s, pc);
+    }
+    case Op::Break: {
+        Frame& f = innermost_loop();
+        for (int j = 0; j < per_reg; ++j) {
+            const VI leaving = exec_[j] & m(s.src[0][0], j);
+            f.alive[j] &= ~leaving;
+            exec_[j] &= ~leaving;
+        }
+        return pc + 1;
+    }
+    case Op::Continue: {
+        Frame& f = innermost_loop();
+        for (int j = 0; j < per_reg; ++j) {
+            const VI skipping = exec_[j] & m(s.src[0][0], j);
+            f.cont[j] |= skipping;
+            exec_[j] &= ~skipping;
+        }
+        return pc + 1;
+    }
+    case Op::Latch: {
+        Frame& f = frames_[top_ - 1];
+        for (int j = 0; j < per_reg; ++j) f.cont[j] = isplat(0), exec_[j] = f.alive[j];
+        return pc + 1;
+    }
+    case Op::EndLoop: {
+        Frame& f = frames_[top_ - 1];
+        if (++f.trips >= k_.loop_limit) {
+            // The iteration limit: the lanes still in the loop leave it and are counted (not
+            // helper lanes).
+            for (int j = 0; j < per_reg; ++j) {
+                const VI stuck = f.alive[j] & active_[j];
+                for (int i = 0; i < lanes; ++i) hits_ += stuck[i] != 0;
+            }
+            --top_;
+            for (int j = 0; j < per_reg; ++j) exec_[j] = f.entry[j] & loop_active(j);
+            return pc + 1;
+        }
+        const size_t loop = size_t(s.jump);
+        return header(k_.code[loop], loop);
+    }
+    default:
+        value(s);
+        return pc + 1;
+    }
+}
+
+inline void Pass::value(const Instr& s) {
+    using ir::Op;
+    const int w = s.width;
+    auto a = [&](int c, int j) -> V& { return r(s.src[0][c], j); };
+    auto b = [&](int c, int j) -> V& { return r(s.src[1][c], j); };
+    auto c3 = [&](int c, int j) -> V& { return r(s.src[2][c], j); };
+    auto d = [&](int c, int j) -> V& { return r(s.dst[c], j); };
+    auto each = [&](auto f) {
+        for (int c = 0; c < w; ++c)
+            for (int j = 0; j < per_reg; ++j) d(c, j) = f(c, j);
+    };
+    switch (s.op) {
+    case Op::Input:  // packed: two u16 (MathLowering::unpack_u16)
+        for (int j = 0; j < per_reg; ++j) {
+            const VU word = VU(bits(a(0, j)));
+            d(0, j) = __builtin_convertvector(word & 0xffffu, V);
+            d(1, j) = __builtin_convertvector(word >> 16, V);
+        }
+        return;
+    case Op::Output:
+        for (int j = 0; j < per_reg; ++j) {
+            if (s.packed) {  // MathLowering::pack_u16
+                auto to_u16 = [](V x) {
+                    V v = sel(x > splat(0.0f), x, splat(0.0f));
+                    v = sel(v > splat(65535.0f), splat(65535.0f), v);
+                    VU u{};
+                    for (int i = 0; i < lanes; ++i) u[i] = uint32_t(__builtin_roundevenf(v[i]));
+                    return u;
+                };
+                d(0, j) = floats(VI(to_u16(a(0, j)) | (to_u16(a(1, j)) << 16)));
+                continue;
+            }
+            // Lowering::output_value: a NaN made by arithmetic is stored as the default quiet NaN.
+            for (int c = 0; c < w; ++c)
+                d(c, j) = s.kept >> c & 1 ? a(c, j) : sel(isnan(a(c, j)), floats(isplat(0x7fc00000)), a(c, j));
+        }
+        return;
+    case Op::Load: return each([&](int c, int j) { return a(c, j); });
+    case Op::Store:  // select(exec, new, old)
+        for (int c = 0; c < w; ++c)
+            for (int j = 0; j < per_reg; ++j) d(c, j) = sel(exec_[j], a(c, j), d(c, j));
+        return;
+    case Op::Neg: return each([&](int c, int j) { return -a(c, j); });
+    case Op::Add: return each([&](int c, int j) { return a(c, j) + b(c, j); });
+    case Op::Sub: return each([&](int c, int j) { return a(c, j) - b(c, j); });
+    case Op::Mul: return each([&](int c, int j) { return a(c, j) * b(c, j); });
+    case Op::Div: return each([&](int c, int j) { return a(c, j) / b(c, j); });
+    case Op::Abs: return each([&](int c, int j) { return fabs(a(c, j)); });
+    case Op::Floor: return each([&](int c, int j) { return floor(a(c, j)); });
+    case Op::Frac:
+        return each([&](int c, int j) {
+            const V x = a(c, j) - floor(a(c, j));
+            return sel(x >= splat(1.0f), splat(0x1.fffffep-1f), x);
+        });
+    case Op::Min: return each([&](int c, int j) { return min_number(a(c, j), b(c, j)); });
+    case Op::Max: return each([&](int c, int j) { return max_number(a(c, j), b(c, j)); });
+    case Op::Clamp: return each([&](int c, int j) { return min_number(max_number(a(c, j), b(c, j)), c3(c, j)); });
+    case Op::Lerp: return each([&](int c, int j) { return a(c, j) + c3(c, j) * (b(c, j) - a(c, j)); });
+    case Op::Sqrt: return each([&](int c, int j) { return sqrt(a(c, j)); });
+    case Op::Rsqrt: return each([&](int c, int j) { return to_float((VD{} + 1.0) / dsqrt(to_double(a(c, j)))); });
+    case Op::Exp: return each([&](int c, int j) { return sleef(SMASH_SLEEF(exp), a(c, j)); });
+    case Op::Exp2: return each([&](int c, int j) { return sleef(SMASH_SLEEF(exp2), a(c, j)); });
+    case Op::Log: return each([&](int c, int j) { return sleef(SMASH_SLEEF(log), a(c, j)); });
+    case Op::Log2: return each([&](int c, int j) { return sleef(SMASH_SLEEF(log2), a(c, j)); });
+    case Op::Sin: return each([&](int c, int j) { return sleef_trig(SMASH_SLEEF(sin), a(c, j)); });
+    case Op::Cos: return each([&](int c, int j) { return sleef_trig(SMASH_SLEEF(cos), a(c, j)); });
+    case Op::Tan: return each([&](int c, int j) { return sleef_trig(SMASH_SLEEF(tan), a(c, j)); });
+    case Op::Pow:
+        return each([&](int c, int j) {
+            return s.int_pow >> c & 1 ? integer_pow(a(c, j), s.exponent[c]) : sleef_pow(a(c, j), b(c, j));
+        });
+    case Op::Dot:
+        for (int j = 0; j < per_reg; ++j) {
+            const int n = s.arg_width;
+            if (s.cosine) {  // MathLowering::cosine
+                VD sa{}, sb{}, dd{};
+                for (int i = 0; i < n; ++i) {
+                    const VD x = to_double(a(i, j)), y = to_double(b(i, j));
+                    sa = i ? sa + x * x : x * x;
+                    sb = i ? sb + y * y : y * y;
+                    dd = i ? dd + x * y : x * y;
+                }
+                const VD p = sa * sb;
+                const VD q = dd / dsqrt(p);
+                const VD zero{};
+                d(0, j) = to_float(p == zero ? zero : q);
+                continue;
+            }
+            V sum = a(0, j) * b(0, j);  // MathLowering::dot, accurate: in order, no FMA
+            for (int i = 1; i < n; ++i) sum = sum + a(i, j) * b(i, j);
+            d(0, j) = sum;
+        }
+        return;
+    case Op::Cross:
+        for (int j = 0; j < per_reg; ++j) {
+            const V x = a(1, j) * b(2, j) - a(2, j) * b(1, j);
+            const V y = a(2, j) * b(0, j) - a(0, j) * b(2, j);
+            const V z = a(0, j) * b(1, j) - a(1, j) * b(0, j);
+            d(0, j) = x, d(1, j) = y, d(2, j) = z;
+        }
+        return;
+    case Op::Length:  // in double, rounded once
+        for (int j = 0; j < per_reg; ++j) {
+            VD sum{};
+            for (int i = 0; i < s.arg_width; ++i) {
+                const VD x = to_double(a(i, j));
+                sum = i ? sum + x * x : x * x;
+            }
+            d(0, j) = to_float(dsqrt(sum));
+        }
+        return;
+    case Op::Normalize:  // in double, rounded once; the zero vector to itself
+        for (int j = 0; j < per_reg; ++j) {
+            VD x[4], sum{};
+            for (int i = 0; i < w; ++i) {
+                x[i] = to_double(a(i, j));
+                sum = i ? sum + x[i] * x[i] : x[i] * x[i];
+            }
+            const VD zero{};
+            const VD inv = (VD{} + 1.0) / dsqrt(sum);
+            const auto is_zero = sum == zero;
+            for (int i = 0; i < w; ++i) d(i, j) = to_float(is_zero ? zero : x[i] * inv);
+        }
+        return;
+    case Op::DerivX:
+    case Op::DerivY: {  // TextureLowering::derivative: within each 2x2 quad of lanes
+        const int bit = s.op == Op::DerivX ? 1 : 2;
+        VI hi, lo;
+        for (int i = 0; i < lanes; ++i) hi[i] = i | bit, lo[i] = i & ~bit;
+        return each([&](int c, int j) { return __builtin_shuffle(a(c, j), hi) - __builtin_shuffle(a(c, j), lo); });
+    }
+    case Op::Lod:
+    case Op::Sample: {
+        const ir::TextureBinding& t = k_.textures[size_t(s.slot)];
+        const ir::TextureData* data;
+        std::memcpy(&data, uniforms_ + t.offset, sizeof data);
+        const Sampler sampler{t, *data, k_.fma};
+        for (int j = 0; j < per_reg; ++j) {
+            if (s.op == Op::Lod) {
+                V dx[4], dy[4];
+                for (int i = 0; i < s.arg_width; ++i) dx[i] = a(i, j), dy[i] = b(i, j);
+                d(0, j) = lod(sampler, dx, dy, s.arg_width);
+                continue;
+            }
+            V coord[4], out[4];
+            for (int i = 0; i < s.arg_width; ++i) coord[i] = a(i, j);
+            sample(sampler, coord, b(0, j), out);
+            for (int c = 0; c < w; ++c) d(c, j) = out[c];
+        }
+        return;
+    }
+    case Op::Lt: return each([&](int c, int j) { return floats(a(c, j) < b(c, j)); });
+    case Op::Le: return each([&](int c, int j) { return floats(a(c, j) <= b(c, j)); });
+    case Op::Gt: return each([&](int c, int j) { return floats(a(c, j) > b(c, j)); });
+    case Op::Ge: return each([&](int c, int j) { return floats(a(c, j) >= b(c, j)); });
+    case Op::Eq: return each([&](int c, int j) { return floats(a(c, j) == b(c, j)); });
+    case Op::Ne: return each([&](int c, int j) { return floats(a(c, j) != b(c, j)); });
+    case Op::And: return each([&](int c, int j) { return floats(bits(a(c, j)) & bits(b(c, j))); });
+    case Op::Or: return each([&](int c, int j) { return floats(bits(a(c, j)) | bits(b(c, j))); });
+    case Op::Not: return each([&](int c, int j) { return floats(~bits(a(c, j))); });
+    case Op::Select: return each([&](int c, int j) { return sel(bits(a(c, j)), b(c, j), c3(c, j)); });
+    default: SMASH_ASSERT(false, "an op prepare_interpreted() does not pass");
+    }
+}
+
+uint64_t run(const Interpreted& k, const float* const* in, float* const* out, const float* uniforms, uint64_t n,
+             const uint32_t* mask) {
+    // The pass's registers and control frames, kept per thread (allocated 64-byte aligned by hand:
+    // the standard allocator, instantiated outside this file's target region, may not know that
+    // these types need it).
+    thread_local Scratch file, frames;
+    Reg* R = static_cast<Reg*>(file.get(sizeof(Reg) * size_t(k.registers)));
+    Frame* frame_stack = static_cast<Frame*>(frames.get(sizeof(Frame) * size_t(k.max_depth)));
+    for (int f = 0; f < k.max_depth; ++f) new (frame_stack + f) Frame();
+    auto fill = [&](int32_t reg, float v) {
+        for (int j = 0; j < per_reg; ++j) R[reg].v[j] = splat(v);
+    };
+    for (const auto& [reg, v] : k.constants) fill(reg, v);
+    for (const auto& [reg, word] : k.uniforms) fill(reg, uniforms[word]);
+    Pass pass(k, R, uniforms, frame_stack);
+    uint64_t hits = 0;
+    for (uint64_t l0 = 0; l0 < n; l0 += block) {
+        const int count = int(n - l0 < uint64_t(block) ? n - l0 : uint64_t(block));
+        // Inputs: the block's lanes, zeros past n (the kernels' masked loads).
+        for (const auto& [reg, word] : k.inputs) {
+            float* to = reinterpret_cast<float*>(&R[reg]);
+            std::memcpy(to, in[word] + l0, sizeof(float) * size_t(count));
+            if (count < block) std::memset(to + count, 0, sizeof(float) * size_t(block - count));
+        }
+        VI tail[per_reg], active[per_reg];
+        for (int j = 0; j < per_reg; ++j)
+            for (int i = 0; i < lanes; ++i) {
+                const uint64_t lane = l0 + uint64_t(j * lanes + i);
+                const bool in_range = j * lanes + i < count;
+                const bool set = !mask || (mask[lane >> 5] >> (lane & 31) & 1);
+                tail[j][i] = in_range ? -1 : 0;
+                active[j][i] = in_range && set ? -1 : 0;
+            }
+        for (int32_t reg : k.variables) fill(reg, 0.0f);
+        hits += pass.run(k.derivatives ? tail : active, active);
+        // Outputs: the active lanes only (the kernels' masked stores).
+        for (const auto& [reg, word] : k.outputs) {
+            const float* from = reinterpret_cast<const float*>(&R[reg]);
+            float* to = out[word] + l0;
+            for (int i = 0; i < count; ++i)
+                if (active[i / lanes][i % lanes]) to[i] = from[i];
+        }
+    }
+    return hits;
+}
+
+}  // namespace smash::jit::interp::SMASH_INTERP_NS
+
+#pragma GCC pop_options
