@@ -98,14 +98,11 @@ std::vector<ir::ValueId> operands(const ir::Program& p, const ir::Inst& i) {
 
 bool has_effect(Op op) { return op == Op::Output || op == Op::Store || ir::op_is_control(op); }
 
-// The ops interpret_eval.hpp runs. Noise and fractal octaves are not interpreted (their lowering
-// is the largest); an op added to the IR stays compiled until it is added here and there.
+// The ops interpret_eval.hpp runs: an op added to the IR stays compiled until it is added here
+// and there.
 bool interpreted_op(Op op) {
     switch (op) {
-    case Op::Noise:
-    case Op::NoiseGrad:
-    case Op::Octave:
-    case Op::OctaveGrad: return false;
+    case Op::Noise: case Op::NoiseGrad: case Op::Octave: case Op::OctaveGrad:
     case Op::Const: case Op::Input: case Op::Uniform: case Op::Construct: case Op::Swizzle: case Op::Neg:
     case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Abs: case Op::Floor: case Op::Frac:
     case Op::Min: case Op::Max: case Op::Clamp: case Op::Lerp: case Op::Sqrt: case Op::Rsqrt: case Op::Exp:
@@ -161,7 +158,7 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
     for (size_t v = 0; v < n; ++v) {
         const Op op = p.insts[v].op;
         if (!interpreted_op(op)) {
-            *why = std::string("op '") + std::string(ir::op_name(op)) + "' is not interpreted";
+            *why = "op " + std::to_string(int(op)) + " (of the op table) is not interpreted";
             return nullptr;
         }
         if (op == Op::Output && depth[v] > 0) {
@@ -312,6 +309,10 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
         case Op::Sample:
             s.slot = i.slot;
             break;
+        case Op::Octave:
+        case Op::OctaveGrad:
+            for (int c = 0; c < 3; ++c) s.imm[c] = i.imm[c];
+            break;
         case Op::Pow:
             for (int c = 0; c < i.type.width; ++c) {
                 const std::optional<float> e = constant_component(p, i.args[1], c);
@@ -360,16 +361,16 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
 }
 
 uint64_t run_interpreted(const Interpreted& k, const float* const* in, float* const* out, const float* uniforms,
-                         uint64_t n, const uint32_t* mask, KernelCounters*) {
+                         uint64_t n, const uint32_t* mask, KernelCounters* counters) {
     switch (k.isa) {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-    case interp::Isa::V4: return interp::v4::run(k, in, out, uniforms, n, mask);
-    case interp::Isa::V3: return interp::v3::run(k, in, out, uniforms, n, mask);
+    case interp::Isa::V4: return interp::v4::run(k, in, out, uniforms, n, mask, counters);
+    case interp::Isa::V3: return interp::v3::run(k, in, out, uniforms, n, mask, counters);
 #else
     case interp::Isa::V4:
     case interp::Isa::V3: break;
 #endif
-    case interp::Isa::Base: return interp::base::run(k, in, out, uniforms, n, mask);
+    case interp::Isa::Base: return interp::base::run(k, in, out, uniforms, n, mask, counters);
     }
     SMASH_ASSERT(false, "an interpreter copy this build lacks");
 }

@@ -4,8 +4,8 @@
 // results are the compiled kernels' bit for bit. Preparing takes microseconds and needs no LLVM:
 // it serves the first draws while the background compiles the Full kernel.
 //
-// Where it cannot promise that (the fast tier, whose polynomials differ per width; noise; a width
-// other than the host's), prepare() says why and the caller compiles a Quick kernel instead.
+// Where it cannot promise that (the fast tier, whose polynomials differ per width; a width whose
+// SLEEF build no copy here calls), prepare() says why and the caller compiles a Quick kernel instead.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +42,7 @@ struct Instr {
     int32_t src[3][4] = {{-1, -1, -1, -1}, {-1, -1, -1, -1}, {-1, -1, -1, -1}};
     int32_t exponent[4] = {};  // Pow: the constant integer exponent per component (see int_pow)
     uint8_t int_pow = 0;       // Pow: bit c set where component c's exponent is such a constant
+    float imm[3] = {};         // Octave, OctaveGrad: frequency, |noise| (1) or noise (0), mean
 };
 
 }  // namespace interp
@@ -70,7 +71,7 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
 namespace interp {
 // The copies (interpret_v4.cpp, interpret_v3.cpp, interpret_base.cpp).
 using Run = uint64_t(const Interpreted& k, const float* const* in, float* const* out, const float* uniforms,
-                     uint64_t n, const uint32_t* mask);
+                     uint64_t n, const uint32_t* mask, KernelCounters* counters);
 namespace v4 {
 Run run;
 }

@@ -378,6 +378,118 @@ inline V lod(const Sampler& s, const V* dx, const V* dy, int n) {
     return sel(minified, l, splat(0.0f));
 }
 
+// ---- Noise (TextureLowering::noise_lattice, noise_hashes, noise_inline, noise_gradient_inline).
+
+// The lattice cell (wrapped to the period) and the fraction of each axis.
+inline void noise_lattice(const V* p, int n, int dims, VI* cell, V* frac) {
+    for (int a = 0; a < dims; ++a) {
+        V x = a < n ? p[a] : splat(0.0f);
+        x = sel(fabs(x) < splat(__builtin_inff()), x, splat(0.0f));
+        const V fl = floor(x);
+        const V wrapped = fl - floor(fl * splat(1.0f / 256)) * splat(256.0f);
+        cell[a] = __builtin_convertvector(wrapped, VI) & 255;
+        frac[a] = x - fl;
+    }
+}
+
+// The permutation hash of every lattice corner (corner k: bit a is the offset on axis a).
+inline void noise_hashes(const VI* cell, int dims, VI* hash) {
+    const int* perm = ir::perlin_permutation;
+    VI level[16] = {cell[0]};
+    for (int a = 0, n = 1; a < dims; ++a, n *= 2) {
+        VI next[16];
+        for (int j = 0; j < n; ++j) {
+            VI lo, hi;
+            for (int i = 0; i < lanes; ++i) lo[i] = perm[level[j][i]], hi[i] = perm[level[j][i] + 1];
+            if (a + 1 < dims) lo += cell[a + 1], hi += cell[a + 1];
+            next[j] = lo;
+            next[j | n] = hi;
+        }
+        for (int j = 0; j < 2 * n; ++j) level[j] = next[j];
+    }
+    for (int k = 0; k < (1 << dims); ++k) hash[k] = level[k];
+}
+
+inline V sign_of(VI h, int bit, V v) { return sel((h & bit) == 0, v, -v); }
+
+// grad(h, q) and grad4(h, q) as the reference, in float.
+inline V grad(VI hash, const V* q, int dims) {
+    if (dims == 3) {
+        const VI h = hash & 15;
+        const V u = sel(h < 8, q[0], q[1]);
+        const V xz = sel((h == 12) | (h == 14), q[0], q[2]);
+        const V v = sel(h < 4, q[1], xz);
+        return sign_of(h, 1, u) + sign_of(h, 2, v);
+    }
+    const VI h = hash & 31;
+    const V a = sel(h < 24, q[0], q[1]);
+    const V b = sel(h < 16, q[1], q[2]);
+    const V c = sel(h < 8, q[2], q[3]);
+    return (sign_of(h, 1, a) + sign_of(h, 2, b)) + sign_of(h, 4, c);
+}
+
+// Perlin's improved noise; the interpolation in double (the accurate tier's).
+inline V noise(const V* p, int n) {
+    const int dims = n == 4 ? 4 : 3;
+    VI cell[4];
+    V frac[4];
+    noise_lattice(p, n, dims, cell, frac);
+    auto fade = [](VD t) { return ((t * t) * t) * (t * (t * 6.0 - 15.0) + 10.0); };
+    auto lerp = [](VD t, VD a, VD b) { return a + t * (b - a); };
+    VI hash[16];
+    noise_hashes(cell, dims, hash);
+    VD corner[16];
+    for (int k = 0; k < (1 << dims); ++k) {
+        V q[4];
+        for (int a = 0; a < dims; ++a) q[a] = (k >> a) & 1 ? frac[a] - splat(1.0f) : frac[a];
+        corner[k] = to_double(grad(hash[k], q, dims));
+    }
+    for (int a = 0, m = 1 << dims; a < dims; ++a, m /= 2) {
+        const VD t = fade(to_double(frac[a]));
+        for (int j = 0; j < m / 2; ++j) corner[j] = lerp(t, corner[2 * j], corner[2 * j + 1]);
+    }
+    return to_float(dims == 4 ? corner[0] * ir::noise_4d_scale : corner[0]);
+}
+
+// Its gradient, as dual numbers, in float.
+inline void noise_gradient(const V* p, int n, V* out) {
+    const int dims = n == 4 ? 4 : 3;
+    VI cell[4];
+    V frac[4];
+    noise_lattice(p, n, dims, cell, frac);
+    const int corners = 1 << dims;
+    VI hash[16];
+    noise_hashes(cell, dims, hash);
+    V v[16], g[16][4];
+    for (int k = 0; k < corners; ++k) {
+        V q[4];
+        for (int a = 0; a < dims; ++a) q[a] = (k >> a) & 1 ? frac[a] - splat(1.0f) : frac[a];
+        v[k] = grad(hash[k], q, dims);
+        for (int a = 0; a < dims; ++a) {
+            V e[4];
+            for (int i = 0; i < dims; ++i) e[i] = splat(i == a ? 1.0f : 0.0f);
+            g[k][a] = grad(hash[k], e, dims);
+        }
+    }
+    for (int a = 0, m = corners; a < dims; ++a, m /= 2) {
+        const V f = frac[a], f1 = f - splat(1.0f);
+        const V t = ((f * f) * f) * (f * (f * splat(6.0f) - splat(15.0f)) + splat(10.0f));
+        const V dt = splat(30.0f) * ((f * f) * (f1 * f1));
+        for (int k = 0; k < m / 2; ++k) {
+            const V lo = v[2 * k], hi = v[2 * k + 1];
+            for (int i = 0; i < dims; ++i) {
+                const V d = g[2 * k][i] + t * (g[2 * k + 1][i] - g[2 * k][i]);
+                g[k][i] = i == a ? d + dt * (hi - lo) : d;
+            }
+            v[k] = lo + t * (hi - lo);
+        }
+    }
+    for (int a = 0; a < n; ++a) {
+        const V r = dims == 4 ? g[0][a] * splat(float(ir::noise_4d_scale)) : g[0][a];
+        out[a] = sel(fabs(p[a]) < splat(__builtin_inff()), r, splat(0.0f));
+    }
+}
+
 // ---- The pass.
 
 // Memory of at least the bytes asked for, 64-byte aligned, grown as needed and freed with it.
@@ -412,6 +524,9 @@ class Pass {
 public:
     Pass(const Interpreted& k, Reg* regs, const float* uniforms, Frame* frames)
         : k_(k), R_(regs), uniforms_(uniforms), frames_(frames) {}
+
+    // Lanes x octaves not evaluated (KernelCounters::octaves_skipped), over all blocks run.
+    uint64_t skipped = 0;
 
     // One block of lanes: exec and active as masks per V. Returns the lanes forced out of loops.
     uint64_t run(const VI* exec, const VI* active) {
@@ -458,6 +573,7 @@ private:
 
     size_t step(const Instr& s, size_t pc);
     void value(const Instr& s);
+    void octave(const Instr& s);
 
     const Interpreted& k_;
     Reg* R_;
@@ -696,6 +812,23 @@ inline void Pass::value(const Instr& s) {
         }
         return;
     }
+    case Op::Noise:
+        for (int j = 0; j < per_reg; ++j) {
+            V p[4];
+            for (int i = 0; i < s.arg_width; ++i) p[i] = a(i, j);
+            d(0, j) = noise(p, s.arg_width);
+        }
+        return;
+    case Op::NoiseGrad:
+        for (int j = 0; j < per_reg; ++j) {
+            V p[4], g[4];
+            for (int i = 0; i < s.arg_width; ++i) p[i] = a(i, j);
+            noise_gradient(p, s.arg_width, g);
+            for (int c = 0; c < w; ++c) d(c, j) = g[c];
+        }
+        return;
+    case Op::Octave:
+    case Op::OctaveGrad: return octave(s);
     case Op::Lt: return each([&](int c, int j) { return floats(a(c, j) < b(c, j)); });
     case Op::Le: return each([&](int c, int j) { return floats(a(c, j) <= b(c, j)); });
     case Op::Gt: return each([&](int c, int j) { return floats(a(c, j) > b(c, j)); });
@@ -710,8 +843,65 @@ inline void Pass::value(const Instr& s) {
     }
 }
 
+// One fractal/turbulence octave or its gradient (Lowering::lower_octave): plain, or band limited,
+// the noise skipped in a step of W lanes where no executing lane keeps part of it (counted, for
+// an Octave, like the kernels' steps; the values are the same either way).
+inline void Pass::octave(const Instr& s) {
+    const bool is_grad = s.op == ir::Op::OctaveGrad;
+    const int n = s.arg_width;
+    const float f = s.imm[0], m = s.imm[2];
+    const bool absolute = s.imm[1] != 0, band_limited = s.src[2][0] >= 0;
+    for (int j = 0; j < per_reg; ++j) {
+        V p[4], q[4];
+        for (int c = 0; c < n; ++c) p[c] = r(s.src[0][c], j), q[c] = f == 1.0f ? p[c] : p[c] * splat(f);
+        const V alpha = r(s.src[1][0], j);
+        V w = splat(1.0f);
+        VI drop = isplat(0);
+        if (band_limited) {
+            const V x = splat(f) * r(s.src[2][0], j);
+            const VI keep = ~(x > splat(0.5f));  // ule: also NaN, the plain sum
+            drop = x >= splat(1.0f);
+            const V t = splat(2.0f) * x - splat(1.0f);
+            const V fade = splat(1.0f) - (t * t) * (splat(3.0f) - splat(2.0f) * t);
+            w = sel(keep, splat(1.0f), sel(drop, splat(0.0f), fade));
+            const VI needed = exec_[j] & ~drop;
+            bool any_needed = false;
+            for (int g = 0; g < lanes; g += W) {
+                bool need = false;
+                for (int i = g; i < g + W; ++i) need = need || needed[i];
+                any_needed = any_needed || need;
+                if (!need && !is_grad)
+                    for (int i = g; i < g + W; ++i) skipped += (exec_[j][i] & active_[j][i]) != 0;
+            }
+            if (!any_needed) {
+                if (is_grad)
+                    for (int c = 0; c < n; ++c) r(s.dst[c], j) = splat(0.0f);
+                else
+                    r(s.dst[0], j) = alpha * splat(m);
+                continue;
+            }
+        }
+        const V nz = !is_grad || absolute ? noise(q, n) : splat(0.0f);
+        if (!is_grad) {
+            const V g = absolute ? fabs(nz) : nz;
+            r(s.dst[0], j) = band_limited ? alpha * (w * g + (splat(1.0f) - w) * splat(m)) : alpha * g;
+            continue;
+        }
+        V gr[4];
+        noise_gradient(q, n, gr);
+        V coef = band_limited ? alpha * w : alpha;
+        if (absolute) coef = sel(nz < splat(0.0f), -coef, coef);
+        coef = coef * splat(f);
+        for (int c = 0; c < n; ++c) {
+            V x = coef * gr[c];
+            if (band_limited) x = sel(drop, splat(0.0f), x);
+            r(s.dst[c], j) = x;
+        }
+    }
+}
+
 uint64_t run(const Interpreted& k, const float* const* in, float* const* out, const float* uniforms, uint64_t n,
-             const uint32_t* mask) {
+             const uint32_t* mask, KernelCounters* counters) {
     // The pass's registers and control frames, kept per thread (allocated 64-byte aligned by hand:
     // the standard allocator, instantiated outside this file's target region, may not know that
     // these types need it).
@@ -753,6 +943,7 @@ uint64_t run(const Interpreted& k, const float* const* in, float* const* out, co
                 if (active[i / lanes][i % lanes]) to[i] = from[i];
         }
     }
+    if (counters) counters->octaves_skipped += pass.skipped;
     return hits;
 }
 

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <smash/jit/kernel.hpp>
+
 #include <sys/resource.h>
 
 #include <smash/pipeline/pipeline.hpp>
@@ -259,6 +261,10 @@ SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int thr
     t.first_draw_ms = ms_since(d0);
     t.first_draw_faults = minor_faults() - faults0;
     t.first_frame_ms = ms_since(t0);
+    // The timed frames are the steady state: the first tier's kernels (interpreted or Quick, where
+    // no cache had the Full ones) give way to the background's Full kernels at the next draw. On
+    // a machine whose cores all draw, that idle-priority compile would otherwise wait for a pause.
+    jit::wait_for_background_compiles();
     for (int i = 0; i < warmup; ++i) frame();
     std::vector<double> ms;
     for (int i = 0; i < frames; ++i) {

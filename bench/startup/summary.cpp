@@ -117,8 +117,7 @@ void print_compiles(const std::vector<Config>& configs, const Results& r) {
         std::printf("  %-18s %9.3f (%6.3f-%6.3f) %9.1f (%6.1f-%6.1f) %9.1f (%6.1f-%6.1f) %10.2f\n", name, i.median, i.min,
                     i.max, q.median, q.min, q.max, f.median, f.min, f.max, q.median / f.median);
     }
-    std::printf("  (Interpret: preparing the program for smash's interpreter, which does not run noise: marble's\n"
-                "  fragment shader gets Quick there, and its Interpret column is that compile)\n");
+    std::printf("  (Interpret: preparing the program for smash's interpreter, no LLVM)\n");
     const Stat w = stat_of(c, figure("first_compile_wall_ms")), k = stat_of(c, figure("first_compile_ms"));
     std::printf("  a process's first compile (vertex, Quick): %.1f ms wall, %.1f ms of it in Kernel::compile_ms\n"
                 "  (the rest starts the JIT)\n\n", w.median, k.median);

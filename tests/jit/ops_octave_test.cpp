@@ -202,5 +202,53 @@ TEST(JitOctaveWidths, SameBitsAtEveryWidth) {
     }
 }
 
+// The interpreted tier gives the compiled kernels' bits and counts the same skipped lanes: plain
+// and band-limited octaves and their gradients, 1 to 4 components, under a lane mask.
+TEST(JitOctaveInterpreted, SameBitsAndCountsAsCompiled) {
+    const int w = jit::host_width();
+    if (!jit::interpreted_width(w)) GTEST_SKIP() << "no interpreter for " << w << "-lane kernels on " << jit::host_cpu();
+    Random rng(91);
+    for (int n = 1; n <= 4; ++n)
+        for (bool absolute : {false, true})
+            for (bool limited : {false, true}) {
+                ir::Program p = octave_program(n, 4.0f, absolute, limited);
+                ir::optimize(p);
+                // Runs of 37 lanes whose footprint drops the octave, so that whole steps skip it.
+                const Lanes random = octave_lanes(n, 4.0f, 600 + n * 4 + absolute * 2 + limited);
+                Lanes lanes(n + 2);
+                for (size_t l = 0; l < random.size(); ++l) {
+                    std::vector<float> v = random.lane(l);
+                    if ((l / 37) % 3 == 0) v[size_t(n) + 1] = 0.5f;
+                    lanes.add(v);
+                }
+                std::vector<uint32_t> mask((lanes.size() + 31) / 32);
+                for (uint32_t& m : mask) m = static_cast<uint32_t>(rng.integer(0, 0x7fffffff)) * 2u + 1u;
+                jit::KernelCounters compiled_counts, interpreted_counts;
+                const auto compiled = jit::compile(p, {.width = w, .optimization = jit::Optimization::Full});
+                const auto interpreted = jit::compile(p, {.width = w, .optimization = jit::Optimization::Interpret});
+                ASSERT_EQ(interpreted->optimization, jit::Optimization::Interpret) << p.name;
+                auto run = [&](const jit::Kernel& k, jit::KernelCounters& counts) {
+                    std::vector<std::vector<float>> out(k.program.output_words(), std::vector<float>(lanes.size()));
+                    std::vector<float*> o;
+                    for (auto& v : out) o.push_back(v.data());
+                    const std::vector<const float*> in = lanes.pointers();
+                    k.run_soa(in.data(), o.data(), nullptr, lanes.size(), mask.data(), &counts);
+                    return out;
+                };
+                const auto a = run(*compiled, compiled_counts), b = run(*interpreted, interpreted_counts);
+                EXPECT_EQ(interpreted_counts.octaves_skipped, compiled_counts.octaves_skipped) << p.name;
+                if (limited) {
+                    EXPECT_GT(compiled_counts.octaves_skipped, 0u) << p.name << ": the lanes skip no step";
+                }
+                size_t differ = 0;
+                for (size_t k = 0; k < a.size(); ++k)
+                    for (size_t l = 0; l < lanes.size(); ++l)
+                        if ((mask[l / 32] >> (l % 32) & 1) && bits(a[k][l]) != bits(b[k][l]) && ++differ <= 3)
+                            ADD_FAILURE() << p.name << " word " << k << " lane " << l << ": compiled " << a[k][l]
+                                          << ", interpreted " << b[k][l];
+                EXPECT_EQ(differ, 0u) << p.name;
+            }
+}
+
 }  // namespace
 }  // namespace smash::test

@@ -5,7 +5,7 @@
 // lane is compared bit for bit, signs of zero and NaN payloads included. The frames of
 // tests/scenes/width_test.cpp and optimization_test.cpp are identical across widths and tiers only
 // if every op here is; random programs of the differential fuzzer (fuzz.hpp) are compared the same
-// way. (Noise is not interpreted: there the interpreted variant is a Quick kernel.)
+// way.
 #include <smash/ir/ir.hpp>
 #include <smash/smash.hpp>
 
