@@ -37,6 +37,14 @@ if(TARGET smash_peer_smash)
   add_executable(band_limit band_limit.cpp)
   target_link_libraries(band_limit PRIVATE smash_peer_smash smash_peer smash::smash)
 endif()
+# The machine's limit for the peer scene's frames beside smash's, and how frame cost grows with
+# triangles and pixels (both need peer's targets; the loops of limits are x86-64 only).
+if(TARGET smash_peer_smash AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_subdirectory(limits)
+endif()
+if(TARGET smash_peer_smash)
+  add_subdirectory(scaling)
+endif()
 # Process start to first pixel, smash against llvmpipe (needs peer's targets).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/startup/CMakeLists.txt)
   add_subdirectory(startup)

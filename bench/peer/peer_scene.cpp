@@ -99,11 +99,15 @@ const int perlin_permutation[256] = {
     181, 199, 106, 157, 184, 84,  204, 176, 115, 121, 50,  45,  127, 4,   150, 254, 138, 236, 205, 93,  222, 114,
     67,  29,  24,  72,  243, 141, 128, 195, 78,  66,  215, 61,  156, 180};
 
-PeerScene make_peer_scene(int width, int height) {
+PeerScene make_peer_scene(int width, int height, int stacks, int slices) {
+    if (stacks < 2 || slices < 3 || int64_t(stacks + 1) * (slices + 1) > (int64_t(1) << 31) / PeerScene::floats_per_vertex)
+        throw std::invalid_argument("peer scene: a sphere of " + std::to_string(stacks) + " stacks and " +
+                                    std::to_string(slices) +
+                                    " slices cannot be made: give stacks >= 2, slices >= 3 and fewer than 2^28 vertices");
     PeerScene s;
     s.width = width;
     s.height = height;
-    make_sphere(s, 201, 250, 0.75);
+    make_sphere(s, stacks, slices, 0.75);
 
     s.modelview_d = glm::lookAt(glm::dvec3(0, 0, 3), glm::dvec3(0, 0, 0), glm::dvec3(0, 1, 0));
     if (s.modelview_d != glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -3)))

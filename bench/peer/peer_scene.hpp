@@ -57,8 +57,11 @@ struct PeerScene {
     static constexpr int64_t expected_depth_passes = 533904;  // early depth test, this draw order
 };
 
-// Builds the scene at the given framebuffer size (the reference counts hold for 1920x1080).
-PeerScene make_peer_scene(int width = 1920, int height = 1080);
+// Builds the scene at the given framebuffer size (the reference counts hold for 1920x1080 and the
+// default tessellation). stacks and slices tessellate the sphere as docs/peer-scene.md's mesh does
+// (vertex (i, j) for i = 0..stacks, j = 0..slices): 2 * slices * (stacks - 1) triangles, 100,000 by
+// default; bench/scaling varies them. stacks >= 2, slices >= 3.
+PeerScene make_peer_scene(int width = 1920, int height = 1080, int stacks = 201, int slices = 250);
 
 // Perlin's 2002 permutation (256 entries; index with i & 255). A copy of smash's own table
 // (ir/texture_reference.cpp), kept here on purpose: the peer scene links no smash library, so that
