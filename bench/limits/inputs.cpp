@@ -143,11 +143,13 @@ Textures make_textures(const peer::PeerScene& scene) {
         words(l, t.kd);
     }
     for (const peer::TextureLevel& l : scene.ks_tex) words(l, t.ks);
-    if (t.level_offset.size() != 9 || t.ks.size() != t.kd.size())
+    t.kd.push_back(0), t.ks.push_back(0);  // read (and unused) by the 64-bit gather of the very last texel
+    if (t.level_offset.size() != 9 || t.ks.size() != t.kd.size() || t.kd.size() != 87382)
         throw std::logic_error("bench/limits: kd and ks must be 256x256 with 9 levels");
     words(scene.kd_tab, t.kd_tab);
     words(scene.ks_tab, t.ks_tab);
     for (int k = 0; k < 512; ++k) t.perm512.push_back(peer::perlin_permutation[k & 255]);
+    for (int k = 0; k < 256; ++k) t.perm_bytes[k] = uint8_t(peer::perlin_permutation[k]);
     return t;
 }
 

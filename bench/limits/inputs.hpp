@@ -47,6 +47,7 @@ struct Textures {
     std::vector<uint32_t> kd, ks, kd_tab, ks_tab;
     std::vector<int32_t> level_offset;
     std::vector<int32_t> perm512;  // Perlin's table twice
+    alignas(64) uint8_t perm_bytes[256];
 };
 Textures make_textures(const peer::PeerScene& scene);
 

@@ -51,11 +51,12 @@ struct FragmentJob {
     const uint32_t* kd_texels = nullptr;
     const uint32_t* ks_texels = nullptr;
     const int32_t* level_offset = nullptr;
-    // marble: the 256-texel tables, Perlin's permutation doubled (512 entries), A's six distinct
+    // marble: the 256-texel tables, Perlin's permutation doubled (512 entries) and as bytes, A's six distinct
     // entries (a00, a11, a22, a01, a02, a12) and the scale of xm.
     const uint32_t* kd_tab = nullptr;
     const uint32_t* ks_tab = nullptr;
     const int32_t* perm512 = nullptr;
+    const uint8_t* perm_bytes = nullptr;  // the 256 entries as bytes, 64-byte aligned
     float marble_a[6] = {};
     float marble_scale = 4;
 };

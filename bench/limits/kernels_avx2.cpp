@@ -13,6 +13,21 @@ typedef int32_t VI __attribute__((vector_size(4 * W)));
 
 inline VI gather(const int32_t* base, VI i) { return (VI)_mm256_i32gather_epi32(base, (__m256i)i, 4); }
 inline VF gatherf(const float* base, VI i) { return (VF)_mm256_i32gather_ps(base, (__m256i)i, 4); }
+// base[i] and base[i + 1] of every lane by 64-bit gathers (half the elements of two 32-bit ones).
+inline void gather_pair(const int32_t* base, VI i, VI& lo, VI& hi) {
+    const __m256 g0 = (__m256)_mm256_i32gather_epi64((const long long*)base, _mm256_castsi256_si128((__m256i)i), 4);
+    const __m256 g1 = (__m256)_mm256_i32gather_epi64((const long long*)base, _mm256_extracti128_si256((__m256i)i, 1), 4);
+    // [lo0 lo1 lo4 lo5 | lo2 lo3 lo6 lo7] -> lanes in order
+    lo = (VI)_mm256_permute4x64_epi64((__m256i)_mm256_shuffle_ps(g0, g1, 0x88), 0xD8);
+    hi = (VI)_mm256_permute4x64_epi64((__m256i)_mm256_shuffle_ps(g0, g1, 0xDD), 0xD8);
+}
+// base[i] where lane mask m is set, src elsewhere.
+inline VI gather_where(VI src, VI m, const int32_t* base, VI i) {
+    return (VI)_mm256_mask_i32gather_epi32((__m256i)src, base, (__m256i)i, (__m256i)m, 4);
+}
+inline bool any_lane(VI m) { return _mm256_movemask_ps((__m256)m) != 0; }
+// Perlin's p[i] and p[i + 1] (the doubled table: i < 511).
+inline void perm_pair(const FragmentJob& j, VI i, VI& lo, VI& hi) { gather_pair(j.perm512, i, lo, hi); }
 inline VF floor_f(VF x) { return (VF)_mm256_floor_ps((__m256)x); }
 inline VF rsqrt_approx(VF x) { return (VF)_mm256_rsqrt_ps((__m256)x); }
 inline void stream_store(float* p, VF v) { _mm256_stream_ps(p, (__m256)v); }

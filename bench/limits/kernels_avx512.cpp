@@ -1,4 +1,4 @@
-// bench/limits' loops for AVX-512 (16 lanes; this file is compiled with -march=x86-64-v4).
+// bench/limits' loops for AVX-512 (16 lanes; this file is compiled with -march=x86-64-v4 -mavx512vbmi).
 #include <immintrin.h>
 
 #include "kernels.hpp"
@@ -13,6 +13,34 @@ typedef int32_t VI __attribute__((vector_size(4 * W)));
 
 inline VI gather(const int32_t* base, VI i) { return (VI)_mm512_i32gather_epi32((__m512i)i, base, 4); }
 inline VF gatherf(const float* base, VI i) { return (VF)_mm512_i32gather_ps((__m512i)i, base, 4); }
+// base[i] and base[i + 1] of every lane by 64-bit gathers (half the elements of two 32-bit ones).
+inline void gather_pair(const int32_t* base, VI i, VI& lo, VI& hi) {
+    const __m512i g0 = _mm512_i32gather_epi64(_mm512_castsi512_si256((__m512i)i), base, 4);
+    const __m512i g1 = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64((__m512i)i, 1), base, 4);
+    const __m512i even = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
+    lo = (VI)_mm512_permutex2var_epi32(g0, even, g1);
+    hi = (VI)_mm512_permutex2var_epi32(g0, _mm512_add_epi32(even, _mm512_set1_epi32(1)), g1);
+}
+// base[i] where lane mask m is set, src elsewhere.
+inline VI gather_where(VI src, VI m, const int32_t* base, VI i) {
+    return (VI)_mm512_mask_i32gather_epi32((__m512i)src, _mm512_test_epi32_mask((__m512i)m, (__m512i)m), (__m512i)i,
+                                           base, 4);
+}
+inline bool any_lane(VI m) { return _mm512_test_epi32_mask((__m512i)m, (__m512i)m) != 0; }
+
+// Perlin's p[i & 255] and p[(i + 1) & 255] without gathers: the 256 entries are bytes, four
+// registers of them, and one vpermi2b pair (AVX512-VBMI) looks up 64 byte indices at once: the
+// lanes' i in bytes 0-15, i + 1 in bytes 16-31; bit 7 of an index picks the upper half's lookup.
+inline void perm_pair(const FragmentJob& j, VI i, VI& lo, VI& hi) {
+    const __m512i* t = (const __m512i*)j.perm_bytes;
+    const __m128i b0 = _mm512_cvtepi32_epi8((__m512i)i), b1 = _mm512_cvtepi32_epi8((__m512i)(i + 1));
+    const __m512i idx = _mm512_inserti32x4(_mm512_castsi128_si512(b0), b1, 1);
+    const __m512i low = _mm512_permutex2var_epi8(_mm512_loadu_si512(t), idx, _mm512_loadu_si512(t + 1));
+    const __m512i high = _mm512_permutex2var_epi8(_mm512_loadu_si512(t + 2), idx, _mm512_loadu_si512(t + 3));
+    const __m512i v = _mm512_mask_blend_epi8(_mm512_movepi8_mask(idx), low, high);
+    lo = (VI)_mm512_cvtepu8_epi32(_mm512_castsi512_si128(v));
+    hi = (VI)_mm512_cvtepu8_epi32(_mm512_extracti32x4_epi32(v, 1));
+}
 inline VF floor_f(VF x) { return (VF)_mm512_roundscale_ps((__m512)x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC); }
 inline VF rsqrt_approx(VF x) { return (VF)_mm512_rsqrt14_ps((__m512)x); }
 inline void stream_store(float* p, VF v) { _mm512_stream_ps(p, (__m512)v); }

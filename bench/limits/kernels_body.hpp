@@ -1,8 +1,9 @@
 // The loops of bench/limits written once against GCC vector types of W lanes (VF float, VI
 // int32): included by kernels_avx512.cpp (W = 16) and kernels_avx2.cpp (W = 8), each of which first
-// defines, with its own intrinsics, gather, gatherf, floor_f, rsqrt_approx, store_pixels and
-// stream_store. Nothing here calls the standard library, so no inline code of another instruction
-// set can be shared between the copies.
+// defines, with its own intrinsics, gather, gatherf, gather_pair, gather_where, any_lane,
+// perm_pair, floor_f, rsqrt_approx, store_pixels, stream_store and stream_fence. Nothing here
+// calls the standard library, so no inline code of another instruction set can be shared between
+// the copies.
 //
 // The arithmetic follows docs/peer-scene.md's shaders; what is simplified, and why each is still a
 // lower bound of the frame's work, is in bench/limits/README.md ("What the loops compute").
@@ -50,41 +51,49 @@ static inline void add_texels(VI w, VF weight, Rgb& acc) {
     acc.b += to_float((w >> 16) & 255) * weight;
 }
 
-// GL_LINEAR_MIPMAP_LINEAR with GL_REPEAT on both 256x256 textures at (u, v), level lambda
-// (clamped to [0, 8]; below 0 that is GL_LINEAR magnification of level 0): the same coordinates,
-// weights and texel addresses serve kd and ks.
-static inline void trilinear2(const FragmentJob& j, VF u, VF v, VF lambda, Rgb& kd, Rgb& ks) {
-    lambda = min_f(max_f(lambda, VF{} + 0.0f), VF{} + 8.0f);
-    const VI l0 = to_int(lambda);
-    const VF f = lambda - to_float(l0);
-    const VI l1 = l0 + ((l0 < 8) & 1);
+// One level of both 256x256 textures, bilinear with GL_REPEAT at (u, v), each lane's level
+// `level` (0 to 8, its first texel at `base`) weighted by level_weight, added to kd and ks. The two texels of a row are
+// neighbours but where repeat wraps x round the edge: one 64-bit gather reads both (the texel
+// arrays keep a word after their last texel), and lanes that wrap take a single gather for the
+// second, in a block entered only when some lane needs it. The same addresses serve kd and ks.
+static inline void bilinear2(const FragmentJob& j, VF u, VF v, VI level, VI base, VF level_weight, Rgb& kd, Rgb& ks) {
+    const VI size_log2 = 8 - level, mask = ((VI{} + 1) << size_log2) - 1;
+    const VF size = to_float(mask + 1);
+    const VF s = u * size - 0.5f, t = v * size - 0.5f;
+    const VF sf = floor_f(s), tf = floor_f(t);
+    const VF fx = s - sf, fy = t - tf;
+    const VI x0 = to_int(sf) & mask, y0 = to_int(tf) & mask, x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
+    const VI wraps = x0 == mask;
+    const VI row[2] = {base + (y0 << size_log2), base + (y1 << size_log2)};
+    const VF wy[2] = {(1.0f - fy) * level_weight, fy * level_weight};
+    const int32_t* textures[2] = {(const int32_t*)j.kd_texels, (const int32_t*)j.ks_texels};
+    Rgb* out[2] = {&kd, &ks};
+    for (int tex = 0; tex < 2; ++tex)
+        for (int r = 0; r < 2; ++r) {
+            VI left, right;
+            gather_pair(textures[tex], row[r] + x0, left, right);
+            if (any_lane(wraps)) right = gather_where(right, wraps, textures[tex], row[r] + x1);
+            add_texels(left, (1.0f - fx) * wy[r], *out[tex]);
+            add_texels(right, fx * wy[r], *out[tex]);
+        }
+}
+
+// GL_LINEAR_MIPMAP_LINEAR on both textures at (u, v), the level from rho2 (the larger squared
+// derivative length in level-0 texels): lambda = log2(rho2) / 2 clamped to [0, 8]. A step whose
+// lanes are all magnified (rho2 <= 1: GL_LINEAR on level 0) reads level 0 alone and takes no log2;
+// the second level is read only where some lane weights it.
+static inline void trilinear2(const FragmentJob& j, VF u, VF v, VF rho2, Rgb& kd, Rgb& ks) {
     kd = Rgb{VF{}, VF{}, VF{}};
     ks = kd;
-    for (int k = 0; k < 2; ++k) {
-        const VI level = k ? l1 : l0;
-        const VF level_weight = (k ? f : 1.0f - f) * (1.0f / 255);
-        const VI size_log2 = 8 - level, mask = ((VI{} + 1) << size_log2) - 1;
-        const VF size = to_float(mask + 1);
-        const VF s = u * size - 0.5f, t = v * size - 0.5f;
-        const VF sf = floor_f(s), tf = floor_f(t);
-        const VF fx = s - sf, fy = t - tf;
-        const VI x0 = to_int(sf) & mask, y0 = to_int(tf) & mask;
-        const VI x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
-        const VI base = gather(j.level_offset, level);
-        const VI row0 = base + (y0 << size_log2), row1 = base + (y1 << size_log2);
-        const VI i00 = row0 + x0, i01 = row0 + x1, i10 = row1 + x0, i11 = row1 + x1;
-        const VF wy0 = (1.0f - fy) * level_weight, wy1 = fy * level_weight;
-        const VF w00 = (1.0f - fx) * wy0, w01 = fx * wy0, w10 = (1.0f - fx) * wy1, w11 = fx * wy1;
-        const int32_t* kd_t = (const int32_t*)j.kd_texels;
-        const int32_t* ks_t = (const int32_t*)j.ks_texels;
-        add_texels(gather(kd_t, i00), w00, kd);
-        add_texels(gather(kd_t, i01), w01, kd);
-        add_texels(gather(kd_t, i10), w10, kd);
-        add_texels(gather(kd_t, i11), w11, kd);
-        add_texels(gather(ks_t, i00), w00, ks);
-        add_texels(gather(ks_t, i01), w01, ks);
-        add_texels(gather(ks_t, i10), w10, ks);
-        add_texels(gather(ks_t, i11), w11, ks);
+    const VF one_255 = VF{} + 1.0f / 255;
+    if (!any_lane(rho2 > 1.0f)) return bilinear2(j, u, v, VI{}, VI{}, one_255, kd, ks);
+    const VF lambda = min_f(max_f(0.5f * log2_approx(rho2), VF{}), VF{} + 8.0f);
+    const VI l0 = to_int(lambda);
+    const VF f = lambda - to_float(l0);
+    bilinear2(j, u, v, l0, gather(j.level_offset, l0), (1.0f - f) * one_255, kd, ks);
+    if (any_lane(f > 0.0f)) {
+        const VI l1 = l0 + ((l0 < 8) & 1);
+        bilinear2(j, u, v, l1, gather(j.level_offset, l1), f * one_255, kd, ks);
     }
 }
 
@@ -100,16 +109,15 @@ static void phong_loop(const FragmentJob& j) {
     for (int64_t s = j.begin; s < j.end; ++s) {
         const float* in = j.inputs + s * (input_count * W);
         const VF spec = specular(in);
-        const VF lambda = 0.5f * log2_approx(load(in + in_rho2 * W));
         Rgb kd, ks;
-        trilinear2(j, load(in + in_u * W), load(in + in_v * W), lambda, kd, ks);
+        trilinear2(j, load(in + in_u * W), load(in + in_v * W), load(in + in_rho2 * W), kd, ks);
         const VF er = load(in + ec_r * W), eg = load(in + ec_g * W), eb = load(in + ec_b * W);
         store_pixels(j.fb, j.pixel[s], j.mask[s], (kd.r + ks.r * spec) * er, (kd.g + ks.g * spec) * eg,
                      (kd.b + ks.b * spec) * eb, VF{} + 1.0f, load(in + in_z * W));
     }
 }
 
-// Perlin's improved noise (2002), his doubled permutation table: no index needs & 255.
+// Perlin's improved noise (2002); perm_pair reads his doubled table (or the 256 entries by i & 255).
 static inline VF fade(VF t) { return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f); }
 static inline VF grad(VI h, VF x, VF y, VF z) {
     h &= 15;
@@ -117,18 +125,25 @@ static inline VF grad(VI h, VF x, VF y, VF z) {
     const VF v = h < 4 ? y : ((h == 12) | (h == 14)) ? x : z;
     return (VF)((VI)u ^ ((h & 1) << 31)) + (VF)((VI)v ^ ((h & 2) << 30));
 }
-static inline VF noise(const int32_t* perm, VF px, VF py, VF pz) {
+static inline VF noise(const FragmentJob& j, VF px, VF py, VF pz) {
     const VF fx = floor_f(px), fy = floor_f(py), fz = floor_f(pz);
     const VI X = to_int(fx) & 255, Y = to_int(fy) & 255, Z = to_int(fz) & 255;
     const VF x = px - fx, y = py - fy, z = pz - fz;
     const VF u = fade(x), v = fade(y), w = fade(z);
-    const VI A = gather(perm, X) + Y, AA = gather(perm, A) + Z, AB = gather(perm, A + 1) + Z;
-    const VI B = gather(perm, X + 1) + Y, BA = gather(perm, B) + Z, BB = gather(perm, B + 1) + Z;
+    // p[h] and p[h + 1] are read together (perm_pair): 7 pair lookups for the 14 entries.
+    VI pX, pX1, pA, pA1, pB, pB1, hAA, hAA1, hAB, hAB1, hBA, hBA1, hBB, hBB1;
+    perm_pair(j, X, pX, pX1);
+    const VI A = pX + Y, B = pX1 + Y;
+    perm_pair(j, A, pA, pA1);
+    perm_pair(j, B, pB, pB1);
+    perm_pair(j, pA + Z, hAA, hAA1);  // AA = p[A] + Z
+    perm_pair(j, pA1 + Z, hAB, hAB1);  // AB = p[A + 1] + Z
+    perm_pair(j, pB + Z, hBA, hBA1);
+    perm_pair(j, pB1 + Z, hBB, hBB1);
     const VF x1 = x - 1.0f, y1 = y - 1.0f, z1 = z - 1.0f;
-    return lerp(lerp(lerp(grad(gather(perm, AA), x, y, z), grad(gather(perm, BA), x1, y, z), u),
-                     lerp(grad(gather(perm, AB), x, y1, z), grad(gather(perm, BB), x1, y1, z), u), v),
-                lerp(lerp(grad(gather(perm, AA + 1), x, y, z1), grad(gather(perm, BA + 1), x1, y, z1), u),
-                     lerp(grad(gather(perm, AB + 1), x, y1, z1), grad(gather(perm, BB + 1), x1, y1, z1), u), v),
+    return lerp(lerp(lerp(grad(hAA, x, y, z), grad(hBA, x1, y, z), u), lerp(grad(hAB, x, y1, z), grad(hBB, x1, y1, z), u), v),
+                lerp(lerp(grad(hAA1, x, y, z1), grad(hBA1, x1, y, z1), u),
+                     lerp(grad(hAB1, x, y1, z1), grad(hBB1, x1, y1, z1), u), v),
                 w);
 }
 
@@ -152,7 +167,7 @@ static void marble_loop(const FragmentJob& j) {
         VF u = a[0] * x * x + a[1] * y * y + a[2] * z * z + 2.0f * (a[3] * x * y + a[4] * x * z + a[5] * y * z);
         float amplitude = 1, frequency = 1;
         for (int octave = 0; octave < 4; ++octave) {  // turbulence: sum 0.5^i |noise(2^i x)|
-            u += amplitude * abs_f(noise(j.perm512, frequency * x, frequency * y, frequency * z));
+            u += amplitude * abs_f(noise(j, frequency * x, frequency * y, frequency * z));
             amplitude *= 0.5f;
             frequency *= 2.0f;
         }

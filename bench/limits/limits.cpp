@@ -61,7 +61,8 @@ Options parse(int argc, char** argv) {
 
 bool has_avx512() {
     return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-           __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+           __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512vbmi");
 }
 bool has_avx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2"); }
 
@@ -72,9 +73,9 @@ std::vector<const Kernels*> choose(const std::string& isa) {
             throw std::runtime_error(std::string("--isa: this CPU lacks ") + what +
                                      "; give --isa auto to run the widest loops it has");
     };
-    if (isa == "avx512") return need(v4, "AVX-512 (F, BW, DQ, VL)"), std::vector{&kernels_avx512()};
+    if (isa == "avx512") return need(v4, "AVX-512 (F, BW, DQ, VL, VBMI)"), std::vector{&kernels_avx512()};
     if (isa == "avx2") return need(v3, "AVX2, FMA and BMI2"), std::vector{&kernels_avx2()};
-    if (isa == "both") return need(v4, "AVX-512 (F, BW, DQ, VL)"), std::vector{&kernels_avx512(), &kernels_avx2()};
+    if (isa == "both") return need(v4, "AVX-512 (F, BW, DQ, VL, VBMI)"), std::vector{&kernels_avx512(), &kernels_avx2()};
     need(v3, "AVX2, FMA and BMI2 (the narrowest loops here)");
     return {v4 ? &kernels_avx512() : &kernels_avx2()};
 }
@@ -210,6 +211,7 @@ int main(int argc, char** argv) try {
             j.pixel = l.spans.pixel.data(), j.mask = l.spans.mask.data(), j.inputs = l.spans.inputs.get(), j.fb = fb;
             j.kd_texels = tex.kd.data(), j.ks_texels = tex.ks.data(), j.level_offset = tex.level_offset.data();
             j.kd_tab = tex.kd_tab.data(), j.ks_tab = tex.ks_tab.data(), j.perm512 = tex.perm512.data();
+            j.perm_bytes = tex.perm_bytes;
             const glm::dmat3& a = scene.marble_a;
             const double entries[6] = {a[0][0], a[1][1], a[2][2], a[1][0], a[2][0], a[2][1]};
             for (int e = 0; e < 6; ++e) j.marble_a[e] = float(entries[e]);
