@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -200,11 +201,13 @@ int main(int argc, char** argv) try {
     for (Shading s : scenes) {
         peer::Image& frame = smash_frames[s];
         const peer::SmashTiming t = smash_renderer.render(s, 1, false, frame, 1, 1);
+        const size_t at = t.stats.find("octaves_skipped ");
+        const long long octaves_skipped = at == std::string::npos ? -1 : std::atoll(t.stats.c_str() + at + 16);
         std::printf("%s: smash shades %lld fragments (%lld lanes) over %lld covered pixels; early z rejected %lld, "
-                    "overdrawn (not shaded) %lld\n",
+                    "overdrawn (not shaded) %lld, octaves skipped %lld\n",
                     peer::shading_name(s), (long long)t.fragments_shaded, (long long)t.lanes_shaded,
                     (long long)frame.covered_count(), (long long)t.fragments_early_z_rejected,
-                    (long long)t.fragments_overdrawn);
+                    (long long)t.fragments_overdrawn, octaves_skipped);
         for (const Kernels* k : isas) {
             SceneLoops l{k, make_spans(scene, frame, s, k->lanes, t.fragments_shaded), {}};
             FragmentJob& j = l.fragment;
@@ -216,10 +219,19 @@ int main(int argc, char** argv) try {
             const double entries[6] = {a[0][0], a[1][1], a[2][2], a[1][0], a[2][0], a[2][1]};
             for (int e = 0; e < 6; ++e) j.marble_a[e] = float(entries[e]);
             j.marble_scale = float(scene.marble_scale);
-            std::printf("  %s loops (%d lanes): %lld fragments in %zu spans (%lld lanes, %.1f%% of them on)\n", k->name,
+            size_t magnified = 0;  // phong: spans whose lanes all read level 0 alone
+            for (size_t i = 0; i < l.spans.count(); ++i) {
+                bool all = true;
+                for (int lane = 0; lane < k->lanes; ++lane)
+                    all = all && l.spans.inputs.get()[(i * input_count + in_rho2) * k->lanes + lane] <= 1.0f;
+                magnified += all;
+            }
+            std::printf("  %s loops (%d lanes): %lld fragments in %zu spans (%lld lanes, %.1f%% of them on)", k->name,
                         k->lanes, (long long)l.spans.fragments, l.spans.count(),
                         (long long)l.spans.count() * k->lanes,
                         100.0 * l.spans.fragments / (double(l.spans.count()) * k->lanes));
+            if (s == Shading::phong) std::printf(", %.1f%% of the spans magnified whole", 100.0 * magnified / l.spans.count());
+            std::printf("\n");
             loops[s].push_back(std::move(l));
         }
     }

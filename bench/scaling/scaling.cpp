@@ -37,6 +37,7 @@ struct Point {
 
 struct Options {
     int frames = 10, warmup = 2, rounds = 2;
+    double budget_ms = 3000;  // a point's timed frames per renderer and thread count, about
     std::vector<int> threads{1, 2};
     std::vector<int64_t> triangles{10000, 100000, 1000000, 10000000};
     std::vector<std::string> sizes{"1280x720", "1920x1080", "3840x2160", "7680x4320"};
@@ -63,6 +64,10 @@ Options parse(int argc, char** argv) {
     app.add_option("--rounds", o.rounds, "rounds over every point (default 2); a time is its best round's median")
         ->check(CLI::Range(1, 100))
         ->type_name("N");
+    app.add_option("--budget-ms", o.budget_ms, "fewer frames (down to 3) where --frames of smash's would take longer than "
+                                               "this (default 3000)")
+        ->check(CLI::Range(1.0, 1e7))
+        ->type_name("MS");
     app.add_option("--triangles", o.triangles, "triangle counts at 1920x1080 (default 10000,100000,1000000,10000000)")
         ->delimiter(',')
         ->check(CLI::Range(int64_t(100), int64_t(100000000)))
@@ -155,9 +160,22 @@ struct Result {
     double ms_median = 0, ms_min = 0, faults_per_frame = 0, peak_rss_mb = 0;
     int frames = 0;
     int64_t fragments = 0, lanes = 0;
+    std::string stats;  // smash's counters (pipeline::to_string)
 };
 
-bool run_llvmpipe(const Options& o, const Point& p, int threads, Result& r, std::string& why) {
+// The counters of smash's frame that explain where its time grows (README "Knees").
+constexpr const char* counters[] = {"triangles_binned", "bin_entries", "tiles_visited", "triangles_hidden",
+                                    "blocks_tested", "fragments_early_z_rejected", "fragment_kernel_calls"};
+
+int64_t counter(const std::string& stats, const std::string& name) {
+    std::istringstream in(stats);
+    std::string key;
+    for (int64_t v = 0; in >> key >> v;)
+        if (key == name) return v;
+    return -1;
+}
+
+bool run_llvmpipe(const Options& o, const Point& p, int threads, int frames, Result& r, std::string& why) {
     const std::string exe = peer::self_dir() + "/scaling_llvmpipe";
     if (!std::filesystem::exists(exe)) return why = exe + " is not built (no OSMesa)", false;
     // The child's environment: llvmpipe's threads, its shader cache off, freed heap kept mapped
@@ -169,7 +187,7 @@ bool run_llvmpipe(const Options& o, const Point& p, int threads, Result& r, std:
     int rc = 0;
     const bool ran = peer::run_capture({exe, "--width", std::to_string(p.width), "--height", std::to_string(p.height),
                                         "--stacks", std::to_string(p.stacks), "--slices", std::to_string(p.slices),
-                                        "--frames", std::to_string(o.frames), "--warmup", std::to_string(o.warmup)},
+                                        "--frames", std::to_string(frames), "--warmup", std::to_string(o.warmup)},
                                        out, rc, false);
     unsetenv("LP_NUM_THREADS");
     unsetenv("GLIBC_TUNABLES");
@@ -195,14 +213,17 @@ int main(int argc, char** argv) try {
     std::ofstream csv(o.csv);
     if (!csv) throw std::runtime_error("cannot write " + o.csv);
     csv << "width,height,pixels,stacks,slices,triangles,vertices,renderer,threads,round,ms_median,ms_min,frames,"
-           "fragments,lanes,faults_per_frame,peak_rss_mb\n";
-    std::printf("scaling: %s; load average %s; %zu points, %d rounds, each point %d warm-up + median of %d frames, "
+           "fragments,lanes,faults_per_frame,peak_rss_mb";
+    for (const char* c : counters) csv << ',' << c;
+    csv << '\n';
+    std::printf("scaling: %s; load average %s; %zu points, %d rounds, each point %d warm-up + median of up to %d frames, "
                 "smash (accurate tier) then llvmpipe%s, threads",
                 utc_now().c_str(), load_average().c_str(), pts.size(), o.rounds, o.warmup, o.frames,
                 o.llvmpipe ? "" : " (off)");
     for (int t : o.threads) std::printf(" %d", t);
-    std::printf("\n%-10s %9s %9s %-8s %3s %10s %10s %11s %11s %10s %9s\n", "size", "triangles", "vertices", "renderer",
-                "thr", "ms median", "ms min", "fragments", "lanes", "faults/fr", "peak MiB");
+    std::printf("\n%-10s %9s %9s %-8s %3s %6s %10s %10s %11s %10s %9s %11s %9s\n", "size", "triangles", "vertices",
+                "renderer", "thr", "frames", "ms median", "ms min", "fragments", "faults/fr", "peak MiB", "bin entries",
+                "hidden");
     std::map<std::tuple<int, std::string, int>, Result> best;  // (point, renderer, threads)
     for (int round = 0; round < o.rounds; ++round) {
         std::printf("round %d (load average %s)\n", round + 1, load_average().c_str());
@@ -219,38 +240,49 @@ int main(int argc, char** argv) try {
             }
             const peer::PeerScene scene = peer::make_peer_scene(p.width, p.height, p.stacks, p.slices);
             peer::SmashRenderer smash_renderer(scene);
+            int frames = o.frames;
+            {
+                peer::Image probe;
+                const double ms = smash_renderer.render(peer::Shading::phong, o.threads.back(), false, probe, 1, 0).median_ms;
+                frames = std::clamp(int(o.budget_ms / std::max(ms, 1e-3)), std::min(3, o.frames), o.frames);
+            }
             for (int threads : o.threads) {
                 std::vector<std::pair<std::string, Result>> results;
                 {
                     peer::Image frame;
                     reset_peak();
-                    const peer::SmashTiming t = smash_renderer.render(peer::Shading::phong, threads, false, frame,
-                                                                      o.frames, o.warmup);
+                    const peer::SmashTiming t =
+                        smash_renderer.render(peer::Shading::phong, threads, false, frame, frames, o.warmup);
                     Result r;
                     r.ms_median = t.median_ms, r.ms_min = t.min_ms, r.frames = t.frames;
                     r.fragments = t.fragments_shaded, r.lanes = t.lanes_shaded;
                     r.faults_per_frame = double(t.second_frame_faults), r.peak_rss_mb = peak_mb();
+                    r.stats = t.stats;
                     results.emplace_back("smash", r);
                 }
                 if (o.llvmpipe) {
                     Result r;
                     std::string why;
-                    if (run_llvmpipe(o, p, threads, r, why))
+                    if (run_llvmpipe(o, p, threads, frames, r, why))
                         results.emplace_back("llvmpipe", r);
                     else
                         std::printf("%-10s %9lld llvmpipe %dT: %s\n", size, (long long)p.triangles(), threads,
                                     why.c_str());
                 }
                 for (const auto& [name, r] : results) {
-                    std::printf("%-10s %9lld %9lld %-8s %3d %10.3f %10.3f %11lld %11lld %10.0f %9.0f\n", size,
-                                (long long)p.triangles(), (long long)p.vertices(), name.c_str(), threads, r.ms_median,
-                                r.ms_min, (long long)r.fragments, (long long)r.lanes, r.faults_per_frame,
-                                r.peak_rss_mb);
+                    const bool s = !r.stats.empty();
+                    std::printf("%-10s %9lld %9lld %-8s %3d %6d %10.3f %10.3f %11lld %10.0f %9.0f %11lld %9lld\n", size,
+                                (long long)p.triangles(), (long long)p.vertices(), name.c_str(), threads, r.frames,
+                                r.ms_median, r.ms_min, (long long)r.fragments, r.faults_per_frame, r.peak_rss_mb,
+                                s ? (long long)counter(r.stats, "bin_entries") : -1LL,
+                                s ? (long long)counter(r.stats, "triangles_hidden") : -1LL);
                     std::fflush(stdout);
                     csv << p.width << ',' << p.height << ',' << p.pixels() << ',' << p.stacks << ',' << p.slices << ','
                         << p.triangles() << ',' << p.vertices() << ',' << name << ',' << threads << ',' << round + 1
                         << ',' << r.ms_median << ',' << r.ms_min << ',' << r.frames << ',' << r.fragments << ','
-                        << r.lanes << ',' << r.faults_per_frame << ',' << r.peak_rss_mb << '\n';
+                        << r.lanes << ',' << r.faults_per_frame << ',' << r.peak_rss_mb;
+                    for (const char* c : counters) csv << ',' << (r.stats.empty() ? -1 : counter(r.stats, c));
+                    csv << '\n';
                     Result& b = best[{int(pi), name, threads}];
                     if (b.frames == 0 || r.ms_median < b.ms_median) b = r;
                 }

@@ -6,6 +6,9 @@
 #include <sys/resource.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 #include "llvmpipe.hpp"
 #include "peer_cli.hpp"
@@ -41,10 +44,13 @@ int main(int argc, char** argv) try {
     const long f0 = minor_faults();
     const peer::LlvmpipeTiming t = gl.render(peer::Shading::phong, image, frames, 1);
     const double faults = double(minor_faults() - f0) / (frames + 1);
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
+    // This process's peak RSS (VmHWM: ru_maxrss would carry the parent's peak over the spawn).
+    double peak_mb = 0;
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+        if (line.rfind("VmHWM:", 0) == 0) peak_mb = std::atof(line.c_str() + 6) / 1024;
     std::printf("llvmpipe %.4f %.4f %d %lld %.1f %.1f %d\n", t.median_ms, t.min_ms, t.frames,
-                (long long)first.samples_passed, faults, u.ru_maxrss / 1024.0, gl.rasteriser_threads());
+                (long long)first.samples_passed, faults, peak_mb, gl.rasteriser_threads());
     return 0;
 } catch (const std::exception& e) {
     std::fprintf(stderr, "scaling_llvmpipe: %s\n", e.what());
