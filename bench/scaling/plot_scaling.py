@@ -58,15 +58,17 @@ def panel(ax, rows, x_key, x_label, title):
                 slope = math.log(y1 / y0) / math.log(x1 / x0)
                 ax.annotate(f"{slope:.2f}", (math.sqrt(x0 * x1), math.sqrt(y0 * y1)), xytext=(0, 5 if threads == 1 else -12),
                             textcoords="offset points", fontsize=8, color=COLOURS.get(renderer, "grey"), ha="center")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.autoscale_view()
     lo, hi = ax.get_xlim()
     ylo, yhi = ax.get_ylim()
-    for k in range(-6, 7):  # slope-1 guides, one per decade of ms
+    decades = math.log10(hi / lo)
+    for k in range(math.floor(math.log10(ylo) - decades), math.ceil(math.log10(yhi)) + 1):  # slope-1 guides
         y0 = 10.0 ** k
         ax.plot([lo, hi], [y0, y0 * hi / lo], color="#c8c8c8", linestyle=":", linewidth=0.8, zorder=0)
     ax.set_xlim(lo, hi)
     ax.set_ylim(ylo, yhi)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
     ax.set_xlabel(x_label)
     ax.set_ylabel("ms per frame (median, best round)")
     ax.set_title(title)
