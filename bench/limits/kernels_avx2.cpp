@@ -16,7 +16,8 @@ inline VF gatherf(const float* base, VI i) { return (VF)_mm256_i32gather_ps(base
 // base[i] and base[i + 1] of every lane by 64-bit gathers (half the elements of two 32-bit ones).
 inline void gather_pair(const int32_t* base, VI i, VI& lo, VI& hi) {
     const __m256 g0 = (__m256)_mm256_i32gather_epi64((const long long*)base, _mm256_castsi256_si128((__m256i)i), 4);
-    const __m256 g1 = (__m256)_mm256_i32gather_epi64((const long long*)base, _mm256_extracti128_si256((__m256i)i, 1), 4);
+    const __m256 g1 =
+        (__m256)_mm256_i32gather_epi64((const long long*)base, _mm256_extracti128_si256((__m256i)i, 1), 4);
     // [lo0 lo1 lo4 lo5 | lo2 lo3 lo6 lo7] -> lanes in order
     lo = (VI)_mm256_permute4x64_epi64((__m256i)_mm256_shuffle_ps(g0, g1, 0x88), 0xD8);
     hi = (VI)_mm256_permute4x64_epi64((__m256i)_mm256_shuffle_ps(g0, g1, 0xDD), 0xD8);
@@ -54,7 +55,7 @@ inline void store_pixels(const Framebuffer& fb, int32_t pixel, uint32_t mask, VF
         const VI bit = {1, 2, 4, 8, 16, 32, 64, 128};
         const VI lanes = (bit & int32_t(mask)) != 0;
         for (int k = 0; k < 4; ++k) {  // o[k] holds pixels 2k and 2k + 1
-            const VI m = {lanes[2 * k], lanes[2 * k], lanes[2 * k], lanes[2 * k],
+            const VI m = {lanes[2 * k],     lanes[2 * k],     lanes[2 * k],     lanes[2 * k],
                           lanes[2 * k + 1], lanes[2 * k + 1], lanes[2 * k + 1], lanes[2 * k + 1]};
             _mm256_maskstore_ps(colour + 8 * k, (__m256i)m, o[k]);
         }

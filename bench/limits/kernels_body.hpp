@@ -136,15 +136,16 @@ static inline VF noise(const FragmentJob& j, VF px, VF py, VF pz) {
     const VI A = pX + Y, B = pX1 + Y;
     perm_pair(j, A, pA, pA1);
     perm_pair(j, B, pB, pB1);
-    perm_pair(j, pA + Z, hAA, hAA1);  // AA = p[A] + Z
+    perm_pair(j, pA + Z, hAA, hAA1);   // AA = p[A] + Z
     perm_pair(j, pA1 + Z, hAB, hAB1);  // AB = p[A + 1] + Z
     perm_pair(j, pB + Z, hBA, hBA1);
     perm_pair(j, pB1 + Z, hBB, hBB1);
     const VF x1 = x - 1.0f, y1 = y - 1.0f, z1 = z - 1.0f;
-    return lerp(lerp(lerp(grad(hAA, x, y, z), grad(hBA, x1, y, z), u), lerp(grad(hAB, x, y1, z), grad(hBB, x1, y1, z), u), v),
-                lerp(lerp(grad(hAA1, x, y, z1), grad(hBA1, x1, y, z1), u),
-                     lerp(grad(hAB1, x, y1, z1), grad(hBB1, x1, y1, z1), u), v),
-                w);
+    return lerp(
+        lerp(lerp(grad(hAA, x, y, z), grad(hBA, x1, y, z), u), lerp(grad(hAB, x, y1, z), grad(hBB, x1, y1, z), u), v),
+        lerp(lerp(grad(hAA1, x, y, z1), grad(hBA1, x1, y, z1), u),
+             lerp(grad(hAB1, x, y1, z1), grad(hBB1, x1, y1, z1), u), v),
+        w);
 }
 
 // A 256-texel RGBA8 table with GL_LINEAR and GL_REPEAT at coordinate u (no MIP levels).

@@ -39,11 +39,13 @@ struct Options {
 
 Options parse(int argc, char** argv) {
     Options o;
-    CLI::App app("The machine's limit for the PEER_SCENE phong and marble frames (hand-written SIMD clear, vertex "
-                 "and fragment loops) beside smash's frame, alternated in each round.",
-                 "limits");
-    app.add_option("--reps", o.reps, "repetitions of each loop and smash frames per round, the median is reported "
-                                     "(at least 20; default 21)")
+    CLI::App app(
+        "The machine's limit for the PEER_SCENE phong and marble frames (hand-written SIMD clear, vertex "
+        "and fragment loops) beside smash's frame, alternated in each round.",
+        "limits");
+    app.add_option("--reps", o.reps,
+                   "repetitions of each loop and smash frames per round, the median is reported "
+                   "(at least 20; default 21)")
         ->check(CLI::Range(20, 100000).description(""))
         ->type_name("N");
     app.add_option("--rounds", o.rounds, "rounds, each timing every loop and then smash (default 3)")
@@ -53,8 +55,9 @@ Options parse(int argc, char** argv) {
         ->check(CLI::Range(1, 1000).description(""))
         ->type_name("N");
     peer::add_threads(app, o.threads);
-    app.add_option("--isa", o.isa, "the loops' instruction set: auto (AVX-512 where the CPU has it, else AVX2), "
-                                   "avx512, avx2 (forced, also on an AVX-512 CPU) or both")
+    app.add_option("--isa", o.isa,
+                   "the loops' instruction set: auto (AVX-512 where the CPU has it, else AVX2), "
+                   "avx512, avx2 (forced, also on an AVX-512 CPU) or both")
         ->check(CLI::IsMember({"auto", "avx512", "avx2", "both"}));
     peer::parse_or_exit(app, argc, argv);
     return o;
@@ -65,7 +68,9 @@ bool has_avx512() {
            __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
            __builtin_cpu_supports("avx512vbmi");
 }
-bool has_avx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2"); }
+bool has_avx2() {
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2");
+}
 
 std::vector<const Kernels*> choose(const std::string& isa) {
     const bool v4 = has_avx512(), v3 = has_avx2();
@@ -76,7 +81,8 @@ std::vector<const Kernels*> choose(const std::string& isa) {
     };
     if (isa == "avx512") return need(v4, "AVX-512 (F, BW, DQ, VL, VBMI)"), std::vector{&kernels_avx512()};
     if (isa == "avx2") return need(v3, "AVX2, FMA and BMI2"), std::vector{&kernels_avx2()};
-    if (isa == "both") return need(v4, "AVX-512 (F, BW, DQ, VL, VBMI)"), std::vector{&kernels_avx512(), &kernels_avx2()};
+    if (isa == "both")
+        return need(v4, "AVX-512 (F, BW, DQ, VL, VBMI)"), std::vector{&kernels_avx512(), &kernels_avx2()};
     need(v3, "AVX2, FMA and BMI2 (the narrowest loops here)");
     return {v4 ? &kernels_avx512() : &kernels_avx2()};
 }
@@ -176,10 +182,11 @@ int main(int argc, char** argv) try {
     peer::SmashRenderer smash_renderer(scene);
     std::printf("limits: %s, %u hardware threads, %s; load average %s\n", cpu_model().c_str(),
                 std::thread::hardware_concurrency(), utc_now().c_str(), load_average().c_str());
-    std::printf("PEER_SCENE %dx%d, %d triangles, %d vertices; %d rounds, each: per scene and thread count the loops "
-                "(%d warm-up + median of %d), then smash (%d warm-up + median of %d frames, accurate tier)\n",
-                scene.width, scene.height, scene.triangle_count(), scene.vertex_count(), o.rounds, o.warmup, o.reps,
-                o.warmup, o.reps);
+    std::printf(
+        "PEER_SCENE %dx%d, %d triangles, %d vertices; %d rounds, each: per scene and thread count the loops "
+        "(%d warm-up + median of %d), then smash (%d warm-up + median of %d frames, accurate tier)\n",
+        scene.width, scene.height, scene.triangle_count(), scene.vertex_count(), o.rounds, o.warmup, o.reps, o.warmup,
+        o.reps);
 
     Framebuffer fb{nullptr, nullptr, scene.width, scene.height};
     AlignedFloats colour(size_t(scene.width) * scene.height * 4), depth(size_t(scene.width) * scene.height);
@@ -203,11 +210,12 @@ int main(int argc, char** argv) try {
         const peer::SmashTiming t = smash_renderer.render(s, 1, false, frame, 1, 1);
         const size_t at = t.stats.find("octaves_skipped ");
         const long long octaves_skipped = at == std::string::npos ? -1 : std::atoll(t.stats.c_str() + at + 16);
-        std::printf("%s: smash shades %lld fragments (%lld lanes) over %lld covered pixels; early z rejected %lld, "
-                    "overdrawn (not shaded) %lld, octaves skipped %lld\n",
-                    peer::shading_name(s), (long long)t.fragments_shaded, (long long)t.lanes_shaded,
-                    (long long)frame.covered_count(), (long long)t.fragments_early_z_rejected,
-                    (long long)t.fragments_overdrawn, octaves_skipped);
+        std::printf(
+            "%s: smash shades %lld fragments (%lld lanes) over %lld covered pixels; early z rejected %lld, "
+            "overdrawn (not shaded) %lld, octaves skipped %lld\n",
+            peer::shading_name(s), (long long)t.fragments_shaded, (long long)t.lanes_shaded,
+            (long long)frame.covered_count(), (long long)t.fragments_early_z_rejected, (long long)t.fragments_overdrawn,
+            octaves_skipped);
         for (const Kernels* k : isas) {
             SceneLoops l{k, make_spans(scene, frame, s, k->lanes, t.fragments_shaded), {}};
             FragmentJob& j = l.fragment;
@@ -227,10 +235,10 @@ int main(int argc, char** argv) try {
                 magnified += all;
             }
             std::printf("  %s loops (%d lanes): %lld fragments in %zu spans (%lld lanes, %.1f%% of them on)", k->name,
-                        k->lanes, (long long)l.spans.fragments, l.spans.count(),
-                        (long long)l.spans.count() * k->lanes,
+                        k->lanes, (long long)l.spans.fragments, l.spans.count(), (long long)l.spans.count() * k->lanes,
                         100.0 * l.spans.fragments / (double(l.spans.count()) * k->lanes));
-            if (s == Shading::phong) std::printf(", %.1f%% of the spans magnified whole", 100.0 * magnified / l.spans.count());
+            if (s == Shading::phong)
+                std::printf(", %.1f%% of the spans magnified whole", 100.0 * magnified / l.spans.count());
             std::printf("\n");
             loops[s].push_back(std::move(l));
         }
@@ -249,9 +257,10 @@ int main(int argc, char** argv) try {
             img.resize(fb.width, fb.height);
             std::memcpy(img.rgba.data(), fb.colour, img.rgba.size() * sizeof(float));
             const peer::ImageDiff d = peer::compare(img, smash_frames[s]);
-            std::printf("%s, %s loops' frame vs smash's: RMSE %.2e, max abs %.2e (peak %.3f), coverage differences %lld\n",
-                        peer::shading_name(s), l.k->name, d.rmse, d.max_abs, d.peak,
-                        (long long)(d.only_in_test + d.only_in_reference));
+            std::printf(
+                "%s, %s loops' frame vs smash's: RMSE %.2e, max abs %.2e (peak %.3f), coverage differences %lld\n",
+                peer::shading_name(s), l.k->name, d.rmse, d.max_abs, d.peak,
+                (long long)(d.only_in_test + d.only_in_reference));
         }
 
     // results[scene][threads][isa] per round
@@ -292,18 +301,20 @@ int main(int argc, char** argv) try {
                     Row& r = rows[i];
                     r.smash = smash_ms;
                     const char* name = loops[s][i].k->name;
-                    std::printf("  %-6s %dT %-6s clear %6.3f  vertex %6.3f  fragments %6.3f (memory %6.3f)  limit "
-                                "%6.3f ms | smash %7.3f ms = %5.2fx\n",
-                                peer::shading_name(s), threads, name, r.clear, r.vertex, r.fragments, r.stream,
-                                r.limit(), r.smash, r.smash / r.limit());
+                    std::printf(
+                        "  %-6s %dT %-6s clear %6.3f  vertex %6.3f  fragments %6.3f (memory %6.3f)  limit "
+                        "%6.3f ms | smash %7.3f ms = %5.2fx\n",
+                        peer::shading_name(s), threads, name, r.clear, r.vertex, r.fragments, r.stream, r.limit(),
+                        r.smash, r.smash / r.limit());
                     results[{s, threads, name}].push_back(r);
                 }
             }
     }
 
-    std::printf("\nbest of %d rounds (each column's fastest round median; ratio: best smash / best limit, then the "
-                "range of the rounds' ratios); ms, load average now %s\n",
-                o.rounds, load_average().c_str());
+    std::printf(
+        "\nbest of %d rounds (each column's fastest round median; ratio: best smash / best limit, then the "
+        "range of the rounds' ratios); ms, load average now %s\n",
+        o.rounds, load_average().c_str());
     std::printf("%-7s %7s %-6s %7s %7s %9s %7s %7s %8s %7s %13s\n", "scene", "threads", "isa", "clear", "vertex",
                 "fragments", "memory", "limit", "smash", "ratio", "rounds");
     for (const auto& [key, rounds] : results) {
@@ -320,8 +331,9 @@ int main(int argc, char** argv) try {
                     threads, name.c_str(), best.clear, best.vertex, best.fragments, best.stream, best.limit(),
                     best.smash, best.smash / best.limit(), lo, hi);
     }
-    std::printf("limit = clear + vertex + fragments; memory: the fragment loop's reads and writes alone (in "
-                "fragments); smash: its frame (clear + draw + finish)\n");
+    std::printf(
+        "limit = clear + vertex + fragments; memory: the fragment loop's reads and writes alone (in "
+        "fragments); smash: its frame (clear + draw + finish)\n");
     return 0;
 } catch (const std::exception& e) {
     std::fprintf(stderr, "limits: %s\n", e.what());

@@ -56,29 +56,33 @@ std::pair<int, int> parse_size(const std::string& v) {
 
 Options parse(int argc, char** argv) {
     Options o;
-    CLI::App app("The phong sphere at growing triangle counts and framebuffer sizes: smash and llvmpipe, ms per frame "
-                 "against work (a CSV for plot_scaling.py).",
-                 "scaling");
+    CLI::App app(
+        "The phong sphere at growing triangle counts and framebuffer sizes: smash and llvmpipe, ms per frame "
+        "against work (a CSV for plot_scaling.py).",
+        "scaling");
     peer::add_frames(app, o.frames, 1, o.warmup, 1);
     peer::add_threads(app, o.threads);
     app.add_option("--rounds", o.rounds, "rounds over every point (default 2); a time is its best round's median")
         ->check(CLI::Range(1, 100))
         ->type_name("N");
-    app.add_option("--budget-ms", o.budget_ms, "fewer frames (down to 3) where --frames of smash's would take longer than "
-                                               "this (default 3000)")
+    app.add_option("--budget-ms", o.budget_ms,
+                   "fewer frames (down to 3) where --frames of smash's would take longer than "
+                   "this (default 3000)")
         ->check(CLI::Range(1.0, 1e7))
         ->type_name("MS");
     app.add_option("--triangles", o.triangles, "triangle counts at 1920x1080 (default 10000,100000,1000000,10000000)")
         ->delimiter(',')
         ->check(CLI::Range(int64_t(100), int64_t(100000000)))
         ->type_name("N,...");
-    app.add_option("--sizes", o.sizes, "framebuffer sizes at 100000 triangles (default 1280x720,1920x1080,3840x2160,"
-                                       "7680x4320)")
+    app.add_option("--sizes", o.sizes,
+                   "framebuffer sizes at 100000 triangles (default 1280x720,1920x1080,3840x2160,"
+                   "7680x4320)")
         ->delimiter(',')
         ->type_name("WxH,...");
-    app.add_flag_callback("--no-corner", [&o] { o.corner = false; },
-                          "leave out the largest triangle count at the largest size");
-    app.add_flag_callback("--no-llvmpipe", [&o] { o.llvmpipe = false; }, "smash alone");
+    app.add_flag_callback(
+        "--no-corner", [&o] { o.corner = false; }, "leave out the largest triangle count at the largest size");
+    app.add_flag_callback(
+        "--no-llvmpipe", [&o] { o.llvmpipe = false; }, "smash alone");
     app.add_option("--csv", o.csv, "the CSV to write (default out/scaling/scaling.csv; its folder is made)")
         ->type_name("FILE");
     peer::parse_or_exit(app, argc, argv);
@@ -164,8 +168,9 @@ struct Result {
 };
 
 // The counters of smash's frame that explain where its time grows (README "Knees").
-constexpr const char* counters[] = {"triangles_binned", "bin_entries", "tiles_visited", "triangles_hidden",
-                                    "blocks_tested", "fragments_early_z_rejected", "fragment_kernel_calls"};
+constexpr const char* counters[] = {"triangles_binned",     "bin_entries",   "tiles_visited",
+                                    "triangles_hidden",     "blocks_tested", "fragments_early_z_rejected",
+                                    "fragment_kernel_calls"};
 
 int64_t counter(const std::string& stats, const std::string& name) {
     std::istringstream in(stats);
@@ -216,10 +221,11 @@ int main(int argc, char** argv) try {
            "fragments,lanes,faults_per_frame,peak_rss_mb";
     for (const char* c : counters) csv << ',' << c;
     csv << '\n';
-    std::printf("scaling: %s; load average %s; %zu points, %d rounds, each point %d warm-up + median of up to %d frames, "
-                "smash (accurate tier) then llvmpipe%s, threads",
-                utc_now().c_str(), load_average().c_str(), pts.size(), o.rounds, o.warmup, o.frames,
-                o.llvmpipe ? "" : " (off)");
+    std::printf(
+        "scaling: %s; load average %s; %zu points, %d rounds, each point %d warm-up + median of up to %d frames, "
+        "smash (accurate tier) then llvmpipe%s, threads",
+        utc_now().c_str(), load_average().c_str(), pts.size(), o.rounds, o.warmup, o.frames,
+        o.llvmpipe ? "" : " (off)");
     for (int t : o.threads) std::printf(" %d", t);
     std::printf("\n%-10s %9s %9s %-8s %3s %6s %10s %10s %11s %10s %9s %11s %9s\n", "size", "triangles", "vertices",
                 "renderer", "thr", "frames", "ms median", "ms min", "fragments", "faults/fr", "peak MiB", "bin entries",
@@ -233,9 +239,10 @@ int main(int argc, char** argv) try {
             char size[32];
             std::snprintf(size, sizeof size, "%dx%d", p.width, p.height);
             if (need > have * 3 / 4) {
-                std::printf("%-10s %9lld: skipped, it needs about %.1f GiB and %.1f GiB are available (3/4 of it "
-                            "is the limit here, so that nothing swaps)\n",
-                            size, (long long)p.triangles(), need / 1073741824.0, have / 1073741824.0);
+                std::printf(
+                    "%-10s %9lld: skipped, it needs about %.1f GiB and %.1f GiB are available (3/4 of it "
+                    "is the limit here, so that nothing swaps)\n",
+                    size, (long long)p.triangles(), need / 1073741824.0, have / 1073741824.0);
                 continue;
             }
             const peer::PeerScene scene = peer::make_peer_scene(p.width, p.height, p.stacks, p.slices);
@@ -243,7 +250,8 @@ int main(int argc, char** argv) try {
             int frames = o.frames;
             {
                 peer::Image probe;
-                const double ms = smash_renderer.render(peer::Shading::phong, o.threads.back(), false, probe, 1, 0).median_ms;
+                const double ms =
+                    smash_renderer.render(peer::Shading::phong, o.threads.back(), false, probe, 1, 0).median_ms;
                 frames = std::clamp(int(o.budget_ms / std::max(ms, 1e-3)), std::min(3, o.frames), o.frames);
             }
             for (int threads : o.threads) {
