@@ -16,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -50,7 +51,7 @@ std::pair<int, int> parse_size(const std::string& v) {
     char x = 0, rest = 0;
     if (std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 16 || h < 16 || w > 16384 ||
         h > 16384 || w % 16)
-        throw CLI::ValidationError("--sizes", "'" + v + "' is not WxH with W a multiple of 16, both 16 to 16384");
+        throw std::invalid_argument("'" + v + "' is not WxH with W a multiple of 16, both 16 to 16384");
     return {w, h};
 }
 
@@ -78,6 +79,16 @@ Options parse(int argc, char** argv) {
                    "framebuffer sizes at 100000 triangles (default 1280x720,1920x1080,3840x2160,"
                    "7680x4320)")
         ->delimiter(',')
+        ->check(
+            [](const std::string& v) {
+                try {
+                    parse_size(v);
+                } catch (const std::invalid_argument& e) {
+                    return std::string(e.what());
+                }
+                return std::string();
+            },
+            "WxH")
         ->type_name("WxH,...");
     app.add_flag_callback(
         "--no-corner", [&o] { o.corner = false; }, "leave out the largest triangle count at the largest size");
@@ -86,7 +97,6 @@ Options parse(int argc, char** argv) {
     app.add_option("--csv", o.csv, "the CSV to write (default out/scaling/scaling.csv; its folder is made)")
         ->type_name("FILE");
     peer::parse_or_exit(app, argc, argv);
-    for (const std::string& s : o.sizes) parse_size(s);
     return o;
 }
 
