@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -26,6 +27,13 @@ long minor_faults() {
     getrusage(RUSAGE_SELF, &u);
     return u.ru_minflt;
 }
+// The process's CPU time in ms (every thread).
+double cpu_ms() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
+
 double ms_since(clock_type::time_point t0) {
     return std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
 }
@@ -260,16 +268,20 @@ SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int thr
     t.first_draw_faults = minor_faults() - faults0;
     t.first_frame_ms = ms_since(t0);
     for (int i = 0; i < warmup; ++i) frame();
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
     for (int i = 0; i < frames; ++i) {
         ctx.reset_stats();
         const long f = minor_faults();
+        const double c0 = cpu_ms();
         const auto f0 = clock_type::now();
         frame();
         ms.push_back(ms_since(f0));
+        cpu.push_back(cpu_ms() - c0);
         if (i == 0) t.second_frame_faults = minor_faults() - f;
     }
     std::sort(ms.begin(), ms.end());
+    std::sort(cpu.begin(), cpu.end());
+    t.median_cpu_ms = cpu.size() % 2 ? cpu[cpu.size() / 2] : 0.5 * (cpu[cpu.size() / 2 - 1] + cpu[cpu.size() / 2]);
     t.frames = frames;
     t.min_ms = ms.front();
     t.median_ms = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);

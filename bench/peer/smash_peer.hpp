@@ -18,6 +18,9 @@ namespace smash::peer {
 
 struct SmashTiming {
     double median_ms = 0, min_ms = 0;
+    // The median of the frames' process CPU time (every thread's; CLOCK_PROCESS_CPUTIME_ID): on a
+    // shared machine steadier than the wall time, which waits while other programs run.
+    double median_cpu_ms = 0;
     double first_frame_ms = 0;  // shader capture + context + compile (bind) + the first frame
     // Its parts (bench/startup): capture, context (made, shaders bound, state set), first draw
     // (clear + draw + finish: links and compiles the kernels), and when its finish returned.

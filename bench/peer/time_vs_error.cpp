@@ -165,9 +165,10 @@ int main(int argc, char** argv) {
                             const SmashTiming t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
                             Point p{shading_name(shadings[s]), "smash", fast ? "fast" : "accurate", threads, t.median_ms,
                                     compare(img, ref[s]), samples, to_ideal(img, s)};
-                            std::printf("  smash %-6s %-8s %dx %dt: %8.2f ms  RMSE %.3e  vs ideal: frame %.3e silhouette %.3e "
-                                        "interior %.3e\n",
-                                        p.scene.c_str(), p.tier.c_str(), samples, threads, p.ms, p.d.rmse, p.ideal.frame,
+                            std::printf("  smash %-6s %-8s %dx %dt: %8.2f ms (cpu %8.2f ms)  RMSE %.3e  vs ideal: frame %.3e "
+                                        "silhouette %.3e interior %.3e\n",
+                                        p.scene.c_str(), p.tier.c_str(), samples, threads, p.ms, t.median_cpu_ms, p.d.rmse,
+                                        p.ideal.frame,
                                         p.ideal.silhouette, p.ideal.interior);
                             if (o.stats) std::printf("%s", t.stats.c_str());
                             if (!o.dump.empty() && round == 0) {
