@@ -41,7 +41,54 @@ struct Compositor {
 
     void composite(const ShadedBatch& b, Stats& st) const;
     void composite_samples(const ShadedBatch& b, Stats& st) const;
+    void replace_samples(const ShadedBatch& b, Stats& st) const;
 };
+
+// The RGBA of 8 lanes (from i on; alpha 1 without ca) transposed into one 16-byte pixel each.
+SMASH_INLINE void rgba8(const float* cr, const float* cg, const float* cb, const float* ca, size_t i, f32x4* px) {
+    const f32x8 r = load8(cr + i), gr = load8(cg + i), bl = load8(cb + i), a = ca ? load8(ca + i) : splat8(1);
+    const f32x8 rg0 = __builtin_shufflevector(r, gr, 0, 8, 1, 9, 4, 12, 5, 13);
+    const f32x8 rg1 = __builtin_shufflevector(r, gr, 2, 10, 3, 11, 6, 14, 7, 15);
+    const f32x8 ba0 = __builtin_shufflevector(bl, a, 0, 8, 1, 9, 4, 12, 5, 13);
+    const f32x8 ba1 = __builtin_shufflevector(bl, a, 2, 10, 3, 11, 6, 14, 7, 15);
+    const f32x8 p[4] = {__builtin_shufflevector(rg0, ba0, 0, 1, 8, 9, 4, 5, 12, 13),
+                        __builtin_shufflevector(rg0, ba0, 2, 3, 10, 11, 6, 7, 14, 15),
+                        __builtin_shufflevector(rg1, ba1, 0, 1, 8, 9, 4, 5, 12, 13),
+                        __builtin_shufflevector(rg1, ba1, 2, 3, 10, 11, 6, 7, 14, 15)};
+    for (int k = 0; k < 8; ++k)  // lane k: half k / 4 of p[k % 4]
+        px[k] = k < 4 ? __builtin_shufflevector(p[k % 4], p[k % 4], 0, 1, 2, 3)
+                      : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
+}
+
+// Multisampled, where every live lane replaces its covered samples' colour where it was
+// rasterized (no blending, mask or alpha test, depth tested early, the position not moved): 8
+// lanes' colours transposed at once, then one 16-byte store per covered sample. The same
+// values as composite_samples' lane by lane (a copy of the shaded words).
+void Compositor::replace_samples(const ShadedBatch& b, Stats& st) const {
+    const int S = samples;
+    const size_t next = 4 * target.sample_stride, row = size_t(S) * next;
+    alignas(16) f32x4 px[8];
+    uint64_t written = 0, samples_out = 0, failed = 0;
+    for (size_t word = 0; word < (b.n + 31) / 32; ++word)
+        for (int q = 0; q < 4; ++q) {
+            const uint32_t m8 = b.mask[word] >> (8 * q) & 0xffu;
+            if (!m8) continue;
+            const size_t i0 = word * 32 + size_t(8 * q);
+            rgba8(b.rgba[0], b.rgba[1], b.rgba[2], b.rgba[3], i0, px);
+            for (uint32_t m = m8; m; m &= m - 1) {
+                const int l = std::countr_zero(m);
+                const size_t i = i0 + size_t(l);
+                const uint32_t p = b.pos[i], k8 = b.smask[i];
+                float* const at = target.sample_color + size_t(int(p >> 16) - ty0) * row + 4 * size_t(int(p & 0xffff) - tx0);
+                for (uint32_t k = k8; k; k &= k - 1) std::memcpy(at + size_t(std::countr_zero(k)) * next, &px[l], sizeof px[l]);
+                written += k8 != 0, failed += k8 == 0;
+                samples_out += uint64_t(std::popcount(k8));
+            }
+        }
+    st.fragments_written += written;
+    st.fragments_depth_failed += failed;
+    st.samples_written += samples_out;
+}
 
 // Multisampled: each live lane (one fragment: a pixel and a triangle, shaded once) through the
 // scissor and the alpha test once, then the depth test and the blend or the mask at each of its
@@ -49,6 +96,7 @@ struct Compositor {
 void Compositor::composite_samples(const ShadedBatch& b, Stats& st) const {
     const int S = samples;
     const bool replace = state.replaces();
+    if (replace && !b.moved && !late_test) return replace_samples(b, st);
     for (size_t word = 0; word < (b.n + 31) / 32; ++word)
         for (uint32_t m = b.mask[word]; m; m &= m - 1) {
             const size_t i = word * 32 + size_t(std::countr_zero(m));
@@ -139,20 +187,11 @@ void Compositor::composite(const ShadedBatch& b, Stats& st) const {
                 continue;
             }
             const size_t i = word * 32 + size_t(8 * q);
-            const f32x8 r = load8(cr + i), gr = load8(cg + i), bl = load8(cb + i), a = ca ? load8(ca + i) : splat8(1);
-            const f32x8 rg0 = __builtin_shufflevector(r, gr, 0, 8, 1, 9, 4, 12, 5, 13);
-            const f32x8 rg1 = __builtin_shufflevector(r, gr, 2, 10, 3, 11, 6, 14, 7, 15);
-            const f32x8 ba0 = __builtin_shufflevector(bl, a, 0, 8, 1, 9, 4, 12, 5, 13);
-            const f32x8 ba1 = __builtin_shufflevector(bl, a, 2, 10, 3, 11, 6, 14, 7, 15);
-            const f32x8 p[4] = {__builtin_shufflevector(rg0, ba0, 0, 1, 8, 9, 4, 5, 12, 13),
-                                __builtin_shufflevector(rg0, ba0, 2, 3, 10, 11, 6, 7, 14, 15),
-                                __builtin_shufflevector(rg1, ba1, 0, 1, 8, 9, 4, 5, 12, 13),
-                                __builtin_shufflevector(rg1, ba1, 2, 3, 10, 11, 6, 7, 14, 15)};
-            for (int k = 0; k < 8; ++k) {  // lane k: half k / 4 of p[k % 4]
+            alignas(16) f32x4 px[8];
+            rgba8(cr, cg, cb, ca, i, px);
+            for (int k = 0; k < 8; ++k) {
                 const uint32_t lp = b.pos[i + size_t(k)];
-                const f32x4 px = k < 4 ? __builtin_shufflevector(p[k % 4], p[k % 4], 0, 1, 2, 3)
-                                       : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
-                std::memcpy(color(int(lp & 0xffff), int(lp >> 16)), &px, sizeof px);
+                std::memcpy(color(int(lp & 0xffff), int(lp >> 16)), &px[k], sizeof px[k]);
             }
             st.fragments_written += 8;
         }

@@ -58,16 +58,32 @@ int TileJob::keep_owned() {
     const int32_t* const own = s.owner.data();
     if (const int S = pattern.count; S > 1) {
         // Multisampled: owners per sample (rows of T per sample, as the sample buffers); a lane
-        // is kept while it owns one of its samples.
+        // is kept while it owns one of its samples. 8 lanes at a time, each sample's owners
+        // gathered.
         int dropped = 0;
-        for (int r = 0; r < s.nlanes; ++r) {
+        for (int r = 0; r < s.nlanes; r += 8) {
             uint32_t& word = s.mask[size_t(r / 32)];
-            if (!(word >> (r % 32) & 1)) continue;
-            const uint32_t p = s.pos[size_t(r)];
-            const int32_t* const o = own + size_t(int(p >> 16) - ty0) * size_t(S * T) + size_t(int(p & 0xffff) - tx0);
-            bool owns = false;
-            for (uint32_t k = s.smask[size_t(r)]; k && !owns; k &= k - 1) owns = o[size_t(std::countr_zero(k)) * size_t(T)] == r;
-            if (!owns) word &= ~(1u << (r % 32)), ++dropped;
+            const uint32_t had = word >> (r % 32) & 0xffu;
+            if (!had) continue;
+            i32x8 p, k8;
+            std::memcpy(&p, s.pos.data() + r, sizeof p);
+            std::memcpy(&k8, s.smask.data() + r, sizeof k8);
+            const i32x8 lane = r + iota, valid = lanes_of(had);
+            const i32x8 pix = valid ? ((p >> 16) - ty0) * (S * T) + ((p & 0xffff) - tx0) : i32x8{};
+            i32x8 owns{};
+            for (int k = 0; k < S; ++k) {
+                const i32x8 at = pix + k * T;
+#if SMASH_ISA >= 3
+                const i32x8 owner = reinterpret_cast<i32x8>(_mm256_i32gather_epi32(own, reinterpret_cast<__m256i>(at), 4));
+#else
+                const i32x8 owner = {own[at[0]], own[at[1]], own[at[2]], own[at[3]],
+                                     own[at[4]], own[at[5]], own[at[6]], own[at[7]]};
+#endif
+                owns |= (owner == lane) & ((k8 & (1 << k)) != 0);
+            }
+            const uint32_t live = negative_lanes(owns & valid);
+            dropped += std::popcount(had & ~live);
+            word &= ~((had & ~live) << (r % 32));
         }
         return dropped;
     }
