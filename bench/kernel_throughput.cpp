@@ -225,6 +225,35 @@ struct Setup {
     int host_width = 0;
 };
 
+// The former run_packets, kept as the transposes' baseline: the same blocks of 256 packets, copied
+// to SoA scratch and back one word at a time, two pointer vectors allocated per call.
+uint64_t packets_by_words(const ShaderKernel& k, const uint32_t* in, uint32_t* out, size_t n, const float* uniforms) {
+    constexpr size_t block = 256;
+    const int in_words = k.input_words(), out_words = k.output_words();
+    thread_local std::vector<float> scratch;
+    scratch.resize(static_cast<size_t>(in_words + out_words) * block);
+    std::vector<const float*> in_ptrs(in_words);
+    std::vector<float*> out_ptrs(out_words);
+    for (int w = 0; w < in_words; ++w) in_ptrs[w] = scratch.data() + w * block;
+    for (int w = 0; w < out_words; ++w) out_ptrs[w] = scratch.data() + (in_words + w) * block;
+    auto* soa_in = reinterpret_cast<uint32_t*>(scratch.data());
+    auto* soa_out = reinterpret_cast<uint32_t*>(scratch.data() + static_cast<size_t>(in_words) * block);
+    uint64_t hits = 0;
+    for (size_t first = 0; first < n; first += block) {
+        const size_t count = std::min(block, n - first);
+        for (size_t l = 0; l < count; ++l) {
+            const uint32_t* packet = in + (first + l) * in_words;
+            for (int w = 0; w < in_words; ++w) soa_in[w * block + l] = packet[w];
+        }
+        hits += k.run(in_ptrs.data(), out_ptrs.data(), count, uniforms);
+        for (size_t l = 0; l < count; ++l) {
+            uint32_t* packet = out + (first + l) * out_words;
+            for (int w = 0; w < out_words; ++w) packet[w] = soa_out[w * block + l];
+        }
+    }
+    return hits;
+}
+
 // ---- Output check ------------------------------------------------------------------------------
 
 // Output groups in packet order, for the check's columns.
@@ -284,6 +313,11 @@ void check_outputs(Setup& s) {
         results.emplace_back(label + " soa", soa_to_aos(d.out_ptrs, n));
         v.kernel.run_packets(d.packets_in(), d.packets_out(), n, v.uniforms.data());
         results.emplace_back(label + " packets", aos_floats(d.aos_out.data(), n));
+        if (std::memcmp(d.aos_out.data(), soa_to_aos(d.out_ptrs, n).data(), n * out_words * sizeof(float)) != 0)
+            std::printf("warning: %s: run_packets differs from the SoA kernel\n", label.c_str());
+        packets_by_words(v.kernel, d.packets_in(), d.packets_out(), n, v.uniforms.data());
+        if (std::memcmp(d.aos_out.data(), soa_to_aos(d.out_ptrs, n).data(), n * out_words * sizeof(float)) != 0)
+            std::printf("warning: %s: the word copies differ from the SoA kernel\n", label.c_str());
     }
     smash::bench::phong_glm(d.scene, d.aos_in.data(), d.glm_out.data(), n);
     results.emplace_back("scalar glm", aos_floats(d.glm_out.data(), n));
@@ -315,6 +349,14 @@ void check_outputs(Setup& s) {
 void bm_jit_soa(benchmark::State& state, const JitVariant* v, Data* d) {
     for (auto _ : state) {
         v->kernel.run(d->in_ptrs.data(), d->out_ptrs.data(), d->n, v->uniforms.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * d->n));
+}
+
+void bm_jit_packets_by_words(benchmark::State& state, const JitVariant* v, Data* d) {
+    for (auto _ : state) {
+        packets_by_words(v->kernel, d->packets_in(), d->packets_out(), d->n, v->uniforms.data());
         benchmark::ClobberMemory();
     }
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * d->n));
@@ -368,8 +410,10 @@ void register_all(Setup& s, const smash::ir::Interpreter* interp) {
         Data* d = s.data.at(n).get();
         for (const JitVariant& v : s.variants)
             tune(benchmark::RegisterBenchmark(jit_name("soa", v, n).c_str(), bm_jit_soa, &v, d));
-        for (const JitVariant& v : s.variants)
+        for (const JitVariant& v : s.variants) {
             tune(benchmark::RegisterBenchmark(jit_name("packets", v, n).c_str(), bm_jit_packets, &v, d));
+            tune(benchmark::RegisterBenchmark(jit_name("packets_by_words", v, n).c_str(), bm_jit_packets_by_words, &v, d));
+        }
         tune(benchmark::RegisterBenchmark(("scalar_glm/" + std::to_string(n)).c_str(), bm_scalar_glm, d));
         tune(benchmark::RegisterBenchmark(("hand_soa/" + std::to_string(n)).c_str(), bm_hand_soa, d));
     }
@@ -433,6 +477,7 @@ void print_summary(const Setup& s, const CompileTimes& t, const std::map<std::st
         const std::string tail = std::string(tier_name(v.tier)) + "/w" + std::to_string(v.width) + "/";
         line("jit soa " + tail, "jit_soa/" + tail);
         line("jit packets " + tail, "jit_packets/" + tail);
+        line("jit packets, word copies " + tail, "jit_packets_by_words/" + tail);
     }
     line("scalar glm (AoS)", "scalar_glm/");
     line("hand-written soa", "hand_soa/");
@@ -460,6 +505,19 @@ void print_summary(const Setup& s, const CompileTimes& t, const std::map<std::st
             }
         }
     std::printf("('!' marks a ratio below its target.)\n");
+
+    std::printf("\nAoS packets / the SoA kernel of the same tier and width (target >= 0.5x):\n");
+    std::printf("%-26s %8s %14s %14s\n", "", "n", "run_packets", "word copies");
+    for (const JitVariant& v : s.variants)
+        for (size_t n : sizes) {
+            const std::string tail = std::string(tier_name(v.tier)) + "/w" + std::to_string(v.width) + "/" + std::to_string(n);
+            const double soa = rate("jit_soa/" + tail);
+            if (soa <= 0) continue;
+            const double packets = rate("jit_packets/" + tail) / soa, words = rate("jit_packets_by_words/" + tail) / soa;
+            std::printf("%-26s %8zu %12.2fx%c %12.2fx\n",
+                        ("jit " + std::string(tier_name(v.tier)) + " w" + std::to_string(v.width)).c_str(), n, packets,
+                        packets >= 0.5 ? ' ' : '!', words);
+        }
 
     std::printf("\nCompile time of the Phong shaders at the host width (target < 30 ms for the VS+FS pair):\n");
     std::printf("  capture + IR passes (SmBeginShader..SmEndShader)          %8.2f ms\n", t.capture_ms);

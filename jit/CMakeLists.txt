@@ -7,7 +7,7 @@ find_library(SLEEF_LIBRARY sleef REQUIRED)
 
 # smash_jit: kernels, the process and disk caches, and smash's own linker for kernel objects. It does
 # not link LLVM: a process whose kernels all come from the disk cache never loads it.
-add_library(smash_jit SHARED kernel.cpp disk_cache.cpp loader.cpp debugger.cpp host.cpp backend.cpp build_id.cpp)
+add_library(smash_jit SHARED kernel.cpp packets.cpp disk_cache.cpp loader.cpp debugger.cpp host.cpp backend.cpp build_id.cpp)
 add_library(smash::jit ALIAS smash_jit)
 target_include_directories(smash_jit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

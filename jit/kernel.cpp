@@ -24,6 +24,7 @@
 #include "disk_cache.hpp"
 #include "host.hpp"
 #include "loader.hpp"
+#include "packets.hpp"
 #include "smash/atomic_file.hpp"
 #include "smash/env.hpp"
 #include "smash/error.hpp"
@@ -604,29 +605,37 @@ std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {
 
 uint64_t Kernel::run_packets(const uint32_t* in, size_t in_stride, uint32_t* out, size_t out_stride,
                          const float* uniforms, size_t n) const {
-    // Blocks of 256 packets: the SoA scratch (<= 255 words x 256 lanes x 2) stays in L2.
-    constexpr size_t block = 256;
+    // Blocks of 256 packets, transposed to SoA rows in this thread's scratch and back: 23 words
+    // (the Phong vertex shader's) take 24 KiB, in L1. Rows lie 256 + 16 words apart, so that rows
+    // four apart do not meet at one 4 KiB offset (loads then wait on unrelated stores).
+    constexpr size_t block = 256, row_stride = block + 16;
     const int in_words = program.input_words(), out_words = program.output_words();
-    thread_local std::vector<float> scratch;
-    scratch.resize(static_cast<size_t>(in_words + out_words) * block);
-    std::vector<const float*> in_ptrs(in_words);
-    std::vector<float*> out_ptrs(out_words);
-    for (int k = 0; k < in_words; ++k) in_ptrs[k] = scratch.data() + k * block;
-    for (int k = 0; k < out_words; ++k) out_ptrs[k] = scratch.data() + (in_words + k) * block;
-    auto* soa_in = reinterpret_cast<uint32_t*>(scratch.data());
-    auto* soa_out = reinterpret_cast<uint32_t*>(scratch.data() + static_cast<size_t>(in_words) * block);
+    struct Scratch {
+        std::vector<uint32_t> words;
+        std::vector<const float*> in;
+        std::vector<float*> out;
+    };
+    thread_local Scratch scratch;
+    scratch.words.resize(static_cast<size_t>(in_words + out_words) * row_stride + 16);
+    scratch.in.resize(in_words);
+    scratch.out.resize(out_words);
+    // Rows on 64-byte lines: the kernel's row loads and the tiles' stores split none.
+    uint32_t* rows = scratch.words.data() + (16 - reinterpret_cast<uintptr_t>(scratch.words.data()) / 4 % 16) % 16;
+    uint32_t* soa_in = rows;
+    uint32_t* soa_out = rows + static_cast<size_t>(in_words) * row_stride;
+    for (int k = 0; k < in_words; ++k) scratch.in[k] = reinterpret_cast<const float*>(soa_in + k * row_stride);
+    for (int k = 0; k < out_words; ++k) scratch.out[k] = reinterpret_cast<float*>(soa_out + k * row_stride);
+    // The tiles follow the kernel's width, whose instruction set the host runs (a 4-lane kernel
+    // runs where SSE4.1 may be all there is).
+    const PacketTiles tiles = width == 16 && host_cpu_info().avx512f && host_cpu_info().avx2_fma ? PacketTiles::Avx512x16
+                              : width >= 8 && host_cpu_info().avx2_fma                            ? PacketTiles::Avx2x8
+                                                                                                  : PacketTiles::Sse4x4;
     uint64_t hits = 0;
     for (size_t first = 0; first < n; first += block) {
         const size_t count = std::min(block, n - first);
-        for (size_t l = 0; l < count; ++l) {
-            const uint32_t* packet = in + (first + l) * in_stride;
-            for (int k = 0; k < in_words; ++k) soa_in[k * block + l] = packet[k];
-        }
-        hits += fn(in_ptrs.data(), out_ptrs.data(), uniforms, count, nullptr, nullptr);
-        for (size_t l = 0; l < count; ++l) {
-            uint32_t* packet = out + (first + l) * out_stride;
-            for (int k = 0; k < out_words; ++k) packet[k] = soa_out[k * block + l];
-        }
+        packets_to_rows(tiles, in + first * in_stride, in_stride, in_words, count, soa_in, row_stride);
+        hits += fn(scratch.in.data(), scratch.out.data(), uniforms, count, nullptr, nullptr);
+        rows_to_packets(tiles, soa_out, row_stride, out_words, count, out + first * out_stride, out_stride);
     }
     return hits;
 }
