@@ -14,7 +14,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x8
   list(APPEND smash_interpret_copies interpret_v4.cpp interpret_v3.cpp)
 endif()
 set_source_files_properties(${smash_interpret_copies} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-Wno-psabi")
-add_library(smash_jit SHARED kernel.cpp disk_cache.cpp loader.cpp debugger.cpp host.cpp backend.cpp build_id.cpp
+add_library(smash_jit SHARED kernel.cpp packets.cpp disk_cache.cpp loader.cpp debugger.cpp host.cpp backend.cpp build_id.cpp
                              interpret.cpp ${smash_interpret_copies})
 add_library(smash::jit ALIAS smash_jit)
 target_include_directories(smash_jit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
