@@ -35,6 +35,7 @@ packages=(
   libcli11-dev                      # CLI11: the command lines of smash-render, smash-farm, smash-cache
   libtbb-dev                        # oneTBB: the example of a host scheduler running smash's tiles (ContextOptions::executor)
   slurm-wlm munge                   # smash-farm's scheduler; the farm tests start a one-node cluster
+  clang-format-14                   # tools/check-format.sh: the suite's Format.Tree test checks every file against .clang-format
 )
 
 # bench/peer's Vulkan peers, installed by `bench` only: optional at build time (without them CMake

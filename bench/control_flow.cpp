@@ -40,9 +40,11 @@ SmShader make(Variant v) {
         if (v == Variant::Always) {
             o += expensive(x);
         } else if (v != Variant::Cheap) {
+            // clang-format off
             SmIF(sel > 0.5); {
                 o += expensive(x);
             } SmENDIF();
+            // clang-format on
         }
     }
     SmEndShader();

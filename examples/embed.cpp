@@ -6,12 +6,14 @@ int main() {
     using namespace smash;
     SmAttributeColor3f tint("tint");                 // a named attribute, set from the host
     tint = glm::vec3(1.0f, 0.5f, 0.25f);
+    // clang-format off
     SmShader shade = SmBeginShader(0, "shade"); {    // capture: nothing is computed here
         SmInputNormal3f n;
         SmInputVector3f l;
         SmOutputColor3f c;
         c = tint * max(0, (normalize(n) | normalize(l)));
     } SmEndShader();
+    // clang-format on
     ShaderKernel k = shade.compile();                // JIT once; kernels are re-entrant
     UniformSnapshot u = k.uniforms();             // snapshot of the attributes
     float nx[] = {0, 1}, ny[] = {0, 0}, nz[] = {1, 1}, lx[] = {0, 0}, ly[] = {0, 0}, lz[] = {1, 1};

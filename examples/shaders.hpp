@@ -29,6 +29,7 @@ inline SmShader phong_vertex_shader(const PhongAttributes& a) {
     const auto& light_color = a.light_color;
     const auto& light_position = a.light_position;
 
+    // clang-format off
     SmShader phong0 = SmBeginShader(0, "phong0"); {
         // declare vertex parameters, in order given
         SmInputTexCoord2f ui;    // texture coords
@@ -62,6 +63,7 @@ inline SmShader phong_vertex_shader(const PhongAttributes& a) {
         // pass through texture coordinates
         uo = ui;
     } SmEndShader();
+    // clang-format on
     return phong0;
 }
 
@@ -82,6 +84,7 @@ inline SmShader phong_fragment_shader(const PhongMaterial& m) {
     const auto& phong_ks = m.phong_ks;
     const auto& phong_exp = m.phong_exp;
 
+    // clang-format off
     SmShader phong1 = SmBeginShader(1, "phong1"); {
         // declare inputs, in order given
         SmInputVector3f hv;           // half-vector (VCS)
@@ -107,6 +110,7 @@ inline SmShader phong_fragment_shader(const PhongMaterial& m) {
         fpdz = pdz;
         fpdxy = pdxy;
     } SmEndShader();
+    // clang-format on
     return phong1;
 }
 
@@ -130,6 +134,7 @@ inline SmShader brdf_vertex_shader(const PhongAttributes& a) {
     const auto& light_color = a.light_color;
     const auto& light_position = a.light_position;
 
+    // clang-format off
     SmShader hf0 = SmBeginShader(0, "hf0"); {
         // declare vertex parameters, in order given
         SmInputTexCoord2f ui; // texture coords
@@ -172,6 +177,7 @@ inline SmShader brdf_vertex_shader(const PhongAttributes& a) {
         // pass through texture coordinates
         uo = ui;
     } SmEndShader();
+    // clang-format on
     return hf0;
 }
 
@@ -183,6 +189,7 @@ inline SmShader brdf_fragment_shader(const BrdfMaterials& b) {
     const auto& hf_q = b.hf_q;
     const auto& hf_alpha = b.hf_alpha;
 
+    // clang-format off
     SmShader hf1 = SmBeginShader(1, "hf1"); {
         // declare parameters, in order given
         SmInputVector3f vv;      // view-vector (SCS)
@@ -211,6 +218,7 @@ inline SmShader brdf_fragment_shader(const BrdfMaterials& b) {
         fpdz = pdz;
         fpdxy = pdxy;
     } SmEndShader();
+    // clang-format on
     return hf1;
 }
 
@@ -231,6 +239,7 @@ inline SmShader marble_vertex_shader(const PhongAttributes& a, const MarbleParam
     const auto& light_position = a.light_position;
     const auto& quadric_coefficients = mp.quadric_coefficients;
 
+    // clang-format off
     SmShader pnm0 = SmBeginShader(0, "pnm0"); {
         // declare vertex parameters, in order given
         SmInputNormal3f nm; // normal vector (MCS)
@@ -266,6 +275,7 @@ inline SmShader marble_vertex_shader(const PhongAttributes& a, const MarbleParam
         // compute half of quadric
         ax = quadric_coefficients * x;
     } SmEndShader();
+    // clang-format on
     return pnm0;
 }
 
@@ -276,6 +286,7 @@ inline SmShader marble_fragment_shader(const MarbleParameters& mp) {
     const auto& pnm_cs = mp.pnm_cs;
     const auto& phong_exp = mp.phong_exp;
 
+    // clang-format off
     SmShader pnm1 = SmBeginShader(1, "pnm1"); {
         // declare parameters, in order given
         SmInputPoint4f ax; // coeffs x MCS position
@@ -305,6 +316,7 @@ inline SmShader marble_fragment_shader(const MarbleParameters& mp) {
         fpdz = pdz;
         fpdxy = pdxy;
     } SmEndShader();
+    // clang-format on
     return pnm1;
 }
 

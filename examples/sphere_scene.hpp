@@ -47,6 +47,7 @@ inline SphereMesh make_sphere(int stacks = 201, int slices = 250, float r = 0.75
 // The Phong fragment shader of section 5.2 without textures: kd and ks are constant attributes,
 // the exponent is 40 and the cosine is clamped at 0 (docs/peer-scene.md's note).
 inline SmShader phong_untextured_fragment_shader(const SmAttributeColor3f& kd, const SmAttributeColor3f& ks) {
+    // clang-format off
     SmShader phong1 = SmBeginShader(1, "phong1_untextured"); {
         SmInputVector3f hv;      // half-vector (VCS)
         SmInputTexCoord2f u;     // texture coordinates: unused here, so never interpolated
@@ -64,6 +65,7 @@ inline SmShader phong_untextured_fragment_shader(const SmAttributeColor3f& kd, c
         fpdz = pdz;
         fpdxy = pdxy;
     } SmEndShader();
+    // clang-format on
     return phong1;
 }
 

@@ -5,6 +5,7 @@
 
 namespace smash::ir {
 
+// clang-format off
 const int perlin_permutation[512] = {
 #define SMASH_PERLIN                                                                                        \
     151, 160, 137, 91, 90, 15, 131, 13, 201, 95, 96, 53, 194, 233, 7, 225, 140, 36, 103, 30, 69, 142, 8, 99,    \
@@ -22,6 +23,7 @@ const int perlin_permutation[512] = {
     SMASH_PERLIN, SMASH_PERLIN
 #undef SMASH_PERLIN
 };
+// clang-format on
 
 namespace {
 

@@ -5,6 +5,7 @@
 namespace smash::pipeline {
 
 // The counters, listed once.
+// clang-format off
 #define SMASH_STATS(X)                                                                                   \
     X(draws) X(vertices_shaded) X(vertex_words_skipped) X(triangles_in) X(triangles_nonfinite)           \
     X(triangles_offscreen) X(triangles_zero_area) X(triangles_culled) X(triangles_no_samples)             \
@@ -13,6 +14,7 @@ namespace smash::pipeline {
     X(fragments_overdrawn) X(fragments_shaded) X(lanes_shaded) X(fragment_kernel_calls) X(fragments_depth_failed)                \
     X(fragments_written) X(interpolations) X(interpolations_skipped) X(lanes_loop_limited)   \
     X(octaves_skipped) X(blocks_all_samples) X(samples_written)
+// clang-format on
 
 static_assert(sizeof(SmStats) == 33 * sizeof(uint64_t), "SMASH_STATS must list every SmStats field");
 

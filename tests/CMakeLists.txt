@@ -92,6 +92,14 @@ set_tests_properties(Install.Prefix PROPERTIES LABELS install FIXTURES_SETUP sma
 set_tests_properties(Install.FindPackage Install.PkgConfig Install.Tools PROPERTIES LABELS install
                      FIXTURES_REQUIRED smash_installed ENVIRONMENT CMAKE=${CMAKE_COMMAND})
 
+# Formatting: every C and C++ file as .clang-format says (tools/check-format.sh, clang-format 14;
+# skipped, saying why, without it), and the check itself on files of its own.
+add_test(NAME Format.Tree COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check-format.sh)
+add_test(NAME Format.CheckNamesAndFixesAFile
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/format/check_test.sh ${PROJECT_SOURCE_DIR}/tools/check-format.sh
+                 ${CMAKE_BINARY_DIR}/format-test)
+set_tests_properties(Format.Tree Format.CheckNamesAndFixesAFile PROPERTIES LABELS format SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # Every tool's --version prints "TOOL MAJOR.MINOR.PATCH" (the version of project()), nothing else.
 string(REPLACE "." "\\." version_pattern "${PROJECT_VERSION}")
 foreach(tool smash-cache smash-farm smash-render smash-render-sphere)

@@ -67,6 +67,7 @@ struct SmashRenderer::Impl {
 
     // docs/peer-scene.md's vertex shader. Outputs (= fragment inputs, in order): nv, hv, ec, uv, xm.
     SmShader vertex_shader(const std::string& name) {
+        // clang-format off
         SmShader vs = SmBeginShader(0, name.c_str()); {
             SmInputTexCoord2f ui;  // uv_in
             SmInputNormal3f nm;    // normal (MCS)
@@ -92,10 +93,12 @@ struct SmashRenderer::Impl {
             uo = ui;
             xm = pm;
         } SmEndShader();
+        // clang-format on
         return vs;
     }
 
     SmShader phong_shader(const std::string& name) {
+        // clang-format off
         SmShader fs = SmBeginShader(1, name.c_str()); {
             SmInputNormal3f nv;
             SmInputVector3f hv;
@@ -116,12 +119,14 @@ struct SmashRenderer::Impl {
             fpdz = pdz;
             fpdxy = pdxy;
         } SmEndShader();
+        // clang-format on
         return fs;
     }
 
     SmShader marble_shader(const std::string& name, double scale, int octaves) {
         std::vector<double> alpha;
         for (int i = 0; i < octaves; ++i) alpha.push_back(std::ldexp(1.0, -i));  // 0.5^i
+        // clang-format off
         SmShader fs = SmBeginShader(1, name.c_str()); {
             SmInputNormal3f nv;
             SmInputVector3f hv;
@@ -144,6 +149,7 @@ struct SmashRenderer::Impl {
             fpdz = pdz;
             fpdxy = pdxy;
         } SmEndShader();
+        // clang-format on
         return fs;
     }
 };

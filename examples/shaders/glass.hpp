@@ -26,6 +26,7 @@ inline SmShader glass_vertex_shader(const PhongAttributes& a) {
     const auto& modelview = a.modelview;
     const auto& perspective = a.perspective;
     const auto& light_position = a.light_position;
+    // clang-format off
     SmShader glass0 = SmBeginShader(0, "glass0"); {
         SmInputNormal3f nm;
         SmInputPoint3f pm;
@@ -39,6 +40,7 @@ inline SmShader glass_vertex_shader(const PhongAttributes& a) {
         vv = -normalize(pv);
         hv = normalize(normalize(light_position - pv) + vv);
     } SmEndShader();
+    // clang-format on
     return glass0;
 }
 
@@ -46,6 +48,7 @@ inline SmShader glass_fragment_shader(const GlassMaterial& m) {
     const auto& glass_tint = m.glass_tint;
     const auto& glass_f0 = m.glass_f0;
     const auto& glass_highlight = m.glass_highlight;
+    // clang-format off
     SmShader glass1 = SmBeginShader(1, "glass1"); {
         SmInputNormal3f nv;
         SmInputVector3f vv;
@@ -63,6 +66,7 @@ inline SmShader glass_fragment_shader(const GlassMaterial& m) {
         fpdz = pdz;
         fpdxy = pdxy;
     } SmEndShader();
+    // clang-format on
     return glass1;
 }
 

@@ -113,6 +113,7 @@ inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured, bool ta
     const auto& perspective = a.perspective;
     const std::string name = std::string(tangents ? "pbr0_tangent" : textured ? "pbr0_uv" : "pbr0") + (uv1 ? "_uv1" : "") +
                              (colored ? "_color" : "");
+    // clang-format off
     SmShader s = SmBeginShader(0, name.c_str()); {
         std::unique_ptr<SmInputTexCoord2f> ui, ui1;
         if (textured) ui = std::make_unique<SmInputTexCoord2f>();
@@ -147,6 +148,7 @@ inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured, bool ta
         }
         if (colored) *co = *ci;
     } SmEndShader();
+    // clang-format on
     return s;
 }
 
@@ -164,6 +166,7 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
         for (int set : {m.base_color_uv, m.metallic_roughness_uv, m.occlusion_uv, m.emissive_uv, m.normal_uv}) sets += char('0' + set);
     const std::string name = std::string(textured ? "pbr1_tex" : "pbr1") + (uv1 ? "_uv" + sets : "") +
                              (m.vertex_color ? "_color" : "") + suffix;
+    // clang-format off
     SmShader s = SmBeginShader(1, name.c_str()); {
         std::unique_ptr<SmInputTexCoord2f> u, u1;
         if (textured) u = std::make_unique<SmInputTexCoord2f>();
@@ -268,6 +271,7 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
         fpdz = pdz;
         fpdxy = pdxy;
     } SmEndShader();
+    // clang-format on
     return s;
 }
 

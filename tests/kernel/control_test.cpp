@@ -83,6 +83,7 @@ TEST_P(ControlFlow, IfElseIfElseNestedThreeDeep) {
         SmInputParam1f a, b, c;
         SmOutputParam1f o, p;
         o = 100.0;
+        // clang-format off
         SmIF(a > 0); {
             o = a * 2.0;
             SmIF(b > 0); {
@@ -103,6 +104,7 @@ TEST_P(ControlFlow, IfElseIfElseNestedThreeDeep) {
         } SmELSE(); {
             p = o + a;
         } SmENDIF();
+        // clang-format on
     }
     SmEndShader();
     std::mt19937 rng(11);
@@ -119,6 +121,7 @@ TEST_P(ControlFlow, WhileDoUntilForNested) {
         SmOutputParam1f sum, count;
         SmRegParam1f i, j, k;
         i = 0.0;
+        // clang-format off
         SmWHILE(i < floor(abs(a) * 5.0)); {
             j = 0.0;
             SmDO(); {
@@ -130,6 +133,7 @@ TEST_P(ControlFlow, WhileDoUntilForNested) {
             } SmUNTIL(j >= 2.0);
             i += 1.0;
         } SmENDWHILE();
+        // clang-format on
     }
     SmEndShader();
     std::mt19937 rng(12);
@@ -172,10 +176,12 @@ TEST(ControlFlow, MandelbrotEscapeTime) {
         SmOutputParam1f iterations;
         SmRegParam2f z = c;
         SmRegParam1f n = 0.0;
+        // clang-format off
         SmWHILE(n < 200.0 && (z | z) < 4.0); {
             z = SmParam2f(z.x() * z.x() - z.y() * z.y(), 2.0 * z.x() * z.y()) + c;
             n += 1.0;
         } SmENDWHILE();
+        // clang-format on
         iterations = n;
     }
     SmEndShader();
@@ -225,11 +231,13 @@ TEST(ControlFlow, UniformConditionsAndSelect) {
     {
         SmInputParam1f x;
         SmOutputParam1f o;
+        // clang-format off
         SmIF(mode > 0.5); {
             o = cond(x > 0, x, -x);
         } SmELSE(); {
             o = select(x > 0, 1.0, 2.0);
         } SmENDIF();
+        // clang-format on
     }
     SmEndShader();
     ShaderKernel k = s.compile();
@@ -253,9 +261,11 @@ TEST(ControlFlow, IterationLimitIsReportedNotAHang) {
         SmInputParam1f x;
         SmOutputParam1f o;
         SmRegParam1f i = 0.0;
+        // clang-format off
         SmWHILE(x > 0); {  // never ends where x > 0
             i += 1.0;
         } SmENDWHILE();
+        // clang-format on
         o = i;
     }
     SmEndShader();

@@ -32,6 +32,7 @@ SmAttributeArrayParam1f& alphas() {
 // units per pixel in the 32x32 window); `plain`: the sum written out as turbulence() was before
 // octaves were ops.
 SmShader turbulence_shader(double scale, bool plain) {
+    // clang-format off
     SmShader f = SmBeginShader(1, plain ? "turbulence_plain" : "turbulence_ops"); {
         SmInputTexCoord2f t;
         SmInputParam1f z;
@@ -52,6 +53,7 @@ SmShader turbulence_shader(double scale, bool plain) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    // clang-format on
     return f;
 }
 

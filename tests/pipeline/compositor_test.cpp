@@ -23,6 +23,7 @@ namespace {
 // Vertex shader: an RGBA colour and a clip-space position, passed through.
 SmShader color_vertex_shader() {
     static SmShader s = [] {
+        // clang-format off
         SmShader v = SmBeginShader(0, "pass_rgba_pos4"); {
             SmInputColor4f c;
             SmInputPoint4f p;
@@ -31,6 +32,7 @@ SmShader color_vertex_shader() {
             co = c;
             po = p;
         } SmEndShader();
+        // clang-format on
         return v;
     }();
     return s;
@@ -39,6 +41,7 @@ SmShader color_vertex_shader() {
 // Fragment shader: the interpolated colour; depth and position passed through.
 SmShader color_fragment_shader() {
     static SmShader s = [] {
+        // clang-format off
         SmShader f = SmBeginShader(1, "rgba"); {
             SmInputColor4f c;
             SmInputParam1f z;
@@ -50,6 +53,7 @@ SmShader color_fragment_shader() {
             oz = z;
             oxy = xy;
         } SmEndShader();
+        // clang-format on
         return f;
     }();
     return s;
@@ -63,6 +67,7 @@ SmAttributeColor4f& tint() {
 }
 SmShader tint_fragment_shader() {
     static SmShader s = [] {
+        // clang-format off
         SmShader f = SmBeginShader(1, "tint"); {
             SmInputColor4f c;
             SmInputParam1f z;
@@ -74,6 +79,7 @@ SmShader tint_fragment_shader() {
             oz = z;
             oxy = xy;
         } SmEndShader();
+        // clang-format on
         return f;
     }();
     return s;

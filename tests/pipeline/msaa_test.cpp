@@ -101,6 +101,7 @@ TEST_P(MsaaSharedEdge, EverySampleOnceByTheTopLeftRule) {
     const int W = 64, S = e.samples;
     Context ctx = make(W, W, S);
     ctx.bind(test::pass_vertex_shader());
+    // clang-format off
     SmShader flat = SmBeginShader(1, "msaa_flat"); {
         SmInputTexCoord2f t;
         SmInputParam1f z;
@@ -112,6 +113,7 @@ TEST_P(MsaaSharedEdge, EverySampleOnceByTheTopLeftRule) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    // clang-format on
     ctx.bind(flat);
     ctx.blend(true);
     ctx.blend_func(pipeline::BlendFactor::One, pipeline::BlendFactor::One);
@@ -176,6 +178,7 @@ INSTANTIATE_TEST_SUITE_P(
 // >= 0 there (at the centre it would be extrapolated below 0), and sqrt of it stays a number.
 TEST(Msaa, CentroidKeepsAttributesInsideTheTriangle) {
     const int W = 64;
+    // clang-format off
     SmShader root = SmBeginShader(1, "msaa_sqrt_u"); {
         SmInputTexCoord2f t;
         SmInputParam1f z;
@@ -187,6 +190,7 @@ TEST(Msaa, CentroidKeepsAttributesInsideTheTriangle) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    // clang-format on
     std::vector<std::vector<float>> frames;
     for (int samples : {1, 4, 8}) {
         Context ctx = make(W, W, samples);

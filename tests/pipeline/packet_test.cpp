@@ -145,6 +145,7 @@ TEST(Packets, ShaderBeyondAUnitsCapabilitiesIsAClearError) {
 }
 
 TEST(Packets, TwoVertexUnitsChainAndTheFragmentUnitMovesToDepthTwo) {
+    // clang-format off
     SmShader swap = SmBeginShader(1, "swap_uv"); {
         SmInputTexCoord2f t;
         SmInputPoint4f p;
@@ -153,6 +154,8 @@ TEST(Packets, TwoVertexUnitsChainAndTheFragmentUnitMovesToDepthTwo) {
         to = SmTexCoord2f(t.y(), t.x());
         po = p;
     } SmEndShader();
+    // clang-format on
+    // clang-format off
     SmShader frag2 = SmBeginShader(2, "uv_at_depth_2"); {
         SmInputTexCoord2f t;
         SmInputParam1f z;
@@ -164,6 +167,7 @@ TEST(Packets, TwoVertexUnitsChainAndTheFragmentUnitMovesToDepthTwo) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    // clang-format on
     ContextOptions o;
     o.width = o.height = 64;
     o.vertex_units = 2;
@@ -175,11 +179,13 @@ TEST(Packets, TwoVertexUnitsChainAndTheFragmentUnitMovesToDepthTwo) {
     const float* px = ctx.framebuffer().color(10, 10);
     EXPECT_EQ(px[0], 0.75f);
     EXPECT_EQ(px[1], 0.25f);
+    // clang-format off
     SmShader deep = SmBeginShader(3, "too_deep"); {
         SmInputParam1f x;
         SmOutputParam1f y;
         y = x;
     } SmEndShader();
+    // clang-format on
     try {
         ctx.bind(deep);
         FAIL() << "expected smash::Error";
@@ -191,6 +197,7 @@ TEST(Packets, TwoVertexUnitsChainAndTheFragmentUnitMovesToDepthTwo) {
 TEST(Binding, AttributesChangedAfterBindAreSeenByTheNextDraw) {
     SmAttributeColor3f tint("tint");
     tint = glm::vec3(0.25f, 0.5f, 1.0f);
+    // clang-format off
     SmShader f = SmBeginShader(1, "tinted"); {
         SmInputTexCoord2f t;
         SmInputParam1f z;
@@ -202,6 +209,7 @@ TEST(Binding, AttributesChangedAfterBindAreSeenByTheNextDraw) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    // clang-format on
     auto ctx = make_context(32, 32, 2, 16);
     ctx.bind(pass_vertex_shader());
     ctx.bind(f);
@@ -245,6 +253,7 @@ struct CheckerTexture {
 
 TEST(Binding, UnitsWithoutTexturesRefuseShadersThatSampleOne) {
     CheckerTexture checker;
+    // clang-format off
     SmShader v = SmBeginShader(0, "vertex_lookup"); {
         SmInputTexCoord2f t;
         SmInputPoint4f p;
@@ -253,6 +262,7 @@ TEST(Binding, UnitsWithoutTexturesRefuseShadersThatSampleOne) {
         to = checker.tex[t](0, 1);
         po = p;
     } SmEndShader();
+    // clang-format on
     EXPECT_TRUE(program_info(v.program()).textures);
     EXPECT_FALSE(program_info(pass_vertex_shader().program()).textures);
     TestChain t(UnitCaps{4096, 4096, 1 << 20, false});
@@ -271,6 +281,7 @@ TEST(Binding, UnitsWithoutTexturesRefuseShadersThatSampleOne) {
 
 TEST(Binding, TexturedFragmentShaderSamplesItsBoundTexture) {
     CheckerTexture checker;
+    // clang-format off
     SmShader f = SmBeginShader(1, "textured"); {
         SmInputTexCoord2f t;
         SmInputParam1f z;
@@ -282,6 +293,7 @@ TEST(Binding, TexturedFragmentShaderSamplesItsBoundTexture) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    // clang-format on
     auto ctx = make_context(32, 32);
     ctx.bind(pass_vertex_shader());
     ctx.bind(f);
@@ -308,6 +320,7 @@ TEST(Binding, MipLevelsFollowTheScreenDerivatives) {
     for (int y = 0; y < 4; ++y)
         for (int x = 0; x < 256; ++x) texels[y * 256 + x] = float((x / 4) % 2);
     stripes.load(texels.data(), 256, 4);
+    // clang-format off
     SmShader f = SmBeginShader(1, "mip_stripes"); {
         SmInputTexCoord2f t;
         SmInputParam1f z;
@@ -319,6 +332,7 @@ TEST(Binding, MipLevelsFollowTheScreenDerivatives) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    // clang-format on
     for (bool analytic : {true, false})
     for (int texels_per_pixel : {4, 8}) {
         pipeline::ContextOptions o;
@@ -349,6 +363,7 @@ TEST(Binding, MipLevelsFollowTheScreenDerivatives) {
 // alternately with their own; a later SmBindShader reaches both (the paper's one pipeline).
 TEST(Binding, EachContextKeepsItsOwnShadersAndSmBindShaderReachesAll) {
     auto constant = [](const char* name, float red) {
+        // clang-format off
         SmShader f = SmBeginShader(1, name); {
             SmInputTexCoord2f t;
             SmInputParam1f z;
@@ -360,6 +375,7 @@ TEST(Binding, EachContextKeepsItsOwnShadersAndSmBindShaderReachesAll) {
             oz = z;
             oxy = xy;
         } SmEndShader();
+        // clang-format on
         return f;
     };
     const SmShader quarter = constant("red_quarter", 0.25f), half = constant("red_half", 0.5f), one = constant("red_one", 1);

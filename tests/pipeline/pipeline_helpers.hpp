@@ -15,6 +15,7 @@ namespace smash::test {
 // Vertex shader: a texture coordinate and a clip-space position, passed through.
 inline SmShader pass_vertex_shader() {
     static SmShader s = [] {
+        // clang-format off
         SmShader v = SmBeginShader(0, "pass_uv_pos4"); {
             SmInputTexCoord2f t;
             SmInputPoint4f p;
@@ -23,6 +24,7 @@ inline SmShader pass_vertex_shader() {
             to = t;
             po = p;
         } SmEndShader();
+        // clang-format on
         return v;
     }();
     return s;
@@ -31,6 +33,7 @@ inline SmShader pass_vertex_shader() {
 // Fragment shader: colour (u, v, 8x8 checker of uv, 1); depth and position passed through.
 inline SmShader uv_fragment_shader() {
     static SmShader s = [] {
+        // clang-format off
         SmShader f = SmBeginShader(1, "uv_checker"); {
             SmInputTexCoord2f t;
             SmInputParam1f z;
@@ -43,6 +46,7 @@ inline SmShader uv_fragment_shader() {
             oz = z;
             oxy = xy;
         } SmEndShader();
+        // clang-format on
         return f;
     }();
     return s;
@@ -51,6 +55,7 @@ inline SmShader uv_fragment_shader() {
 // Fragment shader that moves depth (so the depth test must wait until after shading).
 inline SmShader depth_bias_fragment_shader() {
     static SmShader s = [] {
+        // clang-format off
         SmShader f = SmBeginShader(1, "uv_depth_bias"); {
             SmInputTexCoord2f t;
             SmInputParam1f z;
@@ -62,6 +67,7 @@ inline SmShader depth_bias_fragment_shader() {
             oz = z * 0.5;
             oxy = xy;
         } SmEndShader();
+        // clang-format on
         return f;
     }();
     return s;

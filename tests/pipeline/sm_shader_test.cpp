@@ -429,6 +429,7 @@ TEST_F(SmShaderApi, SeparableBrdfGivesTheCppShadersIr) {
 
 // Control tokens: the C calls record what SmIF .. SmFOR record.
 TEST_F(SmShaderApi, ControlFlowGivesTheCppShadersIr) {
+    // clang-format off
     SmShader cpp = SmBeginShader(0, "loops"); {
         SmInputParam1f a;
         SmOutputParam1f o;
@@ -448,12 +449,14 @@ TEST_F(SmShaderApi, ControlFlowGivesTheCppShadersIr) {
         SmDO(); k = k - 0.5; SmUNTIL(k < 1.0 || !(k < 100.0));
         o = o + cond(k > 2.0, k, 0.0);
     } SmEndShader();
+    // clang-format on
 
     unsigned s;
     ok(smBeginShader(0, "loops", &s));
     const unsigned a = declare(SM_INPUT, SM_PARAM, 1), o = declare(SM_OUTPUT, SM_PARAM, 1);
     const unsigned acc = reg(SM_PARAM, 1, number(0)), i = reg(SM_PARAM, 1, number(0));
     ok(smAssign(i, number(0)));
+    // clang-format off
     ok(smFor(op(SM_OP_LT, i, a)));
         ok(smIf(op(SM_OP_GT, acc, number(10)))); ok(smBreak()); ok(smEndIf());
         ok(smIf(op(SM_OP_EQ, i, number(2)))); ok(smContinue()); ok(smEndIf());
@@ -469,6 +472,7 @@ TEST_F(SmShaderApi, ControlFlowGivesTheCppShadersIr) {
     ok(smWhile(op(SM_OP_LT, k, a))); ok(smAssign(k, op(SM_OP_ADD, k, number(1)))); ok(smEndWhile());
     ok(smDo()); ok(smAssign(k, op(SM_OP_SUB, k, number(0.5f))));
     ok(smUntil(op(SM_OP_OR, op(SM_OP_LT, k, number(1)), op(SM_OP_NOT, op(SM_OP_LT, k, number(100))))));
+    // clang-format on
     unsigned sel;
     ok(smOp3(SM_OP_SELECT, op(SM_OP_GT, k, number(2)), k, number(0), &sel));
     ok(smAssign(o, op(SM_OP_ADD, o, sel)));
@@ -542,6 +546,8 @@ TEST_F(SmShaderApi, MisuseReturnsTheCodeAndAMessageNamingTheFix) {
     unsigned r = 0;
     const int two = 2;
     const unsigned pt[] = {p, t};
+    // A table, a case a row.
+    // clang-format off
     const std::vector<Misuse> cases = {
         {"unknown opcode", [&] { return smOp1(12345, p, &r); }, SM_INVALID_ENUM, {"misused", "12345", "not an opcode"}},
         {"operand count", [&] { return smOp1(SM_OP_ADD, p, &r); }, SM_INVALID_VALUE, {"misused", "smOp1(SM_OP_ADD)", "takes 2 operand(s), got 1"}},
@@ -576,6 +582,7 @@ TEST_F(SmShaderApi, MisuseReturnsTheCodeAndAMessageNamingTheFix) {
         {"packed register", [&] { return smDeclare(SM_REGISTER, SM_PARAM2US, 2, nullptr, &r); }, SM_INVALID_VALUE, {"SM_PARAM2US", "inputs and outputs only"}},
         {"five components", [&] { return smDeclare(SM_INPUT, SM_POINT, 5, nullptr, &r); }, SM_INVALID_VALUE, {"1 to 4"}},
     };
+    // clang-format on
     for (const Misuse& m : cases) {
         r = 0;
         EXPECT_EQ(m.call(), m.code) << m.what << ": " << smGetErrorString();

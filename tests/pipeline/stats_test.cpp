@@ -17,6 +17,7 @@ const std::vector<V> square = {at_window(0, 0, 0, 0, 0, 0, 0, 32, 32),   at_wind
 
 // A fragment shader whose loop never ends on any pixel (z >= 0 everywhere), or ends at once.
 SmShader looping_fragment_shader(bool endless) {
+    // clang-format off
     SmShader f = SmBeginShader(1, endless ? "endless_fragment" : "bounded_fragment"); {
         SmInputTexCoord2f t;
         SmInputParam1f z;
@@ -32,6 +33,7 @@ SmShader looping_fragment_shader(bool endless) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    // clang-format on
     f.set_loop_limit(5);
     return f;
 }
@@ -57,6 +59,7 @@ TEST(Stats, CountsFragmentsALoopLimitForcedOut) {
 }
 
 TEST(Stats, CountsVerticesALoopLimitForcedOut) {
+    // clang-format off
     SmShader v = SmBeginShader(0, "endless_vertex"); {
         SmInputTexCoord2f t;
         SmInputPoint4f p;
@@ -69,6 +72,7 @@ TEST(Stats, CountsVerticesALoopLimitForcedOut) {
         to = t * (i / 3.0);
         po = p;
     } SmEndShader();
+    // clang-format on
     v.set_loop_limit(3);
     auto ctx = make_context(32, 32);
     ctx.bind(v);

@@ -208,6 +208,7 @@ TEST(StressPow, SpecialValuesInAFragmentShader) {
     const Case cases[] = {{0, 0, 1},    {0, -1, kInf},     {-2, 3, -8},  {-2, 0.5f, kNaN},
                           {1, kInf, 1}, {kNaN, 0, 1},      {0, 40, 0},   {-2, -1, -0.5f}};
     for (ir::Tier tier : {ir::Tier::Accurate, ir::Tier::Fast}) {
+        // clang-format off
         SmShader f = SmBeginShader(1, tier == ir::Tier::Fast ? "stress_pow_fast" : "stress_pow"); {
             SmInputTexCoord2f t;  // (0, 0) at every vertex
             SmInputParam1f z;
@@ -219,6 +220,7 @@ TEST(StressPow, SpecialValuesInAFragmentShader) {
             oz = z;
             oxy = xy;
         } SmEndShader();
+        // clang-format on
         f.set_tier(tier);
         auto ctx = make_context(16, 16, 1, 16);
         ctx.bind(pass_vertex_shader());

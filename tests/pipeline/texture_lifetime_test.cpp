@@ -15,6 +15,7 @@ TEST(TextureLifetime, ReloadsBetweenDrawsFreeTheOldUploads) {
     std::vector<float> texels(size_t(n) * n * 4, 0.0f);
     tex.load(texels.data(), n, n);
     const size_t one = smash::detail::texture_upload_bytes() - base;
+    // clang-format off
     SmShader f = SmBeginShader(1, "samples_reloaded_texture"); {
         SmInputTexCoord2f t;
         SmInputParam1f z;
@@ -26,6 +27,7 @@ TEST(TextureLifetime, ReloadsBetweenDrawsFreeTheOldUploads) {
         oz = z;
         oxy = xy;
     } SmEndShader();
+    // clang-format on
     auto ctx = make_context(32, 32, 2, 16);
     ctx.bind(pass_vertex_shader());
     ctx.bind(f);

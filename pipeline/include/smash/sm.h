@@ -23,8 +23,10 @@ typedef struct SmContext SmContext;
 #define SM_IO_ERROR 5          /* an EXR file could not be written or read */
 #define SM_INTERNAL_ERROR 6    /* a bug in smash */
 #define SM_INVALID_NAME 7      /* an attribute, texture or file name unknown, taken or unusable */
+/* clang-format off */
 #define SM_INVALID_TYPE 8      /* shader operands of the wrong width, kind or type (the C++ DSL's
                                   compile errors, at run time in the shader API) */
+/* clang-format on */
 
 /* Primitive modes (GL's values). */
 #define SM_TRIANGLES 0x0004
@@ -89,8 +91,10 @@ typedef struct SmContext SmContext;
 /* smWriteEXR flags. */
 #define SM_EXR_HALF 0x0  /* RGBA as 16-bit half floats (default) */
 #define SM_EXR_FLOAT 0x1 /* RGBA as 32-bit floats */
+/* clang-format off */
 #define SM_EXR_DEPTH 0x2 /* add the depth as a 32-bit channel: smWriteEXR's is the window depth in [0, 1],
                             named windowDepth; smWriteEXRCamera's is Z, the distance along the view axis */
+/* clang-format on */
 
 /* Work done and work skipped, summed since the context was made or smResetStats. */
 typedef struct SmStats {

@@ -66,11 +66,14 @@ public:
     static constexpr int dim = N;
 
     explicit SmAttribute(const char* name = nullptr) : AttributeBase(N, "attribute", name) {}
+    // clang-format 14 misformats requires-clauses (fixed in 15): the regions marked off are kept as written.
+    // clang-format off
     template <detail::Number... T>
         requires(sizeof...(T) == N)
     SmAttribute(T... values) : SmAttribute() {
         set({static_cast<float>(values)...});
     }
+    // clang-format on
 
     void set(const std::array<float, N>& v) { detail::attribute_set(id_, v.data()); }
     std::array<float, N> value() const {
@@ -84,12 +87,14 @@ public:
         set(a);
         return *this;
     }
+    // clang-format off
     template <detail::Number T>
         requires(N == 1)
     SmAttribute& operator=(T v) {
         set({static_cast<float>(v)});
         return *this;
     }
+    // clang-format on
 
     detail::Handle handle() const { return detail::read_attribute(id_, ir::MatrixForm::Plain, N, 0, N); }
 };
@@ -197,8 +202,10 @@ struct matrix_ref_of<SmMatrixRef<S, T>> {
 template <class M>
 using matrix_ref_t = typename matrix_ref_of<std::remove_cvref_t<M>>::type;
 
+// clang-format off
 template <class M>
 concept MatrixLike = requires { typename matrix_ref_t<M>; };
+// clang-format on
 
 template <class R>
 struct ref_traits;

@@ -29,6 +29,8 @@ SmCond<N> compare(ir::Op op, const A& a, const B& b) {
 
 }  // namespace detail
 
+// clang-format 14 misformats requires-clauses (fixed in 15): the regions marked off are kept as written.
+// clang-format off
 #define SMASH_COMPARE(sym, op)                                                                  \
     template <class A, class B>                                                                 \
         requires detail::BinaryOperands<A, B>                                                   \
@@ -36,6 +38,7 @@ SmCond<N> compare(ir::Op op, const A& a, const B& b) {
         constexpr int n = detail::broadcast_dim<detail::dim_of<A>(), detail::dim_of<B>()>();   \
         return detail::compare<n>(ir::Op::op, a, b);                                            \
     }
+// clang-format on
 SMASH_COMPARE(<, Lt)
 SMASH_COMPARE(<=, Le)
 SMASH_COMPARE(>, Gt)
@@ -59,6 +62,7 @@ SmCond<N> operator!(const SmCond<N>& a) {
 }
 
 // cond(c, a, b): a where c holds, b elsewhere, per lane (and per component for an N-wide c).
+// clang-format off
 template <int M, class A, class B>
     requires(detail::Operand<A> && detail::Operand<B>)
 auto cond(const SmCond<M>& c, const A& a, const B& b) {
@@ -73,6 +77,7 @@ template <int M, class A, class B>
 auto select(const SmCond<M>& c, const A& a, const B& b) {
     return cond(c, a, b);
 }
+// clang-format on
 
 // ---- Control keywords (the paper's section 2). Conditions are 1-component SmCond values.
 inline void SmIF(const SmCond<1>& c) { detail::record_control(detail::StmtKind::If, c.handle()); }

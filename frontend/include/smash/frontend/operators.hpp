@@ -22,8 +22,11 @@ constexpr int dim_of() {
     return part_dim<T>();
 }
 
+// clang-format 14 misformats requires-clauses (fixed in 15): the regions marked off are kept as written.
+// clang-format off
 template <class A, class B>
 concept BinaryOperands = Operand<A> && Operand<B> && (ShaderValue<A> || ShaderValue<B>);
+// clang-format on
 
 template <int N, class T>
 Handle widened(const T& v) {
@@ -47,6 +50,7 @@ constexpr int common_dim() {
 }  // namespace detail
 
 // ---- Arithmetic: tuple op tuple is componentwise; a scalar (or a C++ number) broadcasts.
+// clang-format off
 template <class A, class B>
     requires detail::BinaryOperands<A, B>
 auto operator+(const A& a, const B& b) {
@@ -73,18 +77,21 @@ auto operator/(const A& a, const B& b) {
     constexpr int n = detail::broadcast_dim<detail::dim_of<A>(), detail::dim_of<B>()>();
     return detail::binary<detail::multiplicative_kind<detail::kind_of<A>(), detail::kind_of<B>()>(), n>(ir::Op::Div, a, b);
 }
+// clang-format on
 template <detail::ShaderValue A>
 SmExpr<A::kind, A::dim> operator-(const A& a) {
     return SmExpr<A::kind, A::dim>(detail::make_node(ir::Op::Neg, {}, {a.handle()}));
 }
 
 // Compound assignment on variables: v op= x is v = v op x.
+// clang-format off
 #define SMASH_COMPOUND(op)                                                          \
     template <SmKind K, int N, detail::SlotKind S, bool P, class B>                 \
         requires detail::Operand<B>                                                 \
     SmVariable<K, N, S, P>& operator op##=(SmVariable<K, N, S, P>& v, const B& b) { \
         return v = v op b;                                                          \
     }
+// clang-format on
 SMASH_COMPOUND(+)
 SMASH_COMPOUND(-)
 SMASH_COMPOUND(*)
@@ -130,6 +137,7 @@ SmExpr<SmKind::Param, 1> length(const A& a) {
     return SmExpr<SmKind::Param, 1>(detail::make_node(ir::Op::Length, {}, {a.handle()}));
 }
 
+// clang-format off
 #define SMASH_BINARY_FN(fn, op)                                                                   \
     template <class A, class B>                                                                   \
         requires detail::BinaryOperands<A, B>                                                     \
@@ -138,12 +146,14 @@ SmExpr<SmKind::Param, 1> length(const A& a) {
         return detail::binary<detail::multiplicative_kind<detail::kind_of<A>(), detail::kind_of<B>()>(), n>( \
             ir::Op::op, a, b);                                                                    \
     }
+// clang-format on
 SMASH_BINARY_FN(pow, Pow)
 SMASH_BINARY_FN(min, Min)
 SMASH_BINARY_FN(max, Max)
 #undef SMASH_BINARY_FN
 
 // clamp(x, lo, hi) = min(max(x, lo), hi); lerp(a, b, t) = a + t*(b - a).
+// clang-format off
 template <class X, class L, class H>
     requires(detail::Operand<X> && detail::Operand<L> && detail::Operand<H> &&
              (detail::ShaderValue<X> || detail::ShaderValue<L> || detail::ShaderValue<H>))
@@ -160,6 +170,7 @@ auto lerp(const A& a, const B& b, const T& t) {
     constexpr SmKind k = detail::ShaderValue<A> ? detail::kind_of<A>() : detail::kind_of<B>();
     return SmExpr<k, n>(detail::make_node(ir::Op::Lerp, {}, {detail::widened<n>(a), detail::widened<n>(b), detail::widened<n>(t)}));
 }
+// clang-format on
 
 // Projective normalisation: (x/w, y/w, z/w, 1) for a Point4; a Point3 is already normalised and
 // becomes (x, y, z, 1).

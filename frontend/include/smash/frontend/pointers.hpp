@@ -26,8 +26,12 @@ template <class T>
 using pointee_t = std::remove_cv_t<std::remove_pointer_t<T>>;
 
 // A pointer to something the DSL takes by value: a shader value or a matrix attribute.
+// clang-format 14 misformats requires-clauses (fixed in 15) and these macros' trailing return
+// types (`->decltype`, `v op * b`): the regions marked off are kept as written.
+// clang-format off
 template <class T>
 concept ValuePointer = std::is_pointer_v<T> && (ShaderValue<pointee_t<T>> || MatrixLike<pointee_t<T>>);
+// clang-format on
 
 template <class T>
 const auto& deref(const T& v) {
@@ -44,6 +48,7 @@ concept AnyPointer = (ValuePointer<T> || ...);
 
 }  // namespace detail
 
+// clang-format off
 #define SMASH_POINTER_OPERATOR(op)                                                         \
     template <class A, class B>                                                            \
         requires detail::AnyPointer<A, B>                                                  \
@@ -115,5 +120,6 @@ SMASH_POINTER_BINARY_FN(max)
 SMASH_POINTER_TERNARY_FN(clamp)
 SMASH_POINTER_TERNARY_FN(lerp)
 #undef SMASH_POINTER_TERNARY_FN
+// clang-format on
 
 }  // namespace smash

@@ -137,6 +137,8 @@ public:
 
     // A lookup at an explicit MIP level (fractional levels blend, for trilinear textures), in
     // any stage: tex(u, level).
+    // clang-format 14 misformats requires-clauses (fixed in 15): the regions marked off are kept as written.
+    // clang-format off
     template <detail::ShaderValue V, class L>
         requires(detail::ShaderValue<L> || detail::Number<L>)
     SmExpr<SmKind::Color, C> operator()(const V& coord, const L& level) const {
@@ -145,6 +147,7 @@ public:
         static_assert(detail::part_dim<L>() == 1, "smash: a MIP level is one number");
         return SmExpr<SmKind::Color, C>(detail::sample_texture_at(id_, coord.handle(), detail::handle_of(level)));
     }
+    // clang-format on
 
 private:
     // A cube map: six square faces.

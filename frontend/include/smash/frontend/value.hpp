@@ -78,6 +78,8 @@ class SmExpr;
 template <class Derived, SmKind K, int N>
 class SmSwizzles {
 public:
+    // clang-format 14 misformats requires-clauses (fixed in 15): the regions marked off are kept as written.
+    // clang-format off
     template <std::integral... I>
         requires(sizeof...(I) >= 1 && sizeof...(I) <= 4)
     SmExpr<K, sizeof...(I)> operator()(I... index) const {
@@ -85,6 +87,7 @@ public:
         return SmExpr<K, sizeof...(I)>(
             detail::make_swizzle(self().handle(), N, sizeof...(I), comps));
     }
+    // clang-format on
     SmExpr<K, 1> x() const { return (*this)(0); }
     SmExpr<K, 1> y() const requires(N >= 2) { return (*this)(1); }
     SmExpr<K, 1> z() const requires(N >= 3) { return (*this)(2); }
@@ -127,6 +130,7 @@ public:
 
     explicit SmExpr(detail::Handle h) : h_(h) {}
     // Numbers and values whose components add up to N.
+    // clang-format off
     template <class... P>
         requires(sizeof...(P) >= 1 && ((detail::Number<P> || detail::ShaderValue<P>) && ...) &&
                  (detail::part_dim<P>() + ...) == N && !(sizeof...(P) == 1 && (detail::ShaderValue<P> && ...)))
@@ -135,6 +139,7 @@ public:
     template <detail::ShaderValue V>
         requires(V::dim == N)
     SmExpr(const V& v) : h_(v.handle()) {}
+    // clang-format on
 
     detail::Handle handle() const { return h_; }
 

@@ -47,6 +47,8 @@ public:
         : slot_(detail::declare_slot(S, detail::semantic_of(K), N, Packed, name, detail::type_name<K, N, Packed>())) {}
 
     // Registers may start from a value: SmRegPoint3f pv = modelview * pm;
+    // clang-format 14 misformats requires-clauses (fixed in 15): the regions marked off are kept as written.
+    // clang-format off
     template <detail::ShaderValue V>
         requires(S == detail::SlotKind::Register && (V::dim == N || V::dim == 1))
     SmVariable(const V& v) : SmVariable() {
@@ -95,6 +97,7 @@ public:
                                    "variable; use a swizzle (v(0, 1)) or build a tuple");
         return *this;
     }
+    // clang-format on
     template <detail::Number T>
     SmVariable& operator=(T v) {
         assign_handle(detail::make_broadcast(detail::handle_of(v), N));

@@ -256,11 +256,14 @@ struct OpInfo {
 };
 
 namespace detail {
+// clang-format 14 reads the braces below as blocks and breaks each line in two.
+// clang-format off
 #define SMASH_IR_OP_FLOPS(r, o, c) OpFlops{r, o, c}
 #define SMASH_IR_OP_LIB_no_lib OpLibrary{}
 #define SMASH_IR_OP_LIB_sleef(fn, variants) SMASH_IR_OP_LIB_##variants(#fn)
 #define SMASH_IR_OP_LIB_u10(fn) OpLibrary{fn, false}
 #define SMASH_IR_OP_LIB_u10_u35(fn) OpLibrary{fn, true}
+// clang-format on
 // The flags column is read in the scope of OpFlag's members (a base class), so that its bare
 // names cannot collide with anything in smash::ir.
 struct OpTable : OpFlag {
