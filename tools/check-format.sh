@@ -63,8 +63,14 @@ fi
 rc=0
 report=$(printf '%s\0' "${files[@]}" | xargs -0 -n 50 "$clang_format" "$style" --dry-run --Werror 2>&1) || rc=$?
 failed=$(grep -E '^.+:[0-9]+:[0-9]+: error: code should be clang-formatted' <<<"$report" |
-         awk -F: '!seen[$1]++ { first[$1] = $2; order[++n] = $1 } { count[$1]++ }
-                  END { for (i = 1; i <= n; ++i) printf "  %s (from line %s, %d places)\n", order[i], first[order[i]], count[order[i]] }') || true
+         awk -F: '!seen[$1]++ { first[$1] = $2; order[++n] = $1 }
+                  { count[$1]++ }
+                  END {
+                    for (i = 1; i <= n; ++i) {
+                      f = order[i]
+                      printf "  %s (from line %s, %d %s)\n", f, first[f], count[f], count[f] == 1 ? "place" : "places"
+                    }
+                  }') || true
 if ((rc != 0 && rc != 123)) || { ((rc == 123)) && [[ -z $failed ]]; }; then
   # clang-format itself failed (killed, or a .clang-format it cannot read), not a file
   echo "$report" | tail -20 >&2
@@ -79,7 +85,7 @@ nfailed=$(wc -l <<<"$failed")
 echo "check-format.sh: $nfailed of ${#files[@]} files are not formatted as .clang-format says:"
 echo "$failed"
 if ((nfailed <= 10)); then
-  echo "Fix them (from $root) with: tools/check-format.sh --fix $(awk '{print $1}' <<<"$failed" | tr '\n' ' ')"
+  echo "Fix them (from $root) with: tools/check-format.sh --fix $(awk '{print $1}' <<<"$failed" | paste -sd ' ')"
 else
   echo "Fix them (from $root) with: tools/check-format.sh --fix"
 fi

@@ -20,5 +20,6 @@ if echo "$out" | grep -q "^  $dir/formatted.cpp "; then fail "the formatted file
 echo "$out" | grep -q -- "--fix $dir/unformatted.cpp" || fail "no command that fixes it"
 
 bash "$check" --fix "$dir/unformatted.cpp"
-[ "$(cat "$dir/unformatted.cpp")" = "int twice(int x) { return 2 * x; }" ] || fail "--fix wrote: $(cat "$dir/unformatted.cpp")"
+fixed=$(cat "$dir/unformatted.cpp")
+[ "$fixed" = "int twice(int x) { return 2 * x; }" ] || fail "--fix wrote: $fixed"
 bash "$check" "$dir/formatted.cpp" "$dir/unformatted.cpp" || fail "still failing after --fix"
