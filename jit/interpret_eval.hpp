@@ -97,7 +97,12 @@ inline V sleef_pow(V x, V e) {
 }
 
 // ---- Lane arithmetic as LLVM's instructions do it.
-inline V splat(float v) { return V{} + v; }
+// Every lane v, bits kept (-0, NaN payloads): not V{} + v, which adds.
+inline V splat(float v) {
+    V r;
+    for (int i = 0; i < lanes; ++i) r[i] = v;
+    return r;
+}
 inline VI isplat(int32_t v) { return VI{} + v; }
 inline VI bits(V x) { return __builtin_bit_cast(VI, x); }
 inline V floats(VI x) { return __builtin_bit_cast(V, x); }
