@@ -21,7 +21,9 @@ std::string number(double v) {
 
 namespace {
 
-uint32_t big_endian32(const uint8_t* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
+uint32_t big_endian32(const uint8_t* p) {
+    return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3];
+}
 
 // Width and height from a PNG's IHDR or a JPEG's first frame header (SOFn); false if the bytes
 // are neither or end before the size.
@@ -38,7 +40,10 @@ bool image_size(const uint8_t* b, size_t n, uint64_t& width, uint64_t& height, c
         while (i + 4 <= n) {
             if (b[i] != 0xff) return false;
             const uint8_t marker = b[i + 1];
-            if (marker == 0xff) { ++i; continue; }  // fill byte
+            if (marker == 0xff) {
+                ++i;
+                continue;
+            }  // fill byte
             const size_t length = size_t(b[i + 2]) << 8 | b[i + 3];
             // SOF0..SOF15 carry the frame size; C4 (DHT), C8 (JPG) and CC (DAC) share the range.
             if (marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc) {
@@ -112,7 +117,9 @@ std::vector<float> area_weighted_normals(const std::vector<float>& p, const std:
 std::vector<float> uv_tangents(const Mesh& mesh, const std::vector<float>& uvs) {
     const size_t n = mesh.vertex_count();
     std::vector<glm::dvec3> du(n, glm::dvec3(0)), dv(n, glm::dvec3(0));
-    auto p = [&](uint32_t v) { return glm::dvec3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]); };
+    auto p = [&](uint32_t v) {
+        return glm::dvec3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]);
+    };
     auto uv = [&](uint32_t v) { return glm::dvec2(uvs[2 * v], uvs[2 * v + 1]); };
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
@@ -203,8 +210,8 @@ void Asset::bounding_sphere(glm::vec3& centre, float& radius) const {
     double r2 = 0;
     for (const Mesh& m : meshes)
         for (size_t v = 0; v < m.vertex_count(); ++v) {
-            const glm::dvec3 d = glm::dvec3(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]) -
-                                 glm::dvec3(centre);
+            const glm::dvec3 d =
+                glm::dvec3(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]) - glm::dvec3(centre);
             r2 = std::max(r2, glm::dot(d, d));
         }
     radius = float(std::sqrt(r2));

@@ -16,14 +16,14 @@ namespace {
 
 const char* type_name(int type) {
     switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-        case TINYGLTF_TYPE_VEC2: return "VEC2";
-        case TINYGLTF_TYPE_VEC3: return "VEC3";
-        case TINYGLTF_TYPE_VEC4: return "VEC4";
-        case TINYGLTF_TYPE_MAT2: return "MAT2";
-        case TINYGLTF_TYPE_MAT3: return "MAT3";
-        case TINYGLTF_TYPE_MAT4: return "MAT4";
-        default: return "an unknown type";
+    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
+    case TINYGLTF_TYPE_VEC2: return "VEC2";
+    case TINYGLTF_TYPE_VEC3: return "VEC3";
+    case TINYGLTF_TYPE_VEC4: return "VEC4";
+    case TINYGLTF_TYPE_MAT2: return "MAT2";
+    case TINYGLTF_TYPE_MAT3: return "MAT3";
+    case TINYGLTF_TYPE_MAT4: return "MAT4";
+    default: return "an unknown type";
     }
 }
 
@@ -38,8 +38,9 @@ struct ImageContext {
 bool load_image(tinygltf::Image* image, int index, std::string* err, std::string*, int, int, const unsigned char* bytes,
                 int size, void* user) {
     ImageContext& c = *static_cast<ImageContext*>(user);
-    const std::string element = "images[" + std::to_string(index) + "]" +
-                                (image->uri.empty() || image->uri.rfind("data:", 0) == 0 ? "" : " '" + image->uri + "'");
+    const std::string element =
+        "images[" + std::to_string(index) + "]" +
+        (image->uri.empty() || image->uri.rfind("data:", 0) == 0 ? "" : " '" + image->uri + "'");
     try {
         Texture t;
         detail::decode_image(c.file, element, bytes, size_t(size), c.max_pixels, t);
@@ -54,32 +55,31 @@ bool load_image(tinygltf::Image* image, int index, std::string* err, std::string
     }
 }
 
-
 // Element i component k as a float, normalised integers as glTF 3.11 maps them.
 float component(const Elements& e, size_t i, int k) {
     const uint8_t* p = e.data + i * e.stride;
     switch (e.component_type) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-            float f;
-            std::memcpy(&f, p + 4 * k, 4);
-            return f;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return e.normalized ? p[k] / 255.0f : float(p[k]);
-        case TINYGLTF_COMPONENT_TYPE_BYTE: {
-            const int8_t c = int8_t(p[k]);
-            return e.normalized ? std::max(c / 127.0f, -1.0f) : float(c);
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            uint16_t c;
-            std::memcpy(&c, p + 2 * k, 2);
-            return e.normalized ? c / 65535.0f : float(c);
-        }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            int16_t c;
-            std::memcpy(&c, p + 2 * k, 2);
-            return e.normalized ? std::max(c / 32767.0f, -1.0f) : float(c);
-        }
-        default: return 0;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float f;
+        std::memcpy(&f, p + 4 * k, 4);
+        return f;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return e.normalized ? p[k] / 255.0f : float(p[k]);
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const int8_t c = int8_t(p[k]);
+        return e.normalized ? std::max(c / 127.0f, -1.0f) : float(c);
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t c;
+        std::memcpy(&c, p + 2 * k, 2);
+        return e.normalized ? c / 65535.0f : float(c);
+    }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t c;
+        std::memcpy(&c, p + 2 * k, 2);
+        return e.normalized ? std::max(c / 32767.0f, -1.0f) : float(c);
+    }
+    default: return 0;
     }
 }
 
@@ -98,12 +98,11 @@ uint32_t index_at(const Elements& e, size_t i) {
 
 }  // namespace
 
-
 Elements Reader::accessor(int index, const std::string& where, std::initializer_list<int> types,
                           std::initializer_list<int> component_types) const {
     if (index < 0 || size_t(index) >= m_.accessors.size())
-        fail(where + ": accessor " + std::to_string(index) + " is not below the " + std::to_string(m_.accessors.size()) +
-             " accessors");
+        fail(where + ": accessor " + std::to_string(index) + " is not below the " +
+             std::to_string(m_.accessors.size()) + " accessors");
     const tinygltf::Accessor& a = m_.accessors[size_t(index)];
     const std::string name = "accessors[" + std::to_string(index) + "] (" + where + ")";
     if (a.sparse.isSparse) fail(name + " is sparse; smash reads dense accessors only: export without sparse storage");
@@ -114,7 +113,8 @@ Elements Reader::accessor(int index, const std::string& where, std::initializer_
     if (!type_ok) fail(name + " is " + type_name(a.type) + "; " + where + " needs " + wanted);
     for (int c : component_types) component_ok |= a.componentType == c;
     if (!component_ok)
-        fail(name + " has componentType " + std::to_string(a.componentType) + ", which " + where + " cannot have (glTF 3.7.2.1)");
+        fail(name + " has componentType " + std::to_string(a.componentType) + ", which " + where +
+             " cannot have (glTF 3.7.2.1)");
     if (a.count == 0) fail(name + " has count 0; an accessor holds at least one element");
     if (size_t(a.bufferView) >= m_.bufferViews.size())
         fail(name + ": bufferView " + std::to_string(a.bufferView) + " is not below the " +
@@ -122,8 +122,8 @@ Elements Reader::accessor(int index, const std::string& where, std::initializer_
     const tinygltf::BufferView& v = m_.bufferViews[size_t(a.bufferView)];
     const std::string view_name = "bufferViews[" + std::to_string(a.bufferView) + "]";
     if (v.buffer < 0 || size_t(v.buffer) >= m_.buffers.size())
-        fail(view_name + ": buffer " + std::to_string(v.buffer) + " is not below the " + std::to_string(m_.buffers.size()) +
-             " buffers");
+        fail(view_name + ": buffer " + std::to_string(v.buffer) + " is not below the " +
+             std::to_string(m_.buffers.size()) + " buffers");
     const size_t buffer_bytes = m_.buffers[size_t(v.buffer)].data.size();
     if (v.byteOffset > buffer_bytes || v.byteLength > buffer_bytes - v.byteOffset)
         fail(view_name + ": " + std::to_string(v.byteLength) + " bytes from byte " + std::to_string(v.byteOffset) +
@@ -133,18 +133,23 @@ Elements Reader::accessor(int index, const std::string& where, std::initializer_
     const size_t element = size_t(components) * size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType)));
     const size_t stride = v.byteStride ? v.byteStride : element;
     if (stride < element)
-        fail(view_name + ": byteStride " + std::to_string(v.byteStride) + " is shorter than the " + std::to_string(element) +
-             "-byte elements of " + name);
+        fail(view_name + ": byteStride " + std::to_string(v.byteStride) + " is shorter than the " +
+             std::to_string(element) + "-byte elements of " + name);
     // Overflow-free: count - 1 strides and one element must fit after the accessor's offset.
     const size_t room = v.byteLength;
-    if (a.byteOffset > room || element > room - a.byteOffset || (a.count - 1) > (room - a.byteOffset - element) / stride)
+    if (a.byteOffset > room || element > room - a.byteOffset ||
+        (a.count - 1) > (room - a.byteOffset - element) / stride)
         fail(name + ": " + std::to_string(a.count) + " elements of " + std::to_string(element) + " bytes, " +
              std::to_string(stride) + " apart from byte " + std::to_string(a.byteOffset) + ", run past the " +
              std::to_string(v.byteLength) + " bytes of " + view_name + "; the file is damaged or was cut short");
-    return {m_.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset, a.count, stride, components,
-            a.componentType, a.normalized, index};
+    return {m_.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset,
+            a.count,
+            stride,
+            components,
+            a.componentType,
+            a.normalized,
+            index};
 }
-
 
 std::vector<float> Reader::floats(const Elements& e, const std::string& where, bool check_finite) const {
     std::vector<float> out(e.count * size_t(e.components));
@@ -162,25 +167,27 @@ std::vector<float> Reader::floats(const Elements& e, const std::string& where, b
     return out;
 }
 
-
 // Triangles primitive p of `mesh` makes, and its vertex count; points and lines make none.
 size_t Reader::primitive_triangles(int mesh, int p, size_t& vertices) const {
     const tinygltf::Primitive& prim = m_.meshes[size_t(mesh)].primitives[size_t(p)];
     const std::string where = "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(p) + "]";
     const auto pos = prim.attributes.find("POSITION");
     if (pos == prim.attributes.end()) fail(where + " has no POSITION attribute");
-    vertices = accessor(pos->second, where + ".attributes.POSITION", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}).count;
+    vertices =
+        accessor(pos->second, where + ".attributes.POSITION", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT})
+            .count;
     // The index count from its accessor, checked against its buffer view like every accessor.
-    const size_t n = prim.indices < 0 ? vertices
-                                      : accessor(prim.indices, where + ".indices", {TINYGLTF_TYPE_SCALAR},
-                                                 {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT})
-                                            .count;
+    const size_t n = prim.indices < 0
+                         ? vertices
+                         : accessor(prim.indices, where + ".indices", {TINYGLTF_TYPE_SCALAR},
+                                    {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                                     TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT})
+                               .count;
     switch (prim.mode) {
-        case TINYGLTF_MODE_TRIANGLES: return n / 3;
-        case TINYGLTF_MODE_TRIANGLE_STRIP:
-        case TINYGLTF_MODE_TRIANGLE_FAN: return n >= 3 ? n - 2 : 0;
-        default: return 0;
+    case TINYGLTF_MODE_TRIANGLES: return n / 3;
+    case TINYGLTF_MODE_TRIANGLE_STRIP:
+    case TINYGLTF_MODE_TRIANGLE_FAN: return n >= 3 ? n - 2 : 0;
+    default: return 0;
     }
 }
 
@@ -190,7 +197,8 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
     const Elements pos = accessor(prim.attributes.at("POSITION"), where + ".attributes.POSITION", {TINYGLTF_TYPE_VEC3},
                                   {TINYGLTF_COMPONENT_TYPE_FLOAT});
     const size_t n = pos.count;
-    if (n > size_t(UINT32_MAX)) fail(where + ": " + std::to_string(n) + " vertices are more than 32-bit indices address");
+    if (n > size_t(UINT32_MAX))
+        fail(where + ": " + std::to_string(n) + " vertices are more than 32-bit indices address");
     // The index sequence (the vertices in order when there is no index accessor).
     std::vector<uint32_t> sequence;
     if (prim.indices >= 0) {
@@ -210,12 +218,14 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
         for (size_t i = 0; i < n; ++i) sequence[i] = uint32_t(i);
     }
     switch (prim.mode) {
-        case TINYGLTF_MODE_POINTS: asset.points_skipped += sequence.size(); return;
-        case TINYGLTF_MODE_LINE: asset.lines_skipped += sequence.size() / 2; return;
-        case TINYGLTF_MODE_LINE_STRIP: asset.lines_skipped += sequence.size() > 1 ? sequence.size() - 1 : 0; return;
-        case TINYGLTF_MODE_LINE_LOOP: asset.lines_skipped += sequence.size() > 1 ? sequence.size() : 0; return;
-        case TINYGLTF_MODE_TRIANGLES: case TINYGLTF_MODE_TRIANGLE_STRIP: case TINYGLTF_MODE_TRIANGLE_FAN: break;
-        default: fail(where + ".mode " + std::to_string(prim.mode) + " is not a glTF primitive mode (0 to 6)");
+    case TINYGLTF_MODE_POINTS: asset.points_skipped += sequence.size(); return;
+    case TINYGLTF_MODE_LINE: asset.lines_skipped += sequence.size() / 2; return;
+    case TINYGLTF_MODE_LINE_STRIP: asset.lines_skipped += sequence.size() > 1 ? sequence.size() - 1 : 0; return;
+    case TINYGLTF_MODE_LINE_LOOP: asset.lines_skipped += sequence.size() > 1 ? sequence.size() : 0; return;
+    case TINYGLTF_MODE_TRIANGLES:
+    case TINYGLTF_MODE_TRIANGLE_STRIP:
+    case TINYGLTF_MODE_TRIANGLE_FAN: break;
+    default: fail(where + ".mode " + std::to_string(prim.mode) + " is not a glTF primitive mode (0 to 6)");
     }
     Mesh mesh;
     mesh.name = where + " (nodes[" + std::to_string(inst.node) + "])";
@@ -224,7 +234,8 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
         fail(where + ".material: " + std::to_string(prim.material) + " is not below the " +
              std::to_string(asset.materials.size()) + " materials");
     if (prim.mode == TINYGLTF_MODE_TRIANGLES) {
-        if (sequence.size() % 3) asset.notes.push_back(where + ": " + std::to_string(sequence.size() % 3) + " trailing indices dropped");
+        if (sequence.size() % 3)
+            asset.notes.push_back(where + ": " + std::to_string(sequence.size() % 3) + " trailing indices dropped");
         sequence.resize(sequence.size() / 3 * 3);
         mesh.indices = std::move(sequence);
     } else if (sequence.size() >= 3) {
@@ -234,8 +245,7 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
                 mesh.indices.insert(mesh.indices.end(), {sequence[0], sequence[i + 1], sequence[i + 2]});
             else if (i % 2 == 0)  // strips alternate their winding (glTF 3.7.2.1, as GL)
                 mesh.indices.insert(mesh.indices.end(), {sequence[i], sequence[i + 1], sequence[i + 2]});
-            else
-                mesh.indices.insert(mesh.indices.end(), {sequence[i + 1], sequence[i], sequence[i + 2]});
+            else mesh.indices.insert(mesh.indices.end(), {sequence[i + 1], sequence[i], sequence[i + 2]});
         }
     }
     const Material* material = prim.material >= 0 ? &asset.materials[size_t(prim.material)] : nullptr;
@@ -248,13 +258,15 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
             const auto a = prim.targets[t].find(attribute);
             if (a == prim.targets[t].end()) continue;
             const std::string twhere = where + ".targets[" + std::to_string(t) + "]." + attribute;
-            const Elements e = accessor(a->second, twhere, {TINYGLTF_TYPE_VEC3},
-                                        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT});
+            const Elements e =
+                accessor(a->second, twhere, {TINYGLTF_TYPE_VEC3},
+                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT});
             if (e.count != n)
                 fail(twhere + " has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n) +
                      "; a target displaces every vertex");
             if (e.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !e.normalized)
-                fail("accessors[" + std::to_string(e.index) + "] (" + twhere + ") holds integers that are not normalized; " +
+                fail("accessors[" + std::to_string(e.index) + "] (" + twhere +
+                     ") holds integers that are not normalized; " +
                      "a morph target's byte or short displacements must be normalized (glTF 3.7.2.2)");
             if (weights[t] == 0 || values.empty()) continue;
             const std::vector<float> d = floats(e, twhere, true);
@@ -269,10 +281,12 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
     morph("POSITION", mesh.positions, 3);
     const auto nrm = prim.attributes.find("NORMAL");
     if (nrm != prim.attributes.end()) {
-        const Elements e = accessor(nrm->second, where + ".attributes.NORMAL", {TINYGLTF_TYPE_VEC3},
-                                    {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT});
+        const Elements e =
+            accessor(nrm->second, where + ".attributes.NORMAL", {TINYGLTF_TYPE_VEC3},
+                     {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT});
         if (e.count != n)
-            fail(where + ".attributes.NORMAL has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n));
+            fail(where + ".attributes.NORMAL has " + std::to_string(e.count) + " elements, POSITION " +
+                 std::to_string(n));
         mesh.normals = floats(e, where + ".attributes.NORMAL", true);
         morph("NORMAL", mesh.normals, 3);
     } else {
@@ -290,7 +304,8 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
                                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                                          TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
             if (e.count != n)
-                fail(where + ".attributes." + name + " has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n));
+                fail(where + ".attributes." + name + " has " + std::to_string(e.count) + " elements, POSITION " +
+                     std::to_string(n));
             (set == 0 ? mesh.uvs : mesh.uvs1) = floats(e, where + ".attributes." + name, true);
         } else if (needed) {
             fail(where + " has no " + name + ", but its material " + material->name + " reads a texture with " +
@@ -310,15 +325,18 @@ void Reader::read_primitive(const Instance& inst, int p, Asset& asset) const {
         const std::vector<float> c = floats(e, cwhere, true);
         mesh.colors.resize(4 * n);
         for (size_t v = 0; v < n; ++v)
-            for (int k = 0; k < 4; ++k) mesh.colors[4 * v + size_t(k)] = k < e.components ? c[v * size_t(e.components) + size_t(k)] : 1.0f;
+            for (int k = 0; k < 4; ++k)
+                mesh.colors[4 * v + size_t(k)] = k < e.components ? c[v * size_t(e.components) + size_t(k)] : 1.0f;
     }
     if (material && material->normal_texture >= 0) {
         const auto tan = prim.attributes.find("TANGENT");
         if (tan != prim.attributes.end()) {
-            const Elements e = accessor(tan->second, where + ".attributes.TANGENT", {TINYGLTF_TYPE_VEC4},
-                                        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT});
+            const Elements e =
+                accessor(tan->second, where + ".attributes.TANGENT", {TINYGLTF_TYPE_VEC4},
+                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT});
             if (e.count != n)
-                fail(where + ".attributes.TANGENT has " + std::to_string(e.count) + " elements, POSITION " + std::to_string(n));
+                fail(where + ".attributes.TANGENT has " + std::to_string(e.count) + " elements, POSITION " +
+                     std::to_string(n));
             mesh.tangents = floats(e, where + ".attributes.TANGENT", true);
             for (size_t v = 0; v < n; ++v) mesh.tangents[4 * v + 3] = mesh.tangents[4 * v + 3] < 0 ? -1.0f : 1.0f;
             morph("TANGENT", mesh.tangents, 4);
@@ -370,15 +388,17 @@ void Reader::read_geometry(Asset& asset, const std::vector<NodePose>* poses) con
             triangles += primitive_triangles(inst.mesh, int(p), v);
             vertices += v;
             if (vertices > options_.max_vertices || triangles > options_.max_triangles)
-                fail("the scene instances over " + std::to_string(vertices > options_.max_vertices ? options_.max_vertices : options_.max_triangles) +
-                     (vertices > options_.max_vertices ? " vertices" : " triangles") + " (at meshes[" + std::to_string(inst.mesh) +
-                     "] in nodes[" + std::to_string(inst.node) + "]), smash's limit; split or simplify the asset");
+                fail("the scene instances over " +
+                     std::to_string(vertices > options_.max_vertices ? options_.max_vertices : options_.max_triangles) +
+                     (vertices > options_.max_vertices ? " vertices" : " triangles") + " (at meshes[" +
+                     std::to_string(inst.mesh) + "] in nodes[" + std::to_string(inst.node) +
+                     "]), smash's limit; split or simplify the asset");
         }
     for (const Instance& inst : instances)
         for (size_t p = 0; p < m_.meshes[size_t(inst.mesh)].primitives.size(); ++p) read_primitive(inst, int(p), asset);
     if (asset.points_skipped || asset.lines_skipped)
-        asset.notes.push_back(std::to_string(asset.points_skipped) + " points and " + std::to_string(asset.lines_skipped) +
-                              " lines skipped (smash draws triangles)");
+        asset.notes.push_back(std::to_string(asset.points_skipped) + " points and " +
+                              std::to_string(asset.lines_skipped) + " lines skipped (smash draws triangles)");
     poses_ = nullptr;
 }
 
@@ -391,7 +411,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
     auto source = std::make_shared<detail::Source>();
     tinygltf::Model& model = source->model;
     std::string err, warn;
-    const bool binary = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 || path.compare(path.size() - 4, 4, ".GLB") == 0);
+    const bool binary = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
+                                             path.compare(path.size() - 4, 4, ".GLB") == 0);
     const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                            : loader.LoadASCIIFromFile(&model, &err, &warn, path);
     if (!images.error.empty()) throw Error(images.error);

@@ -64,7 +64,8 @@ void Reader::read_animations(Asset& asset, std::vector<std::vector<Channel>>& ou
                     if (mesh.primitives[p].targets.size() != targets)
                         fail("meshes[" + std::to_string(node.mesh) + "]: primitives[0] has " + std::to_string(targets) +
                              " morph targets and primitives[" + std::to_string(p) + "] " +
-                             std::to_string(mesh.primitives[p].targets.size()) + "; every primitive has as many (glTF 3.7.2.2)");
+                             std::to_string(mesh.primitives[p].targets.size()) +
+                             "; every primitive has as many (glTF 3.7.2.2)");
                 if (targets == 0)
                     fail(cname + " animates the morph weights of " + nname + ", whose mesh has no morph targets");
             }
@@ -77,33 +78,37 @@ void Reader::read_animations(Asset& asset, std::vector<std::vector<Channel>>& ou
             else if (s.interpolation == "STEP") out_channel.interpolation = Channel::Step;
             else if (s.interpolation == "CUBICSPLINE") out_channel.interpolation = Channel::Cubic;
             else fail(sname + ".interpolation: '" + s.interpolation + "' is not LINEAR, STEP or CUBICSPLINE");
-            const Elements in = accessor(s.input, sname + ".input", {TINYGLTF_TYPE_SCALAR}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
+            const Elements in =
+                accessor(s.input, sname + ".input", {TINYGLTF_TYPE_SCALAR}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
             out_channel.times = floats(in, sname + ".input", true);
             for (size_t k = 1; k < out_channel.times.size(); ++k)
                 if (!(out_channel.times[k] > out_channel.times[k - 1]))
-                    fail(sname + ".input[" + std::to_string(k) + "]: " + number(out_channel.times[k]) + " is not after " +
-                         number(out_channel.times[k - 1]) + "; keyframe times increase strictly");
+                    fail(sname + ".input[" + std::to_string(k) + "]: " + number(out_channel.times[k]) +
+                         " is not after " + number(out_channel.times[k - 1]) + "; keyframe times increase strictly");
             if (out_channel.interpolation == Channel::Cubic && out_channel.times.size() < 2)
                 fail(sname + ": CUBICSPLINE needs at least 2 keyframes, the input has 1");
             const bool rotation = out_channel.path == Channel::Rotation;
-            const int type = out_channel.path == Channel::Weights ? TINYGLTF_TYPE_SCALAR : rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3;
+            const int type = out_channel.path == Channel::Weights ? TINYGLTF_TYPE_SCALAR
+                             : rotation                           ? TINYGLTF_TYPE_VEC4
+                                                                  : TINYGLTF_TYPE_VEC3;
             const std::initializer_list<int> float_only = {TINYGLTF_COMPONENT_TYPE_FLOAT};
-            const std::initializer_list<int> normalized = {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
-                                                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
-                                                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
+            const std::initializer_list<int> normalized = {
+                TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
             const Elements o = accessor(s.output, sname + ".output (" + path + ")", {type},
                                         rotation || out_channel.path == Channel::Weights ? normalized : float_only);
             if (o.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !o.normalized)
                 fail("accessors[" + std::to_string(o.index) + "] (" + sname + ".output) holds integers that are not " +
                      "normalized; animated rotations and weights in integers must be normalized (glTF 3.11)");
-            const char* interpolation = out_channel.interpolation == Channel::Cubic ? "CUBICSPLINE"
+            const char* interpolation = out_channel.interpolation == Channel::Cubic  ? "CUBICSPLINE"
                                         : out_channel.interpolation == Channel::Step ? "STEP"
                                                                                      : "LINEAR";
             const size_t per_key = (out_channel.interpolation == Channel::Cubic ? 3 : 1) * targets;
             if (o.count != in.count * per_key)
                 fail(sname + ".output has " + std::to_string(o.count) + " elements for " + std::to_string(in.count) +
-                     " keyframes; " + path + " with " + interpolation + (targets > 1 ? " of " + std::to_string(targets) + " targets" : "") +
-                     " needs " + std::to_string(in.count * per_key));
+                     " keyframes; " + path + " with " + interpolation +
+                     (targets > 1 ? " of " + std::to_string(targets) + " targets" : "") + " needs " +
+                     std::to_string(in.count * per_key));
             out_channel.values = floats(o, sname + ".output", true);
             out_channel.width = int(targets) * o.components;
             info.start = std::min(info.start, double(out_channel.times.front()));
@@ -178,10 +183,10 @@ void pose(Asset& asset, int animation, double t) {
         const std::vector<double> v = detail::Reader::sample(c, t);
         detail::NodePose& p = poses[size_t(c.node)];
         switch (c.path) {
-            case detail::Channel::Translation: p.translation = true, p.t = glm::dvec3(v[0], v[1], v[2]); break;
-            case detail::Channel::Rotation: p.rotation = true, p.r = glm::dquat(v[3], v[0], v[1], v[2]); break;
-            case detail::Channel::Scale: p.scale = true, p.s = glm::dvec3(v[0], v[1], v[2]); break;
-            case detail::Channel::Weights: p.weights.assign(v.begin(), v.end()); break;
+        case detail::Channel::Translation: p.translation = true, p.t = glm::dvec3(v[0], v[1], v[2]); break;
+        case detail::Channel::Rotation: p.rotation = true, p.r = glm::dquat(v[3], v[0], v[1], v[2]); break;
+        case detail::Channel::Scale: p.scale = true, p.s = glm::dvec3(v[0], v[1], v[2]); break;
+        case detail::Channel::Weights: p.weights.assign(v.begin(), v.end()); break;
         }
     }
     detail::Reader reader(asset.path, src.model, src.options);

@@ -8,7 +8,6 @@
 
 namespace smash::assets::detail {
 
-
 glm::dmat4 Reader::local_matrix(int n) const {
     const tinygltf::Node& node = m_.nodes[size_t(n)];
     const NodePose* pose = poses_ ? &(*poses_)[size_t(n)] : nullptr;
@@ -16,10 +15,14 @@ glm::dmat4 Reader::local_matrix(int n) const {
         glm::dmat4 t(1.0), s(1.0);
         glm::dquat q(1, 0, 0, 0);
         if (pose->translation) t[3] = glm::dvec4(pose->t, 1);
-        else if (node.translation.size() == 3) t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1);
+        else if (node.translation.size() == 3)
+            t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1);
         if (pose->rotation) q = pose->r;
-        else if (node.rotation.size() == 4) q = glm::normalize(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
-        const glm::dvec3 sv = pose->scale ? pose->s : node.scale.size() == 3 ? glm::dvec3(node.scale[0], node.scale[1], node.scale[2]) : glm::dvec3(1);
+        else if (node.rotation.size() == 4)
+            q = glm::normalize(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
+        const glm::dvec3 sv = pose->scale              ? pose->s
+                              : node.scale.size() == 3 ? glm::dvec3(node.scale[0], node.scale[1], node.scale[2])
+                                                       : glm::dvec3(1);
         s[0][0] = sv.x, s[1][1] = sv.y, s[2][2] = sv.z;
         return t * glm::mat4_cast(q) * s;
     }
@@ -38,12 +41,14 @@ glm::dmat4 Reader::local_matrix(int n) const {
     if (!node.matrix.empty()) fail(name + ".matrix has " + std::to_string(node.matrix.size()) + " values, not 16");
     glm::dmat4 t(1.0), r(1.0), s(1.0);
     if (!node.translation.empty()) {
-        if (node.translation.size() != 3) fail(name + ".translation has " + std::to_string(node.translation.size()) + " values, not 3");
+        if (node.translation.size() != 3)
+            fail(name + ".translation has " + std::to_string(node.translation.size()) + " values, not 3");
         finite(node.translation, "translation");
         t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1);
     }
     if (!node.rotation.empty()) {
-        if (node.rotation.size() != 4) fail(name + ".rotation has " + std::to_string(node.rotation.size()) + " values, not 4");
+        if (node.rotation.size() != 4)
+            fail(name + ".rotation has " + std::to_string(node.rotation.size()) + " values, not 4");
         finite(node.rotation, "rotation");
         const glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);  // w, x, y, z
         if (!(glm::length(q) > 0)) fail(name + ".rotation is the zero quaternion; give a unit quaternion x, y, z, w");
@@ -66,7 +71,8 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
         if (size_t(s) >= m_.scenes.size())
             fail("scene " + std::to_string(s) + " is not below the " + std::to_string(m_.scenes.size()) + " scenes");
         roots = m_.scenes[size_t(s)].nodes;
-        if (m_.scenes.size() > 1) asset.notes.push_back("drew scenes[" + std::to_string(s) + "] of " + std::to_string(m_.scenes.size()));
+        if (m_.scenes.size() > 1)
+            asset.notes.push_back("drew scenes[" + std::to_string(s) + "] of " + std::to_string(m_.scenes.size()));
     } else {
         std::vector<bool> child(m_.nodes.size(), false);
         for (const tinygltf::Node& n : m_.nodes)
@@ -86,7 +92,8 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
     for (size_t i = roots.size(); i-- > 0;) {
         const int r = roots[i];
         if (r < 0 || size_t(r) >= m_.nodes.size())
-            fail("scenes: node " + std::to_string(r) + " is not below the " + std::to_string(m_.nodes.size()) + " nodes");
+            fail("scenes: node " + std::to_string(r) + " is not below the " + std::to_string(m_.nodes.size()) +
+                 " nodes");
         stack.push_back({r, -1, glm::dmat4(1.0)});
     }
     while (!stack.empty()) {
@@ -116,7 +123,8 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
         node_world_[size_t(it.node)] = world, node_drawn_[size_t(it.node)] = 1;
         if (node.mesh >= 0) {
             if (size_t(node.mesh) >= m_.meshes.size())
-                fail(name + ".mesh: " + std::to_string(node.mesh) + " is not below the " + std::to_string(m_.meshes.size()) + " meshes");
+                fail(name + ".mesh: " + std::to_string(node.mesh) + " is not below the " +
+                     std::to_string(m_.meshes.size()) + " meshes");
             instances.push_back({it.node, node.mesh, world});
         }
         if (node.camera >= 0) {
@@ -127,9 +135,10 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
             const std::string cname = "cameras[" + std::to_string(node.camera) + "]";
             if (c.type == "perspective") {
                 const tinygltf::PerspectiveCamera& p = c.perspective;
-                if (!(p.yfov > 0 && p.yfov < M_PI) || !(p.znear > 0) || !(p.zfar >= 0) || (p.zfar > 0 && !(p.zfar > p.znear)))
-                    fail(cname + ": yfov " + number(p.yfov) + ", znear " + number(p.znear) + ", zfar " + number(p.zfar) +
-                         " is not a perspective camera (0 < yfov < pi, 0 < znear < zfar)");
+                if (!(p.yfov > 0 && p.yfov < M_PI) || !(p.znear > 0) || !(p.zfar >= 0) ||
+                    (p.zfar > 0 && !(p.zfar > p.znear)))
+                    fail(cname + ": yfov " + number(p.yfov) + ", znear " + number(p.znear) + ", zfar " +
+                         number(p.zfar) + " is not a perspective camera (0 < yfov < pi, 0 < znear < zfar)");
                 Camera cam;
                 cam.name = cname + (c.name.empty() ? "" : " '" + c.name + "'") + " (" + name + ")";
                 cam.world = glm::mat4(world);
@@ -137,7 +146,8 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
                 cam.aspect = float(p.aspectRatio);
                 asset.cameras.push_back(cam);
             } else {
-                asset.notes.push_back(cname + ": " + c.type + " camera skipped (smash-render takes perspective cameras)");
+                asset.notes.push_back(cname + ": " + c.type +
+                                      " camera skipped (smash-render takes perspective cameras)");
             }
         }
         const auto light = node.extensions.find("KHR_lights_punctual");
@@ -148,7 +158,8 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
                      std::to_string(m_.lights.size()) + " lights");
             const tinygltf::Light& g = m_.lights[size_t(l)];
             Light out;
-            out.name = "KHR_lights_punctual.lights[" + std::to_string(l) + "]" + (g.name.empty() ? "" : " '" + g.name + "'");
+            out.name =
+                "KHR_lights_punctual.lights[" + std::to_string(l) + "]" + (g.name.empty() ? "" : " '" + g.name + "'");
             if (g.type == "directional") out.type = Light::Type::Directional;
             else if (g.type == "point") out.type = Light::Type::Point;
             else if (g.type == "spot") out.type = Light::Type::Spot;
@@ -158,7 +169,8 @@ void Reader::walk_nodes(std::vector<Instance>& instances, Asset& asset) const {
             out.range = float(g.range);
             if (!std::isfinite(out.intensity) || !std::isfinite(out.color.x + out.color.y + out.color.z))
                 fail(out.name + ": colour and intensity must be finite");
-            if (!(out.range >= 0) || !std::isfinite(out.range)) fail(out.name + ": range " + number(g.range) + " is not a positive distance");
+            if (!(out.range >= 0) || !std::isfinite(out.range))
+                fail(out.name + ": range " + number(g.range) + " is not a positive distance");
             if (out.type == Light::Type::Spot) {
                 out.inner_cone = float(g.spot.innerConeAngle), out.outer_cone = float(g.spot.outerConeAngle);
                 if (!(out.inner_cone >= 0 && out.inner_cone < out.outer_cone && out.outer_cone <= M_PI / 2 + 1e-6))

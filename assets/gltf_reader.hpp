@@ -82,7 +82,8 @@ private:
     int texture(Asset& asset, const tinygltf::TextureInfo& info, bool srgb, const std::string& where) const;
     void read_primitive(const Instance& inst, int p, Asset& asset) const;
     void read_animations(Asset& asset, std::vector<std::vector<Channel>>& out) const;
-    std::vector<float> morph_weights(const Instance& inst, const tinygltf::Primitive& prim, const std::string& where) const;
+    std::vector<float> morph_weights(const Instance& inst, const tinygltf::Primitive& prim,
+                                     const std::string& where) const;
     void skin(const Instance& inst, const tinygltf::Primitive& prim, const std::string& where, Mesh& mesh) const;
     size_t primitive_triangles(int mesh, int p, size_t& vertices) const;
 

@@ -9,7 +9,8 @@
 
 namespace smash::assets::detail {
 
-std::vector<float> Reader::morph_weights(const Instance& inst, const tinygltf::Primitive& prim, const std::string& where) const {
+std::vector<float> Reader::morph_weights(const Instance& inst, const tinygltf::Primitive& prim,
+                                         const std::string& where) const {
     const tinygltf::Node& node = m_.nodes[size_t(inst.node)];
     const tinygltf::Mesh& mesh = m_.meshes[size_t(inst.mesh)];
     const size_t targets = prim.targets.size();
@@ -28,7 +29,8 @@ std::vector<float> Reader::morph_weights(const Instance& inst, const tinygltf::P
              " morph targets; give one weight per target");
     std::vector<float> out(targets, 0.0f);
     for (size_t t = 0; t < w.size(); ++t) {
-        if (!std::isfinite(w[t])) fail(wname + "[" + std::to_string(t) + "] is " + number(w[t]) + "; weights must be finite");
+        if (!std::isfinite(w[t]))
+            fail(wname + "[" + std::to_string(t) + "] is " + number(w[t]) + "; weights must be finite");
         out[t] = float(w[t]);
     }
     return out;
@@ -59,7 +61,8 @@ void Reader::skin(const Instance& inst, const tinygltf::Primitive& prim, const s
         if (n < 0 || size_t(n) >= m_.nodes.size())
             fail(jname + ": " + std::to_string(n) + " is not below the " + std::to_string(m_.nodes.size()) + " nodes");
         if (!node_drawn_[size_t(n)])
-            fail(jname + ": nodes[" + std::to_string(n) + "] is not in the drawn scene; a skin's joints belong to the scene of the mesh they pose");
+            fail(jname + ": nodes[" + std::to_string(n) +
+                 "] is not in the drawn scene; a skin's joints belong to the scene of the mesh they pose");
         glm::dmat4 b(1.0);
         if (!ibm.empty())
             for (int c = 0; c < 4; ++c)
@@ -83,15 +86,17 @@ void Reader::skin(const Instance& inst, const tinygltf::Primitive& prim, const s
                                       TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
         for (const Elements* e : {&je, &we})
             if (e->count != n)
-                fail(where + ".attributes." + (e == &je ? jn : wn) + " has " + std::to_string(e->count) + " elements, POSITION " +
-                     std::to_string(n));
+                fail(where + ".attributes." + (e == &je ? jn : wn) + " has " + std::to_string(e->count) +
+                     " elements, POSITION " + std::to_string(n));
         if (we.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !we.normalized)
             fail("accessors[" + std::to_string(we.index) + "] (" + where + ".attributes." + wn +
-                 ") holds unsigned integers that are not normalized; weights in bytes or shorts must be normalized (glTF 3.7.3.1)");
+                 ") holds unsigned integers that are not normalized; weights in bytes or shorts must be normalized "
+                 "(glTF 3.7.3.1)");
         joints_sets.push_back(je), weight_sets.push_back(we);
     }
     if (joints_sets.empty())
-        fail(where + " is drawn by " + node + " with " + sname + ", but has no JOINTS_0 and WEIGHTS_0 attributes to skin it by");
+        fail(where + " is drawn by " + node + " with " + sname +
+             ", but has no JOINTS_0 and WEIGHTS_0 attributes to skin it by");
     std::vector<std::vector<float>> joint_values, weight_values;
     for (size_t k = 0; k < joints_sets.size(); ++k) {
         joint_values.push_back(floats(joints_sets[k], where + ".attributes.JOINTS_" + std::to_string(k), false));
@@ -106,15 +111,17 @@ void Reader::skin(const Instance& inst, const tinygltf::Primitive& prim, const s
                 const double w = weight_values[k][4 * v + i];
                 const std::string at = where + ".attributes.";
                 if (j >= joint.size())
-                    fail(at + "JOINTS_" + std::to_string(k) + "[" + std::to_string(v) + "]: joint " + std::to_string(j) +
-                         " is not below the " + std::to_string(joint.size()) + " joints of " + sname);
+                    fail(at + "JOINTS_" + std::to_string(k) + "[" + std::to_string(v) + "]: joint " +
+                         std::to_string(j) + " is not below the " + std::to_string(joint.size()) + " joints of " +
+                         sname);
                 if (w < 0)
                     fail(at + "WEIGHTS_" + std::to_string(k) + "[" + std::to_string(v) + "]: weight " + number(w) +
                          " is negative; skin weights are 0 or more");
                 if (w > 0) m += w * joint[j], sum += w;
             }
         if (!(sum > 0))
-            fail(where + ".attributes.WEIGHTS_0[" + std::to_string(v) + "]: the vertex's weights sum to 0; every skinned vertex " +
+            fail(where + ".attributes.WEIGHTS_0[" + std::to_string(v) +
+                 "]: the vertex's weights sum to 0; every skinned vertex " +
                  "needs a joint of weight above 0 (the weights sum to 1)");
         m /= sum;  // exporters' weights sum to 1 within rounding
         const glm::dmat3 linear(m);
@@ -126,7 +133,8 @@ void Reader::skin(const Instance& inst, const tinygltf::Primitive& prim, const s
         float* p = &mesh.positions[3 * v];
         const glm::dvec4 w = m * glm::dvec4(p[0], p[1], p[2], 1.0);
         if (!std::isfinite(w.x + w.y + w.z))
-            fail(where + ": vertex " + std::to_string(v) + " skinned by " + sname + " is not finite; check the joints' transforms");
+            fail(where + ": vertex " + std::to_string(v) + " skinned by " + sname +
+                 " is not finite; check the joints' transforms");
         p[0] = float(w.x), p[1] = float(w.y), p[2] = float(w.z);
         float* nv = &mesh.normals[3 * v];
         glm::dvec3 nn = cofactor * glm::dvec3(nv[0], nv[1], nv[2]) * (det < 0 ? -1.0 : 1.0);

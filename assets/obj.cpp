@@ -21,13 +21,16 @@ using detail::number;
 
 std::vector<uint8_t> read_file(const std::string& obj, const std::string& element, const std::filesystem::path& p) {
     std::ifstream in(p, std::ios::binary | std::ios::ate);
-    if (!in) fail(obj, element + ": cannot open '" + p.string() + "'; put the image beside the .mtl file or fix the path");
+    if (!in)
+        fail(obj, element + ": cannot open '" + p.string() + "'; put the image beside the .mtl file or fix the path");
     const std::streamoff size = in.tellg();
     if (size <= 0) fail(obj, element + ": '" + p.string() + "' is empty");
-    if (size > (std::streamoff(1) << 30)) fail(obj, element + ": '" + p.string() + "' is over 1 GiB, too large an image");
+    if (size > (std::streamoff(1) << 30))
+        fail(obj, element + ": '" + p.string() + "' is over 1 GiB, too large an image");
     std::vector<uint8_t> bytes(static_cast<size_t>(size));
     in.seekg(0);
-    if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) fail(obj, element + ": cannot read '" + p.string() + "'");
+    if (!in.read(reinterpret_cast<char*>(bytes.data()), size))
+        fail(obj, element + ": cannot read '" + p.string() + "'");
     return bytes;
 }
 
@@ -118,7 +121,8 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
                 grey = tex.rgba8[i] == tex.rgba8[i + 1] && tex.rgba8[i] == tex.rgba8[i + 2];
             const float scale = float(from_norm ? t.normal_texopt.bump_multiplier : t.bump_texopt.bump_multiplier);
             if (!std::isfinite(scale))
-                fail(path, m.name + " " + (from_norm ? "norm" : "map_Bump") + ": -bm " + number(scale) + " is not finite");
+                fail(path,
+                     m.name + " " + (from_norm ? "norm" : "map_Bump") + ": -bm " + number(scale) + " is not finite");
             if (!from_norm && grey) {
                 asset.notes.push_back(m.name + ": map_Bump '" + normal_name +
                                       "' is grey, a height map (smash reads normal maps only): left out");
@@ -128,7 +132,8 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
                 m.normal_scale = scale;
             }
         }
-        if (!t.alpha_texname.empty()) asset.notes.push_back(m.name + ": map_d '" + t.alpha_texname + "' left out (MTL materials draw opaque)");
+        if (!t.alpha_texname.empty())
+            asset.notes.push_back(m.name + ": map_d '" + t.alpha_texname + "' left out (MTL materials draw opaque)");
         asset.materials.push_back(m);
     }
 
@@ -156,8 +161,8 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
             const size_t k = s.mesh.num_face_vertices[f];
             const int mat = f < s.mesh.material_ids.size() ? s.mesh.material_ids[f] : -1;
             if (mat >= int(asset.materials.size()))
-                fail(path, sname + " face " + std::to_string(f + 1) + ": material " + std::to_string(mat) + " is not below the " +
-                               std::to_string(asset.materials.size()) + " materials");
+                fail(path, sname + " face " + std::to_string(f + 1) + ": material " + std::to_string(mat) +
+                               " is not below the " + std::to_string(asset.materials.size()) + " materials");
             Mesh& mesh = by_material[mat];
             auto& ids = corner_ids[mat];
             std::vector<uint32_t> face(k);
@@ -168,8 +173,8 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
                     fail(path, where + ": position " + std::to_string(ix.vertex_index + 1) + " is not one of the " +
                                    std::to_string(positions) + " positions (v lines) before it");
                 if (ix.texcoord_index >= 0 && size_t(ix.texcoord_index) >= texcoords)
-                    fail(path, where + ": texture coordinate " + std::to_string(ix.texcoord_index + 1) + " is not one of the " +
-                                   std::to_string(texcoords) + " vt lines");
+                    fail(path, where + ": texture coordinate " + std::to_string(ix.texcoord_index + 1) +
+                                   " is not one of the " + std::to_string(texcoords) + " vt lines");
                 if (ix.normal_index >= 0 && size_t(ix.normal_index) >= normals)
                     fail(path, where + ": normal " + std::to_string(ix.normal_index + 1) + " is not one of the " +
                                    std::to_string(normals) + " vn lines");
@@ -196,7 +201,8 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
                         mesh.uvs.insert(mesh.uvs.end(), {0, 0});
                         if (mat >= 0 && asset.materials[size_t(mat)].uses_texcoords())
                             fail(path, where + " has no texture coordinate, but " + asset.materials[size_t(mat)].name +
-                                           " has a map (map_Kd, map_Ks, norm or map_Bump); give every face vt indices or remove the map");
+                                           " has a map (map_Kd, map_Ks, norm or map_Bump); give every face vt indices "
+                                           "or remove the map");
                     }
                 }
                 face[c] = it->second;
@@ -216,7 +222,7 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
                 mesh.normals_computed = true;
             }
             if (mat >= 0 && asset.materials[size_t(mat)].normal_texture >= 0) {  // tangents from the uvs (OBJ has none)
-                detail::to_world(mesh, glm::dmat4(1.0));  // the tangents want unit normals
+                detail::to_world(mesh, glm::dmat4(1.0));                         // the tangents want unit normals
                 mesh.tangents = detail::uv_tangents(mesh, mesh.uvs);
                 mesh.tangents_computed = true;
             }
@@ -225,8 +231,8 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
         }
     }
     if (asset.points_skipped || asset.lines_skipped)
-        asset.notes.push_back(std::to_string(asset.points_skipped) + " points and " + std::to_string(asset.lines_skipped) +
-                              " lines skipped (smash draws triangles)");
+        asset.notes.push_back(std::to_string(asset.points_skipped) + " points and " +
+                              std::to_string(asset.lines_skipped) + " lines skipped (smash draws triangles)");
     return asset;
 }
 

@@ -19,8 +19,8 @@
 
 #include <smash/jit/cache.hpp>
 
-#include "peer_cli.hpp"
 #include "image.hpp"
+#include "peer_cli.hpp"
 #include "peer_scene.hpp"
 #include "reference.hpp"
 #include "smash_peer.hpp"
@@ -46,7 +46,8 @@ Options parse(int argc, char** argv) {
                const size_t x = v.find('x');
                char* end = nullptr;
                const long w = x == std::string::npos ? 0 : std::strtol(v.c_str(), &end, 10);
-               const long h = x == std::string::npos || end != v.c_str() + x ? 0 : std::strtol(v.c_str() + x + 1, &end, 10);
+               const long h =
+                   x == std::string::npos || end != v.c_str() + x ? 0 : std::strtol(v.c_str() + x + 1, &end, 10);
                if (w < 1 || h < 1 || w > 16384 || h > 16384 || *end)
                    throw CLI::ValidationError("--size", "'" + v + "' is not WxH, each 1 to 16384");
                o.width = int(w), o.height = int(h);
@@ -57,8 +58,9 @@ Options parse(int argc, char** argv) {
         ->check(CLI::Range(1, 64).description(""))
         ->type_name("S");
     smash::peer::add_frames(app, o.frames, 1, o.warmup, 0);
-    app.add_option("--rounds", o.rounds, "on and off alternate N times per thread count; a time is its best round "
-                                         "median (default 3)")
+    app.add_option("--rounds", o.rounds,
+                   "on and off alternate N times per thread count; a time is its best round "
+                   "median (default 3)")
         ->check(CLI::Range(1, 1000).description(""))
         ->type_name("N");
     smash::peer::add_threads(app, o.threads);
@@ -109,7 +111,8 @@ Errors errors(const Image& test, const Image& ideal) {
         all += e;
         if (ideal.rgba[4 * i + 3] == 1.0f && covered) inside += e, ++n_inside;
     }
-    return {std::sqrt(all / (3.0 * double(n))), n_inside ? std::sqrt(inside / (3.0 * double(n_inside))) : 0.0, n_inside};
+    return {std::sqrt(all / (3.0 * double(n))), n_inside ? std::sqrt(inside / (3.0 * double(n_inside))) : 0.0,
+            n_inside};
 }
 
 int64_t counter(const std::string& stats, const std::string& name) {
@@ -135,7 +138,8 @@ int main(int argc, char** argv) {
         fine = Image();
         Image one_sample;
         ReferenceRenderer(scene, 0).render(Shading::marble, one_sample);
-        std::printf("reference: %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        std::printf("reference: %.1f s\n",
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         const Errors ref_err = errors(one_sample, ideal);
         std::printf("the 1-sample double reference against it: RMSE frame %.4e, interior %.4e (%ld interior pixels)\n",
                     ref_err.frame, ref_err.interior, ref_err.interior_pixels);
@@ -166,10 +170,11 @@ int main(int argc, char** argv) {
                 p.e = errors(img, ideal);
                 p.skipped = counter(t.stats, "octaves_skipped");
                 p.shaded = counter(t.stats, "fragments_shaded");
-                std::printf("  round %d  %dt band_limit %-3s %8.2f ms  RMSE frame %.4e interior %.4e  octaves_skipped %lld "
-                            "of %lld fragments x 3\n",
-                            round + 1, p.threads, p.band_limit ? "on" : "off", t.median_ms, p.e.frame, p.e.interior,
-                            (long long)p.skipped, (long long)p.shaded);
+                std::printf(
+                    "  round %d  %dt band_limit %-3s %8.2f ms  RMSE frame %.4e interior %.4e  octaves_skipped %lld "
+                    "of %lld fragments x 3\n",
+                    round + 1, p.threads, p.band_limit ? "on" : "off", t.median_ms, p.e.frame, p.e.interior,
+                    (long long)p.skipped, (long long)p.shaded);
                 std::fflush(stdout);
             }
 
@@ -184,11 +189,11 @@ int main(int argc, char** argv) {
         std::printf("\n%7s %10s %9s %12s %14s %16s\n", "threads", "band_limit", "ms", "rmse frame", "rmse interior",
                     "octaves skipped");
         for (const Point& p : points) {
-            std::fprintf(csv, "marble,smash,accurate,%d,%.3f,%.4e,%s,%d,%d,%d,%.4e,%lld,%lld\n", p.threads, p.ms, p.e.frame,
-                         p.band_limit ? "on" : "off", o.width, o.height, o.samples * o.samples, p.e.interior,
+            std::fprintf(csv, "marble,smash,accurate,%d,%.3f,%.4e,%s,%d,%d,%d,%.4e,%lld,%lld\n", p.threads, p.ms,
+                         p.e.frame, p.band_limit ? "on" : "off", o.width, o.height, o.samples * o.samples, p.e.interior,
                          (long long)p.skipped, (long long)p.shaded);
-            std::printf("%7d %10s %9.2f %12.4e %14.4e %16lld\n", p.threads, p.band_limit ? "on" : "off", p.ms, p.e.frame,
-                        p.e.interior, (long long)p.skipped);
+            std::printf("%7d %10s %9.2f %12.4e %14.4e %16lld\n", p.threads, p.band_limit ? "on" : "off", p.ms,
+                        p.e.frame, p.e.interior, (long long)p.skipped);
         }
         std::fclose(csv);
         std::printf("ms: median of %d frames, best of %d alternated rounds; RMSE over RGB against the %dx%d-sample "

@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
             float* out[] = {data[i].out.data()};
             const auto t0 = std::chrono::steady_clock::now();
             kernels[i].run(in, out, lanes, nullptr);
-            times[i].push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / lanes);
+            times[i].push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() /
+                               lanes);
         }
     std::printf("\ncontrol flow cost, ns per lane (median of 101 alternating rounds, %d lanes per step):\n",
                 kernels[0].width());

@@ -23,9 +23,8 @@ using namespace smash;
 namespace {
 
 void usage() {
-    std::fprintf(stderr,
-                 "usage: fuzz [--programs N] [--seed S] [--threads T] [--one-width] [--keep-going]\n"
-                 "       fuzz --program-seed X [--dump]\n");
+    std::fprintf(stderr, "usage: fuzz [--programs N] [--seed S] [--threads T] [--one-width] [--keep-going]\n"
+                         "       fuzz --program-seed X [--dump]\n");
     std::exit(2);
 }
 
@@ -62,7 +61,8 @@ int main(int argc, char** argv) {
     auto plan_for = [&](uint64_t k) {
         fuzz::Plan plan;
         plan.widths = one_width ? std::vector<int>{widths[k % widths.size()]} : widths;
-        if (single || k % 2 == 1) plan.fast_widths = one_width ? std::vector<int>{widths[(k + 1) % widths.size()]} : widths;
+        if (single || k % 2 == 1)
+            plan.fast_widths = one_width ? std::vector<int>{widths[(k + 1) % widths.size()]} : widths;
         plan.unoptimized_kernel = single || k % 4 == 3;
         return plan;
     };

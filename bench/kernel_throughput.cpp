@@ -73,7 +73,7 @@ PhongScene make_scene() {
 
 struct CompileTimes {
     double first_wall_ms = 0, first_cpu_ms = 0, first_kernel_ms = 0;  // the process's first compile
-    double capture_ms = 0;                          // SmBeginShader .. SmEndShader (incl. IR passes)
+    double capture_ms = 0;                                            // SmBeginShader .. SmEndShader (incl. IR passes)
     std::map<Tier, std::vector<double>> warm_kernel_ms, warm_wall_ms, warm_cpu_ms;
     std::vector<double> pair_sequential_ms, pair_parallel_ms;  // Phong VS (5.1) + FS (5.2), wall
 };
@@ -198,8 +198,8 @@ struct Data {
             v.uv = glm::vec2(unit(rng), unit(rng));
             v.normal = unit_vector();
             v.position = unit_vector();  // on the unit sphere
-            const float words[in_words] = {v.uv.x, v.uv.y, v.normal.x, v.normal.y, v.normal.z,
-                                           v.position.x, v.position.y, v.position.z};
+            const float words[in_words] = {v.uv.x,     v.uv.y,       v.normal.x,   v.normal.y,
+                                           v.normal.z, v.position.x, v.position.y, v.position.z};
             for (int k = 0; k < in_words; ++k) soa_in.data()[k * stride + i] = words[k];
         }
         for (int k = 0; k < in_words; ++k) in_ptrs.push_back(soa_in.data() + k * stride);
@@ -370,8 +370,7 @@ void bm_jit_packets(benchmark::State& state, const JitVariant* v, Data* d) {
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * d->n));
 }
 
-void bm_interpreter(benchmark::State& state, const smash::ir::Interpreter* interp, const float* uniforms,
-                    Data* d) {
+void bm_interpreter(benchmark::State& state, const smash::ir::Interpreter* interp, const float* uniforms, Data* d) {
     const size_t n = std::min(interpreter_n, d->n);
     for (auto _ : state) {
         for (size_t i = 0; i < n; ++i)
@@ -412,7 +411,8 @@ void register_all(Setup& s, const smash::ir::Interpreter* interp) {
             tune(benchmark::RegisterBenchmark(jit_name("soa", v, n).c_str(), bm_jit_soa, &v, d));
         for (const JitVariant& v : s.variants) {
             tune(benchmark::RegisterBenchmark(jit_name("packets", v, n).c_str(), bm_jit_packets, &v, d));
-            tune(benchmark::RegisterBenchmark(jit_name("packets_by_words", v, n).c_str(), bm_jit_packets_by_words, &v, d));
+            tune(benchmark::RegisterBenchmark(jit_name("packets_by_words", v, n).c_str(), bm_jit_packets_by_words, &v,
+                                              d));
         }
         tune(benchmark::RegisterBenchmark(("scalar_glm/" + std::to_string(n)).c_str(), bm_scalar_glm, d));
         tune(benchmark::RegisterBenchmark(("hand_soa/" + std::to_string(n)).c_str(), bm_hand_soa, d));
@@ -433,8 +433,9 @@ public:
     void ReportRuns(const std::vector<Run>& runs) override {
         std::vector<Run> shown;
         for (const Run& r : runs) {
-            const bool keep = r.error_occurred || (r.repetitions > 1 ? r.run_type == Run::RT_Aggregate && r.aggregate_name == "median"
-                                                                     : r.run_type == Run::RT_Iteration);
+            const bool keep =
+                r.error_occurred || (r.repetitions > 1 ? r.run_type == Run::RT_Aggregate && r.aggregate_name == "median"
+                                                       : r.run_type == Run::RT_Iteration);
             if (!keep) continue;
             if (auto it = r.counters.find("items_per_second"); it != r.counters.end() && !r.error_occurred)
                 items_per_second[r.run_name.function_name] = it->second.value;
@@ -481,7 +482,8 @@ void print_summary(const Setup& s, const CompileTimes& t, const std::map<std::st
     }
     line("scalar glm (AoS)", "scalar_glm/");
     line("hand-written soa", "hand_soa/");
-    std::printf("%-34s  %9.3f (%7.0f ns)\n", "interpreter (double, per packet)", interp * 1e-6, interp > 0 ? 1e9 / interp : 0);
+    std::printf("%-34s  %9.3f (%7.0f ns)\n", "interpreter (double, per packet)", interp * 1e-6,
+                interp > 0 ? 1e9 / interp : 0);
 
     std::printf("\nRatios at the host width (w%d), JIT throughput / baseline throughput:\n", s.host_width);
     std::printf("%-26s %8s %14s %14s %14s\n", "", "n", "/ interpreter", "/ scalar glm", "/ hand soa");
@@ -510,10 +512,12 @@ void print_summary(const Setup& s, const CompileTimes& t, const std::map<std::st
     std::printf("%-26s %8s %14s %14s\n", "", "n", "run_packets", "word copies");
     for (const JitVariant& v : s.variants)
         for (size_t n : sizes) {
-            const std::string tail = std::string(tier_name(v.tier)) + "/w" + std::to_string(v.width) + "/" + std::to_string(n);
+            const std::string tail =
+                std::string(tier_name(v.tier)) + "/w" + std::to_string(v.width) + "/" + std::to_string(n);
             const double soa = rate("jit_soa/" + tail);
             if (soa <= 0) continue;
-            const double packets = rate("jit_packets/" + tail) / soa, words = rate("jit_packets_by_words/" + tail) / soa;
+            const double packets = rate("jit_packets/" + tail) / soa,
+                         words = rate("jit_packets_by_words/" + tail) / soa;
             std::printf("%-26s %8zu %12.2fx%c %12.2fx\n",
                         ("jit " + std::string(tier_name(v.tier)) + " w" + std::to_string(v.width)).c_str(), n, packets,
                         packets >= 0.5 ? ' ' : '!', words);
@@ -527,11 +531,13 @@ void print_summary(const Setup& s, const CompileTimes& t, const std::map<std::st
     for (Tier tier : {Tier::Accurate, Tier::Fast}) {
         const auto& k = t.warm_kernel_ms.at(tier);
         const auto& c = t.warm_cpu_ms.at(tier);
-        std::printf("  warm compile, distinct shader, %-8s: compile_ms median %6.2f (min %6.2f), thread CPU median %6.2f ms (%zu shaders)\n",
+        std::printf("  warm compile, distinct shader, %-8s: compile_ms median %6.2f (min %6.2f), thread CPU median "
+                    "%6.2f ms (%zu shaders)\n",
                     tier_name(tier), median(k), *std::min_element(k.begin(), k.end()), median(c), k.size());
     }
     std::printf("  the benchmark's own kernels (cold, distinct keys), compile_ms:");
-    for (const JitVariant& v : s.variants) std::printf(" %s/w%d %.1f", tier_name(v.tier), v.width, v.kernel.compile_ms());
+    for (const JitVariant& v : s.variants)
+        std::printf(" %s/w%d %.1f", tier_name(v.tier), v.width, v.kernel.compile_ms());
     std::printf("\n");
     std::printf("  Phong pair (5.1 + 5.2), warm, wall: one after the other median %6.2f ms, compile_all (2 threads) "
                 "median %6.2f ms (target < 30 ms)\n",
@@ -566,7 +572,8 @@ int main(int argc, char** argv) {
     // Host width first: the check's reference and the summary's ratios use it.
     std::stable_partition(s.variants.begin(), s.variants.end(),
                           [&](const JitVariant& v) { return v.width == s.host_width; });
-    std::stable_partition(s.variants.begin(), s.variants.end(), [](const JitVariant& v) { return v.tier == Tier::Accurate; });
+    std::stable_partition(s.variants.begin(), s.variants.end(),
+                          [](const JitVariant& v) { return v.tier == Tier::Accurate; });
     for (size_t n : sizes) s.data[n] = std::make_unique<Data>(n);
 
     std::printf("CPU %s, host SIMD width %d; Phong VS: %d input words, %d output words, %d uniform words\n",

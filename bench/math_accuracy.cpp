@@ -4,9 +4,9 @@
 // absolute error, over the op's domain (2^20 samples by default, `--samples N` for more: random
 // bit patterns over the whole domain, random values spread over its binades, and its edges),
 // beside docs/precision.md's bound and the worst error as a fraction of it, and the throughput of a
-// one-op kernel at the host's width in ns per element, with the accurate/fast time ratio. One table, so that error and speed read side by side;
-// timing uses a plain clock (best of several runs) rather than Google Benchmark, whose output would
-// split the table.
+// one-op kernel at the host's width in ns per element, with the accurate/fast time ratio. One table, so that error and
+// speed read side by side; timing uses a plain clock (best of several runs) rather than Google Benchmark, whose output
+// would split the table.
 #include <algorithm>
 #include <bit>
 #include <chrono>
@@ -30,8 +30,8 @@ using ir::Op;
 
 namespace {
 
-size_t samples = size_t{1} << 20;           // per domain, for the error columns (--samples)
-constexpr size_t timed_lanes = 1 << 14;      // per kernel call: inputs and outputs stay in L2
+size_t samples = size_t{1} << 20;        // per domain, for the error columns (--samples)
+constexpr size_t timed_lanes = 1 << 14;  // per kernel call: inputs and outputs stay in L2
 constexpr double u = 0x1p-24;
 
 // ---- Error measures, as in tests/jit/op_harness.hpp. ----
@@ -67,7 +67,8 @@ public:
     // A float drawn uniformly among the bit patterns of [lo, hi] (0 <= lo <= hi): every binade of
     // the range as often as its share of floats, denormals included. Random sign unless `positive`.
     float bits_in(float lo, float hi, bool positive = true) {
-        const auto b = std::uniform_int_distribution<uint32_t>(std::bit_cast<uint32_t>(lo), std::bit_cast<uint32_t>(hi))(rng_);
+        const auto b =
+            std::uniform_int_distribution<uint32_t>(std::bit_cast<uint32_t>(lo), std::bit_cast<uint32_t>(hi))(rng_);
         const float f = std::bit_cast<float>(b);
         return positive || integer(0, 1) ? f : -f;
     }
@@ -83,7 +84,7 @@ private:
 // ---- The rows: an op on one domain, with both tiers' bounds. ----
 
 struct Bound {
-    const char* text;                                    // as docs/precision.md states it
+    const char* text;                                     // as docs/precision.md states it
     std::function<double(const float*, double)> allowed;  // |error| allowed for (operands, reference)
 };
 
@@ -156,9 +157,8 @@ Sampler uniform(double lo, double hi) {
 }
 // Half uniform on [lo, hi], half on [-1, 1].
 Sampler uniform_and_unit(double lo, double hi) {
-    return [=](Random& g, float* a) {
-        a[0] = static_cast<float>(g.integer(0, 1) ? g.uniform(lo, hi) : g.uniform(-1, 1));
-    };
+    return
+        [=](Random& g, float* a) { a[0] = static_cast<float>(g.integer(0, 1) ? g.uniform(lo, hi) : g.uniform(-1, 1)); };
 }
 // Either sign, |x| log-uniform on [lo, hi].
 Sampler log_uniform(double lo, double hi) {
@@ -208,7 +208,8 @@ Sampler pow_timing() {
 Sampler pow_wide() {
     return mix({[](Random& g, float* a) {
                     a[0] = static_cast<float>(1 + std::ldexp(g.uniform(-1, 1), -g.integer(2, 23)));
-                    a[1] = static_cast<float>(g.uniform(-1, 1) * 60 / std::max(std::fabs(std::log2(double(a[0]))), 1e-9));
+                    a[1] =
+                        static_cast<float>(g.uniform(-1, 1) * 60 / std::max(std::fabs(std::log2(double(a[0]))), 1e-9));
                 },
                 [](Random& g, float* a) {
                     for (;;) {
@@ -253,8 +254,8 @@ std::vector<Row> rows() {
     std::vector<Row> r;
     auto add = [&](const char* op, const char* domain, ir::Program p, int words, Sampler s, Bound accurate, Bound fast,
                    Sampler timing = {}) {
-        r.push_back({op, domain, std::move(p), words, std::move(s), {std::move(accurate), std::move(fast)},
-                     std::move(timing)});
+        r.push_back(
+            {op, domain, std::move(p), words, std::move(s), {std::move(accurate), std::move(fast)}, std::move(timing)});
     };
     const auto ulp_ref = [](double ref) { return ulp_of(static_cast<float>(ref)); };
 
@@ -314,9 +315,11 @@ std::vector<Row> rows() {
         const char* name = op == Op::Sin ? "sin" : "cos";
         add(name, "[-pi, pi]", program(op), 1, mix({uniform(-pi, pi), signed_bit_patterns(-3.14159274f, 3.14159274f)}),
             ulps("<= 1 ulp", 1), absolute("<= 2^-11 absolute", 0x1p-11), uniform(-pi, pi));
-        const Bound outside = {"<= |x| 2^-12 absolute", [](const float* a, double) { return std::fabs(a[0]) * 0x1p-12; }};
-        add(name, "pi < |x| < 2^22", program(op), 1, mix({log_uniform(pi, 0x1p22), bit_patterns(3.14159274f, 0x1p22f, false)}),
-            ulps("<= 1 ulp", 1), outside, log_uniform(pi, 0x1p20));
+        const Bound outside = {"<= |x| 2^-12 absolute",
+                               [](const float* a, double) { return std::fabs(a[0]) * 0x1p-12; }};
+        add(name, "pi < |x| < 2^22", program(op), 1,
+            mix({log_uniform(pi, 0x1p22), bit_patterns(3.14159274f, 0x1p22f, false)}), ulps("<= 1 ulp", 1), outside,
+            log_uniform(pi, 0x1p20));
         // The fast tier's reduction ends at 2^22 (jit/fast_math.cpp): beyond, results are 0 or +-1.
         add(name, "|x| in [2^22, FLT_MAX]", program(op), 1, bit_patterns(0x1p22f, max_f, false), ulps("<= 1 ulp", 1),
             outside);
@@ -367,7 +370,7 @@ std::vector<int> widths() {
 }
 
 struct Measured {
-    double max_ulp[3] = {0, 0, 0};  // per width, in the order of widths()
+    double max_ulp[3] = {0, 0, 0};     // per width, in the order of widths()
     double max_abs = 0, of_bound = 0;  // over all widths
 };
 
@@ -484,8 +487,10 @@ int main(int argc, char** argv) {
         } else if (std::string(argv[i]) == "--op" && i + 1 < argc) {
             only = argv[++i];
         } else {
-            std::fprintf(stderr, "usage: %s [--samples N] [--op NAME]  (N samples per domain, default 2^20; "
-                                 "only the rows of op NAME)\n", argv[0]);
+            std::fprintf(stderr,
+                         "usage: %s [--samples N] [--op NAME]  (N samples per domain, default 2^20; "
+                         "only the rows of op NAME)\n",
+                         argv[0]);
             return 2;
         }
     }

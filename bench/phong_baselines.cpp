@@ -34,9 +34,9 @@ namespace {
 
 // The uniforms as plain scalars: the loop keeps them in registers (broadcast once).
 struct SoAScene {
-    float m[3][4];  // modelview rows (affine)
-    float p[4][4];  // perspective rows
-    float nm[3][3]; // inverse-transpose of modelview's 3x3 block, rows
+    float m[3][4];   // modelview rows (affine)
+    float p[4][4];   // perspective rows
+    float nm[3][3];  // inverse-transpose of modelview's 3x3 block, rows
     float lp[3], lc[3];
 };
 
@@ -99,8 +99,8 @@ void phong_soa(const PhongScene& scene, const float* const* in, float* const* ou
     }
     for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) s.p[r][c] = scene.perspective[c][r];
-    phong_soa_loop(s, n, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], out[0], out[1], out[2], out[3],
-                   out[4], out[5], out[6], out[7], out[8], out[9], out[10], out[11], out[12], out[13], out[14]);
+    phong_soa_loop(s, n, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], out[0], out[1], out[2], out[3], out[4],
+                   out[5], out[6], out[7], out[8], out[9], out[10], out[11], out[12], out[13], out[14]);
 }
 
 }  // namespace smash::bench

@@ -10,7 +10,7 @@ namespace smash::bench {
 
 // The shader's attributes as a C++ programmer holds them.
 struct PhongScene {
-    glm::mat4 modelview{1.0f};    // affine
+    glm::mat4 modelview{1.0f};  // affine
     glm::mat4 perspective{1.0f};
     glm::vec3 light_position{0.0f};  // VCS
     glm::vec3 light_color{0.0f};

@@ -78,39 +78,45 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) gbench |= std::strncmp(argv[i], "--benchmark", 11) == 0;
     if (gbench) {
         benchmark::RegisterBenchmark("PipelineFrame/sphere_1920x1080", frame_benchmark, &scene)
-            ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+            ->Arg(1)
+            ->Arg(2)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
         benchmark::Initialize(&argc, argv);
         benchmark::RunSpecifiedBenchmarks();
         benchmark::Shutdown();
         return 0;
     }
     constexpr int frames = 25;
-    std::printf("pipeline_throughput: docs/peer-scene.md sphere (%zu vertices, %zu triangles), %dx%d, median of %d frames "
-                "after 3 warm-up frames\n",
-                scene.mesh.vertex_count(), scene.mesh.indices.size() / 3, width, height, frames);
+    std::printf(
+        "pipeline_throughput: docs/peer-scene.md sphere (%zu vertices, %zu triangles), %dx%d, median of %d frames "
+        "after 3 warm-up frames\n",
+        scene.mesh.vertex_count(), scene.mesh.indices.size() / 3, width, height, frames);
     const Result one = measure(scene, 1, frames);
     print(1, one);
     const Result two = measure(scene, 2, frames);
     print(2, two);
     const pipeline::Stats& s = one.stats;
-    std::printf("work per frame: %llu vertices shaded, %llu triangles in, %llu binned, %llu fragments covered, %llu shaded "
-                "(%llu kernel lanes in %llu calls), %llu written; %llu (triangle, tile) bin entries; 4x4 blocks: %llu tested, "
-                "%llu shaded\n",
-                (unsigned long long)s.vertices_shaded, (unsigned long long)s.triangles_in,
-                (unsigned long long)s.triangles_binned, (unsigned long long)s.fragments_covered,
-                (unsigned long long)s.fragments_shaded, (unsigned long long)s.lanes_shaded,
-                (unsigned long long)s.fragment_kernel_calls, (unsigned long long)s.fragments_written,
-                (unsigned long long)s.bin_entries, (unsigned long long)s.blocks_tested, (unsigned long long)s.blocks_shaded);
-    std::printf("skipped per frame: %llu culled triangles (culling is off in this scene), %llu off-screen, %llu zero-area, "
-                "%llu without samples; %llu of %llu tiles empty (not visited); %llu bin entries hidden behind the "
-                "depth buffer (not rasterized); %llu fragments rejected by early z and %llu covered again later in "
-                "their tile (not shaded); %llu vertex output words not computed, %llu interpolations skipped\n",
-                (unsigned long long)s.triangles_culled, (unsigned long long)s.triangles_offscreen,
-                (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples,
-                (unsigned long long)s.tiles_empty, (unsigned long long)(s.tiles_empty + s.tiles_visited),
-                (unsigned long long)s.triangles_hidden, (unsigned long long)s.fragments_early_z_rejected,
-                (unsigned long long)s.fragments_overdrawn, (unsigned long long)s.vertex_words_skipped,
-                (unsigned long long)s.interpolations_skipped);
+    std::printf(
+        "work per frame: %llu vertices shaded, %llu triangles in, %llu binned, %llu fragments covered, %llu shaded "
+        "(%llu kernel lanes in %llu calls), %llu written; %llu (triangle, tile) bin entries; 4x4 blocks: %llu tested, "
+        "%llu shaded\n",
+        (unsigned long long)s.vertices_shaded, (unsigned long long)s.triangles_in,
+        (unsigned long long)s.triangles_binned, (unsigned long long)s.fragments_covered,
+        (unsigned long long)s.fragments_shaded, (unsigned long long)s.lanes_shaded,
+        (unsigned long long)s.fragment_kernel_calls, (unsigned long long)s.fragments_written,
+        (unsigned long long)s.bin_entries, (unsigned long long)s.blocks_tested, (unsigned long long)s.blocks_shaded);
+    std::printf(
+        "skipped per frame: %llu culled triangles (culling is off in this scene), %llu off-screen, %llu zero-area, "
+        "%llu without samples; %llu of %llu tiles empty (not visited); %llu bin entries hidden behind the "
+        "depth buffer (not rasterized); %llu fragments rejected by early z and %llu covered again later in "
+        "their tile (not shaded); %llu vertex output words not computed, %llu interpolations skipped\n",
+        (unsigned long long)s.triangles_culled, (unsigned long long)s.triangles_offscreen,
+        (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples,
+        (unsigned long long)s.tiles_empty, (unsigned long long)(s.tiles_empty + s.tiles_visited),
+        (unsigned long long)s.triangles_hidden, (unsigned long long)s.fragments_early_z_rejected,
+        (unsigned long long)s.fragments_overdrawn, (unsigned long long)s.vertex_words_skipped,
+        (unsigned long long)s.interpolations_skipped);
     std::printf("2 threads / 1 thread speedup: %.2fx (target >= 1.8x)\n", one.ms / two.ms);
     return 0;
 }

@@ -76,7 +76,8 @@ double ns_per_lane(const SmShader& s) {
     const size_t n = 1 << 14;
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> d(-1, 1);
-    std::vector<std::vector<float>> in(k.input_words(), std::vector<float>(n)), out(k.output_words(), std::vector<float>(n));
+    std::vector<std::vector<float>> in(k.input_words(), std::vector<float>(n)),
+        out(k.output_words(), std::vector<float>(n));
     for (auto& a : in)
         for (float& x : a) x = d(rng);
     std::vector<const float*> ip;
@@ -121,8 +122,8 @@ int main() {
     const double peak = peak_gflops();
     std::printf("roofline, one thread, %s, %d lanes per step; peak %.1f GFLOP/s (FMA loop, this run)\n",
                 jit::host_cpu().c_str(), jit::host_width(), peak);
-    std::printf("%-24s %6s %7s %7s %7s %9s %9s %8s\n", "kernel", "FLOPs", "calls", "lookups", "noise", "ns/lane", "GFLOP/s",
-                "of peak");
+    std::printf("%-24s %6s %7s %7s %7s %9s %9s %8s\n", "kernel", "FLOPs", "calls", "lookups", "noise", "ns/lane",
+                "GFLOP/s", "of peak");
     for (const ir::Tier tier : {ir::Tier::Accurate, ir::Tier::Fast}) {
         std::printf("-- %s tier\n", ir::to_string(tier));
         for (Case& c : cases) {
@@ -130,8 +131,8 @@ int main() {
             const Work w = count(c.shader.program());
             const double ns = ns_per_lane(c.shader);
             const double gflops = w.flops / ns;
-            std::printf("%-24s %6.0f %7.0f %7.0f %7.0f %9.3f %9.2f %7.1f%%\n", c.name.c_str(), w.flops, w.calls, w.lookups,
-                        w.noises, ns, gflops, 100 * gflops / peak);
+            std::printf("%-24s %6.0f %7.0f %7.0f %7.0f %9.3f %9.2f %7.1f%%\n", c.name.c_str(), w.flops, w.calls,
+                        w.lookups, w.noises, ns, gflops, 100 * gflops / peak);
         }
     }
     return 0;

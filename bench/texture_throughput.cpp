@@ -21,7 +21,8 @@ struct Setup {
     std::vector<float> u, v, r, g, b;
 
     Setup(MipFilter mip, Filter filter, int depth, float footprint, TexelFormat format)
-        : tex("bench", SmSampler::with(Wrap::Repeat, filter, mip, format)), u(lanes), v(lanes), r(lanes), g(lanes), b(lanes) {
+        : tex("bench", SmSampler::with(Wrap::Repeat, filter, mip, format)), u(lanes), v(lanes), r(lanes), g(lanes),
+          b(lanes) {
         std::vector<float> texels(256 * 256 * 3);
         for (int i = 0; i < 256 * 256; ++i)
             for (int c = 0; c < 3; ++c) texels[3 * i + c] = static_cast<float>(((i * 7 + c * 11) % 97) / 97.0);
@@ -61,7 +62,8 @@ void lookups(benchmark::State& state, MipFilter mip, Filter filter, int depth, f
 
 BENCHMARK_CAPTURE(lookups, trilinear_fragment_footprint_1, MipFilter::Linear, Filter::Linear, 1, 1.0f)->MinTime(0.3);
 BENCHMARK_CAPTURE(lookups, trilinear_fragment_footprint_3, MipFilter::Linear, Filter::Linear, 1, 3.0f)->MinTime(0.3);
-BENCHMARK_CAPTURE(lookups, trilinear_fragment_unorm8, MipFilter::Linear, Filter::Linear, 1, 1.0f, TexelFormat::Unorm8)->MinTime(0.3);
+BENCHMARK_CAPTURE(lookups, trilinear_fragment_unorm8, MipFilter::Linear, Filter::Linear, 1, 1.0f, TexelFormat::Unorm8)
+    ->MinTime(0.3);
 BENCHMARK_CAPTURE(lookups, bilinear_level0, MipFilter::None, Filter::Linear, 0, 1.0f)->MinTime(0.3);
 BENCHMARK_CAPTURE(lookups, nearest_level0, MipFilter::None, Filter::Nearest, 0, 1.0f)->MinTime(0.3);
 BENCHMARK_CAPTURE(lookups, nearest_mip_nearest_fragment, MipFilter::Nearest, Filter::Nearest, 1, 2.0f)->MinTime(0.3);

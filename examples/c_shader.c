@@ -8,13 +8,13 @@
 #include <smash/sm.h>
 
 /* Every call returns an error code; this example stops at the first failure with its message. */
-#define CHECK(call)                                                                        \
-    do {                                                                                   \
-        int rc_ = (call);                                                                  \
-        if (rc_ != SM_OK) {                                                                \
+#define CHECK(call)                                                                            \
+    do {                                                                                       \
+        int rc_ = (call);                                                                      \
+        if (rc_ != SM_OK) {                                                                    \
             fprintf(stderr, "c_shader: %s failed (%d): %s\n", #call, rc_, smGetErrorString()); \
-            return 1;                                                                      \
-        }                                                                                  \
+            return 1;                                                                          \
+        }                                                                                      \
     } while (0)
 
 enum { W = 64, H = 64 };
@@ -23,9 +23,9 @@ enum { W = 64, H = 64 };
 static int define_vertex_shader(unsigned* shader) {
     unsigned c, p, oc, pd, v, tint;
     CHECK(smBeginShader(0, "c_tint0", shader));
-    CHECK(smDeclare(SM_INPUT, SM_COLOR, 3, "c", &c));     /* packet inputs, in order */
+    CHECK(smDeclare(SM_INPUT, SM_COLOR, 3, "c", &c)); /* packet inputs, in order */
     CHECK(smDeclare(SM_INPUT, SM_POINT, 3, "p", &p));
-    CHECK(smDeclare(SM_OUTPUT, SM_COLOR, 3, "oc", &oc));  /* packet outputs, in order */
+    CHECK(smDeclare(SM_OUTPUT, SM_COLOR, 3, "oc", &oc)); /* packet outputs, in order */
     CHECK(smDeclare(SM_OUTPUT, SM_POINT, 4, "pd", &pd));
     CHECK(smMatrixTimes("xform", SM_MATRIX_PLAIN, p, &v));
     CHECK(smAssign(pd, v));

@@ -23,8 +23,10 @@ int main(int argc, char** argv) {
                  "then 5 timed ones; writes the last to OUT.exr with a PNG preview beside it.",
                  "smash-render-sphere");
     app.add_option("out", path, "the EXR file (default out/sphere.exr)")->type_name("OUT.exr");
-    CLI::Option* w = app.add_option("width", width, "image width (default 1920)")->check(CLI::Range(1, 16384))->type_name("W");
-    CLI::Option* h = app.add_option("height", height, "image height (default 1080)")->check(CLI::Range(1, 16384))->type_name("H");
+    CLI::Option* w =
+        app.add_option("width", width, "image width (default 1920)")->check(CLI::Range(1, 16384))->type_name("W");
+    CLI::Option* h =
+        app.add_option("height", height, "image height (default 1080)")->check(CLI::Range(1, 16384))->type_name("H");
     w->needs(h), h->needs(w);
     app.add_option("threads", threads, "worker threads, 0 = all (default)")->check(CLI::Range(0, 1024))->type_name("K");
     app.set_version_flag("--version", version(), "print the version and exit");
@@ -56,7 +58,8 @@ int main(int argc, char** argv) {
         ctx.write_exr(path, exr);
         // A tone-mapped PNG preview beside the EXR.
         const std::string preview = path.size() > 4 && path.substr(path.size() - 4) == ".exr"
-                                        ? path.substr(0, path.size() - 4) + ".png" : path + ".png";
+                                        ? path.substr(0, path.size() - 4) + ".png"
+                                        : path + ".png";
         pipeline::write_png_preview(preview, ctx.framebuffer());
         size_t covered = 0;
         const auto& rgba = ctx.framebuffer().color();

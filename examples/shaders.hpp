@@ -74,8 +74,10 @@ namespace smash::examples {
 // Section 5.2: the Phong fragment shader, with texture-mapped kd and ks.
 // Colour maps in 8-bit RGBA storage, as the peer scene's GL_RGBA8 textures (one gather per texel).
 struct PhongMaterial {
-    SmTexture2D<3> phong_kd{"phong_kd", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8)};
-    SmTexture2D<3> phong_ks{"phong_ks", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8)};
+    SmTexture2D<3> phong_kd{"phong_kd",
+                            SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8)};
+    SmTexture2D<3> phong_ks{"phong_ks",
+                            SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8)};
     SmAttributeParam1f phong_exp{"phong_exp"};
 };
 
@@ -121,10 +123,10 @@ struct BrdfMaterials {
         : M(m), hf_mat(m, {}, "hf_mat"), hf_p(m, SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::None), "hf_p"),
           hf_q(m, SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::None), "hf_q"), hf_alpha(m, "hf_alpha") {}
     int M;
-    SmTextureArray<SmTexture2D<1>> hf_mat;    // material map t_m(u)
-    SmTextureArray<SmTextureCube<3>> hf_p;    // factor p_m(w), a cube map
-    SmTextureArray<SmTextureCube<3>> hf_q;    // factor q_m(h), a cube map
-    SmAttributeArrayParam1f hf_alpha;         // normalisation alpha_m
+    SmTextureArray<SmTexture2D<1>> hf_mat;  // material map t_m(u)
+    SmTextureArray<SmTextureCube<3>> hf_p;  // factor p_m(w), a cube map
+    SmTextureArray<SmTextureCube<3>> hf_q;  // factor q_m(h), a cube map
+    SmAttributeArrayParam1f hf_alpha;       // normalisation alpha_m
 };
 
 // Section 6.1 (typos fixed: vvv -> vv, hvv -> hv).

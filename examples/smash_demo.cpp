@@ -44,8 +44,8 @@ int main() try {
         const double theta = M_PI * (v % 202) / 201.0, phi = 2 * M_PI * (v / 202) / 251.0;
         const float nrm[3] = {float(-std::sin(theta) * std::sin(phi)), float(std::cos(theta)),
                               float(-std::sin(theta) * std::cos(phi))};
-        const float word[8] = {float(v % 202) / 201.0f, float(v / 202) / 251.0f, nrm[0], nrm[1], nrm[2],
-                               0.75f * nrm[0], 0.75f * nrm[1], 0.75f * nrm[2]};
+        const float word[8] = {float(v % 202) / 201.0f, float(v / 202) / 251.0f, nrm[0],        nrm[1], nrm[2],
+                               0.75f * nrm[0],          0.75f * nrm[1],          0.75f * nrm[2]};
         for (int k = 0; k < 8; ++k) in[k][v] = word[k];
     }
     std::vector<const float*> in_ptrs;

@@ -6,16 +6,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
-#include <cctype>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -29,14 +29,14 @@
 #include <smash/smash.hpp>
 
 #include "cli.hpp"
-#include "scenes/scene.hpp"
 #include "scenes/asset.hpp"
+#include "scenes/scene.hpp"
 
 namespace {
 
 using namespace smash;
-using examples::SceneInfo;
 using examples::scene_list;
+using examples::SceneInfo;
 namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t g_interrupted = 0;
@@ -89,8 +89,7 @@ long parse_int(const std::string& flag, const std::string& v, long lo, long hi) 
     char* end = nullptr;
     errno = 0;
     const long x = std::strtol(v.c_str(), &end, 10);
-    if (v.empty() || *end != '\0' || errno == ERANGE)
-        throw UsageError(flag + ": '" + v + "' is not an integer");
+    if (v.empty() || *end != '\0' || errno == ERANGE) throw UsageError(flag + ": '" + v + "' is not an integer");
     if (x < lo || x > hi)
         throw UsageError(flag + ": " + v + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return x;
@@ -228,7 +227,8 @@ std::optional<FramePattern> frame_pattern(const std::string& out) {
         if (out[i] != '%') continue;
         size_t j = i + 1;
         int digits = 1;
-        if (j < out.size() && out[j] == '0' && j + 1 < out.size() && std::isdigit(static_cast<unsigned char>(out[j + 1]))) {
+        if (j < out.size() && out[j] == '0' && j + 1 < out.size() &&
+            std::isdigit(static_cast<unsigned char>(out[j + 1]))) {
             digits = out[j + 1] - '0';
             j += 2;
         }
@@ -250,11 +250,12 @@ std::string expand(const std::string& out, const FramePattern& p, int frame) {
 void check_out(const std::string& out) {
     if (out.empty()) return;
     const std::string ext = extension_of(out);
-    static const char* images[] = {"png", "jpg", "jpeg", "tif", "tiff", "hdr", "ppm", "pgm", "pfm", "bmp", "tga",
-                                   "dpx", "webp", "gif"};
+    static const char* images[] = {"png", "jpg", "jpeg", "tif", "tiff", "hdr",  "ppm",
+                                   "pgm", "pfm", "bmp",  "tga", "dpx",  "webp", "gif"};
     for (const char* i : images)
         if (ext == i)
-            throw UsageError("--out: '" + out + "' names a ." + ext + " file; smash-render writes OpenEXR: give FILE.exr " +
+            throw UsageError("--out: '" + out + "' names a ." + ext +
+                             " file; smash-render writes OpenEXR: give FILE.exr " +
                              "or a directory (--preview adds a PNG beside each EXR)");
     if (ext != "exr" && frame_pattern(out))
         throw UsageError("--out: '" + out + "' has a frame number pattern but does not end in .exr");
@@ -272,7 +273,9 @@ Options parse(int argc, char** argv, std::string* help) {
     auto value = [&](const std::string& names, const std::string& type, const std::string& what,
                      std::function<void(const std::string& flag, const std::string& v)> set) {
         const std::string flag = names.substr(names.rfind(',') + 1);
-        return app.add_option_function<std::string>(names, [flag, set](const std::string& v) { set(flag, v); }, what)
+        return app
+            .add_option_function<std::string>(
+                names, [flag, set](const std::string& v) { set(flag, v); }, what)
             ->type_name(type);
     };
     app.add_option("scene", o.scene, "an example scene (--list names them) or a .gltf, .glb or .obj file")
@@ -308,7 +311,8 @@ Options parse(int argc, char** argv, std::string* help) {
               if (v.empty()) throw UsageError(f + ": empty path");
               o.cache = v;
           });
-    value("--t0", "T", "animation time of the first frame, in radians of rotation, or seconds with --animation (default 0)",
+    value("--t0", "T",
+          "animation time of the first frame, in radians of rotation, or seconds with --animation (default 0)",
           [&](auto& f, auto& v) { o.t0 = parse_double(f, v); });
     value("--dt", "D", "time step between frames (default 1/30)", [&](auto& f, auto& v) { o.dt = parse_double(f, v); });
     value("--threads", "K", "worker threads; 0 = one per hardware thread (default 0)",
@@ -374,19 +378,23 @@ Options parse(int argc, char** argv, std::string* help) {
     app.add_flag("-q,--quiet", o.quiet, "print only warnings, errors and the last line");
     app.add_option("--save-shaders", o.save_shaders, "write the scene's shaders as shader files DIR/SCENE.K.smsh")
         ->type_name("DIR");
-    app.add_option("--load-shaders", o.load_shaders, "draw with the shaders read from those files instead of the "
-                                                      "scene's own")
+    app.add_option("--load-shaders", o.load_shaders,
+                   "draw with the shaders read from those files instead of the "
+                   "scene's own")
         ->type_name("DIR");
     app.add_option("--shader", o.shader, "FILE only: draw every material with one shader (pbr, phong, marble, wood)")
         ->type_name("NAME");
     value("--camera", "N", "FILE only: look through the file's camera N (default: frame the bounding sphere)",
           [&](auto& f, auto& v) { o.camera = int(parse_int(f, v, 0, 1 << 20)); });
-    value("--animation", "N", "glTF FILE only: play the file's animation N at t = --t0 + frame x --dt seconds (the model "
-          "then does not turn)", [&](auto& f, auto& v) { o.animation = int(parse_int(f, v, 0, 1 << 20)); });
+    value("--animation", "N",
+          "glTF FILE only: play the file's animation N at t = --t0 + frame x --dt seconds (the model "
+          "then does not turn)",
+          [&](auto& f, auto& v) { o.animation = int(parse_int(f, v, 0, 1 << 20)); });
     app.add_flag("--list", o.list, "list the scenes and exit");
     app.add_flag("--version", o.version, "print the version (smash-render MAJOR.MINOR.PATCH) and exit");
     std::string scenes = "\nscenes:\n";
-    for (const SceneInfo& s : scene_list()) scenes += "  " + std::string(s.name) + std::string(9 - std::strlen(s.name), ' ') + s.summary + "\n";
+    for (const SceneInfo& s : scene_list())
+        scenes += "  " + std::string(s.name) + std::string(9 - std::strlen(s.name), ' ') + s.summary + "\n";
     app.footer(
         "Each EXR holds RGBA and Z, the distance from the camera along its view axis (+inf where nothing was drawn), "
         "with the standard attributes comments (scene, options, smash version), owner (the user), capDate (UTC: the "
@@ -416,9 +424,11 @@ Options parse(int argc, char** argv, std::string* help) {
     if (!known && !assets::is_asset_path(o.scene))
         throw UsageError("unknown scene '" + o.scene + "' (try --list, or give a .gltf, .glb or .obj file)");
     if (known && (!o.shader.empty() || o.camera >= 0 || o.animation >= 0))
-        throw UsageError("--shader, --camera and --animation are for asset files (.gltf, .glb, .obj), not the scene '" + o.scene + "'");
+        throw UsageError("--shader, --camera and --animation are for asset files (.gltf, .glb, .obj), not the scene '" +
+                         o.scene + "'");
     if (o.range) {
-        const std::string range = "--frame-range " + std::to_string(o.range->first) + ":" + std::to_string(o.range->last);
+        const std::string range =
+            "--frame-range " + std::to_string(o.range->first) + ":" + std::to_string(o.range->last);
         if (o.range->first < o.frame_start)
             throw UsageError(range + " starts before the sequence's first frame, " + std::to_string(o.frame_start) +
                              " (--frame-start " + std::to_string(o.frame_start) + ")");
@@ -432,7 +442,6 @@ Options parse(int argc, char** argv, std::string* help) {
     if (!o.task) o.task = task_from_slurm();
     return o;
 }
-
 
 // The name frames and shader files take: the scene's, or an asset file's stem ("duck" for
 // models/duck.glb).
@@ -452,9 +461,9 @@ std::unique_ptr<examples::Scene> make_scene(const Options& o) {
     }
     if (!o.quiet)
         std::printf("smash-render: loaded %s in %.1f ms: %zu mesh(es), %zu triangles, %zu vertices, %zu material(s), "
-                "%zu texture(s), %zu camera(s), %zu light(s)\n",
-                o.scene.c_str(), a.load_ms, a.meshes.size(), a.triangles(), a.vertices(), a.materials.size(),
-                a.textures.size(), a.cameras.size(), a.lights.size());
+                    "%zu texture(s), %zu camera(s), %zu light(s)\n",
+                    o.scene.c_str(), a.load_ms, a.meshes.size(), a.triangles(), a.vertices(), a.materials.size(),
+                    a.textures.size(), a.cameras.size(), a.lights.size());
     for (const std::string& note : a.notes)
         if (!o.quiet) std::printf("smash-render: note: %s\n", note.c_str());
     if (!o.quiet && !a.animations.empty() && o.animation < 0)
@@ -484,7 +493,8 @@ std::vector<std::string> output_paths(const Options& o) {
     } else if (extension_of(out) == "exr") {
         if (single) return {out};
         const std::string stem = out.substr(0, out.size() - 4);
-        for (int k = 0; k < o.frames; ++k) paths.push_back(stem + frame_suffix(o.frame_start + k) + out.substr(out.size() - 4));
+        for (int k = 0; k < o.frames; ++k)
+            paths.push_back(stem + frame_suffix(o.frame_start + k) + out.substr(out.size() - 4));
     } else {
         for (int k = 0; k < o.frames; ++k)
             paths.push_back((fs::path(out) / (output_name(o) + frame_suffix(o.frame_start + k) + ".exr")).string());
@@ -495,7 +505,8 @@ std::vector<std::string> output_paths(const Options& o) {
 // The frames this run renders, by number: those of the range (the whole sequence without
 // --frame-range), then the task's share of them.
 std::vector<int> selected_frames(const Options& o) {
-    const int first = o.range ? o.range->first : o.frame_start, last = o.range ? o.range->last : o.frame_start + o.frames - 1;
+    const int first = o.range ? o.range->first : o.frame_start,
+              last = o.range ? o.range->last : o.frame_start + o.frames - 1;
     const Task task = o.task.value_or(Task{});
     std::vector<int> frames;
     for (long f = long(first) + task.index; f <= last; f += task.count) frames.push_back(int(f));
@@ -567,8 +578,8 @@ std::map<std::string, std::string> frame_attributes(const Options& o, const exam
     std::string key = "scene=" + o.scene + " frame=" + std::to_string(k) + " size=" + std::to_string(o.width) + "x" +
                       std::to_string(o.height) + " tier=" + (o.tier == ir::Tier::Fast ? "fast" : "accurate") +
                       " t=" + time + " eye=" + format_vec3(c.eye) + " target=" + format_vec3(c.target) +
-                      " up=" + format_vec3(c.up) + " fov=" + format_number(c.fov_y_degrees) + " near=" + format_number(c.near_plane) +
-                      " far=" + format_number(c.far_plane) + " depth=camera";
+                      " up=" + format_vec3(c.up) + " fov=" + format_number(c.fov_y_degrees) +
+                      " near=" + format_number(c.near_plane) + " far=" + format_number(c.far_plane) + " depth=camera";
     if (!o.shader.empty()) key += " shader=" + o.shader;
     if (o.camera >= 0) key += " camera=" + std::to_string(o.camera);
     if (o.animation >= 0) key += " animation=" + std::to_string(o.animation);
@@ -620,7 +631,8 @@ void ensure_parent(const std::string& file) {
     if (dir.empty()) return;
     std::error_code ec;
     if (fs::is_directory(dir, ec)) return;
-    if (fs::exists(dir, ec)) throw std::runtime_error("output folder '" + dir.string() + "' exists and is not a directory");
+    if (fs::exists(dir, ec))
+        throw std::runtime_error("output folder '" + dir.string() + "' exists and is not a directory");
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir))
         throw std::runtime_error("cannot create output folder '" + dir.string() + "': " + ec.message());
@@ -646,9 +658,7 @@ void draw_bar(int done, int total, double fps, double eta_s) {
 }
 
 using clock_type = std::chrono::steady_clock;
-double seconds_since(clock_type::time_point t) {
-    return std::chrono::duration<double>(clock_type::now() - t).count();
-}
+double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
 
 // --save-shaders / --load-shaders: the scene's shaders to and from shader files. A loaded shader's
 // names bind to the objects the scene's own shader of that place uses (the showcase holds several
@@ -700,7 +710,8 @@ void print_summary(const Options& o, const std::vector<int>& frames, int rendere
     const jit::CacheStats c = jit::cache_stats();
     std::string who;
     if (o.task) who = "task " + std::to_string(o.task->index) + "/" + std::to_string(o.task->count) + ", ";
-    const int first = o.range ? o.range->first : o.frame_start, last = o.range ? o.range->last : o.frame_start + o.frames - 1;
+    const int first = o.range ? o.range->first : o.frame_start,
+              last = o.range ? o.range->last : o.frame_start + o.frames - 1;
     std::string cache = c.disabled.empty() ? "cache " + c.directory : "disk cache off: " + c.disabled;
     std::printf("smash-render: %sframes %s of %d-%d: %d rendered, %d kept; kernels: %zu compiled, %zu loaded from "
                 "disk, %zu reused in process (%s)\n",
@@ -710,7 +721,7 @@ void print_summary(const Options& o, const std::vector<int>& frames, int rendere
 }
 
 int run(const Options& o) {
-    if (!o.cache.empty()) use_cache_directory(o.cache);  // before the scene compiles anything
+    if (!o.cache.empty()) use_cache_directory(o.cache);      // before the scene compiles anything
     std::unique_ptr<examples::Scene> scene = make_scene(o);  // before any output exists
     const std::vector<std::string> paths = output_paths(o);
     ensure_parent(paths.front());  // every frame shares the folder
@@ -733,8 +744,9 @@ int run(const Options& o) {
 
     const bool tty = isatty(STDOUT_FILENO) != 0;
     std::string share;
-    if (o.task) share = ", task " + std::to_string(o.task->index) + "/" + std::to_string(o.task->count) +
-                        (o.task->source == "--task" ? "" : " (" + o.task->source + ")");
+    if (o.task)
+        share = ", task " + std::to_string(o.task->index) + "/" + std::to_string(o.task->count) +
+                (o.task->source == "--task" ? "" : " (" + o.task->source + ")");
     if (!o.quiet)
         std::printf("smash-render: scene %s, %dx%d%s, %zu of %d frame(s) (%s)%s, %d thread(s), tier %s\n",
                     o.scene.c_str(), o.width, o.height,
@@ -831,20 +843,20 @@ int run(const Options& o) {
         if (o.stats) {
             char detail[1024];
             std::snprintf(detail, sizeof detail,
-                      "\n  triangles %llu (binned %llu, off-screen %llu, culled %llu, "
-                      "zero-area %llu, no samples %llu), "
-                      "fragments shaded %llu of %llu covered; skipped: %llu hidden triangle tiles, early-z %llu "
-                      "fragments, overdrawn %llu, %llu empty tiles, "
-                      "%llu tile clears, %llu vertex words, %llu interpolations; "
-                      "%llu lanes stopped at a loop limit",
-                      (unsigned long long)s.triangles_in, (unsigned long long)s.triangles_binned,
-                      (unsigned long long)s.triangles_offscreen, (unsigned long long)s.triangles_culled,
-                      (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples,
-                      (unsigned long long)s.fragments_shaded, (unsigned long long)s.fragments_covered,
-                      (unsigned long long)s.triangles_hidden, (unsigned long long)s.fragments_early_z_rejected,
-                      (unsigned long long)s.fragments_overdrawn, (unsigned long long)s.tiles_empty,
-                      (unsigned long long)s.tile_clears_skipped, skipped_vs, skipped_interp,
-                      (unsigned long long)s.lanes_loop_limited);
+                          "\n  triangles %llu (binned %llu, off-screen %llu, culled %llu, "
+                          "zero-area %llu, no samples %llu), "
+                          "fragments shaded %llu of %llu covered; skipped: %llu hidden triangle tiles, early-z %llu "
+                          "fragments, overdrawn %llu, %llu empty tiles, "
+                          "%llu tile clears, %llu vertex words, %llu interpolations; "
+                          "%llu lanes stopped at a loop limit",
+                          (unsigned long long)s.triangles_in, (unsigned long long)s.triangles_binned,
+                          (unsigned long long)s.triangles_offscreen, (unsigned long long)s.triangles_culled,
+                          (unsigned long long)s.triangles_zero_area, (unsigned long long)s.triangles_no_samples,
+                          (unsigned long long)s.fragments_shaded, (unsigned long long)s.fragments_covered,
+                          (unsigned long long)s.triangles_hidden, (unsigned long long)s.fragments_early_z_rejected,
+                          (unsigned long long)s.fragments_overdrawn, (unsigned long long)s.tiles_empty,
+                          (unsigned long long)s.tile_clears_skipped, skipped_vs, skipped_interp,
+                          (unsigned long long)s.lanes_loop_limited);
             line += detail;
         }
         // The rate and ETA leave out the first frame, which also compiled the kernels.

@@ -30,8 +30,8 @@ inline SphereMesh make_sphere(int stacks = 201, int slices = 250, float r = 0.75
             const double theta = pi * i / stacks, phi = 2 * pi * j / slices;
             const float n[3] = {float(-std::sin(theta) * std::sin(phi)), float(std::cos(theta)),
                                 float(-std::sin(theta) * std::cos(phi))};
-            const float v[8] = {r * n[0], r * n[1], r * n[2], n[0], n[1], n[2], float(double(j) / slices),
-                                float(double(i) / stacks)};
+            const float v[8] = {
+                r * n[0], r * n[1], r * n[2], n[0], n[1], n[2], float(double(j) / slices), float(double(i) / stacks)};
             m.vertices.insert(m.vertices.end(), v, v + 8);
         }
     auto index = [&](int i, int j) { return uint32_t(i * (slices + 1) + j); };
@@ -89,7 +89,8 @@ struct SphereScene {
 
     // GL state of the scene: depth test GL_LESS, culling off, clear to (0,0,0,0) and 1.
     void bind(pipeline::Context& ctx) {
-        attrs.perspective = glm::perspective(glm::radians(45.0f), float(ctx.width()) / float(ctx.height()), 0.1f, 100.0f);
+        attrs.perspective =
+            glm::perspective(glm::radians(45.0f), float(ctx.width()) / float(ctx.height()), 0.1f, 100.0f);
         ctx.bind(vertex_shader);
         ctx.bind(fragment_shader);
         ctx.depth_test(true);

@@ -63,9 +63,8 @@ int main(int argc, char** argv) {
                 tbb::parallel_invoke([&] { sb->frame(b); },
                                      [&] {
                                          const auto c = a.framebuffer().color();
-                                         tbb::parallel_for(size_t(0), tone.size(), [&](size_t i) {
-                                             tone[i] = c[4 * i] / (1.0f + c[4 * i]);
-                                         });
+                                         tbb::parallel_for(size_t(0), tone.size(),
+                                                           [&](size_t i) { tone[i] = c[4 * i] / (1.0f + c[4 * i]); });
                                      });
             });
             auto t2 = std::chrono::steady_clock::now();

@@ -45,7 +45,8 @@ void adjugate(const float* m, double* adj, double& det) {
         for (int r = 0; r < 4; ++r)
             for (int c = 0; c < 4; ++c)
                 if (r != skip_r && c != skip_c) s[k++] = a[4 * r + c];
-        return s[0] * (s[4] * s[8] - s[5] * s[7]) - s[1] * (s[3] * s[8] - s[5] * s[6]) + s[2] * (s[3] * s[7] - s[4] * s[6]);
+        return s[0] * (s[4] * s[8] - s[5] * s[7]) - s[1] * (s[3] * s[8] - s[5] * s[6]) +
+               s[2] * (s[3] * s[7] - s[4] * s[6]);
     };
     det = 0;
     for (int r = 0; r < 4; ++r)
@@ -101,8 +102,7 @@ void attribute_pop(uint32_t id) {
     Registry& r = registry();
     std::lock_guard lock(r.mutex);
     Entry& e = entry(r, id, "pop");
-    if (e.stack.empty())
-        throw Error("attribute '" + e.name + "': pop() without a matching push()");
+    if (e.stack.empty()) throw Error("attribute '" + e.name + "': pop() without a matching push()");
     std::memcpy(e.value, e.stack.back().data(), sizeof e.value);
     e.stack.pop_back();
 }
@@ -157,8 +157,7 @@ ir::MatrixForm inverse_of(ir::MatrixForm base) {
     switch (base) {
     case F::Plain: return F::Inverse;
     case F::Inverse: return F::Plain;
-    default:
-        throw Error("inverse(adjoint(m)) is not supported: use m itself (up to a scale factor) or inverse(m)");
+    default: throw Error("inverse(adjoint(m)) is not supported: use m itself (up to a scale factor) or inverse(m)");
     }
 }
 

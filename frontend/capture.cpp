@@ -87,7 +87,8 @@ Handle make_broadcast(Handle v, int width) {
     return make_swizzle(v, 1, width, zeros);
 }
 
-SlotRef declare_slot(SlotKind kind, ir::Semantic semantic, int width, bool packed, const char* name, const char* type_name) {
+SlotRef declare_slot(SlotKind kind, ir::Semantic semantic, int width, bool packed, const char* name,
+                     const char* type_name) {
     const char* what = kind == SlotKind::Input ? "an SmInput" : kind == SlotKind::Output ? "an SmOutput" : "an SmReg";
     Capture& c = current_capture(what);
     const int words = packed ? 1 : width;
@@ -100,7 +101,9 @@ SlotRef declare_slot(SlotKind kind, ir::Semantic semantic, int width, bool packe
         *total += words;
     }
     const std::string n = name ? name
-                               : std::string(kind == SlotKind::Input ? "in" : kind == SlotKind::Output ? "out" : "r") +
+                               : std::string(kind == SlotKind::Input    ? "in"
+                                             : kind == SlotKind::Output ? "out"
+                                                                        : "r") +
                                      std::to_string(c.slots.size());
     c.slots.push_back({kind, semantic, width, packed, n, type_name});
     return {c.serial, static_cast<int>(c.slots.size() - 1)};

@@ -22,8 +22,8 @@ struct Node {
     NodeId args[4] = {0, 0, 0, 0};
     float imm[4] = {0, 0, 0, 0};
     uint8_t swz[4] = {0, 0, 0, 0};
-    int32_t slot = -1;     // Read: the variable
-    uint32_t pos = 0;      // Read: statements recorded before the read
+    int32_t slot = -1;  // Read: the variable
+    uint32_t pos = 0;   // Read: statements recorded before the read
     uint32_t attribute = 0;
     ir::MatrixForm form = ir::MatrixForm::Plain;
     int16_t block_words = 0, first = 0;

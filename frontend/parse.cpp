@@ -27,7 +27,8 @@ public:
         // Initial values: inputs read the packet; outputs and registers start at zero.
         for (size_t s = 0; s < c_.slots.size(); ++s) {
             const SlotDecl& d = c_.slots[s];
-            const ir::ValueId init = d.kind == SlotKind::Input ? b_.input(layout_index_[s]) : b_.constant(0.0f, d.width);
+            const ir::ValueId init =
+                d.kind == SlotKind::Input ? b_.input(layout_index_[s]) : b_.constant(0.0f, d.width);
             history_[s].push_back({0, init});
             if (var_[s] >= 0) b_.store(var_[s], init);
         }
@@ -70,8 +71,14 @@ private:
         int depth = 0;
         for (const Stmt& st : c_.stmts) {
             switch (st.kind) {
-            case StmtKind::If: case StmtKind::While: case StmtKind::Do: case StmtKind::For: ++depth; break;
-            case StmtKind::EndIf: case StmtKind::EndWhile: case StmtKind::Until: case StmtKind::EndFor: --depth; break;
+            case StmtKind::If:
+            case StmtKind::While:
+            case StmtKind::Do:
+            case StmtKind::For: ++depth; break;
+            case StmtKind::EndIf:
+            case StmtKind::EndWhile:
+            case StmtKind::Until:
+            case StmtKind::EndFor: --depth; break;
             case StmtKind::Assign:
                 if (depth > 0 && var_[st.slot] < 0) var_[st.slot] = b_.variable(ir::Type::f32(c_.slots[st.slot].width));
                 break;
@@ -93,8 +100,11 @@ private:
             case StmtKind::For: parse_for(at, st); break;
             case StmtKind::Break:
             case StmtKind::Continue:
-                if (loops_ == 0) fail(at, std::string(keyword_name(st.kind)) + "() outside a loop; use it inside SmWHILE, SmDO or SmFOR");
-                b_.marker(st.kind == StmtKind::Break ? ir::Op::Break : ir::Op::Continue, b_.constant(ir::Type::boolean(1), {1, 1, 1, 1}));
+                if (loops_ == 0)
+                    fail(at, std::string(keyword_name(st.kind)) +
+                                 "() outside a loop; use it inside SmWHILE, SmDO or SmFOR");
+                b_.marker(st.kind == StmtKind::Break ? ir::Op::Break : ir::Op::Continue,
+                          b_.constant(ir::Type::boolean(1), {1, 1, 1, 1}));
                 break;
             case StmtKind::ElseIf:
             case StmtKind::Else:
@@ -117,7 +127,8 @@ private:
             }
         }
         if (until != Until::End)
-            fail(c_.stmts.size(), std::string("SmEndShader() while ") + opener(until) + " is still open; close it with " + closer(until));
+            fail(c_.stmts.size(), std::string("SmEndShader() while ") + opener(until) +
+                                      " is still open; close it with " + closer(until));
         return StmtKind::Assign;
     }
 
@@ -294,11 +305,8 @@ private:
         const Node& n = c_.nodes[id];
         ir::ValueId v;
         switch (n.kind) {
-        case Node::Kind::Read:
-            return resolve(n);  // not memoised: a Load belongs to the point of use
-        case Node::Kind::Attribute:
-            v = b_.uniform(static_cast<int>(uniform_block(n)) + n.first, n.type.width);
-            break;
+        case Node::Kind::Read: return resolve(n);  // not memoised: a Load belongs to the point of use
+        case Node::Kind::Attribute: v = b_.uniform(static_cast<int>(uniform_block(n)) + n.first, n.type.width); break;
         default: {
             ir::Inst i;
             i.op = n.op;

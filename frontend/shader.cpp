@@ -95,7 +95,8 @@ void SmShader::set_tier(ir::Tier tier) {
 
 void SmShader::set_loop_limit(uint32_t iterations) {
     complete_state(state_, "set_loop_limit()");
-    if (iterations == 0) throw Error("shader '" + state_->name + "': set_loop_limit(0): loops need at least 1 iteration");
+    if (iterations == 0)
+        throw Error("shader '" + state_->name + "': set_loop_limit(0): loops need at least 1 iteration");
     state_->loop_limit = state_->program.loop_limit = state_->captured.loop_limit = iterations;
 }
 
@@ -141,12 +142,15 @@ std::vector<ir::ConstantBlock> detail::constant_blocks(const ir::Program& p) {
 }
 
 // A copy: the shader keeps the generic program.
-ir::Program SmShader::specialized_program() const { return ir::specialize(program(), detail::constant_blocks(program())); }
+ir::Program SmShader::specialized_program() const {
+    return ir::specialize(program(), detail::constant_blocks(program()));
+}
 
 void detail::load_bindings(const std::vector<ir::UniformBlock>& blocks, const std::vector<ir::TextureBinding>& textures,
                            const std::string& shader, float* out,
                            std::vector<std::shared_ptr<const ir::TextureData>>& uploads) {
-    for (const ir::UniformBlock& b : blocks) detail::attribute_load(b.attribute, b.form, out + b.offset, b.words, shader);
+    for (const ir::UniformBlock& b : blocks)
+        detail::attribute_load(b.attribute, b.form, out + b.offset, b.words, shader);
     // A texture's two registers hold its descriptor's address.
     for (const ir::TextureBinding& t : textures) {
         std::shared_ptr<const ir::TextureData> d = detail::texture_descriptor(t.texture, shader);

@@ -25,11 +25,11 @@ uint32_t resolve(const std::string& kind, const std::string& name, const std::ve
     for (const auto& [n, id] : given)
         if (n == name) return id;
     if (found.empty())
-        throw NameError("shader file '" + path + "' uses " + kind + " '" + name + "', which this program does not have; create " +
-                    "one of that name before loading the shader");
+        throw NameError("shader file '" + path + "' uses " + kind + " '" + name +
+                        "', which this program does not have; create " + "one of that name before loading the shader");
     if (found.size() > 1)
         throw NameError("shader file '" + path + "' uses " + kind + " '" + name + "', and this program has " +
-                    std::to_string(found.size()) + " of that name; say which with SmBindings");
+                        std::to_string(found.size()) + " of that name; say which with SmBindings");
     return found[0];
 }
 
@@ -45,12 +45,16 @@ SmBindings& SmBindings::attribute(const std::string& name, const detail::Attribu
     return attribute_id(name, a.id());
 }
 
-SmBindings& SmBindings::texture(const std::string& name, const detail::TextureBase& t) { return texture_id(name, t.id()); }
+SmBindings& SmBindings::texture(const std::string& name, const detail::TextureBase& t) {
+    return texture_id(name, t.id());
+}
 
 SmBindings SmBindings::of(const SmShader& shader) {
     SmBindings b;
-    for (const ir::UniformBlock& u : shader.program().uniforms) b.attribute_id(detail::attribute_name(u.attribute), u.attribute);
-    for (const ir::TextureBinding& t : shader.program().textures) b.texture_id(detail::texture_binding(t.texture).name, t.texture);
+    for (const ir::UniformBlock& u : shader.program().uniforms)
+        b.attribute_id(detail::attribute_name(u.attribute), u.attribute);
+    for (const ir::TextureBinding& t : shader.program().textures)
+        b.texture_id(detail::texture_binding(t.texture).name, t.texture);
     return b;
 }
 
@@ -61,14 +65,14 @@ ir::Program detail::shader_file_program(const SmShader& shader, const std::strin
         b.name = detail::attribute_name(b.attribute);
         if (generated_name(b.name, b.attribute))
             throw NameError("shader '" + shader.name() + "': save('" + path + "'): its attribute " + b.name +
-                        " has no name, so a loading program could not bind it; name it where it is declared "
-                        "(SmAttributeColor3f tint(\"tint\")) or with name()");
+                            " has no name, so a loading program could not bind it; name it where it is declared "
+                            "(SmAttributeColor3f tint(\"tint\")) or with name()");
     }
     for (ir::TextureBinding& t : p.textures) {
         t.name = detail::texture_binding(t.texture).name;
         if (generated_name(t.name, t.texture))
             throw NameError("shader '" + shader.name() + "': save('" + path + "'): its texture " + t.name +
-                        " has no name, so a loading program could not bind it; name it where it is declared");
+                            " has no name, so a loading program could not bind it; name it where it is declared");
     }
     return p;
 }
@@ -79,7 +83,8 @@ SmShader detail::shader_from_file(ir::Program p, const SmBindings& bindings, con
         const int words = detail::attribute_words(b.attribute);
         if (words != b.words)
             throw NameError("shader file '" + path + "' uses attribute '" + b.name + "' as " + std::to_string(b.words) +
-                        " word(s) (" + ir::to_string(b.form) + "), but this program's has " + std::to_string(words));
+                            " word(s) (" + ir::to_string(b.form) + "), but this program's has " +
+                            std::to_string(words));
     }
     for (ir::TextureBinding& t : p.textures) {
         t.texture = resolve("texture", t.name, detail::texture_find(t.name), bindings.textures(), path);
@@ -88,7 +93,7 @@ SmShader detail::shader_from_file(ir::Program p, const SmBindings& bindings, con
         here.offset = t.offset;
         if (sampler_text(here) != sampler_text(t))
             throw NameError("shader file '" + path + "' samples texture '" + t.name + "' as " + sampler_text(t) +
-                        ", but this program's is " + sampler_text(here) + "; give it the same sampler");
+                            ", but this program's is " + sampler_text(here) + "; give it the same sampler");
     }
     auto s = std::make_shared<detail::ShaderState>();
     s->name = p.name;

@@ -123,8 +123,9 @@ void fill_float32(Storage& s, ir::TextureKind kind, int channels, size_t level0,
     float* t = s.texels.data();
     for (size_t i = 0; i < level0; ++i)
         for (int c = 0; c < channels; ++c) t[4 * i + c] = in[i * channels + c];
-    build_mips(s.data, kind, channels, [t](size_t i, int c) { return t[4 * i + c]; },
-               [t](size_t i, int c, float v) { t[4 * i + c] = v; });
+    build_mips(
+        s.data, kind, channels, [t](size_t i, int c) { return t[4 * i + c]; },
+        [t](size_t i, int c, float v) { t[4 * i + c] = v; });
     s.data.texels = t;
 }
 
@@ -145,8 +146,9 @@ void fill_unorm8(Storage& s, ir::TextureKind kind, int channels, size_t level0, 
             const size_t j = i * channels + c;
             w[i] |= static_cast<uint32_t>(in.bytes ? in.bytes[j] : unorm8(in.floats[j])) << (8 * c);
         }
-    build_mips(s.data, kind, channels, [w](size_t i, int c) { return value[(w[i] >> (8 * c)) & 255]; },
-               [w](size_t i, int c, float v) { w[i] |= static_cast<uint32_t>(unorm8(v)) << (8 * c); });
+    build_mips(
+        s.data, kind, channels, [w](size_t i, int c) { return value[(w[i] >> (8 * c)) & 255]; },
+        [w](size_t i, int c, float v) { w[i] |= static_cast<uint32_t>(unorm8(v)) << (8 * c); });
     s.data.texels = w;
 }
 
@@ -154,14 +156,16 @@ void load_texels(uint32_t id, int width, int height, int depth, Texels in) {
     Registry& r = registry();
     std::unique_lock lock(r.mutex);
     auto it = r.entries.find(id);
-    if (it == r.entries.end()) throw Error("texture #" + std::to_string(id) + ": load() after the texture was destroyed");
+    if (it == r.entries.end())
+        throw Error("texture #" + std::to_string(id) + ": load() after the texture was destroyed");
     const Entry e = it->second;
     lock.unlock();
     const bool cube = e.kind == ir::TextureKind::Cube;
     if (width < 1 || height < 1 || depth < 1 || (cube && width != height) || width > (1 << 16) || height > (1 << 16) ||
         depth > (1 << 16) || static_cast<double>(width) * height * depth > (1 << 28))
         throw Error("texture '" + e.name + "': load(" + std::to_string(width) + " x " + std::to_string(height) + " x " +
-                    std::to_string(depth) + ") is not a valid size (1..65536 per axis, at most 2^28 texels, cube faces square)");
+                    std::to_string(depth) +
+                    ") is not a valid size (1..65536 per axis, at most 2^28 texels, cube faces square)");
     if (in.floats == nullptr && in.bytes == nullptr) throw Error("texture '" + e.name + "': load() with no texels");
     auto s = std::make_shared<Storage>();
     // The whole chain's room at once, huge pages advised, touched once: page faults cost 10-17 us
@@ -169,10 +173,8 @@ void load_texels(uint32_t id, int width, int height, int depth, Texels in) {
     // the phong scene's warm first frame.
     const size_t total = plan_levels(s->data, e.kind, width, height, depth, e.sampler.mip != MipFilter::None);
     const size_t level0 = static_cast<size_t>(width) * height * depth;
-    if (e.sampler.format == TexelFormat::Unorm8)
-        fill_unorm8(*s, e.kind, e.channels, level0, total, in);
-    else
-        fill_float32(*s, e.kind, e.channels, level0, total, in);
+    if (e.sampler.format == TexelFormat::Unorm8) fill_unorm8(*s, e.kind, e.channels, level0, total, in);
+    else fill_float32(*s, e.kind, e.channels, level0, total, in);
     s->bytes = s->texels.capacity() * sizeof(float) + s->packed.capacity() * sizeof(uint32_t);
     g_upload_bytes += s->bytes;
     std::shared_ptr<const Storage> previous = std::move(s);  // after the swap: the replaced upload
@@ -273,7 +275,8 @@ std::string texture_name(uint32_t id) { return texture_binding(id).name; }
 
 void texture_load_srgb8(uint32_t id, int channels, int width, int height, int depth, const uint8_t* texels) {
     if (texture_sampler(id).format == TexelFormat::Unorm8)
-        throw Error("texture '" + texture_name(id) + "': load_srgb() into 8-bit linear storage (TexelFormat::Unorm8) "
+        throw Error("texture '" + texture_name(id) +
+                    "': load_srgb() into 8-bit linear storage (TexelFormat::Unorm8) "
                     "would round the decoded colours to 8 bits in linear light (sRGB 1/255 is 0.0003, which becomes "
                     "0); give the texture TexelFormat::Float32, or load() the bytes as they are if they hold data");
     if (texels == nullptr) throw Error("texture '" + texture_name(id) + "': load_srgb() with no texels");
@@ -299,7 +302,8 @@ std::shared_ptr<const ir::TextureData> texture_descriptor(uint32_t id, const std
         throw Error("shader '" + shader + "' uses texture #" + std::to_string(id) +
                     ", which was destroyed; keep textures alive while shaders that use them run");
     if (!it->second.current)
-        throw Error("shader '" + shader + "' uses texture '" + it->second.name + "', which has no texels; call load() first");
+        throw Error("shader '" + shader + "' uses texture '" + it->second.name +
+                    "', which has no texels; call load() first");
     // Shares ownership of the whole upload: the descriptor points into its texels.
     const std::shared_ptr<const Storage>& s = it->second.current;
     return std::shared_ptr<const ir::TextureData>(s, &s->data);
@@ -311,7 +315,8 @@ namespace {
 // hashing): what the noise texture stores, seamless when it repeats.
 double periodic_noise(double x, double y, double z, int P) {
     const int* p = ir::perlin_permutation;
-    const int X = static_cast<int>(std::floor(x)), Y = static_cast<int>(std::floor(y)), Z = static_cast<int>(std::floor(z));
+    const int X = static_cast<int>(std::floor(x)), Y = static_cast<int>(std::floor(y)),
+              Z = static_cast<int>(std::floor(z));
     const double f[3] = {x - X, y - Y, z - Z};
     auto fade = [](double t) { return t * t * t * (t * (t * 6 - 15) + 10); };
     auto grad = [](int hash, double gx, double gy, double gz) {
@@ -338,7 +343,8 @@ double periodic_noise(double x, double y, double z, int P) {
 const SmTexture3D<1>& noise_texture() {
     // 64^3 texels over a period of 8 noise units: 8 texels per noise cell (4 MB as RGBA fp32).
     static const SmTexture3D<1>* texture = [] {
-        auto* t = new SmTexture3D<1>("smash_noise_texture", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::None));
+        auto* t =
+            new SmTexture3D<1>("smash_noise_texture", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::None));
         const int n = noise_texture_size;
         std::vector<float> texels(static_cast<size_t>(n) * n * n);
         const double scale = noise_texture_period / static_cast<double>(n);

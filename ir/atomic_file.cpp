@@ -43,7 +43,8 @@ void install_handlers() {
         // it into EFBIG, which write_file_atomically reports instead).
         for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGXFSZ}) {
             struct sigaction old {};
-            if (sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL || (old.sa_flags & SA_SIGINFO)) continue;
+            if (sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL || (old.sa_flags & SA_SIGINFO))
+                continue;
             struct sigaction act {};
             act.sa_handler = remove_pending_and_reraise;
             sigemptyset(&act.sa_mask);
@@ -80,7 +81,8 @@ void write_file_atomically(const std::string& path, std::string_view bytes, cons
     struct stat st {};
     if (::stat(dir.c_str(), &st) != 0) fail("directory '" + dir + "' does not exist", "create it first");
     if (!S_ISDIR(st.st_mode)) fail("'" + dir + "' is not a directory", "fix the path");
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) fail("it is an existing directory", "choose a file name inside it");
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        fail("it is an existing directory", "choose a file name inside it");
 
     static std::atomic<unsigned> serial{0};
     const std::string temp =
@@ -113,8 +115,9 @@ void write_file_atomically(const std::string& path, std::string_view bytes, cons
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) {
             const int err = n < 0 ? errno : ENOSPC;
-            abandon(fd, "writing " + std::to_string(bytes.size()) + " bytes failed after " +
-                            std::to_string(bytes.size() - left) + " (" + errno_text(err) + ")",
+            abandon(fd,
+                    "writing " + std::to_string(bytes.size()) + " bytes failed after " +
+                        std::to_string(bytes.size() - left) + " (" + errno_text(err) + ")",
                     "free space on the disk (or raise the file size limit) and write it again");
         }
         data += n;
@@ -122,8 +125,10 @@ void write_file_atomically(const std::string& path, std::string_view bytes, cons
     }
     if (::fsync(fd) != 0) abandon(fd, "fsync failed (" + errno_text(errno) + ")", "check the disk");
     if (::fstat(fd, &st) != 0 || static_cast<size_t>(st.st_size) != bytes.size())
-        abandon(fd, "the temporary file holds " + std::to_string(st.st_size) + " bytes, not " + std::to_string(bytes.size()),
-                "check the disk");
+        abandon(
+            fd,
+            "the temporary file holds " + std::to_string(st.st_size) + " bytes, not " + std::to_string(bytes.size()),
+            "check the disk");
     if (::close(fd) != 0) abandon(-1, "closing the file failed (" + errno_text(errno) + ")", "check the disk");
     if (::rename(temp.c_str(), path.c_str()) != 0) {
         const int err = errno;

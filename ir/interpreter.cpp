@@ -110,8 +110,7 @@ DValue eval_pure(const Inst& inst, const DValue* const* args, const Type* types)
         for (int c = 0; c < w; ++c) r.c[c] = args[0]->c[c] != 0 ? args[1]->c[c] : args[2]->c[c];
         return r;
     case Op::DerivX:
-    case Op::DerivY:
-        return r;  // one lane has no quad: 0 (Interpreter::run_quad computes real ones)
+    case Op::DerivY: return r;  // one lane has no quad: 0 (Interpreter::run_quad computes real ones)
     case Op::Noise: {
         // Non-finite coordinates read as 0, as kernels do (jit/noise.cpp): passed on, the
         // reference would convert NaN to int (undefined behaviour) and return NaN, where noise
@@ -192,8 +191,7 @@ DValue eval_pure(const Inst& inst, const DValue* const* args, const Type* types)
         }
         return r;
     }
-    default:
-        break;
+    default: break;
     }
     const int n = inst.nargs;
     for (int c = 0; c < w; ++c)
@@ -218,10 +216,20 @@ Interpreter::Interpreter(const Program& p) : p_(p) {
     for (uint32_t v = 0; v < p.insts.size(); ++v) {
         switch (p.insts[v].op) {
         case Op::If: ifs.push_back(v); break;
-        case Op::Else: jump_[ifs.back()] = v + 1; ifs.back() = v; break;
-        case Op::EndIf: jump_[ifs.back()] = v; ifs.pop_back(); break;
-        case Op::Loop: loops.push_back(v); pending.emplace_back(); break;
-        case Op::Break: case Op::Continue: pending.back().push_back(v); break;
+        case Op::Else:
+            jump_[ifs.back()] = v + 1;
+            ifs.back() = v;
+            break;
+        case Op::EndIf:
+            jump_[ifs.back()] = v;
+            ifs.pop_back();
+            break;
+        case Op::Loop:
+            loops.push_back(v);
+            pending.emplace_back();
+            break;
+        case Op::Break:
+        case Op::Continue: pending.back().push_back(v); break;
         case Op::Latch: latch_of[loops.back()] = v; break;
         case Op::EndLoop:
             jump_[loops.back()] = v;
@@ -322,8 +330,7 @@ void Interpreter::step(Lane& lane, const float* uniforms, bool stop_at_derivativ
             break;
         }
         case Op::EndIf:
-        case Op::Latch:
-            break;
+        case Op::Latch: break;
         case Op::Sample: {
             const TextureBinding& b = p_.textures[i.slot];
             double texel[4];

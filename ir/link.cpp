@@ -30,13 +30,15 @@ bool passes_through(const Program& p, int out, int in) {
 // The stages' interface: where the position, depth and colour are. Throws for two that do not fit.
 void check_interface(const Program& vs, const Program& fs, LinkedStages& l) {
     if (vs.outputs.empty() || vs.outputs.back().width != 4 || vs.outputs.back().packed)
-        throw Error("vertex shader '" + vs.name + "': the last output must be the homogeneous position (SmOutputPoint4f); "
+        throw Error("vertex shader '" + vs.name +
+                    "': the last output must be the homogeneous position (SmOutputPoint4f); "
                     "the rasterizer reads it from the end of the packet");
     l.vertex_out_words = vs.output_words();
     l.interp_words = l.vertex_out_words - 4;
     const int nin = int(fs.inputs.size());
     if (nin < 2 || !fs.inputs[nin - 1].packed || fs.inputs[nin - 2].width != 1 || fs.inputs[nin - 2].packed)
-        throw Error("fragment shader '" + fs.name + "': its last two inputs must be the fragment depth (SmInputParam1f) "
+        throw Error("fragment shader '" + fs.name +
+                    "': its last two inputs must be the fragment depth (SmInputParam1f) "
                     "and position (SmInputParam2us), after the interpolated vertex outputs");
     if (fs.input_words() - 2 != l.interp_words)
         throw Error("fragment shader '" + fs.name + "' takes " + std::to_string(fs.input_words() - 2) +
@@ -45,7 +47,8 @@ void check_interface(const Program& vs, const Program& fs, LinkedStages& l) {
     l.depth_in = l.interp_words;
     l.pos_in = l.interp_words + 1;
     if (fs.outputs.empty() || fs.outputs[0].packed || (fs.outputs[0].width != 3 && fs.outputs[0].width != 4))
-        throw Error("fragment shader '" + fs.name + "': its first output must be the colour (SmOutputColor3f or Color4f)");
+        throw Error("fragment shader '" + fs.name +
+                    "': its first output must be the colour (SmOutputColor3f or Color4f)");
     l.color_out = fs.outputs[0].word;
     l.color_width = fs.outputs[0].width;
     for (size_t i = 1; i < fs.outputs.size(); ++i) {
@@ -142,8 +145,7 @@ LinkedStages link_stages(const Program& vertex, const Program& fragment, const L
             moved = std::move(m);
             l.vertex_out_words = l.vertex.output_words();
             l.skipped_words = dropped;
-        } catch (const Error&) {
-        }
+        } catch (const Error&) {}
     }
     for (int w : l.interp) l.interp_src.push_back(moved[w]);
     // With depth and position passing through, the compositor takes both from the rasterizer: the

@@ -24,7 +24,8 @@ void print_slot(std::string& s, const char* kind, int index, const Slot& slot) {
     s += std::string(kind) + " " + std::to_string(index) + " " + slot.name + ": " + to_string(slot.semantic) +
          std::to_string(slot.width) + (slot.packed ? "us" : "f") + " word " + std::to_string(slot.word);
     if (slot.derivative_of >= 0)
-        s += std::string(" d/d") + (slot.derivative_axis ? "y" : "x") + " of input " + std::to_string(slot.derivative_of);
+        s += std::string(" d/d") + (slot.derivative_axis ? "y" : "x") + " of input " +
+             std::to_string(slot.derivative_of);
     s += "\n";
 }
 
@@ -41,9 +42,10 @@ std::string print(const Program& p) {
     static const char* mips[] = {"none", "nearest", "linear"};
     for (size_t k = 0; k < p.textures.size(); ++k) {
         const TextureBinding& t = p.textures[k];
-        s += "texture " + std::to_string(k) + " " + t.name + ": " + to_string(t.kind) + " x" + std::to_string(t.channels) +
-             (t.format ? " unorm8" : "") + (t.filter ? " linear" : " nearest") + " mip " + mips[t.mip] + " wrap " + wraps[t.wrap[0]] + "," +
-             wraps[t.wrap[1]] + "," + wraps[t.wrap[2]] + " reg " + std::to_string(t.offset) + "\n";
+        s += "texture " + std::to_string(k) + " " + t.name + ": " + to_string(t.kind) + " x" +
+             std::to_string(t.channels) + (t.format ? " unorm8" : "") + (t.filter ? " linear" : " nearest") + " mip " +
+             mips[t.mip] + " wrap " + wraps[t.wrap[0]] + "," + wraps[t.wrap[1]] + "," + wraps[t.wrap[2]] + " reg " +
+             std::to_string(t.offset) + "\n";
     }
     for (size_t k = 0; k < p.vars.size(); ++k) s += "var " + std::to_string(k) + ": " + to_string(p.vars[k]) + "\n";
     if (p.has_control_flow()) s += "loop_limit " + std::to_string(p.loop_limit) + "\n";
@@ -62,27 +64,18 @@ std::string print(const Program& p) {
             for (int c = 0; c < i.type.width; ++c) line += (c ? ", " : " ") + print_float(i.imm[c]);
             break;
         case Op::Input:
-        case Op::Output:
-            line += " word " + std::to_string(i.slot) + (i.packed ? " packed" : "");
-            break;
-        case Op::Uniform:
-            line += " reg " + std::to_string(i.slot);
-            break;
+        case Op::Output: line += " word " + std::to_string(i.slot) + (i.packed ? " packed" : ""); break;
+        case Op::Uniform: line += " reg " + std::to_string(i.slot); break;
         case Op::Load:
-        case Op::Store:
-            line += " var " + std::to_string(i.slot);
-            break;
+        case Op::Store: line += " var " + std::to_string(i.slot); break;
         case Op::Sample:
-        case Op::Lod:
-            line += " texture " + std::to_string(i.slot);
-            break;
+        case Op::Lod: line += " texture " + std::to_string(i.slot); break;
         case Op::Octave:
         case Op::OctaveGrad:
             line += std::string(i.imm[1] != 0 ? " abs" : " signed") + " frequency " + print_float(i.imm[0]) + " mean " +
                     print_float(i.imm[2]);
             break;
-        default:
-            break;
+        default: break;
         }
         for (int a = 0; a < i.nargs; ++a) line += (a ? ", %" : " %") + std::to_string(i.args[a]);
         if (i.op == Op::Swizzle) {

@@ -8,9 +8,7 @@ namespace smash::ir {
 
 namespace {
 
-std::string op_error(Op op, const std::string& what) {
-    return "IR: " + std::string(op_name(op)) + ": " + what;
-}
+std::string op_error(Op op, const std::string& what) { return "IR: " + std::string(op_name(op)) + ": " + what; }
 
 }  // namespace
 
@@ -75,8 +73,8 @@ const char* to_string(MatrixForm f) {
 }
 
 bool operator==(const Inst& a, const Inst& b) {
-    if (a.op != b.op || a.type != b.type || a.nargs != b.nargs || a.packed != b.packed ||
-        a.slot != b.slot || a.args != b.args || a.swz != b.swz)
+    if (a.op != b.op || a.type != b.type || a.nargs != b.nargs || a.packed != b.packed || a.slot != b.slot ||
+        a.args != b.args || a.swz != b.swz)
         return false;
     // Constants compare by bits so that -0 and +0, and NaN payloads, stay distinct.
     return std::memcmp(a.imm.data(), b.imm.data(), sizeof a.imm) == 0;
@@ -107,25 +105,32 @@ Type result_type(Op op, const Type* a, int n, int swizzle_width) {
         throw Error(op_error(op, "takes " + std::to_string(arity) + " operands, got " + std::to_string(n)));
     auto need_float = [&](int i) {
         if (!a[i].is_float())
-            throw Error(op_error(op, "operand " + std::to_string(i) + " must be a float tuple, got " +
-                                         to_string(a[i])));
+            throw Error(
+                op_error(op, "operand " + std::to_string(i) + " must be a float tuple, got " + to_string(a[i])));
     };
     auto need_same = [&](int i, int j) {
         if (a[i] != a[j])
-            throw Error(op_error(op, "operands have different types: " + to_string(a[i]) + " and " +
-                                         to_string(a[j])));
+            throw Error(op_error(op, "operands have different types: " + to_string(a[i]) + " and " + to_string(a[j])));
     };
     switch (op) {
-    case Op::Const: case Op::Input: case Op::Uniform: case Op::Load:
-        SMASH_ASSERT(false, "leaf types are set by the builder");
+    case Op::Const:
+    case Op::Input:
+    case Op::Uniform:
+    case Op::Load: SMASH_ASSERT(false, "leaf types are set by the builder");
     case Op::Store:
         if (a[0].is_void()) throw Error(op_error(op, "operand has no value"));
         return Type::none();
-    case Op::If: case Op::Break: case Op::Continue:
-        if (a[0] != Type::boolean(1)) throw Error(op_error(op, "needs a 1-component bool condition, got " + to_string(a[0])));
+    case Op::If:
+    case Op::Break:
+    case Op::Continue:
+        if (a[0] != Type::boolean(1))
+            throw Error(op_error(op, "needs a 1-component bool condition, got " + to_string(a[0])));
         return Type::none();
-    case Op::Else: case Op::EndIf: case Op::Loop: case Op::Latch: case Op::EndLoop:
-        return Type::none();
+    case Op::Else:
+    case Op::EndIf:
+    case Op::Loop:
+    case Op::Latch:
+    case Op::EndLoop: return Type::none();
     case Op::Construct: {
         if (n < 1 || n > 4) throw Error(op_error(op, "takes 1 to 4 operands"));
         int w = 0;
@@ -141,28 +146,22 @@ Type result_type(Op op, const Type* a, int n, int swizzle_width) {
         if (a[0].is_void()) throw Error(op_error(op, "operand has no value"));
         if (swizzle_width < 1 || swizzle_width > 4) throw Error(op_error(op, "needs 1 to 4 components"));
         return {a[0].scalar, static_cast<uint8_t>(swizzle_width)};
-    case Op::Dot:
-        need_float(0), need_same(0, 1);
-        return Type::f32(1);
+    case Op::Dot: need_float(0), need_same(0, 1); return Type::f32(1);
     case Op::Cross:
         need_float(0), need_same(0, 1);
         if (a[0].width != 3) throw Error(op_error(op, "needs 3-component operands"));
         return a[0];
-    case Op::Length:
-        need_float(0);
-        return Type::f32(1);
-    case Op::Normalize:
-        need_float(0);
-        return a[0];
-    case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Eq: case Op::Ne:
-        need_float(0), need_same(0, 1);
-        return Type::boolean(a[0].width);
-    case Op::DerivX: case Op::DerivY:
-        need_float(0);
-        return a[0];
-    case Op::Lod:
-        need_float(0), need_same(0, 1);
-        return Type::f32(1);
+    case Op::Length: need_float(0); return Type::f32(1);
+    case Op::Normalize: need_float(0); return a[0];
+    case Op::Lt:
+    case Op::Le:
+    case Op::Gt:
+    case Op::Ge:
+    case Op::Eq:
+    case Op::Ne: need_float(0), need_same(0, 1); return Type::boolean(a[0].width);
+    case Op::DerivX:
+    case Op::DerivY: need_float(0); return a[0];
+    case Op::Lod: need_float(0), need_same(0, 1); return Type::f32(1);
     case Op::Sample:
         need_float(0);
         if (a[1] != Type::f32(1)) throw Error(op_error(op, "the level of detail must be an f32"));
@@ -176,14 +175,17 @@ Type result_type(Op op, const Type* a, int n, int swizzle_width) {
         need_float(0);
         if (a[0].width > 4) throw Error(op_error(op, "noise takes a 1- to 4-component point"));
         return a[0];
-    case Op::Octave: case Op::OctaveGrad:
+    case Op::Octave:
+    case Op::OctaveGrad:
         if (n < 2 || n > 3) throw Error(op_error(op, "takes (point, weight) or (point, weight, footprint)"));
         need_float(0);
         if (a[0].width > 4) throw Error(op_error(op, "noise takes a 1- to 4-component point"));
         for (int k = 1; k < n; ++k)
             if (a[k] != Type::f32(1)) throw Error(op_error(op, "the weight and the footprint must be f32"));
         return op == Op::Octave ? Type::f32(1) : a[0];
-    case Op::And: case Op::Or: case Op::Not:
+    case Op::And:
+    case Op::Or:
+    case Op::Not:
         for (int i = 0; i < n; ++i)
             if (!a[i].is_bool()) throw Error(op_error(op, "operands must be bool tuples"));
         if (n == 2) need_same(0, 1);
@@ -257,8 +259,8 @@ ValueId Builder::swizzle(ValueId v, const std::vector<int>& comps) {
     bool identity = static_cast<int>(comps.size()) == t.width;
     for (size_t k = 0; k < comps.size(); ++k) {
         if (comps[k] < 0 || comps[k] >= t.width)
-            throw Error(op_error(Op::Swizzle, "component " + std::to_string(comps[k]) + " of a " +
-                                                  to_string(t) + " does not exist"));
+            throw Error(op_error(
+                Op::Swizzle, "component " + std::to_string(comps[k]) + " of a " + to_string(t) + " does not exist"));
         identity = identity && comps[k] == static_cast<int>(k);
     }
     if (identity) return v;

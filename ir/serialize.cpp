@@ -76,7 +76,8 @@ public:
     std::vector<std::string_view> line(std::string_view tag, size_t count) {
         std::vector<std::string_view> w = line(tag);
         if (w.size() != count)
-            fail("'" + std::string(tag) + "' has " + std::to_string(w.size()) + " fields, not " + std::to_string(count));
+            fail("'" + std::string(tag) + "' has " + std::to_string(w.size()) + " fields, not " +
+                 std::to_string(count));
         return w;
     }
     long long number(std::string_view w, long long lo, long long hi, const char* what) const {
@@ -85,7 +86,8 @@ public:
         errno = 0;
         const long long v = std::strtoll(s.c_str(), &end, 10);
         if (s.empty() || *end || errno || v < lo || v > hi)
-            fail(std::string(what) + " '" + s + "' is not a number in " + std::to_string(lo) + ".." + std::to_string(hi));
+            fail(std::string(what) + " '" + s + "' is not a number in " + std::to_string(lo) + ".." +
+                 std::to_string(hi));
         return v;
     }
     // `n` bytes as they are, then the end of their line: a blob inside the text.
@@ -188,7 +190,8 @@ Program read_program(std::string_view bytes, const std::string& source, std::vec
     Reader r(bytes, source);
     // The format line first, so that a newer file says so rather than failing its checksum.
     if (bytes.substr(0, magic.size() + 1) != std::string(magic) + " ")
-        throw Error("'" + source + "' is not a smash shader file (it does not start with '" + std::string(magic) + "')");
+        throw Error("'" + source + "' is not a smash shader file (it does not start with '" + std::string(magic) +
+                    "')");
     const long long version = r.number(r.line(magic, 1)[0], 1, 1 << 30, "format version");
     if (version > shader_file_version)
         throw Error("shader file '" + source + "' has format version " + std::to_string(version) +
@@ -199,7 +202,8 @@ Program read_program(std::string_view bytes, const std::string& source, std::vec
         throw Error("shader file '" + source + "' has no checksum line at its end (cut short?); save it again");
     const std::string_view sum = bytes.substr(sum_at + 7, bytes.size() - sum_at - 8);
     if (sha256_hex(bytes.substr(0, sum_at)) != sum)
-        throw Error("shader file '" + source + "': checksum mismatch (the file is damaged or was edited); save it again");
+        throw Error("shader file '" + source +
+                    "': checksum mismatch (the file is damaged or was edited); save it again");
 
     Program p;
     p.name = r.name(r.line("name", 1)[0]);
@@ -235,7 +239,8 @@ Program read_program(std::string_view bytes, const std::string& source, std::vec
     }
     for (size_t n = r.count("vars"); n--;) {
         const std::vector<std::string_view> w = r.line("var", 2);
-        p.vars.push_back({Scalar(r.number(w[0], 1, 2, "variable type")), uint8_t(r.number(w[1], 1, 4, "variable width"))});
+        p.vars.push_back(
+            {Scalar(r.number(w[0], 1, 2, "variable type")), uint8_t(r.number(w[1], 1, 4, "variable width"))});
     }
     const size_t insts = r.count("insts");
     p.insts.reserve(insts);
@@ -249,7 +254,8 @@ Program read_program(std::string_view bytes, const std::string& source, std::vec
         for (int a = 0; a < 4; ++a) {
             const long long id = r.number(w[5 + size_t(a)], -1, (long long)v - 1, "operand");
             i.args[size_t(a)] = id < 0 ? no_value : ValueId(id);
-            if ((a < i.nargs) != (id >= 0)) r.fail("operand " + std::to_string(a) + " does not match the operand count");
+            if ((a < i.nargs) != (id >= 0))
+                r.fail("operand " + std::to_string(a) + " does not match the operand count");
         }
         for (int k = 0; k < 4; ++k) {
             const std::string hex(w[9 + size_t(k)]);

@@ -121,9 +121,7 @@ void reference_sample(const TextureBinding& b, const TextureData& t, const doubl
     const double l = std::isnan(lod) ? 0.0 : std::clamp(lod, 0.0, top);
     double a[4], bb[4];
     switch (static_cast<MipFilter>(b.mip)) {
-    case MipFilter::None:
-        sample_level(b, t, 0, u, dims, layer, wraps, out);
-        break;
+    case MipFilter::None: sample_level(b, t, 0, u, dims, layer, wraps, out); break;
     case MipFilter::Nearest:
         sample_level(b, t, static_cast<int>(std::min(std::floor(l + 0.5), top)), u, dims, layer, wraps, out);
         break;
@@ -146,7 +144,10 @@ double reference_lod(const TextureBinding& b, const TextureData& t, const double
     // Cube maps: directions are taken as unit vectors, a face spans 2 units over width texels.
     double sx = 0, sy = 0;
     for (int a = 0; a < dims; ++a) {
-        const double n = b.kind == TextureKind::Cube ? t.width[0] / 2.0 : a == 0 ? t.width[0] : a == 1 ? t.height[0] : t.depth[0];
+        const double n = b.kind == TextureKind::Cube ? t.width[0] / 2.0
+                         : a == 0                    ? t.width[0]
+                         : a == 1                    ? t.height[0]
+                                                     : t.depth[0];
         sx += dx[a] * n * dx[a] * n;
         sy += dy[a] * n * dy[a] * n;
     }

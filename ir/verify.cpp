@@ -24,7 +24,7 @@ void verify(const Program& p) {
     // Regions: 0 is the program; If, Else and Loop open one. A value may be used in its own
     // region and in regions nested inside it.
     struct Open {
-        Op kind;       // If (then part), Else, Loop
+        Op kind;  // If (then part), Else, Loop
         int id;
         bool latched;  // loops: the latch was seen
     };
@@ -53,7 +53,9 @@ void verify(const Program& p) {
             types[a] = p.insts[i.args[a]].type;
             if (types[a].is_void()) fail(p, v, "operand %" + std::to_string(i.args[a]) + " has no value");
             if (!encloses(region_of[i.args[a]], current()))
-                fail(p, v, "operand %" + std::to_string(i.args[a]) + " is defined inside a control region that does not enclose this use");
+                fail(p, v,
+                     "operand %" + std::to_string(i.args[a]) +
+                         " is defined inside a control region that does not enclose this use");
         }
         const int words = i.packed ? 1 : i.type.width;
         switch (i.op) {
@@ -72,10 +74,15 @@ void verify(const Program& p) {
             if (i.slot < 0 || i.slot >= static_cast<int>(p.textures.size())) fail(p, v, "no such texture");
             const TextureBinding& t = p.textures[i.slot];
             if (types[0].width != coordinate_width(t.kind))
-                fail(p, v, "texture '" + t.name + "' takes " + std::to_string(coordinate_width(t.kind)) + "-component coordinates");
-            if (i.op == Op::Sample && i.type.width != t.channels) fail(p, v, "sample width differs from the texture's channels");
-            if (i.op == Op::Lod && types[1] != types[0]) fail(p, v, "lod takes two derivatives of the coordinate's type");
-            if (t.offset < 0 || t.offset + 2 > regs) fail(p, v, "the texture's descriptor registers are outside the uniform blocks");
+                fail(p, v,
+                     "texture '" + t.name + "' takes " + std::to_string(coordinate_width(t.kind)) +
+                         "-component coordinates");
+            if (i.op == Op::Sample && i.type.width != t.channels)
+                fail(p, v, "sample width differs from the texture's channels");
+            if (i.op == Op::Lod && types[1] != types[0])
+                fail(p, v, "lod takes two derivatives of the coordinate's type");
+            if (t.offset < 0 || t.offset + 2 > regs)
+                fail(p, v, "the texture's descriptor registers are outside the uniform blocks");
             break;
         }
         case Op::DerivX:
@@ -113,9 +120,7 @@ void verify(const Program& p) {
                 fail(p, v, "endif without an open if");
             open.pop_back();
             break;
-        case Op::Loop:
-            push_region(Op::Loop);
-            break;
+        case Op::Loop: push_region(Op::Loop); break;
         case Op::Latch:
             // The latch part is a region of its own (same parent as the body): lanes that
             // continued never ran the rest of the body, so its values do not reach the latch.
@@ -155,9 +160,12 @@ void verify(const Program& p) {
         }
         }
     }
-    if (!open.empty()) throw Error("IR verifier: shader '" + p.name + "': " + std::string(op_name(open.back().kind)) + " is never closed");
+    if (!open.empty())
+        throw Error("IR verifier: shader '" + p.name + "': " + std::string(op_name(open.back().kind)) +
+                    " is never closed");
     for (int w = 0; w < out_words; ++w)
-        if (!written[w]) throw Error("IR verifier: shader '" + p.name + "': output word " + std::to_string(w) + " is never written");
+        if (!written[w])
+            throw Error("IR verifier: shader '" + p.name + "': output word " + std::to_string(w) + " is never written");
 }
 
 }  // namespace smash::ir

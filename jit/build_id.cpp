@@ -33,7 +33,8 @@ std::string build_id_in_notes(const char* p, size_t size) {
         std::memcpy(&note, p, sizeof note);
         const char* name = p + sizeof note;
         const size_t name_size = (note.n_namesz + 3) & ~size_t(3), desc_size = (note.n_descsz + 3) & ~size_t(3);
-        if (static_cast<size_t>(end - name) < name_size || static_cast<size_t>(end - name) - name_size < note.n_descsz) break;
+        if (static_cast<size_t>(end - name) < name_size || static_cast<size_t>(end - name) - name_size < note.n_descsz)
+            break;
         const char* desc = name + name_size;
         if (note.n_type == NT_GNU_BUILD_ID && note.n_namesz == 4 && std::memcmp(name, "GNU", 4) == 0)
             return hex(reinterpret_cast<const unsigned char*>(desc), note.n_descsz);
@@ -88,14 +89,16 @@ std::string build_id_of_loaded(const void* address) {
 std::string build_id_of_file(const std::string& path) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) return "";
-    auto read_at = [fd](void* to, size_t n, uint64_t at) { return ::pread(fd, to, n, static_cast<off_t>(at)) == ssize_t(n); };
+    auto read_at = [fd](void* to, size_t n, uint64_t at) {
+        return ::pread(fd, to, n, static_cast<off_t>(at)) == ssize_t(n);
+    };
     std::string id;
     ElfW(Ehdr) eh;
-    if (read_at(&eh, sizeof eh, 0) && std::memcmp(eh.e_ident, ELFMAG, SELFMAG) == 0 && eh.e_phentsize == sizeof(ElfW(Phdr)) &&
-        eh.e_phnum < 256) {
+    if (read_at(&eh, sizeof eh, 0) && std::memcmp(eh.e_ident, ELFMAG, SELFMAG) == 0 &&
+        eh.e_phentsize == sizeof(ElfW(Phdr)) && eh.e_phnum < 256) {
         std::vector<ElfW(Phdr)> ph(eh.e_phnum);
         if (read_at(ph.data(), ph.size() * sizeof(ElfW(Phdr)), eh.e_phoff))
-            for (const ElfW(Phdr)& p : ph) {
+            for (const ElfW(Phdr) & p : ph) {
                 if (p.p_type != PT_NOTE || p.p_filesz > 65536) continue;
                 std::vector<char> notes(p.p_filesz);
                 if (read_at(notes.data(), notes.size(), p.p_offset)) id = build_id_in_notes(notes.data(), notes.size());

@@ -21,7 +21,9 @@ struct jit_descriptor {
     jit_code_entry* first_entry;
 };
 __attribute__((visibility("default"))) jit_descriptor __jit_debug_descriptor = {1, 0, nullptr, nullptr};
-__attribute__((visibility("default"), noinline, used)) void __jit_debug_register_code() { __asm__ volatile("" ::: "memory"); }
+__attribute__((visibility("default"), noinline, used)) void __jit_debug_register_code() {
+    __asm__ volatile("" ::: "memory");
+}
 }
 
 namespace smash::jit {
@@ -63,7 +65,8 @@ std::string symfile_of(std::string_view object, const std::vector<uint64_t>& add
         for (uint64_t at = st.sh_offset; at + sizeof(Elf64_Sym) <= st.sh_offset + st.sh_size; at += sizeof(Elf64_Sym)) {
             auto s = read_at<Elf64_Sym>(b, at);
             if (ELF64_ST_BIND(s.st_info) != STB_GLOBAL || s.st_name >= old_size) continue;
-            if (std::strncmp(b.data() + strtab.sh_offset + s.st_name, symbol.c_str(), old_size - s.st_name) != 0) continue;
+            if (std::strncmp(b.data() + strtab.sh_offset + s.st_name, symbol.c_str(), old_size - s.st_name) != 0)
+                continue;
             const std::string table = b.substr(strtab.sh_offset, old_size) + name + '\0';
             strtab.sh_offset = b.size();
             strtab.sh_size = table.size();

@@ -13,8 +13,8 @@
 
 #include "backend.hpp"
 #include "build_id.hpp"
-#include "smash/env.hpp"
 #include "smash/atomic_file.hpp"
+#include "smash/env.hpp"
 #include "smash/error.hpp"
 #include "smash/sha256.hpp"
 
@@ -70,9 +70,9 @@ Key make_key(const Identity& id, std::string_view program_text) {
 
 std::string encode_entry(const Key& key, std::string_view object) {
     const Identity& id = key.identity;
-    std::string out = std::string(magic) + "\nkey " + key.hex + "\nsmash " + id.smash + "\nllvm " + id.llvm + "\nhost " +
-                      id.host + "\ncpu " + id.cpu_name + "\nwidth " + std::to_string(id.width) + "\nobject " +
-                      std::to_string(object.size()) + " " + sha256_hex(object) + "\n\n";
+    std::string out = std::string(magic) + "\nkey " + key.hex + "\nsmash " + id.smash + "\nllvm " + id.llvm +
+                      "\nhost " + id.host + "\ncpu " + id.cpu_name + "\nwidth " + std::to_string(id.width) +
+                      "\nobject " + std::to_string(object.size()) + " " + sha256_hex(object) + "\n\n";
     out += object;
     return out;
 }
@@ -111,7 +111,8 @@ std::optional<std::string_view> decode_entry(std::string_view bytes, const Key* 
     if (found) *found = id;
     const std::string_view object = bytes.substr(head_end + 2);
     const size_t space = value[6].find(' ');
-    const std::string size_text = value[6].substr(0, space), sum = space == std::string::npos ? "" : value[6].substr(space + 1);
+    const std::string size_text = value[6].substr(0, space),
+                      sum = space == std::string::npos ? "" : value[6].substr(space + 1);
     if (size_text != std::to_string(object.size())) {
         problem = "object of " + std::to_string(object.size()) + " bytes where the header says " + size_text +
                   (object.size() < std::strtoull(size_text.c_str(), nullptr, 10) ? " (truncated)" : "");
@@ -129,11 +130,12 @@ std::optional<std::string_view> decode_entry(std::string_view bytes, const Key* 
             if (foreign) *foreign = true;
             return true;
         };
-        if (differs("smash", id.smash, e.smash) || differs("LLVM", id.llvm, e.llvm) || differs("CPU", id.host, e.host) ||
-            differs("SIMD width", std::to_string(id.width), std::to_string(e.width)))
+        if (differs("smash", id.smash, e.smash) || differs("LLVM", id.llvm, e.llvm) ||
+            differs("CPU", id.host, e.host) || differs("SIMD width", std::to_string(id.width), std::to_string(e.width)))
             return std::nullopt;
         if (value[0] != expected->hex) {
-            problem = "entry for key " + value[0].substr(0, 16) + "… under the name of " + expected->hex.substr(0, 16) + "…";
+            problem =
+                "entry for key " + value[0].substr(0, 16) + "… under the name of " + expected->hex.substr(0, 16) + "…";
             return std::nullopt;
         }
     }
@@ -325,7 +327,8 @@ size_t clear_cache(const std::string& directory) {
     while (const dirent* e = ::readdir(d)) {
         const std::string name = e->d_name;
         const bool entry = name.size() == 68 && name.compare(64, 4, ".smk") == 0;
-        const bool temp = name.rfind(".smash-", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
+        const bool temp =
+            name.rfind(".smash-", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0;
         if (entry || temp) names.push_back(name);
     }
     ::closedir(d);

@@ -30,7 +30,7 @@ struct Identity {
 };
 
 struct Key {
-    std::string hex;       // SHA-256 of the identity and the program text, lower-case hex
+    std::string hex;  // SHA-256 of the identity and the program text, lower-case hex
     Identity identity;
 };
 // `program_text`: the optimised program as printed, without its name (shaders that differ only in

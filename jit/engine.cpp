@@ -9,17 +9,17 @@
 #include <llvm/IR/LegacyPassManager.h>
 #include <llvm/IR/PassTimingInfo.h>
 #include <llvm/IR/Verifier.h>
+#include <llvm/MC/TargetRegistry.h>
 #include <llvm/Passes/PassBuilder.h>
+#include <llvm/Support/CommandLine.h>
+#include <llvm/Support/MemoryBuffer.h>
+#include <llvm/Support/TargetSelect.h>
+#include <llvm/Support/raw_ostream.h>
+#include <llvm/TargetParser/Host.h>
+#include <llvm/TargetParser/SubtargetFeature.h>
 #include <llvm/Transforms/Scalar/EarlyCSE.h>
 #include <llvm/Transforms/Scalar/SROA.h>
 #include <llvm/Transforms/Scalar/SimplifyCFG.h>
-#include <llvm/Support/CommandLine.h>
-#include <llvm/Support/MemoryBuffer.h>
-#include <llvm/MC/TargetRegistry.h>
-#include <llvm/Support/TargetSelect.h>
-#include <llvm/TargetParser/Host.h>
-#include <llvm/TargetParser/SubtargetFeature.h>
-#include <llvm/Support/raw_ostream.h>
 #include <llvm/Transforms/Utils/Cloning.h>
 
 #include "backend.hpp"
@@ -62,23 +62,25 @@ Engine::Engine() {
     if (!target_) throw Error("JIT: no LLVM target for the host '" + triple_ + "': " + error);
     cpu_ = llvm::sys::getHostCPUName().str();
     llvm::SubtargetFeatures features;
-    for (const auto& feature : llvm::sys::getHostCPUFeatures()) features.AddFeature(feature.getKey(), feature.getValue());
+    for (const auto& feature : llvm::sys::getHostCPUFeatures())
+        features.AddFeature(feature.getKey(), feature.getValue());
     features_ = features.getString();
 }
 
 // As ORC's JITTargetMachineBuilder makes it: JIT=true picks the large code model on x86-64, which
 // the kernels' relocations and smash's loader assume.
 std::unique_ptr<llvm::TargetMachine> Engine::create_target_machine() const {
-    std::unique_ptr<llvm::TargetMachine> tm(target_->createTargetMachine(triple_, cpu_, features_, llvm::TargetOptions(),
-                                                                         std::nullopt, std::nullopt,
-                                                                         llvm::CodeGenOptLevel::Aggressive, /*JIT=*/true));
+    std::unique_ptr<llvm::TargetMachine> tm(
+        target_->createTargetMachine(triple_, cpu_, features_, llvm::TargetOptions(), std::nullopt, std::nullopt,
+                                     llvm::CodeGenOptLevel::Aggressive, /*JIT=*/true));
     if (!tm) throw Error("JIT: LLVM could not create a target machine for " + triple_ + " (" + cpu_ + ")");
     return tm;
 }
 
 bool Engine::has_feature(const std::string& f) const {
     return features_.find("+" + f + ",") != std::string::npos ||
-           (features_.size() >= f.size() + 1 && features_.compare(features_.size() - f.size() - 1, std::string::npos, "+" + f) == 0);
+           (features_.size() >= f.size() + 1 &&
+            features_.compare(features_.size() - f.size() - 1, std::string::npos, "+" + f) == 0);
 }
 
 std::string Engine::compile_object(llvm::Module& module, const std::string& symbol, bool quick) {
@@ -122,7 +124,6 @@ std::string Engine::compile_object(llvm::Module& module, const std::string& symb
     } else {
         pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O3).run(module, mam);
     }
-
 
     if (env_switch("SMASH_DUMP_LLVM", false)) {
         std::lock_guard lock(mutex_);

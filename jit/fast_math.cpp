@@ -98,15 +98,15 @@ Value* MathLowering::fast_exp2(Value* x) {
     Value *k, *k_bits;
     round_to_int(x, &k, &k_bits);
     Value* f = b_.CreateFSub(x, k);
-    Value* q = horner(f, {0x1.62e430p-1f, 0x1.ebfbe0p-3f, 0x1.c6af6cp-5f, 0x1.3b2a54p-7f, 0x1.5f0890p-10f,
-                          0x1.44138ap-13f});
+    Value* q =
+        horner(f, {0x1.62e430p-1f, 0x1.ebfbe0p-3f, 0x1.c6af6cp-5f, 0x1.3b2a54p-7f, 0x1.5f0890p-10f, 0x1.44138ap-13f});
     return scale_by_pow2(fma(f, q, splat(1.0f)), k, k_bits);
 }
 
 // exp: k = round(x log2 e), r = x - k ln 2 in two FMA steps (Cody-Waite). x - k ln2_hi is exact:
 // for k != 0 both are multiples of 2^-25 (ln2_hi = float(ln 2) ends in zero bits) and |r| < 0.35 fits
-// in 24 bits at that spacing; the ln2_lo step rounds once, relative to r. e^r = 1 + r Q(r), Q of degree 5: approximation error
-// < 2^-26.5 relative, evaluation < 0.6 ULP. Measured: 0.98 ULP (0.84 ULP of the denormal spacing
+// in 24 bits at that spacing; the ln2_lo step rounds once, relative to r. e^r = 1 + r Q(r), Q of degree 5:
+// approximation error < 2^-26.5 relative, evaluation < 0.6 ULP. Measured: 0.98 ULP (0.84 ULP of the denormal spacing
 // for results below 2^-126) over 2^25 random arguments and every 7th float. x is clamped to
 // [-104, 89], where e^x is 0 and inf in float.
 Value* MathLowering::fast_exp(Value* x) {
@@ -115,8 +115,8 @@ Value* MathLowering::fast_exp(Value* x) {
     round_to_int(b_.CreateFMul(x, splat(0x1.715476p+0f)), &k, &k_bits);
     Value* r = fma(k, splat(-0x1.62e430p-1f), x);
     r = fma(k, splat(0x1.05c610p-29f), r);  // -(ln 2 - ln2_hi)
-    Value* q = horner(r, {0x1.000000p+0f, 0x1.000000p-1f, 0x1.55547cp-3f, 0x1.5554eap-5f, 0x1.123d82p-7f,
-                          0x1.6d4316p-10f});
+    Value* q =
+        horner(r, {0x1.000000p+0f, 0x1.000000p-1f, 0x1.55547cp-3f, 0x1.5554eap-5f, 0x1.123d82p-7f, 0x1.6d4316p-10f});
     return scale_by_pow2(fma(r, q, splat(1.0f)), k, k_bits);
 }
 
@@ -229,7 +229,8 @@ void MathLowering::reduce_quadrant(Value* x, bool exact_quadrant, Value** r, Val
         Value* j = b_.CreateSelect(up, splat(1.0f), b_.CreateSelect(down, splat(-1.0f), splat(0.0f)));
         t = fma(j, splat(-0x1.921fb6p+0f), t);
         q = b_.CreateFAdd(q, j);
-        *quadrant = b_.CreateAdd(*quadrant, b_.CreateSelect(up, ints(1), b_.CreateSelect(down, ints(0xffffffffu), ints(0))));
+        *quadrant =
+            b_.CreateAdd(*quadrant, b_.CreateSelect(up, ints(1), b_.CreateSelect(down, ints(0xffffffffu), ints(0))));
     }
     t = fma(q, splat(0x1.777a5cp-25f), t);  // -(pi/2 - pio2_hi)
     Value* in_range = b_.CreateFCmpOLT(intrinsic(llvm::Intrinsic::fabs, x), splat(0x1p22f));
@@ -243,8 +244,7 @@ void MathLowering::reduce_quadrant(Value* x, bool exact_quadrant, Value** r, Val
 void MathLowering::sincos_polynomials(Value* r, Value** s, Value** c) {
     Value* z = b_.CreateFMul(r, r);
     *s = fma(b_.CreateFMul(r, z), horner(z, {-0x1.555552p-3f, 0x1.110c28p-7f, -0x1.9ac9b0p-13f}), r);
-    *c = fma(z, fma(z, horner(z, {0x1.555554p-5f, -0x1.6c12d2p-10f, 0x1.9bd89cp-16f}), splat(-0.5f)),
-             splat(1.0f));
+    *c = fma(z, fma(z, horner(z, {0x1.555554p-5f, -0x1.6c12d2p-10f, 0x1.9bd89cp-16f}), splat(-0.5f)), splat(1.0f));
 }
 
 // sin, cos: the quadrant (q mod 4) picks one polynomial and its sign. Measured: 7.0e-8 = 2^-23.8

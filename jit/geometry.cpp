@@ -17,9 +17,8 @@ Value* MathLowering::dot(const Value* const* a, const Value* const* b, int n) {
     for (int i = 1; i < n; ++i) {
         auto* ai = const_cast<Value*>(a[i]);
         auto* bi = const_cast<Value*>(b[i]);
-        s = tier_ == ir::Tier::Fast
-                ? b_.CreateIntrinsic(llvm::Intrinsic::fmuladd, {vf_}, {ai, bi, s})
-                : b_.CreateFAdd(s, b_.CreateFMul(ai, bi));
+        s = tier_ == ir::Tier::Fast ? b_.CreateIntrinsic(llvm::Intrinsic::fmuladd, {vf_}, {ai, bi, s})
+                                    : b_.CreateFAdd(s, b_.CreateFMul(ai, bi));
     }
     return s;
 }
@@ -152,9 +151,7 @@ void MathLowering::normalize(const Value* const* a, int n, Value** out) {
 }
 
 void MathLowering::cross(const Value* const* a, const Value* const* b, Value** out) {
-    auto x = [&](int i, int j) {
-        return b_.CreateFMul(const_cast<Value*>(a[i]), const_cast<Value*>(b[j]));
-    };
+    auto x = [&](int i, int j) { return b_.CreateFMul(const_cast<Value*>(a[i]), const_cast<Value*>(b[j])); };
     out[0] = b_.CreateFSub(x(1, 2), x(2, 1));
     out[1] = b_.CreateFSub(x(2, 0), x(0, 2));
     out[2] = b_.CreateFSub(x(0, 1), x(1, 0));

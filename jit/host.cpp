@@ -49,9 +49,10 @@ HostCpu detect() {
     // Leaf 1's EBX (APIC id, logical processor count) differs between the cores of one machine
     // and is left out.
     char text[256];
-    std::snprintf(text, sizeof text, "%s-%08x-%08x.%08x-%08x.%08x.%08x-%08x.%08x.%08x.%08x-%08x.%08x.%08x-%08x.%08x.%08x-%016llx",
-                  name, l1.a, l1.c, l1.d, l7.b, l7.c, l7.d, l7_1.a, l7_1.b, l7_1.c, l7_1.d, xsave.a, keylocker.b,
-                  avx10.b, e1.c, e1.d, e8.b, static_cast<unsigned long long>(xstate));
+    std::snprintf(text, sizeof text,
+                  "%s-%08x-%08x.%08x-%08x.%08x.%08x-%08x.%08x.%08x.%08x-%08x.%08x.%08x-%08x.%08x.%08x-%016llx", name,
+                  l1.a, l1.c, l1.d, l7.b, l7.c, l7.d, l7_1.a, l7_1.b, l7_1.c, l7_1.d, xsave.a, keylocker.b, avx10.b,
+                  e1.c, e1.d, e8.b, static_cast<unsigned long long>(xstate));
     h.signature = text;
     if (max_ext >= 0x80000004) {
         char brand[49] = {};

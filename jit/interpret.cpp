@@ -16,8 +16,8 @@
 
 namespace smash::jit {
 
-using ir::Op;
 using interp::Instr;
+using ir::Op;
 
 namespace {
 
@@ -102,15 +102,65 @@ bool has_effect(Op op) { return op == Op::Output || op == Op::Store || ir::op_is
 // and there.
 bool interpreted_op(Op op) {
     switch (op) {
-    case Op::Noise: case Op::NoiseGrad: case Op::Octave: case Op::OctaveGrad:
-    case Op::Const: case Op::Input: case Op::Uniform: case Op::Construct: case Op::Swizzle: case Op::Neg:
-    case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Abs: case Op::Floor: case Op::Frac:
-    case Op::Min: case Op::Max: case Op::Clamp: case Op::Lerp: case Op::Sqrt: case Op::Rsqrt: case Op::Exp:
-    case Op::Exp2: case Op::Log: case Op::Log2: case Op::Sin: case Op::Cos: case Op::Tan: case Op::Pow:
-    case Op::Dot: case Op::Cross: case Op::Length: case Op::Normalize: case Op::DerivX: case Op::DerivY:
-    case Op::Lod: case Op::Sample: case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Eq: case Op::Ne:
-    case Op::And: case Op::Or: case Op::Not: case Op::Select: case Op::Output: case Op::Load: case Op::Store:
-    case Op::If: case Op::Else: case Op::EndIf: case Op::Loop: case Op::Break: case Op::Continue: case Op::Latch:
+    case Op::Noise:
+    case Op::NoiseGrad:
+    case Op::Octave:
+    case Op::OctaveGrad:
+    case Op::Const:
+    case Op::Input:
+    case Op::Uniform:
+    case Op::Construct:
+    case Op::Swizzle:
+    case Op::Neg:
+    case Op::Add:
+    case Op::Sub:
+    case Op::Mul:
+    case Op::Div:
+    case Op::Abs:
+    case Op::Floor:
+    case Op::Frac:
+    case Op::Min:
+    case Op::Max:
+    case Op::Clamp:
+    case Op::Lerp:
+    case Op::Sqrt:
+    case Op::Rsqrt:
+    case Op::Exp:
+    case Op::Exp2:
+    case Op::Log:
+    case Op::Log2:
+    case Op::Sin:
+    case Op::Cos:
+    case Op::Tan:
+    case Op::Pow:
+    case Op::Dot:
+    case Op::Cross:
+    case Op::Length:
+    case Op::Normalize:
+    case Op::DerivX:
+    case Op::DerivY:
+    case Op::Lod:
+    case Op::Sample:
+    case Op::Lt:
+    case Op::Le:
+    case Op::Gt:
+    case Op::Ge:
+    case Op::Eq:
+    case Op::Ne:
+    case Op::And:
+    case Op::Or:
+    case Op::Not:
+    case Op::Select:
+    case Op::Output:
+    case Op::Load:
+    case Op::Store:
+    case Op::If:
+    case Op::Else:
+    case Op::EndIf:
+    case Op::Loop:
+    case Op::Break:
+    case Op::Continue:
+    case Op::Latch:
     case Op::EndLoop: return true;
     }
     return false;
@@ -289,7 +339,8 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
         case Op::Output:
             s.packed = i.packed;
             s.width = uint8_t(s.arg_width);
-            for (int c = 0; c < (i.packed ? 1 : s.arg_width); ++c) s.dst[c] = word_reg(output_regs, k->outputs, i.slot + c);
+            for (int c = 0; c < (i.packed ? 1 : s.arg_width); ++c)
+                s.dst[c] = word_reg(output_regs, k->outputs, i.slot + c);
             for (int c = 0; c < s.arg_width; ++c)
                 if (!i.packed && bits_kept(p, i.args[0], c)) s.kept |= uint8_t(1u << c);
             break;
@@ -302,13 +353,9 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
             s.width = uint8_t(s.arg_width);
             for (int c = 0; c < s.arg_width; ++c) s.dst[c] = var_regs[size_t(i.slot)][size_t(c)];
             break;
-        case Op::Dot:
-            s.cosine = fused_cosine(p, i);
-            break;
+        case Op::Dot: s.cosine = fused_cosine(p, i); break;
         case Op::Lod:
-        case Op::Sample:
-            s.slot = i.slot;
-            break;
+        case Op::Sample: s.slot = i.slot; break;
         case Op::Octave:
         case Op::OctaveGrad:
             for (int c = 0; c < 3; ++c) s.imm[c] = i.imm[c];
@@ -322,8 +369,7 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
                 }
             }
             break;
-        default:
-            break;
+        default: break;
         }
         // Aliases hold their registers as long as they are read.
         if (!emit) {

@@ -53,11 +53,11 @@ public:
     int width = 0;  // the SLEEF build's lanes (the kernels' width it stands for)
     std::vector<interp::Instr> code;
     int registers = 0;
-    std::vector<std::pair<int32_t, float>> constants;         // register, value (all lanes)
-    std::vector<std::pair<int32_t, int32_t>> uniforms;        // register, constant register
-    std::vector<std::pair<int32_t, int32_t>> inputs;          // register, packet word
-    std::vector<std::pair<int32_t, int32_t>> outputs;         // staging register, packet word
-    std::vector<int32_t> variables;                           // every component register of every variable
+    std::vector<std::pair<int32_t, float>> constants;   // register, value (all lanes)
+    std::vector<std::pair<int32_t, int32_t>> uniforms;  // register, constant register
+    std::vector<std::pair<int32_t, int32_t>> inputs;    // register, packet word
+    std::vector<std::pair<int32_t, int32_t>> outputs;   // staging register, packet word
+    std::vector<int32_t> variables;                     // every component register of every variable
     std::vector<ir::TextureBinding> textures;
     uint32_t loop_limit = 0;
     bool derivatives = false;  // helper lanes run everything (see jit::KernelFn)
@@ -70,8 +70,8 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
 
 namespace interp {
 // The copies (interpret_v4.cpp, interpret_v3.cpp, interpret_base.cpp).
-using Run = uint64_t(const Interpreted& k, const float* const* in, float* const* out, const float* uniforms,
-                     uint64_t n, const uint32_t* mask, KernelCounters* counters);
+using Run = uint64_t(const Interpreted& k, const float* const* in, float* const* out, const float* uniforms, uint64_t n,
+                     const uint32_t* mask, KernelCounters* counters);
 namespace v4 {
 Run run;
 }

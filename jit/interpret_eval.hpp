@@ -596,7 +596,8 @@ inline size_t Pass::step(const Instr& s, size_t pc) {
         Frame& f = frames_[top_++];
         f.loop = false;
         VI then[per_reg];
-        for (int j = 0; j < per_reg; ++j) f.entry[j] = exec_[j], f.cond[j] = m(s.src[0][0], j), then[j] = exec_[j] & f.cond[j];
+        for (int j = 0; j < per_reg; ++j)
+            f.entry[j] = exec_[j], f.cond[j] = m(s.src[0][0], j), then[j] = exec_[j] & f.cond[j];
         if (!any_of(then)) return step(k_.code[size_t(s.jump)], size_t(s.jump));  // its Else or EndIf
         for (int j = 0; j < per_reg; ++j) exec_[j] = then[j];
         return pc + 1;
@@ -660,9 +661,7 @@ inline size_t Pass::step(const Instr& s, size_t pc) {
         const size_t loop = size_t(s.jump);
         return header(k_.code[loop], loop);
     }
-    default:
-        value(s);
-        return pc + 1;
+    default: value(s); return pc + 1;
     }
 }
 
@@ -881,8 +880,7 @@ inline void Pass::octave(const Instr& s) {
             if (!any_needed) {
                 if (is_grad)
                     for (int c = 0; c < n; ++c) r(s.dst[c], j) = splat(0.0f);
-                else
-                    r(s.dst[0], j) = alpha * splat(m);
+                else r(s.dst[0], j) = alpha * splat(m);
                 continue;
             }
         }

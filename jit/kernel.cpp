@@ -9,14 +9,14 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <deque>
-#include <thread>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <functional>
 #include <future>
 #include <mutex>
 #include <optional>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -226,7 +226,8 @@ namespace {
 // A kernel: the disk cache's verified object when there is one (and `use_disk`), else the
 // interpreter's (level Interpret, where it runs the program), else LLVM's at `level` (Quick where
 // the interpreter was asked for, or Full); Full objects are stored for later processes.
-std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& key, Optimization level, bool use_disk) {
+std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& key, Optimization level,
+                              bool use_disk) {
     const char* symbol = "smash_kernel";
     // The kernel's name for profilers and debuggers: shader, stage, width, precision tier and
     // optimisation, as phong0.vs.w16.accurate or pnm1.fs.w8.fast.quick.
@@ -357,7 +358,8 @@ private:
             lock.unlock();
             try {
                 // Another process may have stored it meanwhile: then it is loaded, not compiled.
-                std::shared_ptr<Kernel> full = build(job.quick->program, job.quick->width, job.key, Optimization::Full, true);
+                std::shared_ptr<Kernel> full =
+                    build(job.quick->program, job.quick->width, job.key, Optimization::Full, true);
                 ProcessCache& c = process_cache();
                 {
                     std::lock_guard cache_lock(c.mutex);
@@ -452,7 +454,8 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     const int width = options.width ? options.width : host_width();
     if (!width_supported(width))
         throw Error("JIT: shader '" + optimized.name + "': SIMD width " + std::to_string(width) +
-                    " is not supported on this CPU (" + host_cpu_info().brand + "); use 0 (host), or one of 4, 8, 16 the CPU runs");
+                    " is not supported on this CPU (" + host_cpu_info().brand +
+                    "); use 0 (host), or one of 4, 8, 16 the CPU runs");
     const Optimization requested = effective_optimization(options.optimization);
     const disk::Key key = disk::make_key(identity(width), program_text(optimized));
     ProcessCache& c = process_cache();
@@ -594,7 +597,8 @@ size_t offer_kernel_entries(const std::vector<std::string>& entries) {
         disk::Identity found;
         const bool intact = disk::decode_entry(bytes, nullptr, problem, nullptr, &found).has_value();
         const size_t at = bytes.find("\nkey ");
-        const bool usable = intact && at != std::string::npos && foreign_reason(found).empty() && width_supported(found.width);
+        const bool usable =
+            intact && at != std::string::npos && foreign_reason(found).empty() && width_supported(found.width);
         std::lock_guard lock(o.mutex);
         if (!usable) {
             ++o.refused;
@@ -646,7 +650,7 @@ std::vector<CacheEntryInfo> verify_cache(const std::string& directory) {
 }
 
 uint64_t Kernel::run_packets(const uint32_t* in, size_t in_stride, uint32_t* out, size_t out_stride,
-                         const float* uniforms, size_t n) const {
+                             const float* uniforms, size_t n) const {
     // Blocks of 256 packets, transposed to SoA rows in this thread's scratch and back: 23 words
     // (the Phong vertex shader's) take 24 KiB, in L1. Rows lie 256 + 16 words apart, so that rows
     // four apart do not meet at one 4 KiB offset (loads then wait on unrelated stores).
@@ -669,9 +673,10 @@ uint64_t Kernel::run_packets(const uint32_t* in, size_t in_stride, uint32_t* out
     for (int k = 0; k < out_words; ++k) scratch.out[k] = reinterpret_cast<float*>(soa_out + k * row_stride);
     // The tiles follow the kernel's width, whose instruction set the host runs (a 4-lane kernel
     // runs where SSE4.1 may be all there is).
-    const PacketTiles tiles = width == 16 && host_cpu_info().avx512f && host_cpu_info().avx2_fma ? PacketTiles::Avx512x16
-                              : width >= 8 && host_cpu_info().avx2_fma                            ? PacketTiles::Avx2x8
-                                                                                                  : PacketTiles::Sse4x4;
+    const PacketTiles tiles = width == 16 && host_cpu_info().avx512f && host_cpu_info().avx2_fma
+                                  ? PacketTiles::Avx512x16
+                              : width >= 8 && host_cpu_info().avx2_fma ? PacketTiles::Avx2x8
+                                                                       : PacketTiles::Sse4x4;
     uint64_t hits = 0;
     for (size_t first = 0; first < n; first += block) {
         const size_t count = std::min(block, n - first);

@@ -155,17 +155,21 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
             symtab = static_cast<int>(i);
         }
         if (s.sh_type == SHT_REL) obj.bad("REL relocations (x86-64 objects use RELA)");
-        if (s.sh_type != SHT_NOBITS && s.sh_type != SHT_NULL) obj.check_range(s.sh_offset, s.sh_size, "section " + std::to_string(i));
+        if (s.sh_type != SHT_NOBITS && s.sh_type != SHT_NULL)
+            obj.check_range(s.sh_offset, s.sh_size, "section " + std::to_string(i));
         if (!(s.sh_flags & SHF_ALLOC) || s.sh_size == 0) continue;
         if (s.sh_flags & SHF_TLS) obj.bad("thread-local storage in section " + std::to_string(i));
         const uint64_t align = s.sh_addralign ? s.sh_addralign : 1;
-        if ((align & (align - 1)) || align > page) obj.bad("section " + std::to_string(i) + " alignment " + std::to_string(align));
-        if (s.sh_size > max_mapping) obj.bad("section " + std::to_string(i) + " of " + std::to_string(s.sh_size) + " bytes");
+        if ((align & (align - 1)) || align > page)
+            obj.bad("section " + std::to_string(i) + " alignment " + std::to_string(align));
+        if (s.sh_size > max_mapping)
+            obj.bad("section " + std::to_string(i) + " of " + std::to_string(s.sh_size) + " bytes");
         const Region r = region_of(s);
         layout.region_size[r] = align_up(layout.region_size[r], align);
         layout.offset[i] = static_cast<int64_t>(layout.region_size[r]);
         layout.region_size[r] += s.sh_size;
-        if (layout.region_size[r] > max_mapping) obj.bad("more than " + std::to_string(max_mapping >> 20) + " MiB of sections");
+        if (layout.region_size[r] > max_mapping)
+            obj.bad("more than " + std::to_string(max_mapping >> 20) + " MiB of sections");
     }
     if (symtab < 0) obj.bad("no symbol table");
     const Elf64_Shdr& st = sh[static_cast<size_t>(symtab)];
@@ -204,12 +208,14 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
             Elf64_Rela r;
             std::memcpy(&r, obj.data() + s.sh_offset + at, sizeof r);
             const size_t sym = ELF64_R_SYM(r.r_info);
-            if (sym >= nsyms) obj.bad("a relocation names symbol " + std::to_string(sym) + " of " + std::to_string(nsyms));
+            if (sym >= nsyms)
+                obj.bad("a relocation names symbol " + std::to_string(sym) + " of " + std::to_string(nsyms));
             const uint32_t type = ELF64_R_TYPE(r.r_info);
             if ((type == R_X86_64_GOTPCREL || type == R_X86_64_GOTPCRELX || type == R_X86_64_REX_GOTPCRELX) &&
                 got_slot[sym] < 0)
                 got_slot[sym] = static_cast<int64_t>(got_count++);
-            if ((type == R_X86_64_PLT32 || type == R_X86_64_PC32) && syms[sym].st_shndx == SHN_UNDEF && stub_slot[sym] < 0)
+            if ((type == R_X86_64_PLT32 || type == R_X86_64_PC32) && syms[sym].st_shndx == SHN_UNDEF &&
+                stub_slot[sym] < 0)
                 stub_slot[sym] = static_cast<int64_t>(stub_count++);
             rels.push_back({s.sh_info, r});
         }
@@ -306,8 +312,9 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
         const uint32_t type = ELF64_R_TYPE(r.r_info);
         if (type == R_X86_64_NONE) continue;
         if (sym != 0 && !resolved[sym])
-            obj.bad(missing[sym].empty() ? "a relocation against symbol " + std::to_string(sym) + ", which is not loaded"
-                                         : "it calls '" + missing[sym] + "', which smash does not provide to kernels");
+            obj.bad(missing[sym].empty()
+                        ? "a relocation against symbol " + std::to_string(sym) + ", which is not loaded"
+                        : "it calls '" + missing[sym] + "', which smash does not provide to kernels");
         const size_t width = type == R_X86_64_64 || type == R_X86_64_PC64 ? 8 : 4;
         if (r.r_offset > sh[rel.section].sh_size || sh[rel.section].sh_size - r.r_offset < width)
             obj.bad("a relocation at " + std::to_string(r.r_offset) + " past its section's end");
@@ -332,20 +339,18 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
             break;
         }
         case R_X86_64_PC32:
-        case R_X86_64_PLT32:
-            pc32(stub_slot[sym] >= 0 ? stub_address(sym) : s);
-            break;
+        case R_X86_64_PLT32: pc32(stub_slot[sym] >= 0 ? stub_address(sym) : s); break;
         case R_X86_64_GOTPCREL:
         case R_X86_64_GOTPCRELX:
-        case R_X86_64_REX_GOTPCRELX:
-            pc32(got_address(sym));
-            break;
+        case R_X86_64_REX_GOTPCRELX: pc32(got_address(sym)); break;
         case R_X86_64_32:
         case R_X86_64_32S: {
             const uint64_t v = s + static_cast<uint64_t>(a);
-            const bool fits = type == R_X86_64_32 ? v <= UINT32_MAX
-                                                  : static_cast<int64_t>(v) >= INT32_MIN && static_cast<int64_t>(v) <= INT32_MAX;
-            if (!fits) obj.bad("a 32-bit absolute relocation (code for the low 2 GiB); compile it position-independent");
+            const bool fits = type == R_X86_64_32
+                                  ? v <= UINT32_MAX
+                                  : static_cast<int64_t>(v) >= INT32_MIN && static_cast<int64_t>(v) <= INT32_MAX;
+            if (!fits)
+                obj.bad("a 32-bit absolute relocation (code for the low 2 GiB); compile it position-independent");
             const uint32_t v32 = static_cast<uint32_t>(v);
             std::memcpy(reinterpret_cast<void*>(place), &v32, 4);
             break;
@@ -354,8 +359,8 @@ LoadedCode load_object(std::string_view bytes, const std::string& name, const st
         }
     }
 
-    if (layout.region_size[Text] &&
-        ::mprotect(map.base + layout.region_start[Text], align_up(layout.region_size[Text], page), PROT_READ | PROT_EXEC) != 0)
+    if (layout.region_size[Text] && ::mprotect(map.base + layout.region_start[Text],
+                                               align_up(layout.region_size[Text], page), PROT_READ | PROT_EXEC) != 0)
         obj.bad(std::string("cannot make the code executable: ") + std::strerror(errno));
     if (layout.region_size[Rodata] &&
         ::mprotect(map.base + layout.region_start[Rodata], align_up(layout.region_size[Rodata], page), PROT_READ) != 0)

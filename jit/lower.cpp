@@ -45,7 +45,8 @@ void Lowering::run() {
     skips_ = entry_alloca(i64, "octaves_skipped");
     for (const ir::Type& t : p_.vars) {
         std::array<llvm::AllocaInst*, 4> a{};
-        for (int c = 0; c < t.width; ++c) a[c] = entry_alloca(t.is_bool() ? static_cast<llvm::Type*>(vbool_) : vf, "var");
+        for (int c = 0; c < t.width; ++c)
+            a[c] = entry_alloca(t.is_bool() ? static_cast<llvm::Type*>(vbool_) : vf, "var");
         vars_.push_back(a);
     }
     for (size_t v = 0; v < p_.insts.size(); ++v) {
@@ -189,7 +190,8 @@ void Lowering::run() {
         Value* counters = fn_->getArg(5);
         auto* add = block("counters");
         auto* done = block("return");
-        b_.CreateCondBr(b_.CreateICmpNE(counters, llvm::ConstantPointerNull::get(llvm::PointerType::get(ctx_, 0))), add, done);
+        b_.CreateCondBr(b_.CreateICmpNE(counters, llvm::ConstantPointerNull::get(llvm::PointerType::get(ctx_, 0))), add,
+                        done);
         b_.SetInsertPoint(add);
         // KernelCounters::octaves_skipped is its first field.
         b_.CreateStore(b_.CreateAdd(b_.CreateLoad(i64, counters), b_.CreateLoad(i64, skips_)), counters);

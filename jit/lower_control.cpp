@@ -107,8 +107,7 @@ void Lowering::lower_control(const ir::Inst& i) {
         exec_ = b_.CreateAnd(f.entry_exec, loop_active());
         break;
     }
-    default:
-        SMASH_ASSERT(false, "not a control marker");
+    default: SMASH_ASSERT(false, "not a control marker");
     }
 }
 

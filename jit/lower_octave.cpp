@@ -63,8 +63,9 @@ void Lowering::lower_octave(size_t v) {
         Value* keep = b_.CreateFCmpULE(x, math_.splat(0.5f));  // also NaN: the plain sum
         Value* drop = b_.CreateFCmpOGE(x, one);
         Value* s = b_.CreateFSub(b_.CreateFMul(math_.splat(2.0f), x), one);
-        Value* fade = b_.CreateFSub(one, b_.CreateFMul(b_.CreateFMul(s, s),
-                                                       b_.CreateFSub(math_.splat(3.0f), b_.CreateFMul(math_.splat(2.0f), s))));
+        Value* fade = b_.CreateFSub(
+            one,
+            b_.CreateFMul(b_.CreateFMul(s, s), b_.CreateFSub(math_.splat(3.0f), b_.CreateFMul(math_.splat(2.0f), s))));
         Value* w = b_.CreateSelect(keep, one, b_.CreateSelect(drop, zero, fade));
         auto* eval_bb = block("octave");
         auto* skip_bb = block("octave.skip");

@@ -14,9 +14,12 @@ using llvm::Value;
 // set or cleared (neg, abs): the same at every width, NaN payloads included.
 bool Lowering::bits_kept(Value* v) const {
     if (llvm::isa<llvm::Constant>(v) || passed_through_.count(v)) return true;
-    if (auto* s = llvm::dyn_cast<llvm::SelectInst>(v)) return bits_kept(s->getTrueValue()) && bits_kept(s->getFalseValue());
-    if (auto* u = llvm::dyn_cast<llvm::UnaryOperator>(v)) return u->getOpcode() == llvm::Instruction::FNeg && bits_kept(u->getOperand(0));
-    if (auto* c = llvm::dyn_cast<llvm::IntrinsicInst>(v)) return c->getIntrinsicID() == llvm::Intrinsic::fabs && bits_kept(c->getArgOperand(0));
+    if (auto* s = llvm::dyn_cast<llvm::SelectInst>(v))
+        return bits_kept(s->getTrueValue()) && bits_kept(s->getFalseValue());
+    if (auto* u = llvm::dyn_cast<llvm::UnaryOperator>(v))
+        return u->getOpcode() == llvm::Instruction::FNeg && bits_kept(u->getOperand(0));
+    if (auto* c = llvm::dyn_cast<llvm::IntrinsicInst>(v))
+        return c->getIntrinsicID() == llvm::Intrinsic::fabs && bits_kept(c->getArgOperand(0));
     return false;
 }
 
@@ -41,8 +44,7 @@ void Lowering::lower_value(size_t v) {
     auto arg_width = [&](int a) { return p_.insts[i.args[a]].type.width; };
     llvm::VectorType* vf = math_.vf();
     switch (i.op) {
-    case Op::Const:
-        break;
+    case Op::Const: break;
     case Op::Uniform:
         // Loaded where used, inside the chunk loop: x86 folds the broadcast into the arithmetic
         // ({1to16} operands), where splats hoisted out of the loop would need a register each and
@@ -103,16 +105,15 @@ void Lowering::lower_value(size_t v) {
         r[0] = math_.dot(arg(0).data(), arg(1).data(), arg_width(0));
         break;
     }
-    case Op::Cross:
-        math_.cross(arg(0).data(), arg(1).data(), r.data());
-        break;
-    case Op::Length:
-        r[0] = math_.length(arg(0).data(), arg_width(0));
-        break;
-    case Op::Normalize:
-        math_.normalize(arg(0).data(), arg_width(0), r.data());
-        break;
-    case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Eq: case Op::Ne:
+    case Op::Cross: math_.cross(arg(0).data(), arg(1).data(), r.data()); break;
+    case Op::Length: r[0] = math_.length(arg(0).data(), arg_width(0)); break;
+    case Op::Normalize: math_.normalize(arg(0).data(), arg_width(0), r.data()); break;
+    case Op::Lt:
+    case Op::Le:
+    case Op::Gt:
+    case Op::Ge:
+    case Op::Eq:
+    case Op::Ne:
         for (int c = 0; c < i.type.width; ++c) r[c] = math_.compare(i.op, arg(0)[c], arg(1)[c]);
         break;
     case Op::DerivX:
@@ -122,15 +123,9 @@ void Lowering::lower_value(size_t v) {
     case Op::Lod:
         r[0] = tex_.lod(p_.textures[i.slot], fn_->getArg(2), arg(0).data(), arg(1).data(), arg_width(0));
         break;
-    case Op::Sample:
-        tex_.sample(p_.textures[i.slot], fn_->getArg(2), arg(0).data(), arg(1)[0], r.data());
-        break;
-    case Op::Noise:
-        r[0] = tex_.noise(arg(0).data(), arg_width(0));
-        break;
-    case Op::NoiseGrad:
-        tex_.noise_gradient(arg(0).data(), arg_width(0), r.data());
-        break;
+    case Op::Sample: tex_.sample(p_.textures[i.slot], fn_->getArg(2), arg(0).data(), arg(1)[0], r.data()); break;
+    case Op::Noise: r[0] = tex_.noise(arg(0).data(), arg_width(0)); break;
+    case Op::NoiseGrad: tex_.noise_gradient(arg(0).data(), arg_width(0), r.data()); break;
     case Op::Octave:
     case Op::OctaveGrad:
         if (!lowered_early_[v]) lower_octave(v);
@@ -138,7 +133,8 @@ void Lowering::lower_value(size_t v) {
     default:
         SMASH_ASSERT(ir::op_is_elementwise(i.op), "unlowered op");
         for (int c = 0; c < i.type.width; ++c)
-            r[c] = math_.elementwise(i.op, arg(0)[c], i.nargs > 1 ? arg(1)[c] : nullptr, i.nargs > 2 ? arg(2)[c] : nullptr);
+            r[c] = math_.elementwise(i.op, arg(0)[c], i.nargs > 1 ? arg(1)[c] : nullptr,
+                                     i.nargs > 2 ? arg(2)[c] : nullptr);
     }
 }
 

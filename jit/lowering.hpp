@@ -97,7 +97,7 @@ private:
     llvm::Value* exec_ = nullptr;
     llvm::Value* active_ = nullptr;  // lanes in range whose mask bit is set: the ones counted and stored
     llvm::AllocaInst* hits_ = nullptr;
-    llvm::AllocaInst* skips_ = nullptr;  // KernelCounters::octaves_skipped of this call
+    llvm::AllocaInst* skips_ = nullptr;   // KernelCounters::octaves_skipped of this call
     std::vector<size_t> octave_grad_of_;  // Octave -> the OctaveGrad lowered with it (or none)
     std::vector<bool> lowered_early_;     // OctaveGrads lowered with their Octave
 };

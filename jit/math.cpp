@@ -39,9 +39,7 @@ MathLowering::MathLowering(llvm::IRBuilder<>& b, llvm::Module& m, int width, ir:
 
 Value* MathLowering::splat(float v) { return llvm::ConstantFP::get(vf_, v); }
 
-Value* MathLowering::intrinsic(llvm::Intrinsic::ID id, Value* a) {
-    return b_.CreateUnaryIntrinsic(id, a);
-}
+Value* MathLowering::intrinsic(llvm::Intrinsic::ID id, Value* a) { return b_.CreateUnaryIntrinsic(id, a); }
 
 Value* MathLowering::to_double(const Value* a) { return b_.CreateFPExt(const_cast<Value*>(a), vd_); }
 
@@ -80,9 +78,8 @@ Value* MathLowering::sleef_trig(Op fn, Value* x) {
     Value* r[1] = {sleef(fn, "u10", x)};
     // Only a step with both kinds of lanes calls again.
     Value* mixed = b_.CreateAnd(b_.CreateOrReduce(small), b_.CreateOrReduce(b_.CreateNot(small)));
-    when_any(b_, b_.CreateVectorSplat(width_, mixed), "sleef_mixed", r, 1, [&] {
-        r[0] = b_.CreateSelect(small, sleef(fn, "u10", b_.CreateSelect(small, x, splat(0.0f))), r[0]);
-    });
+    when_any(b_, b_.CreateVectorSplat(width_, mixed), "sleef_mixed", r, 1,
+             [&] { r[0] = b_.CreateSelect(small, sleef(fn, "u10", b_.CreateSelect(small, x, splat(0.0f))), r[0]); });
     return r[0];
 }
 

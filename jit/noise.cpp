@@ -22,13 +22,14 @@ void TextureLowering::noise_lattice(const Value* const* p, int n, int dims, Valu
         std::vector<llvm::Constant*> v;
         for (int i = 0; i < 512; ++i) v.push_back(b_.getInt32(ir::perlin_permutation[i]));
         auto* type = llvm::ArrayType::get(b_.getInt32Ty(), 512);
-        perm_ = new llvm::GlobalVariable(m_, type, true, llvm::GlobalValue::PrivateLinkage, llvm::ConstantArray::get(type, v),
-                                         "perlin_permutation");
+        perm_ = new llvm::GlobalVariable(m_, type, true, llvm::GlobalValue::PrivateLinkage,
+                                         llvm::ConstantArray::get(type, v), "perlin_permutation");
     }
     auto floor = [&](Value* x) { return b_.CreateUnaryIntrinsic(llvm::Intrinsic::floor, x); };
     for (int a = 0; a < dims; ++a) {
         Value* x = a < n ? const_cast<Value*>(p[a]) : fsplat(0.0f);
-        x = b_.CreateSelect(b_.CreateFCmpOLT(b_.CreateUnaryIntrinsic(llvm::Intrinsic::fabs, x), fsplat(INFINITY)), x, fsplat(0.0f));
+        x = b_.CreateSelect(b_.CreateFCmpOLT(b_.CreateUnaryIntrinsic(llvm::Intrinsic::fabs, x), fsplat(INFINITY)), x,
+                            fsplat(0.0f));
         // The cell and the fraction are exact in float (x - floor(x) needs no more bits than x);
         // the period is taken on the integer cell, never by adding 256 to x (which would round).
         Value* fl = floor(x);
@@ -141,13 +142,13 @@ Value* TextureLowering::noise_inline(const Value* const* p, int n) {
         return wide ? b_.CreateFPTrunc(r, vf_) : r;
     }
     Value *x = frac[0], *y = frac[1], *z = frac[2];  // the fractions (exact), and f - 1
-    Value *x1 = b_.CreateFSub(x, fsplat(1.0f)), *y1 = b_.CreateFSub(y, fsplat(1.0f)), *z1 = b_.CreateFSub(z, fsplat(1.0f));
+    Value *x1 = b_.CreateFSub(x, fsplat(1.0f)), *y1 = b_.CreateFSub(y, fsplat(1.0f)),
+          *z1 = b_.CreateFSub(z, fsplat(1.0f));
     Value *u = fade(widen(x)), *v = fade(widen(y)), *w = fade(widen(z));
     Value* h[8];  // corner (bx, by, bz) at bx + 2 by + 4 bz
     noise_hashes(cell, 3, h);
     auto g = [&](int c, Value* gx, Value* gy, Value* gz) { return widen(grad(h[c], gx, gy, gz)); };
-    Value* r = lerp(w,
-                    lerp(v, lerp(u, g(0, x, y, z), g(1, x1, y, z)), lerp(u, g(2, x, y1, z), g(3, x1, y1, z))),
+    Value* r = lerp(w, lerp(v, lerp(u, g(0, x, y, z), g(1, x1, y, z)), lerp(u, g(2, x, y1, z), g(3, x1, y1, z))),
                     lerp(v, lerp(u, g(4, x, y, z1), g(5, x1, y, z1)), lerp(u, g(6, x, y1, z1), g(7, x1, y1, z1))));
     return wide ? b_.CreateFPTrunc(r, vf_) : r;
 }
@@ -195,7 +196,8 @@ void TextureLowering::noise_gradient_inline(const Value* const* p, int n, Value*
         if (dims == 3) {
             Value* h = b_.CreateAnd(hash, isplat(15));
             Value* u = b_.CreateSelect(b_.CreateICmpSLT(h, isplat(8)), q[0], q[1]);
-            Value* xz = b_.CreateSelect(b_.CreateOr(b_.CreateICmpEQ(h, isplat(12)), b_.CreateICmpEQ(h, isplat(14))), q[0], q[2]);
+            Value* xz = b_.CreateSelect(b_.CreateOr(b_.CreateICmpEQ(h, isplat(12)), b_.CreateICmpEQ(h, isplat(14))),
+                                        q[0], q[2]);
             Value* v = b_.CreateSelect(b_.CreateICmpSLT(h, isplat(4)), q[1], xz);
             return b_.CreateFAdd(sign(h, 1, u), sign(h, 2, v));
         }
@@ -225,8 +227,10 @@ void TextureLowering::noise_gradient_inline(const Value* const* p, int n, Value*
         Value* f = frac[a];
         Value* f1 = b_.CreateFSub(f, fsplat(1.0f));
         // fade(f) = f^3 (f (6f - 15) + 10), fade'(f) = 30 f^2 (f - 1)^2
-        Value* t = b_.CreateFMul(b_.CreateFMul(b_.CreateFMul(f, f), f),
-                                 b_.CreateFAdd(b_.CreateFMul(f, b_.CreateFSub(b_.CreateFMul(f, fsplat(6.0f)), fsplat(15.0f))), fsplat(10.0f)));
+        Value* t =
+            b_.CreateFMul(b_.CreateFMul(b_.CreateFMul(f, f), f),
+                          b_.CreateFAdd(b_.CreateFMul(f, b_.CreateFSub(b_.CreateFMul(f, fsplat(6.0f)), fsplat(15.0f))),
+                                        fsplat(10.0f)));
         Value* dt = b_.CreateFMul(fsplat(30.0f), b_.CreateFMul(b_.CreateFMul(f, f), b_.CreateFMul(f1, f1)));
         for (int k = 0; k < m / 2; ++k) {
             Value *lo = v[2 * k], *hi = v[2 * k + 1];
@@ -240,7 +244,8 @@ void TextureLowering::noise_gradient_inline(const Value* const* p, int n, Value*
     // Components noise reads as 0 (non-finite ones) have no derivative.
     for (int a = 0; a < n; ++a) {
         Value* r = dims == 4 ? b_.CreateFMul(g[0][a], fsplat(float(ir::noise_4d_scale))) : g[0][a];
-        Value* finite = b_.CreateFCmpOLT(b_.CreateUnaryIntrinsic(llvm::Intrinsic::fabs, const_cast<Value*>(p[a])), fsplat(INFINITY));
+        Value* finite = b_.CreateFCmpOLT(b_.CreateUnaryIntrinsic(llvm::Intrinsic::fabs, const_cast<Value*>(p[a])),
+                                         fsplat(INFINITY));
         out[a] = b_.CreateSelect(finite, r, fsplat(0.0f));
     }
 }

@@ -151,7 +151,8 @@ inline __attribute__((always_inline)) void transpose8x2(__m512 r[8]) {
 // The 256-bit halves through AVX-512F's 64-bit forms (the 32-bit ones are AVX-512DQ): moves, so
 // every bit is kept.
 inline __attribute__((always_inline)) __m512 halves(__m256 low, __m256 high) {
-    return _mm512_castpd_ps(_mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_castps_pd(low)), _mm256_castps_pd(high), 1));
+    return _mm512_castpd_ps(
+        _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_castps_pd(low)), _mm256_castps_pd(high), 1));
 }
 inline __attribute__((always_inline)) __m256 high_half(__m512 v) {
     return _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1));
@@ -198,8 +199,8 @@ size_t avx512_to_packets(const uint32_t* rows, size_t row_stride, int words, siz
 
 }  // namespace
 
-void packets_to_rows(PacketTiles tiles, const uint32_t* in, size_t in_stride, int words, size_t count,
-                     uint32_t* rows, size_t row_stride) {
+void packets_to_rows(PacketTiles tiles, const uint32_t* in, size_t in_stride, int words, size_t count, uint32_t* rows,
+                     size_t row_stride) {
     size_t l = 0;
     if (words >= 8) {
         if (tiles == PacketTiles::Avx512x16) l = avx512_to_rows(in, in_stride, words, count, rows, row_stride);
@@ -210,8 +211,8 @@ void packets_to_rows(PacketTiles tiles, const uint32_t* in, size_t in_stride, in
         for (int k = 0; k < words; ++k) rows[k * row_stride + l] = in[l * in_stride + k];
 }
 
-void rows_to_packets(PacketTiles tiles, const uint32_t* rows, size_t row_stride, int words, size_t count,
-                     uint32_t* out, size_t out_stride) {
+void rows_to_packets(PacketTiles tiles, const uint32_t* rows, size_t row_stride, int words, size_t count, uint32_t* out,
+                     size_t out_stride) {
     size_t l = 0;
     if (words >= 8) {
         if (tiles == PacketTiles::Avx512x16) l = avx512_to_packets(rows, row_stride, words, count, out, out_stride);

@@ -14,11 +14,11 @@ namespace smash::jit {
 enum class PacketTiles : uint8_t { Sse4x4, Avx2x8, Avx512x16 };
 
 // rows[k * row_stride + l] = in[l * in_stride + k] for packets l < count and words k < words.
-void packets_to_rows(PacketTiles tiles, const uint32_t* in, size_t in_stride, int words, size_t count,
-                     uint32_t* rows, size_t row_stride);
+void packets_to_rows(PacketTiles tiles, const uint32_t* in, size_t in_stride, int words, size_t count, uint32_t* rows,
+                     size_t row_stride);
 // out[l * out_stride + k] = rows[k * row_stride + l]; the words of `out` beyond `words` in each
 // packet are left as they are.
-void rows_to_packets(PacketTiles tiles, const uint32_t* rows, size_t row_stride, int words, size_t count,
-                     uint32_t* out, size_t out_stride);
+void rows_to_packets(PacketTiles tiles, const uint32_t* rows, size_t row_stride, int words, size_t count, uint32_t* out,
+                     size_t out_stride);
 
 }  // namespace smash::jit

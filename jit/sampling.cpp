@@ -13,8 +13,8 @@
 
 namespace smash::jit {
 
-using llvm::Value;
 using ir::Wrap;
+using llvm::Value;
 
 Value* TextureLowering::descriptor(const ir::TextureBinding& t, Value* uniforms) {
     Value* at = b_.CreateConstInBoundsGEP1_64(b_.getFloatTy(), uniforms, t.offset);
@@ -45,7 +45,8 @@ Value* TextureLowering::wrap(Value* i, Value* n, Wrap mode) {
     }
     case Wrap::Clamp:
         return b_.CreateBinaryIntrinsic(llvm::Intrinsic::smax,
-                                        b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, i, b_.CreateSub(n, isplat(1))), isplat(0));
+                                        b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, i, b_.CreateSub(n, isplat(1))),
+                                        isplat(0));
     case Wrap::Mirror: {
         Value* n2 = b_.CreateShl(n, 1);
         Value* r = b_.CreateSelect(b_.CreateICmpSLT(i, isplat(0)), b_.CreateAdd(i, n2), i);
@@ -63,9 +64,10 @@ Value* TextureLowering::wrap(Value* i, Value* n, Wrap mode) {
 void TextureLowering::sample_level(const ir::TextureBinding& t, Value* desc, Value* level, bool level_zero,
                                    const Value* const* u, int dims, Value* layer, const Wrap* wraps, Value** out) {
     const std::string name = "smash_sample_k" + std::to_string(int(t.kind)) + "c" + std::to_string(t.channels) + "f" +
-                             std::to_string(t.filter) + "t" + std::to_string(t.format) + "w" + std::to_string(int(wraps[0])) +
-                             std::to_string(int(wraps[1])) + std::to_string(int(wraps[2])) + "d" + std::to_string(dims) +
-                             (level_zero ? "z" : "l") + (layer ? "y" : "n");
+                             std::to_string(t.filter) + "t" + std::to_string(t.format) + "w" +
+                             std::to_string(int(wraps[0])) + std::to_string(int(wraps[1])) +
+                             std::to_string(int(wraps[2])) + "d" + std::to_string(dims) + (level_zero ? "z" : "l") +
+                             (layer ? "y" : "n");
     llvm::Type* ptr = b_.getPtrTy();
     auto* ret = llvm::ArrayType::get(vf_, 4);
     llvm::Function* f = m_.getFunction(name);
@@ -84,14 +86,15 @@ void TextureLowering::sample_level(const ir::TextureBinding& t, Value* desc, Val
     }
     Value* poison_i = llvm::PoisonValue::get(vi_);
     Value* poison_f = llvm::PoisonValue::get(vf_);
-    llvm::CallInst* call = call_shared(f, {desc, level ? level : poison_i, const_cast<Value*>(u[0]),
-                                             dims > 1 ? const_cast<Value*>(u[1]) : poison_f,
-                                             dims > 2 ? const_cast<Value*>(u[2]) : poison_f, layer ? layer : poison_i});
+    llvm::CallInst* call = call_shared(
+        f, {desc, level ? level : poison_i, const_cast<Value*>(u[0]), dims > 1 ? const_cast<Value*>(u[1]) : poison_f,
+            dims > 2 ? const_cast<Value*>(u[2]) : poison_f, layer ? layer : poison_i});
     for (int c = 0; c < t.channels; ++c) out[c] = b_.CreateExtractValue(call, c);
 }
 
 void TextureLowering::sample_level_inline(const ir::TextureBinding& t, Value* desc, Value* level, bool level_zero,
-                                          const Value* const* u, int dims, Value* layer, const Wrap* wraps, Value** out) {
+                                          const Value* const* u, int dims, Value* layer, const Wrap* wraps,
+                                          Value** out) {
     const size_t sizes[3] = {offsetof(ir::TextureData, width), offsetof(ir::TextureData, height),
                              offsetof(ir::TextureData, depth)};
     // Level sizes follow from level 0 (each level halves, down to 1; cube faces stay 6), so only
@@ -130,7 +133,8 @@ void TextureLowering::sample_level_inline(const ir::TextureBinding& t, Value* de
         f[a] = b_.CreateFSub(x, fl);
     }
     Value* offset = per_level(offsetof(ir::TextureData, offset));
-    Value* texels = b_.CreateLoad(b_.getPtrTy(), b_.CreateConstInBoundsGEP1_64(b_.getInt8Ty(), desc, offsetof(ir::TextureData, texels)));
+    Value* texels = b_.CreateLoad(
+        b_.getPtrTy(), b_.CreateConstInBoundsGEP1_64(b_.getInt8Ty(), desc, offsetof(ir::TextureData, texels)));
     const int corners = linear ? 1 << dims : 1;
     Value* idx[3][2];
     for (int a = 0; a < dims; ++a) {
@@ -228,7 +232,8 @@ void TextureLowering::sample(const ir::TextureBinding& t, Value* uniforms, const
         Value* tc = sel(xmaj, ny, sel(ymaj, sel(pos[1], d[2], nz), ny));
         Value* ma = sel(xmaj, a[0], sel(ymaj, a[1], a[2]));
         ma = b_.CreateSelect(b_.CreateFCmpOGT(ma, fsplat(0.0f)), ma, fsplat(1.0f));
-        Value* face = sel(xmaj, sel(pos[0], isplat(0), isplat(1)), sel(ymaj, sel(pos[1], isplat(2), isplat(3)), sel(pos[2], isplat(4), isplat(5))));
+        Value* face = sel(xmaj, sel(pos[0], isplat(0), isplat(1)),
+                          sel(ymaj, sel(pos[1], isplat(2), isplat(3)), sel(pos[2], isplat(4), isplat(5))));
         st[0] = b_.CreateFMul(fsplat(0.5f), b_.CreateFAdd(b_.CreateFDiv(sc, ma), fsplat(1.0f)));
         st[1] = b_.CreateFMul(fsplat(0.5f), b_.CreateFAdd(b_.CreateFDiv(tc, ma), fsplat(1.0f)));
         u[0] = st[0], u[1] = st[1];
@@ -248,14 +253,16 @@ void TextureLowering::sample(const ir::TextureBinding& t, Value* uniforms, const
     Value* l = b_.CreateSelect(b_.CreateFCmpORD(lod, lod), lod, fsplat(0.0f));
     l = b_.CreateMinNum(b_.CreateMaxNum(l, fsplat(0.0f)), top);
     if (mip == ir::MipFilter::Nearest) {
-        Value* level = b_.CreateFPToSI(b_.CreateMinNum(b_.CreateUnaryIntrinsic(llvm::Intrinsic::floor, b_.CreateFAdd(l, fsplat(0.5f))), top), vi_);
+        Value* level = b_.CreateFPToSI(
+            b_.CreateMinNum(b_.CreateUnaryIntrinsic(llvm::Intrinsic::floor, b_.CreateFAdd(l, fsplat(0.5f))), top), vi_);
         sample_level(t, desc, level, false, u, dims, layer, wraps, out);
         return;
     }
     Value* fl = b_.CreateUnaryIntrinsic(llvm::Intrinsic::floor, l);
     Value* frac = b_.CreateFSub(l, fl);
     Value* l0 = b_.CreateFPToSI(fl, vi_);
-    Value* l1 = b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, b_.CreateAdd(l0, isplat(1)), b_.CreateVectorSplat(width_, top_i));
+    Value* l1 = b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, b_.CreateAdd(l0, isplat(1)),
+                                         b_.CreateVectorSplat(width_, top_i));
     // The first level: level 0's lookup (its descriptor words broadcast, not gathered per lane)
     // when every lane reads it, as where the texture is magnified; the per-lane one otherwise.
     // Then the second level only where its weight is not 0 (magnified lanes, l = 0, read one),
@@ -278,13 +285,15 @@ void TextureLowering::sample(const ir::TextureBinding& t, Value* uniforms, const
 
 // log2 of the larger squared derivative length in texels, halved: the level whose texels match
 // the pixel footprint. Cube maps take directions as unit vectors (a face spans 2 units).
-Value* TextureLowering::lod(const ir::TextureBinding& t, Value* uniforms, const Value* const* dx, const Value* const* dy, int n) {
+Value* TextureLowering::lod(const ir::TextureBinding& t, Value* uniforms, const Value* const* dx,
+                            const Value* const* dy, int n) {
     Value* desc = descriptor(t, uniforms);
     const size_t sizes[3] = {offsetof(ir::TextureData, width), offsetof(ir::TextureData, height),
                              offsetof(ir::TextureData, depth)};
     Value *sx = nullptr, *sy = nullptr;
     for (int a = 0; a < n; ++a) {
-        Value* size = b_.CreateSIToFP(scalar_i32(desc, t.kind == ir::TextureKind::Cube ? sizes[0] : sizes[a]), b_.getFloatTy());
+        Value* size =
+            b_.CreateSIToFP(scalar_i32(desc, t.kind == ir::TextureKind::Cube ? sizes[0] : sizes[a]), b_.getFloatTy());
         if (t.kind == ir::TextureKind::Cube) size = b_.CreateFMul(size, llvm::ConstantFP::get(b_.getFloatTy(), 0.5));
         Value* s = b_.CreateVectorSplat(width_, size);
         Value* x = b_.CreateFMul(const_cast<Value*>(dx[a]), s);
@@ -301,7 +310,8 @@ Value* TextureLowering::lod(const ir::TextureBinding& t, Value* uniforms, const 
     when_any(b_, minified, "minified", result, 1, [&] {
         Value* l = b_.CreateFMul(fsplat(0.5f), math_.lod_log2(rho2));
         Value* top = b_.CreateVectorSplat(
-            width_, b_.CreateSIToFP(b_.CreateSub(scalar_i32(desc, offsetof(ir::TextureData, levels)), b_.getInt32(1)), b_.getFloatTy()));
+            width_, b_.CreateSIToFP(b_.CreateSub(scalar_i32(desc, offsetof(ir::TextureData, levels)), b_.getInt32(1)),
+                                    b_.getFloatTy()));
         l = b_.CreateMinNum(b_.CreateMaxNum(l, fsplat(0.0f)), top);
         result[0] = b_.CreateSelect(minified, l, fsplat(0.0f));
     });

@@ -15,7 +15,9 @@ TextureLowering::TextureLowering(llvm::IRBuilder<>& b, llvm::Module& m, MathLowe
     vi_ = llvm::FixedVectorType::get(b.getInt32Ty(), width);
 }
 
-Value* TextureLowering::isplat(int v) { return llvm::ConstantInt::get(vi_, static_cast<uint64_t>(static_cast<int64_t>(v)), true); }
+Value* TextureLowering::isplat(int v) {
+    return llvm::ConstantInt::get(vi_, static_cast<uint64_t>(static_cast<int64_t>(v)), true);
+}
 
 Value* TextureLowering::gather_i32(Value* base, Value* index) {
     Value* ptrs = b_.CreateInBoundsGEP(b_.getInt32Ty(), base, index);

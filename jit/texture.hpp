@@ -32,10 +32,12 @@ private:
     llvm::Value* level_i32(llvm::Value* desc, size_t array_offset, llvm::Value* level);  // per-lane gather
     llvm::Value* gather_f32(llvm::Value* base, llvm::Value* index);
     llvm::Value* gather_i32(llvm::Value* base, llvm::Value* index);
-    void fetch_pairs(llvm::Value* texels, llvm::Value* const* row, llvm::Value* const* x, int corners, llvm::Value** out);
+    void fetch_pairs(llvm::Value* texels, llvm::Value* const* row, llvm::Value* const* x, int corners,
+                     llvm::Value** out);
     llvm::Value* wrap(llvm::Value* i, llvm::Value* n, ir::Wrap mode);
     void sample_level(const ir::TextureBinding& t, llvm::Value* desc, llvm::Value* level, bool level_zero,
-                      const llvm::Value* const* u, int dims, llvm::Value* layer, const ir::Wrap* wraps, llvm::Value** out);
+                      const llvm::Value* const* u, int dims, llvm::Value* layer, const ir::Wrap* wraps,
+                      llvm::Value** out);
     void sample_level_inline(const ir::TextureBinding& t, llvm::Value* desc, llvm::Value* level, bool level_zero,
                              const llvm::Value* const* u, int dims, llvm::Value* layer, const ir::Wrap* wraps,
                              llvm::Value** out);

@@ -4,7 +4,8 @@
 
 namespace smash {
 
-std::vector<ShaderKernel> compile_kernels(const std::vector<const ir::Program*>& programs, const jit::Options& options) {
+std::vector<ShaderKernel> compile_kernels(const std::vector<const ir::Program*>& programs,
+                                          const jit::Options& options) {
     std::vector<std::shared_ptr<const jit::Kernel>> kernels = jit::compile_all(programs, options);
     std::vector<ShaderKernel> out;
     out.reserve(programs.size());

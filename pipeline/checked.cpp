@@ -19,17 +19,15 @@ std::string slot_type_name(ir::Semantic kind, int width) {
     return std::string(kinds[int(kind)]) + std::to_string(width) + "f";
 }
 
-std::string slot_type_name(const ir::Slot& s) {
-    return s.packed ? "Param2us" : slot_type_name(s.semantic, s.width);
-}
+std::string slot_type_name(const ir::Slot& s) { return s.packed ? "Param2us" : slot_type_name(s.semantic, s.width); }
 
 void check_param(const ir::Program& vs, size_t vertex, int param, ir::Semantic kind, int width, bool generic,
                  const char* call) {
     const int params = int(vs.inputs.size()) - 1;  // the last input comes from smVertex*
     if (param >= params)
         throw Error(where(vs, vertex, call) + " declares " + std::to_string(params) +
-                    " parameter input(s) before the position, and this is parameter call " +
-                    std::to_string(param + 1) + fix);
+                    " parameter input(s) before the position, and this is parameter call " + std::to_string(param + 1) +
+                    fix);
     const ir::Slot& s = vs.inputs[param];
     if (s.width != width || (!generic && s.semantic != kind))
         throw Error(where(vs, vertex, call) + " declares input " + std::to_string(param) + " '" + s.name + "' as " +
@@ -39,8 +37,7 @@ void check_param(const ir::Program& vs, size_t vertex, int param, ir::Semantic k
 
 void check_vertex(const ir::Program& vs, size_t vertex, int params, int width, const char* call) {
     const int expected = int(vs.inputs.size()) - 1;
-    if (vs.inputs.empty())
-        throw Error(where(vs, vertex, call) + " declares no inputs, so it takes no position" + fix);
+    if (vs.inputs.empty()) throw Error(where(vs, vertex, call) + " declares no inputs, so it takes no position" + fix);
     if (params != expected)
         throw Error(where(vs, vertex, call) + " declares " + std::to_string(expected) +
                     " parameter input(s) before the position, but " + std::to_string(params) +

@@ -30,9 +30,9 @@ struct Compositor {
     int tx0, ty0, tx1, ty1;  // the whole tile (writes stay inside it)
     int sx0, sy0, sx1, sy1;  // the scissor rectangle inside the tile, inclusive (state.scissor)
     DepthFunc func;
-    bool late_test;          // depth tested here, after shading (not early)
+    bool late_test;  // depth tested here, after shading (not early)
     bool depth_write;
-    int samples = 1;         // multisampled: the blend, the depth test and the mask per sample
+    int samples = 1;  // multisampled: the blend, the depth test and the mask per sample
 
     float* depth(int x, int y) const { return target.depth + size_t(y - ty0) * target.depth_stride + size_t(x - tx0); }
     float* color(int x, int y) const {
@@ -79,8 +79,10 @@ void Compositor::replace_samples(const ShadedBatch& b, Stats& st) const {
                 const int l = std::countr_zero(m);
                 const size_t i = i0 + size_t(l);
                 const uint32_t p = b.pos[i], k8 = b.smask[i];
-                float* const at = target.sample_color + size_t(int(p >> 16) - ty0) * row + 4 * size_t(int(p & 0xffff) - tx0);
-                for (uint32_t k = k8; k; k &= k - 1) std::memcpy(at + size_t(std::countr_zero(k)) * next, &px[l], sizeof px[l]);
+                float* const at =
+                    target.sample_color + size_t(int(p >> 16) - ty0) * row + 4 * size_t(int(p & 0xffff) - tx0);
+                for (uint32_t k = k8; k; k &= k - 1)
+                    std::memcpy(at + size_t(std::countr_zero(k)) * next, &px[l], sizeof px[l]);
                 written += k8 != 0, failed += k8 == 0;
                 samples_out += uint64_t(std::popcount(k8));
             }

@@ -60,7 +60,10 @@ int resolve_simd_width(int option) {
     if (width == 0) return jit::host_width();
     if (!jit::width_supported(width))
         throw Error(source + ": this CPU (" + jit::host_cpu() + ") cannot run " + std::to_string(width) +
-                    " lanes a step (" + (width == 16 ? "AVX-512F" : width == 8 ? "AVX2 and FMA" : "SSE4.1") +
+                    " lanes a step (" +
+                    (width == 16  ? "AVX-512F"
+                     : width == 8 ? "AVX2 and FMA"
+                                  : "SSE4.1") +
                     "); it runs " + widths_this_cpu_runs());
     return width;
 }
@@ -230,7 +233,8 @@ void Context::scissor_test(bool on) { impl_->composite.scissor = on; }
 void Context::alpha_test(bool on) { impl_->composite.alpha_test = on; }
 void Context::alpha_ref(float ref) {
     if (ref != ref)
-        throw Error("alpha_ref(NaN): the alpha test's reference must be a number (fragments with alpha >= ref are kept)");
+        throw Error(
+            "alpha_ref(NaN): the alpha test's reference must be a number (fragments with alpha >= ref are kept)");
     impl_->composite.alpha_ref = ref;
 }
 void Context::scissor(int x, int y, int w, int h) {
@@ -244,7 +248,7 @@ void Context::scissor(int x, int y, int w, int h) {
 
 void Context::bind(const SmShader& shader) {
     shader.check_bindings();  // as SmBindShader; the kernels come when the stages are linked
-    impl_->sync_programs();  // earlier SmBindShader calls must not override this binding later
+    impl_->sync_programs();   // earlier SmBindShader calls must not override this binding later
     impl_->send_program(shader.depth(), shader);
 }
 
@@ -338,8 +342,7 @@ namespace {
 // The vertex shader's inputs as array sources from vertex `first` on; checked mode first compares
 // the arrays with the shader's declared inputs. `shortest` is the input whose array holds the
 // fewest vertices (SIZE_MAX for a shader without inputs).
-std::vector<detail::Source> array_sources(detail::ContextImpl& c, const SmShader& vs, size_t first,
-                                          size_t* shortest) {
+std::vector<detail::Source> array_sources(detail::ContextImpl& c, const SmShader& vs, size_t first, size_t* shortest) {
     std::vector<int> fresh_sizes;
     for (size_t i = 0; i < c.arrays.size(); ++i) fresh_sizes.push_back(c.arrays_fresh[i] ? c.arrays[i].size : 0);
     c.arrays_fresh.assign(c.arrays_fresh.size(), false);

@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdlib>
 #include <cmath>
-#include <cstdint>
-#include <map>
 #include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <map>
 #include <memory>
 #include <memory_resource>
 #include <span>
@@ -19,8 +19,8 @@
 #include <immintrin.h>
 #endif
 
-#include "smash/error.hpp"
 #include "compositor.hpp"
+#include "smash/error.hpp"
 #include "smash/huge_pages.hpp"
 #include "smash/pipeline/context.hpp"
 #include "thread_pool.hpp"
@@ -30,8 +30,14 @@ namespace smash::pipeline::detail {
 // Vertex classification against the view volume (bits 0-5), the guard band or w > 0 (6), and
 // finiteness (7).
 enum : uint8_t {
-    oc_left = 1, oc_right = 2, oc_bottom = 4, oc_top = 8, oc_near = 16, oc_far = 32,
-    oc_guard = 64, oc_nonfinite = 128,
+    oc_left = 1,
+    oc_right = 2,
+    oc_bottom = 4,
+    oc_top = 8,
+    oc_near = 16,
+    oc_far = 32,
+    oc_guard = 64,
+    oc_nonfinite = 128,
 };
 inline constexpr uint8_t oc_outside = 63;                        // a plane of the view volume
 inline constexpr uint8_t oc_clip = oc_near | oc_far | oc_guard;  // needs clipping before setup
@@ -102,16 +108,16 @@ struct Link {
     std::vector<SmShader> shaders;             // vertex units in order, then the fragment shader
     std::vector<ShaderKernel> vertex_kernels;  // the last one without the outputs nobody reads
     std::shared_ptr<ShaderKernel> fragment;
-    int vertex_in_words = 0;   // unit 0's inputs
-    int vertex_out_words = 0;  // the last unit's outputs as run (unread ones dropped); position last
-    int interp_words = 0;      // the shader's vertex outputs minus the position = fragment inputs
-                               // before depth
-    std::vector<int> interp;   // the fragment input words the fragment shader reads
+    int vertex_in_words = 0;      // unit 0's inputs
+    int vertex_out_words = 0;     // the last unit's outputs as run (unread ones dropped); position last
+    int interp_words = 0;         // the shader's vertex outputs minus the position = fragment inputs
+                                  // before depth
+    std::vector<int> interp;      // the fragment input words the fragment shader reads
     std::vector<int> interp_src;  // for each, its word in the vertex store
     int depth_in = 0, pos_in = 0;
     int color_out = 0, color_width = 3, depth_out = -1, pos_out = -1;
-    bool early_z = false;      // depth (and position) pass through unchanged
-    bool quads = false;        // the fragment shader takes screen-space derivatives: keep 2x2 quads
+    bool early_z = false;  // depth (and position) pass through unchanged
+    bool quads = false;    // the fragment shader takes screen-space derivatives: keep 2x2 quads
     // Fragment input words that hold analytic derivatives (ir::analytic_derivatives): word `word`
     // is d/dx (axis 0) or d/dy of the interpolated attribute Link::interp[attr].
     struct Derivative {
@@ -119,7 +125,7 @@ struct Link {
     };
     std::vector<Derivative> derivatives;
     bool pos_passthrough = true;
-    int skipped_words = 0;     // vertex output words not computed and not interpolated
+    int skipped_words = 0;  // vertex output words not computed and not interpolated
 };
 
 // Readable floats after the last vertex's words in VertexStore::attrs and ClipStore::attrs: the
@@ -133,11 +139,11 @@ struct VertexStore {
     int words = 0;
     // Four arrays in one fresh mapping (smash::FreshArray: huge pages, zero until written), grown
     // only: a 100 000-triangle mesh's ~6 MB cost its first frame 20 ms of 4 KiB page faults.
-    std::span<float> data;     // word k of vertex i at data[k * capacity + i]
-    std::span<float> attrs;    // the words the fragment shader reads, Link::interp order, AoS:
-                               // one triangle's gather touches 3 short runs, not 3 x n arrays;
-                               // attr_slack floats past the last vertex
-    std::span<Window> win;     // one Window of slack past the last
+    std::span<float> data;   // word k of vertex i at data[k * capacity + i]
+    std::span<float> attrs;  // the words the fragment shader reads, Link::interp order, AoS:
+                             // one triangle's gather touches 3 short runs, not 3 x n arrays;
+                             // attr_slack floats past the last vertex
+    std::span<Window> win;   // one Window of slack past the last
     std::span<uint8_t> code;
     FreshArray<std::byte> memory;
     float* word(int k) { return data.data() + size_t(k) * capacity; }
@@ -177,7 +183,7 @@ struct Chunk {
     std::vector<float> poly_attr[2];
 };
 
-inline constexpr int block_lanes = 16;          // a 4x4 pixel block
+inline constexpr int block_lanes = 16;  // a 4x4 pixel block
 // Lane k of a block is pixel (lane_x(k), lane_y(k)): quad-major, lanes 4q..4q+3 the 2x2 quad q
 // with x fastest, the layout the kernels' screen-space derivatives (ddx, ddy) expect.
 inline constexpr int lane_x(int k) { return ((k >> 2) & 1) * 2 + (k & 1); }
@@ -269,7 +275,7 @@ struct ThreadScratch {
     };
     std::vector<Segment> segments;
     int nlanes = 0;
-    std::vector<int32_t> owner;         // per pixel of the tile: the stage lane covering it, or no_lane
+    std::vector<int32_t> owner;  // per pixel of the tile: the stage lane covering it, or no_lane
     // A tile's depth and colour while it is rasterized after a clear of both (rows of tile_size
     // pixels): contiguous, so the tile stays in the cache without its rows competing for sets,
     // and the framebuffer is written once, at the end, by streaming stores.
@@ -283,7 +289,7 @@ struct ThreadScratch {
     // Vertex stage: SoA inputs and outputs of chained units.
     std::vector<float> vin, vmid;
     std::vector<const float*> vsrc, vin_ptr;  // the vertex store word of each interpolated word,
-    std::vector<float*> vout_ptr;              // the units' input and output words
+    std::vector<float*> vout_ptr;             // the units' input and output words
     Stats stats;
 };
 
@@ -309,10 +315,10 @@ struct ContextImpl {
     ThreadPool pool;
     Chain chain;
     ProgramTable programs;
-    std::vector<ShadingUnit*> vertex_units;    // copy 0 of each vertex stage
+    std::vector<ShadingUnit*> vertex_units;              // copy 0 of each vertex stage
     std::vector<std::vector<ShadingUnit*>> unit_copies;  // [depth][thread]
-    std::vector<const void*> sent;             // per depth: the shader state last sent down the chain
-    std::vector<uint64_t> seen_binding;        // per depth: the SmBindShader count last synced
+    std::vector<const void*> sent;                       // per depth: the shader state last sent down the chain
+    std::vector<uint64_t> seen_binding;                  // per depth: the SmBindShader count last synced
 
     // Render state.
     int vp[4];
@@ -333,20 +339,20 @@ struct ContextImpl {
     std::vector<uint32_t> current;  // words of the vertex being built
     int current_params = 0;         // parameter calls since the last vertex
     size_t vertex_number = 0;
-    SmShader begin_shader;          // the vertex shader bound at begin()
+    SmShader begin_shader;  // the vertex shader bound at begin()
 
     std::vector<Source> arrays;  // per vertex-shader input
     // The arrays set since the last draw: checked mode refuses those beyond the shader's inputs,
     // and ignores arrays an earlier draw left (GL draws with them enabled and unread).
     std::vector<bool> arrays_fresh;
-    size_t array_draws = 0;      // draw_arrays and draw_elements calls so far, to name one in errors
+    size_t array_draws = 0;  // draw_arrays and draw_elements calls so far, to name one in errors
 
     // Per-draw data, kept across draws.
     std::map<std::vector<const void*>, std::unique_ptr<Link>> links;
     VertexStore verts;
     std::vector<FreshArray<std::byte>> chunk_memory;  // blocks of slices, one per chunk: before chunks,
-    std::vector<std::unique_ptr<Chunk>> chunks;        // which live in it, so that it outlives them
-    Chunk& new_chunk(int tiles);                       // appended to chunks
+    std::vector<std::unique_ptr<Chunk>> chunks;       // which live in it, so that it outlives them
+    Chunk& new_chunk(int tiles);                      // appended to chunks
     std::vector<ThreadScratch> scratch;
     std::vector<uint32_t> tile_order, tile_load;
     Stats stats;
@@ -361,8 +367,7 @@ struct ContextImpl {
 };
 
 // The draw phases (vertex_stage.cpp, setup.cpp, raster.cpp).
-void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& src, size_t n,
-                    const WindowTransform& wt);
+void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& src, size_t n, const WindowTransform& wt);
 void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& chunk, Primitive mode,
                      size_t first_tri, size_t ntris, size_t base, const uint32_t* indices);
 void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread);

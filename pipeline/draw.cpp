@@ -95,8 +95,8 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
         if (!composite.scissor) return true;
         const int T = fb.tile_size(), x0 = (t % fb.tiles_x()) * T, y0 = (t / fb.tiles_x()) * T;
         const int* r = composite.scissor_rect;
-        return r[2] > 0 && r[3] > 0 && int64_t(x0) + T > r[0] && int64_t(r[0]) + r[2] > x0 &&
-               int64_t(y0) + T > r[1] && int64_t(r[1]) + r[3] > y0;
+        return r[2] > 0 && r[3] > 0 && int64_t(x0) + T > r[0] && int64_t(r[0]) + r[2] > x0 && int64_t(y0) + T > r[1] &&
+               int64_t(r[1]) + r[3] > y0;
     };
     tile_order.clear();
     for (int t = 0; t < tiles; ++t)

@@ -86,9 +86,10 @@ public:
             singular = true;
         }
         if (singular || !(c.depth_far != c.depth_near))
-            throw Error("cannot write EXR '" + path + "': the camera's " +
-                        (singular ? std::string("projection matrix is singular") : std::string("depth range is empty")) +
-                        ", so window depth cannot be turned into distance; give the matrices the frame was drawn with");
+            throw Error(
+                "cannot write EXR '" + path + "': the camera's " +
+                (singular ? std::string("projection matrix is singular") : std::string("depth range is empty")) +
+                ", so window depth cannot be turned into distance; give the matrices the frame was drawn with");
     }
     float operator()(int x, int y, float window) const {
         if (window == far_) return std::numeric_limits<float>::infinity();  // nothing drawn
@@ -130,7 +131,8 @@ std::string encode(const Framebuffer& fb, const ExrOptions& options, const std::
         Imf::addUtcOffset(header, 0.0f);
     }
     if (options.frames_per_second)
-        Imf::addFramesPerSecond(header, Imf::Rational(options.frames_per_second->first, options.frames_per_second->second));
+        Imf::addFramesPerSecond(header,
+                                Imf::Rational(options.frames_per_second->first, options.frames_per_second->second));
     std::optional<EyeDepth> eye_depth;
     if (options.camera) {
         const ExrCamera& c = *options.camera;
@@ -157,15 +159,15 @@ std::string encode(const Framebuffer& fb, const ExrOptions& options, const std::
         float* to = &zbuf[size_t(y) * w];
         if (eye_depth)
             for (int x = 0; x < w; ++x) to[x] = (*eye_depth)(x, h - 1 - y, z[x]);
-        else
-            std::copy(z, z + w, to);
+        else std::copy(z, z + w, to);
     }
     Imf::FrameBuffer frame;
     const size_t elem = options.half ? sizeof(half) : sizeof(float);
     char* base = options.half ? reinterpret_cast<char*>(hbuf.data()) : reinterpret_cast<char*>(fbuf.data());
     for (int c = 0; c < 4; ++c) frame.insert(names[c], Imf::Slice(type, base + c * elem, 4 * elem, 4 * elem * w));
     if (options.depth)
-        frame.insert(depth_name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(zbuf.data()), sizeof(float), sizeof(float) * w));
+        frame.insert(depth_name,
+                     Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(zbuf.data()), sizeof(float), sizeof(float) * w));
 
     MemoryStream out(n * (options.half ? 8 : 16) + zbuf.size() * 4 + 4096);  // the size uncompressed
     {
@@ -183,14 +185,13 @@ std::string encode(const Framebuffer& fb, const ExrOptions& options, const std::
 // standard attributes ExrOptions sets by its fields.
 void check_attribute_names(const std::string& path, const ExrOptions& options) {
     const Imf::Header standard(1, 1);
-    static const char* fields[] = {"comments", "owner", "capDate", "utcOffset", "framesPerSecond", "worldToCamera",
-                                   "worldToNDC", "smash"};
+    static const char* fields[] = {"comments",        "owner",         "capDate",    "utcOffset",
+                                   "framesPerSecond", "worldToCamera", "worldToNDC", "smash"};
     for (const auto& entry : options.attributes) {
         const std::string& name = entry.first;
         std::string why;
         if (name.empty()) why = "an extra header attribute has an empty name";
-        else if (name.size() > 31)
-            why = "the header attribute name '" + name + "' is longer than 31 characters";
+        else if (name.size() > 31) why = "the header attribute name '" + name + "' is longer than 31 characters";
         else if (name == "channels" || standard.find(name) != standard.end() ||
                  std::find_if(std::begin(fields), std::end(fields), [&](const char* f) { return name == f; }) !=
                      std::end(fields))
@@ -209,7 +210,8 @@ void write_exr(const std::string& path, const Framebuffer& fb, const ExrOptions&
     } catch (const Error&) {
         throw;
     } catch (const std::exception& e) {
-        throw Error("cannot write EXR '" + path + "': encoding failed (" + e.what() + "); free memory or render smaller");
+        throw Error("cannot write EXR '" + path + "': encoding failed (" + e.what() +
+                    "); free memory or render smaller");
     }
     write_file_atomically(path, bytes, "EXR");
 }
@@ -229,13 +231,13 @@ struct Packing {
 };
 Packing packing(Imf::Compression c) {
     switch (c) {
-        case Imf::NO_COMPRESSION: return {1, 1};
-        case Imf::RLE_COMPRESSION: return {1, 64};
-        case Imf::ZIPS_COMPRESSION: return {1, 1032};
-        case Imf::ZIP_COMPRESSION: return {16, 1032};
-        case Imf::PXR24_COMPRESSION: return {16, 1032 * 4.0 / 3};
-        case Imf::DWAB_COMPRESSION: return {256, 0};
-        default: return {32, 0};  // PIZ, B44, B44A, DWAA
+    case Imf::NO_COMPRESSION: return {1, 1};
+    case Imf::RLE_COMPRESSION: return {1, 64};
+    case Imf::ZIPS_COMPRESSION: return {1, 1032};
+    case Imf::ZIP_COMPRESSION: return {16, 1032};
+    case Imf::PXR24_COMPRESSION: return {16, 1032 * 4.0 / 3};
+    case Imf::DWAB_COMPRESSION: return {256, 0};
+    default: return {32, 0};  // PIZ, B44, B44A, DWAA
     }
 }
 
@@ -244,10 +246,11 @@ Packing packing(Imf::Compression c) {
 // can encode (a scan-line file stores an offset, a line number and a size per chunk, and its
 // pixels compressed at most packing().ratio times).
 void check_size(const std::string& path, const Imf::Header& header, int64_t w, int64_t h) {
-    if (w < 1 || h < 1) refuse(path, "its data window is empty (" + std::to_string(w) + " x " + std::to_string(h) + ")");
+    if (w < 1 || h < 1)
+        refuse(path, "its data window is empty (" + std::to_string(w) + " x " + std::to_string(h) + ")");
     if (w * h > int64_t(max_image_pixels))
-        refuse(path, "it declares " + std::to_string(w) + " x " + std::to_string(h) + " pixels, more than the limit of " +
-                         std::to_string(max_image_pixels) + "; scale it down");
+        refuse(path, "it declares " + std::to_string(w) + " x " + std::to_string(h) +
+                         " pixels, more than the limit of " + std::to_string(max_image_pixels) + "; scale it down");
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0 || header.hasTileDescription()) return;
     const Packing p = packing(header.compression());
@@ -306,7 +309,8 @@ ExrImage read_exr(const std::string& path) {
             const Imf::Rational r = Imf::framesPerSecondAttribute(header).value();
             img.frames_per_second = std::pair<int, unsigned>(r.n, r.d);
         }
-        if (Imf::hasWorldToCamera(header)) img.world_to_camera = from_imath(Imf::worldToCameraAttribute(header).value());
+        if (Imf::hasWorldToCamera(header))
+            img.world_to_camera = from_imath(Imf::worldToCameraAttribute(header).value());
         if (Imf::hasWorldToNDC(header)) img.world_to_ndc = from_imath(Imf::worldToNDCAttribute(header).value());
         static const char* standard_strings[] = {"comments", "owner", "capDate", "smash"};
         for (auto a = header.begin(); a != header.end(); ++a) {
@@ -327,9 +331,10 @@ ExrImage read_exr(const std::string& path) {
         for (int c = 0; c < 4; ++c) {
             const char* name = grey && c == 0 ? "Y" : names[c];
             if (grey && (c == 1 || c == 2)) continue;  // copied from Y below
-            frame.insert(name, Imf::Slice(Imf::FLOAT,
-                                          reinterpret_cast<char*>(top + c - 4 * ptrdiff_t(dw.min.x) + row * dw.min.y),
-                                          4 * sizeof(float), -row * ptrdiff_t(sizeof(float)), 1, 1, c == 3 ? 1.0 : 0.0));
+            frame.insert(
+                name,
+                Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(top + c - 4 * ptrdiff_t(dw.min.x) + row * dw.min.y),
+                           4 * sizeof(float), -row * ptrdiff_t(sizeof(float)), 1, 1, c == 3 ? 1.0 : 0.0));
         }
         auto single = [&](const char* name, std::vector<float>& to) {
             if (to.empty()) return;

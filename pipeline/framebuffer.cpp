@@ -30,7 +30,8 @@ size_t checked_pixels(int width, int height, int tile_size, int samples) {
     // Multisampled: 20 bytes a sample (RGBA float and depth) besides the pixels, refused where
     // they exceed the machine's memory (at most 65535^2 x 8 x 20 bytes: no overflow).
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-    const size_t bytes = pixels * size_t(samples) * 20, memory = pages > 0 && page > 0 ? size_t(pages) * size_t(page) : 0;
+    const size_t bytes = pixels * size_t(samples) * 20,
+                 memory = pages > 0 && page > 0 ? size_t(pages) * size_t(page) : 0;
     if (samples > 1 && memory && bytes > memory)
         throw Error("framebuffer " + std::to_string(width) + "x" + std::to_string(height) + " with " +
                     std::to_string(samples) + " samples per pixel needs " + std::to_string(bytes >> 20) +
@@ -44,7 +45,8 @@ size_t checked_pixels(int width, int height, int tile_size, int samples) {
 Framebuffer::Framebuffer(int width, int height, int tile_size, int samples)
     : width_(width), height_(height), tile_(tile_size), samples_(samples),
       color_(checked_pixels(width, height, tile_size, samples) * 4), depth_(color_.size() / 4),
-      scolor_(samples > 1 ? color_.size() * size_t(samples) : 0), sdepth_(samples > 1 ? depth_.size() * size_t(samples) : 0) {
+      scolor_(samples > 1 ? color_.size() * size_t(samples) : 0),
+      sdepth_(samples > 1 ? depth_.size() * size_t(samples) : 0) {
     tiles_x_ = (width + tile_ - 1) / tile_;
     tiles_y_ = (height + tile_ - 1) / tile_;
     // Fresh memory reads as zeros, the initial clear colour, so the colour is never written where

@@ -76,8 +76,7 @@ std::string declared_size(png_structp png, png_infop info) {
 // Decodes the whole file into `src.pixels` (RGBA, 8 or 16 bits) and says which transfer the
 // file's chunks give. Everything with a destructor lives in `src`, made before setjmp: a libpng
 // error longjmps back here and the function returns the message.
-std::string decode_png(PngSource& src, int& width, int& height, int& depth,
-                       ImageTransfer& tagged, double& file_gamma) {
+std::string decode_png(PngSource& src, int& width, int& height, int& depth, ImageTransfer& tagged, double& file_gamma) {
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &src, png_on_error, png_on_warning);
     if (!png) return "out of memory";
     png_infop info = png_create_info_struct(png);
@@ -98,7 +97,8 @@ std::string decode_png(PngSource& src, int& width, int& height, int& depth,
     }
     if (double(src.file->size()) < min_png_bytes(width, height)) {
         src.error = "it declares " + declared_size(png, info) + " pixels but holds only " +
-                    std::to_string(src.file->size()) + " bytes, fewer than any PNG of that size; the file is "
+                    std::to_string(src.file->size()) +
+                    " bytes, fewer than any PNG of that size; the file is "
                     "truncated or damaged";
         png_error(png, "size");
     }
@@ -117,7 +117,8 @@ std::string decode_png(PngSource& src, int& width, int& height, int& depth,
     png_set_interlace_handling(png);
     png_read_update_info(png, info);
     const size_t row_bytes = png_get_rowbytes(png, info);
-    if (row_bytes != static_cast<size_t>(width) * 4 * (depth / 8)) png_error(png, "unexpected row layout after expansion");
+    if (row_bytes != static_cast<size_t>(width) * 4 * (depth / 8))
+        png_error(png, "unexpected row layout after expansion");
     src.pixels.resize(row_bytes * height);
     src.rows.resize(height);
     for (int y = 0; y < height; ++y) src.rows[y] = src.pixels.data() + row_bytes * y;
@@ -136,7 +137,8 @@ Image read_png(const std::string& path, ImageEncoding encoding) {
     double file_gamma = 1;
     const std::string error = decode_png(src, width, height, depth, tagged, file_gamma);
     if (!error.empty())
-        throw Error("read_image('" + path + "'): " + error + (src.from_libpng ? "; give the path of a readable PNG file" : ""));
+        throw Error("read_image('" + path + "'): " + error +
+                    (src.from_libpng ? "; give the path of a readable PNG file" : ""));
     Transfer transfer;
     transfer.kind = encoding == ImageEncoding::Linear ? ImageTransfer::Linear
                     : encoding == ImageEncoding::Srgb ? ImageTransfer::Srgb
@@ -173,7 +175,8 @@ Image read_image(const std::string& path, ImageEncoding encoding) {
     if (ends_with(path, ".png")) return read_png(path, encoding);
     if (ends_with(path, ".exr")) {
         if (encoding == ImageEncoding::Srgb)
-            throw Error("read_image('" + path + "', ImageEncoding::Srgb): EXR files hold linear values, not sRGB; "
+            throw Error("read_image('" + path +
+                        "', ImageEncoding::Srgb): EXR files hold linear values, not sRGB; "
                         "read it with ImageEncoding::FromFile or Linear");
         ExrImage e = read_exr(path);
         Image img;
@@ -208,7 +211,8 @@ void write_png_preview(const std::string& path, const Framebuffer& fb, float exp
             const float* c = fb.color(x, h - 1 - y);  // top row first
             uint8_t* o = &bytes[4 * (static_cast<size_t>(y) * w + x)];
             for (int k = 0; k < 3; ++k) o[k] = encode(c[k]);
-            o[3] = static_cast<uint8_t>(std::lround(std::clamp(std::isfinite(c[3]) ? c[3] : 0.0f, 0.0f, 1.0f) * 255.0f));
+            o[3] =
+                static_cast<uint8_t>(std::lround(std::clamp(std::isfinite(c[3]) ? c[3] : 0.0f, 0.0f, 1.0f) * 255.0f));
         }
     png_image png{};
     png.version = PNG_IMAGE_VERSION;

@@ -1,9 +1,9 @@
 // Shader programs down the chain and the link of the bound stages into the kernels the units run:
 // the programs from ir::link_stages (and ir::specialize_stage for the vertex units before the
 // last), compiled by compile_kernels.
+#include "smash/ir/link.hpp"
 #include "context_impl.hpp"
 #include "smash/error.hpp"
-#include "smash/ir/link.hpp"
 #include "smash/kernel/shader_kernel.hpp"
 
 namespace smash::pipeline::detail {
@@ -11,7 +11,8 @@ namespace smash::pipeline::detail {
 namespace {
 
 std::string unit_name(int depth, int vertex_units) {
-    return depth < vertex_units ? "vertex unit " + std::to_string(depth) : "the fragment unit (depth " + std::to_string(depth) + ")";
+    return depth < vertex_units ? "vertex unit " + std::to_string(depth)
+                                : "the fragment unit (depth " + std::to_string(depth) + ")";
 }
 
 // Kernels compiled quickly for a first draw give way to their optimised builds between draws (the

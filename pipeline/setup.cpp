@@ -21,8 +21,12 @@ struct Scissor {
 
 Scissor scissor(const ContextImpl& c) {
     const uint64_t T = uint64_t(c.fb.tile_size());
-    return {std::max(c.vp[0], 0), std::max(c.vp[1], 0), std::min(c.vp[0] + c.vp[2], c.fb.width()) - 1,
-            std::min(c.vp[1] + c.vp[3], c.fb.height()) - 1, ((uint64_t(1) << 32) + T - 1) / T, c.pattern.reach};
+    return {std::max(c.vp[0], 0),
+            std::max(c.vp[1], 0),
+            std::min(c.vp[0] + c.vp[2], c.fb.width()) - 1,
+            std::min(c.vp[1] + c.vp[3], c.fb.height()) - 1,
+            ((uint64_t(1) << 32) + T - 1) / T,
+            c.pattern.reach};
 }
 
 // What binning drops and keeps, counted in registers while a chunk is set up (Stats in memory
@@ -51,7 +55,8 @@ Culling culling(const ContextImpl& c) {
 SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, Culling cull, BinCounts& n,
                                     uint32_t r0, uint32_t r1, uint32_t r2, const Window& a, const Window& b,
                                     const Window& d) {
-    const int64_t area = (int64_t(b.fx) - a.fx) * (int64_t(d.fy) - a.fy) - (int64_t(d.fx) - a.fx) * (int64_t(b.fy) - a.fy);
+    const int64_t area =
+        (int64_t(b.fx) - a.fx) * (int64_t(d.fy) - a.fy) - (int64_t(d.fx) - a.fx) * (int64_t(b.fy) - a.fy);
     if (area == 0) {
         ++n.zero_area;
         return;
@@ -150,7 +155,8 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
                 const double t = d[i] / (d[i] - d[o]);
                 for (int q = 0; q < 4; ++q) pout[4 * m + q] = pin[4 * i + q] + t * (pin[4 * o + q] - pin[4 * i + q]);
                 for (size_t j = 0; j < na; ++j)
-                    aout[m * na + j] = float(double(ain[i * na + j]) + t * (double(ain[o * na + j]) - double(ain[i * na + j])));
+                    aout[m * na + j] =
+                        float(double(ain[i * na + j]) + t * (double(ain[o * na + j]) - double(ain[i * na + j])));
                 ++m;
             }
         }

@@ -25,7 +25,8 @@ using smash::capi::guard;
 
 Context& current(const char* call) {
     if (!t_current)
-        throw Coded{SM_INVALID_OPERATION, std::string(call) + " without a current context: call smCreateContext and smMakeCurrent"};
+        throw Coded{SM_INVALID_OPERATION,
+                    std::string(call) + " without a current context: call smCreateContext and smMakeCurrent"};
     return t_current->context;
 }
 
@@ -77,7 +78,8 @@ int smCreateContext(int width, int height, int threads, unsigned flags, SmContex
         o.checked = (flags & SM_CONTEXT_CHECKED) != 0;
         const bool four = (flags & SM_CONTEXT_MSAA_4X) != 0, eight = (flags & SM_CONTEXT_MSAA_8X) != 0;
         if (four && eight)
-            throw Coded{SM_INVALID_VALUE, "smCreateContext with both SM_CONTEXT_MSAA_4X and SM_CONTEXT_MSAA_8X: pass one"};
+            throw Coded{SM_INVALID_VALUE,
+                        "smCreateContext with both SM_CONTEXT_MSAA_4X and SM_CONTEXT_MSAA_8X: pass one"};
         o.samples = four ? 4 : eight ? 8 : 1;
         *context = new SmContext(o);
     });
@@ -153,7 +155,8 @@ int smParamPointer(unsigned index, int size, size_t stride, const float* pointer
     return guard(SM_INVALID_VALUE, [&] { current("smParamPointer").param_pointer(int(index), size, stride, pointer); });
 }
 int smDrawArrays(unsigned mode, int first, int count) {
-    return guard(SM_SHADER_ERROR, [&] { current("smDrawArrays").draw_arrays(primitive(mode, "smDrawArrays"), first, count); });
+    return guard(SM_SHADER_ERROR,
+                 [&] { current("smDrawArrays").draw_arrays(primitive(mode, "smDrawArrays"), first, count); });
 }
 int smDrawElements(unsigned mode, int count, const uint32_t* indices) {
     return guard(SM_SHADER_ERROR,
@@ -169,7 +172,8 @@ int smClearDepth(float depth) {
 int smClear(unsigned mask) {
     return guard(SM_INVALID_VALUE, [&] {
         if (mask & ~unsigned(SM_COLOR_BUFFER_BIT | SM_DEPTH_BUFFER_BIT))
-            throw Coded{SM_INVALID_VALUE, "smClear: mask has bits other than SM_COLOR_BUFFER_BIT | SM_DEPTH_BUFFER_BIT"};
+            throw Coded{SM_INVALID_VALUE,
+                        "smClear: mask has bits other than SM_COLOR_BUFFER_BIT | SM_DEPTH_BUFFER_BIT"};
         current("smClear").clear(mask & SM_COLOR_BUFFER_BIT, mask & SM_DEPTH_BUFFER_BIT);
     });
 }
@@ -199,9 +203,10 @@ int enable(unsigned cap, bool on, const char* call) {
         else if (cap == SM_BLEND) c.blend(on);
         else if (cap == SM_SCISSOR_TEST) c.scissor_test(on);
         else if (cap == SM_ALPHA_TEST) c.alpha_test(on);
-        else throw Coded{SM_INVALID_ENUM, std::string(call) + "(" + std::to_string(cap) +
-                                              "): use SM_DEPTH_TEST, SM_CULL_FACE, SM_BLEND, SM_SCISSOR_TEST or "
-                                              "SM_ALPHA_TEST"};
+        else
+            throw Coded{SM_INVALID_ENUM, std::string(call) + "(" + std::to_string(cap) +
+                                             "): use SM_DEPTH_TEST, SM_CULL_FACE, SM_BLEND, SM_SCISSOR_TEST or "
+                                             "SM_ALPHA_TEST"};
     });
 }
 // smCullFace chooses the face culling removes once smEnable(SM_CULL_FACE) is on.
@@ -212,9 +217,10 @@ int smEnable(unsigned capability) {
     if (capability == SM_CULL_FACE && t_current) {
         return guard(SM_INVALID_ENUM, [&] {
             using smash::pipeline::CullMode;
-            current("smEnable").cull(t_cull_face == SM_FRONT ? CullMode::Front
-                                     : t_cull_face == SM_BACK ? CullMode::Back
-                                                              : CullMode::FrontAndBack);
+            current("smEnable")
+                .cull(t_cull_face == SM_FRONT  ? CullMode::Front
+                      : t_cull_face == SM_BACK ? CullMode::Back
+                                               : CullMode::FrontAndBack);
         });
     }
     return enable(capability, true, "smEnable");
@@ -257,8 +263,9 @@ BlendEquation equation(unsigned mode, const char* call) {
     case SM_MIN: return BlendEquation::Min;
     case SM_MAX: return BlendEquation::Max;
     default:
-        throw Coded{SM_INVALID_ENUM, std::string(call) + "(" + std::to_string(mode) +
-                                         "): use SM_FUNC_ADD, SM_FUNC_SUBTRACT, SM_FUNC_REVERSE_SUBTRACT, SM_MIN or SM_MAX"};
+        throw Coded{SM_INVALID_ENUM,
+                    std::string(call) + "(" + std::to_string(mode) +
+                        "): use SM_FUNC_ADD, SM_FUNC_SUBTRACT, SM_FUNC_REVERSE_SUBTRACT, SM_MIN or SM_MAX"};
     }
 }
 BlendFactor factor(unsigned f, const char* call) {

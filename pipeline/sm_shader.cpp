@@ -30,7 +30,8 @@ Registry& registry() {
 thread_local std::shared_ptr<CShader> t_capture;
 
 unsigned next_handle(Registry& r) {
-    if (r.next == 0) throw Coded{SM_INVALID_OPERATION, "the shader API has used all 2^32 - 1 handles this process can make"};
+    if (r.next == 0)
+        throw Coded{SM_INVALID_OPERATION, "the shader API has used all 2^32 - 1 handles this process can make"};
     return r.next++;
 }
 
@@ -44,10 +45,10 @@ std::shared_ptr<CShader> complete_shader(unsigned handle, const char* call) {
                                           (r.owner.count(handle) ? "that is a value handle, not a shader handle"
                                                                  : "not a shader handle (never made, or deleted)")};
     const CShader& s = *it->second;
-    if (s.capturing)
-        throw Coded{SM_INVALID_OPERATION, where(s, call) + " before smEndShader; finish the shader first"};
+    if (s.capturing) throw Coded{SM_INVALID_OPERATION, where(s, call) + " before smEndShader; finish the shader first"};
     if (s.failed)
-        throw Coded{SM_SHADER_ERROR, where(s, call) + ": its smEndShader failed, so it has no program; define it again"};
+        throw Coded{SM_SHADER_ERROR,
+                    where(s, call) + ": its smEndShader failed, so it has no program; define it again"};
     return it->second;
 }
 
@@ -59,7 +60,8 @@ std::string type_name(SmKind k, int width, bool packed) {
 detail::Handle condition(CShader& s, unsigned handle, const char* call) {
     const Value& v = lookup(s, handle, call, 1);
     if (!v.boolean || v.width != 1)
-        throw Coded{SM_INVALID_TYPE, where(s, call) + ": the condition is a " + std::to_string(v.width) + "-component " +
+        throw Coded{SM_INVALID_TYPE, where(s, call) + ": the condition is a " + std::to_string(v.width) +
+                                         "-component " +
                                          (v.boolean ? "condition" : std::string(kind_name(v.kind)) + " value") +
                                          "; conditions are 1-component comparisons (smOp2(SM_OP_LT, a, b, &c) ...)"};
     return materialize(v).node;
@@ -67,8 +69,9 @@ detail::Handle condition(CShader& s, unsigned handle, const char* call) {
 
 Open& innermost(CShader& s, Open::Kind kind, const char* call, const char* opener) {
     if (s.open.empty() || s.open.back().kind != kind)
-        throw Coded{SM_INVALID_OPERATION, where(s, call) + " without a matching " + opener +
-                                              (s.open.empty() ? "" : " (the innermost open construct is another one: close it first)")};
+        throw Coded{SM_INVALID_OPERATION,
+                    where(s, call) + " without a matching " + opener +
+                        (s.open.empty() ? "" : " (the innermost open construct is another one: close it first)")};
     return s.open.back();
 }
 
@@ -84,7 +87,8 @@ int control(const char* call, detail::StmtKind kind, unsigned cond = 0) {
         case K::ElseIf:
         case K::Else: {
             Open& o = innermost(s, Open::If, call, "smIf");
-            if (o.else_seen) throw Coded{SM_INVALID_OPERATION, where(s, call) + " after smElse; end the smIf with smEndIf first"};
+            if (o.else_seen)
+                throw Coded{SM_INVALID_OPERATION, where(s, call) + " after smElse; end the smIf with smEndIf first"};
             o.else_seen = kind == K::Else;
             break;
         }
@@ -96,7 +100,9 @@ int control(const char* call, detail::StmtKind kind, unsigned cond = 0) {
         case K::For: s.open.push_back({Open::For}); break;
         case K::ForLatch: {
             Open& o = innermost(s, Open::For, call, "smFor");
-            if (o.stepped) throw Coded{SM_INVALID_OPERATION, where(s, call) + " twice in one smFor; the increment follows the first"};
+            if (o.stepped)
+                throw Coded{SM_INVALID_OPERATION,
+                            where(s, call) + " twice in one smFor; the increment follows the first"};
             o.stepped = true;
             break;
         }
@@ -111,9 +117,11 @@ int control(const char* call, detail::StmtKind kind, unsigned cond = 0) {
         case K::Continue: {
             auto loop = std::find_if(s.open.rbegin(), s.open.rend(), [](const Open& o) { return o.kind != Open::If; });
             if (loop == s.open.rend())
-                throw Coded{SM_INVALID_OPERATION, where(s, call) + " outside a loop; use it inside smWhile, smDo or smFor"};
+                throw Coded{SM_INVALID_OPERATION,
+                            where(s, call) + " outside a loop; use it inside smWhile, smDo or smFor"};
             if (loop->kind == Open::For && loop->stepped)
-                throw Coded{SM_INVALID_OPERATION, where(s, call) + " in an smFor's increment (after smForStep); put it in the body"};
+                throw Coded{SM_INVALID_OPERATION,
+                            where(s, call) + " in an smFor's increment (after smForStep); put it in the body"};
             break;
         }
         case K::Assign: break;
@@ -123,8 +131,10 @@ int control(const char* call, detail::StmtKind kind, unsigned cond = 0) {
 }
 
 const char* open_name(Open::Kind k) {
-    return k == Open::If ? "smIf (close it with smEndIf)" : k == Open::While ? "smWhile (close it with smEndWhile)"
-                         : k == Open::Do ? "smDo (close it with smUntil)" : "smFor (close it with smEndFor)";
+    return k == Open::If      ? "smIf (close it with smEndIf)"
+           : k == Open::While ? "smWhile (close it with smEndWhile)"
+           : k == Open::Do    ? "smDo (close it with smUntil)"
+                              : "smFor (close it with smEndFor)";
 }
 
 }  // namespace
@@ -138,22 +148,26 @@ std::string where(const CShader& s, const std::string& call) { return "shader '"
 
 CShader& capturing(const char* call) {
     if (!t_capture)
-        throw Coded{SM_INVALID_OPERATION, std::string(call) + " outside a shader: call it between smBeginShader(depth, name, &shader) and smEndShader()"};
+        throw Coded{SM_INVALID_OPERATION,
+                    std::string(call) +
+                        " outside a shader: call it between smBeginShader(depth, name, &shader) and smEndShader()"};
     return *t_capture;
 }
 
 const Value& lookup(CShader& s, unsigned handle, const std::string& call, int operand) {
     auto it = s.values.find(handle);
     if (it != s.values.end()) return it->second;
-    const std::string which = where(s, call) + ": operand " + std::to_string(operand) + " (" + std::to_string(handle) + ") ";
+    const std::string which =
+        where(s, call) + ": operand " + std::to_string(operand) + " (" + std::to_string(handle) + ") ";
     Registry& r = registry();
     std::lock_guard lock(r.mutex);
     if (r.shaders.count(handle)) throw Coded{SM_INVALID_VALUE, which + "is a shader handle, not a value"};
     auto owner = r.owner.find(handle);
     if (owner != r.owner.end()) {
         auto other = r.shaders.find(owner->second);
-        throw Coded{SM_INVALID_OPERATION, which + "belongs to shader '" + (other != r.shaders.end() ? other->second->name : "?") +
-                                              "'; values and variables belong to the shader they were made in: make it again in this shader"};
+        throw Coded{SM_INVALID_OPERATION,
+                    which + "belongs to shader '" + (other != r.shaders.end() ? other->second->name : "?") +
+                        "'; values and variables belong to the shader they were made in: make it again in this shader"};
     }
     throw Coded{SM_INVALID_VALUE, which + "is not a value or variable handle (0, never made, or of a deleted shader)"};
 }
@@ -199,9 +213,11 @@ int smBeginShader(int depth, const char* name, unsigned* shader) {
     return guard(SM_INVALID_OPERATION, [&] {
         if (!shader) throw Coded{SM_INVALID_VALUE, "smBeginShader with a null result pointer"};
         if (t_capture)
-            throw Coded{SM_INVALID_OPERATION, "smBeginShader inside shader '" + t_capture->name + "': shaders do not nest; call smEndShader() first"};
+            throw Coded{SM_INVALID_OPERATION, "smBeginShader inside shader '" + t_capture->name +
+                                                  "': shaders do not nest; call smEndShader() first"};
         if (depth < 0 || depth > 255)
-            throw Coded{SM_INVALID_VALUE, "smBeginShader(" + std::to_string(depth) + "): the depth is 0 (vertex unit), 1 (fragment unit) .. 255"};
+            throw Coded{SM_INVALID_VALUE, "smBeginShader(" + std::to_string(depth) +
+                                              "): the depth is 0 (vertex unit), 1 (fragment unit) .. 255"};
         auto s = std::make_shared<CShader>();
         {
             Registry& r = registry();
@@ -249,10 +265,13 @@ int smDeleteShader(unsigned shader) {
             std::lock_guard lock(r.mutex);
             auto it = r.shaders.find(shader);
             if (it == r.shaders.end())
-                throw Coded{SM_INVALID_VALUE, "smDeleteShader(" + std::to_string(shader) + "): not a shader handle (never made, or deleted)"};
+                throw Coded{SM_INVALID_VALUE, "smDeleteShader(" + std::to_string(shader) +
+                                                  "): not a shader handle (never made, or deleted)"};
             s = it->second;
             if (s->capturing && s->thread != std::this_thread::get_id())
-                throw Coded{SM_INVALID_OPERATION, where(*s, "smDeleteShader") + " while another thread captures it; delete it there or after smEndShader"};
+                throw Coded{SM_INVALID_OPERATION,
+                            where(*s, "smDeleteShader") +
+                                " while another thread captures it; delete it there or after smEndShader"};
             for (unsigned h : s->handles) r.owner.erase(h);
             r.shaders.erase(it);
         }
@@ -261,8 +280,7 @@ int smDeleteShader(unsigned shader) {
             t_capture.reset();
             try {
                 SmEndShader();
-            } catch (const Error&) {
-            }
+            } catch (const Error&) {}
         }
     });
 }
@@ -300,8 +318,9 @@ int smGetShaderText(unsigned shader, char* buffer, size_t size, size_t* length) 
         if (length) *length = text.size();
         if (!buffer && length) return;  // a size query
         if (!buffer || size <= text.size())
-            throw Coded{SM_INVALID_VALUE, where(*s, "smGetShaderText") + ": the buffer holds " + std::to_string(size) + " bytes, the text needs " +
-                                              std::to_string(text.size() + 1) + " (pass NULL to get the length)"};
+            throw Coded{SM_INVALID_VALUE, where(*s, "smGetShaderText") + ": the buffer holds " + std::to_string(size) +
+                                              " bytes, the text needs " + std::to_string(text.size() + 1) +
+                                              " (pass NULL to get the length)"};
         std::copy(text.begin(), text.end(), buffer);
         buffer[text.size()] = '\0';
     });
@@ -313,19 +332,25 @@ int smDeclare(unsigned storage, unsigned semantic, int components, const char* n
         const std::string call = "smDeclare";
         if (!variable) throw Coded{SM_INVALID_VALUE, where(s, call) + " with a null result pointer"};
         if (storage < SM_INPUT || storage > SM_REGISTER)
-            throw Coded{SM_INVALID_ENUM, where(s, call) + ": the storage kind must be SM_INPUT, SM_OUTPUT or SM_REGISTER"};
+            throw Coded{SM_INVALID_ENUM,
+                        where(s, call) + ": the storage kind must be SM_INPUT, SM_OUTPUT or SM_REGISTER"};
         const auto slot_kind = static_cast<detail::SlotKind>(storage - SM_INPUT);
         const bool packed = semantic == SM_PARAM2US;
         SmKind kind = SmKind::Param;
         if (!packed && !kind_of_semantic(semantic, kind))
-            throw Coded{SM_INVALID_ENUM, where(s, call) + ": the semantic must be SM_PARAM, SM_POINT, SM_VECTOR, SM_NORMAL, "
-                                                          "SM_COLOR, SM_TEXCOORD or SM_PARAM2US"};
+            throw Coded{SM_INVALID_ENUM, where(s, call) +
+                                             ": the semantic must be SM_PARAM, SM_POINT, SM_VECTOR, SM_NORMAL, "
+                                             "SM_COLOR, SM_TEXCOORD or SM_PARAM2US"};
         if (components < 1 || components > 4)
-            throw Coded{SM_INVALID_VALUE, where(s, call) + ": " + std::to_string(components) + " components; variables have 1 to 4"};
+            throw Coded{SM_INVALID_VALUE,
+                        where(s, call) + ": " + std::to_string(components) + " components; variables have 1 to 4"};
         if (packed && (components != 2 || slot_kind == detail::SlotKind::Register))
-            throw Coded{SM_INVALID_VALUE, where(s, call) + ": SM_PARAM2US packs 2 components into one packet word, for inputs and outputs only"};
+            throw Coded{
+                SM_INVALID_VALUE,
+                where(s, call) + ": SM_PARAM2US packs 2 components into one packet word, for inputs and outputs only"};
         const std::string type = type_name(kind, components, packed);
-        const detail::SlotRef slot = detail::declare_slot(slot_kind, detail::semantic_of(kind), components, packed, name, type.c_str());
+        const detail::SlotRef slot =
+            detail::declare_slot(slot_kind, detail::semantic_of(kind), components, packed, name, type.c_str());
         *variable = add_variable(s, slot, slot_kind, kind, components);
     });
 }
@@ -335,12 +360,14 @@ int smAssign(unsigned variable, unsigned value) {
         CShader& s = capturing("smAssign");
         const Value& var = lookup(s, variable, "smAssign", 1);
         if (!var.variable)
-            throw Coded{SM_INVALID_VALUE, where(s, "smAssign") + ": operand 1 is a value; assign to a variable (smDeclare)"};
+            throw Coded{SM_INVALID_VALUE,
+                        where(s, "smAssign") + ": operand 1 is a value; assign to a variable (smDeclare)"};
         const Value& v = lookup(s, value, "smAssign", 2);
         if (v.boolean || (v.width != var.width && v.width != 1))
-            throw Coded{SM_INVALID_TYPE, where(s, "smAssign") + ": a " + std::to_string(v.width) + "-component " +
-                                             (v.boolean ? "condition" : "value") + " assigned to a " + std::to_string(var.width) +
-                                             "-component variable; use a swizzle (smSwizzle) or build a tuple (smConstruct)"};
+            throw Coded{SM_INVALID_TYPE,
+                        where(s, "smAssign") + ": a " + std::to_string(v.width) + "-component " +
+                            (v.boolean ? "condition" : "value") + " assigned to a " + std::to_string(var.width) +
+                            "-component variable; use a swizzle (smSwizzle) or build a tuple (smConstruct)"};
         const int width = var.width;
         const detail::SlotRef slot = var.slot;
         detail::assign_slot(slot, detail::make_broadcast(materialize(v).node, width));

@@ -18,12 +18,12 @@ namespace smash::capi {
 // time it is used, as a C++ variable is).
 struct Value {
     bool variable = false;
-    detail::Handle node;    // values
-    detail::SlotRef slot;   // variables
+    detail::Handle node;   // values
+    detail::SlotRef slot;  // variables
     detail::SlotKind storage = detail::SlotKind::Register;
     SmKind kind = SmKind::Param;
     int width = 1;
-    bool boolean = false;   // a condition (comparisons, logic)
+    bool boolean = false;  // a condition (comparisons, logic)
 };
 
 // An open control token, for the C calls' own balance checks (better messages than the parser's).

@@ -18,7 +18,7 @@ namespace smash::pipeline::detail {
 
 class ThreadPool {
 public:
-    explicit ThreadPool(int threads);  // threads - 1 workers
+    explicit ThreadPool(int threads);                             // threads - 1 workers
     ThreadPool(std::shared_ptr<Executor> executor, int threads);  // threads: its concurrency(), checked
     ~ThreadPool();
     ThreadPool(const ThreadPool&) = delete;

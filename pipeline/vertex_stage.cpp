@@ -36,13 +36,15 @@ void classify(const WindowTransform& t, const float* X, const float* Y, const fl
         const i32x4 finite = (x - x == 0) & (y - y == 0) & (z - z == 0) & (w - w == 0);
         const f32x4 ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
         i32x4 c = bit(x < -w, oc_left) | bit(x > w, oc_right) | bit(y < -w, oc_bottom) | bit(y > w, oc_top) |
-                  bit(z < -w, oc_near) | bit(z > w, oc_far) | bit((w < min_w) | (ax > t.gx * w) | (ay > t.gy * w), oc_guard);
+                  bit(z < -w, oc_near) | bit(z > w, oc_far) |
+                  bit((w < min_w) | (ax > t.gx * w) | (ay > t.gy * w), oc_guard);
         c = finite ? c : i32x4{} + int(oc_nonfinite);
         const f32x4 oow = 1.0f / w;
         f32x4 xw = x * oow * t.hw + t.cx, yw = y * oow * t.hh + t.cy;
         xw = xw < -guard_pixels ? f32x4{} - guard_pixels : xw > guard_pixels ? f32x4{} + guard_pixels : xw;
         yw = yw < -guard_pixels ? f32x4{} - guard_pixels : yw > guard_pixels ? f32x4{} + guard_pixels : yw;
-        const i32x4 fx = __builtin_ia32_cvtps2dq(xw * float(subpixel)), fy = __builtin_ia32_cvtps2dq(yw * float(subpixel));
+        const i32x4 fx = __builtin_ia32_cvtps2dq(xw * float(subpixel)),
+                    fy = __builtin_ia32_cvtps2dq(yw * float(subpixel));
         const f32x4 zw = z * oow * t.zs + t.zc;
         for (int k = 0; k < 4; ++k) {
             code[i + k] = uint8_t(c[k]);

@@ -14,7 +14,8 @@
 int main(int argc, char** argv) {
     smash::jit::CacheOptions options = smash::jit::cache_options_from_environment();
     bool remove = false;
-    CLI::App app("Looks after smash's kernel cache (compiled kernels kept as verified objects on disk).", "smash-cache");
+    CLI::App app("Looks after smash's kernel cache (compiled kernels kept as verified objects on disk).",
+                 "smash-cache");
     app.add_option_function<std::string>(
            "--dir",
            [&](const std::string& d) {
@@ -38,7 +39,8 @@ int main(int argc, char** argv) {
     smash::tools::format_help(app, 16);
     if (const std::optional<int> rc = smash::tools::parse(app, argc, argv)) return *rc;
     if (app.get_subcommands().size() != 1) {
-        std::fprintf(stderr, "smash-cache: give a command: stats, verify, clear or path\nRun with --help for the options.\n");
+        std::fprintf(stderr,
+                     "smash-cache: give a command: stats, verify, clear or path\nRun with --help for the options.\n");
         return 2;
     }
     const std::string command = app.get_subcommands().front()->get_name();

@@ -70,15 +70,15 @@ std::string find_render(const std::string& given) {
 // The smash-render options after --: the ones the farm sets itself are refused, the image size is
 // read for the final check.
 void check_render_args(Spec& spec) {
-    static const char* owned[] = {"--out",  "--frames", "--frame-range", "--frame-start", "--task", "--resume",
-                                  "--cache", "--list",  "--help",        "--version"};
+    static const char* owned[] = {"--out",    "--frames", "--frame-range", "--frame-start", "--task",
+                                  "--resume", "--cache",  "--list",        "--help",        "--version"};
     const auto& a = spec.render_args;
     for (size_t i = 0; i < a.size(); ++i) {
         const std::string name = a[i].substr(0, a[i].find('='));
         for (const char* o : owned)
             if (name == o)
                 throw UsageError("'" + name + "' after -- is smash-farm's to set (" +
-                                 (name == "--cache" ? std::string("give --cache before --")
+                                 (name == "--cache"         ? std::string("give --cache before --")
                                   : name == "--out"         ? std::string("give --out before --")
                                   : name == "--frame-start" ? std::string("a farm's frames are numbered from 0")
                                                             : std::string("the farm passes it to each task")) +
@@ -112,18 +112,23 @@ void add_submit_options(CLI::App& submit, SubmitOptions& o) {
     submit.add_option("scene", s.scene, "a smash-render scene or asset file")->type_name("SCENE");
     count("--frames", 1, 1000000, s.frames, "frames in the sequence (required)");
     count("--tasks", 1, 100000, s.tasks, "tasks (job array elements), at most N (default 1)")->type_name("M");
-    submit.add_option("--out", o.out, "where the frames go, SCENE_0000.exr ...; on a file system every node sees "
-                                      "(default: out/SCENE)")
+    submit
+        .add_option("--out", o.out,
+                    "where the frames go, SCENE_0000.exr ...; on a file system every node sees "
+                    "(default: out/SCENE)")
         ->type_name("DIR");
     submit.add_option("--partition", s.partition, "sbatch --partition")->type_name("P");
-    submit.add_option("--time", s.time_limit,
-                      "sbatch --time, each task's time limit (a task past it is lost and resubmitted)")
+    submit
+        .add_option("--time", s.time_limit,
+                    "sbatch --time, each task's time limit (a task past it is lost and resubmitted)")
         ->type_name("T");
     count("--cpus-per-task", 1, 4096, s.cpus, "sbatch --cpus-per-task and smash-render --threads (default 1)")
         ->type_name("C");
     count("--retries", 0, 100, s.retries, "resubmissions of each task at most (default 2)")->type_name("R");
-    submit.add_option("--cache", o.cache, "the kernel cache every task shares (default DIR/.smash-farm/kernels): the "
-                                          "first task on each CPU model compiles, later ones load")
+    submit
+        .add_option("--cache", o.cache,
+                    "the kernel cache every task shares (default DIR/.smash-farm/kernels): the "
+                    "first task on each CPU model compiles, later ones load")
         ->type_name("DIR");
     submit.add_flag("--resume", s.resume,
                     "keep the frames already in DIR that smash-render --resume would keep (after an interrupted or "
@@ -184,10 +189,10 @@ int follow(const Spec& spec, Executor& exec, std::vector<Submission> subs) {
             if (const auto st = read_status(spec.out, t, s.attempt)) {
                 if (st->rc == 0) {
                     finished[t] = true;
-                    std::printf(
-                        "smash-farm: task %d done on %s: %d rendered, %d kept, kernels %ld compiled, %ld "
-                        "loaded (%.2f s)\n",
-                        t, st->node.c_str(), st->rendered, st->kept, st->compiled, st->loaded, st->end - st->start);
+                    std::printf("smash-farm: task %d done on %s: %d rendered, %d kept, kernels %ld compiled, %ld "
+                                "loaded (%.2f s)\n",
+                                t, st->node.c_str(), st->rendered, st->kept, st->compiled, st->loaded,
+                                st->end - st->start);
                     continue;
                 }
                 if (st->rc == 2) {  // smash-render refused its command line: the same every time
@@ -330,8 +335,9 @@ int main(int argc, char** argv) {
                 "options, exit 2) is not retried. Then it reads every frame back (whole EXR, the expected size, a "
                 "header of this scene, frame and smash version) and prints a summary: frames, tasks, resubmissions, "
                 "nodes, times, kernels per task");
-    CLI::App* status_cmd = app.add_subcommand("status", "one look: each task's latest attempt and state, and the frames "
-                                                        "there so far");
+    CLI::App* status_cmd =
+        app.add_subcommand("status", "one look: each task's latest attempt and state, and the frames "
+                                     "there so far");
     for (CLI::App* c : {wait_cmd, status_cmd}) {
         c->add_option("dir", dir, "the farm's output directory")->type_name("DIR");
         c->add_option("--out", dir, "the same, as an option")->type_name("DIR");
@@ -339,9 +345,12 @@ int main(int argc, char** argv) {
     // Inside a job: smash-farm task OUT ATTEMPT [TASK] (the job script's command; not for users).
     CLI::App* task_cmd = app.add_subcommand("task", "")->group("");
     task_cmd->add_option("out", task_out)->required();
-    task_cmd->add_option_function<std::string>("attempt", [&](const std::string& v) { attempt = parse_count("attempt", v, 0, 1000); })
+    task_cmd
+        ->add_option_function<std::string>("attempt",
+                                           [&](const std::string& v) { attempt = parse_count("attempt", v, 0, 1000); })
         ->required();
-    task_cmd->add_option_function<std::string>("task", [&](const std::string& v) { task = parse_count("task", v, 0, 1 << 30); });
+    task_cmd->add_option_function<std::string>(
+        "task", [&](const std::string& v) { task = parse_count("task", v, 0, 1 << 30); });
     app.footer("Exit status: 0 every frame verified, 1 frames missing or bad (listed) or Slurm failed, 2 bad command "
                "line.");
     smash::tools::format_help(app, 22);
@@ -360,7 +369,8 @@ int main(int argc, char** argv) {
             return 0;
         }
         if (app.get_subcommands().empty()) throw UsageError("no command given (submit, wait or status)");
-        if (ours < argc && !submit_cmd->parsed()) throw UsageError("only submit passes options to smash-render after --");
+        if (ours < argc && !submit_cmd->parsed())
+            throw UsageError("only submit passes options to smash-render after --");
         if (submit_cmd->parsed()) {
             submit_options.frames_given = submit_cmd->count("--frames") > 0;
             Spec spec = finish_submit(submit_options);

@@ -18,7 +18,9 @@
 namespace {
 
 using clock_type = std::chrono::steady_clock;
-double ms_since(clock_type::time_point t) { return std::chrono::duration<double, std::milli>(clock_type::now() - t).count(); }
+double ms_since(clock_type::time_point t) {
+    return std::chrono::duration<double, std::milli>(clock_type::now() - t).count();
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -48,7 +50,8 @@ int main(int argc, char** argv) {
         else if (a == "--frames") frames = std::max(1, next());
         else if (file.empty() && a[0] != '-') file = a;
         else {
-            std::fprintf(stderr, "usage: asset_load FILE [--rounds N] [--width W] [--height H] [--threads K] [--camera N] [--frames F]\n");
+            std::fprintf(stderr, "usage: asset_load FILE [--rounds N] [--width W] [--height H] [--threads K] [--camera "
+                                 "N] [--frames F]\n");
             return 2;
         }
     }
@@ -70,10 +73,11 @@ int main(int argc, char** argv) {
         std::printf("loads (ms):");
         for (double v : load_ms) std::printf(" %.1f", v);
         std::printf("\n");
-        std::printf("asset_load: %s: %zu meshes, %zu triangles, %zu vertices, %zu materials, %zu textures\n", file.c_str(),
-                    asset.meshes.size(), asset.triangles(), asset.vertices(), asset.materials.size(), asset.textures.size());
-        std::printf("load: first %.1f ms, median of %d %.1f ms (range %.1f-%.1f ms), %.1f M triangles/s\n", first_load, rounds,
-                    median(load_ms), *std::min_element(load_ms.begin(), load_ms.end()),
+        std::printf("asset_load: %s: %zu meshes, %zu triangles, %zu vertices, %zu materials, %zu textures\n",
+                    file.c_str(), asset.meshes.size(), asset.triangles(), asset.vertices(), asset.materials.size(),
+                    asset.textures.size());
+        std::printf("load: first %.1f ms, median of %d %.1f ms (range %.1f-%.1f ms), %.1f M triangles/s\n", first_load,
+                    rounds, median(load_ms), *std::min_element(load_ms.begin(), load_ms.end()),
                     *std::max_element(load_ms.begin(), load_ms.end()), asset.triangles() / median(load_ms) / 1e3);
 
         // First pixel: the first load, the shader capture, the context and the first frame.
@@ -103,9 +107,10 @@ int main(int argc, char** argv) {
         const pipeline::Stats& s = ctx.stats();
         std::printf("first pixel: %.1f ms = load %.1f + shader capture %.1f + context %.1f + first frame %.1f "
                     "(kernels compiled or read from the disk cache, then drawn)\n",
-                    first_load + capture_ms + context_ms + first_frame_ms, first_load, capture_ms, context_ms, first_frame_ms);
-        std::printf("frames %dx%d, %d thread(s): median of %d %.1f ms (%llu fragments shaded in the last)\n", width, height,
-                    ctx.threads(), frames, median(frame_ms), (unsigned long long)s.fragments_shaded);
+                    first_load + capture_ms + context_ms + first_frame_ms, first_load, capture_ms, context_ms,
+                    first_frame_ms);
+        std::printf("frames %dx%d, %d thread(s): median of %d %.1f ms (%llu fragments shaded in the last)\n", width,
+                    height, ctx.threads(), frames, median(frame_ms), (unsigned long long)s.fragments_shaded);
         std::printf("%s\n", jit::cache_summary().c_str());
         (void)start;
     } catch (const Error& e) {

@@ -23,10 +23,11 @@ struct Icosphere {
 
 Icosphere icosphere(int subdivisions) {
     const double t = (1 + std::sqrt(5.0)) / 2;
-    std::vector<double> v = {-1, t, 0, 1, t, 0, -1, -t, 0, 1, -t, 0, 0, -1, t, 0, 1, t,
-                             0, -1, -t, 0, 1, -t, t, 0, -1, t, 0, 1, -t, 0, -1, -t, 0, 1};
-    std::vector<uint32_t> f = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-                               3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+    std::vector<double> v = {-1, t,  0,  1, t, 0,  -1, -t, 0,  1, -t, 0, 0,  -1, t,  0,  1, t,
+                             0,  -1, -t, 0, 1, -t, t,  0,  -1, t, 0,  1, -t, 0,  -1, -t, 0, 1};
+    std::vector<uint32_t> f = {0, 11, 5,  0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
+                               4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4,  2, 3, 2, 6, 3,
+                               6, 8,  3,  8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8,  6, 7, 9, 8, 1};
     auto unit = [&](size_t i) {
         const double l = std::sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]);
         for (int k = 0; k < 3; ++k) v[3 * i + k] /= l;
@@ -101,8 +102,9 @@ int main(int argc, char** argv) {
         return n_views++;
     };
     auto accessor = [&](int v, int ct, size_t count, const char* type, const std::string& extra = "") {
-        accessors += std::string(n_accessors ? "," : "") + "{\"bufferView\":" + std::to_string(v) + ",\"componentType\":" +
-                     std::to_string(ct) + ",\"count\":" + std::to_string(count) + ",\"type\":\"" + type + "\"" + extra + "}";
+        accessors += std::string(n_accessors ? "," : "") + "{\"bufferView\":" + std::to_string(v) +
+                     ",\"componentType\":" + std::to_string(ct) + ",\"count\":" + std::to_string(count) +
+                     ",\"type\":\"" + type + "\"" + extra + "}";
         return n_accessors++;
     };
     const float radius = 0.4f, spacing = 1.0f;
@@ -119,16 +121,19 @@ int main(int argc, char** argv) {
                                         std::to_string(radius) + "," + std::to_string(radius) + "]");
             const int na = accessor(view(append(bin, ico.p), ico.p.size() * 4), 5126, nv, "VEC3");
             const int ia = accessor(view(append(bin, ico.idx), ico.idx.size() * 4), 5125, ico.idx.size(), "SCALAR");
-            meshes += std::string(k ? "," : "") + "{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pa) +
+            meshes += std::string(k ? "," : "") +
+                      "{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pa) +
                       ",\"NORMAL\":" + std::to_string(na) + "},\"indices\":" + std::to_string(ia) +
                       ",\"material\":" + std::to_string(k) + "}]}";
-            const double metallic = grid > 1 ? double(r) / (grid - 1) : 0, roughness = grid > 1 ? 0.05 + 0.95 * c / (grid - 1) : 0.5;
+            const double metallic = grid > 1 ? double(r) / (grid - 1) : 0,
+                         roughness = grid > 1 ? 0.05 + 0.95 * c / (grid - 1) : 0.5;
             char m[256];
-            std::snprintf(m, sizeof m,
-                          "%s{\"name\":\"m%.2f_r%.2f\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[%.3f,%.3f,%.3f,1],"
-                          "\"metallicFactor\":%.4f,\"roughnessFactor\":%.4f}}",
-                          k ? "," : "", metallic, roughness, 0.95, 0.55 + 0.3 * r / std::max(1, grid - 1), 0.25, metallic,
-                          roughness);
+            std::snprintf(
+                m, sizeof m,
+                "%s{\"name\":\"m%.2f_r%.2f\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[%.3f,%.3f,%.3f,1],"
+                "\"metallicFactor\":%.4f,\"roughnessFactor\":%.4f}}",
+                k ? "," : "", metallic, roughness, 0.95, 0.55 + 0.3 * r / std::max(1, grid - 1), 0.25, metallic,
+                roughness);
             materials += m;
             char n[160];
             std::snprintf(n, sizeof n, "{\"mesh\":%d,\"translation\":[%.4f,%.4f,%.4f]},", k,
@@ -147,8 +152,9 @@ int main(int argc, char** argv) {
     const int gna = accessor(view(append(bin, gn), gn.size() * 4), 5126, 4, "VEC3");
     const int gia = accessor(view(append(bin, gi), gi.size() * 4), 5125, 6, "SCALAR");
     const int ground = grid * grid;
-    meshes += ",{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(gpa) + ",\"NORMAL\":" +
-              std::to_string(gna) + "},\"indices\":" + std::to_string(gia) + ",\"material\":" + std::to_string(ground) + "}]}";
+    meshes += ",{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(gpa) +
+              ",\"NORMAL\":" + std::to_string(gna) + "},\"indices\":" + std::to_string(gia) +
+              ",\"material\":" + std::to_string(ground) + "}]}";
     materials += ",{\"name\":\"ground\",\"pbrMetallicRoughness\":{\"baseColorFactor\":[0.35,0.36,0.38,1],"
                  "\"metallicFactor\":0,\"roughnessFactor\":0.8}}";
     nodes += "{\"mesh\":" + std::to_string(ground) + "},";
@@ -163,17 +169,19 @@ int main(int argc, char** argv) {
     children += std::to_string(ground + 1) + "," + std::to_string(ground + 2) + "," + std::to_string(ground + 3) + "," +
                 std::to_string(ground + 4);
     while (bin.size() % 4) bin.push_back(0);
-    std::string json = "{\"asset\":{\"version\":\"2.0\",\"generator\":\"smash bench/assets/asset_generate\"},"
-                       "\"extensionsUsed\":[\"KHR_lights_punctual\"],"
-                       "\"extensions\":{\"KHR_lights_punctual\":{\"lights\":[{\"type\":\"directional\",\"color\":[1,0.96,0.9],"
-                       "\"intensity\":3},{\"type\":\"point\",\"color\":[0.8,0.85,1],\"intensity\":" +
-                       std::to_string(4.0 * half * half) +
-                       "}]}},"
-                       "\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"children\":[" + children + "]}," + nodes +
-                       "],\"cameras\":[{\"type\":\"perspective\",\"perspective\":{\"yfov\":0.7,\"znear\":0.05,\"zfar\":" +
-                       std::to_string(20.0 * half + 20) + "}}],\"meshes\":[" + meshes + "],\"materials\":[" + materials +
-                       "],\"accessors\":[" + accessors + "],\"bufferViews\":[" + views + "],\"buffers\":[{\"byteLength\":" +
-                       std::to_string(bin.size()) + "}]}";
+    std::string json =
+        "{\"asset\":{\"version\":\"2.0\",\"generator\":\"smash bench/assets/asset_generate\"},"
+        "\"extensionsUsed\":[\"KHR_lights_punctual\"],"
+        "\"extensions\":{\"KHR_lights_punctual\":{\"lights\":[{\"type\":\"directional\",\"color\":[1,0.96,0.9],"
+        "\"intensity\":3},{\"type\":\"point\",\"color\":[0.8,0.85,1],\"intensity\":" +
+        std::to_string(4.0 * half * half) +
+        "}]}},"
+        "\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"children\":[" +
+        children + "]}," + nodes +
+        "],\"cameras\":[{\"type\":\"perspective\",\"perspective\":{\"yfov\":0.7,\"znear\":0.05,\"zfar\":" +
+        std::to_string(20.0 * half + 20) + "}}],\"meshes\":[" + meshes + "],\"materials\":[" + materials +
+        "],\"accessors\":[" + accessors + "],\"bufferViews\":[" + views +
+        "],\"buffers\":[{\"byteLength\":" + std::to_string(bin.size()) + "}]}";
     while (json.size() % 4) json += ' ';
     const uint32_t total = uint32_t(12 + 8 + json.size() + 8 + bin.size());
     std::ofstream f(out, std::ios::binary);

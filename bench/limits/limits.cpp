@@ -39,10 +39,9 @@ struct Options {
 
 Options parse(int argc, char** argv) {
     Options o;
-    CLI::App app(
-        "The machine's limit for the PEER_SCENE phong and marble frames (hand-written SIMD clear, vertex "
-        "and fragment loops) beside smash's frame, alternated in each round.",
-        "limits");
+    CLI::App app("The machine's limit for the PEER_SCENE phong and marble frames (hand-written SIMD clear, vertex "
+                 "and fragment loops) beside smash's frame, alternated in each round.",
+                 "limits");
     app.add_option("--reps", o.reps,
                    "repetitions of each loop and smash frames per round, the median is reported "
                    "(at least 20; default 21)")
@@ -182,11 +181,10 @@ int main(int argc, char** argv) try {
     peer::SmashRenderer smash_renderer(scene);
     std::printf("limits: %s, %u hardware threads, %s; load average %s\n", cpu_model().c_str(),
                 std::thread::hardware_concurrency(), utc_now().c_str(), load_average().c_str());
-    std::printf(
-        "PEER_SCENE %dx%d, %d triangles, %d vertices; %d rounds, each: per scene and thread count the loops "
-        "(%d warm-up + median of %d), then smash (%d warm-up + median of %d frames, accurate tier)\n",
-        scene.width, scene.height, scene.triangle_count(), scene.vertex_count(), o.rounds, o.warmup, o.reps, o.warmup,
-        o.reps);
+    std::printf("PEER_SCENE %dx%d, %d triangles, %d vertices; %d rounds, each: per scene and thread count the loops "
+                "(%d warm-up + median of %d), then smash (%d warm-up + median of %d frames, accurate tier)\n",
+                scene.width, scene.height, scene.triangle_count(), scene.vertex_count(), o.rounds, o.warmup, o.reps,
+                o.warmup, o.reps);
 
     Framebuffer fb{nullptr, nullptr, scene.width, scene.height};
     AlignedFloats colour(size_t(scene.width) * scene.height * 4), depth(size_t(scene.width) * scene.height);
@@ -210,12 +208,11 @@ int main(int argc, char** argv) try {
         const peer::SmashTiming t = smash_renderer.render(s, 1, false, frame, 1, 1);
         const size_t at = t.stats.find("octaves_skipped ");
         const long long octaves_skipped = at == std::string::npos ? -1 : std::atoll(t.stats.c_str() + at + 16);
-        std::printf(
-            "%s: smash shades %lld fragments (%lld lanes) over %lld covered pixels; early z rejected %lld, "
-            "overdrawn (not shaded) %lld, octaves skipped %lld\n",
-            peer::shading_name(s), (long long)t.fragments_shaded, (long long)t.lanes_shaded,
-            (long long)frame.covered_count(), (long long)t.fragments_early_z_rejected, (long long)t.fragments_overdrawn,
-            octaves_skipped);
+        std::printf("%s: smash shades %lld fragments (%lld lanes) over %lld covered pixels; early z rejected %lld, "
+                    "overdrawn (not shaded) %lld, octaves skipped %lld\n",
+                    peer::shading_name(s), (long long)t.fragments_shaded, (long long)t.lanes_shaded,
+                    (long long)frame.covered_count(), (long long)t.fragments_early_z_rejected,
+                    (long long)t.fragments_overdrawn, octaves_skipped);
         for (const Kernels* k : isas) {
             SceneLoops l{k, make_spans(scene, frame, s, k->lanes, t.fragments_shaded), {}};
             FragmentJob& j = l.fragment;
@@ -301,20 +298,18 @@ int main(int argc, char** argv) try {
                     Row& r = rows[i];
                     r.smash = smash_ms;
                     const char* name = loops[s][i].k->name;
-                    std::printf(
-                        "  %-6s %dT %-6s clear %6.3f  vertex %6.3f  fragments %6.3f (memory %6.3f)  limit "
-                        "%6.3f ms | smash %7.3f ms = %5.2fx\n",
-                        peer::shading_name(s), threads, name, r.clear, r.vertex, r.fragments, r.stream, r.limit(),
-                        r.smash, r.smash / r.limit());
+                    std::printf("  %-6s %dT %-6s clear %6.3f  vertex %6.3f  fragments %6.3f (memory %6.3f)  limit "
+                                "%6.3f ms | smash %7.3f ms = %5.2fx\n",
+                                peer::shading_name(s), threads, name, r.clear, r.vertex, r.fragments, r.stream,
+                                r.limit(), r.smash, r.smash / r.limit());
                     results[{s, threads, name}].push_back(r);
                 }
             }
     }
 
-    std::printf(
-        "\nbest of %d rounds (each column's fastest round median; ratio: best smash / best limit, then the "
-        "range of the rounds' ratios); ms, load average now %s\n",
-        o.rounds, load_average().c_str());
+    std::printf("\nbest of %d rounds (each column's fastest round median; ratio: best smash / best limit, then the "
+                "range of the rounds' ratios); ms, load average now %s\n",
+                o.rounds, load_average().c_str());
     std::printf("%-7s %7s %-6s %7s %7s %9s %7s %7s %8s %7s %13s\n", "scene", "threads", "isa", "clear", "vertex",
                 "fragments", "memory", "limit", "smash", "ratio", "rounds");
     for (const auto& [key, rounds] : results) {
@@ -331,9 +326,8 @@ int main(int argc, char** argv) try {
                     threads, name.c_str(), best.clear, best.vertex, best.fragments, best.stream, best.limit(),
                     best.smash, best.smash / best.limit(), lo, hi);
     }
-    std::printf(
-        "limit = clear + vertex + fragments; memory: the fragment loop's reads and writes alone (in "
-        "fragments); smash: its frame (clear + draw + finish)\n");
+    std::printf("limit = clear + vertex + fragments; memory: the fragment loop's reads and writes alone (in "
+                "fragments); smash: its frame (clear + draw + finish)\n");
     return 0;
 } catch (const std::exception& e) {
     std::fprintf(stderr, "limits: %s\n", e.what());

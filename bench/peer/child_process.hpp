@@ -29,8 +29,7 @@ inline std::string self_dir() {
 
 // Runs argv, its stdout captured (and, when echo, printed through). Returns false when it failed
 // to run; else exit_code is its exit status (-1 when it did not exit normally).
-inline bool run_capture(const std::vector<std::string>& args, std::string& output, int& exit_code,
-                        bool echo = true) {
+inline bool run_capture(const std::vector<std::string>& args, std::string& output, int& exit_code, bool echo = true) {
     int fds[2];
     if (pipe(fds) != 0) return false;
     posix_spawn_file_actions_t fa;

@@ -116,10 +116,8 @@ struct LlvmpipeRenderer::Impl {
         ks_tab = make_1d(s.ks_tab);
 
         const auto storage = [&](GLenum format) {
-            if (samples > 1)
-                glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, s.width, s.height);
-            else
-                glRenderbufferStorage(GL_RENDERBUFFER, format, s.width, s.height);
+            if (samples > 1) glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, s.width, s.height);
+            else glRenderbufferStorage(GL_RENDERBUFFER, format, s.width, s.height);
         };
         glGenRenderbuffers(1, &colour_rb);
         glBindRenderbuffer(GL_RENDERBUFFER, colour_rb);
@@ -142,8 +140,8 @@ struct LlvmpipeRenderer::Impl {
         glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_rb);
         glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
         if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-            throw std::runtime_error("llvmpipe: the RGBA32F / DEPTH_COMPONENT32F framebuffer (" + std::to_string(samples) +
-                                     " samples) is incomplete");
+            throw std::runtime_error("llvmpipe: the RGBA32F / DEPTH_COMPONENT32F framebuffer (" +
+                                     std::to_string(samples) + " samples) is incomplete");
         if (samples > 1) {
             GLint got = 0;
             glGetIntegerv(GL_SAMPLES, &got);
@@ -254,7 +252,8 @@ struct LlvmpipeRenderer::Impl {
     }
 };
 
-LlvmpipeRenderer::LlvmpipeRenderer(const PeerScene& scene, int samples) : impl_(std::make_unique<Impl>(scene, samples)) {}
+LlvmpipeRenderer::LlvmpipeRenderer(const PeerScene& scene, int samples)
+    : impl_(std::make_unique<Impl>(scene, samples)) {}
 LlvmpipeRenderer::~LlvmpipeRenderer() = default;
 
 std::string LlvmpipeRenderer::renderer() const {

@@ -16,7 +16,7 @@ struct LlvmpipeTiming {
     double compile_ms = 0;      // glCompileShader + glLinkProgram (GLSL to NIR; no machine code yet)
     double first_frame_ms = 0;  // the first frame with the program: llvmpipe JIT-compiles its shaders here
     std::chrono::steady_clock::time_point first_pixel;  // when that frame's glFinish returned (bench/startup)
-    double median_ms = 0;       // of the timed frames, each clear + draw + glFinish
+    double median_ms = 0;                               // of the timed frames, each clear + draw + glFinish
     double min_ms = 0;
     int frames = 0;
     int64_t samples_passed = 0;  // GL_SAMPLES_PASSED over one frame

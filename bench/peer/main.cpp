@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "peer_cli.hpp"
 #include "image.hpp"
 #include "llvmpipe.hpp"
+#include "peer_cli.hpp"
 #include "peer_scene.hpp"
 #include "reference.hpp"
 
@@ -123,9 +123,11 @@ bool spawn_child(const Options& o, int threads, bool trim, const std::string& ou
     // Without the disk cache the first frame pays for llvmpipe's LLVM compile on every run.
     env.push_back("MESA_SHADER_CACHE_DISABLE=true");
     if (!trim) env.push_back(std::string("GLIBC_TUNABLES=") + no_trim);
-    std::vector<std::string> args = {
-        "peer_llvmpipe",         "--child", "--out", out, "--frames", std::to_string(o.frames), "--warmup",
-        std::to_string(o.warmup), "--samples", std::to_string(o.samples)};
+    std::vector<std::string> args = {"peer_llvmpipe", "--child",
+                                     "--out",         out,
+                                     "--frames",      std::to_string(o.frames),
+                                     "--warmup",      std::to_string(o.warmup),
+                                     "--samples",     std::to_string(o.samples)};
     std::vector<char*> argv, envp;
     for (std::string& a : args) argv.push_back(a.data());
     for (std::string& e : env) envp.push_back(e.data());
@@ -154,22 +156,21 @@ int run(const Options& o) {
     Image reference_images[2];
     for (int s = 0; s < 2; ++s) reference.render(shadings[s], reference_images[s]);
     const ReferenceCounts& rc = reference.counts();
-    std::printf(
-        "reference (double precision, coverage of vertices snapped to 8 sub-pixel bits, analytic LOD): %.1f s; covered pixels %lld (PEER_SCENE "
-        "%lld: %s), depth-test passes %lld (PEER_SCENE %lld: %s)\n",
-        seconds_since(t0), (long long)rc.covered_pixels, (long long)PeerScene::expected_covered_pixels,
-        check(rc.covered_pixels, PeerScene::expected_covered_pixels), (long long)rc.depth_passes,
-        (long long)PeerScene::expected_depth_passes, check(rc.depth_passes, PeerScene::expected_depth_passes));
+    std::printf("reference (double precision, coverage of vertices snapped to 8 sub-pixel bits, analytic LOD): %.1f s; "
+                "covered pixels %lld (PEER_SCENE "
+                "%lld: %s), depth-test passes %lld (PEER_SCENE %lld: %s)\n",
+                seconds_since(t0), (long long)rc.covered_pixels, (long long)PeerScene::expected_covered_pixels,
+                check(rc.covered_pixels, PeerScene::expected_covered_pixels), (long long)rc.depth_passes,
+                (long long)PeerScene::expected_depth_passes, check(rc.depth_passes, PeerScene::expected_depth_passes));
     if (!o.dump.empty())
         for (int s = 0; s < 2; ++s)
             write_pfm(reference_images[s], o.dump + "/reference_" + shading_name(shadings[s]) + ".pfm");
 
-    std::printf(
-        "llvmpipe runs: GLIBC_TUNABLES=%s (freed heap stays mapped: glibc's trimming would fault ~30 MB back "
-        "in every frame, ~2x slower here)%s, MESA_SHADER_CACHE_DISABLE=true, LP_NUM_THREADS=<threads>, "
-        "one process per configuration; %d warm-up + %d timed frames, each glClear + glDrawElements + "
-        "glFinish\n",
-        no_trim, o.stock ? "; 'stock' rows use glibc's default" : "", o.warmup, o.frames);
+    std::printf("llvmpipe runs: GLIBC_TUNABLES=%s (freed heap stays mapped: glibc's trimming would fault ~30 MB back "
+                "in every frame, ~2x slower here)%s, MESA_SHADER_CACHE_DISABLE=true, LP_NUM_THREADS=<threads>, "
+                "one process per configuration; %d warm-up + %d timed frames, each glClear + glDrawElements + "
+                "glFinish\n",
+                no_trim, o.stock ? "; 'stock' rows use glibc's default" : "", o.warmup, o.frames);
 
     char path_template[] = "/tmp/peer_llvmpipe_XXXXXX";
     const int fd = mkstemp(path_template);
@@ -227,13 +228,11 @@ int run(const Options& o) {
         "\nms/frame: median of the timed frames; first ms: the first frame after linking (llvmpipe JIT-compiles "
         "its shaders there); Mfrag/s: samples passed / median frame time; PSNR (peak = the reference's largest "
         "value), RMSE and max abs over the RGB of pixels both cover; cov diff: pixels covered by one image only\n");
-    std::printf(
-        "for scale (docs/peer-scene.md): llvmpipe 51 / 28-37 ms (phong, 1 / 2 threads) and 109 / 58-68 ms "
-        "(marble); vs a double reference with exact LOD, phong 77.7 dB with RMSE 9.2e-5, marble RMSE 2.9e-4\n");
+    std::printf("for scale (docs/peer-scene.md): llvmpipe 51 / 28-37 ms (phong, 1 / 2 threads) and 109 / 58-68 ms "
+                "(marble); vs a double reference with exact LOD, phong 77.7 dB with RMSE 9.2e-5, marble RMSE 2.9e-4\n");
     if (!all_ok)
-        std::printf(
-            "FAILED: a child process failed, or llvmpipe's thread count or its counts differ from "
-            "docs/peer-scene.md's (533,904 samples passed, 355,936 covered pixels)\n");
+        std::printf("FAILED: a child process failed, or llvmpipe's thread count or its counts differ from "
+                    "docs/peer-scene.md's (533,904 samples passed, 355,936 covered pixels)\n");
     return all_ok ? 0 : 1;
 }
 

@@ -22,8 +22,8 @@
 #include <smash/jit/cache.hpp>
 
 #include "child_process.hpp"
-#include "peer_cli.hpp"
 #include "image.hpp"
+#include "peer_cli.hpp"
 #include "peer_scene.hpp"
 #include "reference.hpp"
 #include "smash_peer.hpp"
@@ -39,7 +39,7 @@ struct Options {
     std::vector<int> threads{1, 2};
     std::string dump;
     std::vector<std::string> peers{"llvmpipe", "swiftshader", "lavapipe"};
-    bool stats = false;  // print smash's counters of each row's last frame
+    bool stats = false;                 // print smash's counters of each row's last frame
     std::string only_scene, only_tier;  // empty: all
 };
 
@@ -53,7 +53,8 @@ Options parse(int argc, char** argv) {
     add_reference_threads(app, o.reference_threads);
     add_peer_choice(app, o.peers);
     app.add_option("--dump", o.dump, "write every image as a PFM file into DIR")->type_name("DIR");
-    app.add_option("--rounds", o.rounds, "smash and the peers alternate N times (default 1)")->check(CLI::Range(1, 1000));
+    app.add_option("--rounds", o.rounds, "smash and the peers alternate N times (default 1)")
+        ->check(CLI::Range(1, 1000));
     app.add_flag("--stats", o.stats, "print smash's counters of each row's last frame");
     app.add_option("--scene", o.only_scene, "one scene only")->check(CLI::IsMember({"phong", "marble"}));
     app.add_option("--tier", o.only_tier, "one smash tier only")->check(CLI::IsMember({"accurate", "fast"}));
@@ -113,11 +114,9 @@ int main(int argc, char** argv) {
         std::vector<PeerProgram> peers;  // those asked for and built
         for (const PeerProgram& p : peer_programs())
             if (std::find(o.peers.begin(), o.peers.end(), p.name) != o.peers.end()) {
-                if (access(p.path.c_str(), X_OK) == 0)
-                    peers.push_back(p);
+                if (access(p.path.c_str(), X_OK) == 0) peers.push_back(p);
                 else
-                    std::printf("%s: %s not built, no %s comparison\n", p.name.c_str(), p.path.c_str(),
-                                p.name.c_str());
+                    std::printf("%s: %s not built, no %s comparison\n", p.name.c_str(), p.path.c_str(), p.name.c_str());
             }
         std::string dir = o.dump;
         if (!peers.empty() && dir.empty()) {
@@ -191,10 +190,8 @@ int main(int argc, char** argv) {
                 }
                 std::printf("---- %s exit code %d%s\n", p.name.c_str(), peer_code,
                             peer_code == peer_skipped ? " (skipped: no driver)" : "");
-                if (peer_code == peer_skipped)
-                    skipped[p.name] = true;
-                else if (peer_code != 0)
-                    code = peer_code;
+                if (peer_code == peer_skipped) skipped[p.name] = true;
+                else if (peer_code != 0) code = peer_code;
                 for (const auto& [key, ms] : peer_ms) peer_rounds[p.name][key].push_back(ms);
             }
         }
@@ -219,11 +216,10 @@ int main(int argc, char** argv) {
                 continue;
             }
             const auto& medians = peer_rounds[p.name];
-            std::printf(
-                "\nsmash vs %s (%s: its notrim rows; ms: the best of %d round median%s; image diff "
-                "over smash's covered pixels, peak = smash's max)\n",
-                p.name.c_str(), p.name.c_str(), o.rounds,
-                o.rounds > 1 ? "s, ratios: that of the best medians and the range of the rounds'" : "");
+            std::printf("\nsmash vs %s (%s: its notrim rows; ms: the best of %d round median%s; image diff "
+                        "over smash's covered pixels, peak = smash's max)\n",
+                        p.name.c_str(), p.name.c_str(), o.rounds,
+                        o.rounds > 1 ? "s, ratios: that of the best medians and the range of the rounds'" : "");
             std::printf("%-7s %-8s %7s %10s %14s %10s %13s %9s %9s\n", "scene", "tier", "threads", "smash ms",
                         (p.name.substr(0, 11) + " ms").c_str(), "peer/smash", "round ratios", "PSNR dB", "max abs");
             for (const SmashRow& r : rows) {
@@ -242,14 +238,10 @@ int main(int argc, char** argv) {
                 if (have_img) d = compare(read_pfm(path), r.img);  // a PFM has no alpha: 1 everywhere
                 const double sms = smallest(r.round_ms);
                 std::printf("%-7s %-8s %7d %10.2f", name.c_str(), r.fast ? "fast" : "accurate", r.threads, sms);
-                if (pms > 0)
-                    std::printf(" %14.2f %10.2f %6.2f-%-6.2f", pms, pms / sms, lo, hi);
-                else
-                    std::printf(" %14s %10s %13s", "-", "-", "-");
-                if (have_img)
-                    std::printf(" %9.1f %9.2e\n", d.psnr_db, d.max_abs);
-                else
-                    std::printf("  (no %s image)\n", p.name.c_str());
+                if (pms > 0) std::printf(" %14.2f %10.2f %6.2f-%-6.2f", pms, pms / sms, lo, hi);
+                else std::printf(" %14s %10s %13s", "-", "-", "-");
+                if (have_img) std::printf(" %9.1f %9.2e\n", d.psnr_db, d.max_abs);
+                else std::printf("  (no %s image)\n", p.name.c_str());
             }
         }
         return all_ok && code == 0 ? 0 : 1;

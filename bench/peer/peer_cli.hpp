@@ -16,8 +16,9 @@ namespace smash::peer {
 
 // --frames N (at least `least`) and --warmup N (at least `least_warmup`) frames per configuration.
 inline void add_frames(CLI::App& app, int& frames, int least, int& warmup, int least_warmup) {
-    app.add_option("--frames", frames, "timed frames per configuration, the median is reported (at least " +
-                                           std::to_string(least) + "; default " + std::to_string(frames) + ")")
+    app.add_option("--frames", frames,
+                   "timed frames per configuration, the median is reported (at least " + std::to_string(least) +
+                       "; default " + std::to_string(frames) + ")")
         ->check(CLI::Range(least, 100000).description(""))
         ->type_name("N");
     app.add_option("--warmup", warmup, "untimed frames first (default " + std::to_string(warmup) + ")")
@@ -42,7 +43,8 @@ inline void add_reference_threads(CLI::App& app, int& threads) {
 
 // --no-llvmpipe, --no-vulkan: leave out llvmpipe, or SwiftShader and lavapipe.
 inline void add_peer_choice(CLI::App& app, std::vector<std::string>& peers) {
-    app.add_flag_callback("--no-llvmpipe", [&peers] { std::erase(peers, "llvmpipe"); }, "leave out llvmpipe");
+    app.add_flag_callback(
+        "--no-llvmpipe", [&peers] { std::erase(peers, "llvmpipe"); }, "leave out llvmpipe");
     app.add_flag_callback(
         "--no-vulkan",
         [&peers] {

@@ -100,10 +100,11 @@ const int perlin_permutation[256] = {
     67,  29,  24,  72,  243, 141, 128, 195, 78,  66,  215, 61,  156, 180};
 
 PeerScene make_peer_scene(int width, int height, int stacks, int slices) {
-    if (stacks < 2 || slices < 3 || int64_t(stacks + 1) * (slices + 1) > (int64_t(1) << 31) / PeerScene::floats_per_vertex)
-        throw std::invalid_argument("peer scene: a sphere of " + std::to_string(stacks) + " stacks and " +
-                                    std::to_string(slices) +
-                                    " slices cannot be made: give stacks >= 2, slices >= 3 and fewer than 2^28 vertices");
+    if (stacks < 2 || slices < 3 ||
+        int64_t(stacks + 1) * (slices + 1) > (int64_t(1) << 31) / PeerScene::floats_per_vertex)
+        throw std::invalid_argument(
+            "peer scene: a sphere of " + std::to_string(stacks) + " stacks and " + std::to_string(slices) +
+            " slices cannot be made: give stacks >= 2, slices >= 3 and fewer than 2^28 vertices");
     PeerScene s;
     s.width = width;
     s.height = height;
@@ -120,10 +121,8 @@ PeerScene make_peer_scene(int width, int height, int stacks, int slices) {
     TextureLevel kd = make_level(256, 256), ks = make_level(256, 256);
     for (int y = 0; y < 256; ++y)
         for (int x = 0; x < 256; ++x) {
-            if (((x >> 5) ^ (y >> 5)) & 1)
-                set_texel(kd, x, y, 232, 216, 180);
-            else
-                set_texel(kd, x, y, 204, 64, 40);
+            if (((x >> 5) ^ (y >> 5)) & 1) set_texel(kd, x, y, 232, 216, 180);
+            else set_texel(kd, x, y, 204, 64, 40);
             const uint8_t g = ((x >> 3) & 1) ? 40 : 240;
             set_texel(ks, x, y, g, g, g);
         }

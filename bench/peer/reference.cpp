@@ -42,10 +42,10 @@ double edge(dvec2 a, dvec2 b, double px, double py) {
 double snap(double v) { return std::nearbyint(v * 256) / 256; }
 
 struct Triangle {
-    dvec2 s[3];        // snapped: coverage
-    dvec2 p[3];        // exact: interpolation
+    dvec2 s[3];  // snapped: coverage
+    dvec2 p[3];  // exact: interpolation
     double z[3];
-    double area;       // twice the signed exact area; > 0 counter-clockwise (y up)
+    double area;  // twice the signed exact area; > 0 counter-clockwise (y up)
     double snapped_area;
     bool owns_tie[3];  // top-left rule for edge k (opposite vertex k)
 
@@ -287,7 +287,8 @@ Image ReferenceRenderer::render_ideal(Shading which, int n) const {
                     }
                 float* px = out.pixel(x, y);
                 const double nn = double(n) * n;
-                px[0] = float(sum.r / nn), px[1] = float(sum.g / nn), px[2] = float(sum.b / nn), px[3] = float(covered / nn);
+                px[0] = float(sum.r / nn), px[1] = float(sum.g / nn), px[2] = float(sum.b / nn),
+                px[3] = float(covered / nn);
             }
         }
     });

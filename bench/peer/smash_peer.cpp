@@ -48,8 +48,12 @@ std::vector<uint8_t> rgb_bytes(const TextureLevel& l) {
     return out;
 }
 
-SmSampler mip_sampler() { return SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8); }
-SmSampler table_sampler() { return SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::None, TexelFormat::Unorm8); }
+SmSampler mip_sampler() {
+    return SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8);
+}
+SmSampler table_sampler() {
+    return SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::None, TexelFormat::Unorm8);
+}
 
 }  // namespace
 
@@ -185,7 +189,8 @@ std::string SmashRenderer::check_mip_chains() const {
     for (const auto& t : textures) {
         const std::shared_ptr<const ir::TextureData> d = detail::texture_descriptor(t.id, "peer mip check");
         if (d->levels != int(t.chain->size())) {
-            std::snprintf(buf, sizeof buf, "%s: smash has %d levels, the scene %zu", t.name, d->levels, t.chain->size());
+            std::snprintf(buf, sizeof buf, "%s: smash has %d levels, the scene %zu", t.name, d->levels,
+                          t.chain->size());
             return buf;
         }
         const uint32_t* texels = static_cast<const uint32_t*>(d->texels);
@@ -258,9 +263,9 @@ SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int thr
     const size_t stride = PeerScene::floats_per_vertex * sizeof(float);
     const float* v = scene_.vertices.data();
     const size_t n = scene_.vertices.size() / PeerScene::floats_per_vertex;  // vertices: draws are checked against it
-    ctx.param_pointer(0, 2, stride, v + 6, n);  // ui
-    ctx.param_pointer(1, 3, stride, v + 3, n);  // nm
-    ctx.param_pointer(2, 3, stride, v, n);      // pm
+    ctx.param_pointer(0, 2, stride, v + 6, n);                               // ui
+    ctx.param_pointer(1, 3, stride, v + 3, n);                               // nm
+    ctx.param_pointer(2, 3, stride, v, n);                                   // pm
     const int count = int(scene_.indices.size());
     auto frame = [&] {
         ctx.clear(true, true);

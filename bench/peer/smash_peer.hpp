@@ -30,8 +30,7 @@ struct SmashTiming {
     int frames = 0;
     // Counters of one frame (the last timed one).
     int64_t fragments_covered = 0, fragments_early_z_rejected = 0, fragments_overdrawn = 0, fragments_shaded = 0,
-            lanes_shaded = 0,
-            fragments_written = 0, fragments_depth_failed = 0, triangles_in = 0;
+            lanes_shaded = 0, fragments_written = 0, fragments_depth_failed = 0, triangles_in = 0;
     std::string stats;  // every counter (pipeline::to_string)
 };
 

@@ -20,9 +20,9 @@
 
 #include <smash/jit/cache.hpp>
 
-#include "peer_cli.hpp"
 #include "child_process.hpp"
 #include "image.hpp"
+#include "peer_cli.hpp"
 #include "peer_scene.hpp"
 #include "reference.hpp"
 #include "smash_peer.hpp"
@@ -56,21 +56,25 @@ Options parse(int argc, char** argv) {
     add_peer_choice(app, o.peers);
     app.add_option("--out", o.out, "output directory for time_vs_error.csv (default out/time_vs_error)")
         ->type_name("DIR");
-    app.add_option("--rounds", o.rounds, "smash and the peers alternate N times; a point's time is its best round "
-                                         "median (default 1)")
+    app.add_option("--rounds", o.rounds,
+                   "smash and the peers alternate N times; a point's time is its best round "
+                   "median (default 1)")
         ->check(CLI::Range(1, 1000));
-    app.add_option("--samples", o.samples, "smash's samples per pixel, each a point (1, 4, 8: MSAA; default 1); with "
-                                           "4, llvmpipe at 4x too (a multisampled FBO; the only count it offers here)")
+    app.add_option("--samples", o.samples,
+                   "smash's samples per pixel, each a point (1, 4, 8: MSAA; default 1); with "
+                   "4, llvmpipe at 4x too (a multisampled FBO; the only count it offers here)")
         ->delimiter(',')
         ->check(CLI::IsMember({1, 4, 8}))
         ->type_name("1,4,8");
-    app.add_option("--ideal", o.ideal, "also the RMSE against the ideal image, the reference at N x N samples per "
-                                       "pixel (N >= 8), over the frame, the silhouette and the interior")
+    app.add_option("--ideal", o.ideal,
+                   "also the RMSE against the ideal image, the reference at N x N samples per "
+                   "pixel (N >= 8), over the frame, the silhouette and the interior")
         ->check(CLI::Range(8, 64));
     app.add_flag("!--no-fast", o.fast, "smash's accurate tier only");
     app.add_flag("--stats", o.stats, "print smash's counters of each point's last frame");
-    app.add_option("--dump-smash", o.dump, "write smash's image of each point (round 1) as "
-                                           "DIR/smash_SCENE_TIER_Sx_Tt.pfm (to compare frames across builds)")
+    app.add_option("--dump-smash", o.dump,
+                   "write smash's image of each point (round 1) as "
+                   "DIR/smash_SCENE_TIER_Sx_Tt.pfm (to compare frames across builds)")
         ->type_name("DIR");
     parse_or_exit(app, argc, argv);
     return o;
@@ -120,14 +124,17 @@ int main(int argc, char** argv) {
             t0 = std::chrono::steady_clock::now();
             for (int s = 0; s < 2; ++s) ideal[s] = reference.render_ideal(shadings[s], o.ideal);
             const IdealErrors self = compare_to_ideal(ref[0], ideal[0]);
-            std::printf("ideal reference (%dx%d samples per pixel): %.1f s; phong: %lld silhouette, %lld interior pixels; "
-                        "the 1-sample reference against it: RMSE frame %.3e, silhouette %.3e, interior %.3e\n",
-                        o.ideal, o.ideal, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                        (long long)self.silhouette_pixels, (long long)self.interior_pixels, self.frame, self.silhouette,
-                        self.interior);
+            std::printf(
+                "ideal reference (%dx%d samples per pixel): %.1f s; phong: %lld silhouette, %lld interior pixels; "
+                "the 1-sample reference against it: RMSE frame %.3e, silhouette %.3e, interior %.3e\n",
+                o.ideal, o.ideal, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                (long long)self.silhouette_pixels, (long long)self.interior_pixels, self.frame, self.silhouette,
+                self.interior);
             std::fflush(stdout);
         }
-        const auto to_ideal = [&](const Image& img, int s) { return o.ideal ? compare_to_ideal(img, ideal[s]) : IdealErrors{}; };
+        const auto to_ideal = [&](const Image& img, int s) {
+            return o.ideal ? compare_to_ideal(img, ideal[s]) : IdealErrors{};
+        };
 
         std::vector<Point> points;
         SmashRenderer smash(scene);
@@ -138,8 +145,7 @@ int main(int argc, char** argv) {
             else if (access(p.path.c_str(), X_OK) != 0)
                 std::printf("%s not found (OSMesa or Vulkan missing at build time?): no %s points\n", p.path.c_str(),
                             p.name.c_str());
-            else
-                peers.push_back(p);
+            else peers.push_back(p);
         }
         std::string threads_list;
         for (int t : o.threads) threads_list += (threads_list.empty() ? "" : ",") + std::to_string(t);
@@ -163,18 +169,24 @@ int main(int argc, char** argv) {
                             Image img;
                             smash.set_samples(samples);
                             const SmashTiming t = smash.render(shadings[s], threads, fast, img, o.frames, o.warmup);
-                            Point p{shading_name(shadings[s]), "smash", fast ? "fast" : "accurate", threads, t.median_ms,
-                                    compare(img, ref[s]), samples, to_ideal(img, s)};
-                            std::printf("  smash %-6s %-8s %dx %dt: %8.2f ms (cpu %8.2f ms)  RMSE %.3e  vs ideal: frame %.3e "
-                                        "silhouette %.3e interior %.3e\n",
-                                        p.scene.c_str(), p.tier.c_str(), samples, threads, p.ms, t.median_cpu_ms, p.d.rmse,
-                                        p.ideal.frame,
-                                        p.ideal.silhouette, p.ideal.interior);
+                            Point p{shading_name(shadings[s]),
+                                    "smash",
+                                    fast ? "fast" : "accurate",
+                                    threads,
+                                    t.median_ms,
+                                    compare(img, ref[s]),
+                                    samples,
+                                    to_ideal(img, s)};
+                            std::printf(
+                                "  smash %-6s %-8s %dx %dt: %8.2f ms (cpu %8.2f ms)  RMSE %.3e  vs ideal: frame %.3e "
+                                "silhouette %.3e interior %.3e\n",
+                                p.scene.c_str(), p.tier.c_str(), samples, threads, p.ms, t.median_cpu_ms, p.d.rmse,
+                                p.ideal.frame, p.ideal.silhouette, p.ideal.interior);
                             if (o.stats) std::printf("%s", t.stats.c_str());
                             if (!o.dump.empty() && round == 0) {
                                 make_dirs(o.dump);
-                                write_pfm(img, o.dump + "/smash_" + p.scene + "_" + p.tier + "_" + std::to_string(samples) +
-                                                   "x_" + std::to_string(threads) + "t.pfm");
+                                write_pfm(img, o.dump + "/smash_" + p.scene + "_" + p.tier + "_" +
+                                                   std::to_string(samples) + "x_" + std::to_string(threads) + "t.pfm");
                             }
                             std::fflush(stdout);
                             if (round == 0) points.push_back(p);
@@ -183,38 +195,38 @@ int main(int argc, char** argv) {
                         }
             // ---- the peers, each in its own process (each renders its own copy of the reference too).
             for (const PeerProgram& peer : peers)
-              for (int samples : peer_samples(peer)) {
-                if (skipped[peer.name]) continue;
-                const std::string dir = o.out + "/" + peer.name;
-                make_dirs(dir);
-                std::string args;
-                for (const std::string& a : peer.args) args += " " + a;
-                if (samples != 1) args += " --samples " + std::to_string(samples);
-                std::printf("running %s%s --dump %s --frames %d --threads %s\n", peer.path.c_str(), args.c_str(),
-                            dir.c_str(), o.frames, threads_list.c_str());
-                std::fflush(stdout);
-                std::map<std::pair<std::string, int>, double> peer_ms;
-                int code = 0;
-                if (!run_peer(peer, dir, o.frames, threads_list, peer_ms, code, false, samples)) {
-                    std::printf("could not run %s\n", peer.path.c_str());
-                    peer_code = -1;
-                    continue;
+                for (int samples : peer_samples(peer)) {
+                    if (skipped[peer.name]) continue;
+                    const std::string dir = o.out + "/" + peer.name;
+                    make_dirs(dir);
+                    std::string args;
+                    for (const std::string& a : peer.args) args += " " + a;
+                    if (samples != 1) args += " --samples " + std::to_string(samples);
+                    std::printf("running %s%s --dump %s --frames %d --threads %s\n", peer.path.c_str(), args.c_str(),
+                                dir.c_str(), o.frames, threads_list.c_str());
+                    std::fflush(stdout);
+                    std::map<std::pair<std::string, int>, double> peer_ms;
+                    int code = 0;
+                    if (!run_peer(peer, dir, o.frames, threads_list, peer_ms, code, false, samples)) {
+                        std::printf("could not run %s\n", peer.path.c_str());
+                        peer_code = -1;
+                        continue;
+                    }
+                    if (code == peer_skipped) {
+                        std::printf("%s: skipped (its driver is not installed)\n", peer.name.c_str());
+                        skipped[peer.name] = true;
+                        continue;
+                    }
+                    if (code != 0) {
+                        std::printf("%s exit code %d (its points are kept)\n", peer.name.c_str(), code);
+                        peer_code = code;
+                    }
+                    for (const auto& [key, ms] : peer_ms) {
+                        auto& best = peer_best[{peer.name, samples}];
+                        const auto it = best.find(key);
+                        best[key] = it == best.end() ? ms : std::min(it->second, ms);
+                    }
                 }
-                if (code == peer_skipped) {
-                    std::printf("%s: skipped (its driver is not installed)\n", peer.name.c_str());
-                    skipped[peer.name] = true;
-                    continue;
-                }
-                if (code != 0) {
-                    std::printf("%s exit code %d (its points are kept)\n", peer.name.c_str(), code);
-                    peer_code = code;
-                }
-                for (const auto& [key, ms] : peer_ms) {
-                    auto& best = peer_best[{peer.name, samples}];
-                    const auto it = best.find(key);
-                    best[key] = it == best.end() ? ms : std::min(it->second, ms);
-                }
-            }
         }
         for (const PeerProgram& peer : peers)
             for (int samples : peer_samples(peer))
@@ -222,8 +234,9 @@ int main(int argc, char** argv) {
                     for (int threads : o.threads) {
                         if (skipped[peer.name]) continue;
                         const std::string name = shading_name(shadings[s]), who = peer.name;
-                        const std::string path = o.out + "/" + who + "/" + who + "_" + name + "_" + std::to_string(threads) +
-                                                 "t" + (samples > 1 ? "_" + std::to_string(samples) + "x" : "") + ".pfm";
+                        const std::string path = o.out + "/" + who + "/" + who + "_" + name + "_" +
+                                                 std::to_string(threads) + "t" +
+                                                 (samples > 1 ? "_" + std::to_string(samples) + "x" : "") + ".pfm";
                         const auto& best = peer_best[{who, samples}];
                         const auto it = best.find({name, threads});
                         if (it == best.end() || access(path.c_str(), R_OK) != 0) {
@@ -248,15 +261,15 @@ int main(int argc, char** argv) {
         if (!csv) throw std::runtime_error("cannot write " + csv_path);
         std::fprintf(csv, "scene,renderer,tier,threads,ms,rmse,max_abs,psnr,samples,ideal_rmse_frame,"
                           "ideal_rmse_silhouette,ideal_rmse_interior\n");
-        std::printf("\n%-7s %-11s %-9s %7s %7s %9s %10s %10s %8s %11s %11s %11s\n", "scene", "renderer", "tier", "samples",
-                    "threads", "ms", "rmse", "max_abs", "psnr", "ideal_frame", "ideal_sil", "ideal_int");
+        std::printf("\n%-7s %-11s %-9s %7s %7s %9s %10s %10s %8s %11s %11s %11s\n", "scene", "renderer", "tier",
+                    "samples", "threads", "ms", "rmse", "max_abs", "psnr", "ideal_frame", "ideal_sil", "ideal_int");
         for (const Point& p : points) {
-            std::fprintf(csv, "%s,%s,%s,%d,%.3f,%.4e,%.4e,%.2f,%d,%.4e,%.4e,%.4e\n", p.scene.c_str(), p.renderer.c_str(),
-                         p.tier.c_str(), p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db, p.samples, p.ideal.frame,
-                         p.ideal.silhouette, p.ideal.interior);
+            std::fprintf(csv, "%s,%s,%s,%d,%.3f,%.4e,%.4e,%.2f,%d,%.4e,%.4e,%.4e\n", p.scene.c_str(),
+                         p.renderer.c_str(), p.tier.c_str(), p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db,
+                         p.samples, p.ideal.frame, p.ideal.silhouette, p.ideal.interior);
             std::printf("%-7s %-11s %-9s %7d %7d %9.2f %10.3e %10.3e %8.2f %11.3e %11.3e %11.3e\n", p.scene.c_str(),
-                        p.renderer.c_str(), p.tier.c_str(), p.samples, p.threads, p.ms, p.d.rmse, p.d.max_abs, p.d.psnr_db,
-                        p.ideal.frame, p.ideal.silhouette, p.ideal.interior);
+                        p.renderer.c_str(), p.tier.c_str(), p.samples, p.threads, p.ms, p.d.rmse, p.d.max_abs,
+                        p.d.psnr_db, p.ideal.frame, p.ideal.silhouette, p.ideal.interior);
         }
         std::fclose(csv);
         std::printf("ms: median of %d frames, the best of %d round%s (a peer: its program's notrim rows); rmse, "

@@ -19,15 +19,16 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 void check(VkResult r, const char* what) {
-    if (r != VK_SUCCESS) throw std::runtime_error(std::string("vulkan: ") + what + " failed (VkResult " + std::to_string(r) + ")");
+    if (r != VK_SUCCESS)
+        throw std::runtime_error(std::string("vulkan: ") + what + " failed (VkResult " + std::to_string(r) + ")");
 }
 
 constexpr VkFormat colour_format = VK_FORMAT_R32G32B32A32_SFLOAT, depth_format = VK_FORMAT_D32_SFLOAT;
 
 // scene.glsl's std140 block: its offsets in floats.
 constexpr size_t ubo_floats = 64;
-constexpr size_t ubo_modelview = 0, ubo_perspective = 16, ubo_normal = 32, ubo_light_position = 44, ubo_light_color = 48,
-                 ubo_a = 52;
+constexpr size_t ubo_modelview = 0, ubo_perspective = 16, ubo_normal = 32, ubo_light_position = 44,
+                 ubo_light_color = 48, ubo_a = 52;
 
 }  // namespace
 
@@ -139,7 +140,8 @@ struct VulkanRenderer::Impl {
         vkGetPhysicalDeviceQueueFamilyProperties(physical, &n, families.data());
         const auto graphics = std::find_if(families.begin(), families.end(),
                                            [](const auto& f) { return f.queueFlags & VK_QUEUE_GRAPHICS_BIT; });
-        if (graphics == families.end()) throw VulkanUnavailable(std::string(properties.deviceName) + " has no graphics queue");
+        if (graphics == families.end())
+            throw VulkanUnavailable(std::string(properties.deviceName) + " has no graphics queue");
         queue_family = uint32_t(graphics - families.begin());
 
         const float priority = 1;
@@ -171,7 +173,8 @@ struct VulkanRenderer::Impl {
 
     uint32_t memory_type(uint32_t type_bits, VkMemoryPropertyFlags wanted) const {
         for (uint32_t i = 0; i < memory_properties.memoryTypeCount; ++i)
-            if ((type_bits & (1u << i)) && (memory_properties.memoryTypes[i].propertyFlags & wanted) == wanted) return i;
+            if ((type_bits & (1u << i)) && (memory_properties.memoryTypes[i].propertyFlags & wanted) == wanted)
+                return i;
         throw std::runtime_error("vulkan: no memory type with the properties wanted");
     }
 
@@ -252,8 +255,8 @@ struct VulkanRenderer::Impl {
         }
         uniforms = make_buffer(sizeof ubo, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, ubo);
         permutation = make_buffer(sizeof perlin_permutation, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, perlin_permutation);
-        readback = make_buffer(VkDeviceSize(scene.width) * scene.height * 4 * sizeof(float),
-                               VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+        readback =
+            make_buffer(VkDeviceSize(scene.width) * scene.height * 4 * sizeof(float), VK_BUFFER_USAGE_TRANSFER_DST_BIT);
 
         const auto w = uint32_t(scene.width), h = uint32_t(scene.height);
         colour = make_image(VK_IMAGE_TYPE_2D, colour_format, w, h, 1,
@@ -263,8 +266,8 @@ struct VulkanRenderer::Impl {
                            VK_IMAGE_ASPECT_DEPTH_BIT);
         const VkImageUsageFlags sampled = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
         auto mips = [&](const MipChain& c) {
-            return make_image(VK_IMAGE_TYPE_2D, VK_FORMAT_R8G8B8A8_UNORM, uint32_t(c[0].width),
-                              uint32_t(c[0].height), uint32_t(c.size()), sampled, VK_IMAGE_ASPECT_COLOR_BIT);
+            return make_image(VK_IMAGE_TYPE_2D, VK_FORMAT_R8G8B8A8_UNORM, uint32_t(c[0].width), uint32_t(c[0].height),
+                              uint32_t(c.size()), sampled, VK_IMAGE_ASPECT_COLOR_BIT);
         };
         auto table = [&](const TextureLevel& l) {
             return make_image(VK_IMAGE_TYPE_1D, VK_FORMAT_R8G8B8A8_UNORM, uint32_t(l.width), 1, 1, sampled,
@@ -339,9 +342,9 @@ struct VulkanRenderer::Impl {
             vkCmdPipelineBarrier(cb, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &b);
         };
         const std::pair<VkImage, uint32_t> images[] = {{kd_tex.image, uint32_t(scene.kd_tex.size())},
-                                                        {ks_tex.image, uint32_t(scene.ks_tex.size())},
-                                                        {kd_tab.image, 1},
-                                                        {ks_tab.image, 1}};
+                                                       {ks_tex.image, uint32_t(scene.ks_tex.size())},
+                                                       {kd_tab.image, 1},
+                                                       {ks_tab.image, 1}};
         for (auto [image, levels] : images)
             barrier(image, levels, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
                     VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
@@ -636,8 +639,7 @@ std::string VulkanRenderer::renderer() const {
                std::to_string(VK_VERSION_PATCH(v));
     };
     return std::string(p.deviceName) + ", Vulkan " + version(p.apiVersion) + ", driver version " +
-           std::to_string(p.driverVersion) + ", " + std::to_string(p.limits.subPixelPrecisionBits) +
-           " sub-pixel bits";
+           std::to_string(p.driverVersion) + ", " + std::to_string(p.limits.subPixelPrecisionBits) + " sub-pixel bits";
 }
 
 int VulkanRenderer::subpixel_bits() const { return int(impl_->properties.limits.subPixelPrecisionBits); }

@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "child_process.hpp"
-#include "peer_cli.hpp"
 #include "image.hpp"
+#include "peer_cli.hpp"
 #include "peer_scene.hpp"
 #include "reference.hpp"
 #include "vulkan.hpp"
@@ -70,11 +70,13 @@ Options parse(int argc, char** argv) {
     std::vector<std::string> names;
     for (const Driver& k : drivers) names.push_back(k.name);
     app.add_option("--driver", driver, "the Vulkan driver")->required()->check(CLI::IsMember(names));
-    app.add_option("--icd", o.icd, "the ICD json (default: SwiftShader's from chromium-common, lavapipe's from "
-                                   "mesa-vulkan-drivers)")
+    app.add_option("--icd", o.icd,
+                   "the ICD json (default: SwiftShader's from chromium-common, lavapipe's from "
+                   "mesa-vulkan-drivers)")
         ->type_name("JSON");
-    app.add_option("--spirv", o.spirv, "where peer.vert.spv, phong.frag.spv, marble.frag.spv are (default: spirv/ "
-                                       "beside this program)")
+    app.add_option("--spirv", o.spirv,
+                   "where peer.vert.spv, phong.frag.spv, marble.frag.spv are (default: spirv/ "
+                   "beside this program)")
         ->type_name("DIR");
     add_frames(app, o.frames, 1, o.warmup, 1);
     add_threads(app, o.threads);
@@ -169,8 +171,8 @@ int spawn_child(const Options& o, int threads, bool trim, const std::string& fol
     for (char** e = environ; *e; ++e) {
         const std::string v = *e;
         bool ours = false;
-        for (const char* k : {"LP_NUM_THREADS=", "GLIBC_TUNABLES=", "MESA_SHADER_CACHE_DISABLE=",
-                              "VK_ICD_FILENAMES=", "VK_DRIVER_FILES=", "VK_INSTANCE_LAYERS="})
+        for (const char* k : {"LP_NUM_THREADS=", "GLIBC_TUNABLES=", "MESA_SHADER_CACHE_DISABLE=", "VK_ICD_FILENAMES=",
+                              "VK_DRIVER_FILES=", "VK_INSTANCE_LAYERS="})
             ours = ours || v.rfind(k, 0) == 0;
         if (!ours) env.push_back(v);
     }
@@ -183,9 +185,13 @@ int spawn_child(const Options& o, int threads, bool trim, const std::string& fol
     env.push_back("MESA_SHADER_CACHE_DISABLE=true");  // lavapipe's first frame pays its compile
     if (!trim) env.push_back(std::string("GLIBC_TUNABLES=") + no_trim);
     std::ofstream(folder + "/SwiftShader.ini") << "[Processor]\nThreadCount=" << threads << "\n";
-    std::vector<std::string> args = {"peer_vulkan", "--child", "--driver", o.driver->name, "--icd", icd,
-                                     "--spirv", std::filesystem::absolute(o.spirv).string(), "--out", out,
-                                     "--frames", std::to_string(o.frames), "--warmup", std::to_string(o.warmup)};
+    std::vector<std::string> args = {"peer_vulkan", "--child",
+                                     "--driver",    o.driver->name,
+                                     "--icd",       icd,
+                                     "--spirv",     std::filesystem::absolute(o.spirv).string(),
+                                     "--out",       out,
+                                     "--frames",    std::to_string(o.frames),
+                                     "--warmup",    std::to_string(o.warmup)};
     std::vector<char*> argv, envp;
     for (std::string& a : args) argv.push_back(a.data());
     for (std::string& e : env) envp.push_back(e.data());
@@ -239,8 +245,8 @@ int run(const Options& o) {
                 break;
             }
             if (rc != 0) {
-                std::printf("%s with %d thread(s): the child process failed (exit status %d)\n", name.c_str(),
-                            threads, rc);
+                std::printf("%s with %d thread(s): the child process failed (exit status %d)\n", name.c_str(), threads,
+                            rc);
                 all_ok = false;
                 continue;
             }
@@ -290,8 +296,7 @@ int run(const Options& o) {
         "-1: the device has none) / median; PSNR (peak = the reference's largest value), RMSE and max abs over the "
         "RGB of pixels both cover; cov diff: pixels covered by one image only. The scene's counts (533,904 samples "
         "passed, 355,936 covered pixels) are checked where the device has >= 8 sub-pixel bits\n");
-    if (!all_ok)
-        std::printf("FAILED: a child process failed, or the thread count or a count differs\n");
+    if (!all_ok) std::printf("FAILED: a child process failed, or the thread count or a count differs\n");
     return all_ok ? 0 : 1;
 }
 

@@ -57,10 +57,9 @@ std::pair<int, int> parse_size(const std::string& v) {
 
 Options parse(int argc, char** argv) {
     Options o;
-    CLI::App app(
-        "The phong sphere at growing triangle counts and framebuffer sizes: smash and llvmpipe, ms per frame "
-        "against work (a CSV for plot_scaling.py).",
-        "scaling");
+    CLI::App app("The phong sphere at growing triangle counts and framebuffer sizes: smash and llvmpipe, ms per frame "
+                 "against work (a CSV for plot_scaling.py).",
+                 "scaling");
     peer::add_frames(app, o.frames, 1, o.warmup, 1);
     peer::add_threads(app, o.threads);
     app.add_option("--rounds", o.rounds, "rounds over every point (default 2); a time is its best round's median")
@@ -249,10 +248,9 @@ int main(int argc, char** argv) try {
             char size[32];
             std::snprintf(size, sizeof size, "%dx%d", p.width, p.height);
             if (need > have * 3 / 4) {
-                std::printf(
-                    "%-10s %9lld: skipped, it needs about %.1f GiB and %.1f GiB are available (3/4 of it "
-                    "is the limit here, so that nothing swaps)\n",
-                    size, (long long)p.triangles(), need / 1073741824.0, have / 1073741824.0);
+                std::printf("%-10s %9lld: skipped, it needs about %.1f GiB and %.1f GiB are available (3/4 of it "
+                            "is the limit here, so that nothing swaps)\n",
+                            size, (long long)p.triangles(), need / 1073741824.0, have / 1073741824.0);
                 continue;
             }
             const peer::PeerScene scene = peer::make_peer_scene(p.width, p.height, p.stacks, p.slices);
@@ -281,8 +279,7 @@ int main(int argc, char** argv) try {
                 if (o.llvmpipe) {
                     Result r;
                     std::string why;
-                    if (run_llvmpipe(o, p, threads, frames, r, why))
-                        results.emplace_back("llvmpipe", r);
+                    if (run_llvmpipe(o, p, threads, frames, r, why)) results.emplace_back("llvmpipe", r);
                     else
                         std::printf("%-10s %9lld llvmpipe %dT: %s\n", size, (long long)p.triangles(), threads,
                                     why.c_str());

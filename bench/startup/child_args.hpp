@@ -30,7 +30,8 @@ struct ChildArgs {
 inline int positive_int(const char* self, const std::string& flag, const char* text) {
     char* end = nullptr;
     const long v = std::strtol(text, &end, 10);
-    if (!*text || *end || v < 1 || v > 1 << 16) child_usage(self, flag + " needs a positive integer, not '" + text + "'");
+    if (!*text || *end || v < 1 || v > 1 << 16)
+        child_usage(self, flag + " needs a positive integer, not '" + text + "'");
     return int(v);
 }
 

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
     peer::Image image;
     const peer::LlvmpipeTiming timing = renderer.render(args.scene, image, 1, 0);
     report_instant("first_pixel_ns", ns_of(timing.first_pixel));
-    report_ms("compile_ms", timing.compile_ms);        // GLSL compile + link (no machine code yet)
+    report_ms("compile_ms", timing.compile_ms);         // GLSL compile + link (no machine code yet)
     report_ms("first_draw_ms", timing.first_frame_ms);  // its LLVM compile happens here
     report_ms("second_frame_ms", timing.median_ms);
     int64_t covered = 0;

@@ -87,7 +87,8 @@ int main(int argc, char** argv) {
     report_ms("wait_ms", cache.wait_ms);        // the wall time it waited for them and the loads
     report_ms("cache_load_ms", cache.load_ms);
     report_ms("second_frame_ms", timing.median_ms);
-    std::printf("first_draw_faults %ld\nsecond_frame_faults %ld\n", timing.first_draw_faults, timing.second_frame_faults);
+    std::printf("first_draw_faults %ld\nsecond_frame_faults %ld\n", timing.first_draw_faults,
+                timing.second_frame_faults);
     std::printf("kernels_compiled %zu\nkernels_loaded %zu\n", cache.misses, cache.disk_hits);
     int64_t covered = 0;
     for (size_t i = 0, n = size_t(image.width) * image.height; i < n; ++i) covered += image.covered(i);

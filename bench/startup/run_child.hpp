@@ -29,7 +29,8 @@ struct ChildResult {
 
 // env: variables to set ("" value: unset). They are set in this process around the spawn (one
 // thread), so that bench/peer's run_capture, which passes environ, can spawn.
-inline ChildResult run_child(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env) {
+inline ChildResult run_child(const std::vector<std::string>& argv,
+                             const std::vector<std::pair<std::string, std::string>>& env) {
     for (const auto& [k, v] : env) v.empty() ? unsetenv(k.c_str()) : setenv(k.c_str(), v.c_str(), 1);
     ChildResult r;
     std::string out;

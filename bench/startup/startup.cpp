@@ -28,9 +28,15 @@ namespace fs = std::filesystem;
 namespace {
 
 // Everything a child could inherit that changes what it measures; each configuration sets its own.
-const char* const controlled_env[] = {"SMASH_CACHE", "SMASH_CACHE_DIR", "SMASH_JIT_OPT", "SMASH_CACHE_MAX_MB",
-                                      "MESA_SHADER_CACHE_DISABLE", "MESA_SHADER_CACHE_DIR",
-                                      "MESA_GLSL_CACHE_DISABLE", "MESA_GLSL_CACHE_DIR", "LP_NUM_THREADS",
+const char* const controlled_env[] = {"SMASH_CACHE",
+                                      "SMASH_CACHE_DIR",
+                                      "SMASH_JIT_OPT",
+                                      "SMASH_CACHE_MAX_MB",
+                                      "MESA_SHADER_CACHE_DISABLE",
+                                      "MESA_SHADER_CACHE_DIR",
+                                      "MESA_GLSL_CACHE_DISABLE",
+                                      "MESA_GLSL_CACHE_DIR",
+                                      "LP_NUM_THREADS",
                                       "GLIBC_TUNABLES"};
 
 std::string machine() {
@@ -68,7 +74,8 @@ std::string first_touch() {
         const double ms = ms_between(t0, now_ns());
         munmap(p, n);
         char buf[96];
-        std::snprintf(buf, sizeof buf, "%s%.2f ms per MiB (%s)", huge ? ", " : "", ms / 64, huge ? "THP madvised" : "4 KiB pages");
+        std::snprintf(buf, sizeof buf, "%s%.2f ms per MiB (%s)", huge ? ", " : "", ms / 64,
+                      huge ? "THP madvised" : "4 KiB pages");
         out += buf;
     }
     return out;
@@ -109,17 +116,30 @@ int main(int argc, char** argv) {
         // Shaders read from files (SmShader::load) instead of captured, the cache as above: the
         // warm one is the directory the captured shaders filled.
         {"smash, shader files, empty cache", "startup_child_smash", {}, {"--shader-files", files_dir}, true, true},
-        {"smash, shader files, warm cache", "startup_child_smash", {{"SMASH_CACHE_DIR", smash_warm_dir}},
-         {"--shader-files", files_dir}, false, true},
-        {"llvmpipe, cold (cache disabled)", "startup_child_llvmpipe",
-         with(lp_env, {{"MESA_SHADER_CACHE_DISABLE", "true"}}), {}, false, false},
-        {"llvmpipe, warm disk cache", "startup_child_llvmpipe", with(lp_env, {{"MESA_SHADER_CACHE_DIR", mesa_warm_dir}}),
-         {}, false, false},
+        {"smash, shader files, warm cache",
+         "startup_child_smash",
+         {{"SMASH_CACHE_DIR", smash_warm_dir}},
+         {"--shader-files", files_dir},
+         false,
+         true},
+        {"llvmpipe, cold (cache disabled)",
+         "startup_child_llvmpipe",
+         with(lp_env, {{"MESA_SHADER_CACHE_DISABLE", "true"}}),
+         {},
+         false,
+         false},
+        {"llvmpipe, warm disk cache",
+         "startup_child_llvmpipe",
+         with(lp_env, {{"MESA_SHADER_CACHE_DIR", mesa_warm_dir}}),
+         {},
+         false,
+         false},
     };
     SMASH_ASSERT(configs.size() == config_count, "configs out of step with ConfigId");
     auto frame_args = [&](const Config& c, peer::Shading s) {
-        std::vector<std::string> a{bin + "/" + c.child, peer::shading_name(s), "--width", std::to_string(o.width),
-                                   "--height", std::to_string(o.height), "--threads", std::to_string(o.threads)};
+        std::vector<std::string> a{
+            bin + "/" + c.child, peer::shading_name(s),    "--width",   std::to_string(o.width),
+            "--height",          std::to_string(o.height), "--threads", std::to_string(o.threads)};
         a.insert(a.end(), c.args.begin(), c.args.end());
         return a;
     };
@@ -149,8 +169,9 @@ int main(int argc, char** argv) {
         a.insert(a.end(), {"--save-shaders", files_dir});
         must(run_child(a, {{"SMASH_CACHE", "off"}}));
     }
-    std::printf("warm     %zu smash cache entries, %zu Mesa shader cache files, %zu shader files, one run per scene\n\n",
-                files_in(smash_warm_dir), files_in(mesa_warm_dir), files_in(files_dir));
+    std::printf(
+        "warm     %zu smash cache entries, %zu Mesa shader cache files, %zu shader files, one run per scene\n\n",
+        files_in(smash_warm_dir), files_in(mesa_warm_dir), files_in(files_dir));
 
     // A round: every job once, the start rotated each round so that no job always follows another.
     Results results;
@@ -176,7 +197,8 @@ int main(int argc, char** argv) {
     jobs.push_back([&] { results.spawn.push_back(must(run_child({bin + "/startup_null"}, {}))); });
     jobs.push_back([&] { results.spawn_llvm.push_back(must(run_child({bin + "/startup_null_llvm"}, {}))); });
     jobs.push_back([&] {
-        results.compiles.push_back(must(run_child({bin + "/startup_child_smash", "--compile"}, {{"SMASH_CACHE", "off"}})));
+        results.compiles.push_back(
+            must(run_child({bin + "/startup_child_smash", "--compile"}, {{"SMASH_CACHE", "off"}})));
     });
     for (int r = 0; r < o.rounds; ++r)
         for (size_t j = 0; j < jobs.size(); ++j) jobs[(j + size_t(r)) % jobs.size()]();

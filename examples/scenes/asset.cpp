@@ -32,13 +32,15 @@ std::shared_ptr<SmTexture2D<4>> AssetScene::pbr_texture(int index) {
 AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader, int camera, int anim)
     : asset(std::move(a)), camera_index(camera), animation(anim) {
     if (anim >= int(asset.animations.size()))
-        throw Error("--animation " + std::to_string(anim) + ": " + asset.path + " has " + std::to_string(asset.animations.size()) +
-                    " animation(s)" + (asset.animations.empty() ? "" : ", numbered from 0"));
+        throw Error("--animation " + std::to_string(anim) + ": " + asset.path + " has " +
+                    std::to_string(asset.animations.size()) + " animation(s)" +
+                    (asset.animations.empty() ? "" : ", numbered from 0"));
     if (!shader.empty() && shader != "pbr" && shader != "phong" && shader != "marble" && shader != "wood")
         throw Error("--shader: '" + shader + "' is not a shader an asset can be drawn with (" + shader_names() + ")");
     if (camera >= int(asset.cameras.size()))
-        throw Error("--camera " + std::to_string(camera) + ": " + asset.path + " has " + std::to_string(asset.cameras.size()) +
-                    " camera(s)" + (asset.cameras.empty() ? "; leave --camera out to frame the scene" : ", numbered from 0"));
+        throw Error("--camera " + std::to_string(camera) + ": " + asset.path + " has " +
+                    std::to_string(asset.cameras.size()) + " camera(s)" +
+                    (asset.cameras.empty() ? "; leave --camera out to frame the scene" : ", numbered from 0"));
     asset.bounding_sphere(centre, radius);
     if (!(radius > 0)) radius = 1;
     pbr_textures_.resize(asset.textures.size());
@@ -46,7 +48,8 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
     // Lights: the file's (KHR_lights_punctual) or a key and a fill light fixed to the camera.
     const size_t n_lights = asset.lights.empty() ? 2 : std::min<size_t>(asset.lights.size(), PbrLights::max_lights);
     if (asset.lights.size() > n_lights)
-        asset.notes.push_back("lit by the first " + std::to_string(n_lights) + " of " + std::to_string(asset.lights.size()) + " lights");
+        asset.notes.push_back("lit by the first " + std::to_string(n_lights) + " of " +
+                              std::to_string(asset.lights.size()) + " lights");
     for (size_t i = 0; i < n_lights; ++i) {
         if (asset.lights.empty()) {
             lights.add(true);
@@ -76,11 +79,15 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
         // the example object's (the marble sphere's radius, the wood block's half diagonal).
         if (shader == "marble") {
             marble = std::make_unique<MarbleScene>(tier);
-            solid = {&marble->attrs, &marble->params, &marble->cd_texels, &marble->cs_texels, &marble->vertex_shader,
-                     &marble->fragment_shader, MarbleScene::model_radius};
+            solid = {&marble->attrs,         &marble->params,          &marble->cd_texels,       &marble->cs_texels,
+                     &marble->vertex_shader, &marble->fragment_shader, MarbleScene::model_radius};
         } else {
             wood = std::make_unique<WoodScene>(tier);
-            solid = {&wood->attrs, &wood->params, &wood->cd_texels, &wood->cs_texels, &wood->vertex_shader,
+            solid = {&wood->attrs,
+                     &wood->params,
+                     &wood->cd_texels,
+                     &wood->cs_texels,
+                     &wood->vertex_shader,
                      &wood->fragment_shader,
                      glm::length(glm::vec3(WoodScene::half_x, WoodScene::half_y, WoodScene::half_z))};
         }
@@ -92,7 +99,8 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
             solid_positions.push_back(std::move(p));
         }
         for (Pass& pass : passes) pass.shading = Shading::Solid;
-        for (const assets::Mesh& m : asset.meshes) mesh_pass.push_back(m.material >= 0 ? m.material : int(n_passes) - 1);
+        for (const assets::Mesh& m : asset.meshes)
+            mesh_pass.push_back(m.material >= 0 ? m.material : int(n_passes) - 1);
         prepare(View{.camera = default_camera()});
         return;
     }
@@ -100,7 +108,7 @@ AssetScene::AssetScene(assets::Asset a, ir::Tier tier, const std::string& shader
         Pass& pass = passes[p];
         const assets::Material mat = p < asset.materials.size() ? asset.materials[p] : assets::Material{};
         const bool mtl = mat.model == assets::Material::Model::Phong;
-        pass.shading = shader == "pbr"                                                   ? Shading::Pbr
+        pass.shading = shader == "pbr"                                                          ? Shading::Pbr
                        : shader == "phong" || (shader.empty() && mtl && mat.normal_texture < 0) ? Shading::Phong
                                                                                                 : Shading::Pbr;
         if (pass.shading == Shading::Pbr) {
@@ -225,12 +233,15 @@ void AssetScene::prepare(const View& view) {
             mesh_centre[i] = m.vertex_count() ? 0.5f * (lo + hi) : glm::vec3(0.0f);
             if (solid.attrs) {
                 const float k = solid.radius / radius;
-                for (size_t j = 0; j < m.positions.size(); ++j) solid_positions[i][j] = (m.positions[j] - centre[j % 3]) * k;
+                for (size_t j = 0; j < m.positions.size(); ++j)
+                    solid_positions[i][j] = (m.positions[j] - centre[j % 3]) * k;
             }
         }
     }
     // Turn about the vertical axis through the bounding sphere's centre (not while an animation plays).
-    model = animation >= 0 ? glm::mat4(1.0f) : glm::translate(glm::mat4(1), centre) * turn(view.t) * glm::translate(glm::mat4(1), -centre);
+    model = animation >= 0
+                ? glm::mat4(1.0f)
+                : glm::translate(glm::mat4(1), centre) * turn(view.t) * glm::translate(glm::mat4(1), -centre);
     const glm::mat4 v = view.camera.view();
     // Opaque and MASK meshes first, in file order; then BLEND ones farthest first (eye-space
     // distance of their box centres; stable, so equal distances keep file order).
@@ -252,7 +263,8 @@ void AssetScene::prepare(const View& view) {
     for (size_t i = 0; i < lights.lights.size(); ++i) {
         PbrLights::One& l = lights.lights[i];
         if (asset.lights.empty()) {  // key light above left, fill light right, both from the camera's side
-            const glm::vec3 key = glm::normalize(glm::vec3(-0.4f, 0.6f, 0.7f)), fill = glm::normalize(glm::vec3(0.6f, 0.1f, 0.5f));
+            const glm::vec3 key = glm::normalize(glm::vec3(-0.4f, 0.6f, 0.7f)),
+                            fill = glm::normalize(glm::vec3(0.6f, 0.1f, 0.5f));
             *l.direction = i == 0 ? key : fill;
             *l.color = i == 0 ? glm::vec3(3.0f) : glm::vec3(0.8f);
             continue;
@@ -310,13 +322,17 @@ void AssetScene::frame(pipeline::Context& ctx) {
         ctx.bind(pass.fragment_shader);
         const size_t n = m.vertex_count();
         int k = 0;
-        if (pass.textured) ctx.param_pointer(k++, 2, 2 * sizeof(float), m.uvs.empty() ? zero_uvs_[2 * i].data() : m.uvs.data(), n);
-        if (pass.uv1) ctx.param_pointer(k++, 2, 2 * sizeof(float), m.uvs1.empty() ? zero_uvs_[2 * i + 1].data() : m.uvs1.data(), n);
+        if (pass.textured)
+            ctx.param_pointer(k++, 2, 2 * sizeof(float), m.uvs.empty() ? zero_uvs_[2 * i].data() : m.uvs.data(), n);
+        if (pass.uv1)
+            ctx.param_pointer(k++, 2, 2 * sizeof(float), m.uvs1.empty() ? zero_uvs_[2 * i + 1].data() : m.uvs1.data(),
+                              n);
         if (pass.tangents) {  // tangent xyz, then its handedness w
             ctx.param_pointer(k++, 3, 4 * sizeof(float), m.tangents.data(), n);
             ctx.param_pointer(k++, 1, 4 * sizeof(float), m.tangents.data() + 3, n);
         }
-        if (pass.colored) ctx.param_pointer(k++, 4, 4 * sizeof(float), m.colors.empty() ? white_[i].data() : m.colors.data(), n);
+        if (pass.colored)
+            ctx.param_pointer(k++, 4, 4 * sizeof(float), m.colors.empty() ? white_[i].data() : m.colors.data(), n);
         ctx.param_pointer(k++, 3, 3 * sizeof(float), m.normals.data(), n);
         ctx.param_pointer(k++, 3, 3 * sizeof(float), m.positions.data(), n);
         ctx.draw_elements(pipeline::Primitive::Triangles, int(m.indices.size()), m.indices.data());

@@ -51,9 +51,7 @@ void BrdfScene::place(const View& view, const glm::mat4& world) {
     attrs.perspective = view.camera.projection(view.width, view.height);
 }
 
-void BrdfScene::prepare(const View& view) {
-    place(view, turn(view.t));
-}
+void BrdfScene::prepare(const View& view) { place(view, turn(view.t)); }
 
 void BrdfScene::bind(pipeline::Context& ctx) { bind_scene_state(ctx); }
 

@@ -15,8 +15,8 @@ namespace smash::examples {
 class BrdfScene : public Scene {
 public:
     static constexpr int materials = 2;
-    static constexpr int map_size = 256;   // the material map, map_size^2 texels
-    static constexpr int map_cells_u = 12, map_cells_v = 4;  // its checker of regions
+    static constexpr int map_size = 256;                               // the material map, map_size^2 texels
+    static constexpr int map_cells_u = 12, map_cells_v = 4;            // its checker of regions
     static constexpr float major_radius = 0.62f, minor_radius = 0.3f;  // the torus, round y
 
     CookTorrance cook_torrance;  // material 0

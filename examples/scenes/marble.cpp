@@ -63,9 +63,7 @@ void MarbleScene::place(const View& view, const glm::mat4& world) {
     attrs.perspective = view.camera.projection(view.width, view.height);
 }
 
-void MarbleScene::prepare(const View& view) {
-    place(view, turn(view.t));
-}
+void MarbleScene::prepare(const View& view) { place(view, turn(view.t)); }
 
 void MarbleScene::bind(pipeline::Context& ctx) {
     bind_state(ctx);

@@ -41,8 +41,8 @@ Mesh make_uv_sphere(int stacks, int slices, float radius) {
     for (int i = 0; i < stacks; ++i)
         for (int j = 0; j < slices; ++j) {
             const uint32_t a = uint32_t(i * (slices + 1) + j), b = a + uint32_t(slices + 1), c = b + 1, d = a + 1;
-            if (i != 0) m.indices.insert(m.indices.end(), {a, b, d});               // no sliver at the north pole
-            if (i != stacks - 1) m.indices.insert(m.indices.end(), {d, b, c});      // nor at the south pole
+            if (i != 0) m.indices.insert(m.indices.end(), {a, b, d});           // no sliver at the north pole
+            if (i != stacks - 1) m.indices.insert(m.indices.end(), {d, b, c});  // nor at the south pole
         }
     return m;
 }
@@ -71,9 +71,8 @@ Mesh make_box(const glm::vec3& h, int n) {
         glm::vec3 normal, u, v;
     };
     const Face faces[6] = {
-        {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-        {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
-        {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
+        {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}}, {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}},
+        {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}, {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
     };
     for (const Face& f : faces) {
         const uint32_t base = uint32_t(m.vertex_count());

@@ -19,8 +19,8 @@ struct Camera {
     glm::vec3 eye{0, 0, 3}, target{0, 0, 0}, up{0, 1, 0};
     float fov_y_degrees = 45, near_plane = 0.1f, far_plane = 100;
 
-    glm::mat4 view() const;                               // world -> eye (camera at the origin, looking down -z)
-    glm::mat4 projection(int width, int height) const;    // eye -> clip, aspect width / height
+    glm::mat4 view() const;                             // world -> eye (camera at the origin, looking down -z)
+    glm::mat4 projection(int width, int height) const;  // eye -> clip, aspect width / height
 };
 
 // What one frame shows: image size, camera, animation time t (seconds; the scenes turn their

@@ -27,7 +27,8 @@ ShowcaseScene::ShowcaseScene(ir::Tier tier)
         for (int x = 0; x < n; ++x) {
             const size_t i = 3 * (size_t(y) * n + x);
             const int cx = x % (n / 2), cy = y % (n / 2);
-            const bool is_grout = cx < grout / 2 || cx >= n / 2 - grout / 2 || cy < grout / 2 || cy >= n / 2 - grout / 2;
+            const bool is_grout =
+                cx < grout / 2 || cx >= n / 2 - grout / 2 || cy < grout / 2 || cy >= n / 2 - grout / 2;
             const uint8_t* c = shade[(y >= n / 2) * 2 + (x >= n / 2)];
             for (int k = 0; k < 3; ++k) ground_kd_texels[i + k] = is_grout ? uint8_t(c[k] / 3) : c[k];
             const uint8_t s = is_grout ? 10 : 60;

@@ -73,9 +73,7 @@ void WoodScene::place(const View& view, const glm::mat4& world) {
     attrs.perspective = view.camera.projection(view.width, view.height);
 }
 
-void WoodScene::prepare(const View& view) {
-    place(view, turn(view.t));
-}
+void WoodScene::prepare(const View& view) { place(view, turn(view.t)); }
 
 void WoodScene::bind(pipeline::Context& ctx) { bind_scene_state(ctx); }
 

@@ -14,8 +14,8 @@
 namespace smash::examples {
 
 struct GlassMaterial {
-    SmAttributeColor3f glass_tint{"glass_tint"};         // reflected colour
-    SmAttributeParam1f glass_f0{"glass_f0"};             // reflectance facing the viewer
+    SmAttributeColor3f glass_tint{"glass_tint"};            // reflected colour
+    SmAttributeParam1f glass_f0{"glass_f0"};                // reflectance facing the viewer
     SmAttributeColor3f glass_highlight{"glass_highlight"};  // the highlight's colour
 };
 

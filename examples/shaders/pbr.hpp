@@ -64,7 +64,8 @@ struct PbrLights {
         One l;
         l.directional = directional, l.spot = spot && !directional, l.ranged = ranged && !directional;
         const std::string k = std::to_string(lights.size());
-        if (directional || l.spot) l.direction = std::make_unique<SmAttributeVector3f>(("pbr_light_direction" + k).c_str());
+        if (directional || l.spot)
+            l.direction = std::make_unique<SmAttributeVector3f>(("pbr_light_direction" + k).c_str());
         if (!directional) l.position = std::make_unique<SmAttributePoint3f>(("pbr_light_position" + k).c_str());
         if (l.ranged) l.inv_range2 = std::make_unique<SmAttributeParam1f>(("pbr_light_inv_range2_" + k).c_str());
         if (l.spot) {
@@ -93,11 +94,14 @@ struct PbrMaterial {
     int base_color_uv = 0, metallic_roughness_uv = 0, occlusion_uv = 0, emissive_uv = 0, normal_uv = 0;
     bool vertex_color = false;
 
-    bool textured() const { return base_color_map || metallic_roughness_map || occlusion_map || emissive_map || normal_map; }
+    bool textured() const {
+        return base_color_map || metallic_roughness_map || occlusion_map || emissive_map || normal_map;
+    }
     // Whether some map reads set 1 (the stages then pass a second uv).
     bool uses_uv1() const {
         return (base_color_map && base_color_uv == 1) || (metallic_roughness_map && metallic_roughness_uv == 1) ||
-               (occlusion_map && occlusion_uv == 1) || (emissive_map && emissive_uv == 1) || (normal_map && normal_uv == 1);
+               (occlusion_map && occlusion_uv == 1) || (emissive_map && emissive_uv == 1) ||
+               (normal_map && normal_uv == 1);
     }
 };
 
@@ -111,8 +115,10 @@ inline SmShader pbr_vertex_shader(const PbrAttributes& a, bool textured, bool ta
                                   bool colored = false) {
     const auto& modelview = a.modelview;
     const auto& perspective = a.perspective;
-    const std::string name = std::string(tangents ? "pbr0_tangent" : textured ? "pbr0_uv" : "pbr0") + (uv1 ? "_uv1" : "") +
-                             (colored ? "_color" : "");
+    const std::string name = std::string(tangents   ? "pbr0_tangent"
+                                         : textured ? "pbr0_uv"
+                                                    : "pbr0") +
+                             (uv1 ? "_uv1" : "") + (colored ? "_color" : "");
     // clang-format off
     SmShader s = SmBeginShader(0, name.c_str()); {
         std::unique_ptr<SmInputTexCoord2f> ui, ui1;
@@ -163,7 +169,8 @@ inline SmShader pbr_fragment_shader(const PbrMaterial& m, const PbrLights& light
     // The maps' sets in the name too: "pbr1_tex_uv01000" reads the metallic-roughness map with set 1.
     std::string sets;
     if (uv1)
-        for (int set : {m.base_color_uv, m.metallic_roughness_uv, m.occlusion_uv, m.emissive_uv, m.normal_uv}) sets += char('0' + set);
+        for (int set : {m.base_color_uv, m.metallic_roughness_uv, m.occlusion_uv, m.emissive_uv, m.normal_uv})
+            sets += char('0' + set);
     const std::string name = std::string(textured ? "pbr1_tex" : "pbr1") + (uv1 ? "_uv" + sets : "") +
                              (m.vertex_color ? "_color" : "") + suffix;
     // clang-format off

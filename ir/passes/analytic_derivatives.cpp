@@ -20,15 +20,13 @@ bool differentiable_op(const Program& p, const Inst& i) {
         while (p.insts[e].op == Op::Swizzle) e = p.insts[e].args[0];  // a broadcast exponent
         return i.type.is_float() && (p.insts[e].op == Op::Const || p.insts[e].op == Op::Uniform);
     }
-    case Op::Input:
-        return i.type.is_float() && !i.packed;  // packed words are pixel positions, not planes
+    case Op::Input: return i.type.is_float() && !i.packed;  // packed words are pixel positions, not planes
     case Op::Octave: {  // a constant or uniform weight (the footprint's own change is ignored)
         ValueId a = i.args[1];
         while (p.insts[a].op == Op::Swizzle) a = p.insts[a].args[0];
         return p.insts[a].op == Op::Const || p.insts[a].op == Op::Uniform;
     }
-    default:
-        return i.type.is_float();
+    default: return i.type.is_float();
     }
 }
 
@@ -40,7 +38,8 @@ bool differentiable_cone(const Program& p, std::vector<int8_t>& ok, ValueId v) {
     if (ok[v] >= 0) return ok[v] == 1;
     const Inst& i = p.insts[v];
     bool r = differentiable_op(p, i);
-    for (int a = first_differentiated(i.op); r && a < last_differentiated(i); ++a) r = differentiable_cone(p, ok, i.args[a]);
+    for (int a = first_differentiated(i.op); r && a < last_differentiated(i); ++a)
+        r = differentiable_cone(p, ok, i.args[a]);
     ok[v] = r ? 1 : 0;
     return r;
 }
@@ -49,8 +48,7 @@ bool differentiable_cone(const Program& p, std::vector<int8_t>& ok, ValueId v) {
 // needs it, from the already emitted values and the inputs' derivatives.
 class Differentiator {
 public:
-    Differentiator(Program& p, detail::Rewrite& rw, std::vector<ValueId>& new_id)
-        : p_(p), rw_(rw), new_id_(new_id) {}
+    Differentiator(Program& p, detail::Rewrite& rw, std::vector<ValueId>& new_id) : p_(p), rw_(rw), new_id_(new_id) {}
 
     ValueId derivative(ValueId v, int axis) {
         const auto key = std::make_pair(v, axis);
@@ -122,10 +120,10 @@ private:
         auto da = [&] { return derivative(old.args[0], axis); };
         auto db = [&] { return derivative(old.args[1], axis); };
         switch (old.op) {
-        case Op::Const: case Op::Uniform: case Op::Floor:
-            return zero(t);
-        case Op::Input:
-            return input_derivative(old, axis);
+        case Op::Const:
+        case Op::Uniform:
+        case Op::Floor: return zero(t);
+        case Op::Input: return input_derivative(old, axis);
         case Op::Swizzle: {
             Inst i = rw_.new_inst(self);
             i.args[0] = da();
@@ -136,18 +134,15 @@ private:
             for (int k = 0; k < old.nargs; ++k) i.args[k] = derivative(old.args[k], axis);
             return rw_.emit(i);
         }
-        case Op::Neg:
-            return emit(Op::Neg, t, {da()});
-        case Op::Add: case Op::Sub:
-            return emit(old.op, t, {da(), db()});
+        case Op::Neg: return emit(Op::Neg, t, {da()});
+        case Op::Add:
+        case Op::Sub: return emit(old.op, t, {da(), db()});
         case Op::Frac:  // x - floor(x): the jumps are where the texture wraps
             return da();
-        case Op::Mul:
-            return emit(Op::Add, t, {emit(Op::Mul, t, {da(), b}), emit(Op::Mul, t, {a, db()})});
+        case Op::Mul: return emit(Op::Add, t, {emit(Op::Mul, t, {da(), b}), emit(Op::Mul, t, {a, db()})});
         case Op::Div:  // d(a/b) = (da - (a/b) db) / b
             return emit(Op::Div, t, {emit(Op::Sub, t, {da(), emit(Op::Mul, t, {self, db()})}), b});
-        case Op::Dot:
-            return emit(Op::Add, t, {emit(Op::Dot, t, {da(), b}), emit(Op::Dot, t, {a, db()})});
+        case Op::Dot: return emit(Op::Add, t, {emit(Op::Dot, t, {da(), b}), emit(Op::Dot, t, {a, db()})});
         case Op::Abs: {
             const ValueId d = da();
             const ValueId negative = emit(Op::Lt, Type::boolean(t.width), {a, zero(t)});
@@ -169,18 +164,12 @@ private:
             const ValueId d = da();
             return emit(Op::Div, t, {d, emit(Op::Add, t, {self, self})});
         }
-        case Op::Exp:
-            return emit(Op::Mul, t, {self, da()});
-        case Op::Exp2:
-            return emit(Op::Mul, t, {emit(Op::Mul, t, {self, constant(t, 0.693147180559945309f)}), da()});
-        case Op::Log:
-            return emit(Op::Div, t, {da(), a});
-        case Op::Log2:
-            return emit(Op::Div, t, {da(), emit(Op::Mul, t, {a, constant(t, 0.693147180559945309f)})});
-        case Op::Sin:
-            return emit(Op::Mul, t, {emit(Op::Cos, t, {a}), da()});
-        case Op::Cos:
-            return emit(Op::Neg, t, {emit(Op::Mul, t, {emit(Op::Sin, t, {a}), da()})});
+        case Op::Exp: return emit(Op::Mul, t, {self, da()});
+        case Op::Exp2: return emit(Op::Mul, t, {emit(Op::Mul, t, {self, constant(t, 0.693147180559945309f)}), da()});
+        case Op::Log: return emit(Op::Div, t, {da(), a});
+        case Op::Log2: return emit(Op::Div, t, {da(), emit(Op::Mul, t, {a, constant(t, 0.693147180559945309f)})});
+        case Op::Sin: return emit(Op::Mul, t, {emit(Op::Cos, t, {a}), da()});
+        case Op::Cos: return emit(Op::Neg, t, {emit(Op::Mul, t, {emit(Op::Sin, t, {a}), da()})});
         case Op::Tan: {  // da / cos^2(a)
             const ValueId c = emit(Op::Cos, t, {a});
             return emit(Op::Div, t, {da(), emit(Op::Mul, t, {c, c})});
@@ -189,17 +178,18 @@ private:
             const ValueId lower = emit(Op::Pow, t, {a, emit(Op::Sub, t, {b, constant(t, 1.0f)})});
             return emit(Op::Mul, t, {emit(Op::Mul, t, {b, lower}), da()});
         }
-        case Op::Min: case Op::Max: {  // the derivative of the operand chosen (the first on ties)
+        case Op::Min:
+        case Op::Max: {  // the derivative of the operand chosen (the first on ties)
             const ValueId first = emit(old.op == Op::Min ? Op::Le : Op::Ge, Type::boolean(t.width), {a, b});
             return emit(Op::Select, t, {first, da(), db()});
         }
-        case Op::Select:
-            return emit(Op::Select, t, {a, derivative(old.args[1], axis), derivative(old.args[2], axis)});
+        case Op::Select: return emit(Op::Select, t, {a, derivative(old.args[1], axis), derivative(old.args[2], axis)});
         case Op::Lerp: {  // a + t (b - a): da + t (db - da) + dt (b - a)
             const ValueId w = new_id_[old.args[2]];
             const ValueId d = da(), e = db(), dw = derivative(old.args[2], axis);
-            return emit(Op::Add, t, {emit(Op::Add, t, {d, emit(Op::Mul, t, {w, emit(Op::Sub, t, {e, d})})}),
-                                     emit(Op::Mul, t, {dw, emit(Op::Sub, t, {b, a})})});
+            return emit(Op::Add, t,
+                        {emit(Op::Add, t, {d, emit(Op::Mul, t, {w, emit(Op::Sub, t, {e, d})})}),
+                         emit(Op::Mul, t, {dw, emit(Op::Sub, t, {b, a})})});
         }
         case Op::Clamp: {  // min(max(x, lo), hi), as the op is defined
             const ValueId lo = b, hi = new_id_[old.args[2]];

@@ -38,8 +38,8 @@ void eliminate_common_subexpressions(Program& p) {
     };
     for (ValueId v = 0; v < rw.old().size(); ++v) {
         const Inst i = rw.remapped(v);
-        const bool mergeable = op_is_pure(i.op) || i.op == Op::Input || i.op == Op::Uniform || i.op == Op::Sample ||
-                               i.op == Op::Lod;
+        const bool mergeable =
+            op_is_pure(i.op) || i.op == Op::Input || i.op == Op::Uniform || i.op == Op::Sample || i.op == Op::Lod;
         if (!mergeable) {
             rw.map(v, rw.emit(i));
             if (i.op == Op::Else || i.op == Op::EndIf || i.op == Op::EndLoop || i.op == Op::Latch) close_scope();

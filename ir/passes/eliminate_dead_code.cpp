@@ -17,7 +17,8 @@ void drop_unused_uniforms(Program& p) {
         int32_t new_offset = 0;
     };
     std::vector<Block> blocks;
-    for (size_t u = 0; u < p.uniforms.size(); ++u) blocks.push_back({p.uniforms[u].offset, p.uniforms[u].words, int(u), -1});
+    for (size_t u = 0; u < p.uniforms.size(); ++u)
+        blocks.push_back({p.uniforms[u].offset, p.uniforms[u].words, int(u), -1});
     for (size_t t = 0; t < p.textures.size(); ++t) blocks.push_back({p.textures[t].offset, 2, -1, int(t)});
     std::sort(blocks.begin(), blocks.end(), [](const Block& a, const Block& b) { return a.offset < b.offset; });
     auto block_of = [&](int reg) -> Block* {

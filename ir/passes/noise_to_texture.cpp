@@ -71,7 +71,8 @@ void replace_noise_with_texture(Program& p, const TextureBinding& noise_texture,
             xyz.swz = {0, 1, 2, 0};
             ww.type = Type::f32(3);
             ww.swz = {3, 3, 3, 0};
-            p3 = binary(Op::Add, emit(xyz), binary(Op::Mul, emit(ww), constant(0.57f, 0.31f, 0.19f), Type::f32(3)), Type::f32(3));
+            p3 = binary(Op::Add, emit(xyz), binary(Op::Mul, emit(ww), constant(0.57f, 0.31f, 0.19f), Type::f32(3)),
+                        Type::f32(3));
         }
         // A rotation per noise op (about an axis and angle from the op's index), and the scale to
         // texture coordinates.

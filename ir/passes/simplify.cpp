@@ -80,8 +80,7 @@ void simplify(Program& p) {
                 if (none) same = i.args[2];
             }
             break;
-        default:
-            break;
+        default: break;
         }
         rw.map(v, same != no_value ? same : rw.emit(i));
     }

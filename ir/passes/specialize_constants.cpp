@@ -5,8 +5,7 @@
 namespace smash::ir {
 
 bool specialize_constants(Program& p, const std::vector<ConstantBlock>& constants) {
-    for (const ConstantBlock& b : constants)
-        specialize_uniforms(p, b.offset, int(b.values.size()), b.values.data());
+    for (const ConstantBlock& b : constants) specialize_uniforms(p, b.offset, int(b.values.size()), b.values.data());
     return !constants.empty();
 }
 

@@ -94,15 +94,17 @@ void TileJob::triangle(const SetupGroup& g, int t) {
                 }
                 pass = negative_lanes(passv[0], passv[1]);
                 for (int h = 0; write && h < 2; ++h)
-                    if (pass >> (8 * h) & 0xffu) store_half_block(zrow + 2 * h * stride, stride, passv[h] ? zv[h] : zb[h]);
-            } else for (uint32_t m = cov; m; m &= m - 1) {
-                const int k = std::countr_zero(m);
-                float* zb = zrow + size_t(ly[k]) * stride + lx[k];
-                if (less ? z[k] < *zb : depth_pass(c.func, z[k], *zb)) {
-                    pass |= 1u << k;
-                    if (write) *zb = z[k];
+                    if (pass >> (8 * h) & 0xffu)
+                        store_half_block(zrow + 2 * h * stride, stride, passv[h] ? zv[h] : zb[h]);
+            } else
+                for (uint32_t m = cov; m; m &= m - 1) {
+                    const int k = std::countr_zero(m);
+                    float* zb = zrow + size_t(ly[k]) * stride + lx[k];
+                    if (less ? z[k] < *zb : depth_pass(c.func, z[k], *zb)) {
+                        pass |= 1u << k;
+                        if (write) *zb = z[k];
+                    }
                 }
-            }
             st.fragments_early_z_rejected += std::popcount(cov & ~pass);
             cov = pass;
             if (!cov) return;
@@ -167,7 +169,8 @@ void TileJob::triangle(const SetupGroup& g, int t) {
                 i64x8 any{};
                 for (int i = 0; i < 3; ++i)
                     for (int q = 0; q < 8; ++q)
-                        any[q] |= ee[i] + A[i] * subpixel * lx[size_t(8 * h + q)] + B[i] * subpixel * ly[size_t(8 * h + q)];
+                        any[q] |=
+                            ee[i] + A[i] * subpixel * lx[size_t(8 * h + q)] + B[i] * subpixel * ly[size_t(8 * h + q)];
                 out |= negative_lanes(any) << (8 * h);
             }
         }

@@ -83,7 +83,8 @@ void TileJob::interpolate(const TriangleWeights& w, int a, int b, int base) {
             const float a1 = w.attr[1][d.attr], a2 = w.attr[2][d.attr];
             const float c = df[0] * a0 + df[1] * a1 + df[2] * a2;
             for (int i = a; i < e; i += pass_lanes)
-                store8(dst + i, (c - sd * (load8(g0 + i) * a0 + load8(g1 + i) * a1 + load8(g2 + i) * a2)) * load8(g3 + i));
+                store8(dst + i,
+                       (c - sd * (load8(g0 + i) * a0 + load8(g1 + i) * a1 + load8(g2 + i) * a2)) * load8(g3 + i));
         }
     }
 }

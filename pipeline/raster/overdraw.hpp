@@ -74,7 +74,8 @@ int TileJob::keep_owned() {
             for (int k = 0; k < S; ++k) {
                 const i32x8 at = pix + k * T;
 #if SMASH_ISA >= 3
-                const i32x8 owner = reinterpret_cast<i32x8>(_mm256_i32gather_epi32(own, reinterpret_cast<__m256i>(at), 4));
+                const i32x8 owner =
+                    reinterpret_cast<i32x8>(_mm256_i32gather_epi32(own, reinterpret_cast<__m256i>(at), 4));
 #else
                 const i32x8 owner = {own[at[0]], own[at[1]], own[at[2]], own[at[3]],
                                      own[at[4]], own[at[5]], own[at[6]], own[at[7]]};

@@ -248,9 +248,11 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
                 for (uint32_t m = box; m; m &= m - 1) {
                     const int q = std::countr_zero(m);
                     int64_t v[3];
-                    for (int i = 0; i < 3; ++i) v[i] = e[i] - bias[i] + A[i] * subpixel * lx[q] + B[i] * subpixel * ly[q];
+                    for (int i = 0; i < 3; ++i)
+                        v[i] = e[i] - bias[i] + A[i] * subpixel * lx[q] + B[i] * subpixel * ly[q];
                     for (int k = 0; k < S; ++k)
-                        if (((v[0] + so[0][k]) | (v[1] + so[1][k]) | (v[2] + so[2][k])) >= 0) cs[k] |= 1u << q, any |= 1u << q;
+                        if (((v[0] + so[0][k]) | (v[1] + so[1][k]) | (v[2] + so[2][k])) >= 0)
+                            cs[k] |= 1u << q, any |= 1u << q;
                 }
             }
             if (!any) continue;

@@ -53,7 +53,8 @@ void TileJob::flush() {
         for (size_t word = 0; word < (n + 31) / 32; ++word) st.fragments_shaded += std::popcount(mask[word]);
         const float* z = l.depth_out >= 0 ? s.out_ptr[l.depth_out] : s.z.data() + base;
         const bool msaa = pattern.count > 1;
-        const float* sz = msaa && !early && l.depth_out < 0 ? s.sz.data() + size_t(base) * size_t(pattern.count) : nullptr;
+        const float* sz =
+            msaa && !early && l.depth_out < 0 ? s.sz.data() + size_t(base) * size_t(pattern.count) : nullptr;
         const ShadedBatch batch{.n = n,
                                 .mask = mask,
                                 .pos = s.pos.data() + base,

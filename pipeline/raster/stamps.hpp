@@ -142,7 +142,8 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
         const int n = s.nlanes;
         stage8(n, pass, m0, m1, m2, z, (uint32_t(bx0) | uint32_t(y) << 16) + u32x8(dx | dy << 16));
         set_few_bits(s.mask.data(), unsigned(n), unsigned(count));
-        if (overdraw) store_stamp(orow, size_t(T), second, replace_owners(load_stamp(orow, size_t(T), second), pass, n));
+        if (overdraw)
+            store_stamp(orow, size_t(T), second, replace_owners(load_stamp(orow, size_t(T), second), pass, n));
         s.nlanes = n + count;
     }
     count_shaded();

@@ -61,13 +61,13 @@ struct TileJob {
     bool early;              // depth test before shading
     bool test;               // depth test on
     Packing packing;
-    bool overdraw;           // a staged lane that a later one covers is dropped
-    bool hide;               // a triangle behind the depth buffer over its box is skipped
-    bool by_rows;            // narrow triangles may take stamps(): lanes packed, early test in vectors
-    float* const* interp_dst;  // batch array of each interpolated word (Link::interp order)
-    float* const* deriv_dst;   // batch array of each derivative word (Link::derivatives order)
-    TileTarget target;         // where the tile's depth and colour are read and written
-    Compositor compositor;     // the stage after shading (compositor_stage.hpp)
+    bool overdraw;                 // a staged lane that a later one covers is dropped
+    bool hide;                     // a triangle behind the depth buffer over its box is skipped
+    bool by_rows;                  // narrow triangles may take stamps(): lanes packed, early test in vectors
+    float* const* interp_dst;      // batch array of each interpolated word (Link::interp order)
+    float* const* deriv_dst;       // batch array of each derivative word (Link::derivatives order)
+    TileTarget target;             // where the tile's depth and colour are read and written
+    Compositor compositor;         // the stage after shading (compositor_stage.hpp)
     const SamplePattern& pattern;  // samples per pixel and their positions
 
     float* depth(int x, int y) const { return target.depth + size_t(y - ty0) * target.depth_stride + size_t(x - tx0); }

@@ -47,7 +47,8 @@ fs::path write_alpha_file(const fs::path& dir, bool swap_blended) {
     g.textures.push_back(R"({"source": 0})");
     g.materials.push_back(R"({"name": "wall", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.35, 0.25, 1],
         "metallicFactor": 0, "roughnessFactor": 0.7}})");
-    g.materials.push_back(R"({"name": "leaf", "alphaMode": "MASK", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0},
+    g.materials.push_back(
+        R"({"name": "leaf", "alphaMode": "MASK", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0},
         "metallicFactor": 0, "roughnessFactor": 0.5}})");
     g.materials.push_back(R"({"name": "far glass", "alphaMode": "BLEND", "pbrMetallicRoughness": {
         "baseColorFactor": [0.2, 0.4, 0.9, 0.45], "metallicFactor": 0, "roughnessFactor": 0.3}})");
@@ -97,7 +98,8 @@ TEST(AlphaMode, MaskAndBlendMatchTheReference) {
         const std::vector<scene_test::NamedView> vs = scene_test::views(scene);
         for (size_t i = 0; i < vs.size(); ++i) {
             const std::vector<float> rgba = frames.frame(vs[i].view);
-            if (refs.size() <= i) refs.push_back(reference::asset_reference(scene, scene_test::width, scene_test::height));
+            if (refs.size() <= i)
+                refs.push_back(reference::asset_reference(scene, scene_test::width, scene_test::height));
             scene_test::check("gltf_alpha", vs[i], tier, refs[i], rgba);
             // Some pixels show each blended quad over the wall, some over the background only.
             size_t over_wall = 0, over_nothing = 0;
@@ -186,7 +188,9 @@ TEST(AlphaMode, BlendedMeshesAreSortedBackToFrontWhateverTheNodeOrder) {
             const reference::Frame wrong = reference::render(scene_test::width, scene_test::height, draws);
             size_t differ = 0;
             for (size_t p = 0; p < wrong.color.size(); ++p)
-                differ += std::abs(wrong.color[p].r - rgba[0][4 * p]) + std::abs(wrong.color[p].b - rgba[0][4 * p + 2]) > 0.02;
+                differ +=
+                    std::abs(wrong.color[p].r - rgba[0][4 * p]) + std::abs(wrong.color[p].b - rgba[0][4 * p + 2]) >
+                    0.02;
             EXPECT_GT(differ, 50u) << v.name;
         }
         EXPECT_NE(order[0], order[1]);  // the files list the blended meshes the other way round

@@ -57,7 +57,8 @@ fs::path write_pbr_file(const fs::path& dir, bool file_lights) {
     Gltf g;
     const Sphere a = sphere(24, 32, 0.6f, {-0.55f, 0, 0}), b = sphere(24, 32, 0.5f, {0.6f, 0.1f, -0.2f});
     const int pa = g.floats(a.p, 3, "VEC3"), na = g.floats(a.n, 3, "VEC3"), ia = g.indices<uint32_t>(a.idx);
-    const int pb = g.floats(b.p, 3, "VEC3"), ub = g.floats(b.uv, 2, "VEC2"), ib = g.indices<uint16_t>(std::vector<uint16_t>(b.idx.begin(), b.idx.end()));
+    const int pb = g.floats(b.p, 3, "VEC3"), ub = g.floats(b.uv, 2, "VEC2"),
+              ib = g.indices<uint16_t>(std::vector<uint16_t>(b.idx.begin(), b.idx.end()));
     g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(pa) + R"(, "NORMAL": )" +
                        std::to_string(na) + R"(}, "indices": )" + std::to_string(ia) + R"(, "material": 0}]})");
     g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(pb) + R"(, "TEXCOORD_0": )" +
@@ -66,7 +67,8 @@ fs::path write_pbr_file(const fs::path& dir, bool file_lights) {
     g.nodes.push_back(R"({"mesh": 0})");
     g.nodes.push_back(R"({"mesh": 1, "rotation": [0, 0.2588190451, 0, 0.9659258263]})");
     g.nodes.push_back(R"({"translation": [1.5, 2.0, 2.5], "extensions": {"KHR_lights_punctual": {"light": 0}}})");
-    g.nodes.push_back(R"({"rotation": [-0.3826834324, 0, 0, 0.9238795325], "extensions": {"KHR_lights_punctual": {"light": 1}}})");
+    g.nodes.push_back(
+        R"({"rotation": [-0.3826834324, 0, 0, 0.9238795325], "extensions": {"KHR_lights_punctual": {"light": 1}}})");
     // A spot above the painted sphere looking down, its cone's edge across the sphere, its range short.
     g.nodes.push_back(R"({"translation": [0.42, 1.2, -0.2], "rotation": [-0.7071067812, 0, 0, 0.7071067812],
                           "extensions": {"KHR_lights_punctual": {"light": 2}}})");
@@ -120,7 +122,8 @@ void check_file(const std::string& name, const fs::path& file, const std::string
         const std::vector<scene_test::NamedView> vs = scene_test::views(scene);
         for (size_t i = 0; i < vs.size(); ++i) {
             const std::vector<float> rgba = frames.frame(vs[i].view);
-            if (refs.size() <= i) refs.push_back(reference::asset_reference(scene, scene_test::width, scene_test::height));
+            if (refs.size() <= i)
+                refs.push_back(reference::asset_reference(scene, scene_test::width, scene_test::height));
             scene_test::check(name, vs[i], tier, refs[i], rgba);
         }
     }
@@ -165,15 +168,15 @@ fs::path write_obj_file(const fs::path& dir) {
     const std::vector<uint8_t> kd = checker(32, 4, {250, 240, 220, 255}, {170, 40, 30, 255});
     const std::vector<uint8_t> png = asset_test::png_rgba8(32, 32, kd);
     asset_test::write_bytes(dir / "bricks.png", png.data(), png.size());
-    asset_test::write_text(dir / "m.mtl",
-                           "newmtl bricks\nKd 1 0.9 0.8\nKs 0.3 0.3 0.3\nNs 24\nmap_Kd bricks.png\n"
-                           "newmtl green\nKd 0.2 0.7 0.3\nKs 0.6 0.6 0.6\nNs 60\n");
+    asset_test::write_text(dir / "m.mtl", "newmtl bricks\nKd 1 0.9 0.8\nKs 0.3 0.3 0.3\nNs 24\nmap_Kd bricks.png\n"
+                                          "newmtl green\nKd 0.2 0.7 0.3\nKs 0.6 0.6 0.6\nNs 60\n");
     const Sphere s = sphere(16, 24, 0.7f, {0, 0, 0});
     std::string obj = "mtllib m.mtl\n";
     for (size_t v = 0; v < s.p.size() / 3; ++v) {
         char line[160];
-        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\nvn %.9g %.9g %.9g\nvt %.9g %.9g\n", s.p[3 * v], s.p[3 * v + 1],
-                      s.p[3 * v + 2], s.n[3 * v], s.n[3 * v + 1], s.n[3 * v + 2], s.uv[2 * v], 1 - s.uv[2 * v + 1]);
+        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\nvn %.9g %.9g %.9g\nvt %.9g %.9g\n", s.p[3 * v],
+                      s.p[3 * v + 1], s.p[3 * v + 2], s.n[3 * v], s.n[3 * v + 1], s.n[3 * v + 2], s.uv[2 * v],
+                      1 - s.uv[2 * v + 1]);
         obj += line;
     }
     // Quads (one f line per sphere quad); the top half bricks with normals, the bottom green without.
@@ -184,8 +187,11 @@ fs::path write_obj_file(const fs::path& dir) {
         for (int j = 0; j < slices; ++j) {
             const int a = i * (slices + 1) + j + 1, b = a + slices + 1;
             char line[160];
-            if (i < 8) std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, b + 1, b + 1, b + 1, a + 1, a + 1, a + 1);
-            else std::snprintf(line, sizeof line, "f %d/%d %d/%d %d/%d %d/%d\n", a, a, b, b, b + 1, b + 1, a + 1, a + 1);
+            if (i < 8)
+                std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, b + 1,
+                              b + 1, b + 1, a + 1, a + 1, a + 1);
+            else
+                std::snprintf(line, sizeof line, "f %d/%d %d/%d %d/%d %d/%d\n", a, a, b, b, b + 1, b + 1, a + 1, a + 1);
             obj += line;
         }
     }
@@ -203,7 +209,9 @@ TEST(AssetScene, ObjMtlOnThePapersPhongMatchesReference) {
     check_file("obj_phong", f, "");
 }
 
-TEST(AssetScene, ObjThroughPbrMatchesReference) { check_file("obj_as_pbr", write_obj_file(scratch("scene-obj-pbr")), "pbr"); }
+TEST(AssetScene, ObjThroughPbrMatchesReference) {
+    check_file("obj_as_pbr", write_obj_file(scratch("scene-obj-pbr")), "pbr");
+}
 
 TEST(AssetScene, GltfThroughThePapersMarbleMatchesReference) {
     check_file("gltf_as_marble", write_pbr_file(scratch("scene-marble"), true), "marble");
@@ -229,16 +237,18 @@ fs::path write_colour_uv1_file(const fs::path& dir) {
         uv1.insert(uv1.end(), {3 * a.uv[2 * v], 1.5f * a.uv[2 * v + 1]});
     }
     const int pa = g.floats(a.p, 3, "VEC3"), na = g.floats(a.n, 3, "VEC3"), ua = g.floats(a.uv, 2, "VEC2"),
-              u1a = g.floats(uv1, 2, "VEC2"), ca = g.integers<uint8_t>(rgba, 4, "VEC4", true), ia = g.indices<uint32_t>(a.idx);
+              u1a = g.floats(uv1, 2, "VEC2"), ca = g.integers<uint8_t>(rgba, 4, "VEC4", true),
+              ia = g.indices<uint32_t>(a.idx);
     const int pb = g.floats(b.p, 3, "VEC3"), ub = g.floats(b.uv, 2, "VEC2"), ib = g.indices<uint32_t>(b.idx);
     const int pc = g.floats(c.p, 3, "VEC3"), uc = g.floats(c.uv, 2, "VEC2"), ic = g.indices<uint32_t>(c.idx);
-    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(pa) + R"(, "NORMAL": )" + std::to_string(na) +
-                       R"(, "TEXCOORD_0": )" + std::to_string(ua) + R"(, "TEXCOORD_1": )" + std::to_string(u1a) + R"(, "COLOR_0": )" +
-                       std::to_string(ca) + R"(}, "indices": )" + std::to_string(ia) + R"(, "material": 0}]})");
+    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(pa) + R"(, "NORMAL": )" +
+                       std::to_string(na) + R"(, "TEXCOORD_0": )" + std::to_string(ua) + R"(, "TEXCOORD_1": )" +
+                       std::to_string(u1a) + R"(, "COLOR_0": )" + std::to_string(ca) + R"(}, "indices": )" +
+                       std::to_string(ia) + R"(, "material": 0}]})");
     // Sphere b's material reads set 1 too: its TEXCOORD_1 is its TEXCOORD_0 (one accessor for both).
     g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(pb) + R"(, "TEXCOORD_0": )" +
-                       std::to_string(ub) + R"(, "TEXCOORD_1": )" + std::to_string(ub) + R"(}, "indices": )" + std::to_string(ib) +
-                       R"(, "material": 1}]})");
+                       std::to_string(ub) + R"(, "TEXCOORD_1": )" + std::to_string(ub) + R"(}, "indices": )" +
+                       std::to_string(ib) + R"(, "material": 1}]})");
     g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(pc) + R"(, "TEXCOORD_0": )" +
                        std::to_string(uc) + R"(}, "indices": )" + std::to_string(ic) + R"(, "material": 2}]})");
     g.nodes.push_back(R"({"mesh": 0})");
@@ -260,8 +270,9 @@ fs::path write_colour_uv1_file(const fs::path& dir) {
     auto material = [](const char* factor, int ao_set, int em_set) {
         return std::string(R"({"pbrMetallicRoughness": {"baseColorFactor": )") + factor +
                R"(, "baseColorTexture": {"index": 0}, "metallicFactor": 0.1, "roughnessFactor": 0.6},
-                  "occlusionTexture": {"index": 1, "texCoord": )" + std::to_string(ao_set) +
-               R"(}, "emissiveTexture": {"index": 2, "texCoord": )" + std::to_string(em_set) + R"(}, "emissiveFactor": [1, 1, 1]})";
+                  "occlusionTexture": {"index": 1, "texCoord": )" +
+               std::to_string(ao_set) + R"(}, "emissiveTexture": {"index": 2, "texCoord": )" + std::to_string(em_set) +
+               R"(}, "emissiveFactor": [1, 1, 1]})";
     };
     g.materials.push_back(material("[1, 1, 1, 1]", 1, 1));
     g.materials.push_back(material("[0.6, 0.9, 0.5, 1]", 1, 1));
@@ -307,7 +318,8 @@ TEST(AssetScene, VertexColoursAndASecondTexCoordSetMatchReference) {
     const std::vector<float> ra = fa.frame(v), rb = fb.frame(v), rc = fc.frame(v);
     float colour_change = 0, set_change = 0;
     for (size_t i = 0; i < ra.size(); ++i)
-        colour_change = std::max(colour_change, std::abs(ra[i] - rb[i])), set_change = std::max(set_change, std::abs(ra[i] - rc[i]));
+        colour_change = std::max(colour_change, std::abs(ra[i] - rb[i])),
+        set_change = std::max(set_change, std::abs(ra[i] - rc[i]));
     EXPECT_GT(colour_change, 0.1f);
     EXPECT_GT(set_change, 0.02f);
 }
@@ -338,9 +350,9 @@ fs::path write_obj_normal_map_file(const fs::path& dir) {
         const float dx = 1.6f * float(k - 1);
         for (size_t v = 0; v < s.p.size() / 3; ++v) {
             char line[160];
-            std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\nvn %.9g %.9g %.9g\nvt %.9g %.9g\n", s.p[3 * v] * 0.7 + dx,
-                          s.p[3 * v + 1] * 0.7, s.p[3 * v + 2] * 0.7, s.n[3 * v], s.n[3 * v + 1], s.n[3 * v + 2], s.uv[2 * v],
-                          1 - s.uv[2 * v + 1]);
+            std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\nvn %.9g %.9g %.9g\nvt %.9g %.9g\n",
+                          s.p[3 * v] * 0.7 + dx, s.p[3 * v + 1] * 0.7, s.p[3 * v + 2] * 0.7, s.n[3 * v], s.n[3 * v + 1],
+                          s.n[3 * v + 2], s.uv[2 * v], 1 - s.uv[2 * v + 1]);
             obj += line;
         }
         obj += std::string("usemtl ") + (k == 0 ? "bumpy" : k == 1 ? "blender" : "shiny") + "\n";
@@ -349,8 +361,8 @@ fs::path write_obj_normal_map_file(const fs::path& dir) {
             for (int j = 0; j < slices; ++j) {
                 const int a = base + i * (slices + 1) + j + 1, b = a + slices + 1;
                 char line[160];
-                std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, b + 1, b + 1, b + 1,
-                              a + 1, a + 1, a + 1);
+                std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d %d/%d/%d\n", a, a, a, b, b, b, b + 1,
+                              b + 1, b + 1, a + 1, a + 1, a + 1);
                 obj += line;
             }
     }
@@ -386,7 +398,8 @@ TEST(AssetScene, DefaultCameraFramesTheBoundingSphere) {
     // half field of view over 1.15.
     const double sine = r / glm::length(cam.eye - cam.target);
     EXPECT_NEAR(sine, std::sin(glm::radians(double(cam.fov_y_degrees)) / 2) / 1.15, 1e-6);
-    EXPECT_THROW(examples::AssetScene(assets::load(a.path), ir::Tier::Accurate, "", 0), Error);  // no camera in the file
+    EXPECT_THROW(examples::AssetScene(assets::load(a.path), ir::Tier::Accurate, "", 0),
+                 Error);  // no camera in the file
     EXPECT_THROW(examples::AssetScene(assets::load(a.path), ir::Tier::Accurate, "marble-ish"), Error);
 }
 

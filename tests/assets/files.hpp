@@ -68,8 +68,8 @@ inline std::string base64(const std::vector<uint8_t>& d) {
     static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string s;
     for (size_t i = 0; i < d.size(); i += 3) {
-        const uint32_t v = uint32_t(d[i]) << 16 | (i + 1 < d.size() ? uint32_t(d[i + 1]) << 8 : 0) |
-                           (i + 2 < d.size() ? d[i + 2] : 0);
+        const uint32_t v =
+            uint32_t(d[i]) << 16 | (i + 1 < d.size() ? uint32_t(d[i + 1]) << 8 : 0) | (i + 2 < d.size() ? d[i + 2] : 0);
         s += t[v >> 18 & 63], s += t[v >> 12 & 63];
         s += i + 1 < d.size() ? t[v >> 6 & 63] : '=';
         s += i + 2 < d.size() ? t[v & 63] : '=';
@@ -159,9 +159,9 @@ struct Gltf {
         return int(views.size()) - 1;
     }
     int accessor(int view, int component_type, size_t count, const char* type, size_t offset = 0) {
-        accessors.push_back(R"({"bufferView": )" + std::to_string(view) + R"(, "byteOffset": )" + std::to_string(offset) +
-                            R"(, "componentType": )" + std::to_string(component_type) + R"(, "count": )" +
-                            std::to_string(count) + R"(, "type": ")" + type + "\"}");
+        accessors.push_back(R"({"bufferView": )" + std::to_string(view) + R"(, "byteOffset": )" +
+                            std::to_string(offset) + R"(, "componentType": )" + std::to_string(component_type) +
+                            R"(, "count": )" + std::to_string(count) + R"(, "type": ")" + type + "\"}");
         return int(accessors.size()) - 1;
     }
     // An accessor over values appended to the buffer (floats: 5126; indices: 5121, 5123, 5125).
@@ -188,9 +188,10 @@ struct Gltf {
         for (T x : v) bin.put<T>({x});
         bin.align();
         const int ct = sizeof(T) == 1 ? 5121 : 5123;
-        accessors.push_back(R"({"bufferView": )" + std::to_string(view(at, v.size() * sizeof(T))) + R"(, "componentType": )" +
-                            std::to_string(ct) + R"(, "count": )" + std::to_string(v.size() / size_t(per_element)) +
-                            R"(, "type": ")" + type + "\"" + (normalized ? R"(, "normalized": true)" : "") + "}");
+        accessors.push_back(R"({"bufferView": )" + std::to_string(view(at, v.size() * sizeof(T))) +
+                            R"(, "componentType": )" + std::to_string(ct) + R"(, "count": )" +
+                            std::to_string(v.size() / size_t(per_element)) + R"(, "type": ")" + type + "\"" +
+                            (normalized ? R"(, "normalized": true)" : "") + "}");
         return int(accessors.size()) - 1;
     }
     static std::string join(const std::vector<std::string>& v) {
@@ -199,7 +200,8 @@ struct Gltf {
         return s + "]";
     }
     std::string json(const std::string& buffer) const {
-        std::string s = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": )" + scene_nodes + "}], " + top_extra;
+        std::string s =
+            R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": )" + scene_nodes + "}], " + top_extra;
         auto member = [&](const char* name, const std::vector<std::string>& v) {
             if (!v.empty()) s += std::string("\"") + name + "\": " + join(v) + ", ";
         };
@@ -213,7 +215,8 @@ struct Gltf {
     void write_embedded(const std::filesystem::path& p) const { write_text(p, json(embedded_buffer(bin.data))); }
     // As a .gltf beside its .bin.
     void write_external(const std::filesystem::path& p, const std::string& bin_name) const {
-        write_text(p, json(R"({"byteLength": )" + std::to_string(bin.data.size()) + R"(, "uri": ")" + bin_name + "\"}"));
+        write_text(p,
+                   json(R"({"byteLength": )" + std::to_string(bin.data.size()) + R"(, "uri": ")" + bin_name + "\"}"));
         write_bytes(p.parent_path() / bin_name, bin.data.data(), bin.data.size());
     }
     void write_binary(const std::filesystem::path& p) const {

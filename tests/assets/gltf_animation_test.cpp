@@ -8,8 +8,8 @@
 #include <smash/error.hpp>
 
 #include "files.hpp"
-#include "load_error.hpp"
 #include "harness.hpp"
+#include "load_error.hpp"
 #include "pbr_reference.hpp"
 
 namespace smash {
@@ -39,40 +39,50 @@ AnimatedFile animated() {
     const int t0 = g.floats({0, 0, 0, 0, 0, 0, 0, 0, 1}, 3, "VEC3");
     const int t1 = g.floats({0, 0, 0, 1, 0, 0, 0, 0, 0}, 3, "VEC3");
     g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + "}}]}");
-    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(q) + R"(}, "targets": [{"POSITION": )" +
-                       std::to_string(t0) + R"(}, {"POSITION": )" + std::to_string(t1) + "}]}]}");
+    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(q) +
+                       R"(}, "targets": [{"POSITION": )" + std::to_string(t0) + R"(}, {"POSITION": )" +
+                       std::to_string(t1) + "}]}]}");
     g.nodes.push_back(R"({"mesh": 0})");
     g.nodes.push_back(R"({"mesh": 1, "translation": [0, 0, -3]})");
     g.scene_nodes = "[0, 1]";
     const float h = float(M_SQRT1_2);
-    const int times01 = g.floats({0, 1}, 1, "SCALAR");             // 4
-    const int trans = g.floats({0, 0, 0, 2, 0, 0}, 3, "VEC3");     // 5
+    const int times01 = g.floats({0, 1}, 1, "SCALAR");                // 4
+    const int trans = g.floats({0, 0, 0, 2, 0, 0}, 3, "VEC3");        // 5
     const int rot = g.floats({0, 0, 0, 1, 0, 0, -h, -h}, 4, "VEC4");  // 6
-    const int scale = g.floats({1, 1, 1, 3, 3, 3}, 3, "VEC3");     // 7
+    const int scale = g.floats({1, 1, 1, 3, 3, 3}, 3, "VEC3");        // 7
     // CUBICSPLINE: per keyframe in-tangent, value, out-tangent.
     const int cubic = g.floats({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0}, 3, "VEC3");  // 8
-    const int times02 = g.floats({0, 2}, 1, "SCALAR");             // 9
-    const int weights = g.floats({0, 0, 1, 0.5f}, 1, "SCALAR");    // 10
+    const int times02 = g.floats({0, 2}, 1, "SCALAR");                                              // 9
+    const int weights = g.floats({0, 0, 1, 0.5f}, 1, "SCALAR");                                     // 10
     auto s = [](int k) { return std::to_string(k); };
     f.animations = R"("animations": [
-        {"name": "slide", "samplers": [{"input": )" + s(times01) + R"(, "output": )" + s(trans) + R"(},
-                                       {"input": )" + s(times01) + R"(, "output": )" + s(rot) + R"(, "interpolation": "LINEAR"}],
+        {"name": "slide", "samplers": [{"input": )" +
+                   s(times01) + R"(, "output": )" + s(trans) + R"(},
+                                       {"input": )" +
+                   s(times01) + R"(, "output": )" + s(rot) + R"(, "interpolation": "LINEAR"}],
          "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}},
                       {"sampler": 1, "target": {"node": 0, "path": "rotation"}}]},
-        {"samplers": [{"input": )" + s(times01) + R"(, "output": )" + s(scale) + R"(, "interpolation": "STEP"},
-                      {"input": )" + s(times01) + R"(, "output": )" + s(cubic) + R"(, "interpolation": "CUBICSPLINE"}],
+        {"samplers": [{"input": )" +
+                   s(times01) + R"(, "output": )" + s(scale) + R"(, "interpolation": "STEP"},
+                      {"input": )" +
+                   s(times01) + R"(, "output": )" + s(cubic) + R"(, "interpolation": "CUBICSPLINE"}],
          "channels": [{"sampler": 0, "target": {"node": 0, "path": "scale"}},
                       {"sampler": 1, "target": {"node": 0, "path": "translation"}}]},
-        {"samplers": [{"input": )" + s(times02) + R"(, "output": )" + s(weights) + R"(}],
+        {"samplers": [{"input": )" +
+                   s(times02) + R"(, "output": )" + s(weights) + R"(}],
          "channels": [{"sampler": 0, "target": {"node": 1, "path": "weights"}}]}],)";
     g.top_extra = f.animations;
     return f;
 }
 
-glm::vec3 vertex(const assets::Mesh& m, size_t v) { return {m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]}; }
+glm::vec3 vertex(const assets::Mesh& m, size_t v) {
+    return {m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]};
+}
 
 void expect_near(glm::vec3 got, glm::vec3 want) {
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], want[k], 1e-5) << "component " << k << " of (" << got.x << ", " << got.y << ", " << got.z << ")";
+    for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(got[k], want[k], 1e-5)
+            << "component " << k << " of (" << got.x << ", " << got.y << ", " << got.z << ")";
 }
 
 TEST(GltfAnimation, PosesTranslationRotationScaleCubicAndWeights) {
@@ -128,13 +138,14 @@ TEST(GltfAnimation, SkinsFollowTheirAnimatedJoints) {
     const int j = g.integers<uint8_t>({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, 4, "VEC4", false);
     const int w = g.floats({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, 4, "VEC4");
     const int times = g.floats({0, 1}, 1, "SCALAR"), moves = g.floats({0, 0, 0, 0, 2, 0}, 3, "VEC3");
-    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(, "JOINTS_0": )" + std::to_string(j) +
-                       R"(, "WEIGHTS_0": )" + std::to_string(w) + "}}]}");
+    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(, "JOINTS_0": )" +
+                       std::to_string(j) + R"(, "WEIGHTS_0": )" + std::to_string(w) + "}}]}");
     g.nodes.push_back(R"({"mesh": 0, "skin": 0, "translation": [5, 5, 5]})");
     g.nodes.push_back(R"({})");
     g.scene_nodes = "[0, 1]";
     g.top_extra = R"("skins": [{"joints": [1]}], "animations": [{"samplers": [{"input": )" + std::to_string(times) +
-                  R"(, "output": )" + std::to_string(moves) + R"(}], "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}]}],)";
+                  R"(, "output": )" + std::to_string(moves) +
+                  R"(}], "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}]}],)";
     g.write_binary(d / "f.glb");
     assets::Asset a = assets::load((d / "f.glb").string());
     ASSERT_EQ(a.meshes.size(), 1u);
@@ -148,7 +159,8 @@ TEST(GltfAnimation, SkinsFollowTheirAnimatedJoints) {
 TEST(GltfAnimation, AnimatedFramesMatchReference) {
     const fs::path d = scratch("animation-scene");
     AnimatedFile f = animated();
-    f.g.materials.push_back(R"({"pbrMetallicRoughness": {"baseColorFactor": [0.7, 0.6, 0.3, 1], "metallicFactor": 0.2}})");
+    f.g.materials.push_back(
+        R"({"pbrMetallicRoughness": {"baseColorFactor": [0.7, 0.6, 0.3, 1], "metallicFactor": 0.2}})");
     f.g.meshes[0] = f.g.meshes[0].substr(0, f.g.meshes[0].size() - 3) + R"(, "material": 0}]})";
     f.g.write_binary(d / "f.glb");
     for (ir::Tier tier : {ir::Tier::Accurate, ir::Tier::Fast}) {
@@ -157,12 +169,13 @@ TEST(GltfAnimation, AnimatedFramesMatchReference) {
         scene_test::SmashFrames frames(scene);
         // The default camera at t = 0 and 0.7 s (the far view leaves the two triangles too small).
         const examples::Camera cam = scene.default_camera();
-        const std::vector<scene_test::NamedView> views = {{"default_t0", {scene_test::width, scene_test::height, cam, 0.0}},
-                                                          {"default_t0.7", {scene_test::width, scene_test::height, cam, 0.7}}};
+        const std::vector<scene_test::NamedView> views = {
+            {"default_t0", {scene_test::width, scene_test::height, cam, 0.0}},
+            {"default_t0.7", {scene_test::width, scene_test::height, cam, 0.7}}};
         for (const scene_test::NamedView& v : views) {
             const std::vector<float> rgba = frames.frame(v.view);
-            scene_test::check("gltf_animation", v, tier, reference::asset_reference(scene, scene_test::width, scene_test::height),
-                              rgba);
+            scene_test::check("gltf_animation", v, tier,
+                              reference::asset_reference(scene, scene_test::width, scene_test::height), rgba);
         }
         // The pose follows t: at 0.7 s the triangle has moved by 1.4 in x.
         EXPECT_NEAR(scene.asset.meshes[0].positions[0], 1.4f + std::cos(0.7f * float(M_PI) / 2), 1e-4);
@@ -175,7 +188,8 @@ TEST(GltfAnimation, SmashRenderPlaysAnAnimation) {
     AnimatedFile f = animated();
     f.g.write_binary(d / "f.glb");
     const std::string render = std::string(SMASH_RENDER) + " " + (d / "f.glb").string() + " --width 48 --height 32 ";
-    asset_test::CliRun r = asset_test::run_command(render + "--animation 0 --frames 2 --dt 0.5 --out " + (d / "out").string());
+    asset_test::CliRun r =
+        asset_test::run_command(render + "--animation 0 --frames 2 --dt 0.5 --out " + (d / "out").string());
     ASSERT_EQ(r.rc, 0) << r.out;
     EXPECT_TRUE(fs::exists(d / "out" / "f_0001.exr"));
     r = asset_test::run_command(render + "--out " + (d / "still.exr").string());
@@ -183,7 +197,9 @@ TEST(GltfAnimation, SmashRenderPlaysAnAnimation) {
     EXPECT_NE(r.out.find("3 animation(s) in the file; --animation N plays one"), std::string::npos) << r.out;
     r = asset_test::run_command(render + "--animation 3 --out " + (d / "bad").string());
     EXPECT_EQ(r.rc, 2) << r.out;
-    EXPECT_NE(r.out.find("--animation 3: " + (d / "f.glb").string() + " has 3 animation(s), numbered from 0"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--animation 3: " + (d / "f.glb").string() + " has 3 animation(s), numbered from 0"),
+              std::string::npos)
+        << r.out;
     EXPECT_FALSE(fs::exists(d / "bad"));
 }
 
@@ -197,12 +213,14 @@ TEST(GltfBadInput, AnimationsThatDoNotFit) {
          "animations[2].channels[0].target.node: 7 is not below the 2 nodes"},
         {"path", R"("node": 0, "path": "scale")", R"("node": 0, "path": "skew")",
          "animations[1].channels[0].target.path: 'skew' is not translation, rotation, scale or weights"},
-        {"sampler", R"("sampler": 1, "target": {"node": 0, "path": "rotation"})", R"("sampler": 5, "target": {"node": 0, "path": "rotation"})",
+        {"sampler", R"("sampler": 1, "target": {"node": 0, "path": "rotation"})",
+         R"("sampler": 5, "target": {"node": 0, "path": "rotation"})",
          "animations[0].channels[1].sampler: 5 is not below the 2 samplers of animations[0]"},
         {"interpolation", R"("interpolation": "STEP")", R"("interpolation": "QUADRATIC")",
          "animations[1].samplers[0].interpolation: 'QUADRATIC' is not LINEAR, STEP or CUBICSPLINE"},
         {"output-type", R"("output": 6)", R"("output": 5)",
-         "accessors[5] (animations[0].samplers[1].output (rotation)) is VEC3; animations[0].samplers[1].output (rotation) needs VEC4"},
+         "accessors[5] (animations[0].samplers[1].output (rotation)) is VEC3; animations[0].samplers[1].output "
+         "(rotation) needs VEC4"},
         {"output-count", R"("output": 8)", R"("output": 7)",
          "animations[1].samplers[1].output has 2 elements for 2 keyframes; translation with CUBICSPLINE needs 6"},
         {"weights-without-targets", R"("node": 1, "path": "weights")", R"("node": 0, "path": "weights")",
@@ -225,10 +243,12 @@ TEST(GltfBadInput, AnimationsThatDoNotFit) {
         Gltf& g = f.g;
         const int back = g.floats({1, 0.5f}, 1, "SCALAR");
         const std::string from = R"({"input": 4, "output": 7)";
-        f.animations.replace(f.animations.find(from), from.size(), R"({"input": )" + std::to_string(back) + R"(, "output": 7)");
+        f.animations.replace(f.animations.find(from), from.size(),
+                             R"({"input": )" + std::to_string(back) + R"(, "output": 7)");
         g.top_extra = f.animations;
         g.write_binary(d / "f.glb");
-        expect_error(d / "f.glb", "animations[1].samplers[0].input[1]: 0.5 is not after 1; keyframe times increase strictly");
+        expect_error(d / "f.glb",
+                     "animations[1].samplers[0].input[1]: 0.5 is not after 1; keyframe times increase strictly");
     }
     {  // a non-finite keyframe value
         const fs::path d = scratch("bad-animation-nan");

@@ -35,7 +35,8 @@ TEST(GltfLoad, VertexColoursOfFloatsBytesAndShorts) {
     const int p = g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, 3, "VEC3");
     const int rgb = g.floats({1, 0.5f, 0.25f, 0, 1, 0, 0.2f, 0.4f, 0.6f}, 3, "VEC3");
     const int rgba8 = g.integers<uint8_t>({255, 0, 51, 255, 0, 255, 0, 102, 255, 255, 255, 0}, 4, "VEC4", true);
-    const int rgba16 = g.integers<uint16_t>({65535, 0, 0, 65535, 0, 65535, 0, 13107, 0, 0, 65535, 65535}, 4, "VEC4", true);
+    const int rgba16 =
+        g.integers<uint16_t>({65535, 0, 0, 65535, 0, 65535, 0, 13107, 0, 0, 65535, 65535}, 4, "VEC4", true);
     for (int c : {rgb, rgba8, rgba16}) {
         g.meshes.push_back(R"({"primitives": [)" + primitive(p, R"(, "COLOR_0": )" + std::to_string(c)) + "]}");
         g.nodes.push_back(R"({"mesh": )" + std::to_string(g.meshes.size() - 1) + "}");
@@ -64,8 +65,9 @@ Gltf two_uv_sets(const fs::path& d, int base_set, int occlusion_set, bool with_u
     const int uv0 = g.floats({0, 0, 1, 0, 0, 1}, 2, "VEC2");
     const int uv1 = g.floats({0.5f, 0.5f, 0.75f, 0.5f, 0.5f, 0.75f}, 2, "VEC2");
     g.meshes.push_back(R"({"primitives": [)" +
-                       primitive(p, R"(, "TEXCOORD_0": )" + std::to_string(uv0) +
-                                        (with_uv1 ? R"(, "TEXCOORD_1": )" + std::to_string(uv1) : std::string()),
+                       primitive(p,
+                                 R"(, "TEXCOORD_0": )" + std::to_string(uv0) +
+                                     (with_uv1 ? R"(, "TEXCOORD_1": )" + std::to_string(uv1) : std::string()),
                                  R"(, "material": 0)") +
                        "]}");
     g.nodes.push_back(R"({"mesh": 0})");
@@ -73,8 +75,9 @@ Gltf two_uv_sets(const fs::path& d, int base_set, int occlusion_set, bool with_u
     asset_test::write_bytes(d / "t.png", png.data(), png.size());
     g.images.push_back(R"({"uri": "t.png"})");
     g.textures.push_back(R"({"source": 0})");
-    g.materials.push_back(R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": )" + std::to_string(base_set) +
-                          R"(}}, "occlusionTexture": {"index": 0, "texCoord": )" + std::to_string(occlusion_set) + "}}");
+    g.materials.push_back(R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": )" +
+                          std::to_string(base_set) + R"(}}, "occlusionTexture": {"index": 0, "texCoord": )" +
+                          std::to_string(occlusion_set) + "}}");
     return g;
 }
 
@@ -102,14 +105,16 @@ TEST(GltfBadInput, TexCoordSetsSmashDoesNotReadOrTheFileLacks) {
     {
         const fs::path d = scratch("bad-uv-set");
         two_uv_sets(d, 2, 0).write_embedded(d / "f.gltf");
-        expect_error(d / "f.gltf", "materials[0].pbrMetallicRoughness.baseColorTexture.texCoord: 2 names TEXCOORD_2; smash reads "
-                                   "TEXCOORD_0 and TEXCOORD_1");
+        expect_error(d / "f.gltf",
+                     "materials[0].pbrMetallicRoughness.baseColorTexture.texCoord: 2 names TEXCOORD_2; smash reads "
+                     "TEXCOORD_0 and TEXCOORD_1");
     }
     {
         const fs::path d = scratch("bad-no-uv1");
         two_uv_sets(d, 0, 1, false).write_embedded(d / "f.gltf");
-        expect_error(d / "f.gltf", "meshes[0].primitives[0] has no TEXCOORD_1, but its material materials[0] reads a texture "
-                                   "with texCoord 1");
+        expect_error(d / "f.gltf",
+                     "meshes[0].primitives[0] has no TEXCOORD_1, but its material materials[0] reads a texture "
+                     "with texCoord 1");
     }
 }
 
@@ -121,7 +126,8 @@ TEST(GltfBadInput, VertexColoursOfTheWrongTypeCountOrEncoding) {
     const Case cases[] = {
         {"vec2", "COLOR_0) is VEC2; meshes[0].primitives[0].attributes.COLOR_0 needs VEC3 or VEC4"},
         {"count", "meshes[0].primitives[0].attributes.COLOR_0 has 2 elements, POSITION 3"},
-        {"unnormalized", "accessors[1] (meshes[0].primitives[0].attributes.COLOR_0) holds unsigned integers that are not normalized"},
+        {"unnormalized",
+         "accessors[1] (meshes[0].primitives[0].attributes.COLOR_0) holds unsigned integers that are not normalized"},
         {"nan", "meshes[0].primitives[0].attributes.COLOR_0[1]: (0, nan, 0) is not finite"}};
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
@@ -129,10 +135,11 @@ TEST(GltfBadInput, VertexColoursOfTheWrongTypeCountOrEncoding) {
         Gltf g;
         const int p = g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, 3, "VEC3");
         const std::string n = c.name;
-        const int col = n == "vec2"           ? g.floats({1, 1, 1, 1, 1, 1}, 2, "VEC2")
-                        : n == "count"        ? g.floats({1, 1, 1, 1, 1, 1}, 3, "VEC3")
-                        : n == "unnormalized" ? g.integers<uint8_t>({255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255}, 4, "VEC4", false)
-                                              : g.floats({1, 1, 1, 0, NAN, 0, 1, 1, 1}, 3, "VEC3");
+        const int col = n == "vec2"    ? g.floats({1, 1, 1, 1, 1, 1}, 2, "VEC2")
+                        : n == "count" ? g.floats({1, 1, 1, 1, 1, 1}, 3, "VEC3")
+                        : n == "unnormalized"
+                            ? g.integers<uint8_t>({255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255}, 4, "VEC4", false)
+                            : g.floats({1, 1, 1, 0, NAN, 0, 1, 1, 1}, 3, "VEC3");
         g.meshes.push_back(R"({"primitives": [)" + primitive(p, R"(, "COLOR_0": )" + std::to_string(col)) + "]}");
         g.nodes.push_back(R"({"mesh": 0})");
         g.write_binary(d / "f.glb");
@@ -149,10 +156,12 @@ Gltf morphed(const std::string& weights, const std::string& node_weights) {
     const int t0 = g.floats({0, 0, 0, 0, 0, 0, 0, 0, 1}, 3, "VEC3");
     const int tn = g.floats({0, 0, 0, 0, 0, 0, 1, 0, -1}, 3, "VEC3");
     const int t1 = g.floats({0, 0, 0, 1, 0, 0, 0, 0, 0}, 3, "VEC3");
-    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(, "NORMAL": )" + std::to_string(n) +
-                       R"(}, "targets": [{"POSITION": )" + std::to_string(t0) + R"(, "NORMAL": )" + std::to_string(tn) +
-                       R"(}, {"POSITION": )" + std::to_string(t1) + "}]}]" + (weights.empty() ? "" : R"(, "weights": )" + weights) + "}");
-    g.nodes.push_back(R"({"mesh": 0)" + (node_weights.empty() ? std::string() : R"(, "weights": )" + node_weights) + "}");
+    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(, "NORMAL": )" +
+                       std::to_string(n) + R"(}, "targets": [{"POSITION": )" + std::to_string(t0) + R"(, "NORMAL": )" +
+                       std::to_string(tn) + R"(}, {"POSITION": )" + std::to_string(t1) + "}]}]" +
+                       (weights.empty() ? "" : R"(, "weights": )" + weights) + "}");
+    g.nodes.push_back(R"({"mesh": 0)" + (node_weights.empty() ? std::string() : R"(, "weights": )" + node_weights) +
+                      "}");
     return g;
 }
 
@@ -198,8 +207,8 @@ TEST(GltfBadInput, MorphWeightsOrTargetsThatDoNotFit) {
         Gltf g;
         const int p = g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, 3, "VEC3");
         const int t = g.floats({0, 0, 0, 0, 0, NAN, 0, 0, 0}, 3, "VEC3");
-        g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(}, "targets": [{"POSITION": )" +
-                           std::to_string(t) + R"(}]}], "weights": [1]})");
+        g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) +
+                           R"(}, "targets": [{"POSITION": )" + std::to_string(t) + R"(}]}], "weights": [1]})");
         g.nodes.push_back(R"({"mesh": 0})");
         g.write_binary(d / "f.glb");
         expect_error(d / "f.glb", "meshes[0].primitives[0].targets[0].POSITION[1]: (0, 0, nan) is not finite");
@@ -214,7 +223,8 @@ struct Skinned {
     Gltf g;
     int joints = -1, weights = -1;
 };
-Skinned skinned(const std::vector<uint8_t>& joints, const std::vector<float>& weights, const std::string& skin_json = "") {
+Skinned skinned(const std::vector<uint8_t>& joints, const std::vector<float>& weights,
+                const std::string& skin_json = "") {
     Skinned s;
     Gltf& g = s.g;
     const int p = g.floats({0, 0, 0, 1.5f, 0, 0, 2, 0, 0, 2, 1, 0}, 3, "VEC3");
@@ -222,17 +232,19 @@ Skinned skinned(const std::vector<uint8_t>& joints, const std::vector<float>& we
     s.joints = g.integers<uint8_t>(joints, 4, "VEC4", false);
     s.weights = g.floats(weights, 4, "VEC4");
     // Inverse bind matrices: joint 0's is the identity, joint 1's a translation by -1 in x.
-    const int ibm = g.floats({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, 0, 0, 1}, 16, "MAT4");
+    const int ibm = g.floats(
+        {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, 0, 0, 1}, 16, "MAT4");
     const int idx = g.indices<uint16_t>({0, 1, 3, 1, 2, 3});
-    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(, "NORMAL": )" + std::to_string(n) +
-                       R"(, "JOINTS_0": )" + std::to_string(s.joints) + R"(, "WEIGHTS_0": )" + std::to_string(s.weights) +
-                       R"(}, "indices": )" + std::to_string(idx) + "}]}");
+    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(, "NORMAL": )" +
+                       std::to_string(n) + R"(, "JOINTS_0": )" + std::to_string(s.joints) + R"(, "WEIGHTS_0": )" +
+                       std::to_string(s.weights) + R"(}, "indices": )" + std::to_string(idx) + "}]}");
     g.nodes.push_back(R"({"mesh": 0, "skin": 0, "translation": [5, 5, 5]})");
     g.nodes.push_back(R"({"children": [2]})");
     g.nodes.push_back(R"({"translation": [1, 0, 0], "rotation": [0, 0, 0.7071067812, 0.7071067812]})");
     g.scene_nodes = "[0, 1]";
-    g.top_extra = skin_json.empty() ? R"("skins": [{"joints": [1, 2], "inverseBindMatrices": )" + std::to_string(ibm) + "}],"
-                                    : skin_json;
+    g.top_extra = skin_json.empty()
+                      ? R"("skins": [{"joints": [1, 2], "inverseBindMatrices": )" + std::to_string(ibm) + "}],"
+                      : skin_json;
     return s;
 }
 
@@ -262,13 +274,25 @@ TEST(GltfBadInput, SkinsWithJointsOrWeightsOutOfRange) {
         std::string skin, expected;
     };
     const Case cases[] = {
-        {"joint-index", {0, 0, 0, 0, 0, 7, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, weights, "",
+        {"joint-index",
+         {0, 0, 0, 0, 0, 7, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0},
+         weights,
+         "",
          "meshes[0].primitives[0].attributes.JOINTS_0[1]: joint 7 is not below the 2 joints of skins[0]"},
-        {"negative-weight", joints, {1, 0, 0, 0, 1.5f, -0.5f, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, "",
+        {"negative-weight",
+         joints,
+         {1, 0, 0, 0, 1.5f, -0.5f, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0},
+         "",
          "meshes[0].primitives[0].attributes.WEIGHTS_0[1]: weight -0.5 is negative"},
-        {"zero-weights", joints, {1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, "",
+        {"zero-weights",
+         joints,
+         {1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0},
+         "",
          "meshes[0].primitives[0].attributes.WEIGHTS_0[1]: the vertex's weights sum to 0"},
-        {"nan-weight", joints, {1, 0, 0, 0, NAN, 0.5f, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, "",
+        {"nan-weight",
+         joints,
+         {1, 0, 0, 0, NAN, 0.5f, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0},
+         "",
          "meshes[0].primitives[0].attributes.WEIGHTS_0[1]: (nan, 0.5, 0, 0) is not finite"},
         {"joint-node", joints, weights, R"("skins": [{"joints": [1, 99]}],)",
          "skins[0].joints[1]: 99 is not below the 3 nodes"},
@@ -301,7 +325,8 @@ TEST(GltfBadInput, SkinsWithJointsOrWeightsOutOfRange) {
         Skinned s = skinned(joints, weights);
         s.g.meshes[0] = R"({"primitives": [{"attributes": {"POSITION": 0}}]})";
         s.g.write_binary(d / "f.glb");
-        expect_error(d / "f.glb", "meshes[0].primitives[0] is drawn by nodes[0] with skins[0], but has no JOINTS_0 and WEIGHTS_0");
+        expect_error(d / "f.glb",
+                     "meshes[0].primitives[0] is drawn by nodes[0] with skins[0], but has no JOINTS_0 and WEIGHTS_0");
     }
 }
 

@@ -57,7 +57,7 @@ TEST(GltfLoad, IndicesOf8_16And32Bits) {
     for (int bits : {8, 16, 32}) {
         Gltf g;
         const int p = g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}, 3, "VEC3");
-        const int i = bits == 8 ? g.indices<uint8_t>({0, 1, 2, 2, 1, 3})
+        const int i = bits == 8    ? g.indices<uint8_t>({0, 1, 2, 2, 1, 3})
                       : bits == 16 ? g.indices<uint16_t>({0, 1, 2, 2, 1, 3})
                                    : g.indices<uint32_t>({0, 1, 2, 2, 1, 3});
         g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(}, "indices": )" +
@@ -81,9 +81,8 @@ TEST(GltfLoad, NodeHierarchyWithTrsAndMatrix) {
     g.write_embedded(d / "nodes.gltf");
     const assets::Asset a = assets::load((d / "nodes.gltf").string());
     ASSERT_EQ(a.meshes.size(), 1u);
-    const glm::dmat4 parent = glm::scale(glm::rotate(glm::translate(glm::dmat4(1), glm::dvec3(10, 0, 0)), M_PI / 2,
-                                                     glm::dvec3(0, 0, 1)),
-                                         glm::dvec3(2));
+    const glm::dmat4 parent = glm::scale(
+        glm::rotate(glm::translate(glm::dmat4(1), glm::dvec3(10, 0, 0)), M_PI / 2, glm::dvec3(0, 0, 1)), glm::dvec3(2));
     const glm::dmat4 world = parent * glm::translate(glm::dmat4(1), glm::dvec3(0, 0, 5));
     const float model[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
     for (int v = 0; v < 3; ++v) {
@@ -111,7 +110,8 @@ TEST(GltfLoad, StripsAndFansBecomeTriangleListsAndPointsAndLinesAreCounted) {
         return R"({"attributes": {"POSITION": )" + std::to_string(p) + R"(}, "indices": )" + std::to_string(i) +
                R"(, "mode": )" + std::to_string(mode) + "}";
     };
-    g.meshes.push_back("{\"primitives\": [" + prim(5) + ", " + prim(6) + ", " + prim(0) + ", " + prim(1) + ", " + prim(3) + "]}");
+    g.meshes.push_back("{\"primitives\": [" + prim(5) + ", " + prim(6) + ", " + prim(0) + ", " + prim(1) + ", " +
+                       prim(3) + "]}");
     g.nodes.push_back(R"({"mesh": 0})");
     g.write_embedded(d / "modes.gltf");
     const assets::Asset a = assets::load((d / "modes.gltf").string());
@@ -147,7 +147,8 @@ TEST(GltfLoad, CamerasAndPunctualLights) {
     Gltf g = triangle(R"({"mesh": 0, "children": [1, 2]})");
     g.nodes.push_back(R"({"camera": 0, "translation": [0, 0, 4]})");
     g.nodes.push_back(R"({"extensions": {"KHR_lights_punctual": {"light": 0}}, "translation": [1, 2, 3]})");
-    g.cameras.push_back(R"({"type": "perspective", "perspective": {"yfov": 0.5, "znear": 0.1, "zfar": 50, "aspectRatio": 1.5}})");
+    g.cameras.push_back(
+        R"({"type": "perspective", "perspective": {"yfov": 0.5, "znear": 0.1, "zfar": 50, "aspectRatio": 1.5}})");
     g.top_extra = R"("extensionsUsed": ["KHR_lights_punctual"], "extensions": {"KHR_lights_punctual": {"lights": [
                      {"type": "point", "color": [1, 0.5, 0.25], "intensity": 20}]}},)";
     g.write_embedded(d / "cl.gltf");
@@ -168,7 +169,8 @@ TEST(GltfLoad, MaterialWithPngTextureAndSampler) {
     Gltf g = triangle();
     std::vector<uint8_t> texels;
     for (int i = 0; i < 4 * 3 * 2; ++i) texels.push_back(uint8_t(i * 10));
-    asset_test::write_bytes(d / "t.png", asset_test::png_rgba8(3, 2, texels).data(), asset_test::png_rgba8(3, 2, texels).size());
+    asset_test::write_bytes(d / "t.png", asset_test::png_rgba8(3, 2, texels).data(),
+                            asset_test::png_rgba8(3, 2, texels).size());
     g.images.push_back(R"({"uri": "t.png"})");
     g.samplers.push_back(R"({"wrapS": 33071, "wrapT": 33648, "minFilter": 9728})");
     g.textures.push_back(R"({"source": 0, "sampler": 0})");
@@ -216,8 +218,9 @@ TEST(GltfBadInput, AccessorPastItsBufferView) {
     Gltf g = triangle();
     g.accessors[0] = R"({"bufferView": 0, "byteOffset": 4, "componentType": 5126, "count": 3, "type": "VEC3"})";
     g.write_embedded(d / "f.gltf");
-    expect_error(d / "f.gltf", "accessors[0] (meshes[0].primitives[0].attributes.POSITION): 3 elements of 12 bytes, 12 apart "
-                               "from byte 4, run past the 36 bytes of bufferViews[0]");
+    expect_error(d / "f.gltf",
+                 "accessors[0] (meshes[0].primitives[0].attributes.POSITION): 3 elements of 12 bytes, 12 apart "
+                 "from byte 4, run past the 36 bytes of bufferViews[0]");
 }
 
 TEST(GltfBadInput, BillionElementAccessorInASmallFile) {
@@ -226,7 +229,8 @@ TEST(GltfBadInput, BillionElementAccessorInASmallFile) {
     g.accessors[0] = R"({"bufferView": 0, "componentType": 5126, "count": 1000000000, "type": "VEC3"})";
     g.write_binary(d / "f.glb");
     EXPECT_LT(fs::file_size(d / "f.glb"), 1024u);
-    expect_error(d / "f.glb", "accessors[0] (meshes[0].primitives[0].attributes.POSITION): 1000000000 elements of 12 bytes");
+    expect_error(d / "f.glb",
+                 "accessors[0] (meshes[0].primitives[0].attributes.POSITION): 1000000000 elements of 12 bytes");
 }
 
 TEST(GltfBadInput, MissingBufferFile) {
@@ -265,7 +269,8 @@ TEST(GltfBadInput, AlphaModeOrCutoffOutsideTheSpec) {
         const fs::path d = scratch("bad-alpha");
         Gltf g;
         const int p = g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, 3, "VEC3");
-        g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(}, "material": 0}]})");
+        g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) +
+                           R"(}, "material": 0}]})");
         g.nodes.push_back(R"({"mesh": 0})");
         g.materials.push_back(std::string("{") + c[0] + "}");
         g.write_binary(d / "f.glb");
@@ -285,9 +290,12 @@ TEST(GltfBadInput, CycleInTheNodeGraph) {
 TEST(GltfBadInput, UnsupportedRequiredExtension) {
     const fs::path d = scratch("bad-extension");
     Gltf g = triangle();
-    g.top_extra = R"("extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"],)";
+    g.top_extra =
+        R"("extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"],)";
     g.write_embedded(d / "f.gltf");
-    expect_error(d / "f.gltf", "extensionsRequired: 'KHR_draco_mesh_compression' is required by the file and smash does not implement it");
+    expect_error(
+        d / "f.gltf",
+        "extensionsRequired: 'KHR_draco_mesh_compression' is required by the file and smash does not implement it");
 }
 
 TEST(GltfBadInput, TextureThatFailsToDecode) {
@@ -309,7 +317,8 @@ TEST(GltfBadInput, ImageLargerThanTheLimitIsRefusedFromItsHeader) {
     Gltf g = triangle();
     // A 20-byte-data PNG whose header declares 60000 x 60000 pixels.
     std::vector<uint8_t> png = asset_test::png_rgba8(1, 1, {1, 2, 3, 4});
-    for (int k : {16, 20}) png[size_t(k)] = 0, png[size_t(k + 1)] = 0, png[size_t(k + 2)] = 0xea, png[size_t(k + 3)] = 0x60;
+    for (int k : {16, 20})
+        png[size_t(k)] = 0, png[size_t(k + 1)] = 0, png[size_t(k + 2)] = 0xea, png[size_t(k + 3)] = 0x60;
     asset_test::write_bytes(d / "big.png", png.data(), png.size());
     g.images.push_back(R"({"uri": "big.png"})");
     g.write_embedded(d / "f.gltf");
@@ -320,14 +329,17 @@ TEST(GltfBadInput, MissingTexCoordsWhereATextureNeedsThem) {
     const fs::path d = scratch("bad-no-uv");
     Gltf g;
     const int p = g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, 3, "VEC3");
-    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(}, "material": 0}]})");
+    g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) +
+                       R"(}, "material": 0}]})");
     g.nodes.push_back(R"({"mesh": 0})");
-    asset_test::write_bytes(d / "t.png", asset_test::png_rgba8(1, 1, {1, 2, 3, 4}).data(), asset_test::png_rgba8(1, 1, {1, 2, 3, 4}).size());
+    asset_test::write_bytes(d / "t.png", asset_test::png_rgba8(1, 1, {1, 2, 3, 4}).data(),
+                            asset_test::png_rgba8(1, 1, {1, 2, 3, 4}).size());
     g.images.push_back(R"({"uri": "t.png"})");
     g.textures.push_back(R"({"source": 0})");
     g.materials.push_back(R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}})");
     g.write_embedded(d / "f.gltf");
-    expect_error(d / "f.gltf", "meshes[0].primitives[0] has no TEXCOORD_0, but its material materials[0] reads a texture");
+    expect_error(d / "f.gltf",
+                 "meshes[0].primitives[0] has no TEXCOORD_0, but its material materials[0] reads a texture");
 }
 
 TEST(GltfBadInput, TooManyInstancedTrianglesAreRefusedBeforeAllocating) {
@@ -417,7 +429,8 @@ TEST(GltfLoad, TangentsForNormalMapsComputedOrRead) {
             << v;
     const assets::Asset b = assets::load((d / "read.gltf").string());
     EXPECT_FALSE(b.meshes[0].tangents_computed);
-    EXPECT_EQ(std::vector<float>(b.meshes[0].tangents.begin(), b.meshes[0].tangents.begin() + 4), (std::vector<float>{0, 1, 0, 1}));
+    EXPECT_EQ(std::vector<float>(b.meshes[0].tangents.begin(), b.meshes[0].tangents.begin() + 4),
+              (std::vector<float>{0, 1, 0, 1}));
     // A mirroring node flips the handedness.
     Gltf m = normal_mapped(false);
     m.nodes[0] = R"({"mesh": 0, "scale": [1, 1, -1]})";

@@ -48,7 +48,8 @@ TEST(AssetMutation, DamagedGlbFilesLoadOrRefuse) {
     g.textures.push_back(R"({"source": 0})");
     g.materials.push_back(R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}})");
     g.meshes.push_back(R"({"primitives": [{"attributes": {"POSITION": )" + std::to_string(p) + R"(, "TEXCOORD_0": )" +
-                       std::to_string(uv) + R"(}, "indices": )" + std::to_string(i) + R"(, "material": 0, "mode": 4}]})");
+                       std::to_string(uv) + R"(}, "indices": )" + std::to_string(i) +
+                       R"(, "material": 0, "mode": 4}]})");
     g.nodes.push_back(R"({"mesh": 0, "children": [1]})");
     g.nodes.push_back(R"({"translation": [1, 2, 3]})");
     g.write_binary(d / "good.glb");
@@ -63,7 +64,8 @@ TEST(AssetMutation, DamagedGlbFilesLoadOrRefuse) {
             ASSERT_TRUE(loads_or_refuses(d, "m.glb", b, refused)) << "byte " << k;
             ++runs;
         }
-        ASSERT_TRUE(loads_or_refuses(d, "t.glb", std::vector<uint8_t>(good.begin(), good.begin() + k), refused)) << "length " << k;
+        ASSERT_TRUE(loads_or_refuses(d, "t.glb", std::vector<uint8_t>(good.begin(), good.begin() + k), refused))
+            << "length " << k;
         ++runs;
     }
     // Random overwrites of 1 to 8 bytes.
@@ -90,7 +92,8 @@ TEST(AssetMutation, DamagedObjFilesLoadOrRefuse) {
         for (char c : replacements) {
             std::string b = good;
             b[k] = c;
-            ASSERT_TRUE(loads_or_refuses(d, "m.obj", std::vector<uint8_t>(b.begin(), b.end()), refused)) << "byte " << k << " " << c;
+            ASSERT_TRUE(loads_or_refuses(d, "m.obj", std::vector<uint8_t>(b.begin(), b.end()), refused))
+                << "byte " << k << " " << c;
             ++runs;
         }
     std::printf("%d damaged .obj files: %d refused with smash::Error, %d loaded\n", runs, refused, runs - refused);

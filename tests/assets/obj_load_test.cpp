@@ -18,9 +18,8 @@ using asset_test::expect_error;
 
 TEST(ObjLoad, PolygonsBecomeFansAndCornersAreShared) {
     const fs::path d = scratch("obj-fan");
-    write_text(d / "f.obj",
-               "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 1.5 0\nvt 0 0\nvt 1 1\n"
-               "f 1 2 3 4 5\nf 1/1 2/2 3/2\np 1\nl 1 2 3\n");
+    write_text(d / "f.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 1.5 0\nvt 0 0\nvt 1 1\n"
+                            "f 1 2 3 4 5\nf 1/1 2/2 3/2\np 1\nl 1 2 3\n");
     const assets::Asset a = assets::load((d / "f.obj").string());
     ASSERT_EQ(a.meshes.size(), 1u);
     const assets::Mesh& m = a.meshes[0];
@@ -44,9 +43,9 @@ TEST(ObjLoad, NormalMapsFromNormOrMapBumpAndMapKs) {
     asset_test::write_bytes(d / "n.png", normal.data(), normal.size());
     asset_test::write_bytes(d / "h.png", grey.data(), grey.size());
     write_text(d / "m.mtl",
-               "newmtl norm\nKd 1 1 1\nnorm n.png\nmap_Bump h.png\n"         // norm wins over map_Bump
+               "newmtl norm\nKd 1 1 1\nnorm n.png\nmap_Bump h.png\n"             // norm wins over map_Bump
                "newmtl bump\nKd 1 1 1\nmap_Bump -bm 0.25 n.png\nmap_Ks n.png\n"  // a colour map_Bump: a normal map
-               "newmtl height\nKd 1 1 1\nbump h.png\nmap_d h.png\n");          // a grey one: a height map, left out
+               "newmtl height\nKd 1 1 1\nbump h.png\nmap_d h.png\n");            // a grey one: a height map, left out
     write_text(d / "f.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
                             "usemtl norm\nf 1/1 2/2 3/3\nusemtl bump\nf 1/1 2/2 3/3\nusemtl height\nf 1/1 2/2 3/3\n");
     const assets::Asset a = assets::load((d / "f.obj").string());

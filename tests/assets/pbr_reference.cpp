@@ -20,9 +20,11 @@ double srgb_decode(uint8_t v) {
 // A material texture as GL samples it (trilinear, repeat: the sampler the tests' files give).
 std::shared_ptr<const Texture> texture(const assets::Texture& t) {
     std::vector<float> f(t.rgba8.size());
-    for (size_t i = 0; i < f.size(); ++i) f[i] = float(t.srgb && i % 4 != 3 ? srgb_decode(t.rgba8[i]) : t.rgba8[i] / 255.0);
+    for (size_t i = 0; i < f.size(); ++i)
+        f[i] = float(t.srgb && i % 4 != 3 ? srgb_decode(t.rgba8[i]) : t.rgba8[i] / 255.0);
     const Wrap wrap = t.wrap_s == ir::Wrap::Clamp ? Wrap::Clamp : Wrap::Repeat;
-    return std::make_shared<Texture>(f.data(), t.width, t.height, 4, TextureFormat{wrap, t.mip != ir::MipFilter::None, false});
+    return std::make_shared<Texture>(f.data(), t.width, t.height, 4,
+                                     TextureFormat{wrap, t.mip != ir::MipFilter::None, false});
 }
 
 struct Light {
@@ -43,7 +45,8 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
     const glm::dmat3 linear(modelview);
 
     // Varyings: (uv), (uv1), (tv, w), (rgba), nv, pv.
-    const int o_uv1 = textured ? 2 : 0, o_t = o_uv1 + (uv1 ? 2 : 0), o_c = o_t + (tangents ? 4 : 0), o = o_c + (colored ? 4 : 0);
+    const int o_uv1 = textured ? 2 : 0, o_t = o_uv1 + (uv1 ? 2 : 0), o_c = o_t + (tangents ? 4 : 0),
+              o = o_c + (colored ? 4 : 0);
     Draw d;
     d.varyings = o + 6;
     d.indices = mesh.indices;
@@ -53,21 +56,27 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
         const glm::dvec3 pv(modelview * glm::dvec4(p[0], p[1], p[2], 1));
         d.vertices.push_back(to_window(perspective * glm::dvec4(pv, 1), width, height));
         const glm::dvec3 nv = glm::normalize(normal_matrix * glm::dvec3(n[0], n[1], n[2]));
-        if (textured) d.attributes.insert(d.attributes.end(), {mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v], mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v + 1]});
-        if (uv1) d.attributes.insert(d.attributes.end(), {mesh.uvs1.empty() ? 0.0 : mesh.uvs1[2 * v], mesh.uvs1.empty() ? 0.0 : mesh.uvs1[2 * v + 1]});
+        if (textured)
+            d.attributes.insert(d.attributes.end(), {mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v],
+                                                     mesh.uvs.empty() ? 0.0 : mesh.uvs[2 * v + 1]});
+        if (uv1)
+            d.attributes.insert(d.attributes.end(), {mesh.uvs1.empty() ? 0.0 : mesh.uvs1[2 * v],
+                                                     mesh.uvs1.empty() ? 0.0 : mesh.uvs1[2 * v + 1]});
         if (tangents) {
             const float* t = &mesh.tangents[4 * v];
             const glm::dvec3 tv = glm::normalize(linear * glm::dvec3(t[0], t[1], t[2]));
             d.attributes.insert(d.attributes.end(), {tv.x, tv.y, tv.z, double(t[3])});
         }
         if (colored)
-            for (int k = 0; k < 4; ++k) d.attributes.push_back(mesh.colors.empty() ? 1.0 : double(mesh.colors[4 * v + size_t(k)]));
+            for (int k = 0; k < 4; ++k)
+                d.attributes.push_back(mesh.colors.empty() ? 1.0 : double(mesh.colors[4 * v + size_t(k)]));
         d.attributes.insert(d.attributes.end(), {nv.x, nv.y, nv.z, pv.x, pv.y, pv.z});
     }
 
     // The material: factors as the scene loaded them, maps from the file's texels.
     const int mat = scene.mesh_pass[mesh_index];
-    const assets::Material material = size_t(mat) < scene.asset.materials.size() ? scene.asset.materials[size_t(mat)] : assets::Material{};
+    const assets::Material material =
+        size_t(mat) < scene.asset.materials.size() ? scene.asset.materials[size_t(mat)] : assets::Material{};
     auto map = [&](int index) { return index >= 0 ? texture(scene.asset.textures[size_t(index)]) : nullptr; };
     const bool mtl = material.model == assets::Material::Model::Phong;
     const auto base_map = map(mtl ? material.kd_texture : material.base_color_texture);
@@ -75,18 +84,20 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
     const auto ao_map = mtl ? nullptr : map(material.occlusion_texture);
     const auto emissive_map = mtl ? nullptr : map(material.emissive_texture);
     const auto normal_map = map(material.normal_texture);  // MTL: norm or map_Bump
-    const int base_uv = mtl ? 0 : material.base_color_uv, mr_uv = material.metallic_roughness_uv, ao_uv = material.occlusion_uv,
-              emissive_uv = material.emissive_uv, normal_uv = mtl ? 0 : material.normal_uv;
+    const int base_uv = mtl ? 0 : material.base_color_uv, mr_uv = material.metallic_roughness_uv,
+              ao_uv = material.occlusion_uv, emissive_uv = material.emissive_uv,
+              normal_uv = mtl ? 0 : material.normal_uv;
     const double normal_scale = m.normal_scale.value()[0];
     const glm::dvec3 base_factor = vec3(m.base_color.value()), emissive_factor = vec3(m.emissive.value());
     const double metallic_factor = m.metallic.value()[0], roughness_factor = m.roughness.value()[0];
     const double ao_strength = m.occlusion_strength.value()[0];
     std::vector<Light> lights;
     for (const examples::PbrLights::One& l : scene.lights.lights)
-        lights.push_back({l.directional, l.spot, l.ranged, vec3(l.directional ? l.direction->value() : l.position->value()),
-                          vec3(l.color->value()), l.spot ? vec3(l.direction->value()) : glm::dvec3(0),
-                          l.ranged ? double(l.inv_range2->value()[0]) : 0.0, l.spot ? double(l.spot_scale->value()[0]) : 0.0,
-                          l.spot ? double(l.spot_offset->value()[0]) : 0.0});
+        lights.push_back(
+            {l.directional, l.spot, l.ranged, vec3(l.directional ? l.direction->value() : l.position->value()),
+             vec3(l.color->value()), l.spot ? vec3(l.direction->value()) : glm::dvec3(0),
+             l.ranged ? double(l.inv_range2->value()[0]) : 0.0, l.spot ? double(l.spot_scale->value()[0]) : 0.0,
+             l.spot ? double(l.spot_offset->value()[0]) : 0.0});
     const glm::dvec3 ambient = vec3(scene.lights.ambient.value());
 
     const double alpha_factor = m.alpha.value()[0], cutoff = m.alpha_cutoff.value()[0];
@@ -105,7 +116,8 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
             const glm::dvec3 tv(f.v[o_t], f.v[o_t + 1], f.v[o_t + 2]);
             const glm::dvec3 t = glm::normalize(tv - n * glm::dot(n, tv)), b = glm::cross(n, t) * f.v[o_t + 3];
             const glm::dvec4 c = sample(normal_map, normal_uv);
-            n = glm::normalize(t * ((2 * c.x - 1) * normal_scale) + b * ((2 * c.y - 1) * normal_scale) + n * (2 * c.z - 1));
+            n = glm::normalize(t * ((2 * c.x - 1) * normal_scale) + b * ((2 * c.y - 1) * normal_scale) +
+                               n * (2 * c.z - 1));
         }
         if (glm::dot(n, v) < 0) n = -n;
         glm::dvec3 base = base_factor;
@@ -143,7 +155,8 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
                     radiance *= std::clamp(1 - q * q, 0.0, 1.0);
                 }
                 if (light.spot) {
-                    const double a = std::clamp(glm::dot(light.spot_direction, -l) * light.spot_scale + light.spot_offset, 0.0, 1.0);
+                    const double a =
+                        std::clamp(glm::dot(light.spot_direction, -l) * light.spot_scale + light.spot_offset, 0.0, 1.0);
                     radiance *= a * a;
                 }
             }
@@ -154,7 +167,8 @@ Draw pbr_draw(const examples::AssetScene& scene, size_t mesh_index, int width, i
             const glm::dvec3 fresnel = f0 + (1.0 - f0) * std::pow(1 - v_h, 5);
             const double q = n_h * n_h * (a2 - 1) + 1;
             const double D = a2 / (M_PI * q * q);
-            const double V = 1 / ((n_l + std::sqrt(a2 + (1 - a2) * n_l * n_l)) * (n_v + std::sqrt(a2 + (1 - a2) * n_v * n_v)));
+            const double V =
+                1 / ((n_l + std::sqrt(a2 + (1 - a2) * n_l * n_l)) * (n_v + std::sqrt(a2 + (1 - a2) * n_v * n_v)));
             const glm::dvec3 brdf = (1.0 - fresnel) * c_diff / M_PI + fresnel * D * V;
             c += brdf * radiance * n_l;
         }
@@ -235,9 +249,8 @@ std::vector<size_t> asset_draw_order(const examples::AssetScene& scene) {
         blended.push_back(i);
     }
     // Farthest first; equal distances in file order.
-    std::sort(blended.begin(), blended.end(), [&](size_t a, size_t b) {
-        return distance[a] != distance[b] ? distance[a] > distance[b] : a < b;
-    });
+    std::sort(blended.begin(), blended.end(),
+              [&](size_t a, size_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
     order.insert(order.end(), blended.begin(), blended.end());
     return order;
 }

@@ -40,7 +40,8 @@ fs::path quad_file(const fs::path& dir) {
 TEST(SmashRenderAsset, RendersAGltfFile) {
     const fs::path d = scratch("cli-render");
     const fs::path f = quad_file(d);
-    const CliRun r = run(f.string() + " --width 64 --height 48 --frames 2 --preview --stats --out " + (d / "out").string());
+    const CliRun r =
+        run(f.string() + " --width 64 --height 48 --frames 2 --preview --stats --out " + (d / "out").string());
     ASSERT_EQ(r.rc, 0) << r.out;
     EXPECT_NE(r.out.find("1 mesh(es), 2 triangles, 4 vertices, 1 material(s), 0 texture(s), 1 camera(s), 0 light(s)"),
               std::string::npos)
@@ -59,10 +60,13 @@ TEST(SmashRenderAsset, FileCameraAndShaderOverride) {
     EXPECT_TRUE(fs::exists(d / "a.exr"));
     r = run(f.string() + " --camera 1 --out " + (d / "b.exr").string());
     EXPECT_EQ(r.rc, 2) << r.out;
-    EXPECT_NE(r.out.find("--camera 1: " + f.string() + " has 1 camera(s), numbered from 0"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--camera 1: " + f.string() + " has 1 camera(s), numbered from 0"), std::string::npos)
+        << r.out;
     r = run(f.string() + " --shader velvet --out " + (d / "c.exr").string());
     EXPECT_EQ(r.rc, 2) << r.out;
-    EXPECT_NE(r.out.find("--shader: 'velvet' is not a shader an asset can be drawn with (pbr, phong, marble, wood)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--shader: 'velvet' is not a shader an asset can be drawn with (pbr, phong, marble, wood)"),
+              std::string::npos)
+        << r.out;
     r = run("phong --shader pbr --out " + (d / "d.exr").string());
     EXPECT_EQ(r.rc, 2) << r.out;
     EXPECT_NE(r.out.find("--shader, --camera and --animation are for asset files"), std::string::npos) << r.out;
@@ -80,7 +84,8 @@ TEST(SmashRenderAsset, ShaderFilesDrawTheSameFrame) {
     // One capture date for both runs, so that their headers may match.
     const std::string size = " --width 64 --height 48";
     const std::string date = "SOURCE_DATE_EPOCH=1798761600";
-    CliRun r = run(f.string() + size + " --save-shaders " + (d / "sh").string() + " --out " + (d / "a.exr").string(), date);
+    CliRun r =
+        run(f.string() + size + " --save-shaders " + (d / "sh").string() + " --out " + (d / "a.exr").string(), date);
     ASSERT_EQ(r.rc, 0) << r.out;
     EXPECT_TRUE(fs::exists(d / "sh" / "quad.0.smsh"));
     r = run(f.string() + size + " --load-shaders " + (d / "sh").string() + " --out " + (d / "b.exr").string(), date);
@@ -99,8 +104,9 @@ TEST(SmashRenderAsset, BadInputExitsTwoAndWritesNothing) {
     g.write_binary(d / "bad.glb");
     const CliRun r = run((d / "bad.glb").string() + " --preview --out " + (d / "out").string());
     EXPECT_EQ(r.rc, 2) << r.out;
-    EXPECT_NE(r.out.find((d / "bad.glb").string() + ": meshes[0].primitives[0].indices[2]: 417 is not below the 3 vertices"),
-              std::string::npos)
+    EXPECT_NE(
+        r.out.find((d / "bad.glb").string() + ": meshes[0].primitives[0].indices[2]: 417 is not below the 3 vertices"),
+        std::string::npos)
         << r.out;
     EXPECT_FALSE(fs::exists(d / "out"));
     const CliRun missing = run((d / "none.gltf").string() + " --out " + (d / "out").string());
@@ -117,7 +123,8 @@ TEST(SmashRenderAsset, MillionTriangleGlbLoadsAndRenders) {
     for (const char* camera : {"", " --camera 0"}) {
         const CliRun r = run(glb + camera + " --width 320 --height 240 --stats --out " + (d / "grid.exr").string());
         ASSERT_EQ(r.rc, 0) << r.out;
-        EXPECT_NE(r.out.find("50 mesh(es), 1003522 triangles, 501862 vertices, 50 material(s), 0 texture(s), 1 camera(s), 2 light(s)"),
+        EXPECT_NE(r.out.find("50 mesh(es), 1003522 triangles, 501862 vertices, 50 material(s), 0 texture(s), 1 "
+                             "camera(s), 2 light(s)"),
                   std::string::npos)
             << r.out;
         EXPECT_NE(r.out.find("triangles 1003522 (binned"), std::string::npos) << r.out;

@@ -35,7 +35,8 @@ TEST(SmashRenderExr, FrameNumbersFollowTheStartAndThePattern) {
 
     // A range in frame numbers, printf's pattern, an upper-case extension; frame 1002 is the
     // sequence's second, at t0 + dt.
-    r = render(small + "--frames 3 --frame-start 1001 --frame-range 1002:1002 --dt 0.5 --out " + (d / "f_%05d.EXR").string());
+    r = render(small + "--frames 3 --frame-start 1001 --frame-range 1002:1002 --dt 0.5 --out " +
+               (d / "f_%05d.EXR").string());
     ASSERT_EQ(r.rc, 0) << r.out;
     ASSERT_TRUE(fs::exists(d / "f_01002.EXR")) << r.out;
     const pipeline::ExrImage img = pipeline::read_exr((d / "f_01002.EXR").string());
@@ -115,10 +116,10 @@ TEST_F(PhongFrame, OpenExrsOwnToolReadsTheHeader) {
     if (!have("exrheader")) GTEST_SKIP() << "exrheader (Debian's openexr package) is not installed";
     const CliRun r = run_command("exrheader " + file());
     ASSERT_EQ(r.rc, 0) << r.out;
-    for (const char* line : {"capDate (type string): \"2027:01:01 00:00:00\"", "utcOffset (type float): 0",
-                             "framesPerSecond (type rational): 30/1", "worldToCamera (type m44f)",
-                             "worldToNDC (type m44f)", "Z, 32-bit floating-point", "comments (type string): \"scene=phong",
-                             "owner (type string)"})
+    for (const char* line :
+         {"capDate (type string): \"2027:01:01 00:00:00\"", "utcOffset (type float): 0",
+          "framesPerSecond (type rational): 30/1", "worldToCamera (type m44f)", "worldToNDC (type m44f)",
+          "Z, 32-bit floating-point", "comments (type string): \"scene=phong", "owner (type string)"})
         EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
 }
 
@@ -134,9 +135,9 @@ TEST_F(PhongFrame, OpenImageIoReadsZAndTheCamera) {
     ASSERT_EQ(r.rc, 0) << r.out;
     // OpenImageIO's names for them: owner is its Copyright, capDate its DateTime, comments its
     // ImageDescription.
-    for (const char* attribute : {"worldToCamera: 1, 0, ", "worldToNDC: ", "DateTime: \"2027:01:01 00:00:00\"",
-                                  "framesPerSecond: 30/1", "ImageDescription: \"scene=phong", "Copyright: ",
-                                  "Z (float)"})
+    for (const char* attribute :
+         {"worldToCamera: 1, 0, ", "worldToNDC: ", "DateTime: \"2027:01:01 00:00:00\"", "framesPerSecond: 30/1",
+          "ImageDescription: \"scene=phong", "Copyright: ", "Z (float)"})
         EXPECT_NE(r.out.find(attribute), std::string::npos) << attribute << "\n" << r.out;
 }
 

@@ -3,13 +3,13 @@
 
 #include <glm/glm.hpp>
 
+#include <smash/error.hpp>
 #include <smash/frontend/attribute.hpp>
 #include <smash/frontend/control.hpp>
 #include <smash/frontend/operators.hpp>
 #include <smash/frontend/shader.hpp>
 #include <smash/frontend/value.hpp>
 #include <smash/frontend/variable.hpp>
-#include <smash/error.hpp>
 
 using namespace smash;
 
@@ -31,8 +31,7 @@ void expect_error(F&& f, std::initializer_list<const char*> fragments) {
 void end_if_open() {
     try {
         SmEndShader();
-    } catch (const Error&) {
-    }
+    } catch (const Error&) {}
 }
 
 }  // namespace
@@ -50,7 +49,9 @@ TEST(DslErrors, NestedBeginShader) {
     SmEndShader();
 }
 
-TEST(DslErrors, EndWithoutBegin) { expect_error([] { SmEndShader(); }, {"without SmBeginShader"}); }
+TEST(DslErrors, EndWithoutBegin) {
+    expect_error([] { SmEndShader(); }, {"without SmBeginShader"});
+}
 
 TEST(DslErrors, RegisterUsedInAnotherShader) {
     SmShader a = SmBeginShader(0, "first");
@@ -96,7 +97,7 @@ TEST(DslErrors, MoreThan255Words) {
     SmBeginShader(0, "wide");
     std::vector<std::unique_ptr<SmInputParam4f>> inputs;
     for (int i = 0; i < 63; ++i) inputs.push_back(std::make_unique<SmInputParam4f>());  // 252 words
-    SmInputParam3f last3;                                                              // 255 words: fine
+    SmInputParam3f last3;                                                               // 255 words: fine
     expect_error([] { SmInputParam1f one_more; }, {"wide", "255", "Param2us"});
     end_if_open();
 }

@@ -19,7 +19,8 @@ TEST(TextureUpload, HoldsExactlyItsMipChain) {
     using namespace smash;
     const size_t before = detail::texture_upload_bytes();
     {
-        SmTexture2D<4> t("exact_chain", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Float32));
+        SmTexture2D<4> t("exact_chain",
+                         SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Float32));
         std::vector<float> texels(256 * 256 * 4, 0.5f);
         t.load(texels.data(), 256, 256);
         size_t chain = 0;
@@ -34,7 +35,8 @@ namespace {
 // The Unorm8 chain as the float path defines it, written out here: floats rounded to k / 255,
 // each level the box average (in double) of the rounded level below, rounded again. Returns
 // every level's texels as bytes, 4 per texel, level after level.
-std::vector<uint8_t> rounded_float_chain(const std::vector<float>& level0, int channels, int w, int h, int z, bool cube) {
+std::vector<uint8_t> rounded_float_chain(const std::vector<float>& level0, int channels, int w, int h, int z,
+                                         bool cube) {
     auto round8 = [](float v) { return std::round(std::clamp(v, 0.0f, 1.0f) * 255.0f) / 255.0f; };
     std::vector<float> chain(size_t(w) * h * z * 4, 0.0f);
     for (size_t i = 0; i < size_t(w) * h * z; ++i)
@@ -53,8 +55,11 @@ std::vector<uint8_t> rounded_float_chain(const std::vector<float>& level0, int c
                         for (int dz = 0; dz < sz; ++dz)
                             for (int dy = 0; dy < sy; ++dy)
                                 for (int dx = 0; dx < sx; ++dx)
-                                    sum += chain[4 * (src + (size_t(cube ? k : sz * k + dz) * h + sy * y + dy) * w + sx * x + dx) + c];
-                        chain[4 * (dst + (size_t(k) * nh + y) * nw + x) + c] = round8(float(sum * (1.0f / float(sx * sy * sz))));
+                                    sum += chain[4 * (src + (size_t(cube ? k : sz * k + dz) * h + sy * y + dy) * w +
+                                                      sx * x + dx) +
+                                                 c];
+                        chain[4 * (dst + (size_t(k) * nh + y) * nw + x) + c] =
+                            round8(float(sum * (1.0f / float(sx * sy * sz))));
                     }
         src = dst, w = nw, h = nh, z = nz;
     }
@@ -66,7 +71,8 @@ std::vector<uint8_t> rounded_float_chain(const std::vector<float>& level0, int c
 // The stored chain of texture `id`, 4 bytes per texel.
 std::vector<uint8_t> stored_bytes(uint32_t id) {
     const auto d = detail::texture_descriptor(id, "test");
-    const size_t n = size_t(d->offset[d->levels - 1]) + size_t(d->width[d->levels - 1]) * d->height[d->levels - 1] * d->depth[d->levels - 1];
+    const size_t n = size_t(d->offset[d->levels - 1]) +
+                     size_t(d->width[d->levels - 1]) * d->height[d->levels - 1] * d->depth[d->levels - 1];
     const auto* w = static_cast<const uint32_t*>(d->texels);
     std::vector<uint8_t> out(4 * n);
     for (size_t i = 0; i < n; ++i)
@@ -89,7 +95,9 @@ void expect_rounded_chain(const char* name, int w, int h, int z, uint32_t seed) 
     for (size_t i = 0; i < n; ++i) {
         bytes[i] = uint8_t(rng() & 255);
         // Every fourth value a byte's exact k / 255 or a tie (k + 0.5) / 255 between two.
-        floats[i] = i % 4 == 0 ? float(bytes[i]) / 255.0f : i % 4 == 1 ? (float(bytes[i] % 255) + 0.5f) / 255.0f : d(rng);
+        floats[i] = i % 4 == 0   ? float(bytes[i]) / 255.0f
+                    : i % 4 == 1 ? (float(bytes[i] % 255) + 0.5f) / 255.0f
+                                 : d(rng);
     }
     from_floats.load(floats.data(), w, h, z);  // a cube: w x w faces, 6 of them
     from_bytes.load(bytes.data(), w, h, z);
@@ -127,7 +135,8 @@ TEST(TextureUpload, Unorm8ChainIsTheRoundedFloatChain) {
 TEST(TextureUpload, Unorm8HoldsOnlyItsWords) {
     const size_t before = detail::texture_upload_bytes();
     {
-        SmTexture2D<3> t("u8_words", SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
+        SmTexture2D<3> t("u8_words",
+                         SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
         std::vector<uint8_t> texels(256 * 256 * 3, 200);
         t.load(texels.data(), 256, 256);
         size_t chain = 0;

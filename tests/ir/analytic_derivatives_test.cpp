@@ -4,9 +4,9 @@
 // expression, both evaluated by the double-precision interpreter.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
-#include <array>
 #include <random>
 #include <vector>
 
@@ -41,14 +41,21 @@ ValueId random_expression(Builder& b, std::mt19937& rng, const std::vector<int>&
         switch (std::uniform_int_distribution<int>(0, 20)(rng)) {
         case 9: r = b.unary(Op::Exp, b.binary(Op::Mul, a, b.constant(0.5f, n))); break;
         case 10: r = b.unary(Op::Exp2, b.binary(Op::Mul, a, b.constant(0.5f, n))); break;
-        case 11: r = b.unary(rng() % 2 ? Op::Log : Op::Log2, b.binary(Op::Add, b.binary(Op::Mul, a, a), b.constant(1.0f, n))); break;
+        case 11:
+            r = b.unary(rng() % 2 ? Op::Log : Op::Log2,
+                        b.binary(Op::Add, b.binary(Op::Mul, a, a), b.constant(1.0f, n)));
+            break;
         case 12: r = b.unary(rng() % 2 ? Op::Sin : Op::Cos, a); break;
-        case 13: r = b.binary(Op::Pow, b.binary(Op::Add, b.binary(Op::Mul, a, a), b.constant(0.5f, n)), constant(n)); break;
+        case 13:
+            r = b.binary(Op::Pow, b.binary(Op::Add, b.binary(Op::Mul, a, a), b.constant(0.5f, n)), constant(n));
+            break;
         // Kinks (min, max, clamp, select, abs, floor, frac): checks that straddle one are skipped.
         case 14: r = b.binary(rng() % 2 ? Op::Min : Op::Max, a, as_width(pick(), n)); break;
         case 15: r = b.ternary(Op::Clamp, a, b.constant(-0.5f, n), b.constant(0.7f, n)); break;
         case 16: r = b.ternary(Op::Select, b.binary(Op::Lt, a, as_width(pick(), n)), a, as_width(pick(), n)); break;
-        case 17: r = b.unary(std::array{Op::Abs, Op::Floor, Op::Frac}[rng() % 3], b.binary(Op::Mul, a, b.constant(3.0f, n))); break;
+        case 17:
+            r = b.unary(std::array{Op::Abs, Op::Floor, Op::Frac}[rng() % 3], b.binary(Op::Mul, a, b.constant(3.0f, n)));
+            break;
         case 18: r = b.ternary(Op::Lerp, a, as_width(pick(), n), as_width(pick(), n)); break;
         case 19: r = b.unary(Op::Length, b.binary(Op::Add, a, constant(n))); break;
         case 20: r = b.unary(Op::Normalize, b.binary(Op::Add, a, b.constant(2.0f, n))); break;
@@ -136,7 +143,8 @@ TEST(AnalyticDerivatives, RandomExpressionsMatchCentralDifferences) {
         for (const Slot& s : derivs.inputs)
             if (s.derivative_of >= 0)
                 for (int c = 0; c < s.width; ++c)
-                    in[size_t(s.word + c)] = dir[s.derivative_axis][size_t(derivs.inputs[size_t(s.derivative_of)].word + c)];
+                    in[size_t(s.word + c)] =
+                        dir[s.derivative_axis][size_t(derivs.inputs[size_t(s.derivative_of)].word + c)];
         for (int axis = 0; axis < 2; ++axis) {
             const double got = run1(derivs, in, axis);
             const float h = 0x1p-10f;
@@ -149,7 +157,8 @@ TEST(AnalyticDerivatives, RandomExpressionsMatchCentralDifferences) {
                 ++kinked;
                 continue;
             }
-            EXPECT_NEAR(got, fd, 2e-3 * (1 + std::fabs(fd))) << "seed " << seed << " axis " << axis << "\n" << print(derivs);
+            EXPECT_NEAR(got, fd, 2e-3 * (1 + std::fabs(fd))) << "seed " << seed << " axis " << axis << "\n"
+                                                             << print(derivs);
             ++checked;
         }
     }

@@ -57,7 +57,7 @@ TEST(OctaveWeight, FadesOverOneOctave) {
     double last = 1;
     for (double x = 0.5; x <= 1; x += 1.0 / 1024) {
         const double w = octave_weight(x);
-        EXPECT_LE(w, last) << x;  // monotonic
+        EXPECT_LE(w, last) << x;                                     // monotonic
         EXPECT_LE(std::abs(w - last), 1.5 * 2 / 1024 + 1e-12) << x;  // slope at most 3 (smoothstep's 1.5 on s = 2x - 1)
         last = w;
     }

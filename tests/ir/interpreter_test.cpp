@@ -61,7 +61,8 @@ TEST(NoiseGradient, MatchesCentralDifferences) {
                 for (int k = 0; k < 4; ++k) lo[k] = hi[k] = p[k];
                 lo[a] -= h, hi[a] += h;
                 auto f = [n](const double* q) {
-                    return n == 4 ? smash::ir::reference_noise4(q[0], q[1], q[2], q[3]) : smash::ir::reference_noise(q[0], q[1], q[2]);
+                    return n == 4 ? smash::ir::reference_noise4(q[0], q[1], q[2], q[3])
+                                  : smash::ir::reference_noise(q[0], q[1], q[2]);
                 };
                 EXPECT_NEAR(g[a], (f(hi) - f(lo)) / (2 * h), 1e-6) << "n " << n << " axis " << a << " at " << p[0];
             }

@@ -50,10 +50,8 @@ Program fragment_program(bool derivative) {
     p.outputs.push_back({"depth", Semantic::Param, 1, false, 3});
     p.outputs.push_back({"pos", Semantic::Param, 2, true, 4});
     Builder b(p);
-    if (derivative)
-        b.output(0, b.broadcast(b.unary(Op::DerivX, b.swizzle(b.input(1), {0})), 3));
-    else
-        b.output(0, b.input(0));
+    if (derivative) b.output(0, b.broadcast(b.unary(Op::DerivX, b.swizzle(b.input(1), {0})), 3));
+    else b.output(0, b.input(0));
     b.output(1, b.input(2));
     b.output(2, b.input(3));
     return p;

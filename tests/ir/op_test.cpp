@@ -91,7 +91,8 @@ TEST(OpTable, EveryDifferentiableElementwiseOpHasADerivativeRule) {
         };
         Program value = build(false), derivs = build(true);
         ASSERT_TRUE(analytic_derivatives(derivs)) << print(derivs);
-        for (const Inst& i : derivs.insts) EXPECT_NE(i.op, Op::DerivX) << "ddx left after the rewrite:\n" << print(derivs);
+        for (const Inst& i : derivs.insts)
+            EXPECT_NE(i.op, Op::DerivX) << "ddx left after the rewrite:\n" << print(derivs);
         // x, and ddx.x unless the derivative does not depend on it (floor's is 0).
         ASSERT_LE(derivs.input_words(), 2) << print(derivs);
         auto run = [](const Program& p, std::vector<float> in) {

@@ -78,11 +78,11 @@ TEST(Simplify, RemovesExactIdentitiesOnly) {
     Builder b(p);
     ValueId x = b.input(0);
     ValueId one = b.constant(1.0f), pzero = b.constant(0.0f), nzero = b.constant(-0.0f);
-    ValueId y = b.binary(Op::Mul, x, one);              // x
-    y = b.binary(Op::Sub, y, pzero);                    // x
-    y = b.binary(Op::Add, y, nzero);                    // x
-    y = b.unary(Op::Neg, b.unary(Op::Neg, y));          // x
-    ValueId kept = b.binary(Op::Add, y, pzero);         // not x when x = -0
+    ValueId y = b.binary(Op::Mul, x, one);       // x
+    y = b.binary(Op::Sub, y, pzero);             // x
+    y = b.binary(Op::Add, y, nzero);             // x
+    y = b.unary(Op::Neg, b.unary(Op::Neg, y));   // x
+    ValueId kept = b.binary(Op::Add, y, pzero);  // not x when x = -0
     b.output(0, kept);
     optimize(p);
     EXPECT_EQ(count(p, Op::Mul), 0);
@@ -107,7 +107,7 @@ TEST(Simplify, CollapsesSwizzleChainsAndConstructs) {
     ValueId x = b.input(0);
     ValueId s = b.swizzle(b.swizzle(x, {2, 1, 0}), {0, 2});  // x.zx
     ValueId c = b.construct({b.constant(5.0f), s});
-    b.output(0, b.swizzle(c, {1, 2}));                        // = x.zx
+    b.output(0, b.swizzle(c, {1, 2}));  // = x.zx
     optimize(p);
     EXPECT_EQ(count(p, Op::Construct), 0);
     ASSERT_EQ(count(p, Op::Swizzle), 1);
@@ -274,7 +274,8 @@ TEST(AnalyticDerivatives, ChainRuleOverTheInputsDerivatives) {
     Builder b(p);
     const ValueId x = b.input(0), yx = b.swizzle(x, {1, 0});
     const ValueId root = b.unary(Op::Sqrt, b.unary(Op::Abs, b.binary(Op::Mul, x, yx)));
-    const ValueId ratio = b.binary(Op::Div, b.unary(Op::Frac, x), b.binary(Op::Add, b.swizzle(x, {0, 0}), b.constant(2.0f, 2)));
+    const ValueId ratio =
+        b.binary(Op::Div, b.unary(Op::Frac, x), b.binary(Op::Add, b.swizzle(x, {0, 0}), b.constant(2.0f, 2)));
     const ValueId e = b.binary(Op::Add, root, ratio);
     b.output(0, b.construct({b.unary(Op::DerivX, e), b.unary(Op::DerivY, e)}));
     ASSERT_TRUE(analytic_derivatives(p));
@@ -291,7 +292,8 @@ TEST(AnalyticDerivatives, ChainRuleOverTheInputsDerivatives) {
         const double prod = v[c] * v[1 - c];
         return std::sqrt(std::abs(prod)) + (v[c] - std::floor(v[c])) / (v[0] + 2);
     };
-    const float in[6] = {float(x0[0]), float(x0[1]), float(dir[0][0]), float(dir[0][1]), float(dir[1][0]), float(dir[1][1])};
+    const float in[6] = {float(x0[0]),     float(x0[1]),     float(dir[0][0]),
+                         float(dir[0][1]), float(dir[1][0]), float(dir[1][1])};
     uint32_t words[6];
     std::memcpy(words, in, sizeof in);
     double out[4];
@@ -301,7 +303,8 @@ TEST(AnalyticDerivatives, ChainRuleOverTheInputsDerivatives) {
         for (int c = 0; c < 2; ++c) {
             double plus[2], minus[2];
             for (int k = 0; k < 2; ++k) plus[k] = in[k] + h * dir[axis][k], minus[k] = in[k] - h * dir[axis][k];
-            EXPECT_NEAR(out[2 * axis + c], (f(plus, c) - f(minus, c)) / (2 * h), 1e-5) << "axis " << axis << " component " << c;
+            EXPECT_NEAR(out[2 * axis + c], (f(plus, c) - f(minus, c)) / (2 * h), 1e-5)
+                << "axis " << axis << " component " << c;
         }
 }
 

@@ -93,7 +93,8 @@ TEST(ShaderFile, RoundTripKeepsEveryField) {
 // Kernel blobs (any bytes: newlines, "sha256 ", NULs) come back as they went; a version 1 file
 // (before kernels) still reads; a blob longer than the file, or a count beyond it, is refused.
 TEST(ShaderFile, KernelBlobsRoundTrip) {
-    const std::vector<std::string> kernels = {std::string("a\nkernel 3\nsha256 x\n\0z", 22), std::string(5000, '\n'), "k"};
+    const std::vector<std::string> kernels = {std::string("a\nkernel 3\nsha256 x\n\0z", 22), std::string(5000, '\n'),
+                                              "k"};
     const std::string text = write_program(everything(), kernels);
     std::vector<std::string> back;
     const Program q = read_program(text, "file.smsh", &back);
@@ -170,6 +171,7 @@ TEST(ShaderFile, DamageIsRefused) {
                           "inst uniform 1 3 0 0 -1 -1 -1 -1 00000000 00000000 00000000 00000000 0 0 0 0 40"),
                    "outside the uniform blocks");
     expect_refused(edited(text, "", "inst endif", "inst else"), "IR verifier");
-    expect_refused(edited(text, "", "sha256", "inst neg 1 1 1 0 0 -1 -1 -1 00000000 00000000 00000000 00000000 0 0 0 0 -1\nsha256"),
+    expect_refused(edited(text, "", "sha256",
+                          "inst neg 1 1 1 0 0 -1 -1 -1 00000000 00000000 00000000 00000000 0 0 0 0 -1\nsha256"),
                    "expected 'sha256'");
 }

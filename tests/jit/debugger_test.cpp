@@ -87,9 +87,10 @@ TEST_F(DebugJit, NothingIsRegisteredWithoutTheSwitch) {
 TEST_F(DebugJit, GdbBreaksInAKernelByItsName) {
     if (std::system("command -v gdb > /dev/null 2>&1") != 0) GTEST_SKIP() << "gdb is not installed";
     const std::string name = "cached.vs.w" + std::to_string(jit::host_width()) + ".accurate";
-    const std::string cmd = "SMASH_CACHE=off SMASH_DEBUG_JIT=1 timeout 120 gdb -nx -batch -ex 'set breakpoint pending on' "
-                            "-ex \"break '" + name + "'\" -ex run -ex bt -ex 'info symbol $pc' --args " SMASH_CACHE_CHILD
-                            " 0 1 2>&1";
+    const std::string cmd =
+        "SMASH_CACHE=off SMASH_DEBUG_JIT=1 timeout 120 gdb -nx -batch -ex 'set breakpoint pending on' "
+        "-ex \"break '" +
+        name + "'\" -ex run -ex bt -ex 'info symbol $pc' --args " SMASH_CACHE_CHILD " 0 1 2>&1";
     FILE* p = ::popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
     std::string out;

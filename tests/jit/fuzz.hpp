@@ -50,10 +50,10 @@ struct Plan {
 
 struct Stats {
     size_t programs = 0, kernels = 0, instructions = 0;
-    size_t lanes = 0, lanes_tainted = 0;               // per program and tier, shadow runs
-    size_t components = 0, components_unknown = 0;     // of untainted lanes
-    size_t limit_hits = 0;                             // lanes forced out of a loop (interpreter)
-    size_t analytic = 0;                               // programs whose ddx/ddy were rewritten
+    size_t lanes = 0, lanes_tainted = 0;            // per program and tier, shadow runs
+    size_t components = 0, components_unknown = 0;  // of untainted lanes
+    size_t limit_hits = 0;                          // lanes forced out of a loop (interpreter)
+    size_t analytic = 0;                            // programs whose ddx/ddy were rewritten
     double compile_ms = 0;
     void add(const Stats& o) {
         programs += o.programs, kernels += o.kernels, instructions += o.instructions, lanes += o.lanes;
@@ -285,15 +285,17 @@ inline bool check_kernel(const jit::Kernel& k, const std::string& who, const Lan
         w.assign(fuzz_lanes + guard, std::bit_cast<float>(sentinel));
         out_ptrs.push_back(w.data());
     }
-    const uint64_t hits = k.run_soa(in_ptrs.data(), out_ptrs.data(), uniforms, fuzz_lanes, mask ? mask->data() : nullptr);
+    const uint64_t hits =
+        k.run_soa(in_ptrs.data(), out_ptrs.data(), uniforms, fuzz_lanes, mask ? mask->data() : nullptr);
     const int before = judge.failures;
     auto active = [&](int l) { return !mask || ((*mask)[l / 32] >> (l % 32) & 1); };
     for (int w = 0; w < out_words; ++w)
         for (int l = 0; l < fuzz_lanes + guard; ++l)
             if ((l >= fuzz_lanes || !active(l)) && std::bit_cast<uint32_t>(out[w][l]) != sentinel) {
-                judge.fail("  " + who + ": output word " + std::to_string(w) + " of " +
-                           (l >= fuzz_lanes ? "lane " + std::to_string(l) + " past n" : "inactive lane " + std::to_string(l)) +
-                           " was written (" + describe(out[w][l]) + ")");
+                judge.fail(
+                    "  " + who + ": output word " + std::to_string(w) + " of " +
+                    (l >= fuzz_lanes ? "lane " + std::to_string(l) + " past n" : "inactive lane " + std::to_string(l)) +
+                    " was written (" + describe(out[w][l]) + ")");
                 break;
             }
     uint64_t expected_hits = 0;
@@ -306,19 +308,21 @@ inline bool check_kernel(const jit::Kernel& k, const std::string& who, const Lan
         for (const ir::Slot& slot : p.outputs)
             for (int c = 0; c < slot.width; ++c) {
                 const uint32_t bits = std::bit_cast<uint32_t>(out[slot.word + (slot.packed ? 0 : c)][l]);
-                got.push_back(slot.packed ? static_cast<double>(bits >> (16 * c) & 0xffff) : std::bit_cast<float>(bits));
+                got.push_back(slot.packed ? static_cast<double>(bits >> (16 * c) & 0xffff)
+                                          : std::bit_cast<float>(bits));
             }
         judge.lane(who, l, got, s);
     }
     if (hits_known && hits != expected_hits)
-        judge.fail("  " + who + ": " + std::to_string(hits) + " lanes reported at the loop limit, the interpreter has " +
-                   std::to_string(expected_hits));
+        judge.fail("  " + who + ": " + std::to_string(hits) +
+                   " lanes reported at the loop limit, the interpreter has " + std::to_string(expected_hits));
     return judge.failures == before;
 }
 
 // The optimiser drops unused uniform blocks and closes up the rest (as bound by attribute), so
 // the optimised program reads its registers from its own layout.
-inline std::vector<float> relayout_uniforms(const ir::Program& from, const ir::Program& to, const std::vector<float>& values) {
+inline std::vector<float> relayout_uniforms(const ir::Program& from, const ir::Program& to,
+                                            const std::vector<float>& values) {
     std::vector<float> out(to.uniform_words(), 0.0f);
     for (const ir::UniformBlock& t : to.uniforms)
         for (const ir::UniformBlock& f : from.uniforms)
@@ -352,7 +356,8 @@ inline Result run_program(uint64_t seed, const Plan& plan, const std::string& re
         res.ok = false;
         res.failure = "program " + std::string(name) + ": " + what + "\n" + report + "--- program as generated:\n" +
                       ir::print(c.program) + dump_uniforms(c.uniforms) +
-                      (optimized.insts.empty() ? "" : "--- optimised:\n" + ir::print(optimized)) + "reproduce: " + repro + "\n";
+                      (optimized.insts.empty() ? "" : "--- optimised:\n" + ir::print(optimized)) +
+                      "reproduce: " + repro + "\n";
         return res;
     };
     try {
@@ -393,8 +398,8 @@ inline Result run_program(uint64_t seed, const Plan& plan, const std::string& re
                     const double a = ref.out[l][k];
                     const double b = packed[k] ? pack_u16(s.out[l][k].r) : s.out[l][k].r;
                     if (!(std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b) || (std::isnan(a) && std::isnan(b))))
-                        judge.fail("  shadow evaluation: lane " + std::to_string(l) + " component " + std::to_string(k) +
-                                   ": interpreter " + describe(a) + ", shadow " + describe(b));
+                        judge.fail("  shadow evaluation: lane " + std::to_string(l) + " component " +
+                                   std::to_string(k) + ": interpreter " + describe(a) + ", shadow " + describe(b));
                 }
             for (int l = 0; l < fuzz_lanes; ++l) {
                 ++res.stats.lanes;

@@ -123,15 +123,20 @@ inline double unary_rounding(Op op, ir::Tier tier, double lo, double hi, double 
     const bool fast = fast_tier(tier);
     const double x_max = std::max(std::fabs(lo), std::fabs(hi));
     switch (op) {
-    case Op::Neg: case Op::Abs: case Op::Floor: return 0;
+    case Op::Neg:
+    case Op::Abs:
+    case Op::Floor: return 0;
     case Op::Frac: return 2 * 0x1p-24;  // x - floor(x) rounds (tiny negative x), then the clamp below 1
     case Op::Sqrt: return ulps(fast ? 3 : 0.5, mag);
     case Op::Rsqrt: return ulps(fast ? 2 : 1.5, mag);
-    case Op::Exp: case Op::Exp2: return ulps(fast ? 3 + 2 * x_max : 1, mag);
-    case Op::Log: case Op::Log2:
+    case Op::Exp:
+    case Op::Exp2: return ulps(fast ? 3 + 2 * x_max : 1, mag);
+    case Op::Log:
+    case Op::Log2:
         if (!fast) return ulps(1, mag);
         return ulps(3, mag) + (hi >= 0.5 && lo <= 2 ? 0x1p-21 : 0);
-    case Op::Sin: case Op::Cos:
+    case Op::Sin:
+    case Op::Cos:
         if (!fast) return ulps(1, mag);
         return x_max <= 3.14159265 ? 0x1p-11 : x_max * 0x1p-12;
     default: return inf_d;
@@ -142,8 +147,8 @@ inline Approx unary(Op op, const Approx& a, ir::Tier tier) {
     const double r = ir::eval_scalar(op, a.r);
     const bool fast = fast_tier(tier);
     if (a.unknown()) return unknown(r);
-    const bool nonneg_result = op == Op::Abs || op == Op::Sqrt || op == Op::Rsqrt || op == Op::Exp ||
-                               op == Op::Exp2 || op == Op::Frac || (op == Op::Floor && a.nonneg);
+    const bool nonneg_result = op == Op::Abs || op == Op::Sqrt || op == Op::Rsqrt || op == Op::Exp || op == Op::Exp2 ||
+                               op == Op::Frac || (op == Op::Floor && a.nonneg);
     if (a.pinned()) {
         if (!std::isfinite(r)) return special(r);
         if (op == Op::Neg || op == Op::Abs || op == Op::Floor) return exact(r);
@@ -158,7 +163,8 @@ inline Approx unary(Op op, const Approx& a, ir::Tier tier) {
     case Op::Abs: return bounded(r, a.e, true);
     case Op::Floor: return bounded(r, std::floor(a.r + w) - std::floor(a.r - w), a.nonneg);
     case Op::Frac:
-        if (std::floor(a.r - w) == std::floor(a.r + w)) return bounded(r, a.e + unary_rounding(op, tier, lo, hi, 1), true);
+        if (std::floor(a.r - w) == std::floor(a.r + w))
+            return bounded(r, a.e + unary_rounding(op, tier, lo, hi, 1), true);
         return bounded(r, 1, true);  // both in [0, 1)
     case Op::Sqrt: {
         if (!(a.nonneg || lo >= 0) || a.r < 0) return unknown(r);
@@ -171,19 +177,22 @@ inline Approx unary(Op op, const Approx& a, ir::Tier tier) {
         const double s = 1 / std::sqrt(lo) - 1 / std::sqrt(a.r);
         return bounded(r, s + unary_rounding(op, tier, lo, hi, 1 / std::sqrt(lo)), true);
     }
-    case Op::Exp: case Op::Exp2: {
+    case Op::Exp:
+    case Op::Exp2: {
         const double k = op == Op::Exp ? 1.0 : std::log(2.0);
         const double s = r * std::expm1(k * a.e);
         return bounded(r, s + unary_rounding(op, tier, lo, hi, r + s), true);
     }
-    case Op::Log: case Op::Log2: {
+    case Op::Log:
+    case Op::Log2: {
         if (!(lo > 0)) return unknown(r);
         const double k = op == Op::Log ? 1.0 : 1 / std::log(2.0);
         const double s = -std::log1p(-a.e / a.r) * k;
         const double mag = std::max(std::fabs(std::log(lo)), std::fabs(std::log(hi))) * k;
         return bounded(r, s + unary_rounding(op, tier, lo, hi, mag));
     }
-    case Op::Sin: case Op::Cos: {
+    case Op::Sin:
+    case Op::Cos: {
         const double s = std::min(a.e, 2.0);
         const double e = s + unary_rounding(op, tier, lo, hi, std::min(std::fabs(r) + s, 1.0));
         return bounded(r, std::min(e, 2.0));  // both sides are in [-1, 1]
@@ -234,8 +243,8 @@ inline Approx pow_bound(const Approx& x, const Approx& y, double r, ir::Tier tie
             s = -n * std::pow(l, n - 1) * x.e;
         }
         const double mag = std::fabs(r) + s;
-        const double l2 = std::max(std::fabs(std::log2(std::max(std::fabs(x.r) - x.e, 0x1p-149))),
-                                   std::fabs(std::log2(x.mag())));
+        const double l2 =
+            std::max(std::fabs(std::log2(std::max(std::fabs(x.r) - x.e, 0x1p-149))), std::fabs(std::log2(x.mag())));
         const double rnd = fast ? fast_pow_error(mag, l2, std::fabs(n)) : ulps(1, mag);
         return bounded(r, s + rnd, x.nonneg || std::fmod(n, 2) == 0);
     }
@@ -261,7 +270,9 @@ inline Approx binary(Op op, const Approx& a, const Approx& b, ir::Tier tier, boo
         if (correctly_rounded && a.exact && b.exact && static_cast<float>(r) == r) return exact(r);
         const double mag = std::fabs(r);
         switch (op) {
-        case Op::Add: case Op::Sub: case Op::Mul: return bounded(r, ulps(0.5, mag));
+        case Op::Add:
+        case Op::Sub:
+        case Op::Mul: return bounded(r, ulps(0.5, mag));
         case Op::Div:
             if (fast && b.exact && !(std::fabs(b.r) >= 0x1p-126 && std::fabs(b.r) <= 0x1p126)) return unknown(r);
             return bounded(r, ulps(fast ? 2.5 : 0.5, mag));
@@ -283,7 +294,8 @@ inline Approx binary(Op op, const Approx& a, const Approx& b, ir::Tier tier, boo
         double pts[4] = {x.lo(), x.hi(), x.r, 0.0};
         const int np = x.lo() <= 0 && x.hi() >= 0 ? 4 : 3;
         double v[4];
-        for (int k = 0; k < np; ++k) v[k] = a_special ? ir::eval_scalar(op, s.r, pts[k]) : ir::eval_scalar(op, pts[k], s.r);
+        for (int k = 0; k < np; ++k)
+            v[k] = a_special ? ir::eval_scalar(op, s.r, pts[k]) : ir::eval_scalar(op, pts[k], s.r);
         bool all_nan = true, all_same_inf = true, all_finite = true;
         double dev = 0;
         for (int k = 0; k < np; ++k) {
@@ -299,7 +311,8 @@ inline Approx binary(Op op, const Approx& a, const Approx& b, ir::Tier tier, boo
     }
     // Both Num.
     switch (op) {
-    case Op::Add: case Op::Sub: {
+    case Op::Add:
+    case Op::Sub: {
         const double s = a.e + b.e;
         return bounded(r, s + ulps(0.5, std::fabs(r) + s), op == Op::Add && a.nonneg && b.nonneg);
     }
@@ -346,9 +359,10 @@ inline Approx compare(Op op, const Approx& a, const Approx& b) {
     if (a.unknown() || b.unknown()) return unknown(r);
     // Certain when both values are known exactly (e = 0: the kernel's equals r numerically, and
     // -0 == +0), a NaN or an infinity is involved, or the intervals are apart.
-    const bool certain = (a.pinned() && b.pinned()) || (a.num() && b.num() && a.e == 0 && b.e == 0) || a.is_nan() || b.is_nan() ||
-                         a.state == Approx::Special || b.state == Approx::Special ||
-                         std::fabs(a.r - b.r) > (a.e + b.e) * (1 + 0x1p-20) + (std::fabs(a.r) + std::fabs(b.r)) * 0x1p-50;
+    const bool certain =
+        (a.pinned() && b.pinned()) || (a.num() && b.num() && a.e == 0 && b.e == 0) || a.is_nan() || b.is_nan() ||
+        a.state == Approx::Special || b.state == Approx::Special ||
+        std::fabs(a.r - b.r) > (a.e + b.e) * (1 + 0x1p-20) + (std::fabs(a.r) + std::fabs(b.r)) * 0x1p-50;
     return certain ? exact(r) : unknown(r);
 }
 
@@ -366,8 +380,7 @@ inline Approx select(const Approx& c, const Approx& a, const Approx& b, bool is_
     const double r = c.r != 0 ? a.r : b.r;
     if (is_bool) return !a.unknown() && !b.unknown() && a.r == b.r ? exact(r) : unknown(r);
     if (a.num() && b.num()) return bounded(r, std::max(a.e, b.e) + std::fabs(a.r - b.r), a.nonneg && b.nonneg);
-    if (a.state == Approx::Special && b.state == Approx::Special &&
-        (std::isnan(a.r) ? std::isnan(b.r) : a.r == b.r))
+    if (a.state == Approx::Special && b.state == Approx::Special && (std::isnan(a.r) ? std::isnan(b.r) : a.r == b.r))
         return special(r);
     return unknown(r);
 }

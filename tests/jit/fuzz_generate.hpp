@@ -47,7 +47,8 @@ public:
         int reg = 0;
         for (int k = 0, n = integer(0, 2); k < n; ++k) {
             const int words = integer(1, 4);
-            p.uniforms.push_back({static_cast<uint32_t>(k), "u" + std::to_string(k), ir::MatrixForm::Plain, reg, words});
+            p.uniforms.push_back(
+                {static_cast<uint32_t>(k), "u" + std::to_string(k), ir::MatrixForm::Plain, reg, words});
             reg += words;
         }
         for (int k = 0; k < reg; ++k)
@@ -56,7 +57,8 @@ public:
         for (int k = 0, n = integer(1, 3); k < n; ++k) {
             const bool packed = chance(0.12);
             const int w = packed ? 2 : integer(1, 4);
-            p.outputs.push_back({"out" + std::to_string(k), ir::Semantic::Param, static_cast<uint8_t>(w), packed, word});
+            p.outputs.push_back(
+                {"out" + std::to_string(k), ir::Semantic::Param, static_cast<uint8_t>(w), packed, word});
             word += packed ? 1 : w;
         }
         p.loop_limit = chance(0.3) ? static_cast<uint32_t>(integer(2, 12)) : 32;
@@ -92,8 +94,11 @@ public:
         for (ValueId v : finals) add(v);
         for (size_t k = 0; k < p.outputs.size(); ++k) {
             const ir::Slot& s = p.outputs[k];
-            ValueId v = chance(0.6) ? adapt(finals[integer(0, static_cast<int>(finals.size()) - 1)], s.width) : expr(s.width, 2);
-            if (s.packed && chance(0.7)) v = b.binary(ir::Op::Mul, b.unary(ir::Op::Abs, v), constant_splat(pick_of({1.0f, 100.0f, 1000.0f, 30000.0f}), 2));
+            ValueId v = chance(0.6) ? adapt(finals[integer(0, static_cast<int>(finals.size()) - 1)], s.width)
+                                    : expr(s.width, 2);
+            if (s.packed && chance(0.7))
+                v = b.binary(ir::Op::Mul, b.unary(ir::Op::Abs, v),
+                             constant_splat(pick_of({1.0f, 100.0f, 1000.0f, 30000.0f}), 2));
             b.output(static_cast<int>(k), v);
         }
         return c;
@@ -150,7 +155,9 @@ private:
     ValueId constant(int w) {
         auto one = [&]() -> float {
             if (chance(0.02)) return pick_of({INFINITY, -INFINITY, NAN, 1e-40f, 3e38f});
-            if (chance(0.7)) return pick_of({0.0f, 1.0f, -1.0f, 0.5f, 2.0f, -2.0f, 3.0f, 0.25f, 10.0f, 3.14159274f, 1e-3f, 100.0f, -0.5f, 4.0f});
+            if (chance(0.7))
+                return pick_of({0.0f, 1.0f, -1.0f, 0.5f, 2.0f, -2.0f, 3.0f, 0.25f, 10.0f, 3.14159274f, 1e-3f, 100.0f,
+                                -0.5f, 4.0f});
             return static_cast<float>(uniform(-5, 5));
         };
         if (chance(0.6)) return constant_splat(one(), w);
@@ -181,7 +188,10 @@ private:
         auto sub = [&](int width) { return expr(width, depth - 1); };
         ValueId v;
         switch (integer(0, 15)) {
-        case 0: case 1: case 2: case 3: {
+        case 0:
+        case 1:
+        case 2:
+        case 3: {
             const Op op = pick_of({Op::Add, Op::Sub, Op::Mul, Op::Min, Op::Max, Op::Add, Op::Sub, Op::Mul});
             const ValueId x = sub(w);
             v = b.binary(op, x, op == Op::Mul && chance(0.15) ? x : sub(w));
@@ -189,21 +199,25 @@ private:
         }
         case 4: {
             const ValueId y = sub(w);
-            const ValueId den = !safe ? y
+            const ValueId den = !safe         ? y
                                 : chance(0.5) ? b.binary(Op::Add, b.unary(Op::Abs, y), positive(w))
                                               : b.binary(Op::Max, b.unary(Op::Abs, y), positive(w));
             v = b.binary(Op::Div, sub(w), den);
             break;
         }
         case 5: v = b.unary(pick_of({Op::Neg, Op::Abs, Op::Floor, Op::Frac}), sub(w)); break;
-        case 6: case 7: {
+        case 6:
+        case 7: {
             const Op op = pick_of({Op::Sqrt, Op::Rsqrt, Op::Exp, Op::Exp2, Op::Log, Op::Log2, Op::Sin, Op::Cos});
             ValueId x = sub(w);
             if (safe) {
                 switch (op) {
                 case Op::Sqrt: x = b.unary(Op::Abs, x); break;
-                case Op::Rsqrt: case Op::Log: case Op::Log2: x = b.binary(Op::Add, b.unary(Op::Abs, x), positive(w)); break;
-                case Op::Exp: case Op::Exp2: {
+                case Op::Rsqrt:
+                case Op::Log:
+                case Op::Log2: x = b.binary(Op::Add, b.unary(Op::Abs, x), positive(w)); break;
+                case Op::Exp:
+                case Op::Exp2: {
                     const float k = pick_of({4.0f, 10.0f, 30.0f});
                     x = b.ternary(Op::Clamp, x, constant_splat(-k, w), constant_splat(k, w));
                     break;
@@ -251,7 +265,9 @@ private:
                 break;
             }
             case 1: v = b.broadcast(b.unary(Op::Length, sub(n)), w); break;
-            case 2: v = w > 1 ? b.unary(Op::Normalize, sub(w)) : adapt(b.unary(Op::Normalize, sub(std::max(n, 2))), 1); break;
+            case 2:
+                v = w > 1 ? b.unary(Op::Normalize, sub(w)) : adapt(b.unary(Op::Normalize, sub(std::max(n, 2))), 1);
+                break;
             default: v = adapt(b.binary(Op::Cross, sub(3), sub(3)), w); break;
             }
             break;
@@ -259,7 +275,9 @@ private:
         case 13: v = b.broadcast(b.unary(Op::Noise, sub(integer(1, 4))), w); break;
         case 14: v = adapt(sub(integer(1, 4)), w); break;
         default:
-            v = float_vars_.empty() ? leaf(w) : adapt(b.load(float_vars_[integer(0, static_cast<int>(float_vars_.size()) - 1)]), w);
+            v = float_vars_.empty()
+                    ? leaf(w)
+                    : adapt(b.load(float_vars_[integer(0, static_cast<int>(float_vars_.size()) - 1)]), w);
             break;
         }
         if (chance(0.08)) {  // keep magnitudes in range now and then
@@ -279,7 +297,8 @@ private:
         const int kind = depth <= 0 || full() ? 0 : integer(0, 10);
         if (kind == 10) return b.ternary(Op::Select, cond(w, depth - 1), cond(w, depth - 1), cond(w, depth - 1));
         if (kind == 7 && existing != ir::no_value) return adapt(existing, w);
-        if (kind == 8 && !bool_vars_.empty()) return adapt(b.load(bool_vars_[integer(0, static_cast<int>(bool_vars_.size()) - 1)]), w);
+        if (kind == 8 && !bool_vars_.empty())
+            return adapt(b.load(bool_vars_[integer(0, static_cast<int>(bool_vars_.size()) - 1)]), w);
         if (kind == 9) return b.unary(Op::Not, cond(w, depth - 1));
         if (kind == 6) return b.binary(pick_of({Op::And, Op::Or}), cond(w, depth - 1), cond(w, depth - 1));
         const Op op = pick_of({Op::Lt, Op::Le, Op::Gt, Op::Ge, Op::Eq, Op::Ne});
@@ -383,8 +402,11 @@ private:
         b.store(counter, constant_splat(start, 1));
         ValueId n;
         switch (integer(0, 3)) {
-        case 0: case 1: n = constant_splat(start + static_cast<float>(integer(0, 6)), 1); break;
-        case 2: n = b.unary(Op::Floor, b.ternary(Op::Clamp, exact_leaf(1), constant_splat(0, 1), constant_splat(6, 1))); break;
+        case 0:
+        case 1: n = constant_splat(start + static_cast<float>(integer(0, 6)), 1); break;
+        case 2:
+            n = b.unary(Op::Floor, b.ternary(Op::Clamp, exact_leaf(1), constant_splat(0, 1), constant_splat(6, 1)));
+            break;
         default:
             n = b.binary(Op::Add, constant_splat(start + 2, 1),
                          b.unary(Op::Floor, b.ternary(Op::Clamp, chance(0.7) ? exact_leaf(1) : expr(1, 1),

@@ -20,8 +20,8 @@ public:
         std::vector<uint32_t> trips;
         uint32_t pc = 0;
         int limit_hits = 0;
-        bool tainted = false;  // an if/break/continue decided on an uncertain bool
-        bool phantom = false;  // a quad slot with no kernel lane (beyond n): derivatives with it are Unknown
+        bool tainted = false;   // an if/break/continue decided on an uncertain bool
+        bool phantom = false;   // a quad slot with no kernel lane (beyond n): derivatives with it are Unknown
         uint32_t taint_pc = 0;  // the first uncertain decision
         const uint32_t* in = nullptr;
         std::vector<Approx> out;  // output components in Interpreter order
@@ -34,10 +34,20 @@ public:
         for (uint32_t v = 0; v < p.insts.size(); ++v) {
             switch (p.insts[v].op) {
             case Op::If: ifs.push_back(v); break;
-            case Op::Else: jump_[ifs.back()] = v + 1; ifs.back() = v; break;
-            case Op::EndIf: jump_[ifs.back()] = v; ifs.pop_back(); break;
-            case Op::Loop: loops.push_back(v); pending.emplace_back(); break;
-            case Op::Break: case Op::Continue: pending.back().push_back(v); break;
+            case Op::Else:
+                jump_[ifs.back()] = v + 1;
+                ifs.back() = v;
+                break;
+            case Op::EndIf:
+                jump_[ifs.back()] = v;
+                ifs.pop_back();
+                break;
+            case Op::Loop:
+                loops.push_back(v);
+                pending.emplace_back();
+                break;
+            case Op::Break:
+            case Op::Continue: pending.back().push_back(v); break;
             case Op::Latch: latch_of[loops.back()] = v; break;
             case Op::EndLoop:
                 jump_[loops.back()] = v;
@@ -152,10 +162,16 @@ private:
             case Op::Normalize: r = normalize(arg(0), arg_width(0), tier); break;
             case Op::Noise: r[0] = noise(arg(0), arg_width(0), tier); break;
             case Op::NoiseGrad: r = noise_gradient(arg(0), arg_width(0)); break;
-            case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Eq: case Op::Ne:
+            case Op::Lt:
+            case Op::Le:
+            case Op::Gt:
+            case Op::Ge:
+            case Op::Eq:
+            case Op::Ne:
                 for (int c = 0; c < w; ++c) r[c] = compare(i.op, arg(0)[c], arg(1)[c]);
                 break;
-            case Op::And: case Op::Or:
+            case Op::And:
+            case Op::Or:
                 for (int c = 0; c < w; ++c) r[c] = logic(i.op, arg(0)[c], arg(1)[c]);
                 break;
             case Op::Not:
@@ -174,7 +190,8 @@ private:
                 break;
             case Op::Else: v = jump_[v] - 1; break;
             case Op::Loop: lane.trips[v] = 0; break;
-            case Op::Break: case Op::Continue:
+            case Op::Break:
+            case Op::Continue:
                 decide(lane, arg(0)[0]);
                 if (arg(0)[0].r != 0) v = jump_[v] - (i.op == Op::Break ? 0 : 1);
                 break;
@@ -187,9 +204,12 @@ private:
                 v = head;
                 break;
             }
-            case Op::EndIf: case Op::Latch: break;
-            case Op::DerivX: case Op::DerivY: return;
-            case Op::Sample: case Op::Lod:
+            case Op::EndIf:
+            case Op::Latch: break;
+            case Op::DerivX:
+            case Op::DerivY: return;
+            case Op::Sample:
+            case Op::Lod:
                 for (int c = 0; c < w; ++c) r[c] = unknown(nan_d);  // the fuzzer makes no textures
                 break;
             default:

@@ -148,11 +148,13 @@ TEST_F(KernelCache, DamagedAndForeignEntriesAreRefusedAndReplaced) {
         {"cut the file", [](std::string& b, const std::string&) { b.resize(b.size() / 2); }},
         {"cut to nothing", [](std::string& b, const std::string&) { b.clear(); }},
         {"append bytes", [](std::string& b, const std::string&) { b += "extra"; }},
-        {"change the CPU field", [](std::string& b, const std::string&) {
+        {"change the CPU field",
+         [](std::string& b, const std::string&) {
              const size_t at = b.find("\nhost ") + 6;
              b.insert(at, "Other");
          }},
-        {"change the LLVM field", [](std::string& b, const std::string&) {
+        {"change the LLVM field",
+         [](std::string& b, const std::string&) {
              const size_t at = b.find("\nllvm ") + 6;
              b[at] = b[at] == '9' ? '8' : '9';
          }},
@@ -301,7 +303,8 @@ TEST(KernelCacheOptions, FromTheEnvironment) {
     EXPECT_EQ(with({{"HOME", "/home/u"}, {"XDG_CACHE_HOME", "/x"}}).directory, "/x/smash");
     EXPECT_EQ(with({{"HOME", "/home/u"}, {"XDG_CACHE_HOME", "/x"}, {"SMASH_CACHE_DIR", "/d"}}).directory, "/d");
     EXPECT_TRUE(with({{"HOME", "/h"}}).enabled);
-    for (const char* off : {"off", "0", "false", "no"}) EXPECT_FALSE(with({{"HOME", "/h"}, {"SMASH_CACHE", off}}).enabled);
+    for (const char* off : {"off", "0", "false", "no"})
+        EXPECT_FALSE(with({{"HOME", "/h"}, {"SMASH_CACHE", off}}).enabled);
     EXPECT_TRUE(with({{"HOME", "/h"}, {"SMASH_CACHE", "on"}}).enabled);
     EXPECT_EQ(with({{"HOME", "/h"}}).max_bytes, 256ull << 20);
     EXPECT_EQ(with({{"HOME", "/h"}, {"SMASH_CACHE_MAX_MB", "16"}}).max_bytes, 16ull << 20);
@@ -319,8 +322,8 @@ TEST_F(KernelCache, ProcessesShareOneDirectory) {
     // misses, disk hits, refused, stored, bad lanes, and (out[5]) whether libLLVM was mapped.
     auto finish = [](FILE* pipe, size_t out[6]) {
         double load_ms = 0, compile_ms = 0;
-        const int got = std::fscanf(pipe, "%zu %zu %zu %zu %zu %lf %lf %zu", &out[0], &out[1], &out[2], &out[3], &out[4],
-                                    &load_ms, &compile_ms, &out[5]);
+        const int got = std::fscanf(pipe, "%zu %zu %zu %zu %zu %lf %lf %zu", &out[0], &out[1], &out[2], &out[3],
+                                    &out[4], &load_ms, &compile_ms, &out[5]);
         const int status = ::pclose(pipe);
         EXPECT_EQ(got, 8);
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
@@ -354,7 +357,8 @@ TEST_F(KernelCache, ProcessesShareOneDirectory) {
 // leaves the Full kernels in the cache: the next process loads them.
 TEST_F(KernelCache, AutoLeavesFullKernelsForTheNextProcess) {
     auto run = [&](const char* opt, size_t out[5]) {
-        const std::string cmd = "SMASH_JIT_OPT=" + std::string(opt) + " SMASH_CACHE_DIR='" + dir_ + "' " SMASH_CACHE_CHILD " 40 3";
+        const std::string cmd =
+            "SMASH_JIT_OPT=" + std::string(opt) + " SMASH_CACHE_DIR='" + dir_ + "' " SMASH_CACHE_CHILD " 40 3";
         FILE* pipe = ::popen(cmd.c_str(), "r");
         ASSERT_NE(pipe, nullptr);
         EXPECT_EQ(std::fscanf(pipe, "%zu %zu %zu %zu %zu", &out[0], &out[1], &out[2], &out[3], &out[4]), 5);

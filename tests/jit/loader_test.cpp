@@ -7,9 +7,9 @@
 #include <unistd.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -60,7 +60,8 @@ protected:
         delete kernel_;
         delete object_;
     }
-    static bool refused(const std::string& bytes, const std::string& symbol = "smash_kernel", std::string* why = nullptr) {
+    static bool refused(const std::string& bytes, const std::string& symbol = "smash_kernel",
+                        std::string* why = nullptr) {
         try {
             jit::load_object(bytes, "test", symbol);
             return false;
@@ -82,7 +83,8 @@ protected:
     // the section headers, the symbol table and the relocations.
     static std::vector<std::pair<size_t, size_t>> structure(const std::string& b) {
         const auto eh = get<Elf64_Ehdr>(b, 0);
-        std::vector<std::pair<size_t, size_t>> out{{0, sizeof(Elf64_Ehdr)}, {eh.e_shoff, eh.e_shnum * sizeof(Elf64_Shdr)}};
+        std::vector<std::pair<size_t, size_t>> out{{0, sizeof(Elf64_Ehdr)},
+                                                   {eh.e_shoff, eh.e_shnum * sizeof(Elf64_Shdr)}};
         for (size_t i = 0; i < sections(b); ++i) {
             const Elf64_Shdr s = section(b, i);
             if (s.sh_type == SHT_SYMTAB || s.sh_type == SHT_RELA) out.push_back({s.sh_offset, s.sh_size});
@@ -141,7 +143,8 @@ TEST_F(Loader, NamesWhatIsWrong) {
         {"not ELF", [](std::string& b) { b[1] = 'X'; }, "not an ELF object"},
         {"32-bit", [](std::string& b) { b[EI_CLASS] = ELFCLASS32; }, "x86-64"},
         {"AArch64", [](std::string& b) { put<uint16_t>(b, offsetof(Elf64_Ehdr, e_machine), EM_AARCH64); }, "x86-64"},
-        {"a shared library", [](std::string& b) { put<uint16_t>(b, offsetof(Elf64_Ehdr, e_type), ET_DYN); }, "not a relocatable"},
+        {"a shared library", [](std::string& b) { put<uint16_t>(b, offsetof(Elf64_Ehdr, e_type), ET_DYN); },
+         "not a relocatable"},
         {"section headers past the end",
          [](std::string& b) { put<uint64_t>(b, offsetof(Elf64_Ehdr, e_shoff), b.size() - 8); }, "past the end"},
         {"a relocation naming a symbol past the table",
@@ -173,14 +176,16 @@ TEST_F(Loader, NamesWhatIsWrong) {
              b.replace(at, 6, "Evil__");
          },
          "which smash does not provide"},
-        {"an unaligned section", [&](std::string& b) {
+        {"an unaligned section",
+         [&](std::string& b) {
              for (size_t i = 0; i < sections(b); ++i) {
                  Elf64_Shdr s = section(b, i);
                  if (!(s.sh_flags & SHF_EXECINSTR) || s.sh_size == 0) continue;
                  s.sh_addralign = 24;
                  put(b, get<Elf64_Ehdr>(b, 0).e_shoff + i * sizeof(Elf64_Shdr), s);
              }
-         }, "alignment 24"},
+         },
+         "alignment 24"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.what);
@@ -238,7 +243,8 @@ TEST_F(Loader, DamagedStructureNeverCrashes) {
             for (const int change : {0x01, 0x80, 0x00, 0xff}) {
                 std::string bytes = *object_;
                 const char was = bytes[at];
-                bytes[at] = change == 0x00 || change == 0xff ? static_cast<char>(change) : static_cast<char>(was ^ change);
+                bytes[at] =
+                    change == 0x00 || change == 0xff ? static_cast<char>(change) : static_cast<char>(was ^ change);
                 if (bytes[at] == was) continue;
                 ++tried;
                 refusals += refused(bytes);

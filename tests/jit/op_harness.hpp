@@ -27,7 +27,7 @@ inline constexpr float inf_f = std::numeric_limits<float>::infinity();
 inline constexpr float nan_f = std::numeric_limits<float>::quiet_NaN();
 inline constexpr float max_f = std::numeric_limits<float>::max();
 inline constexpr double inf_d = std::numeric_limits<double>::infinity();
-inline constexpr double unit_roundoff = 0x1p-24;  // u: float rounding's relative error bound
+inline constexpr double unit_roundoff = 0x1p-24;   // u: float rounding's relative error bound
 inline constexpr double half_denormal = 0x1p-150;  // rounding's absolute error bound below 2^-126
 
 inline uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
@@ -63,8 +63,9 @@ protected:
     bool fast() const { return GetParam().tier == ir::Tier::Fast; }
 };
 
-#define SMASH_JIT_CONFIGS(Suite) \
-    INSTANTIATE_TEST_SUITE_P(Configs, Suite, testing::ValuesIn(::smash::test::all_configs()), ::smash::test::config_name)
+#define SMASH_JIT_CONFIGS(Suite)                                                              \
+    INSTANTIATE_TEST_SUITE_P(Configs, Suite, testing::ValuesIn(::smash::test::all_configs()), \
+                             ::smash::test::config_name)
 
 // ---- Error measures. ----
 
@@ -203,10 +204,10 @@ private:
 // Special and boundary values every op meets: signed zeros, infinities, NaN, denormals, the edges of
 // the normal range, huge and tiny magnitudes, and the arguments of docs/precision.md's stress cases.
 inline std::vector<float> edge_values() {
-    return {0.0f,    -0.0f,   inf_f,   -inf_f,  nan_f,   1e-40f,  -1e-40f, 0x1p-149f, -0x1p-149f, 0x1p-126f,
-            -0x1p-126f, 1e-30f, -1e-30f, 1e30f,  -1e30f,  max_f,   -max_f,  1.0f,      -1.0f,      0.5f,
-            -0.5f,   2.0f,    3.0f,    -3.0f,   0.1f,    1.5f,    -2.5f,   88.8f,     -104.0f,    128.0f,
-            200.0f,  3.14159274f, 1e4f, 1e6f,   16777216.0f};
+    return {0.0f,      -0.0f,      inf_f,  -inf_f,  nan_f,       1e-40f, -1e-40f, 0x1p-149f,  -0x1p-149f,
+            0x1p-126f, -0x1p-126f, 1e-30f, -1e-30f, 1e30f,       -1e30f, max_f,   -max_f,     1.0f,
+            -1.0f,     0.5f,       -0.5f,  2.0f,    3.0f,        -3.0f,  0.1f,    1.5f,       -2.5f,
+            88.8f,     -104.0f,    128.0f, 200.0f,  3.14159274f, 1e4f,   1e6f,    16777216.0f};
 }
 
 // Every combination of `values` for `arity` scalar operands.
@@ -233,7 +234,8 @@ inline ir::Program make_program(const std::string& name, const std::vector<int>&
     p.name = name;
     int word = 0;
     for (size_t k = 0; k < inputs.size(); ++k) {
-        p.inputs.push_back({"in" + std::to_string(k), ir::Semantic::Param, static_cast<uint8_t>(inputs[k]), false, word});
+        p.inputs.push_back(
+            {"in" + std::to_string(k), ir::Semantic::Param, static_cast<uint8_t>(inputs[k]), false, word});
         word += inputs[k];
     }
     word = 0;
@@ -312,9 +314,9 @@ struct Stats {
 
 struct Checked {
     Stats stats;
-    std::vector<std::vector<float>> got;    // [output word][lane]
-    std::vector<std::vector<double>> ref;   // [output component][lane]
-    std::vector<int> word_of_component;     // output component -> output word
+    std::vector<std::vector<float>> got;   // [output word][lane]
+    std::vector<std::vector<double>> ref;  // [output component][lane]
+    std::vector<int> word_of_component;    // output component -> output word
 };
 
 // Compiles `p` for `c` (tier and width), runs it on `lanes` (padded so that n is no multiple of any
@@ -353,11 +355,11 @@ inline Checked check_program(ir::Program p, const Config& c, Lanes lanes, const 
                 std::string operands;
                 for (float a : args) operands += "\n    operand " + describe(a);
                 ADD_FAILURE() << label << ", lane " << i << ", component " << comp << operands << "\n    got "
-                              << describe(got) << "\n    ref " << describe(static_cast<float>(ref)) << " = "
-                              << ref << "\n    error " << v.ulp << " ulp (allowed "
-                              << (allowed.kind == Allowed::Exact ? std::string("exact")
-                                                                 : std::to_string(allowed.ulps) + " ulp or abs " +
-                                                                       std::to_string(allowed.abs))
+                              << describe(got) << "\n    ref " << describe(static_cast<float>(ref)) << " = " << ref
+                              << "\n    error " << v.ulp << " ulp (allowed "
+                              << (allowed.kind == Allowed::Exact
+                                      ? std::string("exact")
+                                      : std::to_string(allowed.ulps) + " ulp or abs " + std::to_string(allowed.abs))
                               << ")";
             }
         }
@@ -365,8 +367,8 @@ inline Checked check_program(ir::Program p, const Config& c, Lanes lanes, const 
     EXPECT_EQ(r.stats.failures, 0u) << label << ": " << r.stats.failures << " of " << r.stats.checked
                                     << " components out of bound";
     EXPECT_GT(r.stats.checked, 0u) << label << ": nothing was checked";
-    std::printf("[ precision] %-22s max %10.4g ulp, %6.3f of bound, %zu components\n", label.c_str(),
-                r.stats.max_ulp, r.stats.max_ratio, r.stats.checked);
+    std::printf("[ precision] %-22s max %10.4g ulp, %6.3f of bound, %zu components\n", label.c_str(), r.stats.max_ulp,
+                r.stats.max_ratio, r.stats.checked);
     return r;
 }
 

@@ -106,9 +106,8 @@ TEST_P(JitArith, Lerp) {
     // where M = |a| + |t| (|a| + |b|) bounds every term. Operands keep t * (b - a) in float range
     // (an intermediate overflow that the final sum would cancel is a float limitation, not error).
     Random rng(22);
-    Lanes lanes = grid({0.0f, -0.0f, inf_f, -inf_f, nan_f, 1e-40f, -1e-40f, 1e-30f, 1e30f, -1e30f, 1.0f, -1.0f,
-                        0.5f, 2.0f, 3.0f},
-                       3);
+    Lanes lanes = grid(
+        {0.0f, -0.0f, inf_f, -inf_f, nan_f, 1e-40f, -1e-40f, 1e-30f, 1e30f, -1e30f, 1.0f, -1.0f, 0.5f, 2.0f, 3.0f}, 3);
     for (int i = 0; i < random_lanes; ++i) {
         const float t = i % 3 == 0 ? static_cast<float>(rng.uniform(0, 1)) : static_cast<float>(rng.uniform(-2, 2));
         const float a = rng.log_uniform(-30, 30);

@@ -56,17 +56,17 @@ Lanes exp_lanes(double scale, uint64_t seed) {
         switch (i % 6) {
         case 0: x = rng.uniform(-152, 130); break;
         case 1: x = rng.uniform(-1, 1); break;
-        case 2: x = rng.uniform(-152, -125); break;  // denormal results
-        case 3: x = rng.uniform(126, 129.5); break;  // near overflow
+        case 2: x = rng.uniform(-152, -125); break;                                       // denormal results
+        case 3: x = rng.uniform(126, 129.5); break;                                       // near overflow
         case 4: x = rng.chance(0.5) ? rng.bits_in(0, 130) : -rng.bits_in(0, 152); break;  // random bit patterns
         default: x = rng.log_uniform(-149, -1);
         }
         lanes.add({static_cast<float>(x * scale)});
     }
     // exp's overflow and underflow thresholds, exp2's, and the clamps of both.
-    for (float x : {88.7228241f, 88.7228394f, 88.72284f, 88.7229f, 89.0f, 89.1f, -87.3365479f, -103.278931f,
-                    -103.972084f, -104.0f, -104.1f, 127.999992f, 128.0f, 128.000015f, 129.0f, 129.5f, -149.0f,
-                    -150.0f, -150.5f, -151.0f, -151.5f, -160.0f})
+    for (float x : {88.7228241f,  88.7228394f, 88.72284f, 88.7229f,    89.0f,   89.1f,       -87.3365479f, -103.278931f,
+                    -103.972084f, -104.0f,     -104.1f,   127.999992f, 128.0f,  128.000015f, 129.0f,       129.5f,
+                    -149.0f,      -150.0f,     -150.5f,   -151.0f,     -151.5f, -160.0f})
         lanes.add({x});
     return lanes;
 }
@@ -75,8 +75,7 @@ TEST_P(JitFast, Exp2) {
     const Lanes lanes = exp_lanes(1, 71);
     check_program(elementwise_program(Op::Exp2), config(), lanes, exp_fast_bound());
     // fast_math.cpp: < 1 ULP (of the denormal spacing for results below 2^-126).
-    if (own_polynomials())
-        check_program(elementwise_program(Op::Exp2), config(), lanes, ulps(1));
+    if (own_polynomials()) check_program(elementwise_program(Op::Exp2), config(), lanes, ulps(1));
     // 2^k is exact, from the smallest denormal to overflow.
     std::vector<std::vector<float>> rows;
     for (int k = -160; k <= 140; ++k) rows.push_back({static_cast<float>(k)});
@@ -86,8 +85,7 @@ TEST_P(JitFast, Exp2) {
 TEST_P(JitFast, Exp) {
     const Lanes lanes = exp_lanes(std::numbers::ln2, 72);
     check_program(elementwise_program(Op::Exp), config(), lanes, exp_fast_bound());
-    if (own_polynomials())
-        check_program(elementwise_program(Op::Exp), config(), lanes, ulps(1));
+    if (own_polynomials()) check_program(elementwise_program(Op::Exp), config(), lanes, ulps(1));
     check_exact(Op::Exp, config(),
                 {{0.0f}, {-0.0f}, {inf_f}, {-inf_f}, {nan_f}, {89.0f}, {1e30f}, {-1e30f}, {-110.0f}});
 }
@@ -96,9 +94,8 @@ TEST_P(JitFast, Exp) {
 
 // docs/precision.md: < 2^-21 absolute on [0.5, 2], <= 3 ULP outside.
 BoundFn log_fast_bound() {
-    return [](const float* a, int, double) {
-        return a[0] >= 0.5f && a[0] <= 2.0f ? within_abs(0x1p-21) : within_ulps(3);
-    };
+    return
+        [](const float* a, int, double) { return a[0] >= 0.5f && a[0] <= 2.0f ? within_abs(0x1p-21) : within_ulps(3); };
 }
 
 // Every binade (denormals included) at the mantissas where the reduction switches between m and m/2
@@ -182,9 +179,7 @@ Lanes pow_lanes(uint64_t seed) {
             x = static_cast<float>(1 + std::ldexp(rng.uniform(-1, 1), -rng.integer(2, 23)));
             y = static_cast<float>(rng.uniform(-1, 1) * 1e6);
             break;
-        default:
-            x = -static_cast<float>(rng.uniform(0.01, 100));
-            y = static_cast<float>(rng.integer(-30, 30));
+        default: x = -static_cast<float>(rng.uniform(0.01, 100)); y = static_cast<float>(rng.integer(-30, 30));
         }
         const double t = y * std::log2(std::fabs(static_cast<double>(x)));
         if (x == 0 || !(t > -149 && t < 127.99)) continue;
@@ -209,11 +204,11 @@ class JitPowSpecial : public JitTest {};
 SMASH_JIT_CONFIGS(JitPowSpecial);
 
 TEST_P(JitPowSpecial, C99Table) {
-    const std::vector<float> xs = {0.0f, -0.0f, 1e-40f, -1e-40f, 0.5f, -0.5f, 1.0f, -1.0f, 2.0f,  -2.0f,
-                                   3.0f, -3.0f, 1e30f,  -1e30f,  inf_f, -inf_f, nan_f, -nan_f};
-    const std::vector<float> ys = {0.0f, -0.0f, 1.0f,   -1.0f,   2.0f,  -2.0f,  3.0f,         -3.0f,  0.5f,
-                                   -0.5f, 2.5f, -2.5f, 16777215.0f, -16777215.0f, 16777216.0f, 1e30f, -1e30f, inf_f,
-                                   -inf_f, nan_f};
+    const std::vector<float> xs = {0.0f,  -0.0f, 1e-40f, -1e-40f, 0.5f,   -0.5f, 1.0f,   -1.0f, 2.0f,
+                                   -2.0f, 3.0f,  -3.0f,  1e30f,   -1e30f, inf_f, -inf_f, nan_f, -nan_f};
+    const std::vector<float> ys = {0.0f,        -0.0f, 1.0f,   -1.0f, 2.0f,   -2.0f,       3.0f,
+                                   -3.0f,       0.5f,  -0.5f,  2.5f,  -2.5f,  16777215.0f, -16777215.0f,
+                                   16777216.0f, 1e30f, -1e30f, inf_f, -inf_f, nan_f};
     Lanes lanes(2);
     for (float x : xs)
         for (float y : ys) lanes.add({x, y});
@@ -269,7 +264,9 @@ void check_trig(Op op, const Config& c, bool documented, uint64_t seed) {
     const Lanes lanes = trig_lanes(seed);
     const Checked r = check_program(elementwise_program(op), c, lanes, trig_fast_bound());
     for (float f : r.got[0])
-        if (!std::isnan(f)) { ASSERT_LE(std::fabs(f), 1.0f) << ir::op_name(op) << " out of [-1, 1]"; }
+        if (!std::isnan(f)) {
+            ASSERT_LE(std::fabs(f), 1.0f) << ir::op_name(op) << " out of [-1, 1]";
+        }
     // fast_math.cpp: 2^-23.8 absolute on [-pi, pi], 2^-25.7 |x| up to 2^22.
     if (documented)
         check_program(elementwise_program(op), c, lanes, [](const float* a, int, double) {
@@ -313,7 +310,8 @@ TEST_P(JitFast, Tan) {
     Lanes lanes = trig_lanes(90);
     Random rng(91);
     for (int i = 0; i < random_lanes; ++i) {  // next to the poles (k + 1/2) pi below 2^22
-        float x = static_cast<float>((std::floor(std::ldexp(rng.uniform(0, 1), rng.integer(0, 21))) + 0.5) * std::numbers::pi);
+        float x = static_cast<float>((std::floor(std::ldexp(rng.uniform(0, 1), rng.integer(0, 21))) + 0.5) *
+                                     std::numbers::pi);
         for (int step = rng.integer(0, 3); step > 0; --step) x = std::nextafter(x, rng.chance(0.5) ? inf_f : 0.0f);
         lanes.add({x});
     }

@@ -17,11 +17,11 @@ double gamma(int n) { return n * unit_roundoff / (1 - n * unit_roundoff); }
 
 // Edge components for vectors whose products stay in float range (dot and cross): an
 // intermediate overflow that a later term would cancel is a float limitation, not op error.
-const std::vector<float> product_edges = {0.0f, -0.0f, inf_f, -inf_f, nan_f, 1e-40f, -1e-40f, 0x1p-149f,
-                                          1e-30f, 1.0f, -1.0f, 0.5f, 3.0f, -2.5f, 1e6f};
+const std::vector<float> product_edges = {0.0f,   -0.0f, inf_f, -inf_f, nan_f, 1e-40f, -1e-40f, 0x1p-149f,
+                                          1e-30f, 1.0f,  -1.0f, 0.5f,   3.0f,  -2.5f,  1e6f};
 // Edge components for length and normalize, which must neither overflow nor underflow.
-const std::vector<float> norm_edges = {0.0f, -0.0f, inf_f, -inf_f, nan_f, 1e-40f, -1e-40f, 0x1p-149f, 0x1p-126f,
-                                       1e-30f, 1e30f, -1e30f, max_f, -max_f, 1.0f, -1.0f, 0.5f, 3.0f};
+const std::vector<float> norm_edges = {0.0f,   -0.0f, inf_f,  -inf_f, nan_f,  1e-40f, -1e-40f, 0x1p-149f, 0x1p-126f,
+                                       1e-30f, 1e30f, -1e30f, max_f,  -max_f, 1.0f,   -1.0f,   0.5f,      3.0f};
 
 // Vector pairs a (words 0..n-1), b (words n..2n-1): components over 2^[-60, 60] (products in the
 // normal range), components of one binade, nearly orthogonal pairs (the last component of b cancels
@@ -72,9 +72,7 @@ Lanes vector_lanes(int n, uint64_t seed) {
         case 1:
             for (float& x : v) x = rng.log_uniform(-149, 127);
             break;
-        case 2:
-            v[rng.integer(0, n - 1)] = rng.log_uniform(-149, 127);
-            break;
+        case 2: v[rng.integer(0, n - 1)] = rng.log_uniform(-149, 127); break;
         default:
             for (float& x : v) x = rng.chance(0.6) ? rng.pick(norm_edges) : rng.log_uniform(-149, 127);
         }
@@ -124,7 +122,8 @@ TEST_P(JitGeometry, Cross) {
     const double factor = fast() ? 2 : 1;
     check_program(geometry_program(Op::Cross, 3), config(), lanes, [=](const float* x, int c, double) {
         const int i = (c + 1) % 3, j = (c + 2) % 3;
-        const double sum = std::fabs(static_cast<double>(x[i]) * x[3 + j]) + std::fabs(static_cast<double>(x[j]) * x[3 + i]);
+        const double sum =
+            std::fabs(static_cast<double>(x[i]) * x[3 + j]) + std::fabs(static_cast<double>(x[j]) * x[3 + i]);
         return within_abs(factor * (gamma(2) * sum * (1 + 0x1p-40) + 2 * half_denormal));
     });
 }
@@ -138,9 +137,10 @@ TEST_P(JitGeometry, Length) {
         SCOPED_TRACE("length of width " + std::to_string(n));
         const double sum_ulps = (fast() ? 2 : 1) * n / 2.0 / (1 - n * unit_roundoff);
         const double sqrt_ulps = fast() ? 3 : 0.5;
-        check_program(geometry_program(Op::Length, n), config(), vector_lanes(n, 50 + n), [=](const float*, int, double ref) {
-            return within_ulps(sqrt_ulps + sum_ulps + (std::fabs(ref) < 0x1p-126 ? 0.5 : 0));
-        });
+        check_program(geometry_program(Op::Length, n), config(), vector_lanes(n, 50 + n),
+                      [=](const float*, int, double ref) {
+                          return within_ulps(sqrt_ulps + sum_ulps + (std::fabs(ref) < 0x1p-126 ? 0.5 : 0));
+                      });
     }
 }
 
@@ -153,7 +153,8 @@ TEST_P(JitGeometry, Normalize) {
         SCOPED_TRACE("normalize of width " + std::to_string(n));
         const Allowed bound = within_ulps(fast() ? 4 : 2.5);
         const Lanes lanes = vector_lanes(n, 60 + n);
-        check_program(geometry_program(Op::Normalize, n), config(), lanes, [=](const float*, int, double) { return bound; });
+        check_program(geometry_program(Op::Normalize, n), config(), lanes,
+                      [=](const float*, int, double) { return bound; });
         if (!fast()) {
             const Allowed documented = within_ulps(0.5 + 0x1p-20);
             check_program(geometry_program(Op::Normalize, n), config(), lanes,
@@ -179,7 +180,8 @@ TEST_P(JitGeometry, CosineOfTwoNormalizes) {
             std::vector<float> v(2 * n);
             for (int k = 0; k < 2 * n; ++k) {
                 const int e = k < n ? (i % 3 == 0 ? 100 : i % 3 == 1 ? -120 : 0) : (i % 5 == 0 ? -140 : 0);
-                v[k] = rng.chance(0.1) ? rng.pick(norm_edges) : (rng.chance(0.5) ? -1 : 1) * rng.log_uniform(e - 8, e + 8);
+                v[k] =
+                    rng.chance(0.1) ? rng.pick(norm_edges) : (rng.chance(0.5) ? -1 : 1) * rng.log_uniform(e - 8, e + 8);
             }
             lanes.add(v);
         }

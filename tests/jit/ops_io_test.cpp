@@ -42,7 +42,8 @@ TEST_P(JitIo, PackedParam2us) {
     Lanes lanes(1);
     for (uint32_t lo : special)
         for (uint32_t hi : special) lanes.add({from_bits(lo | hi << 16)});
-    for (int i = 0; i < 10007; ++i) lanes.add({from_bits(static_cast<uint32_t>(rng.integer(0, 0x7fffffff)) * 2 + (i & 1))});
+    for (int i = 0; i < 10007; ++i)
+        lanes.add({from_bits(static_cast<uint32_t>(rng.integer(0, 0x7fffffff)) * 2 + (i & 1))});
 
     const std::vector<std::vector<float>> got = run_program(p, config(), lanes);
     const ir::Interpreter interp(p);
@@ -124,7 +125,7 @@ TEST_P(JitIo, ActiveMask) {
     for (int pattern = 0; pattern < 4; ++pattern) {
         std::vector<uint32_t> mask((n + 31) / 32);
         for (uint32_t& m : mask)
-            m = pattern == 0 ? static_cast<uint32_t>(rng.integer(0, 0x7fffffff)) << 1 | rng.integer(0, 1)
+            m = pattern == 0   ? static_cast<uint32_t>(rng.integer(0, 0x7fffffff)) << 1 | rng.integer(0, 1)
                 : pattern == 1 ? 0u
                 : pattern == 2 ? 0x55555555u
                                : 0xffffffffu;
@@ -140,8 +141,12 @@ TEST_P(JitIo, ActiveMask) {
             ASSERT_EQ(out0[i], on ? x[i] + 1.0f : -0.5f - i) << "pattern " << pattern << ", lane " << i;
             ASSERT_EQ(out1[i], on ? -x[i] : 1e6f + i) << "pattern " << pattern << ", lane " << i;
         }
-        if (pattern == 1) { EXPECT_EQ(active, 0u); }
-        if (pattern == 3) { EXPECT_EQ(active, n); }
+        if (pattern == 1) {
+            EXPECT_EQ(active, 0u);
+        }
+        if (pattern == 3) {
+            EXPECT_EQ(active, n);
+        }
     }
 }
 

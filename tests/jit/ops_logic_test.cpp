@@ -47,7 +47,7 @@ TEST_P(JitLogic, Compare) {
     // Independently of the interpreter: C++'s float comparisons.
     for (size_t i = 0; i < lanes.size(); ++i) {
         const float a = lanes.word(0)[i], c = lanes.word(1)[i];
-        const bool expected[] = {a < c, a <= c, a > c, a >= c, a == c, a != c};
+        const bool expected[] = {a<c, a <= c, a> c, a >= c, a == c, a != c};
         for (int k = 0; k < 6; ++k)
             ASSERT_EQ(r.got[k][i], expected[k] ? 1.0f : 0.0f)
                 << ir::op_name(ops[k]) << "(" << describe(a) << ", " << describe(c) << ")";
@@ -93,7 +93,9 @@ TEST_P(JitLogic, Select) {
         const float a = lanes.word(0)[i], c = lanes.word(1)[i], d = lanes.word(2)[i];
         ASSERT_EQ(bits(r.got[0][i]), bits(a < c ? a : c));
         ASSERT_EQ(std::isnan(r.got[1][i]), std::isnan(a) && std::isnan(d));
-        if (!std::isnan(a)) { ASSERT_EQ(bits(r.got[1][i]), bits(a)); }
+        if (!std::isnan(a)) {
+            ASSERT_EQ(bits(r.got[1][i]), bits(a));
+        }
     }
 }
 
@@ -108,7 +110,8 @@ TEST_P(JitLogic, SwizzleConstruct) {
     b.output(2, b.broadcast(s, 3));
     const ValueId mask = b.binary(Op::Lt, v, b.broadcast(s, 4));
     b.output(3, b.ternary(Op::Select, b.swizzle(mask, {2, 0}), b.swizzle(v, {2, 0}), t));
-    const ValueId wide = b.construct({b.binary(Op::Lt, b.swizzle(v, {0, 1}), t), b.binary(Op::Ge, b.swizzle(v, {2, 3}), t)});
+    const ValueId wide =
+        b.construct({b.binary(Op::Lt, b.swizzle(v, {0, 1}), t), b.binary(Op::Ge, b.swizzle(v, {2, 3}), t)});
     b.output(4, b.ternary(Op::Select, wide, b.swizzle(v, {0, 0, 1, 1}), b.construct({t, t})));
     b.output(5, b.swizzle(b.construct({t, s}), {2}));  // s
     const Lanes lanes = pooled_lanes(7, 73);

@@ -31,7 +31,7 @@ Lanes exp_lanes(double scale, uint64_t seed) {
         case 1: x = rng.uniform(-1, 1); break;
         case 2: x = rng.log_uniform(-149, -8); break;
         case 3: x = rng.uniform(120, 128.5); break;
-        case 4: x = rng.uniform(-151, -120); break;  // denormal results
+        case 4: x = rng.uniform(-151, -120); break;                                       // denormal results
         case 5: x = rng.chance(0.5) ? rng.bits_in(0, 130) : -rng.bits_in(0, 155); break;  // random bit patterns
         default: x = rng.integer(-152, 130);
         }
@@ -96,9 +96,10 @@ BoundFn pow_bound(bool fast) {
 // of the denormal spacing against 0.58 for normal results) to overflow.
 Lanes pow_lanes(uint64_t seed) {
     Random rng(seed);
-    Lanes lanes = grid({0.0f, -0.0f, 1.0f, -1.0f, 2.0f, -2.0f, 0.5f, -0.5f, 3.0f, -3.0f, 0.1f, 10.0f, 2.5f, -2.5f,
-                        inf_f, -inf_f, nan_f, 1e-40f, 1e-30f, 1e30f, -1e30f, 127.0f, 128.0f, -149.0f, 1.0000001f},
-                       2);
+    Lanes lanes =
+        grid({0.0f,  -0.0f, 1.0f,   -1.0f, 2.0f,   -2.0f,  0.5f,  -0.5f,  3.0f,   -3.0f,  0.1f,    10.0f,     2.5f,
+              -2.5f, inf_f, -inf_f, nan_f, 1e-40f, 1e-30f, 1e30f, -1e30f, 127.0f, 128.0f, -149.0f, 1.0000001f},
+             2);
     for (int i = 0; i < random_lanes;) {
         double x = 0, y = 0;
         switch (i % 7) {
@@ -136,8 +137,8 @@ TEST_P(JitMath, PowConstantIntegerExponent) {
         ir::Builder b(p);
         b.output(0, b.binary(Op::Pow, b.input(0), b.constant(n)));
         Random rng(36);
-        Lanes lanes = grid({0.0f, -0.0f, 1.0f, -1.0f, 2.0f, -2.0f, 0.5f, -0.5f, inf_f, -inf_f, nan_f, 1e-40f, -1e-40f,
-                            1e-30f, 1e30f, -1e30f, max_f, 0x1p-149f, 1.0000001f, 0.9999999f},
+        Lanes lanes = grid({0.0f,  -0.0f,  1.0f,    -1.0f,  2.0f,  -2.0f,  0.5f,  -0.5f,     inf_f,      -inf_f,
+                            nan_f, 1e-40f, -1e-40f, 1e-30f, 1e30f, -1e30f, max_f, 0x1p-149f, 1.0000001f, 0.9999999f},
                            1);
         for (int i = 0; i < random_lanes; ++i)
             lanes.add({i % 2 ? static_cast<float>(rng.uniform(-1.5, 1.5)) : rng.log_uniform(-60, 60)});
@@ -179,7 +180,9 @@ Lanes trig_lanes(uint64_t seed) {
 void check_trig(Op op, const Config& c, bool fast, uint64_t seed) {
     const Checked r = check_program(elementwise_program(op), c, trig_lanes(seed), trig_bound(fast));
     for (float f : r.got[0])
-        if (!std::isnan(f)) { ASSERT_LE(std::fabs(f), 1.0f) << ir::op_name(op) << " out of [-1, 1]"; }
+        if (!std::isnan(f)) {
+            ASSERT_LE(std::fabs(f), 1.0f) << ir::op_name(op) << " out of [-1, 1]";
+        }
 }
 
 TEST_P(JitMath, Sin) { check_trig(Op::Sin, config(), fast(), 36); }

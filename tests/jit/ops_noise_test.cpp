@@ -22,7 +22,8 @@ ir::Program gradient_program(int n) {
 Lanes point_lanes(int n, uint64_t seed) {
     Random rng(seed);
     Lanes lanes(n);
-    const std::vector<float> edges = {0.0f, -0.0f, inf_f, -inf_f, nan_f, 1e-40f, 1.0f, -1.0f, 255.999f, 256.0f, 0x1p23f, 1e30f};
+    const std::vector<float> edges = {0.0f, -0.0f, inf_f,    -inf_f, nan_f,   1e-40f,
+                                      1.0f, -1.0f, 255.999f, 256.0f, 0x1p23f, 1e30f};
     for (int i = 0; i < 10007; ++i) {
         std::vector<float> v(n);
         for (float& x : v) {

@@ -32,9 +32,22 @@ ir::Program octave_program(int n, float frequency, bool absolute, bool limited) 
 // Footprints around every regime of the weight: 0, full, fading, exactly on both ends of the fade
 // (x = f * footprint = 1/2 and 1), beyond, and the special values.
 std::vector<float> footprints(float frequency) {
-    return {0.0f, -0.0f, 1e-30f, 0.01f, 0.5f / frequency, std::nextafter(0.5f / frequency, 1.0f), 0.6f / frequency,
-            0.75f / frequency, 0.9f / frequency, std::nextafter(1.0f / frequency, 0.0f), 1.0f / frequency, 2.0f / frequency,
-            1e30f, inf_f, nan_f, -1.0f};
+    return {0.0f,
+            -0.0f,
+            1e-30f,
+            0.01f,
+            0.5f / frequency,
+            std::nextafter(0.5f / frequency, 1.0f),
+            0.6f / frequency,
+            0.75f / frequency,
+            0.9f / frequency,
+            std::nextafter(1.0f / frequency, 0.0f),
+            1.0f / frequency,
+            2.0f / frequency,
+            1e30f,
+            inf_f,
+            nan_f,
+            -1.0f};
 }
 
 Lanes octave_lanes(int n, float frequency, uint64_t seed) {
@@ -44,10 +57,11 @@ Lanes octave_lanes(int n, float frequency, uint64_t seed) {
     const std::vector<float> edges = {0.0f, -0.0f, 1.0f, -1.0f, 255.5f, 0x1p23f, 1e30f, inf_f, nan_f};
     for (int i = 0; i < 6007; ++i) {
         std::vector<float> v(n + 2);
-        for (int c = 0; c < n; ++c)
-            v[c] = i % 5 == 0 ? rng.pick(edges) : static_cast<float>(rng.uniform(-40, 40));
-        v[n] = i % 7 == 0 ? rng.pick(std::vector<float>{0.0f, -1.0f, 1e-30f, 3e4f}) : static_cast<float>(rng.uniform(-2, 2));
-        v[n + 1] = i % 2 ? rng.pick(fw) : static_cast<float>(std::ldexp(rng.uniform(0.5, 1), rng.integer(-12, 3)) / frequency);
+        for (int c = 0; c < n; ++c) v[c] = i % 5 == 0 ? rng.pick(edges) : static_cast<float>(rng.uniform(-40, 40));
+        v[n] = i % 7 == 0 ? rng.pick(std::vector<float>{0.0f, -1.0f, 1e-30f, 3e4f})
+                          : static_cast<float>(rng.uniform(-2, 2));
+        v[n + 1] =
+            i % 2 ? rng.pick(fw) : static_cast<float>(std::ldexp(rng.uniform(0.5, 1), rng.integer(-12, 3)) / frequency);
         lanes.add(v);
     }
     return lanes;
@@ -72,15 +86,18 @@ TEST_P(JitOctave, MatchesTheReference) {
         for (float f : {2.0f, 8.0f})
             for (bool absolute : {true, false})
                 for (bool limited : {false, true}) {
-                    SCOPED_TRACE("width " + std::to_string(n) + " frequency " + std::to_string(f) + (absolute ? " abs" : " signed") +
-                                 (limited ? " band-limited" : " plain"));
+                    SCOPED_TRACE("width " + std::to_string(n) + " frequency " + std::to_string(f) +
+                                 (absolute ? " abs" : " signed") + (limited ? " band-limited" : " plain"));
                     const Lanes lanes = octave_lanes(n, f, 300 + n * 10 + int(f) + absolute);
                     check_program(octave_program(n, f, absolute, limited), config(), lanes,
                                   [=](const float* a, int comp, double ref) {
                                       const double alpha = std::fabs(a[n]);
                                       if (!std::isfinite(ref)) return exact();
-                                      if (comp == 0) return within_abs(alpha * (noise_bound + 0x1p-20) + 0x1p-22 * std::fabs(ref) + 0x1p-140);
-                                      if (absolute && std::fabs(reference_noise_at(a, n, f)) <= 2 * noise_bound) return unchecked();
+                                      if (comp == 0)
+                                          return within_abs(alpha * (noise_bound + 0x1p-20) + 0x1p-22 * std::fabs(ref) +
+                                                            0x1p-140);
+                                      if (absolute && std::fabs(reference_noise_at(a, n, f)) <= 2 * noise_bound)
+                                          return unchecked();
                                       return within_abs(alpha * f * 2e-5 + 0x1p-22 * std::fabs(ref) + 0x1p-140);
                                   });
                 }
@@ -198,7 +215,8 @@ TEST(JitOctaveWidths, SameBitsAtEveryWidth) {
             continue;
         }
         for (size_t k = 0; k < out.size(); ++k)
-            for (size_t l = 0; l < lanes.size(); ++l) ASSERT_EQ(bits(out[k][l]), bits(first[k][l])) << "width " << w << " word " << k << " lane " << l;
+            for (size_t l = 0; l < lanes.size(); ++l)
+                ASSERT_EQ(bits(out[k][l]), bits(first[k][l])) << "width " << w << " word " << k << " lane " << l;
     }
 }
 
@@ -206,7 +224,8 @@ TEST(JitOctaveWidths, SameBitsAtEveryWidth) {
 // and band-limited octaves and their gradients, 1 to 4 components, under a lane mask.
 TEST(JitOctaveInterpreted, SameBitsAndCountsAsCompiled) {
     const int w = jit::host_width();
-    if (!jit::interpreted_width(w)) GTEST_SKIP() << "no interpreter for " << w << "-lane kernels on " << jit::host_cpu();
+    if (!jit::interpreted_width(w))
+        GTEST_SKIP() << "no interpreter for " << w << "-lane kernels on " << jit::host_cpu();
     Random rng(91);
     for (int n = 1; n <= 4; ++n)
         for (bool absolute : {false, true})

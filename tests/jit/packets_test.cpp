@@ -32,9 +32,10 @@ ir::Program mixing_program(int in_words, int out_words) {
         std::vector<ValueId> parts;
         for (int c = 0; c < p.outputs[o].width; ++c) {
             const int j = p.outputs[o].word + c;
-            parts.push_back(j < in_words ? word(j)
-                                         : b.binary(Op::Add, b.binary(Op::Mul, word(j % in_words), b.constant(float(j + 1))),
-                                                    word((j + 1) % in_words)));
+            parts.push_back(j < in_words
+                                ? word(j)
+                                : b.binary(Op::Add, b.binary(Op::Mul, word(j % in_words), b.constant(float(j + 1))),
+                                           word((j + 1) % in_words)));
         }
         b.output(static_cast<int>(o), parts.size() == 1 ? parts[0] : b.construct(parts));
     }
@@ -43,7 +44,8 @@ ir::Program mixing_program(int in_words, int out_words) {
 
 TEST_P(JitPackets, SameBitsAsSoA) {
     constexpr uint32_t sentinel = 0x7fa5a5a5u;
-    const std::pair<int, int> shapes[] = {{1, 1}, {2, 3}, {3, 5}, {4, 4}, {5, 7}, {7, 9}, {8, 15}, {9, 8}, {16, 17}, {23, 40}};
+    const std::pair<int, int> shapes[] = {{1, 1}, {2, 3},  {3, 5}, {4, 4},   {5, 7},
+                                          {7, 9}, {8, 15}, {9, 8}, {16, 17}, {23, 40}};
     const size_t counts[] = {1, 3, 4, 7, 8, 9, 15, 16, 17, 255, 256, 257, 600};
     Random rng(20);
     for (auto [in_words, out_words] : shapes) {
@@ -73,13 +75,13 @@ TEST_P(JitPackets, SameBitsAsSoA) {
                     for (size_t w = 0; w < out_stride; ++w) {
                         const uint32_t got = out[i * out_stride + w];
                         if (i < n && w < size_t(out_words))
-                            ASSERT_EQ(got, bits(soa[w][i])) << in_words << " -> " << out_words << " words, n = " << n
-                                                            << ", stride " << out_stride << ": packet " << i
-                                                            << ", word " << w;
+                            ASSERT_EQ(got, bits(soa[w][i]))
+                                << in_words << " -> " << out_words << " words, n = " << n << ", stride " << out_stride
+                                << ": packet " << i << ", word " << w;
                         else
-                            ASSERT_EQ(got, sentinel) << in_words << " -> " << out_words << " words, n = " << n
-                                                     << ", stride " << out_stride << ": packet " << i << ", word " << w
-                                                     << " (outside the outputs) was written";
+                            ASSERT_EQ(got, sentinel)
+                                << in_words << " -> " << out_words << " words, n = " << n << ", stride " << out_stride
+                                << ": packet " << i << ", word " << w << " (outside the outputs) was written";
                     }
             }
         }

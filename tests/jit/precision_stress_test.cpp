@@ -25,10 +25,12 @@ protected:
             std::string args;
             for (float a : rows[i]) args += (args.empty() ? "" : ", ") + describe(a);
             if (std::isnan(expected[i]))
-                EXPECT_TRUE(std::isnan(got[i])) << ir::op_name(op) << "(" << args << ") = " << describe(got[i]) << ", want NaN";
+                EXPECT_TRUE(std::isnan(got[i]))
+                    << ir::op_name(op) << "(" << args << ") = " << describe(got[i]) << ", want NaN";
             else
                 EXPECT_EQ(bits(got[i]), bits(expected[i]))
-                    << ir::op_name(op) << "(" << args << ") = " << describe(got[i]) << ", want " << describe(expected[i]);
+                    << ir::op_name(op) << "(" << args << ") = " << describe(got[i]) << ", want "
+                    << describe(expected[i]);
         }
     }
 };
@@ -53,7 +55,7 @@ TEST_P(JitStress, Normalize) {
         SCOPED_TRACE("width " + std::to_string(n));
         std::vector<Case> cases = {
             {{0, 0}, {0, 0}},         {{-0.0f, 0}, {0, 0}},       {{1e-30f, 0}, {1, 0}},
-            {{1e30f, 1e30f}, {h, h}}, {{1e-40f, 0}, {1, 0}},       {{-1e-40f, 1e-40f}, {-h, h}},
+            {{1e30f, 1e30f}, {h, h}}, {{1e-40f, 0}, {1, 0}},      {{-1e-40f, 1e-40f}, {-h, h}},
             {{0x1p-149f, 0}, {1, 0}}, {{max_f, -max_f}, {h, -h}}, {{0, 3e-39f}, {0, 1}},
         };
         ir::Program p = make_program("normalize", {n}, {n});
@@ -76,12 +78,12 @@ TEST_P(JitStress, Normalize) {
 
 // 3: the pow table, the same in both tiers, and more of C99's special values.
 TEST_P(JitStress, PowSpecialValues) {
-    expect_exact(Op::Pow,
-                 {{0, 0}, {0, -1}, {-2, 3}, {-2, 0.5f}, {1, inf_f}, {nan_f, 0}, {1, nan_f}, {-0.0f, -1}, {-1, inf_f},
-                  {-1, -inf_f}, {0.5f, inf_f}, {2, -inf_f}, {2, inf_f}, {-2, -3}, {inf_f, -1}, {-inf_f, 3},
-                  {-inf_f, -3}, {0, 3}, {-0.0f, 3}, {-8, 1.0f / 3}, {nan_f, 1}, {-0.0f, 0}, {inf_f, 0}},
-                 {1, inf_f, -8, nan_f, 1, 1, 1, -inf_f, 1, 1, 0, 0, inf_f, -0.125f, 0, -inf_f, -0.0f, 0, -0.0f, nan_f,
-                  nan_f, 1, 1});
+    expect_exact(Op::Pow, {{0, 0},     {0, -1},        {-2, 3},     {-2, 0.5f},   {1, inf_f},    {nan_f, 0},
+                           {1, nan_f}, {-0.0f, -1},    {-1, inf_f}, {-1, -inf_f}, {0.5f, inf_f}, {2, -inf_f},
+                           {2, inf_f}, {-2, -3},       {inf_f, -1}, {-inf_f, 3},  {-inf_f, -3},  {0, 3},
+                           {-0.0f, 3}, {-8, 1.0f / 3}, {nan_f, 1},  {-0.0f, 0},   {inf_f, 0}},
+                 {1,     inf_f,   -8, nan_f,  1,     1, 1,     -inf_f, 1,     1, 0, 0,
+                  inf_f, -0.125f, 0,  -inf_f, -0.0f, 0, -0.0f, nan_f,  nan_f, 1, 1});
 }
 
 // 4: the number wins over NaN in either position; clamp(NaN, lo, hi) = lo; lo > hi gives hi.
@@ -117,8 +119,8 @@ TEST_P(JitStress, SignedZero) {
 TEST_P(JitStress, DenormalsKept) {
     const float d = 1e-40f;
     expect_exact(Op::Add, {{d, d}, {0x1p-126f, -0x1p-149f}}, {2 * d, 0x1p-126f - 0x1p-149f});
-    expect_exact(Op::Mul, {{1e-20f, 1e-20f}, {d, 1e30f}, {0x1p-149f, 0.5f}}, {static_cast<float>(1e-20f * (double)1e-20f),
-                                                                              static_cast<float>(d * 1e30), 0});
+    expect_exact(Op::Mul, {{1e-20f, 1e-20f}, {d, 1e30f}, {0x1p-149f, 0.5f}},
+                 {static_cast<float>(1e-20f * (double)1e-20f), static_cast<float>(d * 1e30), 0});
     expect_exact(Op::Sub, {{0x1p-125f, 0x1p-126f + 0x1p-149f}}, {0x1p-126f - 0x1p-149f});
     expect_exact(Op::Max, {{d, 0}, {-d, -0.0f}}, {d, -0.0f});
 }
@@ -137,8 +139,10 @@ TEST_P(JitStress, RsqrtSpecialValues) {
 
 // 7: x / 0 = +-inf, 0 / 0 = NaN, in both tiers.
 TEST_P(JitStress, DivisionByZero) {
-    expect_exact(Op::Div, {{1, 0.0f}, {-1, 0.0f}, {1, -0.0f}, {-1, -0.0f}, {0, 0}, {-0.0f, 0}, {inf_f, 0}, {1e-40f, 0}, {nan_f, 0}},
-                 {inf_f, -inf_f, -inf_f, inf_f, nan_f, nan_f, inf_f, inf_f, nan_f});
+    expect_exact(
+        Op::Div,
+        {{1, 0.0f}, {-1, 0.0f}, {1, -0.0f}, {-1, -0.0f}, {0, 0}, {-0.0f, 0}, {inf_f, 0}, {1e-40f, 0}, {nan_f, 0}},
+        {inf_f, -inf_f, -inf_f, inf_f, nan_f, nan_f, inf_f, inf_f, nan_f});
 }
 
 // 8: sqrt(1 - dot(n, n)) when rounding makes the argument negative: NaN (sqrt(x < 0) = NaN,
@@ -159,7 +163,8 @@ TEST_P(JitStress, SqrtOfRoundedNegative) {
 
 // 9: overflow -> inf, underflow -> 0 (or a denormal), no exponent wrap-around.
 TEST_P(JitStress, ExpLimits) {
-    expect_exact(Op::Exp, {{88.8f}, {inf_f}, {-inf_f}, {nan_f}, {1e30f}, {-1e30f}, {-200}}, {inf_f, inf_f, 0, nan_f, inf_f, 0, 0});
+    expect_exact(Op::Exp, {{88.8f}, {inf_f}, {-inf_f}, {nan_f}, {1e30f}, {-1e30f}, {-200}},
+                 {inf_f, inf_f, 0, nan_f, inf_f, 0, 0});
     expect_exact(Op::Exp2, {{128}, {200}, {1e4f}, {inf_f}, {-inf_f}, {-200}, {-1e4f}, {max_f}, {-max_f}, {0}},
                  {inf_f, inf_f, inf_f, inf_f, 0, 0, 0, inf_f, 0, 1});
     const float e = run_op(Op::Exp, {{-104}})[0];
@@ -172,12 +177,15 @@ TEST_P(JitStress, ExpLimits) {
 // 10: log of 0, -1, inf and a denormal.
 TEST_P(JitStress, LogSpecialValues) {
     for (Op op : {Op::Log, Op::Log2}) {
-        expect_exact(op, {{0}, {-0.0f}, {-1}, {inf_f}, {-inf_f}, {nan_f}, {1}}, {-inf_f, -inf_f, nan_f, inf_f, nan_f, nan_f, 0});
+        expect_exact(op, {{0}, {-0.0f}, {-1}, {inf_f}, {-inf_f}, {nan_f}, {1}},
+                     {-inf_f, -inf_f, nan_f, inf_f, nan_f, nan_f, 0});
         const Allowed bound = within_ulps(fast() ? 3 : 1);
         const std::vector<float> got = run_op(op, {{1e-40f}, {0x1p-149f}});
         const double d = 1e-40f;
-        expect_within(got[0], op == Op::Log ? std::log(d) : std::log2(d), bound, std::string(ir::op_name(op)) + "(1e-40)");
-        expect_within(got[1], op == Op::Log ? std::log(0x1p-149) : -149, bound, std::string(ir::op_name(op)) + "(2^-149)");
+        expect_within(got[0], op == Op::Log ? std::log(d) : std::log2(d), bound,
+                      std::string(ir::op_name(op)) + "(1e-40)");
+        expect_within(got[1], op == Op::Log ? std::log(0x1p-149) : -149, bound,
+                      std::string(ir::op_name(op)) + "(2^-149)");
     }
 }
 
@@ -189,14 +197,21 @@ TEST_P(JitStress, TrigArguments) {
         const double a = std::fabs(x);
         return is_fast ? within_abs(a <= std::numbers::pi ? 0x1p-11 : a * 0x1p-12) : within_ulps(1);
     };
-    const std::vector<float> in = {1e4f, 1e6f, 16777216.0f, 1e30f, -1e30f, max_f, static_cast<float>(std::numbers::pi),
+    const std::vector<float> in = {1e4f,
+                                   1e6f,
+                                   16777216.0f,
+                                   1e30f,
+                                   -1e30f,
+                                   max_f,
+                                   static_cast<float>(std::numbers::pi),
                                    static_cast<float>(std::numbers::pi / 2)};
     std::vector<std::vector<float>> rows;
     for (float x : in) rows.push_back({x});
     for (Op op : {Op::Sin, Op::Cos}) {
         const std::vector<float> got = run_op(op, rows);
         for (size_t i = 0; i < in.size(); ++i) {
-            const double ref = op == Op::Sin ? std::sin(static_cast<double>(in[i])) : std::cos(static_cast<double>(in[i]));
+            const double ref =
+                op == Op::Sin ? std::sin(static_cast<double>(in[i])) : std::cos(static_cast<double>(in[i]));
             expect_within(got[i], ref, bound(in[i]), std::string(ir::op_name(op)) + "(" + describe(in[i]) + ")");
             EXPECT_LE(std::fabs(got[i]), 1.0f);
         }

@@ -73,8 +73,8 @@ void expect_same_bits(const std::string& label, const std::function<Outputs(cons
         }
         EXPECT_EQ(differ, 0u) << label << ": " << differ << " of " << lanes * first.size() << " results differ between "
                               << name(widths[0]) << " and " << name(widths[k]);
-        std::printf("[   widths ] %-30s %9zu lanes: %zu results differ between %s and %s\n", label.c_str(), lanes, differ,
-                    name(widths[0]).c_str(), name(widths[k]).c_str());
+        std::printf("[   widths ] %-30s %9zu lanes: %zu results differ between %s and %s\n", label.c_str(), lanes,
+                    differ, name(widths[0]).c_str(), name(widths[k]).c_str());
     }
 }
 
@@ -83,8 +83,7 @@ void expect_program_agrees(ir::Program p, const Lanes& lanes, const std::string&
     p.tier = ir::Tier::Accurate;
     ir::optimize(p);
     expect_same_bits(
-        label.empty() ? p.name : label,
-        [&](const jit::Options& o) { return run_kernel(*jit::compile(p, o), lanes); },
+        label.empty() ? p.name : label, [&](const jit::Options& o) { return run_kernel(*jit::compile(p, o), lanes); },
         [&](size_t i) {
             std::string s;
             for (float a : lanes.lane(i)) s += "\n    operand " + describe(a);
@@ -144,7 +143,9 @@ Lanes pow_lanes(size_t count, uint64_t seed) {
         switch (i % 5) {
         case 0: lanes.add({x, static_cast<float>(rng.uniform(-160, 140) / std::log2(x))}); break;
         case 1: lanes.add({-x, static_cast<float>(rng.integer(-300, 300))}); break;
-        case 2: lanes.add({static_cast<float>(1 + rng.uniform(-1e-3, 1e-3)), static_cast<float>(rng.uniform(-1e5, 1e5))}); break;
+        case 2:
+            lanes.add({static_cast<float>(1 + rng.uniform(-1e-3, 1e-3)), static_cast<float>(rng.uniform(-1e5, 1e5))});
+            break;
         case 3: lanes.add({rng.any_bits(), rng.any_bits()}); break;
         default: lanes.add({static_cast<float>(rng.uniform(0, 10)), static_cast<float>(rng.uniform(-40, 40))});
         }
@@ -191,10 +192,12 @@ TEST_F(WidthAgreement, SleefFunctionsOverDenseRanges) {
     const Lanes trig = range(0.0f, 0x1p28f, n), exps = range(0.0f, 151.0f, n), logs = range(0.0f, max_f, n);
     for (Op op : {Op::Sin, Op::Cos, Op::Tan})
         expect_program_agrees(elementwise_program(op), trig, std::string(ir::op_name(op)) + " |x| < 2^28");
-    for (Op op : {Op::Exp, Op::Exp2}) expect_program_agrees(elementwise_program(op), exps, std::string(ir::op_name(op)) + " |x| < 151");
+    for (Op op : {Op::Exp, Op::Exp2})
+        expect_program_agrees(elementwise_program(op), exps, std::string(ir::op_name(op)) + " |x| < 151");
     Lanes positive(1);
     for (size_t i = 0; i < logs.size(); ++i) positive.add({std::fabs(logs.word(0)[i])});
-    for (Op op : {Op::Log, Op::Log2}) expect_program_agrees(elementwise_program(op), positive, std::string(ir::op_name(op)) + " x > 0");
+    for (Op op : {Op::Log, Op::Log2})
+        expect_program_agrees(elementwise_program(op), positive, std::string(ir::op_name(op)) + " x > 0");
 }
 
 TEST_F(WidthAgreement, BinaryAndTernaryOps) {
@@ -323,9 +326,7 @@ TEST_F(WidthAgreement, LoopsAndTheIterationLimit) {
             v = v * 0.75 + sin(v) * 0.125;
             k += 1.0;
             SmIF(frac(v) < 0.01);
-            {
-                SmBREAK();
-            }
+            { SmBREAK(); }
             SmENDIF();
         }
         SmENDWHILE();
@@ -464,15 +465,18 @@ TEST_F(WidthAgreement, TexturesAtLevelsFromQuadDerivatives) {
     for (size_t q = 0; q < quads; ++q) {
         const float u0 = static_cast<float>(rng.uniform(-3, 3)), v0 = static_cast<float>(rng.uniform(-3, 3));
         const float scale = static_cast<float>(std::ldexp(1.0, rng.integer(-16, 4)));
-        const float du[2] = {scale * static_cast<float>(rng.uniform(-1, 1)), scale * static_cast<float>(rng.uniform(-1, 1))};
-        const float dv[2] = {scale * static_cast<float>(rng.uniform(-1, 1)), scale * static_cast<float>(rng.uniform(-1, 1))};
+        const float du[2] = {scale * static_cast<float>(rng.uniform(-1, 1)),
+                             scale * static_cast<float>(rng.uniform(-1, 1))};
+        const float dv[2] = {scale * static_cast<float>(rng.uniform(-1, 1)),
+                             scale * static_cast<float>(rng.uniform(-1, 1))};
         float dir[3];
         for (float& c : dir) c = static_cast<float>(rng.uniform(-1, 1));
         for (int l = 0; l < 4; ++l) {
             const int x = l & 1, y = l >> 1;
             in[0][4 * q + l] = u0 + du[0] * x + du[1] * y;
             in[1][4 * q + l] = v0 + dv[0] * x + dv[1] * y;
-            for (int c = 0; c < 3; ++c) in[2 + c][4 * q + l] = dir[c] + (c == 0 ? du[0] * x : c == 1 ? dv[1] * y : 0.0f);
+            for (int c = 0; c < 3; ++c)
+                in[2 + c][4 * q + l] = dir[c] + (c == 0 ? du[0] * x : c == 1 ? dv[1] * y : 0.0f);
         }
     }
     expect_shader_agrees("quad LOD, 2D and cube", s, in);
@@ -502,7 +506,8 @@ TEST_F(WidthAgreement, RandomPrograms) {
         uint64_t first_hits = 0;
         for (const jit::Options& width : widths) {
             const auto kernel = jit::compile(p, width);
-            std::vector<std::vector<uint32_t>> out(p.output_words(), std::vector<uint32_t>(fuzz::fuzz_lanes, 0x7fa5a5a5u));
+            std::vector<std::vector<uint32_t>> out(p.output_words(),
+                                                   std::vector<uint32_t>(fuzz::fuzz_lanes, 0x7fa5a5a5u));
             std::vector<float*> o;
             for (auto& w : out) o.push_back(reinterpret_cast<float*>(w.data()));
             const uint64_t hits = kernel->run_soa(in.data(), o.data(), uniforms, fuzz::fuzz_lanes, mask.data());
@@ -515,9 +520,10 @@ TEST_F(WidthAgreement, RandomPrograms) {
                 for (int l = 0; l < fuzz::fuzz_lanes; ++l, ++compared) {
                     if (out[w][l] == first[w][l]) continue;
                     if (++differ <= 6)
-                        ADD_FAILURE() << "program seed " << s << " (fuzz --program-seed), output word " << w << ", lane " << l
-                                      << ": " << name(widths[0]) << " " << describe(from_bits(first[w][l])) << ", "
-                                      << name(width) << " " << describe(from_bits(out[w][l])) << "\n"
+                        ADD_FAILURE() << "program seed " << s << " (fuzz --program-seed), output word " << w
+                                      << ", lane " << l << ": " << name(widths[0]) << " "
+                                      << describe(from_bits(first[w][l])) << ", " << name(width) << " "
+                                      << describe(from_bits(out[w][l])) << "\n"
                                       << ir::print(p);
                 }
         }

@@ -187,7 +187,10 @@ TEST(ControlFlow, MandelbrotEscapeTime) {
     SmEndShader();
     // A 16x16 grid over the set: lanes escape after very different iteration counts.
     expect_matches_interpreter(
-        s, [](int lane, int word) { return word == 0 ? -2.0f + 2.5f * (lane % 16) / 15.0f : -1.25f + 2.5f * (lane / 16) / 15.0f; },
+        s,
+        [](int lane, int word) {
+            return word == 0 ? -2.0f + 2.5f * (lane % 16) / 15.0f : -1.25f + 2.5f * (lane / 16) / 15.0f;
+        },
         256);
     // Inside the set the full 200 iterations run; far outside, none.
     ShaderKernel k = s.compile();
@@ -216,7 +219,8 @@ TEST(ControlFlow, AnExpressionSharedByBodyAndIncrementIsNotReusedAcrossTheLatch)
         SM_ENDFOR
     }
     SmEndShader();
-    expect_matches_interpreter(s, [](int, int) { return 1.0f; }, 37);
+    expect_matches_interpreter(
+        s, [](int, int) { return 1.0f; }, 37);
     float a[] = {1.0f}, sum[1];
     const float* in[] = {a};
     float* out[] = {sum};

@@ -93,7 +93,8 @@ TEST(Dsl, ProjectiveMatrixMakesHomogeneousPoints) {
 
 TEST(Dsl, NormalsAsRowVectorsTimesTheInverse) {
     SmAttributeAffXform3x4f m("m");
-    const glm::mat4 g = glm::rotate(glm::mat4(1), 0.4f, glm::vec3(0, 0, 1)) * glm::scale(glm::mat4(1), glm::vec3(3, 1, 1));
+    const glm::mat4 g =
+        glm::rotate(glm::mat4(1), 0.4f, glm::vec3(0, 0, 1)) * glm::scale(glm::mat4(1), glm::vec3(3, 1, 1));
     m = g;
     SmShader s = SmBeginShader(0, "normal");
     {
@@ -128,10 +129,12 @@ TEST(Dsl, MatrixFormsAreComputedOnTheHost) {
     SmEndShader();
     const glm::vec4 v(0.5f, -1.0f, 2.0f, 0.25f);
     const std::vector<float> r = run_shader(s, {v.x, v.y, v.z, v.w});
-    const glm::vec4 e[4] = {g * v, glm::transpose(g) * v, glm::inverse(g) * v, glm::inverse(g) * v * glm::determinant(g)};
+    const glm::vec4 e[4] = {g * v, glm::transpose(g) * v, glm::inverse(g) * v,
+                            glm::inverse(g) * v * glm::determinant(g)};
     for (int k = 0; k < 4; ++k)
         for (int i = 0; i < 4; ++i)
-            EXPECT_NEAR(r[4 * k + i], e[k][i], 2e-5f * std::max(1.0f, std::abs(e[k][i]))) << "form " << k << " row " << i;
+            EXPECT_NEAR(r[4 * k + i], e[k][i], 2e-5f * std::max(1.0f, std::abs(e[k][i])))
+                << "form " << k << " row " << i;
 }
 
 TEST(Dsl, SwizzlesLiteralsAndTuples) {
@@ -155,7 +158,7 @@ TEST(Dsl, InputsMayBeAssignedAndOutputsStartAtZero) {
         SmOutputParam1f never_written, o;
         x = x * 2.0;
         SmRegParam1f r = x;
-        x = 0.0;      // r keeps the old value
+        x = 0.0;  // r keeps the old value
         o = r + x;
     }
     SmEndShader();
@@ -326,7 +329,8 @@ TEST(Dsl, ConstantAttributesSpecialiseTheKernel) {
     ShaderKernel k = s.compile();
     EXPECT_EQ(k.uniform_words(), 0);  // everything folded on the host
     EXPECT_TRUE(k.jit_kernel().program.uniforms.empty());
-    const uint32_t in[3] = {std::bit_cast<uint32_t>(0.25f), std::bit_cast<uint32_t>(-1.5f), std::bit_cast<uint32_t>(3.0f)};
+    const uint32_t in[3] = {std::bit_cast<uint32_t>(0.25f), std::bit_cast<uint32_t>(-1.5f),
+                            std::bit_cast<uint32_t>(3.0f)};
     uint32_t out[6];
     k.run_packets(in, out, 1, nullptr);
     // Folding rounds once from double: within the tier's bound of the generic kernel (a few ulp).

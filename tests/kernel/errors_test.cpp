@@ -61,4 +61,3 @@ TEST(DslErrors, UnsupportedWidth) {
     SmEndShader();
     expect_error([&] { s.compile({5}); }, {"width 5", "not supported"});
 }
-

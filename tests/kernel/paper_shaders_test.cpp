@@ -17,7 +17,8 @@ using namespace smash;
 namespace {
 
 void set_scene(examples::PhongAttributes& a) {
-    a.modelview = glm::translate(glm::mat4(1), glm::vec3(0, 0, -3)) * glm::rotate(glm::mat4(1), 0.4f, glm::vec3(0, 1, 0));
+    a.modelview =
+        glm::translate(glm::mat4(1), glm::vec3(0, 0, -3)) * glm::rotate(glm::mat4(1), 0.4f, glm::vec3(0, 1, 0));
     a.perspective = glm::perspective(glm::radians(45.0f), 16.0f / 9.0f, 0.1f, 100.0f);
     a.light_color = glm::vec3(10, 10, 10);
     a.light_position = glm::vec3(2, 2, 2);
@@ -45,7 +46,8 @@ void expect_matches(const SmShader& s, int quads, double step, double bound, std
     std::uniform_real_distribution<float> jitter(-1, 1);
     for (int q = 0; q < quads; ++q)
         for (int w = 0; w < iw; ++w) {
-            const float b = base(w, rng), gx = static_cast<float>(step) * jitter(rng), gy = static_cast<float>(step) * jitter(rng);
+            const float b = base(w, rng), gx = static_cast<float>(step) * jitter(rng),
+                        gy = static_cast<float>(step) * jitter(rng);
             for (int l = 0; l < 4; ++l) in[w][4 * q + l] = b + gx * (l & 1) + gy * (l >> 1);
         }
     // Packed words (Param2us) hold two u16: make them integers.
@@ -95,7 +97,8 @@ void expect_matches(const SmShader& s, int quads, double step, double bound, std
             }
     }
     for (int c = 0; c < oc; ++c)
-        EXPECT_LE(error[c], bound * std::max(range[c], 1e-30)) << s.name() << " component " << c << " range " << range[c];
+        EXPECT_LE(error[c], bound * std::max(range[c], 1e-30))
+            << s.name() << " component " << c << " range " << range[c];
 }
 
 }  // namespace
@@ -113,7 +116,8 @@ TEST(PaperShaders, PhongFragmentShader) {
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> d(-1, 1), uv(0, 1);
     // Inputs: hv(3) u(2) nv(3) ec(3) pdz pdxy.
-    expect_matches(phong1, 500, 0.002, 2e-5, rng, [&](int w, std::mt19937& r) { return w == 3 || w == 4 ? uv(r) : d(r); });
+    expect_matches(phong1, 500, 0.002, 2e-5, rng,
+                   [&](int w, std::mt19937& r) { return w == 3 || w == 4 ? uv(r) : d(r); });
 }
 
 TEST(PaperShaders, SeparableBrdfWithMaterialMapping) {
@@ -122,8 +126,11 @@ TEST(PaperShaders, SeparableBrdfWithMaterialMapping) {
     const int M = 2;
     examples::BrdfMaterials b(M);
     for (int m = 0; m < M; ++m) {
-        fill(b.hf_mat[m], 32, 32, 1, [m](int x, int y, int, int) { return 0.5f + 0.5f * std::sin(0.3f * x + 0.2f * y + m); });
-        auto smooth = [m](int x, int y, int f, int c) { return 0.6f + 0.3f * std::cos(0.4f * x + 0.3f * y + f + c + m); };
+        fill(b.hf_mat[m], 32, 32, 1,
+             [m](int x, int y, int, int) { return 0.5f + 0.5f * std::sin(0.3f * x + 0.2f * y + m); });
+        auto smooth = [m](int x, int y, int f, int c) {
+            return 0.6f + 0.3f * std::cos(0.4f * x + 0.3f * y + f + c + m);
+        };
         fill(b.hf_p[m], 16, 16, 6, smooth);
         fill(b.hf_q[m], 16, 16, 6, smooth);
         b.hf_alpha[m] = 1.0f / (m + 1);

@@ -30,7 +30,8 @@ void expect_golden(const std::string& name, const std::string& text) {
     ASSERT_TRUE(f) << "missing golden file " << path << " (run with SMASH_UPDATE_GOLDEN=1 to create it)";
     std::stringstream ss;
     ss << f.rdbuf();
-    EXPECT_EQ(ss.str(), text) << "IR differs from " << path << "; if the change is intended, rerun with SMASH_UPDATE_GOLDEN=1";
+    EXPECT_EQ(ss.str(), text) << "IR differs from " << path
+                              << "; if the change is intended, rerun with SMASH_UPDATE_GOLDEN=1";
 }
 
 struct Scene {
@@ -54,7 +55,7 @@ TEST(PhongVertexShader, CapturesTheLayoutInDeclarationOrder) {
     ASSERT_EQ(p.inputs.size(), 3u);
     EXPECT_EQ(p.inputs[0].width, 2);  // ui
     EXPECT_EQ(p.inputs[1].semantic, ir::Semantic::Normal);
-    EXPECT_EQ(p.inputs[2].word, 5);   // pm after ui (2) and nm (3)
+    EXPECT_EQ(p.inputs[2].word, 5);  // pm after ui (2) and nm (3)
     ASSERT_EQ(p.outputs.size(), 5u);
     EXPECT_EQ(p.outputs.back().semantic, ir::Semantic::Point);  // pd, last: the rasterizer's position
     EXPECT_EQ(p.outputs.back().width, 4);
@@ -86,8 +87,8 @@ TEST(PhongVertexShader, KernelMatchesInterpreterAtEveryWidth) {
             std::vector<uint32_t> in(n * k.input_words()), out(n * k.output_words());
             for (int v = 0; v < n; ++v) {
                 glm::vec3 nrm = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
-                float packet[8] = {0.5f + 0.5f * u(rng), 0.5f + 0.5f * u(rng), nrm.x, nrm.y, nrm.z,
-                                   0.75f * nrm.x, 0.75f * nrm.y, 0.75f * nrm.z};
+                float packet[8] = {0.5f + 0.5f * u(rng), 0.5f + 0.5f * u(rng), nrm.x,        nrm.y, nrm.z,
+                                   0.75f * nrm.x,        0.75f * nrm.y,        0.75f * nrm.z};
                 std::memcpy(&in[v * 8], packet, sizeof packet);
             }
             k.run_packets(in.data(), out.data(), n, uniforms.data());

@@ -77,7 +77,8 @@ TEST(SrgbLoad, MipLevelsAndFilteringInLinearLight) {
 }
 
 TEST(SrgbLoad, EightBitLinearStorageAndBadSizesAreRefused) {
-    SmTexture2D<4> bytes("srgb_load_unorm8", SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
+    SmTexture2D<4> bytes("srgb_load_unorm8",
+                         SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
     const uint8_t texels[] = {1, 1, 1, 255};
     try {
         bytes.load_srgb(texels, 1, 1);

@@ -16,7 +16,9 @@ using namespace smash;
 namespace {
 
 // An independent texel source: a smooth-ish pattern with distinct values per texel and channel.
-float texel_value(int x, int y, int z, int c) { return static_cast<float>(((x * 7 + y * 13 + z * 29 + c * 5) % 31) / 31.0); }
+float texel_value(int x, int y, int z, int c) {
+    return static_cast<float>(((x * 7 + y * 13 + z * 29 + c * 5) % 31) / 31.0);
+}
 
 int wrap_ref(int i, int n, Wrap w) {
     if (w == Wrap::Clamp) return std::min(std::max(i, 0), n - 1);
@@ -35,7 +37,9 @@ double reference_2d(double u, double v, int w, int h, Wrap wrap, Filter filter, 
     const double x = u * w - 0.5, y = v * h - 0.5;
     const int i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
     const double fx = x - i, fy = y - j;
-    auto t = [&](int a, int b) { return static_cast<double>(texel_value(wrap_ref(a, w, wrap), wrap_ref(b, h, wrap), 0, c)); };
+    auto t = [&](int a, int b) {
+        return static_cast<double>(texel_value(wrap_ref(a, w, wrap), wrap_ref(b, h, wrap), 0, c));
+    };
     return (1 - fy) * ((1 - fx) * t(i, j) + fx * t(i + 1, j)) + fy * ((1 - fx) * t(i, j + 1) + fx * t(i + 1, j + 1));
 }
 
@@ -44,13 +48,15 @@ std::vector<float> pattern(int w, int h, int d, int channels) {
     for (int z = 0; z < d; ++z)
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
-                for (int c = 0; c < channels; ++c) t[((static_cast<size_t>(z) * h + y) * w + x) * channels + c] = texel_value(x, y, z, c);
+                for (int c = 0; c < channels; ++c)
+                    t[((static_cast<size_t>(z) * h + y) * w + x) * channels + c] = texel_value(x, y, z, c);
     return t;
 }
 
 // Runs `s` on SoA inputs and returns the outputs; also checks the interpreter (quad-wise when
 // `quads`) agrees within `tol`.
-std::vector<std::vector<float>> run(const SmShader& s, const std::vector<std::vector<float>>& in, double tol, bool quads = false) {
+std::vector<std::vector<float>> run(const SmShader& s, const std::vector<std::vector<float>>& in, double tol,
+                                    bool quads = false) {
     ShaderKernel k = s.compile();
     const size_t n = in[0].size();
     std::vector<std::vector<float>> out(k.output_words(), std::vector<float>(n));
@@ -165,9 +171,9 @@ TEST(Texture, CubeFacesAtEdgesAndCorners) {
     }
     SmEndShader();
     // Face centres, then edges and corners: ties go to x, then y (documented).
-    const float dirs[][4] = {{1, 0.2f, -0.3f, 0}, {-1, 0.5f, 0.5f, 1}, {0.1f, 1, 0.2f, 2}, {0.3f, -1, -0.9f, 3},
-                             {0.2f, 0.1f, 1, 4},  {-0.5f, 0.5f, -1, 5}, {1, 1, 0, 0},          {-1, -1, 0, 1},
-                             {0, 1, 1, 2},        {0, -1, 1, 3},       {1, 1, 1, 0},          {-1, 1, -1, 1},
+    const float dirs[][4] = {{1, 0.2f, -0.3f, 0}, {-1, 0.5f, 0.5f, 1},  {0.1f, 1, 0.2f, 2}, {0.3f, -1, -0.9f, 3},
+                             {0.2f, 0.1f, 1, 4},  {-0.5f, 0.5f, -1, 5}, {1, 1, 0, 0},       {-1, -1, 0, 1},
+                             {0, 1, 1, 2},        {0, -1, 1, 3},        {1, 1, 1, 0},       {-1, 1, -1, 1},
                              {0, 0, -1, 5},       {0.999f, 0, -1, 5}};
     const int count = sizeof dirs / sizeof dirs[0];
     std::vector<std::vector<float>> in(3, std::vector<float>(count));
@@ -197,7 +203,11 @@ TEST(Texture, MipLevelFromQuadDerivativesOnATiltedPlane) {
     // check against the interpreter quad-wise and against the analytic level below).
     ir::Program p = s.program();
     // A tilted plane: u changes by a per pixel in x, v by b per pixel in y.
-    const float steps[][2] = {{1.0f / size, 1.0f / size}, {4.0f / size, 1.0f / size}, {0.5f / size, 8.0f / size}, {0, 0}, {40.0f / size, 40.0f / size}};
+    const float steps[][2] = {{1.0f / size, 1.0f / size},
+                              {4.0f / size, 1.0f / size},
+                              {0.5f / size, 8.0f / size},
+                              {0, 0},
+                              {40.0f / size, 40.0f / size}};
     for (const auto& st : steps) {
         std::vector<std::vector<float>> in(2, std::vector<float>(16));
         for (int l = 0; l < 16; ++l) {
@@ -219,7 +229,7 @@ TEST(Texture, MipLevelFromQuadDerivativesOnATiltedPlane) {
     const double zero[2] = {0, 0};
     EXPECT_EQ(ir::reference_lod(p.textures[0], d, zero, zero), 0.0);  // zero derivatives: base level
     const double big[2] = {1e9, 0};
-    EXPECT_EQ(ir::reference_lod(p.textures[0], d, big, zero), 6.0);    // clamped to the last level
+    EXPECT_EQ(ir::reference_lod(p.textures[0], d, big, zero), 6.0);  // clamped to the last level
 }
 
 TEST(Texture, MipLevelsSelectDifferentValues) {
@@ -368,7 +378,8 @@ TEST(Noise, TurbulenceSumsOctaves) {
     for (int l = 0; l < 500; ++l) {
         double e = 0;
         for (int i = 0; i < 4; ++i)
-            e += std::pow(0.5, i) * std::abs(ir::reference_noise(in[0][l] * (1 << i), in[1][l] * (1 << i), in[2][l] * (1 << i)));
+            e += std::pow(0.5, i) *
+                 std::abs(ir::reference_noise(in[0][l] * (1 << i), in[1][l] * (1 << i), in[2][l] * (1 << i)));
         EXPECT_NEAR(out[0][l], e, 4 * 0x1p-20);
     }
 }
@@ -387,7 +398,8 @@ TEST(Noise, OctavesExpandToTheHandWrittenSum) {
             } else {
                 t = alpha[0] * abs(noise(p)) + alpha[1] * abs(noise(p * 2.0)) + alpha[2] * abs(noise(p * 4.0)) +
                     alpha[3] * abs(noise(p * 8.0));
-                f = alpha[0] * noise(p) + alpha[1] * noise(p * 2.0) + alpha[2] * noise(p * 4.0) + alpha[3] * noise(p * 8.0);
+                f = alpha[0] * noise(p) + alpha[1] * noise(p * 2.0) + alpha[2] * noise(p * 4.0) +
+                    alpha[3] * noise(p * 8.0);
             }
         };
     };
@@ -480,9 +492,10 @@ TEST_P(Unorm8Wraps, StorageReadsLikeQuantizedFloats) {
     std::vector<float> texels = pattern(w, h, 1, 3), quantized = texels;
     for (float& v : quantized) v = std::round(v * 255.0f) / 255.0f;
     const std::string tag = std::to_string(int(wrap));
-    SmTexture2D<3> bytes(("bytes" + tag).c_str(), SmSampler::with(wrap, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
+    SmTexture2D<3> bytes(("bytes" + tag).c_str(),
+                         SmSampler::with(wrap, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
     SmTexture2D<3> floats(("floats" + tag).c_str(), SmSampler::with(wrap, Filter::Linear, MipFilter::Linear));
-    bytes.load(texels.data(), w, h);       // rounded to 8 bits on upload, every level too
+    bytes.load(texels.data(), w, h);  // rounded to 8 bits on upload, every level too
     floats.load(quantized.data(), w, h);
     SmShader s = SmBeginShader(1, ("unorm8_" + tag).c_str());
     {
@@ -537,12 +550,13 @@ TEST(Texture, ExplicitLevelInAnyStage) {
     for (int i = 0; i < 16; ++i) texels[i] = static_cast<float>(((i % 4) + (i / 4)) % 2);
     tex.load(texels.data(), 4, 4);
     const SmShader s = explicit_level_shader(tex, "explicit_level");
-    std::vector<std::vector<float>> in = {{0.125f, 0.125f, 0.125f, 0.125f}, {0.125f, 0.125f, 0.125f, 0.125f}, {0.0f, 0.5f, 1.0f, 7.0f}};
+    std::vector<std::vector<float>> in = {
+        {0.125f, 0.125f, 0.125f, 0.125f}, {0.125f, 0.125f, 0.125f, 0.125f}, {0.0f, 0.5f, 1.0f, 7.0f}};
     const auto out = run(s, in, 1e-7);
     EXPECT_EQ(out[0][0], 0.0f);   // texel (0, 0) of level 0
     EXPECT_EQ(out[0][1], 0.25f);  // halfway between levels 0 and 1
     EXPECT_EQ(out[0][2], 0.5f);
-    EXPECT_EQ(out[0][3], 0.5f);   // clamped to the last level
+    EXPECT_EQ(out[0][3], 0.5f);  // clamped to the last level
 }
 
 // Trilinear filtering reads the second level only where its weight is not 0: with an infinite
@@ -556,8 +570,8 @@ TEST(Texture, ALevelOfWeightZeroIsNotRead) {
     tex.load(texels.data(), 16, 16);
     const SmShader s = explicit_level_shader(tex, "unread_level");
     const float u = 7.4f / 16, v = 8.5f / 16;
-    std::vector<std::vector<float>> in = {{u, u, u, u, u, u, u, u}, {v, v, v, v, v, v, v, v},
-                                          {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.5f, 0.0f, 0.0f}};
+    std::vector<std::vector<float>> in = {
+        {u, u, u, u, u, u, u, u}, {v, v, v, v, v, v, v, v}, {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.5f, 0.0f, 0.0f}};
     const auto out = run(s, in, 1e-7);
     for (int l : {0, 1, 2, 3, 4, 6, 7}) EXPECT_EQ(out[0][l], 0.25f) << "lane " << l;  // a vector without level 1
     EXPECT_EQ(out[0][5], INFINITY);
@@ -607,7 +621,8 @@ TEST(Noise, FractalSumsSignedOctaves) {
     const auto out = run(s, in, 4 * 0x1p-20);
     for (int l = 0; l < 300; ++l) {
         double e = 0;
-        for (int i = 0; i < 3; ++i) e += std::pow(0.5, i) * ir::reference_noise(in[0][l] * (1 << i), in[1][l] * (1 << i), 0);
+        for (int i = 0; i < 3; ++i)
+            e += std::pow(0.5, i) * ir::reference_noise(in[0][l] * (1 << i), in[1][l] * (1 << i), 0);
         EXPECT_NEAR(out[0][l], e, 4 * 0x1p-20);
     }
 }

@@ -127,7 +127,8 @@ TEST(BandLimit, SettingNeedsAFinishedShader) {
 // Shader files carry the setting (format 3): a loaded opted-out shader draws the plain sum, a
 // loaded band-limited one the band-limited frame.
 TEST(BandLimit, ShaderFilesCarryTheSetting) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("smash-band-limit-" + std::to_string(::getpid()));
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("smash-band-limit-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     for (bool on : {false, true}) {
         SmShader s = turbulence_shader(250.3, false);

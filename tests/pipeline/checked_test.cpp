@@ -130,7 +130,7 @@ TEST_F(Checked, VertexArraysMustMatchTheInputs) {
 // checked mode (the showcase did not). Set again for the 2-input draw, it is refused.
 TEST_F(Checked, ArraysAnEarlierDrawLeftAreNotThisDrawsMistake) {
     auto c = make(true);
-    scene.frame(*c);  // phong0: arrays 0, 1 and 2
+    scene.frame(*c);                      // phong0: arrays 0, 1 and 2
     c->bind(test::pass_vertex_shader());  // TexCoord2f, Point4f
     c->bind(test::uv_fragment_shader());
     const float tri[3][6] = {{0, 0, -1, -1, 0, 1}, {1, 0, 1, -1, 0, 1}, {0, 1, -1, 1, 0, 1}};

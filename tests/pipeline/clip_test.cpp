@@ -78,7 +78,7 @@ TEST_F(Clip, TriangleThroughTheNearPlaneKeepsItsPerspectiveCorrectTexcoords) {
 
 TEST_F(Clip, TrianglesBehindTheEyeOrAtWZeroDrawNothing) {
     auto ctx = make_context(W, H);
-    draw(ctx, {on_plane(-3, 1), on_plane(3, 1), on_plane(0, 2)});  // all w < 0
+    draw(ctx, {on_plane(-3, 1), on_plane(3, 1), on_plane(0, 2)});             // all w < 0
     draw(ctx, {{0, 0, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 0}, {0, 0, 0, 1, 0, 0}});  // all w = 0
     EXPECT_EQ(ctx.stats().fragments_covered, 0u);
     EXPECT_EQ(check_finite(ctx, 0, 1), 0u);
@@ -90,11 +90,10 @@ TEST_F(Clip, DegenerateHomogeneousPositionsNeitherCrashNorMakeNaN) {
     const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
     const V a{0, 0, -0.5f, -0.5f, 0, 1}, b{1, 0, 0.5f, -0.5f, 0, 1};
     const V odd[] = {
-        {0.5f, 1, 0, 0.5f, 0, 1e-30f},     // w = 1e-30: x/w, y/w far beyond the guard band
-        {0.5f, 1, 0.3f, 0.2f, 0, 0},       // w = 0
-        {0.5f, 1, 3.4e34f, 0.5f, 0, 1},    // |x| >= 3.4e34
-        {0.5f, 1, -3.4e38f, 0.5f, 0.5f, 1},
-        {0.5f, 1, 0.5f, 0.5f, 0, -1e-30f}, // w just below 0
+        {0.5f, 1, 0, 0.5f, 0, 1e-30f},   // w = 1e-30: x/w, y/w far beyond the guard band
+        {0.5f, 1, 0.3f, 0.2f, 0, 0},     // w = 0
+        {0.5f, 1, 3.4e34f, 0.5f, 0, 1},  // |x| >= 3.4e34
+        {0.5f, 1, -3.4e38f, 0.5f, 0.5f, 1},   {0.5f, 1, 0.5f, 0.5f, 0, -1e-30f},  // w just below 0
         {0.5f, 1, 1e-30f, 1e-30f, 0, 1e-30f},
     };
     for (const V& c : odd) {
@@ -105,7 +104,9 @@ TEST_F(Clip, DegenerateHomogeneousPositionsNeitherCrashNorMakeNaN) {
         check_finite(ctx, 0, 1);
         EXPECT_EQ(ctx.stats().triangles_nonfinite, 0u);
     }
-    const V bad[] = {{0.5f, 1, nan, 0.5f, 0, 1}, {0.5f, 1, 0, 0.5f, 0, nan}, {0.5f, 1, inf, 0.5f, 0, 1},
+    const V bad[] = {{0.5f, 1, nan, 0.5f, 0, 1},
+                     {0.5f, 1, 0, 0.5f, 0, nan},
+                     {0.5f, 1, inf, 0.5f, 0, 1},
                      {0.5f, 1, 0, 0.5f, -inf, 1}};
     for (const V& c : bad) {
         ctx.clear(true, true);

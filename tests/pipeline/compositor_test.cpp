@@ -103,9 +103,7 @@ void draw(pipeline::Context& ctx, const std::vector<CV>& verts) {
 // The whole viewport as two triangles, with a colour per corner (0-3: lower left, lower right,
 // upper right, upper left) at clip depth z.
 std::vector<CV> screen(const std::array<std::array<float, 4>, 4>& c, float z = 0) {
-    const auto at = [&](int k, float x, float y) {
-        return CV{{c[k][0], c[k][1], c[k][2], c[k][3]}, x, y, z, 1};
-    };
+    const auto at = [&](int k, float x, float y) { return CV{{c[k][0], c[k][1], c[k][2], c[k][3]}, x, y, z, 1}; };
     return {at(0, -1, -1), at(1, 1, -1), at(2, 1, 1), at(0, -1, -1), at(2, 1, 1), at(3, -1, 1)};
 }
 
@@ -196,22 +194,31 @@ bool expect_blended(const Config& cfg, const float* s, const float* d, const flo
         else if (exact) ok = std::bit_cast<uint32_t>(got[ch]) == std::bit_cast<uint32_t>(float(want));
         else ok = std::fabs(double(got[ch]) - want) <= 4 * 0x1p-24 * scale + 0x1p-148;
         if (!ok) {
-            ADD_FAILURE() << cfg.name() << " channel " << ch << " " << what << " " << which << ": s " << s[ch] << " d " << d[ch]
-                          << " got " << got[ch] << " want " << want;
+            ADD_FAILURE() << cfg.name() << " channel " << ch << " " << what << " " << which << ": s " << s[ch] << " d "
+                          << d[ch] << " got " << got[ch] << " want " << want;
             return false;  // the first wrong channel says enough
         }
     }
     return true;
 }
 
-constexpr BlendFactor all_factors[] = {
-    BlendFactor::Zero, BlendFactor::One, BlendFactor::SrcColor, BlendFactor::OneMinusSrcColor,
-    BlendFactor::DstColor, BlendFactor::OneMinusDstColor, BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha,
-    BlendFactor::DstAlpha, BlendFactor::OneMinusDstAlpha, BlendFactor::ConstantColor,
-    BlendFactor::OneMinusConstantColor, BlendFactor::ConstantAlpha, BlendFactor::OneMinusConstantAlpha,
-    BlendFactor::SrcAlphaSaturate};
-constexpr BlendEquation all_equations[] = {BlendEquation::Add, BlendEquation::Subtract,
-                                           BlendEquation::ReverseSubtract, BlendEquation::Min, BlendEquation::Max};
+constexpr BlendFactor all_factors[] = {BlendFactor::Zero,
+                                       BlendFactor::One,
+                                       BlendFactor::SrcColor,
+                                       BlendFactor::OneMinusSrcColor,
+                                       BlendFactor::DstColor,
+                                       BlendFactor::OneMinusDstColor,
+                                       BlendFactor::SrcAlpha,
+                                       BlendFactor::OneMinusSrcAlpha,
+                                       BlendFactor::DstAlpha,
+                                       BlendFactor::OneMinusDstAlpha,
+                                       BlendFactor::ConstantColor,
+                                       BlendFactor::OneMinusConstantColor,
+                                       BlendFactor::ConstantAlpha,
+                                       BlendFactor::OneMinusConstantAlpha,
+                                       BlendFactor::SrcAlphaSaturate};
+constexpr BlendEquation all_equations[] = {BlendEquation::Add, BlendEquation::Subtract, BlendEquation::ReverseSubtract,
+                                           BlendEquation::Min, BlendEquation::Max};
 
 // Every factor pair under Add, every equation with several pairs, separate colour and alpha.
 std::vector<Config> configs(std::mt19937& rng) {
@@ -357,7 +364,8 @@ TEST_F(Compositor, OverBlendsInSubmissionOrderForAnyThreadCount) {
     const std::vector<float> one = render(1, 16, true, tris);
     for (int threads : {2, 3})
         for (int tile : {8, 16, 64})
-            for (bool skip : {false, true}) EXPECT_TRUE(same_bits(one, render(threads, tile, skip, tris))) << threads << " threads, tile " << tile;
+            for (bool skip : {false, true})
+                EXPECT_TRUE(same_bits(one, render(threads, tile, skip, tris))) << threads << " threads, tile " << tile;
     // The reference: each triangle's coverage on its own (blending off), then "over" in order, in double.
     std::vector<double> ref(4 * W * H);
     for (int p = 0; p < W * H; ++p) ref[4 * p] = 0.1, ref[4 * p + 1] = 0.2, ref[4 * p + 2] = 0.3, ref[4 * p + 3] = 1;
@@ -390,19 +398,28 @@ TEST_F(Compositor, ColorMaskWritesOnlyItsChannelsInDrawsAndClears) {
     const auto quad = screen({{{2, 3, 4, 5}, {2, 3, 4, 5}, {2, 3, 4, 5}, {2, 3, 4, 5}}});
     draw(ctx, quad);
     const float* p = ctx.framebuffer().color(5, 9);
-    EXPECT_EQ(p[0], 2.0f); EXPECT_EQ(p[1], 0.5f); EXPECT_EQ(p[2], 4.0f); EXPECT_EQ(p[3], 1.0f);
+    EXPECT_EQ(p[0], 2.0f);
+    EXPECT_EQ(p[1], 0.5f);
+    EXPECT_EQ(p[2], 4.0f);
+    EXPECT_EQ(p[3], 1.0f);
     // Blended, then masked: green and alpha keep the pixel's.
     ctx.blend(true);
     ctx.blend_func(BlendFactor::One, BlendFactor::One);
     draw(ctx, quad);
     p = ctx.framebuffer().color(5, 9);
-    EXPECT_EQ(p[0], 4.0f); EXPECT_EQ(p[1], 0.5f); EXPECT_EQ(p[2], 8.0f); EXPECT_EQ(p[3], 1.0f);
+    EXPECT_EQ(p[0], 4.0f);
+    EXPECT_EQ(p[1], 0.5f);
+    EXPECT_EQ(p[2], 8.0f);
+    EXPECT_EQ(p[3], 1.0f);
     // A clear with the mask clears the masked channels only.
     ctx.clear_color(0, 0, 0, 0);
     ctx.color_mask(false, true, false, true);
     ctx.clear(true, false);
     p = ctx.framebuffer().color(15, 15);
-    EXPECT_EQ(p[0], 4.0f); EXPECT_EQ(p[1], 0.0f); EXPECT_EQ(p[2], 8.0f); EXPECT_EQ(p[3], 0.0f);
+    EXPECT_EQ(p[0], 4.0f);
+    EXPECT_EQ(p[1], 0.0f);
+    EXPECT_EQ(p[2], 8.0f);
+    EXPECT_EQ(p[3], 0.0f);
     ctx.color_mask(false, false, false, false);
     ctx.blend(false);
     draw(ctx, quad);
@@ -470,10 +487,11 @@ TEST_F(Compositor, BadValuesAreErrorsAndChangeNothing) {
 TEST_F(Compositor, AlphaTestDiscardsBelowRefBeforeTheDepthTest) {
     constexpr int W = 40, H = 36;
     // Alpha runs from -0.2 on the left to 1.3 on the right, colours vary too; in front (clip z 0).
-    const std::vector<CV> front = screen({{{0.9f, 0.1f, 0.2f, -0.2f}, {0.1f, 0.8f, 0.3f, 1.3f},
-                                           {0.2f, 0.3f, 0.9f, 1.3f}, {0.7f, 0.6f, 0.1f, -0.2f}}}, 0.0f);
-    const std::vector<CV> behind = screen({{{0.3f, 0.3f, 0.3f, 1}, {0.3f, 0.3f, 0.3f, 1}, {0.3f, 0.3f, 0.3f, 1},
-                                            {0.3f, 0.3f, 0.3f, 1}}}, 0.5f);
+    const std::vector<CV> front = screen(
+        {{{0.9f, 0.1f, 0.2f, -0.2f}, {0.1f, 0.8f, 0.3f, 1.3f}, {0.2f, 0.3f, 0.9f, 1.3f}, {0.7f, 0.6f, 0.1f, -0.2f}}},
+        0.0f);
+    const std::vector<CV> behind =
+        screen({{{0.3f, 0.3f, 0.3f, 1}, {0.3f, 0.3f, 0.3f, 1}, {0.3f, 0.3f, 0.3f, 1}, {0.3f, 0.3f, 0.3f, 1}}}, 0.5f);
     const auto render = [&](int threads, int tile, bool test, bool second, std::vector<float>* depth = nullptr) {
         auto ctx = make_context(W, H, threads, tile);
         ctx.depth_test(true);
@@ -500,7 +518,8 @@ TEST_F(Compositor, AlphaTestDiscardsBelowRefBeforeTheDepthTest) {
         (keep ? n_kept : n_dropped) += 1;
         const float clear[4] = {0.1f, 0.2f, 0.3f, 0.25f};
         for (int ch = 0; ch < 4; ++ch)
-            ASSERT_EQ(kept[4 * size_t(p) + ch], keep ? all[4 * size_t(p) + ch] : clear[ch]) << "pixel " << p << " alpha " << a;
+            ASSERT_EQ(kept[4 * size_t(p) + ch], keep ? all[4 * size_t(p) + ch] : clear[ch])
+                << "pixel " << p << " alpha " << a;
         ASSERT_EQ(depth[size_t(p)], keep ? 0.5f : 1.0f) << "pixel " << p;
     }
     EXPECT_GT(n_kept, size_t(W * H / 4));
@@ -512,7 +531,8 @@ TEST_F(Compositor, AlphaTestDiscardsBelowRefBeforeTheDepthTest) {
         ASSERT_EQ(both[4 * size_t(p)], keep ? all[4 * size_t(p)] : 0.3f) << "pixel " << p;
     }
     for (int threads : {2, 3})
-        for (int tile : {8, 16, 64}) EXPECT_TRUE(same_bits(both, render(threads, tile, true, true))) << threads << " threads, tile " << tile;
+        for (int tile : {8, 16, 64})
+            EXPECT_TRUE(same_bits(both, render(threads, tile, true, true))) << threads << " threads, tile " << tile;
     // Blending on: the kept fragments blend, the discarded ones leave the pixel alone.
     {
         auto ctx = make_context(W, H, 2, 16);
@@ -547,18 +567,26 @@ TEST_F(Compositor, AlphaTestDiscardsBelowRefBeforeTheDepthTest) {
 // and through the Context gives the same bits; unknown values are SM_INVALID_ENUM.
 TEST_F(Compositor, CApiMapsGlValuesAndRefusesOthers) {
     const std::pair<unsigned, BlendFactor> factors[] = {
-        {SM_ZERO, BlendFactor::Zero}, {SM_ONE, BlendFactor::One}, {SM_SRC_COLOR, BlendFactor::SrcColor},
-        {SM_ONE_MINUS_SRC_COLOR, BlendFactor::OneMinusSrcColor}, {SM_DST_COLOR, BlendFactor::DstColor},
-        {SM_ONE_MINUS_DST_COLOR, BlendFactor::OneMinusDstColor}, {SM_SRC_ALPHA, BlendFactor::SrcAlpha},
-        {SM_ONE_MINUS_SRC_ALPHA, BlendFactor::OneMinusSrcAlpha}, {SM_DST_ALPHA, BlendFactor::DstAlpha},
-        {SM_ONE_MINUS_DST_ALPHA, BlendFactor::OneMinusDstAlpha}, {SM_CONSTANT_COLOR, BlendFactor::ConstantColor},
+        {SM_ZERO, BlendFactor::Zero},
+        {SM_ONE, BlendFactor::One},
+        {SM_SRC_COLOR, BlendFactor::SrcColor},
+        {SM_ONE_MINUS_SRC_COLOR, BlendFactor::OneMinusSrcColor},
+        {SM_DST_COLOR, BlendFactor::DstColor},
+        {SM_ONE_MINUS_DST_COLOR, BlendFactor::OneMinusDstColor},
+        {SM_SRC_ALPHA, BlendFactor::SrcAlpha},
+        {SM_ONE_MINUS_SRC_ALPHA, BlendFactor::OneMinusSrcAlpha},
+        {SM_DST_ALPHA, BlendFactor::DstAlpha},
+        {SM_ONE_MINUS_DST_ALPHA, BlendFactor::OneMinusDstAlpha},
+        {SM_CONSTANT_COLOR, BlendFactor::ConstantColor},
         {SM_ONE_MINUS_CONSTANT_COLOR, BlendFactor::OneMinusConstantColor},
-        {SM_CONSTANT_ALPHA, BlendFactor::ConstantAlpha}, {SM_ONE_MINUS_CONSTANT_ALPHA, BlendFactor::OneMinusConstantAlpha},
+        {SM_CONSTANT_ALPHA, BlendFactor::ConstantAlpha},
+        {SM_ONE_MINUS_CONSTANT_ALPHA, BlendFactor::OneMinusConstantAlpha},
         {SM_SRC_ALPHA_SATURATE, BlendFactor::SrcAlphaSaturate}};
-    const std::pair<unsigned, BlendEquation> equations[] = {
-        {SM_FUNC_ADD, BlendEquation::Add}, {SM_FUNC_SUBTRACT, BlendEquation::Subtract},
-        {SM_FUNC_REVERSE_SUBTRACT, BlendEquation::ReverseSubtract}, {SM_MIN, BlendEquation::Min},
-        {SM_MAX, BlendEquation::Max}};
+    const std::pair<unsigned, BlendEquation> equations[] = {{SM_FUNC_ADD, BlendEquation::Add},
+                                                            {SM_FUNC_SUBTRACT, BlendEquation::Subtract},
+                                                            {SM_FUNC_REVERSE_SUBTRACT, BlendEquation::ReverseSubtract},
+                                                            {SM_MIN, BlendEquation::Min},
+                                                            {SM_MAX, BlendEquation::Max}};
     std::mt19937 rng(21);
     const auto dst = screen(random_corners(rng)), src = screen(random_corners(rng));
     SmContext* c = nullptr;
@@ -611,7 +639,8 @@ TEST_F(Compositor, CApiMapsGlValuesAndRefusesOthers) {
     EXPECT_NE(got[4 * (5 * 16 + 5)], 7.0f);
 
     EXPECT_EQ(smBlendFunc(0x0309, SM_ONE), SM_INVALID_ENUM);
-    EXPECT_NE(std::string(smGetErrorString()).find("777 is not a blend factor"), std::string::npos) << smGetErrorString();
+    EXPECT_NE(std::string(smGetErrorString()).find("777 is not a blend factor"), std::string::npos)
+        << smGetErrorString();
     EXPECT_EQ(smBlendFuncSeparate(SM_ONE, SM_ONE, SM_ONE, 2), SM_INVALID_ENUM);
     EXPECT_NE(std::string(smGetErrorString()).find("2 is not a blend factor"), std::string::npos) << smGetErrorString();
     EXPECT_EQ(smBlendEquation(0x8009), SM_INVALID_ENUM);

@@ -90,7 +90,8 @@ TEST_F(Depth, OverdrawnFragmentsAndHiddenTrianglesAreSkippedExactly) {
     std::vector<V> far_near = far_q, near_far = near_q;
     far_near.insert(far_near.end(), near_q.begin(), near_q.end());
     near_far.insert(near_far.end(), far_q.begin(), far_q.end());
-    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual, pipeline::DepthFunc::Always}) {
+    for (pipeline::DepthFunc f :
+         {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual, pipeline::DepthFunc::Always}) {
         for (const auto* tris : {&far_near, &near_far}) {
             const auto run = render_skipping(*tris, f);
             EXPECT_TRUE(same_bits(run[0].color, run[1].color));

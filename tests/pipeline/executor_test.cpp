@@ -90,7 +90,8 @@ TEST(Executor, ConcurrencyOutOfRangeIsRefused) {
             Context ctx(o);
             ADD_FAILURE() << "concurrency " << bad << " was taken";
         } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find("concurrency() is " + std::to_string(bad)), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("concurrency() is " + std::to_string(bad)), std::string::npos)
+                << e.what();
         }
     }
 }

@@ -57,8 +57,7 @@ struct ExrConventions : test::ScratchDir {
     }
     Framebuffer frame(float n, float f) const {
         Framebuffer fb(W, H, 16);
-        for (int p = 0; p < W * H; ++p)
-            *fb.depth(p % W, p / W) = p == W * H - 1 ? f : window_of(distance_of(p), n, f);
+        for (int p = 0; p < W * H; ++p) *fb.depth(p % W, p / W) = p == W * H - 1 ? f : window_of(distance_of(p), n, f);
         return fb;
     }
 };

@@ -50,7 +50,7 @@ TEST_F(Exr, FloatRoundTripIsExactWithDepthAndDescription) {
     EXPECT_EQ(img.rgba, copy_of(ctx.framebuffer().color()));
     EXPECT_TRUE(img.depth.empty()) << "no camera given: no Z";
     EXPECT_EQ(img.window_depth, copy_of(ctx.framebuffer().depth()));
-    EXPECT_EQ(img.rgba[3], 1.0f);                    // pixel (0, 0): bottom left, covered
+    EXPECT_EQ(img.rgba[3], 1.0f);                       // pixel (0, 0): bottom left, covered
     EXPECT_EQ(img.rgba[4 * (31 * 48 + 47) + 3], 0.0f);  // top right: clear colour
     EXPECT_EQ(img.rgba[4 * (31 * 48 + 47) + 2], 0.125f);
 }

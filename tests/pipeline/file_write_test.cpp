@@ -221,8 +221,7 @@ TEST_F(FileWrite, TheFileSizeSignalRemovesTheTemporary) {
         ::setrlimit(RLIMIT_FSIZE, &r);
         try {
             write_file_atomically(path, bytes, "test file");
-        } catch (...) {
-        }
+        } catch (...) {}
         ::_exit(0);
     }
     int status = 0;

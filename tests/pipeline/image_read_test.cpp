@@ -34,8 +34,9 @@ void put64(std::string& s, uint64_t v) {
 
 // An uncompressed scan-line EXR of float channels (names sorted, as the format stores them);
 // `rows` of them present (fewer than h: truncated), every value `value(channel, x, y)`.
-std::string exr(int w, int h, std::vector<std::string> channels, int rows = -1,
-                float (*value)(int, int, int) = [](int c, int x, int y) { return float(c + 10 * x + 100 * y); }) {
+std::string exr(
+    int w, int h, std::vector<std::string> channels, int rows = -1,
+    float (*value)(int, int, int) = [](int c, int x, int y) { return float(c + 10 * x + 100 * y); }) {
     std::sort(channels.begin(), channels.end());
     if (rows < 0) rows = h;
     std::string f;
@@ -113,13 +114,15 @@ TEST_F(ImageRead, HandMadeFilesReadBack) {
 }
 
 TEST_F(ImageRead, PngsDeclaringHugeSizesFailBeforeAllocating) {
-    for (auto [w, h] : {std::pair<uint32_t, uint32_t>{16384, 16384}, {65535, 65535}, {1000000, 1000000}, {20000, 3000}}) {
+    for (auto [w, h] :
+         {std::pair<uint32_t, uint32_t>{16384, 16384}, {65535, 65535}, {1000000, 1000000}, {20000, 3000}}) {
         const std::string name = std::to_string(w) + "x" + std::to_string(h) + ".png";
         const std::string path = file(name, png_declaring(w, h, std::string(1, '\0')));
         SCOPED_TRACE(name + ", " + std::to_string(fs::file_size(path)) + " bytes");
         const std::string verdict = read_limited(path);
         EXPECT_EQ(verdict.rfind("Error: read_image('" + path + "')", 0), 0u) << verdict;
-        EXPECT_NE(verdict.find("declares " + std::to_string(w) + " x " + std::to_string(h)), std::string::npos) << verdict;
+        EXPECT_NE(verdict.find("declares " + std::to_string(w) + " x " + std::to_string(h)), std::string::npos)
+            << verdict;
     }
     EXPECT_EQ(fs::file_size(dir / "16384x16384.png"), 69u);
 }
@@ -132,14 +135,15 @@ TEST_F(ImageRead, ExrsDeclaringMoreThanTheyHoldFailBeforeAllocating) {
         SCOPED_TRACE(name + ", " + std::to_string(fs::file_size(path)) + " bytes");
         const std::string verdict = read_limited(path);
         EXPECT_EQ(verdict.rfind("Error: cannot read EXR '" + path + "'", 0), 0u) << verdict;
-        EXPECT_NE(verdict.find("declares " + std::to_string(w) + " x " + std::to_string(h)), std::string::npos) << verdict;
+        EXPECT_NE(verdict.find("declares " + std::to_string(w) + " x " + std::to_string(h)), std::string::npos)
+            << verdict;
     }
 }
 
 TEST_F(ImageRead, ExrLuminanceIsGreyAndOtherChannelsAreRefusedByName) {
     const Image y = read_image(file("y.exr", exr(2, 2, {"Y", "A"}, -1, [](int c, int x, int t) {
-        return c == 0 ? 0.5f : float(1 + x + 2 * t);  // A, then Y
-    })));
+                                        return c == 0 ? 0.5f : float(1 + x + 2 * t);  // A, then Y
+                                    })));
     ASSERT_EQ(y.rgba.size(), 16u);
     for (int i = 0; i < 4; ++i) {
         EXPECT_EQ(y.rgba[4 * i + 0], float(1 + i)) << i;

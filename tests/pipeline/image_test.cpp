@@ -62,10 +62,11 @@ TEST(Image, PngPreviewTonemapsAfterTheExposure) {
             // Non-finite colour reads 0 (black), like negative colour.
             const double v = std::isfinite(values[x]) ? std::max(0.0, values[x] * exposure) : 0;
             const bool overflows = std::isinf(float(v));
-            const double m = overflows                ? 1.0
-                             : t == Tonemap::None     ? std::min(v, 1.0)
-                             : t == Tonemap::Reinhard ? v / (1 + v)
-                                                      : std::min(v * (2.51 * v + 0.03) / (v * (2.43 * v + 0.59) + 0.14), 1.0);
+            const double m = overflows            ? 1.0
+                             : t == Tonemap::None ? std::min(v, 1.0)
+                             : t == Tonemap::Reinhard
+                                 ? v / (1 + v)
+                                 : std::min(v * (2.51 * v + 0.03) / (v * (2.43 * v + 0.59) + 0.14), 1.0);
             EXPECT_NEAR(img.rgba[4 * x], srgb(m), 0.5 / 255 + 1e-5) << "curve " << int(t) << ", value " << values[x];
         }
     }

@@ -124,9 +124,10 @@ TEST_P(MsaaSharedEdge, EverySampleOnceByTheTopLeftRule) {
     const double len = std::hypot(nx, ny), k = 12 / len;
     double t1[3][2] = {{e.a[0], e.a[1]}, {e.b[0], e.b[1]}, {std::round(mx + k * nx), std::round(my + k * ny)}};
     double t2[3][2] = {{e.a[0], e.a[1]}, {e.b[0], e.b[1]}, {std::round(mx - k * nx), std::round(my - k * ny)}};
-    const auto tri = [&](const double (*v)[2], float u, float w) {
-        test::draw(ctx, {at_window(v[0][0], v[0][1], 0, u, w, 0, 0, W, W), at_window(v[1][0], v[1][1], 0, u, w, 0, 0, W, W),
-                         at_window(v[2][0], v[2][1], 0, u, w, 0, 0, W, W)});
+    const auto tri = [&](const double(*v)[2], float u, float w) {
+        test::draw(ctx,
+                   {at_window(v[0][0], v[0][1], 0, u, w, 0, 0, W, W), at_window(v[1][0], v[1][1], 0, u, w, 0, 0, W, W),
+                    at_window(v[2][0], v[2][1], 0, u, w, 0, 0, W, W)});
     };
     tri(t1, 1, 0);  // red
     tri(t2, 0, 1);  // green
@@ -158,20 +159,20 @@ TEST_P(MsaaSharedEdge, EverySampleOnceByTheTopLeftRule) {
     EXPECT_GT(split, 8) << e.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Edges, MsaaSharedEdge,
-    testing::Values(
-        // 4x sample 2 is (0.125, 0.375) from the lower-left corner; (2, -1) steps keep it there.
-        SharedEdge{"4x_slope", 4, {8.125, 40.375}, {48.125, 20.375}},
-        // 4x sample 0 is at x = 0.375: a vertical edge through a column's samples, and the
-        // same edge drawn the other way (top-left: the left edge's samples).
-        SharedEdge{"4x_vertical", 4, {20.375, 6}, {20.375, 58}}, SharedEdge{"4x_vertical_down", 4, {20.375, 58}, {20.375, 6}},
-        // 4x sample 1 is at y = 0.625: a horizontal edge (top edges own their samples).
-        SharedEdge{"4x_horizontal", 4, {6, 30.625}, {58, 30.625}},
-        // 8x: sample 0 at x = 0.5625, sample 5 at (0.0625, 0.5625).
-        SharedEdge{"8x_vertical", 8, {33.5625, 6}, {33.5625, 58}},
-        SharedEdge{"8x_diagonal", 8, {10.0625, 10.5625}, {50.0625, 50.5625}}),
-    [](const testing::TestParamInfo<SharedEdge>& i) { return std::string(i.param.name); });
+INSTANTIATE_TEST_SUITE_P(Edges, MsaaSharedEdge,
+                         testing::Values(
+                             // 4x sample 2 is (0.125, 0.375) from the lower-left corner; (2, -1) steps keep it there.
+                             SharedEdge{"4x_slope", 4, {8.125, 40.375}, {48.125, 20.375}},
+                             // 4x sample 0 is at x = 0.375: a vertical edge through a column's samples, and the
+                             // same edge drawn the other way (top-left: the left edge's samples).
+                             SharedEdge{"4x_vertical", 4, {20.375, 6}, {20.375, 58}},
+                             SharedEdge{"4x_vertical_down", 4, {20.375, 58}, {20.375, 6}},
+                             // 4x sample 1 is at y = 0.625: a horizontal edge (top edges own their samples).
+                             SharedEdge{"4x_horizontal", 4, {6, 30.625}, {58, 30.625}},
+                             // 8x: sample 0 at x = 0.5625, sample 5 at (0.0625, 0.5625).
+                             SharedEdge{"8x_vertical", 8, {33.5625, 6}, {33.5625, 58}},
+                             SharedEdge{"8x_diagonal", 8, {10.0625, 10.5625}, {50.0625, 50.5625}}),
+                         [](const testing::TestParamInfo<SharedEdge>& i) { return std::string(i.param.name); });
 
 // Where a pixel's centre lies outside the triangle but samples are inside, the fragment is
 // shaded at the centroid of those samples: an attribute 0 on an edge and positive inside stays
@@ -313,16 +314,19 @@ TEST(Msaa, FramesAreBitIdenticalForOneAndTwoThreads) {
                 const auto next = [&] { return (r = r * 1664525u + 1013904223u) >> 8 & 0xffff; };
                 for (int t = 0; t < 60; ++t)
                     for (int k = 0; k < 3; ++k)
-                        tris.push_back(at_window(next() % 8000 / 100.0, next() % 7200 / 100.0, next() % 1000 / 1000.0 - 0.5,
-                                                 float(next() % 100) / 100, float(next() % 100) / 100, 0, 0, 80, 72));
+                        tris.push_back(at_window(next() % 8000 / 100.0, next() % 7200 / 100.0,
+                                                 next() % 1000 / 1000.0 - 0.5, float(next() % 100) / 100,
+                                                 float(next() % 100) / 100, 0, 0, 80, 72));
                 test::draw(ctx, tris);
                 if (run == 1) overdrawn = ctx.stats().fragments_overdrawn;
                 color.push_back(test::copy_of(ctx.framebuffer().color()));
                 depth.push_back(test::copy_of(ctx.framebuffer().depth()));
             }
             for (int run : {1, 2}) {
-                EXPECT_TRUE(test::same_bits(color[0], color[size_t(run)])) << samples << "x blend " << blend << " run " << run;
-                EXPECT_TRUE(test::same_bits(depth[0], depth[size_t(run)])) << samples << "x blend " << blend << " run " << run;
+                EXPECT_TRUE(test::same_bits(color[0], color[size_t(run)]))
+                    << samples << "x blend " << blend << " run " << run;
+                EXPECT_TRUE(test::same_bits(depth[0], depth[size_t(run)]))
+                    << samples << "x blend " << blend << " run " << run;
             }
             if (!blend) {
                 EXPECT_GT(overdrawn, 0u) << samples << "x: the overdraw skip took part";
@@ -352,12 +356,12 @@ TEST(Msaa, HiddenTriangleSkipTestsEverySample) {
             // left edge at 10.1: column 10's samples at x < 10.45 are nearer than the quad), then
             // a triangle behind the quad everywhere.
             const auto z = [](double x) { return 0.01 * (x - 10.45); };
-            const std::vector<V> tris = {
-                at_window(0, 0, 0, 0.2f, 0.2f), at_window(64, 0, 0, 0.2f, 0.2f), at_window(64, 64, 0, 0.2f, 0.2f),
-                at_window(0, 0, 0, 0.2f, 0.2f), at_window(64, 64, 0, 0.2f, 0.2f), at_window(0, 64, 0, 0.2f, 0.2f),
-                at_window(10.1, 10, z(10.1), 0.9f, 0.1f), at_window(30, 10, z(30), 0.9f, 0.1f),
-                at_window(10.1, 30, z(10.1), 0.9f, 0.1f),
-                at_window(40, 40, 0.5, 0.1f, 0.9f), at_window(60, 40, 0.5, 0.1f, 0.9f), at_window(50, 60, 0.5, 0.1f, 0.9f)};
+            const std::vector<V> tris = {at_window(0, 0, 0, 0.2f, 0.2f),           at_window(64, 0, 0, 0.2f, 0.2f),
+                                         at_window(64, 64, 0, 0.2f, 0.2f),         at_window(0, 0, 0, 0.2f, 0.2f),
+                                         at_window(64, 64, 0, 0.2f, 0.2f),         at_window(0, 64, 0, 0.2f, 0.2f),
+                                         at_window(10.1, 10, z(10.1), 0.9f, 0.1f), at_window(30, 10, z(30), 0.9f, 0.1f),
+                                         at_window(10.1, 30, z(10.1), 0.9f, 0.1f), at_window(40, 40, 0.5, 0.1f, 0.9f),
+                                         at_window(60, 40, 0.5, 0.1f, 0.9f),       at_window(50, 60, 0.5, 0.1f, 0.9f)};
             test::draw(ctx, tris);
             if (skip) hidden = ctx.stats().triangles_hidden;
             color.push_back(test::copy_of(ctx.framebuffer().color()));

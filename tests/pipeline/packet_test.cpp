@@ -334,29 +334,29 @@ TEST(Binding, MipLevelsFollowTheScreenDerivatives) {
     } SmEndShader();
     // clang-format on
     for (bool analytic : {true, false})
-    for (int texels_per_pixel : {4, 8}) {
-        pipeline::ContextOptions o;
-        o.width = o.height = 64, o.threads = 2, o.tile_size = 16, o.analytic_derivatives = analytic;
-        pipeline::Context ctx(o);
-        ctx.bind(pass_vertex_shader());
-        ctx.bind(f);
-        const float u1 = 64.0f * texels_per_pixel / 256;  // u at window x = 64
-        // A triangle with a slanted edge, so that quads along it are partly covered.
-        draw(ctx, {at_window(0, 0, 0, 0, 0.5f, 0, 0, 64, 64), at_window(64, 0, 0, u1, 0.5f, 0, 0, 64, 64),
-                   at_window(0, 61, 0, 0, 0.5f, 0, 0, 64, 64)});
-        size_t checked = 0;
-        for (int y = 0; y < 64; ++y)
-            for (int x = 0; x < 64; ++x) {
-                const float* px = ctx.framebuffer().color(x, y);
-                if (px[3] == 0) continue;
-                ++checked;
-                if (texels_per_pixel == 8) ASSERT_NEAR(px[0], 0.5f, 1e-6) << x << ", " << y;  // level 3
-                else ASSERT_NEAR(px[0], float(x % 2), 1e-3) << x << ", " << y;              // level 2
-            }
-        EXPECT_GT(checked, 1500u);
-        if (analytic) EXPECT_EQ(ctx.stats().lanes_shaded, ctx.stats().fragments_shaded) << "no helper lanes";
-        else EXPECT_GT(ctx.stats().lanes_shaded, ctx.stats().fragments_shaded) << "helper lanes of partial quads";
-    }
+        for (int texels_per_pixel : {4, 8}) {
+            pipeline::ContextOptions o;
+            o.width = o.height = 64, o.threads = 2, o.tile_size = 16, o.analytic_derivatives = analytic;
+            pipeline::Context ctx(o);
+            ctx.bind(pass_vertex_shader());
+            ctx.bind(f);
+            const float u1 = 64.0f * texels_per_pixel / 256;  // u at window x = 64
+            // A triangle with a slanted edge, so that quads along it are partly covered.
+            draw(ctx, {at_window(0, 0, 0, 0, 0.5f, 0, 0, 64, 64), at_window(64, 0, 0, u1, 0.5f, 0, 0, 64, 64),
+                       at_window(0, 61, 0, 0, 0.5f, 0, 0, 64, 64)});
+            size_t checked = 0;
+            for (int y = 0; y < 64; ++y)
+                for (int x = 0; x < 64; ++x) {
+                    const float* px = ctx.framebuffer().color(x, y);
+                    if (px[3] == 0) continue;
+                    ++checked;
+                    if (texels_per_pixel == 8) ASSERT_NEAR(px[0], 0.5f, 1e-6) << x << ", " << y;  // level 3
+                    else ASSERT_NEAR(px[0], float(x % 2), 1e-3) << x << ", " << y;                // level 2
+                }
+            EXPECT_GT(checked, 1500u);
+            if (analytic) EXPECT_EQ(ctx.stats().lanes_shaded, ctx.stats().fragments_shaded) << "no helper lanes";
+            else EXPECT_GT(ctx.stats().lanes_shaded, ctx.stats().fragments_shaded) << "helper lanes of partial quads";
+        }
 }
 
 // Context::bind binds for that context only: two contexts with different fragment shaders draw
@@ -378,7 +378,8 @@ TEST(Binding, EachContextKeepsItsOwnShadersAndSmBindShaderReachesAll) {
         // clang-format on
         return f;
     };
-    const SmShader quarter = constant("red_quarter", 0.25f), half = constant("red_half", 0.5f), one = constant("red_one", 1);
+    const SmShader quarter = constant("red_quarter", 0.25f), half = constant("red_half", 0.5f),
+                   one = constant("red_one", 1);
     auto a = make_context(16, 16), b = make_context(16, 16);
     a.bind(pass_vertex_shader()), a.bind(quarter);
     b.bind(pass_vertex_shader()), b.bind(half);

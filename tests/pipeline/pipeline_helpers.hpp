@@ -74,7 +74,7 @@ inline SmShader depth_bias_fragment_shader() {
 }
 
 struct V {
-    float u, v;     // texture coordinate
+    float u, v;        // texture coordinate
     float x, y, z, w;  // clip-space position
 };
 

@@ -143,7 +143,8 @@ std::vector<std::array<double, 6>> random_mesh(std::mt19937& rng, int n, double 
             if (rng() % 2) t[0][0] = a, t[0][1] = b, t[0][2] = d, t[1][0] = a, t[1][1] = d, t[1][2] = c;
             else t[0][0] = a, t[0][1] = b, t[0][2] = c, t[1][0] = b, t[1][1] = d, t[1][2] = c;
             for (auto& q : t) {
-                const double area = (gx[q[1]] - gx[q[0]]) * (gy[q[2]] - gy[q[0]]) - (gx[q[2]] - gx[q[0]]) * (gy[q[1]] - gy[q[0]]);
+                const double area =
+                    (gx[q[1]] - gx[q[0]]) * (gy[q[2]] - gy[q[0]]) - (gx[q[2]] - gx[q[0]]) * (gy[q[1]] - gy[q[0]]);
                 EXPECT_GT(area, 0) << "the test mesh folds";
                 if (rng() % 2) std::swap(q[1], q[2]);
                 tris.push_back({gx[q[0]], gy[q[0]], gx[q[1]], gy[q[1]], gx[q[2]], gy[q[2]]});
@@ -154,8 +155,8 @@ std::vector<std::array<double, 6>> random_mesh(std::mt19937& rng, int n, double 
 
 // Draws the triangles and checks that every pixel was covered exactly once: all pixels covered
 // and as many fragments as pixels.
-void expect_exactly_once(pipeline::Context& ctx, const std::vector<std::array<double, 6>>& tris,
-                         int vx, int vy, int vw, int vh, int rx0, int ry0, int rx1, int ry1) {
+void expect_exactly_once(pipeline::Context& ctx, const std::vector<std::array<double, 6>>& tris, int vx, int vy, int vw,
+                         int vh, int rx0, int ry0, int rx1, int ry1) {
     ctx.viewport(vx, vy, vw, vh);
     ctx.clear(true, true);
     ctx.reset_stats();
@@ -217,8 +218,10 @@ TEST_F(Raster, SharedEdgesAtLargeCoordinatesCoverEachPixelOnce) {
         auto ctx = make_context(16400, 8, 1, 64);
         const double e0 = 16383.99609375, e1 = 16384.00390625;  // 16384 -+ 1/256
         std::vector<std::array<double, 6>> tris = {
-            {16370, -2, e0, -2, e1, 10}, {16370, -2, e1, 10, 16370, 10},  // left of the edge
-            {e0, -2, 16398, -2, 16398, 10}, {e0, -2, 16398, 10, e1, 10},  // right of it
+            {16370, -2, e0, -2, e1, 10},
+            {16370, -2, e1, 10, 16370, 10},  // left of the edge
+            {e0, -2, 16398, -2, 16398, 10},
+            {e0, -2, 16398, 10, e1, 10},  // right of it
         };
         expect_exactly_once(ctx, tris, 0, 0, 32768, 8, 16370, 0, 16397, 7);
     }
@@ -227,7 +230,8 @@ TEST_F(Raster, SharedEdgesAtLargeCoordinatesCoverEachPixelOnce) {
         const double f = 32768;
         std::vector<std::array<double, 6>> tris = {{-f, -f, f, -f, f, f}, {-f, -f, f, f, -f, f}};
         expect_exactly_once(ctx, tris, 0, 0, 64, 64, 0, 0, 63, 63);
-        std::vector<std::array<double, 6>> skew = {{-f, -f + 7.25, f, f - 3.5, -f, f}, {-f, -f + 7.25, f, -f, f, f - 3.5}};
+        std::vector<std::array<double, 6>> skew = {{-f, -f + 7.25, f, f - 3.5, -f, f},
+                                                   {-f, -f + 7.25, f, -f, f, f - 3.5}};
         expect_exactly_once(ctx, skew, 0, 0, 64, 64, 0, 0, 63, 63);
     }
 }

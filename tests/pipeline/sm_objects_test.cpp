@@ -45,7 +45,8 @@ TEST(SmObjects, AttributeValuesRoundTripAndAffineMatricesKeepTheirLastRow) {
     EXPECT_EQ(smSetAttributefv("objects_projective", 12, v), SM_INVALID_VALUE);
     EXPECT_TRUE(has(error(), "takes 16 (row-major)")) << error();
 
-    for (const char* a : {"objects_tint", "objects_affine", "objects_projective"}) EXPECT_EQ(smDestroyAttribute(a), SM_OK);
+    for (const char* a : {"objects_tint", "objects_affine", "objects_projective"})
+        EXPECT_EQ(smDestroyAttribute(a), SM_OK);
     EXPECT_EQ(smGetAttributefv("objects_tint", 3, back), SM_INVALID_NAME);
     EXPECT_TRUE(has(error(), "no attribute of that name")) << error();
 }
@@ -77,22 +78,26 @@ TEST(SmObjects, MisuseReturnsTheCodeAndAMessage) {
     auto run = [&](const char* what, int rc, int code, std::vector<std::string> words) {
         cases.push_back({what, rc, code, words});
         EXPECT_EQ(rc, code) << what << ": " << error();
-        for (const std::string& w : words) EXPECT_TRUE(has(error(), w)) << what << ": '" << w << "' not in: " << error();
+        for (const std::string& w : words)
+            EXPECT_TRUE(has(error(), w)) << what << ": '" << w << "' not in: " << error();
     };
     run("no name", smCreateAttribute(nullptr, SM_PARAM, 1), SM_INVALID_NAME, {"without a name"});
     run("empty name", smCreateAttribute("", SM_PARAM, 1), SM_INVALID_NAME, {"without a name"});
-    run("bad semantic", smCreateAttribute("objects_x", SM_PARAM2US, 2), SM_INVALID_ENUM, {"'objects_x'", "SM_PARAM, SM_POINT"});
+    run("bad semantic", smCreateAttribute("objects_x", SM_PARAM2US, 2), SM_INVALID_ENUM,
+        {"'objects_x'", "SM_PARAM, SM_POINT"});
     run("five components", smCreateAttribute("objects_x", SM_PARAM, 5), SM_INVALID_VALUE, {"5 components", "1 to 4"});
     run("bad shape", smCreateMatrixAttribute("objects_x", 1), SM_INVALID_ENUM, {"SM_AFFINE_3X4"});
     run("array count", smCreateAttributeArray("objects_x", SM_PARAM, 1, 0), SM_INVALID_VALUE, {"1 to 65536 items"});
-    run("unknown attribute", smSetAttributefv("objects_none", 1, f), SM_INVALID_NAME, {"'objects_none'", "smCreateAttribute"});
+    run("unknown attribute", smSetAttributefv("objects_none", 1, f), SM_INVALID_NAME,
+        {"'objects_none'", "smCreateAttribute"});
     run("name taken by a texture", smCreateAttribute("objects_tex", SM_PARAM, 1), SM_INVALID_NAME, {"taken"});
     run("texture kind", smCreateTexture("objects_y", 3, 1, nullptr), SM_INVALID_ENUM, {"SM_TEXTURE_1D"});
     run("texture channels", smCreateTexture("objects_y", SM_TEXTURE_2D, 0, nullptr), SM_INVALID_VALUE, {"0 channels"});
     run("sampler wrap", smCreateTexture("objects_y", SM_TEXTURE_2D, 1, &bad_wrap), SM_INVALID_ENUM, {"wrap[1]"});
     run("2D with depth", smTexImagef("objects_tex", 4, 4, 2, f), SM_INVALID_VALUE, {"4 x 4 x 2", "2D"});
     run("cube not square", smTexImagef("objects_cube", 4, 2, 6, f), SM_INVALID_VALUE, {"cube"});
-    run("too large", smTexImageub("objects_tex", 1 << 17, 1, 1, nullptr), SM_INVALID_VALUE, {"1..65536 texels per axis"});
+    run("too large", smTexImageub("objects_tex", 1 << 17, 1, 1, nullptr), SM_INVALID_VALUE,
+        {"1..65536 texels per axis"});
     run("null texels", smTexImageh("objects_tex", 2, 2, 1, nullptr), SM_INVALID_VALUE, {"null pointer"});
     run("unknown texture", smTexImagef("objects_none", 1, 1, 1, f), SM_INVALID_NAME, {"smCreateTexture"});
     // Loads that work: 8-bit and half texels, a cube map with its sizes implied.

@@ -14,8 +14,8 @@
 #include <smash/ir/ir.hpp>
 
 #include "shaders.hpp"
-#include "sphere_scene.hpp"
 #include "smash/sm.h"
+#include "sphere_scene.hpp"
 
 using namespace smash;
 
@@ -116,7 +116,8 @@ unsigned c_phong_fragment() {
     const unsigned fc = declare(SM_OUTPUT, SM_COLOR, 3), fpdz = declare(SM_OUTPUT, SM_PARAM, 1),
                    fpdxy = declare(SM_OUTPUT, SM_PARAM2US, 2);
     ok(smAssign(fc, texture("phong_kd", u)));
-    const unsigned spec = op(SM_OP_POW, op(SM_OP_DOT, op(SM_OP_NORMALIZE, hv), op(SM_OP_NORMALIZE, nv)), attribute("phong_exp"));
+    const unsigned spec =
+        op(SM_OP_POW, op(SM_OP_DOT, op(SM_OP_NORMALIZE, hv), op(SM_OP_NORMALIZE, nv)), attribute("phong_exp"));
     ok(smAssign(fc, op(SM_OP_ADD, fc, op(SM_OP_MUL, texture("phong_ks", u), spec))));
     ok(smAssign(fc, op(SM_OP_MUL, fc, ec)));
     ok(smAssign(fpdz, pdz));
@@ -170,7 +171,8 @@ unsigned c_marble_fragment() {
     const unsigned kd = reg(SM_COLOR, 3, texture("pnm_cd", u));
     const unsigned ks = reg(SM_COLOR, 3, texture("pnm_cs", u));
     ok(smAssign(fc, op(SM_OP_ADD, fc, kd)));
-    const unsigned spec = op(SM_OP_POW, op(SM_OP_DOT, op(SM_OP_NORMALIZE, hv), op(SM_OP_NORMALIZE, nv)), attribute("phong_exp"));
+    const unsigned spec =
+        op(SM_OP_POW, op(SM_OP_DOT, op(SM_OP_NORMALIZE, hv), op(SM_OP_NORMALIZE, nv)), attribute("phong_exp"));
     ok(smAssign(fc, op(SM_OP_ADD, fc, op(SM_OP_MUL, ks, spec))));
     ok(smAssign(fc, op(SM_OP_MUL, fc, ec)));
     ok(smAssign(fpdz, pdz));
@@ -194,11 +196,15 @@ std::vector<float> texels(int n, int channels, float seed) {
 
 // The C++ example objects and C objects of the same names and values, for both shader pairs.
 struct SmShaderApi : ::testing::Test {
-    const glm::mat4 modelview = glm::rotate(glm::translate(glm::mat4(1), glm::vec3(0, 0, -3)), 0.4f, glm::vec3(0.3f, 1, 0.2f));
+    const glm::mat4 modelview =
+        glm::rotate(glm::translate(glm::mat4(1), glm::vec3(0, 0, -3)), 0.4f, glm::vec3(0.3f, 1, 0.2f));
     const glm::mat4 perspective = glm::perspective(glm::radians(45.0f), 1.0f, 0.1f, 100.0f);
-    const glm::mat4 quadric = glm::mat4(glm::vec4(1, 0.2f, 0, 0), glm::vec4(0.2f, 2, 0, 0), glm::vec4(0, 0, 0.5f, 0.1f), glm::vec4(0, 0, 0.1f, -1));
-    const float light_color[3] = {10, 9, 8}, light_position[3] = {2, 2, 2}, phong_exp = 30, alpha[4] = {0.5f, 0.25f, 0.125f, 0.0625f};
-    std::vector<float> kd = texels(16, 3, 0.7f), ks = texels(16, 3, 1.3f), cd = texels(16, 3, 0.2f), cs = texels(16, 3, 0.9f);
+    const glm::mat4 quadric = glm::mat4(glm::vec4(1, 0.2f, 0, 0), glm::vec4(0.2f, 2, 0, 0), glm::vec4(0, 0, 0.5f, 0.1f),
+                                        glm::vec4(0, 0, 0.1f, -1));
+    const float light_color[3] = {10, 9, 8}, light_position[3] = {2, 2, 2}, phong_exp = 30,
+                alpha[4] = {0.5f, 0.25f, 0.125f, 0.0625f};
+    std::vector<float> kd = texels(16, 3, 0.7f), ks = texels(16, 3, 1.3f), cd = texels(16, 3, 0.2f),
+                       cs = texels(16, 3, 0.9f);
 
     std::unique_ptr<examples::PhongAttributes> cpp_attrs;
     std::unique_ptr<examples::PhongMaterial> cpp_material;
@@ -236,7 +242,8 @@ struct SmShaderApi : ::testing::Test {
         ok(smSetAttributefv("light_color", 3, light_color));
         ok(smSetAttributefv("light_position", 3, light_position));
         ok(smSetAttributefv("phong_exp", 1, &phong_exp));
-        for (int i = 0; i < 4; ++i) ok(smSetAttributefv(("pnm_alpha[" + std::to_string(i) + "]").c_str(), 1, &alpha[i]));
+        for (int i = 0; i < 4; ++i)
+            ok(smSetAttributefv(("pnm_alpha[" + std::to_string(i) + "]").c_str(), 1, &alpha[i]));
         const SmTextureSampler unorm8 = {{SM_REPEAT, SM_REPEAT, SM_REPEAT}, SM_LINEAR, SM_MIP_LINEAR, SM_TEXELS_UNORM8};
         ok(smCreateTexture("phong_kd", SM_TEXTURE_2D, 3, &unorm8));
         ok(smCreateTexture("phong_ks", SM_TEXTURE_2D, 3, &unorm8));
@@ -248,9 +255,11 @@ struct SmShaderApi : ::testing::Test {
         ok(smTexImagef("pnm_cs", 16, 0, 0, cs.data()));
     }
     void TearDown() override {
-        for (const char* a : {"modelview", "perspective", "quadric_coefficients", "light_color", "light_position", "phong_exp", "pnm_alpha"})
+        for (const char* a : {"modelview", "perspective", "quadric_coefficients", "light_color", "light_position",
+                              "phong_exp", "pnm_alpha"})
             EXPECT_EQ(smDestroyAttribute(a), SM_OK) << smGetErrorString();
-        for (const char* t : {"phong_kd", "phong_ks", "pnm_cd", "pnm_cs"}) EXPECT_EQ(smDestroyTexture(t), SM_OK) << smGetErrorString();
+        for (const char* t : {"phong_kd", "phong_ks", "pnm_cd", "pnm_cs"})
+            EXPECT_EQ(smDestroyTexture(t), SM_OK) << smGetErrorString();
     }
 
     // The sphere mesh drawn once with whatever is bound: position, normal, uv arrays as the
@@ -424,7 +433,8 @@ TEST_F(SmShaderApi, SeparableBrdfGivesTheCppShadersIr) {
     ok(smDeleteShader(cf));
     ok(smDestroyAttribute("hf_alpha"));
     for (int m = 0; m < materials; ++m)
-        for (const char* t : {"hf_mat", "hf_p", "hf_q"}) ok(smDestroyTexture((t + ("[" + std::to_string(m) + "]")).c_str()));
+        for (const char* t : {"hf_mat", "hf_p", "hf_q"})
+            ok(smDestroyTexture((t + ("[" + std::to_string(m) + "]")).c_str()));
 }
 
 // Control tokens: the C calls record what SmIF .. SmFOR record.
@@ -540,7 +550,8 @@ TEST_F(SmShaderApi, MisuseReturnsTheCodeAndAMessageNamingTheFix) {
 
     unsigned s;
     ok(smBeginShader(0, "misused", &s));
-    const unsigned p = declare(SM_INPUT, SM_POINT, 3), n = declare(SM_INPUT, SM_NORMAL, 3), t = declare(SM_INPUT, SM_TEXCOORD, 2);
+    const unsigned p = declare(SM_INPUT, SM_POINT, 3), n = declare(SM_INPUT, SM_NORMAL, 3),
+                   t = declare(SM_INPUT, SM_TEXCOORD, 2);
     const unsigned out = declare(SM_OUTPUT, SM_COLOR, 3);
     const unsigned c = op(SM_OP_LT, op(SM_OP_DOT, p, p), number(1));
     unsigned r = 0;
@@ -587,14 +598,16 @@ TEST_F(SmShaderApi, MisuseReturnsTheCodeAndAMessageNamingTheFix) {
         r = 0;
         EXPECT_EQ(m.call(), m.code) << m.what << ": " << smGetErrorString();
         const std::string message = smGetErrorString();
-        for (const std::string& w : m.words) EXPECT_NE(message.find(w), std::string::npos) << m.what << ": '" << w << "' not in: " << message;
+        for (const std::string& w : m.words)
+            EXPECT_NE(message.find(w), std::string::npos) << m.what << ": '" << w << "' not in: " << message;
         EXPECT_EQ(r, 0u) << m.what << ": a result was written";
     }
     // Unbalanced tokens at the end: refused, and the shader stays open to be finished.
     ok(smIf(c));
     ok(smAssign(out, p));
     EXPECT_EQ(smEndShader(), SM_INVALID_OPERATION);
-    EXPECT_NE(std::string(smGetErrorString()).find("smIf (close it with smEndIf) still open"), std::string::npos) << smGetErrorString();
+    EXPECT_NE(std::string(smGetErrorString()).find("smIf (close it with smEndIf) still open"), std::string::npos)
+        << smGetErrorString();
     EXPECT_EQ(smEndIf(), SM_OK);
     ok(smEndShader());
     EXPECT_NE(text(s).find("if"), std::string::npos);
@@ -608,7 +621,8 @@ TEST_F(SmShaderApi, MisuseReturnsTheCodeAndAMessageNamingTheFix) {
     unsigned again;
     ok(smBeginShader(0, "again", &again));
     EXPECT_EQ(smOp1(SM_OP_NEG, p, &r), SM_INVALID_OPERATION);
-    EXPECT_NE(std::string(smGetErrorString()).find("belongs to shader 'misused'"), std::string::npos) << smGetErrorString();
+    EXPECT_NE(std::string(smGetErrorString()).find("belongs to shader 'misused'"), std::string::npos)
+        << smGetErrorString();
     // Deleting the shader being captured abandons it: a new one can begin.
     ok(smDeleteShader(again));
     EXPECT_EQ(smBindShader(again), SM_INVALID_VALUE);

@@ -96,13 +96,27 @@ TEST_F(Srgb, ChunksSayHowToDecode) {
     };
     const Case cases[] = {
         {"srgb", {{"sRGB", intent}}, ImageEncoding::FromFile, ImageTransfer::Srgb, srgb},
-        {"gama1", {{"gAMA", gama_chunk(1.0)}}, ImageEncoding::FromFile, ImageTransfer::Linear, [](double v) { return v; }},
-        {"gama045", {{"gAMA", gama_chunk(0.45455)}}, ImageEncoding::FromFile, ImageTransfer::Gamma,
+        {"gama1",
+         {{"gAMA", gama_chunk(1.0)}},
+         ImageEncoding::FromFile,
+         ImageTransfer::Linear,
+         [](double v) { return v; }},
+        {"gama045",
+         {{"gAMA", gama_chunk(0.45455)}},
+         ImageEncoding::FromFile,
+         ImageTransfer::Gamma,
          [](double v) { return std::pow(v, 1 / 0.45455); }},
-        {"gama05", {{"gAMA", gama_chunk(0.5)}}, ImageEncoding::FromFile, ImageTransfer::Gamma,
+        {"gama05",
+         {{"gAMA", gama_chunk(0.5)}},
+         ImageEncoding::FromFile,
+         ImageTransfer::Gamma,
          [](double v) { return v * v; }},
         // sRGB overrides gAMA (the PNG specification's rule).
-        {"srgb_gama", {{"sRGB", intent}, {"gAMA", gama_chunk(0.45455)}}, ImageEncoding::FromFile, ImageTransfer::Srgb, srgb},
+        {"srgb_gama",
+         {{"sRGB", intent}, {"gAMA", gama_chunk(0.45455)}},
+         ImageEncoding::FromFile,
+         ImageTransfer::Srgb,
+         srgb},
         // The explicit options win over the chunks.
         {"gama1_forced", {{"gAMA", gama_chunk(1.0)}}, ImageEncoding::Srgb, ImageTransfer::Srgb, srgb},
         {"srgb_data", {{"sRGB", intent}}, ImageEncoding::Linear, ImageTransfer::Linear, [](double v) { return v; }},
@@ -189,7 +203,8 @@ TEST_F(Srgb, MipLevelsAverageInLinearLight) {
 
 TEST_F(Srgb, DecodedColourInEightBitLinearStorageIsRefused) {
     const std::string path = file("c.png", png_bytes(2, 1, 8, 2, std::string("\0\x01\x01\x01\xbc\xbc\xbc", 7)));
-    SmTexture2D<3> bytes("srgb_unorm8", SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
+    SmTexture2D<3> bytes("srgb_unorm8",
+                         SmSampler::with(Wrap::Clamp, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8));
     try {
         load_texture(bytes, path);
         ADD_FAILURE() << "no error";

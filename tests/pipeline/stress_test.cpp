@@ -190,8 +190,10 @@ TEST(StressLight, LightAtTheSurfacePoint) {
     SphereFixture g;
     const uint32_t a = idx[3 * 2000], b = idx[3 * 2000 + 1], c = idx[3 * 2000 + 2];
     glm::vec3 centre(0);
-    for (uint32_t v : {a, b, c}) centre += glm::vec3(g.scene.mesh.vertices[8 * v], g.scene.mesh.vertices[8 * v + 1],
-                                                      g.scene.mesh.vertices[8 * v + 2]) / 3.0f;
+    for (uint32_t v : {a, b, c})
+        centre += glm::vec3(g.scene.mesh.vertices[8 * v], g.scene.mesh.vertices[8 * v + 1],
+                            g.scene.mesh.vertices[8 * v + 2]) /
+                  3.0f;
     g.scene.attrs.light_position = centre + glm::vec3(0, 0, -3);
     const Scan gs = g.render();
     std::printf("[stress] light at a face centre: NaN %zu, non-finite %zu\n", gs.nan, gs.nonfinite);
@@ -205,8 +207,8 @@ TEST(StressPow, SpecialValuesInAFragmentShader) {
     struct Case {
         float x, y, want;
     };
-    const Case cases[] = {{0, 0, 1},    {0, -1, kInf},     {-2, 3, -8},  {-2, 0.5f, kNaN},
-                          {1, kInf, 1}, {kNaN, 0, 1},      {0, 40, 0},   {-2, -1, -0.5f}};
+    const Case cases[] = {{0, 0, 1},    {0, -1, kInf}, {-2, 3, -8}, {-2, 0.5f, kNaN},
+                          {1, kInf, 1}, {kNaN, 0, 1},  {0, 40, 0},  {-2, -1, -0.5f}};
     for (ir::Tier tier : {ir::Tier::Accurate, ir::Tier::Fast}) {
         // clang-format off
         SmShader f = SmBeginShader(1, tier == ir::Tier::Fast ? "stress_pow_fast" : "stress_pow"); {
@@ -237,8 +239,8 @@ TEST(StressPow, SpecialValuesInAFragmentShader) {
                     if (std::isnan(k.want))
                         ASSERT_TRUE(std::isnan(c[ch])) << "pow(" << k.x << ", " << k.y << ") ch " << ch;
                     else
-                        ASSERT_EQ(c[ch], k.want) << "pow(" << k.x << ", " << k.y << ") ch " << ch << " tier "
-                                                 << int(tier);
+                        ASSERT_EQ(c[ch], k.want)
+                            << "pow(" << k.x << ", " << k.y << ") ch " << ch << " tier " << int(tier);
                 }
                 ASSERT_EQ(c[2], 1.0f) << "pow(0, 0) from interpolated zeros";
                 ASSERT_EQ(c[3], 1.0f);
@@ -263,8 +265,8 @@ TEST(StressAttributes, NaNAndInfLightColour) {
             ASSERT_FALSE(std::isnan(c[4 * p])) << "NaN on an uncovered pixel " << p;
         }
     }
-    std::printf("[stress] NaN light red: covered %zu, red NaN %zu, other channels non-finite %zu\n", s.covered,
-                red_nan, other_bad);
+    std::printf("[stress] NaN light red: covered %zu, red NaN %zu, other channels non-finite %zu\n", s.covered, red_nan,
+                other_bad);
     EXPECT_GT(s.covered, 3000u);
     EXPECT_EQ(red_nan, s.covered);
     EXPECT_EQ(other_bad, 0u);
@@ -340,8 +342,8 @@ TEST(StressDenormals, DenormalLightAndNormals) {
             denormal += v != 0 && std::fpclassify(v) == FP_SUBNORMAL;
             worst = std::max(worst, std::fabs(double(v) - double(rc[4 * p + ch]) * double(1e-40f)) / 0x1p-149);
         }
-    std::printf("[stress] denormal light: %zu denormal channels, worst |c - 1e-40 c_ref| = %.1f x 2^-149\n",
-                denormal, worst);
+    std::printf("[stress] denormal light: %zu denormal channels, worst |c - 1e-40 c_ref| = %.1f x 2^-149\n", denormal,
+                worst);
     EXPECT_EQ(s.nonfinite, 0u);
     EXPECT_EQ(mask_diff(s.mask, r.mask), 0u);
     EXPECT_GT(denormal, 1000u) << "denormal results flushed";
@@ -356,7 +358,8 @@ TEST(StressDenormals, DenormalLightAndNormals) {
     double diff = 0, peak = 0;
     for (size_t p = 0; p < t.mask.size(); ++p)
         for (int ch = 0; ch < 3; ++ch)
-            diff = std::max(diff, double(std::fabs(d[4 * p + ch] - rc[4 * p + ch]))), peak = std::max(peak, double(rc[4 * p + ch]));
+            diff = std::max(diff, double(std::fabs(d[4 * p + ch] - rc[4 * p + ch]))),
+            peak = std::max(peak, double(rc[4 * p + ch]));
     std::printf("[stress] denormal normals: max colour difference %.3g (peak colour %.3g)\n", diff, peak);
     EXPECT_EQ(t.nonfinite, 0u);
     EXPECT_EQ(mask_diff(t.mask, r.mask), 0u);

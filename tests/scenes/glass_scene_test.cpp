@@ -21,7 +21,8 @@ reference::Frame glass_reference(const GlassScene& s, const examples::View& view
         {reference::solid_texture_draw(m.attrs, m.params, reference::solid_table(m.cd_texels, n),
                                        reference::solid_table(m.cs_texels, n), mv, m.mesh.indices, w, h),
          reference::glass_draw(s.shell_attrs, s.material, sv, s.shell.indices, w, h, true),
-         reference::glass_draw(s.shell_attrs, s.material, sv, s.shell.indices, w, h, false)}, 0, samples);
+         reference::glass_draw(s.shell_attrs, s.material, sv, s.shell.indices, w, h, false)},
+        0, samples);
 }
 
 TEST(GlassScene, MatchesDoublePrecisionReference) { scene_test::check_scene<GlassScene>("glass", glass_reference); }

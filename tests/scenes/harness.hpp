@@ -69,8 +69,8 @@ inline void check(const std::string& scene, const NamedView& v, ir::Tier tier, c
     const int draws = 1 + *std::max_element(ref.draw.begin(), ref.draw.end());
     for (int d = 0; draws > 1 && d < draws; ++d) {
         const reference::Comparison cd = reference::compare(ref, rgba, d);
-        std::printf("%-32s   draw %d: PSNR %7.3f dB  max abs %.4g at (%d, %d)  covered %lld\n", "", d, cd.psnr, cd.max_abs,
-                    cd.worst_x, cd.worst_y, (long long)cd.covered);
+        std::printf("%-32s   draw %d: PSNR %7.3f dB  max abs %.4g at (%d, %d)  covered %lld\n", "", d, cd.psnr,
+                    cd.max_abs, cd.worst_x, cd.worst_y, (long long)cd.covered);
     }
     testing::Test::RecordProperty(key + ".psnr_db", std::to_string(c.psnr));
     testing::Test::RecordProperty(key + ".max_abs", std::to_string(c.max_abs));

@@ -90,7 +90,8 @@ TEST(Optimization, AutoSwapsToFullKernelsBetweenDraws) {
         EXPECT_EQ(s.interpreted - s0.interpreted, s.misses - s0.misses) << "Auto's first kernels are interpreted";
     }
     jit::wait_for_background_compiles();
-    EXPECT_EQ(jit::cache_stats().upgraded - s0.upgraded, s.misses - s0.misses) << "every first kernel gets its Full build";
+    EXPECT_EQ(jit::cache_stats().upgraded - s0.upgraded, s.misses - s0.misses)
+        << "every first kernel gets its Full build";
     const std::vector<float> second = draw(*scene, ctx, v.view);
     EXPECT_EQ(differing_floats(first, second), 0u);
     // The next context finds the Full kernels in the process.

@@ -20,7 +20,8 @@ struct Stage {
     Stage(const examples::PhongAttributes& a, int w, int h)
         : modelview(a.modelview.value()), perspective(a.perspective.value()),
           normal_matrix(glm::transpose(glm::inverse(glm::dmat3(modelview)))),
-          light_position(vec3(a.light_position.value())), light_color(vec3(a.light_color.value())), width(w), height(h) {}
+          light_position(vec3(a.light_position.value())), light_color(vec3(a.light_color.value())), width(w),
+          height(h) {}
 
     glm::dvec3 eye(glm::dvec3 pm) const { return glm::dvec3(modelview * glm::dvec4(pm, 1)); }
     WindowVertex window(glm::dvec3 pv) const { return to_window(perspective * glm::dvec4(pv, 1), width, height); }
@@ -113,7 +114,8 @@ Draw solid_texture_draw(const examples::PhongAttributes& a, const examples::Marb
         const glm::dvec4 ax = vec4(f.v), x = vec4(f.v + 4);
         const glm::dvec3 hv(f.v[8], f.v[9], f.v[10]), nv(f.v[11], f.v[12], f.v[13]), ec(f.v[14], f.v[15], f.v[16]);
         // The turbulence band limited by x's footprint (band_limit: SmShader::set_band_limit).
-        const double footprint = band_limit ? std::sqrt(glm::length(vec4(f.dx + 4)) * glm::length(vec4(f.dy + 4))) : 0.0;
+        const double footprint =
+            band_limit ? std::sqrt(glm::length(vec4(f.dx + 4)) * glm::length(vec4(f.dy + 4))) : 0.0;
         const double u = glm::dot(x, ax) + turbulence(alpha, x, footprint);
         // du along screen x and y: the quadric's exactly; the turbulence's octave by octave
         // (turbulence_derivative).
@@ -140,7 +142,8 @@ Draw brdf_draw(const examples::PhongAttributes& a, std::vector<BrdfMaterial> mat
     for (size_t i = 0; i < v.count; ++i) {
         const glm::dvec3 pv = s.eye(at3(v, i, v.position));
         d.vertices.push_back(s.window(pv));
-        const glm::dvec3 t1 = glm::normalize(linear * at3(v, i, v.tangent)), t2 = glm::normalize(linear * at3(v, i, v.bitangent));
+        const glm::dvec3 t1 = glm::normalize(linear * at3(v, i, v.tangent)),
+                         t2 = glm::normalize(linear * at3(v, i, v.bitangent));
         const glm::dvec3 nv = glm::normalize(glm::cross(t1, t2));
         glm::dvec3 lvv, ec, hv;
         s.light(pv, nv, lvv, ec, hv);

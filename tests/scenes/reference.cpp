@@ -204,7 +204,8 @@ Frame render_samples(int width, int height, const std::vector<Draw>& draws, int 
                     for (int k = 0; k < S; ++k) {
                         double l[3];
                         tri.barycentrics(x + double(pat.x[k]) / subpixel, y + double(pat.y[k]) / subpixel, l);
-                        z[k] = l[0] * d.vertices[tri.v[0]].z + l[1] * d.vertices[tri.v[1]].z + l[2] * d.vertices[tri.v[2]].z;
+                        z[k] = l[0] * d.vertices[tri.v[0]].z + l[1] * d.vertices[tri.v[1]].z +
+                               l[2] * d.vertices[tri.v[2]].z;
                     }
                     fragment(tri, t, x, y, cov, px, py, z);
                 }
@@ -262,19 +263,19 @@ Frame render_samples(int width, int height, const std::vector<Draw>& draws, int 
     std::vector<double> buf;
     for (size_t di = opaque; di < draws.size(); ++di) {
         const Draw& d = draws[di];
-        rasterize(d, [&](const Triangle& tri, size_t t, int x, int y, uint32_t cov, double px, double py,
-                         const double* z) {
-            const size_t i = size_t(y) * width + x;
-            uint32_t pass = 0;
-            for (int k = 0; k < S; ++k)
-                if (cov >> k & 1 && passes(i, k, z[k])) pass |= 1u << k;
-            if (!pass) return;
-            const glm::dvec4 s = d.shade_over(fragment_at(d, tri, x, y, px, py, buf));
-            for (int k = 0; k < S; ++k)
-                if (pass >> k & 1) scolor[i * S + k] = s + scolor[i * S + k] * (1 - s.a);
-            f.draw[i] = int32_t(di);
-            f.triangle[i] = int32_t(t);
-        });
+        rasterize(
+            d, [&](const Triangle& tri, size_t t, int x, int y, uint32_t cov, double px, double py, const double* z) {
+                const size_t i = size_t(y) * width + x;
+                uint32_t pass = 0;
+                for (int k = 0; k < S; ++k)
+                    if (cov >> k & 1 && passes(i, k, z[k])) pass |= 1u << k;
+                if (!pass) return;
+                const glm::dvec4 s = d.shade_over(fragment_at(d, tri, x, y, px, py, buf));
+                for (int k = 0; k < S; ++k)
+                    if (pass >> k & 1) scolor[i * S + k] = s + scolor[i * S + k] * (1 - s.a);
+                f.draw[i] = int32_t(di);
+                f.triangle[i] = int32_t(t);
+            });
     }
     // The box filter.
     for (size_t i = 0; i < pixels; ++i) {
@@ -330,8 +331,8 @@ Frame render(int width, int height, const std::vector<Draw>& draws, int threads,
                     if (!tri.cover(x, y)) continue;
                     double l[3];
                     tri.barycentrics(x + 0.5, y + 0.5, l);
-                    const double z = l[0] * d.vertices[tri.v[0]].z + l[1] * d.vertices[tri.v[1]].z +
-                                     l[2] * d.vertices[tri.v[2]].z;
+                    const double z =
+                        l[0] * d.vertices[tri.v[0]].z + l[1] * d.vertices[tri.v[1]].z + l[2] * d.vertices[tri.v[2]].z;
                     const size_t i = size_t(y) * width + x;
                     if (z < 0 || z > 1 || !(z < depth[i])) continue;
                     fragment(tri, t, x, y, z);
@@ -417,12 +418,14 @@ void Texture::build(std::vector<double> level0, int width, int height) {
                 for (int c = 0; c < 4; ++c) {
                     double sum = 0;
                     for (int j = 0; j < sy; ++j)
-                        for (int i = 0; i < sx; ++i) sum += a.texels[4 * ((size_t(sy * y + j)) * a.width + sx * x + i) + c];
+                        for (int i = 0; i < sx; ++i)
+                            sum += a.texels[4 * ((size_t(sy * y + j)) * a.width + sx * x + i) + c];
                     // 8-bit levels: the exact average of the bytes, rounded half up as integer
                     // implementations do (a floating-point sum of k / 255 puts the ties either side).
                     const int n = sx * sy;
                     const int64_t bytes = std::lround(sum * 255);
-                    b.texels[4 * (size_t(y) * b.width + x) + c] = format_.unorm8 ? double((bytes + n / 2) / n) / 255 : sum / n;
+                    b.texels[4 * (size_t(y) * b.width + x) + c] =
+                        format_.unorm8 ? double((bytes + n / 2) / n) / 255 : sum / n;
                 }
         levels_.push_back(std::move(b));
     }
@@ -599,7 +602,8 @@ double turbulence(const std::vector<double>& weights, glm::dvec4 p, double footp
     double sum = 0;
     for (size_t i = 0; i < weights.size(); ++i) {
         const double f = std::ldexp(1.0, int(i)), w = i == 0 ? 1.0 : band_weight(f * footprint);
-        sum += weights[i] * (w == 0 ? ir::noise_abs_mean[4] : w * std::abs(noise(f * p)) + (1 - w) * ir::noise_abs_mean[4]);
+        sum += weights[i] *
+               (w == 0 ? ir::noise_abs_mean[4] : w * std::abs(noise(f * p)) + (1 - w) * ir::noise_abs_mean[4]);
     }
     return sum;
 }

@@ -49,7 +49,7 @@ struct Draw {
     std::vector<double> attributes;  // vertex after vertex
     std::vector<uint32_t> indices;
     std::function<glm::dvec3(const Fragment&)> shade;
-    bool cull_back = false;  // drop triangles clockwise in the window (GL_BACK, CCW front faces)
+    bool cull_back = false;   // drop triangles clockwise in the window (GL_BACK, CCW front faces)
     bool cull_front = false;  // drop triangles counter-clockwise in the window (GL_FRONT)
     // Set: a blended draw instead. Every fragment in front of the opaque draws' depth (GL_LESS;
     // it writes no depth) is shaded, in submission order, and composited "over" the pixel with
@@ -76,11 +76,11 @@ struct Frame {
 // Rasterises the draws in order with smash's (and GL implementations') conventions: coverage from
 // window x, y snapped to 1/256 pixel (round half to even), exact integer edge functions, pixel
 // centres at (x + 1/2, y + 1/2), the top-left rule on ties (y up: a left edge goes down, a top
-// edge goes left, walking counter-clockwise), back faces culled where the draw asks (Draw::cull_back); interpolation (perspective-correct)
-// and depth from the exact, unsnapped projection; depth GL_LESS against a cleared 1 in
-// submission order, fragments outside depth [0, 1] dropped (near/far clipping). Then shades
-// each pixel's visible fragment once, and composites the blended draws' fragments over it. Every vertex must have w > 0: the reference does not clip
-// in x, y or w. `threads` shade rows in parallel (0: all cores).
+// edge goes left, walking counter-clockwise), back faces culled where the draw asks (Draw::cull_back); interpolation
+// (perspective-correct) and depth from the exact, unsnapped projection; depth GL_LESS against a cleared 1 in submission
+// order, fragments outside depth [0, 1] dropped (near/far clipping). Then shades each pixel's visible fragment once,
+// and composites the blended draws' fragments over it. Every vertex must have w > 0: the reference does not clip in x,
+// y or w. `threads` shade rows in parallel (0: all cores).
 //
 // samples 4 or 8: multisampling with the standard sample positions of Vulkan and D3D (their
 // y-down positions taken with y up, as smash does): coverage by the same rule at each sample,
@@ -170,10 +170,10 @@ struct Comparison {
     double psnr = 0;     // dB over RGB of pixels covered in both, peak = the reference's maximum
     double max_abs = 0;  // largest |smash - reference| over those channels
     double peak = 0;
-    int64_t covered = 0;            // pixels covered in the reference
-    int64_t coverage_mismatch = 0;  // covered by one and not the other (alpha)
-    int64_t non_finite = 0;         // non-finite values in smash's frame
-    int64_t depth_ties = 0;         // pixels left out: Frame::tie
+    int64_t covered = 0;             // pixels covered in the reference
+    int64_t coverage_mismatch = 0;   // covered by one and not the other (alpha)
+    int64_t non_finite = 0;          // non-finite values in smash's frame
+    int64_t depth_ties = 0;          // pixels left out: Frame::tie
     int worst_x = -1, worst_y = -1;  // where max_abs is
 };
 

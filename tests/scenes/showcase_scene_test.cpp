@@ -11,9 +11,12 @@ namespace {
 using examples::Mesh;
 using examples::ShowcaseScene;
 
-reference::Vertices sphere_vertices(const examples::SphereMesh& m) { return {m.vertices.data(), m.vertex_count(), 8, 0, 3, 6}; }
+reference::Vertices sphere_vertices(const examples::SphereMesh& m) {
+    return {m.vertices.data(), m.vertex_count(), 8, 0, 3, 6};
+}
 reference::Vertices mesh_vertices(const Mesh& m) {
-    return {m.vertices.data(), m.vertex_count(), Mesh::stride, Mesh::position, Mesh::normal, Mesh::uv, Mesh::tangent, Mesh::bitangent};
+    return {m.vertices.data(), m.vertex_count(), Mesh::stride,  Mesh::position,
+            Mesh::normal,      Mesh::uv,         Mesh::tangent, Mesh::bitangent};
 }
 
 reference::Frame showcase_reference(const ShowcaseScene& s, const examples::View& view, int samples) {
@@ -39,7 +42,8 @@ reference::Frame showcase_reference(const ShowcaseScene& s, const examples::View
                                        solid_table(s.wood.cs_texels, wood_table), mesh_vertices(s.wood.mesh),
                                        s.wood.mesh.indices, w, h));
     draws.push_back(phong_draw(s.phong.attrs, s.phong.material.phong_exp.value()[0], phong_map(s.phong.kd_texels, map),
-                               phong_map(s.phong.ks_texels, map), sphere_vertices(s.phong.mesh), s.phong.mesh.indices, w, h));
+                               phong_map(s.phong.ks_texels, map), sphere_vertices(s.phong.mesh), s.phong.mesh.indices,
+                               w, h));
     draws.push_back(phong_draw(s.ground_attrs, s.ground_material.phong_exp.value()[0],
                                phong_map(s.ground_kd_texels, ground_map), phong_map(s.ground_ks_texels, ground_map),
                                mesh_vertices(s.ground), s.ground.indices, w, h));

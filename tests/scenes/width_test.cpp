@@ -76,7 +76,8 @@ class FramesAcrossWidths : public testing::Test {
 protected:
     void SetUp() override {
         if (std::getenv("SMASH_SIMD_WIDTH")) GTEST_SKIP() << "SMASH_SIMD_WIDTH forces one width for every context";
-        if (host_widths().size() < 2) GTEST_SKIP() << jit::host_cpu() << " runs one SIMD width only: nothing to compare";
+        if (host_widths().size() < 2)
+            GTEST_SKIP() << jit::host_cpu() << " runs one SIMD width only: nothing to compare";
     }
 };
 
@@ -84,7 +85,8 @@ TEST_F(FramesAcrossWidths, EverySceneIsBitIdenticalInTheAccurateTier) {
     const std::vector<int> widths = host_widths();
     for (const examples::SceneInfo& info : examples::scene_list())
         for (bool analytic : {true, false}) {
-            const std::string label = std::string(info.name) + (analytic ? ", per-pixel derivatives" : ", quad derivatives");
+            const std::string label =
+                std::string(info.name) + (analytic ? ", per-pixel derivatives" : ", quad derivatives");
             SCOPED_TRACE(label);
             std::vector<std::vector<Frame>> frames;  // [width][view]
             for (int w : widths) {
@@ -97,12 +99,13 @@ TEST_F(FramesAcrossWidths, EverySceneIsBitIdenticalInTheAccurateTier) {
             }
             const std::vector<NamedView> vs = views(*examples::make_scene(info.name, ir::Tier::Accurate));
             for (size_t v = 0; v < vs.size(); ++v) {
-                EXPECT_GT(covered(frames[0][v]), size_t(width * height / 50)) << vs[v].name << ": the scene should be in view";
+                EXPECT_GT(covered(frames[0][v]), size_t(width * height / 50))
+                    << vs[v].name << ": the scene should be in view";
                 for (size_t k = 1; k < widths.size(); ++k) {
                     const Difference d = compare(frames[0][v], frames[k][v]);
                     std::printf("%-10s %-26s %-11s %2d vs %2d lanes: %zu of %d pixels differ\n", info.name,
-                                analytic ? "per-pixel derivatives" : "quad derivatives", vs[v].name, widths[0], widths[k],
-                                d.pixels, width * height);
+                                analytic ? "per-pixel derivatives" : "quad derivatives", vs[v].name, widths[0],
+                                widths[k], d.pixels, width * height);
                     EXPECT_EQ(d.pixels, 0u) << vs[v].name << ", " << widths[0] << " against " << widths[k]
                                             << " lanes: first at (" << d.x << ", " << d.y << ")";
                 }
@@ -166,7 +169,8 @@ TEST(SimdWidth, BadValuesAreClearErrors) {
     }
     for (int bad : {1, 2, 5, 12, 32, -8}) {
         const std::string e = construction_error(options(bad, true));
-        EXPECT_NE(e.find("ContextOptions::simd_width = " + std::to_string(bad) + " is not a SIMD width"), std::string::npos)
+        EXPECT_NE(e.find("ContextOptions::simd_width = " + std::to_string(bad) + " is not a SIMD width"),
+                  std::string::npos)
             << bad << ": " << e;
     }
     for (int w : {4, 8, 16}) {

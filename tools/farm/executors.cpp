@@ -158,12 +158,9 @@ public:
                 continue;
             }
             std::string& state = states_[it->second];
-            if (r < 0)
-                state = "UNKNOWN";
-            else if (WIFSIGNALED(status))
-                state = "CANCELLED";
-            else
-                state = WEXITSTATUS(status) == 0 ? "COMPLETED" : "FAILED";
+            if (r < 0) state = "UNKNOWN";
+            else if (WIFSIGNALED(status)) state = "CANCELLED";
+            else state = WEXITSTATUS(status) == 0 ? "COMPLETED" : "FAILED";
             it = running_.erase(it);
         }
         start_some();

@@ -111,11 +111,11 @@ int verify_and_report(const Spec& spec, const Outcome& outcome) {
     if (runs > 0) {
         const double wall = last - first, since_submit = last - outcome.first_submitted;
         const int verified = spec.frames - int(bad.size());
-        std::printf(
-            "smash-farm: %.2f s from the first task's start to the last one's end (%.2f s since the first "
-            "submission), %s per frame; %.2f s of task time\n",
-            wall, since_submit,
-            verified ? (std::to_string(int(wall * 1e3 / verified + 0.5)) + " ms").c_str() : "no time", task_seconds);
+        std::printf("smash-farm: %.2f s from the first task's start to the last one's end (%.2f s since the first "
+                    "submission), %s per frame; %.2f s of task time\n",
+                    wall, since_submit,
+                    verified ? (std::to_string(int(wall * 1e3 / verified + 0.5)) + " ms").c_str() : "no time",
+                    task_seconds);
     }
     std::printf("smash-farm: kernels per task (cache %s):\n", spec.cache.c_str());
     for (const std::string& k : kernels) std::printf("%s\n", k.c_str());

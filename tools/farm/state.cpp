@@ -100,40 +100,23 @@ Spec read_spec(const std::string& out) {
                         out);
     Spec s;
     for (const auto& [k, v] : pairs) {
-        if (k == "scene")
-            s.scene = v;
-        else if (k == "name")
-            s.name = v;
-        else if (k == "frames")
-            s.frames = to_int(v);
-        else if (k == "tasks")
-            s.tasks = to_int(v);
-        else if (k == "width")
-            s.width = to_int(v);
-        else if (k == "height")
-            s.height = to_int(v);
-        else if (k == "cpus")
-            s.cpus = to_int(v);
-        else if (k == "retries")
-            s.retries = to_int(v);
-        else if (k == "parallel")
-            s.parallel = to_int(v);
-        else if (k == "local")
-            s.local = v == "1";
-        else if (k == "resume")
-            s.resume = v == "1";
-        else if (k == "out")
-            s.out = v;
-        else if (k == "cache")
-            s.cache = v;
-        else if (k == "render")
-            s.render = v;
-        else if (k == "partition")
-            s.partition = v;
-        else if (k == "time")
-            s.time_limit = v;
-        else if (k == "arg")
-            s.render_args.push_back(v);
+        if (k == "scene") s.scene = v;
+        else if (k == "name") s.name = v;
+        else if (k == "frames") s.frames = to_int(v);
+        else if (k == "tasks") s.tasks = to_int(v);
+        else if (k == "width") s.width = to_int(v);
+        else if (k == "height") s.height = to_int(v);
+        else if (k == "cpus") s.cpus = to_int(v);
+        else if (k == "retries") s.retries = to_int(v);
+        else if (k == "parallel") s.parallel = to_int(v);
+        else if (k == "local") s.local = v == "1";
+        else if (k == "resume") s.resume = v == "1";
+        else if (k == "out") s.out = v;
+        else if (k == "cache") s.cache = v;
+        else if (k == "render") s.render = v;
+        else if (k == "partition") s.partition = v;
+        else if (k == "time") s.time_limit = v;
+        else if (k == "arg") s.render_args.push_back(v);
     }
     if (s.frames < 1 || s.tasks < 1 || s.render.empty()) throw FarmError(path + " is damaged; submit the farm again");
     return s;
@@ -207,28 +190,17 @@ std::optional<TaskStatus> read_status(const std::string& out, int task, int atte
     if (pairs.empty()) return std::nullopt;
     TaskStatus s;
     for (const auto& [k, v] : pairs) {
-        if (k == "rc")
-            s.rc = to_int(v);
-        else if (k == "node")
-            s.node = v;
-        else if (k == "job")
-            s.job = v;
-        else if (k == "start")
-            s.start = std::strtod(v.c_str(), nullptr);
-        else if (k == "end")
-            s.end = std::strtod(v.c_str(), nullptr);
-        else if (k == "rendered")
-            s.rendered = to_int(v);
-        else if (k == "kept")
-            s.kept = to_int(v);
-        else if (k == "compiled")
-            s.compiled = std::strtol(v.c_str(), nullptr, 10);
-        else if (k == "loaded")
-            s.loaded = std::strtol(v.c_str(), nullptr, 10);
-        else if (k == "reused")
-            s.reused = std::strtol(v.c_str(), nullptr, 10);
-        else if (k == "error")
-            s.error = v;
+        if (k == "rc") s.rc = to_int(v);
+        else if (k == "node") s.node = v;
+        else if (k == "job") s.job = v;
+        else if (k == "start") s.start = std::strtod(v.c_str(), nullptr);
+        else if (k == "end") s.end = std::strtod(v.c_str(), nullptr);
+        else if (k == "rendered") s.rendered = to_int(v);
+        else if (k == "kept") s.kept = to_int(v);
+        else if (k == "compiled") s.compiled = std::strtol(v.c_str(), nullptr, 10);
+        else if (k == "loaded") s.loaded = std::strtol(v.c_str(), nullptr, 10);
+        else if (k == "reused") s.reused = std::strtol(v.c_str(), nullptr, 10);
+        else if (k == "error") s.error = v;
     }
     return s;
 }
@@ -258,8 +230,7 @@ CommandResult run_command(const std::vector<std::string>& argv) {
     }
     ::close(fds[0]);
     int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
     r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return r;
 }

@@ -60,8 +60,7 @@ struct Reader {
 int run_task(const std::string& out, int attempt, std::optional<int> task_arg) {
     const Spec spec = read_spec(out);
     int task = 0;
-    if (task_arg)
-        task = *task_arg;
+    if (task_arg) task = *task_arg;
     else {
         const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
         if (!id || !*id) throw UsageError("task: no task index given and SLURM_ARRAY_TASK_ID is not set");
@@ -142,8 +141,7 @@ int run_task(const std::string& out, int attempt, std::optional<int> task_arg) {
     for (int i = 0; i < 2; ++i)
         if (!reader.pending[i].empty()) reader.line(i, reader.pending[i]);
     int wstatus = 0;
-    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
-    }
+    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {}
     status.rc = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
     status.end = unix_now();
     if (status.rc != 0 && status.error.empty())

@@ -20,8 +20,7 @@ namespace smash {
 //    action), then end the process as the signal would. A program that ignores SIGXFSZ gets
 //    the write's EFBIG as an Error instead.
 // `mode` is the new file's permission bits (before the umask). Thread-safe.
-void write_file_atomically(const std::string& path, std::string_view bytes, const char* what,
-                           unsigned mode = 0644);
+void write_file_atomically(const std::string& path, std::string_view bytes, const char* what, unsigned mode = 0644);
 
 // Reads a whole file; throws smash::Error (naming `what` and the path) when it cannot, or when the
 // file holds more than `max_bytes`.

@@ -22,14 +22,13 @@ public:
 };
 
 namespace detail {
-[[noreturn]] void assert_failed(const char* condition, const char* message, const char* file,
-                                int line);
+[[noreturn]] void assert_failed(const char* condition, const char* message, const char* file, int line);
 }  // namespace detail
 
 }  // namespace smash
 
 // An internal invariant: failing it is a bug in smash, reported as an exception that says so.
-#define SMASH_ASSERT(cond, msg)                                                  \
-    do {                                                                         \
+#define SMASH_ASSERT(cond, msg)                                                        \
+    do {                                                                               \
         if (!(cond)) ::smash::detail::assert_failed(#cond, (msg), __FILE__, __LINE__); \
     } while (0)

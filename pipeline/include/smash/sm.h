@@ -100,43 +100,43 @@ typedef struct SmContext SmContext;
 typedef struct SmStats {
     uint64_t draws;
     uint64_t vertices_shaded;
-    uint64_t vertex_words_skipped;      /* outputs no fragment shader reads: not computed */
+    uint64_t vertex_words_skipped; /* outputs no fragment shader reads: not computed */
     uint64_t triangles_in;
-    uint64_t triangles_nonfinite;       /* NaN or infinite position: dropped */
-    uint64_t triangles_offscreen;       /* entirely outside the view volume or the viewport */
-    uint64_t triangles_zero_area;       /* zero area after snapping to the sub-pixel grid */
-    uint64_t triangles_culled;          /* back- (or front-) facing with culling on */
-    uint64_t triangles_no_samples;      /* inside the viewport but covering no pixel centre */
-    uint64_t triangles_clipped;         /* crossed the near/far plane or the guard band */
-    uint64_t triangles_from_clipping;   /* the pieces clipping produced */
+    uint64_t triangles_nonfinite;     /* NaN or infinite position: dropped */
+    uint64_t triangles_offscreen;     /* entirely outside the view volume or the viewport */
+    uint64_t triangles_zero_area;     /* zero area after snapping to the sub-pixel grid */
+    uint64_t triangles_culled;        /* back- (or front-) facing with culling on */
+    uint64_t triangles_no_samples;    /* inside the viewport but covering no pixel centre */
+    uint64_t triangles_clipped;       /* crossed the near/far plane or the guard band */
+    uint64_t triangles_from_clipping; /* the pieces clipping produced */
     uint64_t triangles_binned;
-    uint64_t bin_entries;               /* (triangle, tile) pairs */
+    uint64_t bin_entries; /* (triangle, tile) pairs */
     uint64_t tiles_visited;
-    uint64_t tiles_empty;               /* no triangle touched them (or the scissor excludes them): not visited */
-    uint64_t tile_clears_skipped;       /* tiles that still held the clear values: not cleared again */
-    uint64_t triangles_hidden;          /* the depth buffer nearer than the triangle over its whole
-                                           box in a tile: not rasterized there (counted per tile) */
-    uint64_t blocks_tested;             /* 4x4 blocks whose coverage was computed */
-    uint64_t blocks_shaded;             /* blocks with a lane left after coverage and early z */
+    uint64_t tiles_empty;         /* no triangle touched them (or the scissor excludes them): not visited */
+    uint64_t tile_clears_skipped; /* tiles that still held the clear values: not cleared again */
+    uint64_t triangles_hidden;    /* the depth buffer nearer than the triangle over its whole
+                                     box in a tile: not rasterized there (counted per tile) */
+    uint64_t blocks_tested;       /* 4x4 blocks whose coverage was computed */
+    uint64_t blocks_shaded;       /* blocks with a lane left after coverage and early z */
     uint64_t fragments_covered;
-    uint64_t fragments_early_z_rejected;/* failed the depth test before shading: not shaded */
-    uint64_t fragments_overdrawn;       /* passed early z, then covered by a later fragment of the
-                                           same tile before shading: not shaded */
-    uint64_t fragments_shaded;          /* active lanes the fragment kernel ran */
-    uint64_t lanes_shaded;              /* kernel lanes including masked ones (16 per block) */
+    uint64_t fragments_early_z_rejected; /* failed the depth test before shading: not shaded */
+    uint64_t fragments_overdrawn;        /* passed early z, then covered by a later fragment of the
+                                            same tile before shading: not shaded */
+    uint64_t fragments_shaded;           /* active lanes the fragment kernel ran */
+    uint64_t lanes_shaded;               /* kernel lanes including masked ones (16 per block) */
     uint64_t fragment_kernel_calls;
-    uint64_t fragments_depth_failed;    /* failed the compositor's depth test after shading */
+    uint64_t fragments_depth_failed; /* failed the compositor's depth test after shading */
     uint64_t fragments_written;
-    uint64_t interpolations;            /* (fragment, word) pairs interpolated */
-    uint64_t interpolations_skipped;    /* (fragment, word) pairs the fragment shader never reads */
-    uint64_t lanes_loop_limited;        /* vertices and fragments a shader loop forced out at its
-                                           iteration limit (set_loop_limit): their outputs are
-                                           what the loop held when stopped */
-    uint64_t octaves_skipped;           /* (fragment, octave) pairs of fractal/turbulence faded out
-                                           in every lane of their SIMD step: noise not evaluated */
-    uint64_t blocks_all_samples;        /* multisampled: 4x4 blocks every sample of which the
-                                           triangle covers (no coverage per sample computed) */
-    uint64_t samples_written;           /* multisampled: samples the compositor wrote */
+    uint64_t interpolations;         /* (fragment, word) pairs interpolated */
+    uint64_t interpolations_skipped; /* (fragment, word) pairs the fragment shader never reads */
+    uint64_t lanes_loop_limited;     /* vertices and fragments a shader loop forced out at its
+                                        iteration limit (set_loop_limit): their outputs are
+                                        what the loop held when stopped */
+    uint64_t octaves_skipped;        /* (fragment, octave) pairs of fractal/turbulence faded out
+                                        in every lane of their SIMD step: noise not evaluated */
+    uint64_t blocks_all_samples;     /* multisampled: 4x4 blocks every sample of which the
+                                        triangle covers (no coverage per sample computed) */
+    uint64_t samples_written;        /* multisampled: samples the compositor wrote */
 } SmStats;
 
 int smCreateContext(int width, int height, int threads, unsigned flags, SmContext** context);

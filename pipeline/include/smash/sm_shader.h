@@ -72,7 +72,7 @@ extern "C" {
 #define SM_OP_TAN 0x5226       /* [1] */
 
 /* Matrix attribute shapes (smCreateMatrixAttribute) and the forms a shader reads them in. */
-#define SM_AFFINE_3X4 0x5301     /* last row 0 0 0 1: keeps a 3-component value 3-component */
+#define SM_AFFINE_3X4 0x5301 /* last row 0 0 0 1: keeps a 3-component value 3-component */
 #define SM_PROJECTIVE_4X4 0x5302
 #define SM_MATRIX_4X4 0x5303
 #define SM_MATRIX_PLAIN 0x5311
@@ -99,10 +99,10 @@ extern "C" {
 #define SM_TEXELS_UNORM8 0x5442 /* stored as 8-bit RGBA: values round to v / 255 */
 
 typedef struct SmTextureSampler {
-    unsigned wrap[3];   /* per axis: SM_REPEAT, SM_CLAMP or SM_MIRROR */
-    unsigned filter;    /* SM_NEAREST or SM_LINEAR */
-    unsigned mip;       /* SM_MIP_NONE, SM_MIP_NEAREST or SM_MIP_LINEAR (trilinear) */
-    unsigned format;    /* SM_TEXELS_FLOAT32 or SM_TEXELS_UNORM8 */
+    unsigned wrap[3]; /* per axis: SM_REPEAT, SM_CLAMP or SM_MIRROR */
+    unsigned filter;  /* SM_NEAREST or SM_LINEAR */
+    unsigned mip;     /* SM_MIP_NONE, SM_MIP_NEAREST or SM_MIP_LINEAR (trilinear) */
+    unsigned format;  /* SM_TEXELS_FLOAT32 or SM_TEXELS_UNORM8 */
 } SmTextureSampler;
 
 /* ---- Shaders. One shader is captured per thread at a time. */

@@ -60,9 +60,13 @@ struct Material {
     }
     // Whether a map reads texture coordinate set `set` (0 or 1).
     bool uses_texcoord_set(int set) const {
-        const std::pair<int, int> maps[] = {{base_color_texture, base_color_uv}, {metallic_roughness_texture, metallic_roughness_uv},
-                                            {normal_texture, normal_uv}, {occlusion_texture, occlusion_uv},
-                                            {emissive_texture, emissive_uv}, {kd_texture, 0}, {ks_texture, 0}};
+        const std::pair<int, int> maps[] = {{base_color_texture, base_color_uv},
+                                            {metallic_roughness_texture, metallic_roughness_uv},
+                                            {normal_texture, normal_uv},
+                                            {occlusion_texture, occlusion_uv},
+                                            {emissive_texture, emissive_uv},
+                                            {kd_texture, 0},
+                                            {ks_texture, 0}};
         for (const auto& [texture, uv] : maps)
             if (texture >= 0 && uv == set) return true;
         return false;
@@ -86,9 +90,9 @@ struct Mesh {
     // the handedness w = +-1, so that cross(normal, tangent) * w points up the image (the normal
     // map's +Y, glTF 3.7.2.1: towards decreasing v).
     std::vector<float> tangents;
-    std::vector<uint32_t> indices;  // 3 per triangle, each below the vertex count
-    int material = -1;              // index into Asset::materials; -1: the default material
-    bool normals_computed = false;  // the file had none: area-weighted from the triangles
+    std::vector<uint32_t> indices;   // 3 per triangle, each below the vertex count
+    int material = -1;               // index into Asset::materials; -1: the default material
+    bool normals_computed = false;   // the file had none: area-weighted from the triangles
     bool tangents_computed = false;  // the file had none: from the uvs' gradients (Lengyel's method)
     bool morphed = false;            // morph targets applied with the node's (or mesh's) weights
     bool skinned = false;            // posed by its skin's joints (the node's own transform ignored)
@@ -137,7 +141,7 @@ struct Asset {
     std::vector<Texture> textures;
     std::vector<Camera> cameras;
     std::vector<Light> lights;
-    std::vector<Animation> animations;  // glTF: the file's, checked at load; pose() applies one
+    std::vector<Animation> animations;             // glTF: the file's, checked at load; pose() applies one
     std::shared_ptr<const detail::Source> source;  // what pose() reads again (files with animations)
     size_t points_skipped = 0, lines_skipped = 0;
     std::vector<std::string> notes;
@@ -154,7 +158,7 @@ struct Asset {
 // Limits checked before memory is allocated: a file that declares more is refused, naming the
 // element, instead of being read.
 struct LoadOptions {
-    size_t max_vertices = size_t(1) << 27;   // over every mesh instance, after instancing
+    size_t max_vertices = size_t(1) << 27;  // over every mesh instance, after instancing
     size_t max_triangles = size_t(1) << 27;
     size_t max_texture_pixels = size_t(1) << 26;  // one image (the pipeline's limit)
 };

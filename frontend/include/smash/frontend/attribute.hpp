@@ -32,8 +32,7 @@ int attribute_words(uint32_t id);
 // Owns one registry entry; movable, not copyable.
 class AttributeBase {
 public:
-    AttributeBase(int words, const char* type_name, const char* name)
-        : id_(attribute_create(words, type_name, name)) {}
+    AttributeBase(int words, const char* type_name, const char* name) : id_(attribute_create(words, type_name, name)) {}
     ~AttributeBase() {
         if (id_) attribute_destroy(id_);
     }
@@ -118,12 +117,12 @@ private:
     std::vector<Attribute> items_;
 };
 
-#define SMASH_DECLARE_ATTRIBUTES(Kind, Dim)                                 \
-    using SmAttribute##Kind##Dim##f = SmAttribute<SmKind::Kind, Dim>;       \
+#define SMASH_DECLARE_ATTRIBUTES(Kind, Dim)                           \
+    using SmAttribute##Kind##Dim##f = SmAttribute<SmKind::Kind, Dim>; \
     using SmAttributeArray##Kind##Dim##f = SmAttributeArray<SmAttribute##Kind##Dim##f>;
-#define SMASH_DECLARE_ATTRIBUTE_KIND(Kind)                                               \
-    SMASH_DECLARE_ATTRIBUTES(Kind, 1) SMASH_DECLARE_ATTRIBUTES(Kind, 2) SMASH_DECLARE_ATTRIBUTES(Kind, 3) \
-    SMASH_DECLARE_ATTRIBUTES(Kind, 4)
+#define SMASH_DECLARE_ATTRIBUTE_KIND(Kind) \
+    SMASH_DECLARE_ATTRIBUTES(Kind, 1)      \
+    SMASH_DECLARE_ATTRIBUTES(Kind, 2) SMASH_DECLARE_ATTRIBUTES(Kind, 3) SMASH_DECLARE_ATTRIBUTES(Kind, 4)
 SMASH_DECLARE_ATTRIBUTE_KIND(Param)
 SMASH_DECLARE_ATTRIBUTE_KIND(Point)
 SMASH_DECLARE_ATTRIBUTE_KIND(Vector)
@@ -150,9 +149,7 @@ struct SmMatrixRef {
 template <SmMatrixShape Shape>
 class SmMatrixAttribute : public detail::AttributeBase {
 public:
-    explicit SmMatrixAttribute(const char* name = nullptr) : AttributeBase(16, "matrix", name) {
-        set(glm::mat4(1.0f));
-    }
+    explicit SmMatrixAttribute(const char* name = nullptr) : AttributeBase(16, "matrix", name) { set(glm::mat4(1.0f)); }
     // From GLM (column-major, as GLM and OpenGL store matrices). An affine matrix's last row is
     // forced to 0 0 0 1.
     SmMatrixAttribute& operator=(const glm::mat4& m) {

@@ -24,7 +24,20 @@ enum class SlotKind : uint8_t { Input, Output, Register };
 
 // The statement tokens a shader records, parsed at SmEndShader().
 enum class StmtKind : uint8_t {
-    Assign, If, ElseIf, Else, EndIf, While, EndWhile, Do, Until, For, ForLatch, EndFor, Break, Continue
+    Assign,
+    If,
+    ElseIf,
+    Else,
+    EndIf,
+    While,
+    EndWhile,
+    Do,
+    Until,
+    For,
+    ForLatch,
+    EndFor,
+    Break,
+    Continue
 };
 const char* keyword_name(StmtKind k);
 

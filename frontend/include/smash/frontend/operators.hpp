@@ -111,10 +111,10 @@ SmExpr<SmKind::Vector, 3> operator&(const A& a, const B& b) {
 }
 
 // ---- Functions.
-#define SMASH_UNARY(fn, op)                                                               \
-    template <detail::ShaderValue A>                                                      \
-    SmExpr<A::kind, A::dim> fn(const A& a) {                                              \
-        return SmExpr<A::kind, A::dim>(detail::make_node(ir::Op::op, {}, {a.handle()}));  \
+#define SMASH_UNARY(fn, op)                                                              \
+    template <detail::ShaderValue A>                                                     \
+    SmExpr<A::kind, A::dim> fn(const A& a) {                                             \
+        return SmExpr<A::kind, A::dim>(detail::make_node(ir::Op::op, {}, {a.handle()})); \
     }
 SMASH_UNARY(normalize, Normalize)
 SMASH_UNARY(norm, Normalize)  // the paper's alias
@@ -179,12 +179,14 @@ SmExpr<A::kind, 4> projnorm(const A& a) {
     static_assert(A::dim == 3 || A::dim == 4, "smash: projnorm takes a 3- or 4-component point");
     const float one = 1.0f;
     if constexpr (A::dim == 3) {
-        return SmExpr<A::kind, 4>(detail::make_node(ir::Op::Construct, {}, {a.handle(), detail::make_constant(1, &one)}));
+        return SmExpr<A::kind, 4>(
+            detail::make_node(ir::Op::Construct, {}, {a.handle(), detail::make_constant(1, &one)}));
     } else {
         const int xyz[] = {0, 1, 2}, w[] = {3};
         const detail::Handle h = a.handle();
-        const detail::Handle q = detail::make_node(ir::Op::Div, {}, {detail::make_swizzle(h, 4, 3, xyz),
-                                                                     detail::make_broadcast(detail::make_swizzle(h, 4, 1, w), 3)});
+        const detail::Handle q = detail::make_node(
+            ir::Op::Div, {},
+            {detail::make_swizzle(h, 4, 3, xyz), detail::make_broadcast(detail::make_swizzle(h, 4, 1, w), 3)});
         return SmExpr<A::kind, 4>(detail::make_node(ir::Op::Construct, {}, {q, detail::make_constant(1, &one)}));
     }
 }

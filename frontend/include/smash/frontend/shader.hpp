@@ -19,7 +19,7 @@ namespace detail {
 struct ShaderState;
 class AttributeBase;
 class TextureBase;
-}
+}  // namespace detail
 
 namespace jit {
 struct Options;
@@ -120,8 +120,8 @@ SmShader SmBeginShader(int depth, const char* name = nullptr);
 void SmEndShader();
 // Binds a shader to its depth, checking that every attribute and texture it uses can be loaded
 // (throws smash::Error naming the shader otherwise). A pipeline compiles its kernels when it links
-// the bound stages at the next draw. Every pipeline::Context draws with it from its next draw on (the paper's one pipeline), until
-// Context::bind gives that context another.
+// the bound stages at the next draw. Every pipeline::Context draws with it from its next draw on (the paper's one
+// pipeline), until Context::bind gives that context another.
 void SmBindShader(const SmShader& shader);
 // The shader bound at `depth`, or an invalid SmShader; `version` (if given) counts the
 // SmBindShader calls at that depth so far, so a context can tell a new binding from an old one.
@@ -143,8 +143,7 @@ std::vector<ir::ConstantBlock> constant_blocks(const ir::Program& p);
 // throwing smash::Error for a destroyed attribute or texture or a singular inverse. `uploads`
 // receives the uploads whose descriptors' addresses the words hold.
 void load_bindings(const std::vector<ir::UniformBlock>& blocks, const std::vector<ir::TextureBinding>& textures,
-                   const std::string& shader, float* out,
-                   std::vector<std::shared_ptr<const ir::TextureData>>& uploads);
+                   const std::string& shader, float* out, std::vector<std::shared_ptr<const ir::TextureData>>& uploads);
 // What SmShader::save writes of `shader` (its specialised program with every attribute's and
 // texture's name); throws smash::Error for one without a name of its own.
 ir::Program shader_file_program(const SmShader& shader, const std::string& path);

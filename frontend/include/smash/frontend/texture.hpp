@@ -94,7 +94,8 @@ class SmTexture : public detail::TextureBase {
 public:
     static constexpr int coord_dim = Kind == ir::TextureKind::Tex1D ? 1 : Kind == ir::TextureKind::Tex2D ? 2 : 3;
 
-    explicit SmTexture(const char* name = nullptr, const SmSampler& sampler = {}) : TextureBase(Kind, C, sampler, name) {}
+    explicit SmTexture(const char* name = nullptr, const SmSampler& sampler = {})
+        : TextureBase(Kind, C, sampler, name) {}
     explicit SmTexture(const SmSampler& sampler) : TextureBase(Kind, C, sampler, nullptr) {}
 
     // Texels from host arrays: float, 8-bit (read as value / 255) or half (IEEE binary16 bits).

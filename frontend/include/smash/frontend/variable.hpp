@@ -23,9 +23,9 @@ template <SmKind K, int N, bool Packed>
 constexpr const char* type_name() {
     if constexpr (Packed) return "Param2us";
     constexpr const char* names[6][4] = {
-        {"Param1f", "Param2f", "Param3f", "Param4f"},          {"Point1f", "Point2f", "Point3f", "Point4f"},
-        {"Vector1f", "Vector2f", "Vector3f", "Vector4f"},      {"Normal1f", "Normal2f", "Normal3f", "Normal4f"},
-        {"Color1f", "Color2f", "Color3f", "Color4f"},          {"TexCoord1f", "TexCoord2f", "TexCoord3f", "TexCoord4f"}};
+        {"Param1f", "Param2f", "Param3f", "Param4f"},     {"Point1f", "Point2f", "Point3f", "Point4f"},
+        {"Vector1f", "Vector2f", "Vector3f", "Vector4f"}, {"Normal1f", "Normal2f", "Normal3f", "Normal4f"},
+        {"Color1f", "Color2f", "Color3f", "Color4f"},     {"TexCoord1f", "TexCoord2f", "TexCoord3f", "TexCoord4f"}};
     return names[static_cast<int>(K)][N - 1];
 }
 
@@ -124,10 +124,10 @@ template <SmKind K, int N>
 using SmReg = SmVariable<K, N, detail::SlotKind::Register>;
 
 // The paper's names: SmInputNormal3f, SmOutputPoint4f, SmRegParam1f, SmColor3f(...), ...
-#define SMASH_DECLARE_TYPES(Kind, Dim)                                   \
-    using SmInput##Kind##Dim##f = SmInput<SmKind::Kind, Dim>;            \
-    using SmOutput##Kind##Dim##f = SmOutput<SmKind::Kind, Dim>;          \
-    using SmReg##Kind##Dim##f = SmReg<SmKind::Kind, Dim>;                \
+#define SMASH_DECLARE_TYPES(Kind, Dim)                          \
+    using SmInput##Kind##Dim##f = SmInput<SmKind::Kind, Dim>;   \
+    using SmOutput##Kind##Dim##f = SmOutput<SmKind::Kind, Dim>; \
+    using SmReg##Kind##Dim##f = SmReg<SmKind::Kind, Dim>;       \
     using Sm##Kind##Dim##f = SmExpr<SmKind::Kind, Dim>;
 #define SMASH_DECLARE_KIND(Kind) \
     SMASH_DECLARE_TYPES(Kind, 1) SMASH_DECLARE_TYPES(Kind, 2) SMASH_DECLARE_TYPES(Kind, 3) SMASH_DECLARE_TYPES(Kind, 4)

@@ -43,12 +43,12 @@ struct LinkedDerivative {
 // The two programs the units run, and how the rasterizer feeds one from the other.
 struct LinkedStages {
     Program vertex, fragment;
-    int vertex_out_words = 0;  // the vertex program's outputs as run (unread ones dropped); position last
-    int interp_words = 0;      // the vertex shader's outputs minus the position = fragment inputs before depth
-    std::vector<int> interp;      // the fragment input words the fragment program reads
-    std::vector<int> interp_src;  // for each, its word in the vertex program's outputs
-    int skipped_words = 0;        // vertex output words not computed and not interpolated
-    int depth_in = 0, pos_in = 0; // the fragment inputs of depth and position
+    int vertex_out_words = 0;      // the vertex program's outputs as run (unread ones dropped); position last
+    int interp_words = 0;          // the vertex shader's outputs minus the position = fragment inputs before depth
+    std::vector<int> interp;       // the fragment input words the fragment program reads
+    std::vector<int> interp_src;   // for each, its word in the vertex program's outputs
+    int skipped_words = 0;         // vertex output words not computed and not interpolated
+    int depth_in = 0, pos_in = 0;  // the fragment inputs of depth and position
     // The fragment program's colour output and width; its depth and position outputs (-1: none,
     // or passed through and not stored: early_z).
     int color_out = 0, color_width = 3, depth_out = -1, pos_out = -1;

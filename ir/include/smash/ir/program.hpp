@@ -24,11 +24,11 @@ struct Inst {
     Op op = Op::Const;
     Type type;
     uint8_t nargs = 0;
-    bool packed = false;                      // Input/Output: two u16 in one word
+    bool packed = false;  // Input/Output: two u16 in one word
     std::array<ValueId, 4> args{no_value, no_value, no_value, no_value};
-    std::array<float, 4> imm{};               // Const components
-    std::array<uint8_t, 4> swz{};             // Swizzle component indices
-    int32_t slot = -1;                        // Input/Output first word, Uniform register, Load/Store variable
+    std::array<float, 4> imm{};    // Const components
+    std::array<uint8_t, 4> swz{};  // Swizzle component indices
+    int32_t slot = -1;             // Input/Output first word, Uniform register, Load/Store variable
 
     friend bool operator==(const Inst&, const Inst&);
 };
@@ -41,9 +41,9 @@ const char* to_string(Semantic s);
 struct Slot {
     std::string name;
     Semantic semantic = Semantic::Param;
-    uint8_t width = 1;     // components
-    bool packed = false;   // Param2us: 2 components in 1 word
-    int32_t word = 0;      // first word in the packet
+    uint8_t width = 1;    // components
+    bool packed = false;  // Param2us: 2 components in 1 word
+    int32_t word = 0;     // first word in the packet
     // An input added by analytic_derivatives(): the screen-space derivative of
     // inputs[derivative_of] along x (axis 0) or y (axis 1), per pixel, filled by the rasterizer.
     int32_t derivative_of = -1;
@@ -57,10 +57,10 @@ const char* to_string(MatrixForm f);
 
 // A block of constant registers holding an attribute's current value, loaded when bound.
 struct UniformBlock {
-    uint32_t attribute = 0;   // frontend attribute id
-    std::string name;         // for dumps and errors
+    uint32_t attribute = 0;  // frontend attribute id
+    std::string name;        // for dumps and errors
     MatrixForm form = MatrixForm::Plain;
-    int32_t offset = 0;       // first register (float)
+    int32_t offset = 0;  // first register (float)
     int32_t words = 0;
 };
 
@@ -77,16 +77,16 @@ struct TextureBinding {
     std::string name;
     TextureKind kind = TextureKind::Tex2D;
     uint8_t channels = 4;
-    uint8_t filter = 1;    // ir::Filter
-    uint8_t format = 0;    // ir::TexelFormat
-    uint8_t mip = 0;       // ir::MipFilter
+    uint8_t filter = 1;           // ir::Filter
+    uint8_t format = 0;           // ir::TexelFormat
+    uint8_t mip = 0;              // ir::MipFilter
     uint8_t wrap[3] = {0, 0, 0};  // ir::Wrap per axis
-    int32_t offset = 0;    // constant register holding the descriptor address (2 registers)
+    int32_t offset = 0;           // constant register holding the descriptor address (2 registers)
 };
 
 struct Program {
     std::string name;
-    int depth = 0;           // pipeline depth: 0 vertex, 1 fragment, ...
+    int depth = 0;  // pipeline depth: 0 vertex, 1 fragment, ...
     Tier tier = Tier::Accurate;
     std::vector<Inst> insts;
     std::vector<Slot> inputs, outputs;
@@ -112,11 +112,11 @@ public:
 
     ValueId constant(Type t, std::array<float, 4> values);
     ValueId constant(float v, int width = 1) { return constant(Type::f32(width), {v, v, v, v}); }
-    ValueId input(int input_index);           // reads Program::inputs[input_index]
+    ValueId input(int input_index);  // reads Program::inputs[input_index]
     ValueId uniform(int offset, int width);
     ValueId construct(const std::vector<ValueId>& parts);
     ValueId swizzle(ValueId v, const std::vector<int>& comps);
-    ValueId broadcast(ValueId scalar, int width);   // swizzle {0,0,..}; identity for width 1
+    ValueId broadcast(ValueId scalar, int width);  // swizzle {0,0,..}; identity for width 1
     ValueId unary(Op op, ValueId a);
     ValueId binary(Op op, ValueId a, ValueId b);
     ValueId ternary(Op op, ValueId a, ValueId b, ValueId c);

@@ -9,7 +9,7 @@
 namespace smash::ir {
 
 enum class Wrap : uint8_t { Repeat, Clamp, Mirror };
-enum class Filter : uint8_t { Nearest, Linear };      // within a level (magnification too)
+enum class Filter : uint8_t { Nearest, Linear };           // within a level (magnification too)
 enum class MipFilter : uint8_t { None, Nearest, Linear };  // between levels; Linear = trilinear
 // How texels are stored: RGBA fp32 (16 bytes a texel), or RGBA 8-bit unorm packed in one 32-bit
 // word (R in the low byte; a value v reads as v / 255), which a kernel fetches with one gather

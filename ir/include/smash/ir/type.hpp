@@ -7,9 +7,9 @@
 namespace smash::ir {
 
 enum class Scalar : uint8_t {
-    Void,   // statements (outputs) produce no value
-    F32,    // IEEE binary32 per component
-    Bool,   // a per-lane truth value (comparison results, select conditions)
+    Void,  // statements (outputs) produce no value
+    F32,   // IEEE binary32 per component
+    Bool,  // a per-lane truth value (comparison results, select conditions)
 };
 
 struct Type {

@@ -24,32 +24,32 @@ CacheOptions cache_options();
 void set_cache_options(const CacheOptions& options);
 
 struct CacheStats {
-    size_t hits = 0;         // kernels found in this process
-    size_t disk_hits = 0;    // kernels loaded from the disk cache (no LLVM optimiser or code generator)
-    size_t misses = 0;       // kernels made when asked for: compiled by LLVM or prepared for the interpreter
-    size_t interpreted = 0;  // of misses, the interpreted ones (Optimization::Interpret, Auto's first tier)
-    size_t upgraded = 0;     // Quick kernels whose Full kernel the background compile made
-    size_t refused = 0;      // disk entries refused: truncated, corrupt, tampered, foreign or misnamed
-    size_t file_hits = 0;    // of disk_hits, the kernels linked from entries a shader file carried
-    size_t file_refused = 0; // such entries refused: damaged, or for another CPU, LLVM or smash build
-    size_t stored = 0;       // entries written to the disk cache
-    size_t evicted = 0;      // entries removed to keep the cache under its cap
+    size_t hits = 0;            // kernels found in this process
+    size_t disk_hits = 0;       // kernels loaded from the disk cache (no LLVM optimiser or code generator)
+    size_t misses = 0;          // kernels made when asked for: compiled by LLVM or prepared for the interpreter
+    size_t interpreted = 0;     // of misses, the interpreted ones (Optimization::Interpret, Auto's first tier)
+    size_t upgraded = 0;        // Quick kernels whose Full kernel the background compile made
+    size_t refused = 0;         // disk entries refused: truncated, corrupt, tampered, foreign or misnamed
+    size_t file_hits = 0;       // of disk_hits, the kernels linked from entries a shader file carried
+    size_t file_refused = 0;    // such entries refused: damaged, or for another CPU, LLVM or smash build
+    size_t stored = 0;          // entries written to the disk cache
+    size_t evicted = 0;         // entries removed to keep the cache under its cap
     size_t store_failures = 0;  // entries that could not be written (full disk, permissions)
     uint64_t bytes_loaded = 0, bytes_stored = 0;
-    double load_ms = 0;      // reading, verifying and linking disk entries
-    double compile_ms = 0;   // lowering, optimising, code generation and linking (or preparing an
-                             // interpreted kernel), when asked for
-    double background_ms = 0;  // the same for the background's Full kernels
-    double wait_ms = 0;      // wall-clock time with at least one of the above (compile or disk load,
-                             // not background) in flight: a pair built in two threads at once
-                             // counts the time until both are ready, once
+    double load_ms = 0;          // reading, verifying and linking disk entries
+    double compile_ms = 0;       // lowering, optimising, code generation and linking (or preparing an
+                                 // interpreted kernel), when asked for
+    double background_ms = 0;    // the same for the background's Full kernels
+    double wait_ms = 0;          // wall-clock time with at least one of the above (compile or disk load,
+                                 // not background) in flight: a pair built in two threads at once
+                                 // counts the time until both are ready, once
     size_t process_kernels = 0;  // kept in this process now (SMASH_KERNEL_CACHE_MB caps their bytes)
     uint64_t process_bytes = 0;
     size_t process_dropped = 0;  // left the process cache at the cap (freed once nobody holds them)
     size_t live_code = 0;        // kernels whose machine code is mapped now
-    std::string last_problem;  // the last refused entry or failed store, with its path and cause
-    std::string disabled;    // why the disk cache is off ("" when it is on)
-    std::string directory;   // the cache directory in use
+    std::string last_problem;    // the last refused entry or failed store, with its path and cause
+    std::string disabled;        // why the disk cache is off ("" when it is on)
+    std::string directory;       // the cache directory in use
 };
 CacheStats cache_stats();
 // One line for a summary: "kernels: 2 compiled (41.3 ms), 3 from disk (1.2 ms), 5 in process; ...".
@@ -76,11 +76,11 @@ size_t offer_kernel_entries(const std::vector<std::string>& entries);
 
 // Maintenance of a cache directory (the smash-cache command).
 struct CacheEntryInfo {
-    std::string file;     // the entry's path
+    std::string file;  // the entry's path
     uint64_t bytes = 0;
-    bool valid = false;   // verified: checksum, size, key matching its name, linkable
-    bool foreign = false; // valid, but for another CPU, LLVM or smash build
-    std::string problem;  // why it is invalid or foreign ("" when usable here)
+    bool valid = false;    // verified: checksum, size, key matching its name, linkable
+    bool foreign = false;  // valid, but for another CPU, LLVM or smash build
+    std::string problem;   // why it is invalid or foreign ("" when usable here)
 };
 // The entries of a directory with their sizes (not yet verified), by name.
 std::vector<CacheEntryInfo> scan_cache(const std::string& directory);

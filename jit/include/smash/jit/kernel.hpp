@@ -74,14 +74,14 @@ public:
     KernelFn fn = nullptr;  // null for an interpreted kernel
     int width = 0;
     Optimization optimization = Optimization::Full;  // Quick, Full or Interpret: how it was made
-    ir::Program program;   // the optimised program this kernel runs
-    double compile_ms = 0; // time to make it ready: lowering, optimisation, code generation and
-                           // linking, or (from_disk) reading, verifying and linking its cached object
+    ir::Program program;                             // the optimised program this kernel runs
+    double compile_ms = 0;  // time to make it ready: lowering, optimisation, code generation and
+                            // linking, or (from_disk) reading, verifying and linking its cached object
     bool from_disk = false;
     std::shared_ptr<void> code;  // the linked machine code: freed with the last copy of this kernel
     size_t code_bytes = 0;       // its relocatable object's size
     std::string object;          // that object, kept for Full kernels (shader files carry it)
-    std::string key;       // the cache key: SHA-256 of the program text, tier, width, CPU, LLVM, smash
+    std::string key;             // the cache key: SHA-256 of the program text, tier, width, CPU, LLVM, smash
     std::shared_ptr<const Interpreted> interpreted;  // what the interpreter runs (Interpret), else null
 
     // A Quick or interpreted kernel made under Optimization::Auto: the Full kernel of the same program once
@@ -99,7 +99,7 @@ public:
     // AoS: n packets of input_words() words each, `in_stride` words apart; results to `out`,
     // `out_stride` words apart. Transposes blocks of packets to SoA and back.
     uint64_t run_packets(const uint32_t* in, size_t in_stride, uint32_t* out, size_t out_stride, const float* uniforms,
-                     size_t n) const;
+                         size_t n) const;
 
 private:
     mutable std::mutex successor_mutex_;

@@ -16,10 +16,20 @@ enum class BlendEquation : uint8_t { Add, Subtract, ReverseSubtract, Min, Max };
 // colour channels the factor is per channel (SrcColor: s_r for red ...); for alpha the alpha of
 // the same (SrcColor: s_a). SrcAlphaSaturate is min(s_a, 1 - d_a) for colour and 1 for alpha.
 enum class BlendFactor : uint8_t {
-    Zero, One,
-    SrcColor, OneMinusSrcColor, DstColor, OneMinusDstColor,
-    SrcAlpha, OneMinusSrcAlpha, DstAlpha, OneMinusDstAlpha,
-    ConstantColor, OneMinusConstantColor, ConstantAlpha, OneMinusConstantAlpha,
+    Zero,
+    One,
+    SrcColor,
+    OneMinusSrcColor,
+    DstColor,
+    OneMinusDstColor,
+    SrcAlpha,
+    OneMinusSrcAlpha,
+    DstAlpha,
+    OneMinusDstAlpha,
+    ConstantColor,
+    OneMinusConstantColor,
+    ConstantAlpha,
+    OneMinusConstantAlpha,
     SrcAlphaSaturate,
 };
 

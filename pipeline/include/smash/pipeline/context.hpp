@@ -24,16 +24,16 @@ enum class CullMode : uint8_t { None, Back, Front, FrontAndBack };
 
 struct ContextOptions {
     int width = 640, height = 480;
-    int threads = 1;        // 0: one per hardware thread
+    int threads = 1;  // 0: one per hardware thread
     // The host's scheduler instead of smash's own threads (executor.hpp): with one, the context
     // starts no thread, `threads` is ignored and threads() is the executor's concurrency().
     std::shared_ptr<Executor> executor;
-    bool checked = false;   // the paper's test mode; SMASH_CHECKED=1 in the environment turns it on too
-    int vertex_units = 1;   // shading units before the rasterizer (depths 0 .. vertex_units-1);
-                            // the fragment unit has depth vertex_units
+    bool checked = false;  // the paper's test mode; SMASH_CHECKED=1 in the environment turns it on too
+    int vertex_units = 1;  // shading units before the rasterizer (depths 0 .. vertex_units-1);
+                           // the fragment unit has depth vertex_units
     UnitCaps vertex_caps{4096, 4096, 1 << 20, false};  // vertex units have no texture units
     UnitCaps fragment_caps{};
-    int tile_size = 64;     // pixels, a multiple of 4
+    int tile_size = 64;  // pixels, a multiple of 4
     // The rasterizer emits 4x4 blocks with coverage masks; the fragment unit packs the covered
     // lanes densely (whole 2x2 quads when the shader takes derivatives) before each kernel call,
     // so that masked lanes are not shaded. false: shade whole blocks, masked lanes included.

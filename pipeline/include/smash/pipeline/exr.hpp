@@ -31,8 +31,8 @@ struct ExrOptions {
     bool depth = false;
     std::optional<ExrCamera> camera;  // also the worldToCamera and worldToNDC attributes
     // Standard OpenEXR attributes (ImfStandardAttributes.h), each written when given:
-    std::string description;  // `comments`: scene and render settings
-    std::string owner;        // `owner`
+    std::string description;              // `comments`: scene and render settings
+    std::string owner;                    // `owner`
     std::optional<int64_t> capture_time;  // `capDate` (UTC, "YYYY:MM:DD hh:mm:ss") and `utcOffset` 0, from Unix seconds
     std::optional<std::pair<int, unsigned>> frames_per_second;  // `framesPerSecond`, numerator / denominator
     // More string attributes for the header, by name (smash-render's "smashVersion" and
@@ -59,7 +59,7 @@ struct ExrImage {
     std::string capture_date;         // `capDate` as written, empty if absent
     std::optional<std::pair<int, unsigned>> frames_per_second;
     std::optional<std::array<float, 16>> world_to_camera, world_to_ndc;  // column-major, as ExrCamera
-    std::map<std::string, std::string> attributes;  // every other string attribute of the header
+    std::map<std::string, std::string> attributes;                       // every other string attribute of the header
 };
 // Reads an EXR file written by write_exr, or any EXR with R, G, B (a missing one reads 0, A 1)
 // or with Y (read as grey into R, G and B). Throws smash::Error naming the file: for chroma (RY,

@@ -41,7 +41,9 @@ public:
     float* sample_color(int x, int y, int k) {
         return scolor_.data() + 4 * ((size_t(y) * samples_ + size_t(k)) * width_ + x);
     }
-    float* sample_depth(int x, int y, int k) { return sdepth_.data() + (size_t(y) * samples_ + size_t(k)) * width_ + x; }
+    float* sample_depth(int x, int y, int k) {
+        return sdepth_.data() + (size_t(y) * samples_ + size_t(k)) * width_ + x;
+    }
     // Resolves the samples of pixels [x0, x1] x [y0, y1] into color() and depth().
     void resolve_samples(int x0, int y0, int x1, int y1);
 
@@ -84,7 +86,7 @@ private:
 
     int width_, height_, tile_, tiles_x_, tiles_y_, samples_;
     FreshFloats color_, depth_;
-    FreshFloats scolor_, sdepth_;  // multisampled only: 4 x samples and samples floats per pixel
+    FreshFloats scolor_, sdepth_;   // multisampled only: 4 x samples and samples floats per pixel
     std::vector<uint8_t> pending_;  // bit 0: colour, bit 1: depth
     std::vector<uint8_t> clean_;    // the same bits: the tile holds the current clear values
     float clear_rgba_[4] = {0, 0, 0, 0};

@@ -25,9 +25,9 @@ inline constexpr int max_packet_words = 255;
 // broadcast flag in bit 24.
 struct PacketHeader {
     uint8_t type = 0;
-    uint8_t length = 0;     // payload words, not counting the header
-    uint8_t depth = 0;      // Program packets: shading units still to pass before loading
-    bool broadcast = false; // delivered to every parallel copy of a unit
+    uint8_t length = 0;      // payload words, not counting the header
+    uint8_t depth = 0;       // Program packets: shading units still to pass before loading
+    bool broadcast = false;  // delivered to every parallel copy of a unit
 
     uint32_t pack() const {
         return uint32_t(type) | uint32_t(length) << 8 | uint32_t(depth) << 16 | uint32_t(broadcast) << 24;

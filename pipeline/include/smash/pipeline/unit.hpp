@@ -16,25 +16,25 @@ namespace smash::pipeline {
 // What a shading unit can run (the paper's section 3: "vertex shaders might not have texture
 // units, and fragment shaders may have a limited number of registers and operations").
 struct UnitCaps {
-    int max_temporaries = 4096;   // values live at once (see ProgramInfo::temporaries)
-    int max_constants = 4096;     // constant-register floats (attribute words)
+    int max_temporaries = 4096;  // values live at once (see ProgramInfo::temporaries)
+    int max_constants = 4096;    // constant-register floats (attribute words)
     int max_instructions = 1 << 20;
-    bool textures = true;         // texture lookups allowed
+    bool textures = true;  // texture lookups allowed
 };
 
 // The resources a program needs, as a unit's capabilities count them.
 struct ProgramInfo {
-    int temporaries = 0;   // most SSA values live at one instruction (linear scan over the program)
-    int constants = 0;     // Program::uniform_words()
+    int temporaries = 0;  // most SSA values live at one instruction (linear scan over the program)
+    int constants = 0;    // Program::uniform_words()
     int instructions = 0;
-    bool textures = false; // samples a texture (Program::textures)
+    bool textures = false;  // samples a texture (Program::textures)
 };
 ProgramInfo program_info(const ir::Program& p);
 
 // The programs a pipeline can load; a Program packet carries an index into this table.
 class ProgramTable {
 public:
-    uint32_t add(const SmShader& shader);   // the same shader gets the same handle
+    uint32_t add(const SmShader& shader);        // the same shader gets the same handle
     const SmShader& get(uint32_t handle) const;  // throws smash::Error for an unknown handle
     size_t size() const { return shaders_.size(); }
 
