@@ -44,7 +44,8 @@ HostCpu detect() {
     const uint64_t xstate = osxsave ? xcr0() : 0;
     const bool ymm = (xstate & 0x6) == 0x6, zmm = (xstate & 0xe6) == 0xe6;
     h.sse41 = l1.c & (1u << 19);
-    h.avx2_fma = ymm && (l1.c & (1u << 28)) && (l1.c & (1u << 12)) && (l7.b & (1u << 5));
+    h.fma = ymm && (l1.c & (1u << 28)) && (l1.c & (1u << 12));
+    h.avx2_fma = h.fma && (l7.b & (1u << 5));
     h.avx512f = zmm && h.avx2_fma && (l7.b & (1u << 16));
     // Leaf 1's EBX (APIC id, logical processor count) differs between the cores of one machine
     // and is left out.

@@ -3,8 +3,6 @@
 // keep their bits. The passes themselves are interpret_eval.hpp's, once per instruction set.
 #include "interpret.hpp"
 
-#include <cpuid.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -21,11 +19,6 @@ using ir::Op;
 
 namespace {
 
-bool host_has_fma() {
-    unsigned a = 0, b = 0, c = 0, d = 0;
-    return __get_cpuid(1, &a, &b, &c, &d) && (c & (1u << 12));
-}
-
 // The copy that runs `width` lanes as the JIT's kernels of that width do, if any.
 std::optional<interp::Isa> isa_for(int width, std::string* why) {
     const HostCpu& h = host_cpu_info();
@@ -33,8 +26,7 @@ std::optional<interp::Isa> isa_for(int width, std::string* why) {
     if (width == 16 && h.avx512f) return interp::Isa::V4;
     if (width == 8 && h.avx2_fma) return interp::Isa::V3;
 #endif
-    // 4 lanes call SLEEF's FMA build where the CPU has FMA (math.cpp), which no copy here calls.
-    if (width == 4 && h.sse41 && !host_has_fma()) return interp::Isa::Base;
+    if (width == 4 && h.sse41) return interp::Isa::Base;
     *why = "no interpreter copy runs " + std::to_string(width) + "-lane kernels' arithmetic on this CPU";
     return std::nullopt;
 }
@@ -247,7 +239,11 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
     k->width = width;
     k->textures = p.textures;
     k->loop_limit = p.loop_limit;
-    k->fma = width != 4;  // the copies for 8 and 16 lanes run on CPUs with FMA; 4 lanes only without
+    // As MathLowering decides: mul_add fuses where the CPU has FMA; 4 lanes call SLEEF's avx2128
+    // build where it has AVX2 and FMA, sse4 elsewhere (8 and 16 lanes have one build each).
+    const HostCpu& host = host_cpu_info();
+    k->fma = host.fma;
+    k->sleef_build = width == 4 && !host.avx2_fma ? 1 : 0;
     // Registers: permanent ones (constants, uniforms, input words, variables, output staging) and
     // a free list for the rest, each freed after the last instruction that reads it.
     std::vector<int64_t> reg_end;

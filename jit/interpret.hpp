@@ -22,8 +22,9 @@ namespace interp {
 
 inline constexpr int block = 64;  // lanes per pass: a register is 64 floats
 
-// Which of smash's copies of the interpreter runs it: the host width's instruction set, whose
-// SLEEF build the JIT's kernels call at that width.
+// Which of smash's copies of the interpreter runs it: the instruction set of the kernels' width
+// (16 lanes AVX-512, 8 AVX2 and FMA, 4 the SSE4.1 baseline), calling the SLEEF build the JIT's
+// kernels call at that width.
 enum class Isa : uint8_t { V4, V3, Base };
 
 // One step of the interpreted program. Registers are indices into the pass's register file;
@@ -62,6 +63,7 @@ public:
     uint32_t loop_limit = 0;
     bool derivatives = false;  // helper lanes run everything (see jit::KernelFn)
     bool fma = false;          // the JIT's mul_add is a fused multiply-add on this host
+    uint8_t sleef_build = 0;   // of the copy's SLEEF builds: 4 lanes: 0 avx2128 (FMA), 1 sse4
     int max_depth = 0;         // control-flow nesting
 };
 

@@ -14,6 +14,10 @@
 #include <new>
 #include <vector>
 
+#if SMASH_INTERP_ISA != 0
+#include <immintrin.h>
+#endif
+
 #include "interpret.hpp"
 #include "smash/error.hpp"
 #include "smash/ir/texture.hpp"
@@ -46,32 +50,51 @@ struct alignas(64) Reg {
     V v[per_reg];
 };
 
-// ---- SLEEF: the build the JIT's kernels call at this width (math.cpp), W lanes a call.
+// ---- SLEEF: the build the JIT's kernels call at this width (math.cpp), W lanes a call: avx512f
+// for 16 lanes, avx2 for 8, and for 4 avx2128 (FMA) where the CPU has AVX2 and FMA, sse4 elsewhere.
 #if SMASH_INTERP_ISA == 4
 constexpr int W = 16;
 using S = float __attribute__((vector_size(64)));
-#define SMASH_SLEEF(fn) Sleef_##fn##f16_u10avx512f
+#define SMASH_SLEEF_BUILDS(X) X(f16_u10avx512f)
 #elif SMASH_INTERP_ISA == 3
 constexpr int W = 8;
 using S = float __attribute__((vector_size(32)));
-#define SMASH_SLEEF(fn) Sleef_##fn##f8_u10avx2
+#define SMASH_SLEEF_BUILDS(X) X(f8_u10avx2)
 #else
 constexpr int W = 4;
 using S = float __attribute__((vector_size(16)));
-#define SMASH_SLEEF(fn) Sleef_##fn##f4_u10sse4
+#define SMASH_SLEEF_BUILDS(X) X(f4_u10avx2128) X(f4_u10sse4)
 #endif
+using Unary = S (*)(S);
+using Binary = S (*)(S, S);
+
+// One build's entry points.
+struct Library {
+    Unary exp, exp2, log, log2, sin, cos, tan;
+    Binary pow;
+};
+
 extern "C" {
-S SMASH_SLEEF(exp)(S);
-S SMASH_SLEEF(exp2)(S);
-S SMASH_SLEEF(log)(S);
-S SMASH_SLEEF(log2)(S);
-S SMASH_SLEEF(sin)(S);
-S SMASH_SLEEF(cos)(S);
-S SMASH_SLEEF(tan)(S);
-S SMASH_SLEEF(pow)(S, S);
+#define SMASH_DECLARE(build) \
+    S Sleef_exp##build(S);   \
+    S Sleef_exp2##build(S);  \
+    S Sleef_log##build(S);   \
+    S Sleef_log2##build(S);  \
+    S Sleef_sin##build(S);   \
+    S Sleef_cos##build(S);   \
+    S Sleef_tan##build(S);   \
+    S Sleef_pow##build(S, S);
+SMASH_SLEEF_BUILDS(SMASH_DECLARE)
+#undef SMASH_DECLARE
 }
 
-using Unary = S (*)(S);
+// This copy's builds, in SMASH_SLEEF_BUILDS' order.
+#define SMASH_LIBRARY(build)                                                          \
+    Library{Sleef_exp##build, Sleef_exp2##build, Sleef_log##build, Sleef_log2##build, \
+            Sleef_sin##build, Sleef_cos##build,  Sleef_tan##build, Sleef_pow##build},
+const Library libraries[] = {SMASH_SLEEF_BUILDS(SMASH_LIBRARY)};
+#undef SMASH_LIBRARY
+#undef SMASH_SLEEF_BUILDS
 
 inline V sleef(Unary f, V x) {
     V r{};
@@ -84,13 +107,13 @@ inline V sleef(Unary f, V x) {
     return r;
 }
 
-inline V sleef_pow(V x, V e) {
+inline V sleef(Binary f, V x, V e) {
     V r{};
     for (int g = 0; g < lanes; g += W) {
         S a, b;
         std::memcpy(&a, reinterpret_cast<const float*>(&x) + g, sizeof a);
         std::memcpy(&b, reinterpret_cast<const float*>(&e) + g, sizeof b);
-        const S y = SMASH_SLEEF(pow)(a, b);
+        const S y = f(a, b);
         std::memcpy(reinterpret_cast<float*>(&r) + g, &y, sizeof y);
     }
     return r;
@@ -137,6 +160,30 @@ inline V maxnum(V a, V b) { return sel(a > b, a, b); }
 inline V minnum(V a, V b) { return sel(a < b, a, b); }
 inline VI imin(VI a, VI b) { return sel(a < b, a, b); }
 inline VI imax(VI a, VI b) { return sel(a > b, a, b); }
+// base[index] per lane (the kernels' gathers: loads, so any way of doing them gives the same bits).
+inline VI gather(const int32_t* base, VI index) {
+#if SMASH_INTERP_ISA == 4
+    // The masked form with a zero source: the plain one starts from an undefined register, which
+    // GCC 12 reports as uninitialised.
+    return __builtin_bit_cast(VI, _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(0xffff),
+                                                              __builtin_bit_cast(__m512i, index), base, 4));
+#elif SMASH_INTERP_ISA == 3
+    __m256i half[2];
+    std::memcpy(half, &index, sizeof half);
+    for (__m256i& h : half) h = _mm256_i32gather_epi32(base, h, 4);
+    VI r;
+    std::memcpy(&r, half, sizeof r);
+    return r;
+#else
+    VI r{};
+    for (int i = 0; i < lanes; ++i) r[i] = base[index[i]];
+    return r;
+#endif
+}
+inline V gather(const float* base, VI index) {
+    return __builtin_bit_cast(V, gather(reinterpret_cast<const int32_t*>(base), index));
+}
+
 inline bool any(VI m) {
     int32_t r = 0;
     for (int i = 0; i < lanes; ++i) r |= m[i];
@@ -213,6 +260,7 @@ struct Sampler {
     const ir::TextureBinding& t;
     const ir::TextureData& d;
     bool fused;  // the JIT's mul_add is an FMA on this host
+    const Library& lib;
     V mul_add(V a, V b, V c) const { return fused ? fma(a, b, c) : a * b + c; }
 };
 
@@ -241,9 +289,7 @@ inline void sample_level(const Sampler& s, const VI* level, const V* u, int dims
     const int32_t* size0[3] = {d.width, d.height, d.depth};
     auto per_level = [&](const int32_t* field) {
         if (!level) return isplat(field[0]);
-        VI r{};
-        for (int i = 0; i < lanes; ++i) r[i] = field[(*level)[i]];
-        return r;
+        return gather(field, *level);
     };
     auto level_size = [&](int axis) {
         const VI n0 = isplat(size0[axis][0]);
@@ -293,17 +339,10 @@ inline void sample_level(const Sampler& s, const VI* level, const V* u, int dims
         bool weighted = linear || unorm8;
         V w = unorm8 && !linear ? splat(1.0f / 255.0f) : splat(0.0f);
         for (int a = 0; a < dims && linear; ++a) w = a ? w * wts[a][(k >> a) & 1] : wts[a][(k >> a) & 1];
+        const VU word = unorm8 ? VU(gather(static_cast<const int32_t*>(d.texels), texel)) : VU{};
         for (int c = 0; c < t.channels; ++c) {
-            V g;
-            if (unorm8) {
-                const auto* words = static_cast<const uint32_t*>(d.texels);
-                VU word;
-                for (int i = 0; i < lanes; ++i) word[i] = words[texel[i]];
-                g = __builtin_convertvector((c ? word >> (VU{} + uint32_t(8 * c)) : word) & 255u, V);
-            } else {
-                const auto* texels = static_cast<const float*>(d.texels);
-                for (int i = 0; i < lanes; ++i) g[i] = texels[int64_t(texel[i] << 2) + c];
-            }
+            const V g = unorm8 ? __builtin_convertvector((c ? word >> (VU{} + uint32_t(8 * c)) : word) & 255u, V)
+                               : gather(static_cast<const float*>(d.texels), (texel << 2) + c);
             if (!weighted) out[c] = g;
             else if (have[c]) out[c] = s.mul_add(w, g, out[c]);
             else out[c] = w * g, have[c] = true;
@@ -378,7 +417,7 @@ inline V lod(const Sampler& s, const V* dx, const V* dy, int n) {
     const V rho2 = sel(sx > sy, sx, sy);
     const VI minified = rho2 > splat(1.0f);
     if (!any(minified)) return splat(0.0f);
-    V l = splat(0.5f) * (s.fused ? fast_log2(rho2) : sleef(SMASH_SLEEF(log2), rho2));
+    V l = splat(0.5f) * (s.fused ? fast_log2(rho2) : sleef(s.lib.log2, rho2));
     l = minnum(maxnum(l, splat(0.0f)), splat(float(s.d.levels - 1)));
     return sel(minified, l, splat(0.0f));
 }
@@ -404,8 +443,7 @@ inline void noise_hashes(const VI* cell, int dims, VI* hash) {
     for (int a = 0, n = 1; a < dims; ++a, n *= 2) {
         VI next[16];
         for (int j = 0; j < n; ++j) {
-            VI lo, hi;
-            for (int i = 0; i < lanes; ++i) lo[i] = perm[level[j][i]], hi[i] = perm[level[j][i] + 1];
+            VI lo = gather(perm, level[j]), hi = gather(perm, level[j] + 1);
             if (a + 1 < dims) lo += cell[a + 1], hi += cell[a + 1];
             next[j] = lo;
             next[j | n] = hi;
@@ -528,7 +566,7 @@ struct Frame {
 class Pass {
 public:
     Pass(const Interpreted& k, Reg* regs, const float* uniforms, Frame* frames)
-        : k_(k), R_(regs), uniforms_(uniforms), frames_(frames) {}
+        : k_(k), lib_(libraries[k.sleef_build]), R_(regs), uniforms_(uniforms), frames_(frames) {}
 
     // Lanes x octaves not evaluated (KernelCounters::octaves_skipped), over all blocks run.
     uint64_t skipped = 0;
@@ -581,6 +619,7 @@ private:
     void octave(const Instr& s);
 
     const Interpreted& k_;
+    const Library& lib_;
     Reg* R_;
     const float* uniforms_;
     Frame* frames_;
@@ -725,16 +764,16 @@ inline void Pass::value(const Instr& s) {
     case Op::Lerp: return each([&](int c, int j) { return a(c, j) + c3(c, j) * (b(c, j) - a(c, j)); });
     case Op::Sqrt: return each([&](int c, int j) { return sqrt(a(c, j)); });
     case Op::Rsqrt: return each([&](int c, int j) { return to_float((VD{} + 1.0) / dsqrt(to_double(a(c, j)))); });
-    case Op::Exp: return each([&](int c, int j) { return sleef(SMASH_SLEEF(exp), a(c, j)); });
-    case Op::Exp2: return each([&](int c, int j) { return sleef(SMASH_SLEEF(exp2), a(c, j)); });
-    case Op::Log: return each([&](int c, int j) { return sleef(SMASH_SLEEF(log), a(c, j)); });
-    case Op::Log2: return each([&](int c, int j) { return sleef(SMASH_SLEEF(log2), a(c, j)); });
-    case Op::Sin: return each([&](int c, int j) { return sleef_trig(SMASH_SLEEF(sin), a(c, j)); });
-    case Op::Cos: return each([&](int c, int j) { return sleef_trig(SMASH_SLEEF(cos), a(c, j)); });
-    case Op::Tan: return each([&](int c, int j) { return sleef_trig(SMASH_SLEEF(tan), a(c, j)); });
+    case Op::Exp: return each([&](int c, int j) { return sleef(lib_.exp, a(c, j)); });
+    case Op::Exp2: return each([&](int c, int j) { return sleef(lib_.exp2, a(c, j)); });
+    case Op::Log: return each([&](int c, int j) { return sleef(lib_.log, a(c, j)); });
+    case Op::Log2: return each([&](int c, int j) { return sleef(lib_.log2, a(c, j)); });
+    case Op::Sin: return each([&](int c, int j) { return sleef_trig(lib_.sin, a(c, j)); });
+    case Op::Cos: return each([&](int c, int j) { return sleef_trig(lib_.cos, a(c, j)); });
+    case Op::Tan: return each([&](int c, int j) { return sleef_trig(lib_.tan, a(c, j)); });
     case Op::Pow:
         return each([&](int c, int j) {
-            return s.int_pow >> c & 1 ? integer_pow(a(c, j), s.exponent[c]) : sleef_pow(a(c, j), b(c, j));
+            return s.int_pow >> c & 1 ? integer_pow(a(c, j), s.exponent[c]) : sleef(lib_.pow, a(c, j), b(c, j));
         });
     case Op::Dot:
         for (int j = 0; j < per_reg; ++j) {
@@ -801,7 +840,7 @@ inline void Pass::value(const Instr& s) {
         const ir::TextureBinding& t = k_.textures[size_t(s.slot)];
         const ir::TextureData* data;
         std::memcpy(&data, uniforms_ + t.offset, sizeof data);
-        const Sampler sampler{t, *data, k_.fma};
+        const Sampler sampler{t, *data, k_.fma, lib_};
         for (int j = 0; j < per_reg; ++j) {
             if (s.op == Op::Lod) {
                 V dx[4], dy[4];

@@ -77,6 +77,8 @@ TEST(Optimization, AutoSwapsToFullKernelsBetweenDraws) {
         o.enabled = false;  // a disk hit would give a Full kernel at once
         return o;
     }());
+    // Background compiles that earlier tests queued would finish during this one and be counted.
+    jit::wait_for_background_compiles();
     jit::forget_process_kernels();
     const jit::CacheStats s0 = jit::cache_stats();
     std::unique_ptr<examples::Scene> scene = examples::make_scene("phong", ir::Tier::Accurate);
