@@ -2,7 +2,7 @@
 // each op the same IEEE operations, in the same order, as the JIT's lowering makes of it (the
 // comments name the lowering each mirrors), so that the results agree with the compiled kernels'
 // bit for bit. Compiled once per instruction set: interpret_v4.cpp (16 lanes' SLEEF build),
-// interpret_v3.cpp (8 lanes'), interpret_base.cpp (4 lanes', CPUs without FMA), each of which sets
+// interpret_v3.cpp (8 lanes'), interpret_base.cpp (4 lanes', either 4-lane build), each of which sets
 // SMASH_INTERP_ISA and includes this file once. The file must be compiled with
 // -ffp-contract=off (no multiply-add is fused unless written as one) and -fno-math-errno.
 #pragma once

@@ -62,7 +62,7 @@ bool width_supported(int width);
 // The host CPU as LLVM names it (e.g. "znver5"). Loads the LLVM backend if no compile has yet.
 std::string host_cpu();
 // Whether the interpreter runs kernels of `width` lanes on this CPU (the widths whose SLEEF build
-// it calls: 16 with AVX-512, 8 with AVX2 and FMA, 4 on CPUs without FMA).
+// it calls: 16 with AVX-512, 8 with AVX2 and FMA, 4 on any CPU smash runs on).
 bool interpreted_width(int width);
 
 class Interpreted;  // a program prepared for the interpreter (jit/interpret.hpp)
