@@ -8,8 +8,11 @@
 #include <cstring>
 #include <map>
 #include <optional>
+#include <tuple>
+#include <utility>
 
 #include "host.hpp"
+#include "lowering_rules.hpp"
 #include "smash/error.hpp"
 
 namespace smash::jit {
@@ -31,55 +34,49 @@ std::optional<interp::Isa> isa_for(int width, std::string* why) {
     return std::nullopt;
 }
 
+// The value and component that component c of v forwards to: swizzles and constructs pass
+// components through unchanged (the lowering reuses the operands' LLVM values).
+std::pair<ir::ValueId, int> forwarded(const ir::Program& p, ir::ValueId v, int c) {
+    for (;;) {
+        const ir::Inst& i = p.insts[v];
+        if (i.op == Op::Swizzle) {
+            c = i.swz[c], v = i.args[0];
+        } else if (i.op == Op::Construct) {
+            int a = 0;
+            while (c >= p.insts[i.args[a]].type.width) c -= p.insts[i.args[a++]].type.width;
+            v = i.args[a];
+        } else {
+            return {v, c};
+        }
+    }
+}
+
 // The value a component has when the JIT's IRBuilder sees a constant there: constants, and
 // swizzles, constructs and negations of constants (which the builder folds).
 std::optional<float> constant_component(const ir::Program& p, ir::ValueId v, int c) {
+    std::tie(v, c) = forwarded(p, v, c);
     const ir::Inst& i = p.insts[v];
-    switch (i.op) {
-    case Op::Const: return i.type.is_float() ? std::optional<float>(i.imm[c]) : std::nullopt;
-    case Op::Swizzle: return constant_component(p, i.args[0], i.swz[c]);
-    case Op::Neg: {
-        std::optional<float> x = constant_component(p, i.args[0], c);
-        if (x) *x = -*x;
-        return x;
-    }
-    case Op::Construct:
-        for (int a = 0; a < i.nargs; ++a) {
-            const int w = p.insts[i.args[a]].type.width;
-            if (c < w) return constant_component(p, i.args[a], c);
-            c -= w;
-        }
-        return std::nullopt;
-    default: return std::nullopt;
-    }
+    if (i.op == Op::Const && i.type.is_float()) return i.imm[c];
+    if (i.op != Op::Neg) return std::nullopt;
+    std::optional<float> x = constant_component(p, i.args[0], c);
+    if (x) *x = -*x;
+    return x;
 }
 
 // Whether component c of v holds bits the kernel passed through unchanged (Lowering::bits_kept):
 // constants, input words, uniforms, and selects, negations and absolute values of such.
 bool bits_kept(const ir::Program& p, ir::ValueId v, int c) {
+    std::tie(v, c) = forwarded(p, v, c);
     const ir::Inst& i = p.insts[v];
     switch (i.op) {
     case Op::Const:
     case Op::Uniform: return true;
     case Op::Input: return !i.packed;
-    case Op::Swizzle: return bits_kept(p, i.args[0], i.swz[c]);
-    case Op::Construct:
-        for (int a = 0; a < i.nargs; ++a) {
-            const int w = p.insts[i.args[a]].type.width;
-            if (c < w) return bits_kept(p, i.args[a], c);
-            c -= w;
-        }
-        return false;
     case Op::Select: return bits_kept(p, i.args[1], c) && bits_kept(p, i.args[2], c);
     case Op::Neg:
     case Op::Abs: return bits_kept(p, i.args[0], c);
     default: return false;
     }
-}
-
-bool fused_cosine(const ir::Program& p, const ir::Inst& i) {
-    return i.op == Op::Dot && p.tier == ir::Tier::Accurate && p.insts[i.args[0]].op == Op::Normalize &&
-           p.insts[i.args[1]].op == Op::Normalize;
 }
 
 // The values an instruction reads (a fused cosine reads the normalizes' operands).
@@ -359,7 +356,7 @@ std::shared_ptr<const Interpreted> prepare_interpreted(const ir::Program& p, int
         case Op::Pow:
             for (int c = 0; c < i.type.width; ++c) {
                 const std::optional<float> e = constant_component(p, i.args[1], c);
-                if (e && std::fabs(*e) <= 64 && *e == std::floor(*e)) {
+                if (e && integer_exponent(*e)) {
                     s.int_pow |= uint8_t(1u << c);
                     s.exponent[c] = int32_t(*e);
                 }

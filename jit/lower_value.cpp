@@ -4,6 +4,7 @@
 #include <llvm/IR/Intrinsics.h>
 
 #include "lowering.hpp"
+#include "lowering_rules.hpp"
 
 namespace smash::jit {
 
@@ -96,9 +97,9 @@ void Lowering::lower_value(size_t v) {
         // The cosine of two vectors (dot of two normalizes, as in N.H): one square root and one
         // division in the accurate tier instead of two each; the normalizes, if nothing else reads
         // them, are dead code.
-        const ir::Inst& a = p_.insts[i.args[0]];
-        const ir::Inst& b = p_.insts[i.args[1]];
-        if (a.op == Op::Normalize && b.op == Op::Normalize && p_.tier == ir::Tier::Accurate) {
+        if (fused_cosine(p_, i)) {
+            const ir::Inst& a = p_.insts[i.args[0]];
+            const ir::Inst& b = p_.insts[i.args[1]];
             r[0] = math_.cosine(vals_[a.args[0]].data(), vals_[b.args[0]].data(), arg_width(0));
             break;
         }

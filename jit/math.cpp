@@ -11,6 +11,7 @@
 #include <llvm/IR/Intrinsics.h>
 
 #include "engine.hpp"
+#include "lowering_rules.hpp"
 #include "smash/error.hpp"
 
 namespace smash::jit {
@@ -183,7 +184,7 @@ Value* MathLowering::integer_pow(Value* x, Value* y) {
     auto* splat = c ? llvm::dyn_cast_or_null<llvm::ConstantFP>(c->getSplatValue()) : nullptr;
     if (!splat) return nullptr;
     const double e = splat->getValueAPF().convertToFloat();
-    if (!(std::fabs(e) <= 64) || e != std::floor(e)) return nullptr;
+    if (!integer_exponent(e)) return nullptr;
     int n = int(std::fabs(e));
     Value* base = to_double(x);
     Value* r = llvm::ConstantFP::get(vd_, 1.0);
