@@ -44,6 +44,8 @@ if(TARGET smash_peer_smash AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 endif()
 if(TARGET smash_peer_smash)
   add_subdirectory(scaling)
+  # One thread against two, and where the second thread's time goes (Linux CPU affinity).
+  add_subdirectory(threads)
 endif()
 # Process start to first pixel, smash against llvmpipe (needs peer's targets).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/startup/CMakeLists.txt)

@@ -372,9 +372,11 @@ Options parse(int argc, char** argv, std::string* help) {
               else if (t == "aces") o.tonemap = pipeline::Tonemap::Aces;
               else throw UsageError(f + ": '" + t + "' is not a curve (none, reinhard or aces)");
           });
-    app.add_flag("--stats", o.stats,
-                 "per frame, what was drawn and skipped (triangles, fragments, tiles); at the end, the kernel caches' "
-                 "counters (compiled, loaded, reused)");
+    app.add_flag(
+        "--stats", o.stats,
+        "per frame, what was drawn and skipped (triangles, fragments, tiles) and each phase's time; at the end, "
+        "the kernel caches' "
+        "counters (compiled, loaded, reused)");
     app.add_flag("-q,--quiet", o.quiet, "print only warnings, errors and the last line");
     app.add_option("--save-shaders", o.save_shaders, "write the scene's shaders as shader files DIR/SCENE.K.smsh")
         ->type_name("DIR");
@@ -788,6 +790,7 @@ int run(const Options& o) {
         view.t = t;
         scene->prepare(view);
         ctx.reset_stats();
+        ctx.reset_timings();
         const auto f0 = clock_type::now();
         scene->frame(ctx);  // the first frame also JIT-compiles the kernels
         const double ms = seconds_since(f0) * 1e3;
@@ -858,6 +861,14 @@ int run(const Options& o) {
                           (unsigned long long)s.tile_clears_skipped, skipped_vs, skipped_interp,
                           (unsigned long long)s.lanes_loop_limited);
             line += detail;
+            // Where the frame's draws spent their time, and what their threads waited.
+            const pipeline::PhaseTimes& pt = ctx.timings();
+            line += "\n  ms:";
+            for (int p = 0; p < pipeline::PhaseTimes::phases; ++p) {
+                std::snprintf(detail, sizeof detail, " %s %.2f (threads waited %.2f)", pipeline::PhaseTimes::names[p],
+                              pt.wall_ms[p], ctx.threads() * pt.wall_ms[p] - pt.busy_ms[p]);
+                line += detail;
+            }
         }
         // The rate and ETA leave out the first frame, which also compiled the kernels.
         const double after_first = seconds_since(start) - first_s;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -436,7 +437,12 @@ void Context::finish() {
     std::vector<int> pending;
     for (int t = 0; t < c.fb.tiles(); ++t)
         if (c.fb.tile_pending(t)) pending.push_back(t);
-    c.pool.run(pending.size(), [&](size_t i, int) { c.fb.resolve_tile(pending[i]); });
+    if (pending.empty()) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    c.times.busy_ms[PhaseTimes::resolve] +=
+        c.pool.run(pending.size(), [&](size_t i, int) { c.fb.resolve_tile(pending[i]); });
+    c.times.wall_ms[PhaseTimes::resolve] +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 const Framebuffer& Context::framebuffer() {
@@ -457,6 +463,8 @@ void Context::write_exr(const std::string& path, const ExrOptions& options) {
 
 const Stats& Context::stats() const { return impl_->stats; }
 void Context::reset_stats() { impl_->stats = Stats(); }
+const PhaseTimes& Context::timings() const { return impl_->times; }
+void Context::reset_timings() { impl_->times = PhaseTimes(); }
 Chain& Context::chain() { return impl_->chain; }
 ProgramTable& Context::programs() { return impl_->programs; }
 

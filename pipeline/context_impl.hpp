@@ -356,6 +356,7 @@ struct ContextImpl {
     std::vector<ThreadScratch> scratch;
     std::vector<uint32_t> tile_order, tile_load;
     Stats stats;
+    PhaseTimes times;
 
     explicit ContextImpl(const ContextOptions& o);
 
@@ -366,8 +367,10 @@ struct ContextImpl {
               const uint32_t* indices);
 };
 
-// The draw phases (vertex_stage.cpp, setup.cpp, raster.cpp).
-void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& src, size_t n, const WindowTransform& wt);
+// The draw phases (vertex_stage.cpp, setup.cpp, raster.cpp). shade_vertices returns its
+// threads' busy milliseconds (ThreadPool::run).
+double shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& src, size_t n,
+                      const WindowTransform& wt);
 void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& chunk, Primitive mode,
                      size_t first_tri, size_t ntris, size_t base, const uint32_t* indices);
 void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread);

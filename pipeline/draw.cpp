@@ -3,6 +3,7 @@
 // thread pool; tiles are disjoint and take triangles in submission order, so frames are
 // bit-identical for any number of threads.
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 
 #include "context_impl.hpp"
@@ -34,6 +35,12 @@ WindowTransform window_transform(const ContextImpl& c) {
     return t;
 }
 
+using clock_type = std::chrono::steady_clock;
+
+double ms_since(clock_type::time_point t) {
+    return std::chrono::duration<double, std::milli>(clock_type::now() - t).count();
+}
+
 size_t triangle_count(Primitive mode, int count) {
     if (mode == Primitive::Triangles) return size_t(count) / 3;
     return count >= 3 ? size_t(count) - 2 : 0;
@@ -51,6 +58,7 @@ Chunk& ContextImpl::new_chunk(int tiles) {
 
 void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nverts, size_t base, int count,
                        const uint32_t* indices) {
+    const auto start = clock_type::now();
     Link& l = link();
     // Constant registers: every attribute's current value, loaded into each copy of each unit.
     // The units hold the textures' uploads they load until their next draw: a texture reloaded
@@ -65,14 +73,19 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
     if (ntris == 0) return;
     const WindowTransform wt = window_transform(*this);
 
-    shade_vertices(*this, l, src, nverts, wt);
+    PhaseTimes& pt = times;
+    ++pt.draws;
+    auto phase = clock_type::now();
+    pt.busy_ms[PhaseTimes::vertex] += shade_vertices(*this, l, src, nverts, wt);
+    pt.wall_ms[PhaseTimes::vertex] += ms_since(phase);
     stats.vertices_shaded += nverts;
     stats.vertex_words_skipped += nverts * size_t(l.skipped_words);
 
     const int tiles = fb.tiles();
     const size_t nchunks = (ntris + chunk_triangles - 1) / chunk_triangles;
     while (chunks.size() < nchunks) new_chunk(tiles);
-    pool.run(nchunks, [&](size_t i, int) {
+    phase = clock_type::now();
+    pt.busy_ms[PhaseTimes::setup] += pool.run(nchunks, [&](size_t i, int) {
         Chunk& ch = *chunks[i];
         for (uint32_t t : ch.used_tiles) ch.bins[t].clear();
         ch.used_tiles.clear();
@@ -82,6 +95,7 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
         const size_t first = i * chunk_triangles;
         setup_triangles(*this, l, wt, ch, mode, first, std::min(chunk_triangles, ntris - first), base, indices);
     });
+    pt.wall_ms[PhaseTimes::setup] += ms_since(phase);
 
     // Tiles with work, the busiest first (the order only balances threads; results do not depend on it).
     tile_load.assign(tiles, 0);
@@ -106,13 +120,16 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
     stats.tiles_empty += size_t(tiles) - tile_order.size();
     stats.tiles_visited += tile_order.size();
 
-    pool.run(tile_order.size(), [&](size_t i, int thread) {
+    phase = clock_type::now();
+    pt.busy_ms[PhaseTimes::raster] += pool.run(tile_order.size(), [&](size_t i, int thread) {
         raster_tile(*this, l, int(tile_order[i]), nchunks, scratch[thread], thread);
     });
+    pt.wall_ms[PhaseTimes::raster] += ms_since(phase);
     for (ThreadScratch& s : scratch) {
         stats += s.stats;
         s.stats = Stats();
     }
+    pt.draw_ms += ms_since(start);
 }
 
 }  // namespace smash::pipeline::detail

@@ -33,4 +33,19 @@ std::string to_string(const Stats& s) {
     return out.str();
 }
 
+PhaseTimes& PhaseTimes::operator+=(const PhaseTimes& o) {
+    for (int p = 0; p < phases; ++p) wall_ms[p] += o.wall_ms[p], busy_ms[p] += o.busy_ms[p];
+    draw_ms += o.draw_ms;
+    draws += o.draws;
+    return *this;
+}
+
+std::string to_string(const PhaseTimes& t) {
+    std::ostringstream out;
+    for (int p = 0; p < PhaseTimes::phases; ++p)
+        out << PhaseTimes::names[p] << ' ' << t.wall_ms[p] << ' ' << t.busy_ms[p] << '\n';
+    out << "draws " << t.draws << "\ndraw_ms " << t.draw_ms << '\n';
+    return out.str();
+}
+
 }  // namespace smash::pipeline

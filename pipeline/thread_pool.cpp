@@ -17,12 +17,22 @@ ThreadPool::ThreadPool(std::shared_ptr<Executor> executor, int threads)
 // The executor runs the items through run_item, as smash's own threads do: the first exception is
 // kept (the rest of the items are skipped) and rethrown here, and a thread index outside the
 // executor's concurrency is refused before it could touch another thread's state.
-void ThreadPool::run_on_executor(size_t n, const std::function<void(size_t, int)>& fn) {
+namespace {
+
+int64_t now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
+
+}  // namespace
+
+double ThreadPool::run_on_executor(size_t n, const std::function<void(size_t, int)>& fn) {
     {
         std::lock_guard lock(mutex_);
         failed_ = false;
         error_ = nullptr;
     }
+    busy_ns_ = 0;
     const int threads = executor_threads_;
     const std::function<void(size_t, int)> checked = [&](size_t item, int thread) {
         if (thread < 0 || thread >= threads)
@@ -31,7 +41,10 @@ void ThreadPool::run_on_executor(size_t n, const std::function<void(size_t, int)
         fn(item, thread);
     };
     executor_->parallel_for(n, [&](size_t item, int thread) {
-        if (!failed_.load(std::memory_order_relaxed)) run_item(checked, item, thread);
+        if (failed_.load(std::memory_order_relaxed)) return;
+        const int64_t t0 = now_ns();
+        run_item(checked, item, thread);
+        busy_ns_.fetch_add(now_ns() - t0, std::memory_order_relaxed);
     });
     std::exception_ptr error;
     {
@@ -40,6 +53,7 @@ void ThreadPool::run_on_executor(size_t n, const std::function<void(size_t, int)
         error_ = nullptr;
     }
     if (error) std::rethrow_exception(error);
+    return double(busy_ns_.load()) * 1e-6;
 }
 
 ThreadPool::~ThreadPool() {
@@ -52,12 +66,14 @@ ThreadPool::~ThreadPool() {
 }
 
 void ThreadPool::drain(int thread) {
+    const int64_t t0 = now_ns();
     for (;;) {
-        if (failed_.load(std::memory_order_relaxed)) return;
+        if (failed_.load(std::memory_order_relaxed)) break;
         const size_t i = next_.fetch_add(1, std::memory_order_relaxed);
-        if (i >= items_) return;
+        if (i >= items_) break;
         run_item(*job_, i, thread);
     }
+    busy_ns_.fetch_add(now_ns() - t0, std::memory_order_relaxed);
 }
 
 void ThreadPool::run_item(const std::function<void(size_t, int)>& fn, size_t i, int thread) {
@@ -105,12 +121,13 @@ void ThreadPool::work(int thread) {
     }
 }
 
-void ThreadPool::run(size_t n, const std::function<void(size_t, int)>& fn) {
-    if (n == 0) return;
+double ThreadPool::run(size_t n, const std::function<void(size_t, int)>& fn) {
+    if (n == 0) return 0;
     if (executor_) return run_on_executor(n, fn);
     if (workers_.empty() || n == 1) {
+        const int64_t t0 = now_ns();
         for (size_t i = 0; i < n; ++i) fn(i, 0);
-        return;
+        return double(now_ns() - t0) * 1e-6;
     }
     {
         std::lock_guard lock(mutex_);
@@ -119,6 +136,7 @@ void ThreadPool::run(size_t n, const std::function<void(size_t, int)>& fn) {
         next_ = 0;
         failed_ = false;
         error_ = nullptr;
+        busy_ns_ = 0;
         busy_ = int(workers_.size());
         ++generation_;
         published_.store(generation_, std::memory_order_release);
@@ -135,6 +153,7 @@ void ThreadPool::run(size_t n, const std::function<void(size_t, int)>& fn) {
         error_ = nullptr;
     }
     if (error) std::rethrow_exception(error);
+    return double(busy_ns_.load()) * 1e-6;
 }
 
 }  // namespace smash::pipeline::detail

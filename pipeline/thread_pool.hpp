@@ -26,9 +26,11 @@ public:
 
     int size() const { return executor_ ? executor_threads_ : int(workers_.size()) + 1; }
     // Calls fn(item, thread) for every item in [0, n), items taken in increasing order by
-    // whichever thread is free (thread 0 is the caller). Returns when all are done; rethrows the
-    // first exception (the remaining items are skipped).
-    void run(size_t n, const std::function<void(size_t item, int thread)>& fn);
+    // whichever thread is free (thread 0 is the caller). Returns when all are done, with the
+    // threads' busy time in milliseconds (each thread's time from taking its first item to finding
+    // none left, summed; on a host's Executor, the items' times summed); rethrows the first
+    // exception (the remaining items are skipped).
+    double run(size_t n, const std::function<void(size_t item, int thread)>& fn);
 
 private:
     // How long a thread spins for the next loop (or the last worker) before it sleeps: a draw's
@@ -36,11 +38,11 @@ private:
     // virtual CPU) takes tens of them.
     static constexpr int spin_us = 50;
     void work(int thread);
-    void drain(int thread);
+    void drain(int thread);  // adds its time to busy_ns_
     // fn(i, thread); its exception, the loop's first, kept in error_, and failed_ set.
     void run_item(const std::function<void(size_t, int)>& fn, size_t i, int thread);
 
-    void run_on_executor(size_t n, const std::function<void(size_t, int)>& fn);
+    double run_on_executor(size_t n, const std::function<void(size_t, int)>& fn);
 
     std::shared_ptr<Executor> executor_;
     int executor_threads_ = 0;
@@ -54,6 +56,7 @@ private:
     const std::function<void(size_t, int)>* job_ = nullptr;
     size_t items_ = 0;
     std::atomic<size_t> next_{0};
+    std::atomic<int64_t> busy_ns_{0};  // this loop's threads' busy time
     std::atomic<bool> failed_{false};
     std::exception_ptr error_;
 };

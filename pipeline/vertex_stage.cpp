@@ -60,8 +60,8 @@ void classify(const WindowTransform& t, const float* X, const float* Y, const fl
 
 }  // namespace
 
-void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& src, size_t n,
-                    const WindowTransform& wt) {
+double shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& src, size_t n,
+                      const WindowTransform& wt) {
     VertexStore& vs = c.verts;
     const size_t na = l.interp.size();
     vs.prepare(n, l.vertex_out_words, int(na));
@@ -71,7 +71,7 @@ void shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& sr
     for (const ShaderKernel& k : l.vertex_kernels) widest = std::max(widest, k.output_words());
     const int P = l.vertex_out_words - 4;  // the position: the last output
 
-    c.pool.run((n + vertex_batch - 1) / vertex_batch, [&](size_t b, int thread) {
+    return c.pool.run((n + vertex_batch - 1) / vertex_batch, [&](size_t b, int thread) {
         ThreadScratch& s = c.scratch[thread];
         const size_t i0 = b * vertex_batch, m = std::min(vertex_batch, n - i0);
         const size_t B = vertex_batch;

@@ -286,6 +286,7 @@ SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int thr
     jit::wait_for_background_compiles();
     for (int i = 0; i < warmup; ++i) frame();
     std::vector<double> ms, cpu;
+    ctx.reset_timings();
     for (int i = 0; i < frames; ++i) {
         ctx.reset_stats();
         const long f = minor_faults();
@@ -296,6 +297,7 @@ SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int thr
         cpu.push_back(cpu_ms() - c0);
         if (i == 0) t.second_frame_faults = minor_faults() - f;
     }
+    for (double m : ms) t.total_ms += m;
     std::sort(ms.begin(), ms.end());
     std::sort(cpu.begin(), cpu.end());
     t.median_cpu_ms = cpu.size() % 2 ? cpu[cpu.size() / 2] : 0.5 * (cpu[cpu.size() / 2 - 1] + cpu[cpu.size() / 2]);
@@ -312,6 +314,7 @@ SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int thr
     t.fragments_depth_failed = int64_t(s.fragments_depth_failed);
     t.triangles_in = int64_t(s.triangles_in);
     t.stats = pipeline::to_string(s);
+    t.phases = ctx.timings();
     out.resize(scene_.width, scene_.height);
     ctx.read_color(out.rgba.data());
     return t;

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include <smash/frontend/shader.hpp>
+#include <smash/pipeline/stats.hpp>
 
 #include "image.hpp"
 #include "peer_scene.hpp"
@@ -17,7 +18,7 @@
 namespace smash::peer {
 
 struct SmashTiming {
-    double median_ms = 0, min_ms = 0;
+    double median_ms = 0, min_ms = 0, total_ms = 0;  // total: the timed frames' sum
     // The median of the frames' process CPU time (every thread's; CLOCK_PROCESS_CPUTIME_ID): on a
     // shared machine steadier than the wall time, which waits while other programs run.
     double median_cpu_ms = 0;
@@ -31,7 +32,8 @@ struct SmashTiming {
     // Counters of one frame (the last timed one).
     int64_t fragments_covered = 0, fragments_early_z_rejected = 0, fragments_overdrawn = 0, fragments_shaded = 0,
             lanes_shaded = 0, fragments_written = 0, fragments_depth_failed = 0, triangles_in = 0;
-    std::string stats;  // every counter (pipeline::to_string)
+    std::string stats;            // every counter (pipeline::to_string)
+    pipeline::PhaseTimes phases;  // the timed frames' draws and resolves, by phase (summed)
 };
 
 class SmashRenderer {

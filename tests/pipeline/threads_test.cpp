@@ -92,3 +92,34 @@ TEST(Threads, PackedFragmentsGiveTheSamePictureAsWholeBlocks) {
     EXPECT_EQ(frames[1].stats.lanes_shaded, 16 * frames[1].stats.blocks_shaded);
     EXPECT_GT(frames[1].stats.lanes_shaded, 2 * frames[0].stats.lanes_shaded);
 }
+
+// Context::timings(): every draw's phases measured, busy time never more than the threads' wall
+// time, reset to zero; the same for 1 and 3 threads.
+TEST(Threads, TimingsCountEachDrawsPhases) {
+    examples::SphereScene scene;
+    for (int threads : {1, 3}) {
+        ContextOptions o;
+        o.width = 320, o.height = 180, o.threads = threads, o.tile_size = 16;
+        Context ctx(o);
+        scene.bind(ctx);
+        EXPECT_EQ(ctx.timings().draws, 0u);
+        scene.frame(ctx);
+        scene.frame(ctx);
+        const PhaseTimes t = ctx.timings();
+        EXPECT_EQ(t.draws, ctx.stats().draws) << threads << " threads";
+        EXPECT_GT(t.draws, 0u);
+        double phases = 0;
+        for (int p : {PhaseTimes::vertex, PhaseTimes::setup, PhaseTimes::raster}) {
+            EXPECT_GT(t.wall_ms[p], 0) << PhaseTimes::names[p];
+            EXPECT_GT(t.busy_ms[p], 0) << PhaseTimes::names[p];
+            // Each thread's busy span lies inside the phase's wall time (a clock tick of slack).
+            EXPECT_LE(t.busy_ms[p], threads * t.wall_ms[p] + 0.01) << PhaseTimes::names[p];
+            phases += t.wall_ms[p];
+        }
+        EXPECT_LE(phases, t.draw_ms + 0.01);
+        EXPECT_NE(to_string(t).find("raster "), std::string::npos);
+        ctx.reset_timings();
+        EXPECT_EQ(ctx.timings().draws, 0u);
+        EXPECT_EQ(ctx.timings().wall_ms[PhaseTimes::raster], 0);
+    }
+}

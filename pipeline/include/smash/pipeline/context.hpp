@@ -170,6 +170,10 @@ public:
 
     const Stats& stats() const;
     void reset_stats();
+    // Where the draws (and finish's resolves) spent their time, by phase; from the context's
+    // creation or the last reset_timings().
+    const PhaseTimes& timings() const;
+    void reset_timings();
 
     // The control path: vertex units, rasterizer, fragment unit, compositor.
     Chain& chain();
