@@ -164,6 +164,14 @@ struct Tri {
     uint32_t v[3];  // counter-clockwise in window coordinates
 };
 
+// A bin entry names a triangle of the draw's index list by its number in the draw (its vertices
+// are read back from the list, which nothing writes: set-up stores 4 bytes per triangle and tile,
+// and the lines it stores are the ones the rasterizing threads then read from another core's
+// cache), with bin_swapped where its last two vertices trade places to run counter-clockwise;
+// or, with bin_listed, its index in the chunk's tris (clipped triangles, strips, fans and draws
+// without indices).
+inline constexpr uint32_t bin_listed = 1u << 31, bin_swapped = 1u << 30, bin_number = bin_swapped - 1;
+
 // A run of triangles in submission order, set up and binned by one thread. Its triangles and bins
 // live in the slice of the context's chunk memory it is made with (huge pages; see ContextImpl::new_chunk): a
 // first frame's ~50 chunks of small growing vectors took ~500 4 KiB page faults from the heap, 5-6
@@ -172,9 +180,9 @@ struct Tri {
 // slice comes from the heap.
 struct Chunk {
     Chunk(std::span<std::byte> room, int tiles) : memory(room.data(), room.size()), bins(size_t(tiles), &memory) {}
-    std::pmr::monotonic_buffer_resource memory;  // first: the containers below allocate from it
-    std::pmr::vector<Tri> tris{&memory};
-    std::pmr::vector<std::pmr::vector<uint32_t>> bins;  // per tile: indices into tris, in order
+    std::pmr::monotonic_buffer_resource memory;         // first: the containers below allocate from it
+    std::pmr::vector<Tri> tris{&memory};                // the bin_listed triangles
+    std::pmr::vector<std::pmr::vector<uint32_t>> bins;  // per tile: bin entries, in order
     std::pmr::vector<uint32_t> used_tiles{&memory};
     ClipStore clip;
     Stats stats;
@@ -355,6 +363,16 @@ struct ContextImpl {
     Chunk& new_chunk(int tiles);                      // appended to chunks
     std::vector<ThreadScratch> scratch;
     std::vector<uint32_t> tile_order, tile_load;
+    // The draw's index list and the index of its vertex 0 (bin entries that are not bin_listed).
+    const uint32_t* draw_indices = nullptr;
+    size_t draw_base = 0;
+    // A bin entry's vertices.
+    Tri triangle(const Chunk& ch, uint32_t entry) const {
+        if (entry & bin_listed) return ch.tris[entry & ~bin_listed];
+        const uint32_t* p = draw_indices + 3 * size_t(entry & bin_number);
+        const uint32_t b = uint32_t(draw_base);
+        return entry & bin_swapped ? Tri{{p[0] - b, p[2] - b, p[1] - b}} : Tri{{p[0] - b, p[1] - b, p[2] - b}};
+    }
     Stats stats;
     PhaseTimes times;
 

@@ -81,6 +81,9 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
     stats.vertices_shaded += nverts;
     stats.vertex_words_skipped += nverts * size_t(l.skipped_words);
 
+    // Bin entries of indexed triangles name them by number (ContextImpl::triangle).
+    draw_indices = mode == Primitive::Triangles ? indices : nullptr;
+    draw_base = base;
     const int tiles = fb.tiles();
     const size_t nchunks = (ntris + chunk_triangles - 1) / chunk_triangles;
     while (chunks.size() < nchunks) new_chunk(tiles);

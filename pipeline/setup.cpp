@@ -51,10 +51,11 @@ Culling culling(const ContextImpl& c) {
 }
 
 // Sets up one triangle in window coordinates and appends it to the bins of the tiles its
-// bounding box touches. Drops zero-area, culled and sample-free triangles (counted).
+// bounding box touches. Drops zero-area, culled and sample-free triangles (counted). `number`:
+// its number in the draw's index list, or bin_listed to keep its vertices r0..r2 in the chunk.
 SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, Culling cull, BinCounts& n,
-                                    uint32_t r0, uint32_t r1, uint32_t r2, const Window& a, const Window& b,
-                                    const Window& d) {
+                                    uint32_t number, uint32_t r0, uint32_t r1, uint32_t r2, const Window& a,
+                                    const Window& b, const Window& d) {
     const int64_t area =
         (int64_t(b.fx) - a.fx) * (int64_t(d.fy) - a.fy) - (int64_t(d.fx) - a.fx) * (int64_t(b.fy) - a.fy);
     if (area == 0) {
@@ -66,7 +67,6 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
         ++n.culled;
         return;
     }
-    if (!ccw) std::swap(r1, r2);
     // Pixels whose centre (x + 1/2, y + 1/2), or with multisampling a sample, can lie inside the
     // box (fixed point within the guard band, 2^27: int32).
     const int32_t half = subpixel / 2 + sc.reach, back = subpixel / 2 - sc.reach;
@@ -84,14 +84,17 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
         ++n.offscreen;
         return;
     }
-    const uint32_t index = uint32_t(ch.tris.size());
-    ch.tris.push_back({{r0, r1, r2}});
+    uint32_t entry = number | (ccw ? 0 : bin_swapped);
+    if (number & bin_listed) {
+        entry = bin_listed | uint32_t(ch.tris.size());
+        ch.tris.push_back(ccw ? Tri{{r0, r1, r2}} : Tri{{r0, r2, r1}});
+    }
     const int tx = c.fb.tiles_x();
     const int tx0 = sc.tile(px0), tx1 = sc.tile(px1), ty0 = sc.tile(py0), ty1 = sc.tile(py1);
     const auto add = [&](int t) {
         auto& bin = ch.bins[size_t(t)];
         if (bin.empty()) ch.used_tiles.push_back(uint32_t(t));
-        bin.push_back(index);
+        bin.push_back(entry);
     };
     if (tx0 == tx1 && ty0 == ty1) {  // most triangles
         add(ty0 * tx + tx0);
@@ -178,7 +181,7 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
     st.triangles_from_clipping += n - 2;
     BinCounts counts;
     for (int k = 1; k + 1 < n; ++k)
-        bin(c, ch, sc, cull, counts, clip_ref | first, clip_ref | (first + k), clip_ref | (first + k + 1),
+        bin(c, ch, sc, cull, counts, bin_listed, clip_ref | first, clip_ref | (first + k), clip_ref | (first + k + 1),
             ch.clip.win[first], ch.clip.win[first + k], ch.clip.win[first + k + 1]);
     counts.add_to(st);
 }
@@ -192,7 +195,7 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
     const Culling cull = culling(c);
     BinCounts counts;
     uint64_t nonfinite = 0, offscreen = 0;
-    const auto triangle = [&](const uint32_t v[3]) SMASH_ALWAYS_INLINE {
+    const auto triangle = [&](uint32_t number, const uint32_t v[3]) SMASH_ALWAYS_INLINE {
         const uint8_t c0 = vs.code[v[0]], c1 = vs.code[v[1]], c2 = vs.code[v[2]];
         if ((c0 | c1 | c2) & oc_nonfinite) {
             ++nonfinite;
@@ -201,13 +204,14 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
         } else if ((c0 | c1 | c2) & oc_clip) {
             clip(c, l, wt, ch, sc, cull, v);
         } else {
-            bin(c, ch, sc, cull, counts, v[0], v[1], v[2], vs.win[v[0]], vs.win[v[1]], vs.win[v[2]]);
+            bin(c, ch, sc, cull, counts, number, v[0], v[1], v[2], vs.win[v[0]], vs.win[v[1]], vs.win[v[2]]);
         }
     };
     if (mode == Primitive::Triangles && indices) {  // the common case, without the general fetch
-        for (const uint32_t* p = indices + 3 * first_tri; p < indices + 3 * (first_tri + ntris); p += 3) {
+        for (size_t t = first_tri; t < first_tri + ntris; ++t) {
+            const uint32_t* p = indices + 3 * t;
             const uint32_t v[3] = {uint32_t(p[0] - base), uint32_t(p[1] - base), uint32_t(p[2] - base)};
-            triangle(v);
+            triangle(uint32_t(t), v);  // t < 2^30: a draw's count is an int
         }
     } else {
         const auto vertex = [&](size_t k) -> uint32_t { return indices ? uint32_t(indices[k] - base) : uint32_t(k); };
@@ -220,7 +224,7 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
                 break;
             case Primitive::TriangleFan: v[0] = vertex(0), v[1] = vertex(t + 1), v[2] = vertex(t + 2); break;
             }
-            triangle(v);
+            triangle(bin_listed, v);
         }
     }
     Stats& st = ch.stats;

@@ -90,15 +90,15 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
         const auto& bin = ch.bins[tile];
         for (size_t t0 = 0; t0 < bin.size(); t0 += 8) {
             const int n = int(std::min<size_t>(8, bin.size() - t0));
-            // The next group's vertices, whose loads would otherwise stall its set-up: a tile's
-            // triangles lie scattered over the vertex store.
-            if (t0 + 8 < bin.size()) {
-                const uint32_t* next = bin.data() + t0 + 8;
-                const int m = int(std::min<size_t>(8, bin.size() - t0 - 8));
-                for (int t = 0; t < m; ++t)
-                    for (uint32_t ref : ch.tris[next[t]].v)
-                        if (!(ref & clip_ref)) __builtin_prefetch(c.verts.win.data() + ref);
-            }
+            // The next group's vertices, and the triangles of the one after, whose loads would
+            // otherwise stall their set-up: a tile's triangles lie scattered over the vertex store.
+            for (size_t k = t0 + 8; k < std::min(bin.size(), t0 + 16); ++k)
+                for (uint32_t ref : c.triangle(ch, bin[k]).v)
+                    if (!(ref & clip_ref)) __builtin_prefetch(c.verts.win.data() + ref);
+            for (size_t k = t0 + 16; k < std::min(bin.size(), t0 + 24); ++k)
+                __builtin_prefetch(bin[k] & bin_listed
+                                       ? static_cast<const void*>(ch.tris.data() + (bin[k] & ~bin_listed))
+                                       : c.draw_indices + 3 * size_t(bin[k] & bin_number));
             job.setup(ch, bin.data() + t0, n, group);
             for (int t = 0; t < n; ++t) job.triangle(group, t);
         }

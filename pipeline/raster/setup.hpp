@@ -24,10 +24,12 @@ void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g) 
     // Vertex k of the 8 triangles: their Windows' words as 8 rows (32 bytes from each, the stores
     // keep one Window of slack), transposed into a vector per word.
     alignas(32) float wx[3][8], wy[3][8], oow[3][8];
+    Tri tri[8];
+    for (int t = 0; t < 8; ++t) tri[t] = c.triangle(ch, ids[std::min(t, n - 1)]);
     for (int k = 0; k < 3; ++k) {
         f32x8 r[8];
         for (int t = 0; t < 8; ++t) {
-            const uint32_t ref = ch.tris[ids[std::min(t, n - 1)]].v[k];
+            const uint32_t ref = tri[t].v[k];
             const bool clipped = ref & clip_ref;
             const uint32_t i = ref & ~clip_ref;
             r[t] = load8(reinterpret_cast<const float*>((clipped ? ch.clip.win.data() : vs.win.data()) + i));
