@@ -88,11 +88,15 @@ Value* MathLowering::cosine(const Value* const* a, const Value* const* b, int n)
 
 void MathLowering::normalize(const Value* const* a, int n, Value** out) {
     if (tier_ == ir::Tier::Accurate) {
-        // Double precision: |x|^2 cannot under- or overflow. The double sqrt, divide and products
-        // add < 2^-51 relative error before the final rounding: 0.5 ULP and a hair, one rounding in
-        // effect. The same IEEE operations at every width, so the same bits: AVX-512's rsqrt14
-        // estimate (whose bits no narrower width can reproduce) is not used here. The zero vector
-        // maps to itself.
+        // |x|^2 in double (the squares exact, the sums within 2^-52 relative: no under- or
+        // overflow for float inputs), rounded once to float; then x_i / sqrt of it in float. The
+        // float rounding of |x|^2 (<= u relative) is halved by the square root, which rounds once
+        // (u), and the division rounds once (0.5 ULP): < 2 ULP per component (docs/precision.md
+        // derives it), with no double square root or divide. That holds where the rounded |x|^2
+        // is a normal float, [2^-126, 2^127] here; a step with a lane outside it (tiny, huge,
+        // zero, infinite or NaN vectors) also computes the double-precision x / |x| (0.5 ULP, the
+        // zero vector to itself) and takes it in those lanes only, so each lane's bits depend on
+        // its own vector alone: the same at every width, as the interpreter gives them.
         Value* d[4];
         Value* s = nullptr;
         for (int i = 0; i < n; ++i) {
@@ -100,10 +104,33 @@ void MathLowering::normalize(const Value* const* a, int n, Value** out) {
             Value* sq = b_.CreateFMul(d[i], d[i]);
             s = s ? b_.CreateFAdd(s, sq) : sq;
         }
+        Value* sf = to_float(s);
+        Value* r = intrinsic(llvm::Intrinsic::sqrt, sf);
+        Value* direct[4];
+        for (int i = 0; i < n; ++i) direct[i] = b_.CreateFDiv(const_cast<Value*>(a[i]), r);
+        Value* normal = b_.CreateAnd(b_.CreateFCmpOGE(sf, splat(0x1p-126f)), b_.CreateFCmpOLE(sf, splat(0x1p127f)));
+        llvm::Function* fn = b_.GetInsertBlock()->getParent();
+        llvm::BasicBlock* entry = b_.GetInsertBlock();
+        auto* rare = llvm::BasicBlock::Create(b_.getContext(), "normalize.double", fn);
+        auto* join = llvm::BasicBlock::Create(b_.getContext(), "normalize.join", fn);
+        b_.CreateCondBr(b_.CreateAndReduce(normal), join, rare);
+        b_.SetInsertPoint(rare);
         Value* zero = llvm::ConstantFP::get(vd_, 0.0);
         Value* inv = b_.CreateFDiv(llvm::ConstantFP::get(vd_, 1.0), intrinsic(llvm::Intrinsic::sqrt, s));
         Value* is_zero = b_.CreateFCmpOEQ(s, zero);
-        for (int i = 0; i < n; ++i) out[i] = to_float(b_.CreateSelect(is_zero, zero, b_.CreateFMul(d[i], inv)));
+        Value* mixed[4];
+        for (int i = 0; i < n; ++i)
+            mixed[i] = b_.CreateSelect(normal, direct[i],
+                                       to_float(b_.CreateSelect(is_zero, zero, b_.CreateFMul(d[i], inv))));
+        llvm::BasicBlock* rare_end = b_.GetInsertBlock();
+        b_.CreateBr(join);
+        b_.SetInsertPoint(join);
+        for (int i = 0; i < n; ++i) {
+            llvm::PHINode* phi = b_.CreatePHI(vf_, 2);
+            phi->addIncoming(direct[i], entry);
+            phi->addIncoming(mixed[i], rare_end);
+            out[i] = phi;
+        }
         return;
     }
     // Fast: pre-scaled (see prescale), so that |x|^2 neither under- nor overflows, then multiplied

@@ -815,17 +815,29 @@ inline void Pass::value(const Instr& s) {
             d(0, j) = to_float(dsqrt(sum));
         }
         return;
-    case Op::Normalize:  // in double, rounded once; the zero vector to itself
+    case Op::Normalize:  // MathLowering::normalize, accurate
         for (int j = 0; j < per_reg; ++j) {
             VD x[4], sum{};
             for (int i = 0; i < w; ++i) {
                 x[i] = to_double(a(i, j));
                 sum = i ? sum + x[i] * x[i] : x[i] * x[i];
             }
+            const V sf = to_float(sum);
+            const V r = sqrt(sf);
+            const VI normal = (sf >= 0x1p-126f) & (sf <= 0x1p127f);
+            V direct[4];
+            for (int i = 0; i < w; ++i) direct[i] = a(i, j) / r;
+            bool all = true;
+            for (int k = 0; k < lanes; ++k) all = all && normal[k];
+            if (all) {
+                for (int i = 0; i < w; ++i) d(i, j) = direct[i];
+                continue;
+            }
+            // x / |x| in double, rounded once, the zero vector to itself, where |x|^2 is no normal float.
             const VD zero{};
             const VD inv = (VD{} + 1.0) / dsqrt(sum);
             const auto is_zero = sum == zero;
-            for (int i = 0; i < w; ++i) d(i, j) = to_float(is_zero ? zero : x[i] * inv);
+            for (int i = 0; i < w; ++i) d(i, j) = sel(normal, direct[i], to_float(is_zero ? zero : x[i] * inv));
         }
         return;
     case Op::DerivX:

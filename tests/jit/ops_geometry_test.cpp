@@ -145,9 +145,9 @@ TEST_P(JitGeometry, Length) {
 }
 
 // normalize: <= 2.5 ULP per component accurate, <= 4 fast, also when |x|^2 under- or overflows;
-// the zero vector gives the zero vector. The accurate tier's figure (geometry.cpp, op.hpp) is
-// tighter: one rounding of a double-precision x / |x| at every width (0.5 ULP plus the double's
-// error).
+// the zero vector gives the zero vector. The accurate tier's figure (geometry.cpp,
+// docs/precision.md) is tighter: < 2 ULP (|x|^2 in double rounded to float, a float square root
+// and divide), and 0.5 ULP plus the double's error where the rounded |x|^2 is no normal float.
 TEST_P(JitGeometry, Normalize) {
     for (int n : {2, 3, 4}) {
         SCOPED_TRACE("normalize of width " + std::to_string(n));
@@ -156,10 +156,101 @@ TEST_P(JitGeometry, Normalize) {
         check_program(geometry_program(Op::Normalize, n), config(), lanes,
                       [=](const float*, int, double) { return bound; });
         if (!fast()) {
-            const Allowed documented = within_ulps(0.5 + 0x1p-20);
+            const Allowed documented = within_ulps(2 + 0x1p-20);
             check_program(geometry_program(Op::Normalize, n), config(), lanes,
                           [=](const float*, int, double) { return documented; });
         }
+    }
+}
+
+// Vectors for the accurate normalize's sweep, each kind a sixth: components of mixed magnitudes over
+// the whole float range (denormals included); one dominant component with the others 2^-1 to 2^-40
+// of it (results just below 1 and tiny ones: the binade edges the bound's last step is about);
+// |x|^2 within 2^+-6 of the float normal range's ends (2^-126 and 2^128: the switch between the
+// float and the double computation, within one step of lanes); |x|^2 far beyond them (under- and
+// overflowing); uniform components in [-1, 1]; and edge components.
+Lanes normalize_sweep_lanes(int n, uint64_t seed) {
+    Random rng(seed);
+    Lanes lanes(n);
+    for (int i = 0; i < 6 * random_lanes; ++i) {
+        std::vector<float> v(n);
+        switch (i % 6) {
+        case 0:
+            for (float& x : v) x = rng.log_uniform(-149, 127);
+            break;
+        case 1: {
+            const int e = rng.integer(-100, 100);
+            const int k = rng.integer(0, n - 1);
+            for (int c = 0; c < n; ++c) v[c] = c == k ? rng.log_uniform(e, e) : rng.log_uniform(e - 40, e - 1);
+            break;
+        }
+        case 2: {
+            const int e = (rng.chance(0.5) ? -126 : 128) + rng.integer(-6, 6);
+            for (float& x : v) x = rng.log_uniform(e / 2 - 2, e / 2);
+            break;
+        }
+        case 3: {
+            const int e = rng.chance(0.5) ? rng.integer(-149, -70) : rng.integer(70, 127);
+            for (float& x : v) x = rng.log_uniform(e - 10, e);
+            break;
+        }
+        case 4:
+            for (float& x : v) x = static_cast<float>(rng.uniform(-1, 1));
+            break;
+        default:
+            for (float& x : v) x = rng.chance(0.6) ? rng.pick(norm_edges) : rng.log_uniform(-149, 127);
+        }
+        lanes.add(v);
+    }
+    return lanes;
+}
+
+// The accurate normalize against a long-double x / |x| (the zero vector to itself, NaN where a
+// component is infinite or NaN, 0 in the other components of a vector with an infinite one): the
+// worst error over the sweep, in ULP of the rounded exact component, within the derived < 2 ULP.
+TEST_P(JitGeometry, NormalizeSweepAgainstLongDouble) {
+    if (fast()) GTEST_SKIP() << "the fast tier's bound is checked by JitFast.Normalize";
+    for (int n : {2, 3, 4}) {
+        SCOPED_TRACE("normalize of width " + std::to_string(n));
+        const Lanes lanes = normalize_sweep_lanes(n, 70 + n);
+        ir::Program p = make_program("normalize" + std::to_string(n), {n}, {n});
+        ir::Builder b(p);
+        b.output(0, b.unary(Op::Normalize, b.input(0)));
+        const std::vector<std::vector<float>> got = run_program(p, config(), lanes);
+        double worst = 0;
+        size_t checked = 0;
+        for (size_t i = 0; i < lanes.size(); ++i) {
+            long double sum = 0;
+            bool inf = false, nan = false;
+            for (int c = 0; c < n; ++c) {
+                const long double x = lanes.word(c)[i];
+                inf = inf || std::isinf(x);
+                nan = nan || std::isnan(x);
+                sum += x * x;
+            }
+            for (int c = 0; c < n; ++c) {
+                const float x = lanes.word(c)[i], y = got[c][i];
+                std::string what = "normalize of lane " + std::to_string(i) + " component " + std::to_string(c);
+                if (nan || (inf && std::isinf(x))) {
+                    EXPECT_TRUE(std::isnan(y)) << what << " = " << y << ", want NaN";
+                    continue;
+                }
+                if (inf || sum == 0) {
+                    EXPECT_EQ(y, 0.0f) << what << " = " << y << ", want 0";
+                    continue;
+                }
+                const long double exact = x / std::sqrt(sum);
+                const double error = ulp_error(y, static_cast<double>(exact));
+                worst = std::max(worst, error);
+                ++checked;
+                EXPECT_LE(error, 2 + 0x1p-20) << what << ": (" << describe(lanes.word(0)[i]) << ", "
+                                              << describe(lanes.word(1)[i]) << ", ...) gives " << describe(y)
+                                              << ", exact " << static_cast<double>(exact);
+            }
+        }
+        std::printf("[ precision] normalize%d sweep       max %10.4g ulp against long double, %zu components\n", n,
+                    worst, checked);
+        EXPECT_GT(checked, lanes.size() * n / 2);
     }
 }
 
