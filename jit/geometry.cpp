@@ -120,8 +120,8 @@ void MathLowering::normalize(const Value* const* a, int n, Value** out) {
         Value* is_zero = b_.CreateFCmpOEQ(s, zero);
         Value* mixed[4];
         for (int i = 0; i < n; ++i)
-            mixed[i] = b_.CreateSelect(normal, direct[i],
-                                       to_float(b_.CreateSelect(is_zero, zero, b_.CreateFMul(d[i], inv))));
+            mixed[i] =
+                b_.CreateSelect(normal, direct[i], to_float(b_.CreateSelect(is_zero, zero, b_.CreateFMul(d[i], inv))));
         llvm::BasicBlock* rare_end = b_.GetInsertBlock();
         b_.CreateBr(join);
         b_.SetInsertPoint(join);

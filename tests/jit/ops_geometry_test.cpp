@@ -243,9 +243,9 @@ TEST_P(JitGeometry, NormalizeSweepAgainstLongDouble) {
                 const double error = ulp_error(y, static_cast<double>(exact));
                 worst = std::max(worst, error);
                 ++checked;
-                EXPECT_LE(error, 2 + 0x1p-20) << what << ": (" << describe(lanes.word(0)[i]) << ", "
-                                              << describe(lanes.word(1)[i]) << ", ...) gives " << describe(y)
-                                              << ", exact " << static_cast<double>(exact);
+                EXPECT_LE(error, 2 + 0x1p-20)
+                    << what << ": (" << describe(lanes.word(0)[i]) << ", " << describe(lanes.word(1)[i])
+                    << ", ...) gives " << describe(y) << ", exact " << static_cast<double>(exact);
             }
         }
         std::printf("[ precision] normalize%d sweep       max %10.4g ulp against long double, %zu components\n", n,
