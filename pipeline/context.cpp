@@ -130,7 +130,7 @@ ContextImpl::ContextImpl(const ContextOptions& o)
     chain.add_stage(std::move(compositors));
     sent.assign(options.vertex_units + 1, nullptr);
     seen_binding.assign(options.vertex_units + 1, 0);
-    scratch.resize(T);
+    for (int t = 0; t < T; ++t) scratch.emplace_back(options.tile_size, options.samples);
     vp[0] = vp[1] = 0, vp[2] = options.width, vp[3] = options.height;
     pattern = sample_pattern(options.samples);
     fb.clear(true, true, clear_rgba, clear_z);

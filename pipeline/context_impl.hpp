@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <deque>
 #include <map>
 #include <memory>
 #include <memory_resource>
@@ -254,32 +255,47 @@ struct TriangleWeights {
 // triangle (segments); a flush drops the lanes a later staged fragment overwrites (where
 // that is exact: early depth, lanes packed), interpolates the rest a kernel batch at a time,
 // shades and composites them.
+//
+// The large buffers live in one fresh huge-page mapping per thread (`arena`), reserved to their
+// maxima when the context is made (scratch_plan), so that a first draw takes one 2 MiB fault for
+// them instead of ~150 4 KiB faults (13 us each on the VMs smash is measured on) and nothing grows
+// (and copies itself) inside the rasterizer. What outgrows the plan (more kernel words than
+// planned, a vertex stage wider than planned) comes from the heap, as before.
 struct ThreadScratch {
-    std::vector<std::vector<float>> in, out;  // SoA words of the fragment kernel, batch_lanes each
-    std::vector<float> zeros;                 // input words nobody reads
+    ThreadScratch(int tile_size, int samples);
+    ThreadScratch(const ThreadScratch&) = delete;
+    ThreadScratch& operator=(const ThreadScratch&) = delete;
+
+    FreshArray<std::byte> arena;
+    std::pmr::monotonic_buffer_resource memory;  // on the arena: the buffers below allocate from it
+    template <class T>
+    using Buffer = std::pmr::vector<T>;
+
+    Buffer<Buffer<float>> in{&memory}, out{&memory};  // SoA words of the fragment kernel, batch_lanes each
+    Buffer<float> zeros{&memory};                     // input words nobody reads
     std::vector<const float*> in_ptr;
     std::vector<float*> out_ptr, interp_dst, deriv_dst;
     // Staged lanes: barycentrics, depth, position (packed u16 pairs), a block of slack past
     // stage_lanes (blocks are stored 8 lanes at a time).
-    std::array<std::vector<float>, 3> lam;
-    std::vector<float> z;
-    std::vector<uint32_t> pos;
+    std::array<Buffer<float>, 3> lam{Buffer<float>(&memory), Buffer<float>(&memory), Buffer<float>(&memory)};
+    Buffer<float> z{&memory};
+    Buffer<uint32_t> pos{&memory};
     std::array<uint32_t, stage_lanes / 32 + 1> mask{};  // a word past the stage (bits are set two words at a time)
     // Multisampled: each staged lane's samples (bit k: sample k) it writes, and, where depth is
     // tested after shading, its depth at each sample (samples per lane).
-    std::vector<uint32_t> smask;
-    std::vector<float> sz;
+    Buffer<uint32_t> smask{&memory};
+    Buffer<float> sz{&memory};
     struct Segment {
         TriangleWeights w;
         int begin;  // its first stage lane; it ends where the next begins (or at nlanes)
     };
-    std::vector<Segment> segments;
+    Buffer<Segment> segments{&memory};  // at most one per staged lane (and one more)
     int nlanes = 0;
-    std::vector<int32_t> owner;  // per pixel of the tile: the stage lane covering it, or no_lane
+    Buffer<int32_t> owner{&memory};  // per pixel of the tile: the stage lane covering it, or no_lane
     // A tile's depth and colour while it is rasterized after a clear of both (rows of tile_size
     // pixels): contiguous, so the tile stays in the cache without its rows competing for sets,
     // and the framebuffer is written once, at the end, by streaming stores.
-    std::vector<float> tile_depth, tile_color;
+    Buffer<float> tile_depth{&memory}, tile_color{&memory};
     // Per batch lane of one pass: the perspective weights g0..g2 and 1 / sum(lambda_k q_k).
     std::array<std::array<float, batch_lanes + block_lanes>, 4> g{};
     // The triangle being interpolated, per word: vertex 0's value, the differences to vertices 1
@@ -287,11 +303,50 @@ struct ThreadScratch {
     std::vector<float> tri_a0, tri_d1, tri_d2;
     std::vector<int32_t> tri_finite;
     // Vertex stage: SoA inputs and outputs of chained units.
-    std::vector<float> vin, vmid;
+    Buffer<float> vin{&memory}, vmid{&memory};
     std::vector<const float*> vsrc, vin_ptr;  // the vertex store word of each interpolated word,
     std::vector<float*> vout_ptr;             // the units' input and output words
     Stats stats;
 };
+
+inline constexpr size_t vertex_batch = 1024;  // vertices per vertex-unit call (vertex_stage.cpp)
+
+// What ThreadScratch reserves up front: the stage and the tile buffers at their sizes, room for
+// this many fragment kernel words (inputs and outputs together) and vertex input words of a batch.
+struct ScratchPlan {
+    static constexpr int kernel_words = 64, vertex_words = 32;
+    size_t stage = 0, segments = 0, pixels = 0, sample_lanes = 0, bytes = 0;
+};
+inline ScratchPlan scratch_plan(int tile_size, int samples) {
+    ScratchPlan p;
+    p.stage = stage_lanes + block_lanes;
+    p.segments = stage_lanes + 1;
+    p.pixels = size_t(tile_size) * size_t(tile_size) * size_t(samples);
+    p.sample_lanes = samples > 1 ? p.stage : 0;
+    const size_t word = (batch_lanes + block_lanes) * sizeof(float);
+    // Each buffer rounded up to 64 bytes (the resource's alignment padding), plus a page of slack.
+    const auto room = [](size_t bytes) { return (bytes + 63) & ~size_t(63); };
+    p.bytes = 5 * room(p.stage * sizeof(float)) + room(p.segments * sizeof(ThreadScratch::Segment)) +
+              room(p.pixels * sizeof(int32_t)) + room(p.pixels * sizeof(float)) + room(4 * p.pixels * sizeof(float)) +
+              room(p.sample_lanes * sizeof(uint32_t)) + room(p.sample_lanes * size_t(samples) * sizeof(float)) +
+              size_t(ScratchPlan::kernel_words + 1) * room(word) +
+              2 * room(ScratchPlan::kernel_words * sizeof(ThreadScratch::Buffer<float>)) +
+              room(ScratchPlan::vertex_words * vertex_batch * sizeof(float)) + 4096;
+    return p;
+}
+
+inline ThreadScratch::ThreadScratch(int tile_size, int samples)
+    : arena(scratch_plan(tile_size, samples).bytes), memory(arena.data(), arena.size()) {
+    const ScratchPlan p = scratch_plan(tile_size, samples);
+    in.reserve(ScratchPlan::kernel_words), out.reserve(ScratchPlan::kernel_words);
+    for (auto* v : {&lam[0], &lam[1], &lam[2], &z}) v->reserve(p.stage);
+    pos.reserve(p.stage);
+    segments.reserve(p.segments);
+    owner.reserve(p.pixels);
+    tile_depth.reserve(p.pixels), tile_color.reserve(4 * p.pixels);
+    smask.reserve(p.sample_lanes), sz.reserve(p.sample_lanes * size_t(samples));
+    vin.reserve(ScratchPlan::vertex_words * vertex_batch);
+}
 
 // Where one vertex-shader input comes from: `size` floats per vertex (`pack`: two floats packed
 // into one Param2us word on the way in), `vertices` of them (unknown_length: the caller's word).
@@ -353,7 +408,7 @@ struct ContextImpl {
     std::vector<FreshArray<std::byte>> chunk_memory;  // blocks of slices, one per chunk: before chunks,
     std::vector<std::unique_ptr<Chunk>> chunks;       // which live in it, so that it outlives them
     Chunk& new_chunk(int tiles);                      // appended to chunks
-    std::vector<ThreadScratch> scratch;
+    std::deque<ThreadScratch> scratch;  // one per thread (not movable: its buffers point into it)
     std::vector<uint32_t> tile_order, tile_load;
     Stats stats;
 

@@ -10,8 +10,6 @@ namespace smash::pipeline::detail {
 
 namespace {
 
-constexpr size_t vertex_batch = 1024;
-
 uint32_t pack_u16(float a, float b) {
     auto u16 = [](float f) { return uint32_t(f >= 0 ? (f < 65535.0f ? __builtin_lrintf(f) : 65535) : 0); };
     return u16(a) | u16(b) << 16;
