@@ -26,20 +26,73 @@ namespace {
 // The bytes of every upload still alive (held by its texture or by a uniform snapshot).
 std::atomic<size_t> g_upload_bytes{0};
 
+// Memory for the smaller uploads: fresh 2 MiB huge-page slabs (FreshArray) that uploads are carved
+// from in turn, so that several take one page fault where each took one per 4 KiB (a 256^2 RGBA8
+// chain, 350 KB, took 87 of them: 13 us each on the VMs smash is measured on). A slab is freed
+// with the last upload carved from it, and its room is not reused meanwhile: a slab still holding
+// one live upload keeps its 2 MiB. Uploads over slab_limit get memory of their own.
+struct Slab {
+    static constexpr size_t bytes = size_t(2) << 20, slab_limit = bytes / 4;
+    FreshArray<std::byte> memory{bytes};
+    size_t used = 0;
+};
+
+struct SlabCursor {
+    std::mutex mutex;
+    std::weak_ptr<Slab> current;  // the slab new uploads are carved from, while any upload holds it
+};
+
+SlabCursor& slab_cursor() {
+    static SlabCursor c;
+    return c;
+}
+
+// `bytes` (at most Slab::slab_limit) of zero bytes, 64-byte aligned, and the slab they are in.
+std::pair<std::shared_ptr<Slab>, std::byte*> carve(size_t bytes) {
+    SlabCursor& c = slab_cursor();
+    std::lock_guard lock(c.mutex);
+    std::shared_ptr<Slab> slab = c.current.lock();
+    const size_t room = (bytes + 63) & ~size_t(63);
+    if (!slab || slab->used + room > Slab::bytes) {
+        slab = std::make_shared<Slab>();
+        c.current = slab;
+    }
+    std::byte* p = slab->memory.data() + slab->used;  // never handed out before: still zero
+    slab->used += room;
+    return {std::move(slab), p};
+}
+
 // One upload: every level's texels (RGBA fp32, or packed RGBA8 for Unorm8 textures) and the
 // descriptor kernels read. Owned by its texture while it is the current one and by every uniform
 // snapshot whose words hold its descriptor's address (ShaderKernel::uniforms): freed with the
 // last of them.
 struct Storage {
-    std::vector<float> texels;
-    std::vector<uint32_t> packed;
+    std::shared_ptr<Slab> slab;  // where the texels were carved from (a small upload), or
+    std::vector<float> texels;   // the texels of a large Float32 upload
+    std::vector<uint32_t> packed;  // or of a large Unorm8 upload
     ir::TextureData data;
+    size_t room = 0;   // the texels' bytes
     size_t bytes = 0;  // counted in g_upload_bytes once the upload is complete
 
     Storage() = default;
     Storage(const Storage&) = delete;
     Storage& operator=(const Storage&) = delete;
     ~Storage() { g_upload_bytes -= bytes; }
+
+    // n zero elements for the texels, touched by nobody yet: from a slab when small, else `large`
+    // (the whole room at once, huge pages advised).
+    template <class T>
+    T* zeroed(size_t n, std::vector<T>& large) {
+        room = n * sizeof(T);
+        if (room <= Slab::slab_limit) {
+            auto [from, p] = carve(room);
+            slab = std::move(from);
+            return reinterpret_cast<T*>(p);
+        }
+        reserve_huge(large, n);
+        large.assign(n, T(0));
+        return large.data();
+    }
 };
 
 struct Entry {
@@ -109,6 +162,11 @@ uint8_t unorm8(float v) {
     return static_cast<uint8_t>(std::lround(q * 255.0f));
 }
 
+// unorm8(v) for v in [0, 1], without the two libm calls: v * 255 rounded half up in double
+// (exact for a float). Equal to unorm8 for every float in [0, 1] (checked exhaustively), which is
+// where a MIP level's box averages of k / 255 lie.
+inline uint8_t unorm8_unit(float v) { return static_cast<uint8_t>(static_cast<int>(static_cast<double>(v * 255.0f) + 0.5)); }
+
 // The texels of one load, either host floats or bytes read as byte / 255.
 struct Texels {
     const float* floats = nullptr;
@@ -118,15 +176,39 @@ struct Texels {
 
 // Float32 storage: RGBA fp32 per texel, channels beyond the texture's 0.
 void fill_float32(Storage& s, ir::TextureKind kind, int channels, size_t level0, size_t total, Texels in) {
-    reserve_huge(s.texels, 4 * total);
-    s.texels.assign(4 * total, 0.0f);
-    float* t = s.texels.data();
+    float* t = s.zeroed(4 * total, s.texels);
     for (size_t i = 0; i < level0; ++i)
         for (int c = 0; c < channels; ++c) t[4 * i + c] = in[i * channels + c];
     build_mips(
         s.data, kind, channels, [t](size_t i, int c) { return t[4 * i + c]; },
         [t](size_t i, int c, float v) { t[4 * i + c] = v; });
     s.data.texels = t;
+}
+
+// A Unorm8 level of a 1D or 2D chain from the level below: build_mips' box average (the same
+// sums in the same order, in double) with each source word read once for all its channels.
+void unorm8_level(const uint32_t* src, uint32_t* dst, int w, int h, int nw, int nh, int channels,
+                  const std::array<float, 256>& value) {
+    const int sx = w > 1 ? 2 : 1, sy = h > 1 ? 2 : 1;
+    const float norm = 1.0f / static_cast<float>(sx * sy);
+    for (int y = 0; y < nh; ++y)
+        for (int x = 0; x < nw; ++x) {
+            const uint32_t* a = src + static_cast<size_t>(sy * y) * w + sx * x;
+            const uint32_t t[4] = {a[0], a[sx - 1], a[(sy - 1) * w], a[(sy - 1) * w + sx - 1]};
+            uint32_t out = 0;
+            for (int c = 0; c < channels; ++c) {
+                const int b = 8 * c;
+                double sum = 0;
+                sum += value[(t[0] >> b) & 255];
+                if (sx == 2) sum += value[(t[1] >> b) & 255];
+                if (sy == 2) {
+                    sum += value[(t[2] >> b) & 255];
+                    if (sx == 2) sum += value[(t[3] >> b) & 255];
+                }
+                out |= static_cast<uint32_t>(unorm8_unit(static_cast<float>(sum * norm))) << b;
+            }
+            dst[static_cast<size_t>(y) * nw + x] = out;
+        }
 }
 
 // Unorm8 storage: one word per texel, channel c in bits 8c..8c+7, built without a float copy.
@@ -138,17 +220,29 @@ void fill_unorm8(Storage& s, ir::TextureKind kind, int channels, size_t level0, 
         for (int k = 0; k < 256; ++k) v[k] = static_cast<float>(k) / 255.0f;
         return v;
     }();
-    reserve_huge(s.packed, total + 1);  // + the readable word TextureData promises
-    s.packed.assign(total + 1, 0);
-    uint32_t* w = s.packed.data();
-    for (size_t i = 0; i < level0; ++i)
-        for (int c = 0; c < channels; ++c) {
-            const size_t j = i * channels + c;
-            w[i] |= static_cast<uint32_t>(in.bytes ? in.bytes[j] : unorm8(in.floats[j])) << (8 * c);
+    uint32_t* w = s.zeroed(total + 1, s.packed);  // + the readable word TextureData promises
+    if (in.bytes && channels == 3) {
+        for (size_t i = 0; i < level0; ++i) {
+            const uint8_t* b = in.bytes + 3 * i;
+            w[i] = uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16;
         }
-    build_mips(
-        s.data, kind, channels, [w](size_t i, int c) { return value[(w[i] >> (8 * c)) & 255]; },
-        [w](size_t i, int c, float v) { w[i] |= static_cast<uint32_t>(unorm8(v)) << (8 * c); });
+    } else {
+        for (size_t i = 0; i < level0; ++i)
+            for (int c = 0; c < channels; ++c) {
+                const size_t j = i * channels + c;
+                w[i] |= static_cast<uint32_t>(in.bytes ? in.bytes[j] : unorm8(in.floats[j])) << (8 * c);
+            }
+    }
+    const ir::TextureData& d = s.data;
+    if (kind != ir::TextureKind::Cube && d.depth[0] == 1) {
+        for (int l = 1; l < d.levels; ++l)
+            unorm8_level(w + d.offset[l - 1], w + d.offset[l], d.width[l - 1], d.height[l - 1], d.width[l],
+                         d.height[l], channels, value);
+    } else {
+        build_mips(
+            d, kind, channels, [w](size_t i, int c) { return value[(w[i] >> (8 * c)) & 255]; },
+            [w](size_t i, int c, float v) { w[i] |= static_cast<uint32_t>(unorm8_unit(v)) << (8 * c); });
+    }
     s.data.texels = w;
 }
 
@@ -168,14 +262,14 @@ void load_texels(uint32_t id, int width, int height, int depth, Texels in) {
                     ") is not a valid size (1..65536 per axis, at most 2^28 texels, cube faces square)");
     if (in.floats == nullptr && in.bytes == nullptr) throw Error("texture '" + e.name + "': load() with no texels");
     auto s = std::make_shared<Storage>();
-    // The whole chain's room at once, huge pages advised, touched once: page faults cost 10-17 us
+    // The whole chain's room at once (Storage::zeroed), touched once: page faults cost 10-17 us
     // per 4 KiB on the machines measured, and a float copy of two 256^2 textures was 24 ms of
     // the phong scene's warm first frame.
     const size_t total = plan_levels(s->data, e.kind, width, height, depth, e.sampler.mip != MipFilter::None);
     const size_t level0 = static_cast<size_t>(width) * height * depth;
     if (e.sampler.format == TexelFormat::Unorm8) fill_unorm8(*s, e.kind, e.channels, level0, total, in);
     else fill_float32(*s, e.kind, e.channels, level0, total, in);
-    s->bytes = s->texels.capacity() * sizeof(float) + s->packed.capacity() * sizeof(uint32_t);
+    s->bytes = s->room;
     g_upload_bytes += s->bytes;
     std::shared_ptr<const Storage> previous = std::move(s);  // after the swap: the replaced upload
     lock.lock();
