@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <smash/frontend/texture.hpp>
@@ -142,6 +144,57 @@ TEST(TextureUpload, Unorm8HoldsOnlyItsWords) {
         size_t chain = 0;
         for (int s = 256; s >= 1; s /= 2) chain += size_t(s) * s;
         EXPECT_EQ(detail::texture_upload_bytes() - before, (chain + 1) * 4);
+    }
+    EXPECT_EQ(detail::texture_upload_bytes(), before);
+}
+
+// Small uploads share huge-page slabs: uploads made, replaced and destroyed in turn, past many
+// slabs' worth, each hold their own texels (the rounded chain of what they loaded) and free their
+// bytes, and a descriptor kept past its texture's reload keeps the old texels.
+TEST(TextureUpload, SmallUploadsShareSlabsAndKeepTheirTexels) {
+    const size_t before = detail::texture_upload_bytes();
+    const SmSampler u8 = SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Unorm8);
+    const SmSampler f32 = SmSampler::with(Wrap::Repeat, Filter::Linear, MipFilter::Linear, TexelFormat::Float32);
+    auto bytes_of = [](int w, int h, uint32_t seed) {
+        std::vector<uint8_t> b(size_t(w) * h * 3);
+        std::mt19937 rng(seed);
+        for (uint8_t& v : b) v = uint8_t(rng() & 255);
+        return b;
+    };
+    auto expected = [](const std::vector<uint8_t>& b, int w, int h) {
+        std::vector<float> f(b.size());
+        for (size_t i = 0; i < b.size(); ++i) f[i] = float(b[i]) / 255.0f;
+        return rounded_float_chain(f, 3, w, h, 1, false);
+    };
+    {
+        std::vector<std::unique_ptr<SmTexture2D<3>>> kept;
+        std::vector<std::vector<uint8_t>> kept_chain;
+        SmTexture2D<3> churn("slab_churn", u8);
+        std::shared_ptr<const ir::TextureData> old;
+        std::vector<uint8_t> old_chain;
+        SmTexture2D<4> floats("slab_floats", f32);  // Float32 chains share the slabs too
+        std::vector<float> fv(48 * 48 * 4, 0.25f);
+        for (int i = 0; i < 60; ++i) {  // ~5 MB in all: several slabs
+            const int w = 96 + 8 * (i % 5), h = 64 + 4 * (i % 3);  // 20-36 KB chains
+            const std::vector<uint8_t> b = bytes_of(w, h, uint32_t(i));
+            churn.load(b.data(), w, h);
+            if (i == 3) old = detail::texture_descriptor(churn.id(), "test"), old_chain = expected(b, w, h);
+            if (i % 4 == 0) {
+                kept.push_back(std::make_unique<SmTexture2D<3>>(("slab_kept_" + std::to_string(i)).c_str(), u8));
+                const std::vector<uint8_t> k = bytes_of(128, 128, uint32_t(1000 + i));
+                kept.back()->load(k.data(), 128, 128);
+                kept_chain.push_back(expected(k, 128, 128));
+            }
+            floats.load(fv.data(), 48, 48);
+            ASSERT_EQ(stored_bytes(churn.id()), expected(b, w, h)) << "upload " << i;
+        }
+        for (size_t k = 0; k < kept.size(); ++k) EXPECT_EQ(stored_bytes(kept[k]->id()), kept_chain[k]) << "kept " << k;
+        const auto* w = static_cast<const uint32_t*>(old->texels);
+        for (size_t i = 0; i < old_chain.size() / 4; ++i)
+            ASSERT_EQ(w[i], uint32_t(old_chain[4 * i]) | uint32_t(old_chain[4 * i + 1]) << 8 |
+                                uint32_t(old_chain[4 * i + 2]) << 16)
+                << "texel " << i << " of the replaced upload";
+        old.reset();
     }
     EXPECT_EQ(detail::texture_upload_bytes(), before);
 }
