@@ -67,8 +67,8 @@ std::pair<std::shared_ptr<Slab>, std::byte*> carve(size_t bytes) {
 // snapshot whose words hold its descriptor's address (ShaderKernel::uniforms): freed with the
 // last of them.
 struct Storage {
-    std::shared_ptr<Slab> slab;  // where the texels were carved from (a small upload), or
-    std::vector<float> texels;   // the texels of a large Float32 upload
+    std::shared_ptr<Slab> slab;    // where the texels were carved from (a small upload), or
+    std::vector<float> texels;     // the texels of a large Float32 upload
     std::vector<uint32_t> packed;  // or of a large Unorm8 upload
     ir::TextureData data;
     size_t room = 0;   // the texels' bytes
@@ -165,7 +165,9 @@ uint8_t unorm8(float v) {
 // unorm8(v) for v in [0, 1], without the two libm calls: v * 255 rounded half up in double
 // (exact for a float). Equal to unorm8 for every float in [0, 1] (checked exhaustively), which is
 // where a MIP level's box averages of k / 255 lie.
-inline uint8_t unorm8_unit(float v) { return static_cast<uint8_t>(static_cast<int>(static_cast<double>(v * 255.0f) + 0.5)); }
+inline uint8_t unorm8_unit(float v) {
+    return static_cast<uint8_t>(static_cast<int>(static_cast<double>(v * 255.0f) + 0.5));
+}
 
 // The texels of one load, either host floats or bytes read as byte / 255.
 struct Texels {
@@ -236,8 +238,8 @@ void fill_unorm8(Storage& s, ir::TextureKind kind, int channels, size_t level0, 
     const ir::TextureData& d = s.data;
     if (kind != ir::TextureKind::Cube && d.depth[0] == 1) {
         for (int l = 1; l < d.levels; ++l)
-            unorm8_level(w + d.offset[l - 1], w + d.offset[l], d.width[l - 1], d.height[l - 1], d.width[l],
-                         d.height[l], channels, value);
+            unorm8_level(w + d.offset[l - 1], w + d.offset[l], d.width[l - 1], d.height[l - 1], d.width[l], d.height[l],
+                         channels, value);
     } else {
         build_mips(
             d, kind, channels, [w](size_t i, int c) { return value[(w[i] >> (8 * c)) & 255]; },

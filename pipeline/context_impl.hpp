@@ -408,7 +408,7 @@ struct ContextImpl {
     std::vector<FreshArray<std::byte>> chunk_memory;  // blocks of slices, one per chunk: before chunks,
     std::vector<std::unique_ptr<Chunk>> chunks;       // which live in it, so that it outlives them
     Chunk& new_chunk(int tiles);                      // appended to chunks
-    std::deque<ThreadScratch> scratch;  // one per thread (not movable: its buffers point into it)
+    std::deque<ThreadScratch> scratch;                // one per thread (not movable: its buffers point into it)
     std::vector<uint32_t> tile_order, tile_load;
     Stats stats;
 

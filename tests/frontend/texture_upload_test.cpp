@@ -174,7 +174,7 @@ TEST(TextureUpload, SmallUploadsShareSlabsAndKeepTheirTexels) {
         std::vector<uint8_t> old_chain;
         SmTexture2D<4> floats("slab_floats", f32);  // Float32 chains share the slabs too
         std::vector<float> fv(48 * 48 * 4, 0.25f);
-        for (int i = 0; i < 60; ++i) {  // ~5 MB in all: several slabs
+        for (int i = 0; i < 60; ++i) {                             // ~5 MB in all: several slabs
             const int w = 96 + 8 * (i % 5), h = 64 + 4 * (i % 3);  // 20-36 KB chains
             const std::vector<uint8_t> b = bytes_of(w, h, uint32_t(i));
             churn.load(b.data(), w, h);
