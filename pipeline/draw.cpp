@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "context_impl.hpp"
+#include "prefetch.hpp"
 #include "smash/error.hpp"
 
 namespace smash::pipeline::detail {
@@ -90,6 +91,10 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
     phase = clock_type::now();
     pt.busy_ms[PhaseTimes::setup] += pool.run(nchunks, [&](size_t i, int) {
         Chunk& ch = *chunks[i];
+        // The bins this chunk filled last draw, which the rasterizing threads then read: this
+        // draw's entries of a mesh drawn again go to the same tiles (2-3% of a two-thread peer
+        // frame, none of a one-thread one: bench/threads).
+        for (uint32_t t : ch.used_tiles) prefetch_for_write(ch.bins[t].data(), ch.bins[t].size() * sizeof(uint32_t));
         for (uint32_t t : ch.used_tiles) ch.bins[t].clear();
         ch.used_tiles.clear();
         ch.tris.clear();
