@@ -27,7 +27,7 @@ packages=(
   gdb                               # the JIT debugger test breaks in a kernel by its name (SMASH_DEBUG_JIT)
   libpng-dev                        # PNG previews and PNG textures
   libosmesa6-dev                    # Mesa's llvmpipe, the peer in bench/peer (optional at build time)
-  libssl-dev                        # SHA-256 (OpenSSL) for the kernel cache's keys and entry checksums
+  libmd-dev                         # SHA-256 (libmd) for the kernel cache's keys and the files' checksums
   pkg-config                        # the installed-package test builds a consumer from smash.pc's flags
   libgtest-dev libbenchmark-dev     # tests and benchmarks
   libtinygltf-dev                   # glTF 2.0 (.gltf, .glb) assets for smash-render (assets/)

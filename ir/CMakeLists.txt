@@ -9,6 +9,9 @@ target_include_directories(smash_ir PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
                                            $<BUILD_INTERFACE:${SMASH_GENERATED_INCLUDE_DIR}>
                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(smash_ir PROPERTIES EXPORT_NAME ir VERSION ${PROJECT_VERSION} SOVERSION ${SMASH_SOVERSION})
-# SHA-256 for the kernel cache's keys and the shader files' checksums.
-find_package(OpenSSL REQUIRED)
-target_link_libraries(smash_ir PRIVATE OpenSSL::Crypto)
+# SHA-256 for the kernel cache's keys and the shader files' checksums: libmd (libmd-dev), whose
+# 50 KB load at start-up is what OpenSSL's libcrypto would cost 4 ms of (ir/sha256.cpp).
+find_library(SMASH_LIBMD md REQUIRED)
+find_path(SMASH_LIBMD_INCLUDE sha2.h REQUIRED)
+target_include_directories(smash_ir PRIVATE ${SMASH_LIBMD_INCLUDE})
+target_link_libraries(smash_ir PRIVATE ${SMASH_LIBMD})

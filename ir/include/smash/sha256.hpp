@@ -1,4 +1,4 @@
-// SHA-256 (OpenSSL's), as lower-case hex: the keys and checksums of smash's files.
+// SHA-256 (libmd's), as lower-case hex: the keys and checksums of smash's files.
 #pragma once
 
 #include <string>
