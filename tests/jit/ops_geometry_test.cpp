@@ -208,8 +208,17 @@ Lanes normalize_sweep_lanes(int n, uint64_t seed) {
 // The accurate normalize against a long-double x / |x| (the zero vector to itself, NaN where a
 // component is infinite or NaN, 0 in the other components of a vector with an infinite one): the
 // worst error over the sweep, in ULP of the rounded exact component, within the derived < 2 ULP.
-TEST_P(JitGeometry, NormalizeSweepAgainstLongDouble) {
-    if (fast()) GTEST_SKIP() << "the fast tier's bound is checked by JitFast.Normalize";
+// At every width of the accurate tier (the fast tier's bound is JitFast.Normalize's).
+class JitGeometryAccurate : public JitTest {};
+std::vector<Config> accurate_configs() {
+    std::vector<Config> configs;
+    for (const Config& c : all_configs())
+        if (c.tier == ir::Tier::Accurate) configs.push_back(c);
+    return configs;
+}
+INSTANTIATE_TEST_SUITE_P(Configs, JitGeometryAccurate, testing::ValuesIn(accurate_configs()), config_name);
+
+TEST_P(JitGeometryAccurate, NormalizeSweepAgainstLongDouble) {
     for (int n : {2, 3, 4}) {
         SCOPED_TRACE("normalize of width " + std::to_string(n));
         const Lanes lanes = normalize_sweep_lanes(n, 70 + n);
