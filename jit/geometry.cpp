@@ -122,15 +122,7 @@ void MathLowering::normalize(const Value* const* a, int n, Value** out) {
         for (int i = 0; i < n; ++i)
             mixed[i] =
                 b_.CreateSelect(normal, direct[i], to_float(b_.CreateSelect(is_zero, zero, b_.CreateFMul(d[i], inv))));
-        llvm::BasicBlock* rare_end = b_.GetInsertBlock();
-        b_.CreateBr(join);
-        b_.SetInsertPoint(join);
-        for (int i = 0; i < n; ++i) {
-            llvm::PHINode* phi = b_.CreatePHI(vf_, 2);
-            phi->addIncoming(direct[i], entry);
-            phi->addIncoming(mixed[i], rare_end);
-            out[i] = phi;
-        }
+        join_from(join, direct, entry, mixed, n, out);
         return;
     }
     // Fast: pre-scaled (see prescale), so that |x|^2 neither under- nor overflows, then multiplied
@@ -166,13 +158,18 @@ void MathLowering::normalize(const Value* const* a, int n, Value** out) {
     Value* inverse = nullptr;
     prescale(a, n, v, &inverse);
     scaled(v, slow_out);
-    llvm::BasicBlock* rescaled_end = b_.GetInsertBlock();
+    join_from(join, fast_out, direct_end, slow_out, n, out);
+}
+
+void MathLowering::join_from(llvm::BasicBlock* join, Value* const* a, llvm::BasicBlock* from_a, Value* const* b, int n,
+                             Value** out) {
+    llvm::BasicBlock* from_b = b_.GetInsertBlock();
     b_.CreateBr(join);
     b_.SetInsertPoint(join);
     for (int i = 0; i < n; ++i) {
         llvm::PHINode* phi = b_.CreatePHI(vf_, 2);
-        phi->addIncoming(fast_out[i], direct_end);
-        phi->addIncoming(slow_out[i], rescaled_end);
+        phi->addIncoming(a[i], from_a);
+        phi->addIncoming(b[i], from_b);
         out[i] = phi;
     }
 }

@@ -94,6 +94,10 @@ private:
     llvm::Value* min_number(llvm::Value* a, llvm::Value* b);
     llvm::Value* max_number(llvm::Value* a, llvm::Value* b);
     void prescale(const llvm::Value* const* a, int n, llvm::Value** v, llvm::Value** inverse);
+    // Ends the current block with a branch to `join` and goes on there with out[i] = a[i] where
+    // control came from `from_a`, b[i] where it came from the block just ended (n float vectors).
+    void join_from(llvm::BasicBlock* join, llvm::Value* const* a, llvm::BasicBlock* from_a, llvm::Value* const* b,
+                   int n, llvm::Value** out);
     llvm::Value* sleef(ir::Op op, const char* ulp, llvm::Value* a, llvm::Value* b = nullptr);
     llvm::Value* sleef_trig(ir::Op op, llvm::Value* x);  // accurate trigonometric functions: per-lane reduction
     llvm::Value* intrinsic(llvm::Intrinsic::ID id, llvm::Value* a);
