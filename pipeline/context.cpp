@@ -441,8 +441,7 @@ void Context::finish() {
     const auto t0 = std::chrono::steady_clock::now();
     c.times.busy_ms[PhaseTimes::resolve] +=
         c.pool.run(pending.size(), [&](size_t i, int) { c.fb.resolve_tile(pending[i]); });
-    c.times.wall_ms[PhaseTimes::resolve] +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    c.times.wall_ms[PhaseTimes::resolve] += detail::ms_since(t0);
 }
 
 const Framebuffer& Context::framebuffer() {

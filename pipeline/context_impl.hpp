@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -257,6 +258,8 @@ struct TriangleWeights {
     float dfx[3], dfy[3];  // d(lambda_k q_k)/dx, /dy
 };
 
+struct ScratchPlan;  // what ThreadScratch reserves up front (below)
+
 // Per-thread staged fragments and counters. Stage lane n is the pixel its position word holds;
 // mask bit n says whether it is a real fragment (or a helper lane of a 2x2 quad, or a block's
 // uncovered lane). Fragments are staged with their barycentrics and depth, by runs of one
@@ -271,6 +274,7 @@ struct TriangleWeights {
 // planned, a vertex stage wider than planned) comes from the heap, as before.
 struct ThreadScratch {
     ThreadScratch(int tile_size, int samples);
+    explicit ThreadScratch(const ScratchPlan& plan);
     ThreadScratch(const ThreadScratch&) = delete;
     ThreadScratch& operator=(const ThreadScratch&) = delete;
 
@@ -323,7 +327,7 @@ inline constexpr size_t vertex_batch = 1024;  // vertices per vertex-unit call (
 // this many fragment kernel words (inputs and outputs together) and vertex input words of a batch.
 struct ScratchPlan {
     static constexpr int kernel_words = 64, vertex_words = 32;
-    size_t stage = 0, segments = 0, pixels = 0, sample_lanes = 0, bytes = 0;
+    size_t stage = 0, segments = 0, pixels = 0, sample_lanes = 0, sample_depths = 0, bytes = 0;
 };
 inline ScratchPlan scratch_plan(int tile_size, int samples) {
     ScratchPlan p;
@@ -331,28 +335,29 @@ inline ScratchPlan scratch_plan(int tile_size, int samples) {
     p.segments = stage_lanes + 1;
     p.pixels = size_t(tile_size) * size_t(tile_size) * size_t(samples);
     p.sample_lanes = samples > 1 ? p.stage : 0;
+    p.sample_depths = p.sample_lanes * size_t(samples);
     const size_t word = (batch_lanes + block_lanes) * sizeof(float);
     // Each buffer rounded up to 64 bytes (the resource's alignment padding), plus a page of slack.
     const auto room = [](size_t bytes) { return (bytes + 63) & ~size_t(63); };
     p.bytes = 5 * room(p.stage * sizeof(float)) + room(p.segments * sizeof(ThreadScratch::Segment)) +
               room(p.pixels * sizeof(int32_t)) + room(p.pixels * sizeof(float)) + room(4 * p.pixels * sizeof(float)) +
-              room(p.sample_lanes * sizeof(uint32_t)) + room(p.sample_lanes * size_t(samples) * sizeof(float)) +
+              room(p.sample_lanes * sizeof(uint32_t)) + room(p.sample_depths * sizeof(float)) +
               size_t(ScratchPlan::kernel_words + 1) * room(word) +
               2 * room(ScratchPlan::kernel_words * sizeof(ThreadScratch::Buffer<float>)) +
               room(ScratchPlan::vertex_words * vertex_batch * sizeof(float)) + 4096;
     return p;
 }
 
-inline ThreadScratch::ThreadScratch(int tile_size, int samples)
-    : arena(scratch_plan(tile_size, samples).bytes), memory(arena.data(), arena.size()) {
-    const ScratchPlan p = scratch_plan(tile_size, samples);
+inline ThreadScratch::ThreadScratch(int tile_size, int samples) : ThreadScratch(scratch_plan(tile_size, samples)) {}
+
+inline ThreadScratch::ThreadScratch(const ScratchPlan& p) : arena(p.bytes), memory(arena.data(), arena.size()) {
     in.reserve(ScratchPlan::kernel_words), out.reserve(ScratchPlan::kernel_words);
     for (auto* v : {&lam[0], &lam[1], &lam[2], &z}) v->reserve(p.stage);
     pos.reserve(p.stage);
     segments.reserve(p.segments);
     owner.reserve(p.pixels);
     tile_depth.reserve(p.pixels), tile_color.reserve(4 * p.pixels);
-    smask.reserve(p.sample_lanes), sz.reserve(p.sample_lanes * size_t(samples));
+    smask.reserve(p.sample_lanes), sz.reserve(p.sample_depths);
     vin.reserve(ScratchPlan::vertex_words * vertex_batch);
 }
 
@@ -421,10 +426,14 @@ struct ContextImpl {
     // The draw's index list and the index of its vertex 0 (bin entries that are not bin_listed).
     const uint32_t* draw_indices = nullptr;
     size_t draw_base = 0;
+    // Where a bin entry's three vertex indices lie: in the chunk's tris, or in the index list.
+    const uint32_t* triangle_indices(const Chunk& ch, uint32_t entry) const {
+        return entry & bin_listed ? ch.tris[entry & ~bin_listed].v : draw_indices + 3 * size_t(entry & bin_number);
+    }
     // A bin entry's vertices.
     Tri triangle(const Chunk& ch, uint32_t entry) const {
-        if (entry & bin_listed) return ch.tris[entry & ~bin_listed];
-        const uint32_t* p = draw_indices + 3 * size_t(entry & bin_number);
+        const uint32_t* p = triangle_indices(ch, entry);
+        if (entry & bin_listed) return {{p[0], p[1], p[2]}};
         const uint32_t b = uint32_t(draw_base);
         return entry & bin_swapped ? Tri{{p[0] - b, p[2] - b, p[1] - b}} : Tri{{p[0] - b, p[1] - b, p[2] - b}};
     }
@@ -439,6 +448,11 @@ struct ContextImpl {
     void draw(Primitive mode, const std::vector<Source>& src, size_t nverts, size_t base, int count,
               const uint32_t* indices);
 };
+
+// Milliseconds since t (the phase timings, PhaseTimes).
+inline double ms_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
 
 // The draw phases (vertex_stage.cpp, setup.cpp, raster.cpp). shade_vertices returns its
 // threads' busy milliseconds (ThreadPool::run).

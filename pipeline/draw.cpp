@@ -38,10 +38,6 @@ WindowTransform window_transform(const ContextImpl& c) {
 
 using clock_type = std::chrono::steady_clock;
 
-double ms_since(clock_type::time_point t) {
-    return std::chrono::duration<double, std::milli>(clock_type::now() - t).count();
-}
-
 size_t triangle_count(Primitive mode, int count) {
     if (mode == Primitive::Triangles) return size_t(count) / 3;
     return count >= 3 ? size_t(count) - 2 : 0;

@@ -96,9 +96,7 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
                 for (uint32_t ref : c.triangle(ch, bin[k]).v)
                     if (!(ref & clip_ref)) __builtin_prefetch(c.verts.win.data() + ref);
             for (size_t k = t0 + 16; k < std::min(bin.size(), t0 + 24); ++k)
-                __builtin_prefetch(bin[k] & bin_listed
-                                       ? static_cast<const void*>(ch.tris.data() + (bin[k] & ~bin_listed))
-                                       : c.draw_indices + 3 * size_t(bin[k] & bin_number));
+                __builtin_prefetch(c.triangle_indices(ch, bin[k]));
             job.setup(ch, bin.data() + t0, n, group);
             for (int t = 0; t < n; ++t) job.triangle(group, t);
         }
