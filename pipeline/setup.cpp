@@ -84,10 +84,12 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
         ++n.offscreen;
         return;
     }
-    uint32_t entry = number | (ccw ? 0 : bin_swapped);
+    uint32_t entry;
     if (number & bin_listed) {
         entry = bin_listed | uint32_t(ch.tris.size());
         ch.tris.push_back(ccw ? Tri{{r0, r1, r2}} : Tri{{r0, r2, r1}});
+    } else {
+        entry = number | (ccw ? 0 : bin_swapped);
     }
     const int tx = c.fb.tiles_x();
     const int tx0 = sc.tile(px0), tx1 = sc.tile(px1), ty0 = sc.tile(py0), ty1 = sc.tile(py1);
