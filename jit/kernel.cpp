@@ -223,11 +223,17 @@ void Kernel::set_successor(std::shared_ptr<const Kernel> next) const {
 
 namespace {
 
+// How far a compile goes: every way to a kernel (all), only those without LLVM (lookup: the
+// caches and the interpreter, nullptr where LLVM would have to compile), or the rest after a
+// lookup of the same program (make: the disk entry is not read twice, so a refused one counts once).
+enum class Step { all, lookup, make };
+
 // A kernel: the disk cache's verified object when there is one (and `use_disk`), else the
 // interpreter's (level Interpret, where it runs the program), else LLVM's at `level` (Quick where
-// the interpreter was asked for, or Full); Full objects are stored for later processes.
-std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& key, Optimization level,
-                              bool use_disk) {
+// the interpreter was asked for, or Full; nullptr instead at Step::lookup); Full objects are stored
+// for later processes.
+std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& key, Optimization level, bool use_disk,
+                              Step step = Step::all) {
     const char* symbol = "smash_kernel";
     // The kernel's name for profilers and debuggers: shader, stage, width, precision tier and
     // optimisation, as phong0.vs.w16.accurate or pnm1.fs.w8.fast.quick.
@@ -242,7 +248,7 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
     kernel->program = p;
     kernel->key = key.hex;
     disk::Cache& store = disk::Cache::get();
-    const bool reuse = use_disk && !inspecting_compiles();
+    const bool reuse = use_disk && step != Step::make && !inspecting_compiles();
     std::optional<std::string> object = reuse ? offered().take(key) : std::nullopt;
     const bool from_file = object.has_value();
     if (!object && reuse) object = store.load(key);
@@ -274,6 +280,7 @@ std::shared_ptr<Kernel> build(const ir::Program& p, int width, const disk::Key& 
         }
         level = Optimization::Quick;
     }
+    if (!object && step == Step::lookup) return nullptr;
     kernel->optimization = object ? Optimization::Full : level;
     if (!object) {
         Backend& llvm = backend();
@@ -401,6 +408,8 @@ thread_local ExitDrain exit_drain;
 
 void wait_for_background_compiles() { Background::get().wait_idle(); }
 
+namespace {
+
 // A build the caller waits for, counted in CacheStats::wait_ms: overlapping ones count once, so a
 // pair built in two threads counts the time until both are ready.
 class Waiting {
@@ -422,9 +431,9 @@ private:
 
 // build(), counted in wait_ms.
 std::shared_ptr<Kernel> build_waited(ProcessCache& c, const ir::Program& p, int width, const disk::Key& key,
-                                     Optimization level, bool use_disk = true) {
+                                     Optimization level, bool use_disk = true, Step step = Step::all) {
     const Waiting waiting(c);
-    return build(p, width, key, level, use_disk);
+    return build(p, width, key, level, use_disk, step);
 }
 
 // A kernel made when asked for, in the counters (misses: LLVM's compiles and the interpreter's).
@@ -435,7 +444,8 @@ void count_made(ProcessCache& c, const Kernel& k) {
 
 // Optimization::Interpret asked for: an interpreted kernel, kept in the process under a key of
 // its own (a Full kernel of the program does not stand in for it), Quick where there is none.
-std::shared_ptr<const Kernel> interpret(ProcessCache& c, const ir::Program& p, int width, const disk::Key& key) {
+std::shared_ptr<const Kernel> interpret(ProcessCache& c, const ir::Program& p, int width, const disk::Key& key,
+                                        Step step) {
     const std::string id = key.hex + ".interpret";
     {
         std::lock_guard lock(c.mutex);
@@ -444,13 +454,14 @@ std::shared_ptr<const Kernel> interpret(ProcessCache& c, const ir::Program& p, i
             return *found;
         }
     }
-    std::shared_ptr<const Kernel> kernel = build_waited(c, p, width, key, Optimization::Interpret, false);
+    std::shared_ptr<const Kernel> kernel = build_waited(c, p, width, key, Optimization::Interpret, false, step);
+    if (!kernel) return nullptr;
     std::lock_guard lock(c.mutex);
     count_made(c, *kernel);
     return c.put(id, kernel).first;
 }
 
-std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Options& options) {
+std::shared_ptr<const Kernel> compile_step(const ir::Program& optimized, const Options& options, Step step) {
     const int width = options.width ? options.width : host_width();
     if (!width_supported(width))
         throw Error("JIT: shader '" + optimized.name + "': SIMD width " + std::to_string(width) +
@@ -459,7 +470,7 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     const Optimization requested = effective_optimization(options.optimization);
     const disk::Key key = disk::make_key(identity(width), program_text(optimized));
     ProcessCache& c = process_cache();
-    if (requested == Optimization::Interpret) return interpret(c, optimized, width, key);
+    if (requested == Optimization::Interpret) return interpret(c, optimized, width, key, step);
     std::shared_ptr<const Kernel> quick;  // found, but Full was asked for and is not ready
     {
         std::lock_guard lock(c.mutex);
@@ -473,6 +484,7 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     }
     if (quick) {
         if (std::shared_ptr<const Kernel> next = quick->successor()) return next;
+        if (step == Step::lookup) return nullptr;
         std::shared_ptr<const Kernel> full = build_waited(c, optimized, width, key, Optimization::Full);
         quick->set_successor(full);
         std::lock_guard lock(c.mutex);
@@ -481,7 +493,8 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
         return full;
     }
     const Optimization level = requested == Optimization::Auto ? Optimization::Interpret : requested;
-    std::shared_ptr<const Kernel> kernel = build_waited(c, optimized, width, key, level);
+    std::shared_ptr<const Kernel> kernel = build_waited(c, optimized, width, key, level, true, step);
+    if (!kernel) return nullptr;
     std::lock_guard lock(c.mutex);
     if (kernel->from_disk) ++c.disk_hits, c.link_ms += kernel->compile_ms;
     else count_made(c, *kernel);
@@ -491,14 +504,27 @@ std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Option
     return kept;
 }
 
+}  // namespace
+
+std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Options& options) {
+    return compile_step(optimized, options, Step::all);
+}
+
+// The kernels found or made without LLVM first, one after another (a disk hit takes ~0.3 ms, a
+// thread's start ~0.5 ms); then those LLVM compiles, in parallel threads.
 std::vector<std::shared_ptr<const Kernel>> compile_all(const std::vector<const ir::Program*>& programs,
                                                        const Options& options) {
+    std::vector<std::shared_ptr<const Kernel>> out(programs.size());
+    std::vector<size_t> left;
+    for (size_t i = 0; i < programs.size(); ++i)
+        if (!(out[i] = compile_step(*programs[i], options, Step::lookup))) left.push_back(i);
     std::vector<std::future<std::shared_ptr<const Kernel>>> rest;
-    for (size_t i = 1; i < programs.size(); ++i)
-        rest.push_back(std::async(std::launch::async, [&, i] { return compile(*programs[i], options); }));
-    std::vector<std::shared_ptr<const Kernel>> out;
-    if (!programs.empty()) out.push_back(compile(*programs[0], options));
-    for (auto& f : rest) out.push_back(f.get());  // rethrows a failed compile's smash::Error
+    for (size_t k = 1; k < left.size(); ++k)
+        rest.push_back(std::async(std::launch::async,
+                                  [&, i = left[k]] { return compile_step(*programs[i], options, Step::make); }));
+    if (!left.empty()) out[left[0]] = compile_step(*programs[left[0]], options, Step::make);
+    for (size_t k = 1; k < left.size(); ++k)
+        out[left[k]] = rest[k - 1].get();  // rethrows a failed compile's smash::Error
     return out;
 }
 

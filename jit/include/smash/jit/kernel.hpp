@@ -114,8 +114,9 @@ void wait_for_background_compiles();
 // the whole process. Throws smash::Error if the width is unsupported.
 std::shared_ptr<const Kernel> compile(const ir::Program& optimized, const Options& options = {});
 
-// Compiles several programs at once, in parallel threads (a vertex and fragment shader pair
-// costs about one compile instead of two). Results in the programs' order.
+// Compiles several programs at once: those found in the caches or run by the interpreter one after
+// another, then those LLVM compiles in parallel threads (a vertex and fragment shader pair costs
+// about one compile instead of two). Results in the programs' order.
 std::vector<std::shared_ptr<const Kernel>> compile_all(const std::vector<const ir::Program*>& programs,
                                                        const Options& options = {});
 

@@ -80,7 +80,7 @@ private:
     std::vector<ir::TextureBinding> textures_;
 };
 
-// Compiles programs into kernels, in parallel (one thread per program past the first): the one
+// Compiles programs into kernels (jit::compile_all: LLVM's compiles in parallel threads): the one
 // place a smash kernel is compiled (SmShader::compile, compile_all, the pipeline's link).
 // Throws smash::Error for a width the CPU does not run or a program the JIT refuses.
 std::vector<ShaderKernel> compile_kernels(const std::vector<const ir::Program*>& programs,
