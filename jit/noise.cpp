@@ -2,11 +2,15 @@
 // interpolation (value and dual-number gradient).
 #include "texture.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include <llvm/IR/Constants.h>
 #include <llvm/IR/Intrinsics.h>
+#include <llvm/IR/IntrinsicsX86.h>
 
 #include "smash/error.hpp"
 #include "smash/ir/texture.hpp"
@@ -39,21 +43,81 @@ void TextureLowering::noise_lattice(const Value* const* p, int n, int dims, Valu
     }
 }
 
+// Whether the function being lowered may use AVX-512 VBMI's byte permutes (its target features,
+// which are the host's).
+bool TextureLowering::byte_permutes() const {
+    if (width_ != 16) return false;
+    const llvm::Function* f = b_.GetInsertBlock()->getParent();
+    if (!f->hasFnAttribute("target-features")) return false;
+    const llvm::StringRef features = f->getFnAttribute("target-features").getValueAsString();
+    return (features + ",").str().find("+avx512vbmi,") != std::string::npos;
+}
+
+// perm[index] for every lane of every index vector (16 lanes each, every index in [0, 511]),
+// by byte permutes: the table's first 256 entries (the doubled table repeats them, so index & 255
+// reads the same) in four 64-byte registers; 64 indices at a time, VPERMI2B picks each one's entry
+// among 128 from two registers, the index's bit 7 which two. 14 lookups of a 3D noise take 8
+// permutes and 4 blends instead of 14 gathers.
+std::vector<Value*> TextureLowering::permute_lookup(const std::vector<Value*>& index) {
+    auto* bytes = llvm::FixedVectorType::get(b_.getInt8Ty(), 64);
+    if (!perm_bytes_[0])
+        for (int r = 0; r < 4; ++r) {
+            std::vector<uint8_t> entries(ir::perlin_permutation + 64 * r, ir::perlin_permutation + 64 * (r + 1));
+            perm_bytes_[r] = llvm::ConstantDataVector::get(b_.getContext(), entries);
+        }
+    llvm::Function* vpermi2b = llvm::Intrinsic::getDeclaration(&m_, llvm::Intrinsic::x86_avx512_vpermi2var_qi_512);
+    auto* lane_bytes = llvm::FixedVectorType::get(b_.getInt8Ty(), 16);
+    std::vector<Value*> out;
+    for (size_t first = 0; first < index.size(); first += 4) {
+        // Four index vectors' low bytes side by side (the last group repeats its last vector).
+        Value* quarter[4];
+        for (size_t q = 0; q < 4; ++q)
+            quarter[q] = b_.CreateTrunc(index[std::min(first + q, index.size() - 1)], lane_bytes);
+        std::vector<int> lo(32), all(64);
+        for (int k = 0; k < 32; ++k) lo[size_t(k)] = k;
+        for (int k = 0; k < 64; ++k) all[size_t(k)] = k;
+        Value* idx = b_.CreateShuffleVector(b_.CreateShuffleVector(quarter[0], quarter[1], lo),
+                                            b_.CreateShuffleVector(quarter[2], quarter[3], lo), all);
+        Value* low = b_.CreateCall(vpermi2b, {perm_bytes_[0], idx, perm_bytes_[1]});
+        Value* high = b_.CreateCall(vpermi2b, {perm_bytes_[2], idx, perm_bytes_[3]});
+        Value* entry = b_.CreateSelect(b_.CreateICmpSLT(idx, llvm::ConstantInt::get(bytes, 0)), high, low);
+        for (size_t q = 0; q < 4 && first + q < index.size(); ++q) {
+            std::vector<int> part(16);
+            for (int k = 0; k < 16; ++k) part[size_t(k)] = int(16 * q) + k;
+            out.push_back(b_.CreateZExt(b_.CreateShuffleVector(entry, part), vi_));
+        }
+    }
+    return out;
+}
+
 // The permutation hash of every lattice corner around the point: corner k (bit a of k: the
 // corner's offset on axis a) gets p[p[.. p[X + bx] + Y + by ..] + Z + bz] as Perlin's reference
 // (and the 4D extension one level deeper). The two corners that differ on axis a read
-// consecutive entries p[h], p[h + 1], so one 64-bit gather fetches both: half the gathered
-// elements of one 32-bit gather per entry. (Every h + 1 stays inside the doubled table.)
+// consecutive entries p[h], p[h + 1]: with byte permutes, each its own lookup (permute_lookup);
+// else one 64-bit gather fetches both, half the gathered elements of one 32-bit gather per entry
+// (every h + 1 stays inside the doubled table).
 void TextureLowering::noise_hashes(Value* const* cell, int dims, Value** hash) {
     auto* pairs_type = llvm::FixedVectorType::get(b_.getInt64Ty(), width_);
+    const bool permutes = byte_permutes();
     Value* level[16] = {cell[0]};
     for (int a = 0, n = 1; a < dims; ++a, n *= 2) {
         Value* next[16];
+        std::vector<Value*> entries;  // byte permutes: p[h], p[h + 1] of each of the level's hashes
+        if (permutes) {
+            std::vector<Value*> index;
+            for (int j = 0; j < n; ++j) index.push_back(level[j]), index.push_back(b_.CreateAdd(level[j], isplat(1)));
+            entries = permute_lookup(index);
+        }
         for (int j = 0; j < n; ++j) {
-            Value* ptrs = b_.CreateInBoundsGEP(b_.getInt32Ty(), perm_, level[j]);
-            Value* pair = b_.CreateMaskedGather(pairs_type, ptrs, llvm::Align(4));
-            Value* lo = b_.CreateTrunc(pair, vi_);
-            Value* hi = b_.CreateTrunc(b_.CreateLShr(pair, llvm::ConstantInt::get(pairs_type, 32)), vi_);
+            Value *lo, *hi;
+            if (permutes) {
+                lo = entries[size_t(2 * j)], hi = entries[size_t(2 * j + 1)];
+            } else {
+                Value* ptrs = b_.CreateInBoundsGEP(b_.getInt32Ty(), perm_, level[j]);
+                Value* pair = b_.CreateMaskedGather(pairs_type, ptrs, llvm::Align(4));
+                lo = b_.CreateTrunc(pair, vi_);
+                hi = b_.CreateTrunc(b_.CreateLShr(pair, llvm::ConstantInt::get(pairs_type, 32)), vi_);
+            }
             if (a + 1 < dims) lo = b_.CreateAdd(lo, cell[a + 1]), hi = b_.CreateAdd(hi, cell[a + 1]);
             next[j] = lo;
             next[j | n] = hi;

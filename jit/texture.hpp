@@ -2,6 +2,8 @@
 // class, its parts in texture.cpp, quad_derivatives.cpp, sampling.cpp and noise.cpp).
 #pragma once
 
+#include <vector>
+
 #include <llvm/IR/IRBuilder.h>
 #include <llvm/IR/Module.h>
 
@@ -41,6 +43,8 @@ private:
     void sample_level_inline(const ir::TextureBinding& t, llvm::Value* desc, llvm::Value* level, bool level_zero,
                              const llvm::Value* const* u, int dims, llvm::Value* layer, const ir::Wrap* wraps,
                              llvm::Value** out);
+    bool byte_permutes() const;
+    std::vector<llvm::Value*> permute_lookup(const std::vector<llvm::Value*>& index);
     void noise_hashes(llvm::Value* const* cell, int dims, llvm::Value** hash);
     llvm::Value* noise_inline(const llvm::Value* const* p, int n);
     void noise_gradient_inline(const llvm::Value* const* p, int n, llvm::Value** out);
@@ -55,6 +59,7 @@ private:
     ir::Tier tier_;
     llvm::VectorType *vf_, *vi_;
     llvm::GlobalVariable* perm_ = nullptr;
+    llvm::Constant* perm_bytes_[4] = {};  // byte permutes: the permutation's 256 entries, 64 a register
 };
 
 }  // namespace smash::jit
