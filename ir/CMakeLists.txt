@@ -1,5 +1,5 @@
 add_library(smash_ir SHARED
-  version.cpp env.cpp error.cpp atomic_file.cpp sha256.cpp serialize.cpp program.cpp printer.cpp verify.cpp interpreter.cpp texture_reference.cpp
+  version.cpp env.cpp error.cpp atomic_file.cpp plugin.cpp sha256.cpp serialize.cpp program.cpp printer.cpp verify.cpp interpreter.cpp texture_reference.cpp
   link.cpp
   passes/fold_constants.cpp passes/simplify.cpp passes/eliminate_common_subexpressions.cpp
   passes/eliminate_dead_code.cpp passes/optimize.cpp passes/noise_to_texture.cpp passes/specialize_uniforms.cpp
@@ -14,4 +14,4 @@ set_target_properties(smash_ir PROPERTIES EXPORT_NAME ir VERSION ${PROJECT_VERSI
 find_library(SMASH_LIBMD md REQUIRED)
 find_path(SMASH_LIBMD_INCLUDE sha2.h REQUIRED)
 target_include_directories(smash_ir PRIVATE ${SMASH_LIBMD_INCLUDE})
-target_link_libraries(smash_ir PRIVATE ${SMASH_LIBMD})
+target_link_libraries(smash_ir PRIVATE ${SMASH_LIBMD} ${CMAKE_DL_LIBS})
