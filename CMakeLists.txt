@@ -103,7 +103,8 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/smashConfig.cmake ${CMAKE_CURRENT_BINA
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/smash)
 
 # pkg-config: `pkg-config --cflags --libs smash` (C++20 for the C++ headers; <smash/sm.h> is C).
-# smash_frontend, smash_kernel and smash_pipeline are static, so their dependencies are listed for every link.
+# smash_frontend, smash_kernel and smash_pipeline are static, so their dependencies are listed for every link
+# (not OpenEXR: the pipeline loads the OpenEXR plugin, libsmash_exr.so, which links it).
 # The prefix is found from the file's own place (${pcfiledir}), so that an install with
 # `cmake --install --prefix` elsewhere, or a moved tree, still gives the right paths.
 if(SMASH_SANITIZE)

@@ -52,6 +52,21 @@ set_target_properties(smash_loader_object PROPERTIES POSITION_INDEPENDENT_CODE O
 target_compile_definitions(smash_jit_tests PRIVATE SMASH_LOADER_OBJECT="$<TARGET_OBJECTS:smash_loader_object>")
 add_dependencies(smash_jit_tests smash_loader_object)
 smash_test_binary(pipeline)
+# The OpenEXR plugin's tests (pipeline/exr_plugin_test.cpp): a fresh process per case, with the
+# plugin's internal header for its test hook; a plugin of "another build" (the real source with
+# another stamp) and libsmash_ir (a library without the entry) to refuse.
+find_package(OpenEXR CONFIG REQUIRED)
+add_executable(smash_exr_plugin_child pipeline/exr_plugin_child.cpp)
+target_include_directories(smash_exr_plugin_child PRIVATE ${PROJECT_SOURCE_DIR}/pipeline)
+target_link_libraries(smash_exr_plugin_child PRIVATE smash::smash)
+add_library(smash_exr_other_build MODULE ${PROJECT_SOURCE_DIR}/pipeline/exr_openexr.cpp)
+target_include_directories(smash_exr_other_build PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/include)
+target_link_libraries(smash_exr_other_build PRIVATE smash_ir OpenEXR::OpenEXR)
+target_compile_definitions(smash_exr_other_build PRIVATE SMASH_EXR_PLUGIN_STAMP="another smash build for the tests")
+target_compile_definitions(smash_pipeline_tests PRIVATE SMASH_EXR_PLUGIN_CHILD="$<TARGET_FILE:smash_exr_plugin_child>"
+                                                        SMASH_EXR_OTHER_BUILD="$<TARGET_FILE:smash_exr_other_build>"
+                                                        SMASH_IR_LIBRARY="$<TARGET_FILE:smash_ir>")
+add_dependencies(smash_pipeline_tests smash_exr_plugin_child smash_exr_other_build)
 # The rasterizer's baseline copy (x86-64 without AVX), which AVX2 and AVX-512 machines never pick.
 add_test(NAME Pipeline.BaselineRasterizer COMMAND smash_pipeline_tests)
 set_tests_properties(Pipeline.BaselineRasterizer PROPERTIES ENVIRONMENT "SMASH_RASTER_ISA=base;SMASH_CACHE_DIR=${CMAKE_BINARY_DIR}/test-kernel-cache" TIMEOUT 300

@@ -3,9 +3,18 @@
 #   check.sh install    PREFIX BUILD_DIR                   cmake --install into an empty PREFIX
 #   check.sh cmake      PREFIX VERSION SOURCE_DIR WORK_DIR  a consumer by find_package(smash CONFIG)
 #   check.sh pkgconfig  PREFIX VERSION SOURCE_DIR WORK_DIR CXX LIBDIR   the same consumer by pkg-config
-#   check.sh tools      PREFIX VERSION SOVERSION LIBDIR TOOL...         bin/TOOL --version, SONAMEs
+#   check.sh tools      PREFIX VERSION SOVERSION LIBDIR TOOL...         bin/TOOL --version, SONAMEs,
+#                                                                       the OpenEXR plugin, a frame
+# The consumer writes and reads back an EXR (through the installed OpenEXR plugin) and links no
+# OpenEXR library, nor does any installed tool: OpenEXR is the plugin's alone.
 set -eu
 fail() { echo "check.sh $step: $*" >&2; exit 1; }
+# No OpenEXR library in FILE's DT_NEEDED (directly or through the libraries it needs).
+no_openexr() {
+  if env -u LD_LIBRARY_PATH ldd "$1" | grep -E 'lib(OpenEXR|Imath|Iex|IlmThread)'; then
+    fail "$1 links OpenEXR, which only the OpenEXR plugin may"
+  fi
+}
 step=$1
 prefix=$2
 case "$step" in
@@ -17,7 +26,8 @@ cmake)
   rm -rf "$work"
   "${CMAKE:-cmake}" -S "$source" -B "$work" -DCMAKE_PREFIX_PATH="$prefix" -DEXPECTED_VERSION="$version" >/dev/null
   "${CMAKE:-cmake}" --build "$work" >/dev/null
-  "$work/consumer" ;;
+  no_openexr "$work/consumer"
+  "$work/consumer" "$work/consumer.exr" ;;
 pkgconfig)
   version=$3 source=$4 work=$5 cxx=$6 libdir=$7
   export PKG_CONFIG_PATH="$prefix/$libdir/pkgconfig"
@@ -30,7 +40,8 @@ pkgconfig)
   # shellcheck disable=SC2046  # pkg-config's words are separate flags
   "$cxx" -std=c++20 -DEXPECTED_VERSION="\"$version\"" "$source/consumer.cpp" -o "$work/consumer" \
     $(pkg-config --cflags --libs smash) -Wl,-rpath,"$(pkg-config --variable=libdir smash)"
-  "$work/consumer" ;;
+  no_openexr "$work/consumer"
+  "$work/consumer" "$work/consumer.exr" ;;
 tools)
   version=$3 soversion=$4 libdir=$5
   shift 5
@@ -45,7 +56,20 @@ tools)
     for l in $libs; do
       [ "$(dirname "$(readlink -f "$l")")" = "$want" ] || fail "$tool loads $l, not the one in $want"
     done
+    no_openexr "$prefix/bin/$tool"
   done
+  # The plugins beside the shared libraries; an installed smash-render's frame goes through both
+  # (a kernel cache of its own: the LLVM backend compiles the kernels).
+  for plugin in libsmash_jit_llvm.so libsmash_exr.so; do
+    [ -f "$prefix/$libdir/$plugin" ] || fail "no $prefix/$libdir/$plugin"
+  done
+  if [ -x "$prefix/bin/smash-render" ]; then
+    frame_dir=$prefix/render-check
+    rm -rf "$frame_dir" && mkdir -p "$frame_dir"
+    env -u LD_LIBRARY_PATH SMASH_CACHE_DIR="$frame_dir/cache" "$prefix/bin/smash-render" phong --width 64 --height 48 \
+      --out "$frame_dir/frame.exr" >/dev/null || fail "the installed smash-render cannot render a frame"
+    [ -s "$frame_dir/frame.exr" ] || fail "the installed smash-render wrote no $frame_dir/frame.exr"
+  fi
   for name in smash_ir smash_jit; do
     lib="$prefix/$libdir/lib$name.so"
     [ -f "$lib.$version" ] || fail "no $lib.$version"

@@ -1,12 +1,15 @@
-// Links the installed smash and shades one lane: proves the package (CMake config or smash.pc) is
-// complete, and that its headers and library carry the version it was built as (EXPECTED_VERSION).
+// Links the installed smash, shades one lane and writes and reads back an EXR: proves the package
+// (CMake config or smash.pc) is complete without OpenEXR's development files, that the installed
+// OpenEXR plugin is found beside the installed libraries, and that the headers and library carry
+// the version they were built as (EXPECTED_VERSION). argv[1]: the EXR file to write.
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include <smash/smash.hpp>
 
-int main() {
+int main(int argc, char** argv) {
     using namespace smash;
     const std::string from_macros = std::to_string(SMASH_VERSION_MAJOR) + "." + std::to_string(SMASH_VERSION_MINOR) +
                                     "." + std::to_string(SMASH_VERSION_PATCH);
@@ -30,6 +33,29 @@ int main() {
     k.run(in, out, 1, nullptr);
     if (r[0] != 5.0f) {
         std::fprintf(stderr, "consumer: length(3, 4) = %g\n", r[0]);
+        return 1;
+    }
+    if (argc != 2) {
+        std::fprintf(stderr, "usage: consumer FILE.exr\n");
+        return 2;
+    }
+    try {
+        pipeline::Framebuffer fb(4, 2, 4);
+        for (int y = 0; y < 2; ++y)
+            for (int x = 0; x < 4; ++x) {
+                float* c = fb.color(x, y);
+                c[0] = float(x), c[1] = float(y), c[2] = 0.25f, c[3] = 1;
+            }
+        pipeline::ExrOptions o;
+        o.half = false;
+        pipeline::write_exr(argv[1], fb, o);
+        const pipeline::ExrImage img = pipeline::read_exr(argv[1]);
+        if (img.rgba != std::vector<float>(fb.color().begin(), fb.color().end())) {
+            std::fprintf(stderr, "consumer: %s read back differs from what was written\n", argv[1]);
+            return 1;
+        }
+    } catch (const Error& e) {
+        std::fprintf(stderr, "consumer: %s\n", e.what());
         return 1;
     }
     return 0;
