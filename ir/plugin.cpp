@@ -32,13 +32,14 @@ std::string plugin_path(const std::string& directory, const std::string& file) {
     return file;
 }
 
-void* load_plugin_entry(const std::string& path, const char* entry, const std::string& what, const std::string& directory,
-                        const char* beside) {
+void* load_plugin_entry(const std::string& path, const char* entry, const std::string& what,
+                        const std::string& directory, const char* beside) {
     const std::string fix = std::string("reinstall smash: its installation puts the plugin beside ") + beside;
     // A bare name went to the loader's search path because plugin_path did not find it in `directory`.
-    const std::string where = path.find('/') != std::string::npos ? std::string()
-                              : directory.empty()                ? std::string(" (the directory of ") + beside + " is unknown)"
-                                                  : " (not in " + directory + ", beside " + beside + ")";
+    std::string where;
+    if (path.find('/') == std::string::npos)
+        where = directory.empty() ? std::string(" (the directory of ") + beside + " is unknown)"
+                                  : " (not in " + directory + ", beside " + beside + ")";
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* why = ::dlerror();
@@ -48,8 +49,8 @@ void* load_plugin_entry(const std::string& path, const char* entry, const std::s
     ::dlerror();
     void* symbol = ::dlsym(handle, entry);
     if (!symbol)
-        throw Error("cannot load " + what + " '" + path + "': the file is not that plugin (it has no " + entry +
-                    "); " + fix);
+        throw Error("cannot load " + what + " '" + path + "': the file is not that plugin (it has no " + entry + "); " +
+                    fix);
     return symbol;
 }
 

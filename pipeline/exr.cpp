@@ -37,7 +37,8 @@ const ExrCodec& codec() {
     const ExrCodec* c = entry(SMASH_EXR_PLUGIN_STAMP, &stamp);
     if (!c)
         throw Error("cannot load smash's OpenEXR plugin '" + path + "': it belongs to another smash build (" +
-                    (stamp ? stamp : "no stamp") + ") than this program's smash_pipeline (" SMASH_EXR_PLUGIN_STAMP
+                    (stamp ? stamp : "no stamp") +
+                    ") than this program's smash_pipeline (" SMASH_EXR_PLUGIN_STAMP
                     "); reinstall smash so that the plugin beside libsmash_ir.so and the libsmash_pipeline.a this "
                     "program was linked with come from one build, and relink the program");
     g_codec.store(c, std::memory_order_release);
@@ -61,8 +62,8 @@ void set_exr_plugin_path_for_test(const std::string& path) {
 }
 
 void write_exr(const std::string& path, const Framebuffer& fb, const ExrOptions& options) {
-    codec_for("write", path).write(path, ExrFrame{fb.width(), fb.height(), fb.color().data(), fb.depth().data()},
-                                   options);
+    codec_for("write", path)
+        .write(path, ExrFrame{fb.width(), fb.height(), fb.color().data(), fb.depth().data()}, options);
 }
 
 ExrImage read_exr(const std::string& path) { return codec_for("read", path).read(path, max_image_pixels); }

@@ -28,7 +28,7 @@ std::string plugin_path(const std::string& directory, const std::string& file);
 // `directory` it was not in), the loader's cause and the fix: reinstalling smash, whose
 // installation puts the plugin beside `beside` (a library's name). Callers keep the entry once
 // they have it.
-void* load_plugin_entry(const std::string& path, const char* entry, const std::string& what, const std::string& directory,
-                        const char* beside);
+void* load_plugin_entry(const std::string& path, const char* entry, const std::string& what,
+                        const std::string& directory, const char* beside);
 
 }  // namespace smash
