@@ -1,4 +1,7 @@
-// OpenEXR output (and input, for tests and tools) of a framebuffer. Only exr.cpp includes OpenEXR.
+// OpenEXR output (and input, for tests and tools) of a framebuffer. OpenEXR itself is in a plugin
+// (libsmash_exr.so, beside libsmash_ir.so) that the first write_exr or read_exr loads: a plugin
+// that is missing, is not that plugin or comes from another smash build is a smash::Error naming
+// the path tried, the cause and the fix (reinstall smash).
 #pragma once
 
 #include <array>
