@@ -4,12 +4,14 @@ find_package(PNG REQUIRED)
 
 # The OpenEXR plugin's stamp, which write_exr / read_exr (exr.cpp) and the plugin (exr_openexr.cpp)
 # compare before the first call through: the version, the compiler, a hash of the headers whose
-# types cross between them and a token drawn once per build tree. A plugin from another build,
-# another version or an older interface is refused with an Error, never called.
-if(NOT SMASH_BUILD_TOKEN)
-  string(RANDOM LENGTH 16 ALPHABET 0123456789abcdef token)
-  set(SMASH_BUILD_TOKEN ${token} CACHE INTERNAL "drawn once per build tree: the OpenEXR plugin's stamp")
-endif()
+# types cross between them and one of the build's configuration (its type, flags and sanitizers).
+# A plugin of another version, an older interface or a build configured otherwise (a sanitized
+# one beside a plain one) is refused with an Error, never called; builds configured alike make
+# the same stamp (reproducible builds), and their plugins are interchangeable.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
+string(SHA256 build_configuration
+       "${CMAKE_BUILD_TYPE}|${CMAKE_CXX_FLAGS}|${CMAKE_CXX_FLAGS_${build_type}}|${SMASH_SANITIZE}|${CMAKE_SYSTEM_PROCESSOR}")
+string(SUBSTRING ${build_configuration} 0 16 build_configuration)
 set(exr_interface ${CMAKE_CURRENT_SOURCE_DIR}/exr_plugin.hpp ${CMAKE_CURRENT_SOURCE_DIR}/include/smash/pipeline/exr.hpp)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${exr_interface})
 set(exr_interface_text "")
@@ -20,7 +22,7 @@ endforeach()
 string(SHA256 exr_interface_hash "${exr_interface_text}")
 string(SUBSTRING ${exr_interface_hash} 0 16 exr_interface_hash)
 set(SMASH_EXR_PLUGIN_STAMP
-    "smash ${PROJECT_VERSION} ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} interface ${exr_interface_hash} build ${SMASH_BUILD_TOKEN}")
+    "smash ${PROJECT_VERSION} ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} interface ${exr_interface_hash} build ${build_configuration}")
 
 # The packet pipeline. It reaches the JIT only through ShaderKernel (kernel/; no LLVM here).
 add_library(smash_pipeline STATIC

@@ -31,9 +31,9 @@ protected:
 };
 
 // The plugin's one exported function. It sets *plugin_stamp to its own stamp (the smash build it
-// belongs to: SMASH_EXR_PLUGIN_STAMP, the version, the interface's hash and a token of the build
-// tree) and returns its codec only when `caller_stamp` is the same: a plugin from another build,
-// whose ExrOptions or ExrImage may differ from the caller's, is never called (nullptr).
+// belongs to: SMASH_EXR_PLUGIN_STAMP, the version, the compiler, the interface's hash and a hash
+// of the build's configuration) and returns its codec only when `caller_stamp` is the same: a plugin from another
+// build, whose ExrOptions or ExrImage may differ from the caller's, is never called (nullptr).
 #define SMASH_EXR_PLUGIN_ENTRY "smash_exr_plugin_v1"
 using ExrPluginEntry = const ExrCodec* (*)(const char* caller_stamp, const char** plugin_stamp);
 
