@@ -4,6 +4,7 @@
 // bit-identical for any number of threads.
 #include <algorithm>
 #include <chrono>
+#include <memory_resource>
 #include <numeric>
 
 #include "context_impl.hpp"
@@ -15,10 +16,16 @@ namespace smash::pipeline::detail {
 namespace {
 
 constexpr size_t chunk_triangles = 2048;
-// A chunk's room: its bins' headers (32 bytes a tile: 16 KiB at 1080p), its triangles (24 KiB) and
-// their indices in the bins as they grow (~30 KiB for a mesh of small triangles) fit with room to
-// spare; 32 chunks share one 4 MiB block, of which only the pages a frame writes are ever faulted.
-constexpr size_t chunk_room = size_t(128) << 10, chunks_per_block = 32;
+// A chunk's room: its bins' headers (one vector a tile: 16 KiB at 1080p, 64 KiB at 4K) and 48 KiB
+// for the rest, which holds an indexed mesh of small triangles (their bin entries as the bins grow,
+// ~20 KiB) or a listed chunk's triangles (24 KiB) and theirs; what outgrows it comes from the heap.
+// 32 chunks share one block, and a first frame pays a 2 MiB page fault for each 2 MiB of it its
+// chunks begin in: 100 000 triangles at 1080p fill 2 pages instead of the 4 of 128 KiB rooms.
+constexpr size_t chunk_rest = size_t(48) << 10, chunks_per_block = 32;
+size_t chunk_room(int tiles) {
+    const size_t bytes = size_t(tiles) * sizeof(std::pmr::vector<uint32_t>) + chunk_rest;
+    return (bytes + 4095) / 4096 * 4096;
+}
 
 WindowTransform window_transform(const ContextImpl& c) {
     WindowTransform t;
@@ -46,10 +53,10 @@ size_t triangle_count(Primitive mode, int count) {
 }  // namespace
 
 Chunk& ContextImpl::new_chunk(int tiles) {
-    const size_t slot = chunks.size() % chunks_per_block;
-    if (slot == 0) chunk_memory.emplace_back(chunks_per_block * chunk_room);
-    std::byte* room = chunk_memory.back().data() + slot * chunk_room;
-    chunks.push_back(std::make_unique<Chunk>(std::span(room, chunk_room), tiles));
+    const size_t slot = chunks.size() % chunks_per_block, size = chunk_room(tiles);
+    if (slot == 0) chunk_memory.emplace_back(chunks_per_block * size);
+    std::byte* room = chunk_memory.back().data() + slot * size;
+    chunks.push_back(std::make_unique<Chunk>(std::span(room, size), tiles));
     return *chunks.back();
 }
 
