@@ -83,13 +83,12 @@ ContextOptions resolved(ContextOptions o) {
 
 }  // namespace
 
-void VertexStore::prepare(size_t n, int nwords, int nattrs) {
+void VertexStore::prepare(size_t n, int nattrs) {
     const size_t attr_floats = n * size_t(nattrs) + attr_slack;
-    if (n > capacity || nwords > words || attr_floats > attrs.size()) {
+    if (n > capacity || attr_floats > attrs.size()) {
         capacity = std::max(n, capacity);
-        words = std::max(nwords, words);
         const auto line = [](size_t bytes) { return (bytes + 63) / 64 * 64; };
-        const size_t data_bytes = line(capacity * size_t(words) * sizeof(float));
+        const size_t data_bytes = line(capacity * 4 * sizeof(float));
         const size_t attr_bytes = line(std::max(attr_floats, attrs.size()) * sizeof(float));
         const size_t win_bytes = line((capacity + 1) * sizeof(Window));  // the rasterizer loads 32 bytes from each
         memory = FreshArray<std::byte>(data_bytes + attr_bytes + win_bytes + capacity);

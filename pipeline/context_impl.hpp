@@ -138,19 +138,19 @@ inline constexpr size_t attr_slack = 8;
 // window-space data the rasterizer needs.
 struct VertexStore {
     size_t count = 0, capacity = 0;
-    int words = 0;
     // Four arrays in one fresh mapping (smash::FreshArray: huge pages, zero until written), grown
-    // only: a 100 000-triangle mesh's ~6 MB cost its first frame 20 ms of 4 KiB page faults.
-    std::span<float> data;   // word k of vertex i at data[k * capacity + i]
+    // only: a 100 000-triangle mesh's ~6 MB cost its first frame 20 ms of 4 KiB page faults. The
+    // units' other outputs stay in the thread's scratch, the batch's (vertex_stage.cpp).
+    std::span<float> data;   // clip-space position: component q of vertex i at data[q * capacity + i]
     std::span<float> attrs;  // the words the fragment shader reads, Link::interp order, AoS:
                              // one triangle's gather touches 3 short runs, not 3 x n arrays;
                              // attr_slack floats past the last vertex
     std::span<Window> win;   // one Window of slack past the last
     std::span<uint8_t> code;
     FreshArray<std::byte> memory;
-    float* word(int k) { return data.data() + size_t(k) * capacity; }
-    const float* word(int k) const { return data.data() + size_t(k) * capacity; }
-    void prepare(size_t n, int nwords, int nattrs);  // grows only
+    float* position(int q) { return data.data() + size_t(q) * capacity; }
+    const float* position(int q) const { return data.data() + size_t(q) * capacity; }
+    void prepare(size_t n, int nattrs);  // grows only
 };
 
 // Vertices that clipping made, per chunk: window data and the interpolated words (AoS).
@@ -314,14 +314,19 @@ struct ThreadScratch {
     // and 2, and whether both are finite (-1) or not (0); rounded up to 8 words.
     std::vector<float> tri_a0, tri_d1, tri_d2;
     std::vector<int32_t> tri_finite;
-    // Vertex stage: SoA inputs and outputs of chained units.
-    Buffer<float> vin{&memory}, vmid{&memory};
-    std::vector<const float*> vsrc, vin_ptr;  // the vertex store word of each interpolated word,
+    // Vertex stage: SoA inputs and outputs of chained units, and the last unit's outputs but the
+    // position (rows vertex_row apart).
+    Buffer<float> vin{&memory}, vmid{&memory}, vout{&memory};
+    std::vector<const float*> vsrc, vin_ptr;  // the row of each interpolated word (a batch),
     std::vector<float*> vout_ptr;             // the units' input and output words
     Stats stats;
 };
 
 inline constexpr size_t vertex_batch = 1024;  // vertices per vertex-unit call (vertex_stage.cpp)
+// Floats from one word's row of a batch to the next in the vertex stage's scratch: 16 past the
+// batch, so that rows do not lie a multiple of 4 KiB apart (a vertex's words, stored or loaded
+// one after another, would alias in the store buffer).
+inline constexpr size_t vertex_row = vertex_batch + 16;
 
 // What ThreadScratch reserves up front: the stage and the tile buffers at their sizes, room for
 // this many fragment kernel words (inputs and outputs together) and vertex input words of a batch.
@@ -344,7 +349,7 @@ inline ScratchPlan scratch_plan(int tile_size, int samples) {
               room(p.sample_lanes * sizeof(uint32_t)) + room(p.sample_depths * sizeof(float)) +
               size_t(ScratchPlan::kernel_words + 1) * room(word) +
               2 * room(ScratchPlan::kernel_words * sizeof(ThreadScratch::Buffer<float>)) +
-              room(ScratchPlan::vertex_words * vertex_batch * sizeof(float)) + 4096;
+              2 * room(ScratchPlan::vertex_words * vertex_row * sizeof(float)) + 4096;
     return p;
 }
 
@@ -358,7 +363,7 @@ inline ThreadScratch::ThreadScratch(const ScratchPlan& p) : arena(p.bytes), memo
     owner.reserve(p.pixels);
     tile_depth.reserve(p.pixels), tile_color.reserve(4 * p.pixels);
     smask.reserve(p.sample_lanes), sz.reserve(p.sample_depths);
-    vin.reserve(ScratchPlan::vertex_words * vertex_batch);
+    vin.reserve(ScratchPlan::vertex_words * vertex_row), vout.reserve(ScratchPlan::vertex_words * vertex_row);
 }
 
 // Where one vertex-shader input comes from: `size` floats per vertex (`pack`: two floats packed

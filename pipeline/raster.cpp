@@ -12,6 +12,21 @@
 
 namespace smash::pipeline::detail {
 
+const RasterCopy& raster_copy() {
+    static const RasterCopy copy = [] {
+        const char* want = std::getenv("SMASH_RASTER_ISA");
+        const std::string cap = want ? want : "";
+#if SMASH_MULTI_ISA
+        if (cap.empty() && __builtin_cpu_supports("x86-64-v4"))
+            return RasterCopy{isa_v4::rasterize, isa_v4::rows_to_packets};
+        if ((cap.empty() || cap == "v3") && __builtin_cpu_supports("x86-64-v3"))
+            return RasterCopy{isa_v3::rasterize, isa_v3::rows_to_packets};
+#endif
+        return RasterCopy{isa_base::rasterize, isa_base::rows_to_packets};
+    }();
+    return copy;
+}
+
 void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread) {
     Framebuffer& fb = c.fb;
     const int T = fb.tile_size();
@@ -84,18 +99,7 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     s.segments.clear();
     s.mask.fill(0);
 
-    // SMASH_RASTER_ISA=base or v3: at most that copy (a test knob: the suite runs once more on the
-    // baseline copy, which AVX2 machines never pick).
-    static Rasterize* const rasterize = [] {
-        const char* want = std::getenv("SMASH_RASTER_ISA");
-        const std::string cap = want ? want : "";
-#if SMASH_MULTI_ISA
-        if (cap.empty() && __builtin_cpu_supports("x86-64-v4")) return &isa_v4::rasterize;
-        if ((cap.empty() || cap == "v3") && __builtin_cpu_supports("x86-64-v3")) return &isa_v3::rasterize;
-#endif
-        return &isa_base::rasterize;
-    }();
-    rasterize(c, l, tile, nchunks, s, thread, target);
+    raster_copy().rasterize(c, l, tile, nchunks, s, thread, target);
     if (local && S == 1) {
         fb.store_tile(tile, s.tile_color.data(), s.tile_depth.data(), T);
     } else if (local) {

@@ -114,7 +114,6 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
 void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, const Scissor& sc, Culling cull,
           const uint32_t v[3]) {
     const VertexStore& vs = c.verts;
-    const int P = l.vertex_out_words - 4;
     const size_t na = l.interp.size();
     constexpr int max_verts = 3 + 7;
     for (int i = 0; i < 2; ++i) {
@@ -123,7 +122,7 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
     }
     int n = 3, cur = 0;
     for (int k = 0; k < 3; ++k) {
-        for (int q = 0; q < 4; ++q) ch.poly_pos[0][4 * k + q] = vs.word(P + q)[v[k]];
+        for (int q = 0; q < 4; ++q) ch.poly_pos[0][4 * k + q] = vs.position(q)[v[k]];
         for (size_t j = 0; j < na; ++j) ch.poly_attr[0][k * na + j] = vs.attrs[v[k] * na + j];
     }
     auto distance = [&](int plane, const double* p) {

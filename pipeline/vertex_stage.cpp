@@ -1,10 +1,12 @@
-// The vertex units: batches of vertices transposed to SoA, run through each unit's kernel, then
-// classified against the view volume and taken to window coordinates once per vertex.
+// The vertex units: batches of vertices transposed to SoA, run through each unit's kernel, the
+// interpolated words transposed to AoS for the rasterizer, the positions classified against the
+// view volume and taken to window coordinates once per vertex.
 #include <algorithm>
 #include <bit>
 #include <cstring>
 
 #include "context_impl.hpp"
+#include "raster/copies.hpp"
 
 namespace smash::pipeline::detail {
 
@@ -62,61 +64,66 @@ double shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& 
                       const WindowTransform& wt) {
     VertexStore& vs = c.verts;
     const size_t na = l.interp.size();
-    vs.prepare(n, l.vertex_out_words, int(na));
+    vs.prepare(n, int(na));
     const int nv = c.options.vertex_units;
     const std::vector<ir::Slot>& inputs = l.shaders[0].program().inputs;
     int widest = l.vertex_in_words;
     for (const ShaderKernel& k : l.vertex_kernels) widest = std::max(widest, k.output_words());
     const int P = l.vertex_out_words - 4;  // the position: the last output
+    RowsToPackets* const to_packets = raster_copy().rows_to_packets;
 
     return c.pool.run((n + vertex_batch - 1) / vertex_batch, [&](size_t b, int thread) {
         ThreadScratch& s = c.scratch[thread];
         const size_t i0 = b * vertex_batch, m = std::min(vertex_batch, n - i0);
-        const size_t B = vertex_batch;
-        if (s.vin.size() < size_t(l.vertex_in_words) * B) s.vin.resize(size_t(l.vertex_in_words) * B);
-        if (nv > 1 && s.vmid.size() < 2 * size_t(widest) * B) s.vmid.resize(2 * size_t(widest) * B);
+        constexpr size_t R = vertex_row;
+        if (s.vin.size() < size_t(l.vertex_in_words) * R) s.vin.resize(size_t(l.vertex_in_words) * R);
+        if (nv > 1 && s.vmid.size() < 2 * size_t(widest) * R) s.vmid.resize(2 * size_t(widest) * R);
+        if (s.vout.size() < size_t(P) * R) s.vout.resize(size_t(P) * R);
         // Transpose this batch's packets (AoS arrays or immediate-mode packets) to SoA words.
         for (size_t a = 0; a < src.size(); ++a) {
             const Source& in = src[a];
-            float* dst = s.vin.data() + size_t(inputs[a].word) * B;
+            float* dst = s.vin.data() + size_t(inputs[a].word) * R;
             const float* p = in.base + i0 * in.stride;
             if (in.pack) {
                 for (size_t i = 0; i < m; ++i, p += in.stride) dst[i] = std::bit_cast<float>(pack_u16(p[0], p[1]));
                 continue;
             }
-            // Component by component: vertex by vertex, consecutive stores would lie B floats (a
-            // multiple of 4 KB) apart and alias in the store buffer.
-            for (int k = 0; k < in.size; ++k, dst += B) {
+            // Component by component (vertex by vertex, into rows R apart, measured no faster).
+            for (int k = 0; k < in.size; ++k, dst += R) {
                 const float* q = p + k;
                 for (size_t i = 0; i < m; ++i, q += in.stride) dst[i] = *q;
             }
         }
-        // The units in sequence: unit d's outputs are unit d+1's inputs; the last writes the store.
+        // The units in sequence: unit d's outputs are unit d+1's inputs; the last writes the
+        // position to the store and its other words to the thread's scratch, from where the
+        // interpolated ones go to the store as AoS. (Written to the store SoA, then copied, the
+        // words took a frame of the 100 000-triangle sphere ~5 MB of writes to memory.)
         std::vector<const float*>& in_ptr = s.vin_ptr;
         std::vector<float*>& out_ptr = s.vout_ptr;
         const float* cur = s.vin.data();
         for (int d = 0; d < nv; ++d) {
             const ShaderKernel& k = l.vertex_kernels[d];
             in_ptr.resize(k.input_words());
-            for (int w = 0; w < k.input_words(); ++w) in_ptr[w] = cur + size_t(w) * B;
+            for (int w = 0; w < k.input_words(); ++w) in_ptr[w] = cur + size_t(w) * R;
             out_ptr.resize(k.output_words());
-            float* next = s.vmid.data() + (d % 2) * size_t(widest) * B;
+            float* next = s.vmid.data() + (d % 2) * size_t(widest) * R;
             for (int w = 0; w < k.output_words(); ++w)
-                out_ptr[w] = d + 1 == nv ? vs.word(w) + i0 : next + size_t(w) * B;
+                out_ptr[w] = d + 1 < nv ? next + size_t(w) * R
+                             : w >= P   ? vs.position(w - P) + i0
+                                        : s.vout.data() + size_t(w) * R;
             const float* constants = c.unit_copies[d][thread]->constants().data();
             s.stats.lanes_loop_limited += k.run(in_ptr.data(), out_ptr.data(), m, constants);
             cur = next;
         }
-        // The interpolated words to AoS, vertex by vertex: the stores run in order (word by word,
-        // each pass would write a strided cache line per vertex and evict the last pass's).
-        std::vector<const float*>& srcw = s.vsrc;
-        srcw.resize(na);
-        for (size_t j = 0; j < na; ++j) srcw[j] = vs.word(l.interp_src[j]) + i0;
-        float* dst = vs.attrs.data() + i0 * na;
-        for (size_t i = 0; i < m; ++i, dst += na)
-            for (size_t j = 0; j < na; ++j) dst[j] = srcw[j][i];
-        const float *X = vs.word(P) + i0, *Y = vs.word(P + 1) + i0, *Z = vs.word(P + 2) + i0, *W = vs.word(P + 3) + i0;
-        classify(wt, X, Y, Z, W, m, vs.code.data() + i0, vs.win.data() + i0);
+        std::vector<const float*>& rows = s.vsrc;
+        rows.resize(na);
+        for (size_t j = 0; j < na; ++j) {
+            const int w = l.interp_src[j];
+            rows[j] = w >= P ? vs.position(w - P) + i0 : s.vout.data() + size_t(w) * R;
+        }
+        to_packets(rows.data(), int(na), m, vs.attrs.data() + i0 * na);
+        classify(wt, vs.position(0) + i0, vs.position(1) + i0, vs.position(2) + i0, vs.position(3) + i0, m,
+                 vs.code.data() + i0, vs.win.data() + i0);
     });
 }
 

@@ -24,16 +24,30 @@ struct TileTarget;
 // buffers): raster/rasterize.hpp, compiled once per copy.
 using Rasterize = void(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread,
                        const TileTarget& target);
+// The vertex stage's words to AoS: out[i * words + k] = rows[k][i] for vertices i < count
+// (raster/packets.hpp, compiled once per copy).
+using RowsToPackets = void(const float* const* rows, int words, size_t count, float* out);
 #if SMASH_MULTI_ISA
 namespace isa_v4 {
 Rasterize rasterize;
-}
+RowsToPackets rows_to_packets;
+}  // namespace isa_v4
 namespace isa_v3 {
 Rasterize rasterize;
-}
+RowsToPackets rows_to_packets;
+}  // namespace isa_v3
 #endif
 namespace isa_base {
 Rasterize rasterize;
-}
+RowsToPackets rows_to_packets;
+}  // namespace isa_base
+
+// The copy the CPU runs best (raster.cpp); SMASH_RASTER_ISA=base or v3 caps it (a test knob: the
+// suite runs once more on the baseline copy, which AVX2 machines never pick).
+struct RasterCopy {
+    Rasterize* rasterize;
+    RowsToPackets* rows_to_packets;
+};
+const RasterCopy& raster_copy();
 
 }  // namespace smash::pipeline::detail

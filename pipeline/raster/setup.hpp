@@ -36,7 +36,7 @@ void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g) 
             g.attr[k][t] = (clipped ? ch.clip.attrs.data() : vs.attrs.data()) + i * na;
         }
         f32x8 w[6];
-        transpose8(r, w);
+        transpose8<6>(r, w);
         store8(reinterpret_cast<float*>(g.X[k]), w[0]), store8(reinterpret_cast<float*>(g.Y[k]), w[1]);
         store8(wx[k], w[2]), store8(wy[k], w[3]), store8(g.z[k], w[4]), store8(oow[k], w[5]);
     }

@@ -68,7 +68,9 @@ SMASH_INLINE i32x8 vmin(i32x8 a, i32x8 b) { return a < b ? a : b; }
 SMASH_INLINE i32x8 vmax(i32x8 a, i32x8 b) { return a < b ? b : a; }
 SMASH_INLINE i32x8 vabs(i32x8 a) { return a < 0 ? -a : a; }
 SMASH_INLINE f64x4 vabs(f64x4 a) { return a < 0 ? -a : a; }
-// Words 0-5 of 8 rows of 8: w[j] lane t = r[t][j] (an 8x8 transpose without its last two columns).
+// Words 0 to N-1 of 8 rows of 8: w[j] lane t = r[t][j] (an 8x8 transpose, N = 8, or its first
+// N columns).
+template <int N>
 SMASH_INLINE void transpose8(const f32x8* r, f32x8* w) {
     f32x8 t[8], u[8];
     for (int p = 0; p < 4; ++p) {
@@ -83,7 +85,7 @@ SMASH_INLINE void transpose8(const f32x8* r, f32x8* w) {
         u[4 * p + 3] = __builtin_shufflevector(b, d, 2, 3, 10, 11, 6, 7, 14, 15);
     }
     for (int j = 0; j < 4; ++j) w[j] = __builtin_shufflevector(u[j], u[j + 4], 0, 1, 2, 3, 8, 9, 10, 11);
-    for (int j = 4; j < 6; ++j) w[j] = __builtin_shufflevector(u[j - 4], u[j], 4, 5, 6, 7, 12, 13, 14, 15);
+    for (int j = 4; j < N; ++j) w[j] = __builtin_shufflevector(u[j - 4], u[j], 4, 5, 6, 7, 12, 13, 14, 15);
 }
 
 // Four floats or int32 from p, widened to doubles.
