@@ -697,12 +697,11 @@ uint64_t Kernel::run_packets(const uint32_t* in, size_t in_stride, uint32_t* out
     uint32_t* soa_out = rows + static_cast<size_t>(in_words) * row_stride;
     for (int k = 0; k < in_words; ++k) scratch.in[k] = reinterpret_cast<const float*>(soa_in + k * row_stride);
     for (int k = 0; k < out_words; ++k) scratch.out[k] = reinterpret_cast<float*>(soa_out + k * row_stride);
-    // The tiles follow the kernel's width, whose instruction set the host runs (a 4-lane kernel
-    // runs where SSE4.1 may be all there is).
-    const PacketTiles tiles = width == 16 && host_cpu_info().avx512f && host_cpu_info().avx2_fma
-                                  ? PacketTiles::Avx512x16
-                              : width >= 8 && host_cpu_info().avx2_fma ? PacketTiles::Avx2x8
-                                                                       : PacketTiles::Sse4x4;
+    // The tiles are host code: the widest the CPU runs, whatever the kernel's width (a 4-lane
+    // kernel on an AVX-512 CPU copies by AVX-512 tiles).
+    const PacketTiles tiles = host_cpu_info().avx512f && host_cpu_info().avx2_fma ? PacketTiles::Avx512x16
+                              : host_cpu_info().avx2_fma                          ? PacketTiles::Avx2x8
+                                                                                  : PacketTiles::Sse4x4;
     uint64_t hits = 0;
     for (size_t first = 0; first < n; first += block) {
         const size_t count = std::min(block, n - first);
