@@ -301,7 +301,10 @@ struct ThreadScratch {
         TriangleWeights w;
         int begin;  // its first stage lane; it ends where the next begins (or at nlanes)
     };
-    Buffer<Segment> segments{&memory};  // at most one per staged lane (and one more)
+    // At most one per staged lane (each has a lane; and one more): allocated whole, so that
+    // staging has no reallocating call (whose spills GCC hoisted into the rasterizer's loops).
+    Buffer<Segment> segments{&memory};
+    int nsegments = 0;
     int nlanes = 0;
     Buffer<int32_t> owner{&memory};  // per pixel of the tile: the stage lane covering it, or no_lane
     // A tile's depth and colour while it is rasterized after a clear of both (rows of tile_size
@@ -359,7 +362,7 @@ inline ThreadScratch::ThreadScratch(const ScratchPlan& p) : arena(p.bytes), memo
     in.reserve(ScratchPlan::kernel_words), out.reserve(ScratchPlan::kernel_words);
     for (auto* v : {&lam[0], &lam[1], &lam[2], &z}) v->reserve(p.stage);
     pos.reserve(p.stage);
-    segments.reserve(p.segments);
+    segments.resize(p.segments);
     owner.reserve(p.pixels);
     tile_depth.reserve(p.pixels), tile_color.reserve(4 * p.pixels);
     smask.reserve(p.sample_lanes), sz.reserve(p.sample_depths);

@@ -96,7 +96,7 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     // (Multisampled: an owner per sample, rows of T per sample.)
     if (s.owner.size() < size_t(T) * size_t(T) * size_t(S)) s.owner.assign(size_t(T) * size_t(T) * size_t(S), no_lane);
     s.nlanes = 0;
-    s.segments.clear();
+    s.nsegments = 0;
     s.mask.fill(0);
 
     raster_copy().rasterize(c, l, tile, nchunks, s, thread, target);

@@ -23,7 +23,8 @@ void TileJob::drop_overdrawn() {
     before[0] = 0;
     for (int w = 0; w < (n + 31) / 32; ++w)
         before[size_t(w) + 1] = before[size_t(w)] + std::popcount(s.mask[size_t(w)]);
-    for (ThreadScratch::Segment& seg : s.segments) {
+    for (int i = 0; i < s.nsegments; ++i) {
+        ThreadScratch::Segment& seg = s.segments[size_t(i)];
         const int b = seg.begin;
         seg.begin = before[size_t(b / 32)] + std::popcount(s.mask[size_t(b / 32)] & ((1u << (b % 32)) - 1));
     }

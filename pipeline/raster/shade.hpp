@@ -36,9 +36,9 @@ void TileJob::flush() {
         const int end = std::min(s.nlanes, base + batch_lanes);
         const size_t n = size_t(end - base);
         // The segments inside [base, end): a triangle's run may straddle two batches.
-        for (; seg < s.segments.size(); ++seg) {
+        for (; seg < size_t(s.nsegments); ++seg) {
             const int a = s.segments[seg].begin;
-            const int b = seg + 1 < s.segments.size() ? s.segments[seg + 1].begin : s.nlanes;
+            const int b = seg + 1 < size_t(s.nsegments) ? s.segments[seg + 1].begin : s.nlanes;
             interpolate(s.segments[seg].w, std::max(a, base), std::min(b, end), base);
             if (b > end) break;
         }
@@ -70,7 +70,7 @@ void TileJob::flush() {
     st.interpolations += shaded * l.interp.size();
     st.interpolations_skipped += shaded * size_t(l.interp_words - int(l.interp.size()));
     s.nlanes = 0;
-    s.segments.clear();
+    s.nsegments = 0;
     s.mask.fill(0);
     if (overdraw) std::fill(s.owner.begin(), s.owner.end(), no_lane);
 }

@@ -99,8 +99,11 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     f32x8 base[3] = {};
     int block_row = by0 - 4;
     uint32_t shaded = 0;  // lanes of the block row left after the early test
+    // The counts in registers, added to the Stats at the end (in memory they cost a load and a
+    // store a row; flush, which make_room may call, reads none of them).
+    uint32_t covered = 0, rejected = 0, blocks_shaded = 0;
     const auto count_shaded = [&] {
-        st.blocks_shaded += W == 8 ? (shaded & 0xfu ? 1 : 0) + (shaded >> 4 ? 1 : 0) : (shaded ? 1 : 0);
+        blocks_shaded += W == 8 ? (shaded & 0xfu ? 1 : 0) + (shaded >> 4 ? 1 : 0) : (shaded ? 1 : 0);
     };
     bool staged = false;
     for (int y = y0; y <= py1; y += H, zrow += H * stride, orow += H * T) {
@@ -123,7 +126,7 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
         const uint32_t cov = in_box & ~negative_lanes(ev[0] | ev[1] | ev[2]);
         for (int i = 0; i < 3; ++i) ev[i] += step[i];
         if (!cov) continue;
-        st.fragments_covered += std::popcount(cov);
+        covered += std::popcount(cov);
         const bool second = W == 4 && y + 1 <= ty1;
         const f32x8 ly = float(y - by) + dyf;
         const f32x8 m0 = base[0] + dly[0] * ly, m1 = base[1] + dly[1] * ly, m2 = base[2] + dly[2] * ly;
@@ -133,7 +136,7 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
         const f32x8 zb = load_stamp(zrow, stride, second);
         const i32x8 passv = (less ? z < zb : z <= zb) & lanes_of(cov);
         const uint32_t pass = negative_lanes(passv);
-        st.fragments_early_z_rejected += std::popcount(cov & ~pass);
+        rejected += std::popcount(cov & ~pass);
         if (!pass) continue;
         if (write) store_stamp(zrow, stride, second, passv ? z : zb);
         shaded |= pass;
@@ -147,6 +150,7 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
         s.nlanes = n + count;
     }
     count_shaded();
+    st.fragments_covered += covered, st.fragments_early_z_rejected += rejected, st.blocks_shaded += blocks_shaded;
     return true;
 }
 

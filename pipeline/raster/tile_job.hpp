@@ -83,12 +83,12 @@ struct TileJob {
     // Staging, shared by blocks and stamps: room for `count` more lanes and the triangle's
     // segment; 8 lanes' barycentrics, depth and position packed at stage lane n.
     SMASH_INLINE void make_room(const SetupGroup& g, int t, int count, bool& staged) {
-        if (s.nlanes + count > stage_lanes) {
+        if (__builtin_expect(s.nlanes + count > stage_lanes, 0)) {
             flush();
             staged = false;
         }
         if (!staged) {
-            s.segments.push_back({g.weights(t), s.nlanes});
+            s.segments[size_t(s.nsegments++)] = {g.weights(t), s.nlanes};
             staged = true;
         }
     }
