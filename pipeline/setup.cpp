@@ -93,7 +93,7 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
     }
     const int tx = c.fb.tiles_x();
     const int tx0 = sc.tile(px0), tx1 = sc.tile(px1), ty0 = sc.tile(py0), ty1 = sc.tile(py1);
-    const auto add = [&](int t) {
+    const auto add = [&](int t) SMASH_ALWAYS_INLINE {
         auto& bin = ch.bins[size_t(t)];
         if (bin.empty()) ch.used_tiles.push_back(uint32_t(t));
         bin.push_back(entry);
