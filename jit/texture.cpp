@@ -29,11 +29,11 @@ Value* TextureLowering::gather_f32(Value* base, Value* index) {
     return b_.CreateMaskedGather(vf_, ptrs, llvm::Align(4));
 }
 
-// A private function of the module for code many call sites share (it is compiled once): not
+// A function of the module's own for code many call sites share (it is compiled once): not
 // inlined, the fast calling convention, and the caller's target attributes, with an empty entry
-// block for its body.
+// block for its body. Internal, not private: its local symbol lets SMASH_PERF_MAP and GDB name it.
 llvm::Function* TextureLowering::declare_shared(const std::string& name, llvm::FunctionType* type) {
-    llvm::Function* f = llvm::Function::Create(type, llvm::Function::PrivateLinkage, name, m_);
+    llvm::Function* f = llvm::Function::Create(type, llvm::Function::InternalLinkage, name, m_);
     llvm::Function* caller = b_.GetInsertBlock()->getParent();
     for (const char* a : {"target-cpu", "target-features", "prefer-vector-width", "min-legal-vector-width"})
         if (caller->hasFnAttribute(a)) f->addFnAttr(caller->getFnAttribute(a));

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,32 @@ TEST_F(Loader, LinksAKernelThatRunsLikeTheCompiledOne) {
         for (int i = 0; i < 997; ++i) ASSERT_EQ(std::bit_cast<uint32_t>(a[i]), std::bit_cast<uint32_t>(b[i])) << i;
     }
     EXPECT_EQ(jit::live_code(), live) << "the mapping goes with its last holder";
+}
+
+// SMASH_PERF_MAP=1: each function of a linked kernel is appended to /tmp/perf-<pid>.map as
+// "start size name", its entry under the kernel's name, so that perf names the kernel's samples.
+TEST_F(Loader, PerfMapNamesTheEntryAtItsAddress) {
+    const char* was = std::getenv("SMASH_PERF_MAP");
+    const std::string saved = was ? was : "";
+    setenv("SMASH_PERF_MAP", "1", 1);
+    const jit::LoadedCode code = jit::load_object(*object_, "perf_map_probe", "smash_kernel");
+    if (was) setenv("SMASH_PERF_MAP", saved.c_str(), 1);
+    else unsetenv("SMASH_PERF_MAP");
+    const std::string map = read_file("/tmp/perf-" + std::to_string(getpid()) + ".map", "perf map", 1u << 26);
+    char prefix[64];
+    std::snprintf(prefix, sizeof prefix, "%llx ",
+                  static_cast<unsigned long long>(reinterpret_cast<uintptr_t>(code.entry)));
+    // The last line at the entry's address (an earlier kernel of this process may have lain there).
+    std::istringstream lines(map);
+    std::string l, entry;
+    while (std::getline(lines, l))
+        if (l.rfind(prefix, 0) == 0) entry = l;
+    ASSERT_FALSE(entry.empty()) << map;
+    unsigned long long start = 0, size = 0;
+    char name[64] = {};
+    ASSERT_EQ(std::sscanf(entry.c_str(), "%llx %llx %63s", &start, &size, name), 3) << entry;
+    EXPECT_EQ(std::string(name), "perf_map_probe");
+    EXPECT_GT(size, 0u);
 }
 
 TEST_F(Loader, EveryTruncationIsRefused) {
