@@ -127,7 +127,9 @@ TEST_F(Loader, PerfMapNamesTheEntryAtItsAddress) {
     const jit::LoadedCode code = jit::load_object(*object_, "perf_map_probe", "smash_kernel");
     if (was) setenv("SMASH_PERF_MAP", saved.c_str(), 1);
     else unsetenv("SMASH_PERF_MAP");
-    const std::string map = read_file("/tmp/perf-" + std::to_string(getpid()) + ".map", "perf map", 1u << 26);
+    const std::string path = "/tmp/perf-" + std::to_string(getpid()) + ".map";
+    const std::string map = read_file(path, "perf map", 1u << 26);
+    fs::remove(path);  // this process's map, which nothing else reads
     char prefix[64];
     std::snprintf(prefix, sizeof prefix, "%llx ",
                   static_cast<unsigned long long>(reinterpret_cast<uintptr_t>(code.entry)));
