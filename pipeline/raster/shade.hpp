@@ -33,21 +33,19 @@ void TileJob::flush() {
     const float* moved = l.pos_passthrough ? nullptr : s.out_ptr[l.pos_out];
     size_t seg = 0;
     const size_t last_word = std::max<size_t>(l.interp.size(), 1) - 1;
+    // Segment k's lanes end where the next begins, the last one's at nlanes.
+    const auto end_of = [&](size_t k) { return k + 1 < size_t(s.nsegments) ? s.segments[k + 1].begin : s.nlanes; };
     for (int base = 0; base < s.nlanes; base += batch_lanes) {
         const int end = std::min(s.nlanes, base + batch_lanes);
         const size_t n = size_t(end - base);
         // The segments inside [base, end): a triangle's run may straddle two batches.
         for (; seg < size_t(s.nsegments); ++seg) {
             const int a = s.segments[seg].begin;
-            const int b = seg + 1 < size_t(s.nsegments) ? s.segments[seg + 1].begin : s.nlanes;
+            const int b = end_of(seg);
             // The words of the triangle two segments on, which lie scattered over the vertex
             // store (an empty segment's, all of whose lanes were overdrawn, are not read).
-            if (const size_t k = seg + 2; k < size_t(s.nsegments)) {
-                const int kb = k + 1 < size_t(s.nsegments) ? s.segments[k + 1].begin : s.nlanes;
-                if (s.segments[k].begin < kb)
-                    for (const float* p : s.segments[k].w.attr)
-                        __builtin_prefetch(p), __builtin_prefetch(p + last_word);
-            }
+            if (const size_t k = seg + 2; k < size_t(s.nsegments) && s.segments[k].begin < end_of(k))
+                for (const float* p : s.segments[k].w.attr) __builtin_prefetch(p), __builtin_prefetch(p + last_word);
             interpolate(s.segments[seg].w, std::max(a, base), std::min(b, end), base);
             if (b > end) break;
         }

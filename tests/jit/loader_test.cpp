@@ -129,7 +129,7 @@ TEST_F(Loader, PerfMapNamesTheEntryAtItsAddress) {
     else unsetenv("SMASH_PERF_MAP");
     const std::string path = "/tmp/perf-" + std::to_string(getpid()) + ".map";
     const std::string map = read_file(path, "perf map", 1u << 26);
-    fs::remove(path);  // this process's map, which nothing else reads
+    if (!was) fs::remove(path);  // this process's map, unless whoever set the switch reads it
     char prefix[64];
     std::snprintf(prefix, sizeof prefix, "%llx ",
                   static_cast<unsigned long long>(reinterpret_cast<uintptr_t>(code.entry)));
