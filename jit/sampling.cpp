@@ -160,7 +160,12 @@ void TextureLowering::sample_level_inline(const ir::TextureBinding& t, Value* de
         row[k] = b_.CreateAdd(offset, b_.CreateMul(b_.CreateAdd(b_.CreateMul(z, h), y), n[0]));
     }
     Value* packed[8] = {};
-    if (unorm8 && linear) fetch_pairs(texels, row, idx[0], corners, packed);
+    if (unorm8 && linear && dims == 2 && !layer && level_zero && width_ == 16) {
+        const Value* y[2] = {idx[1][0], idx[1][1]};
+        fetch_window(desc, texels, row, idx[0], y, packed);
+    } else if (unorm8 && linear) {
+        fetch_pairs(texels, row, idx[0], corners, packed);
+    }
     for (int c = 0; c < t.channels; ++c) out[c] = nullptr;
     for (int k = 0; k < corners; ++k) {
         Value* w = linear ? nullptr : unorm8 ? fsplat(1.0f / 255.0f) : nullptr;
@@ -205,6 +210,70 @@ void TextureLowering::fetch_pairs(Value* texels, Value* const* row, Value* const
             out[k] = b_.CreateMaskedGather(vi_, ptrs, llvm::Align(4), apart, out[k]);
         }
     });
+}
+
+// The four RGBA8 words of a level-0 bilinear 2D lookup (corner k at x[k & 1], y[k >> 1]) where a
+// 16-lane vector's texels lie within 16 columns and 4 rows of the level, as where a texture is
+// magnified: those 4 rows of 16 words are 4 loads, and each corner of each lane is picked from
+// them by two VPERMI2D and a blend, instead of gathers. The same words, so the same bits. Vectors
+// whose texels spread wider, or wrap around an edge, take fetch_pairs.
+void TextureLowering::fetch_window(Value* desc, Value* texels, Value* const* row, Value* const* x,
+                                   const Value* const* y, Value** out) {
+    Value* n0 = scalar_i32(desc, offsetof(ir::TextureData, width));
+    Value* n1 = scalar_i32(desc, offsetof(ir::TextureData, height));
+    Value* y0 = const_cast<Value*>(y[0]);
+    Value* y1 = const_cast<Value*>(y[1]);
+    // The window's corner: the lanes' smallest indices, moved in so that it lies inside the level.
+    Value* xw = b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, b_.CreateIntMinReduce(x[0], true),
+                                         b_.CreateSub(n0, b_.getInt32(16)));
+    Value* yw = b_.CreateBinaryIntrinsic(llvm::Intrinsic::smin, b_.CreateIntMinReduce(y0, true),
+                                         b_.CreateSub(n1, b_.getInt32(4)));
+    Value* dx = b_.CreateSub(x[0], b_.CreateVectorSplat(width_, xw));
+    Value* dy = b_.CreateSub(y0, b_.CreateVectorSplat(width_, yw));
+    Value* lanes = b_.CreateAnd(b_.CreateAnd(b_.CreateICmpEQ(x[1], b_.CreateAdd(x[0], isplat(1))),
+                                             b_.CreateICmpEQ(y1, b_.CreateAdd(y0, isplat(1)))),
+                                b_.CreateAnd(b_.CreateICmpULE(dx, isplat(14)), b_.CreateICmpULE(dy, isplat(2))));
+    Value* fits =
+        b_.CreateAnd(b_.CreateAnd(b_.CreateICmpSGE(n0, b_.getInt32(16)), b_.CreateICmpSGE(n1, b_.getInt32(4))),
+                     b_.CreateAndReduce(lanes));
+    llvm::Function* f = b_.GetInsertBlock()->getParent();
+    llvm::BasicBlock* window = llvm::BasicBlock::Create(b_.getContext(), "texels_window", f);
+    llvm::BasicBlock* spread = llvm::BasicBlock::Create(b_.getContext(), "texels_spread", f);
+    llvm::BasicBlock* done = llvm::BasicBlock::Create(b_.getContext(), "texels_window.done", f);
+    b_.CreateCondBr(fits, window, spread);
+
+    b_.SetInsertPoint(window);
+    Value* first =
+        b_.CreateAdd(scalar_i32(desc, offsetof(ir::TextureData, offset)), b_.CreateAdd(b_.CreateMul(yw, n0), xw));
+    Value* rows[4];
+    for (int r = 0; r < 4; ++r) {
+        Value* at =
+            b_.CreateInBoundsGEP(b_.getInt32Ty(), texels, b_.CreateAdd(first, b_.CreateMul(b_.getInt32(r), n0)));
+        rows[r] = b_.CreateAlignedLoad(vi_, at, llvm::Align(4));
+    }
+    Value* i0 = b_.CreateAdd(b_.CreateShl(dy, 4), dx);
+    Value* words[4];
+    for (int k = 0; k < 4; ++k) {
+        Value* i = b_.CreateAdd(i0, isplat((k & 1) + 16 * (k >> 1)));
+        Value* lo = b_.CreateIntrinsic(llvm::Intrinsic::x86_avx512_vpermi2var_d_512, {}, {rows[0], i, rows[1]});
+        Value* hi = b_.CreateIntrinsic(llvm::Intrinsic::x86_avx512_vpermi2var_d_512, {}, {rows[2], i, rows[3]});
+        words[k] = b_.CreateSelect(b_.CreateICmpNE(b_.CreateAnd(i, isplat(32)), isplat(0)), hi, lo);
+    }
+    b_.CreateBr(done);
+
+    b_.SetInsertPoint(spread);
+    Value* gathered[4];
+    fetch_pairs(texels, row, x, 4, gathered);
+    llvm::BasicBlock* spread_end = b_.GetInsertBlock();
+    b_.CreateBr(done);
+
+    b_.SetInsertPoint(done);
+    for (int k = 0; k < 4; ++k) {
+        llvm::PHINode* phi = b_.CreatePHI(vi_, 2);
+        phi->addIncoming(words[k], window);
+        phi->addIncoming(gathered[k], spread_end);
+        out[k] = phi;
+    }
 }
 
 void TextureLowering::sample(const ir::TextureBinding& t, Value* uniforms, const Value* const* coord, Value* lod,

@@ -36,6 +36,8 @@ private:
     llvm::Value* gather_i32(llvm::Value* base, llvm::Value* index);
     void fetch_pairs(llvm::Value* texels, llvm::Value* const* row, llvm::Value* const* x, int corners,
                      llvm::Value** out);
+    void fetch_window(llvm::Value* desc, llvm::Value* texels, llvm::Value* const* row, llvm::Value* const* x,
+                      const llvm::Value* const* y, llvm::Value** out);
     llvm::Value* wrap(llvm::Value* i, llvm::Value* n, ir::Wrap mode);
     void sample_level(const ir::TextureBinding& t, llvm::Value* desc, llvm::Value* level, bool level_zero,
                       const llvm::Value* const* u, int dims, llvm::Value* layer, const ir::Wrap* wraps,

@@ -526,6 +526,59 @@ TEST_P(Unorm8Wraps, StorageReadsLikeQuantizedFloats) {
 
 INSTANTIATE_TEST_SUITE_P(Texture, Unorm8Wraps, ::testing::Values(Wrap::Repeat, Wrap::Clamp, Wrap::Mirror));
 
+// A magnified RGBA8 lookup whose 16 lanes read texels within 16 columns and 4 rows takes them from
+// that window by permutes (AVX-512 kernels), other vectors by gathers: the same coordinates read
+// in vectors of neighbours (windows, some at the texture's right and bottom edges, where the
+// window moves in, and across the repeat's wrap, which takes the gathers) and spread over
+// vectors of distant lanes give the same bits, and agree with the interpreter (run()).
+class Unorm8Windows : public ::testing::TestWithParam<Wrap> {};
+
+TEST_P(Unorm8Windows, NeighboursAndDistantLanesReadTheSameBits) {
+    const Wrap wrap = GetParam();
+    const int w = 40, h = 24;
+    const std::vector<float> texels = pattern(w, h, 1, 3);
+    SmTexture2D<3> tex(("window" + std::to_string(int(wrap))).c_str(),
+                       SmSampler::with(wrap, Filter::Linear, MipFilter::None, TexelFormat::Unorm8));
+    tex.load(texels.data(), w, h);
+    SmShader s = SmBeginShader(0, ("unorm8_window_" + std::to_string(int(wrap))).c_str());
+    {
+        SmInputTexCoord2f uv;
+        SmOutputColor3f c;
+        c = tex[uv];
+    }
+    SmEndShader();
+    std::mt19937 rng(12);
+    // Each vector of 16: a window's corner (in texels, past the edges too) and lanes spread up to
+    // `reach` texels from it: up to 14 columns and 2 rows fit the window, wider ones do not.
+    std::uniform_real_distribution<float> corner(-3.0f, 43.0f), unit(0.0f, 1.0f);
+    const size_t groups = 256, n = 16 * groups;
+    std::vector<std::vector<float>> near(2, std::vector<float>(n)), spread = near;
+    for (size_t g = 0; g < groups; ++g) {
+        float x0 = corner(rng), y0 = corner(rng) * h / w;
+        if (g % 4 == 1) x0 = w - 14.5f, y0 = h - 3.5f;  // up to the last texel: the window moves in
+        if (g % 4 == 2) x0 = w - 1.0f;                  // across the right edge
+        const float reach_x = g % 8 < 6 ? 13.0f : 20.0f, reach_y = g % 8 < 6 ? 1.9f : 4.0f;
+        for (int l = 0; l < 16; ++l) {
+            near[0][16 * g + l] = (x0 + 0.5f + reach_x * unit(rng)) / w;
+            near[1][16 * g + l] = (y0 + 0.5f + reach_y * unit(rng)) / h;
+        }
+    }
+    // Lane l of group g to lane g of group l (groups of 16 at a time): every vector mixes 16 windows.
+    for (size_t b = 0; b < groups; b += 16)
+        for (size_t g = 0; g < 16; ++g)
+            for (size_t l = 0; l < 16; ++l)
+                for (int a = 0; a < 2; ++a) spread[a][16 * (b + l) + g] = near[a][16 * (b + g) + l];
+    const auto out_near = run(s, near, 2e-6), out_spread = run(s, spread, 2e-6);
+    for (size_t b = 0; b < groups; b += 16)
+        for (size_t g = 0; g < 16; ++g)
+            for (size_t l = 0; l < 16; ++l)
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_EQ(out_near[c][16 * (b + g) + l], out_spread[c][16 * (b + l) + g])
+                        << "group " << b + g << " lane " << l << " channel " << c;
+}
+
+INSTANTIATE_TEST_SUITE_P(Texture, Unorm8Windows, ::testing::Values(Wrap::Repeat, Wrap::Clamp, Wrap::Mirror));
+
 namespace {
 
 // A shader reading `tex` at (uv, level): inputs u, v and the level, output the one channel.
