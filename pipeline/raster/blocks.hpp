@@ -29,7 +29,7 @@ void TileJob::triangle(const SetupGroup& g, int t) {
         return;
     }
     if (pattern.count > 1) return triangle_samples(g, t);
-    if (by_rows && (stamps<8>(g, t) || stamps<4>(g, t))) return;
+    if (by_rows && g.stamp[t]) return g.stamp[t] == 8 ? stamps<8>(g, t) : stamps<4>(g, t);
     const int T = c.fb.tile_size();
     const int32_t half = subpixel / 2;
     int64_t X[3], Y[3], A[3], B[3], bias[3], lo[3], hi[3];

@@ -9,6 +9,7 @@
 #include "context_impl.hpp"
 #include "hidden.hpp"
 #include "simd.hpp"
+#include "stamps.hpp"
 #include "tile_job.hpp"
 
 SMASH_ISA_BEGIN
@@ -82,6 +83,7 @@ void TileJob::setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g) 
         narrow &= vabs(A[i]) + vabs(B[i]) < int32_t(narrow_edge / (3 * subpixel));
     }
     store8i(g.narrow, narrow);
+    if (by_rows) stamp_setup(g, X, Y, A, B);
     // Barycentrics lambda_i = a_i x + b_i y + c_i (in pixels) for interpolation, never for coverage:
     // from the vertices before snapping, so attributes follow the projected triangle rather
     // than one moved by up to 1/512 pixel (at silhouettes, where triangles are slivers, that

@@ -17,21 +17,46 @@ SMASH_ISA_BEGIN
 namespace smash::pipeline::detail::SMASH_ISA_NAMESPACE {
 namespace {
 
+// Which stamps each of the group's 8 triangles takes (stamps() below), in vectors: g.stamp 8 for a
+// box 5 to 8 pixels wide from its first block, 4 for one at most 4 wide, 0 (the block path) for
+// another width, a stamp reaching past the tile, or edge values a stamp's rows reach past int32
+// (every value the rows reach, one step past the last included, stays below 2^31 otherwise). Its
+// first stamp row (W = 4: the block row's even row at or above the box, so that a stamp's rows
+// share a block row) and each edge's value at that stamp's first lane, less the top-left bias.
+void TileJob::stamp_setup(SetupGroup& g, const i32x8* X, const i32x8* Y, const i32x8* A, const i32x8* B) const {
+    const auto wide = [](i32x8 v) { return __builtin_convertvector(v, i64x8); };
+    const auto abs64 = [](i64x8 v) { return v < 0 ? -v : v; };
+    const i32x8 py0 = load8i(g.py0), py1 = load8i(g.py1), bx0 = load8i(g.bx0), by0 = load8i(g.by0);
+    const i32x8 w = load8i(g.px1) - bx0;
+    const i32x8 eight = (w >= 4) & (w < 8) & (bx0 + 7 <= tx1), four = (w < 4) & (bx0 + 3 <= tx1);
+    const i32x8 y0 = eight ? py0 : by0 + ((py0 - by0) & ~1);
+    const i64x8 rows = wide(py1 - y0 + (eight ? i32x8{} + 3 : i32x8{} + 4));  // + 2 + H
+    const i32x8 sx = bx0 * subpixel + subpixel / 2, sy = y0 * subpixel + subpixel / 2;
+    i32x8 fits = eight | four;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        const i64x8 a = wide(A[i]), b = wide(B[i]);
+        const i64x8 e = a * wide(sx - X[j]) + b * wide(sy - Y[j]) - wide(load8i(g.bias[i]));
+        const i64x8 reach = abs64(e) + (abs64(a) * 7 + abs64(b) * rows) * subpixel;
+        fits &= __builtin_convertvector(reach < (int64_t(1) << 31), i32x8);
+        store8i(g.sev[i], __builtin_convertvector(e, i32x8));
+    }
+    store8i(g.stamp, fits & (eight ? i32x8{} + 8 : i32x8{} + 4));
+    store8i(g.sy0, y0);
+}
+
 // A narrow triangle by stamps of 8 lanes whose depth and owner words lie side by side in memory:
 // a box 5 to 8 pixels wide by rows of 8 pixels (W = 8: the row's two 4x4 blocks of the
 // triangle's block grid), one at most 4 wide by 4x2 pixels (W = 4: two rows of one block column,
-// both in one block row). Lane for lane the sums of the block path (each pixel's barycentrics from
-// its block's corner, the same edge tests), so the same bits; only the order of a triangle's
-// lanes in the stage differs, which no result depends on (lanes packed singly). False where it
-// does not apply: another width, edge values a stamp row reaches past int32, or a stamp
-// reaching past the tile or the framebuffer.
+// both in one block row), as stamp_setup chose. Lane for lane the sums of the block path (each
+// pixel's barycentrics from its block's corner, the same edge tests), so the same bits; only the
+// order of a triangle's lanes in the stage differs, which no result depends on (lanes packed
+// singly).
 template <int W>
-bool TileJob::stamps(const SetupGroup& g, int t) {
+void TileJob::stamps(const SetupGroup& g, int t) {
     static_assert(W == 8 || W == 4);
-    const int px0 = g.px0[t], px1 = g.px1[t], py0 = g.py0[t], py1 = g.py1[t];
+    const int px0 = g.px0[t], px1 = g.px1[t], py1 = g.py1[t];
     const int bx0 = g.bx0[t], by0 = g.by0[t];
-    if (W == 8 ? px1 - bx0 >= 8 || px1 - bx0 < 4 : px1 - bx0 >= 4) return false;
-    if (bx0 + W - 1 > tx1) return false;
     // Lane k is pixel (bx0 + dx_k, y + dy_k) of the stamp at row y; its column in its block is
     // dx_k % 4.
     constexpr i32x8 dx = W == 8 ? i32x8{0, 1, 2, 3, 4, 5, 6, 7} : i32x8{0, 1, 2, 3, 0, 1, 2, 3};
@@ -39,23 +64,14 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     constexpr f32x8 dyf = W == 8 ? f32x8{} : f32x8{0, 0, 0, 0, 1, 1, 1, 1};
     constexpr f32x8 lx = {0, 1, 2, 3, 0, 1, 2, 3};
     constexpr int H = 8 / W;
-    // Stamps from the box's first row (W = 4: from the block row's even rows, so that a stamp's
-    // rows share a block row). Each lane's edge values (less the top-left bias), stepped from
-    // stamp to stamp, in int32 without clamping: every value the rows reach (one step past the
-    // last included) stays below 2^31, or the triangle takes the block path.
-    const int y0 = W == 8 ? py0 : by0 + ((py0 - by0) & ~1);
+    // Each lane's edge values (less the top-left bias), stepped from stamp to stamp in int32.
+    const int y0 = g.sy0[t];
+    const int py0 = g.py0[t];
     i32x8 ev[3], step[3];
-    {
-        const int64_t sx = int64_t(bx0) * subpixel + subpixel / 2, sy = int64_t(y0) * subpixel + subpixel / 2;
-        const int64_t rows = py1 - y0 + 2 + H;
-        for (int i = 0; i < 3; ++i) {
-            const int j = (i + 1) % 3;
-            const int64_t A = g.A[i][t], B = g.B[i][t];
-            const int64_t E = A * (sx - g.X[j][t]) + B * (sy - g.Y[j][t]) - g.bias[i][t];
-            if (std::abs(E) + (std::abs(A) * 7 + std::abs(B) * rows) * subpixel >= int64_t(1) << 31) return false;
-            ev[i] = int32_t(E) + (int32_t(A * subpixel) * dx + int32_t(B * subpixel) * dy);
-            step[i] = i32x8{} + int32_t(B * H * subpixel);
-        }
+    for (int i = 0; i < 3; ++i) {
+        const int32_t A = g.A[i][t], B = g.B[i][t];
+        ev[i] = g.sev[i][t] + (A * subpixel * dx + B * subpixel * dy);
+        step[i] = i32x8{} + B * H * subpixel;
     }
     uint32_t cols = ((2u << (px1 - bx0)) - 1) & ~((1u << (px0 - bx0)) - 1);
     if (W == 4) cols |= cols << 4;
@@ -151,7 +167,6 @@ bool TileJob::stamps(const SetupGroup& g, int t) {
     }
     count_shaded();
     st.fragments_covered += covered, st.fragments_early_z_rejected += rejected, st.blocks_shaded += blocks_shaded;
-    return true;
 }
 
 }  // namespace

@@ -34,6 +34,8 @@ struct SetupGroup {
     alignas(32) float q[3][8], dfx[3][8], dfy[3][8];     // TriangleWeights
     alignas(32) float z[3][8];                           // window depth
     alignas(32) float zlo[8];                            // at most its depth at any pixel it covers
+    alignas(32) int32_t stamp[8];                        // its stamps' width (stamps.hpp), 0: by blocks
+    alignas(32) int32_t sy0[8], sev[3][8];               // its first stamp row, edge values there
     const float* attr[3][8];
     // Column t of a [3][8] array (triangle t's values), read where they are used: copied out
     // whole per triangle they took a load and a store each.
@@ -78,8 +80,9 @@ struct TileJob {
     void setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g);
     void depth_bound(SetupGroup& g, int h) const;
     bool hidden(int px0, int px1, int py0, int py1, float zlo) const;
+    void stamp_setup(SetupGroup& g, const i32x8* X, const i32x8* Y, const i32x8* A, const i32x8* B) const;
     template <int W>
-    bool stamps(const SetupGroup& g, int t);
+    void stamps(const SetupGroup& g, int t);
     // Staging, shared by blocks and stamps: room for `count` more lanes and the triangle's
     // segment; 8 lanes' barycentrics, depth and position packed at stage lane n.
     SMASH_INLINE void make_room(const SetupGroup& g, int t, int count, bool& staged) {
