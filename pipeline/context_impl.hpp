@@ -171,7 +171,7 @@ struct Tri {
 // and the lines it stores are the ones the rasterizing threads then read from another core's
 // cache), with bin_swapped where its last two vertices trade places to run counter-clockwise;
 // or, with bin_listed, its index in the chunk's tris (clipped triangles, strips, fans and draws
-// without indices).
+// without indices), kept counter-clockwise there, with bin_swapped where they were not.
 inline constexpr uint32_t bin_listed = 1u << 31, bin_swapped = 1u << 30, bin_number = bin_swapped - 1;
 
 // A run of triangles in submission order, set up and binned by one thread. Its triangles and bins
@@ -300,6 +300,9 @@ struct ThreadScratch {
     struct Segment {
         TriangleWeights w;
         int begin;  // its first stage lane; it ends where the next begins (or at nlanes)
+        // Front faces first: the triangle's submission number in the tile, or -1 for a back face
+        // rasterized after the front ones.
+        int32_t order;
     };
     // At most one per staged lane (each has a lane; and one more): allocated whole, so that
     // staging has no reallocating call (whose spills GCC hoisted into the rasterizer's loops).
@@ -307,6 +310,9 @@ struct ThreadScratch {
     int nsegments = 0;
     int nlanes = 0;
     Buffer<int32_t> owner{&memory};  // per pixel of the tile: the stage lane covering it, or no_lane
+    // Front faces first (ContextOptions::front_first): per pixel of the tile, Segment::order of
+    // the fragment that wrote its depth before the stage was last flushed inside the tile, or -1.
+    Buffer<int32_t> writer{&memory};
     // A tile's depth and colour while it is rasterized after a clear of both (rows of tile_size
     // pixels): contiguous, so the tile stays in the cache without its rows competing for sets,
     // and the framebuffer is written once, at the end, by streaming stores.
@@ -348,9 +354,9 @@ inline ScratchPlan scratch_plan(int tile_size, int samples) {
     // Each buffer rounded up to 64 bytes (the resource's alignment padding), plus a page of slack.
     const auto room = [](size_t bytes) { return (bytes + 63) & ~size_t(63); };
     p.bytes = 5 * room(p.stage * sizeof(float)) + room(p.segments * sizeof(ThreadScratch::Segment)) +
-              room(p.pixels * sizeof(int32_t)) + room(p.pixels * sizeof(float)) + room(4 * p.pixels * sizeof(float)) +
-              room(p.sample_lanes * sizeof(uint32_t)) + room(p.sample_depths * sizeof(float)) +
-              size_t(ScratchPlan::kernel_words + 1) * room(word) +
+              2 * room(p.pixels * sizeof(int32_t)) + room(p.pixels * sizeof(float)) +
+              room(4 * p.pixels * sizeof(float)) + room(p.sample_lanes * sizeof(uint32_t)) +
+              room(p.sample_depths * sizeof(float)) + size_t(ScratchPlan::kernel_words + 1) * room(word) +
               2 * room(ScratchPlan::kernel_words * sizeof(ThreadScratch::Buffer<float>)) +
               2 * room(ScratchPlan::vertex_words * vertex_row * sizeof(float)) + 4096;
     return p;
@@ -363,7 +369,7 @@ inline ThreadScratch::ThreadScratch(const ScratchPlan& p) : arena(p.bytes), memo
     for (auto* v : {&lam[0], &lam[1], &lam[2], &z}) v->reserve(p.stage);
     pos.reserve(p.stage);
     segments.resize(p.segments);
-    owner.reserve(p.pixels);
+    owner.reserve(p.pixels), writer.reserve(p.pixels);
     tile_depth.reserve(p.pixels), tile_color.reserve(4 * p.pixels);
     smask.reserve(p.sample_lanes), sz.reserve(p.sample_depths);
     vin.reserve(ScratchPlan::vertex_words * vertex_row), vout.reserve(ScratchPlan::vertex_words * vertex_row);
@@ -436,7 +442,7 @@ struct ContextImpl {
     size_t draw_base = 0;
     // Where a bin entry's three vertex indices lie: in the chunk's tris, or in the index list.
     const uint32_t* triangle_indices(const Chunk& ch, uint32_t entry) const {
-        return entry & bin_listed ? ch.tris[entry & ~bin_listed].v : draw_indices + 3 * size_t(entry & bin_number);
+        return entry & bin_listed ? ch.tris[entry & bin_number].v : draw_indices + 3 * size_t(entry & bin_number);
     }
     // A bin entry's vertices.
     Tri triangle(const Chunk& ch, uint32_t entry) const {

@@ -86,7 +86,7 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
     }
     uint32_t entry;
     if (number & bin_listed) {
-        entry = bin_listed | uint32_t(ch.tris.size());
+        entry = bin_listed | uint32_t(ch.tris.size()) | (ccw ? 0 : bin_swapped);
         ch.tris.push_back(ccw ? Tri{{r0, r1, r2}} : Tri{{r0, r2, r1}});
     } else {
         entry = number | (ccw ? 0 : bin_swapped);

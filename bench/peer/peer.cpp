@@ -104,8 +104,29 @@ int main(int argc, char** argv) {
         std::printf("smash MIP chains vs the scene's (kd, ks, 9 levels, RGB bytes): %s\n",
                     mip.empty() ? "identical" : ("DIFFER: " + mip).c_str());
 
-        std::vector<SmashRow> rows;
+        // smash rasterizes each tile's front faces before its back faces (ContextOptions::front_first),
+        // so fewer fragments pass its early test than in submission order: in submission order the
+        // count must be the scene's, and the image the same bits.
         bool all_ok = mip.empty();
+        for (int s = 0; s < 2; ++s) {
+            if (!o.only_scene.empty() && o.only_scene != shading_name(shadings[s])) continue;
+            Image img[2];
+            SmashTiming t[2];
+            for (int v = 0; v < 2; ++v) {
+                smash.set_front_first(v == 1);
+                t[v] = smash.render(shadings[s], 1, false, img[v], 1, 0);
+            }
+            const int64_t passed = t[0].fragments_covered - t[0].fragments_early_z_rejected;
+            const bool same =
+                img[0].rgba.size() == img[1].rgba.size() &&
+                std::memcmp(img[0].rgba.data(), img[1].rgba.data(), img[0].rgba.size() * sizeof(float)) == 0;
+            std::printf(
+                "smash %s in submission order: early-z ok %lld (%s); front faces first: %lld, the same image: %s\n",
+                shading_name(shadings[s]), (long long)passed, check(passed, PeerScene::expected_depth_passes),
+                (long long)(t[1].fragments_covered - t[1].fragments_early_z_rejected), same ? "yes" : "NO");
+            all_ok = all_ok && same && passed == PeerScene::expected_depth_passes;
+        }
+        std::vector<SmashRow> rows;
         std::printf("\nsmash: %d warm-up + %d timed frames per row (clear + draw_elements(300000) + finish)\n",
                     o.warmup, o.frames);
         std::printf("%-7s %-8s %7s %9s %8s %10s %9s %9s %-7s %10s %-7s %9s %8s %9s %9s %8s\n", "scene", "tier",
@@ -150,12 +171,11 @@ int main(int argc, char** argv) {
                             "%8lld\n",
                             shading_name(shadings[s]), fast ? "fast" : "accurate", threads, r.t.median_ms, r.t.min_ms,
                             r.t.first_frame_ms, double(passed) / r.t.median_ms * 1e-3, (long long)r.covered,
-                            check(r.covered, PeerScene::expected_covered_pixels), (long long)passed,
-                            check(passed, PeerScene::expected_depth_passes), (long long)r.t.fragments_shaded,
-                            r.d.psnr_db, r.d.rmse, r.d.max_abs, (long long)(r.d.only_in_test + r.d.only_in_reference));
+                            check(r.covered, PeerScene::expected_covered_pixels), (long long)passed, "(front)",
+                            (long long)r.t.fragments_shaded, r.d.psnr_db, r.d.rmse, r.d.max_abs,
+                            (long long)(r.d.only_in_test + r.d.only_in_reference));
                         std::fflush(stdout);
-                        all_ok = all_ok && r.covered == PeerScene::expected_covered_pixels &&
-                                 passed == PeerScene::expected_depth_passes;
+                        all_ok = all_ok && r.covered == PeerScene::expected_covered_pixels;
                         if (r.t.fragments_shaded + r.t.fragments_overdrawn != passed ||
                             r.t.lanes_shaded != r.t.fragments_shaded)
                             std::printf(

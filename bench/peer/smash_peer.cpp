@@ -251,6 +251,7 @@ SmashTiming SmashRenderer::render(std::pair<SmShader, SmShader> shaders, int thr
     o.height = scene_.height;
     o.threads = threads;
     o.samples = samples_;
+    o.front_first = front_first_;
     pipeline::Context ctx(o);
     ctx.bind(vs);
     ctx.bind(fs);

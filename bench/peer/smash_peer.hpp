@@ -55,6 +55,8 @@ public:
 
     // Samples per pixel of the contexts render() makes (ContextOptions::samples: 1, 4 or 8).
     void set_samples(int samples) { samples_ = samples; }
+    // ContextOptions::front_first of the contexts render() makes (default on, as a user gets it).
+    void set_front_first(bool on) { front_first_ = on; }
 
     // Compares smash's MIP chains (kd, ks) with the scene's, level by level; empty when equal,
     // else a description of the first difference.
@@ -65,6 +67,7 @@ private:
     const PeerScene& scene_;
     std::unique_ptr<Impl> impl_;
     int samples_ = 1;
+    bool front_first_ = true;
 };
 
 // Reads a little-endian or big-endian colour ("PF") or grey ("Pf") PFM; alpha is set to 1 for

@@ -93,6 +93,14 @@ void TileJob::triangle(const SetupGroup& g, int t) {
                     passv[h] = (less ? zv[h] < zb[h] : zv[h] <= zb[h]) & lanes_of(cov >> (8 * h));
                 }
                 pass = negative_lanes(passv[0], passv[1]);
+                if (back_pass)
+                    if (const uint32_t ties =
+                            negative_lanes((zv[0] == zb[0]) & lanes_of(cov), (zv[1] == zb[1]) & lanes_of(cov >> 8))) {
+                        pass = break_ties(
+                            pass, ties, bx, by, [](int k) { return lx[size_t(k)]; },
+                            [](int k) { return ly[size_t(k)]; }, g.order[t]);
+                        for (int h = 0; h < 2; ++h) passv[h] = lanes_of(pass >> (8 * h));
+                    }
                 for (int h = 0; write && h < 2; ++h)
                     if (pass >> (8 * h) & 0xffu)
                         store_half_block(zrow + 2 * h * stride, stride, passv[h] ? zv[h] : zb[h]);
@@ -100,7 +108,9 @@ void TileJob::triangle(const SetupGroup& g, int t) {
                 for (uint32_t m = cov; m; m &= m - 1) {
                     const int k = std::countr_zero(m);
                     float* zb = zrow + size_t(ly[k]) * stride + lx[k];
-                    if (less ? z[k] < *zb : depth_pass(c.func, z[k], *zb)) {
+                    bool passes = less ? z[k] < *zb : depth_pass(c.func, z[k], *zb);
+                    if (back_pass && z[k] == *zb && came_first(bx + lx[k], by + ly[k], g.order[t])) passes = less;
+                    if (passes) {
                         pass |= 1u << k;
                         if (write) *zb = z[k];
                     }

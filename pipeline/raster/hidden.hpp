@@ -60,7 +60,9 @@ SMASH_INLINE void TileJob::depth_bound(SetupGroup& g, int h) const {
 // is per sample).
 SMASH_INLINE bool TileJob::hidden(int px0, int px1, int py0, int py1, float zlo) const {
     constexpr i32x8 iota = {0, 1, 2, 3, 4, 5, 6, 7};
-    const bool less = c.func == DepthFunc::Less;
+    // A back face after the front faces may win a tie (TileJob::break_ties): it is hidden only
+    // where the buffer is strictly nearer.
+    const bool less = c.func == DepthFunc::Less && !back_pass;
     const int last = tx1 - 7;
     const size_t stride = target.depth_stride;
     const int S = pattern.count;

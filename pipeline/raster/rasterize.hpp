@@ -8,6 +8,7 @@
 #include "blocks.hpp"
 #include "context_impl.hpp"
 #include "copies.hpp"
+#include "front_first.hpp"
 #include "setup.hpp"
 #include "shade.hpp"
 #include "tile_job.hpp"
@@ -84,21 +85,51 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
                        .samples = c.pattern.count},
         .pattern = c.pattern,
     };
+    // Front faces first (ContextOptions::front_first), where the early test writes depth and each
+    // pixel keeps the last fragment staged over it: exact, as only the nearest fragment (and of
+    // equal ones the first, the last with LEqual: TileJob::break_ties) is left. Only where some
+    // back face comes before a front face.
+    const uint32_t front = c.front_ccw ? 0 : bin_swapped;
+    bool reorder = false;
+    if (c.options.front_first && job.overdraw && job.by_rows && c.depth_write) {
+        bool back = false;
+        for (size_t i = 0; i < nchunks && !reorder; ++i)
+            for (uint32_t e : c.chunks[i]->bins[tile]) {
+                if ((e & bin_swapped) != front) back = true;
+                else if (back) reorder = true;
+                if (reorder) break;
+            }
+    }
+    if (reorder) job.writer = s.writer.data();
     SetupGroup group;
-    for (size_t i = 0; i < nchunks; ++i) {
-        const Chunk& ch = *c.chunks[i];
-        const auto& bin = ch.bins[tile];
-        for (size_t t0 = 0; t0 < bin.size(); t0 += 8) {
-            const int n = int(std::min<size_t>(8, bin.size() - t0));
-            // The next group's vertices, and the triangles of the one after, whose loads would
-            // otherwise stall their set-up: a tile's triangles lie scattered over the vertex store.
-            for (size_t k = t0 + 8; k < std::min(bin.size(), t0 + 16); ++k)
-                for (uint32_t ref : c.triangle(ch, bin[k]).v)
-                    if (!(ref & clip_ref)) __builtin_prefetch(c.verts.win.data() + ref);
-            for (size_t k = t0 + 16; k < std::min(bin.size(), t0 + 24); ++k)
-                __builtin_prefetch(c.triangle_indices(ch, bin[k]));
-            job.setup(ch, bin.data() + t0, n, group);
-            for (int t = 0; t < n; ++t) job.triangle(group, t);
+    uint32_t ids[8];
+    for (int pass = 0; pass < (reorder ? 2 : 1); ++pass) {
+        job.back_pass = pass == 1;
+        // The triangles this pass rasterizes: all of them, or its faces.
+        const auto take = [&](uint32_t e) { return !reorder || ((e & bin_swapped) == front) == (pass == 0); };
+        int32_t first = 0;  // the chunk's first entry's submission number in the tile
+        for (size_t i = 0; i < nchunks; ++i) {
+            const Chunk& ch = *c.chunks[i];
+            const auto& bin = ch.bins[tile];
+            int n = 0;
+            const auto run = [&] {
+                job.setup(ch, ids, n, group);
+                for (int t = 0; t < n; ++t) job.triangle(group, t);
+                n = 0;
+            };
+            for (size_t k = 0; k < bin.size(); ++k) {
+                // The vertices 8 triangles on, and the triangle 16 on, whose loads would otherwise
+                // stall their set-up: a tile's triangles lie scattered over the vertex store.
+                if (k + 8 < bin.size() && take(bin[k + 8]))
+                    for (uint32_t ref : c.triangle(ch, bin[k + 8]).v)
+                        if (!(ref & clip_ref)) __builtin_prefetch(c.verts.win.data() + ref);
+                if (k + 16 < bin.size() && take(bin[k + 16])) __builtin_prefetch(c.triangle_indices(ch, bin[k + 16]));
+                if (!take(bin[k])) continue;
+                ids[n] = bin[k], group.order[n] = first + int32_t(k);
+                if (++n == 8) run();
+            }
+            if (n) run();
+            first += int32_t(bin.size());
         }
     }
     job.flush();

@@ -150,7 +150,12 @@ void TileJob::stamps(const SetupGroup& g, int t) {
         z = z < zmin ? splat8(zmin) : z;
         z = zmax < z ? splat8(zmax) : z;
         const f32x8 zb = load_stamp(zrow, stride, second);
-        const i32x8 passv = (less ? z < zb : z <= zb) & lanes_of(cov);
+        i32x8 passv = (less ? z < zb : z <= zb) & lanes_of(cov);
+        if (back_pass)
+            if (const uint32_t ties = negative_lanes((z == zb) & lanes_of(cov)))
+                passv = lanes_of(break_ties(
+                    negative_lanes(passv), ties, bx0, y, [](int k) { return k % W; }, [](int k) { return k / W; },
+                    g.order[t]));
         const uint32_t pass = negative_lanes(passv);
         rejected += std::popcount(cov & ~pass);
         if (!pass) continue;

@@ -1,9 +1,10 @@
 // One tile's rasterization: TileJob (what the context and the link decided for the tile, and
 // the stage of covered lanes its triangles fill and flush shades) and SetupGroup (the set-up of 8
 // triangles). Its chapters: setup.hpp, hidden.hpp, stamps.hpp, blocks.hpp, samples.hpp,
-// overdraw.hpp, interpolate.hpp, shade.hpp; rasterize.hpp builds it.
+// overdraw.hpp, front_first.hpp, interpolate.hpp, shade.hpp; rasterize.hpp builds it.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <cstring>
 
@@ -36,6 +37,7 @@ struct SetupGroup {
     alignas(32) float zlo[8];                            // at most its depth at any pixel it covers
     alignas(32) int32_t stamp[8];                        // its stamps' width (stamps.hpp), 0: by blocks
     alignas(32) int32_t sy0[8], sev[3][8];               // its first stamp row, edge values there
+    int32_t order[8];                                    // its submission number in the tile
     const float* attr[3][8];
     // Column t of a [3][8] array (triangle t's values), read where they are used: copied out
     // whole per triangle they took a load and a store each.
@@ -71,6 +73,12 @@ struct TileJob {
     TileTarget target;             // where the tile's depth and colour are read and written
     Compositor compositor;         // the stage after shading (compositor_stage.hpp)
     const SamplePattern& pattern;  // samples per pixel and their positions
+    // Front faces first (rasterize.hpp): ThreadScratch::writer while a tile's front faces are
+    // rasterized before its back faces (nullptr in submission order; its words valid once a flush
+    // inside the tile kept them), and whether these are the back faces.
+    int32_t* writer = nullptr;
+    bool writers_kept = false;
+    bool back_pass = false;
 
     float* depth(int x, int y) const { return target.depth + size_t(y - ty0) * target.depth_stride + size_t(x - tx0); }
     float* color(int x, int y) const {
@@ -87,11 +95,12 @@ struct TileJob {
     // segment; 8 lanes' barycentrics, depth and position packed at stage lane n.
     SMASH_INLINE void make_room(const SetupGroup& g, int t, int count, bool& staged) {
         if (__builtin_expect(s.nlanes + count > stage_lanes, 0)) {
+            if (writer) keep_writers();
             flush();
             staged = false;
         }
         if (!staged) {
-            s.segments[size_t(s.nsegments++)] = {g.weights(t), s.nlanes};
+            s.segments[size_t(s.nsegments++)] = {g.weights(t), s.nlanes, back_pass ? -1 : g.order[t]};
             staged = true;
         }
     }
@@ -107,6 +116,23 @@ struct TileJob {
     // The owners of 8 pixels after the taken lanes (from stage lane k on) cover them (a pixel's
     // owner is the last staged lane covering it: flush drops the others).
     SMASH_INLINE i32x8 replace_owners(i32x8 was, uint32_t t8, int k) { return lanes_of(t8) ? k + lane_rank(t8) : was; }
+    // Front faces first (rasterize.hpp): whether the back face numbered `order`, meeting the depth
+    // at pixel (x, y) exactly, came before the front face whose fragment wrote it there; then it
+    // wins (Less) or loses (LEqual) the tie, as in submission order. The writer is the pixel's
+    // owner (the last fragment staged over it), or the one the writer words kept at a flush.
+    bool came_first(int x, int y, int32_t order) const;
+    // Clears (LEqual) or sets (Less) the bits of `pass` of the lanes `ties` of a back face whose
+    // fragment k lies at pixel (x + dx(k), y + dy(k)) where came_first.
+    template <class Dx, class Dy>
+    SMASH_INLINE uint32_t break_ties(uint32_t pass, uint32_t ties, int x, int y, Dx dx, Dy dy, int32_t order) const {
+        for (; ties; ties &= ties - 1) {
+            const int k = std::countr_zero(ties);
+            if (came_first(x + dx(k), y + dy(k), order))
+                pass = c.func == DepthFunc::Less ? pass | 1u << k : pass & ~(1u << k);
+        }
+        return pass;
+    }
+    void keep_writers();
     void triangle(const SetupGroup& g, int t);
     void triangle_samples(const SetupGroup& g, int t);
     void drop_overdrawn();

@@ -278,3 +278,95 @@ TEST_F(Depth, SkippingIsExactOnSliversAndDeepStacks) {
         EXPECT_GT(run[1].stats.fragments_overdrawn, 100u);
     }
 }
+
+// Front faces first (ContextOptions::front_first) gives the bits of submission order: triangles of
+// one depth each (exact at every pixel) drawn twice, facing front and back in either order with
+// other colours, tie at every pixel they share, and the first (Less) or the last (LEqual) in
+// submission order must win however the tile reorders them. A far back-facing quad under a near
+// front-facing one on the right is then skipped as hidden.
+TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAtTies) {
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> x(-4, 36), y(-4, 68), unit(0, 1);
+    const auto reversed = [](std::vector<V> t) {
+        for (size_t k = 0; k < t.size(); k += 3) std::swap(t[k + 1], t[k + 2]);
+        return t;
+    };
+    std::vector<V> tris;
+    const auto add = [&](const std::vector<V>& t) {
+        for (const V& v : t) tris.push_back(v);
+    };
+    // At (20, 30): a back face first, then a front face at its depth.
+    add(reversed(quad(12, 28, -0.2, 0.25f)));
+    add(quad(12, 28, -0.2, 0.75f));
+    for (int n = 0; n < 300; ++n) {
+        const double x0 = x(rng), y0 = y(rng), z = n % 3 ? 0.1 * std::floor(10 * unit(rng)) - 0.5 : unit(rng) - 0.5;
+        std::vector<V> t;
+        for (int k = 0; k < 3; ++k)
+            t.push_back(at_window(x0 + 12 * unit(rng), y0 + 12 * unit(rng), z, float(unit(rng))));
+        std::vector<V> other = reversed(t);  // the same triangle facing the other way, another colour
+        for (V& v : other) v.u = 1 - v.u;
+        add(n % 2 ? other : t);
+        add(n % 2 ? t : other);
+    }
+    add(reversed(quad(40, 64, 0.6, 0.1f)));
+    add(quad(40, 64, -0.6, 0.9f));
+    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
+        std::vector<float> color[2], depth[2];
+        pipeline::Stats stats[2];
+        for (int v = 0; v < 2; ++v) {
+            pipeline::ContextOptions o;
+            o.width = 64, o.height = 64, o.threads = 2, o.tile_size = 16, o.front_first = v == 1;
+            pipeline::Context c(o);
+            c.depth_test(true);
+            c.depth_func(f);
+            draw(c, tris);
+            color[v] = copy_of(c.framebuffer().color()), depth[v] = copy_of(c.framebuffer().depth());
+            stats[v] = c.stats();
+            EXPECT_EQ(c.framebuffer().color(20, 30)[0], f == pipeline::DepthFunc::Less ? 0.25f : 0.75f)
+                << "depth function " << int(f) << ", front first " << v;
+        }
+        EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f);
+        EXPECT_TRUE(same_bits(depth[0], depth[1])) << "depth function " << int(f);
+        EXPECT_GT(stats[1].triangles_hidden, stats[0].triangles_hidden) << "the far quad behind the near one";
+    }
+}
+
+// The same across a flush of the stage inside the tile (8 192 lanes: four layers of a 64x64
+// tile), which forgets which staged fragment covers each pixel: a back face submitted first ties
+// with the front face that wrote the left half's depth before the flush, and wins (Less) or loses
+// (LEqual) as in submission order.
+TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAcrossAFlush) {
+    const auto rect = [](double x0, double x1, double z, float u) {
+        const V a = at_window(x0, 0, z, u), b = at_window(x1, 0, z, u), c = at_window(x1, 64, z, u),
+                d = at_window(x0, 64, z, u);
+        return std::vector<V>{a, b, c, a, c, d};
+    };
+    const auto reversed = [](std::vector<V> t) {
+        for (size_t k = 0; k < t.size(); k += 3) std::swap(t[k + 1], t[k + 2]);
+        return t;
+    };
+    std::vector<V> tris;
+    for (const auto& part : {reversed(rect(0, 32, -0.4, 0.1f)),  // back, ties with the left half's front face
+                             rect(0, 64, 0.0, 0.2f), rect(0, 32, -0.4, 0.3f), rect(32, 64, -0.6, 0.4f),
+                             rect(32, 64, -0.8, 0.5f), rect(0, 64, -0.9, 0.6f) /* past the stage: a flush */})
+        for (const V& v : part) tris.push_back(v);
+    // The last front face covers everything: drawn only over the right half, the left keeps the tie.
+    tris.resize(tris.size() - 6);
+    for (const V& v : rect(32, 64, -0.9, 0.6f)) tris.push_back(v);
+    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
+        std::vector<float> color[2];
+        for (int v = 0; v < 2; ++v) {
+            pipeline::ContextOptions o;
+            o.width = 64, o.height = 64, o.threads = 1, o.tile_size = 64, o.front_first = v == 1;
+            pipeline::Context c(o);
+            c.depth_test(true);
+            c.depth_func(f);
+            draw(c, tris);
+            color[v] = copy_of(c.framebuffer().color());
+            EXPECT_EQ(c.framebuffer().color(10, 30)[0], f == pipeline::DepthFunc::Less ? 0.1f : 0.3f)
+                << "depth function " << int(f) << ", front first " << v;
+            EXPECT_EQ(c.framebuffer().color(50, 30)[0], 0.6f);
+        }
+        EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f);
+    }
+}

@@ -73,16 +73,26 @@ TEST(Threads, OverlappingTrianglesInSubmissionOrderForAnyThreadCount) {
 TEST(Threads, PackedFragmentsGiveTheSamePictureAsWholeBlocks) {
     examples::SphereScene scene(60, 80);
     std::vector<Frame> frames;
-    for (bool pack : {true, false}) {
+    // Packed and whole blocks in submission order (the sphere's back faces before the front ones
+    // over them in some tiles: fragments covered again), then packed with front faces first.
+    for (int v = 0; v < 3; ++v) {
         ContextOptions o;
-        o.width = 320, o.height = 180, o.threads = 2, o.tile_size = 32, o.pack_fragments = pack;
+        o.width = 320, o.height = 180, o.threads = 2, o.tile_size = 32, o.pack_fragments = v != 1;
+        o.front_first = v == 2;
         Context ctx(o);
         scene.bind(ctx);
         scene.frame(ctx);
         frames.push_back({copy_of(ctx.framebuffer().color()), copy_of(ctx.framebuffer().depth()), ctx.stats()});
     }
-    EXPECT_TRUE(same_bits(frames[0].color, frames[1].color));
-    EXPECT_TRUE(same_bits(frames[0].depth, frames[1].depth));
+    for (int v = 1; v < 3; ++v) {
+        EXPECT_TRUE(same_bits(frames[0].color, frames[v].color)) << v;
+        EXPECT_TRUE(same_bits(frames[0].depth, frames[v].depth)) << v;
+    }
+    // Front faces first: the back faces lie behind the depth buffer and are skipped unrasterized.
+    EXPECT_GT(frames[2].stats.triangles_hidden, frames[0].stats.triangles_hidden);
+    EXPECT_LT(frames[2].stats.fragments_covered, frames[0].stats.fragments_covered);
+    EXPECT_LT(frames[2].stats.fragments_overdrawn, frames[0].stats.fragments_overdrawn);
+    EXPECT_EQ(frames[2].stats.fragments_shaded, frames[0].stats.fragments_shaded);
     // Packed lanes drop the fragments that later ones of the same tile overwrite; blocks shade them.
     EXPECT_GT(frames[0].stats.fragments_overdrawn, 0u);
     EXPECT_EQ(frames[1].stats.fragments_overdrawn, 0u);

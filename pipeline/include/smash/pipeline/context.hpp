@@ -52,6 +52,13 @@ struct ContextOptions {
     // (counted as triangles_hidden, its fragments neither covered nor rejected). false: every
     // triangle's fragments are tested one by one.
     bool skip_hidden = true;
+    // Where both skips above apply and depth is written: each tile's front-facing triangles are
+    // rasterized before its back-facing ones (a closed mesh's back faces then lie behind the
+    // depth buffer and are skipped as hidden, instead of rasterized, staged and covered again).
+    // The same bits as submission order: where a back face's fragment meets a front face's depth
+    // exactly, the one submitted first wins (Less; the later with LEqual), as in order. false:
+    // submission order.
+    bool front_first = true;
     // How kernels with no cache entry are compiled when stages are linked: Auto draws at once with
     // quickly compiled kernels and swaps in the optimised ones between draws as they are ready
     // (the same results bit for bit); Quick or Full force one (benchmarks; SMASH_JIT_OPT too).
