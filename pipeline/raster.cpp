@@ -95,7 +95,7 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
     s.pos.resize(stage_lanes + block_lanes);
     // (Multisampled: an owner per sample, rows of T per sample.)
     if (s.owner.size() < size_t(T) * size_t(T) * size_t(S)) s.owner.assign(size_t(T) * size_t(T) * size_t(S), no_lane);
-    if (s.writer.size() < size_t(T) * size_t(T)) s.writer.resize(size_t(T) * size_t(T));
+    if (s.writer.size() < size_t(T) * size_t(T) * size_t(S)) s.writer.resize(size_t(T) * size_t(T) * size_t(S));
     s.nlanes = 0;
     s.nsegments = 0;
     s.mask.fill(0);

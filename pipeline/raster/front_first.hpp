@@ -12,8 +12,10 @@ SMASH_ISA_BEGIN
 namespace smash::pipeline::detail::SMASH_ISA_NAMESPACE {
 namespace {
 
-bool TileJob::came_first(int x, int y, int32_t order) const {
-    const size_t at = size_t(y - ty0) * size_t(c.fb.tile_size()) + size_t(x - tx0);
+// A pixel's samples lie in rows of the tile, one per sample (ThreadScratch::owner).
+bool TileJob::came_first(int x, int y, int32_t order, int sample) const {
+    const size_t T = size_t(c.fb.tile_size()), S = size_t(pattern.count);
+    const size_t at = (size_t(y - ty0) * S + size_t(sample)) * T + size_t(x - tx0);
     int32_t w = -1;  // a back face's, or one before the tile's triangles: no tie to break
     if (const int32_t lane = s.owner[at]; lane != no_lane) {
         // The owner's segment: the last one beginning at or before it.
@@ -27,17 +29,19 @@ bool TileJob::came_first(int x, int y, int32_t order) const {
     return w > order;
 }
 
-// Before a flush inside the tile (which forgets the owners): each owned pixel's writer.
+// Before a flush inside the tile (which forgets the owners): each owned pixel's (sample's) writer.
 void TileJob::keep_writers() {
-    const int T = c.fb.tile_size();
-    if (!writers_kept) std::fill_n(writer, size_t(T) * size_t(T), -1), writers_kept = true;
+    const size_t T = size_t(c.fb.tile_size()), S = size_t(pattern.count);
+    if (!writers_kept) std::fill_n(writer, T * T * S, -1), writers_kept = true;
     for (int k = 0; k < s.nsegments; ++k) {
         const ThreadScratch::Segment& seg = s.segments[size_t(k)];
         const int end = k + 1 < s.nsegments ? s.segments[size_t(k) + 1].begin : s.nlanes;
         for (int lane = seg.begin; lane < end; ++lane) {
             const uint32_t p = s.pos[size_t(lane)];
-            const size_t at = size_t((p >> 16) - uint32_t(ty0)) * size_t(T) + ((p & 0xffffu) - uint32_t(tx0));
-            if (s.owner[at] == lane) writer[at] = seg.order;
+            const size_t row = size_t((p >> 16) - uint32_t(ty0)) * S * T + ((p & 0xffffu) - uint32_t(tx0));
+            for (size_t j = 0; j < S; ++j)
+                if ((S == 1 || (s.smask[size_t(lane)] >> j & 1)) && s.owner[row + j * T] == lane)
+                    writer[row + j * T] = seg.order;
         }
     }
 }

@@ -91,7 +91,8 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     // back face comes before a front face.
     const uint32_t front = c.front_ccw ? 0 : bin_swapped;
     bool reorder = false;
-    if (c.options.front_first && job.overdraw && job.by_rows && c.depth_write) {
+    if (c.options.front_first && overdraw && c.depth_test && c.depth_write &&
+        (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual)) {
         bool back = false;
         for (size_t i = 0; i < nchunks && !reorder; ++i)
             for (uint32_t e : c.chunks[i]->bins[tile]) {

@@ -112,13 +112,22 @@ void TileJob::triangle_samples(const SetupGroup& g, int t) {
                     if (vec) {
                         const f32x8 zb = load_half_block(zr, row);
                         pass = (less ? z < zb : z <= zb) & lanes_of(c8);
+                        if (back_pass)
+                            if (const uint32_t ties = negative_lanes((z == zb) & lanes_of(c8)))
+                                pass = lanes_of(break_ties(
+                                    negative_lanes(pass), ties, bx, by, [h](int q) { return lane_xi[h][q]; },
+                                    [h](int q) { return lane_yi[h][q]; }, g.order[t], k));
                         if (write && negative_lanes(pass)) store_half_block(zr, row, pass ? z : zb);
                     } else {
                         pass = i32x8{};
                         for (uint32_t m = c8; m; m &= m - 1) {
                             const int q = std::countr_zero(m);
                             float* const d = zr + size_t(lane_yi[h][q] - 2 * h) * row + size_t(lane_xi[h][q]);
-                            if (less ? z[q] < *d : depth_pass(c.func, z[q], *d)) {
+                            bool passes = less ? z[q] < *d : depth_pass(c.func, z[q], *d);
+                            if (back_pass && z[q] == *d &&
+                                came_first(bx + lane_xi[h][q], by + lane_yi[h][q], g.order[t], k))
+                                passes = less;
+                            if (passes) {
                                 pass[q] = -1;
                                 if (write) *d = z[q];
                             }

@@ -117,17 +117,19 @@ struct TileJob {
     // owner is the last staged lane covering it: flush drops the others).
     SMASH_INLINE i32x8 replace_owners(i32x8 was, uint32_t t8, int k) { return lanes_of(t8) ? k + lane_rank(t8) : was; }
     // Front faces first (rasterize.hpp): whether the back face numbered `order`, meeting the depth
-    // at pixel (x, y) exactly, came before the front face whose fragment wrote it there; then it
-    // wins (Less) or loses (LEqual) the tie, as in submission order. The writer is the pixel's
-    // owner (the last fragment staged over it), or the one the writer words kept at a flush.
-    bool came_first(int x, int y, int32_t order) const;
+    // at pixel (x, y) (multisampled: at its sample `sample`) exactly, came before the front face
+    // whose fragment wrote it there; then it wins (Less) or loses (LEqual) the tie, as in
+    // submission order. The writer is the pixel's (sample's) owner, the last fragment staged
+    // over it, or the one the writer words kept at a flush.
+    bool came_first(int x, int y, int32_t order, int sample = 0) const;
     // Clears (LEqual) or sets (Less) the bits of `pass` of the lanes `ties` of a back face whose
     // fragment k lies at pixel (x + dx(k), y + dy(k)) where came_first.
     template <class Dx, class Dy>
-    SMASH_INLINE uint32_t break_ties(uint32_t pass, uint32_t ties, int x, int y, Dx dx, Dy dy, int32_t order) const {
+    SMASH_INLINE uint32_t break_ties(uint32_t pass, uint32_t ties, int x, int y, Dx dx, Dy dy, int32_t order,
+                                     int sample = 0) const {
         for (; ties; ties &= ties - 1) {
             const int k = std::countr_zero(ties);
-            if (came_first(x + dx(k), y + dy(k), order))
+            if (came_first(x + dx(k), y + dy(k), order, sample))
                 pass = c.func == DepthFunc::Less ? pass | 1u << k : pass & ~(1u << k);
         }
         return pass;

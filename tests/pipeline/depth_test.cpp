@@ -283,7 +283,8 @@ TEST_F(Depth, SkippingIsExactOnSliversAndDeepStacks) {
 // one depth each (exact at every pixel) drawn twice, facing front and back in either order with
 // other colours, tie at every pixel they share, and the first (Less) or the last (LEqual) in
 // submission order must win however the tile reorders them. A far back-facing quad under a near
-// front-facing one on the right is then skipped as hidden.
+// front-facing one on the right is then skipped as hidden. One sample and 4x MSAA (ties per
+// sample).
 TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAtTies) {
     std::mt19937 rng(23);
     std::uniform_real_distribution<double> x(-4, 36), y(-4, 68), unit(0, 1);
@@ -310,25 +311,29 @@ TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAtTies) {
     }
     add(reversed(quad(40, 64, 0.6, 0.1f)));
     add(quad(40, 64, -0.6, 0.9f));
-    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
-        std::vector<float> color[2], depth[2];
-        pipeline::Stats stats[2];
-        for (int v = 0; v < 2; ++v) {
-            pipeline::ContextOptions o;
-            o.width = 64, o.height = 64, o.threads = 2, o.tile_size = 16, o.front_first = v == 1;
-            pipeline::Context c(o);
-            c.depth_test(true);
-            c.depth_func(f);
-            draw(c, tris);
-            color[v] = copy_of(c.framebuffer().color()), depth[v] = copy_of(c.framebuffer().depth());
-            stats[v] = c.stats();
-            EXPECT_EQ(c.framebuffer().color(20, 30)[0], f == pipeline::DepthFunc::Less ? 0.25f : 0.75f)
-                << "depth function " << int(f) << ", front first " << v;
+    for (int samples : {1, 4})
+        for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
+            std::vector<float> color[2], depth[2];
+            pipeline::Stats stats[2];
+            for (int v = 0; v < 2; ++v) {
+                pipeline::ContextOptions o;
+                o.width = 64, o.height = 64, o.threads = 2, o.tile_size = 16, o.front_first = v == 1;
+                o.samples = samples;
+                pipeline::Context c(o);
+                c.depth_test(true);
+                c.depth_func(f);
+                draw(c, tris);
+                color[v] = copy_of(c.framebuffer().color()), depth[v] = copy_of(c.framebuffer().depth());
+                stats[v] = c.stats();
+                if (samples == 1) {  // (at 4x a sample of this pixel lies in a random triangle)
+                    EXPECT_EQ(c.framebuffer().color(20, 30)[0], f == pipeline::DepthFunc::Less ? 0.25f : 0.75f)
+                        << "depth function " << int(f) << ", front first " << v;
+                }
+            }
+            EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f) << ", samples " << samples;
+            EXPECT_TRUE(same_bits(depth[0], depth[1])) << "depth function " << int(f) << ", samples " << samples;
+            EXPECT_GT(stats[1].triangles_hidden, stats[0].triangles_hidden) << "the far quad behind the near one";
         }
-        EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f);
-        EXPECT_TRUE(same_bits(depth[0], depth[1])) << "depth function " << int(f);
-        EXPECT_GT(stats[1].triangles_hidden, stats[0].triangles_hidden) << "the far quad behind the near one";
-    }
 }
 
 // The same across a flush of the stage inside the tile (8 192 lanes: four layers of a 64x64
@@ -353,20 +358,22 @@ TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAcrossAFlush) {
     // The last front face covers everything: drawn only over the right half, the left keeps the tie.
     tris.resize(tris.size() - 6);
     for (const V& v : rect(32, 64, -0.9, 0.6f)) tris.push_back(v);
-    for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
-        std::vector<float> color[2];
-        for (int v = 0; v < 2; ++v) {
-            pipeline::ContextOptions o;
-            o.width = 64, o.height = 64, o.threads = 1, o.tile_size = 64, o.front_first = v == 1;
-            pipeline::Context c(o);
-            c.depth_test(true);
-            c.depth_func(f);
-            draw(c, tris);
-            color[v] = copy_of(c.framebuffer().color());
-            EXPECT_EQ(c.framebuffer().color(10, 30)[0], f == pipeline::DepthFunc::Less ? 0.1f : 0.3f)
-                << "depth function " << int(f) << ", front first " << v;
-            EXPECT_EQ(c.framebuffer().color(50, 30)[0], 0.6f);
+    for (int samples : {1, 4})
+        for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
+            std::vector<float> color[2];
+            for (int v = 0; v < 2; ++v) {
+                pipeline::ContextOptions o;
+                o.width = 64, o.height = 64, o.threads = 1, o.tile_size = 64, o.front_first = v == 1;
+                o.samples = samples;
+                pipeline::Context c(o);
+                c.depth_test(true);
+                c.depth_func(f);
+                draw(c, tris);
+                color[v] = copy_of(c.framebuffer().color());
+                EXPECT_EQ(c.framebuffer().color(10, 30)[0], f == pipeline::DepthFunc::Less ? 0.1f : 0.3f)
+                    << "depth function " << int(f) << ", front first " << v;
+                EXPECT_EQ(c.framebuffer().color(50, 30)[0], 0.6f);
+            }
+            EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f);
         }
-        EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f);
-    }
 }
