@@ -279,6 +279,35 @@ TEST_F(Depth, SkippingIsExactOnSliversAndDeepStacks) {
     }
 }
 
+namespace {
+
+// The triangles of `t` facing the other way (their last two vertices swapped).
+std::vector<V> reversed(std::vector<V> t) {
+    for (size_t k = 0; k < t.size(); k += 3) std::swap(t[k + 1], t[k + 2]);
+    return t;
+}
+
+// One draw of `tris` on a 64x64 frame with the depth test `f`, in submission order or with front
+// faces first; u_at(x, y) is the first colour channel there.
+struct OrderRun {
+    std::vector<float> color, depth;
+    pipeline::Stats stats;
+    float u_at(int x, int y) const { return color[4 * (size_t(y) * 64 + size_t(x))]; }
+};
+OrderRun render_order(const std::vector<V>& tris, pipeline::DepthFunc f, bool front_first, int samples, int tile,
+                      int threads) {
+    pipeline::ContextOptions o;
+    o.width = 64, o.height = 64, o.threads = threads, o.tile_size = tile, o.samples = samples;
+    o.front_first = front_first;
+    pipeline::Context c(o);
+    c.depth_test(true);
+    c.depth_func(f);
+    draw(c, tris);
+    return {copy_of(c.framebuffer().color()), copy_of(c.framebuffer().depth()), c.stats()};
+}
+
+}  // namespace
+
 // Front faces first (ContextOptions::front_first) gives the bits of submission order: triangles of
 // one depth each (exact at every pixel) drawn twice, facing front and back in either order with
 // other colours, tie at every pixel they share, and the first (Less) or the last (LEqual) in
@@ -288,10 +317,6 @@ TEST_F(Depth, SkippingIsExactOnSliversAndDeepStacks) {
 TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAtTies) {
     std::mt19937 rng(23);
     std::uniform_real_distribution<double> x(-4, 36), y(-4, 68), unit(0, 1);
-    const auto reversed = [](std::vector<V> t) {
-        for (size_t k = 0; k < t.size(); k += 3) std::swap(t[k + 1], t[k + 2]);
-        return t;
-    };
     std::vector<V> tris;
     const auto add = [&](const std::vector<V>& t) {
         for (const V& v : t) tris.push_back(v);
@@ -313,26 +338,18 @@ TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAtTies) {
     add(quad(40, 64, -0.6, 0.9f));
     for (int samples : {1, 4})
         for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
-            std::vector<float> color[2], depth[2];
-            pipeline::Stats stats[2];
-            for (int v = 0; v < 2; ++v) {
-                pipeline::ContextOptions o;
-                o.width = 64, o.height = 64, o.threads = 2, o.tile_size = 16, o.front_first = v == 1;
-                o.samples = samples;
-                pipeline::Context c(o);
-                c.depth_test(true);
-                c.depth_func(f);
-                draw(c, tris);
-                color[v] = copy_of(c.framebuffer().color()), depth[v] = copy_of(c.framebuffer().depth());
-                stats[v] = c.stats();
-                if (samples == 1) {  // (at 4x a sample of this pixel lies in a random triangle)
-                    EXPECT_EQ(c.framebuffer().color(20, 30)[0], f == pipeline::DepthFunc::Less ? 0.25f : 0.75f)
-                        << "depth function " << int(f) << ", front first " << v;
-                }
+            const OrderRun in_order = render_order(tris, f, false, samples, 16, 2);
+            const OrderRun front = render_order(tris, f, true, samples, 16, 2);
+            EXPECT_TRUE(same_bits(in_order.color, front.color))
+                << "depth function " << int(f) << ", samples " << samples;
+            EXPECT_TRUE(same_bits(in_order.depth, front.depth))
+                << "depth function " << int(f) << ", samples " << samples;
+            EXPECT_GT(front.stats.triangles_hidden, in_order.stats.triangles_hidden)
+                << "the far quad behind the near one";
+            if (samples == 1) {  // (at 4x a sample of this pixel lies in a random triangle)
+                EXPECT_EQ(front.u_at(20, 30), f == pipeline::DepthFunc::Less ? 0.25f : 0.75f)
+                    << "depth function " << int(f);
             }
-            EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f) << ", samples " << samples;
-            EXPECT_TRUE(same_bits(depth[0], depth[1])) << "depth function " << int(f) << ", samples " << samples;
-            EXPECT_GT(stats[1].triangles_hidden, stats[0].triangles_hidden) << "the far quad behind the near one";
         }
 }
 
@@ -346,34 +363,20 @@ TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAcrossAFlush) {
                 d = at_window(x0, 64, z, u);
         return std::vector<V>{a, b, c, a, c, d};
     };
-    const auto reversed = [](std::vector<V> t) {
-        for (size_t k = 0; k < t.size(); k += 3) std::swap(t[k + 1], t[k + 2]);
-        return t;
-    };
     std::vector<V> tris;
     for (const auto& part : {reversed(rect(0, 32, -0.4, 0.1f)),  // back, ties with the left half's front face
                              rect(0, 64, 0.0, 0.2f), rect(0, 32, -0.4, 0.3f), rect(32, 64, -0.6, 0.4f),
-                             rect(32, 64, -0.8, 0.5f), rect(0, 64, -0.9, 0.6f) /* past the stage: a flush */})
+                             rect(32, 64, -0.8, 0.5f) /* past the stage: a flush */, rect(32, 64, -0.9, 0.6f)})
         for (const V& v : part) tris.push_back(v);
-    // The last front face covers everything: drawn only over the right half, the left keeps the tie.
-    tris.resize(tris.size() - 6);
-    for (const V& v : rect(32, 64, -0.9, 0.6f)) tris.push_back(v);
     for (int samples : {1, 4})
         for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
-            std::vector<float> color[2];
-            for (int v = 0; v < 2; ++v) {
-                pipeline::ContextOptions o;
-                o.width = 64, o.height = 64, o.threads = 1, o.tile_size = 64, o.front_first = v == 1;
-                o.samples = samples;
-                pipeline::Context c(o);
-                c.depth_test(true);
-                c.depth_func(f);
-                draw(c, tris);
-                color[v] = copy_of(c.framebuffer().color());
-                EXPECT_EQ(c.framebuffer().color(10, 30)[0], f == pipeline::DepthFunc::Less ? 0.1f : 0.3f)
-                    << "depth function " << int(f) << ", front first " << v;
-                EXPECT_EQ(c.framebuffer().color(50, 30)[0], 0.6f);
+            const OrderRun in_order = render_order(tris, f, false, samples, 64, 1);
+            const OrderRun front = render_order(tris, f, true, samples, 64, 1);
+            EXPECT_TRUE(same_bits(in_order.color, front.color))
+                << "depth function " << int(f) << ", samples " << samples;
+            for (const OrderRun* r : {&in_order, &front}) {
+                EXPECT_EQ(r->u_at(10, 30), f == pipeline::DepthFunc::Less ? 0.1f : 0.3f) << "depth function " << int(f);
+                EXPECT_EQ(r->u_at(50, 30), 0.6f);
             }
-            EXPECT_TRUE(same_bits(color[0], color[1])) << "depth function " << int(f);
         }
 }
