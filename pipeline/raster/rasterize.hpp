@@ -90,17 +90,17 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     // equal ones the first, the last with LEqual: TileJob::break_ties) is left. Only where some
     // back face comes before a front face.
     const uint32_t front = c.front_ccw ? 0 : bin_swapped;
-    bool reorder = false;
-    if (c.options.front_first && overdraw && c.depth_test && c.depth_write &&
-        (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual)) {
+    const auto back_before_front = [&] {
         bool back = false;
-        for (size_t i = 0; i < nchunks && !reorder; ++i)
+        for (size_t i = 0; i < nchunks; ++i)
             for (uint32_t e : c.chunks[i]->bins[tile]) {
                 if ((e & bin_swapped) != front) back = true;
-                else if (back) reorder = true;
-                if (reorder) break;
+                else if (back) return true;
             }
-    }
+        return false;
+    };
+    const bool reorder = c.options.front_first && overdraw && c.depth_test && c.depth_write &&
+                         (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) && back_before_front();
     if (reorder) job.writer = s.writer.data();
     SetupGroup group;
     uint32_t ids[8];
