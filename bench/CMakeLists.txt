@@ -46,6 +46,8 @@ if(TARGET smash_peer_smash)
   add_subdirectory(scaling)
   # One thread against two, and where the second thread's time goes (Linux CPU affinity).
   add_subdirectory(threads)
+  # Two settings of smash alternated in one process (front faces first, MSAA).
+  add_subdirectory(alternate)
 endif()
 # Process start to first pixel, smash against llvmpipe (needs peer's targets).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/startup/CMakeLists.txt)
