@@ -42,20 +42,29 @@ const auto near_q = quad(8, 40, -0.6, 0.25f);
 const auto far_q = quad(24, 56, 0.2, 0.75f);
 constexpr size_t quad_px = 32 * 48, overlap_px = 16 * 48;
 
-// One draw of `tris` on a 64x64 frame with the depth test `f`, without ([0]) and with ([1])
-// skipping hidden triangles and overdrawn fragments.
-struct SkipRun {
+// One draw of `tris` with the depth test `f` through a context made with `o` (a 64x64 frame):
+// its colour, depth and counters; u_at(x, y) is the first colour channel there.
+struct DrawRun {
     std::vector<float> color, depth;
     pipeline::Stats stats;
+    float u_at(int x, int y) const { return color[4 * (size_t(y) * 64 + size_t(x))]; }
 };
-std::array<SkipRun, 2> render_skipping(const std::vector<V>& tris, pipeline::DepthFunc f) {
-    std::array<SkipRun, 2> run;
+DrawRun render(const std::vector<V>& tris, pipeline::DepthFunc f, pipeline::ContextOptions o) {
+    o.width = 64, o.height = 64;
+    pipeline::Context c(o);
+    c.depth_test(true);
+    c.depth_func(f);
+    draw(c, tris);
+    return {copy_of(c.framebuffer().color()), copy_of(c.framebuffer().depth()), c.stats()};
+}
+
+// Without ([0]) and with ([1]) skipping hidden triangles and overdrawn fragments.
+std::array<DrawRun, 2> render_skipping(const std::vector<V>& tris, pipeline::DepthFunc f) {
+    std::array<DrawRun, 2> run;
     for (bool skip : {false, true}) {
-        auto c = make_context(64, 64, 2, 16, skip);
-        c.depth_test(true);
-        c.depth_func(f);
-        draw(c, tris);
-        run[skip] = {copy_of(c.framebuffer().color()), copy_of(c.framebuffer().depth()), c.stats()};
+        pipeline::ContextOptions o;
+        o.threads = 2, o.tile_size = 16, o.skip_overdraw = o.skip_hidden = skip;  // as make_context
+        run[skip] = render(tris, f, o);
     }
     return run;
 }
@@ -287,23 +296,12 @@ std::vector<V> reversed(std::vector<V> t) {
     return t;
 }
 
-// One draw of `tris` on a 64x64 frame with the depth test `f`, in submission order or with front
-// faces first; u_at(x, y) is the first colour channel there.
-struct OrderRun {
-    std::vector<float> color, depth;
-    pipeline::Stats stats;
-    float u_at(int x, int y) const { return color[4 * (size_t(y) * 64 + size_t(x))]; }
-};
-OrderRun render_order(const std::vector<V>& tris, pipeline::DepthFunc f, bool front_first, int samples, int tile,
-                      int threads) {
+// In submission order or with front faces first.
+DrawRun render_order(const std::vector<V>& tris, pipeline::DepthFunc f, bool front_first, int samples, int tile,
+                     int threads) {
     pipeline::ContextOptions o;
-    o.width = 64, o.height = 64, o.threads = threads, o.tile_size = tile, o.samples = samples;
-    o.front_first = front_first;
-    pipeline::Context c(o);
-    c.depth_test(true);
-    c.depth_func(f);
-    draw(c, tris);
-    return {copy_of(c.framebuffer().color()), copy_of(c.framebuffer().depth()), c.stats()};
+    o.threads = threads, o.tile_size = tile, o.samples = samples, o.front_first = front_first;
+    return render(tris, f, o);
 }
 
 }  // namespace
@@ -338,8 +336,8 @@ TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAtTies) {
     add(quad(40, 64, -0.6, 0.9f));
     for (int samples : {1, 4})
         for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
-            const OrderRun in_order = render_order(tris, f, false, samples, 16, 2);
-            const OrderRun front = render_order(tris, f, true, samples, 16, 2);
+            const DrawRun in_order = render_order(tris, f, false, samples, 16, 2);
+            const DrawRun front = render_order(tris, f, true, samples, 16, 2);
             EXPECT_TRUE(same_bits(in_order.color, front.color))
                 << "depth function " << int(f) << ", samples " << samples;
             EXPECT_TRUE(same_bits(in_order.depth, front.depth))
@@ -370,11 +368,11 @@ TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAcrossAFlush) {
         for (const V& v : part) tris.push_back(v);
     for (int samples : {1, 4})
         for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
-            const OrderRun in_order = render_order(tris, f, false, samples, 64, 1);
-            const OrderRun front = render_order(tris, f, true, samples, 64, 1);
+            const DrawRun in_order = render_order(tris, f, false, samples, 64, 1);
+            const DrawRun front = render_order(tris, f, true, samples, 64, 1);
             EXPECT_TRUE(same_bits(in_order.color, front.color))
                 << "depth function " << int(f) << ", samples " << samples;
-            for (const OrderRun* r : {&in_order, &front}) {
+            for (const DrawRun* r : {&in_order, &front}) {
                 EXPECT_EQ(r->u_at(10, 30), f == pipeline::DepthFunc::Less ? 0.1f : 0.3f) << "depth function " << int(f);
                 EXPECT_EQ(r->u_at(50, 30), 0.6f);
             }
