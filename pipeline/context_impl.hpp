@@ -167,12 +167,17 @@ struct Tri {
 };
 
 // A bin entry names a triangle of the draw's index list by its number in the draw (its vertices
-// are read back from the list, which nothing writes: set-up stores 4 bytes per triangle and tile,
-// and the lines it stores are the ones the rasterizing threads then read from another core's
-// cache), with bin_swapped where its last two vertices trade places to run counter-clockwise;
+// are read back from the list, which nothing writes: set-up stores 8 bytes per triangle and tile
+// with the floor below, and the lines it stores are the ones the rasterizing threads then read
+// from another core's cache), with bin_swapped where its last two vertices trade places to run counter-clockwise;
 // or, with bin_listed, its index in the chunk's tris (clipped triangles, strips, fans and draws
 // without indices), kept counter-clockwise there, with bin_swapped where they were not.
 inline constexpr uint32_t bin_listed = 1u << 31, bin_swapped = 1u << 30, bin_number = bin_swapped - 1;
+// A bin's element: the entry, and the triangle's depth floor in the tile (depth_floor.hpp): the
+// rasterizer skips a triangle whose regions' depths are all nearer than it before reading a vertex.
+struct Binned {
+    uint32_t entry, floor;
+};
 
 // A run of triangles in submission order, set up and binned by one thread. Its triangles and bins
 // live in the slice of the context's chunk memory it is made with (huge pages; see ContextImpl::new_chunk): a
@@ -182,9 +187,9 @@ inline constexpr uint32_t bin_listed = 1u << 31, bin_swapped = 1u << 30, bin_num
 // slice comes from the heap.
 struct Chunk {
     Chunk(std::span<std::byte> room, int tiles) : memory(room.data(), room.size()), bins(size_t(tiles), &memory) {}
-    std::pmr::monotonic_buffer_resource memory;         // first: the containers below allocate from it
-    std::pmr::vector<Tri> tris{&memory};                // the bin_listed triangles
-    std::pmr::vector<std::pmr::vector<uint32_t>> bins;  // per tile: bin entries, in order
+    std::pmr::monotonic_buffer_resource memory;       // first: the containers below allocate from it
+    std::pmr::vector<Tri> tris{&memory};              // the bin_listed triangles
+    std::pmr::vector<std::pmr::vector<Binned>> bins;  // per tile: bin entries, in order
     std::pmr::vector<uint32_t> used_tiles{&memory};
     ClipStore clip;
     Stats stats;
@@ -218,6 +223,7 @@ struct TileTarget {
     float* sample_depth = nullptr;
     float* sample_color = nullptr;  // 4 floats per sample
     size_t sample_stride = 0;       // the framebuffer's width
+    bool cleared = false;           // it holds the clear values alone (a tile's first draw after a clear)
     // Sample k of pixel (x, y) of the tile, from its first pixel (dx, dy).
     size_t sample_at(int dx, int dy, int k, int samples) const {
         return (size_t(dy) * size_t(samples) + size_t(k)) * sample_stride + size_t(dx);
@@ -413,6 +419,13 @@ struct ContextImpl {
     float clear_z = 1;
     CompositeState composite;  // blending, colour mask, scissor
     SamplePattern pattern;     // ContextOptions::samples' sample positions
+    // Depth tested before shading (by l's fragment shader and the alpha test) with Less or LEqual,
+    // and hidden triangles skipped: binning gives each entry its depth floor, the rasterizer
+    // skips triangles below the depth buffer by it.
+    bool depth_floors(const Link& l) const {
+        return options.skip_hidden && depth_test && (func == DepthFunc::Less || func == DepthFunc::LEqual) &&
+               l.early_z && !composite.alpha_test;
+    }
 
     // Immediate mode: vertex packets (header word, then the words), plus checked-mode progress.
     bool in_begin = false;

@@ -97,7 +97,7 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
         // The bins this chunk filled last draw, which the rasterizing threads then read: this
         // draw's entries of a mesh drawn again go to the same tiles (2-3% of a two-thread peer
         // frame, nothing at one thread: draws alternated with and without it, 2026-12-21).
-        for (uint32_t t : ch.used_tiles) prefetch_for_write(ch.bins[t].data(), ch.bins[t].size() * sizeof(uint32_t));
+        for (uint32_t t : ch.used_tiles) prefetch_for_write(ch.bins[t].data(), ch.bins[t].size() * sizeof(Binned));
         for (uint32_t t : ch.used_tiles) ch.bins[t].clear();
         ch.used_tiles.clear();
         ch.tris.clear();

@@ -55,7 +55,9 @@ void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, Thread
         target.sample_stride = size_t(T);
         s.smask.resize(stage_lanes + block_lanes);
         s.sz.resize(size_t(stage_lanes + block_lanes) * size_t(S));
-    } else {
+    }
+    target.cleared = local;
+    if (!local) {
         fb.resolve_tile(tile);
         fb.touch_tile(tile);
         const int x0 = (tile % fb.tiles_x()) * T, y0 = (tile / fb.tiles_x()) * T;

@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "context_impl.hpp"
+#include "depth_floor.hpp"
 
 #define SMASH_ALWAYS_INLINE __attribute__((always_inline))
 
@@ -17,16 +18,25 @@ struct Scissor {
     uint64_t tile_inv;
     int tile(int64_t p) const { return int((uint64_t(p) * tile_inv) >> 32); }
     int32_t reach;  // multisampled: how far (sub-pixel units) a sample lies past its pixel centre
+    int T;
+    RegionGrid regions;
+    bool floors;       // ContextImpl::depth_floors: each entry's depth floor, else no_floor
+    float zmin, zmax;  // the depth range
 };
 
-Scissor scissor(const ContextImpl& c) {
+Scissor scissor(const ContextImpl& c, const Link& l) {
     const uint64_t T = uint64_t(c.fb.tile_size());
     return {std::max(c.vp[0], 0),
             std::max(c.vp[1], 0),
             std::min(c.vp[0] + c.vp[2], c.fb.width()) - 1,
             std::min(c.vp[1] + c.vp[3], c.fb.height()) - 1,
             ((uint64_t(1) << 32) + T - 1) / T,
-            c.pattern.reach};
+            c.pattern.reach,
+            int(T),
+            RegionGrid(int(T)),
+            c.depth_floors(l),
+            std::min(c.depth_near, c.depth_far),
+            std::max(c.depth_near, c.depth_far)};
 }
 
 // What binning drops and keeps, counted in registers while a chunk is set up (Stats in memory
@@ -53,9 +63,10 @@ Culling culling(const ContextImpl& c) {
 // Sets up one triangle in window coordinates and appends it to the bins of the tiles its
 // bounding box touches. Drops zero-area, culled and sample-free triangles (counted). `number`:
 // its number in the draw's index list, or bin_listed to keep its vertices r0..r2 in the chunk.
+// `floors`: depth_floors' for it (its floor and the winding that floor holds for).
 SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, Culling cull, BinCounts& n,
                                     uint32_t number, uint32_t r0, uint32_t r1, uint32_t r2, const Window& a,
-                                    const Window& b, const Window& d) {
+                                    const Window& b, const Window& d, uint32_t floor_for, bool floor_ccw) {
     const int64_t area =
         (int64_t(b.fx) - a.fx) * (int64_t(d.fy) - a.fy) - (int64_t(d.fx) - a.fx) * (int64_t(b.fy) - a.fy);
     if (area == 0) {
@@ -78,6 +89,7 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
         ++n.no_samples;
         return;
     }
+    const uint32_t floor = floor_ccw == ccw ? floor_for : no_floor;
     px0 = std::max(px0, sc.x0), px1 = std::min(px1, sc.x1);
     py0 = std::max(py0, sc.y0), py1 = std::min(py1, sc.y1);
     if (px0 > px1 || py0 > py1) {
@@ -93,16 +105,16 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
     }
     const int tx = c.fb.tiles_x();
     const int tx0 = sc.tile(px0), tx1 = sc.tile(px1), ty0 = sc.tile(py0), ty1 = sc.tile(py1);
-    const auto add = [&](int t) SMASH_ALWAYS_INLINE {
+    const auto add = [&](int t, int x, int y) SMASH_ALWAYS_INLINE {
         auto& bin = ch.bins[size_t(t)];
         if (bin.empty()) ch.used_tiles.push_back(uint32_t(t));
-        bin.push_back(entry);
+        bin.push_back({entry, floor | sc.regions.of(px0, px1, py0, py1, x * sc.T, y * sc.T, sc.T)});
     };
     if (tx0 == tx1 && ty0 == ty1) {  // most triangles
-        add(ty0 * tx + tx0);
+        add(ty0 * tx + tx0, tx0, ty0);
     } else {
         for (int ty = ty0; ty <= ty1; ++ty)
-            for (int t = ty * tx + tx0; t <= ty * tx + tx1; ++t) add(t);
+            for (int x = tx0; x <= tx1; ++x) add(ty * tx + x, x, ty);
     }
     n.entries += uint64_t((tx1 - tx0 + 1) * (ty1 - ty0 + 1));
     ++n.binned;
@@ -181,9 +193,12 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
     }
     st.triangles_from_clipping += n - 2;
     BinCounts counts;
-    for (int k = 1; k + 1 < n; ++k)
+    for (int k = 1; k + 1 < n; ++k) {
+        const Window &a = ch.clip.win[first], &b = ch.clip.win[first + k], &d = ch.clip.win[first + k + 1];
+        const Floor f = sc.floors ? depth_floor(a, b, d, sc.zmin, sc.zmax) : Floor{no_floor, true};
         bin(c, ch, sc, cull, counts, bin_listed, clip_ref | first, clip_ref | (first + k), clip_ref | (first + k + 1),
-            ch.clip.win[first], ch.clip.win[first + k], ch.clip.win[first + k + 1]);
+            a, b, d, f.floor, f.ccw);
+    }
     counts.add_to(st);
 }
 
@@ -192,11 +207,12 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
 void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, Primitive mode,
                      size_t first_tri, size_t ntris, size_t base, const uint32_t* indices) {
     const VertexStore& vs = c.verts;
-    const Scissor sc = scissor(c);
+    const Scissor sc = scissor(c, l);
     const Culling cull = culling(c);
     BinCounts counts;
     uint64_t nonfinite = 0, offscreen = 0;
-    const auto triangle = [&](uint32_t number, const uint32_t v[3]) SMASH_ALWAYS_INLINE {
+    // floor: the triangle's depth floor where its winding is ccw (depth_floors).
+    const auto triangle = [&](uint32_t number, const uint32_t v[3], uint32_t floor, bool ccw) SMASH_ALWAYS_INLINE {
         const uint8_t c0 = vs.code[v[0]], c1 = vs.code[v[1]], c2 = vs.code[v[2]];
         if ((c0 | c1 | c2) & oc_nonfinite) {
             ++nonfinite;
@@ -205,14 +221,24 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
         } else if ((c0 | c1 | c2) & oc_clip) {
             clip(c, l, wt, ch, sc, cull, v);
         } else {
-            bin(c, ch, sc, cull, counts, number, v[0], v[1], v[2], vs.win[v[0]], vs.win[v[1]], vs.win[v[2]]);
+            bin(c, ch, sc, cull, counts, number, v[0], v[1], v[2], vs.win[v[0]], vs.win[v[1]], vs.win[v[2]], floor,
+                ccw);
         }
     };
     if (mode == Primitive::Triangles && indices) {  // the common case, without the general fetch
-        for (size_t t = first_tri; t < first_tri + ntris; ++t) {
-            const uint32_t* p = indices + 3 * t;
-            const uint32_t v[3] = {uint32_t(p[0] - base), uint32_t(p[1] - base), uint32_t(p[2] - base)};
-            triangle(uint32_t(t), v);  // t < 2^30: a draw's count is an int
+        // 4 at a time: their depth floors in vectors.
+        for (size_t t0 = first_tri; t0 < first_tri + ntris; t0 += 4) {
+            const int n = int(std::min<size_t>(4, first_tri + ntris - t0));
+            uint32_t v[4][3];
+            const Window* w[4][3];
+            for (int i = 0; i < 4; ++i)
+                for (int k = 0; k < 3; ++k) {
+                    v[i][k] = uint32_t(indices[3 * (t0 + size_t(std::min(i, n - 1))) + size_t(k)] - base);
+                    w[i][k] = &vs.win[v[i][k]];
+                }
+            const Floors f = sc.floors ? depth_floors(w, sc.zmin, sc.zmax) : Floors{};
+            for (int i = 0; i < n; ++i)  // t < 2^30: a draw's count is an int
+                triangle(uint32_t(t0) + uint32_t(i), v[i], sc.floors ? f.floor[i] : no_floor, f.ccw[i] != 0);
         }
     } else {
         const auto vertex = [&](size_t k) -> uint32_t { return indices ? uint32_t(indices[k] - base) : uint32_t(k); };
@@ -225,7 +251,9 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
                 break;
             case Primitive::TriangleFan: v[0] = vertex(0), v[1] = vertex(t + 1), v[2] = vertex(t + 2); break;
             }
-            triangle(bin_listed, v);
+            const Floor f = sc.floors ? depth_floor(vs.win[v[0]], vs.win[v[1]], vs.win[v[2]], sc.zmin, sc.zmax)
+                                      : Floor{no_floor, true};
+            triangle(bin_listed, v, f.floor, f.ccw);
         }
     }
     Stats& st = ch.stats;

@@ -13,10 +13,10 @@ namespace smash::pipeline {
     X(tiles_empty) X(tile_clears_skipped) X(triangles_hidden) X(blocks_tested) X(blocks_shaded) X(fragments_covered) X(fragments_early_z_rejected)   \
     X(fragments_overdrawn) X(fragments_shaded) X(lanes_shaded) X(fragment_kernel_calls) X(fragments_depth_failed)                \
     X(fragments_written) X(interpolations) X(interpolations_skipped) X(lanes_loop_limited)   \
-    X(octaves_skipped) X(blocks_all_samples) X(samples_written)
+    X(octaves_skipped) X(blocks_all_samples) X(samples_written) X(triangles_below_floor)
 // clang-format on
 
-static_assert(sizeof(SmStats) == 33 * sizeof(uint64_t), "SMASH_STATS must list every SmStats field");
+static_assert(sizeof(SmStats) == 34 * sizeof(uint64_t), "SMASH_STATS must list every SmStats field");
 
 Stats& Stats::operator+=(const Stats& o) {
 #define SMASH_ADD(f) f += o.f;

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 
+#include "depth_floor.hpp"
 #include "simd.hpp"
 #include "tile_job.hpp"
 
@@ -86,6 +88,48 @@ SMASH_INLINE bool TileJob::hidden(int px0, int px1, int py0, int py1, float zlo)
         if (negative_lanes(open & in)) return false;
     }
     return true;
+}
+
+// The depth buffer's greatest value over each region of the tile (RegionGrid; multisampled, over
+// their samples), as row ranges in `most`. A NaN depth fails every test: it counts as nearest.
+// Under Less and LEqual depth only falls, so these stay at or above the buffer while the tile is
+// drawn.
+void TileJob::region_depths() {
+    const int bits = RegionGrid(c.fb.tile_size()).bits, S = pattern.count;
+    const int w = tx1 - tx0 + 1, h = ty1 - ty0 + 1, cols = ((w - 1) >> bits) + 1, rows = ((h - 1) >> bits) + 1;
+    constexpr float nearest = -std::numeric_limits<float>::infinity();
+    alignas(64) float col[1024];  // each column's greatest (tiles are at most 1024 wide)
+    for (int ry = 0; ry < rows; ++ry) {
+        std::fill(col, col + w, nearest);
+        for (int y = ry << bits; y < std::min(h, (ry + 1) << bits); ++y)
+            for (int k = 0; k < S; ++k) {
+                const float* p = S == 1 ? target.depth + size_t(y) * target.depth_stride
+                                        : target.sample_depth + target.sample_at(0, y, k, S);
+                for (int x = 0; x < w; ++x) col[x] = p[x] > col[x] ? p[x] : col[x];
+            }
+        float region[8];
+        for (int rx = 0; rx < cols; ++rx) {
+            float m = nearest;
+            for (int x = rx << bits; x < std::min(w, (rx + 1) << bits); ++x) m = std::max(m, col[x]);
+            region[rx] = m;
+        }
+        for (int a = 0; a < cols; ++a) {
+            float m = nearest;
+            for (int b = a; b < cols; ++b) most[ry][a][b] = m = std::max(m, region[b]);
+        }
+    }
+}
+
+// Whether no fragment of a triangle with this floor (its regions in the tile) passes the early
+// test: the depth buffer is nearer than the floor over its regions (or as near, with Less, but for
+// a back face after the front ones, which may win a tie: TileJob::break_ties). no_floor (0):
+// only a buffer at 0 under Less, which no fragment passes.
+SMASH_INLINE bool TileJob::below_floor(uint32_t floor) const {
+    const int rx0 = floor & 7, rx1 = floor >> 3 & 7, ry0 = floor >> 6 & 7, ry1 = floor >> 9 & 7;
+    float m = most[ry0][rx0][rx1];
+    for (int ry = ry0 + 1; ry <= ry1; ++ry) m = std::max(m, most[ry][rx0][rx1]);
+    const float z = floor_depth(floor);
+    return c.func == DepthFunc::Less && !back_pass ? m <= z : m < z;
 }
 
 }  // namespace

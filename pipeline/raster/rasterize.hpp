@@ -93,8 +93,8 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     const auto back_before_front = [&] {
         bool back = false;
         for (size_t i = 0; i < nchunks; ++i)
-            for (uint32_t e : c.chunks[i]->bins[tile]) {
-                if ((e & bin_swapped) != front) back = true;
+            for (const Binned& b : c.chunks[i]->bins[tile]) {
+                if ((b.entry & bin_swapped) != front) back = true;
                 else if (back) return true;
             }
         return false;
@@ -102,10 +102,17 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     const bool reorder = c.options.front_first && overdraw && c.depth_test && c.depth_write &&
                          (c.func == DepthFunc::Less || c.func == DepthFunc::LEqual) && back_before_front();
     if (reorder) job.writer = s.writer.data();
+    // Depth floors: binning's, against the depth buffer's regions as the pass begins (a tile
+    // that holds the clear depth alone hides nothing).
+    const bool floors = hide && c.depth_floors(l);
     SetupGroup group;
     uint32_t ids[8];
+    uint32_t kept[256];  // a window of a bin: the entries this pass sets up
+    uint64_t below = 0;
     for (int pass = 0; pass < (reorder ? 2 : 1); ++pass) {
         job.back_pass = pass == 1;
+        const bool floored = floors && (pass == 1 || !target.cleared);
+        if (floored) job.region_depths();
         // The triangles this pass rasterizes: all of them, or its faces.
         const auto take = [&](uint32_t e) { return !reorder || ((e & bin_swapped) == front) == (pass == 0); };
         int32_t first = 0;  // the chunk's first entry's submission number in the tile
@@ -118,21 +125,36 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
                 for (int t = 0; t < n; ++t) job.triangle(group, t);
                 n = 0;
             };
-            for (size_t k = 0; k < bin.size(); ++k) {
-                // The vertices 8 triangles on, and the triangle 16 on, whose loads would otherwise
-                // stall their set-up: a tile's triangles lie scattered over the vertex store.
-                if (k + 8 < bin.size() && take(bin[k + 8]))
-                    for (uint32_t ref : c.triangle(ch, bin[k + 8]).v)
-                        if (!(ref & clip_ref)) __builtin_prefetch(c.verts.win.data() + ref);
-                if (k + 16 < bin.size() && take(bin[k + 16])) __builtin_prefetch(c.triangle_indices(ch, bin[k + 16]));
-                if (!take(bin[k])) continue;
-                ids[n] = bin[k], group.order[n] = first + int32_t(k);
-                if (++n == 8) run();
+            for (size_t k0 = 0; k0 < bin.size(); k0 += std::size(kept)) {
+                const size_t k1 = std::min(bin.size(), k0 + std::size(kept));
+                // The window's triangles of this pass above their floor, their vertex indices
+                // fetched: a tile's triangles lie scattered over the index list.
+                int nk = 0;
+                for (size_t k = k0; k < k1; ++k) {
+                    const Binned b = bin[k];
+                    if (!take(b.entry)) continue;
+                    if (floored && job.below_floor(b.floor)) {
+                        ++below;
+                        continue;
+                    }
+                    __builtin_prefetch(c.triangle_indices(ch, b.entry));
+                    kept[nk++] = uint32_t(k);
+                }
+                for (int j = 0; j < nk; ++j) {
+                    // The vertices 8 triangles on, whose loads would otherwise stall their set-up.
+                    if (j + 8 < nk)
+                        for (uint32_t ref : c.triangle(ch, bin[kept[j + 8]].entry).v)
+                            if (!(ref & clip_ref)) __builtin_prefetch(c.verts.win.data() + ref);
+                    ids[n] = bin[kept[j]].entry, group.order[n] = first + int32_t(kept[j]);
+                    if (++n == 8) run();
+                }
             }
             if (n) run();
             first += int32_t(bin.size());
         }
     }
+    s.stats.triangles_hidden += below;
+    s.stats.triangles_below_floor += below;
     job.flush();
 }
 

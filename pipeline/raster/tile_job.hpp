@@ -79,6 +79,9 @@ struct TileJob {
     int32_t* writer = nullptr;
     bool writers_kept = false;
     bool back_pass = false;
+    // Depth floors (depth_floor.hpp, ContextImpl::depth_floors): the depth buffer's greatest
+    // value over region row ry's columns rx0..rx1 as most[ry][rx0][rx1] (region_depths()).
+    float most[8][8][8] = {};
 
     float* depth(int x, int y) const { return target.depth + size_t(y - ty0) * target.depth_stride + size_t(x - tx0); }
     float* color(int x, int y) const {
@@ -88,6 +91,8 @@ struct TileJob {
     void setup(const Chunk& ch, const uint32_t* ids, int n, SetupGroup& g);
     void depth_bound(SetupGroup& g, int h) const;
     bool hidden(int px0, int px1, int py0, int py1, float zlo) const;
+    void region_depths();
+    bool below_floor(uint32_t floor) const;
     void stamp_setup(SetupGroup& g, const i32x8* X, const i32x8* Y, const i32x8* A, const i32x8* B) const;
     template <int W>
     void stamps(const SetupGroup& g, int t);

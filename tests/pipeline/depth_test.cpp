@@ -378,3 +378,63 @@ TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAcrossAFlush) {
             }
         }
 }
+
+// Depth floors (binning's bound below each triangle's depth, against the depth buffer's regions
+// before set-up) skip no triangle with a fragment that passes: 4x4-pixel squares of one depth
+// each over the frame, small triangles and slivers over its left half drawn, then drawn again by a second draw (its
+// tiles hold their depth) each moved nearer or farther by up to 2^-10 of the depth range, some by
+// less than a float step of its depth, and a far layer behind everything. The same bits as
+// without skipping, for Less and LEqual, 1 and 4 samples, with triangles skipped by their floors.
+TEST_F(Depth, DepthFloorsSkipNoTriangleThatShows) {
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<double> xy(-4, 68), unit(0, 1);
+    const double moves[] = {-1e-3, -0x1p-20, -0x1p-24, 0, 0x1p-24, 0x1p-20, 1e-3};
+    std::vector<V> first, second;
+    for (int n = 0; n < 256; ++n) {
+        const double x = 4 * (n % 16), y = 4 * (n / 16), z = -0.2 + 0.1 * unit(rng);
+        const float u = float(unit(rng));
+        const V a = at_window(x, y, z, u), b = at_window(x + 4, y, z, u), c = at_window(x + 4, y + 4, z, u),
+                d = at_window(x, y + 4, z, u);
+        for (const V& v : {a, b, c, a, c, d}) first.push_back(v);
+        const double m = moves[n % 7];
+        for (V v : {a, b, c, a, c, d}) second.push_back((v.z += float(m), v.u = 1 - u, v));
+    }
+    for (int n = 0; n < 600; ++n) {  // over the left half
+        const double x = 0.5 * xy(rng), y = xy(rng), a = 6.2832 * unit(rng), base = -0.4 + 0.02 * unit(rng);
+        const double len = n % 3 ? 1 + 3 * unit(rng) : 30 * unit(rng), thick = n % 3 ? 1 + 2 * unit(rng) : 0.05;
+        const double dx = std::cos(a), dy = std::sin(a);
+        const double px[3] = {x, x + len * dx, x + len * dx - thick * dy};
+        const double py[3] = {y, y + len * dy, y + len * dy + thick * dx};
+        const float u = float(unit(rng));
+        for (int k = 0; k < 3; ++k) {
+            const double z = base + 0.01 * unit(rng);
+            first.push_back(at_window(px[k], py[k], z, u));
+            second.push_back(at_window(px[k], py[k], z + moves[n % 7], 1 - u));
+        }
+    }
+    for (int k = 0; k < 40; ++k)  // far, behind both layers
+        for (const V& v : quad(1.6 * k, 1.6 * k + 1.6, 0.5, 0.5f)) second.push_back(v);
+    for (int samples : {1, 4})
+        for (pipeline::DepthFunc f : {pipeline::DepthFunc::Less, pipeline::DepthFunc::LEqual}) {
+            DrawRun run[2];
+            for (bool skip : {false, true}) {
+                pipeline::ContextOptions o;
+                o.width = 64, o.height = 64, o.threads = 2, o.tile_size = 16, o.samples = samples;
+                o.skip_hidden = skip;
+                pipeline::Context c(o);
+                c.depth_test(true);
+                c.depth_func(f);
+                draw(c, first);
+                c.reset_stats();
+                draw(c, second);
+                run[skip] = {copy_of(c.framebuffer().color()), copy_of(c.framebuffer().depth()), c.stats()};
+            }
+            const std::string what =
+                "depth function " + std::to_string(int(f)) + ", samples " + std::to_string(samples);
+            EXPECT_TRUE(same_bits(run[0].color, run[1].color)) << what;
+            EXPECT_TRUE(same_bits(run[0].depth, run[1].depth)) << what;
+            EXPECT_GT(run[1].stats.triangles_below_floor, 200u) << what;
+            EXPECT_EQ(run[0].stats.triangles_below_floor, 0u) << what;
+            EXPECT_LE(run[1].stats.triangles_below_floor, run[1].stats.triangles_hidden) << what;
+        }
+}

@@ -137,6 +137,9 @@ typedef struct SmStats {
     uint64_t blocks_all_samples;     /* multisampled: 4x4 blocks every sample of which the
                                         triangle covers (no coverage per sample computed) */
     uint64_t samples_written;        /* multisampled: samples the compositor wrote */
+    uint64_t triangles_below_floor;  /* of triangles_hidden, those skipped before set-up: the
+                                        depth buffer nearer over the regions of the tile their
+                                        box covers than the depth floor binning gave them */
 } SmStats;
 
 int smCreateContext(int width, int height, int threads, unsigned flags, SmContext** context);
