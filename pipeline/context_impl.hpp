@@ -419,13 +419,12 @@ struct ContextImpl {
     float clear_z = 1;
     CompositeState composite;  // blending, colour mask, scissor
     SamplePattern pattern;     // ContextOptions::samples' sample positions
-    // Depth tested before shading (by l's fragment shader and the alpha test) with Less or LEqual,
-    // and hidden triangles skipped: binning gives each entry its depth floor, the rasterizer
-    // skips triangles below the depth buffer by it.
-    bool depth_floors(const Link& l) const {
-        return options.skip_hidden && depth_test && (func == DepthFunc::Less || func == DepthFunc::LEqual) &&
-               l.early_z && !composite.alpha_test;
-    }
+    // This draw's bin entries carry depth floors (depth_floor.hpp) and the rasterizer skips
+    // triangles below the depth buffer by them (set by draw()): depth tested before shading (by
+    // the fragment shader and the alpha test) with Less or LEqual, hidden triangles skipped, and
+    // a pass that can meet depth to skip by: both windings drawn with front faces first (the
+    // back faces' pass), or a tile that holds an earlier draw's depth.
+    bool floors = false;
 
     // Immediate mode: vertex packets (header word, then the words), plus checked-mode progress.
     bool in_begin = false;

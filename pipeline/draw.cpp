@@ -85,6 +85,10 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
     stats.vertices_shaded += nverts;
     stats.vertex_words_skipped += nverts * size_t(l.skipped_words);
 
+    bool drawn_on = false;  // some tile holds more than the clear values
+    for (int t = 0; t < fb.tiles() && !drawn_on; ++t) drawn_on = !fb.tile_cleared(t);
+    floors = options.skip_hidden && depth_test && (func == DepthFunc::Less || func == DepthFunc::LEqual) && l.early_z &&
+             !composite.alpha_test && ((cull == CullMode::None && options.front_first) || drawn_on);
     // Bin entries of indexed triangles name them by number (ContextImpl::triangle).
     draw_indices = mode == Primitive::Triangles ? indices : nullptr;
     draw_base = base;

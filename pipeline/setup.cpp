@@ -20,11 +20,11 @@ struct Scissor {
     int32_t reach;  // multisampled: how far (sub-pixel units) a sample lies past its pixel centre
     int T;
     RegionGrid regions;
-    bool floors;       // ContextImpl::depth_floors: each entry's depth floor, else no_floor
+    bool floors;       // ContextImpl::floors: each entry's depth floor, else no_floor
     float zmin, zmax;  // the depth range
 };
 
-Scissor scissor(const ContextImpl& c, const Link& l) {
+Scissor scissor(const ContextImpl& c) {
     const uint64_t T = uint64_t(c.fb.tile_size());
     return {std::max(c.vp[0], 0),
             std::max(c.vp[1], 0),
@@ -34,7 +34,7 @@ Scissor scissor(const ContextImpl& c, const Link& l) {
             c.pattern.reach,
             int(T),
             RegionGrid(int(T)),
-            c.depth_floors(l),
+            c.floors,
             std::min(c.depth_near, c.depth_far),
             std::max(c.depth_near, c.depth_far)};
 }
@@ -207,7 +207,7 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
 void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, Primitive mode,
                      size_t first_tri, size_t ntris, size_t base, const uint32_t* indices) {
     const VertexStore& vs = c.verts;
-    const Scissor sc = scissor(c, l);
+    const Scissor sc = scissor(c);
     const Culling cull = culling(c);
     BinCounts counts;
     uint64_t nonfinite = 0, offscreen = 0;

@@ -79,7 +79,7 @@ struct TileJob {
     int32_t* writer = nullptr;
     bool writers_kept = false;
     bool back_pass = false;
-    // Depth floors (depth_floor.hpp, ContextImpl::depth_floors): the depth buffer's greatest
+    // Depth floors (depth_floor.hpp, ContextImpl::floors): the depth buffer's greatest
     // value over region row ry's columns rx0..rx1 as most[ry][rx0][rx1] (region_depths()).
     float most[8][8][8] = {};
 
