@@ -419,12 +419,13 @@ struct ContextImpl {
     float clear_z = 1;
     CompositeState composite;  // blending, colour mask, scissor
     SamplePattern pattern;     // ContextOptions::samples' sample positions
-    // This draw's bin entries carry depth floors (depth_floor.hpp) and the rasterizer skips
-    // triangles below the depth buffer by them (set by draw()): depth tested before shading (by
-    // the fragment shader and the alpha test) with Less or LEqual, hidden triangles skipped, and
-    // a pass that can meet depth to skip by: both windings drawn with front faces first (the
-    // back faces' pass), or a tile that holds an earlier draw's depth.
-    bool floors = false;
+    // The windings (floor_ccw, floor_cw: depth_floor.hpp) whose bin entries carry depth floors
+    // this draw, by which the rasterizer skips triangles below the depth buffer (set by draw()).
+    // Where depth is tested before shading (by the fragment shader and the alpha test) with Less
+    // or LEqual and hidden triangles are skipped, the triangles of a pass that meets depth to
+    // skip by: both windings while a tile holds an earlier draw's depth, else the back faces
+    // where both windings are drawn with front faces first (their pass follows the front faces').
+    uint8_t floors = 0;
 
     // Immediate mode: vertex packets (header word, then the words), plus checked-mode progress.
     bool in_begin = false;

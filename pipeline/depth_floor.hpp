@@ -15,9 +15,10 @@ namespace smash::pipeline::detail {
 
 // A floor's low 12 bits: the regions of the tile (an 8x8 grid, RegionGrid) its triangle's box
 // covers there, columns rx0..rx1 and rows ry0..ry1, 3 bits each; above them the floor in units of
-// 2^-20 of the depth range [0, 1], rounded down. no_floor, 0, is the floor of every triangle: a
-// depth never falls below the range.
+// 2^-20 of the depth range [0, 1], rounded down. A floor of 0 (no_floor) hides nothing.
 inline constexpr uint32_t floor_region_bits = 0xfffu, no_floor = 0;
+// The windings whose triangles get floors (ContextImpl::floors): counter-clockwise, clockwise.
+inline constexpr uint8_t floor_ccw = 1, floor_cw = 2;
 inline constexpr int floor_steps = 20;
 
 inline float floor_depth(uint32_t floor) { return float(floor >> 12) * 0x1p-20f; }
@@ -41,7 +42,8 @@ struct RegionGrid {
 // The depth floors of 4 triangles t[i] (vertices t[i][0..2] in binning's order), each for the
 // winding its unsnapped area gives (ccw: -1 where counter-clockwise; the rasterizer's order then
 // runs t[i][0], t[i][1], t[i][2], else t[i][0], t[i][2], t[i][1]): binning keeps it where the
-// snapped winding is the same, else no_floor.
+// snapped winding is the same, else no_floor. Only triangles of the `windings` (floor_ccw,
+// floor_cw) get one; none of the 4 among them returns at once.
 //
 // The rasterizer computes a sample's depth as z0 + m1 (z1 - z0) + m2 (z2 - z0) in floats, m_i its
 // barycentric plane (set up in doubles from the unsnapped vertices, raster/setup.hpp) at a block's
@@ -63,7 +65,7 @@ struct Floors {
     int32_t ccw[4];
 };
 
-inline Floors depth_floors(const Window* const (&t)[4][3], float zmin, float zmax) {
+inline Floors depth_floors(const Window* const (&t)[4][3], float zmin, float zmax, uint8_t windings) {
     typedef float f4 __attribute__((vector_size(16)));
     typedef int32_t i4 __attribute__((vector_size(16)));
     f4 x[3], y[3], z[3];
@@ -77,6 +79,11 @@ inline Floors depth_floors(const Window* const (&t)[4][3], float zmin, float zma
     const auto greater = [](f4 u, f4 v) { return u < v ? v : u; };
     const f4 ax = x[1] - x[0], ay = y[1] - y[0], bx = x[2] - x[0], by = y[2] - y[0], cx = x[2] - x[1], cy = y[2] - y[1];
     const f4 u = ax * by, v = bx * ay, signed_area = u - v, area = abs(signed_area);
+    const i4 ccw = signed_area > 0;
+    const i4 wanted = ((windings & floor_ccw) ? ccw : i4{}) | ((windings & floor_cw) ? signed_area < 0 : i4{});
+    Floors r{};
+    std::memcpy(r.ccw, &ccw, sizeof ccw);
+    if (!(wanted[0] | wanted[1] | wanted[2] | wanted[3])) return r;
     const f4 w = greater(x[0], greater(x[1], x[2])) - lesser(x[0], lesser(x[1], x[2])) + 14;
     const f4 h = greater(y[0], greater(y[1], y[2])) - lesser(y[0], lesser(y[1], y[2])) + 14;
     const f4 reach = greater(greater(abs(cy) * w + abs(cx) * h, abs(by) * w + abs(bx) * h), abs(ay) * w + abs(ax) * h);
@@ -86,14 +93,11 @@ inline Floors depth_floors(const Window* const (&t)[4][3], float zmin, float zma
     f = lesser(greater(f, f4{} + zmin), f4{} + zmax);
     // The set-up keeps these planes only where the unsnapped area is positive (in its order):
     // here, clearly so. A range below 0 has none (the range is clamped to [0, 1]).
-    const i4 ok = (area > 0x1p-10f * (abs(u) + abs(v))) & (reach <= 63 * area) & (f >= 0);
+    const i4 ok = wanted & (area > 0x1p-10f * (abs(u) + abs(v))) & (reach <= 63 * area) & (f >= 0);
     i4 steps = __builtin_convertvector(f * 0x1p20f, i4);  // rounded down (f >= 0)
     steps = steps < (1 << floor_steps) - 1 ? steps : i4{} + ((1 << floor_steps) - 1);
     const i4 bits = ok ? steps << 12 : i4{} + int32_t(no_floor);
-    const i4 ccw = signed_area > 0;
-    Floors r;
     std::memcpy(r.floor, &bits, sizeof bits);
-    std::memcpy(r.ccw, &ccw, sizeof ccw);
     return r;
 }
 
@@ -102,9 +106,9 @@ struct Floor {
     uint32_t floor;
     bool ccw;
 };
-inline Floor depth_floor(const Window& a, const Window& b, const Window& d, float zmin, float zmax) {
+inline Floor depth_floor(const Window& a, const Window& b, const Window& d, float zmin, float zmax, uint8_t windings) {
     const Window* const t[4][3] = {{&a, &b, &d}, {&a, &b, &d}, {&a, &b, &d}, {&a, &b, &d}};
-    const Floors f = depth_floors(t, zmin, zmax);
+    const Floors f = depth_floors(t, zmin, zmax, windings);
     return {f.floor[0], f.ccw[0] != 0};
 }
 

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "context_impl.hpp"
+#include "depth_floor.hpp"
 #include "prefetch.hpp"
 #include "smash/error.hpp"
 
@@ -87,8 +88,12 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
 
     bool drawn_on = false;  // some tile holds more than the clear values
     for (int t = 0; t < fb.tiles() && !drawn_on; ++t) drawn_on = !fb.tile_cleared(t);
-    floors = options.skip_hidden && depth_test && (func == DepthFunc::Less || func == DepthFunc::LEqual) && l.early_z &&
-             !composite.alpha_test && ((cull == CullMode::None && options.front_first) || drawn_on);
+    floors = 0;
+    if (options.skip_hidden && depth_test && (func == DepthFunc::Less || func == DepthFunc::LEqual) && l.early_z &&
+        !composite.alpha_test) {
+        if (drawn_on) floors = floor_ccw | floor_cw;
+        else if (cull == CullMode::None && options.front_first) floors = front_ccw ? floor_cw : floor_ccw;
+    }
     // Bin entries of indexed triangles name them by number (ContextImpl::triangle).
     draw_indices = mode == Primitive::Triangles ? indices : nullptr;
     draw_base = base;

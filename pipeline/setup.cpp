@@ -20,7 +20,7 @@ struct Scissor {
     int32_t reach;  // multisampled: how far (sub-pixel units) a sample lies past its pixel centre
     int T;
     RegionGrid regions;
-    bool floors;       // ContextImpl::floors: each entry's depth floor, else no_floor
+    uint8_t floors;    // ContextImpl::floors: the windings whose entries get depth floors
     float zmin, zmax;  // the depth range
 };
 
@@ -108,7 +108,7 @@ SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc
     const auto add = [&](int t, int x, int y) SMASH_ALWAYS_INLINE {
         auto& bin = ch.bins[size_t(t)];
         if (bin.empty()) ch.used_tiles.push_back(uint32_t(t));
-        bin.push_back({entry, floor | sc.regions.of(px0, px1, py0, py1, x * sc.T, y * sc.T, sc.T)});
+        bin.push_back({entry, floor ? floor | sc.regions.of(px0, px1, py0, py1, x * sc.T, y * sc.T, sc.T) : no_floor});
     };
     if (tx0 == tx1 && ty0 == ty1) {  // most triangles
         add(ty0 * tx + tx0, tx0, ty0);
@@ -195,7 +195,7 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
     BinCounts counts;
     for (int k = 1; k + 1 < n; ++k) {
         const Window &a = ch.clip.win[first], &b = ch.clip.win[first + k], &d = ch.clip.win[first + k + 1];
-        const Floor f = sc.floors ? depth_floor(a, b, d, sc.zmin, sc.zmax) : Floor{no_floor, true};
+        const Floor f = sc.floors ? depth_floor(a, b, d, sc.zmin, sc.zmax, sc.floors) : Floor{no_floor, true};
         bin(c, ch, sc, cull, counts, bin_listed, clip_ref | first, clip_ref | (first + k), clip_ref | (first + k + 1),
             a, b, d, f.floor, f.ccw);
     }
@@ -236,7 +236,7 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
                     v[i][k] = uint32_t(indices[3 * (t0 + size_t(std::min(i, n - 1))) + size_t(k)] - base);
                     w[i][k] = &vs.win[v[i][k]];
                 }
-            const Floors f = sc.floors ? depth_floors(w, sc.zmin, sc.zmax) : Floors{};
+            const Floors f = sc.floors ? depth_floors(w, sc.zmin, sc.zmax, sc.floors) : Floors{};
             for (int i = 0; i < n; ++i)  // t < 2^30: a draw's count is an int
                 triangle(uint32_t(t0) + uint32_t(i), v[i], sc.floors ? f.floor[i] : no_floor, f.ccw[i] != 0);
         }
@@ -251,8 +251,9 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
                 break;
             case Primitive::TriangleFan: v[0] = vertex(0), v[1] = vertex(t + 1), v[2] = vertex(t + 2); break;
             }
-            const Floor f = sc.floors ? depth_floor(vs.win[v[0]], vs.win[v[1]], vs.win[v[2]], sc.zmin, sc.zmax)
-                                      : Floor{no_floor, true};
+            const Floor f = sc.floors
+                                ? depth_floor(vs.win[v[0]], vs.win[v[1]], vs.win[v[2]], sc.zmin, sc.zmax, sc.floors)
+                                : Floor{no_floor, true};
             triangle(bin_listed, v, f.floor, f.ccw);
         }
     }

@@ -122,9 +122,10 @@ void TileJob::region_depths() {
 
 // Whether no fragment of a triangle with this floor (its regions in the tile) passes the early
 // test: the depth buffer is nearer than the floor over its regions (or as near, with Less, but for
-// a back face after the front ones, which may win a tie: TileJob::break_ties). no_floor (0):
-// only a buffer at 0 under Less, which no fragment passes.
+// a back face after the front ones, which may win a tie: TileJob::break_ties). A floor of 0
+// (no_floor): no.
 SMASH_INLINE bool TileJob::below_floor(uint32_t floor) const {
+    if (floor < (1u << 12)) return false;  // no_floor, whatever its regions
     const int rx0 = floor & 7, rx1 = floor >> 3 & 7, ry0 = floor >> 6 & 7, ry1 = floor >> 9 & 7;
     float m = most[ry0][rx0][rx1];
     for (int ry = ry0 + 1; ry <= ry1; ++ry) m = std::max(m, most[ry][rx0][rx1]);

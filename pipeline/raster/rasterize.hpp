@@ -104,7 +104,7 @@ void rasterize(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadSc
     if (reorder) job.writer = s.writer.data();
     // Depth floors: binning's, against the depth buffer's regions as the pass begins (a tile
     // that holds the clear depth alone hides nothing).
-    const bool floors = hide && c.floors;
+    const bool floors = hide && c.floors != 0;
     SetupGroup group;
     uint32_t ids[8];
     uint32_t kept[256];  // a window of a bin: the entries this pass sets up
