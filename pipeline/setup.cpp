@@ -63,7 +63,8 @@ Culling culling(const ContextImpl& c) {
 // Sets up one triangle in window coordinates and appends it to the bins of the tiles its
 // bounding box touches. Drops zero-area, culled and sample-free triangles (counted). `number`:
 // its number in the draw's index list, or bin_listed to keep its vertices r0..r2 in the chunk.
-// `floors`: depth_floors' for it (its floor and the winding that floor holds for).
+// `floor_for`: its depth floor (depth_floor.hpp), kept where its snapped winding is the one
+// the floor holds for (`floor_ccw`).
 SMASH_ALWAYS_INLINE inline void bin(ContextImpl& c, Chunk& ch, const Scissor& sc, Culling cull, BinCounts& n,
                                     uint32_t number, uint32_t r0, uint32_t r1, uint32_t r2, const Window& a,
                                     const Window& b, const Window& d, uint32_t floor_for, bool floor_ccw) {
