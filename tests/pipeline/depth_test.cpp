@@ -438,3 +438,62 @@ TEST_F(Depth, DepthFloorsSkipNoTriangleThatShows) {
             EXPECT_LE(run[1].stats.triangles_below_floor, run[1].stats.triangles_hidden) << what;
         }
 }
+
+// Each triangle's depth floor lies at or below the least depth the rasterizer gives it. Random
+// small triangles and slivers, with steep and nearly flat depths, are each drawn alone for their
+// least depth z, then drawn again (indexed) over a depth buffer holding the next float above z,
+// cleared so and then drawn on outside the triangle's regions of the tile: no floor may hide
+// one. Over a buffer 2^-8 nearer than z, the nearly flat ones are skipped by their floors. 1 and
+// 4 samples.
+TEST_F(Depth, EachFloorLiesBelowItsTrianglesLeastDepth) {
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<double> unit(0, 1);
+    const auto draw_indexed = [](pipeline::Context& c, const std::vector<V>& v) {
+        c.param_pointer(0, 2, sizeof(V), &v[0].u, v.size());
+        c.param_pointer(1, 4, sizeof(V), &v[0].x, v.size());
+        const uint32_t idx[3] = {0, 1, 2};
+        c.draw_elements(pipeline::Primitive::Triangles, 3, idx);
+    };
+    const auto at = [](double x, double y, double z) { return at_window(x, y, z, 0.75f, 0, 0, 0, 16, 16); };
+    const std::vector<V> dummy = {at(13.6, 13.6, 0), at(15, 13.6, 0), at(15, 15, 0)};  // pixel (14, 14)
+    for (int samples : {1, 4}) {
+        pipeline::ContextOptions o;
+        o.width = 16, o.height = 16, o.tile_size = 16, o.samples = samples;
+        pipeline::Context c(o);
+        c.depth_test(true);
+        int tested = 0, flat = 0, flat_skipped = 0;
+        for (int i = 0; i < 300; ++i) {
+            // Inside the tile's top-left 8x8 pixels (regions of 2x2: those of rows and columns 0-3).
+            const double x = 1 + 5 * unit(rng), y = 1 + 5 * unit(rng), a = 6.2832 * unit(rng);
+            const double len = i % 3 ? 0.5 + 2 * unit(rng) : 5 * unit(rng), thick = i % 3 ? 0.5 + 2 * unit(rng) : 0.08;
+            const double slope = i % 2 ? 0.6 * (unit(rng) - 0.5) : 1e-4 * (unit(rng) - 0.5),
+                         base = 1.6 * unit(rng) - 0.8;
+            const double px[3] = {x, x + len * std::cos(a), x + len * std::cos(a) - thick * std::sin(a)};
+            const double py[3] = {y, y + len * std::sin(a), y + len * std::sin(a) + thick * std::cos(a)};
+            std::vector<V> tri;
+            for (int k = 0; k < 3; ++k) tri.push_back(at(px[k], py[k], base + slope * unit(rng)));
+            c.clear_depth(1);
+            c.clear(true, true);
+            draw_indexed(c, tri);
+            float least = 1;
+            for (float z : c.framebuffer().depth()) least = std::min(least, z);
+            if (!(least < 1)) continue;  // no sample covered
+            ++tested;
+            for (bool nearer : {false, true}) {
+                c.clear_depth(nearer ? least - 0x1p-8f : std::nextafter(least, 2.0f));
+                c.clear(true, true);
+                draw(c, dummy);
+                c.reset_stats();
+                draw_indexed(c, tri);
+                const uint64_t below = c.stats().triangles_below_floor;
+                if (!nearer) {
+                    EXPECT_EQ(below, 0u) << "triangle " << i << ", samples " << samples << ", least depth " << least;
+                } else if (i % 2 == 0) {
+                    ++flat, flat_skipped += int(below);
+                }
+            }
+        }
+        EXPECT_GT(tested, 150) << samples;
+        EXPECT_GT(flat_skipped, flat * 3 / 4) << "of " << flat << " nearly flat triangles, samples " << samples;
+    }
+}
