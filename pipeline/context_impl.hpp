@@ -169,8 +169,8 @@ struct Tri {
 // A bin entry names a triangle of the draw's index list by its number in the draw (its vertices
 // are read back from the list, which nothing writes: set-up stores 8 bytes per triangle and tile
 // with the floor below, and the lines it stores are the ones the rasterizing threads then read
-// from another core's cache), with bin_swapped where its last two vertices trade places to run counter-clockwise;
-// or, with bin_listed, its index in the chunk's tris (clipped triangles, strips, fans and draws
+// from another core's cache), with bin_swapped where its last two vertices trade places to run
+// counter-clockwise; or, with bin_listed, its index in the chunk's tris (clipped triangles, strips, fans and draws
 // without indices), kept counter-clockwise there, with bin_swapped where they were not.
 inline constexpr uint32_t bin_listed = 1u << 31, bin_swapped = 1u << 30, bin_number = bin_swapped - 1;
 // A bin's element: the entry, and the triangle's depth floor in the tile (depth_floor.hpp): the

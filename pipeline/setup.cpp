@@ -239,7 +239,7 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
                 }
             const Floors f = sc.floors ? depth_floors(w, sc.zmin, sc.zmax, sc.floors) : Floors{};
             for (int i = 0; i < n; ++i)  // t < 2^30: a draw's count is an int
-                triangle(uint32_t(t0) + uint32_t(i), v[i], sc.floors ? f.floor[i] : no_floor, f.ccw[i] != 0);
+                triangle(uint32_t(t0) + uint32_t(i), v[i], f.floor[i], f.ccw[i] != 0);
         }
     } else {
         const auto vertex = [&](size_t k) -> uint32_t { return indices ? uint32_t(indices[k] - base) : uint32_t(k); };

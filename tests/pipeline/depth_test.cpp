@@ -12,10 +12,10 @@ using namespace smash::test;
 
 namespace {
 
-// A quad over window x in [x0, x1], y in [8, 56], clip z `z`, texture coordinate u = `u`.
-std::vector<V> quad(double x0, double x1, double z, float u) {
-    const V a = at_window(x0, 8, z, u), b = at_window(x1, 8, z, u), c = at_window(x1, 56, z, u),
-            d = at_window(x0, 56, z, u);
+// A quad over window x in [x0, x1], y in [y0, y1], clip z `z`, texture coordinate u = `u`.
+std::vector<V> quad(double x0, double x1, double z, float u, double y0 = 8, double y1 = 56) {
+    const V a = at_window(x0, y0, z, u), b = at_window(x1, y0, z, u), c = at_window(x1, y1, z, u),
+            d = at_window(x0, y1, z, u);
     return {a, b, c, a, c, d};
 }
 
@@ -356,11 +356,7 @@ TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAtTies) {
 // with the front face that wrote the left half's depth before the flush, and wins (Less) or loses
 // (LEqual) as in submission order.
 TEST_F(Depth, FrontFacesFirstKeepSubmissionOrderAcrossAFlush) {
-    const auto rect = [](double x0, double x1, double z, float u) {
-        const V a = at_window(x0, 0, z, u), b = at_window(x1, 0, z, u), c = at_window(x1, 64, z, u),
-                d = at_window(x0, 64, z, u);
-        return std::vector<V>{a, b, c, a, c, d};
-    };
+    const auto rect = [](double x0, double x1, double z, float u) { return quad(x0, x1, z, u, 0, 64); };
     std::vector<V> tris;
     for (const auto& part : {reversed(rect(0, 32, -0.4, 0.1f)),  // back, ties with the left half's front face
                              rect(0, 64, 0.0, 0.2f), rect(0, 32, -0.4, 0.3f), rect(32, 64, -0.6, 0.4f),
@@ -393,11 +389,11 @@ TEST_F(Depth, DepthFloorsSkipNoTriangleThatShows) {
     for (int n = 0; n < 256; ++n) {
         const double x = 4 * (n % 16), y = 4 * (n / 16), z = -0.2 + 0.1 * unit(rng);
         const float u = float(unit(rng));
-        const V a = at_window(x, y, z, u), b = at_window(x + 4, y, z, u), c = at_window(x + 4, y + 4, z, u),
-                d = at_window(x, y + 4, z, u);
-        for (const V& v : {a, b, c, a, c, d}) first.push_back(v);
         const double m = moves[n % 7];
-        for (V v : {a, b, c, a, c, d}) second.push_back((v.z += float(m), v.u = 1 - u, v));
+        for (V v : quad(x, x + 4, z, u, y, y + 4)) {
+            first.push_back(v);
+            second.push_back((v.z += float(m), v.u = 1 - u, v));
+        }
     }
     for (int n = 0; n < 600; ++n) {  // over the left half
         const double x = 0.5 * xy(rng), y = xy(rng), a = 6.2832 * unit(rng), base = -0.4 + 0.02 * unit(rng);
