@@ -27,7 +27,7 @@ set(SMASH_EXR_PLUGIN_STAMP
 # The packet pipeline. It reaches the JIT only through ShaderKernel (kernel/; no LLVM here).
 add_library(smash_pipeline STATIC
   packet.cpp unit.cpp framebuffer.cpp stats.cpp thread_pool.cpp checked.cpp
-  context.cpp link.cpp draw.cpp vertex_stage.cpp setup.cpp raster.cpp compositor.cpp sm_api.cpp sm_shader.cpp sm_shader_values.cpp
+  context.cpp link.cpp draw.cpp vertex_stage.cpp raster.cpp compositor.cpp sm_api.cpp sm_shader.cpp sm_shader_values.cpp
   sm_objects.cpp exr.cpp image.cpp)
 # The rasterizer (raster/), one translation unit per instruction-set copy, so that the copies
 # compile in parallel: the AVX-512 and AVX2 ones where GCC builds for x86-64 (the condition of

@@ -481,12 +481,10 @@ inline double ms_since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-// The draw phases (vertex_stage.cpp, setup.cpp, raster.cpp). shade_vertices returns its
+// The draw phases (vertex_stage.cpp, raster/binning.hpp, raster.cpp). shade_vertices returns its
 // threads' busy milliseconds (ThreadPool::run).
 double shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& src, size_t n,
                       const WindowTransform& wt);
-void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& chunk, Primitive mode,
-                     size_t first_tri, size_t ntris, size_t base, const uint32_t* indices);
 void raster_tile(ContextImpl& c, const Link& l, int tile, size_t nchunks, ThreadScratch& s, int thread);
 
 }  // namespace smash::pipeline::detail

@@ -10,6 +10,7 @@
 #include "context_impl.hpp"
 #include "depth_floor.hpp"
 #include "prefetch.hpp"
+#include "raster/copies.hpp"
 #include "smash/error.hpp"
 
 namespace smash::pipeline::detail {
@@ -113,7 +114,8 @@ void ContextImpl::draw(Primitive mode, const std::vector<Source>& src, size_t nv
         ch.clip.clear();
         ch.stats = Stats();
         const size_t first = i * chunk_triangles;
-        setup_triangles(*this, l, wt, ch, mode, first, std::min(chunk_triangles, ntris - first), base, indices);
+        raster_copy().setup_triangles(*this, l, wt, ch, mode, first, std::min(chunk_triangles, ntris - first), base,
+                                      indices);
     });
     pt.wall_ms[PhaseTimes::setup] += ms_since(phase);
 

@@ -313,3 +313,95 @@ TEST_F(Raster, StripsAndFansMatchTriangleLists) {
     EXPECT_EQ(coverage(ctx)[40 * 64 + 40], 1);
     EXPECT_EQ(coverage(ctx)[20 * 64 + 40], 0);  // the fan's missing quarter
 }
+
+// Binning's 8-wide path (indexed triangle lists) against its scalar path (the same triangles drawn
+// in immediate mode): random triangles of each kind binning tells apart (small ones of both
+// windings, steep and flat in depth, zero-area ones, slivers between pixel centres, ones past the
+// vector path's 128-pixel sides, ones inside the view volume but off the frame (the viewport
+// reaches 10 pixels past it), partly off, crossing the near plane, with a NaN vertex), in draws
+// whose last step has 1 to 8 lanes, a second draw over the first (depth floors of both windings), tiles of 16 and 12
+// pixels, 1 and 4 samples, culling off and of back faces: every counter and every bit alike.
+TEST_F(Raster, IndexedListsBinAsTheirTrianglesOneByOne) {
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> unit(0, 1);
+    const int w = 100, h = 70;
+    const auto make = [&](int count) {
+        std::vector<V> v;
+        for (int i = 0; i < count; ++i) {
+            const int kind = int(rng() % 9);
+            double x = 2 + (w - 4) * unit(rng), y = 2 + (h - 4) * unit(rng);
+            double s = 0.5 + 6 * unit(rng);
+            if (kind == 3) s = 130 + 200 * unit(rng);              // sides past 128 pixels
+            if (kind == 4) x = w + 1 + 7 * unit(rng), s = 1;       // off the frame, in the viewport
+            if (kind == 5) x = -4 * unit(rng), y = h * unit(rng);  // partly off the frame
+            double px[3] = {x, x + s * unit(rng), x - s * unit(rng)}, py[3] = {y, y + s * unit(rng), y + s};
+            if (kind == 1) px[2] = 2 * px[1] - px[0], py[2] = 2 * py[1] - py[0];  // collinear
+            if (kind == 1)
+                px[0] = std::round(px[0]), px[1] = std::round(px[1]), py[0] = std::round(py[0]),
+                py[1] = std::round(py[1]), px[2] = 2 * px[1] - px[0], py[2] = 2 * py[1] - py[0];
+            if (kind == 2)  // a sliver between pixel centres
+                x = std::floor(x) + 0.55, y = std::floor(y) + 0.55, px[0] = x, px[1] = x + 0.3, px[2] = x, py[0] = y,
+                py[1] = y, py[2] = y + 0.3;
+            const double z = 1.6 * unit(rng) - 0.8, slope = i % 2 ? 0.3 : 1e-4;
+            const bool swap = rng() % 2;
+            for (int k : {0, swap ? 2 : 1, swap ? 1 : 2}) {
+                V p = at_window(px[k], py[k], z + slope * unit(rng), float(unit(rng)), 0, -10, -10, w + 20, h + 20);
+                if (kind == 6 && k == 0) p.z = -3;                                       // crosses the near plane
+                if (kind == 7 && k == 1) p.x = std::numeric_limits<float>::quiet_NaN();  // not finite
+                if (kind == 8) p.x *= 2, p.y *= 2, p.z *= 2, p.w = 2;                    // w != 1
+                v.push_back(p);
+            }
+        }
+        return v;
+    };
+    for (int count : {201, 9, 64}) {
+        const std::vector<V> first = make(count), second = make(count + 3);
+        for (int samples : {1, 4})
+            for (int tile : {16, 12})
+                for (pipeline::CullMode cull : {pipeline::CullMode::None, pipeline::CullMode::Back}) {
+                    std::string stats[2];
+                    pipeline::Stats counts;
+                    std::vector<float> color[2], depth[2];
+                    for (int indexed = 0; indexed < 2; ++indexed) {
+                        pipeline::ContextOptions o;
+                        o.width = w, o.height = h, o.threads = 2, o.tile_size = tile, o.samples = samples;
+                        pipeline::Context c(o);
+                        c.depth_test(true);
+                        c.cull(cull);
+                        c.viewport(-10, -10, w + 20, h + 20);
+                        for (const std::vector<V>* v : {&first, &second}) {
+                            if (indexed) {
+                                // The vertices listed backwards, each triangle's indices in order.
+                                std::vector<V> rev(v->rbegin(), v->rend());
+                                std::vector<uint32_t> idx;
+                                for (size_t k = 0; k < v->size(); ++k) idx.push_back(uint32_t(v->size() - 1 - k));
+                                c.param_pointer(0, 2, sizeof(V), &rev[0].u, rev.size());
+                                c.param_pointer(1, 4, sizeof(V), &rev[0].x, rev.size());
+                                c.draw_elements(pipeline::Primitive::Triangles, int(idx.size()), idx.data());
+                            } else {
+                                draw(c, *v);
+                            }
+                        }
+                        stats[indexed] = pipeline::to_string(c.stats());
+                        counts = c.stats();
+                        color[indexed] = copy_of(c.framebuffer().color());
+                        depth[indexed] = copy_of(c.framebuffer().depth());
+                    }
+                    const std::string what = std::to_string(count) + " triangles, " + std::to_string(samples) +
+                                             " samples, tiles of " + std::to_string(tile) + ", cull " +
+                                             std::to_string(int(cull));
+                    EXPECT_EQ(stats[0], stats[1]) << what;
+                    EXPECT_TRUE(same_bits(color[0], color[1])) << what;
+                    EXPECT_TRUE(same_bits(depth[0], depth[1])) << what;
+                    if (count == 9) continue;  // every kind met in the larger draws (both draws' counters)
+                    EXPECT_GT(counts.triangles_clipped, 0u) << what;
+                    EXPECT_GT(counts.triangles_nonfinite, 0u) << what;
+                    EXPECT_GT(counts.triangles_zero_area, 0u) << what;
+                    EXPECT_EQ(counts.triangles_no_samples > 0, samples == 1) << what;  // boxes grow by samples' reach
+                    EXPECT_GT(counts.triangles_offscreen, 0u) << what;
+                    EXPECT_GT(counts.triangles_below_floor, 0u) << what;
+                    EXPECT_GT(counts.bin_entries, counts.triangles_binned) << what;
+                    EXPECT_EQ(counts.triangles_culled > 0, cull == pipeline::CullMode::Back) << what;
+                }
+    }
+}
