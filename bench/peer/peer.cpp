@@ -239,27 +239,35 @@ int main(int argc, char** argv) {
             std::printf("\nsmash vs %s (%s: its notrim rows; ms: the best of %d round median%s; image diff "
                         "over smash's covered pixels, peak = smash's max)\n",
                         p.name.c_str(), p.name.c_str(), o.rounds,
-                        o.rounds > 1 ? "s, ratios: that of the best medians and the range of the rounds'" : "");
-            std::printf("%-7s %-8s %7s %10s %14s %10s %13s %9s %9s\n", "scene", "tier", "threads", "smash ms",
-                        (p.name.substr(0, 11) + " ms").c_str(), "peer/smash", "round ratios", "PSNR dB", "max abs");
+                        o.rounds > 1 ? "s, ratios: that of the best medians, the range of the rounds' and their median "
+                                       "(each round's ratio is of medians measured a few seconds apart: the figure "
+                                       "to read on a machine whose speed drifts)"
+                                     : "");
+            std::printf("%-7s %-8s %7s %10s %14s %10s %13s %8s %9s %9s\n", "scene", "tier", "threads", "smash ms",
+                        (p.name.substr(0, 11) + " ms").c_str(), "peer/smash", "round ratios", "median", "PSNR dB",
+                        "max abs");
             for (const SmashRow& r : rows) {
                 const std::string name = shading_name(r.shading);
                 const auto it = medians.find({name, r.threads});
                 const double pms = it == medians.end() ? 0 : smallest(it->second);
-                double lo = 0, hi = 0;
+                std::vector<double> ratios;  // each round's
                 if (it != medians.end())
-                    for (size_t k = 0; k < std::min(it->second.size(), r.round_ms.size()); ++k) {
-                        const double q = it->second[k] / r.round_ms[k];
-                        lo = k ? std::min(lo, q) : q, hi = k ? std::max(hi, q) : q;
-                    }
+                    for (size_t k = 0; k < std::min(it->second.size(), r.round_ms.size()); ++k)
+                        ratios.push_back(it->second[k] / r.round_ms[k]);
+                std::sort(ratios.begin(), ratios.end());
+                const double lo = ratios.empty() ? 0 : ratios.front(), hi = ratios.empty() ? 0 : ratios.back();
+                const size_t m = ratios.size() / 2;
+                const double median = ratios.empty()      ? 0
+                                      : ratios.size() % 2 ? ratios[m]
+                                                          : (ratios[m - 1] + ratios[m]) / 2;
                 const std::string path = dir + "/" + p.name + "_" + name + "_" + std::to_string(r.threads) + "t.pfm";
                 const bool have_img = access(path.c_str(), R_OK) == 0;
                 ImageDiff d;
                 if (have_img) d = compare(read_pfm(path), r.img);  // a PFM has no alpha: 1 everywhere
                 const double sms = smallest(r.round_ms);
                 std::printf("%-7s %-8s %7d %10.2f", name.c_str(), r.fast ? "fast" : "accurate", r.threads, sms);
-                if (pms > 0) std::printf(" %14.2f %10.2f %6.2f-%-6.2f", pms, pms / sms, lo, hi);
-                else std::printf(" %14s %10s %13s", "-", "-", "-");
+                if (pms > 0) std::printf(" %14.2f %10.2f %6.2f-%-6.2f %8.2f", pms, pms / sms, lo, hi, median);
+                else std::printf(" %14s %10s %13s %8s", "-", "-", "-", "-");
                 if (have_img) std::printf(" %9.1f %9.2e\n", d.psnr_db, d.max_abs);
                 else std::printf("  (no %s image)\n", p.name.c_str());
             }
