@@ -18,11 +18,14 @@ const RasterCopy& raster_copy() {
         const std::string cap = want ? want : "";
 #if SMASH_MULTI_ISA
         if (cap.empty() && __builtin_cpu_supports("x86-64-v4"))
-            return RasterCopy{isa_v4::rasterize, isa_v4::rows_to_packets, isa_v4::setup_triangles};
+            return RasterCopy{isa_v4::rasterize, isa_v4::rows_to_packets, isa_v4::packets_to_rows,
+                              isa_v4::setup_triangles};
         if ((cap.empty() || cap == "v3") && __builtin_cpu_supports("x86-64-v3"))
-            return RasterCopy{isa_v3::rasterize, isa_v3::rows_to_packets, isa_v3::setup_triangles};
+            return RasterCopy{isa_v3::rasterize, isa_v3::rows_to_packets, isa_v3::packets_to_rows,
+                              isa_v3::setup_triangles};
 #endif
-        return RasterCopy{isa_base::rasterize, isa_base::rows_to_packets, isa_base::setup_triangles};
+        return RasterCopy{isa_base::rasterize, isa_base::rows_to_packets, isa_base::packets_to_rows,
+                          isa_base::setup_triangles};
     }();
     return copy;
 }

@@ -71,6 +71,7 @@ double shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& 
     for (const ShaderKernel& k : l.vertex_kernels) widest = std::max(widest, k.output_words());
     const int P = l.vertex_out_words - 4;  // the position: the last output
     RowsToPackets* const to_packets = raster_copy().rows_to_packets;
+    PacketsToRows* const to_rows = raster_copy().packets_to_rows;
 
     return c.pool.run((n + vertex_batch - 1) / vertex_batch, [&](size_t b, int thread) {
         ThreadScratch& s = c.scratch[thread];
@@ -88,11 +89,9 @@ double shade_vertices(ContextImpl& c, const Link& l, const std::vector<Source>& 
                 for (size_t i = 0; i < m; ++i, p += in.stride) dst[i] = std::bit_cast<float>(pack_u16(p[0], p[1]));
                 continue;
             }
-            // Component by component (vertex by vertex, into rows R apart, measured no faster).
-            for (int k = 0; k < in.size; ++k, dst += R) {
-                const float* q = p + k;
-                for (size_t i = 0; i < m; ++i, q += in.stride) dst[i] = *q;
-            }
+            // 8 vertices at a time by transposes (the vertex phase 8% faster on the peer scene's
+            // interleaved arrays than component by component, alternated in one process).
+            to_rows(p, in.stride, in.size, m, dst, R);
         }
         // The units in sequence: unit d's outputs are unit d+1's inputs; the last writes the
         // position to the store and its other words to the thread's scratch, from where the

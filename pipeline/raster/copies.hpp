@@ -35,6 +35,10 @@ using Rasterize = void(ContextImpl& c, const Link& l, int tile, size_t nchunks, 
 // The vertex stage's words to AoS: out[i * words + k] = rows[k][i] for vertices i < count
 // (raster/packets.hpp, compiled once per copy).
 using RowsToPackets = void(const float* const* rows, int words, size_t count, float* out);
+// A vertex array's components to SoA rows: out[k * row + i] = in[i * stride + k] for components
+// k < size and vertices i < count, reading no float past the last vertex's last component
+// (raster/packets.hpp, compiled once per copy).
+using PacketsToRows = void(const float* in, size_t stride, int size, size_t count, float* out, size_t row);
 // Triangles [first_tri, first_tri + ntris) of the draw (indices from `base`, or none) assembled, clipped, culled and
 // binned into `chunk` (raster/binning.hpp, compiled once per copy).
 using SetupTriangles = void(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& chunk, Primitive mode,
@@ -43,17 +47,20 @@ using SetupTriangles = void(ContextImpl& c, const Link& l, const WindowTransform
 namespace isa_v4 {
 Rasterize rasterize;
 RowsToPackets rows_to_packets;
+PacketsToRows packets_to_rows;
 SetupTriangles setup_triangles;
 }  // namespace isa_v4
 namespace isa_v3 {
 Rasterize rasterize;
 RowsToPackets rows_to_packets;
+PacketsToRows packets_to_rows;
 SetupTriangles setup_triangles;
 }  // namespace isa_v3
 #endif
 namespace isa_base {
 Rasterize rasterize;
 RowsToPackets rows_to_packets;
+PacketsToRows packets_to_rows;
 SetupTriangles setup_triangles;
 }  // namespace isa_base
 
@@ -62,6 +69,7 @@ SetupTriangles setup_triangles;
 struct RasterCopy {
     Rasterize* rasterize;
     RowsToPackets* rows_to_packets;
+    PacketsToRows* packets_to_rows;
     SetupTriangles* setup_triangles;
 };
 const RasterCopy& raster_copy();

@@ -1,5 +1,6 @@
-// The vertex stage's interpolated words, SoA rows to AoS vertices, by 8x8 transposes in registers
-// (raster/copies.hpp: RowsToPackets). Copies only: every word keeps its bits.
+// The vertex stage's transposes, by 8x8 transposes in registers: its interpolated words, SoA rows
+// to AoS vertices (raster/copies.hpp: RowsToPackets), and a vertex array's components, AoS to the
+// units' SoA rows (PacketsToRows). Copies only: every word keeps its bits.
 #pragma once
 
 #include <algorithm>
@@ -28,6 +29,25 @@ void rows_to_packets(const float* const* rows, int words, size_t count, float* o
             }
     for (; i < count; ++i)
         for (int k = 0; k < words; ++k) out[i * size_t(words) + size_t(k)] = rows[k][i];
+}
+
+// Tiles of 8 vertices: 8 loads of 8 floats (a vertex's components and what follows them), the
+// transpose, `size` row stores. A tile is read this way only where its last vertex's 8 floats end
+// at or before the last vertex's last component (so every float read lies inside the array the
+// draw reads); the vertices after the last such tile are copied a component at a time.
+void packets_to_rows(const float* in, size_t stride, int size, size_t count, float* out, size_t row) {
+    size_t i = 0;
+    if (count > 0 && size <= 8) {
+        const size_t end = (count - 1) * stride + size_t(size);  // floats the array holds from `in`
+        for (; i + 8 <= count && (i + 7) * stride + 8 <= end; i += 8) {
+            f32x8 r[8], w[8];
+            for (int j = 0; j < 8; ++j) r[j] = load8(in + (i + size_t(j)) * stride);
+            transpose8<8>(r, w);
+            for (int k = 0; k < size; ++k) store8(out + size_t(k) * row + i, w[k]);
+        }
+    }
+    for (int k = 0; k < size; ++k)
+        for (size_t j = i; j < count; ++j) out[size_t(k) * row + j] = in[j * stride + size_t(k)];
 }
 
 }  // namespace smash::pipeline::detail::SMASH_ISA_NAMESPACE

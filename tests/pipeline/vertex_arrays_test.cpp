@@ -1,9 +1,14 @@
 // Vertex arrays carry their length: draws reaching past them are refused before any vertex is read
 // or the vertex store grows (C++ and C API), and arrays of unknown length cannot make a stray
-// index allocate gigabytes; INT_MIN viewports are refused like any out-of-range one.
+// index allocate gigabytes; INT_MIN viewports are refused like any out-of-range one. Arrays of
+// any layout are read as the same vertices, and not past their last component.
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <climits>
+#include <random>
 
 #include "pipeline/child_process.hpp"
 #include "pipeline/pipeline_helpers.hpp"
@@ -117,4 +122,57 @@ TEST_F(VertexArrays, ViewportAtIntMinIsRefused) {
         EXPECT_THROW(ctx.viewport(0, v, 8, 8), Error) << v;
     }
     ctx.viewport(-65536, 65536, 8, 8);
+}
+
+// The vertex stage reads arrays of any layout as the same vertices: separate tightly packed
+// arrays, interleaved ones, and strides padded to 11 floats, with 393 and 1 203 vertices (a batch
+// and part of one; 8-vertex tiles and a tail). Each array ends at a page the process may not
+// read, so a read past its last vertex's last component is a crash here, not only under ASan.
+// Drawn with draw_arrays: the same bits as immediate mode.
+TEST(VertexArrayLayouts, AnyStrideReadsTheSameVerticesAndNothingPastTheLastComponent) {
+    std::mt19937 rng(41);
+    std::uniform_real_distribution<float> unit(0, 1);
+    const long page = sysconf(_SC_PAGESIZE);
+    for (size_t count : {size_t(393), size_t(1203)}) {
+        std::vector<V> v;
+        for (size_t i = 0; i < count; ++i)
+            v.push_back({unit(rng), unit(rng), 2 * unit(rng) - 1, 2 * unit(rng) - 1, 2 * unit(rng) - 1, 1});
+        pipeline::Context imm = make_context(48, 40, 2, 16);
+        imm.bind(pass_vertex_shader());
+        imm.bind(uv_fragment_shader());
+        draw(imm, v);
+        const std::vector<float> want = copy_of(imm.framebuffer().color());
+        // Floats per vertex of the texture coordinate's and the position's arrays.
+        for (const auto& [su, sp] : {std::pair<size_t, size_t>{2, 4}, {6, 6}, {11, 11}, {3, 5}}) {
+            // Each array in its own mapping, its last float just before a page with no access.
+            const auto place = [&](size_t stride, int size, auto fill) {
+                const size_t floats = (count - 1) * stride + size_t(size);
+                const size_t bytes = (floats * sizeof(float) + size_t(page) - 1) / size_t(page) * size_t(page);
+                void* m =
+                    mmap(nullptr, bytes + size_t(page), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+                EXPECT_NE(m, MAP_FAILED);
+                EXPECT_EQ(mprotect(static_cast<char*>(m) + bytes, size_t(page), PROT_NONE), 0);
+                float* const a = reinterpret_cast<float*>(static_cast<char*>(m) + bytes) - floats;
+                for (size_t i = 0; i < count; ++i) fill(a + i * stride, v[i]);
+                return std::pair<void*, size_t>{m, bytes + size_t(page)};
+            };
+            const auto uv = place(su, 2, [](float* p, const V& x) { p[0] = x.u, p[1] = x.v; });
+            const auto pos = place(sp, 4, [](float* p, const V& x) { p[0] = x.x, p[1] = x.y, p[2] = x.z, p[3] = x.w; });
+            const size_t uv_floats = (count - 1) * su + 2, pos_floats = (count - 1) * sp + 4;
+            const float* const uv_data =
+                reinterpret_cast<const float*>(static_cast<char*>(uv.first) + uv.second - size_t(page)) - uv_floats;
+            const float* const pos_data =
+                reinterpret_cast<const float*>(static_cast<char*>(pos.first) + pos.second - size_t(page)) - pos_floats;
+            pipeline::Context c = make_context(48, 40, 2, 16);
+            c.bind(pass_vertex_shader());
+            c.bind(uv_fragment_shader());
+            c.param_pointer(0, 2, su * sizeof(float), uv_data, count);
+            c.param_pointer(1, 4, sp * sizeof(float), pos_data, count);
+            c.draw_arrays(Primitive::Triangles, 0, int(count));
+            EXPECT_TRUE(same_bits(copy_of(c.framebuffer().color()), want))
+                << count << " vertices, strides " << su << " and " << sp;
+            munmap(uv.first, uv.second);
+            munmap(pos.first, pos.second);
+        }
+    }
 }
