@@ -353,13 +353,11 @@ SMASH_INLINE void bin8(const ContextImpl& c, Chunk& ch, const Scissor& sc, Culli
             entries += append(c, ch, sc, uint32_t(e[i]), uint32_t(fl[i]), b[0][i], b[1][i], b[2][i], b[3][i]);
         }
     }
-    nonfinite += uint64_t(std::popcount(negative_lanes(nonfin))),
-        offscreen += uint64_t(std::popcount(negative_lanes(out)));
-    n.zero_area += uint64_t(std::popcount(negative_lanes(zero))),
-        n.culled += uint64_t(std::popcount(negative_lanes(culled)));
-    n.no_samples += uint64_t(std::popcount(negative_lanes(none))),
-        n.offscreen += uint64_t(std::popcount(negative_lanes(off)));
-    n.binned += uint64_t(std::popcount(negative_lanes(binned))), n.entries += entries;
+    const auto lanes = [](i32x8 m) SMASH_INLINE_LAMBDA { return uint64_t(std::popcount(negative_lanes(m))); };
+    nonfinite += lanes(nonfin);
+    offscreen += lanes(out);
+    n.zero_area += lanes(zero), n.culled += lanes(culled), n.no_samples += lanes(none), n.offscreen += lanes(off);
+    n.binned += lanes(binned), n.entries += entries;
 }
 
 }  // namespace
