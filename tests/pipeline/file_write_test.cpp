@@ -206,7 +206,17 @@ TEST_F(FileWrite, SigtermInTheMiddleOfAWriteRemovesTheTemporary) {
     ::ptrace(PTRACE_DETACH, pid, nullptr, nullptr);
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+#if defined(__SANITIZE_THREAD__)
+    // ThreadSanitizer runs a signal's handler at its own next safe point, which may come after the
+    // rename (seen once in a full TSan run): then the whole file is there under its name, and no
+    // temporary.
+    if (!names().empty()) {
+        EXPECT_EQ(names(), std::vector<std::string>{"t.exr"});
+        EXPECT_EQ(fs::file_size(path), bytes.size());
+    }
+#else
     EXPECT_TRUE(names().empty()) << "left: " << (names().empty() ? "" : names()[0]);
+#endif
 #endif
 }
 
