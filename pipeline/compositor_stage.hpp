@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -60,13 +61,22 @@ SMASH_INLINE void rgba8(const float* cr, const float* cg, const float* cb, const
                       : __builtin_shufflevector(p[k % 4], p[k % 4], 4, 5, 6, 7);
 }
 
+typedef float f32x16 __attribute__((vector_size(64)));
+// Bit k of a 4-bit sample mask as bits 4k .. 4k + 3: a store mask of 16 floats, 4 per sample.
+constexpr auto spread4 = [] {
+    std::array<uint16_t, 16> t{};
+    for (uint32_t m = 0; m < 16; ++m)
+        for (int k = 0; k < 4; ++k)
+            if (m >> k & 1) t[m] |= uint16_t(0xfu << (4 * k));
+    return t;
+}();
+
 // Multisampled, where every live lane replaces its covered samples' colour where it was
 // rasterized (no blending, mask or alpha test, depth tested early, the position not moved): 8
-// lanes' colours transposed at once, then one 16-byte store per covered sample. The same
+// lanes' colours transposed at once, then a store per 4 samples of a pixel. The same
 // values as composite_samples' lane by lane (a copy of the shaded words).
 void Compositor::replace_samples(const ShadedBatch& b, Stats& st) const {
     const int S = samples;
-    const size_t next = 4 * target.sample_stride, row = size_t(S) * next;
     alignas(16) f32x4 px[8];
     uint64_t written = 0, samples_out = 0, failed = 0;
     for (size_t word = 0; word < (b.n + 31) / 32; ++word)
@@ -79,10 +89,23 @@ void Compositor::replace_samples(const ShadedBatch& b, Stats& st) const {
                 const int l = std::countr_zero(m);
                 const size_t i = i0 + size_t(l);
                 const uint32_t p = b.pos[i], k8 = b.smask[i];
-                float* const at =
-                    target.sample_color + size_t(int(p >> 16) - ty0) * row + 4 * size_t(int(p & 0xffff) - tx0);
-                for (uint32_t k = k8; k; k &= k - 1)
-                    std::memcpy(at + size_t(std::countr_zero(k)) * next, &px[l], sizeof px[l]);
+                float* const at = target.sample_rgba(int(p & 0xffff) - tx0, int(p >> 16) - ty0, 0, S);
+                // A pixel's samples lie side by side: 4 of them are one 64-byte store, masked to
+                // the covered ones in the AVX-512 copy, whole where all are covered elsewhere.
+                const f32x16 v4 = __builtin_shufflevector(px[l], px[l], 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3);
+                for (int k0 = 0; k0 < S; k0 += 4) {
+                    const uint32_t k4 = k8 >> k0 & 0xfu;
+#if SMASH_ISA >= 4
+                    if (k4) _mm512_mask_storeu_ps(at + 4 * k0, __mmask16(spread4[k4]), reinterpret_cast<__m512>(v4));
+#else
+                    if (k4 == 0xfu) {
+                        std::memcpy(at + 4 * k0, &v4, sizeof v4);
+                    } else {
+                        for (uint32_t k = k4; k; k &= k - 1)
+                            std::memcpy(at + 4 * (k0 + std::countr_zero(k)), &px[l], sizeof px[l]);
+                    }
+#endif
+                }
                 written += k8 != 0, failed += k8 == 0;
                 samples_out += uint64_t(std::popcount(k8));
             }
@@ -121,7 +144,7 @@ void Compositor::composite_samples(const ShadedBatch& b, Stats& st) const {
                     if (!depth_pass(func, z, *zs)) continue;
                     if (depth_write) *zs = z;
                 }
-                float* px = target.sample_color + 4 * (at + size_t(q) * next);
+                float* px = target.sample_rgba(x - tx0, y - ty0, q, S);
                 if (replace) {
                     px[0] = s[0], px[1] = s[1], px[2] = s[2], px[3] = s[3];
                 } else {

@@ -213,8 +213,9 @@ inline constexpr int32_t no_lane = stage_lanes;  // ThreadScratch::owner of a pi
 
 // Where a tile's rasterizer reads and writes depth and colour: the tile's first pixel and the
 // floats from one row to the next (the framebuffer itself, or the thread's tile buffers); when
-// multisampled, sample 0 of the tile's first pixel and the pixels from one sample's row to the
-// next sample's (Framebuffer::sample_depth: a pixel row is one row per sample).
+// multisampled, sample 0 of the tile's first pixel and the pixels from one row to the next (as
+// Framebuffer::sample_depth and sample_color: depth a row per sample, colour a pixel's samples
+// side by side).
 struct TileTarget {
     float* depth;
     size_t depth_stride;
@@ -224,9 +225,13 @@ struct TileTarget {
     float* sample_color = nullptr;  // 4 floats per sample
     size_t sample_stride = 0;       // the framebuffer's width
     bool cleared = false;           // it holds the clear values alone (a tile's first draw after a clear)
-    // Sample k of pixel (x, y) of the tile, from its first pixel (dx, dy).
+    // Sample k's depth of pixel (x, y) of the tile, from its first pixel (dx, dy).
     size_t sample_at(int dx, int dy, int k, int samples) const {
         return (size_t(dy) * size_t(samples) + size_t(k)) * sample_stride + size_t(dx);
+    }
+    // Its colour, 4 floats from here.
+    float* sample_rgba(int dx, int dy, int k, int samples) const {
+        return sample_color + 4 * ((size_t(dy) * sample_stride + size_t(dx)) * size_t(samples) + size_t(k));
     }
 };
 

@@ -95,34 +95,40 @@ void Framebuffer::fill_clear(const Rect& r, uint8_t bits, float* rgba, size_t rg
 
 void Framebuffer::fill_clear_samples(const Rect& r, uint8_t bits) {
     if (samples_ == 1) return;
-    for (int y = 0; y < r.h; ++y)
-        for (int k = 0; k < samples_; ++k) {
-            if (bits & 1) {
-                float* c = sample_color(r.x0, r.y0 + y, k);
-                const float* v = clear_rgba_;
-                const uint32_t b0 = std::bit_cast<uint32_t>(v[0]);
-                if (b0 == std::bit_cast<uint32_t>(v[1]) && b0 == std::bit_cast<uint32_t>(v[2]) &&
-                    b0 == std::bit_cast<uint32_t>(v[3]))
-                    std::fill(c, c + 4 * r.w, v[0]);  // one value (often 0): a plain fill
-                else
-                    for (int i = 0; i < 4 * r.w; i += 4) c[i] = v[0], c[i + 1] = v[1], c[i + 2] = v[2], c[i + 3] = v[3];
-            }
-            if (bits & 2) std::fill(sample_depth(r.x0, r.y0 + y, k), sample_depth(r.x0, r.y0 + y, k) + r.w, clear_z_);
+    const int n = r.w * samples_;  // a pixel row's samples, side by side
+    for (int y = 0; y < r.h; ++y) {
+        if (bits & 1) {
+            float* c = sample_color(r.x0, r.y0 + y, 0);
+            const float* v = clear_rgba_;
+            const uint32_t b0 = std::bit_cast<uint32_t>(v[0]);
+            if (b0 == std::bit_cast<uint32_t>(v[1]) && b0 == std::bit_cast<uint32_t>(v[2]) &&
+                b0 == std::bit_cast<uint32_t>(v[3]))
+                std::fill(c, c + 4 * n, v[0]);  // one value (often 0): a plain fill
+            else
+                for (int i = 0; i < 4 * n; i += 4) c[i] = v[0], c[i + 1] = v[1], c[i + 2] = v[2], c[i + 3] = v[3];
         }
+        for (int k = 0; k < samples_ && (bits & 2); ++k)
+            std::fill(sample_depth(r.x0, r.y0 + y, k), sample_depth(r.x0, r.y0 + y, k) + r.w, clear_z_);
+    }
 }
 
 namespace {
 
-// n floats of the mean of S rows (pairwise sums: equal samples resolve to their value exactly),
-// and of n depths the least; S fixed, so that the loops vectorise.
+// n pixels' colour, the mean of their S samples (c: a pixel's samples side by side; pairwise sums:
+// equal samples resolve to their value exactly), and of n depths the least; S fixed, so that the
+// loops vectorise.
 template <int S>
-void resolve_row(const float* const* c, const float* const* z, float* out, float* zo, int n) {
+void resolve_row(const float* c, const float* const* z, float* out, float* zo, int n) {
     constexpr float inv = 1.0f / float(S);  // exact: S is a power of 2
-    for (int i = 0; i < 4 * n; ++i) {
-        if constexpr (S == 4) {
-            out[i] = ((c[0][i] + c[1][i]) + (c[2][i] + c[3][i])) * inv;
-        } else {
-            out[i] = (((c[0][i] + c[1][i]) + (c[2][i] + c[3][i])) + ((c[4][i] + c[5][i]) + (c[6][i] + c[7][i]))) * inv;
+    for (int p = 0; p < n; ++p) {
+        const float* s = c + 4 * S * p;
+        for (int ch = 0; ch < 4; ++ch) {
+            const auto at = [&](int k) { return s[4 * k + ch]; };
+            if constexpr (S == 4) {
+                out[4 * p + ch] = ((at(0) + at(1)) + (at(2) + at(3))) * inv;
+            } else {
+                out[4 * p + ch] = (((at(0) + at(1)) + (at(2) + at(3))) + ((at(4) + at(5)) + (at(6) + at(7)))) * inv;
+            }
         }
     }
     for (int i = 0; i < n; ++i) {
@@ -137,7 +143,7 @@ void resolve_row(const float* const* c, const float* const* z, float* out, float
 namespace {
 
 // resolve_row for S = 4 or 8.
-void resolve_rows(int S, const float* const* c, const float* const* z, float* out, float* zo, int n) {
+void resolve_rows(int S, const float* c, const float* const* z, float* out, float* zo, int n) {
     if (S == 4) resolve_row<4>(c, z, out, zo, n);
     else resolve_row<8>(c, z, out, zo, n);
 }
@@ -147,10 +153,9 @@ void resolve_rows(int S, const float* const* c, const float* const* z, float* ou
 void Framebuffer::resolve_samples(int x0, int y0, int x1, int y1) {
     const int S = samples_, n = x1 - x0 + 1;
     for (int y = y0; y <= y1; ++y) {
-        const float* c[8];
         const float* z[8];
-        for (int k = 0; k < S; ++k) c[k] = sample_color(x0, y, k), z[k] = sample_depth(x0, y, k);
-        resolve_rows(S, c, z, color(x0, y), depth(x0, y), n);
+        for (int k = 0; k < S; ++k) z[k] = sample_depth(x0, y, k);
+        resolve_rows(S, sample_color(x0, y, 0), z, color(x0, y), depth(x0, y), n);
     }
 }
 
@@ -180,13 +185,12 @@ void Framebuffer::clear_rect(int x0, int y0, int x1, int y1, uint8_t color_mask,
                 for (int ch = 0; ch < 4; ++ch)
                     if (color_mask >> ch & 1) c[ch] = rgba[ch];
         if (depth) std::fill(this->depth(x0, y), this->depth(x1 + 1, y), z);
-        for (int k = 0; k < samples_ && samples_ > 1; ++k) {
-            if (color_mask)
-                for (float* c = sample_color(x0, y, k); c != sample_color(x1 + 1, y, k); c += 4)
-                    for (int ch = 0; ch < 4; ++ch)
-                        if (color_mask >> ch & 1) c[ch] = rgba[ch];
-            if (depth) std::fill(sample_depth(x0, y, k), sample_depth(x1 + 1, y, k), z);
-        }
+        if (samples_ > 1 && color_mask)  // every sample of the row's pixels, side by side
+            for (float* c = sample_color(x0, y, 0); c != sample_color(x1 + 1, y, 0); c += 4)
+                for (int ch = 0; ch < 4; ++ch)
+                    if (color_mask >> ch & 1) c[ch] = rgba[ch];
+        for (int k = 0; k < samples_ && samples_ > 1 && depth; ++k)
+            std::fill(sample_depth(x0, y, k), sample_depth(x1 + 1, y, k), z);
     }
 }
 
@@ -225,8 +229,9 @@ void Framebuffer::store_tile(int tile, const float* rgba, const float* z, int st
 
 void Framebuffer::take_cleared_samples(int tile, float* rgba, float* z, int stride) {
     const Rect r = tile_rect(tile);
-    // Every sample row of the tile: rows of `stride` pixels, S of them per pixel row.
-    fill_clear({r.x0, r.y0, r.w, r.h * samples_}, 3, rgba, 4 * size_t(stride), z, size_t(stride));
+    // Colour: a row of S x `stride` samples per pixel row; depth: S rows of `stride` pixels.
+    fill_clear({r.x0, r.y0, r.w * samples_, r.h}, 1, rgba, 4 * size_t(samples_) * size_t(stride), nullptr, 0);
+    fill_clear({r.x0, r.y0, r.w, r.h * samples_}, 2, nullptr, 0, z, size_t(stride));
     pending_[tile] = 0;
     clean_[tile] = 0;
 }
@@ -235,12 +240,11 @@ void Framebuffer::store_samples(int tile, const float* rgba, const float* z, int
     const Rect r = tile_rect(tile);
     const int S = samples_;
     for (int y = 0; y < r.h; ++y) {
-        const float* c[8];
+        const float* c = rgba + 4 * size_t(S) * size_t(y) * size_t(stride);
+        stream(sample_color(r.x0, r.y0 + y, 0), c, 4 * size_t(S) * size_t(r.w));
         const float* d[8];
         for (int k = 0; k < S; ++k) {
-            const size_t row = size_t(y) * size_t(S) + size_t(k);
-            c[k] = rgba + 4 * row * size_t(stride), d[k] = z + row * size_t(stride);
-            stream(sample_color(r.x0, r.y0 + y, k), c[k], 4 * size_t(r.w));
+            d[k] = z + (size_t(y) * size_t(S) + size_t(k)) * size_t(stride);
             stream(sample_depth(r.x0, r.y0 + y, k), d[k], size_t(r.w));
         }
         resolve_rows(S, c, d, color(r.x0, r.y0 + y), depth(r.x0, r.y0 + y), r.w);

@@ -380,3 +380,81 @@ TEST(Msaa, HiddenTriangleSkipTestsEverySample) {
 
 }  // namespace
 }  // namespace smash
+
+namespace smash {
+namespace {
+
+// A clear of a scissor rectangle with a colour mask, between two draws (tiles of 16 pixels, the
+// first draw's written back from the threads' buffers): every sample of the rectangle takes the
+// masked channels, the second draw (into tiles that now hold samples) covers
+// its samples over them, and each pixel resolves to the mean of its samples. The expected value
+// of each sample comes from the coverage rule (inside(), positions()) and the draws' constant
+// colours, its pixel's mean in the resolve's order of sums: the same bits. 4 and 8 samples.
+TEST(Msaa, ScissoredMaskedClearBetweenDrawsReachesEverySample) {
+    const int W = 40, H = 24;
+    const float back[4] = {0.1f, 0.2f, 0.3f, 0.4f}, mask_clear = 0.9f;
+    const int rx = 5, ry = 3, rw = 30, rh = 12;  // into a tile the first draw leaves pending
+    // Constant texture coordinates: colour (u, v, the checker of (u, v), 1) over each triangle.
+    double t1[3][2] = {{2.5, 1.25}, {31.75, 6.5}, {9.25, 21.75}},
+           t2[3][2] = {{14.5, 4.75}, {37.25, 19.5}, {3.75, 16.25}};
+    const float c1[4] = {0.25f, 0.5f, 0, 1}, c2[4] = {0.75f, 0.125f, 1, 1};
+    for (int samples : {4, 8}) {
+        ContextOptions o;
+        o.width = W, o.height = H, o.threads = 2, o.samples = samples, o.tile_size = 16;
+        Context ctx(o);
+        ctx.bind(test::pass_vertex_shader());
+        ctx.bind(test::uv_fragment_shader());
+        // Colour and depth both cleared to new values: the first draw's tiles are drawn in the
+        // threads' buffers and written back; the rectangle's and the second draw's in the
+        // framebuffer's samples, or again in a buffer where the tile was still pending.
+        ctx.clear_color(back[0], back[1], back[2], back[3]);
+        ctx.clear_depth(0.5f);
+        ctx.clear(true, true);
+        const auto tri = [&](const double(*v)[2], const float* c) {
+            std::vector<V> t;
+            for (int k = 0; k < 3; ++k) t.push_back(at_window(v[k][0], v[k][1], 0, c[0], c[1], 0, 0, W, H));
+            test::draw(ctx, t);
+        };
+        tri(t1, c1);
+        ctx.scissor_test(true);
+        ctx.scissor(rx, ry, rw, rh);
+        ctx.color_mask(true, false, true, false);
+        ctx.clear_color(mask_clear, mask_clear, mask_clear, mask_clear);
+        ctx.clear(true, false);
+        ctx.scissor_test(false);
+        ctx.color_mask(true, true, true, true);
+        tri(t2, c2);
+        std::vector<float> got(4 * W * H);
+        ctx.read_color(got.data());
+        ccw(t1), ccw(t2);
+        const std::vector<Sample> at = positions(samples);
+        int mixed = 0;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                float s[8][4];
+                for (int k = 0; k < samples; ++k) {
+                    const double px = x + at[size_t(k)].x, py = y + at[size_t(k)].y;
+                    std::copy(back, back + 4, s[k]);
+                    if (inside(t1, px, py)) std::copy(c1, c1 + 4, s[k]);
+                    if (x >= rx && x < rx + rw && y >= ry && y < ry + rh) s[k][0] = s[k][2] = mask_clear;
+                    if (inside(t2, px, py)) std::copy(c2, c2 + 4, s[k]);
+                }
+                for (int ch = 0; ch < 4; ++ch) {
+                    const auto v = [&](int k) { return s[k][ch]; };
+                    const float want =
+                        samples == 4 ? ((v(0) + v(1)) + (v(2) + v(3))) * 0.25f
+                                     : (((v(0) + v(1)) + (v(2) + v(3))) + ((v(4) + v(5)) + (v(6) + v(7)))) * 0.125f;
+                    ASSERT_EQ(std::bit_cast<uint32_t>(got[4 * size_t(y * W + x) + size_t(ch)]),
+                              std::bit_cast<uint32_t>(want))
+                        << samples << " samples, pixel (" << x << ", " << y << ") channel " << ch;
+                }
+                bool same = true;
+                for (int k = 1; k < samples; ++k) same &= std::equal(s[k], s[k] + 4, s[0]);
+                mixed += !same;
+            }
+        EXPECT_GT(mixed, 40) << "pixels whose samples differ";
+    }
+}
+
+}  // namespace
+}  // namespace smash

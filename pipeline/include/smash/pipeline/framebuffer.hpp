@@ -34,12 +34,14 @@ public:
     std::span<const float> color() const { return {color_.data(), color_.size()}; }
     std::span<const float> depth() const { return {depth_.data(), depth_.size()}; }
     // Multisampled (samples() > 1): sample k of pixel (x, y), 4 floats of colour and 1 of depth.
-    // Each pixel row is samples() rows of width() pixels, one per sample, so that a sample's
-    // values over a block of pixels are rows as in color() and depth() (the rasterizer's vector
-    // loads). color() and depth() hold the resolve: the box filter (the mean) of the samples'
-    // colours, and the least of their depths (the nearest with the default Less).
+    // Depth: each pixel row is samples() rows of width() pixels, one per sample, so that a
+    // sample's depths over a block of pixels are rows as in depth() (the rasterizer's vector
+    // loads and stores). Colour: a pixel's samples side by side, 4 x samples() floats, so that
+    // the compositor writes a fragment's samples into one or two cache lines. color() and depth()
+    // hold the resolve: the box filter (the mean) of the samples' colours, and the least of their
+    // depths (the nearest with the default Less).
     float* sample_color(int x, int y, int k) {
-        return scolor_.data() + 4 * ((size_t(y) * samples_ + size_t(k)) * width_ + x);
+        return scolor_.data() + 4 * ((size_t(y) * width_ + x) * samples_ + size_t(k));
     }
     float* sample_depth(int x, int y, int k) {
         return sdepth_.data() + (size_t(y) * samples_ + size_t(k)) * width_ + x;
@@ -68,8 +70,9 @@ public:
     void take_cleared_tile(int tile, float* rgba, float* z, int stride);
     void store_tile(int tile, const float* rgba, const float* z, int stride);
     // Multisampled, the same for the samples: take_cleared_samples() fills a tile's samples laid
-    // out as sample_color() and sample_depth() with rows of `stride` pixels (pixel row y, sample
-    // k: row y * samples() + k) with the clear values and hands the tile over; store_samples()
+    // out as sample_color() and sample_depth() with rows of `stride` pixels (depth: pixel row y,
+    // sample k is row y * samples() + k; colour: row y holds 4 x samples() floats a pixel) with
+    // the clear values and hands the tile over; store_samples()
     // writes them back (non-temporal stores) and resolves them into color() and depth() (the
     // same mean and least as resolve_samples()).
     void take_cleared_samples(int tile, float* rgba, float* z, int stride);
