@@ -2,9 +2,12 @@
 // in --out, Z as the distance from the camera, the standard header attributes; read back by
 // smash's reader, by OpenEXR's exrheader and by OpenImageIO's oiiotool (each tool's part skipped,
 // saying so, where the tool is not installed).
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <smash/pipeline/exr.hpp>
@@ -76,11 +79,14 @@ TEST(SmashRenderExr, OutputsThatAreNotExrOrADirectoryAreRefused) {
 // The phong sphere (radius 0.75, centre 3 from the eye): Z from 2.25 at its front to the
 // silhouette's distance, infinity around it.
 struct PhongFrame : testing::Test {
+    // ctest runs each of these tests in a process of its own, two at a time: a folder per process
+    // (one shared folder was emptied by one test's set-up while another read the frame in it).
     static void SetUpTestSuite() {
-        dir = scratch("exr-phong");
+        dir = scratch("exr-phong-" + std::to_string(::getpid()));
         const CliRun r = render("phong --width 96 --height 64 --out " + (dir / "phong.exr").string());
         ASSERT_EQ(r.rc, 0) << r.out;
     }
+    static void TearDownTestSuite() { fs::remove_all(dir); }
     static std::string file() { return (dir / "phong.exr").string(); }
     static inline fs::path dir;
 };
