@@ -135,6 +135,7 @@ void Compositor::composite_samples(const ShadedBatch& b, Stats& st) const {
             const float s[4] = {b.rgba[0][i], b.rgba[1][i], b.rgba[2][i], b.rgba[3] ? b.rgba[3][i] : 1.0f};
             if (state.alpha_test && !(s[3] >= state.alpha_ref)) continue;
             const size_t at = target.sample_at(x - tx0, y - ty0, 0, S), next = target.sample_stride;
+            float* const rgba = target.sample_rgba(x - tx0, y - ty0, 0, S);  // its samples side by side
             uint32_t written = 0;
             for (uint32_t k = b.smask[i]; k; k &= k - 1) {
                 const int q = std::countr_zero(k);
@@ -144,7 +145,7 @@ void Compositor::composite_samples(const ShadedBatch& b, Stats& st) const {
                     if (!depth_pass(func, z, *zs)) continue;
                     if (depth_write) *zs = z;
                 }
-                float* px = target.sample_rgba(x - tx0, y - ty0, q, S);
+                float* px = rgba + 4 * q;
                 if (replace) {
                     px[0] = s[0], px[1] = s[1], px[2] = s[2], px[3] = s[3];
                 } else {

@@ -268,7 +268,8 @@ void clip(ContextImpl& c, const Link& l, const WindowTransform& wt, Chunk& ch, c
 // v[k][i]; lanes from `count` on repeat the last): the outcodes, areas, culling, boxes, tiles,
 // depth floors and single tiles' regions in vectors, then the entries appended in submission
 // order. A triangle with a vertex to clip or not finite, or a side of 128 pixels or more in x or
-// y (its area would not fit a 32-bit lane), takes `one` (the scalar path) with its floor.
+// y (its area would not fit a 32-bit lane), takes `one` (the scalar path: number, vertices, floor,
+// winding) with its floor.
 template <class One>
 SMASH_INLINE void bin8(const ContextImpl& c, Chunk& ch, const Scissor& sc, Culling cull, BinCounts& n,
                        uint64_t& nonfinite, uint64_t& offscreen, uint32_t number0, int count, const uint32_t (&v)[3][8],
@@ -345,7 +346,8 @@ SMASH_INLINE void bin8(const ContextImpl& c, Chunk& ch, const Scissor& sc, Culli
     for (uint32_t m = negative_lanes(binned) | m_scalar; m; m &= m - 1) {
         const int i = std::countr_zero(m);
         if (m_scalar >> i & 1) {
-            one(number0 + uint32_t(i), v[0][i], v[1][i], v[2][i], uint32_t(f.floor[i]), f.ccw[i] != 0);
+            const uint32_t t[3] = {v[0][i], v[1][i], v[2][i]};
+            one(number0 + uint32_t(i), t, uint32_t(f.floor[i]), f.ccw[i] != 0);
         } else if (m_single >> i & 1) {
             add_entry(ch, uint32_t(tl[i]), {uint32_t(e[i]), uint32_t(fl[i])});
             ++entries;
@@ -384,11 +386,6 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
         }
     };
     if (mode == Primitive::Triangles && indices) {  // the common case, 8 at a time in vectors
-        const auto one = [&](uint32_t number, uint32_t v0, uint32_t v1, uint32_t v2, uint32_t floor, bool ccw)
-                             SMASH_INLINE_LAMBDA {
-                                 const uint32_t v[3] = {v0, v1, v2};
-                                 triangle(number, v, floor, ccw);
-                             };
         for (size_t t0 = first_tri; t0 < first_tri + ntris; t0 += 8) {
             const int n = int(std::min<size_t>(8, first_tri + ntris - t0));
             uint32_t v[3][8];
@@ -396,7 +393,7 @@ void setup_triangles(ContextImpl& c, const Link& l, const WindowTransform& wt, C
                 for (int k = 0; k < 3; ++k)
                     v[k][i] = uint32_t(indices[3 * (t0 + size_t(std::min(i, n - 1))) + size_t(k)] - base);
             // t < 2^30: a draw's count is an int
-            bin8(c, ch, sc, cull, counts, nonfinite, offscreen, uint32_t(t0), n, v, one);
+            bin8(c, ch, sc, cull, counts, nonfinite, offscreen, uint32_t(t0), n, v, triangle);
         }
     } else {
         const auto vertex = [&](size_t k) -> uint32_t { return indices ? uint32_t(indices[k] - base) : uint32_t(k); };
