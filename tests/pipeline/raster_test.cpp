@@ -335,8 +335,7 @@ TEST_F(Raster, IndexedListsBinAsTheirTrianglesOneByOne) {
             if (kind == 4) x = w + 1 + 7 * unit(rng), s = 1;       // off the frame, in the viewport
             if (kind == 5) x = -4 * unit(rng), y = h * unit(rng);  // partly off the frame
             double px[3] = {x, x + s * unit(rng), x - s * unit(rng)}, py[3] = {y, y + s * unit(rng), y + s};
-            if (kind == 1) px[2] = 2 * px[1] - px[0], py[2] = 2 * py[1] - py[0];  // collinear
-            if (kind == 1)
+            if (kind == 1)  // collinear, on whole pixels
                 px[0] = std::round(px[0]), px[1] = std::round(px[1]), py[0] = std::round(py[0]),
                 py[1] = std::round(py[1]), px[2] = 2 * px[1] - px[0], py[2] = 2 * py[1] - py[0];
             if (kind == 2)  // a sliver between pixel centres

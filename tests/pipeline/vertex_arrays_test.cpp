@@ -145,6 +145,11 @@ TEST(VertexArrayLayouts, AnyStrideReadsTheSameVerticesAndNothingPastTheLastCompo
         // Floats per vertex of the texture coordinate's and the position's arrays.
         for (const auto& [su, sp] : {std::pair<size_t, size_t>{2, 4}, {6, 6}, {11, 11}, {3, 5}}) {
             // Each array in its own mapping, its last float just before a page with no access.
+            struct Placed {
+                void* map;
+                size_t bytes;
+                const float* data;
+            };
             const auto place = [&](size_t stride, int size, auto fill) {
                 const size_t floats = (count - 1) * stride + size_t(size);
                 const size_t bytes = (floats * sizeof(float) + size_t(page) - 1) / size_t(page) * size_t(page);
@@ -154,25 +159,21 @@ TEST(VertexArrayLayouts, AnyStrideReadsTheSameVerticesAndNothingPastTheLastCompo
                 EXPECT_EQ(mprotect(static_cast<char*>(m) + bytes, size_t(page), PROT_NONE), 0);
                 float* const a = reinterpret_cast<float*>(static_cast<char*>(m) + bytes) - floats;
                 for (size_t i = 0; i < count; ++i) fill(a + i * stride, v[i]);
-                return std::pair<void*, size_t>{m, bytes + size_t(page)};
+                return Placed{m, bytes + size_t(page), a};
             };
-            const auto uv = place(su, 2, [](float* p, const V& x) { p[0] = x.u, p[1] = x.v; });
-            const auto pos = place(sp, 4, [](float* p, const V& x) { p[0] = x.x, p[1] = x.y, p[2] = x.z, p[3] = x.w; });
-            const size_t uv_floats = (count - 1) * su + 2, pos_floats = (count - 1) * sp + 4;
-            const float* const uv_data =
-                reinterpret_cast<const float*>(static_cast<char*>(uv.first) + uv.second - size_t(page)) - uv_floats;
-            const float* const pos_data =
-                reinterpret_cast<const float*>(static_cast<char*>(pos.first) + pos.second - size_t(page)) - pos_floats;
+            const Placed uv = place(su, 2, [](float* p, const V& x) { p[0] = x.u, p[1] = x.v; });
+            const Placed pos =
+                place(sp, 4, [](float* p, const V& x) { p[0] = x.x, p[1] = x.y, p[2] = x.z, p[3] = x.w; });
             pipeline::Context c = make_context(48, 40, 2, 16);
             c.bind(pass_vertex_shader());
             c.bind(uv_fragment_shader());
-            c.param_pointer(0, 2, su * sizeof(float), uv_data, count);
-            c.param_pointer(1, 4, sp * sizeof(float), pos_data, count);
+            c.param_pointer(0, 2, su * sizeof(float), uv.data, count);
+            c.param_pointer(1, 4, sp * sizeof(float), pos.data, count);
             c.draw_arrays(Primitive::Triangles, 0, int(count));
             EXPECT_TRUE(same_bits(copy_of(c.framebuffer().color()), want))
                 << count << " vertices, strides " << su << " and " << sp;
-            munmap(uv.first, uv.second);
-            munmap(pos.first, pos.second);
+            munmap(uv.map, uv.bytes);
+            munmap(pos.map, pos.bytes);
         }
     }
 }
